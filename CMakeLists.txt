@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(gyrocal VERSION 0.1.0 DESCRIPTION "Calibration station for optical gyro goniometers"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(GYROCAL_BUILD_TESTS "Build the unit, integration tests and benchmarks" ON)
+option(GYROCAL_WERROR "Treat compiler warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(CTest)
+
+# Every dependency is a Debian package (scripts/lib/deps.sh installs them by name).
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+if(GYROCAL_BUILD_TESTS)
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+endif()
+
+# Warnings are an INTERFACE target linked PRIVATE, so they never leak to consumers.
+add_library(gyrocal_warnings INTERFACE)
+target_compile_options(gyrocal_warnings INTERFACE
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
+    -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+    $<$<BOOL:${GYROCAL_WERROR}>:-Werror>)
+
+# Dependency order: drivers/api <- drivers, sim, procedures <- daemon.
+add_subdirectory(drivers)
+add_subdirectory(procedures)
+add_subdirectory(daemon)
+
+if(GYROCAL_BUILD_TESTS AND BUILD_TESTING)
+    add_subdirectory(tests)
+endif()
+
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/config)

@@ -1,0 +1,12 @@
+# The gyrocal command line: a thin main() over a library the tests link.
+add_library(gyrocal_cli
+    src/analyze_command.cpp
+    src/cli.cpp)
+add_library(gyrocal::cli ALIAS gyrocal_cli)
+target_include_directories(gyrocal_cli PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gyrocal_cli PUBLIC gyrocal::report PRIVATE gyrocal_warnings)
+
+add_executable(gyrocal src/main.cpp)
+target_link_libraries(gyrocal PRIVATE gyrocal::cli gyrocal_warnings)
+install(TARGETS gyrocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,61 @@
+#include "gyrocal/api/clock.hpp"
+
+#include <stdexcept>
+#include <thread>
+
+namespace gyrocal {
+
+void Clock::sleep_until(time_point t) {
+    const auto current = now();
+    if (t > current) {
+        sleep_for(t - current);
+    }
+}
+
+RealClock::RealClock() : epoch_(std::chrono::steady_clock::now()) {}
+
+Clock::time_point RealClock::now() const {
+    return time_point{
+        std::chrono::duration_cast<duration>(std::chrono::steady_clock::now() - epoch_)};
+}
+
+void RealClock::sleep_for(duration d) {
+    if (d > duration::zero()) {
+        std::this_thread::sleep_for(d);
+    }
+}
+
+VirtualClock::VirtualClock(time_point start) : now_ns_(start.time_since_epoch().count()) {}
+
+Clock::time_point VirtualClock::now() const {
+    return time_point{duration{now_ns_.load(std::memory_order_acquire)}};
+}
+
+void VirtualClock::sleep_for(duration d) { advance(d); }
+
+void VirtualClock::advance(duration d) {
+    if (d > duration::zero()) {
+        now_ns_.fetch_add(d.count(), std::memory_order_acq_rel);
+    }
+}
+
+ScaledClock::ScaledClock(double speed) : epoch_(std::chrono::steady_clock::now()), speed_(speed) {
+    if (!(speed > 0.0)) {
+        throw std::invalid_argument("ScaledClock: speed must be positive");
+    }
+}
+
+Clock::time_point ScaledClock::now() const {
+    const std::chrono::duration<double, std::nano> real = std::chrono::steady_clock::now() - epoch_;
+    return time_point{std::chrono::duration_cast<duration>(real * speed_)};
+}
+
+void ScaledClock::sleep_for(duration d) {
+    if (d > duration::zero()) {
+        const std::chrono::duration<double, std::nano> real{static_cast<double>(d.count()) /
+                                                            speed_};
+        std::this_thread::sleep_for(std::chrono::duration_cast<std::chrono::nanoseconds>(real));
+    }
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,3 @@
+add_subdirectory(metrology)
+add_subdirectory(analysis)
+add_subdirectory(report)

@@ -1,0 +1,13 @@
+# Raw readings (the analyze CSV), station Type B inputs, and the grouping of readings into the
+# clause 7 items.
+add_library(gyrocal_analysis
+    src/analyze.cpp
+    src/raw_csv.cpp
+    src/station_inputs.cpp)
+add_library(gyrocal::analysis ALIAS gyrocal_analysis)
+target_include_directories(gyrocal_analysis PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyrocal_analysis
+    PUBLIC gyrocal::metrology
+    PRIVATE yaml-cpp gyrocal_warnings)

@@ -1,0 +1,18 @@
+# Clause 7 formulas and the Appendix A uncertainty budget: pure functions, no I/O.
+add_library(gyrocal_metrology
+    src/appendix_a.cpp
+    src/consistency.cpp
+    src/earth_rate.cpp
+    src/position_deviation.cpp
+    src/rounding.cpp
+    src/scale_factor.cpp
+    src/statistics.cpp
+    src/student_t.cpp
+    src/tilt_model.cpp
+    src/uncertainty.cpp
+    src/zero_stability.cpp)
+add_library(gyrocal::metrology ALIAS gyrocal_metrology)
+target_include_directories(gyrocal_metrology PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyrocal_metrology PUBLIC gyrocal::api PRIVATE gyrocal_warnings)

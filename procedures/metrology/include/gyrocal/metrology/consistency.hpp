@@ -1,0 +1,52 @@
+#pragma once
+// 7.6 rate consistency Cv and 7.7 pointing consistency Cg. Both compare the gyro readings of
+// one 7.4 sequence taken under different conditions (rates, or axis pointings) with those of
+// the reference condition (60 °/s, or "up"), point by point.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gyrocal/api/units.hpp"
+
+namespace gyrocal::metrology {
+
+// Which formula of SPEC's Decision for 7.6 / 7.7.
+enum class ConsistencyVariant {
+    // default: max over conditions c and points i of |M_c,i − M_ref,i| / |M_ref,i| × 100 %
+    from_reference,
+    // alternative: max over i of (max_c M_c,i − min_c M_c,i) / |M_ref,i| × 100 %,
+    // the conditions c including the reference
+    range,
+};
+
+struct ConsistencyReading {
+    Angle nominal;  // the calibration point, used to match readings across conditions
+    Angle gyro;     // M_c,i
+};
+
+// The readings of one condition ("60 deg/s", "north").
+struct ConsistencySet {
+    std::string condition;
+    std::vector<ConsistencyReading> readings;
+};
+
+struct ConsistencyResult {
+    double from_reference_percent = 0.0;
+    double range_percent = 0.0;
+    // Where the from-reference maximum occurs.
+    std::string worst_condition;
+    Angle worst_point;
+
+    double value(ConsistencyVariant variant) const {
+        return variant == ConsistencyVariant::range ? range_percent : from_reference_percent;
+    }
+};
+
+// Points are matched by nominal angle (within 1e-9°). Preconditions (std::invalid_argument):
+// a non-empty reference; every reading of another set has a reference reading at its point;
+// no reference reading at a compared point is zero. Sets may omit reference points.
+ConsistencyResult consistency(const ConsistencySet& reference,
+                              std::span<const ConsistencySet> others);
+
+}  // namespace gyrocal::metrology

@@ -1,0 +1,11 @@
+# Renders analysis results: machine-readable JSON and the Appendix B table for people.
+add_library(gyrocal_report
+    src/appendix_b_table.cpp
+    src/results_json.cpp)
+add_library(gyrocal::report ALIAS gyrocal_report)
+target_include_directories(gyrocal_report PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gyrocal_report
+    PUBLIC gyrocal::analysis nlohmann_json::nlohmann_json
+    PRIVATE gyrocal_warnings)

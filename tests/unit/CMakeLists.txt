@@ -1,0 +1,4 @@
+add_subdirectory(api)
+add_subdirectory(metrology)
+add_subdirectory(analysis)
+add_subdirectory(cli)
