@@ -31,7 +31,9 @@ Clock::time_point VirtualClock::now() const {
     return time_point{duration{now_ns_.load(std::memory_order_acquire)}};
 }
 
-void VirtualClock::sleep_for(duration d) { advance(d); }
+void VirtualClock::sleep_for(duration d) {
+    advance(d);
+}
 
 void VirtualClock::advance(duration d) {
     if (d > duration::zero()) {

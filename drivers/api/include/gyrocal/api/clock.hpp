@@ -16,7 +16,7 @@ namespace gyrocal {
 // the thread that owns the schedule; for VirtualClock that is the session's runner thread only,
 // because sleeping is what advances virtual time.
 class Clock {
-public:
+  public:
     using duration = std::chrono::nanoseconds;
     using rep = duration::rep;
     using period = duration::period;
@@ -37,20 +37,20 @@ public:
 
 // Hardware time: the monotonic clock, real sleeps.
 class RealClock final : public Clock {
-public:
+  public:
     RealClock();
     time_point now() const override;
     void sleep_for(duration d) override;
     bool is_virtual() const override { return false; }
 
-private:
+  private:
     std::chrono::steady_clock::time_point epoch_;
 };
 
 // Simulation time: sleep_for(d) returns at once, after advancing now() by d. An hour of dwell
 // costs nothing, and two runs with the same requests see the same times.
 class VirtualClock final : public Clock {
-public:
+  public:
     explicit VirtualClock(time_point start = time_point{});
     time_point now() const override;
     void sleep_for(duration d) override;
@@ -58,21 +58,21 @@ public:
     // Moves time forward without a sleeper, e.g. a test stepping the physics. Never backwards.
     void advance(duration d);
 
-private:
+  private:
     std::atomic<std::int64_t> now_ns_;
 };
 
 // Real time sped up by a factor: for a separately started simulator serving a daemon in near
 // real time (demos), where virtual time cannot be shared across processes.
 class ScaledClock final : public Clock {
-public:
+  public:
     explicit ScaledClock(double speed);
     time_point now() const override;
     void sleep_for(duration d) override;
     bool is_virtual() const override { return false; }
     double speed() const { return speed_; }
 
-private:
+  private:
     std::chrono::steady_clock::time_point epoch_;
     double speed_;
 };

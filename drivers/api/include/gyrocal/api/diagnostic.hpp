@@ -30,24 +30,24 @@ struct Diagnostic {
 // Thrown at start-up and parse time only (never across a device boundary). Carries every
 // diagnostic found; what() is all of them, one per line.
 class InputError : public std::runtime_error {
-public:
+  public:
     explicit InputError(std::vector<Diagnostic> diagnostics);
     explicit InputError(Diagnostic diagnostic);
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
-private:
+  private:
     std::vector<Diagnostic> diagnostics_;
 };
 
 // Collects diagnostics while a file is checked; throw_if_any() at the end.
 class DiagnosticSink {
-public:
+  public:
     void add(SourceLocation where, std::string field, std::string message);
     bool empty() const { return diagnostics_.empty(); }
     std::size_t size() const { return diagnostics_.size(); }
     void throw_if_any();
 
-private:
+  private:
     std::vector<Diagnostic> diagnostics_;
 };
 

@@ -13,7 +13,7 @@ inline constexpr double kSecondsPerHour = 3600.0;
 
 // A plane angle. Stored in degrees, the unit the turntable and the specification use.
 class Angle {
-public:
+  public:
     constexpr Angle() = default;
     static constexpr Angle degrees(double deg) { return Angle{deg}; }
     static constexpr Angle arcseconds(double arcsec) { return Angle{arcsec / kArcsecPerDeg}; }
@@ -40,7 +40,7 @@ public:
     friend constexpr double operator/(Angle a, Angle b) { return a.deg_ / b.deg_; }
     friend constexpr auto operator<=>(Angle, Angle) = default;
 
-private:
+  private:
     constexpr explicit Angle(double deg) : deg_(deg) {}
     double deg_ = 0.0;
 };
@@ -50,7 +50,7 @@ using Seconds = std::chrono::duration<double>;
 // An angular rate. Stored in degrees per second, the turntable's unit; the gyro's bias and
 // the Earth rate are usually quoted in degrees per hour.
 class AngularRate {
-public:
+  public:
     constexpr AngularRate() = default;
     static constexpr AngularRate deg_per_s(double v) { return AngularRate{v}; }
     static constexpr AngularRate deg_per_h(double v) { return AngularRate{v / kSecondsPerHour}; }
@@ -86,7 +86,7 @@ public:
     }
     friend constexpr auto operator<=>(AngularRate, AngularRate) = default;
 
-private:
+  private:
     constexpr explicit AngularRate(double deg_s) : deg_s_(deg_s) {}
     double deg_s_ = 0.0;
 };

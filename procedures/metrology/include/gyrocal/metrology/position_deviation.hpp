@@ -22,8 +22,8 @@ struct PointDeviation {
 };
 
 struct DeviationResult {
-    Angle e;               // 7.4: E = ± max |Eᵢ|; this is the magnitude max |Eᵢ|
-    Angle signed_extreme;  // the Eᵢ of largest magnitude, with its sign
+    Angle e;                             // 7.4: E = ± max |Eᵢ|; this is the magnitude max |Eᵢ|
+    Angle signed_extreme;                // the Eᵢ of largest magnitude, with its sign
     std::vector<PointDeviation> points;  // in input order
 };
 

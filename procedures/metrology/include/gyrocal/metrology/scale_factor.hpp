@@ -20,9 +20,10 @@ struct ScaleFactorRun {
 };
 
 struct ScaleFactorResult {
-    double k = 0.0;               // K = mean of Kᵢ, counts/° (7.1, Decision)
-    std::vector<double> k_i;      // Kᵢ = Cᵢ / θᵢ for each run, in input order
-    std::optional<LinearFit> lsq; // supplementary: least-squares line of C on θ (slope in counts/°)
+    double k = 0.0;           // K = mean of Kᵢ, counts/° (7.1, Decision)
+    std::vector<double> k_i;  // Kᵢ = Cᵢ / θᵢ for each run, in input order
+    std::optional<LinearFit>
+        lsq;  // supplementary: least-squares line of C on θ (slope in counts/°)
     // Kl = (max Kᵢ − min Kᵢ) / K × 100 % (7.2); absent with fewer than two runs.
     std::optional<double> linearity_percent;
     bool earth_rate_corrected = false;

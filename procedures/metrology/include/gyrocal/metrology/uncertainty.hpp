@@ -33,13 +33,13 @@ struct UncertaintyComponent {
     std::string source;  // "turntable positioning, MPE ±0.10″"
     EvaluationType type = EvaluationType::B;
     Distribution distribution = Distribution::normal;
-    double half_width = 0.0;   // a: the bound (Type B) or the standard deviation (Type A)
-    double sensitivity = 1.0;  // cᵢ
-    double dof = kInfiniteDof; // νᵢ: n − 1 for Type A, ∞ for a Type B bound taken as exact
+    double half_width = 0.0;    // a: the bound (Type B) or the standard deviation (Type A)
+    double sensitivity = 1.0;   // cᵢ
+    double dof = kInfiniteDof;  // νᵢ: n − 1 for Type A, ∞ for a Type B bound taken as exact
 
     double divisor() const { return metrology::divisor(distribution); }
     double standard_uncertainty() const { return half_width / divisor(); }  // u(xᵢ)
-    double contribution() const;  // |cᵢ|·u(xᵢ)
+    double contribution() const;                                            // |cᵢ|·u(xᵢ)
 };
 
 struct UncertaintyBudget {
@@ -66,8 +66,8 @@ struct Coverage {
 };
 
 struct ExpandedUncertainty {
-    double uc = 0.0;      // combined standard uncertainty
-    double k = 2.0;       // coverage factor used
+    double uc = 0.0;          // combined standard uncertainty
+    double k = 2.0;           // coverage factor used
     double u_expanded = 0.0;  // U = k·u_c
     double nu_eff = kInfiniteDof;
     Coverage::Method method = Coverage::Method::fixed_k;

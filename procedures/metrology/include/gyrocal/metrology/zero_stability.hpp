@@ -15,9 +15,9 @@ struct ZeroReading {
 };
 
 struct ZeroStabilityResult {
-    AngularRate bs;          // 7.3: Bs = s(M) / T, s the Bessel standard deviation (Decision)
-    AngularRate range_based; // 3.3: (max M − min M) / T, reported beside it
-    double span_h = 0.0;     // T: time from the first to the last reading, hours
+    AngularRate bs;           // 7.3: Bs = s(M) / T, s the Bessel standard deviation (Decision)
+    AngularRate range_based;  // 3.3: (max M − min M) / T, reported beside it
+    double span_h = 0.0;      // T: time from the first to the last reading, hours
     std::size_t readings = 0;
 };
 

@@ -1,0 +1,22 @@
+#pragma once
+// The `gyrocal` command line, as a library so tests can drive it in-process.
+
+#include <iosfwd>
+#include <span>
+#include <string>
+
+namespace gyrocal::cli {
+
+// Exit codes (README "CLI"): 0 success; 1 an unexpected failure; 2 bad input or usage (a
+// malformed file, an invalid option), with nothing written to standard output.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+// args excludes the program name. Output goes to `out`, diagnostics to `err`.
+int run(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+
+// `gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch] [--consistency V]`
+int analyze_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+
+}  // namespace gyrocal::cli

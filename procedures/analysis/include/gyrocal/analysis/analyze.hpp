@@ -1,0 +1,93 @@
+#pragma once
+// Turns raw readings into the seven clause 7 results and the Appendix A uncertainty, following
+// SPEC's "Which readings feed which item" Decision:
+//   E  from the first repeat at the reference rate (60 °/s) and pointing (up);
+//   R  from every repeat at the reference rate and pointing;
+//   Cv from the first repeat at each rate, axis up, against 60 °/s;
+//   Cg from the first repeat at each pointing, at 60 °/s, against up.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/analysis/station_inputs.hpp"
+#include "gyrocal/metrology/appendix_a.hpp"
+#include "gyrocal/metrology/consistency.hpp"
+#include "gyrocal/metrology/position_deviation.hpp"
+#include "gyrocal/metrology/scale_factor.hpp"
+#include "gyrocal/metrology/uncertainty.hpp"
+#include "gyrocal/metrology/zero_stability.hpp"
+
+namespace gyrocal::analysis {
+
+struct AnalysisOptions {
+    metrology::Coverage coverage = metrology::Coverage::fixed(2.0);
+    metrology::ConsistencyVariant consistency = metrology::ConsistencyVariant::from_reference;
+    double reference_rate_deg_s = 60.0;                                // 7.6
+    metrology::Pointing reference_pointing = metrology::Pointing::up;  // 7.7
+};
+
+// A condition the metrologist should see: not an error, but the data strays from the
+// specification (a late reading, fewer readings than the clause asks for).
+struct Flag {
+    std::string code;  // "read_delay", "bs_readings", …
+    std::string message;
+};
+
+struct ScaleFactorOutcome {
+    metrology::ScaleFactorResult result;
+    std::optional<double> earth_rate_deg_h;  // the rate corrected for, when it was
+    std::size_t runs = 0;
+};
+
+struct DeviationOutcome {
+    metrology::DeviationResult result;  // first repeat, reference conditions
+    int repeat = 1;                     // which repeat that was
+    // Supplementary: max |mean over repeats of Eᵢ|, when there is more than one repeat.
+    std::optional<double> mean_over_repeats_arcsec;
+};
+
+struct ConsistencyOutcome {
+    metrology::ConsistencyResult result;
+    metrology::ConsistencyVariant variant = metrology::ConsistencyVariant::from_reference;
+    std::string reference;                // "60 deg/s" / "up"
+    std::vector<std::string> conditions;  // compared conditions, e.g. "1 deg/s", "north"
+    double value() const { return result.value(variant); }
+};
+
+struct UncertaintyOutcome {
+    metrology::UncertaintyBudget budget;
+    metrology::ExpandedUncertainty expanded;
+    // Reported figures (SPEC Appendix A rounding Decision): u_c and U rounded up to two
+    // significant digits, each component rounded up to the quantum of u_c's last digit.
+    double uc_reported = 0.0;
+    double u_reported = 0.0;
+    double quantum = 0.0;
+    std::vector<double> components_reported;
+};
+
+struct AnalysisResult {
+    std::string source;
+    std::size_t rows = 0;
+    StationInputs station;
+    AnalysisOptions options;
+
+    std::optional<ScaleFactorOutcome> k;               // 7.1; Kl (7.2) inside it
+    std::optional<metrology::ZeroStabilityResult> bs;  // 7.3
+    std::optional<DeviationOutcome> e;                 // 7.4
+    std::optional<metrology::RepeatabilityResult> r;   // 7.5
+    std::optional<ConsistencyOutcome> cv;              // 7.6
+    std::optional<ConsistencyOutcome> cg;              // 7.7
+    std::optional<UncertaintyOutcome> uncertainty;     // Appendix A, needs R
+    std::vector<Flag> flags;
+};
+
+// Throws InputError naming the rows (file:line:column) that make an item impossible: fewer
+// than two repeats at a point for R, no 60 °/s reference for Cv, no "up" reference for Cg, a
+// reading with no reference at its point, a zero reference angle, a duplicate reading, an E
+// sequence that feeds no item, K runs without t_s when the Earth rate must be corrected.
+AnalysisResult analyze(const RawDataSet& data, const StationInputs& station,
+                       const AnalysisOptions& options = {});
+
+}  // namespace gyrocal::analysis

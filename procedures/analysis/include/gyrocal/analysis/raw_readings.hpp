@@ -1,0 +1,84 @@
+#pragma once
+// Raw readings of a calibration session, one row per reading, in the format `gyrocal analyze`
+// reads and `gyrocal run` writes (README "Raw data CSV"):
+//
+//   item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg
+//
+// item K  (7.1): point_deg = θᵢ, gyro_counts = Cᵢ counted from the run's zero, t_s = time from
+//                the zero to the count (needed for the Earth-rate correction).
+// item Bs (7.3): t_s = time of the reading, gyro_deg = Mᵤ.
+// item E  (7.4–7.7): point_deg = nominal stop, table_deg = Sᵢ, gyro_deg = Mᵢ, t_s = time from
+//                the run's start to the reading; repeat, rate_deg_s and pointing say which
+//                sequence the reading belongs to.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/metrology/earth_rate.hpp"
+
+namespace gyrocal::analysis {
+
+enum class Item { K, Bs, E };
+std::string_view to_string(Item item);
+
+enum class Column {
+    item,
+    repeat,
+    rate_deg_s,
+    pointing,
+    point_deg,
+    t_s,
+    table_deg,
+    gyro_counts,
+    gyro_deg,
+};
+inline constexpr std::size_t kColumnCount = 9;
+inline constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
+    "item", "repeat",    "rate_deg_s",  "pointing", "point_deg",
+    "t_s",  "table_deg", "gyro_counts", "gyro_deg"};
+
+struct RawReading {
+    Item item = Item::E;
+    std::optional<int> repeat;
+    std::optional<double> rate_deg_s;
+    std::optional<metrology::Pointing> pointing;
+    std::optional<double> point_deg;
+    std::optional<double> t_s;
+    std::optional<double> table_deg;
+    std::optional<std::int64_t> gyro_counts;
+    std::optional<double> gyro_deg;
+
+    // Where the row came from, and each cell's column, so that the analysis can point at the
+    // cell that makes a set of readings unusable.
+    SourceLocation row;
+    std::array<int, kColumnCount> cell_column{};
+
+    SourceLocation at(Column c) const {
+        return {row.file, row.line, cell_column[static_cast<std::size_t>(c)]};
+    }
+};
+
+struct RawDataSet {
+    std::string source;  // file name, for diagnostics
+    std::vector<RawReading> readings;
+};
+
+// Parses CSV text. Throws InputError listing every malformed row and cell (file:line:column):
+// a missing or unknown header, a wrong cell count, an unknown item or pointing, a non-numeric
+// or non-finite number, a missing cell the item needs, a K run with θ = 0.
+RawDataSet parse_raw_csv(std::string_view text, std::string source_name);
+
+// Reads and parses a file; an unreadable file is an InputError naming it.
+RawDataSet read_raw_csv(const std::filesystem::path& path);
+
+// Writes readings in the same format (header first), numbers in shortest round-trip form.
+void write_raw_csv(std::ostream& out, const std::vector<RawReading>& readings);
+
+}  // namespace gyrocal::analysis

@@ -1,0 +1,51 @@
+#pragma once
+// The station parameters that enter the analysis: the Type B inputs of the Appendix A budget
+// and the site latitude for the Earth-rate correction of 7.1. They live in the station config
+// (YAML), under the keys documented in the README:
+//
+//   site:      { latitude_deg: 39.9 }
+//   turntable: { mpe_arcsec: 0.10 }
+//   gyro:      { tilt_deg: 0.1, drift_deg_h: 0.005 }
+//   procedure: { max_read_delay_s: 30 }
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrocal/metrology/appendix_a.hpp"
+
+namespace gyrocal::analysis {
+
+struct StationInput {
+    std::string key;  // "turntable.mpe_arcsec"
+    double value = 0.0;
+    bool from_station = false;  // false: Appendix A's own figure, used as the default
+};
+
+struct StationInputs {
+    std::string source;  // station file, or empty when none was given
+    double table_mpe_arcsec = 0.10;
+    double tilt_deg = 0.1;
+    double drift_deg_h = 0.005;
+    double max_read_delay_s = 30.0;
+    std::optional<double> latitude_deg;  // none: no Earth-rate correction of 7.1
+
+    // Every Type B input with its origin, for the record in results.json and the certificate.
+    std::vector<StationInput> provenance() const;
+
+    bool mpe_from_station = false;
+    bool tilt_from_station = false;
+    bool drift_from_station = false;
+    bool delay_from_station = false;
+};
+
+// Appendix A's own figures; used when no station file is given.
+StationInputs default_station_inputs();
+
+// Loads the keys above from a station YAML file; absent keys keep Appendix A's figures.
+// Throws InputError (file:line:column and key) for an unreadable file, a YAML syntax error, a
+// section that is not a mapping, a value that is not a number, or a value out of range.
+StationInputs load_station_inputs(const std::filesystem::path& path);
+
+}  // namespace gyrocal::analysis

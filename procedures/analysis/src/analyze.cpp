@@ -1,0 +1,395 @@
+#include "gyrocal/analysis/analyze.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+#include "gyrocal/metrology/rounding.hpp"
+#include "gyrocal/metrology/statistics.hpp"
+
+namespace gyrocal::analysis {
+
+namespace {
+
+using metrology::Pointing;
+
+// Rates are compared on a micro-degree-per-second grid: "60" and "60.0" are one condition.
+long long rate_key(double rate_deg_s) {
+    return std::llround(rate_deg_s * 1e6);
+}
+// Points likewise on a nano-degree grid.
+long long point_key(double point_deg) {
+    return std::llround(point_deg * 1e9);
+}
+
+std::string number_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+std::string rate_label(double rate_deg_s) {
+    return number_text(rate_deg_s) + " deg/s";
+}
+
+// One 7.4 sequence: the readings at one rate, one pointing and one repeat, by point.
+struct Sequence {
+    double rate_deg_s = 0.0;
+    Pointing pointing = Pointing::up;
+    int repeat = 1;
+    std::map<long long, const RawReading*> points;  // ordered by nominal angle
+};
+
+// Sequences grouped by condition (rate, pointing), each by repeat.
+using ConditionKey = std::pair<long long, Pointing>;
+using Conditions = std::map<ConditionKey, std::map<int, Sequence>>;
+
+const Sequence& first_repeat(const std::map<int, Sequence>& repeats) {
+    return repeats.begin()->second;
+}
+
+metrology::ConsistencySet consistency_set(const Sequence& seq, std::string label) {
+    metrology::ConsistencySet set{std::move(label), {}};
+    for (const auto& [key, row] : seq.points) {
+        set.readings.push_back({Angle::degrees(*row->point_deg), Angle::degrees(*row->gyro_deg)});
+    }
+    return set;
+}
+
+class Analyzer {
+  public:
+    Analyzer(const RawDataSet& data, const StationInputs& station, const AnalysisOptions& opts)
+        : data_(data), opts_(opts) {
+        result_.source = data.source;
+        result_.rows = data.readings.size();
+        result_.station = station;
+        result_.options = opts;
+    }
+
+    AnalysisResult run() {
+        std::vector<const RawReading*> k_rows;
+        std::vector<const RawReading*> bs_rows;
+        std::vector<const RawReading*> e_rows;
+        for (const auto& r : data_.readings) {
+            (r.item == Item::K ? k_rows : r.item == Item::Bs ? bs_rows : e_rows).push_back(&r);
+        }
+        if (!k_rows.empty()) {
+            analyze_k(k_rows);
+        }
+        if (!bs_rows.empty()) {
+            analyze_bs(bs_rows);
+        }
+        if (!e_rows.empty()) {
+            analyze_e(e_rows);
+        }
+        sink_.throw_if_any();
+        if (result_.r && result_.e) {
+            analyze_uncertainty();
+        }
+        return std::move(result_);
+    }
+
+  private:
+    void error(const RawReading& r, Column c, std::string message) {
+        sink_.add(r.at(c), std::string{kColumnNames[static_cast<std::size_t>(c)]},
+                  std::move(message));
+    }
+    void flag(std::string code, std::string message) {
+        result_.flags.push_back({std::move(code), std::move(message)});
+    }
+
+    // 7.1 / 7.2
+    void analyze_k(const std::vector<const RawReading*>& rows) {
+        std::optional<AngularRate> earth;
+        const Pointing pointing = rows.front()->pointing.value_or(Pointing::up);
+        for (const auto* r : rows) {
+            if (r->pointing.value_or(Pointing::up) != pointing) {
+                error(*r, Column::pointing,
+                      "every K run must share one axis pointing (7.1: axis vertical); this "
+                      "row differs from line " +
+                          std::to_string(rows.front()->row.line));
+            }
+        }
+        if (result_.station.latitude_deg) {
+            earth = metrology::earth_rate_along(pointing, *result_.station.latitude_deg);
+            for (const auto* r : rows) {
+                if (!r->t_s) {
+                    error(*r, Column::t_s,
+                          "the station gives site.latitude_deg, so the Earth-rate correction "
+                          "of 7.1 needs the time from the run's zero to the count");
+                }
+            }
+        } else {
+            flag("k_earth_rate",
+                 "no site latitude: the 7.1 counts are not corrected for the Earth's rotation");
+        }
+        if (!sink_.empty()) {
+            return;
+        }
+        std::vector<metrology::ScaleFactorRun> runs;
+        for (const auto* r : rows) {
+            runs.push_back({Angle::degrees(*r->point_deg), *r->gyro_counts, r->t_s.value_or(0.0)});
+        }
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+            const Angle inertial =
+                runs[i].displacement + (earth ? *earth * Seconds{runs[i].elapsed_s} : Angle{});
+            if (inertial.deg() == 0.0) {
+                error(*rows[i], Column::point_deg, "a K run with zero angle in inertial space");
+                return;
+            }
+        }
+        ScaleFactorOutcome out;
+        out.result = metrology::scale_factor(runs, earth);
+        out.runs = runs.size();
+        if (earth) {
+            out.earth_rate_deg_h = earth->deg_h();
+        }
+        if (runs.size() != 6) {
+            flag("k_runs", "7.1 asks for six runs; " + std::to_string(runs.size()) + " given");
+        }
+        result_.k = std::move(out);
+    }
+
+    // 7.3
+    void analyze_bs(const std::vector<const RawReading*>& rows) {
+        if (rows.size() < 2) {
+            error(*rows.front(), Column::item,
+                  "7.3 needs at least two zero-stability readings; only this one is given");
+            return;
+        }
+        std::vector<metrology::ZeroReading> readings;
+        double t_min = *rows.front()->t_s;
+        double t_max = t_min;
+        for (const auto* r : rows) {
+            readings.push_back({*r->t_s, Angle::degrees(*r->gyro_deg)});
+            t_min = std::min(t_min, *r->t_s);
+            t_max = std::max(t_max, *r->t_s);
+        }
+        if (!(t_max > t_min)) {
+            error(*rows.back(), Column::t_s,
+                  "the Bs readings all have the same time: T = 0 (7.3: Bs = s(M)/T)");
+            return;
+        }
+        result_.bs = metrology::zero_stability(readings);
+        if (rows.size() != 15) {
+            flag("bs_readings",
+                 "7.3 asks for 15 readings 5 min apart; " + std::to_string(rows.size()) + " given");
+        }
+    }
+
+    // 7.4–7.7
+    void analyze_e(const std::vector<const RawReading*>& rows) {
+        Conditions conditions;
+        for (const auto* r : rows) {
+            const ConditionKey key{rate_key(*r->rate_deg_s), *r->pointing};
+            Sequence& seq = conditions[key][*r->repeat];
+            seq.rate_deg_s = *r->rate_deg_s;
+            seq.pointing = *r->pointing;
+            seq.repeat = *r->repeat;
+            const auto [it, inserted] = seq.points.emplace(point_key(*r->point_deg), r);
+            if (!inserted) {
+                error(*r, Column::point_deg,
+                      "duplicate reading: point " + number_text(*r->point_deg) + "° at " +
+                          rate_label(*r->rate_deg_s) + ", " +
+                          std::string{metrology::to_string(*r->pointing)} + ", repeat " +
+                          std::to_string(*r->repeat) + " is already on line " +
+                          std::to_string(it->second->row.line));
+            }
+        }
+        const long long ref_rate = rate_key(opts_.reference_rate_deg_s);
+        const Pointing ref_pointing = opts_.reference_pointing;
+        const std::string ref_rate_text = rate_label(opts_.reference_rate_deg_s);
+        const std::string ref_pointing_text{metrology::to_string(ref_pointing)};
+
+        std::vector<const Sequence*> rate_sets;
+        std::vector<const Sequence*> pointing_sets;
+        for (const auto& [key, repeats] : conditions) {
+            const bool ref_r = key.first == ref_rate;
+            const bool ref_p = key.second == ref_pointing;
+            if (!ref_r && !ref_p) {
+                const RawReading& r = *first_repeat(repeats).points.begin()->second;
+                error(r, Column::rate_deg_s,
+                      "these E readings feed no item: Cv (7.6) compares rates with the axis " +
+                          ref_pointing_text + ", Cg (7.7) compares pointings at " + ref_rate_text +
+                          "; this sequence is at " + rate_label(*r.rate_deg_s) + " pointing " +
+                          std::string{metrology::to_string(*r.pointing)});
+            } else if (!ref_r) {
+                rate_sets.push_back(&first_repeat(repeats));
+            } else if (!ref_p) {
+                pointing_sets.push_back(&first_repeat(repeats));
+            }
+        }
+        const auto ref_it = conditions.find({ref_rate, ref_pointing});
+        if (ref_it == conditions.end()) {
+            if (!rate_sets.empty()) {
+                error(*rate_sets.front()->points.begin()->second, Column::rate_deg_s,
+                      "Cv (7.6) needs the reference sequence at " + ref_rate_text + " pointing " +
+                          ref_pointing_text + ", and the file has none");
+            }
+            if (!pointing_sets.empty()) {
+                error(*pointing_sets.front()->points.begin()->second, Column::pointing,
+                      "Cg (7.7) needs the reference sequence pointing " + ref_pointing_text +
+                          " at " + ref_rate_text + ", and the file has none");
+            }
+            return;
+        }
+        if (!sink_.empty()) {
+            return;
+        }
+        const auto& ref_repeats = ref_it->second;
+        const Sequence& ref = first_repeat(ref_repeats);
+
+        // 7.4: E from the first repeat at the reference conditions.
+        {
+            std::vector<metrology::CalibrationPoint> points;
+            for (const auto& [key, row] : ref.points) {
+                points.push_back({Angle::degrees(*row->point_deg), Angle::degrees(*row->table_deg),
+                                  Angle::degrees(*row->gyro_deg)});
+                check_read_delay(*row);
+            }
+            DeviationOutcome out;
+            out.result = metrology::angular_position_deviation(points);
+            out.repeat = ref.repeat;
+            result_.e = std::move(out);
+        }
+
+        // 7.5: R from every repeat at the reference conditions.
+        if (ref_repeats.size() > 1) {
+            analyze_r(ref_repeats);
+        }
+        if (!rate_sets.empty()) {
+            result_.cv = compare(ref, rate_sets, ref_rate_text, "Cv (7.6)", true);
+        }
+        if (!pointing_sets.empty()) {
+            result_.cg = compare(ref, pointing_sets, ref_pointing_text, "Cg (7.7)", false);
+        }
+    }
+
+    void check_read_delay(const RawReading& row) {
+        const double limit = result_.station.max_read_delay_s;
+        if (row.t_s && *row.t_s > limit) {
+            flag("read_delay", "point " + number_text(*row.point_deg) + "° (line " +
+                                   std::to_string(row.row.line) + ") was read " +
+                                   number_text(*row.t_s) + " s after its run started; " +
+                                   "Appendix A bounds the drift for " + number_text(limit) + " s");
+        }
+    }
+
+    void analyze_r(const std::map<int, Sequence>& repeats) {
+        std::map<long long, metrology::PointRepeats> by_point;
+        std::map<long long, const RawReading*> first_row;
+        for (const auto& [rep, seq] : repeats) {
+            for (const auto& [key, row] : seq.points) {
+                auto& pr = by_point[key];
+                pr.nominal = Angle::degrees(*row->point_deg);
+                pr.deviations.push_back(Angle::degrees(*row->gyro_deg - *row->table_deg));
+                first_row.emplace(key, row);
+                if (rep != repeats.begin()->first) {
+                    check_read_delay(*row);
+                }
+            }
+        }
+        std::vector<metrology::PointRepeats> points;
+        for (auto& [key, pr] : by_point) {
+            if (pr.deviations.size() < 2) {
+                error(*first_row[key], Column::repeat,
+                      "R (7.5) needs at least two repeats at every point; point " +
+                          number_text(pr.nominal.deg()) + "° has only one");
+            }
+            points.push_back(std::move(pr));
+        }
+        if (!sink_.empty()) {
+            return;
+        }
+        result_.r = metrology::repeatability(points);
+        // Supplementary to 7.4 (SPEC Decision): E over the mean of the repeats at each point.
+        double worst = 0.0;
+        for (const auto& pr : points) {
+            std::vector<double> e_arcsec;
+            for (Angle e : pr.deviations) {
+                e_arcsec.push_back(e.arcsec());
+            }
+            worst = std::max(worst, std::abs(metrology::mean(e_arcsec)));
+        }
+        result_.e->mean_over_repeats_arcsec = worst;
+        if (result_.r->min_repeats < 10) {
+            flag("r_repeats", "7.5 asks for ten repeats; the fewest at any point is " +
+                                  std::to_string(result_.r->min_repeats));
+        }
+    }
+
+    std::optional<ConsistencyOutcome> compare(const Sequence& ref,
+                                              const std::vector<const Sequence*>& others,
+                                              const std::string& ref_label, const char* item,
+                                              bool by_rate) {
+        const std::size_t before = sink_.size();
+        for (const Sequence* seq : others) {
+            for (const auto& [key, row] : seq->points) {
+                const auto ref_row = ref.points.find(key);
+                if (ref_row == ref.points.end()) {
+                    error(*row, Column::point_deg,
+                          std::string{item} + ": no reference reading (" + ref_label +
+                              ") at point " + number_text(*row->point_deg) + "°");
+                } else if (*ref_row->second->gyro_deg == 0.0) {
+                    error(*ref_row->second, Column::gyro_deg,
+                          std::string{item} +
+                              ": the reference reading at this point is zero, so no relative "
+                              "change can be formed (use non-zero calibration points)");
+                }
+            }
+        }
+        if (sink_.size() != before) {
+            return std::nullopt;
+        }
+        ConsistencyOutcome out;
+        out.variant = opts_.consistency;
+        out.reference = ref_label;
+        std::vector<metrology::ConsistencySet> sets;
+        for (const Sequence* seq : others) {
+            std::string label = by_rate ? rate_label(seq->rate_deg_s)
+                                        : std::string{metrology::to_string(seq->pointing)};
+            out.conditions.push_back(label);
+            sets.push_back(consistency_set(*seq, std::move(label)));
+        }
+        out.result = metrology::consistency(consistency_set(ref, ref_label), sets);
+        return out;
+    }
+
+    // Appendix A, with Type A from this session's R.
+    void analyze_uncertainty() {
+        metrology::AppendixAInputs in;
+        in.table_mpe_arcsec = result_.station.table_mpe_arcsec;
+        in.tilt_deg = result_.station.tilt_deg;
+        in.drift_deg_h = result_.station.drift_deg_h;
+        in.max_read_delay_s = result_.station.max_read_delay_s;
+        in.repeatability_arcsec = result_.r->r.arcsec();
+        in.repeats = result_.r->min_repeats;
+        UncertaintyOutcome out;
+        out.budget = metrology::appendix_a_budget(in);
+        out.expanded = metrology::expand(out.budget, opts_.coverage);
+        out.uc_reported = metrology::round_up_significant(out.expanded.uc, 2);
+        out.u_reported = metrology::round_up_significant(out.expanded.u_expanded, 2);
+        out.quantum = metrology::last_digit_quantum(out.expanded.uc, 2);
+        for (const auto& c : out.budget.components) {
+            out.components_reported.push_back(
+                metrology::round_up_to(c.standard_uncertainty(), out.quantum));
+        }
+        result_.uncertainty = std::move(out);
+    }
+
+    const RawDataSet& data_;
+    AnalysisOptions opts_;
+    AnalysisResult result_;
+    DiagnosticSink sink_;
+};
+
+}  // namespace
+
+AnalysisResult analyze(const RawDataSet& data, const StationInputs& station,
+                       const AnalysisOptions& options) {
+    return Analyzer(data, station, options).run();
+}
+
+}  // namespace gyrocal::analysis

@@ -1,0 +1,55 @@
+#include "gyrocal/metrology/earth_rate.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace gyrocal::metrology {
+
+std::string_view to_string(Pointing pointing) {
+    switch (pointing) {
+        case Pointing::up:
+            return "up";
+        case Pointing::north:
+            return "north";
+        case Pointing::south:
+            return "south";
+        case Pointing::east:
+            return "east";
+        case Pointing::west:
+            return "west";
+    }
+    return "?";
+}
+
+std::optional<Pointing> parse_pointing(std::string_view text) {
+    for (Pointing p :
+         {Pointing::up, Pointing::north, Pointing::south, Pointing::east, Pointing::west}) {
+        if (text == to_string(p)) {
+            return p;
+        }
+    }
+    return std::nullopt;
+}
+
+AngularRate earth_rate_along(Pointing pointing, double latitude_deg) {
+    if (!(latitude_deg >= -90.0 && latitude_deg <= 90.0)) {
+        throw std::invalid_argument("latitude must lie in [-90, 90] degrees");
+    }
+    const double phi = latitude_deg * std::numbers::pi / 180.0;
+    // The Earth's rotation vector in the local east-north-up frame is Ωe·(0, cos φ, sin φ).
+    switch (pointing) {
+        case Pointing::up:
+            return kEarthRate * std::sin(phi);
+        case Pointing::north:
+            return kEarthRate * std::cos(phi);
+        case Pointing::south:
+            return kEarthRate * -std::cos(phi);
+        case Pointing::east:
+        case Pointing::west:
+            return AngularRate{};
+    }
+    return AngularRate{};
+}
+
+}  // namespace gyrocal::metrology

@@ -1,0 +1,14 @@
+#pragma once
+// The machine-readable results (the `gyrocal analyze --json` object, and the core of
+// results.json). Unrounded figures throughout; the reported (rounded) uncertainty beside them.
+// An item whose readings are absent is null, never zero.
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "gyrocal/analysis/analyze.hpp"
+
+namespace gyrocal::report {
+
+nlohmann::ordered_json results_json(const analysis::AnalysisResult& result);
+
+}  // namespace gyrocal::report

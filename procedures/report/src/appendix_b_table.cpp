@@ -1,0 +1,118 @@
+#include "gyrocal/report/appendix_b_table.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+
+namespace gyrocal::report {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+// Decimal places that show a value on the grid of `quantum` (0.01 → 2).
+int decimals_for(double quantum) {
+    if (!(quantum > 0.0) || quantum >= 1.0) {
+        return 0;
+    }
+    return static_cast<int>(std::lround(-std::log10(quantum)));
+}
+
+std::string fixed(double v, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+constexpr const char* kNone = "not measured";
+
+// Pads to a width in characters, not bytes: names like u(θψ) are UTF-8.
+std::string pad(const std::string& s, std::size_t width) {
+    std::size_t chars = 0;
+    for (char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
+        chars += (c & 0xC0U) != 0x80U ? 1U : 0U;
+    }
+    return chars >= width ? s + " " : s + std::string(width - chars, ' ');
+}
+
+void row(std::ostream& out, int n, const char* item, const std::string& value) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, " %d  %-34s %s\n", n, item, value.c_str());
+    out << buf;
+}
+
+}  // namespace
+
+void write_appendix_b_table(std::ostream& out, const analysis::AnalysisResult& r) {
+    // Deviations are shown at the resolution of their uncertainty (0.01″ for Appendix A).
+    const int arcsec_decimals = r.uncertainty ? decimals_for(r.uncertainty->quantum) : 2;
+
+    out << "Calibration results (Appendix B)\n";
+    out << " #  item                               result\n";
+    if (r.k) {
+        std::string v = fmt("%.7g counts/°", r.k->result.k);
+        if (r.k->result.lsq) {
+            v += fmt("  (least squares %.7g)", r.k->result.lsq->slope);
+        }
+        if (!r.k->result.earth_rate_corrected) {
+            v += "  [Earth rate not corrected]";
+        }
+        row(out, 1, "scale factor K", v);
+    } else {
+        row(out, 1, "scale factor K", kNone);
+    }
+    row(out, 2, "scale-factor linearity Kl",
+        r.k && r.k->result.linearity_percent ? fmt("%.3g %%", *r.k->result.linearity_percent)
+                                             : kNone);
+    row(out, 3, "zero drift Bs",
+        r.bs ? fmt("%.3g °/h", r.bs->bs.deg_h()) +
+                   fmt("  (range-based %.3g °/h)", r.bs->range_based.deg_h())
+             : kNone);
+    row(out, 4, "angular position deviation E",
+        r.e ? "±" + fixed(r.e->result.e.arcsec(), arcsec_decimals) + "″" : kNone);
+    row(out, 5, "angular position repeatability R",
+        r.r ? fixed(r.r->r.arcsec(), arcsec_decimals) + "″" : kNone);
+    row(out, 6, "rate consistency Cv", r.cv ? fmt("%.3g %%", r.cv->value()) : kNone);
+    row(out, 7, "pointing consistency Cg", r.cg ? fmt("%.3g %%", r.cg->value()) : kNone);
+
+    if (r.uncertainty) {
+        const auto& u = *r.uncertainty;
+        const int d = decimals_for(u.quantum);
+        out << "\nMeasurement uncertainty of the angular position deviation: U = "
+            << fixed(u.u_reported, d) << "″, k = " << fmt("%.3g", u.expanded.k);
+        if (u.expanded.probability) {
+            out << fmt(" (p = %.2f", *u.expanded.probability)
+                << (std::isfinite(u.expanded.nu_eff) ? fmt(", ν_eff = %.1f)", u.expanded.nu_eff)
+                                                     : std::string{", ν_eff = ∞)"});
+        }
+        out << "\n\nUncertainty budget (Appendix A)\n";
+        out << "  component  type  distribution  u(xᵢ)     source\n";
+        for (std::size_t i = 0; i < u.budget.components.size(); ++i) {
+            const auto& c = u.budget.components[i];
+            out << "  " << pad(c.name, 11) << pad(std::string{metrology::to_string(c.type)}, 6)
+                << pad(std::string{metrology::to_string(c.distribution)}, 14)
+                << pad(fixed(u.components_reported[i], d) + "″", 10) << c.source << "\n";
+        }
+        out << "  combined standard uncertainty u_c = " << fixed(u.uc_reported, d) << "″"
+            << " (unrounded " << fmt("%.4f", u.expanded.uc)
+            << "″), U = k·u_c = " << fixed(u.u_reported, d) << "″ (unrounded "
+            << fmt("%.4f", u.expanded.u_expanded) << "″)\n";
+    } else {
+        out << "\nMeasurement uncertainty of the angular position deviation: not evaluated"
+               " (needs the 7.5 repeats)\n";
+    }
+    if (!r.flags.empty()) {
+        out << "\nFlags\n";
+        for (const auto& f : r.flags) {
+            out << "  [" << f.code << "] " << f.message << "\n";
+        }
+    }
+}
+
+}  // namespace gyrocal::report

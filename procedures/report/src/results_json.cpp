@@ -1,0 +1,137 @@
+#include "gyrocal/report/results_json.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace gyrocal::report {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json finite_or_null(double v) {
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+json k_json(const analysis::ScaleFactorOutcome& k) {
+    json ki = json::array();
+    for (double v : k.result.k_i) {
+        ki.push_back(v);
+    }
+    json j = {
+        {"value", k.result.k},
+        {"unit", "counts/deg"},
+        {"Ki", ki},
+        {"runs", k.runs},
+        {"lsq", k.result.lsq ? json(k.result.lsq->slope) : json(nullptr)},
+        {"lsq_intercept_counts", k.result.lsq ? json(k.result.lsq->intercept) : json(nullptr)},
+        {"earth_rate_corrected", k.result.earth_rate_corrected},
+        {"earth_rate_deg_h", k.earth_rate_deg_h ? json(*k.earth_rate_deg_h) : json(nullptr)}};
+    return j;
+}
+
+json consistency_json(const analysis::ConsistencyOutcome& c) {
+    return {
+        {"value", c.value()},
+        {"unit", "%"},
+        {"variant", c.variant == metrology::ConsistencyVariant::range ? "range" : "from_reference"},
+        {"from_reference", c.result.from_reference_percent},
+        {"range", c.result.range_percent},
+        {"reference", c.reference},
+        {"conditions", c.conditions},
+        {"worst",
+         {{"condition", c.result.worst_condition}, {"point_deg", c.result.worst_point.deg()}}}};
+}
+
+json uncertainty_json(const analysis::UncertaintyOutcome& u) {
+    json components = json::array();
+    for (std::size_t i = 0; i < u.budget.components.size(); ++i) {
+        const auto& c = u.budget.components[i];
+        components.push_back({{"name", c.name},
+                              {"source", c.source},
+                              {"type", metrology::to_string(c.type)},
+                              {"distribution", metrology::to_string(c.distribution)},
+                              {"half_width_arcsec", c.half_width},
+                              {"divisor", c.divisor()},
+                              {"sensitivity", c.sensitivity},
+                              {"dof", finite_or_null(c.dof)},
+                              {"value_arcsec", c.standard_uncertainty()},
+                              {"reported_arcsec", u.components_reported[i]}});
+    }
+    const bool welch = u.expanded.method == metrology::Coverage::Method::welch_satterthwaite;
+    return {{"measurand", u.budget.measurand},
+            {"components", components},
+            {"uc_arcsec", u.expanded.uc},
+            {"U_arcsec", u.expanded.u_expanded},
+            {"k", u.expanded.k},
+            {"coverage", welch ? "welch_satterthwaite" : "fixed"},
+            {"probability", u.expanded.probability ? json(*u.expanded.probability) : json(nullptr)},
+            {"nu_eff", finite_or_null(u.expanded.nu_eff)},
+            {"reported",
+             {{"uc_arcsec", u.uc_reported},
+              {"U_arcsec", u.u_reported},
+              {"resolution_arcsec", u.quantum}}}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
+    json j = json::object();
+    j["K"] = r.k ? k_json(*r.k) : json(nullptr);
+    j["Kl"] = r.k && r.k->result.linearity_percent
+                  ? json{{"value", *r.k->result.linearity_percent}, {"unit", "%"}}
+                  : json(nullptr);
+    j["Bs"] = r.bs ? json{{"value", r.bs->bs.deg_h()},
+                          {"unit", "deg/h"},
+                          {"range_based", r.bs->range_based.deg_h()},
+                          {"readings", r.bs->readings},
+                          {"span_h", r.bs->span_h}}
+                   : json(nullptr);
+    if (r.e) {
+        json points = json::array();
+        for (const auto& p : r.e->result.points) {
+            points.push_back({{"point_deg", p.nominal.deg()}, {"E_arcsec", p.deviation.arcsec()}});
+        }
+        j["E"] = {
+            {"value", r.e->result.e.arcsec()},
+            {"unit", "arcsec"},
+            {"signed_extreme", r.e->result.signed_extreme.arcsec()},
+            {"repeat", r.e->repeat},
+            {"points", points},
+            {"mean_over_repeats",
+             r.e->mean_over_repeats_arcsec ? json(*r.e->mean_over_repeats_arcsec) : json(nullptr)}};
+    } else {
+        j["E"] = nullptr;
+    }
+    if (r.r) {
+        json points = json::array();
+        for (const auto& p : r.r->points) {
+            points.push_back({{"point_deg", p.nominal.deg()},
+                              {"R_arcsec", p.r.arcsec()},
+                              {"repeats", p.repeats}});
+        }
+        j["R"] = {{"value", r.r->r.arcsec()}, {"unit", "arcsec"}, {"points", points}};
+    } else {
+        j["R"] = nullptr;
+    }
+    j["Cv"] = r.cv ? consistency_json(*r.cv) : json(nullptr);
+    j["Cg"] = r.cg ? consistency_json(*r.cg) : json(nullptr);
+    j["uncertainty"] = r.uncertainty ? uncertainty_json(*r.uncertainty) : json(nullptr);
+
+    json flags = json::array();
+    for (const auto& f : r.flags) {
+        flags.push_back({{"code", f.code}, {"message", f.message}});
+    }
+    j["flags"] = flags;
+    json inputs = json::object();
+    for (const auto& p : r.station.provenance()) {
+        inputs[p.key] = {{"value", p.value}, {"from", p.from_station ? "station" : "Appendix A"}};
+    }
+    j["inputs"] = {{"data", r.source},
+                   {"rows", r.rows},
+                   {"station", r.station.source.empty() ? json(nullptr) : json(r.station.source)},
+                   {"type_b", inputs}};
+    return j;
+}
+
+}  // namespace gyrocal::report

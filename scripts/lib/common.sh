@@ -1,0 +1,56 @@
+# Shared by scripts/demo and scripts/test: install what is missing, configure, build.
+# Sourced, not run. Works as root, or as a user with sudo.
+
+GYROCAL_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+GYROCAL_BUILD="${GYROCAL_BUILD:-$GYROCAL_ROOT/build}"
+
+# Debian package names, one per need (README "Dependencies" says why each is here).
+GYROCAL_PACKAGES=(
+    cmake ninja-build g++ pkg-config
+    libboost-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
+    nlohmann-json3-dev libsqlite3-dev
+    libgtest-dev libgmock-dev
+)
+
+gyrocal_log() { printf '==> %s\n' "$*" >&2; }
+
+gyrocal_as_root() {
+    if [ "$(id -u)" -eq 0 ]; then
+        "$@"
+    elif command -v sudo >/dev/null 2>&1; then
+        sudo "$@"
+    else
+        gyrocal_log "need root (or sudo) to run: $*"
+        return 1
+    fi
+}
+
+# Installs the packages that are not installed yet; says nothing when all are there.
+gyrocal_ensure_packages() {
+    local missing=() pkg
+    for pkg in "${GYROCAL_PACKAGES[@]}"; do
+        if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
+            missing+=("$pkg")
+        fi
+    done
+    if [ "${#missing[@]}" -eq 0 ]; then
+        return 0
+    fi
+    gyrocal_log "installing: ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    gyrocal_as_root apt-get update -qq
+    gyrocal_as_root apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# Configures (once) and builds with two jobs; warnings are errors here so they stay at zero.
+gyrocal_build() {
+    local generator=()
+    command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+    if [ ! -f "$GYROCAL_BUILD/CMakeCache.txt" ]; then
+        gyrocal_log "configuring $GYROCAL_BUILD"
+        cmake -S "$GYROCAL_ROOT" -B "$GYROCAL_BUILD" "${generator[@]}" \
+            -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGYROCAL_WERROR=ON >/dev/null
+    fi
+    gyrocal_log "building"
+    cmake --build "$GYROCAL_BUILD" -j"${GYROCAL_JOBS:-2}"
+}
