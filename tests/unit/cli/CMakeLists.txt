@@ -1,4 +1,17 @@
 gyrocal_add_test(cli_test LABEL unit
     SOURCES
         analyze_command_test.cpp
-    LIBS gyrocal::cli)
+    LIBS gyrocal::cli nlohmann_json::nlohmann_json)
+target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+# The installed program itself: its real exit codes, as a shell or a script sees them.
+add_test(NAME gyrocal.analyze_example_json
+         COMMAND gyrocal analyze ${PROJECT_SOURCE_DIR}/tests/data/example-session.csv
+                 --station ${PROJECT_SOURCE_DIR}/tests/data/example-station.yaml --json)
+set_tests_properties(gyrocal.analyze_example_json PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "\"U_arcsec\"")
+add_test(NAME gyrocal.analyze_bad_file_fails
+         COMMAND gyrocal analyze ${PROJECT_SOURCE_DIR}/tests/data/does-not-exist.csv)
+set_tests_properties(gyrocal.analyze_bad_file_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME gyrocal.unknown_command_fails COMMAND gyrocal calibrate-everything)
+set_tests_properties(gyrocal.unknown_command_fails PROPERTIES LABELS unit WILL_FAIL TRUE)

@@ -1,0 +1,202 @@
+// `gyrocal analyze` end to end, in-process: arguments in, exit code and output out.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gyrocal/cli/cli.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using json = nlohmann::json;
+
+const std::string kData = std::string{GYROCAL_TEST_DATA_DIR} + "/example-session.csv";
+const std::string kStation = std::string{GYROCAL_TEST_DATA_DIR} + "/example-station.yaml";
+
+struct Outcome {
+    int code = -1;
+    std::string out;
+    std::string err;
+};
+
+Outcome gyrocal(std::vector<std::string> args) {
+    std::ostringstream out;
+    std::ostringstream err;
+    Outcome o;
+    o.code = run(args, out, err);
+    o.out = out.str();
+    o.err = err.str();
+    return o;
+}
+
+json analyze_json(std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"analyze", kData, "--station", kStation, "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Outcome o = gyrocal(args);
+    EXPECT_EQ(o.code, kExitOk) << o.err;
+    return json::parse(o.out);
+}
+
+TEST(AnalyzeCommand, JsonHasEveryItemWithItsUnit) {
+    const json j = analyze_json();
+    EXPECT_EQ(j["K"]["unit"], "counts/deg");
+    EXPECT_EQ(j["K"]["Ki"].size(), 6U);
+    EXPECT_TRUE(j["K"]["lsq"].is_number());
+    EXPECT_EQ(j["Kl"]["unit"], "%");
+    EXPECT_EQ(j["Bs"]["unit"], "deg/h");
+    EXPECT_TRUE(j["Bs"]["range_based"].is_number());
+    EXPECT_EQ(j["E"]["unit"], "arcsec");
+    EXPECT_EQ(j["E"]["points"].size(), 12U);
+    EXPECT_EQ(j["R"]["points"].size(), 12U);
+    EXPECT_EQ(j["Cv"]["unit"], "%");
+    EXPECT_EQ(j["Cv"]["conditions"].size(), 7U);  // 1, 10, 100, 150, 200, 250, 300 °/s
+    EXPECT_EQ(j["Cg"]["conditions"], json({"north", "east"}));
+    const json& u = j["uncertainty"];
+    ASSERT_EQ(u["components"].size(), 4U);
+    EXPECT_EQ(u["components"][0]["name"], "u(p)");
+    EXPECT_EQ(u["components"][0]["type"], "B");
+    EXPECT_EQ(u["components"][3]["type"], "A");
+    EXPECT_EQ(u["k"], 2.0);
+    // U = k·u_c exactly, unrounded.
+    EXPECT_DOUBLE_EQ(u["U_arcsec"].get<double>(), 2.0 * u["uc_arcsec"].get<double>());
+}
+
+TEST(AnalyzeCommand, ExampleDataRecoversTheTruthItWasMadeFrom) {
+    // tests/data/make_example.py: K_true = 2768.1234 counts/° with a +3 ppm bow
+    // sin(πθ/360); over θ = 60…360 the bow's mean is (0.5 + 0.866 + 1 + 0.866 + 0.5 + 0)/6
+    // = 0.622, so mean Kᵢ = 2768.1234·(1 + 1.866e-6) = 2768.1286, give or take half a count
+    // over 60° (0.008 counts/°) of quantisation.
+    const json j = analyze_json();
+    EXPECT_NEAR(j["K"]["value"].get<double>(), 2768.1286, 0.01);
+    EXPECT_TRUE(j["K"]["earth_rate_corrected"].get<bool>());
+    // 40° N: 15.04107·sin 40° = 9.6683 °/h.
+    EXPECT_NEAR(j["K"]["earth_rate_deg_h"].get<double>(), 9.6683, 1e-3);
+    // The tilt term alone is ±0.0785″ and the scale error 0.4 ppm·360° = 0.52″ at 360°: E is
+    // dominated by the latter, with 0.06″ noise and 0.08″ of table error about it.
+    EXPECT_NEAR(j["E"]["value"].get<double>(), 0.52, 0.25);
+    // R: noise 0.06″ and table error uniform ±0.08″ (σ 0.046″) → σ(E) ≈ 0.076″ per point;
+    // the largest of twelve Bessel estimates on ten repeats lands near 0.1″.
+    EXPECT_GT(j["R"]["value"].get<double>(), 0.05);
+    EXPECT_LT(j["R"]["value"].get<double>(), 0.15);
+}
+
+TEST(AnalyzeCommand, WithoutLatitudeKIsOffByTheEarthRate) {
+    // No station: 9.668 °/h · 5 s = 0.01343° over the 60° run is 224 ppm; averaged over the six
+    // runs (t/θ from 5/60 to 10/360) K comes out ≥ 50 ppm high (0.14 counts/°).
+    const Outcome o = gyrocal({"analyze", kData, "--json"});
+    ASSERT_EQ(o.code, kExitOk) << o.err;
+    const json j = json::parse(o.out);
+    EXPECT_FALSE(j["K"]["earth_rate_corrected"].get<bool>());
+    EXPECT_GT(j["K"]["value"].get<double>() - 2768.1286, 0.14);
+    EXPECT_TRUE(j["inputs"]["station"].is_null());
+    EXPECT_EQ(j["inputs"]["type_b"]["turntable.mpe_arcsec"]["from"], "Appendix A");
+}
+
+TEST(AnalyzeCommand, CoverageOptions) {
+    const json fixed3 = analyze_json({"--k", "3"});
+    EXPECT_EQ(fixed3["uncertainty"]["k"], 3.0);
+    EXPECT_DOUBLE_EQ(fixed3["uncertainty"]["U_arcsec"].get<double>(),
+                     3.0 * fixed3["uncertainty"]["uc_arcsec"].get<double>());
+    const json welch = analyze_json({"--welch"});
+    EXPECT_EQ(welch["uncertainty"]["coverage"], "welch_satterthwaite");
+    // ν_eff is tens of degrees of freedom here (u(r) with ν = 9 is about half the variance),
+    // so t₉₅ lies between t₉₅(∞) = 1.960 and t₉₅(9) = 2.262.
+    EXPECT_GT(welch["uncertainty"]["k"].get<double>(), 1.96);
+    EXPECT_LT(welch["uncertainty"]["k"].get<double>(), 2.262);
+}
+
+TEST(AnalyzeCommand, ConsistencyVariantOption) {
+    const json range = analyze_json({"--consistency", "range"});
+    EXPECT_EQ(range["Cv"]["variant"], "range");
+    EXPECT_EQ(range["Cv"]["value"], range["Cv"]["range"]);
+    EXPECT_EQ(range["Cg"]["value"], range["Cg"]["range"]);
+}
+
+TEST(AnalyzeCommand, AbsentItemsAreNullNotZero) {
+    test::TempDir dir;
+    const auto csv = dir.write("k.csv",
+                               "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,"
+                               "gyro_counts,gyro_deg\nK,1,60,up,60,3,60,166200,\n");
+    const Outcome o = gyrocal({"analyze", csv.string(), "--json"});
+    ASSERT_EQ(o.code, kExitOk) << o.err;
+    const json j = json::parse(o.out);
+    EXPECT_TRUE(j["K"].is_object());
+    for (const char* item : {"Kl", "Bs", "E", "R", "Cv", "Cg", "uncertainty"}) {
+        EXPECT_TRUE(j[item].is_null()) << item;
+    }
+}
+
+TEST(AnalyzeCommand, TableShowsTheSevenItemsAndTheUncertainty) {
+    const Outcome o = gyrocal({"analyze", kData, "--station", kStation});
+    ASSERT_EQ(o.code, kExitOk) << o.err;
+    for (const char* item : {"scale factor K", "scale-factor linearity Kl", "zero drift Bs",
+                             "angular position deviation E", "angular position repeatability R",
+                             "rate consistency Cv", "pointing consistency Cg"}) {
+        EXPECT_THAT(o.out, HasSubstr(item));
+    }
+    EXPECT_THAT(o.out,
+                HasSubstr("Measurement uncertainty of the angular position deviation: U = "));
+    EXPECT_THAT(o.out, HasSubstr("k = 2"));
+}
+
+TEST(AnalyzeCommand, BadCsvFailsWithItsPlaceAndWritesNothing) {
+    test::TempDir dir;
+    const auto csv = dir.write("bad.csv",
+                               "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,"
+                               "gyro_counts,gyro_deg\nE,1,60,up,30,4,30,,30.0001\n"
+                               "E,1,60,up,60,5,60,,sixty\n");
+    const Outcome o = gyrocal({"analyze", csv.string(), "--json"});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_TRUE(o.out.empty());
+    // Line 3, "E,1,60,up,60,5,60,," is 19 characters: gyro_deg at column 20.
+    EXPECT_THAT(o.err, HasSubstr(csv.string() + ":3:20: gyro_deg: expected a number"));
+}
+
+TEST(AnalyzeCommand, AnalysisErrorFailsAndWritesNothing) {
+    test::TempDir dir;
+    const auto csv = dir.write("nocv.csv",
+                               "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,"
+                               "gyro_counts,gyro_deg\nE,1,10,up,30,7,30,,30.0001\n");
+    const Outcome o = gyrocal({"analyze", csv.string()});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_TRUE(o.out.empty());
+    EXPECT_THAT(o.err, HasSubstr("Cv (7.6) needs the reference sequence at 60 deg/s"));
+}
+
+TEST(AnalyzeCommand, BadStationFileFails) {
+    test::TempDir dir;
+    const auto station = dir.write("station.yaml", "gyro:\n  drift_deg_h: fast\n");
+    const Outcome o = gyrocal({"analyze", kData, "--station", station.string()});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_TRUE(o.out.empty());
+    EXPECT_THAT(o.err, HasSubstr(station.string() + ":2:16: gyro.drift_deg_h: expected a number"));
+    const Outcome missing = gyrocal({"analyze", kData, "--station", "/nonexistent.yaml"});
+    EXPECT_EQ(missing.code, kExitBadInput);
+    EXPECT_THAT(missing.err, HasSubstr("/nonexistent.yaml: cannot open"));
+}
+
+TEST(AnalyzeCommand, UsageErrors) {
+    EXPECT_EQ(gyrocal({"analyze"}).code, kExitBadInput);
+    EXPECT_THAT(gyrocal({"analyze"}).err, HasSubstr("no data file given"));
+    EXPECT_THAT(gyrocal({"analyze", kData, "--frobnicate"}).err,
+                HasSubstr("unknown option '--frobnicate'"));
+    EXPECT_THAT(gyrocal({"analyze", kData, "--k", "two"}).err, HasSubstr("--k: expected"));
+    EXPECT_THAT(gyrocal({"analyze", kData, "--k", "2", "--welch"}).err,
+                HasSubstr("exclude each other"));
+    EXPECT_THAT(gyrocal({"analyze", kData, "--station"}).err, HasSubstr("--station needs a file"));
+    EXPECT_THAT(gyrocal({"analyze", kData, "--consistency", "median"}).err,
+                HasSubstr("--consistency: expected"));
+    EXPECT_EQ(gyrocal({}).code, kExitBadInput);
+    EXPECT_EQ(gyrocal({"bogus"}).code, kExitBadInput);
+    EXPECT_EQ(gyrocal({"--version"}).code, kExitOk);
+}
+
+}  // namespace
+}  // namespace gyrocal::cli
