@@ -2,6 +2,7 @@
 add_library(gyrocal_api
     src/clock.cpp
     src/diagnostic.cpp
+    src/pointing.cpp
     src/result.cpp)
 add_library(gyrocal::api ALIAS gyrocal_api)
 target_include_directories(gyrocal_api PUBLIC

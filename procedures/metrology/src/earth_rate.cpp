@@ -6,32 +6,6 @@
 
 namespace gyrocal::metrology {
 
-std::string_view to_string(Pointing pointing) {
-    switch (pointing) {
-        case Pointing::up:
-            return "up";
-        case Pointing::north:
-            return "north";
-        case Pointing::south:
-            return "south";
-        case Pointing::east:
-            return "east";
-        case Pointing::west:
-            return "west";
-    }
-    return "?";
-}
-
-std::optional<Pointing> parse_pointing(std::string_view text) {
-    for (Pointing p :
-         {Pointing::up, Pointing::north, Pointing::south, Pointing::east, Pointing::west}) {
-        if (text == to_string(p)) {
-            return p;
-        }
-    }
-    return std::nullopt;
-}
-
 AngularRate earth_rate_along(Pointing pointing, double latitude_deg) {
     if (!(latitude_deg >= -90.0 && latitude_deg <= 90.0)) {
         throw std::invalid_argument("latitude must lie in [-90, 90] degrees");

@@ -3,9 +3,7 @@
 // an optical gyro measures rotation in inertial space, so a count taken while the table turns
 // θ also holds the Earth's rotation about the sensitive axis over the run.
 
-#include <optional>
-#include <string_view>
-
+#include "gyrocal/api/pointing.hpp"
 #include "gyrocal/api/units.hpp"
 
 namespace gyrocal::metrology {
@@ -14,11 +12,9 @@ namespace gyrocal::metrology {
 inline constexpr double kEarthRateRadPerS = 7.292115e-5;
 inline constexpr AngularRate kEarthRate = AngularRate::rad_per_s(kEarthRateRadPerS);
 
-// Where the turntable's rotation axis (≈ the gyro's sensitive axis) points (clause 7.7).
-enum class Pointing { up, north, south, east, west };
-
-std::string_view to_string(Pointing pointing);
-std::optional<Pointing> parse_pointing(std::string_view text);
+using gyrocal::parse_pointing;
+using gyrocal::Pointing;
+using gyrocal::to_string;
 
 // Component of the Earth rate along an axis pointing `pointing` at geodetic latitude φ
 // (north positive, degrees). Up: Ωe·sin φ; north: Ωe·cos φ; south: −Ωe·cos φ; east/west: 0.
