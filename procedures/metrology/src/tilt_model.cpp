@@ -13,6 +13,16 @@ TiltErrorCurve tilt_error_curve(Angle tilt, int steps) {
     if (steps < 8 || steps % 2 != 0) {
         throw std::invalid_argument("A.4.2: steps must be even and at least 8");
     }
+    if (tilt.deg() == 0.0) {
+        // No tilt, no error: exactly zero, not the rounding noise of an integral of 1, which
+        // would otherwise round up into a 0.01″ Appendix A component.
+        TiltErrorCurve flat;
+        for (int j = 0; j <= steps; ++j) {
+            flat.table_deg.push_back(360.0 * j / steps);
+            flat.error_arcsec.push_back(0.0);
+        }
+        return flat;
+    }
     const double sin_psi = std::sin(tilt.rad());
     const double sin2 = sin_psi * sin_psi;
     // r′(θ)/r: speed along the projected ellipse (cos θ, cos ψ·sin θ) per radian of table turn.

@@ -5,8 +5,9 @@
 namespace gyrocal::metrology {
 
 // Rounds x > 0 up to `digits` significant digits: 0.14514 → 0.15, 0.2903 → 0.30,
-// 0.090000000001 → 0.091. A value already on the grid (to within 1e-9 relative, absorbing
-// binary floating-point noise such as 0.1+0.2) is left as it is. Zero stays zero.
+// 0.0901 → 0.091. A value within a relative 10⁻⁹ of a grid line counts as on it and is left
+// there: that absorbs binary floating-point noise (0.1·0.9 = 0.09000000000000001 stays 0.09)
+// without swallowing any real digit. Zero stays zero.
 double round_up_significant(double x, int digits = 2);
 
 // Rounds x ≥ 0 up to a multiple of quantum: (0.0785, 0.01) → 0.08. Same tolerance rule.
