@@ -82,8 +82,11 @@ ExpandedUncertainty expand(const UncertaintyBudget& budget, Coverage coverage) {
         }
         out.k = coverage.k;
     } else {
-        // JJF 1059.1 §4.6: k_p = t_p(ν_eff).
-        out.k = student_t_coverage_factor(coverage.probability, std::max(out.nu_eff, 1.0));
+        // k_p = t_p(ν_eff), with ν_eff truncated to the next lower integer as GUM G.4.1 and
+        // JJF 1059.1 direct (a non-integer ν_eff would give a slightly smaller k).
+        const double nu = std::isfinite(out.nu_eff) ? std::max(std::floor(out.nu_eff), 1.0)
+                                                    : out.nu_eff;
+        out.k = student_t_coverage_factor(coverage.probability, nu);
         out.probability = coverage.probability;
     }
     out.u_expanded = out.k * out.uc;

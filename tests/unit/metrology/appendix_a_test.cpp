@@ -165,15 +165,16 @@ TEST(AppendixA, WelchSatterthwaiteByHand) {
 }
 
 TEST(AppendixA, WelchCoverageIsCloseToTwo) {
-    // With Welch: k = t_0.95(60.8785). Cornish–Fisher (coefficients in uncertainty_test):
-    // 1.959964 + 2.372271/60.8785 + 2.822499/60.8785² + 2.555850/60.8785³
-    // = 1.959964 + 0.0389672 + 0.0007616 + 0.0000113 = 1.9997041 (next term 1e-7).
-    // U = 1.9997041 × 0.1451436 = 0.2902872 − 0.0002959 × 0.1451436 = 0.2902443″: the k = 2
+    // With Welch: ν_eff = 60.8785, truncated to 60 as GUM G.4.1 directs, k = t_0.95(60).
+    // Tables give 2.000; to more digits t_0.975(60) = 2.000298 (Cornish–Fisher:
+    // 1.959964 + 2.372271/60 + 2.822499/60² + 2.555850/60³ = 1.959964 + 0.0395379
+    // + 0.0007840 + 0.0000118 = 2.0002977).
+    // U = 2.000298 × 0.1451436 = 0.2902872 + 0.000298 × 0.1451436 = 0.2903305″: the k = 2
     // convention of Appendix A changes U by only 4e-5″ here.
     const auto e = expand(appendix_a_budget(appendix_a_inputs()), Coverage::welch());
     EXPECT_NEAR(e.nu_eff, 399424.0 / 6561.0, 1e-9);
-    EXPECT_NEAR(e.k, 1.999704, 1e-5);
-    EXPECT_NEAR(e.u_expanded, 0.2902443, 2e-6);
+    EXPECT_NEAR(e.k, 2.000298, 1e-5);
+    EXPECT_NEAR(e.u_expanded, 0.2903305, 2e-6);
 }
 
 TEST(AppendixA, InputsAreUsedNotHardCoded) {

@@ -59,7 +59,7 @@ struct Coverage {
     enum class Method { fixed_k, welch_satterthwaite };
     Method method = Method::fixed_k;
     double k = 2.0;             // for fixed_k
-    double probability = 0.95;  // for welch_satterthwaite: k = t_p(ν_eff)
+    double probability = 0.95;  // for welch_satterthwaite: k = t_p(⌊ν_eff⌋) (GUM G.4.1)
 
     static Coverage fixed(double k_value) { return Coverage{Method::fixed_k, k_value, 0.95}; }
     static Coverage welch(double p = 0.95) { return Coverage{Method::welch_satterthwaite, 0, p}; }
