@@ -33,6 +33,7 @@ target_compile_options(gyrocal_warnings INTERFACE
 
 # Dependency order: drivers/api <- drivers, sim, procedures <- daemon.
 add_subdirectory(drivers)
+add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(daemon)
 

@@ -1,0 +1,151 @@
+#pragma once
+// The simulated station: turntable, gyro and laboratory evaluated at clock.now(). The one
+// object every protocol server and in-process driver shares.
+//
+// Thread safety: every public method locks; servers call it from their own threads. Time:
+// the station never advances the clock; it integrates its physics up to clock.now() on each
+// call (DESIGN "Time": only the runner thread advances virtual time).
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/pointing.hpp"
+#include "gyrocal/api/result.hpp"
+#include "gyrocal/sim/environment_model.hpp"
+#include "gyrocal/sim/gyro_model.hpp"
+#include "gyrocal/sim/params.hpp"
+#include "gyrocal/sim/turntable_model.hpp"
+
+namespace gyrocal::sim {
+
+struct SimParams {
+    std::uint64_t seed = 1;
+    TurntableParams turntable;
+    GyroParams gyro;
+    SiteParams site;
+    EnvironmentParams environment;
+};
+
+struct TableSnapshot {
+    double t = 0.0;
+    double position_deg = 0.0;  // reported, relative to the zero
+    double rate_deg_s = 0.0;
+    double target_deg = 0.0;
+    TurntableStatus status;
+    Pointing pointing = Pointing::up;
+};
+
+struct TableLatch {
+    std::uint32_t trigger_id = 0;
+    double t = 0.0;
+    double position_deg = 0.0;
+};
+
+struct GyroSample {
+    std::uint64_t sequence = 0;    // per DAQ port, from 0
+    std::uint32_t trigger_id = 0;  // 0 for streamed samples
+    bool latched = false;          // answers a trigger
+    GyroReading reading;
+};
+
+struct EnvironmentReading {
+    double t = 0.0;
+    double temperature_c = 0.0;
+    double humidity_pct = 0.0;
+};
+
+// What the station knows that a real one would not: for tests checking recovered values.
+struct Truth {
+    double t = 0.0;
+    double table_true_deg = 0.0;
+    double table_position_deg = 0.0;
+    double sensed_deg = 0.0;  // since the DAQ's zero
+    double k_true = 0.0;
+    double bias_deg_h = 0.0;
+    std::uint64_t moves = 0;
+};
+
+class SimStation {
+  public:
+    SimStation(const SimParams& params, Clock& clock);
+    SimStation(const SimStation&) = delete;
+    SimStation& operator=(const SimStation&) = delete;
+
+    // Turntable commands.
+    Result<void> move_to(double target_deg, double rate_deg_s);
+    Result<void> move_by(double delta_deg, double rate_deg_s);
+    Result<void> spin(double rate_deg_s);
+    Result<void> stop();
+    void emergency_stop();
+    Result<void> clear_fault();
+    Result<void> zero_table();
+    Result<void> set_pointing(Pointing pointing);
+    TableSnapshot table();
+    std::optional<TableLatch> table_latch();
+
+    // Gyro DAQ. Each protocol server opens its own port: its own stream setting, sample
+    // queue and sequence numbers.
+    int open_daq_port();
+    void daq_zero();
+    void daq_stream(int port, double rate_hz);  // 0 stops streaming
+    std::vector<GyroSample> daq_drain(int port);
+    GyroSample daq_read(int port);  // an instantaneous, unlatched reading
+    std::uint64_t daq_overruns(int port);
+
+    // The trigger line: latches the table position and a gyro sample at the same instant.
+    void trigger(std::uint32_t trigger_id);
+
+    EnvironmentReading environment();
+
+    // Physical fault injection.
+    void inject_stall();
+    void inject_drive_fault();
+    void inject_short_of_position(double arcsec);
+    void press_estop();
+    void release_estop();
+    void add_temperature_excursion(double delta_c, double ramp_s, double hold_s);
+    void add_humidity_excursion(double delta_pct, double ramp_s, double hold_s);
+    void set_counter_near_wrap(std::uint32_t counts_before_wrap);
+
+    Truth truth();
+    const SimParams& params() const { return params_; }
+    Clock& clock() { return clock_; }
+    double now_s() const;
+
+  private:
+    struct DaqPort {
+        double rate_hz = 0.0;
+        std::uint64_t next_tick = 0;  // index n of the next tick time n / rate_hz
+        std::uint64_t sequence = 0;
+        std::uint64_t overruns = 0;
+        std::deque<GyroSample> queue;
+    };
+    void advance_locked(double t);
+    // Locks, integrates the physics up to now, and runs f(now) under the lock.
+    template <class F>
+    auto at_now(F&& f) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        const double now = now_s();
+        advance_locked(now);
+        return f(now);
+    }
+    void push_locked(DaqPort& port, GyroSample sample);
+
+    SimParams params_;
+    Clock& clock_;
+    Clock::time_point epoch_;
+    mutable std::mutex mutex_;
+    TurntableModel table_;
+    GyroModel gyro_;
+    EnvironmentModel env_;
+    std::optional<TableLatch> latch_;
+    std::vector<DaqPort> ports_;
+    double t_ = 0.0;
+};
+
+}  // namespace gyrocal::sim

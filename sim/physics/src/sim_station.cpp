@@ -1,0 +1,221 @@
+#include "gyrocal/sim/sim_station.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gyrocal::sim {
+
+namespace {
+// Bound on a port's unread samples, like a DAQ's FIFO: past it the oldest are dropped and
+// counted as overruns (200 Hz for over eight minutes).
+constexpr std::size_t kQueueLimit = 100000;
+constexpr std::uint64_t kTableSeedSalt = 0x7AB1E0000ULL;
+constexpr std::uint64_t kGyroSeedSalt = 0x6E50000ULL;
+}  // namespace
+
+SimStation::SimStation(const SimParams& params, Clock& clock)
+    : params_(params),
+      clock_(clock),
+      epoch_(clock.now()),
+      table_(params.turntable, mix64(params.seed ^ kTableSeedSalt)),
+      gyro_(params.gyro, params.site, mix64(params.seed ^ kGyroSeedSalt)),
+      env_(params.environment) {}
+
+double SimStation::now_s() const {
+    return seconds_between(epoch_, clock_.now());
+}
+
+void SimStation::push_locked(DaqPort& port, GyroSample sample) {
+    sample.sequence = port.sequence++;
+    if (port.queue.size() >= kQueueLimit) {
+        port.queue.pop_front();
+        ++port.overruns;
+    }
+    port.queue.push_back(sample);
+}
+
+void SimStation::advance_locked(double t) {
+    if (!(t > t_)) {
+        return;
+    }
+    // Emit streamed samples tick by tick, in time order across the ports.
+    while (true) {
+        DaqPort* next = nullptr;
+        double next_t = std::numeric_limits<double>::infinity();
+        for (auto& port : ports_) {
+            if (port.rate_hz > 0.0) {
+                const double tick = static_cast<double>(port.next_tick) / port.rate_hz;
+                if (tick < next_t) {
+                    next_t = tick;
+                    next = &port;
+                }
+            }
+        }
+        if (next == nullptr || next_t > t) {
+            break;
+        }
+        if (next_t > t_) {
+            gyro_.advance(next_t, table_);
+            t_ = next_t;
+        }
+        push_locked(*next, GyroSample{0, 0, false, gyro_.reading()});
+        ++next->next_tick;
+    }
+    gyro_.advance(t, table_);
+    table_.forget_before(t);
+    t_ = t;
+}
+
+Result<void> SimStation::move_to(double target_deg, double rate_deg_s) {
+    return at_now([&](double now) { return table_.move_to(now, target_deg, rate_deg_s); });
+}
+
+Result<void> SimStation::move_by(double delta_deg, double rate_deg_s) {
+    return at_now([&](double now) { return table_.move_by(now, delta_deg, rate_deg_s); });
+}
+
+Result<void> SimStation::spin(double rate_deg_s) {
+    return at_now([&](double now) { return table_.spin(now, rate_deg_s); });
+}
+
+Result<void> SimStation::stop() {
+    return at_now([&](double now) { return table_.stop(now); });
+}
+
+void SimStation::emergency_stop() {
+    at_now([&](double now) { table_.emergency_stop(now); });
+}
+
+Result<void> SimStation::clear_fault() {
+    return at_now([&](double now) { return table_.clear_fault(now); });
+}
+
+Result<void> SimStation::zero_table() {
+    return at_now([&](double now) { return table_.zero(now); });
+}
+
+Result<void> SimStation::set_pointing(Pointing pointing) {
+    return at_now([&](double now) { return table_.set_pointing(now, pointing); });
+}
+
+TableSnapshot SimStation::table() {
+    return at_now([&](double now) {
+        return TableSnapshot{now,
+                             table_.position(now),
+                             table_.rate(now),
+                             table_.target(),
+                             table_.status(now),
+                             table_.pointing(now)};
+    });
+}
+
+std::optional<TableLatch> SimStation::table_latch() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return latch_;
+}
+
+int SimStation::open_daq_port() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ports_.emplace_back();
+    return static_cast<int>(ports_.size() - 1);
+}
+
+void SimStation::daq_zero() {
+    at_now([&](double /*now*/) { gyro_.zero(); });
+}
+
+void SimStation::daq_stream(int port, double rate_hz) {
+    at_now([&](double now) {
+        DaqPort& p = ports_.at(static_cast<std::size_t>(port));
+        p.rate_hz = rate_hz > 0.0 ? rate_hz : 0.0;
+        if (p.rate_hz > 0.0) {
+            // The first tick strictly after now, on the grid n / rate.
+            p.next_tick = static_cast<std::uint64_t>(std::floor(now * p.rate_hz)) + 1U;
+        }
+    });
+}
+
+std::vector<GyroSample> SimStation::daq_drain(int port) {
+    return at_now([&](double /*now*/) {
+        DaqPort& p = ports_.at(static_cast<std::size_t>(port));
+        std::vector<GyroSample> out(p.queue.begin(), p.queue.end());
+        p.queue.clear();
+        return out;
+    });
+}
+
+GyroSample SimStation::daq_read(int port) {
+    return at_now([&](double /*now*/) {
+        DaqPort& p = ports_.at(static_cast<std::size_t>(port));
+        return GyroSample{p.sequence++, 0, false, gyro_.reading()};
+    });
+}
+
+std::uint64_t SimStation::daq_overruns(int port) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return ports_.at(static_cast<std::size_t>(port)).overruns;
+}
+
+void SimStation::trigger(std::uint32_t trigger_id) {
+    at_now([&](double now) {
+        latch_ = TableLatch{trigger_id, now, table_.position(now)};
+        const GyroReading r = gyro_.reading();
+        for (auto& port : ports_) {
+            push_locked(port, GyroSample{0, trigger_id, true, r});
+        }
+    });
+}
+
+EnvironmentReading SimStation::environment() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const double now = now_s();
+    return {now, env_.temperature_c(now), env_.humidity_pct(now)};
+}
+
+void SimStation::inject_stall() {
+    at_now([&](double now) { table_.inject_stall(now); });
+}
+
+void SimStation::inject_drive_fault() {
+    at_now([&](double now) { table_.inject_drive_fault(now); });
+}
+
+void SimStation::inject_short_of_position(double arcsec) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    table_.inject_short_of_position(arcsec);
+}
+
+void SimStation::press_estop() {
+    at_now([&](double now) { table_.press_estop(now); });
+}
+
+void SimStation::release_estop() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    table_.release_estop();
+}
+
+void SimStation::add_temperature_excursion(double delta_c, double ramp_s, double hold_s) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    env_.add_temperature_excursion({now_s(), delta_c, ramp_s, hold_s});
+}
+
+void SimStation::add_humidity_excursion(double delta_pct, double ramp_s, double hold_s) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    env_.add_humidity_excursion({now_s(), delta_pct, ramp_s, hold_s});
+}
+
+void SimStation::set_counter_near_wrap(std::uint32_t counts_before_wrap) {
+    at_now([&](double /*now*/) { gyro_.set_counter_near_wrap(counts_before_wrap); });
+}
+
+Truth SimStation::truth() {
+    return at_now([&](double now) {
+        const GyroReading r = gyro_.reading();
+        return Truth{now,           table_.true_angle(now), table_.position(now),
+                     r.sensed_deg,  gyro_.k_true(),         gyro_.bias_deg_h(),
+                     table_.moves()};
+    });
+}
+
+}  // namespace gyrocal::sim
