@@ -1,0 +1,200 @@
+#include "gyrocal/sim/sim_config.hpp"
+
+#include "gyrocal/api/yaml_reader.hpp"
+
+namespace gyrocal::sim {
+
+namespace {
+
+template <class T>
+void set(std::optional<T> v, T& out) {
+    if (v) {
+        out = *v;
+    }
+}
+
+std::optional<Pointing> pointing_word(YamlMapReader& r, std::string_view key) {
+    if (const auto w = r.word(key, {"up", "north", "south", "east", "west"})) {
+        return parse_pointing(*w);
+    }
+    return std::nullopt;
+}
+
+void read_turntable(YamlMapReader r, TurntableParams& t, GyroParams& g) {
+    set(r.number("max_rate_deg_s", 1e-3, 3600.0), t.max_rate_deg_s);
+    set(r.number("accel_deg_s2", 1e-3, 1e5), t.accel_deg_s2);
+    set(r.number("estop_decel_deg_s2", 1e-3, 1e6), t.estop_decel_deg_s2);
+    set(r.number("positioning_error_arcsec", 0.0, 3600.0), t.positioning_error_arcsec);
+    set(r.number("rate_error", 0.0, 0.1), t.rate_error);
+    set(r.number("wobble_arcsec", 0.0, 3600.0), g.wobble_arcsec);
+    set(r.number("in_position_window_arcsec", 0.0, 3600.0), t.in_position_window_arcsec);
+    set(r.number("pointing_time_s", 0.0, 3600.0), t.pointing_time_s);
+    set(r.boolean("motorised_pointing"), t.motorised_pointing);
+    set(pointing_word(r, "initial_pointing"), t.initial_pointing);
+    r.reject_unknown();
+}
+
+void read_gyro(YamlMapReader r, GyroParams& g) {
+    set(r.number("k_nominal", 1.0, 1e9), g.k_nominal);
+    set(r.number("scale_factor_error_ppm", -1e5, 1e5), g.scale_factor_error_ppm);
+    set(r.number("nonlinearity_arcsec", -3600.0, 3600.0), g.nonlinearity_arcsec);
+    set(r.number("bias_deg_h", -1e4, 1e4), g.bias_deg_h);
+    set(r.number("bias_instability_deg_h", 0.0, 1e4), g.bias_instability_deg_h);
+    set(r.number("bias_correlation_s", 1e-3, 1e7), g.bias_correlation_s);
+    set(r.number("arw_deg_rt_h", 0.0, 100.0), g.arw_deg_rt_h);
+    set(r.number("tilt_deg", 0.0, 10.0), g.tilt_deg);
+    set(r.number("tilt_azimuth_deg", -360.0, 360.0), g.tilt_azimuth_deg);
+    set(r.number("rate_error_ppm_per_100dps", -1e4, 1e4), g.rate_error_ppm_per_100dps);
+    if (const auto bits = r.integer("counter_bits", 16, 32)) {
+        if (*bits != 16 && *bits != 32) {
+            r.error("counter_bits", "must be 16 or 32");
+        } else {
+            g.counter_bits = static_cast<int>(*bits);
+        }
+    }
+    if (const auto start = r.integer("counter_start", 0, 4294967295LL)) {
+        g.counter_start = static_cast<std::uint32_t>(*start);
+    }
+    if (const auto n = r.integer("interpolation", 1, 1 << 20)) {
+        g.interpolation = static_cast<int>(*n);
+    }
+    set(r.number("stream_rate_hz", 0.0, 10000.0), g.stream_rate_hz);
+    YamlMapReader c = r.child("compensation");
+    if (const auto mode = c.word("mode", {"none", "tracking", "fixed"})) {
+        g.compensation.mode = *mode == "none"       ? EarthCompensation::Mode::none
+                              : *mode == "tracking" ? EarthCompensation::Mode::tracking
+                                                    : EarthCompensation::Mode::fixed;
+    }
+    set(pointing_word(c, "pointing"), g.compensation.pointing);
+    set(c.number("latitude_deg", -90.0, 90.0), g.compensation.latitude_deg);
+    c.reject_unknown();
+    r.reject_unknown();
+}
+
+void read_environment(YamlMapReader r, EnvironmentParams& e) {
+    set(r.number("temperature_c", -50.0, 100.0), e.temperature_c);
+    set(r.number("temperature_drift_c_h", -100.0, 100.0), e.temperature_drift_c_h);
+    set(r.number("temperature_swing_c", 0.0, 50.0), e.temperature_swing_c);
+    set(r.number("temperature_swing_period_s", 0.0, 1e7), e.temperature_swing_period_s);
+    set(r.number("humidity_pct", 0.0, 100.0), e.humidity_pct);
+    set(r.number("humidity_drift_pct_h", -100.0, 100.0), e.humidity_drift_pct_h);
+    r.reject_unknown();
+}
+
+bool enabled(YamlMapReader& server) {
+    const auto e = server.boolean("enabled");
+    return e.value_or(true);
+}
+
+void read_servers(YamlMapReader r, ServerConfig& s, const std::filesystem::path& dir) {
+    set(r.string("bind"), s.bind);
+    if (s.bind != "127.0.0.1" && s.bind != "localhost" && s.bind != "::1") {
+        r.error("bind", "the simulator serves loopback only (127.0.0.1, localhost or ::1)");
+    }
+    {
+        YamlMapReader m = r.child("modbus_tcp");
+        s.modbus_tcp = enabled(m);
+        if (const auto port = m.integer("port", 0, 65535)) {
+            s.modbus_tcp_port = static_cast<int>(*port);
+        }
+        m.reject_unknown();
+    }
+    {
+        YamlMapReader m = r.child("modbus_rtu");
+        s.modbus_rtu = enabled(m);
+        m.reject_unknown();
+    }
+    if (const auto id = r.integer("turntable_unit_id", 1, 247)) {
+        s.turntable_unit_id = static_cast<int>(*id);
+    }
+    {
+        YamlMapReader m = r.child("line");
+        s.line = enabled(m);
+        m.reject_unknown();
+    }
+    {
+        YamlMapReader m = r.child("can");
+        s.can = enabled(m);
+        set(m.word("carrier", {"socketpair", "unix", "socketcan"}), s.can_carrier);
+        set(m.string("interface"), s.can_interface);
+        m.reject_unknown();
+    }
+    {
+        YamlMapReader m = r.child("serial_gyro");
+        s.serial_gyro = enabled(m);
+        m.reject_unknown();
+    }
+    {
+        YamlMapReader m = r.child("env_rtu");
+        s.env_rtu = enabled(m);
+        if (const auto id = m.integer("unit_id", 1, 247)) {
+            s.env_unit_id = static_cast<int>(*id);
+        }
+        m.reject_unknown();
+    }
+    const auto path_of = [&](std::string_view key, const char* fallback) {
+        const auto text = r.string(key);
+        std::filesystem::path p = text ? std::filesystem::path{*text}
+                                       : std::filesystem::path{"protocols"} / fallback;
+        return p.is_absolute() ? p : dir / p;
+    };
+    s.turntable_map = path_of("turntable_map", "turntable-modbus.yaml");
+    s.env_map = path_of("env_map", "env-modbus.yaml");
+    s.gyro_can_layout = path_of("gyro_can_layout", "gyro-can.yaml");
+    r.reject_unknown();
+}
+
+void read_faults(YamlMapReader r, InitialFaults& f) {
+    if (const auto v = r.integer("modbus_delay_ms", 0, 60000)) {
+        f.modbus_delay_ms = static_cast<int>(*v);
+    }
+    if (const auto v = r.integer("line_garbage_replies", 0, 1000000)) {
+        f.line_garbage_replies = static_cast<int>(*v);
+    }
+    if (const auto v = r.integer("can_lose_frames", 0, 1000000)) {
+        f.can_lose_frames = static_cast<int>(*v);
+    }
+    if (const auto v = r.integer("counter_before_wrap", 0, 4294967295LL)) {
+        f.counter_before_wrap = static_cast<std::uint32_t>(*v);
+    }
+    r.reject_unknown();
+}
+
+}  // namespace
+
+SimConfig load_sim_config(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    const YAML::Node root = load_yaml_file(file);
+    DiagnosticSink sink;
+    SimConfig config;
+    config.source = file;
+    YamlMapReader top(root, "", file, sink);
+    if (!root.IsMap()) {
+        throw InputError(Diagnostic{yaml_location(file, root.Mark()), "",
+                                    "a station file is a YAML mapping with a sim: section"});
+    }
+    {
+        YamlMapReader site = top.child("site");
+        set(site.number("latitude_deg", -90.0, 90.0), config.params.site.latitude_deg);
+        // The rest of site: belongs to the station config.
+    }
+    if (!top.has("sim")) {
+        sink.add(yaml_location(file, root.Mark()), "sim",
+                 "no sim: section: this station file does not describe a simulator");
+        sink.throw_if_any();
+    }
+    YamlMapReader sim = top.child("sim");
+    if (const auto seed = sim.integer("seed", 0, INT64_MAX)) {
+        config.params.seed = static_cast<std::uint64_t>(*seed);
+    }
+    read_turntable(sim.child("turntable"), config.params.turntable, config.params.gyro);
+    read_gyro(sim.child("gyro"), config.params.gyro);
+    read_environment(sim.child("environment"), config.params.environment);
+    read_servers(sim.child("servers"), config.servers, path.parent_path());
+    read_faults(sim.child("faults"), config.faults);
+    sim.reject_unknown();
+    sink.throw_if_any();
+    return config;
+}
+
+}  // namespace gyrocal::sim
