@@ -1,11 +1,21 @@
-# Vocabulary types shared by every layer: units, time, results and input diagnostics.
+# Vocabulary types shared by every layer: units, time, results and input diagnostics; and the
+# pure wire-protocol codecs that the simulator serves and the drivers speak.
 add_library(gyrocal_api
     src/clock.cpp
     src/diagnostic.cpp
-    src/result.cpp)
+    src/result.cpp
+    src/protocol/can_frame.cpp
+    src/protocol/counter_unwrapper.cpp
+    src/protocol/gyro_can.cpp
+    src/protocol/line_protocol.cpp
+    src/protocol/modbus_crc.cpp
+    src/protocol/register_map.cpp
+    src/protocol/serial_gyro.cpp
+    src/protocol/yaml_support.cpp)
 add_library(gyrocal::api ALIAS gyrocal_api)
 target_include_directories(gyrocal_api PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gyrocal_api PRIVATE gyrocal_warnings)
+# yaml-cpp only parses the protocol files inside the library; no public header includes it.
+target_link_libraries(gyrocal_api PRIVATE gyrocal_warnings yaml-cpp)
 set_target_properties(gyrocal_api PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,75 @@
+#include "yaml_support.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace gyrocal::protocol::detail {
+
+SourceLocation location(const std::string& file, const YAML::Mark& mark) {
+    return {file, mark.line >= 0 ? mark.line + 1 : 0, mark.column >= 0 ? mark.column + 1 : 0};
+}
+
+std::string read_text(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw InputError(
+            Diagnostic{{file, 0, 0}, "", std::string{"cannot open: "} + std::strerror(errno)});
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) {
+        throw InputError(Diagnostic{{file, 0, 0}, "", "cannot read"});
+    }
+    return text.str();
+}
+
+YAML::Node parse_yaml(std::string_view text, const std::string& file) {
+    try {
+        return YAML::Load(std::string{text});
+    } catch (const YAML::ParserException& e) {
+        throw InputError(Diagnostic{location(file, e.mark), "", "YAML syntax: " + e.msg});
+    }
+}
+
+std::optional<std::int64_t> parse_integer(std::string_view text) {
+    bool negative = false;
+    if (!text.empty() && (text.front() == '+' || text.front() == '-')) {
+        negative = text.front() == '-';
+        text.remove_prefix(1);
+    }
+    int base = 10;
+    if (text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) {
+        base = 16;
+        text.remove_prefix(2);
+    }
+    // from_chars would accept a second sign; only digits may follow here.
+    if (text.empty() || text.front() == '+' || text.front() == '-') {
+        return std::nullopt;
+    }
+    std::uint64_t magnitude = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, magnitude, base);
+    if (ec != std::errc{} || ptr != end) {
+        return std::nullopt;
+    }
+    constexpr auto kMaxPositive =
+        static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+    if (negative) {
+        if (magnitude > kMaxPositive + 1) {
+            return std::nullopt;
+        }
+        // -(2^63) has no positive counterpart, so negate in unsigned arithmetic.
+        return static_cast<std::int64_t>(~magnitude + 1);
+    }
+    if (magnitude > kMaxPositive) {
+        return std::nullopt;
+    }
+    return static_cast<std::int64_t>(magnitude);
+}
+
+}  // namespace gyrocal::protocol::detail
