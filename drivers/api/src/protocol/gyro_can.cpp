@@ -43,7 +43,7 @@ GyroCanLayout parse_gyro_can_layout(std::string_view yaml_text, const std::strin
     }
 
     GyroCanLayout layout;
-    DiagnosticSink sink;
+    detail::SortedSink sink;
     // Where each id key was set in the file, to place and word the duplicate-id diagnostics.
     std::array<std::optional<SourceLocation>, kIdKeys.size()> set_at;
 

@@ -124,7 +124,7 @@ std::string words_text(const RegisterField& f) {
 
 // Reads the scalar at `key` of `entry`, or reports why it is not a scalar.
 std::optional<std::string> scalar(const YAML::Node& entry, const char* key, const std::string& file,
-                                  const std::string& field, DiagnosticSink& sink) {
+                                  const std::string& field, detail::SortedSink& sink) {
     const YAML::Node node = entry[key];
     if (!node.IsDefined()) {
         return std::nullopt;
@@ -137,7 +137,7 @@ std::optional<std::string> scalar(const YAML::Node& entry, const char* key, cons
 }
 
 void parse_entry(const YAML::Node& entry, std::size_t index, const std::string& file,
-                 DiagnosticSink& sink, RegisterMap& map) {
+                 detail::SortedSink& sink, RegisterMap& map) {
     // Until the name is known, diagnostics name the entry by its position.
     std::string field = "registers[" + std::to_string(index) + "]";
     if (!entry.IsMap()) {
@@ -277,7 +277,7 @@ RegisterMap parse_register_map(std::string_view yaml_text, const std::string& so
     }
 
     RegisterMap map;
-    DiagnosticSink sink;
+    detail::SortedSink sink;
     for (const auto& kv : root) {
         const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string{};
         if (key != "name" && key != "registers" && key != "description") {

@@ -1,13 +1,29 @@
 #include "yaml_support.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace gyrocal::protocol::detail {
+
+void SortedSink::add(SourceLocation where, std::string field, std::string message) {
+    diagnostics_.push_back(Diagnostic{std::move(where), std::move(field), std::move(message)});
+}
+
+void SortedSink::throw_if_any() {
+    if (diagnostics_.empty()) {
+        return;
+    }
+    std::stable_sort(diagnostics_.begin(), diagnostics_.end(), [](const auto& a, const auto& b) {
+        return std::pair{a.where.line, a.where.column} < std::pair{b.where.line, b.where.column};
+    });
+    throw InputError(std::exchange(diagnostics_, {}));
+}
 
 SourceLocation location(const std::string& file, const YAML::Mark& mark) {
     return {file, mark.line >= 0 ? mark.line + 1 : 0, mark.column >= 0 ? mark.column + 1 : 0};

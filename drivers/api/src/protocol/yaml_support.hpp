@@ -10,10 +10,23 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "gyrocal/api/diagnostic.hpp"
 
 namespace gyrocal::protocol::detail {
+
+// A DiagnosticSink that reports in file order (by line, then column) however the checks
+// happen to be ordered, so an operator reads the errors top to bottom.
+class SortedSink {
+  public:
+    void add(SourceLocation where, std::string field, std::string message);
+    std::size_t size() const { return diagnostics_.size(); }
+    void throw_if_any();
+
+  private:
+    std::vector<Diagnostic> diagnostics_;
+};
 
 // yaml-cpp marks are 0-based; a null mark (-1) means unknown.
 SourceLocation location(const std::string& file, const YAML::Mark& mark);

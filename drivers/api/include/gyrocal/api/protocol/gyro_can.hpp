@@ -21,6 +21,7 @@
 #include <string_view>
 #include <utility>
 
+#include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/protocol/can_frame.hpp"
 #include "gyrocal/api/protocol/counter_unwrapper.hpp"
 #include "gyrocal/api/protocol/gyro_status.hpp"
