@@ -5,3 +5,14 @@ gyrocal_add_test(api_test LABEL unit
         result_test.cpp
         units_test.cpp
     LIBS gyrocal::api)
+
+# The wire-protocol codecs, tested on bytes without any I/O.
+gyrocal_add_test(protocol_test LABEL unit
+    SOURCES
+        can_frame_test.cpp
+        gyro_can_test.cpp
+        line_protocol_test.cpp
+        register_map_test.cpp
+        serial_gyro_test.cpp
+    LIBS gyrocal::api)
+target_include_directories(protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
