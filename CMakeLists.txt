@@ -17,7 +17,10 @@ include(GNUInstallDirs)
 include(CTest)
 
 # Every dependency is a Debian package (scripts/lib/deps.sh installs them by name).
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
 find_package(nlohmann_json 3.10 REQUIRED)
 if(GYROCAL_BUILD_TESTS)
     find_package(GTest REQUIRED)

@@ -16,3 +16,4 @@ function(gyrocal_add_test name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(integration)

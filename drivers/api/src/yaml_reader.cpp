@@ -158,7 +158,9 @@ YamlMapReader YamlMapReader::child(std::string_view key) {
     return YamlMapReader{map_[std::string{key}], field(key), file_, *sink_};
 }
 
-void YamlMapReader::skip(std::string_view key) { known_.emplace(key); }
+void YamlMapReader::skip(std::string_view key) {
+    known_.emplace(key);
+}
 
 void YamlMapReader::reject_unknown() {
     if (!valid_ || !map_.IsMap()) {

@@ -137,7 +137,7 @@ void TurntableRegisters::written(std::span<std::uint16_t> regs, int /*address*/,
             last_seq_ = seq;
             return;
     }
-    last_result_ = r.ok() ? 0
+    last_result_ = r.ok()                                  ? 0
                    : r.error().code == Errc::invalid_state ? 1
                    : r.error().code == Errc::fault         ? 2
                                                            : 3;
@@ -170,8 +170,8 @@ void EnvironmentRegisters::refresh(std::span<std::uint16_t> regs) {
 ModbusServer::ModbusServer(ModbusDevice& device, LinkFaults& faults)
     : device_(device), faults_(faults) {
     const int registers = device_.map().end_address();
-    mapping_ = modbus_mapping_new_start_address(0, 0, 0, 0, 0,
-                                                static_cast<unsigned>(registers), 0, 0);
+    mapping_ =
+        modbus_mapping_new_start_address(0, 0, 0, 0, 0, static_cast<unsigned>(registers), 0, 0);
     if (mapping_ == nullptr) {
         throw modbus_failure("modbus_mapping_new");
     }
@@ -268,8 +268,7 @@ bool ModbusServer::serve_once() {
             }
             continue;
         }
-        if (rtu_ && (fds[i].revents & (POLLHUP | POLLERR)) != 0 &&
-            (fds[i].revents & POLLIN) == 0) {
+        if (rtu_ && (fds[i].revents & (POLLHUP | POLLERR)) != 0 && (fds[i].revents & POLLIN) == 0) {
             // No driver has the pty open right now; wait a little instead of spinning.
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
             continue;
@@ -339,8 +338,12 @@ bool ModbusServer::reply_faulted(int fd, const std::uint8_t* query, int /*length
     } else {
         const std::uint16_t tid = static_cast<std::uint16_t>(be16(query) + 1U);  // wrong
         const auto len = static_cast<std::uint16_t>(pdu.size() + 1);
-        adu = {static_cast<std::uint8_t>(tid >> 8U), static_cast<std::uint8_t>(tid & 0xFFU), 0, 0,
-               static_cast<std::uint8_t>(len >> 8U), static_cast<std::uint8_t>(len & 0xFFU),
+        adu = {static_cast<std::uint8_t>(tid >> 8U),
+               static_cast<std::uint8_t>(tid & 0xFFU),
+               0,
+               0,
+               static_cast<std::uint8_t>(len >> 8U),
+               static_cast<std::uint8_t>(len & 0xFFU),
                query[6]};
         adu.insert(adu.end(), pdu.begin(), pdu.end());
     }

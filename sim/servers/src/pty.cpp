@@ -40,7 +40,9 @@ Pty::Pty() {
     ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
 }
 
-Pty::~Pty() { hang_up(); }
+Pty::~Pty() {
+    hang_up();
+}
 
 void Pty::hang_up() {
     if (slave_keepalive_ >= 0) {

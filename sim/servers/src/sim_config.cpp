@@ -88,8 +88,8 @@ bool enabled(YamlMapReader& server) {
 
 void read_servers(YamlMapReader r, ServerConfig& s, const std::filesystem::path& dir) {
     set(r.string("bind"), s.bind);
-    if (s.bind != "127.0.0.1" && s.bind != "localhost" && s.bind != "::1") {
-        r.error("bind", "the simulator serves loopback only (127.0.0.1, localhost or ::1)");
+    if (s.bind != "127.0.0.1" && s.bind != "localhost") {
+        r.error("bind", "the simulator serves loopback only (127.0.0.1 or localhost)");
     }
     {
         YamlMapReader m = r.child("modbus_tcp");
@@ -134,8 +134,8 @@ void read_servers(YamlMapReader r, ServerConfig& s, const std::filesystem::path&
     }
     const auto path_of = [&](std::string_view key, const char* fallback) {
         const auto text = r.string(key);
-        std::filesystem::path p = text ? std::filesystem::path{*text}
-                                       : std::filesystem::path{"protocols"} / fallback;
+        std::filesystem::path p =
+            text ? std::filesystem::path{*text} : std::filesystem::path{"protocols"} / fallback;
         return p.is_absolute() ? p : dir / p;
     };
     s.turntable_map = path_of("turntable_map", "turntable-modbus.yaml");

@@ -25,7 +25,7 @@ YAML::Node parse_yaml(std::string_view text, const std::string& file);
 YAML::Node load_yaml_file(const std::string& path);
 
 class YamlMapReader {
-public:
+  public:
     // `prefix` names the mapping in messages ("sim.gyro"); empty for the document root.
     YamlMapReader(YAML::Node map, std::string prefix, std::string file, DiagnosticSink& sink);
 
@@ -52,7 +52,7 @@ public:
     const std::string& file() const { return file_; }
     std::string field(std::string_view key) const;
 
-private:
+  private:
     YAML::Node scalar(std::string_view key);
 
     YAML::Node map_;

@@ -23,7 +23,7 @@ namespace gyrocal::sim {
 
 // The register side of a simulated device.
 class ModbusDevice {
-public:
+  public:
     virtual ~ModbusDevice() = default;
     virtual const protocol::RegisterMap& map() const = 0;
     // Fills the registers from the device's state, before a read is answered.
@@ -35,13 +35,13 @@ public:
 // The turntable controller: status, position, latches; a command block executed once per new
 // cmd_seq (see config/protocols/turntable-modbus.yaml).
 class TurntableRegisters final : public ModbusDevice {
-public:
+  public:
     TurntableRegisters(SimStation& station, protocol::RegisterMap map);
     const protocol::RegisterMap& map() const override { return map_; }
     void refresh(std::span<std::uint16_t> registers) override;
     void written(std::span<std::uint16_t> registers, int address, int count) override;
 
-private:
+  private:
     void put(std::span<std::uint16_t> regs, const char* name, double value) const;
     double get(std::span<const std::uint16_t> regs, const char* name) const;
 
@@ -53,25 +53,24 @@ private:
 
 // The laboratory's temperature and humidity sensor.
 class EnvironmentRegisters final : public ModbusDevice {
-public:
+  public:
     EnvironmentRegisters(SimStation& station, protocol::RegisterMap map);
     const protocol::RegisterMap& map() const override { return map_; }
     void refresh(std::span<std::uint16_t> registers) override;
     void written(std::span<std::uint16_t>, int, int) override {}
 
-private:
+  private:
     SimStation& station_;
     protocol::RegisterMap map_;
 };
 
 class ModbusServer final : public ServerThread {
-public:
+  public:
     // Modbus TCP on bind:port (port 0: ephemeral). Loopback only.
     static std::unique_ptr<ModbusServer> tcp(ModbusDevice& device, LinkFaults& faults,
                                              const std::string& bind, int port);
     // Modbus RTU on a new pseudo-terminal; the driver opens endpoint().
-    static std::unique_ptr<ModbusServer> rtu(ModbusDevice& device, LinkFaults& faults,
-                                             int unit_id);
+    static std::unique_ptr<ModbusServer> rtu(ModbusDevice& device, LinkFaults& faults, int unit_id);
     ~ModbusServer() override;
 
     // "127.0.0.1:PORT" for TCP, the pty's slave path for RTU.
@@ -79,7 +78,7 @@ public:
     int port() const { return port_; }
     std::uint64_t requests() const { return requests_.load(); }
 
-private:
+  private:
     ModbusServer(ModbusDevice& device, LinkFaults& faults);
     bool serve_once() override;
     void serve(int fd);

@@ -7,7 +7,7 @@
 namespace gyrocal::sim {
 
 class Pty {
-public:
+  public:
     Pty();  // throws std::system_error when no pty can be had
     Pty(const Pty&) = delete;
     Pty& operator=(const Pty&) = delete;
@@ -19,7 +19,7 @@ public:
     void hang_up();
     bool open() const { return master_ >= 0; }
 
-private:
+  private:
     int master_ = -1;
     int slave_keepalive_ = -1;  // keeps the master readable while no driver has the slave open
     std::string slave_path_;

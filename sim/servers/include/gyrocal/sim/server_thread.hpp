@@ -8,7 +8,7 @@
 namespace gyrocal::sim {
 
 class ServerThread {
-public:
+  public:
     ServerThread();
     ServerThread(const ServerThread&) = delete;
     ServerThread& operator=(const ServerThread&) = delete;
@@ -17,13 +17,13 @@ public:
     void start();
     void stop();  // idempotent; joins
 
-protected:
+  protected:
     // The server's loop body: wait (poll, including stop_fd()) and serve. Return false to end.
     virtual bool serve_once() = 0;
     int stop_fd() const { return stop_fd_; }
     bool stopping() const { return stopping_.load(); }
 
-private:
+  private:
     int stop_fd_ = -1;
     std::atomic<bool> stopping_{false};
     std::thread thread_;

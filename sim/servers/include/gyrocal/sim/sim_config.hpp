@@ -25,12 +25,12 @@ struct ServerConfig {
     int modbus_tcp_port = 0;  // 0: an ephemeral port, printed in the endpoints line
     bool modbus_rtu = true;
     int turntable_unit_id = 1;
-    bool line = true;         // the turntable's ASCII line protocol on a pty
+    bool line = true;  // the turntable's ASCII line protocol on a pty
     bool can = true;
     std::string can_carrier = "socketpair";  // socketpair | unix | socketcan
     std::string can_interface = "vcan0";     // for socketcan
-    bool serial_gyro = true;  // the DAQ's framed serial protocol on a pty
-    bool env_rtu = true;      // the environment sensor, Modbus RTU on a pty
+    bool serial_gyro = true;                 // the DAQ's framed serial protocol on a pty
+    bool env_rtu = true;                     // the environment sensor, Modbus RTU on a pty
     int env_unit_id = 2;
     // Protocol description files (absolute, resolved against the config's folder).
     std::filesystem::path turntable_map;

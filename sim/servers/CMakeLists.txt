@@ -1,0 +1,14 @@
+# The simulator's protocol servers: each device behind the wire protocol a driver speaks to the
+# real one (Modbus TCP/RTU via libmodbus's server API, ASCII and framed serial on ptys, CAN
+# frames on a socket carrier), with link-fault injection.
+add_library(gyrocal_sim_servers
+    src/modbus_server.cpp
+    src/pty.cpp
+    src/server_thread.cpp
+    src/sim_config.cpp)
+add_library(gyrocal::sim_servers ALIAS gyrocal_sim_servers)
+target_include_directories(gyrocal_sim_servers PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gyrocal_sim_servers
+    PUBLIC gyrocal::sim_physics
+    PRIVATE PkgConfig::MODBUS Threads::Threads gyrocal_warnings)

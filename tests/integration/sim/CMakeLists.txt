@@ -1,0 +1,9 @@
+# Each protocol server against an independent client of its protocol: libmodbus's client API
+# (not the project's drivers) for Modbus, raw bytes for the pty and CAN carriers.
+gyrocal_add_test(sim_servers_test LABEL integration
+    SOURCES
+        modbus_server_test.cpp
+        sim_config_test.cpp
+    LIBS gyrocal::sim_servers PkgConfig::MODBUS)
+target_include_directories(sim_servers_test PRIVATE
+    ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/unit/sim)

@@ -1,0 +1,63 @@
+#include "gyrocal/sim/sim_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gyrocal/api/diagnostic.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string error_of(const std::filesystem::path& p) {
+    try {
+        load_sim_config(p);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "expected InputError";
+    return {};
+}
+
+TEST(SimConfig, TheShippedConfigLoads) {
+    const SimConfig c = load_sim_config(std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml");
+    EXPECT_EQ(c.params.site.latitude_deg, 40.0);
+    EXPECT_EQ(c.params.gyro.k_nominal, 2768.0);
+    EXPECT_EQ(c.params.turntable.accel_deg_s2, 120.0);
+    EXPECT_EQ(c.params.gyro.compensation.mode, EarthCompensation::Mode::tracking);
+    EXPECT_EQ(c.servers.can_carrier, "unix");
+    EXPECT_TRUE(std::filesystem::exists(c.servers.turntable_map));
+    EXPECT_TRUE(std::filesystem::exists(c.servers.gyro_can_layout));
+    EXPECT_TRUE(std::filesystem::exists(c.servers.env_map));
+}
+
+TEST(SimConfig, UnknownKeysAndBadValuesNameTheirPlace) {
+    test::TempDir dir;
+    const auto p = dir.write("s.yaml",
+                             "sim:\n"
+                             "  gyro:\n"
+                             "    tilt_degs: 0.1\n"
+                             "    k_nominal: lots\n"
+                             "  turntable:\n"
+                             "    accel_deg_s2: -5\n"
+                             "  servers:\n"
+                             "    bind: 0.0.0.0\n");
+    const std::string e = error_of(p);
+    EXPECT_THAT(e, HasSubstr(":3:5: sim.gyro.tilt_degs: unknown key"));
+    EXPECT_THAT(e, HasSubstr(":4:16: sim.gyro.k_nominal: expected a number, got 'lots'"));
+    EXPECT_THAT(e, HasSubstr(":6:19: sim.turntable.accel_deg_s2: value -5 out of range"));
+    EXPECT_THAT(e, HasSubstr(":8:11: sim.servers.bind: the simulator serves loopback only"));
+}
+
+TEST(SimConfig, MissingSimSectionAndSyntaxErrors) {
+    test::TempDir dir;
+    EXPECT_THAT(error_of(dir.write("a.yaml", "site: { latitude_deg: 40 }\n")),
+                HasSubstr("no sim: section"));
+    EXPECT_THAT(error_of(dir.write("b.yaml", "sim: [\n")), HasSubstr("YAML syntax"));
+    EXPECT_THAT(error_of(dir.path() / "none.yaml"), HasSubstr("none.yaml: cannot open"));
+}
+
+}  // namespace
+}  // namespace gyrocal::sim
