@@ -2,8 +2,12 @@
 # real one (Modbus TCP/RTU via libmodbus's server API, ASCII and framed serial on ptys, CAN
 # frames on a socket carrier), with link-fault injection.
 add_library(gyrocal_sim_servers
+    src/can_gyro_server.cpp
+    src/line_turntable_server.cpp
     src/modbus_server.cpp
     src/pty.cpp
+    src/pty_server.cpp
+    src/serial_gyro_server.cpp
     src/server_thread.cpp
     src/sim_config.cpp)
 add_library(gyrocal::sim_servers ALIAS gyrocal_sim_servers)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -128,9 +129,10 @@ Result<void> TurntableModel::check_can_move(double t, double rate_deg_s) const {
         return make_error(Errc::invalid_state, "axis is being re-pointed");
     }
     if (!(rate_deg_s > 0.0) || rate_deg_s > params_.max_rate_deg_s) {
-        return make_error(Errc::invalid_state, "rate " + std::to_string(rate_deg_s) +
-                                                   " deg/s outside (0, " +
-                                                   std::to_string(params_.max_rate_deg_s) + "]");
+        char text[96];
+        std::snprintf(text, sizeof text, "rate %g deg/s outside (0, %g]", rate_deg_s,
+                      params_.max_rate_deg_s);
+        return make_error(Errc::invalid_state, text);
     }
     return {};
 }

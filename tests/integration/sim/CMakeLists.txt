@@ -2,7 +2,10 @@
 # (not the project's drivers) for Modbus, raw bytes for the pty and CAN carriers.
 gyrocal_add_test(sim_servers_test LABEL integration
     SOURCES
+        can_gyro_server_test.cpp
+        line_turntable_server_test.cpp
         modbus_server_test.cpp
+        serial_gyro_server_test.cpp
         sim_config_test.cpp
     LIBS gyrocal::sim_servers PkgConfig::MODBUS)
 target_include_directories(sim_servers_test PRIVATE

@@ -34,7 +34,7 @@ TEST(SimConfig, TheShippedConfigLoads) {
 }
 
 TEST(SimConfig, UnknownKeysAndBadValuesNameTheirPlace) {
-    test::TempDir dir;
+    gyrocal::test::TempDir dir;
     const auto p = dir.write("s.yaml",
                              "sim:\n"
                              "  gyro:\n"
@@ -52,7 +52,7 @@ TEST(SimConfig, UnknownKeysAndBadValuesNameTheirPlace) {
 }
 
 TEST(SimConfig, MissingSimSectionAndSyntaxErrors) {
-    test::TempDir dir;
+    gyrocal::test::TempDir dir;
     EXPECT_THAT(error_of(dir.write("a.yaml", "site: { latitude_deg: 40 }\n")),
                 HasSubstr("no sim: section"));
     EXPECT_THAT(error_of(dir.write("b.yaml", "sim: [\n")), HasSubstr("YAML syntax"));

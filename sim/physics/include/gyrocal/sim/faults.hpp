@@ -15,7 +15,8 @@ struct LinkFaults {
     std::atomic<int> garbage_replies{0};    // line/serial: precede the next N replies with garbage
     std::atomic<int> close_next{0};         // close the connection instead of the next reply
     std::atomic<bool> silent{false};        // stop answering altogether (until cleared)
-    std::atomic<int> lose_frames{0};        // CAN/serial stream: drop the next N outgoing frames
+    std::atomic<int> lose_frames{0};   // CAN/serial: drop the next N samples (CAN: both frames)
+    std::atomic<int> error_frames{0};  // CAN: send N bus-off error frames
 
     // Takes one from a counter if it is positive: true when this reply is to be faulted.
     static bool take(std::atomic<int>& counter) {
@@ -36,6 +37,7 @@ struct LinkFaults {
         close_next = 0;
         silent = false;
         lose_frames = 0;
+        error_frames = 0;
     }
 };
 

@@ -1,0 +1,154 @@
+#include "gyrocal/sim/line_turntable_server.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+namespace gyrocal::sim {
+
+namespace {
+
+std::vector<std::string> words(const std::string& s) {
+    std::istringstream in(s);
+    std::vector<std::string> out;
+    for (std::string w; in >> w;) {
+        out.push_back(w);
+    }
+    return out;
+}
+
+std::optional<double> number(const std::string& s) {
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(v)) {
+        return std::nullopt;
+    }
+    return v;
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, f, a, b, c, d);
+    return buf;
+}
+
+std::string result_text(const Result<void>& r, const std::string& ok) {
+    if (r.ok()) {
+        return "OK " + ok;
+    }
+    const int code = r.error().code == Errc::invalid_state ? 1
+                     : r.error().code == Errc::fault       ? 2
+                                                           : 3;
+    return "ERR " + std::to_string(code) + " " + r.error().message;
+}
+
+}  // namespace
+
+LineTurntableServer::LineTurntableServer(SimStation& station, LinkFaults& faults)
+    : PtyServer(faults), station_(station) {}
+
+LineTurntableServer::~LineTurntableServer() {
+    stop();
+}
+
+std::string LineTurntableServer::answer(const std::string& request) {
+    const auto w = words(request);
+    if (w.empty()) {
+        return "ERR 5 empty request";
+    }
+    const std::string& cmd = w[0];
+    const auto args = [&](std::size_t n) { return w.size() == n + 1; };
+    if (cmd == "IDN?" && args(0)) {
+        return "IDN gyrocal-sim turntable";
+    }
+    if (cmd == "POS?" && args(0)) {
+        const TableSnapshot s = station_.table();
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "POS %.9f %.6f %04X %.6f", s.position_deg, s.rate_deg_s,
+                      s.status.bits(), s.t);
+        return buf;
+    }
+    if (cmd == "STA?" && args(0)) {
+        const TableSnapshot s = station_.table();
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "STA %04X %u %s", s.status.bits(), s.status.fault_code,
+                      std::string{to_string(s.pointing)}.c_str());
+        return buf;
+    }
+    if (cmd == "LAT?" && args(0)) {
+        const auto latch = station_.table_latch();
+        if (!latch) {
+            return "ERR 1 no position latched yet";
+        }
+        return "LAT " + std::to_string(latch->trigger_id) +
+               fmt(" %.9f %.6f", latch->position_deg, latch->t);
+    }
+    if ((cmd == "MOV" || cmd == "MVR") && args(2)) {
+        const auto a = number(w[1]);
+        const auto r = number(w[2]);
+        if (!a || !r) {
+            return "ERR 5 expected two numbers";
+        }
+        return result_text(cmd == "MOV" ? station_.move_to(*a, *r) : station_.move_by(*a, *r), cmd);
+    }
+    if (cmd == "SPN" && args(1)) {
+        const auto r = number(w[1]);
+        if (!r) {
+            return "ERR 5 expected a rate";
+        }
+        return result_text(station_.spin(*r), cmd);
+    }
+    if (cmd == "STP" && args(0)) {
+        return result_text(station_.stop(), cmd);
+    }
+    if (cmd == "EST" && args(0)) {
+        station_.emergency_stop();
+        return "OK EST";
+    }
+    if (cmd == "CLR" && args(0)) {
+        return result_text(station_.clear_fault(), cmd);
+    }
+    if (cmd == "ZER" && args(0)) {
+        return result_text(station_.zero_table(), cmd);
+    }
+    if (cmd == "PNT" && args(1)) {
+        const auto p = parse_pointing(w[1]);
+        if (!p) {
+            return "ERR 5 unknown pointing '" + w[1] + "'";
+        }
+        return result_text(station_.set_pointing(*p), cmd);
+    }
+    if (cmd == "TRG" && args(1)) {
+        std::uint32_t id = 0;
+        const auto [ptr, ec] = std::from_chars(w[1].data(), w[1].data() + w[1].size(), id);
+        if (ec != std::errc{} || ptr != w[1].data() + w[1].size()) {
+            return "ERR 5 expected a trigger id";
+        }
+        station_.trigger(id);
+        return "OK TRG " + w[1];
+    }
+    return "ERR 4 unknown command '" + cmd + "'";
+}
+
+void LineTurntableServer::received(std::span<const std::uint8_t> bytes) {
+    for (const std::string& line : framer_.push(bytes)) {
+        const auto payload = protocol::parse_line(line);
+        const std::string response =
+            payload ? answer(payload.value()) : "ERR 5 " + payload.error().message;
+        const std::string framed = protocol::frame_line(response);
+        reply({reinterpret_cast<const std::uint8_t*>(framed.data()), framed.size()});
+    }
+}
+
+void LineTurntableServer::corrupt(std::string& bytes) const {
+    // Flip the checksum's last hex digit ("…*3A\r\n" → "…*3B\r\n").
+    const auto star = bytes.rfind('*');
+    if (star != std::string::npos && star + 2 < bytes.size()) {
+        char& c = bytes[star + 2];
+        c = c == '0' ? '1' : '0';
+    }
+}
+
+}  // namespace gyrocal::sim

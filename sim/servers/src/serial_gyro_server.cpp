@@ -1,0 +1,81 @@
+#include "gyrocal/sim/serial_gyro_server.hpp"
+
+#include <cmath>
+
+#include "gyrocal/api/protocol/gyro_status.hpp"
+
+namespace gyrocal::sim {
+
+SerialGyroServer::SerialGyroServer(SimStation& station, LinkFaults& faults)
+    : PtyServer(faults), station_(station), port_(station.open_daq_port()) {}
+
+SerialGyroServer::~SerialGyroServer() {
+    stop();
+}
+
+void SerialGyroServer::send(const protocol::SerialFrame& frame) {
+    const auto bytes = protocol::encode_frame(frame);
+    reply(bytes);
+}
+
+void SerialGyroServer::received(std::span<const std::uint8_t> bytes) {
+    using protocol::SerialType;
+    for (const auto& frame : framer_.push(bytes)) {
+        std::uint8_t result = 0;
+        switch (static_cast<SerialType>(frame.type)) {
+            case SerialType::zero:
+                station_.daq_zero();
+                break;
+            case SerialType::trigger: {
+                const auto id = protocol::decode_u16_argument(frame, SerialType::trigger);
+                if (id) {
+                    station_.trigger(id.value());
+                } else {
+                    result = 2;
+                }
+                break;
+            }
+            case SerialType::stream_start: {
+                const auto rate = protocol::decode_u16_argument(frame, SerialType::stream_start);
+                if (rate && rate.value() > 0) {
+                    station_.daq_stream(port_, rate.value());
+                } else {
+                    result = 2;
+                }
+                break;
+            }
+            case SerialType::stream_stop:
+                station_.daq_stream(port_, 0.0);
+                break;
+            default:
+                result = 1;  // not a command this DAQ knows
+                break;
+        }
+        send(protocol::encode_ack({frame.type, result}));
+        tick();  // a trigger's latched sample follows its acknowledgement at once
+    }
+}
+
+void SerialGyroServer::tick() {
+    for (const GyroSample& s : station_.daq_drain(port_)) {
+        if (LinkFaults::take(faults().lose_frames)) {
+            continue;
+        }
+        protocol::SerialGyroSample wire;
+        wire.counter = s.reading.counter;
+        wire.sequence = static_cast<std::uint16_t>(s.sequence & 0xFFFFU);
+        wire.status = s.latched ? protocol::kStatusLatched : protocol::kStatusStreaming;
+        wire.trigger_id = static_cast<std::uint16_t>(s.trigger_id & 0xFFFFU);
+        wire.angle_ndeg = std::llround(s.reading.angle_deg * 1e9);
+        send(protocol::encode_sample(wire));
+        ++sent_;
+    }
+}
+
+void SerialGyroServer::corrupt(std::string& bytes) const {
+    if (!bytes.empty()) {
+        bytes.back() = static_cast<char>(bytes.back() ^ 0x5A);  // the CRC's high byte
+    }
+}
+
+}  // namespace gyrocal::sim

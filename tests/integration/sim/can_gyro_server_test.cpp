@@ -1,0 +1,193 @@
+// The gyro DAQ on the socket carriers of struct can_frame bytes, parsed by hand.
+
+#include "gyrocal/sim/can_gyro_server.hpp"
+
+#include <gtest/gtest.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <chrono>
+#include <cstring>
+
+#include "quiet_params.hpp"
+#include "raw_io.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::sim {
+namespace {
+
+using namespace std::chrono_literals;
+
+can_frame make(std::uint32_t id, std::initializer_list<std::uint8_t> data) {
+    can_frame f{};
+    f.can_id = id;
+    f.len = static_cast<std::uint8_t>(data.size());
+    std::copy(data.begin(), data.end(), f.data);
+    return f;
+}
+
+std::vector<can_frame> frames_in(const gyrocal::test::RawFd& fd, int ms, std::size_t want) {
+    std::vector<can_frame> out;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    while (out.size() < want && std::chrono::steady_clock::now() < deadline) {
+        pollfd p{fd.get(), POLLIN, 0};
+        if (::poll(&p, 1, 50) <= 0) {
+            continue;
+        }
+        can_frame f{};
+        if (::recv(fd.get(), &f, sizeof f, 0) == static_cast<ssize_t>(sizeof f)) {
+            out.push_back(f);
+        }
+    }
+    return out;
+}
+
+std::vector<can_frame> only(const std::vector<can_frame>& fs, std::uint32_t id) {
+    std::vector<can_frame> out;
+    for (const auto& f : fs) {
+        if (f.can_id == id) {
+            out.push_back(f);
+        }
+    }
+    return out;
+}
+
+std::uint32_t counter_of(const can_frame& a) {
+    return static_cast<std::uint32_t>(a.data[0] | (a.data[1] << 8) | (a.data[2] << 16) |
+                                      (static_cast<std::uint32_t>(a.data[3]) << 24));
+}
+
+std::int64_t angle_of(const can_frame& b) {
+    std::uint64_t v = 0;
+    for (int i = 6; i >= 0; --i) {
+        v = (v << 8U) | b.data[i];
+    }
+    if (v & (1ULL << 55U)) {
+        v |= 0xFF00000000000000ULL;  // sign-extend 56 bits
+    }
+    std::int64_t s = 0;
+    std::memcpy(&s, &v, sizeof s);
+    return s;
+}
+
+class CanGyro : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        int fd = -1;
+        server_ = CanGyroServer::socketpair(station_, faults_, protocol::GyroCanLayout{}, &fd);
+        bus_ = gyrocal::test::RawFd(fd);
+        server_->start();
+    }
+    void TearDown() override { server_->stop(); }
+    void send(const can_frame& f) { ASSERT_EQ(::send(bus_.get(), &f, sizeof f, 0), 16); }
+
+    VirtualClock clock_;
+    SimStation station_{test::quiet_params(), clock_};
+    LinkFaults faults_;
+    std::unique_ptr<CanGyroServer> server_;
+    gyrocal::test::RawFd bus_;
+};
+
+TEST_F(CanGyro, SyncLatchesASamplePair) {
+    ASSERT_TRUE(station_.move_to(30.0, 60.0).ok());
+    clock_.sleep_for(2s);
+    send(make(0x080, {0x05, 0x00}));  // SYNC, trigger id 5
+    const auto fs = frames_in(bus_, 1000, 3);
+    const auto a = only(fs, 0x181);
+    const auto b = only(fs, 0x281);
+    ASSERT_EQ(a.size(), 1U);
+    ASSERT_EQ(b.size(), 1U);
+    // 30° · 2768 = 83040 counts; angle 30e9 n°; status latched; trigger id 5 in bytes 6–7.
+    EXPECT_EQ(counter_of(a[0]), 83040U);
+    EXPECT_EQ(a[0].data[5], 0x01);
+    EXPECT_EQ(a[0].data[6], 5);
+    EXPECT_EQ(angle_of(b[0]), 30'000'000'000LL);
+    EXPECT_EQ(a[0].data[4], b[0].data[7]);  // the pair shares its sequence number
+}
+
+TEST_F(CanGyro, StreamCommandIsAnsweredAndStreams) {
+    send(make(0x601, {0x02, 0xC8, 0x00}));  // stream start at 200 Hz
+    const auto reply = only(frames_in(bus_, 1000, 2), 0x581);
+    ASSERT_FALSE(reply.empty());
+    EXPECT_EQ(reply[0].data[0], 0x02);
+    EXPECT_EQ(reply[0].data[1], 0x00);
+    clock_.sleep_for(100ms);  // 20 samples
+    const auto a = only(frames_in(bus_, 1000, 41), 0x181);
+    ASSERT_EQ(a.size(), 20U);
+    for (std::size_t i = 1; i < a.size(); ++i) {
+        EXPECT_EQ(static_cast<std::uint8_t>(a[i].data[4] - a[i - 1].data[4]), 1);
+        EXPECT_EQ(a[i].data[5], 0x02);
+    }
+}
+
+TEST_F(CanGyro, LostFramesLeaveSequenceGaps) {
+    send(make(0x601, {0x02, 0xC8, 0x00}));
+    (void)frames_in(bus_, 300, 2);
+    faults_.lose_frames = 4;
+    clock_.sleep_for(50ms);  // 10 samples, 4 lost
+    const auto a = only(frames_in(bus_, 1000, 20), 0x181);
+    ASSERT_EQ(a.size(), 6U);
+    EXPECT_EQ(server_->samples_lost(), 4U);
+}
+
+TEST_F(CanGyro, CounterNearItsWrap) {
+    station_.set_counter_near_wrap(100);
+    ASSERT_TRUE(station_.move_to(1.0, 10.0).ok());  // 2768 counts: wraps after 100
+    clock_.sleep_for(2s);
+    send(make(0x080, {0x01, 0x00}));
+    const auto a = only(frames_in(bus_, 1000, 2), 0x181);
+    ASSERT_EQ(a.size(), 1U);
+    EXPECT_EQ(counter_of(a[0]), 2768U - 100U);
+}
+
+TEST_F(CanGyro, BusOffErrorFrame) {
+    faults_.error_frames = 1;
+    const auto fs = frames_in(bus_, 1000, 1);
+    ASSERT_FALSE(fs.empty());
+    EXPECT_NE(fs[0].can_id & CAN_ERR_FLAG, 0U);
+    EXPECT_NE(fs[0].can_id & CAN_ERR_BUSOFF, 0U);
+}
+
+TEST(CanGyroUnix, ClientsConnectToTheSocketPath) {
+    VirtualClock clock;
+    SimStation station(test::quiet_params(), clock);
+    LinkFaults faults;
+    gyrocal::test::TempDir dir;
+    const std::string path = (dir.path() / "can0.sock").string();
+    auto server = CanGyroServer::unix_socket(station, faults, protocol::GyroCanLayout{}, path);
+    server->start();
+    const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::strcpy(addr.sun_path, path.c_str());
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    gyrocal::test::RawFd bus(fd);
+    const can_frame sync = make(0x080, {0x09, 0x00});
+    ASSERT_EQ(::send(fd, &sync, sizeof sync, 0), 16);
+    const auto a = only(frames_in(bus, 1000, 3), 0x181);
+    ASSERT_EQ(a.size(), 1U);
+    EXPECT_EQ(a[0].data[6], 9);
+    server->stop();
+}
+
+TEST(CanGyroSocketCan, WithoutAfCanTheErrorSaysSo) {
+    VirtualClock clock;
+    SimStation station(test::quiet_params(), clock);
+    LinkFaults faults;
+    const int probe = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    if (probe >= 0) {
+        ::close(probe);
+        GTEST_SKIP() << "this kernel has AF_CAN; the no-AF_CAN path is not reachable here";
+    }
+    try {
+        (void)CanGyroServer::socketcan(station, faults, protocol::GyroCanLayout{}, "vcan0");
+        FAIL() << "expected an error";
+    } catch (const std::system_error& e) {
+        EXPECT_NE(std::string{e.what()}.find("no AF_CAN"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace gyrocal::sim
