@@ -10,6 +10,7 @@ GYROCAL_PACKAGES=(
     libboost-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
     nlohmann-json3-dev libsqlite3-dev
     libgtest-dev libgmock-dev
+    mbpoll
 )
 
 gyrocal_log() { printf '==> %s\n' "$*" >&2; }

@@ -8,6 +8,7 @@ add_library(gyrocal_sim_servers
     src/pty.cpp
     src/pty_server.cpp
     src/serial_gyro_server.cpp
+    src/sim_servers.cpp
     src/server_thread.cpp
     src/sim_config.cpp)
 add_library(gyrocal::sim_servers ALIAS gyrocal_sim_servers)

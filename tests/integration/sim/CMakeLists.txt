@@ -10,3 +10,9 @@ gyrocal_add_test(sim_servers_test LABEL integration
     LIBS gyrocal::sim_servers PkgConfig::MODBUS)
 target_include_directories(sim_servers_test PRIVATE
     ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/unit/sim)
+
+add_test(NAME gyrocal_sim.process_endpoints_mbpoll_signals
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gyrocal_sim_test.sh $<TARGET_FILE:gyrocal-sim>
+                 ${PROJECT_SOURCE_DIR}/config/sim.yaml)
+set_tests_properties(gyrocal_sim.process_endpoints_mbpoll_signals PROPERTIES
+    LABELS integration TIMEOUT 120)
