@@ -34,6 +34,11 @@ target_compile_options(gyrocal_warnings INTERFACE
     -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
     $<$<BOOL:${GYROCAL_WERROR}>:-Werror>)
 
+# Plugins land in one folder of the build tree, so tests and the uninstalled programs find them.
+set(GYROCAL_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
+set(GYROCAL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/gyrocal/plugins)
+include(cmake/GyrocalPlugin.cmake)
+
 # Dependency order: drivers/api <- drivers, sim, procedures <- daemon.
 add_subdirectory(drivers)
 add_subdirectory(sim)

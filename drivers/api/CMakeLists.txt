@@ -3,7 +3,9 @@
 # serves and the drivers speak.
 add_library(gyrocal_api
     src/clock.cpp
+    src/device.cpp
     src/diagnostic.cpp
+    src/plugin_registry.cpp
     src/pointing.cpp
     src/result.cpp
     src/yaml_reader.cpp
@@ -20,5 +22,8 @@ target_include_directories(gyrocal_api PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # PUBLIC: yaml_reader.hpp hands out YAML nodes.
-target_link_libraries(gyrocal_api PUBLIC yaml-cpp PRIVATE gyrocal_warnings)
+target_link_libraries(gyrocal_api PUBLIC yaml-cpp ${CMAKE_DL_LIBS} PRIVATE gyrocal_warnings)
+target_compile_definitions(gyrocal_api PRIVATE
+    GYROCAL_BUILD_PLUGIN_DIR="${GYROCAL_PLUGIN_BUILD_DIR}"
+    GYROCAL_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(gyrocal_api PROPERTIES POSITION_INDEPENDENT_CODE ON)

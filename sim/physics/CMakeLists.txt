@@ -9,3 +9,4 @@ add_library(gyrocal::sim_physics ALIAS gyrocal_sim_physics)
 target_include_directories(gyrocal_sim_physics PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_sim_physics PUBLIC gyrocal::api PRIVATE gyrocal_warnings)
+set_target_properties(gyrocal_sim_physics PROPERTIES POSITION_INDEPENDENT_CODE ON)

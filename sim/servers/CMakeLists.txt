@@ -17,3 +17,4 @@ target_include_directories(gyrocal_sim_servers PUBLIC
 target_link_libraries(gyrocal_sim_servers
     PUBLIC gyrocal::sim_physics
     PRIVATE PkgConfig::MODBUS Threads::Threads gyrocal_warnings)
+set_target_properties(gyrocal_sim_servers PROPERTIES POSITION_INDEPENDENT_CODE ON)

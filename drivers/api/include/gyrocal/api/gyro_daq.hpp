@@ -1,0 +1,53 @@
+#pragma once
+// The instrument's data-acquisition module (DESIGN "Devices"): the gyro's accumulated count and
+// its angle output, latched at a trigger or streamed. Lifecycle and threading as Device.
+//
+// Counts are unwrapped by the driver into int64 from the DAQ's 16- or 32-bit counter and are
+// relative to the last zero(); a count becomes an angle only through K. Lost samples are
+// detected from sequence numbers and reported on the sample that follows the gap.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/device.hpp"
+#include "gyrocal/api/units.hpp"
+
+namespace gyrocal::drivers {
+
+struct GyroSample {
+    std::uint64_t sequence = 0;            // unwrapped, per stream
+    std::int64_t counts = 0;               // since the last zero(), unwrapped
+    Angle angle;                           // the instrument's own angle output since its zero
+    Clock::time_point t;                   // host receive time
+    std::optional<std::uint32_t> trigger;  // set for a latched sample
+    std::uint32_t lost_before = 0;         // samples missing just before this one
+    std::uint8_t status = 0;               // the DAQ's status bits (protocol/gyro_status.hpp)
+};
+
+class GyroDaq : public Device {
+  public:
+    explicit GyroDaq(std::string name) : Device(DeviceKind::gyro, std::move(name)) {}
+
+    // Zeroes the DAQ's angle output and takes the count baseline at the same instant.
+    Result<void> zero();
+    // Waits (on the station clock) for the sample latched at `trigger`, up to `timeout`.
+    Result<GyroSample> read_latched(std::uint32_t trigger, Seconds timeout);
+    Result<void> start_stream(double rate_hz);
+    Result<void> stop_stream();
+    // Streamed samples received since the last call, oldest first. Never blocks.
+    Result<std::vector<GyroSample>> take_samples();
+    // Software trigger over the DAQ's own link, for stations without a trigger line.
+    Result<void> software_trigger(std::uint32_t trigger);
+
+  protected:
+    virtual Result<void> do_zero() = 0;
+    virtual Result<GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) = 0;
+    virtual Result<void> do_start_stream(double rate_hz) = 0;
+    virtual Result<void> do_stop_stream() = 0;
+    virtual Result<std::vector<GyroSample>> do_take_samples() = 0;
+    virtual Result<void> do_software_trigger(std::uint32_t trigger) = 0;
+};
+
+}  // namespace gyrocal::drivers

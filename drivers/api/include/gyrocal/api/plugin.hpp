@@ -1,0 +1,94 @@
+#pragma once
+// The driver plugin ABI. A plugin is a shared library exporting one C entry point,
+//
+//   extern "C" const gyrocal_plugin_v1* gyrocal_plugin_entry(void);
+//
+// which returns its ABI version and its factories by type name ("modbus-turntable", …). The
+// host (PluginRegistry) checks the version before touching anything else. Factories receive
+// their parameters as a YAML node with the file they came from, so a plugin reports its own
+// parameter errors at file:line:column. Devices are C++ objects shared across the boundary
+// (host and plugins are built together, against this header, with one compiler); no exception
+// may cross it: every factory catches and reports (GYROCAL_PLUGIN_FACTORY does it for you).
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/device.hpp"
+#include "gyrocal/api/diagnostic.hpp"
+
+namespace gyrocal::drivers {
+
+inline constexpr std::uint32_t kPluginAbiVersion = 1;
+
+// What the host lends every device of a station.
+struct HostContext {
+    Clock* clock = nullptr;
+    std::filesystem::path config_dir;  // relative paths in parameters resolve against it
+    // Objects shared by the devices of one station, by key: e.g. the in-process simulator
+    // that the sim turntable and the sim gyro both drive.
+    std::map<std::string, std::shared_ptr<void>> shared;
+};
+
+struct FactoryArgs {
+    std::string instance;  // the device's role in the station: "turntable", "gyro", …
+    YAML::Node params;     // the driver: mapping, `type` included
+    std::string file;      // where params came from
+    HostContext* host = nullptr;
+};
+
+}  // namespace gyrocal::drivers
+
+extern "C" {
+
+struct gyrocal_factory_v1 {
+    const char* type;         // "modbus-turntable"
+    int kind;                 // a gyrocal::drivers::DeviceKind
+    const char* description;  // one line
+    const char* parameters;   // the parameters, one per line: "name: meaning (default)"
+    // A new device, or nullptr with every problem added to *sink. Must not throw.
+    gyrocal::drivers::Device* (*create)(const gyrocal::drivers::FactoryArgs* args,
+                                        gyrocal::DiagnosticSink* sink);
+};
+
+struct gyrocal_plugin_v1 {
+    std::uint32_t abi_version;  // kPluginAbiVersion
+    const char* name;           // the plugin's name, for messages
+    std::size_t factory_count;
+    const gyrocal_factory_v1* factories;
+};
+
+using gyrocal_plugin_entry_fn = const gyrocal_plugin_v1* (*)();
+}
+
+// Plugins are built with hidden visibility; the entry point alone is exported:
+//   GYROCAL_PLUGIN_EXPORT const gyrocal_plugin_v1* gyrocal_plugin_entry() { return &kPlugin; }
+#define GYROCAL_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
+
+namespace gyrocal::drivers {
+
+// Wraps a factory body so that no exception leaves the plugin: InputError diagnostics are
+// passed on, anything else becomes one diagnostic naming the instance.
+template <class F>
+Device* guarded_create(const FactoryArgs* args, DiagnosticSink* sink, F&& body) noexcept {
+    try {
+        return body(*args, *sink);
+    } catch (const InputError& e) {
+        for (const auto& d : e.diagnostics()) {
+            sink->add(d.where, d.field, d.message);
+        }
+    } catch (const std::exception& e) {
+        sink->add({args->file, 0, 0}, args->instance + ".driver", e.what());
+    } catch (...) {
+        sink->add({args->file, 0, 0}, args->instance + ".driver", "unknown failure in a factory");
+    }
+    return nullptr;
+}
+
+}  // namespace gyrocal::drivers

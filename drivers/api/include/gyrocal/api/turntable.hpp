@@ -1,0 +1,90 @@
+#pragma once
+// The reference standard: a precision low-speed turntable (clause 6.1), as DESIGN "Devices"
+// describes it. Lifecycle and threading as Device. Angles are relative to the table's zero;
+// a move_to beyond 360° is a move through more than one turn (the axis is unwrapped).
+
+#include <optional>
+
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/device.hpp"
+#include "gyrocal/api/pointing.hpp"
+#include "gyrocal/api/units.hpp"
+
+namespace gyrocal::drivers {
+
+struct TableStatus {
+    bool ready = false;
+    bool moving = false;
+    bool in_position = false;
+    bool fault = false;
+    bool estop = false;
+    bool remote = false;         // under host control
+    bool pointing_busy = false;  // re-pointing its axis
+    int fault_code = 0;
+};
+
+struct TablePosition {
+    Angle angle;
+    Clock::time_point t;                   // host time the reading was taken
+    std::optional<std::uint32_t> trigger;  // set for a position latched at a trigger
+};
+
+struct TableLimits {
+    AngularRate max_rate = AngularRate::deg_per_s(300.0);
+    double accel_deg_s2 = 0.0;  // 0 when the controller does not say
+};
+
+// Optional capability: a table that points its own axis (motorised). A table without it needs
+// an operator to re-point (the session prompts).
+class AxisPointer {
+  public:
+    virtual ~AxisPointer() = default;
+    virtual Result<void> set_pointing(Pointing pointing) = 0;
+};
+
+// Optional capability: a controller that latches its position on a trigger.
+class PositionLatch {
+  public:
+    virtual ~PositionLatch() = default;
+    // The position latched at `trigger`, once the controller has it.
+    virtual Result<TablePosition> latched_position(std::uint32_t trigger) = 0;
+};
+
+class Turntable : public Device {
+  public:
+    explicit Turntable(std::string name) : Device(DeviceKind::turntable, std::move(name)) {}
+
+    Result<void> zero();
+    Result<void> move_to(Angle target, AngularRate rate);
+    Result<void> move_by(Angle delta, AngularRate rate);
+    Result<void> spin(AngularRate rate);
+    Result<void> stop();
+    // Allowed in any connected state, never refused for being "busy".
+    Result<void> emergency_stop();
+    Result<void> clear_fault();
+    Result<TablePosition> position();
+    Result<TableStatus> status();
+    Result<Pointing> pointing();
+    TableLimits limits() const { return limits_; }
+
+    virtual AxisPointer* axis_pointer() { return nullptr; }
+    virtual PositionLatch* position_latch() { return nullptr; }
+
+  protected:
+    virtual Result<void> do_zero() = 0;
+    virtual Result<void> do_move_to(Angle target, AngularRate rate) = 0;
+    virtual Result<void> do_move_by(Angle delta, AngularRate rate) = 0;
+    virtual Result<void> do_spin(AngularRate rate) = 0;
+    virtual Result<void> do_stop() = 0;
+    virtual Result<void> do_emergency_stop() = 0;
+    virtual Result<void> do_clear_fault() = 0;
+    virtual Result<TablePosition> do_position() = 0;
+    virtual Result<TableStatus> do_status() = 0;
+    virtual Result<Pointing> do_pointing() = 0;
+    void set_limits(TableLimits limits) { limits_ = limits; }
+
+  private:
+    TableLimits limits_;
+};
+
+}  // namespace gyrocal::drivers
