@@ -166,9 +166,13 @@ void YamlMapReader::reject_unknown() {
     if (!valid_ || !map_.IsMap()) {
         return;
     }
+    std::set<std::string, std::less<>> seen;
     for (const auto& kv : map_) {
         const std::string key = kv.first.Scalar();
-        if (known_.find(key) == known_.end()) {
+        if (!seen.insert(key).second) {
+            // yaml-cpp keeps the first of two equal keys; a silent choice is no choice.
+            sink_->add(yaml_location(file_, kv.first.Mark()), field(key), "duplicate key");
+        } else if (known_.find(key) == known_.end()) {
             sink_->add(yaml_location(file_, kv.first.Mark()), field(key), "unknown key");
         }
     }

@@ -15,6 +15,9 @@ namespace {
 
 using metrology::Pointing;
 
+// Cv and Cg are relative to the reference reading; below this (1″) the ratio is meaningless.
+constexpr double kMinRelativePointDeg = 1.0 / 3600.0;
+
 // Rates are compared on a micro-degree-per-second grid: "60" and "60.0" are one condition.
 long long rate_key(double rate_deg_s) {
     return std::llround(rate_deg_s * 1e6);
@@ -332,11 +335,15 @@ class Analyzer {
                     error(*row, Column::point_deg,
                           std::string{item} + ": no reference reading (" + ref_label +
                               ") at point " + number_text(*row->point_deg) + "°");
-                } else if (*ref_row->second->gyro_deg == 0.0) {
+                } else if (std::abs(*row->point_deg) < kMinRelativePointDeg ||
+                           std::abs(*ref_row->second->gyro_deg) < kMinRelativePointDeg) {
+                    // 7.6/7.7 divide by |M_ref,i|: at (or next to) 0° that is no relative
+                    // change but noise over nothing.
                     error(*ref_row->second, Column::gyro_deg,
-                          std::string{item} +
-                              ": the reference reading at this point is zero, so no relative "
-                              "change can be formed (use non-zero calibration points)");
+                          std::string{item} + ": the reference reading at point " +
+                              number_text(*row->point_deg) +
+                              "° is zero or within 1″ of it, so no relative change can be "
+                              "formed (use calibration points away from 0°)");
                 }
             }
         }

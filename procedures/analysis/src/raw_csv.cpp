@@ -26,6 +26,9 @@ std::string_view to_string(Item item) {
 
 namespace {
 
+constexpr double kMaxAngleDeg = 1e6;
+constexpr double kMaxTimeS = 1e9;
+
 // Past this many diagnostics the rest of a file is most likely not this format at all.
 constexpr std::size_t kMaxDiagnostics = 50;
 
@@ -94,6 +97,17 @@ class RowParser {
         }
         if (!std::isfinite(v)) {
             error(cell, c, "expected a finite number, got '" + std::string{cell.text} + "'");
+            return std::nullopt;
+        }
+        return v;
+    }
+
+    // A number within ±limit: angles of a calibration stay within a few turns, and a value
+    // like 1e308 would overflow every formula downstream into ±inf.
+    std::optional<double> bounded(const Cell& cell, Column c, double limit) {
+        const auto v = number(cell, c);
+        if (v && std::abs(*v) > limit) {
+            error(cell, c, "value " + std::string{cell.text} + " beyond ±1e6");
             return std::nullopt;
         }
         return v;
@@ -248,11 +262,14 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
                             "' (expected up, north, south, east or west)");
             }
         }
-        r.point_deg = p.number(cell(Column::point_deg), Column::point_deg);
+        r.point_deg = p.bounded(cell(Column::point_deg), Column::point_deg, kMaxAngleDeg);
         r.t_s = p.number(cell(Column::t_s), Column::t_s);
-        r.table_deg = p.number(cell(Column::table_deg), Column::table_deg);
+        if (r.t_s && !(*r.t_s >= 0.0 && *r.t_s <= kMaxTimeS)) {
+            p.error(cell(Column::t_s), Column::t_s, "time must lie in [0, 1e9] s");
+        }
+        r.table_deg = p.bounded(cell(Column::table_deg), Column::table_deg, kMaxAngleDeg);
         r.gyro_counts = p.integer<std::int64_t>(cell(Column::gyro_counts), Column::gyro_counts);
-        r.gyro_deg = p.number(cell(Column::gyro_deg), Column::gyro_deg);
+        r.gyro_deg = p.bounded(cell(Column::gyro_deg), Column::gyro_deg, kMaxAngleDeg);
         if (sink.size() != before) {
             continue;
         }
@@ -270,6 +287,9 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
         if (sink.size() == before) {
             data.readings.push_back(std::move(r));
         }
+    }
+    if (have_header && sink.empty() && data.readings.empty()) {
+        sink.add({data.source, 0, 0}, "", "no readings: the file has a header and nothing else");
     }
     if (!have_header && sink.empty()) {
         sink.add({data.source, 0, 0}, "",

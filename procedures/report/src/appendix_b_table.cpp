@@ -99,10 +99,13 @@ void write_appendix_b_table(std::ostream& out, const analysis::AnalysisResult& r
                 << pad(std::string{metrology::to_string(c.distribution)}, 14)
                 << pad(fixed(u.components_reported[i], d) + "″", 10) << c.source << "\n";
         }
-        out << "  combined standard uncertainty u_c = " << fixed(u.uc_reported, d) << "″"
-            << " (unrounded " << fmt("%.4f", u.expanded.uc)
-            << "″), U = k·u_c = " << fixed(u.u_reported, d) << "″ (unrounded "
-            << fmt("%.4f", u.expanded.u_expanded) << "″)\n";
+        out << "  combined standard uncertainty u_c = " << fixed(u.uc_reported, d) << "″ ("
+            << fmt("%.4f", u.expanded.uc) << "″ unrounded)\n"
+            << "  expanded uncertainty U = k·u_c = " << fmt("%.3g", u.expanded.k) << " × "
+            << fmt("%.4f", u.expanded.uc) << "″ = " << fmt("%.4f", u.expanded.u_expanded)
+            << "″, reported " << fixed(u.u_reported, d) << "″\n"
+            << "  (each reported figure is rounded up to two significant digits from its"
+               " unrounded value, JJF 1059.1)\n";
     } else {
         out << "\nMeasurement uncertainty of the angular position deviation: not evaluated"
                " (needs the 7.5 repeats)\n";

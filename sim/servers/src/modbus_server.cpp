@@ -69,6 +69,7 @@ double TurntableRegisters::get(std::span<const std::uint16_t> regs, const char* 
 }
 
 void TurntableRegisters::refresh(std::span<std::uint16_t> regs) {
+    const std::lock_guard<std::mutex> lock(mutex_);
     const TableSnapshot s = station_.table();
     put(regs, "status", s.status.bits());
     put(regs, "fault_code", s.status.fault_code);
@@ -90,6 +91,7 @@ void TurntableRegisters::refresh(std::span<std::uint16_t> regs) {
 }
 
 void TurntableRegisters::written(std::span<std::uint16_t> regs, int /*address*/, int /*count*/) {
+    const std::lock_guard<std::mutex> lock(mutex_);
     const auto seq = static_cast<std::uint16_t>(get(regs, "cmd_seq"));
     if (seq == last_seq_) {
         return;  // a retried or partial write: the command already ran (or none was sent)
@@ -308,6 +310,22 @@ bool ModbusServer::writes_read_only(const std::uint8_t* query) const {
     return false;
 }
 
+void ModbusServer::apply_write(const std::uint8_t* query) {
+    const int h = modbus_get_header_length(ctx_);
+    const int function = query[h];
+    const int address = be16(query + h + 1);
+    if (function == kWriteSingle) {
+        if (address < mapping_->nb_registers) {
+            mapping_->tab_registers[address] = be16(query + h + 3);
+        }
+        return;
+    }
+    const int count = be16(query + h + 3);
+    for (int i = 0; i < count && address + i < mapping_->nb_registers; ++i) {
+        mapping_->tab_registers[address + i] = be16(query + h + 6 + 2 * i);
+    }
+}
+
 // Answers with a reply whose integrity check fails: a wrong CRC on RTU, a wrong transaction
 // id on TCP. Only the functions the drivers use are built by hand; others get an exception.
 bool ModbusServer::reply_faulted(int fd, const std::uint8_t* query, int /*length*/) {
@@ -369,8 +387,8 @@ void ModbusServer::serve(int fd) {
     if (faults_.silent.load() || LinkFaults::take(faults_.drop_replies)) {
         return;
     }
-    if (const int delay = faults_.delay_ms.load(); delay > 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(delay));
+    if (const int delay = faults_.delay_ms.load(); delay > 0 && !pause_ms(delay)) {
+        return;  // stopping
     }
     if (LinkFaults::take(faults_.close_next)) {
         if (rtu_) {
@@ -396,21 +414,22 @@ void ModbusServer::serve(int fd) {
         return;
     }
     if (LinkFaults::take(faults_.corrupt_replies)) {
+        // The request itself is good and takes effect; only the answer is damaged, so the
+        // client sees a CRC (RTU) or transaction (TCP) error and retries.
         if (function == kWriteSingle || function == kWriteMultiple) {
-            // The write itself is applied; only its acknowledgement is damaged.
-            modbus_reply(ctx_, query.data(), length, mapping_);
-            device_.written(regs, 0, 0);
+            apply_write(query.data());
+            device_.written(regs, be16(query.data() + h + 1), 0);
         }
-        // A damaged reply after the real one would confuse the client; send only the damaged.
-        if (function == kReadHolding || function == kReadInput) {
-            reply_faulted(fd, query.data(), length);
-        }
+        reply_faulted(fd, query.data(), length);
         return;
     }
-    modbus_reply(ctx_, query.data(), length, mapping_);
     if (function == kWriteSingle || function == kWriteMultiple) {
+        // Act before acknowledging, as a controller does: once the client has the reply, the
+        // command has taken effect (it may advance virtual time the very next moment).
+        apply_write(query.data());
         device_.written(regs, be16(query.data() + h + 1), 0);
     }
+    modbus_reply(ctx_, query.data(), length, mapping_);
 }
 
 }  // namespace gyrocal::sim

@@ -50,8 +50,8 @@ void PtyServer::reply(std::span<const std::uint8_t> bytes) {
     if (faults_.silent.load() || LinkFaults::take(faults_.drop_replies)) {
         return;
     }
-    if (const int delay = faults_.delay_ms.load(); delay > 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(delay));
+    if (const int delay = faults_.delay_ms.load(); delay > 0 && !pause_ms(delay)) {
+        return;  // stopping
     }
     if (LinkFaults::take(faults_.close_next)) {
         pty_->hang_up();

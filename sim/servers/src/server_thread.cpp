@@ -1,5 +1,6 @@
 #include "gyrocal/sim/server_thread.hpp"
 
+#include <poll.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -20,6 +21,11 @@ ServerThread::~ServerThread() {
     // last line of defence.
     stop();
     ::close(stop_fd_);
+}
+
+bool ServerThread::pause_ms(int ms) const {
+    pollfd p{stop_fd_, POLLIN, 0};
+    return ::poll(&p, 1, ms) == 0 && !stopping_.load();
 }
 
 void ServerThread::start() {

@@ -145,18 +145,47 @@ void read_servers(YamlMapReader r, ServerConfig& s, const std::filesystem::path&
 }
 
 void read_faults(YamlMapReader r, InitialFaults& f) {
-    if (const auto v = r.integer("modbus_delay_ms", 0, 60000)) {
-        f.modbus_delay_ms = static_cast<int>(*v);
-    }
-    if (const auto v = r.integer("line_garbage_replies", 0, 1000000)) {
-        f.line_garbage_replies = static_cast<int>(*v);
-    }
-    if (const auto v = r.integer("can_lose_frames", 0, 1000000)) {
-        f.can_lose_frames = static_cast<int>(*v);
+    const auto count = [](YamlMapReader& l, std::string_view key, int& out) {
+        if (const auto v = l.integer(key, 0, 1000000)) {
+            out = static_cast<int>(*v);
+        }
+    };
+    for (const char* link : {"modbus_tcp", "modbus_rtu", "line", "can", "serial_gyro", "env_rtu"}) {
+        if (!r.has(link)) {
+            r.skip(link);
+            continue;
+        }
+        YamlMapReader l = r.child(link);
+        LinkFaultSettings s;
+        count(l, "drop_replies", s.drop_replies);
+        if (const auto v = l.integer("delay_ms", 0, 60000)) {
+            s.delay_ms = static_cast<int>(*v);
+        }
+        count(l, "corrupt_replies", s.corrupt_replies);
+        count(l, "exception_replies", s.exception_replies);
+        count(l, "garbage_replies", s.garbage_replies);
+        count(l, "close_next", s.close_next);
+        set(l.boolean("silent"), s.silent);
+        count(l, "lose_frames", s.lose_frames);
+        count(l, "error_frames", s.error_frames);
+        l.reject_unknown();
+        f.links[link] = s;
     }
     if (const auto v = r.integer("counter_before_wrap", 0, 4294967295LL)) {
         f.counter_before_wrap = static_cast<std::uint32_t>(*v);
     }
+    if (r.has("temperature_excursion")) {
+        YamlMapReader e = r.child("temperature_excursion");
+        ExcursionSettings x;
+        set(e.number("delta_c", -50.0, 50.0), x.delta);
+        set(e.number("ramp_s", 0.0, 1e6), x.ramp_s);
+        set(e.number("hold_s", 0.0, 1e7), x.hold_s);
+        e.reject_unknown();
+        f.temperature_excursion = x;
+    } else {
+        r.skip("temperature_excursion");
+    }
+    set(r.boolean("estop_pressed"), f.estop_pressed);
     r.reject_unknown();
 }
 

@@ -37,25 +37,42 @@ SimServers::SimServers(const SimConfig& config, Clock& clock,
                        const std::filesystem::path& runtime_dir)
     : station_(std::make_unique<SimStation>(config.params, clock)) {
     const ServerConfig& s = config.servers;
-    links_.modbus_tcp.delay_ms = config.faults.modbus_delay_ms;
-    links_.modbus_rtu.delay_ms = config.faults.modbus_delay_ms;
-    links_.line.garbage_replies = config.faults.line_garbage_replies;
-    links_.can.lose_frames = config.faults.can_lose_frames;
+    for (const auto& [link, f] : config.faults.links) {
+        if (LinkFaults* target = links_.find(link)) {
+            target->drop_replies = f.drop_replies;
+            target->delay_ms = f.delay_ms;
+            target->corrupt_replies = f.corrupt_replies;
+            target->exception_replies = f.exception_replies;
+            target->garbage_replies = f.garbage_replies;
+            target->close_next = f.close_next;
+            target->silent = f.silent;
+            target->lose_frames = f.lose_frames;
+            target->error_frames = f.error_frames;
+        }
+    }
     if (config.faults.counter_before_wrap > 0) {
         station_->set_counter_near_wrap(config.faults.counter_before_wrap);
     }
-    if (s.modbus_tcp || s.modbus_rtu) {
-        turntable_regs_ = std::make_unique<TurntableRegisters>(
-            *station_, protocol::load_register_map(s.turntable_map));
+    if (const auto& e = config.faults.temperature_excursion) {
+        station_->add_temperature_excursion(e->delta, e->ramp_s, e->hold_s);
     }
+    if (config.faults.estop_pressed) {
+        station_->press_estop();
+    }
+    // One register set per transport: each client has its own command sequence numbers.
     if (s.modbus_tcp) {
+        turntable_tcp_regs_ = std::make_unique<TurntableRegisters>(
+            *station_, protocol::load_register_map(s.turntable_map));
         modbus_tcp_ =
-            ModbusServer::tcp(*turntable_regs_, links_.modbus_tcp, s.bind, s.modbus_tcp_port);
+            ModbusServer::tcp(*turntable_tcp_regs_, links_.modbus_tcp, s.bind, s.modbus_tcp_port);
         endpoints_.modbus_tcp = modbus_tcp_->endpoint();
         modbus_tcp_->start();
     }
     if (s.modbus_rtu) {
-        modbus_rtu_ = ModbusServer::rtu(*turntable_regs_, links_.modbus_rtu, s.turntable_unit_id);
+        turntable_rtu_regs_ = std::make_unique<TurntableRegisters>(
+            *station_, protocol::load_register_map(s.turntable_map));
+        modbus_rtu_ =
+            ModbusServer::rtu(*turntable_rtu_regs_, links_.modbus_rtu, s.turntable_unit_id);
         endpoints_.modbus_rtu = modbus_rtu_->endpoint();
         modbus_rtu_->start();
     }

@@ -152,6 +152,18 @@ TEST_F(ModbusTcp, CorruptReplyIsRejected) {
     EXPECT_EQ(read(0, 1, &r), -1);  // wrong transaction id
 }
 
+TEST_F(ModbusTcp, CorruptWriteAcknowledgementStillExecutesOnce) {
+    // The command arrives intact and runs; only its acknowledgement is damaged. The client's
+    // retry with the same cmd_seq must not run it again.
+    faults_.corrupt_replies = 1;
+    auto block = move_90_at_60(1);
+    EXPECT_EQ(modbus_write_registers(client_, 100, 11, block.data()), -1);
+    modbus_flush(client_);
+    EXPECT_EQ(station_.truth().moves, 1U);
+    EXPECT_EQ(modbus_write_registers(client_, 100, 11, block.data()), 11);
+    EXPECT_EQ(station_.truth().moves, 1U);
+}
+
 TEST_F(ModbusTcp, ClosedConnectionThenReconnect) {
     faults_.close_next = 1;
     std::uint16_t r = 0;
@@ -226,6 +238,14 @@ TEST_F(ModbusRtu, CorruptCrcIsDetectedByTheClient) {
     EXPECT_EQ(errno, EMBBADCRC);
     modbus_flush(client_);
     EXPECT_EQ(modbus_read_registers(client_, 0, 1, &status), 1);
+}
+
+TEST_F(ModbusRtu, CorruptCrcOnAWriteAcknowledgement) {
+    faults_.corrupt_replies = 1;
+    auto block = move_90_at_60(1);
+    EXPECT_EQ(modbus_write_registers(client_, 100, 11, block.data()), -1);
+    EXPECT_EQ(errno, EMBBADCRC);
+    EXPECT_EQ(station_.truth().moves, 1U);
 }
 
 TEST_F(ModbusRtu, OtherUnitsAreIgnored) {

@@ -51,6 +51,29 @@ TEST(SimConfig, UnknownKeysAndBadValuesNameTheirPlace) {
     EXPECT_THAT(e, HasSubstr(":8:11: sim.servers.bind: the simulator serves loopback only"));
 }
 
+TEST(SimConfig, InitialFaultsPerLinkAndPhysical) {
+    gyrocal::test::TempDir dir;
+    const auto p = dir.write("s.yaml",
+                             "sim:\n"
+                             "  faults:\n"
+                             "    modbus_tcp: { drop_replies: 2, delay_ms: 40 }\n"
+                             "    can: { lose_frames: 5, error_frames: 1 }\n"
+                             "    counter_before_wrap: 100\n"
+                             "    temperature_excursion: { delta_c: 1.5, ramp_s: 10, hold_s: 60 }\n"
+                             "    estop_pressed: true\n");
+    const SimConfig c = load_sim_config(p);
+    EXPECT_EQ(c.faults.links.at("modbus_tcp").drop_replies, 2);
+    EXPECT_EQ(c.faults.links.at("modbus_tcp").delay_ms, 40);
+    EXPECT_EQ(c.faults.links.at("can").lose_frames, 5);
+    EXPECT_EQ(c.faults.links.at("can").error_frames, 1);
+    EXPECT_EQ(c.faults.counter_before_wrap, 100U);
+    ASSERT_TRUE(c.faults.temperature_excursion.has_value());
+    EXPECT_EQ(c.faults.temperature_excursion->delta, 1.5);
+    EXPECT_TRUE(c.faults.estop_pressed);
+    EXPECT_THAT(error_of(dir.write("t.yaml", "sim:\n  faults:\n    line: { drops: 1 }\n")),
+                HasSubstr(":3:13: sim.faults.line.drops: unknown key"));
+}
+
 TEST(SimConfig, MissingSimSectionAndSyntaxErrors) {
     gyrocal::test::TempDir dir;
     EXPECT_THAT(error_of(dir.write("a.yaml", "site: { latitude_deg: 40 }\n")),

@@ -264,8 +264,16 @@ TEST(Analyze, ZeroReferenceAngleIsAnError) {
     // The reference reading at 30° is 0 (line 2, gyro_deg at column 22 after
     // "E,1,60,up,30,4.5,30,," = 21 characters); no relative change can be formed there.
     EXPECT_THAT(error_of("E,1,60,up,30,4.5,30,,0\nE,1,10,up,30,7,30,,30.0004\n"),
-                HasSubstr("s.csv:2:22: gyro_deg: Cv (7.6): the reference reading at this point is "
-                          "zero"));
+                HasSubstr("s.csv:2:22: gyro_deg: Cv (7.6): the reference reading at point 30° is "
+                          "zero or within 1″ of it"));
+}
+
+TEST(Analyze, CalibrationPointAtZeroDegreesCannotFeedARelativeChange) {
+    // A 0° point with readings 0.00001° and 0.00003° would give |0.00003 − 0.00001|/0.00001
+    // = 200 %: noise over nothing. Both M_ref = 0.036″ (under 1″) and the nominal 0° refuse it.
+    EXPECT_THAT(error_of("E,1,60,up,0,4.5,0,,0.00001\nE,1,10,up,0,7,0,,0.00003\n"),
+                HasSubstr("s.csv:2:20: gyro_deg: Cv (7.6): the reference reading at point 0° is "
+                          "zero or within 1″ of it"));
 }
 
 TEST(Analyze, SequenceThatFeedsNoItemIsAnError) {

@@ -109,6 +109,20 @@ TEST(RawCsv, MissingCellsTheItemNeedsAreErrors) {
                 HasSubstr("rate_deg_s: an E reading needs this cell"));
 }
 
+TEST(RawCsv, AHeaderWithoutReadingsIsAnError) {
+    EXPECT_THAT(errors_of(std::string{"# nothing measured\n"} + kHeader),
+                HasSubstr("run.csv: no readings: the file has a header and nothing else"));
+}
+
+TEST(RawCsv, HugeOrNegativeValuesAreRefused) {
+    // 1e308 − (−1e308) would overflow E to infinity: angles are bounded to ±1e6°.
+    // "E,1,60,up,30,4," is 15 characters: table_deg at column 16.
+    EXPECT_THAT(errors_of(std::string{kHeader} + "E,1,60,up,30,4,1e308,,-1e308\n"),
+                HasSubstr("run.csv:2:16: table_deg: value 1e308 beyond ±1e6"));
+    EXPECT_THAT(errors_of(std::string{kHeader} + "Bs,,,,,-5,,,0.1\n"),
+                HasSubstr("t_s: time must lie in [0, 1e9] s"));
+}
+
 TEST(RawCsv, WrongCellCountIsAnError) {
     EXPECT_THAT(errors_of(std::string{kHeader} + "E,1,60,up,30\n"),
                 HasSubstr("run.csv:2:1: expected 9 cells, found 5"));

@@ -79,6 +79,18 @@ TEST(StationInputs, OutOfRangeValuesAreErrors) {
     EXPECT_THAT(e, HasSubstr(":4:15: turntable.mpe_arcsec: value -1 out of range"));
 }
 
+TEST(StationInputs, MisspeltAndDuplicateKeysAreErrors) {
+    // A typo must not fall back silently to Appendix A's figure.
+    test::TempDir dir;
+    const auto p = dir.write("s.yaml",
+                             "turntable:\n  mpe_arcsecs: 0.2\nturntabel:\n  mpe_arcsec: 0.2\n"
+                             "gyro:\n  tilt_deg: 0.1\n  tilt_deg: 0.2\n");
+    const std::string e = error_of(p);
+    EXPECT_THAT(e, HasSubstr(":2:3: turntable.mpe_arcsecs: unknown key"));
+    EXPECT_THAT(e, HasSubstr(":3:1: turntabel: unknown key"));
+    EXPECT_THAT(e, HasSubstr(":7:3: gyro.tilt_deg: duplicate key"));
+}
+
 TEST(StationInputs, SectionThatIsNotAMappingIsAnError) {
     test::TempDir dir;
     const auto p = dir.write("s.yaml", "gyro: 5\n");

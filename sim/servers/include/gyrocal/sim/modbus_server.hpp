@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -47,7 +48,8 @@ class TurntableRegisters final : public ModbusDevice {
 
     SimStation& station_;
     protocol::RegisterMap map_;
-    std::uint16_t last_seq_ = 0;
+    std::mutex mutex_;            // refresh and written may come from two server threads
+    std::uint16_t last_seq_ = 0;  // registers start at 0: the first command uses cmd_seq 1
     std::int16_t last_result_ = 0;
 };
 
@@ -84,6 +86,7 @@ class ModbusServer final : public ServerThread {
     void serve(int fd);
     bool reply_faulted(int fd, const std::uint8_t* query, int length);
     bool writes_read_only(const std::uint8_t* query) const;
+    void apply_write(const std::uint8_t* query);
     void close_client(int fd);
 
     ModbusDevice& device_;

@@ -21,6 +21,9 @@ class ServerThread {
     // The server's loop body: wait (poll, including stop_fd()) and serve. Return false to end.
     virtual bool serve_once() = 0;
     int stop_fd() const { return stop_fd_; }
+    // Waits `ms` of real time, returning early (false) when the server is being stopped: an
+    // injected delay must never hold up stop().
+    bool pause_ms(int ms) const;
     bool stopping() const { return stopping_.load(); }
 
   private:

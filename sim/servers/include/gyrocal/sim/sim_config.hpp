@@ -10,9 +10,11 @@
 //     gyro:        { k_nominal: 2768, tilt_deg: 0.1, compensation: { mode: tracking }, … }
 //     environment: { temperature_c: 20, … }
 //     servers:     { bind: 127.0.0.1, modbus_tcp: { port: 0 }, can: { carrier: socketpair }, … }
-//     faults:      { modbus_tcp: { delay_ms: 0 }, … }   (initial link faults)
+//     faults:      { modbus_tcp: { delay_ms: 50 }, temperature_excursion: { delta_c: 2 }, … }
 
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 
 #include "gyrocal/sim/sim_station.hpp"
@@ -38,11 +40,32 @@ struct ServerConfig {
     std::filesystem::path gyro_can_layout;
 };
 
+// Faults present from the start (`sim.faults`), for runs that must meet them without a test
+// reaching into the process: per link (modbus_tcp, modbus_rtu, line, can, serial_gyro,
+// env_rtu) the LinkFaults counters, plus physical ones.
+struct LinkFaultSettings {
+    int drop_replies = 0;
+    int delay_ms = 0;
+    int corrupt_replies = 0;
+    int exception_replies = 0;
+    int garbage_replies = 0;
+    int close_next = 0;
+    bool silent = false;
+    int lose_frames = 0;
+    int error_frames = 0;
+};
+
+struct ExcursionSettings {
+    double delta = 0.0;
+    double ramp_s = 60.0;
+    double hold_s = 600.0;
+};
+
 struct InitialFaults {
-    int modbus_delay_ms = 0;
-    int line_garbage_replies = 0;
-    int can_lose_frames = 0;
-    std::uint32_t counter_before_wrap = 0;  // 0: no wrap injected
+    std::map<std::string, LinkFaultSettings> links;
+    std::uint32_t counter_before_wrap = 0;                   // 0: no wrap injected
+    std::optional<ExcursionSettings> temperature_excursion;  // starting at t = 0
+    bool estop_pressed = false;
 };
 
 struct SimConfig {

@@ -61,7 +61,8 @@ class SimServers {
     std::unique_ptr<SimStation> station_;
     SimLinks links_;
     SimEndpoints endpoints_;
-    std::unique_ptr<TurntableRegisters> turntable_regs_;
+    std::unique_ptr<TurntableRegisters> turntable_tcp_regs_;
+    std::unique_ptr<TurntableRegisters> turntable_rtu_regs_;
     std::unique_ptr<EnvironmentRegisters> env_regs_;
     std::unique_ptr<ModbusServer> modbus_tcp_;
     std::unique_ptr<ModbusServer> modbus_rtu_;
