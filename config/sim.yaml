@@ -7,9 +7,16 @@ site:
   latitude_deg: 40.0
 turntable:
   mpe_arcsec: 0.10            # the standard's stated positioning MPE (clause 6.1)
+  model: gyrocal-sim turntable
+  driver: { type: sim-turntable }
 gyro:
   tilt_deg: 0.1               # stated bound on ψ (A.4.2)
   drift_deg_h: 0.005          # stated bias-stability bound (A.4.3)
+  driver: { type: sim-gyro }
+trigger:
+  driver: { type: sim-trigger }
+environment:
+  driver: { type: sim-environment }
 procedure:
   max_read_delay_s: 30        # Appendix A: 0.5 min
 

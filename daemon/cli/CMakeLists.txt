@@ -1,7 +1,8 @@
 # The gyrocal command line: a thin main() over a library the tests link.
 add_library(gyrocal_cli
     src/analyze_command.cpp
-    src/cli.cpp)
+    src/cli.cpp
+    src/drivers_command.cpp)
 add_library(gyrocal::cli ALIAS gyrocal_cli)
 target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

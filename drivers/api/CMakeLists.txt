@@ -6,6 +6,7 @@ add_library(gyrocal_api
     src/device.cpp
     src/diagnostic.cpp
     src/plugin_registry.cpp
+    src/station_devices.cpp
     src/pointing.cpp
     src/result.cpp
     src/yaml_reader.cpp

@@ -17,6 +17,8 @@ void usage(std::ostream& out) {
            "                [--consistency from-reference|range]\n"
            "      re-analyse raw readings (CSV) without a station and print the Appendix B\n"
            "      table, or with --json the results object\n"
+           "  drivers [--plugins DIR]\n"
+           "      list the device driver types the plugins provide, with their parameters\n"
            "  help       this text\n"
            "  version    the program's version\n"
            "\n"
@@ -35,6 +37,9 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
     try {
         if (command == "analyze") {
             return analyze_command(rest, out, err);
+        }
+        if (command == "drivers") {
+            return drivers_command(rest, out, err);
         }
         if (command == "help" || command == "--help" || command == "-h") {
             usage(out);

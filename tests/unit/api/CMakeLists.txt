@@ -1,3 +1,4 @@
+add_subdirectory(plugins)
 gyrocal_add_test(api_test LABEL unit
     SOURCES
         clock_test.cpp
@@ -16,3 +17,12 @@ gyrocal_add_test(protocol_test LABEL unit
         serial_gyro_test.cpp
     LIBS gyrocal::api)
 target_include_directories(protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+gyrocal_add_test(plugin_registry_test LABEL unit
+    SOURCES plugin_registry_test.cpp
+    LIBS gyrocal::api)
+target_include_directories(plugin_registry_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(plugin_registry_test PRIVATE
+    GYROCAL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins")
+add_dependencies(plugin_registry_test test_plugin_good test_plugin_wrong_abi test_plugin_no_entry
+                 test_plugin_duplicate)

@@ -3,6 +3,8 @@ gyrocal_add_test(cli_test LABEL unit
         analyze_command_test.cpp
     LIBS gyrocal::cli nlohmann_json::nlohmann_json)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(cli_test PRIVATE GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
+add_dependencies(cli_test gyrocal_plugin_sim)
 
 # The installed program itself: its real exit codes, as a shell or a script sees them.
 add_test(NAME gyrocal.analyze_example_json

@@ -198,5 +198,19 @@ TEST(AnalyzeCommand, UsageErrors) {
     EXPECT_EQ(gyrocal({"--version"}).code, kExitOk);
 }
 
+TEST(DriversCommand, ListsTheTypesOfThePlugins) {
+    const Outcome o = gyrocal({"drivers", "--plugins", GYROCAL_PLUGIN_BUILD_DIR});
+    EXPECT_EQ(o.code, kExitOk) << o.err;
+    EXPECT_THAT(o.out, HasSubstr("sim-turntable  (turntable, plugin sim)"));
+    EXPECT_THAT(o.out, HasSubstr("sim-gyro  (gyro, plugin sim)"));
+    EXPECT_THAT(o.out, HasSubstr("poll_interval_ms"));
+}
+
+TEST(DriversCommand, AMissingDirectoryIsAnError) {
+    const Outcome o = gyrocal({"drivers", "--plugins", "/nonexistent/plugins"});
+    EXPECT_EQ(o.code, kExitFailure);
+    EXPECT_THAT(o.err, HasSubstr("/nonexistent/plugins: no such plugin directory"));
+}
+
 }  // namespace
 }  // namespace gyrocal::cli

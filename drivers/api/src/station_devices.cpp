@@ -1,0 +1,88 @@
+#include "gyrocal/api/station_devices.hpp"
+
+#include "gyrocal/api/yaml_reader.hpp"
+
+namespace gyrocal::drivers {
+
+StationDevices::~StationDevices() {
+    environment.reset();
+    trigger.reset();
+    gyro.reset();
+    turntable.reset();
+    host.reset();
+}
+
+namespace {
+
+template <class T>
+std::unique_ptr<T> downcast(std::unique_ptr<Device> d) {
+    // The registry checked the factory's kind, so the object is a T (no dynamic_cast: plugins
+    // have hidden visibility and their own type_info).
+    return std::unique_ptr<T>(static_cast<T*>(d.release()));
+}
+
+std::unique_ptr<Device> make(const YAML::Node& root, const char* role, DeviceKind kind,
+                             bool required, const std::string& file, const PluginRegistry& registry,
+                             HostContext& host, DiagnosticSink& sink) {
+    const YAML::Node section = root[role];
+    if (!section.IsDefined() || section.IsNull()) {
+        if (required) {
+            sink.add(yaml_location(file, root.Mark()), role,
+                     std::string{"the station has no "} + role + ": section with a driver:");
+        }
+        return nullptr;
+    }
+    if (!section.IsMap()) {
+        return nullptr;  // reported by the station file's own reader
+    }
+    const YAML::Node driver = section["driver"];
+    if (!driver.IsDefined()) {
+        if (required) {
+            sink.add(yaml_location(file, section.Mark()), std::string{role} + ".driver",
+                     "missing: which driver runs this device");
+        }
+        return nullptr;
+    }
+    if (!driver.IsMap()) {
+        sink.add(yaml_location(file, driver.Mark()), std::string{role} + ".driver",
+                 "expected a mapping with a type: key");
+        return nullptr;
+    }
+    const YAML::Node type = driver["type"];
+    if (!type.IsDefined() || !type.IsScalar()) {
+        sink.add(yaml_location(file, driver.Mark()), std::string{role} + ".driver.type",
+                 "missing: the driver's type name (gyrocal drivers lists them)");
+        return nullptr;
+    }
+    FactoryArgs args{role, driver, file, &host};
+    return registry.create(type.Scalar(), kind, args, yaml_location(file, type.Mark()), sink);
+}
+
+}  // namespace
+
+StationDevices load_station_devices(const std::filesystem::path& station_file,
+                                    const PluginRegistry& registry, Clock& clock) {
+    const std::string file = station_file.string();
+    const YAML::Node root = load_yaml_file(file);
+    if (!root.IsMap()) {
+        throw InputError(Diagnostic{yaml_location(file, root.Mark()), "",
+                                    "a station file is a YAML mapping (turntable:, gyro:, …)"});
+    }
+    StationDevices s;
+    s.host = std::make_unique<HostContext>();
+    s.host->clock = &clock;
+    s.host->config_dir = station_file.parent_path();
+    DiagnosticSink sink;
+    s.turntable = downcast<Turntable>(
+        make(root, "turntable", DeviceKind::turntable, true, file, registry, *s.host, sink));
+    s.gyro = downcast<GyroDaq>(
+        make(root, "gyro", DeviceKind::gyro, true, file, registry, *s.host, sink));
+    s.trigger = downcast<TriggerTimer>(
+        make(root, "trigger", DeviceKind::trigger, false, file, registry, *s.host, sink));
+    s.environment = downcast<EnvironmentSensor>(
+        make(root, "environment", DeviceKind::environment, false, file, registry, *s.host, sink));
+    sink.throw_if_any();  // s is destroyed on the way out: nothing half-made escapes
+    return s;
+}
+
+}  // namespace gyrocal::drivers

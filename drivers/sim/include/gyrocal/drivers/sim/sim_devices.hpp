@@ -1,0 +1,103 @@
+#pragma once
+// In-process simulated devices: the station's embedded default (config/sim.yaml). They drive
+// the simulator's physics directly (no protocol in between), on the station's Clock, so a
+// whole campaign runs in virtual time. All devices of one station share one SimStation.
+
+#include <deque>
+#include <memory>
+
+#include "gyrocal/api/environment_sensor.hpp"
+#include "gyrocal/api/gyro_daq.hpp"
+#include "gyrocal/api/protocol/counter_unwrapper.hpp"
+#include "gyrocal/api/trigger_timer.hpp"
+#include "gyrocal/api/turntable.hpp"
+#include "gyrocal/sim/sim_station.hpp"
+
+namespace gyrocal::drivers::sim {
+
+using gyrocal::sim::SimStation;
+
+class SimTurntable final : public Turntable, public AxisPointer, public PositionLatch {
+  public:
+    SimTurntable(std::string name, std::shared_ptr<SimStation> station);
+    AxisPointer* axis_pointer() override { return this; }
+    PositionLatch* position_latch() override { return this; }
+    Result<void> set_pointing(Pointing pointing) override;
+    Result<TablePosition> latched_position(std::uint32_t trigger) override;
+
+  protected:
+    Result<void> do_connect() override { return {}; }
+    void do_disconnect() override {}
+    Result<void> do_zero() override;
+    Result<void> do_move_to(Angle target, AngularRate rate) override;
+    Result<void> do_move_by(Angle delta, AngularRate rate) override;
+    Result<void> do_spin(AngularRate rate) override;
+    Result<void> do_stop() override;
+    Result<void> do_emergency_stop() override;
+    Result<void> do_clear_fault() override;
+    Result<TablePosition> do_position() override;
+    Result<TableStatus> do_status() override;
+    Result<Pointing> do_pointing() override;
+
+  private:
+    template <class F>
+    Result<void> counted(F&& f);
+    std::shared_ptr<SimStation> station_;
+};
+
+class SimGyroDaq final : public GyroDaq {
+  public:
+    SimGyroDaq(std::string name, std::shared_ptr<SimStation> station, Seconds poll_interval);
+
+  protected:
+    Result<void> do_connect() override;
+    void do_disconnect() override {}
+    Result<void> do_zero() override;
+    Result<GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override;
+    Result<void> do_start_stream(double rate_hz) override;
+    Result<void> do_stop_stream() override;
+    Result<std::vector<GyroSample>> do_take_samples() override;
+    Result<void> do_software_trigger(std::uint32_t trigger) override;
+
+  private:
+    void ingest();  // drains the station's port into the queues below
+    GyroSample convert(const gyrocal::sim::GyroSample& s);
+
+    std::shared_ptr<SimStation> station_;
+    Seconds poll_interval_;
+    int port_ = -1;
+    protocol::CounterUnwrapper unwrapper_;
+    std::int64_t baseline_ = 0;
+    std::uint64_t next_sequence_ = 0;
+    std::deque<GyroSample> streamed_;
+    std::deque<GyroSample> latched_;
+};
+
+class SimTrigger final : public TriggerTimer {
+  public:
+    SimTrigger(std::string name, std::shared_ptr<SimStation> station);
+
+  protected:
+    Result<void> do_connect() override { return {}; }
+    void do_disconnect() override {}
+    Result<TriggerEvent> do_fire(std::uint32_t id) override;
+    Clock& clock() override { return station_->clock(); }
+
+  private:
+    std::shared_ptr<SimStation> station_;
+};
+
+class SimEnvironment final : public EnvironmentSensor {
+  public:
+    SimEnvironment(std::string name, std::shared_ptr<SimStation> station);
+
+  protected:
+    Result<void> do_connect() override { return {}; }
+    void do_disconnect() override {}
+    Result<EnvironmentReading> do_read() override;
+
+  private:
+    std::shared_ptr<SimStation> station_;
+};
+
+}  // namespace gyrocal::drivers::sim

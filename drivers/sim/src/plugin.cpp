@@ -1,0 +1,101 @@
+// The `sim` plugin: factories for the in-process simulated devices. The first sim device of a
+// station builds the SimStation from the station file's sim: section; the others share it.
+
+#include "gyrocal/api/plugin.hpp"
+
+#include <memory>
+
+#include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/drivers/sim/sim_devices.hpp"
+#include "gyrocal/sim/sim_config.hpp"
+
+namespace gyrocal::drivers::sim {
+namespace {
+
+constexpr const char* kSharedStation = "sim.station";
+
+std::shared_ptr<SimStation> shared_station(const FactoryArgs& args) {
+    auto& slot = args.host->shared[kSharedStation];
+    if (!slot) {
+        if (args.host->clock == nullptr) {
+            throw std::invalid_argument("the sim devices need the station's clock");
+        }
+        const auto config = gyrocal::sim::load_sim_config(args.file);
+        slot = std::make_shared<SimStation>(config.params, *args.host->clock);
+    }
+    return std::static_pointer_cast<SimStation>(slot);
+}
+
+// The sim devices take no parameters beyond `type` (and the DAQ's poll interval).
+YamlMapReader params(const FactoryArgs& args, DiagnosticSink& sink) {
+    YamlMapReader r(args.params, args.instance + ".driver", args.file, sink);
+    r.skip("type");
+    return r;
+}
+
+Device* create_turntable(const FactoryArgs* a, DiagnosticSink* sink) {
+    return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        YamlMapReader r = params(args, s);
+        r.reject_unknown();
+        if (!s.empty()) {
+            return nullptr;
+        }
+        return new SimTurntable(args.instance, shared_station(args));
+    });
+}
+
+Device* create_gyro(const FactoryArgs* a, DiagnosticSink* sink) {
+    return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        YamlMapReader r = params(args, s);
+        const double poll_ms = r.number("poll_interval_ms", 0.1, 10000.0).value_or(5.0);
+        r.reject_unknown();
+        if (!s.empty()) {
+            return nullptr;
+        }
+        return new SimGyroDaq(args.instance, shared_station(args), Seconds{poll_ms / 1000.0});
+    });
+}
+
+Device* create_trigger(const FactoryArgs* a, DiagnosticSink* sink) {
+    return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        YamlMapReader r = params(args, s);
+        r.reject_unknown();
+        if (!s.empty()) {
+            return nullptr;
+        }
+        return new SimTrigger(args.instance, shared_station(args));
+    });
+}
+
+Device* create_environment(const FactoryArgs* a, DiagnosticSink* sink) {
+    return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        YamlMapReader r = params(args, s);
+        r.reject_unknown();
+        if (!s.empty()) {
+            return nullptr;
+        }
+        return new SimEnvironment(args.instance, shared_station(args));
+    });
+}
+
+constexpr gyrocal_factory_v1 kFactories[] = {
+    {"sim-turntable", static_cast<int>(DeviceKind::turntable),
+     "the simulated turntable, in-process (the station file's sim: section)", "(none)",
+     &create_turntable},
+    {"sim-gyro", static_cast<int>(DeviceKind::gyro), "the simulated gyro and its DAQ, in-process",
+     "poll_interval_ms: station time between checks for a latched sample (5)", &create_gyro},
+    {"sim-trigger", static_cast<int>(DeviceKind::trigger),
+     "the simulated trigger line: latches the DAQ and the table at once", "(none)",
+     &create_trigger},
+    {"sim-environment", static_cast<int>(DeviceKind::environment),
+     "the simulated laboratory's temperature and humidity", "(none)", &create_environment},
+};
+
+constexpr gyrocal_plugin_v1 kPlugin = {kPluginAbiVersion, "sim", std::size(kFactories), kFactories};
+
+}  // namespace
+}  // namespace gyrocal::drivers::sim
+
+GYROCAL_PLUGIN_EXPORT const gyrocal_plugin_v1* gyrocal_plugin_entry() {
+    return &gyrocal::drivers::sim::kPlugin;
+}

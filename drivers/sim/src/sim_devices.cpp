@@ -1,0 +1,232 @@
+#include "gyrocal/drivers/sim/sim_devices.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace gyrocal::drivers::sim {
+
+namespace {
+
+Clock::time_point station_time(SimStation& station, double t_s) {
+    // SimStation's time is seconds since its own epoch, which is the clock's time at its
+    // construction; map it back onto the clock.
+    const double offset = t_s - station.now_s();
+    return station.clock().now() +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(offset));
+}
+
+TableStatus convert(const gyrocal::sim::TurntableStatus& s) {
+    TableStatus t;
+    t.ready = s.ready;
+    t.moving = s.moving;
+    t.in_position = s.in_position;
+    t.fault = s.fault;
+    t.estop = s.estop;
+    t.remote = s.remote;
+    t.pointing_busy = s.pointing_busy;
+    t.fault_code = s.fault_code;
+    return t;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- SimTurntable
+
+SimTurntable::SimTurntable(std::string name, std::shared_ptr<SimStation> station)
+    : Turntable(std::move(name)), station_(std::move(station)) {
+    const auto& p = station_->params().turntable;
+    set_limits(TableLimits{AngularRate::deg_per_s(p.max_rate_deg_s), p.accel_deg_s2});
+}
+
+template <class F>
+Result<void> SimTurntable::counted(F&& f) {
+    Result<void> r = f();
+    update_stats([&](DeviceStats& s) {
+        ++s.requests;
+        if (!r) {
+            ++s.errors;
+        }
+    });
+    return r;
+}
+
+Result<void> SimTurntable::do_zero() {
+    return counted([&] { return station_->zero_table(); });
+}
+Result<void> SimTurntable::do_move_to(Angle target, AngularRate rate) {
+    return counted([&] { return station_->move_to(target.deg(), rate.deg_s()); });
+}
+Result<void> SimTurntable::do_move_by(Angle delta, AngularRate rate) {
+    return counted([&] { return station_->move_by(delta.deg(), rate.deg_s()); });
+}
+Result<void> SimTurntable::do_spin(AngularRate rate) {
+    return counted([&] { return station_->spin(rate.deg_s()); });
+}
+Result<void> SimTurntable::do_stop() {
+    return counted([&] { return station_->stop(); });
+}
+Result<void> SimTurntable::do_emergency_stop() {
+    return counted([&] {
+        station_->emergency_stop();
+        return Result<void>{};
+    });
+}
+Result<void> SimTurntable::do_clear_fault() {
+    return counted([&] { return station_->clear_fault(); });
+}
+Result<void> SimTurntable::set_pointing(Pointing pointing) {
+    if (auto r = require_active("set_pointing"); !r) {
+        return r;
+    }
+    return counted([&] { return station_->set_pointing(pointing); });
+}
+
+Result<TablePosition> SimTurntable::do_position() {
+    const auto s = station_->table();
+    update_stats([](DeviceStats& st) { ++st.requests; });
+    return TablePosition{Angle::degrees(s.position_deg), station_time(*station_, s.t),
+                         std::nullopt};
+}
+
+Result<TableStatus> SimTurntable::do_status() {
+    update_stats([](DeviceStats& st) { ++st.requests; });
+    return convert(station_->table().status);
+}
+
+Result<Pointing> SimTurntable::do_pointing() {
+    return station_->table().pointing;
+}
+
+Result<TablePosition> SimTurntable::latched_position(std::uint32_t trigger) {
+    const auto latch = station_->table_latch();
+    if (!latch || latch->trigger_id != trigger) {
+        return make_error(Errc::invalid_state,
+                          name() + ": no position latched at trigger " + std::to_string(trigger));
+    }
+    return TablePosition{Angle::degrees(latch->position_deg), station_time(*station_, latch->t),
+                         trigger};
+}
+
+// ---------------------------------------------------------------- SimGyroDaq
+
+SimGyroDaq::SimGyroDaq(std::string name, std::shared_ptr<SimStation> station, Seconds poll_interval)
+    : GyroDaq(std::move(name)),
+      station_(std::move(station)),
+      poll_interval_(poll_interval),
+      unwrapper_(station_->params().gyro.counter_bits) {}
+
+Result<void> SimGyroDaq::do_connect() {
+    if (port_ < 0) {
+        port_ = station_->open_daq_port();
+    }
+    return {};
+}
+
+GyroSample SimGyroDaq::convert(const gyrocal::sim::GyroSample& s) {
+    GyroSample g;
+    // Sequence numbers are contiguous in-process; a gap would mean the station's FIFO overran.
+    g.lost_before = static_cast<std::uint32_t>(s.sequence - next_sequence_);
+    next_sequence_ = s.sequence + 1;
+    g.sequence = s.sequence;
+    g.counts = unwrapper_.unwrap(s.reading.counter) - baseline_;
+    g.angle = Angle::degrees(s.reading.angle_deg);
+    g.t = station_time(*station_, s.reading.t);
+    if (s.latched) {
+        g.trigger = s.trigger_id;
+    }
+    g.status = s.latched ? 0x01 : 0x02;
+    if (g.lost_before > 0) {
+        update_stats([&](DeviceStats& st) { st.frames_lost += g.lost_before; });
+    }
+    return g;
+}
+
+void SimGyroDaq::ingest() {
+    for (const auto& s : station_->daq_drain(port_)) {
+        GyroSample g = convert(s);
+        (g.trigger ? latched_ : streamed_).push_back(g);
+    }
+}
+
+Result<void> SimGyroDaq::do_zero() {
+    ingest();  // samples before the zero keep their own baseline
+    station_->daq_zero();
+    const auto r = station_->daq_read(port_);
+    next_sequence_ = r.sequence + 1;
+    baseline_ = unwrapper_.unwrap(r.reading.counter);
+    update_stats([](DeviceStats& st) { ++st.requests; });
+    return {};
+}
+
+Result<GyroSample> SimGyroDaq::do_read_latched(std::uint32_t trigger, Seconds timeout) {
+    Clock& clock = station_->clock();
+    const auto deadline = clock.now() + std::chrono::duration_cast<Clock::duration>(timeout);
+    while (true) {
+        ingest();
+        for (auto it = latched_.begin(); it != latched_.end(); ++it) {
+            if (it->trigger == trigger) {
+                GyroSample found = *it;
+                latched_.erase(latched_.begin(), it + 1);  // older latches are stale
+                return found;
+            }
+        }
+        if (clock.now() >= deadline) {
+            update_stats([](DeviceStats& st) {
+                ++st.timeouts;
+                ++st.errors;
+            });
+            return make_error(Errc::timeout,
+                              name() + ": no sample latched at trigger " + std::to_string(trigger));
+        }
+        clock.sleep_for(std::chrono::duration_cast<Clock::duration>(poll_interval_));
+    }
+}
+
+Result<void> SimGyroDaq::do_start_stream(double rate_hz) {
+    station_->daq_stream(port_, rate_hz);
+    return {};
+}
+
+Result<void> SimGyroDaq::do_stop_stream() {
+    station_->daq_stream(port_, 0.0);
+    return {};
+}
+
+Result<std::vector<GyroSample>> SimGyroDaq::do_take_samples() {
+    ingest();
+    std::vector<GyroSample> out(streamed_.begin(), streamed_.end());
+    streamed_.clear();
+    return out;
+}
+
+Result<void> SimGyroDaq::do_software_trigger(std::uint32_t trigger) {
+    station_->trigger(trigger);
+    return {};
+}
+
+// ---------------------------------------------------------------- SimTrigger, SimEnvironment
+
+SimTrigger::SimTrigger(std::string name, std::shared_ptr<SimStation> station)
+    : TriggerTimer(std::move(name)), station_(std::move(station)) {}
+
+Result<TriggerEvent> SimTrigger::do_fire(std::uint32_t id) {
+    // The simulated trigger line reaches the DAQ and the table's latch at once.
+    const auto t = station_->clock().now();
+    station_->trigger(id);
+    for (TriggerTarget* target : targets()) {
+        if (auto r = target->on_trigger(id); !r) {
+            return r.error();
+        }
+    }
+    return TriggerEvent{id, t};
+}
+
+SimEnvironment::SimEnvironment(std::string name, std::shared_ptr<SimStation> station)
+    : EnvironmentSensor(std::move(name)), station_(std::move(station)) {}
+
+Result<EnvironmentReading> SimEnvironment::do_read() {
+    const auto e = station_->environment();
+    return EnvironmentReading{e.temperature_c, e.humidity_pct, station_time(*station_, e.t)};
+}
+
+}  // namespace gyrocal::drivers::sim

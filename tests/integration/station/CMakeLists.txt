@@ -1,0 +1,8 @@
+# A whole station assembled from its station file by the plugins (config/sim.yaml: the
+# in-process sim devices), exercised as a procedure would.
+gyrocal_add_test(station_test LABEL integration
+    SOURCES sim_station_devices_test.cpp
+    LIBS gyrocal::api gyrocal::sim_physics)
+target_compile_definitions(station_test PRIVATE
+    GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
+add_dependencies(station_test gyrocal_plugin_sim)
