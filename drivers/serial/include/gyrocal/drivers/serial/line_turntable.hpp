@@ -1,0 +1,87 @@
+#pragma once
+// `serial-turntable`: a turntable controller speaking the ASCII line protocol (README
+// "Protocols", protocol/line_protocol.hpp) over a serial port.
+//
+// Every request is one checksummed line and waits at most `timeout_ms` (real time: the serial
+// read timeout) for its reply. A line that is not a reply — noise, a partial line, an answer to
+// an older request — is discarded and counted in DeviceStats::garbage; a line with a bad
+// checksum in DeviceStats::bad_checksums. A timeout or a damaged reply is retried up to
+// `retries` more times, except for the requests that must not run twice (MVR, a relative move;
+// TRG, a latch): their damaged reply is an error, since the controller may have acted on them.
+// End of file on the port (the controller hung up) is Errc::io and the device goes to
+// DeviceState::fault; connect() reopens it. ERR replies map to Errc: 1 invalid_state,
+// 2 fault, 3 not_supported, anything else protocol.
+//
+// An e-stop is the table's state, not the link's: status() reports it (fault, estop) and the
+// controller refuses motion (ERR 2 → Errc::fault) until clear_fault(); the device stays active.
+//
+// Lifecycle and threading as Device: unconfigured → connected (port open, controller answered
+// IDN?) → active. One thread calls it.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/protocol/line_protocol.hpp"
+#include "gyrocal/api/trigger_timer.hpp"
+#include "gyrocal/api/turntable.hpp"
+#include "gyrocal/drivers/serial/config.hpp"
+#include "gyrocal/drivers/serial/serial_link.hpp"
+
+namespace gyrocal::drivers::serial {
+
+class LineTurntable final : public Turntable,
+                            public AxisPointer,
+                            public PositionLatch,
+                            public TriggerTarget {
+  public:
+    LineTurntable(std::string name, TurntableParams params, Clock& clock);
+    ~LineTurntable() override;
+
+    AxisPointer* axis_pointer() override { return this; }
+    PositionLatch* position_latch() override { return this; }
+
+    // AxisPointer: PNT.
+    Result<void> set_pointing(Pointing pointing) override;
+    // PositionLatch: polls LAT? on the station clock (every poll_interval_ms, up to
+    // timeout_ms) until the controller reports the latch of `trigger`.
+    Result<TablePosition> latched_position(std::uint32_t trigger) override;
+    // TriggerTarget: TRG <id>, so a host-timer trigger latches the table's position.
+    Result<void> on_trigger(std::uint32_t id) override;
+
+    const TurntableParams& params() const { return params_; }
+
+  protected:
+    Result<void> do_connect() override;
+    void do_disconnect() override;
+    Result<void> do_zero() override;
+    Result<void> do_move_to(Angle target, AngularRate rate) override;
+    Result<void> do_move_by(Angle delta, AngularRate rate) override;
+    Result<void> do_spin(AngularRate rate) override;
+    Result<void> do_stop() override;
+    Result<void> do_emergency_stop() override;
+    Result<void> do_clear_fault() override;
+    Result<TablePosition> do_position() override;
+    Result<TableStatus> do_status() override;
+    Result<Pointing> do_pointing() override;
+
+  private:
+    enum class Retry { safe, unsafe };
+    // Sends `request` and returns the reply payload that starts with `keyword` (an ERR reply
+    // becomes its Errc), retrying as the class comment says.
+    Result<std::string> transact(const std::string& request, std::string_view keyword, Retry retry);
+    // transact() for a command answered "OK <command>".
+    Result<void> command(const std::string& request, std::string_view command_name, Retry retry);
+    // Counts a line that was not the reply: bad checksum or garbage.
+    void discard(const std::string& line);
+    Error failed(Error error);
+
+    TurntableParams params_;
+    Clock& clock_;
+    SerialLink link_;
+    protocol::LineFramer framer_;
+    bool partial_pending_ = false;  // the framer holds the start of a line
+};
+
+}  // namespace gyrocal::drivers::serial

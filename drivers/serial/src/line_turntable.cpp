@@ -1,0 +1,390 @@
+#include "gyrocal/drivers/serial/line_turntable.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace gyrocal::drivers::serial {
+
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+std::vector<std::string> words(std::string_view s) {
+    std::istringstream in{std::string{s}};
+    std::vector<std::string> out;
+    for (std::string w; in >> w;) {
+        out.push_back(w);
+    }
+    return out;
+}
+
+std::optional<double> to_double(const std::string& s) {
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc{} || ptr != s.data() + s.size()) {
+        return std::nullopt;
+    }
+    return v;
+}
+
+template <class T>
+std::optional<T> to_integer(const std::string& s, int base = 10) {
+    T v{};
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v, base);
+    if (ec != std::errc{} || ptr != s.data() + s.size()) {
+        return std::nullopt;
+    }
+    return v;
+}
+
+std::string number_text(double v, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+Error malformed(std::string_view reply) {
+    return make_error(Errc::protocol, "malformed reply '" + std::string{reply} + "'");
+}
+
+// "ERR <code> <text>" → its Errc (README: 1 invalid state, 2 fault, 3 not supported, 4 unknown
+// command, 5 bad request).
+Error err_reply(const std::string& request, std::string_view reply) {
+    const auto w = words(reply);
+    const auto code = w.size() >= 2 ? to_integer<int>(w[1]) : std::nullopt;
+    Errc errc = Errc::protocol;
+    if (code == 1) {
+        errc = Errc::invalid_state;
+    } else if (code == 2) {
+        errc = Errc::fault;
+    } else if (code == 3) {
+        errc = Errc::not_supported;
+    }
+    const auto text_at = reply.find(' ', 4);
+    const std::string text =
+        text_at == std::string_view::npos ? std::string{} : std::string{reply.substr(text_at + 1)};
+    return make_error(errc, "controller refused '" + request +
+                                "': " + (code ? "ERR " + std::to_string(*code) + " " : "") + text);
+}
+
+bool is_hex(char c) {
+    return (c >= '0' && c <= '9') || (c >= 'A' && c <= 'F') || (c >= 'a' && c <= 'f');
+}
+
+// A line shaped like "<printable payload>*XY" whose checksum simply does not match is a
+// damaged reply; anything else that fails to parse is noise.
+bool checksum_shaped(std::string_view line) {
+    if (!line.empty() && line.back() == '\r') {
+        line.remove_suffix(1);
+    }
+    const auto star = line.rfind('*');
+    if (star == std::string_view::npos || star + 3 != line.size() || !is_hex(line[star + 1]) ||
+        !is_hex(line[star + 2])) {
+        return false;
+    }
+    for (std::size_t i = 0; i < star; ++i) {
+        const auto b = static_cast<unsigned char>(line[i]);
+        if (b < 0x20 || b > 0x7E || b == '*') {
+            return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+LineTurntable::LineTurntable(std::string name, TurntableParams params, Clock& clock)
+    : Turntable(std::move(name)), params_(std::move(params)), clock_(clock) {
+    set_limits(TableLimits{AngularRate::deg_per_s(params_.max_rate_deg_s), params_.accel_deg_s2});
+}
+
+LineTurntable::~LineTurntable() {
+    link_.close();
+}
+
+Error LineTurntable::failed(Error error) {
+    update_stats([](DeviceStats& s) { ++s.errors; });
+    if (error.code == Errc::io) {
+        link_.close();
+        return fail(std::move(error));
+    }
+    return error;
+}
+
+void LineTurntable::discard(const std::string& line) {
+    const bool damaged = checksum_shaped(line);
+    update_stats([&](DeviceStats& s) { ++(damaged ? s.bad_checksums : s.garbage); });
+}
+
+Result<void> LineTurntable::do_connect() {
+    if (link_.is_open()) {
+        link_.close();
+        update_stats([](DeviceStats& s) { ++s.reconnects; });
+    }
+    framer_ = protocol::LineFramer{};
+    partial_pending_ = false;
+    if (auto r = link_.open(params_.link.device, params_.link.baud); !r) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return r;
+    }
+    auto idn = transact("IDN?", "IDN", Retry::safe);
+    if (!idn) {
+        link_.close();
+        return idn.error();
+    }
+    return {};
+}
+
+void LineTurntable::do_disconnect() {
+    link_.close();
+}
+
+Result<std::string> LineTurntable::transact(const std::string& request, std::string_view keyword,
+                                            Retry retry) {
+    if (!link_.is_open()) {
+        return failed(make_error(Errc::io, name() + ": " + link_.device() + " is not open"));
+    }
+    update_stats([](DeviceStats& s) { ++s.requests; });
+    const std::string framed = protocol::frame_line(request);
+    const auto timeout = std::chrono::milliseconds(params_.link.timeout_ms);
+    Error last{Errc::timeout, {}};
+    for (int attempt = 0; attempt <= params_.link.retries; ++attempt) {
+        if (attempt > 0) {
+            update_stats([](DeviceStats& s) { ++s.retries; });
+        }
+        // Whatever is left from an earlier, failed exchange is not this request's reply.
+        link_.discard_input();
+        if (partial_pending_) {
+            update_stats([](DeviceStats& s) { ++s.garbage; });
+        }
+        framer_ = protocol::LineFramer{};
+        partial_pending_ = false;
+
+        const auto sent = SteadyClock::now();
+        if (auto w = link_.write(framed); !w) {
+            return failed(w.error());
+        }
+        // Latency is the link's real round trip, so it is measured on the steady clock, not the
+        // station clock (which stands still in virtual time).
+        const auto deadline = sent + timeout;
+        bool damaged = false;
+        while (!damaged) {
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                deadline - SteadyClock::now());
+            if (left.count() <= 0) {
+                break;
+            }
+            auto bytes = link_.read_some(left);
+            if (!bytes) {
+                return failed(make_error(Errc::io, name() + ": " + bytes.error().message));
+            }
+            if (bytes.value().empty()) {
+                continue;
+            }
+            partial_pending_ = bytes.value().back() != '\n';
+            for (const std::string& line : framer_.push(bytes.value())) {
+                auto payload = protocol::parse_line(line);
+                if (!payload) {
+                    discard(line);
+                    if (checksum_shaped(line)) {
+                        damaged = true;  // this was the reply, broken on the wire
+                        last =
+                            make_error(Errc::protocol, name() + ": reply to '" + request +
+                                                           "' damaged: " + payload.error().message);
+                    }
+                    continue;
+                }
+                const std::string& p = payload.value();
+                const bool is_err = p.rfind("ERR ", 0) == 0;
+                const bool is_reply = p.rfind(std::string{keyword}, 0) == 0 &&
+                                      (p.size() == keyword.size() || p[keyword.size()] == ' ');
+                if (!is_err && !is_reply) {
+                    discard(line);  // a late answer to an earlier request
+                    continue;
+                }
+                const double ms =
+                    std::chrono::duration<double, std::milli>(SteadyClock::now() - sent).count();
+                update_stats([&](DeviceStats& s) { s.record_latency(ms); });
+                if (is_err) {
+                    update_stats([](DeviceStats& s) { ++s.errors; });
+                    return err_reply(request, p);
+                }
+                return p;
+            }
+        }
+        if (!damaged) {
+            update_stats([](DeviceStats& s) { ++s.timeouts; });
+            last = make_error(Errc::timeout, name() + ": no reply to '" + request + "' within " +
+                                                 std::to_string(params_.link.timeout_ms) + " ms");
+        }
+        if (retry == Retry::unsafe) {
+            last.message += " (not retried: the controller may have acted on it)";
+            break;
+        }
+    }
+    if (params_.link.retries > 0 && retry == Retry::safe) {
+        last.message += " (after " + std::to_string(params_.link.retries + 1) + " attempts)";
+    }
+    return failed(std::move(last));
+}
+
+Result<void> LineTurntable::command(const std::string& request, std::string_view command_name,
+                                    Retry retry) {
+    auto r = transact(request, "OK", retry);
+    if (!r) {
+        return r.error();
+    }
+    const auto w = words(r.value());
+    if (w.size() < 2 || w[1] != command_name) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return malformed(r.value());
+    }
+    return {};
+}
+
+Result<void> LineTurntable::do_zero() {
+    return command("ZER", "ZER", Retry::safe);
+}
+
+Result<void> LineTurntable::do_move_to(Angle target, AngularRate rate) {
+    return command("MOV " + number_text(target.deg(), 9) + " " + number_text(rate.deg_s(), 6),
+                   "MOV", Retry::safe);
+}
+
+Result<void> LineTurntable::do_move_by(Angle delta, AngularRate rate) {
+    return command("MVR " + number_text(delta.deg(), 9) + " " + number_text(rate.deg_s(), 6), "MVR",
+                   Retry::unsafe);
+}
+
+Result<void> LineTurntable::do_spin(AngularRate rate) {
+    return command("SPN " + number_text(rate.deg_s(), 6), "SPN", Retry::safe);
+}
+
+Result<void> LineTurntable::do_stop() {
+    return command("STP", "STP", Retry::safe);
+}
+
+Result<void> LineTurntable::do_emergency_stop() {
+    return command("EST", "EST", Retry::safe);
+}
+
+Result<void> LineTurntable::do_clear_fault() {
+    return command("CLR", "CLR", Retry::safe);
+}
+
+Result<TablePosition> LineTurntable::do_position() {
+    auto r = transact("POS?", "POS", Retry::safe);
+    if (!r) {
+        return r.error();
+    }
+    // POS <position_deg> <rate_deg_s> <status_hex> <time_s>
+    const auto w = words(r.value());
+    const auto deg = w.size() == 5 ? to_double(w[1]) : std::nullopt;
+    if (!deg) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return malformed(r.value());
+    }
+    return TablePosition{Angle::degrees(*deg), clock_.now(), std::nullopt};
+}
+
+Result<TableStatus> LineTurntable::do_status() {
+    auto r = transact("STA?", "STA", Retry::safe);
+    if (!r) {
+        return r.error();
+    }
+    // STA <status_hex> <fault_code> <pointing>
+    const auto w = words(r.value());
+    const auto bits = w.size() == 4 ? to_integer<unsigned>(w[1], 16) : std::nullopt;
+    const auto code = w.size() == 4 ? to_integer<int>(w[2]) : std::nullopt;
+    if (!bits || !code) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return malformed(r.value());
+    }
+    // Bits as the register map: 0 ready, 1 moving, 2 in position, 3 fault, 4 e-stop, 5 remote,
+    // 6 re-pointing.
+    TableStatus s;
+    s.ready = (*bits & 0x01U) != 0;
+    s.moving = (*bits & 0x02U) != 0;
+    s.in_position = (*bits & 0x04U) != 0;
+    s.fault = (*bits & 0x08U) != 0;
+    s.estop = (*bits & 0x10U) != 0;
+    s.remote = (*bits & 0x20U) != 0;
+    s.pointing_busy = (*bits & 0x40U) != 0;
+    s.fault_code = *code;
+    return s;
+}
+
+Result<Pointing> LineTurntable::do_pointing() {
+    auto r = transact("STA?", "STA", Retry::safe);
+    if (!r) {
+        return r.error();
+    }
+    const auto w = words(r.value());
+    const auto p = w.size() == 4 ? parse_pointing(w[3]) : std::nullopt;
+    if (!p) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return malformed(r.value());
+    }
+    return *p;
+}
+
+Result<void> LineTurntable::set_pointing(Pointing pointing) {
+    if (auto r = require_active("set_pointing"); !r) {
+        return r;
+    }
+    return command("PNT " + std::string{to_string(pointing)}, "PNT", Retry::safe);
+}
+
+Result<TablePosition> LineTurntable::latched_position(std::uint32_t trigger) {
+    if (auto r = require_active("latched_position", true); !r) {
+        return r.error();
+    }
+    const auto deadline = clock_.now() + std::chrono::milliseconds(params_.link.timeout_ms);
+    while (true) {
+        auto r = transact("LAT?", "LAT", Retry::safe);
+        if (r) {
+            // LAT <id> <position_deg> <time_s>
+            const auto w = words(r.value());
+            const auto id = w.size() == 4 ? to_integer<std::uint32_t>(w[1]) : std::nullopt;
+            const auto deg = w.size() == 4 ? to_double(w[2]) : std::nullopt;
+            if (!id || !deg) {
+                update_stats([](DeviceStats& s) { ++s.errors; });
+                return malformed(r.value());
+            }
+            if (*id == trigger) {
+                return TablePosition{Angle::degrees(*deg), clock_.now(), trigger};
+            }
+        } else if (r.error().code != Errc::invalid_state) {
+            return r.error();  // ERR 1 is "no position latched yet": keep asking
+        }
+        if (clock_.now() >= deadline) {
+            update_stats([](DeviceStats& s) { ++s.timeouts; });
+            return make_error(Errc::timeout, name() + ": no position latched at trigger " +
+                                                 std::to_string(trigger) + " within " +
+                                                 std::to_string(params_.link.timeout_ms) + " ms");
+        }
+        clock_.sleep_for(std::chrono::milliseconds(params_.link.poll_interval_ms));
+    }
+}
+
+Result<void> LineTurntable::on_trigger(std::uint32_t id) {
+    if (auto r = require_active("trigger", true); !r) {
+        return r;
+    }
+    auto r = transact("TRG " + std::to_string(id), "OK", Retry::unsafe);
+    if (!r) {
+        return r.error();
+    }
+    const auto w = words(r.value());
+    if (w.size() != 3 || w[1] != "TRG" || w[2] != std::to_string(id)) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return malformed(r.value());
+    }
+    return {};
+}
+
+}  // namespace gyrocal::drivers::serial
