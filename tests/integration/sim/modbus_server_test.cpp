@@ -194,6 +194,35 @@ TEST_F(ModbusTcp, EstopTripsTheFaultBits) {
     EXPECT_EQ(regs[1], 2);
 }
 
+TEST_F(ModbusTcp, StallIsSeenAsMovingThenAFollowingError) {
+    auto block = move_90_at_60(1);
+    ASSERT_EQ(modbus_write_registers(client_, 100, 11, block.data()), 11);
+    clock_.sleep_for(1s);
+    station_.inject_stall();
+    clock_.sleep_for(1s);
+    std::uint16_t regs[2] = {};
+    ASSERT_EQ(read(0, 2, regs), 2);
+    // Still "moving" (bit 1) and not in position, no fault yet: 2 + 32 (remote) = 34.
+    EXPECT_EQ(regs[0], 34);
+    clock_.sleep_for(2s);  // 2 s after the stall: following error
+    ASSERT_EQ(read(0, 2, regs), 2);
+    // Fault (8) + remote (32) = 40, code 3.
+    EXPECT_EQ(regs[0], 40);
+    EXPECT_EQ(regs[1], 3);
+}
+
+TEST_F(ModbusTcp, ShortOfPositionIsSeenInStatusAndPosition) {
+    station_.inject_short_of_position(5.0);
+    auto block = move_90_at_60(1);
+    ASSERT_EQ(modbus_write_registers(client_, 100, 11, block.data()), 11);
+    clock_.sleep_for(3s);
+    std::uint16_t regs[6] = {};
+    ASSERT_EQ(read(0, 6, regs), 6);
+    // Ready (1) + remote (32) = 33: at rest but not in position (5″ short, window 0.5″).
+    EXPECT_EQ(regs[0], 33);
+    EXPECT_NEAR((90.0 - float64_be(regs + 2)) * 3600.0, 5.0, 1e-6);
+}
+
 class ModbusRtu : public ::testing::Test {
   protected:
     void SetUp() override {
