@@ -1,2 +1,3 @@
 add_subdirectory(api)
 add_subdirectory(can)
+add_subdirectory(trigger)
