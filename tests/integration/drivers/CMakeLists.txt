@@ -1,0 +1,14 @@
+# Each driver against the simulator over its real protocol, the simulator and the driver on one
+# VirtualClock; plugins loaded from the build tree's plugin folder.
+gyrocal_add_test(drivers_can_test LABEL integration
+    SOURCES socketcan_gyro_test.cpp can_plugin_test.cpp
+    LIBS gyrocal::drivers_can gyrocal::sim_servers)
+gyrocal_add_test(drivers_trigger_test LABEL integration
+    SOURCES host_trigger_test.cpp
+    LIBS gyrocal::drivers_trigger gyrocal::drivers_can gyrocal::sim_servers)
+foreach(t drivers_can_test drivers_trigger_test)
+    target_include_directories(${t} PRIVATE
+        ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/unit/sim)
+    target_compile_definitions(${t} PRIVATE GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
+    add_dependencies(${t} gyrocal_plugin_can gyrocal_plugin_trigger)
+endforeach()
