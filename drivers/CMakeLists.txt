@@ -1,3 +1,5 @@
 add_subdirectory(api)
+add_subdirectory(can)
 add_subdirectory(serial)
 add_subdirectory(sim)
+add_subdirectory(trigger)

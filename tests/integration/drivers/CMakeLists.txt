@@ -1,4 +1,5 @@
-# Driver plugins against the simulator over their real protocols.
+# Each driver against the simulator over its real protocol, the simulator and the driver on one
+# VirtualClock; plugins loaded from the build tree's plugin folder.
 gyrocal_add_test(serial_drivers_test LABEL integration
     SOURCES
         modem_trigger_test.cpp
@@ -7,7 +8,19 @@ gyrocal_add_test(serial_drivers_test LABEL integration
         serial_turntable_test.cpp
     LIBS gyrocal::drivers_serial gyrocal::sim_servers)
 target_include_directories(serial_drivers_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/sim)
-# The plugin test loads gyrocal-serial.so from the build tree's plugin folder.
 target_compile_definitions(serial_drivers_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
 add_dependencies(serial_drivers_test gyrocal_plugin_serial)
+
+gyrocal_add_test(drivers_can_test LABEL integration
+    SOURCES socketcan_gyro_test.cpp can_plugin_test.cpp
+    LIBS gyrocal::drivers_can gyrocal::sim_servers)
+gyrocal_add_test(drivers_trigger_test LABEL integration
+    SOURCES host_trigger_test.cpp
+    LIBS gyrocal::drivers_trigger gyrocal::drivers_can gyrocal::sim_servers)
+foreach(t drivers_can_test drivers_trigger_test)
+    target_include_directories(${t} PRIVATE
+        ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/unit/sim)
+    target_compile_definitions(${t} PRIVATE GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
+    add_dependencies(${t} gyrocal_plugin_can gyrocal_plugin_trigger)
+endforeach()
