@@ -254,6 +254,18 @@ Result<void> SocketCanGyro::wait_for(Done&& done, Seconds timeout, const std::st
     if (done()) {
         return {};
     }
+    // First give the answer real time to arrive before the station clock moves. A SYNC has no
+    // acknowledgement: on a virtual clock, stepping time before the DAQ has even read the
+    // SYNC would latch the sample (and the table) late. A real DAQ answers in milliseconds.
+    const auto grace_end = std::chrono::steady_clock::now() + kAnswerGrace;
+    while (std::chrono::steady_clock::now() < grace_end) {
+        if (auto r = ingest(kReceiveWait); !r) {
+            return r;
+        }
+        if (done()) {
+            return {};
+        }
+    }
     for (;;) {
         if (auto r = ingest(kReceiveWait); !r) {
             return r;

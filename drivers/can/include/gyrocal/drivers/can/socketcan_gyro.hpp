@@ -67,6 +67,8 @@ class SocketCanGyro final : public GyroDaq, public TriggerTarget {
     // Real-time wait on the carrier in each poll of a wait: short, so virtual time is not
     // held up, long enough for a local peer (the simulator's thread) to answer.
     static constexpr std::chrono::milliseconds kReceiveWait{2};
+    // How long a wait lets the DAQ answer in real time before it steps the station clock.
+    static constexpr std::chrono::milliseconds kAnswerGrace{100};
     // Frames ingested per call at most, so a flooded bus cannot hold a caller forever.
     static constexpr std::size_t kMaxFramesPerIngest = 4096;
     // Streamed samples kept for take_samples(); beyond, the oldest are dropped (stats.errors).
