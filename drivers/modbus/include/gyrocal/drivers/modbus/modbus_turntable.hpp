@@ -1,0 +1,121 @@
+#pragma once
+// `modbus-turntable`: a turntable controller over Modbus TCP or RTU whose holding registers are
+// laid out by a register map (config/protocols/turntable-modbus.yaml and README "Protocols"),
+// addressed by field name only, so a vendor's controller is a new YAML file.
+//
+// Reads: status (bit 0 ready, 1 moving, 2 in position, 3 fault, 4 e-stop, 5 remote, 6
+// re-pointing) and fault_code, position_deg, pointing, the latch fields, the limits. Commands:
+// the whole command block (cmd_target_deg … cmd_trigger_id) in ONE write with a fresh cmd_seq,
+// then command_ack is polled until it equals cmd_seq and command_result is the answer (0 ok,
+// 1 invalid state, 2 fault, 3 not supported, 4 unknown command). A write retried by the link
+// carries the same cmd_seq, so the controller executes it once. A table in e-stop or fault
+// shows it in status() and its controller refuses motion (command_result 2 → Errc::fault)
+// until clear_fault(); the device itself stays active, since the link is fine.
+//
+// Lifecycle as Device: connect() opens the link and reads command_ack (the next cmd_seq
+// follows it) and the limits; disconnect() closes it. Threading: one caller (the runner); the
+// waits (command acknowledgement, latch) sleep on the station clock.
+
+#include <cstdint>
+#include <optional>
+
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/protocol/register_map.hpp"
+#include "gyrocal/api/trigger_timer.hpp"
+#include "gyrocal/api/turntable.hpp"
+#include "gyrocal/drivers/modbus/modbus_link.hpp"
+
+namespace gyrocal::drivers::modbus {
+
+struct TurntableConfig {
+    LinkConfig link;
+    protocol::RegisterMap map;
+    int poll_interval_ms = 20;      // between polls of command_ack and of the latch
+    int command_timeout_ms = 1000;  // station time to wait for command_ack or a latch
+};
+
+// Command codes of cmd_code (README "Protocols").
+enum class TableCommand : std::uint16_t {
+    move_to = 1,
+    move_by = 2,
+    spin = 3,
+    stop = 4,
+    emergency_stop = 5,
+    clear_fault = 6,
+    zero = 7,
+    set_pointing = 8,
+    latch = 9,
+};
+
+class ModbusTurntable final : public Turntable,
+                              public AxisPointer,
+                              public PositionLatch,
+                              public TriggerTarget {
+  public:
+    // Fields the map must have; the rest (fault_code, pointing, latch_*, time_s, limits,
+    // cmd_pointing, cmd_trigger_id) are optional and enable what they carry.
+    static constexpr const char* kRequiredFields[] = {
+        "status",         "position_deg",   "command_result", "command_ack",
+        "cmd_target_deg", "cmd_rate_deg_s", "cmd_code",       "cmd_seq"};
+
+    // Throws std::invalid_argument when the map lacks a required field or its command block
+    // does not fit one write request (123 registers).
+    ModbusTurntable(std::string name, TurntableConfig config, Clock& clock);
+    ~ModbusTurntable() override;
+
+    // Present when the map has pointing and cmd_pointing / the latch fields and cmd_trigger_id.
+    AxisPointer* axis_pointer() override;
+    PositionLatch* position_latch() override;
+
+    // AxisPointer: command 8. Needs an active device.
+    Result<void> set_pointing(Pointing pointing) override;
+    // PositionLatch: the latch registers once latch_trigger_id equals `trigger` (polled up to
+    // command_timeout_ms). t is host time: now − (time_s − latch_time_s) on the controller.
+    Result<TablePosition> latched_position(std::uint32_t trigger) override;
+    // Command 9 with cmd_trigger_id: the controller latches its position now under `trigger`.
+    Result<void> request_latch(std::uint32_t trigger);
+    // TriggerTarget: a host-timer trigger latches the table (request_latch).
+    Result<void> on_trigger(std::uint32_t id) override { return request_latch(id); }
+
+    const LinkConfig& link_config() const { return link_.config(); }
+
+  protected:
+    Result<void> do_connect() override;
+    void do_disconnect() override;
+    Result<void> do_zero() override;
+    Result<void> do_move_to(Angle target, AngularRate rate) override;
+    Result<void> do_move_by(Angle delta, AngularRate rate) override;
+    Result<void> do_spin(AngularRate rate) override;
+    Result<void> do_stop() override;
+    Result<void> do_emergency_stop() override;
+    Result<void> do_clear_fault() override;
+    Result<TablePosition> do_position() override;
+    Result<TableStatus> do_status() override;
+    Result<Pointing> do_pointing() override;
+
+  private:
+    struct Command {
+        TableCommand code;
+        double target_deg = 0.0;
+        double rate_deg_s = 0.0;
+        std::uint16_t pointing = 0;
+        std::uint32_t trigger = 0;
+    };
+    // Writes the command block with a fresh cmd_seq and waits for its acknowledgement.
+    Result<void> command(const char* what, const Command& c);
+    // Reads the fields (all non-null) in one request when they span at most 125 registers.
+    Result<void> read_fields(std::span<const protocol::RegisterField* const> fields,
+                             std::span<double> values);
+    Result<double> read_field(const protocol::RegisterField& field);
+    const protocol::RegisterField* field(const char* name) const { return config_.map.find(name); }
+
+    TurntableConfig config_;
+    Clock& clock_;
+    ModbusLink link_;
+    // The command block: [block_address_, block_address_ + block_count_).
+    int block_address_ = 0;
+    int block_count_ = 0;
+    std::uint16_t next_seq_ = 1;
+};
+
+}  // namespace gyrocal::drivers::modbus

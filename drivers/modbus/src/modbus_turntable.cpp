@@ -1,0 +1,375 @@
+#include "gyrocal/drivers/modbus/modbus_turntable.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace gyrocal::drivers::modbus {
+
+namespace {
+
+using protocol::RegisterField;
+
+constexpr int kMaxReadRegisters = 125;   // Modbus: function 3 reads at most 125 registers
+constexpr int kMaxWriteRegisters = 123;  // function 16 writes at most 123
+
+// The fields of the command block, in no particular order; absent ones are skipped.
+constexpr std::array<const char*, 6> kBlockFields = {
+    "cmd_target_deg", "cmd_rate_deg_s", "cmd_pointing", "cmd_code", "cmd_seq", "cmd_trigger_id"};
+
+// command_result → the error it means (README "Protocols").
+Result<void> command_outcome(const std::string& who, const char* what, int result) {
+    const std::string prefix = who + ": " + what + " refused by the controller: ";
+    switch (result) {
+        case 0:
+            return {};
+        case 1:
+            return make_error(Errc::invalid_state, prefix + "invalid state (command_result 1)");
+        case 2:
+            return make_error(Errc::fault, prefix + "table in fault or e-stop (command_result 2)");
+        case 3:
+            return make_error(Errc::not_supported, prefix + "not supported (command_result 3)");
+        case 4:
+            return make_error(Errc::not_supported, prefix + "unknown command (command_result 4)");
+        default:
+            return make_error(Errc::protocol,
+                              prefix + "unexpected command_result " + std::to_string(result));
+    }
+}
+
+Clock::duration millis(int ms) {
+    return std::chrono::milliseconds{ms};
+}
+
+}  // namespace
+
+ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock& clock)
+    : Turntable(std::move(name)),
+      config_(std::move(config)),
+      clock_(clock),
+      link_(config_.link, clock, this->name(),
+            [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }) {
+    for (const char* required : kRequiredFields) {
+        if (field(required) == nullptr) {
+            throw std::invalid_argument("register map '" + config_.map.name + "' has no field '" +
+                                        required + "'");
+        }
+    }
+    int lo = 0x10000;
+    int hi = 0;
+    for (const char* block_field : kBlockFields) {
+        if (const RegisterField* f = field(block_field)) {
+            lo = std::min(lo, f->address);
+            hi = std::max(hi, f->end_address());
+        }
+    }
+    if (hi - lo > kMaxWriteRegisters) {
+        throw std::invalid_argument("register map '" + config_.map.name +
+                                    "': the command block spans " + std::to_string(hi - lo) +
+                                    " registers, more than one write of 123");
+    }
+    block_address_ = lo;
+    block_count_ = hi - lo;
+}
+
+ModbusTurntable::~ModbusTurntable() = default;
+
+AxisPointer* ModbusTurntable::axis_pointer() {
+    return field("cmd_pointing") != nullptr ? this : nullptr;
+}
+
+PositionLatch* ModbusTurntable::position_latch() {
+    const bool has = field("cmd_trigger_id") != nullptr && field("latch_trigger_id") != nullptr &&
+                     field("latch_position_deg") != nullptr;
+    return has ? this : nullptr;
+}
+
+// ---------------------------------------------------------------- register access
+
+Result<void> ModbusTurntable::read_fields(std::span<const RegisterField* const> fields,
+                                          std::span<double> values) {
+    int lo = 0x10000;
+    int hi = 0;
+    for (const RegisterField* f : fields) {
+        lo = std::min(lo, f->address);
+        hi = std::max(hi, f->end_address());
+    }
+    if (hi - lo <= kMaxReadRegisters) {
+        std::array<std::uint16_t, kMaxReadRegisters> words{};
+        const auto span = std::span(words).first(static_cast<std::size_t>(hi - lo));
+        if (auto r = link_.read(lo, span); !r) {
+            return r;
+        }
+        for (std::size_t i = 0; i < fields.size(); ++i) {
+            const auto offset = static_cast<std::size_t>(fields[i]->address - lo);
+            values[i] = protocol::decode_field(
+                *fields[i], span.subspan(offset, protocol::word_count(fields[i]->type)));
+        }
+        return {};
+    }
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        auto v = read_field(*fields[i]);
+        if (!v) {
+            return v.error();
+        }
+        values[i] = v.value();
+    }
+    return {};
+}
+
+Result<double> ModbusTurntable::read_field(const RegisterField& f) {
+    std::array<std::uint16_t, 4> words{};
+    const auto span = std::span(words).first(protocol::word_count(f.type));
+    if (auto r = link_.read(f.address, span); !r) {
+        return r.error();
+    }
+    return protocol::decode_field(f, span);
+}
+
+Result<void> ModbusTurntable::command(const char* what, const Command& c) {
+    const std::uint16_t seq = next_seq_;
+    // 0 is the controller's "no command yet": never send it.
+    next_seq_ = next_seq_ == 0xFFFF ? std::uint16_t{1} : static_cast<std::uint16_t>(next_seq_ + 1);
+
+    std::vector<std::uint16_t> block(static_cast<std::size_t>(block_count_), 0);
+    const auto put = [&](const char* key, double value) -> Result<void> {
+        const RegisterField* f = field(key);
+        if (f == nullptr) {
+            return {};
+        }
+        const auto offset = static_cast<std::size_t>(f->address - block_address_);
+        auto r = protocol::encode_field(
+            *f, value, std::span(block).subspan(offset, protocol::word_count(f->type)));
+        if (!r) {
+            return make_error(Errc::invalid_state,
+                              name() + ": " + what + ": " + key + ": " + r.error().message);
+        }
+        return {};
+    };
+    for (auto r : {put("cmd_target_deg", c.target_deg), put("cmd_rate_deg_s", c.rate_deg_s),
+                   put("cmd_pointing", c.pointing), put("cmd_code", static_cast<double>(c.code)),
+                   put("cmd_seq", seq), put("cmd_trigger_id", c.trigger)}) {
+        if (!r) {
+            return r;
+        }
+    }
+    // One write: the controller sees the whole block or none of it. Retries resend this same
+    // block, same cmd_seq, so a command whose reply was lost is not executed twice.
+    if (auto r = link_.write(block_address_, block); !r) {
+        return r;
+    }
+
+    const std::array<const RegisterField*, 2> ack_fields = {field("command_result"),
+                                                            field("command_ack")};
+    const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
+    for (;;) {
+        std::array<double, 2> v{};
+        if (auto r = read_fields(ack_fields, v); !r) {
+            return r;
+        }
+        if (static_cast<std::uint16_t>(v[1]) == seq) {
+            return command_outcome(name(), what, static_cast<int>(v[0]));
+        }
+        if (clock_.now() >= deadline) {
+            return make_error(Errc::timeout,
+                              name() + ": " + what + ": command_ack is " +
+                                  std::to_string(static_cast<int>(v[1])) + ", not cmd_seq " +
+                                  std::to_string(seq) + ", after " +
+                                  std::to_string(config_.command_timeout_ms) + " ms");
+        }
+        clock_.sleep_for(millis(config_.poll_interval_ms));
+    }
+}
+
+// ---------------------------------------------------------------- lifecycle
+
+Result<void> ModbusTurntable::do_connect() {
+    if (auto r = link_.open(); !r) {
+        return r;
+    }
+    auto ack = read_field(*field("command_ack"));
+    if (!ack) {
+        link_.close();
+        return ack.error();
+    }
+    // Follow the controller's last sequence number, so a restarted driver never repeats it.
+    const auto last = static_cast<std::uint16_t>(ack.value());
+    next_seq_ = last == 0xFFFF ? std::uint16_t{1} : static_cast<std::uint16_t>(last + 1);
+
+    TableLimits limits = this->limits();
+    if (const RegisterField* f = field("max_rate_deg_s")) {
+        auto v = read_field(*f);
+        if (!v) {
+            link_.close();
+            return v.error();
+        }
+        limits.max_rate = AngularRate::deg_per_s(v.value());
+    }
+    if (const RegisterField* f = field("accel_deg_s2")) {
+        auto v = read_field(*f);
+        if (!v) {
+            link_.close();
+            return v.error();
+        }
+        limits.accel_deg_s2 = v.value();
+    }
+    set_limits(limits);
+    return {};
+}
+
+void ModbusTurntable::do_disconnect() {
+    link_.close();
+}
+
+// ---------------------------------------------------------------- commands
+
+Result<void> ModbusTurntable::do_zero() {
+    return command("zero", {TableCommand::zero});
+}
+
+Result<void> ModbusTurntable::do_move_to(Angle target, AngularRate rate) {
+    return command("move_to", {TableCommand::move_to, target.deg(), std::abs(rate.deg_s())});
+}
+
+Result<void> ModbusTurntable::do_move_by(Angle delta, AngularRate rate) {
+    return command("move_by", {TableCommand::move_by, delta.deg(), std::abs(rate.deg_s())});
+}
+
+Result<void> ModbusTurntable::do_spin(AngularRate rate) {
+    return command("spin", {TableCommand::spin, 0.0, rate.deg_s()});
+}
+
+Result<void> ModbusTurntable::do_stop() {
+    return command("stop", {TableCommand::stop});
+}
+
+Result<void> ModbusTurntable::do_emergency_stop() {
+    link_.reopen_now();  // an e-stop does not wait out a reconnect backoff
+    return command("emergency_stop", {TableCommand::emergency_stop});
+}
+
+Result<void> ModbusTurntable::do_clear_fault() {
+    return command("clear_fault", {TableCommand::clear_fault});
+}
+
+Result<void> ModbusTurntable::set_pointing(Pointing pointing) {
+    if (auto r = require_active("set_pointing"); !r) {
+        return r;
+    }
+    if (field("cmd_pointing") == nullptr) {
+        return make_error(Errc::not_supported, name() + ": the register map has no cmd_pointing");
+    }
+    Command c{TableCommand::set_pointing};
+    c.pointing = static_cast<std::uint16_t>(pointing);
+    return command("set_pointing", c);
+}
+
+Result<void> ModbusTurntable::request_latch(std::uint32_t trigger) {
+    if (auto r = require_active("request_latch"); !r) {
+        return r;
+    }
+    if (position_latch() == nullptr) {
+        return make_error(Errc::not_supported, name() + ": the register map has no latch fields");
+    }
+    Command c{TableCommand::latch};
+    c.trigger = trigger;
+    return command("latch", c);
+}
+
+// ---------------------------------------------------------------- reads
+
+Result<TablePosition> ModbusTurntable::do_position() {
+    auto v = read_field(*field("position_deg"));
+    if (!v) {
+        return v.error();
+    }
+    return TablePosition{Angle::degrees(v.value()), clock_.now(), std::nullopt};
+}
+
+Result<TableStatus> ModbusTurntable::do_status() {
+    const RegisterField* status = field("status");
+    const RegisterField* fault_code = field("fault_code");
+    std::array<double, 2> v{};
+    const std::array<const RegisterField*, 2> both = {status, fault_code};
+    auto r =
+        fault_code != nullptr ? read_fields(both, v) : read_fields(std::span(both).first(1), v);
+    if (!r) {
+        return r.error();
+    }
+    const auto bits = static_cast<unsigned>(v[0]);
+    const auto bit = [bits](unsigned n) { return ((bits >> n) & 1U) != 0; };
+    TableStatus s;
+    s.ready = bit(0);
+    s.moving = bit(1);
+    s.in_position = bit(2);
+    s.fault = bit(3);
+    s.estop = bit(4);
+    s.remote = bit(5);
+    s.pointing_busy = bit(6);
+    s.fault_code = static_cast<int>(v[1]);
+    return s;
+}
+
+Result<Pointing> ModbusTurntable::do_pointing() {
+    const RegisterField* f = field("pointing");
+    if (f == nullptr) {
+        return make_error(Errc::not_supported, name() + ": the register map has no pointing");
+    }
+    auto v = read_field(*f);
+    if (!v) {
+        return v.error();
+    }
+    const int code = static_cast<int>(v.value());
+    if (code < 0 || code > 4) {
+        return make_error(Errc::protocol,
+                          name() + ": pointing code " + std::to_string(code) + " is not 0…4");
+    }
+    return static_cast<Pointing>(code);  // 0 up, 1 north, 2 south, 3 east, 4 west
+}
+
+Result<TablePosition> ModbusTurntable::latched_position(std::uint32_t trigger) {
+    if (auto r = require_active("latched_position", true); !r) {
+        return r.error();
+    }
+    if (position_latch() == nullptr) {
+        return make_error(Errc::not_supported, name() + ": the register map has no latch fields");
+    }
+    const RegisterField* latch_time = field("latch_time_s");
+    const RegisterField* time = field("time_s");
+    const bool timed = latch_time != nullptr && time != nullptr;
+    std::vector<const RegisterField*> fields = {field("latch_trigger_id"),
+                                                field("latch_position_deg")};
+    if (timed) {
+        fields.push_back(latch_time);
+        fields.push_back(time);
+    }
+    const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
+    for (;;) {
+        std::array<double, 4> v{};
+        if (auto r = read_fields(fields, std::span(v).first(fields.size())); !r) {
+            return r.error();
+        }
+        const auto now = clock_.now();
+        if (static_cast<std::uint32_t>(v[0]) == trigger) {
+            Clock::time_point t = now;
+            if (timed) {
+                // The controller's clock is not ours: take only the age of the latch from it.
+                t -= std::chrono::duration_cast<Clock::duration>(Seconds{v[3] - v[2]});
+            }
+            return TablePosition{Angle::degrees(v[1]), t, trigger};
+        }
+        if (now >= deadline) {
+            return make_error(
+                Errc::timeout,
+                name() + ": no latch for trigger " + std::to_string(trigger) + " after " +
+                    std::to_string(config_.command_timeout_ms) +
+                    " ms (latched: " + std::to_string(static_cast<std::uint32_t>(v[0])) + ")");
+        }
+        clock_.sleep_for(millis(config_.poll_interval_ms));
+    }
+}
+
+}  // namespace gyrocal::drivers::modbus
