@@ -107,6 +107,9 @@ Result<void> ModbusLink::open_now() {
         return make_error(Errc::io,
                           name_ + ": cannot open " + config_.describe() + ": " + errno_text(err));
     }
+    if (config_.transport == Transport::rtu) {
+        modbus_flush(ctx);  // a late reply to a request that timed out is not ours
+    }
     ctx_ = ctx;
     return {};
 }

@@ -1,0 +1,397 @@
+// modbus-turntable against the simulator's turntable controller over Modbus TCP (loopback)
+// and RTU (a pty): motion, zero, status, pointing and latches checked against the sim's true
+// state, and each link fault met with its counter.
+
+#include "gyrocal/drivers/modbus/modbus_turntable.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "gyrocal/drivers/modbus/rate_limited_log.hpp"
+#include "modbus_test_support.hpp"
+
+namespace gyrocal::drivers::modbus {
+namespace {
+
+using namespace std::chrono_literals;
+
+// The statistics gained from `before` to `now`.
+DeviceStats delta(const DeviceStats& before, DeviceStats now) {
+    now.requests -= before.requests;
+    now.errors -= before.errors;
+    now.timeouts -= before.timeouts;
+    now.retries -= before.retries;
+    now.reconnects -= before.reconnects;
+    return now;
+}
+
+class ModbusTurntableTest : public ::testing::TestWithParam<bool> {
+  protected:
+    void SetUp() override {
+        ASSERT_TRUE(sim_.table->connect()) << "connect";
+        ASSERT_TRUE(sim_.table->activate());
+    }
+    ModbusTurntable& table() { return *sim_.table; }
+    // The statistics gained since `before`.
+    DeviceStats since(const DeviceStats& before) const {
+        return delta(before, sim_.table->stats());
+    }
+
+    test::SimTable sim_{GetParam()};
+};
+
+TEST_P(ModbusTurntableTest, ConnectReadsTheAckAndTheLimits) {
+    // Three reads: command_ack, max_rate_deg_s, accel_deg_s2; the sim's 300 °/s and
+    // 120 °/s² are exact in float32.
+    const DeviceStats s = table().stats();
+    EXPECT_EQ(s.requests, 3U);
+    EXPECT_EQ(s.errors, 0U);
+    EXPECT_EQ(table().limits().max_rate.deg_s(), 300.0);
+    EXPECT_EQ(table().limits().accel_deg_s2, 120.0);
+}
+
+TEST_P(ModbusTurntableTest, IdleStatus) {
+    auto s = table().status();
+    ASSERT_TRUE(s) << s.error().describe();
+    // Register 37 = ready (1) + in position (4) + remote (32).
+    EXPECT_TRUE(s.value().ready);
+    EXPECT_TRUE(s.value().in_position);
+    EXPECT_TRUE(s.value().remote);
+    EXPECT_FALSE(s.value().moving);
+    EXPECT_FALSE(s.value().fault);
+    EXPECT_FALSE(s.value().estop);
+    EXPECT_FALSE(s.value().pointing_busy);
+    EXPECT_EQ(s.value().fault_code, 0);
+}
+
+TEST_P(ModbusTurntableTest, MoveToReachesTheTarget) {
+    ASSERT_TRUE(table().move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0)));
+    EXPECT_EQ(sim_.station.truth().moves, 1U);
+    auto moving = table().status();
+    ASSERT_TRUE(moving);
+    EXPECT_TRUE(moving.value().moving);
+    // 90° at 60 °/s with 120 °/s²: accelerate 0.5 s (15°), cruise 1 s (60°), brake 0.5 s
+    // (15°): at rest on 90° after 2 s.
+    sim_.clock.sleep_for(2s);
+    auto p = table().position();
+    ASSERT_TRUE(p) << p.error().describe();
+    EXPECT_NEAR(p.value().angle.deg(), 90.0, 1e-9);
+    EXPECT_DOUBLE_EQ(p.value().angle.deg(), sim_.station.table().position_deg);
+    EXPECT_EQ(p.value().t, sim_.clock.now());
+    EXPECT_FALSE(p.value().trigger.has_value());
+    auto s = table().status();
+    ASSERT_TRUE(s);
+    EXPECT_TRUE(s.value().in_position);
+    EXPECT_FALSE(s.value().moving);
+}
+
+TEST_P(ModbusTurntableTest, ZeroThenMoveBy) {
+    // 30° at 60 °/s: 30 = v²/a exactly, so accelerate 0.5 s and brake 0.5 s: 1 s.
+    ASSERT_TRUE(table().move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)));
+    sim_.clock.sleep_for(1s);
+    ASSERT_TRUE(table().zero());
+    auto p0 = table().position();
+    ASSERT_TRUE(p0);
+    EXPECT_NEAR(p0.value().angle.deg(), 0.0, 1e-9);
+    // The true angle is still 30° (the zero only moves the reference).
+    EXPECT_NEAR(sim_.station.truth().table_true_deg, 30.0, 1e-9);
+    // 10° < v²/a = 30°: triangular, v_peak = √(10·120) ≈ 34.6 °/s, 2·0.289 s ≈ 0.58 s < 1 s.
+    ASSERT_TRUE(table().move_by(Angle::degrees(10.0), AngularRate::deg_per_s(60.0)));
+    sim_.clock.sleep_for(1s);
+    auto p = table().position();
+    ASSERT_TRUE(p);
+    EXPECT_NEAR(p.value().angle.deg(), 10.0, 1e-9);
+    EXPECT_NEAR(sim_.station.truth().table_true_deg, 40.0, 1e-9);
+    EXPECT_EQ(sim_.station.truth().moves, 2U);
+}
+
+TEST_P(ModbusTurntableTest, SpinThenStop) {
+    ASSERT_TRUE(table().spin(AngularRate::deg_per_s(12.0)));
+    // 12 °/s is reached after 12/120 = 0.1 s; 1 s later the rate register says 12.
+    sim_.clock.sleep_for(1s);
+    EXPECT_NEAR(sim_.station.table().rate_deg_s, 12.0, 1e-9);
+    ASSERT_TRUE(table().stop());
+    sim_.clock.sleep_for(1s);  // braking takes 0.1 s
+    auto s = table().status();
+    ASSERT_TRUE(s);
+    EXPECT_FALSE(s.value().moving);
+    EXPECT_EQ(sim_.station.table().rate_deg_s, 0.0);
+}
+
+TEST_P(ModbusTurntableTest, EmergencyStopRefusesMotionUntilCleared) {
+    ASSERT_TRUE(table().emergency_stop());
+    auto s = table().status();
+    ASSERT_TRUE(s);
+    EXPECT_TRUE(s.value().estop);
+    EXPECT_TRUE(s.value().fault);
+    EXPECT_FALSE(s.value().ready);
+    EXPECT_EQ(s.value().fault_code, 2);  // 2: emergency stop
+    auto refused = table().move_to(Angle::degrees(10.0), AngularRate::deg_per_s(10.0));
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().code, Errc::fault);
+    EXPECT_EQ(table().zero().error().code, Errc::fault);
+    EXPECT_EQ(sim_.station.truth().moves, 0U);
+    // The device itself is fine: the link works, only the table is faulted.
+    EXPECT_EQ(table().state(), DeviceState::active);
+
+    ASSERT_TRUE(table().clear_fault());
+    s = table().status();
+    ASSERT_TRUE(s);
+    EXPECT_FALSE(s.value().estop);
+    EXPECT_FALSE(s.value().fault);
+    ASSERT_TRUE(table().move_to(Angle::degrees(10.0), AngularRate::deg_per_s(10.0)));
+    EXPECT_EQ(sim_.station.truth().moves, 1U);
+}
+
+TEST_P(ModbusTurntableTest, PressedEstopButtonCannotBeClearedUntilReleased) {
+    sim_.station.press_estop();
+    auto s = table().status();
+    ASSERT_TRUE(s);
+    EXPECT_TRUE(s.value().estop);
+    EXPECT_EQ(table().clear_fault().error().code, Errc::fault);  // the button is still in
+    EXPECT_EQ(table().spin(AngularRate::deg_per_s(1.0)).error().code, Errc::fault);
+    sim_.station.release_estop();
+    ASSERT_TRUE(table().clear_fault());
+    EXPECT_TRUE(table().spin(AngularRate::deg_per_s(1.0)));
+}
+
+TEST_P(ModbusTurntableTest, PointsItsOwnAxis) {
+    AxisPointer* pointer = table().axis_pointer();
+    ASSERT_NE(pointer, nullptr);
+    ASSERT_TRUE(pointer->set_pointing(Pointing::north));
+    auto busy = table().status();
+    ASSERT_TRUE(busy);
+    EXPECT_TRUE(busy.value().pointing_busy);
+    // Re-pointing takes the sim's pointing_time_s = 20 s.
+    sim_.clock.sleep_for(20s);
+    auto p = table().pointing();
+    ASSERT_TRUE(p);
+    EXPECT_EQ(p.value(), Pointing::north);
+    EXPECT_FALSE(table().status().value().pointing_busy);
+}
+
+TEST_P(ModbusTurntableTest, LatchesThePositionAtATrigger) {
+    ASSERT_TRUE(table().move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0)));
+    sim_.clock.sleep_for(2s);  // at rest on 90° (see MoveToReachesTheTarget)
+    TriggerTarget& target = table();
+    const auto t_trigger = sim_.clock.now();
+    ASSERT_TRUE(target.on_trigger(7));
+    // The latch is read 1 s later: its host time is still the trigger's.
+    sim_.clock.sleep_for(1s);
+    PositionLatch* latch = table().position_latch();
+    ASSERT_NE(latch, nullptr);
+    auto p = latch->latched_position(7);
+    ASSERT_TRUE(p) << p.error().describe();
+    EXPECT_NEAR(p.value().angle.deg(), 90.0, 1e-9);
+    ASSERT_TRUE(p.value().trigger.has_value());
+    EXPECT_EQ(*p.value().trigger, 7U);
+    EXPECT_NEAR(seconds_between(t_trigger, p.value().t), 0.0, 1e-6);
+}
+
+TEST_P(ModbusTurntableTest, ALatchNeverTakenTimesOut) {
+    const auto t0 = sim_.clock.now();
+    auto p = table().latched_position(99);
+    ASSERT_FALSE(p);
+    EXPECT_EQ(p.error().code, Errc::timeout);
+    // It waited command_timeout_ms = 500 ms of station time, in 10 ms polls.
+    EXPECT_GE(seconds_between(t0, sim_.clock.now()), 0.5);
+    EXPECT_LT(seconds_between(t0, sim_.clock.now()), 0.52);
+}
+
+TEST_P(ModbusTurntableTest, DroppedReplyReconnectsAndTheReadSucceeds) {
+    const DeviceStats before = table().stats();
+    sim_.faults.drop_replies = 1;
+    auto p = table().position();
+    ASSERT_TRUE(p) << p.error().describe();
+    // One timeout → the link is closed and reopened at once (1 reconnect) → the read is sent
+    // again (1 retry) and answered: 2 requests, 1 error.
+    const DeviceStats d = since(before);
+    EXPECT_EQ(d.timeouts, 1U);
+    EXPECT_EQ(d.reconnects, 1U);
+    EXPECT_EQ(d.retries, 1U);
+    EXPECT_EQ(d.requests, 2U);
+    EXPECT_EQ(d.errors, 1U);
+    EXPECT_TRUE(table().position());  // and the link stays up
+    EXPECT_EQ(since(before).reconnects, 1U);
+}
+
+TEST_P(ModbusTurntableTest, ExceptionReplyIsRetried) {
+    const DeviceStats before = table().stats();
+    sim_.faults.exception_replies = 1;
+    auto s = table().status();
+    ASSERT_TRUE(s) << s.error().describe();
+    EXPECT_TRUE(s.value().ready);
+    // SLAVE_OR_SERVER_BUSY once, then the answer on the same link: 1 retry, no reconnect.
+    const DeviceStats d = since(before);
+    EXPECT_EQ(d.retries, 1U);
+    EXPECT_EQ(d.errors, 1U);
+    EXPECT_EQ(d.reconnects, 0U);
+    EXPECT_EQ(d.timeouts, 0U);
+}
+
+TEST_P(ModbusTurntableTest, BusyReplyToAMoveExecutesItOnce) {
+    const DeviceStats before = table().stats();
+    sim_.faults.exception_replies = 1;  // the command block write is answered "busy"
+    ASSERT_TRUE(table().move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0)));
+    EXPECT_EQ(since(before).retries, 1U);
+    EXPECT_EQ(sim_.station.truth().moves, 1U);
+}
+
+TEST_P(ModbusTurntableTest, ExhaustedRetriesAreAProtocolError) {
+    // retries = 3: four attempts, all answered "busy".
+    sim_.faults.exception_replies = 4;
+    const DeviceStats before = table().stats();
+    auto p = table().position();
+    ASSERT_FALSE(p);
+    EXPECT_EQ(p.error().code, Errc::protocol);
+    EXPECT_EQ(since(before).retries, 3U);
+    EXPECT_EQ(since(before).errors, 4U);
+    EXPECT_TRUE(table().position());
+}
+
+TEST_P(ModbusTurntableTest, SilentControllerBacksOffThenRecovers) {
+    const DeviceStats before = table().stats();
+    sim_.faults.silent = true;
+    auto p = table().position();
+    ASSERT_FALSE(p);
+    EXPECT_EQ(p.error().code, Errc::timeout);
+    // Timeout → reopen at once (1 reconnect) → resend (1 retry) → timeout again: the second
+    // failure closes the link for the initial backoff of 100 ms.
+    DeviceStats d = since(before);
+    EXPECT_EQ(d.timeouts, 2U);
+    EXPECT_EQ(d.reconnects, 1U);
+    EXPECT_EQ(d.retries, 1U);
+    EXPECT_EQ(d.requests, 2U);
+    // Meanwhile a request fails at once, sending nothing: no third timeout.
+    auto fast = table().status();
+    ASSERT_FALSE(fast);
+    EXPECT_EQ(fast.error().code, Errc::io);
+    EXPECT_EQ(since(before).requests, 2U);
+    EXPECT_EQ(since(before).timeouts, 2U);
+
+    sim_.faults.silent = false;
+    sim_.clock.sleep_for(100ms);
+    p = table().position();
+    ASSERT_TRUE(p) << p.error().describe();
+    d = since(before);
+    EXPECT_EQ(d.reconnects, 2U);
+    EXPECT_EQ(d.requests, 3U);
+}
+
+TEST_P(ModbusTurntableTest, BackoffDoublesAndIsCapped) {
+    sim_.faults.silent = true;
+    // Failures 1, 2 in the first call; the backoff after failure n ≥ 2 is
+    // min(100 ms · 2^(n−2), 400 ms): 100, 200, 400, 400.
+    ASSERT_FALSE(table().position());
+    for (const auto wait : {100ms, 200ms, 400ms, 400ms}) {
+        EXPECT_EQ(table().position().error().code, Errc::io) << "still backing off";
+        sim_.clock.sleep_for(wait - 1ms);
+        EXPECT_EQ(table().position().error().code, Errc::io) << "1 ms short of " << wait.count();
+        sim_.clock.sleep_for(1ms);
+        EXPECT_EQ(table().position().error().code, Errc::timeout) << "after " << wait.count();
+    }
+    sim_.faults.silent = false;
+    sim_.clock.sleep_for(400ms);
+    EXPECT_TRUE(table().position());
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, ModbusTurntableTest, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                             return p.param ? "Rtu" : "Tcp";
+                         });
+
+// TCP only: on RTU the late reply would reach the reopened line (the same wire), where it is
+// indistinguishable from the answer to the resent block.
+TEST(ModbusTurntableTcp, RetriedMoveAfterATimeoutExecutesOnce) {
+    test::SimTable sim_(false);
+    ASSERT_TRUE(sim_.table->connect());
+    ASSERT_TRUE(sim_.table->activate());
+    ModbusTurntable& t = *sim_.table;
+    const DeviceStats before = t.stats();
+    const std::uint64_t served = sim_.server->requests();
+    // The controller applies the command block 300 ms late, after the driver's 200 ms
+    // timeout: the driver reconnects and resends the block with the same cmd_seq, which the
+    // controller does not execute again. The delay is lifted once the first write is in.
+    sim_.faults.delay_ms = 300;
+    std::thread lift([&] {
+        while (sim_.server->requests() == served) {
+            std::this_thread::sleep_for(1ms);
+        }
+        std::this_thread::sleep_for(50ms);  // the server has read delay_ms by now
+        sim_.faults.delay_ms = 0;
+    });
+    auto r = t.move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0));
+    lift.join();
+    ASSERT_TRUE(r) << r.error().describe();
+    const DeviceStats d = delta(before, t.stats());
+    EXPECT_EQ(d.timeouts, 1U);
+    EXPECT_EQ(d.reconnects, 1U);
+    EXPECT_EQ(d.retries, 1U);
+    EXPECT_EQ(sim_.station.truth().moves, 1U);
+    sim_.clock.sleep_for(2s);
+    EXPECT_NEAR(t.position().value().angle.deg(), 90.0, 1e-9);
+}
+
+// RTU only: a reply with a bad CRC.
+TEST(ModbusTurntableRtu, CrcErrorIsRetried) {
+    test::SimTable sim(true);
+    ASSERT_TRUE(sim.table->connect());
+    ASSERT_TRUE(sim.table->activate());
+    const DeviceStats before = sim.table->stats();
+    sim.faults.corrupt_replies = 1;
+    auto p = sim.table->position();
+    ASSERT_TRUE(p) << p.error().describe();
+    EXPECT_NEAR(p.value().angle.deg(), 0.0, 1e-12);
+    const DeviceStats after = sim.table->stats();
+    // EMBBADCRC once, then the answer on the same link: 1 retry, no timeout, no reconnect.
+    EXPECT_EQ(after.retries - before.retries, 1U);
+    EXPECT_EQ(after.errors - before.errors, 1U);
+    EXPECT_EQ(after.timeouts - before.timeouts, 0U);
+    EXPECT_EQ(after.reconnects - before.reconnects, 0U);
+}
+
+TEST(ModbusTurntableLink, UnreachableControllerFailsTheConnect) {
+    VirtualClock clock;
+    TurntableConfig config;
+    config.link = test::quick_link();
+    config.link.transport = Transport::rtu;
+    config.link.device = "/nonexistent/ttyUSB9";
+    config.map = protocol::load_register_map(test::kMaps + "turntable-modbus.yaml");
+    ModbusTurntable table("turntable", std::move(config), clock);
+    auto r = table.connect();
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, Errc::io);
+    EXPECT_NE(r.error().message.find("/nonexistent/ttyUSB9"), std::string::npos);
+    EXPECT_EQ(table.state(), DeviceState::unconfigured);
+}
+
+TEST(ModbusTurntableLink, MapWithoutACommandFieldIsRefused) {
+    VirtualClock clock;
+    TurntableConfig config;
+    config.map = protocol::parse_register_map(
+        "name: bare\nregisters:\n  - { name: status, address: 0, type: uint16 }\n", "bare.yaml");
+    EXPECT_THROW(ModbusTurntable("turntable", std::move(config), clock), std::invalid_argument);
+}
+
+TEST(RateLimitedLog, HoldsBackRepeatsAndCountsThem) {
+    VirtualClock clock;
+    std::vector<std::string> lines;
+    RateLimitedLog log(clock, 10s, [&](const std::string& l) { lines.push_back(l); });
+    EXPECT_TRUE(log.log("timeout", "a"));
+    EXPECT_FALSE(log.log("timeout", "b"));
+    EXPECT_FALSE(log.log("timeout", "c"));
+    EXPECT_TRUE(log.log("crc", "d"));  // another key has its own limit
+    clock.sleep_for(10s);
+    EXPECT_TRUE(log.log("timeout", "e"));
+    // a, d, then e with the two held back (b, c).
+    ASSERT_EQ(lines.size(), 3U);
+    EXPECT_EQ(lines[0], "a");
+    EXPECT_EQ(lines[1], "d");
+    EXPECT_EQ(lines[2], "e (2 more like it held back)");
+}
+
+}  // namespace
+}  // namespace gyrocal::drivers::modbus
