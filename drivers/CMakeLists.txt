@@ -1,5 +1,6 @@
 add_subdirectory(api)
 add_subdirectory(can)
+add_subdirectory(modbus)
 add_subdirectory(serial)
 add_subdirectory(sim)
 add_subdirectory(trigger)
