@@ -5,4 +5,5 @@ gyrocal_add_test(station_test LABEL integration
     LIBS gyrocal::api gyrocal::sim_physics)
 target_compile_definitions(station_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
-add_dependencies(station_test gyrocal_plugin_sim)
+add_dependencies(station_test gyrocal_plugin_sim gyrocal_plugin_modbus gyrocal_plugin_can
+                 gyrocal_plugin_serial gyrocal_plugin_trigger)

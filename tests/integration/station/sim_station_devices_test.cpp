@@ -124,3 +124,31 @@ TEST_F(SimStationDevices, MotionNeedsAnActiveDevice) {
 
 }  // namespace
 }  // namespace gyrocal::drivers
+
+namespace gyrocal::drivers {
+namespace {
+
+TEST(LabExampleStation, EveryDeviceIsMadeFromTheExampleConfig) {
+    // config/lab-example.yaml names real hardware (Modbus TCP, SocketCAN, Modbus RTU): making
+    // the devices validates every parameter without connecting to anything.
+    PluginRegistry registry;
+    for (const auto& e : registry.load_directory(GYROCAL_PLUGIN_BUILD_DIR)) {
+        ADD_FAILURE() << e.describe();
+    }
+    VirtualClock clock;
+    StationDevices d;
+    try {
+        d = load_station_devices(std::string{GYROCAL_SOURCE_DIR} + "/config/lab-example.yaml",
+                                 registry, clock);
+    } catch (const InputError& e) {
+        FAIL() << e.what();
+    }
+    ASSERT_NE(d.turntable, nullptr);
+    ASSERT_NE(d.gyro, nullptr);
+    ASSERT_NE(d.trigger, nullptr);
+    ASSERT_NE(d.environment, nullptr);
+    EXPECT_EQ(d.turntable->state(), DeviceState::unconfigured);
+}
+
+}  // namespace
+}  // namespace gyrocal::drivers
