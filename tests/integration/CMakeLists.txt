@@ -1,3 +1,4 @@
 add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(station)
+add_subdirectory(install)
