@@ -19,6 +19,9 @@ void usage(std::ostream& out) {
            "      table, or with --json the results object\n"
            "  drivers [--plugins DIR]\n"
            "      list the device driver types the plugins provide, with their parameters\n"
+           "  validate --station FILE --procedure FILE [--json]\n"
+           "      compile a procedure against the station's limits and print the plan, its\n"
+           "      estimated station time and every error (a dry run: nothing moves)\n"
            "  help       this text\n"
            "  version    the program's version\n"
            "\n"
@@ -40,6 +43,9 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
         }
         if (command == "drivers") {
             return drivers_command(rest, out, err);
+        }
+        if (command == "validate") {
+            return validate_command(rest, out, err);
         }
         if (command == "help" || command == "--help" || command == "-h") {
             usage(out);

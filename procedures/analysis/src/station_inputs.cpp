@@ -69,6 +69,13 @@ StationInputs load_station_inputs(const std::filesystem::path& path) {
             inputs.table_mpe_arcsec = *v;
             inputs.mpe_from_station = true;
         }
+        // The table's limits, read by the procedure engine (gyrocal validate, the dry run);
+        // checked here so the schema stays one. The sim: section states them for the sim.
+        table.number("max_rate_deg_s", 1e-6, 1e5);
+        table.number("accel_deg_s2", 1e-6, 1e6);
+        table.number("pointing_time_s", 0.0, 86400.0);
+        table.boolean("motorised_pointing");
+        table.word("initial_pointing", {"up", "north", "south", "east", "west"});
         table.string("model");
         table.string("serial");
         table.string("certificate");

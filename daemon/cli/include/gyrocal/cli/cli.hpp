@@ -22,4 +22,7 @@ int analyze_command(std::span<const std::string> args, std::ostream& out, std::o
 // `gyrocal drivers [--plugins DIR]`: exit 1 when a plugin in DIR failed to load.
 int drivers_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
+// `gyrocal validate --station S --procedure P [--json]`: a dry run; exit 2 on any error.
+int validate_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+
 }  // namespace gyrocal::cli

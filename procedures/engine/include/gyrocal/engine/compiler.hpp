@@ -1,0 +1,46 @@
+#pragma once
+// Compiles a procedure file (and the files it includes) into a Plan, validating as it goes:
+// every error in every file is collected with its file:line:column (an unknown step or key,
+// a missing parameter or key, a missing or wrong unit, a rate or angle beyond the station's
+// limits, an undefined variable, a circular include, an analysis item whose readings the
+// procedure never takes, a spec bound the station cannot meet).
+//
+// The language (README "Procedure files"): a file is a mapping with `procedure`, `spec_clause`,
+// `title`, `requires`, `parameters`, `steps` and `analysis`; each step is a one-key mapping:
+//   move_to {angle, rate, max_time?}   move_by {angle, rate, max_time?}
+//   zero: [turntable, gyro]            settle: <time>            dwell: <time>
+//   sample {item: K|Bs|E, point?, average?, max_delay?}
+//   repeat {count, var?, reuse?, run|steps: [...]}
+//   for_each {var, values: [...], reuse?, run|steps: [...]}
+//   run: [...]                         include: file | {file, parameters}
+//   set_pointing: up|north|south|east|west      prompt: "text"
+//   check_environment {temperature?: "20 ± 1 degC", temperature_drift?: "1 degC/h",
+//                      humidity?: "30 % .. 75 %"}
+// In loops, `run:` makes each iteration a run (the checkpoint unit), `steps:` does not.
+// Predefined variables: $max_rate and $accel (the station's), plus parameters and loop
+// variables.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/engine/plan.hpp"
+
+namespace gyrocal::engine {
+
+struct CompileResult {
+    Plan plan;
+    std::vector<Diagnostic> errors;    // the plan must not be run when there are any
+    std::vector<Diagnostic> warnings;  // e.g. a reading predicted beyond its max_delay
+    bool ok() const { return errors.empty(); }
+};
+
+CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits);
+
+// Reads the station's limits: sim.turntable.{max_rate_deg_s, accel_deg_s2, pointing_time_s,
+// motorised_pointing, initial_pointing} when present, else the same keys under turntable:,
+// else the StationLimits defaults. Throws InputError for an unreadable file or a bad value.
+StationLimits load_station_limits(const std::filesystem::path& station_file);
+
+}  // namespace gyrocal::engine
