@@ -72,6 +72,8 @@ struct FileInfo {
 struct Scope {
     std::map<std::string, Value, std::less<>> vars;
     std::vector<Binding> bindings;  // loop variables, outer first, for run keys
+    // Parameters already reported as missing or bad: their uses are not reported again.
+    std::set<std::string, std::less<>> poisoned;
 };
 
 struct Override {
@@ -182,6 +184,13 @@ class Compiler {
         };
         Evaluation ev = evaluate(text, lookup);
         for (const auto& e : ev.errors) {
+            const std::string_view prefix = "undefined variable '$";
+            if (e.message.starts_with(prefix)) {
+                const std::string_view rest = std::string_view{e.message}.substr(prefix.size());
+                if (scope.poisoned.count(rest.substr(0, rest.find('\''))) != 0) {
+                    continue;
+                }
+            }
             error(f, node, field, e.message, offset + e.offset);
         }
         return ev.value;
@@ -940,6 +949,7 @@ class Compiler {
                 const bool bad = o->second.used;  // the includer already reported it
                 o->second.used = true;
                 if (bad) {
+                    scope.poisoned.insert(name);
                     continue;
                 }
                 const Value& given = o->second.value;
@@ -958,6 +968,8 @@ class Compiler {
                 } else if (!want_word && (unit_only || declared)) {
                     if (check_dimension(of, o->second.node, "parameters." + name, given, want)) {
                         scope.vars[name] = given;
+                    } else {
+                        scope.poisoned.insert(name);
                     }
                     continue;
                 }
@@ -968,10 +980,13 @@ class Compiler {
                 error(top ? where(f, kv.first) : included_at, field,
                       "missing parameter '" + name + "' (" + describe(unit_only->dim) +
                           "): give it in the include's parameters");
+                scope.poisoned.insert(name);
                 continue;
             }
             if (declared) {
                 scope.vars[name] = *declared;
+            } else {
+                scope.poisoned.insert(name);
             }
         }
     }

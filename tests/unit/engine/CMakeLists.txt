@@ -1,0 +1,7 @@
+gyrocal_add_test(engine_test LABEL unit
+    SOURCES
+        expression_test.cpp
+        procedures_test.cpp
+        validation_test.cpp
+    LIBS gyrocal::engine)
+target_include_directories(engine_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
