@@ -1,6 +1,7 @@
 gyrocal_add_test(cli_test LABEL unit
     SOURCES
         analyze_command_test.cpp
+        validate_command_test.cpp
     LIBS gyrocal::cli nlohmann_json::nlohmann_json)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(cli_test PRIVATE GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
@@ -17,3 +18,8 @@ add_test(NAME gyrocal.analyze_bad_file_fails
 set_tests_properties(gyrocal.analyze_bad_file_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME gyrocal.unknown_command_fails COMMAND gyrocal calibrate-everything)
 set_tests_properties(gyrocal.unknown_command_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME gyrocal.validate_full_campaign
+         COMMAND gyrocal validate --station ${PROJECT_SOURCE_DIR}/config/sim.yaml
+                 --procedure ${PROJECT_SOURCE_DIR}/procedures/clause7/full.yaml --json)
+set_tests_properties(gyrocal.validate_full_campaign PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "\"valid\": true")
