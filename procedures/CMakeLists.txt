@@ -6,3 +6,4 @@ add_subdirectory(engine)
 # The clause 7 procedures, for `gyrocal validate|run --procedure`.
 install(DIRECTORY clause7/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/procedures
         FILES_MATCHING PATTERN "*.yaml")
+add_subdirectory(runner)

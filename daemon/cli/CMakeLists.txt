@@ -3,11 +3,13 @@ add_library(gyrocal_cli
     src/analyze_command.cpp
     src/cli.cpp
     src/drivers_command.cpp
+    src/run_command.cpp
     src/validate_command.cpp)
 add_library(gyrocal::cli ALIAS gyrocal_cli)
 target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(gyrocal_cli PUBLIC gyrocal::report PRIVATE gyrocal::engine gyrocal_warnings)
+target_link_libraries(gyrocal_cli PUBLIC gyrocal::report
+                            PRIVATE gyrocal::engine gyrocal::runner gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)
 target_link_libraries(gyrocal PRIVATE gyrocal::cli gyrocal_warnings)

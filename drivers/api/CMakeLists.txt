@@ -9,6 +9,7 @@ add_library(gyrocal_api
     src/station_devices.cpp
     src/pointing.cpp
     src/result.cpp
+    src/sha256.cpp
     src/yaml_reader.cpp
     src/protocol/can_frame.cpp
     src/protocol/counter_unwrapper.cpp

@@ -17,6 +17,9 @@ void usage(std::ostream& out) {
            "                [--consistency from-reference|range]\n"
            "      re-analyse raw readings (CSV) without a station and print the Appendix B\n"
            "      table, or with --json the results object\n"
+           "  run --station FILE --procedure FILE --out DIR [--json] [--instrument-model M]\n"
+           "      [--instrument-serial S] [--operator NAME] [--session-id ID] [--plugins DIR]\n"
+           "      run a calibration in-process; writes DIR/raw.csv and DIR/results.json\n"
            "  drivers [--plugins DIR]\n"
            "      list the device driver types the plugins provide, with their parameters\n"
            "  validate --station FILE --procedure FILE [--json]\n"
@@ -40,6 +43,9 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
     try {
         if (command == "analyze") {
             return analyze_command(rest, out, err);
+        }
+        if (command == "run") {
+            return run_command(rest, out, err);
         }
         if (command == "drivers") {
             return drivers_command(rest, out, err);

@@ -4,6 +4,7 @@ gyrocal_add_test(api_test LABEL unit
         clock_test.cpp
         diagnostic_test.cpp
         result_test.cpp
+        sha256_test.cpp
         units_test.cpp
     LIBS gyrocal::api)
 

@@ -19,6 +19,9 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
 // `gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch] [--consistency V]`
 int analyze_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
+// `gyrocal run --station S --procedure P --out DIR [...]`: a calibration in-process.
+int run_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+
 // `gyrocal drivers [--plugins DIR]`: exit 1 when a plugin in DIR failed to load.
 int drivers_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 

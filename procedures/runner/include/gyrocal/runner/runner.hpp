@@ -1,0 +1,107 @@
+#pragma once
+// Executes a compiled procedure (engine::Plan) against a station's devices and collects its
+// readings in the `gyrocal analyze` format. The runner owns the clause 7 mechanics a plan
+// leaves to it: waiting for the table to be in position, checking the spec's rotation-time
+// bounds, zeroing both readings at one instant, one trigger per reading (averaged over the
+// sample's window), the Appendix A read-delay bound, pointing changes (motorised or
+// prompted), and the laboratory conditions.
+//
+// Thread: one (the caller's); every wait goes through the station Clock, so on a VirtualClock
+// a whole campaign runs in seconds. A reading is handed to the ReadingSink before the runner
+// moves on (the daemon commits it to its journal there).
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrocal/analysis/analyze.hpp"
+#include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/station_devices.hpp"
+#include "gyrocal/engine/plan.hpp"
+
+namespace gyrocal::runner {
+
+struct RunnerOptions {
+    Seconds status_poll{0.05};          // station time between status polls while moving
+    Seconds latch_timeout{2.0};         // for a latched gyro sample
+    double samples_per_second = 10.0;   // triggers per second of a sample's averaging window
+    Seconds move_timeout_margin{30.0};  // beyond the predicted move time before giving up
+};
+
+struct Progress {
+    std::size_t op = 0;
+    std::size_t ops = 0;
+    std::size_t run = engine::kNoRun;
+    std::size_t runs = 0;
+    std::size_t readings = 0;
+    double elapsed_s = 0.0;  // station time since the start
+    double eta_s = 0.0;      // station time still to go, from the dry-run estimate
+    double percent = 0.0;
+    std::string step;  // describe(op)
+};
+
+struct Conditions {
+    std::optional<double> temperature_min_c, temperature_max_c;
+    std::optional<double> humidity_min_pct, humidity_max_pct;
+    void add(double temperature_c, double humidity_pct);
+};
+
+class Runner {
+  public:
+    using ProgressFn = std::function<void(const Progress&)>;
+    // Answers an operator prompt (a pointing change the table cannot make itself, a `prompt:`
+    // step): true to go on, false to abort the session.
+    using PromptFn = std::function<bool(const std::string& text)>;
+    using ReadingFn = std::function<void(const analysis::RawReading&)>;
+
+    Runner(const engine::Plan& plan, const engine::StationLimits& limits,
+           drivers::StationDevices& devices, Clock& clock, RunnerOptions options = {});
+
+    void on_progress(ProgressFn f) { progress_ = std::move(f); }
+    void on_prompt(PromptFn f) { prompt_ = std::move(f); }
+    void on_reading(ReadingFn f) { reading_ = std::move(f); }
+
+    // Connects and activates the devices, then runs every op. An error stops the table and
+    // returns; the readings taken so far stay available.
+    Result<void> run();
+
+    const std::vector<analysis::RawReading>& readings() const { return readings_; }
+    const std::vector<analysis::Flag>& flags() const { return flags_; }
+    const Conditions& conditions() const { return conditions_; }
+
+  private:
+    Result<void> execute(const engine::Op& op);
+    Result<void> move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
+                      bool relative, const engine::Op& op);
+    Result<void> wait_in_position(Seconds timeout, const engine::Op& op);
+    Result<void> zero(const engine::Zero& z);
+    Result<void> sample(const engine::Sample& s, const engine::Op& op);
+    Result<void> set_pointing(const engine::SetPointing& p, const engine::Op& op);
+    Result<void> check_environment(const engine::CheckEnvironment& c, const engine::Op& op);
+    Result<std::uint32_t> trigger();
+    void flag(std::string code, std::string message);
+    void note_environment();
+    double now_s() const;
+
+    const engine::Plan& plan_;
+    engine::StationLimits limits_;
+    drivers::StationDevices& devices_;
+    Clock& clock_;
+    RunnerOptions options_;
+    ProgressFn progress_;
+    PromptFn prompt_;
+    ReadingFn reading_;
+
+    Clock::time_point start_;
+    Clock::time_point run_zero_;  // the last zero of both readings: t_s counts from it
+    std::vector<double> durations_;
+    std::vector<analysis::RawReading> readings_;
+    std::vector<analysis::Flag> flags_;
+    Conditions conditions_;
+    std::uint32_t next_trigger_ = 1;
+};
+
+}  // namespace gyrocal::runner

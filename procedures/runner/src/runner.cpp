@@ -1,0 +1,356 @@
+#include "gyrocal/runner/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "gyrocal/engine/estimate.hpp"
+
+namespace gyrocal::runner {
+
+namespace {
+
+analysis::Item item_of(engine::Item i) {
+    switch (i) {
+        case engine::Item::K:
+            return analysis::Item::K;
+        case engine::Item::Bs:
+            return analysis::Item::Bs;
+        case engine::Item::E:
+            return analysis::Item::E;
+    }
+    return analysis::Item::E;
+}
+
+Clock::duration to_duration(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+std::string at(const engine::Op& op) {
+    return op.where.describe() + ": ";
+}
+
+Error located(const engine::Op& op, const Error& e) {
+    return make_error(e.code, at(op) + e.message);
+}
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+}  // namespace
+
+void Conditions::add(double temperature_c, double humidity_pct) {
+    temperature_min_c = std::min(temperature_min_c.value_or(temperature_c), temperature_c);
+    temperature_max_c = std::max(temperature_max_c.value_or(temperature_c), temperature_c);
+    humidity_min_pct = std::min(humidity_min_pct.value_or(humidity_pct), humidity_pct);
+    humidity_max_pct = std::max(humidity_max_pct.value_or(humidity_pct), humidity_pct);
+}
+
+Runner::Runner(const engine::Plan& plan, const engine::StationLimits& limits,
+               drivers::StationDevices& devices, Clock& clock, RunnerOptions options)
+    : plan_(plan), limits_(limits), devices_(devices), clock_(clock), options_(options) {}
+
+double Runner::now_s() const {
+    return seconds_between(start_, clock_.now());
+}
+
+void Runner::flag(std::string code, std::string message) {
+    flags_.push_back({std::move(code), std::move(message)});
+}
+
+void Runner::note_environment() {
+    if (devices_.environment) {
+        if (const auto e = devices_.environment->read()) {
+            conditions_.add(e.value().temperature_c, e.value().humidity_pct);
+        }
+    }
+}
+
+Result<void> Runner::run() {
+    if (!devices_.turntable || !devices_.gyro) {
+        return make_error(Errc::invalid_state, "the station needs a turntable and a gyro");
+    }
+    for (drivers::Device* d : std::initializer_list<drivers::Device*>{
+             devices_.turntable.get(), devices_.gyro.get(), devices_.trigger.get(),
+             devices_.environment.get()}) {
+        if (d == nullptr) {
+            continue;
+        }
+        if (auto r = d->connect(); !r) {
+            return make_error(r.error().code, d->name() + ": connect: " + r.error().message);
+        }
+        if (auto r = d->activate(); !r) {
+            return make_error(r.error().code, d->name() + ": activate: " + r.error().message);
+        }
+    }
+    start_ = clock_.now();
+    run_zero_ = start_;
+    durations_ = engine::op_durations_s(plan_, limits_);
+    const double total = std::accumulate(durations_.begin(), durations_.end(), 0.0);
+    double done = 0.0;
+    note_environment();
+    for (std::size_t i = 0; i < plan_.ops.size(); ++i) {
+        const engine::Op& op = plan_.ops[i];
+        if (auto r = execute(op); !r) {
+            // Any fault stops the table (a controlled stop; the device may be gone already).
+            (void)devices_.turntable->stop();
+            return r;
+        }
+        done += durations_[i];
+        if (progress_) {
+            Progress p;
+            p.op = i + 1;
+            p.ops = plan_.ops.size();
+            p.run = op.run;
+            p.runs = plan_.runs.size();
+            p.readings = readings_.size();
+            p.elapsed_s = now_s();
+            p.eta_s = std::max(0.0, total - done);
+            p.percent = total > 0.0 ? 100.0 * done / total : 100.0;
+            p.step = engine::describe(op);
+            progress_(p);
+        }
+    }
+    note_environment();
+    return {};
+}
+
+Result<void> Runner::execute(const engine::Op& op) {
+    return std::visit(
+        [&](const auto& k) -> Result<void> {
+            using T = std::decay_t<decltype(k)>;
+            if constexpr (std::is_same_v<T, engine::MoveTo>) {
+                return move(k.angle_deg, k.rate_deg_s, k.max_time_s, false, op);
+            } else if constexpr (std::is_same_v<T, engine::MoveBy>) {
+                return move(k.delta_deg, k.rate_deg_s, k.max_time_s, true, op);
+            } else if constexpr (std::is_same_v<T, engine::Zero>) {
+                if (auto r = zero(k); !r) {
+                    return located(op, r.error());
+                }
+                return {};
+            } else if constexpr (std::is_same_v<T, engine::Settle> ||
+                                 std::is_same_v<T, engine::Dwell>) {
+                clock_.sleep_for(to_duration(k.duration_s));
+                return {};
+            } else if constexpr (std::is_same_v<T, engine::Sample>) {
+                return sample(k, op);
+            } else if constexpr (std::is_same_v<T, engine::SetPointing>) {
+                return set_pointing(k, op);
+            } else if constexpr (std::is_same_v<T, engine::Prompt>) {
+                if (!prompt_ || !prompt_(k.text)) {
+                    return make_error(Errc::invalid_state,
+                                      at(op) + "the operator did not confirm: " + k.text);
+                }
+                return {};
+            } else {
+                return check_environment(k, op);
+            }
+        },
+        op.kind);
+}
+
+Result<void> Runner::wait_in_position(Seconds timeout, const engine::Op& op) {
+    const auto deadline = clock_.now() + std::chrono::duration_cast<Clock::duration>(timeout);
+    while (true) {
+        const auto s = devices_.turntable->status();
+        if (!s) {
+            return located(op, s.error());
+        }
+        if (s.value().fault || s.value().estop) {
+            return make_error(Errc::fault, at(op) + "the table reports a fault (code " +
+                                               std::to_string(s.value().fault_code) + ")");
+        }
+        if (s.value().in_position && !s.value().moving && !s.value().pointing_busy) {
+            return {};
+        }
+        if (clock_.now() >= deadline) {
+            return make_error(Errc::timeout, at(op) + "the table did not reach its position");
+        }
+        clock_.sleep_for(std::chrono::duration_cast<Clock::duration>(options_.status_poll));
+    }
+}
+
+Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
+                          bool relative, const engine::Op& op) {
+    const auto before = devices_.turntable->position();
+    if (!before) {
+        return located(op, before.error());
+    }
+    const double distance =
+        relative ? std::abs(target_deg) : std::abs(target_deg - before.value().angle.deg());
+    const double predicted = engine::move_time_s(distance, rate_deg_s, limits_.accel_deg_s2);
+    const auto t0 = clock_.now();
+    const auto target = Angle::degrees(target_deg);
+    const auto rate = AngularRate::deg_per_s(rate_deg_s);
+    auto r = relative ? devices_.turntable->move_by(target, rate)
+                      : devices_.turntable->move_to(target, rate);
+    if (!r) {
+        return located(op, r.error());
+    }
+    if (auto w = wait_in_position(Seconds{predicted} + options_.move_timeout_margin, op); !w) {
+        return w;
+    }
+    // The rotation time of clause 7.1/7.4: from the command to the stop (as the station saw
+    // it, to within one status poll).
+    const double rotation = seconds_between(t0, clock_.now());
+    if (max_time_s && rotation > *max_time_s + options_.status_poll.count()) {
+        flag("rotation_time", at(op) + "the move took " + num(rotation) +
+                                  " s, beyond the bound of " + num(*max_time_s) + " s");
+    }
+    return {};
+}
+
+Result<void> Runner::zero(const engine::Zero& z) {
+    // "Zero both": the two at one instant of station time (no wait in between).
+    if (z.turntable) {
+        if (auto r = devices_.turntable->zero(); !r) {
+            return r;
+        }
+    }
+    if (z.gyro) {
+        if (auto r = devices_.gyro->zero(); !r) {
+            return r;
+        }
+    }
+    run_zero_ = clock_.now();
+    return {};
+}
+
+Result<std::uint32_t> Runner::trigger() {
+    if (devices_.trigger) {
+        const auto e = devices_.trigger->fire();
+        if (!e) {
+            return e.error();
+        }
+        return e.value().id;
+    }
+    // No trigger line: the DAQ's own software trigger, ids counted here (0 is reserved).
+    const std::uint32_t id = next_trigger_++;
+    if (next_trigger_ > 0xFFFFU) {
+        next_trigger_ = 1;  // the serial and CAN links carry 16 bits
+    }
+    if (auto r = devices_.gyro->software_trigger(id); !r) {
+        return r.error();
+    }
+    return id;
+}
+
+Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
+    const auto n = static_cast<std::size_t>(
+        std::max(1.0, std::round(s.average_s * options_.samples_per_second)));
+    const double spacing = s.average_s / static_cast<double>(n);
+    double gyro_sum = 0.0;
+    double table_sum = 0.0;
+    double counts_sum = 0.0;
+    double t_sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (k > 0) {
+            clock_.sleep_for(to_duration(spacing));
+        }
+        const auto id = trigger();
+        if (!id) {
+            return located(op, id.error());
+        }
+        const auto g = devices_.gyro->read_latched(id.value(), options_.latch_timeout);
+        if (!g) {
+            return located(op, g.error());
+        }
+        std::optional<double> table_deg;
+        if (drivers::PositionLatch* latch = devices_.turntable->position_latch()) {
+            if (const auto p = latch->latched_position(id.value())) {
+                table_deg = p.value().angle.deg();
+            }
+        }
+        if (!table_deg) {
+            // At rest the position does not change between the trigger and this read.
+            const auto p = devices_.turntable->position();
+            if (!p) {
+                return located(op, p.error());
+            }
+            table_deg = p.value().angle.deg();
+        }
+        gyro_sum += g.value().angle.deg();
+        counts_sum += static_cast<double>(g.value().counts);
+        table_sum += *table_deg;
+        t_sum += seconds_between(run_zero_, g.value().t);
+    }
+    const double nd = static_cast<double>(n);
+    analysis::RawReading r;
+    r.item = item_of(s.labels.item);
+    r.repeat = s.labels.repeat;
+    r.rate_deg_s = s.labels.rate_deg_s;
+    r.pointing = s.labels.pointing;
+    r.point_deg = s.labels.point_deg;
+    r.t_s = t_sum / nd;
+    r.gyro_deg = gyro_sum / nd;
+    if (r.item != analysis::Item::Bs) {
+        r.table_deg = table_sum / nd;
+    }
+    if (r.item == analysis::Item::K) {
+        r.gyro_counts = std::llround(counts_sum / nd);
+    }
+    r.row = op.where;
+    if (s.max_delay_s && *r.t_s > *s.max_delay_s) {
+        flag("read_delay", at(op) + "reading " + std::to_string(s.reading + 1) + " came " +
+                               num(*r.t_s) + " s after its run's zero, beyond " +
+                               num(*s.max_delay_s) + " s (Appendix A)");
+    }
+    readings_.push_back(r);
+    if (reading_) {
+        reading_(readings_.back());  // committed before the runner moves on
+    }
+    note_environment();
+    return {};
+}
+
+Result<void> Runner::set_pointing(const engine::SetPointing& p, const engine::Op& op) {
+    const auto current = devices_.turntable->pointing();
+    if (current && current.value() == p.pointing) {
+        return {};
+    }
+    drivers::AxisPointer* pointer = devices_.turntable->axis_pointer();
+    if (p.motorised && pointer != nullptr) {
+        if (auto r = pointer->set_pointing(p.pointing); !r) {
+            return located(op, r.error());
+        }
+        return wait_in_position(Seconds{limits_.pointing_time_s} + options_.move_timeout_margin,
+                                op);
+    }
+    const std::string text =
+        "point the turntable's axis " + std::string{to_string(p.pointing)} + ", then confirm";
+    if (!prompt_ || !prompt_(text)) {
+        return make_error(
+            Errc::not_supported,
+            at(op) + "the table cannot point its own axis and nobody confirmed: " + text);
+    }
+    return {};
+}
+
+Result<void> Runner::check_environment(const engine::CheckEnvironment& c, const engine::Op& op) {
+    if (!devices_.environment) {
+        flag("environment", at(op) + "no environment sensor: clause 6.2 conditions unchecked");
+        return {};
+    }
+    const auto e = devices_.environment->read();
+    if (!e) {
+        return located(op, e.error());
+    }
+    conditions_.add(e.value().temperature_c, e.value().humidity_pct);
+    if (c.temperature_c && (e.value().temperature_c < c.temperature_c->low ||
+                            e.value().temperature_c > c.temperature_c->high)) {
+        flag("environment", at(op) + "temperature " + num(e.value().temperature_c) +
+                                " degC outside clause 6.2's band");
+    }
+    if (c.humidity_pct && (e.value().humidity_pct < c.humidity_pct->low ||
+                           e.value().humidity_pct > c.humidity_pct->high)) {
+        flag("environment",
+             at(op) + "humidity " + num(e.value().humidity_pct) + " % outside clause 6.2's band");
+    }
+    return {};
+}
+
+}  // namespace gyrocal::runner
