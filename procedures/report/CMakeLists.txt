@@ -1,6 +1,8 @@
-# Renders analysis results: machine-readable JSON and the Appendix B table for people.
+# Renders analysis results: machine-readable JSON, the Appendix B table for people, and the
+# certificate PDF (cairo).
 add_library(gyrocal_report
     src/appendix_b_table.cpp
+    src/certificate_pdf.cpp
     src/results_json.cpp)
 add_library(gyrocal::report ALIAS gyrocal_report)
 target_include_directories(gyrocal_report PUBLIC
@@ -8,4 +10,4 @@ target_include_directories(gyrocal_report PUBLIC
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_report
     PUBLIC gyrocal::analysis nlohmann_json::nlohmann_json
-    PRIVATE gyrocal_warnings)
+    PRIVATE PkgConfig::CAIRO gyrocal_warnings)

@@ -5,31 +5,16 @@
 #include <ostream>
 #include <string>
 
+#include "format.hpp"
+
 namespace gyrocal::report {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-
-// Decimal places that show a value on the grid of `quantum` (0.01 → 2).
-int decimals_for(double quantum) {
-    if (!(quantum > 0.0) || quantum >= 1.0) {
-        return 0;
-    }
-    return static_cast<int>(std::lround(-std::log10(quantum)));
-}
-
-std::string fixed(double v, int decimals) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
-
-constexpr const char* kNone = "not measured";
+using detail::decimals_for;
+using detail::fixed;
+using detail::fmt;
+constexpr const char* kNone = detail::kNotMeasured;
 
 // Pads to a width in characters, not bytes: names like u(θψ) are UTF-8.
 std::string pad(const std::string& s, std::size_t width) {
