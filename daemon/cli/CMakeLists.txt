@@ -6,7 +6,7 @@ add_library(gyrocal_cli
 add_library(gyrocal::cli ALIAS gyrocal_cli)
 target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(gyrocal_cli PUBLIC gyrocal::report PRIVATE gyrocal_warnings)
+target_link_libraries(gyrocal_cli PUBLIC gyrocal::report PRIVATE yaml-cpp gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)
 target_link_libraries(gyrocal PRIVATE gyrocal::cli gyrocal_warnings)

@@ -1,5 +1,10 @@
+#include <yaml-cpp/yaml.h>
+
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -10,6 +15,7 @@
 #include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/report/appendix_b_table.hpp"
+#include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
 
 namespace gyrocal::cli {
@@ -21,7 +27,65 @@ struct AnalyzeArgs {
     std::optional<std::string> station;
     bool json = false;
     analysis::AnalysisOptions options;
+    std::optional<std::string> certificate;  // --certificate FILE
+    std::string instrument_model = "unknown";
+    std::string instrument_serial = "unknown";
+    std::string operator_name = "unknown";
+    std::optional<std::string> session_id;
 };
+
+constexpr const char* kUsage =
+    "usage: gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch]"
+    " [--consistency from-reference|range]\n"
+    "                       [--certificate FILE [--instrument-model M] [--instrument-serial S]"
+    " [--operator NAME] [--session-id ID]]\n";
+
+// Today's date (UTC), ISO 8601.
+std::string today() {
+    const auto days = std::chrono::floor<std::chrono::days>(std::chrono::system_clock::now());
+    const std::chrono::year_month_day ymd{days};
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%04d-%02u-%02u", static_cast<int>(ymd.year()),
+                  static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()));
+    return buf;
+}
+
+// The station's name (station.name in its YAML), else the file's name; load_station_inputs
+// has already checked that the file reads.
+std::string station_name(const std::optional<std::string>& station) {
+    if (!station) {
+        return "none (Appendix A's own figures)";
+    }
+    try {
+        const YAML::Node name = YAML::LoadFile(*station)["station"]["name"];
+        if (name && name.IsScalar()) {
+            return name.as<std::string>();
+        }
+    } catch (const YAML::Exception&) {
+        // fall through: the file name still identifies the station
+    }
+    return std::filesystem::path(*station).filename().string();
+}
+
+report::CertificateInput certificate_input(const AnalyzeArgs& a, const analysis::RawDataSet& data,
+                                           const analysis::AnalysisResult& result) {
+    report::CertificateInput in;
+    const std::string date = today();
+    in.identity.session_id =
+        a.session_id ? *a.session_id
+                     : "analyze-" + std::filesystem::path(a.data).stem().string() + "-" + date;
+    in.identity.instrument_model = a.instrument_model;
+    in.identity.instrument_serial = a.instrument_serial;
+    in.identity.station_name = station_name(a.station);
+    in.identity.operator_name = a.operator_name;
+    in.identity.date = date;
+    in.identity.procedure = "gyrocal analyze (re-analysis of the raw readings " +
+                            std::filesystem::path(a.data).filename().string() + ")";
+    in.identity.procedure_hash = "none (no procedure file was run)";
+    in.result = &result;
+    in.raw = &data;
+    return in;
+}
 
 // Returns an error text, or nothing when the arguments are good.
 std::optional<std::string> parse_args(std::span<const std::string> args, AnalyzeArgs& out) {
@@ -39,6 +103,23 @@ std::optional<std::string> parse_args(std::span<const std::string> args, Analyze
             out.json = true;
         } else if (a == "--welch") {
             welch = true;
+        } else if (a == "--certificate" || a == "--instrument-model" ||
+                   a == "--instrument-serial" || a == "--operator" || a == "--session-id") {
+            const auto v = value();
+            if (!v || v->empty()) {
+                return a + " needs a value";
+            }
+            if (a == "--certificate") {
+                out.certificate = *v;
+            } else if (a == "--instrument-model") {
+                out.instrument_model = *v;
+            } else if (a == "--instrument-serial") {
+                out.instrument_serial = *v;
+            } else if (a == "--operator") {
+                out.operator_name = *v;
+            } else {
+                out.session_id = *v;
+            }
         } else if (a == "--station") {
             const auto v = value();
             if (!v) {
@@ -93,9 +174,7 @@ std::optional<std::string> parse_args(std::span<const std::string> args, Analyze
 int analyze_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
     AnalyzeArgs a;
     if (const auto problem = parse_args(args, a)) {
-        err << "gyrocal analyze: " << *problem << "\n"
-            << "usage: gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch]"
-               " [--consistency from-reference|range]\n";
+        err << "gyrocal analyze: " << *problem << "\n" << kUsage;
         return kExitBadInput;
     }
     try {
@@ -110,6 +189,14 @@ int analyze_command(std::span<const std::string> args, std::ostream& out, std::o
             rendered << report::results_json(result).dump(2) << "\n";
         } else {
             report::write_appendix_b_table(rendered, result);
+        }
+        if (a.certificate) {
+            const auto written =
+                report::write_certificate_pdf(certificate_input(a, data, result), *a.certificate);
+            if (!written) {
+                err << "gyrocal analyze: " << written.error().describe() << "\n";
+                return kExitFailure;
+            }
         }
         out << rendered.str();
         out.flush();

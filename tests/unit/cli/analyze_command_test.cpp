@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -196,6 +198,40 @@ TEST(AnalyzeCommand, UsageErrors) {
     EXPECT_EQ(gyrocal({}).code, kExitBadInput);
     EXPECT_EQ(gyrocal({"bogus"}).code, kExitBadInput);
     EXPECT_EQ(gyrocal({"--version"}).code, kExitOk);
+}
+
+TEST(AnalyzeCommand, CertificateOptionWritesThePdfBesideTheTable) {
+    test::TempDir dir;
+    const auto pdf = dir.path() / "certificate.pdf";
+    const Outcome o = gyrocal({"analyze", kData, "--station", kStation, "--certificate",
+                               pdf.string(), "--instrument-model", "RLG-90", "--instrument-serial",
+                               "SN-77", "--operator", "A. Operator", "--session-id", "S-1"});
+    ASSERT_EQ(o.code, kExitOk) << o.err;
+    EXPECT_THAT(o.out, HasSubstr("Measurement uncertainty of the angular position deviation"));
+    ASSERT_TRUE(std::filesystem::exists(pdf));
+    std::ifstream in(pdf, std::ios::binary);
+    std::string head(5, '\0');
+    in.read(head.data(), 5);
+    EXPECT_EQ(head, "%PDF-");
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / ".certificate.pdf.tmp"));
+}
+
+TEST(AnalyzeCommand, UnwritableCertificateFailsAndPrintsNothing) {
+    test::TempDir dir;
+    const auto pdf = dir.path() / "missing" / "certificate.pdf";
+    const Outcome o =
+        gyrocal({"analyze", kData, "--station", kStation, "--certificate", pdf.string()});
+    EXPECT_EQ(o.code, kExitFailure);
+    EXPECT_THAT(o.err, HasSubstr("io: cannot write certificate"));
+    EXPECT_TRUE(o.out.empty());
+    EXPECT_FALSE(std::filesystem::exists(pdf));
+}
+
+TEST(AnalyzeCommand, CertificateOptionsNeedValues) {
+    EXPECT_THAT(gyrocal({"analyze", kData, "--certificate"}).err,
+                HasSubstr("--certificate needs a value"));
+    EXPECT_THAT(gyrocal({"analyze", kData, "--operator"}).err,
+                HasSubstr("--operator needs a value"));
 }
 
 TEST(DriversCommand, ListsTheTypesOfThePlugins) {

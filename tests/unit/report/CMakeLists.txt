@@ -1,0 +1,6 @@
+# The certificate PDF, checked with the real poppler tools (pdfinfo, pdftotext, pdftoppm).
+gyrocal_add_test(report_test LABEL unit
+    SOURCES
+        certificate_pdf_test.cpp
+    LIBS gyrocal::report)
+target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -1,0 +1,259 @@
+// The certificate PDF, read back with the real poppler tools: its page count (pdfinfo), its
+// text (pdftotext) and that every page renders (pdftoppm).
+
+#include "gyrocal/report/certificate_pdf.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "gyrocal/analysis/analyze.hpp"
+#include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/analysis/station_inputs.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::report {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const std::string kData = std::string{GYROCAL_TEST_DATA_DIR} + "/example-session.csv";
+const std::string kStation = std::string{GYROCAL_TEST_DATA_DIR} + "/example-station.yaml";
+
+struct Run {
+    int status = -1;
+    std::string output;  // stdout and stderr
+};
+
+Run shell(const std::string& command) {
+    Run r;
+    std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+    if (p == nullptr) {
+        return r;
+    }
+    char buf[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) {
+        r.output.append(buf, n);
+    }
+    const int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+std::string quoted(const fs::path& p) {
+    return "'" + p.string() + "'";
+}
+
+// The poppler tools are a test dependency: missing, the test fails (never skips) and says how
+// to get them.
+bool have_poppler() {
+    return shell("command -v pdfinfo && command -v pdftotext && command -v pdftoppm").status == 0;
+}
+#define REQUIRE_POPPLER()                                                                        \
+    ASSERT_TRUE(have_poppler())                                                                  \
+        << "pdfinfo/pdftotext/pdftoppm not found: install poppler-utils (scripts/test installs " \
+           "it, it is in GYROCAL_PACKAGES of scripts/lib/common.sh)"
+
+int pdf_pages(const fs::path& pdf) {
+    const Run r = shell("pdfinfo " + quoted(pdf));
+    EXPECT_EQ(r.status, 0) << r.output;
+    const auto at = r.output.find("Pages:");
+    if (at == std::string::npos) {
+        ADD_FAILURE() << "pdfinfo printed no page count:\n" << r.output;
+        return -1;
+    }
+    return std::stoi(r.output.substr(at + 6));
+}
+
+std::string pdf_text(const fs::path& pdf) {
+    const Run r = shell("pdftotext -layout " + quoted(pdf) + " -");
+    EXPECT_EQ(r.status, 0) << r.output;
+    return r.output;
+}
+
+// Renders every page at 30 dpi and checks one PNG per page came out.
+void expect_renders(const fs::path& pdf, int pages, const fs::path& dir) {
+    const Run r = shell("pdftoppm -r 30 -png " + quoted(pdf) + " " + quoted(dir / "page"));
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_THAT(r.output, Not(HasSubstr("Error"))) << r.output;
+    int pngs = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().extension() == ".png" && fs::file_size(e.path()) > 0) {
+            ++pngs;
+        }
+    }
+    EXPECT_EQ(pngs, pages);
+}
+
+// Rounds x > 0 up to two significant digits and prints it with exactly those digits,
+// independently of the library's metrology::round_up_significant: 0.2808 → "0.29".
+std::string round_up_two_digits(double x) {
+    const int e = static_cast<int>(std::floor(std::log10(x)));  // 0.2808 → −1
+    const double quantum = std::pow(10.0, e - 1);               // → 0.01
+    const double up = std::ceil(x / quantum * (1.0 - 1e-12)) * quantum;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", std::max(0, 1 - e), up);
+    return buf;
+}
+
+struct Example {
+    analysis::RawDataSet raw;
+    analysis::AnalysisResult result;
+};
+
+const Example& example() {
+    static const Example ex = [] {
+        Example e;
+        e.raw = analysis::read_raw_csv(kData);
+        e.result = analysis::analyze(e.raw, analysis::load_station_inputs(kStation));
+        return e;
+    }();
+    return ex;
+}
+
+CertificateInput example_input() {
+    CertificateInput in;
+    in.identity = {"S-2024-0117", "RLG-90 goniometer", "SN 4711-B", "example lab, bay 2",
+                   "A. Operator", "2024-05-17",        "full.yaml", "sha256:0123abcd"};
+    in.conditions = {19.8, 20.4, 41.0, 47.5};
+    in.standards = {{"precision low-speed turntable", "LT-300", "T-0042", "CNAS 2024-118"}};
+    in.result = &example().result;
+    in.raw = &example().raw;
+    return in;
+}
+
+TEST(RoundUpTwoDigits, WorkedExamples) {
+    EXPECT_EQ(round_up_two_digits(0.2808), "0.29");
+    EXPECT_EQ(round_up_two_digits(0.2903), "0.30");
+    EXPECT_EQ(round_up_two_digits(0.30), "0.30");
+    EXPECT_EQ(round_up_two_digits(1.234), "1.3");
+}
+
+TEST(CertificatePdf, FullCampaignHasFourPagesWithTheItemsAndU) {
+    REQUIRE_POPPLER();
+    const test::TempDir dir;
+    const fs::path pdf = dir.path() / "certificate.pdf";
+    const CertificateInput in = example_input();
+    ASSERT_TRUE(example().result.uncertainty && example().result.cv && example().result.cg);
+
+    const auto written = write_certificate_pdf(in, pdf);
+    ASSERT_TRUE(written.ok()) << written.error().describe();
+    ASSERT_TRUE(fs::exists(pdf));
+    EXPECT_FALSE(fs::exists(dir.path() / ".certificate.pdf.tmp"));
+
+    // Page 1 Appendix B, page 2 the budget, then plots three to a page: E, R, Bs on page 3,
+    // Cv and Cg on page 4 (the example campaign has all five).
+    EXPECT_EQ(pdf_pages(pdf), 4);
+    EXPECT_EQ(certificate_page_count(in), 4);
+
+    const std::string text = pdf_text(pdf);
+    for (const char* item : {"scale factor K", "scale-factor linearity Kl", "zero drift Bs",
+                             "angular position deviation E", "angular position repeatability R",
+                             "rate consistency Cv", "pointing consistency Cg"}) {
+        EXPECT_THAT(text, HasSubstr(item)) << item;
+    }
+    // U from the unrounded u_c: k = 2 (the default), U = 2·u_c rounded up to two digits.
+    const double uc = example().result.uncertainty->expanded.uc;
+    const std::string u = round_up_two_digits(2.0 * uc);
+    EXPECT_THAT(text, HasSubstr("Measurement uncertainty of the angular position deviation: U = " +
+                                u + "″, k = 2"))
+        << "u_c = " << uc;
+    EXPECT_THAT(text, HasSubstr("SN 4711-B"));
+    EXPECT_THAT(text, HasSubstr("S-2024-0117"));
+    EXPECT_THAT(text, HasSubstr("RLG-90 goniometer"));
+    EXPECT_THAT(text, HasSubstr("LT-300"));
+    EXPECT_THAT(text, HasSubstr("19.8 °C to 20.4 °C"));
+    EXPECT_THAT(text, HasSubstr("Calibration certificate — optical gyro goniometer"));
+    EXPECT_THAT(text, HasSubstr("Uncertainty budget"));
+    EXPECT_THAT(text, HasSubstr("u(θψ)"));
+    EXPECT_THAT(text, HasSubstr("Zero drift: gyro readings"));
+    EXPECT_THAT(text, HasSubstr("Pointing consistency: change against"));
+    EXPECT_THAT(text, HasSubstr("page 4 of 4"));
+
+    expect_renders(pdf, 4, dir.path());
+}
+
+TEST(CertificatePdf, WithoutRawReadingsOnlyThePlotsOfTheResultRemain) {
+    REQUIRE_POPPLER();
+    const test::TempDir dir;
+    const fs::path pdf = dir.path() / "c.pdf";
+    CertificateInput in = example_input();
+    in.raw = nullptr;  // E and R come from the result; Bs, Cv and Cg need the readings
+    ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
+    EXPECT_EQ(pdf_pages(pdf), 3);
+    const std::string text = pdf_text(pdf);
+    EXPECT_THAT(text, HasSubstr("Repeatability Rᵢ per calibration point"));
+    EXPECT_THAT(text, Not(HasSubstr("Zero drift: gyro readings")));
+    expect_renders(pdf, 3, dir.path());
+}
+
+TEST(CertificatePdf, AbsentItemsSayNotMeasuredAndNoPlotPageIsMade) {
+    REQUIRE_POPPLER();
+    const test::TempDir dir;
+    // Two K runs only: K and Kl, nothing else; no uncertainty.
+    const analysis::RawDataSet raw = analysis::parse_raw_csv(
+        "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg\n"
+        "K,1,60,up,60,3,60,166000,\n"
+        "K,1,60,up,120,4,120,332010,\n",
+        "k-only.csv");
+    const analysis::AnalysisResult result =
+        analysis::analyze(raw, analysis::default_station_inputs());
+    CertificateInput in;
+    in.identity.session_id = "k-only";
+    in.result = &result;
+    in.raw = &raw;
+    const fs::path pdf = dir.path() / "c.pdf";
+    ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
+    EXPECT_EQ(pdf_pages(pdf), 2);
+    const std::string text = pdf_text(pdf);
+    EXPECT_THAT(text, HasSubstr("not measured"));
+    EXPECT_THAT(text, HasSubstr("not evaluated"));
+    EXPECT_THAT(text, HasSubstr("not recorded"));  // no conditions given
+    expect_renders(pdf, 2, dir.path());
+}
+
+TEST(CertificatePdf, MissingDirectoryIsAnIoErrorAndLeavesNothing) {
+    const test::TempDir dir;
+    const fs::path pdf = dir.path() / "no-such-dir" / "certificate.pdf";
+    const auto r = write_certificate_pdf(example_input(), pdf);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::io);
+    EXPECT_THAT(r.error().message, HasSubstr("certificate.pdf"));
+    EXPECT_FALSE(fs::exists(pdf));
+    EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+TEST(CertificatePdf, FailedRenameRemovesTheTemporaryAndKeepsWhatWasThere) {
+    // The target is a non-empty directory: drawing and writing the temporary succeed, the
+    // rename over it fails (even as root, unlike a read-only directory).
+    const test::TempDir dir;
+    const fs::path target = dir.path() / "certificate.pdf";
+    fs::create_directory(target);
+    dir.write("certificate.pdf/keep", "x");
+    const auto r = write_certificate_pdf(example_input(), target);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::io);
+    EXPECT_FALSE(fs::exists(dir.path() / ".certificate.pdf.tmp"));
+    EXPECT_TRUE(fs::is_directory(target));
+    EXPECT_TRUE(fs::exists(target / "keep"));
+}
+
+TEST(CertificatePdf, NoResultIsRefused) {
+    const test::TempDir dir;
+    CertificateInput in;
+    const auto r = write_certificate_pdf(in, dir.path() / "c.pdf");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::invalid_state);
+    EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+}  // namespace
+}  // namespace gyrocal::report
