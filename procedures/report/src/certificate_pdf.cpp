@@ -51,7 +51,8 @@ struct Plot {
     std::string x_label;
     std::string y_label;
     std::vector<Series> series;
-    std::string note;  // one line under the title
+    std::string note;         // one line under the title
+    bool angle_axis = false;  // x is a calibration point: 0…360° in 60° steps
 };
 
 std::string condition_text(double rate_deg_s) {
@@ -144,6 +145,7 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
                             "″ (k = " + fmt("%.3g", r.uncertainty->expanded.k) + ")"
                       : "U not evaluated (needs the 7.5 repeats): no error bars";
         p.x_label = "calibration point / °";
+        p.angle_axis = true;
         p.y_label = "Eᵢ / ″";
         p.series.push_back(std::move(s));
         plots.push_back(std::move(p));
@@ -160,6 +162,7 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
         p.note = "Bessel standard deviation of Eᵢ,ⱼ over " + std::to_string(r.r->min_repeats) +
                  " or more repeats; R = max Rᵢ";
         p.x_label = "calibration point / °";
+        p.angle_axis = true;
         p.y_label = "Rᵢ / ″";
         p.series.push_back(std::move(s));
         plots.push_back(std::move(p));
@@ -210,6 +213,7 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
                      std::string{to_string(ref_pointing)} + "; Cv = " + fmt("%.3g", r.cv->value()) +
                      " %";
             p.x_label = "calibration point / °";
+            p.angle_axis = true;
             p.y_label = "relative change / %";
             p.series = std::move(series);
             plots.push_back(std::move(p));
@@ -231,6 +235,7 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
             p.note = "|M_g,ᵢ − M_up,ᵢ| / |M_up,ᵢ| per point and pointing, at " +
                      condition_text(ref_rate) + "; Cg = " + fmt("%.3g", r.cg->value()) + " %";
             p.x_label = "calibration point / °";
+            p.angle_axis = true;
             p.y_label = "relative change / %";
             p.series = std::move(series);
             plots.push_back(std::move(p));
@@ -417,6 +422,15 @@ std::string range_text(const std::optional<double>& lo, const std::optional<doub
     return (lo ? "from " + fmt("%.1f", *lo) : "up to " + fmt("%.1f", *hi)) + " " + unit;
 }
 
+// The analysis names a rate condition "10 deg/s"; the certificate writes °/s.
+std::string condition_label(std::string s) {
+    const std::string ascii = " deg/s";
+    if (s.size() >= ascii.size() && s.compare(s.size() - ascii.size(), ascii.size(), ascii) == 0) {
+        s.replace(s.size() - ascii.size(), ascii.size(), " °/s");
+    }
+    return s;
+}
+
 std::string or_unknown(const std::string& s) {
     return s.empty() ? "not stated" : s;
 }
@@ -504,7 +518,7 @@ void page_results(Writer& w, const CertificateInput& in) {
                     r.r ? fixed(r.r->r.arcsec(), d) + "″" : kNotMeasured,
                     r.r ? "max Rᵢ over " + std::to_string(r.r->points.size()) + " points" : ""});
     rows.push_back({"6", "rate consistency Cv", r.cv ? fmt("%.3g %%", r.cv->value()) : kNotMeasured,
-                    r.cv ? "worst at " + r.cv->result.worst_condition + ", " +
+                    r.cv ? "worst at " + condition_label(r.cv->result.worst_condition) + ", " +
                                fmt("%g°", r.cv->result.worst_point.deg())
                          : ""});
     rows.push_back({"7", "pointing consistency Cg",
@@ -692,9 +706,14 @@ void draw_plot(Writer& w, const Plot& p, double top, double height) {
             yhi = std::max(yhi, s.y[i] + e);
         }
     }
-    const Axis xa = nice_axis(xlo, xhi);
+    const Axis xa =
+        p.angle_axis && xlo >= 0.0 && xhi <= 360.0 ? Axis{0.0, 360.0, 60.0} : nice_axis(xlo, xhi);
     const Axis ya = nice_axis(std::min(ylo, 0.0), std::max(yhi, 0.0), 5);
-    const auto px = [&](double x) { return left + (x - xa.lo) / (xa.hi - xa.lo) * (right - left); };
+    // A margin of 3 % each side keeps the end points and their bars clear of the frame.
+    const double xpad = 0.03 * (xa.hi - xa.lo);
+    const auto px = [&](double x) {
+        return left + (x - xa.lo + xpad) / (xa.hi - xa.lo + 2.0 * xpad) * (right - left);
+    };
     const auto py = [&](double y) {
         return pbottom - (y - ya.lo) / (ya.hi - ya.lo) * (pbottom - ptop);
     };
