@@ -9,7 +9,7 @@ add_library(gyrocal::cli ALIAS gyrocal_cli)
 target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report
-                            PRIVATE gyrocal::engine gyrocal::runner gyrocal_warnings)
+                            PRIVATE gyrocal::engine gyrocal::runner yaml-cpp gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)
 target_link_libraries(gyrocal PRIVATE gyrocal::cli gyrocal_warnings)

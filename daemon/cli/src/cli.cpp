@@ -14,12 +14,22 @@ void usage(std::ostream& out) {
            "\n"
            "commands:\n"
            "  analyze FILE [--station FILE] [--json] [--k N] [--welch]\n"
-           "                [--consistency from-reference|range]\n"
+           "                [--consistency from-reference|range] [--certificate FILE\n"
+           "                [--instrument-model M] [--instrument-serial S] [--operator NAME]\n"
+           "                [--session-id ID]]\n"
            "      re-analyse raw readings (CSV) without a station and print the Appendix B\n"
-           "      table, or with --json the results object\n"
-           "  run --station FILE --procedure FILE --out DIR [--json] [--instrument-model M]\n"
-           "      [--instrument-serial S] [--operator NAME] [--session-id ID] [--plugins DIR]\n"
-           "      run a calibration in-process; writes DIR/raw.csv and DIR/results.json\n"
+           "      table, or with --json the results object; --certificate also writes the
+"
+           "      certificate PDF
+"
+           "  run --station FILE --procedure FILE --out DIR [--json] [--instrument-model M]
+"
+           "      [--instrument-serial S] [--operator NAME] [--session-id ID] [--plugins DIR]
+"
+           "      run a calibration in-process; writes DIR/raw.csv, results.json and
+"
+           "      certificate.pdf
+"
            "  drivers [--plugins DIR]\n"
            "      list the device driver types the plugins provide, with their parameters\n"
            "  validate --station FILE --procedure FILE [--json]\n"
