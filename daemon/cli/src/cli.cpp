@@ -18,18 +18,12 @@ void usage(std::ostream& out) {
            "                [--instrument-model M] [--instrument-serial S] [--operator NAME]\n"
            "                [--session-id ID]]\n"
            "      re-analyse raw readings (CSV) without a station and print the Appendix B\n"
-           "      table, or with --json the results object; --certificate also writes the
-"
-           "      certificate PDF
-"
-           "  run --station FILE --procedure FILE --out DIR [--json] [--instrument-model M]
-"
-           "      [--instrument-serial S] [--operator NAME] [--session-id ID] [--plugins DIR]
-"
-           "      run a calibration in-process; writes DIR/raw.csv, results.json and
-"
-           "      certificate.pdf
-"
+           "      table, or with --json the results object; --certificate also writes the\n"
+           "      certificate PDF\n"
+           "  run --station FILE --procedure FILE --out DIR [--json] [--instrument-model M]\n"
+           "      [--instrument-serial S] [--operator NAME] [--session-id ID] [--plugins DIR]\n"
+           "      run a calibration in-process; writes DIR/raw.csv, results.json and\n"
+           "      certificate.pdf\n"
            "  drivers [--plugins DIR]\n"
            "      list the device driver types the plugins provide, with their parameters\n"
            "  validate --station FILE --procedure FILE [--json]\n"
