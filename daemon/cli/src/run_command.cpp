@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -23,6 +24,7 @@
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/report/appendix_b_table.hpp"
+#include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
 
@@ -35,6 +37,7 @@ struct RunArgs {
     std::string procedure;
     std::string out;
     bool json = false;
+    bool yes = false;  // answer every operator prompt (scripted runs on a simulated station)
     std::optional<std::string> plugins;
     std::string instrument_model = "unknown";
     std::string instrument_serial = "unknown";
@@ -69,6 +72,8 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
             }
         } else if (k == "--json") {
             a.json = true;
+        } else if (k == "--yes") {
+            a.yes = true;
         } else {
             return "unexpected argument '" + k + "'";
         }
@@ -116,6 +121,35 @@ std::string hms(double s) {
     return buf;
 }
 
+std::string utc_date() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[16];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+    return buf;
+}
+
+// The station's name and the standard (the turntable) as the station file states them.
+void describe_station(const std::string& station, report::CertificateInput& in) {
+    const YAML::Node root = load_yaml_file(station);
+    const auto text = [](const YAML::Node& n, const char* key) {
+        if (!n.IsDefined() || !n.IsMap()) {
+            return std::string{};
+        }
+        const YAML::Node v = n[key];
+        return v.IsDefined() && v.IsScalar() ? v.Scalar() : std::string{};
+    };
+    in.identity.station_name = text(root["station"], "name");
+    const YAML::Node table = root["turntable"];
+    report::StandardUsed standard;
+    standard.name = "low-speed turntable (reference standard, clause 6.1)";
+    standard.model = text(table, "model");
+    standard.serial = text(table, "serial");
+    standard.certificate = text(table, "certificate");
+    in.standards.push_back(standard);
+}
+
 bool station_is_simulated(const std::string& station) {
     const YAML::Node root = load_yaml_file(station);
     return root.IsMap() && root["sim"].IsDefined();
@@ -129,7 +163,7 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         err << "gyrocal run: " << *problem << "\n"
             << "usage: gyrocal run --station FILE --procedure FILE --out DIR [--json]\n"
                "       [--instrument-model M] [--instrument-serial S] [--operator NAME]\n"
-               "       [--session-id ID] [--plugins DIR]\n";
+               "       [--session-id ID] [--plugins DIR] [--yes]\n";
         return kExitBadInput;
     }
     try {
@@ -186,6 +220,10 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
             err << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n");
         });
         run.on_prompt([&](const std::string& text) {
+            if (a.yes) {
+                err << "\nprompt: " << text << " (--yes: confirmed)\n";
+                return true;
+            }
             if (::isatty(STDIN_FILENO) == 0) {
                 err << "\nprompt: " << text << " (no operator: refusing)\n";
                 return false;
@@ -254,12 +292,30 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         if (!write_atomically(dir, "results.json", j.dump(2) + "\n", err)) {
             return kExitFailure;
         }
+        report::CertificateInput cert;
+        cert.identity.session_id = a.session_id;
+        cert.identity.instrument_model = a.instrument_model;
+        cert.identity.instrument_serial = a.instrument_serial;
+        cert.identity.operator_name = a.operator_name;
+        cert.identity.date = utc_date();
+        cert.identity.procedure = plan.procedure;
+        cert.identity.procedure_hash = "sha256:" + sha256_hex(procedure_text);
+        cert.conditions = {c.temperature_min_c, c.temperature_max_c, c.humidity_min_pct,
+                           c.humidity_max_pct};
+        describe_station(a.station, cert);
+        cert.result = &analysed;
+        cert.raw = &data;
+        if (auto r = report::write_certificate_pdf(cert, dir / "certificate.pdf"); !r) {
+            err << "error: " << r.error().describe() << "\n";
+            return kExitFailure;
+        }
         if (a.json) {
             out << j.dump(2) << "\n";
         } else {
             report::write_appendix_b_table(out, analysed);
-            out << "\nwrote " << (dir / "raw.csv").string() << " and "
-                << (dir / "results.json").string() << "\n";
+            out << "\nwrote " << (dir / "raw.csv").string() << ", "
+                << (dir / "results.json").string() << " and " << (dir / "certificate.pdf").string()
+                << "\n";
         }
         return kExitOk;
     } catch (const InputError& e) {

@@ -1,0 +1,115 @@
+// `gyrocal run` on the embedded simulated station, in virtual time, end to end.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gyrocal/cli/cli.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using json = nlohmann::json;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+struct Outcome {
+    int code;
+    std::string out;
+    std::string err;
+};
+
+Outcome gyrocal(std::vector<std::string> args) {
+    std::ostringstream out;
+    std::ostringstream err;
+    const int code = run(args, out, err);
+    return {code, out.str(), err.str()};
+}
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+TEST(RunCommand, Clause74OnTheSimulatedStation) {
+    test::TempDir dir;
+    const auto out = dir.path() / "session";
+    const Outcome o = gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure",
+                               kSource + "/procedures/clause7/position-deviation.yaml", "--out",
+                               out.string(), "--plugins", GYROCAL_PLUGIN_BUILD_DIR, "--yes",
+                               "--instrument-serial", "SN-7", "--session-id", "t74"});
+    ASSERT_EQ(o.code, kExitOk) << o.err;
+    // 7.4: twelve runs of 0→30°…360°, one E reading each, plus the header and a comment line.
+    const std::string csv = slurp(out / "raw.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12 + 2);
+    const json r = json::parse(slurp(out / "results.json"));
+    ASSERT_TRUE(r["E"].is_object());
+    EXPECT_EQ(r["E"]["points"].size(), 12U);
+    // The injected errors at these points stay under 1.5″ (scale 0.4 ppm·360° = 0.52″,
+    // rate error 0.23″ at 60 °/s over 360°, non-linearity ≤ 0.5″, positioning ≤ 0.08″, the
+    // tilt-coupled Earth rate and noise ≈ 0.1″).
+    EXPECT_LT(r["E"]["value"].get<double>(), 1.5);
+    EXPECT_TRUE(r["R"].is_null());  // one repeat
+    EXPECT_EQ(r["session"]["id"], "t74");
+    EXPECT_EQ(r["session"]["instrument"]["serial"], "SN-7");
+    EXPECT_EQ(r["session"]["clock"], "virtual");
+    EXPECT_EQ(r["session"]["procedure"]["sha256"].get<std::string>().size(), 64U);
+    EXPECT_TRUE(std::filesystem::exists(out / "certificate.pdf"));
+}
+
+TEST(RunCommand, AnalyzeOfTheRawDataReproducesTheResults) {
+    test::TempDir dir;
+    const auto out = dir.path() / "s";
+    ASSERT_EQ(gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure",
+                       kSource + "/procedures/clause7/k-scale-factor.yaml", "--out", out.string(),
+                       "--plugins", GYROCAL_PLUGIN_BUILD_DIR, "--yes"})
+                  .code,
+              kExitOk);
+    const Outcome a = gyrocal({"analyze", (out / "raw.csv").string(), "--station",
+                               kSource + "/config/sim.yaml", "--json"});
+    ASSERT_EQ(a.code, kExitOk) << a.err;
+    const json from_run = json::parse(slurp(out / "results.json"));
+    const json from_analyze = json::parse(a.out);
+    EXPECT_EQ(from_run["K"]["value"], from_analyze["K"]["value"]);
+    EXPECT_EQ(from_run["K"]["Ki"], from_analyze["K"]["Ki"]);
+    EXPECT_EQ(from_run["Kl"], from_analyze["Kl"]);
+    // 7.1 on the sim: K_true = 2768·(1 + 0.4e-6) = 2768.0011 counts/°; the periodic
+    // non-linearity (0.5″) adds at most 0.5/3600/60 = 2.3e-6 relative (0.0064 counts/°) at 60°.
+    EXPECT_NEAR(from_run["K"]["value"].get<double>(), 2768.0011, 0.01);
+    EXPECT_TRUE(from_run["K"]["earth_rate_corrected"].get<bool>());
+}
+
+TEST(RunCommand, AnInvalidProcedureMovesNothingAndWritesNothing) {
+    test::TempDir dir;
+    const auto bad = dir.write("bad.yaml", "procedure: x\nsteps:\n  - fly: 3\n");
+    const auto out = dir.path() / "never";
+    const Outcome o =
+        gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure", bad.string(),
+                 "--out", out.string(), "--plugins", GYROCAL_PLUGIN_BUILD_DIR});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_THAT(o.err, HasSubstr("bad.yaml:3:"));
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(RunCommand, APromptWithoutAnOperatorStopsTheSession) {
+    // full.yaml asks the operator to mount the instrument; without --yes and no terminal the
+    // session stops at once, having taken no reading.
+    test::TempDir dir;
+    const auto out = dir.path() / "s";
+    const Outcome o = gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure",
+                               kSource + "/procedures/clause7/full.yaml", "--out", out.string(),
+                               "--plugins", GYROCAL_PLUGIN_BUILD_DIR});
+    EXPECT_EQ(o.code, kExitFailure);
+    EXPECT_THAT(o.err, HasSubstr("the operator did not confirm"));
+    EXPECT_THAT(o.err, HasSubstr("the 0 readings taken are in"));
+}
+
+}  // namespace
+}  // namespace gyrocal::cli
