@@ -15,3 +15,11 @@ target_include_directories(run_command_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 target_compile_definitions(run_command_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
 add_dependencies(run_command_test gyrocal_plugin_sim)
+
+gyrocal_add_test(runner_test LABEL integration
+    SOURCES runner_test.cpp
+    LIBS gyrocal::runner gyrocal::sim_physics)
+target_include_directories(runner_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(runner_test PRIVATE
+    GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
+add_dependencies(runner_test gyrocal_plugin_sim)

@@ -1,0 +1,128 @@
+// The runner on the in-process simulated station: a fault mid-session stops the table and
+// keeps every reading taken; a late reading and a slow move are flagged.
+
+#include "gyrocal/runner/runner.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "gyrocal/api/plugin_registry.hpp"
+#include "gyrocal/engine/compiler.hpp"
+#include "gyrocal/sim/sim_station.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::runner {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kStation = std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml";
+
+class RunnerOnSim : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        ASSERT_TRUE(registry_.load_directory(GYROCAL_PLUGIN_BUILD_DIR).empty());
+        limits_ = engine::load_station_limits(kStation);
+        devices_ = drivers::load_station_devices(kStation, registry_, clock_);
+    }
+    engine::Plan compile(const std::string& yaml) {
+        const auto file = dir_.write("p.yaml", yaml);
+        auto r = engine::compile_procedure(file, limits_);
+        for (const auto& e : r.errors) {
+            ADD_FAILURE() << e.describe();
+        }
+        return r.plan;
+    }
+    sim::SimStation& sim() {
+        return *std::static_pointer_cast<sim::SimStation>(devices_.host->shared.at("sim.station"));
+    }
+
+    drivers::PluginRegistry registry_;
+    VirtualClock clock_;
+    engine::StationLimits limits_;
+    drivers::StationDevices devices_;
+    test::TempDir dir_;
+};
+
+// Two 7.4-style runs with an operator prompt between them.
+constexpr const char* kTwoRuns = R"(procedure: two-runs
+spec_clause: "7.4"
+steps:
+  - run:
+      - move_to: { angle: 0 deg, rate: 60 deg/s }
+      - zero: [turntable, gyro]
+      - move_to: { angle: 30 deg, rate: 60 deg/s }
+      - settle: 2 s
+      - sample: { item: E, point: 30 deg, average: 1 s }
+  - prompt: "between the runs"
+  - run:
+      - move_to: { angle: 0 deg, rate: 60 deg/s }
+      - zero: [turntable, gyro]
+      - move_to: { angle: 60 deg, rate: 60 deg/s }
+      - settle: 2 s
+      - sample: { item: E, point: 60 deg, average: 1 s }
+)";
+
+TEST_F(RunnerOnSim, AFaultStopsTheSessionAndKeepsTheReadings) {
+    const engine::Plan plan = compile(kTwoRuns);
+    Runner runner(plan, limits_, devices_, clock_);
+    int committed = 0;
+    runner.on_reading([&](const analysis::RawReading&) { ++committed; });
+    // The operator "answers" while someone hits the e-stop: the next move must fail.
+    runner.on_prompt([&](const std::string&) {
+        sim().press_estop();
+        return true;
+    });
+    const auto r = runner.run();
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::fault);
+    EXPECT_THAT(r.error().message, HasSubstr("p.yaml:"));
+    // The first run's reading was taken and handed on before the fault.
+    ASSERT_EQ(runner.readings().size(), 1U);
+    EXPECT_EQ(committed, 1);
+    EXPECT_EQ(runner.readings()[0].point_deg, 30.0);
+    EXPECT_FALSE(sim().table().status.moving);
+}
+
+TEST_F(RunnerOnSim, ReadingsCarryTheirLabelsAndTimes) {
+    const engine::Plan plan = compile(kTwoRuns);
+    Runner runner(plan, limits_, devices_, clock_);
+    runner.on_prompt([](const std::string&) { return true; });
+    ASSERT_TRUE(runner.run().ok());
+    ASSERT_EQ(runner.readings().size(), 2U);
+    const analysis::RawReading& r = runner.readings()[1];
+    EXPECT_EQ(r.item, analysis::Item::E);
+    EXPECT_EQ(r.point_deg, 60.0);
+    // The table reads its target at rest.
+    EXPECT_DOUBLE_EQ(*r.table_deg, 60.0);
+    // From the zero: 0→60° at 60 °/s with 120 °/s² is 0.5 + 0.5 + 0.5 = 1.5 s, the stop is
+    // seen at the next 0.05 s status poll, 2 s settle, then ten triggers 0.1 s apart whose
+    // mean time is 0.45 s in: t ≈ 1.5 + 2 + 0.45 = 3.95 s (+ at most one poll, 0.05 s).
+    EXPECT_GE(*r.t_s, 3.95 - 1e-9);
+    EXPECT_LE(*r.t_s, 4.0 + 1e-9);
+}
+
+TEST_F(RunnerOnSim, ALateReadingIsFlagged) {
+    // (A move slower than its bound is refused by the validator before anything runs, so
+    // only a table slower than its stated limits would reach the runner's own check.)
+    const engine::Plan plan = compile(R"(procedure: late
+spec_clause: "7.4"
+steps:
+  - run:
+      - move_to: { angle: 0 deg, rate: 60 deg/s }
+      - zero: [turntable, gyro]
+      - move_to: { angle: 90 deg, rate: 10 deg/s }
+      - settle: 2 s
+      - sample: { item: E, point: 90 deg, average: 1 s, max_delay: 5 s }
+)");
+    Runner runner(plan, limits_, devices_, clock_);
+    ASSERT_TRUE(runner.run().ok());
+    // 90° at 10 °/s takes 9 + 10/120 = 9.08 s, then 2 s settle and 0.45 s into the average:
+    // the reading comes about 11.5 s after the zero, beyond 5 s.
+    ASSERT_EQ(runner.flags().size(), 1U);
+    EXPECT_EQ(runner.flags()[0].code, "read_delay");
+    EXPECT_THAT(runner.flags()[0].message, HasSubstr("beyond 5 s (Appendix A)"));
+}
+
+}  // namespace
+}  // namespace gyrocal::runner
