@@ -278,6 +278,10 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
         table_sum += *table_deg;
         t_sum += seconds_between(run_zero_, g.value().t);
     }
+    // The window is n spacings long (the dry run's estimate and the procedures' timing, e.g.
+    // 7.3's dwell of interval − average, count a sample as its whole averaging window): the
+    // last trigger's spacing is waited out, so readings come at the procedure's interval.
+    clock_.sleep_for(to_duration(spacing));
     const double nd = static_cast<double>(n);
     analysis::RawReading r;
     r.item = item_of(s.labels.item);
