@@ -66,7 +66,7 @@ TEST(TruthRecovery, ScaleFactorWithinQuantisationPositioningAndNoise) {
 
     // K_true = 2768·(1 + 5·10⁻⁶) = 2768.01384 counts/°. K is the mean of the Kᵢ, so its bound
     // is the mean of the runs' bounds: with 1.5 counts in K·θᵢ = 2768·60 … 2768·360 counts
-    // that is 1.5/2768·mean(1/θᵢ) = 3.7 ppm, plus ≈ 0.5 ppm of positioning and noise.
+    // that is 1.5/2768·mean(1/θᵢ) = 3.7 ppm, plus ≈ 1 ppm of positioning and noise.
     double bound = 0.0;
     for (const double theta : kKStops) {
         bound += k_run_bound(t, theta) / static_cast<double>(kKStops.size());
