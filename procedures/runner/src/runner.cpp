@@ -153,8 +153,11 @@ Result<void> Runner::execute(const engine::Op& op) {
         op.kind);
 }
 
-Result<void> Runner::wait_in_position(Seconds timeout, const engine::Op& op) {
-    const auto deadline = clock_.now() + std::chrono::duration_cast<Clock::duration>(timeout);
+Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout,
+                                      const engine::Op& op) {
+    const auto deadline = arrival + std::chrono::duration_cast<Clock::duration>(timeout);
+    const auto watch = std::chrono::duration_cast<Clock::duration>(options_.motion_watch);
+    const auto poll = std::chrono::duration_cast<Clock::duration>(options_.status_poll);
     while (true) {
         const auto s = devices_.turntable->status();
         if (!s) {
@@ -167,10 +170,16 @@ Result<void> Runner::wait_in_position(Seconds timeout, const engine::Op& op) {
         if (s.value().in_position && !s.value().moving && !s.value().pointing_busy) {
             return {};
         }
-        if (clock_.now() >= deadline) {
+        const auto now = clock_.now();
+        if (now >= deadline) {
             return make_error(Errc::timeout, at(op) + "the table did not reach its position");
         }
-        clock_.sleep_for(std::chrono::duration_cast<Clock::duration>(options_.status_poll));
+        if (now < arrival) {
+            // On its way: the next look is at the arrival, or one watch interval on.
+            clock_.sleep_for(std::min(watch, arrival - now));
+        } else {
+            clock_.sleep_for(poll);
+        }
     }
 }
 
@@ -191,7 +200,8 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     if (!r) {
         return located(op, r.error());
     }
-    if (auto w = wait_in_position(Seconds{predicted} + options_.move_timeout_margin, op); !w) {
+    const auto arrival = t0 + to_duration(predicted);
+    if (auto w = wait_in_position(arrival, options_.move_timeout_margin, op); !w) {
         return w;
     }
     // The rotation time of clause 7.1/7.4: from the command to the stop (as the station saw
@@ -317,8 +327,8 @@ Result<void> Runner::set_pointing(const engine::SetPointing& p, const engine::Op
         if (auto r = pointer->set_pointing(p.pointing); !r) {
             return located(op, r.error());
         }
-        return wait_in_position(Seconds{limits_.pointing_time_s} + options_.move_timeout_margin,
-                                op);
+        return wait_in_position(clock_.now() + to_duration(limits_.pointing_time_s),
+                                options_.move_timeout_margin, op);
     }
     const std::string text =
         "point the turntable's axis " + std::string{to_string(p.pointing)} + ", then confirm";

@@ -24,8 +24,15 @@
 
 namespace gyrocal::runner {
 
+// Waiting for the table: a move's (or a re-pointing's) arrival is predicted from the station's
+// motion profile (engine::move_time_s). Until then the runner only watches for a fault, one
+// status read every `motion_watch`, its last sleep ending exactly at the predicted arrival;
+// from there it polls every `status_poll` until the table reports in position. So the
+// station time lost to polling is under one `status_poll` a move, and a long slow move costs
+// a status read a `motion_watch`, not one every few milliseconds.
 struct RunnerOptions {
-    Seconds status_poll{0.05};          // station time between status polls while moving
+    Seconds status_poll{0.002};         // between status polls once the table is due in position
+    Seconds motion_watch{0.5};          // between fault checks while it is still on its way
     Seconds latch_timeout{2.0};         // for a latched gyro sample
     double samples_per_second = 10.0;   // triggers per second of a sample's averaging window
     Seconds move_timeout_margin{30.0};  // beyond the predicted move time before giving up
@@ -76,7 +83,9 @@ class Runner {
     Result<void> execute(const engine::Op& op);
     Result<void> move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
                       bool relative, const engine::Op& op);
-    Result<void> wait_in_position(Seconds timeout, const engine::Op& op);
+    // Waits until the table is in position: watching until `arrival` (the predicted end of
+    // the motion), then polling, up to `timeout` after `arrival`.
+    Result<void> wait_in_position(Clock::time_point arrival, Seconds timeout, const engine::Op& op);
     Result<void> zero(const engine::Zero& z);
     Result<void> sample(const engine::Sample& s, const engine::Op& op);
     Result<void> set_pointing(const engine::SetPointing& p, const engine::Op& op);
