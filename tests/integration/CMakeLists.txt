@@ -1,4 +1,5 @@
 add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(station)
+add_subdirectory(protocols)
 add_subdirectory(install)
