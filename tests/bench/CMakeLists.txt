@@ -14,3 +14,14 @@ target_link_libraries(bench_modbus_overhead PRIVATE gyrocal::drivers_modbus gyro
 target_include_directories(bench_modbus_overhead PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/sim)
 target_compile_definitions(bench_modbus_overhead PRIVATE
     GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The full clause 7 campaign by the runner in virtual time, in-process and over the drivers'
+# real protocols: station time / wall time (target >= 5,000x over real protocols) and station
+# time / the spec's minimum (target <= 1.10).
+add_executable(bench_campaign bench_campaign.cpp)
+target_link_libraries(bench_campaign PRIVATE gyrocal::runner gyrocal::report gyrocal::drivers_sim
+                                             gyrocal::drivers_modbus gyrocal::drivers_can
+                                             gyrocal::drivers_trigger gyrocal::sim_servers
+                                             nlohmann_json::nlohmann_json gyrocal_warnings)
+target_include_directories(bench_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(bench_campaign PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
