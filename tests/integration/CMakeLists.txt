@@ -1,5 +1,6 @@
 add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(station)
+add_subdirectory(protocols)
 add_subdirectory(install)
 add_subdirectory(truth)
