@@ -84,8 +84,8 @@ ExpandedUncertainty expand(const UncertaintyBudget& budget, Coverage coverage) {
     } else {
         // k_p = t_p(ν_eff), with ν_eff truncated to the next lower integer as GUM G.4.1 and
         // JJF 1059.1 direct (a non-integer ν_eff would give a slightly smaller k).
-        const double nu = std::isfinite(out.nu_eff) ? std::max(std::floor(out.nu_eff), 1.0)
-                                                    : out.nu_eff;
+        const double nu =
+            std::isfinite(out.nu_eff) ? std::max(std::floor(out.nu_eff), 1.0) : out.nu_eff;
         out.k = student_t_coverage_factor(coverage.probability, nu);
         out.probability = coverage.probability;
     }
