@@ -1,1 +1,2 @@
+add_subdirectory(journal)
 add_subdirectory(cli)

@@ -1,0 +1,206 @@
+#pragma once
+// The session journal (DESIGN "Sessions, persistence, resume"): one SQLite file, in WAL mode
+// with synchronous=FULL, that holds every session, its events, its runs, every reading, the
+// results and the certificate. A reading is durable when commit_reading() returns (one
+// transaction per reading), so a runner that has been told "committed" may move on.
+//
+// Resume: runs are the checkpoint unit. A run is `started` by begin_run() and `committed` by
+// commit_run() once all its readings are in. After a crash the resumer
+//   1. discards the readings of each started-but-not-committed run (discard_uncommitted_run),
+//   2. restarts the first run of the plan whose key is not committed
+//      (first_unfinished_run_index),
+// so no committed reading is lost and none is stored twice (UNIQUE(session_id, reading_index)).
+//
+// Errors are values (Result<T>): Errc::io for a file SQLite cannot open or read, or a failed
+// statement; Errc::not_supported for a schema newer than this program's; Errc::invalid_state
+// for a request that does not fit the journal's contents (unknown session, duplicate reading,
+// a run committed twice, a transition out of a final state).
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/api/result.hpp"
+
+struct sqlite3;
+
+namespace gyrocal::journal {
+
+// PRAGMA user_version of the schema this program writes.
+inline constexpr int kSchemaVersion = 1;
+
+enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
+std::string_view to_string(SessionState state);
+std::optional<SessionState> parse_session_state(std::string_view text);
+// finished, aborted and broken: a session in one of these never changes state again.
+bool is_final(SessionState state);
+
+enum class EventKind {
+    start,
+    step,
+    pause,
+    suspend,
+    resume,
+    fault,
+    prompt,
+    confirm,
+    abort,
+    finish,
+    broken
+};
+std::string_view to_string(EventKind kind);
+std::optional<EventKind> parse_event_kind(std::string_view text);
+
+enum class RunState { started, committed };
+std::string_view to_string(RunState state);
+
+struct SessionRecord {
+    std::string id;
+    SessionState state = SessionState::created;
+    std::string station_file;
+    std::string station_sha256;
+    std::string station_snapshot;  // the station config's text as it was at start
+    std::string procedure_file;
+    std::string procedure_sha256;
+    std::string procedure_snapshot;
+    std::string instrument_model;
+    std::string instrument_serial;
+    std::string operator_name;
+    bool unattended = false;
+    std::string created_at;  // UTC, ISO 8601; filled in by create_session when empty
+    std::string updated_at;
+    std::string state_reason;   // why the session entered its current state; may be empty
+    std::string broken_reason;  // set when the state is broken
+};
+
+struct Event {
+    std::int64_t id = 0;  // assigned by the journal
+    std::string session_id;
+    std::int64_t seq = 0;  // 1, 2, 3, … per session; assigned by the journal
+    EventKind kind = EventKind::step;
+    std::string reason;
+    std::optional<double> station_time_s;
+    std::string wall_time;  // UTC, ISO 8601; filled in by append_event when empty
+};
+
+struct RunRecord {
+    std::string run_key;
+    std::int64_t run_index = 0;
+    RunState state = RunState::started;
+    std::string started_at;
+    std::string committed_at;  // empty while started
+};
+
+// A reading as journalled: the raw reading plus where and when it was taken.
+struct JournalReading {
+    std::string run_key;
+    std::int64_t reading_index = 0;  // position in the session's plan; unique per session
+    std::uint32_t trigger_id = 0;
+    std::optional<double> station_time_s;
+    std::string host_time;  // UTC, ISO 8601; filled in by commit_reading when empty
+    analysis::RawReading reading;
+};
+
+struct SessionSummary {
+    std::string id;
+    SessionState state = SessionState::created;
+    std::string procedure_file;
+    std::string instrument_model;
+    std::string instrument_serial;
+    std::string operator_name;
+    std::string created_at;
+    std::string updated_at;
+};
+
+// The index in `plan_keys` (the plan's run keys, in order) of the first run whose key is not
+// in `committed`; nullopt when every run is committed.
+std::optional<std::size_t> first_unfinished_run(const std::vector<std::string>& plan_keys,
+                                                const std::set<std::string>& committed);
+
+// UTC now, "2024-05-01T12:34:56.789Z".
+std::string utc_now();
+
+class Journal {
+  public:
+    // Opens (creating if need be) the journal at `path`: WAL, synchronous=FULL,
+    // foreign_keys=ON, a busy timeout; creates the schema on first open. Refuses a file whose
+    // schema is newer than kSchemaVersion, and a file that is not a readable SQLite database.
+    static Result<Journal> open(const std::filesystem::path& path);
+
+    Journal(Journal&&) noexcept;
+    Journal& operator=(Journal&&) noexcept;
+    Journal(const Journal&) = delete;
+    Journal& operator=(const Journal&) = delete;
+    ~Journal();
+
+    const std::filesystem::path& path() const { return path_; }
+
+    // PRAGMA values as the connection reports them (for checks and tests).
+    Result<std::string> journal_mode() const;
+    Result<int> synchronous() const;  // 2 = FULL
+    Result<int> schema_version() const;
+
+    // Sessions.
+    Result<void> create_session(const SessionRecord& record);
+    Result<SessionRecord> session(std::string_view id) const;
+    Result<std::vector<SessionSummary>> list_sessions() const;
+    // Sessions left running, paused or suspended: those a restarted daemon must resume.
+    Result<std::vector<SessionRecord>> unfinished_sessions() const;
+    // Refuses to leave a final state (finished, aborted, broken).
+    Result<void> set_state(std::string_view id, SessionState state, std::string_view reason);
+    // State broken with its reason, and a `broken` event, in one transaction.
+    Result<void> mark_broken(std::string_view id, std::string_view reason);
+
+    // Events: seq and id are assigned; returns the event as stored.
+    Result<Event> append_event(std::string_view session_id, EventKind kind, std::string_view reason,
+                               std::optional<double> station_time_s = std::nullopt);
+    Result<std::vector<Event>> events(std::string_view session_id) const;
+
+    // Runs. begin_run refuses a key already started or committed (discard it first).
+    Result<void> begin_run(std::string_view session_id, std::string_view run_key,
+                           std::int64_t run_index);
+    // Durable before it returns. Refuses a run that is not started, or already committed, and a
+    // reading_index the session already holds.
+    Result<void> commit_reading(std::string_view session_id, const JournalReading& reading);
+    // Marks a started run committed, atomically.
+    Result<void> commit_run(std::string_view session_id, std::string_view run_key);
+    // Deletes a started-but-not-committed run and its readings in one transaction; returns the
+    // number of readings deleted. Refuses a committed run; an unknown run deletes nothing.
+    Result<std::size_t> discard_uncommitted_run(std::string_view session_id,
+                                                std::string_view run_key);
+    Result<std::vector<RunRecord>> runs(std::string_view session_id) const;  // by run_index
+    Result<std::vector<RunRecord>> committed_runs(std::string_view session_id) const;
+    Result<std::set<std::string>> committed_run_keys(std::string_view session_id) const;
+    Result<std::vector<std::string>> uncommitted_run_keys(std::string_view session_id) const;
+    // first_unfinished_run(plan_keys, committed_run_keys(session_id)).
+    Result<std::optional<std::size_t>> first_unfinished_run_index(
+        std::string_view session_id, const std::vector<std::string>& plan_keys) const;
+
+    // Readings, by reading_index.
+    Result<std::vector<JournalReading>> readings(std::string_view session_id) const;
+
+    // Results (JSON text) and certificate (PDF bytes); storing again replaces.
+    Result<void> store_results(std::string_view session_id, std::string_view results_json);
+    Result<std::optional<std::string>> results(std::string_view session_id) const;
+    Result<void> store_certificate(std::string_view session_id,
+                                   const std::vector<std::uint8_t>& pdf);
+    Result<std::optional<std::vector<std::uint8_t>>> certificate(std::string_view session_id) const;
+
+  private:
+    struct Closer {
+        void operator()(sqlite3* db) const;
+    };
+    Journal(std::filesystem::path path, std::unique_ptr<sqlite3, Closer> db);
+
+    std::filesystem::path path_;
+    std::unique_ptr<sqlite3, Closer> db_;
+};
+
+}  // namespace gyrocal::journal

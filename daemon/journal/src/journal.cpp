@@ -1,0 +1,962 @@
+#include "gyrocal/journal/journal.hpp"
+
+#include <sqlite3.h>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <new>
+#include <type_traits>
+#include <utility>
+
+namespace gyrocal::journal {
+
+namespace {
+
+// Inside this file a failed SQLite call throws Failure; every public member catches it and
+// returns the Error, so no exception leaves the library.
+struct Failure {
+    Error error;
+};
+
+[[noreturn]] void fail(Errc code, std::string message) {
+    throw Failure{make_error(code, std::move(message))};
+}
+
+std::string prefix(const std::filesystem::path& path) {
+    return "journal " + path.string() + ": ";
+}
+
+[[noreturn]] void fail_db(sqlite3* db, const std::filesystem::path& path, std::string_view what) {
+    fail(Errc::io, prefix(path) + std::string{what} + ": " + sqlite3_errmsg(db));
+}
+
+template <class F>
+auto guard(F&& body) -> Result<std::invoke_result_t<F>> {
+    using T = std::invoke_result_t<F>;
+    try {
+        if constexpr (std::is_void_v<T>) {
+            body();
+            return Result<void>{};
+        } else {
+            return Result<T>{body()};
+        }
+    } catch (const Failure& f) {
+        return f.error;
+    } catch (const std::bad_alloc&) {
+        return make_error(Errc::io, "journal: out of memory");
+    }
+}
+
+const sqlite3_destructor_type kTransient =
+    reinterpret_cast<sqlite3_destructor_type>(static_cast<std::intptr_t>(-1));
+
+struct Finalizer {
+    void operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
+};
+
+// A prepared statement (RAII). Parameters and columns are 1-based and 0-based, as in SQLite.
+class Statement {
+  public:
+    Statement(sqlite3* db, const std::filesystem::path& path, std::string_view sql)
+        : db_(db), path_(&path) {
+        sqlite3_stmt* raw = nullptr;
+        if (sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &raw, nullptr) !=
+            SQLITE_OK) {
+            fail_db(db, path, "cannot prepare '" + std::string{sql} + "'");
+        }
+        stmt_.reset(raw);
+    }
+
+    Statement& text(int i, std::string_view value) {
+        check(sqlite3_bind_text(stmt_.get(), i, value.data(), static_cast<int>(value.size()),
+                                kTransient));
+        return *this;
+    }
+    Statement& integer(int i, std::int64_t value) {
+        check(sqlite3_bind_int64(stmt_.get(), i, value));
+        return *this;
+    }
+    Statement& real(int i, double value) {
+        check(sqlite3_bind_double(stmt_.get(), i, value));
+        return *this;
+    }
+    Statement& null(int i) {
+        check(sqlite3_bind_null(stmt_.get(), i));
+        return *this;
+    }
+    Statement& opt_real(int i, std::optional<double> value) {
+        return value ? real(i, *value) : null(i);
+    }
+    Statement& opt_integer(int i, std::optional<std::int64_t> value) {
+        return value ? integer(i, *value) : null(i);
+    }
+    Statement& opt_text(int i, std::optional<std::string_view> value) {
+        return value ? text(i, *value) : null(i);
+    }
+    Statement& blob(int i, const std::vector<std::uint8_t>& bytes) {
+        check(sqlite3_bind_blob64(stmt_.get(), i, bytes.data(), bytes.size(), kTransient));
+        return *this;
+    }
+
+    // True while there is a row to read.
+    bool step() {
+        const int rc = sqlite3_step(stmt_.get());
+        if (rc == SQLITE_ROW) {
+            return true;
+        }
+        if (rc == SQLITE_DONE) {
+            return false;
+        }
+        fail_db(db_, *path_, std::string{"cannot execute '"} + sqlite3_sql(stmt_.get()) + "'");
+    }
+    void run() {
+        while (step()) {
+        }
+    }
+
+    bool is_null(int c) const { return sqlite3_column_type(stmt_.get(), c) == SQLITE_NULL; }
+    std::string column_text(int c) const {
+        const auto* p = sqlite3_column_text(stmt_.get(), c);
+        const int n = sqlite3_column_bytes(stmt_.get(), c);
+        return p == nullptr
+                   ? std::string{}
+                   : std::string{reinterpret_cast<const char*>(p), static_cast<std::size_t>(n)};
+    }
+    std::int64_t column_integer(int c) const { return sqlite3_column_int64(stmt_.get(), c); }
+    double column_real(int c) const { return sqlite3_column_double(stmt_.get(), c); }
+    std::optional<double> column_opt_real(int c) const {
+        return is_null(c) ? std::nullopt : std::optional<double>{column_real(c)};
+    }
+    std::optional<std::int64_t> column_opt_integer(int c) const {
+        return is_null(c) ? std::nullopt : std::optional<std::int64_t>{column_integer(c)};
+    }
+    std::vector<std::uint8_t> column_blob(int c) const {
+        const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_.get(), c));
+        const int n = sqlite3_column_bytes(stmt_.get(), c);
+        return p == nullptr ? std::vector<std::uint8_t>{} : std::vector<std::uint8_t>(p, p + n);
+    }
+
+  private:
+    void check(int rc) {
+        if (rc != SQLITE_OK) {
+            fail_db(db_, *path_, "cannot bind a parameter");
+        }
+    }
+
+    sqlite3* db_;
+    const std::filesystem::path* path_;
+    std::unique_ptr<sqlite3_stmt, Finalizer> stmt_;
+};
+
+void exec(sqlite3* db, const std::filesystem::path& path, const char* sql) {
+    char* message = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+        std::string text = message != nullptr ? message : sqlite3_errmsg(db);
+        sqlite3_free(message);
+        fail(Errc::io, prefix(path) + "cannot execute '" + sql + "': " + text);
+    }
+}
+
+// BEGIN IMMEDIATE … COMMIT; rolled back unless committed.
+class Transaction {
+  public:
+    Transaction(sqlite3* db, const std::filesystem::path& path) : db_(db), path_(&path) {
+        exec(db_, *path_, "BEGIN IMMEDIATE");
+    }
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+    ~Transaction() {
+        if (active_) {
+            sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        }
+    }
+    void commit() {
+        exec(db_, *path_, "COMMIT");
+        active_ = false;
+    }
+
+  private:
+    sqlite3* db_;
+    const std::filesystem::path* path_;
+    bool active_ = true;
+};
+
+// Version 1 of the schema. The CHECKs mirror the enums of journal.hpp.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE sessions (
+    id                 TEXT PRIMARY KEY NOT NULL,
+    state              TEXT NOT NULL CHECK (state IN ('created', 'running', 'paused',
+                           'suspended', 'finished', 'aborted', 'broken')),
+    station_file       TEXT NOT NULL,
+    station_sha256     TEXT NOT NULL,
+    station_snapshot   TEXT NOT NULL,
+    procedure_file     TEXT NOT NULL,
+    procedure_sha256   TEXT NOT NULL,
+    procedure_snapshot TEXT NOT NULL,
+    instrument_model   TEXT NOT NULL,
+    instrument_serial  TEXT NOT NULL,
+    operator           TEXT NOT NULL,
+    unattended         INTEGER NOT NULL CHECK (unattended IN (0, 1)),
+    created_at         TEXT NOT NULL,
+    updated_at         TEXT NOT NULL,
+    state_reason       TEXT NOT NULL DEFAULT '',
+    broken_reason      TEXT
+);
+CREATE TABLE events (
+    id             INTEGER PRIMARY KEY,
+    session_id     TEXT NOT NULL REFERENCES sessions (id),
+    seq            INTEGER NOT NULL CHECK (seq >= 1),
+    kind           TEXT NOT NULL CHECK (kind IN ('start', 'step', 'pause', 'suspend', 'resume',
+                       'fault', 'prompt', 'confirm', 'abort', 'finish', 'broken')),
+    reason         TEXT NOT NULL DEFAULT '',
+    station_time_s REAL,
+    wall_time      TEXT NOT NULL,
+    UNIQUE (session_id, seq)
+);
+CREATE TABLE runs (
+    session_id   TEXT NOT NULL REFERENCES sessions (id),
+    run_key      TEXT NOT NULL,
+    run_index    INTEGER NOT NULL CHECK (run_index >= 0),
+    state        TEXT NOT NULL CHECK (state IN ('started', 'committed')),
+    started_at   TEXT NOT NULL,
+    committed_at TEXT,
+    PRIMARY KEY (session_id, run_key)
+);
+CREATE TABLE readings (
+    id             INTEGER PRIMARY KEY,
+    session_id     TEXT NOT NULL,
+    run_key        TEXT NOT NULL,
+    reading_index  INTEGER NOT NULL CHECK (reading_index >= 0),
+    trigger_id     INTEGER NOT NULL CHECK (trigger_id >= 0),
+    station_time_s REAL,
+    host_time      TEXT NOT NULL,
+    item           TEXT NOT NULL CHECK (item IN ('K', 'Bs', 'E')),
+    repeat         INTEGER,
+    rate_deg_s     REAL,
+    pointing       TEXT CHECK (pointing IN ('up', 'north', 'south', 'east', 'west')),
+    point_deg      REAL,
+    t_s            REAL,
+    table_deg      REAL,
+    gyro_counts    INTEGER,
+    gyro_deg       REAL,
+    UNIQUE (session_id, reading_index),
+    FOREIGN KEY (session_id, run_key) REFERENCES runs (session_id, run_key)
+);
+CREATE INDEX readings_by_run ON readings (session_id, run_key);
+CREATE TABLE results (
+    session_id   TEXT PRIMARY KEY NOT NULL REFERENCES sessions (id),
+    results_json TEXT NOT NULL
+);
+CREATE TABLE certificates (
+    session_id TEXT PRIMARY KEY NOT NULL REFERENCES sessions (id),
+    pdf        BLOB NOT NULL
+);
+PRAGMA user_version = 1;
+)sql";
+static_assert(kSchemaVersion == 1, "add the migration to the new version");
+
+analysis::Item parse_item(std::string_view text) {
+    if (text == "K") {
+        return analysis::Item::K;
+    }
+    if (text == "Bs") {
+        return analysis::Item::Bs;
+    }
+    return analysis::Item::E;
+}
+
+constexpr const char* kSessionColumns =
+    "id, state, station_file, station_sha256, station_snapshot, procedure_file, "
+    "procedure_sha256, procedure_snapshot, instrument_model, instrument_serial, operator, "
+    "unattended, created_at, updated_at, state_reason, broken_reason";
+
+SessionRecord read_session(const Statement& s) {
+    SessionRecord r;
+    r.id = s.column_text(0);
+    r.state = parse_session_state(s.column_text(1)).value_or(SessionState::broken);
+    r.station_file = s.column_text(2);
+    r.station_sha256 = s.column_text(3);
+    r.station_snapshot = s.column_text(4);
+    r.procedure_file = s.column_text(5);
+    r.procedure_sha256 = s.column_text(6);
+    r.procedure_snapshot = s.column_text(7);
+    r.instrument_model = s.column_text(8);
+    r.instrument_serial = s.column_text(9);
+    r.operator_name = s.column_text(10);
+    r.unattended = s.column_integer(11) != 0;
+    r.created_at = s.column_text(12);
+    r.updated_at = s.column_text(13);
+    r.state_reason = s.column_text(14);
+    r.broken_reason = s.column_text(15);
+    return r;
+}
+
+std::optional<SessionState> session_state(sqlite3* db, const std::filesystem::path& path,
+                                          std::string_view id) {
+    Statement s(db, path, "SELECT state FROM sessions WHERE id = ?");
+    s.text(1, id);
+    if (!s.step()) {
+        return std::nullopt;
+    }
+    return parse_session_state(s.column_text(0));
+}
+
+void require_session(sqlite3* db, const std::filesystem::path& path, std::string_view id) {
+    if (!session_state(db, path, id)) {
+        fail(Errc::invalid_state, prefix(path) + "no session '" + std::string{id} + "'");
+    }
+}
+
+std::optional<RunState> run_state(sqlite3* db, const std::filesystem::path& path,
+                                  std::string_view id, std::string_view key) {
+    Statement s(db, path, "SELECT state FROM runs WHERE session_id = ? AND run_key = ?");
+    s.text(1, id).text(2, key);
+    if (!s.step()) {
+        return std::nullopt;
+    }
+    return s.column_text(0) == "committed" ? RunState::committed : RunState::started;
+}
+
+std::string describe_run(std::string_view id, std::string_view key) {
+    return "run '" + std::string{key} + "' of session '" + std::string{id} + "'";
+}
+
+Event insert_event(sqlite3* db, const std::filesystem::path& path, std::string_view id,
+                   EventKind kind, std::string_view reason, std::optional<double> station_time_s) {
+    Event e;
+    e.session_id = std::string{id};
+    e.kind = kind;
+    e.reason = std::string{reason};
+    e.station_time_s = station_time_s;
+    e.wall_time = utc_now();
+    {
+        Statement s(db, path, "SELECT COALESCE(MAX(seq), 0) + 1 FROM events WHERE session_id = ?");
+        s.text(1, id);
+        s.step();
+        e.seq = s.column_integer(0);
+    }
+    Statement s(db, path,
+                "INSERT INTO events (session_id, seq, kind, reason, station_time_s, wall_time) "
+                "VALUES (?, ?, ?, ?, ?, ?)");
+    s.text(1, id)
+        .integer(2, e.seq)
+        .text(3, to_string(kind))
+        .text(4, reason)
+        .opt_real(5, station_time_s)
+        .text(6, e.wall_time);
+    s.run();
+    e.id = sqlite3_last_insert_rowid(db);
+    return e;
+}
+
+void update_state(sqlite3* db, const std::filesystem::path& path, std::string_view id,
+                  SessionState state, std::string_view reason) {
+    const auto current = session_state(db, path, id);
+    if (!current) {
+        fail(Errc::invalid_state, prefix(path) + "no session '" + std::string{id} + "'");
+    }
+    if (is_final(*current) && *current != state) {
+        fail(Errc::invalid_state, prefix(path) + "session '" + std::string{id} + "' is " +
+                                      std::string{to_string(*current)} + "; it cannot become " +
+                                      std::string{to_string(state)});
+    }
+    Statement s(db, path,
+                "UPDATE sessions SET state = ?, state_reason = ?, updated_at = ?, "
+                "broken_reason = CASE WHEN ? THEN ? ELSE broken_reason END WHERE id = ?");
+    const bool broken = state == SessionState::broken;
+    s.text(1, to_string(state))
+        .text(2, reason)
+        .text(3, utc_now())
+        .integer(4, broken ? 1 : 0)
+        .text(5, reason)
+        .text(6, id);
+    s.run();
+}
+
+std::vector<RunRecord> select_runs(sqlite3* db, const std::filesystem::path& path,
+                                   std::string_view id, bool committed_only) {
+    Statement s(db, path,
+                committed_only
+                    ? "SELECT run_key, run_index, state, started_at, committed_at FROM runs "
+                      "WHERE session_id = ? AND state = 'committed' ORDER BY run_index, run_key"
+                    : "SELECT run_key, run_index, state, started_at, committed_at FROM runs "
+                      "WHERE session_id = ? ORDER BY run_index, run_key");
+    s.text(1, id);
+    std::vector<RunRecord> runs;
+    while (s.step()) {
+        RunRecord r;
+        r.run_key = s.column_text(0);
+        r.run_index = s.column_integer(1);
+        r.state = s.column_text(2) == "committed" ? RunState::committed : RunState::started;
+        r.started_at = s.column_text(3);
+        r.committed_at = s.column_text(4);
+        runs.push_back(std::move(r));
+    }
+    return runs;
+}
+
+}  // namespace
+
+std::string_view to_string(SessionState state) {
+    switch (state) {
+        case SessionState::created:
+            return "created";
+        case SessionState::running:
+            return "running";
+        case SessionState::paused:
+            return "paused";
+        case SessionState::suspended:
+            return "suspended";
+        case SessionState::finished:
+            return "finished";
+        case SessionState::aborted:
+            return "aborted";
+        case SessionState::broken:
+            return "broken";
+    }
+    return "?";
+}
+
+std::optional<SessionState> parse_session_state(std::string_view text) {
+    for (auto s : {SessionState::created, SessionState::running, SessionState::paused,
+                   SessionState::suspended, SessionState::finished, SessionState::aborted,
+                   SessionState::broken}) {
+        if (text == to_string(s)) {
+            return s;
+        }
+    }
+    return std::nullopt;
+}
+
+bool is_final(SessionState state) {
+    return state == SessionState::finished || state == SessionState::aborted ||
+           state == SessionState::broken;
+}
+
+std::string_view to_string(EventKind kind) {
+    switch (kind) {
+        case EventKind::start:
+            return "start";
+        case EventKind::step:
+            return "step";
+        case EventKind::pause:
+            return "pause";
+        case EventKind::suspend:
+            return "suspend";
+        case EventKind::resume:
+            return "resume";
+        case EventKind::fault:
+            return "fault";
+        case EventKind::prompt:
+            return "prompt";
+        case EventKind::confirm:
+            return "confirm";
+        case EventKind::abort:
+            return "abort";
+        case EventKind::finish:
+            return "finish";
+        case EventKind::broken:
+            return "broken";
+    }
+    return "?";
+}
+
+std::optional<EventKind> parse_event_kind(std::string_view text) {
+    for (auto k : {EventKind::start, EventKind::step, EventKind::pause, EventKind::suspend,
+                   EventKind::resume, EventKind::fault, EventKind::prompt, EventKind::confirm,
+                   EventKind::abort, EventKind::finish, EventKind::broken}) {
+        if (text == to_string(k)) {
+            return k;
+        }
+    }
+    return std::nullopt;
+}
+
+std::string_view to_string(RunState state) {
+    return state == RunState::committed ? "committed" : "started";
+}
+
+std::optional<std::size_t> first_unfinished_run(const std::vector<std::string>& plan_keys,
+                                                const std::set<std::string>& committed) {
+    for (std::size_t i = 0; i < plan_keys.size(); ++i) {
+        if (committed.count(plan_keys[i]) == 0) {
+            return i;
+        }
+    }
+    return std::nullopt;
+}
+
+std::string utc_now() {
+    const auto now = std::chrono::system_clock::now();
+    const auto ms =
+        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
+        1000;
+    const std::time_t t = std::chrono::system_clock::to_time_t(now);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    std::array<char, 32> buf{};
+    std::snprintf(buf.data(), buf.size(), "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                  tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                  static_cast<int>(ms));
+    return buf.data();
+}
+
+void Journal::Closer::operator()(sqlite3* db) const {
+    sqlite3_close_v2(db);
+}
+
+Journal::Journal(std::filesystem::path path, std::unique_ptr<sqlite3, Closer> db)
+    : path_(std::move(path)), db_(std::move(db)) {}
+Journal::Journal(Journal&&) noexcept = default;
+Journal& Journal::operator=(Journal&&) noexcept = default;
+Journal::~Journal() = default;
+
+Result<Journal> Journal::open(const std::filesystem::path& path) {
+    return guard([&]() -> Journal {
+        sqlite3* raw = nullptr;
+        const int rc = sqlite3_open_v2(path.c_str(), &raw,
+                                       SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+        std::unique_ptr<sqlite3, Closer> db(raw);
+        if (rc != SQLITE_OK) {
+            fail(Errc::io, prefix(path) + "cannot open: " +
+                               (raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
+        }
+        sqlite3_extended_result_codes(db.get(), 1);
+        sqlite3_busy_timeout(db.get(), 5000);
+
+        // Reading the version is the first access to the file: a file that is not a database
+        // fails here, before anything is written to it.
+        int version = 0;
+        {
+            Statement s(db.get(), path, "PRAGMA user_version");
+            s.step();
+            version = static_cast<int>(s.column_integer(0));
+        }
+        if (version > kSchemaVersion) {
+            fail(Errc::not_supported, prefix(path) + "schema version " + std::to_string(version) +
+                                          " is newer than this program's (" +
+                                          std::to_string(kSchemaVersion) +
+                                          "); use a newer gyrocal");
+        }
+        {
+            Statement s(db.get(), path, "PRAGMA journal_mode = WAL");
+            s.step();
+            if (s.column_text(0) != "wal") {
+                fail(Errc::io, prefix(path) + "cannot use WAL mode (journal_mode is '" +
+                                   s.column_text(0) + "')");
+            }
+        }
+        exec(db.get(), path, "PRAGMA synchronous = FULL");
+        exec(db.get(), path, "PRAGMA foreign_keys = ON");
+        if (version == 0) {
+            Transaction tx(db.get(), path);
+            exec(db.get(), path, kSchemaV1);
+            tx.commit();
+        }
+        return Journal(path, std::move(db));
+    });
+}
+
+Result<std::string> Journal::journal_mode() const {
+    return guard([&] {
+        Statement s(db_.get(), path_, "PRAGMA journal_mode");
+        s.step();
+        return s.column_text(0);
+    });
+}
+
+Result<int> Journal::synchronous() const {
+    return guard([&] {
+        Statement s(db_.get(), path_, "PRAGMA synchronous");
+        s.step();
+        return static_cast<int>(s.column_integer(0));
+    });
+}
+
+Result<int> Journal::schema_version() const {
+    return guard([&] {
+        Statement s(db_.get(), path_, "PRAGMA user_version");
+        s.step();
+        return static_cast<int>(s.column_integer(0));
+    });
+}
+
+Result<void> Journal::create_session(const SessionRecord& r) {
+    return guard([&] {
+        if (r.id.empty()) {
+            fail(Errc::invalid_state, prefix(path_) + "a session needs an id");
+        }
+        Transaction tx(db_.get(), path_);
+        if (session_state(db_.get(), path_, r.id)) {
+            fail(Errc::invalid_state, prefix(path_) + "session '" + r.id + "' already exists");
+        }
+        const std::string now = utc_now();
+        Statement s(db_.get(), path_,
+                    std::string{"INSERT INTO sessions ("} + kSessionColumns +
+                        ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        s.text(1, r.id)
+            .text(2, to_string(r.state))
+            .text(3, r.station_file)
+            .text(4, r.station_sha256)
+            .text(5, r.station_snapshot)
+            .text(6, r.procedure_file)
+            .text(7, r.procedure_sha256)
+            .text(8, r.procedure_snapshot)
+            .text(9, r.instrument_model)
+            .text(10, r.instrument_serial)
+            .text(11, r.operator_name)
+            .integer(12, r.unattended ? 1 : 0)
+            .text(13, r.created_at.empty() ? now : r.created_at)
+            .text(14, r.updated_at.empty() ? now : r.updated_at)
+            .text(15, r.state_reason)
+            .opt_text(16, r.broken_reason.empty()
+                              ? std::nullopt
+                              : std::optional<std::string_view>{r.broken_reason});
+        s.run();
+        tx.commit();
+    });
+}
+
+Result<SessionRecord> Journal::session(std::string_view id) const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    std::string{"SELECT "} + kSessionColumns + " FROM sessions WHERE id = ?");
+        s.text(1, id);
+        if (!s.step()) {
+            fail(Errc::invalid_state, prefix(path_) + "no session '" + std::string{id} + "'");
+        }
+        return read_session(s);
+    });
+}
+
+Result<std::vector<SessionSummary>> Journal::list_sessions() const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    "SELECT id, state, procedure_file, instrument_model, instrument_serial, "
+                    "operator, created_at, updated_at FROM sessions ORDER BY created_at, id");
+        std::vector<SessionSummary> out;
+        while (s.step()) {
+            SessionSummary m;
+            m.id = s.column_text(0);
+            m.state = parse_session_state(s.column_text(1)).value_or(SessionState::broken);
+            m.procedure_file = s.column_text(2);
+            m.instrument_model = s.column_text(3);
+            m.instrument_serial = s.column_text(4);
+            m.operator_name = s.column_text(5);
+            m.created_at = s.column_text(6);
+            m.updated_at = s.column_text(7);
+            out.push_back(std::move(m));
+        }
+        return out;
+    });
+}
+
+Result<std::vector<SessionRecord>> Journal::unfinished_sessions() const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    std::string{"SELECT "} + kSessionColumns +
+                        " FROM sessions WHERE state IN ('running', 'paused', 'suspended') "
+                        "ORDER BY created_at, id");
+        std::vector<SessionRecord> out;
+        while (s.step()) {
+            out.push_back(read_session(s));
+        }
+        return out;
+    });
+}
+
+Result<void> Journal::set_state(std::string_view id, SessionState state, std::string_view reason) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        update_state(db_.get(), path_, id, state, reason);
+        tx.commit();
+    });
+}
+
+Result<void> Journal::mark_broken(std::string_view id, std::string_view reason) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        update_state(db_.get(), path_, id, SessionState::broken, reason);
+        insert_event(db_.get(), path_, id, EventKind::broken, reason, std::nullopt);
+        tx.commit();
+    });
+}
+
+Result<Event> Journal::append_event(std::string_view session_id, EventKind kind,
+                                    std::string_view reason, std::optional<double> station_time_s) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        require_session(db_.get(), path_, session_id);
+        Event e = insert_event(db_.get(), path_, session_id, kind, reason, station_time_s);
+        tx.commit();
+        return e;
+    });
+}
+
+Result<std::vector<Event>> Journal::events(std::string_view session_id) const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    "SELECT id, seq, kind, reason, station_time_s, wall_time FROM events "
+                    "WHERE session_id = ? ORDER BY seq");
+        s.text(1, session_id);
+        std::vector<Event> out;
+        while (s.step()) {
+            Event e;
+            e.id = s.column_integer(0);
+            e.session_id = std::string{session_id};
+            e.seq = s.column_integer(1);
+            e.kind = parse_event_kind(s.column_text(2)).value_or(EventKind::fault);
+            e.reason = s.column_text(3);
+            e.station_time_s = s.column_opt_real(4);
+            e.wall_time = s.column_text(5);
+            out.push_back(std::move(e));
+        }
+        return out;
+    });
+}
+
+Result<void> Journal::begin_run(std::string_view session_id, std::string_view run_key,
+                                std::int64_t run_index) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        require_session(db_.get(), path_, session_id);
+        if (const auto state = run_state(db_.get(), path_, session_id, run_key)) {
+            fail(Errc::invalid_state, prefix(path_) + describe_run(session_id, run_key) +
+                                          " is already " + std::string{to_string(*state)});
+        }
+        Statement s(db_.get(), path_,
+                    "INSERT INTO runs (session_id, run_key, run_index, state, started_at) "
+                    "VALUES (?, ?, ?, 'started', ?)");
+        s.text(1, session_id).text(2, run_key).integer(3, run_index).text(4, utc_now());
+        s.run();
+        tx.commit();
+    });
+}
+
+Result<void> Journal::commit_reading(std::string_view session_id, const JournalReading& r) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        const auto state = run_state(db_.get(), path_, session_id, r.run_key);
+        if (!state) {
+            fail(Errc::invalid_state,
+                 prefix(path_) + describe_run(session_id, r.run_key) + " was not begun");
+        }
+        if (*state == RunState::committed) {
+            fail(Errc::invalid_state,
+                 prefix(path_) + describe_run(session_id, r.run_key) + " is already committed");
+        }
+        {
+            Statement s(db_.get(), path_,
+                        "SELECT run_key FROM readings WHERE session_id = ? AND reading_index = ?");
+            s.text(1, session_id).integer(2, r.reading_index);
+            if (s.step()) {
+                fail(Errc::invalid_state, prefix(path_) + "session '" + std::string{session_id} +
+                                              "' already holds reading " +
+                                              std::to_string(r.reading_index) + " (run '" +
+                                              s.column_text(0) + "')");
+            }
+        }
+        const auto& x = r.reading;
+        Statement s(db_.get(), path_,
+                    "INSERT INTO readings (session_id, run_key, reading_index, trigger_id, "
+                    "station_time_s, host_time, item, repeat, rate_deg_s, pointing, point_deg, "
+                    "t_s, table_deg, gyro_counts, gyro_deg) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        s.text(1, session_id)
+            .text(2, r.run_key)
+            .integer(3, r.reading_index)
+            .integer(4, static_cast<std::int64_t>(r.trigger_id))
+            .opt_real(5, r.station_time_s)
+            .text(6, r.host_time.empty() ? utc_now() : r.host_time)
+            .text(7, analysis::to_string(x.item))
+            .opt_integer(8, x.repeat ? std::optional<std::int64_t>{*x.repeat} : std::nullopt)
+            .opt_real(9, x.rate_deg_s)
+            .opt_text(10, x.pointing ? std::optional<std::string_view>{to_string(*x.pointing)}
+                                     : std::nullopt)
+            .opt_real(11, x.point_deg)
+            .opt_real(12, x.t_s)
+            .opt_real(13, x.table_deg)
+            .opt_integer(14, x.gyro_counts)
+            .opt_real(15, x.gyro_deg);
+        s.run();
+        tx.commit();  // synchronous=FULL: the WAL is synced before COMMIT returns
+    });
+}
+
+Result<void> Journal::commit_run(std::string_view session_id, std::string_view run_key) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        const auto state = run_state(db_.get(), path_, session_id, run_key);
+        if (!state) {
+            fail(Errc::invalid_state,
+                 prefix(path_) + describe_run(session_id, run_key) + " was not begun");
+        }
+        if (*state == RunState::committed) {
+            fail(Errc::invalid_state,
+                 prefix(path_) + describe_run(session_id, run_key) + " is already committed");
+        }
+        Statement s(db_.get(), path_,
+                    "UPDATE runs SET state = 'committed', committed_at = ? "
+                    "WHERE session_id = ? AND run_key = ?");
+        s.text(1, utc_now()).text(2, session_id).text(3, run_key);
+        s.run();
+        tx.commit();
+    });
+}
+
+Result<std::size_t> Journal::discard_uncommitted_run(std::string_view session_id,
+                                                     std::string_view run_key) {
+    return guard([&]() -> std::size_t {
+        Transaction tx(db_.get(), path_);
+        const auto state = run_state(db_.get(), path_, session_id, run_key);
+        if (!state) {
+            return 0;
+        }
+        if (*state == RunState::committed) {
+            fail(Errc::invalid_state, prefix(path_) + describe_run(session_id, run_key) +
+                                          " is committed; its readings are kept");
+        }
+        std::size_t deleted = 0;
+        {
+            Statement s(db_.get(), path_,
+                        "DELETE FROM readings WHERE session_id = ? AND run_key = ?");
+            s.text(1, session_id).text(2, run_key);
+            s.run();
+            deleted = static_cast<std::size_t>(sqlite3_changes64(db_.get()));
+        }
+        Statement s(db_.get(), path_, "DELETE FROM runs WHERE session_id = ? AND run_key = ?");
+        s.text(1, session_id).text(2, run_key);
+        s.run();
+        tx.commit();
+        return deleted;
+    });
+}
+
+Result<std::vector<RunRecord>> Journal::runs(std::string_view session_id) const {
+    return guard([&] { return select_runs(db_.get(), path_, session_id, false); });
+}
+
+Result<std::vector<RunRecord>> Journal::committed_runs(std::string_view session_id) const {
+    return guard([&] { return select_runs(db_.get(), path_, session_id, true); });
+}
+
+Result<std::set<std::string>> Journal::committed_run_keys(std::string_view session_id) const {
+    return guard([&] {
+        std::set<std::string> keys;
+        for (auto& r : select_runs(db_.get(), path_, session_id, true)) {
+            keys.insert(std::move(r.run_key));
+        }
+        return keys;
+    });
+}
+
+Result<std::vector<std::string>> Journal::uncommitted_run_keys(std::string_view session_id) const {
+    return guard([&] {
+        std::vector<std::string> keys;
+        for (auto& r : select_runs(db_.get(), path_, session_id, false)) {
+            if (r.state == RunState::started) {
+                keys.push_back(std::move(r.run_key));
+            }
+        }
+        return keys;
+    });
+}
+
+Result<std::optional<std::size_t>> Journal::first_unfinished_run_index(
+    std::string_view session_id, const std::vector<std::string>& plan_keys) const {
+    auto keys = committed_run_keys(session_id);
+    if (!keys) {
+        return keys.error();
+    }
+    return first_unfinished_run(plan_keys, keys.value());
+}
+
+Result<std::vector<JournalReading>> Journal::readings(std::string_view session_id) const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    "SELECT run_key, reading_index, trigger_id, station_time_s, host_time, item, "
+                    "repeat, rate_deg_s, pointing, point_deg, t_s, table_deg, gyro_counts, "
+                    "gyro_deg FROM readings WHERE session_id = ? ORDER BY reading_index");
+        s.text(1, session_id);
+        std::vector<JournalReading> out;
+        while (s.step()) {
+            JournalReading r;
+            r.run_key = s.column_text(0);
+            r.reading_index = s.column_integer(1);
+            r.trigger_id = static_cast<std::uint32_t>(s.column_integer(2));
+            r.station_time_s = s.column_opt_real(3);
+            r.host_time = s.column_text(4);
+            auto& x = r.reading;
+            x.item = parse_item(s.column_text(5));
+            if (const auto rep = s.column_opt_integer(6)) {
+                x.repeat = static_cast<int>(*rep);
+            }
+            x.rate_deg_s = s.column_opt_real(7);
+            if (!s.is_null(8)) {
+                x.pointing = parse_pointing(s.column_text(8));
+            }
+            x.point_deg = s.column_opt_real(9);
+            x.t_s = s.column_opt_real(10);
+            x.table_deg = s.column_opt_real(11);
+            x.gyro_counts = s.column_opt_integer(12);
+            x.gyro_deg = s.column_opt_real(13);
+            x.row = SourceLocation{path_.string() + "#" + std::string{session_id},
+                                   static_cast<int>(r.reading_index), 0};
+            out.push_back(std::move(r));
+        }
+        return out;
+    });
+}
+
+Result<void> Journal::store_results(std::string_view session_id, std::string_view results_json) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        require_session(db_.get(), path_, session_id);
+        Statement s(db_.get(), path_,
+                    "INSERT OR REPLACE INTO results (session_id, results_json) VALUES (?, ?)");
+        s.text(1, session_id).text(2, results_json);
+        s.run();
+        tx.commit();
+    });
+}
+
+Result<std::optional<std::string>> Journal::results(std::string_view session_id) const {
+    return guard([&]() -> std::optional<std::string> {
+        Statement s(db_.get(), path_, "SELECT results_json FROM results WHERE session_id = ?");
+        s.text(1, session_id);
+        if (!s.step()) {
+            return std::nullopt;
+        }
+        return s.column_text(0);
+    });
+}
+
+Result<void> Journal::store_certificate(std::string_view session_id,
+                                        const std::vector<std::uint8_t>& pdf) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        require_session(db_.get(), path_, session_id);
+        Statement s(db_.get(), path_,
+                    "INSERT OR REPLACE INTO certificates (session_id, pdf) VALUES (?, ?)");
+        s.text(1, session_id).blob(2, pdf);
+        s.run();
+        tx.commit();
+    });
+}
+
+Result<std::optional<std::vector<std::uint8_t>>> Journal::certificate(
+    std::string_view session_id) const {
+    return guard([&]() -> std::optional<std::vector<std::uint8_t>> {
+        Statement s(db_.get(), path_, "SELECT pdf FROM certificates WHERE session_id = ?");
+        s.text(1, session_id);
+        if (!s.step()) {
+            return std::nullopt;
+        }
+        return s.column_blob(0);
+    });
+}
+
+}  // namespace gyrocal::journal

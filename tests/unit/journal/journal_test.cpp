@@ -1,0 +1,501 @@
+#include "gyrocal/journal/journal.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "temp_file.hpp"
+
+namespace gyrocal::journal {
+namespace {
+
+using analysis::Item;
+
+SessionRecord make_session(const std::string& id, SessionState state = SessionState::running,
+                           const std::string& created_at = "") {
+    SessionRecord r;
+    r.id = id;
+    r.state = state;
+    r.station_file = "stations/sim.yaml";
+    r.station_sha256 = std::string(64, 'a');
+    r.station_snapshot = "station: sim\n";
+    r.procedure_file = "procedures/full.yaml";
+    r.procedure_sha256 = std::string(64, 'b');
+    r.procedure_snapshot = "procedure: full\n";
+    r.instrument_model = "GG-100";
+    r.instrument_serial = "SN42";
+    r.operator_name = "ada";
+    r.unattended = true;
+    r.created_at = created_at;
+    return r;
+}
+
+// A K reading: counts and θ, distinct per index so a lost or duplicated one shows.
+JournalReading k_reading(const std::string& run_key, std::int64_t index) {
+    JournalReading r;
+    r.run_key = run_key;
+    r.reading_index = index;
+    r.trigger_id = static_cast<std::uint32_t>(100 + index);
+    r.station_time_s = 10.0 * static_cast<double>(index);
+    r.reading.item = Item::K;
+    r.reading.point_deg = 360.0;
+    r.reading.t_s = 1.5;
+    r.reading.gyro_counts = 1000 + index;
+    return r;
+}
+
+std::vector<std::int64_t> indices(const std::vector<JournalReading>& rs) {
+    std::vector<std::int64_t> out;
+    for (const auto& r : rs) {
+        out.push_back(r.reading_index);
+    }
+    return out;
+}
+
+Journal open_ok(const std::filesystem::path& path) {
+    auto j = Journal::open(path);
+    if (!j) {
+        throw std::runtime_error(j.error().describe());
+    }
+    return std::move(j).value();
+}
+
+void expect_ok(const Result<void>& r) {
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().describe());
+}
+
+TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    auto j = open_ok(path);
+    EXPECT_TRUE(std::filesystem::exists(path));
+    EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
+    EXPECT_EQ(j.schema_version().value(), 1);
+    EXPECT_EQ(j.journal_mode().value(), "wal");
+    EXPECT_EQ(j.synchronous().value(), 2);  // FULL
+
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* s = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db,
+                                 "SELECT name FROM sqlite_master WHERE type = 'table' "
+                                 "ORDER BY name",
+                                 -1, &s, nullptr),
+              SQLITE_OK);
+    std::vector<std::string> tables;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        tables.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+    }
+    sqlite3_finalize(s);
+    sqlite3_close(db);
+    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "readings", "results",
+                                                "runs", "sessions"}));
+}
+
+TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    {
+        auto j = open_ok(path);
+        expect_ok(j.create_session(make_session("s1")));
+    }
+    auto j = open_ok(path);
+    EXPECT_EQ(j.schema_version().value(), 1);
+    EXPECT_EQ(j.journal_mode().value(), "wal");
+    EXPECT_EQ(j.synchronous().value(), 2);
+    const auto s = j.session("s1");
+    ASSERT_TRUE(s.ok());
+    EXPECT_EQ(s.value().instrument_serial, "SN42");
+    EXPECT_EQ(s.value().operator_name, "ada");
+    EXPECT_TRUE(s.value().unattended);
+    EXPECT_EQ(s.value().state, SessionState::running);
+    EXPECT_EQ(s.value().station_snapshot, "station: sim\n");
+}
+
+TEST(JournalOpen, RefusesASchemaNewerThanThisProgram) {
+    test::TempDir dir;
+    const auto path = dir.path() / "future.db";
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "PRAGMA user_version = 99", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+
+    const auto j = Journal::open(path);
+    ASSERT_FALSE(j.ok());
+    EXPECT_EQ(j.error().code, Errc::not_supported);
+    const std::string m = j.error().message;
+    EXPECT_NE(m.find(path.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version 99 is newer than this program's (1)"), std::string::npos) << m;
+}
+
+TEST(JournalOpen, ACorruptFileIsAnErrorNamingIt) {
+    test::TempDir dir;
+    const auto path = dir.path() / "corrupt.db";
+    dir.write("corrupt.db", std::string(4096, 'x'));
+    const auto j = Journal::open(path);
+    ASSERT_FALSE(j.ok());
+    EXPECT_EQ(j.error().code, Errc::io);
+    EXPECT_NE(j.error().message.find(path.string()), std::string::npos) << j.error().message;
+    EXPECT_NE(j.error().message.find("not a database"), std::string::npos) << j.error().message;
+}
+
+TEST(JournalOpen, AnUnopenablePathIsAnErrorNamingIt) {
+    test::TempDir dir;
+    const auto path = dir.path() / "no-such-dir" / "journal.db";
+    const auto j = Journal::open(path);
+    ASSERT_FALSE(j.ok());
+    EXPECT_EQ(j.error().code, Errc::io);
+    EXPECT_NE(j.error().message.find(path.string()), std::string::npos) << j.error().message;
+    EXPECT_NE(j.error().message.find("cannot open"), std::string::npos) << j.error().message;
+}
+
+TEST(JournalReadings, ACommittedReadingIsThereAfterReopening) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    {
+        auto j = open_ok(path);
+        expect_ok(j.create_session(make_session("s1")));
+        expect_ok(j.begin_run("s1", "7.4/rate=60/pointing=up/repeat=1", 0));
+        JournalReading e;
+        e.run_key = "7.4/rate=60/pointing=up/repeat=1";
+        e.reading_index = 0;
+        e.trigger_id = 4000000000U;
+        e.station_time_s = 12.25;
+        e.host_time = "2024-05-01T12:00:00.000Z";
+        e.reading.item = Item::E;
+        e.reading.repeat = 1;
+        e.reading.rate_deg_s = 60.0;
+        e.reading.pointing = Pointing::north;
+        e.reading.point_deg = 90.0;
+        e.reading.t_s = 3.5;
+        e.reading.table_deg = 90.0001;
+        e.reading.gyro_deg = 89.99995;
+        expect_ok(j.commit_reading("s1", e));
+        expect_ok(j.commit_reading("s1", k_reading("7.4/rate=60/pointing=up/repeat=1", 1)));
+    }
+    auto j = open_ok(path);
+    const auto rs = j.readings("s1");
+    ASSERT_TRUE(rs.ok());
+    ASSERT_EQ(rs.value().size(), 2U);
+    const auto& e = rs.value()[0];
+    EXPECT_EQ(e.run_key, "7.4/rate=60/pointing=up/repeat=1");
+    EXPECT_EQ(e.reading_index, 0);
+    EXPECT_EQ(e.trigger_id, 4000000000U);
+    EXPECT_EQ(e.station_time_s, 12.25);
+    EXPECT_EQ(e.host_time, "2024-05-01T12:00:00.000Z");
+    EXPECT_EQ(e.reading.item, Item::E);
+    EXPECT_EQ(e.reading.repeat, 1);
+    EXPECT_EQ(e.reading.rate_deg_s, 60.0);
+    EXPECT_EQ(e.reading.pointing, Pointing::north);
+    EXPECT_EQ(e.reading.point_deg, 90.0);
+    EXPECT_EQ(e.reading.t_s, 3.5);
+    EXPECT_EQ(e.reading.table_deg, 90.0001);
+    EXPECT_EQ(e.reading.gyro_deg, 89.99995);
+    EXPECT_FALSE(e.reading.gyro_counts.has_value());
+
+    const auto& k = rs.value()[1];
+    EXPECT_EQ(k.reading.item, Item::K);
+    EXPECT_EQ(k.trigger_id, 101U);
+    EXPECT_EQ(k.station_time_s, 10.0);
+    EXPECT_EQ(k.reading.gyro_counts, 1001);
+    EXPECT_EQ(k.reading.point_deg, 360.0);
+    EXPECT_FALSE(k.reading.repeat.has_value());
+    EXPECT_FALSE(k.reading.pointing.has_value());
+    EXPECT_FALSE(k.reading.gyro_deg.has_value());
+    EXPECT_FALSE(k.host_time.empty());  // filled in by commit_reading
+}
+
+// The child journals run r0 (readings 0, 1, 2, committed) and begins r1 (readings 3, 4), then
+// dies in `how`, without closing the journal. Every reading whose commit returned must be there.
+enum class Death { sigkill, exit };
+
+void journal_then_die(const std::filesystem::path& path, Death how) {
+    int ready[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        ::close(ready[0]);
+        auto opened = Journal::open(path);
+        if (!opened) {
+            ::_exit(10);
+        }
+        auto& j = opened.value();
+        bool ok = j.create_session(make_session("s1")).ok() && j.begin_run("s1", "r0", 0).ok();
+        for (std::int64_t i = 0; i < 3; ++i) {
+            ok = ok && j.commit_reading("s1", k_reading("r0", i)).ok();
+        }
+        ok = ok && j.commit_run("s1", "r0").ok() && j.begin_run("s1", "r1", 1).ok();
+        for (std::int64_t i = 3; i < 5; ++i) {
+            ok = ok && j.commit_reading("s1", k_reading("r1", i)).ok();
+        }
+        if (!ok) {
+            ::_exit(11);
+        }
+        if (how == Death::exit) {
+            ::_exit(0);  // no destructors: the connection is never closed
+        }
+        const char c = 'r';
+        if (::write(ready[1], &c, 1) != 1) {
+            ::_exit(12);
+        }
+        for (;;) {
+            ::pause();
+        }
+    }
+    ::close(ready[1]);
+    if (how == Death::sigkill) {
+        char c = 0;
+        ASSERT_EQ(::read(ready[0], &c, 1), 1);  // the child has committed reading 4
+        ASSERT_EQ(::kill(child, SIGKILL), 0);
+    }
+    ::close(ready[0]);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    if (how == Death::sigkill) {
+        ASSERT_TRUE(WIFSIGNALED(status));
+        EXPECT_EQ(WTERMSIG(status), SIGKILL);
+    } else {
+        ASSERT_TRUE(WIFEXITED(status));
+        ASSERT_EQ(WEXITSTATUS(status), 0);
+    }
+}
+
+void expect_resumable_after_death(Death how) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    journal_then_die(path, how);
+
+    auto j = open_ok(path);
+    // Exactly the five committed readings, r0 committed and r1 started.
+    EXPECT_EQ(indices(j.readings("s1").value()), (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(j.committed_run_keys("s1").value(), (std::set<std::string>{"r0"}));
+    EXPECT_EQ(j.uncommitted_run_keys("s1").value(), (std::vector<std::string>{"r1"}));
+    const std::vector<std::string> plan{"r0", "r1", "r2"};
+    EXPECT_EQ(j.first_unfinished_run_index("s1", plan).value(), std::optional<std::size_t>{1});
+    ASSERT_EQ(j.unfinished_sessions().value().size(), 1U);
+
+    // Resume: discard r1's two readings, redo r1 with the same reading indices.
+    EXPECT_EQ(j.discard_uncommitted_run("s1", "r1").value(), 2U);
+    EXPECT_EQ(indices(j.readings("s1").value()), (std::vector<std::int64_t>{0, 1, 2}));
+    expect_ok(j.begin_run("s1", "r1", 1));
+    expect_ok(j.commit_reading("s1", k_reading("r1", 3)));
+    expect_ok(j.commit_reading("s1", k_reading("r1", 4)));
+    expect_ok(j.commit_run("s1", "r1"));
+    EXPECT_EQ(j.first_unfinished_run_index("s1", plan).value(), std::optional<std::size_t>{2});
+    const auto rs = j.readings("s1").value();
+    EXPECT_EQ(indices(rs), (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(rs[4].reading.gyro_counts, 1004);
+}
+
+TEST(JournalCrash, ReadingsCommittedBeforeASigkillAreAllThereOnce) {
+    expect_resumable_after_death(Death::sigkill);
+}
+
+TEST(JournalCrash, ReadingsCommittedBeforeAnExitWithoutCloseAreAllThereOnce) {
+    expect_resumable_after_death(Death::exit);
+}
+
+TEST(JournalRuns, DiscardRemovesOnlyThatRunsReadings) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("a")));
+    expect_ok(j.create_session(make_session("b")));
+    expect_ok(j.begin_run("a", "r0", 0));
+    expect_ok(j.commit_reading("a", k_reading("r0", 0)));
+    expect_ok(j.commit_reading("a", k_reading("r0", 1)));
+    expect_ok(j.commit_run("a", "r0"));
+    expect_ok(j.begin_run("a", "r1", 1));
+    expect_ok(j.commit_reading("a", k_reading("r1", 2)));
+    expect_ok(j.commit_reading("a", k_reading("r1", 3)));
+    expect_ok(j.begin_run("b", "r1", 1));  // same key, other session
+    expect_ok(j.commit_reading("b", k_reading("r1", 2)));
+
+    EXPECT_EQ(j.discard_uncommitted_run("a", "r1").value(), 2U);
+    EXPECT_EQ(indices(j.readings("a").value()), (std::vector<std::int64_t>{0, 1}));
+    EXPECT_EQ(indices(j.readings("b").value()), (std::vector<std::int64_t>{2}));
+    ASSERT_EQ(j.runs("a").value().size(), 1U);
+    EXPECT_EQ(j.runs("a").value()[0].run_key, "r0");
+
+    // A committed run is kept, and an unknown run deletes nothing.
+    const auto committed = j.discard_uncommitted_run("a", "r0");
+    ASSERT_FALSE(committed.ok());
+    EXPECT_EQ(committed.error().code, Errc::invalid_state);
+    EXPECT_NE(committed.error().message.find("run 'r0' of session 'a' is committed"),
+              std::string::npos)
+        << committed.error().message;
+    EXPECT_EQ(j.discard_uncommitted_run("a", "r9").value(), 0U);
+    EXPECT_EQ(indices(j.readings("a").value()), (std::vector<std::int64_t>{0, 1}));
+}
+
+TEST(JournalRuns, ADuplicateReadingIndexIsRefused) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("a")));
+    expect_ok(j.create_session(make_session("b")));
+    expect_ok(j.begin_run("a", "r0", 0));
+    expect_ok(j.begin_run("a", "r1", 1));
+    expect_ok(j.commit_reading("a", k_reading("r0", 7)));
+
+    const auto again = j.commit_reading("a", k_reading("r0", 7));
+    ASSERT_FALSE(again.ok());
+    EXPECT_EQ(again.error().code, Errc::invalid_state);
+    EXPECT_NE(again.error().message.find("session 'a' already holds reading 7 (run 'r0')"),
+              std::string::npos)
+        << again.error().message;
+    EXPECT_FALSE(j.commit_reading("a", k_reading("r1", 7)).ok());  // other run, same session
+
+    expect_ok(j.begin_run("b", "r0", 0));
+    expect_ok(j.commit_reading("b", k_reading("r0", 7)));  // other session: allowed
+    EXPECT_EQ(j.readings("a").value().size(), 1U);
+    EXPECT_EQ(j.readings("b").value().size(), 1U);
+}
+
+TEST(JournalRuns, RunLifecycleIsEnforced) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("a")));
+    EXPECT_FALSE(j.begin_run("nobody", "r0", 0).ok());
+    const auto not_begun = j.commit_reading("a", k_reading("r0", 0));
+    ASSERT_FALSE(not_begun.ok());
+    EXPECT_NE(not_begun.error().message.find("run 'r0' of session 'a' was not begun"),
+              std::string::npos);
+    EXPECT_FALSE(j.commit_run("a", "r0").ok());
+
+    expect_ok(j.begin_run("a", "r0", 0));
+    EXPECT_FALSE(j.begin_run("a", "r0", 0).ok());  // already started
+    expect_ok(j.commit_reading("a", k_reading("r0", 0)));
+    expect_ok(j.commit_run("a", "r0"));
+    EXPECT_FALSE(j.commit_run("a", "r0").ok());
+    EXPECT_FALSE(j.commit_reading("a", k_reading("r0", 1)).ok());  // run closed
+    EXPECT_FALSE(j.begin_run("a", "r0", 0).ok());
+
+    const auto runs = j.committed_runs("a").value();
+    ASSERT_EQ(runs.size(), 1U);
+    EXPECT_EQ(runs[0].run_key, "r0");
+    EXPECT_EQ(runs[0].state, RunState::committed);
+    EXPECT_FALSE(runs[0].committed_at.empty());
+}
+
+TEST(JournalSessions, UnfinishedSessionsAndMarkBroken) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("s1", SessionState::running, "2024-01-01T00:00:01Z")));
+    expect_ok(j.create_session(make_session("s2", SessionState::paused, "2024-01-01T00:00:02Z")));
+    expect_ok(
+        j.create_session(make_session("s3", SessionState::suspended, "2024-01-01T00:00:03Z")));
+    expect_ok(j.create_session(make_session("s4", SessionState::finished, "2024-01-01T00:00:04Z")));
+    expect_ok(j.create_session(make_session("s5", SessionState::created, "2024-01-01T00:00:05Z")));
+    expect_ok(j.create_session(make_session("s6", SessionState::aborted, "2024-01-01T00:00:06Z")));
+    EXPECT_FALSE(j.create_session(make_session("s1")).ok());  // id taken
+
+    auto ids = [&] {
+        std::vector<std::string> out;
+        const auto sessions = j.unfinished_sessions().value();
+        for (const auto& s : sessions) {
+            out.push_back(s.id);
+        }
+        return out;
+    };
+    EXPECT_EQ(ids(), (std::vector<std::string>{"s1", "s2", "s3"}));
+
+    expect_ok(j.mark_broken("s2", "procedure file changed since the session started"));
+    EXPECT_EQ(ids(), (std::vector<std::string>{"s1", "s3"}));
+    const auto s2 = j.session("s2").value();
+    EXPECT_EQ(s2.state, SessionState::broken);
+    EXPECT_EQ(s2.broken_reason, "procedure file changed since the session started");
+    const auto ev = j.events("s2").value();
+    ASSERT_EQ(ev.size(), 1U);
+    EXPECT_EQ(ev[0].kind, EventKind::broken);
+    EXPECT_EQ(ev[0].seq, 1);
+    EXPECT_EQ(ev[0].reason, "procedure file changed since the session started");
+
+    // Final states stay final.
+    const auto revive = j.set_state("s2", SessionState::running, "retry");
+    ASSERT_FALSE(revive.ok());
+    EXPECT_NE(revive.error().message.find("session 's2' is broken; it cannot become running"),
+              std::string::npos)
+        << revive.error().message;
+    EXPECT_FALSE(j.mark_broken("s4", "late").ok());
+    EXPECT_FALSE(j.mark_broken("nobody", "x").ok());
+    EXPECT_EQ(j.session("s4").value().state, SessionState::finished);
+
+    expect_ok(j.set_state("s1", SessionState::finished, "all runs committed"));
+    EXPECT_EQ(ids(), (std::vector<std::string>{"s3"}));
+    EXPECT_EQ(j.session("s1").value().state_reason, "all runs committed");
+
+    const auto all = j.list_sessions().value();
+    ASSERT_EQ(all.size(), 6U);
+    EXPECT_EQ(all[0].id, "s1");
+    EXPECT_EQ(all[1].state, SessionState::broken);
+    EXPECT_EQ(all[5].id, "s6");
+}
+
+TEST(JournalSessions, EventsAreNumberedPerSession) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("a")));
+    expect_ok(j.create_session(make_session("b")));
+    EXPECT_EQ(j.append_event("a", EventKind::start, "", 0.0).value().seq, 1);
+    EXPECT_EQ(j.append_event("b", EventKind::start, "").value().seq, 1);
+    EXPECT_EQ(j.append_event("a", EventKind::suspend, "temperature 21.3 °C", 120.5).value().seq, 2);
+    EXPECT_EQ(j.append_event("a", EventKind::resume, "held for 600 s", 900.0).value().seq, 3);
+    EXPECT_FALSE(j.append_event("nobody", EventKind::start, "").ok());
+
+    const auto ev = j.events("a").value();
+    ASSERT_EQ(ev.size(), 3U);
+    EXPECT_EQ(ev[1].kind, EventKind::suspend);
+    EXPECT_EQ(ev[1].reason, "temperature 21.3 °C");
+    EXPECT_EQ(ev[1].station_time_s, 120.5);
+    EXPECT_EQ(ev[2].kind, EventKind::resume);
+    EXPECT_FALSE(ev[0].wall_time.empty());
+    EXPECT_FALSE(j.events("b").value()[0].station_time_s.has_value());
+}
+
+TEST(JournalSessions, ResultsAndCertificateAreStoredAndReplaced) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    const std::vector<std::uint8_t> pdf{'%', 'P', 'D', 'F', 0x00, 0xFF, 0x0A};
+    {
+        auto j = open_ok(path);
+        expect_ok(j.create_session(make_session("a")));
+        EXPECT_FALSE(j.results("a").value().has_value());
+        EXPECT_FALSE(j.certificate("a").value().has_value());
+        expect_ok(j.store_results("a", R"({"K": 1})"));
+        expect_ok(j.store_results("a", R"({"K": 2})"));
+        expect_ok(j.store_certificate("a", pdf));
+        EXPECT_FALSE(j.store_results("nobody", "{}").ok());
+        EXPECT_FALSE(j.store_certificate("nobody", pdf).ok());
+    }
+    auto j = open_ok(path);
+    EXPECT_EQ(j.results("a").value(), std::optional<std::string>{R"({"K": 2})"});
+    EXPECT_EQ(j.certificate("a").value(), std::optional<std::vector<std::uint8_t>>{pdf});
+}
+
+TEST(JournalResume, FirstUnfinishedRunIsTheFirstKeyNotCommitted) {
+    const std::vector<std::string> plan{"a", "b", "c"};
+    EXPECT_EQ(first_unfinished_run(plan, {}), std::optional<std::size_t>{0});
+    EXPECT_EQ(first_unfinished_run(plan, {"a", "c"}), std::optional<std::size_t>{1});
+    EXPECT_EQ(first_unfinished_run(plan, {"a", "b"}), std::optional<std::size_t>{2});
+    EXPECT_EQ(first_unfinished_run(plan, {"a", "b", "c"}), std::nullopt);
+    EXPECT_EQ(first_unfinished_run(plan, {"x"}), std::optional<std::size_t>{0});
+}
+
+TEST(JournalNames, StatesAndKindsRoundTrip) {
+    EXPECT_EQ(to_string(SessionState::suspended), "suspended");
+    EXPECT_EQ(parse_session_state("broken"), SessionState::broken);
+    EXPECT_EQ(parse_session_state("Running"), std::nullopt);
+    EXPECT_EQ(to_string(EventKind::confirm), "confirm");
+    EXPECT_EQ(parse_event_kind("finish"), EventKind::finish);
+    EXPECT_TRUE(is_final(SessionState::aborted));
+    EXPECT_FALSE(is_final(SessionState::paused));
+}
+
+}  // namespace
+}  // namespace gyrocal::journal
