@@ -497,7 +497,7 @@ std::string utc_now() {
     const std::time_t t = std::chrono::system_clock::to_time_t(now);
     std::tm tm{};
     gmtime_r(&t, &tm);
-    std::array<char, 32> buf{};
+    std::array<char, 64> buf{};
     std::snprintf(buf.data(), buf.size(), "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
                   tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
                   static_cast<int>(ms));
@@ -553,7 +553,16 @@ Result<Journal> Journal::open(const std::filesystem::path& path) {
         exec(db.get(), path, "PRAGMA foreign_keys = ON");
         if (version == 0) {
             Transaction tx(db.get(), path);
-            exec(db.get(), path, kSchemaV1);
+            // Another process may have created the schema since the version was read.
+            bool empty = false;
+            {
+                Statement s(db.get(), path, "PRAGMA user_version");
+                s.step();
+                empty = s.column_integer(0) == 0;
+            }
+            if (empty) {
+                exec(db.get(), path, kSchemaV1);
+            }
             tx.commit();
         }
         return Journal(path, std::move(db));
