@@ -1,0 +1,148 @@
+#pragma once
+// Requests of the control API, one JSON object per line:
+//   {"id": <any JSON scalar, echoed in the reply>, "verb": "<verb>", <the verb's fields>}
+// "id" may be left out (the reply then carries "id":null). Every field a verb does not name is
+// refused, so a misspelt field is an error and not silently ignored.
+//
+//   start        station, procedure, instrument_model, instrument_serial, operator: string;
+//                unattended: boolean (optional, false)
+//   status       session: string (optional: every station's current session)
+//   pause        session: string; immediate: boolean (optional, false: at the next run boundary)
+//   resume       session: string
+//   abort        session: string
+//   confirm      session: string; prompt_id: string (optional: the pending prompt)
+//   list         —
+//   show         session: string
+//   results      session: string
+//   certificate  session: string
+//   subscribe    session: string (optional: every session's events)
+//
+// Required strings must be non-empty. Decoding never throws: each way a line can be wrong is a
+// RequestError, which encode_error() turns into the reply.
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "gyrocal/control/wire.hpp"
+
+namespace gyrocal::control {
+
+enum class Verb {
+    start,
+    status,
+    pause,
+    resume,
+    abort,
+    confirm,
+    list,
+    show,
+    results,
+    certificate,
+    subscribe,
+};
+
+inline constexpr std::array<Verb, 11> kVerbs{
+    Verb::start, Verb::status, Verb::pause,   Verb::resume,      Verb::abort,     Verb::confirm,
+    Verb::list,  Verb::show,   Verb::results, Verb::certificate, Verb::subscribe,
+};
+
+std::string_view to_string(Verb verb);
+std::optional<Verb> parse_verb(std::string_view name);
+
+struct StartRequest {
+    std::string station;
+    std::string procedure;
+    std::string instrument_model;
+    std::string instrument_serial;
+    std::string operator_name;  // "operator" on the wire
+    bool unattended = false;
+
+    bool operator==(const StartRequest&) const = default;
+};
+struct StatusRequest {
+    std::optional<std::string> session;
+    bool operator==(const StatusRequest&) const = default;
+};
+struct PauseRequest {
+    std::string session;
+    bool immediate = false;
+    bool operator==(const PauseRequest&) const = default;
+};
+struct ResumeRequest {
+    std::string session;
+    bool operator==(const ResumeRequest&) const = default;
+};
+struct AbortRequest {
+    std::string session;
+    bool operator==(const AbortRequest&) const = default;
+};
+struct ConfirmRequest {
+    std::string session;
+    std::optional<std::string> prompt_id;
+    bool operator==(const ConfirmRequest&) const = default;
+};
+struct ListRequest {
+    bool operator==(const ListRequest&) const = default;
+};
+struct ShowRequest {
+    std::string session;
+    bool operator==(const ShowRequest&) const = default;
+};
+struct ResultsRequest {
+    std::string session;
+    bool operator==(const ResultsRequest&) const = default;
+};
+struct CertificateRequest {
+    std::string session;
+    bool operator==(const CertificateRequest&) const = default;
+};
+struct SubscribeRequest {
+    std::optional<std::string> session;
+    bool operator==(const SubscribeRequest&) const = default;
+};
+
+// Alternatives in the order of Verb.
+using Command = std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
+                             ConfirmRequest, ListRequest, ShowRequest, ResultsRequest,
+                             CertificateRequest, SubscribeRequest>;
+
+Verb verb_of(const Command& command);
+
+struct Request {
+    Json id;  // a scalar: string, number, boolean or null
+    Command command;
+};
+
+// Why a line is not a request. `id` is the request's own when it could be read (so the error
+// reply still matches it up), else null.
+struct RequestError {
+    ErrorCode code = ErrorCode::bad_request;
+    std::string message;
+    Json id;
+};
+
+class [[nodiscard]] DecodedRequest {
+  public:
+    DecodedRequest(Request request) : state_(std::move(request)) {}   // NOLINT
+    DecodedRequest(RequestError error) : state_(std::move(error)) {}  // NOLINT
+
+    bool ok() const { return std::holds_alternative<Request>(state_); }
+    explicit operator bool() const { return ok(); }
+    const Request& request() const { return std::get<Request>(state_); }
+    const RequestError& error() const { return std::get<RequestError>(state_); }
+
+  private:
+    std::variant<Request, RequestError> state_;
+};
+
+// One line, without its '\n' (what LineAssembler yields).
+DecodedRequest decode_request(std::string_view line);
+
+// The line a client sends for `request`, '\n'-terminated; decode_request() reads it back.
+std::string encode_request(const Request& request);
+
+}  // namespace gyrocal::control

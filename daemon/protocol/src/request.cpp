@@ -1,0 +1,324 @@
+#include "gyrocal/control/request.hpp"
+
+#include <span>
+#include <type_traits>
+#include <utility>
+
+namespace gyrocal::control {
+
+namespace {
+
+constexpr std::array<std::string_view, kVerbs.size()> kVerbNames{
+    "start", "status", "pause",   "resume",      "abort",     "confirm",
+    "list",  "show",   "results", "certificate", "subscribe",
+};
+
+std::string known_verbs() {
+    std::string text;
+    for (const auto name : kVerbNames) {
+        if (!text.empty()) {
+            text += ", ";
+        }
+        text += name;
+    }
+    return text;
+}
+
+std::string in_quotes(std::string_view name) {
+    std::string text{"'"};
+    text += name;
+    text += '\'';
+    return text;
+}
+
+// nlohmann's what() starts with "[json.exception.parse_error.101] "; the reader wants the rest.
+std::string strip_exception_tag(std::string_view what) {
+    if (!what.empty() && what.front() == '[') {
+        const auto end = what.find("] ");
+        if (end != std::string_view::npos) {
+            what.remove_prefix(end + 2);
+        }
+    }
+    return std::string{what};
+}
+
+RequestError bad_request(std::string message, const Json& id) {
+    return RequestError{ErrorCode::bad_request, std::move(message), id};
+}
+
+// Reads a verb's fields out of the request object, recording the first thing wrong.
+class FieldReader {
+  public:
+    FieldReader(const Json& object, const Json& id) : object_(object), id_(id) {}
+
+    std::string required_string(const char* name) {
+        const auto it = object_.find(name);
+        if (it == object_.end()) {
+            fail(quoted_field(name) + " is missing (expected a non-empty string)");
+            return {};
+        }
+        return string_value(name, *it).value_or(std::string{});
+    }
+
+    std::optional<std::string> optional_string(const char* name) {
+        const auto it = object_.find(name);
+        if (it == object_.end()) {
+            return std::nullopt;
+        }
+        return string_value(name, *it);
+    }
+
+    bool optional_bool(const char* name) {
+        const auto it = object_.find(name);
+        if (it == object_.end()) {
+            return false;
+        }
+        if (!it->is_boolean()) {
+            fail(quoted_field(name) + " must be a boolean, got " + std::string{describe_type(*it)});
+            return false;
+        }
+        return it->get<bool>();
+    }
+
+    const std::optional<RequestError>& error() const { return error_; }
+
+  private:
+    static std::string quoted_field(const char* name) { return "field " + in_quotes(name); }
+
+    std::optional<std::string> string_value(const char* name, const Json& value) {
+        if (!value.is_string()) {
+            fail(quoted_field(name) + " must be a non-empty string, got " +
+                 std::string{describe_type(value)});
+            return std::nullopt;
+        }
+        auto text = value.get<std::string>();
+        if (text.empty()) {
+            fail(quoted_field(name) + " must be a non-empty string, got an empty string");
+            return std::nullopt;
+        }
+        return text;
+    }
+
+    void fail(std::string message) {
+        if (!error_) {
+            error_ = bad_request(std::move(message), id_);
+        }
+    }
+
+    const Json& object_;
+    const Json& id_;
+    std::optional<RequestError> error_;
+};
+
+// The fields a verb accepts besides "id" and "verb".
+constexpr std::array<const char*, 6> kStartFields{
+    "station", "procedure", "instrument_model", "instrument_serial", "operator", "unattended"};
+constexpr std::array<const char*, 1> kSessionFields{"session"};
+constexpr std::array<const char*, 2> kPauseFields{"session", "immediate"};
+constexpr std::array<const char*, 2> kConfirmFields{"session", "prompt_id"};
+
+std::span<const char* const> fields_of(Verb verb) {
+    switch (verb) {
+        case Verb::start:
+            return kStartFields;
+        case Verb::status:
+        case Verb::resume:
+        case Verb::abort:
+        case Verb::show:
+        case Verb::results:
+        case Verb::certificate:
+        case Verb::subscribe:
+            return kSessionFields;
+        case Verb::pause:
+            return kPauseFields;
+        case Verb::confirm:
+            return kConfirmFields;
+        case Verb::list:
+            return {};
+    }
+    return {};
+}
+
+std::optional<RequestError> check_unknown_fields(const Json& object, Verb verb, const Json& id) {
+    const auto accepted = fields_of(verb);
+    for (const auto& [key, value] : object.items()) {
+        if (key == "id" || key == "verb") {
+            continue;
+        }
+        bool known = false;
+        for (const char* field : accepted) {
+            known = known || key == field;
+        }
+        if (!known) {
+            std::string message = "unknown field " + in_quotes(key) + " for verb " +
+                                  in_quotes(to_string(verb)) + " (accepted: ";
+            std::string list;
+            for (const char* field : accepted) {
+                list += list.empty() ? "" : ", ";
+                list += field;
+            }
+            message += list.empty() ? std::string{"none"} : list;
+            message += ')';
+            return bad_request(std::move(message), id);
+        }
+    }
+    return std::nullopt;
+}
+
+Command read_command(Verb verb, FieldReader& in) {
+    switch (verb) {
+        case Verb::start: {
+            StartRequest start;
+            start.station = in.required_string("station");
+            start.procedure = in.required_string("procedure");
+            start.instrument_model = in.required_string("instrument_model");
+            start.instrument_serial = in.required_string("instrument_serial");
+            start.operator_name = in.required_string("operator");
+            start.unattended = in.optional_bool("unattended");
+            return start;
+        }
+        case Verb::status:
+            return StatusRequest{in.optional_string("session")};
+        case Verb::pause: {
+            PauseRequest pause;
+            pause.session = in.required_string("session");
+            pause.immediate = in.optional_bool("immediate");
+            return pause;
+        }
+        case Verb::resume:
+            return ResumeRequest{in.required_string("session")};
+        case Verb::abort:
+            return AbortRequest{in.required_string("session")};
+        case Verb::confirm: {
+            ConfirmRequest confirm;
+            confirm.session = in.required_string("session");
+            confirm.prompt_id = in.optional_string("prompt_id");
+            return confirm;
+        }
+        case Verb::list:
+            return ListRequest{};
+        case Verb::show:
+            return ShowRequest{in.required_string("session")};
+        case Verb::results:
+            return ResultsRequest{in.required_string("session")};
+        case Verb::certificate:
+            return CertificateRequest{in.required_string("session")};
+        case Verb::subscribe:
+            return SubscribeRequest{in.optional_string("session")};
+    }
+    return ListRequest{};
+}
+
+void put_optional(Json& out, const char* name, const std::optional<std::string>& value) {
+    if (value) {
+        out[name] = *value;
+    }
+}
+
+}  // namespace
+
+std::string_view to_string(Verb verb) {
+    const auto index = static_cast<std::size_t>(verb);
+    return index < kVerbNames.size() ? kVerbNames[index] : std::string_view{"unknown"};
+}
+
+std::optional<Verb> parse_verb(std::string_view name) {
+    for (std::size_t i = 0; i < kVerbNames.size(); ++i) {
+        if (kVerbNames[i] == name) {
+            return kVerbs[i];
+        }
+    }
+    return std::nullopt;
+}
+
+Verb verb_of(const Command& command) {
+    return kVerbs[command.index()];
+}
+
+DecodedRequest decode_request(std::string_view line) {
+    Json object;
+    try {
+        object = Json::parse(line);
+    } catch (const Json::parse_error& error) {
+        return bad_request("malformed JSON at byte " + std::to_string(error.byte) + ": " +
+                               strip_exception_tag(error.what()),
+                           Json{});
+    }
+    if (!object.is_object()) {
+        return bad_request(
+            "a request must be a JSON object, got " + std::string{describe_type(object)}, Json{});
+    }
+
+    Json id;  // null unless the request carries a scalar one
+    if (const auto it = object.find("id"); it != object.end()) {
+        if (it->is_structured() || it->is_binary()) {
+            return bad_request(
+                "field 'id' must be a JSON scalar (string, number, boolean or null), got " +
+                    std::string{describe_type(*it)},
+                Json{});
+        }
+        id = *it;
+    }
+
+    const auto verb_field = object.find("verb");
+    if (verb_field == object.end()) {
+        return bad_request(
+            "field 'verb' is missing (expected a string, one of: " + known_verbs() + ")", id);
+    }
+    if (!verb_field->is_string()) {
+        return bad_request(
+            "field 'verb' must be a string, got " + std::string{describe_type(*verb_field)}, id);
+    }
+    const auto& verb_name = verb_field->get_ref<const std::string&>();
+    const auto verb = parse_verb(verb_name);
+    if (!verb) {
+        return RequestError{
+            ErrorCode::unknown_verb,
+            "unknown verb " + in_quotes(verb_name) + " (known: " + known_verbs() + ")", id};
+    }
+
+    if (auto unknown = check_unknown_fields(object, *verb, id)) {
+        return std::move(*unknown);
+    }
+    FieldReader reader{object, id};
+    Command command = read_command(*verb, reader);
+    if (reader.error()) {
+        return *reader.error();
+    }
+    return Request{std::move(id), std::move(command)};
+}
+
+std::string encode_request(const Request& request) {
+    Json out = Json::object();
+    out["id"] = request.id;
+    out["verb"] = to_string(verb_of(request.command));
+    std::visit(
+        [&out](const auto& command) {
+            using T = std::decay_t<decltype(command)>;
+            if constexpr (std::is_same_v<T, StartRequest>) {
+                out["station"] = command.station;
+                out["procedure"] = command.procedure;
+                out["instrument_model"] = command.instrument_model;
+                out["instrument_serial"] = command.instrument_serial;
+                out["operator"] = command.operator_name;
+                out["unattended"] = command.unattended;
+            } else if constexpr (std::is_same_v<T, StatusRequest> ||
+                                 std::is_same_v<T, SubscribeRequest>) {
+                put_optional(out, "session", command.session);
+            } else if constexpr (std::is_same_v<T, PauseRequest>) {
+                out["session"] = command.session;
+                out["immediate"] = command.immediate;
+            } else if constexpr (std::is_same_v<T, ConfirmRequest>) {
+                out["session"] = command.session;
+                put_optional(out, "prompt_id", command.prompt_id);
+            } else if constexpr (std::is_same_v<T, ListRequest>) {
+                // no fields
+            } else {
+                out["session"] = command.session;
+            }
+        },
+        request.command);
+    return to_line(out);
+}
+
+}  // namespace gyrocal::control

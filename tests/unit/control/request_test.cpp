@@ -1,0 +1,261 @@
+// Request decoding: every verb with its fields, and each way a line can be wrong answered with
+// the right code and a message that names what is wrong. Expected values are worked out by
+// hand from the request schema in request.hpp.
+
+#include "gyrocal/control/request.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace gyrocal::control {
+namespace {
+
+using ::testing::HasSubstr;
+
+Request decode_ok(const std::string& line) {
+    const auto decoded = decode_request(line);
+    EXPECT_TRUE(decoded.ok()) << line << " -> " << decoded.error().message;
+    return decoded.ok() ? decoded.request() : Request{};
+}
+
+RequestError decode_fails(const std::string& line) {
+    const auto decoded = decode_request(line);
+    EXPECT_FALSE(decoded.ok()) << line;
+    return decoded.ok() ? RequestError{} : decoded.error();
+}
+
+template <class T>
+T command_of(const std::string& line) {
+    const auto request = decode_ok(line);
+    EXPECT_TRUE(std::holds_alternative<T>(request.command)) << line;
+    return std::holds_alternative<T>(request.command) ? std::get<T>(request.command) : T{};
+}
+
+// --- every verb -------------------------------------------------------------------------------
+
+TEST(DecodeRequest, Start) {
+    const auto start = command_of<StartRequest>(
+        R"({"id":1,"verb":"start","station":"sim","procedure":"clause7/full",)"
+        R"("instrument_model":"GX-2","instrument_serial":"SN 0042","operator":"Li Wei",)"
+        R"("unattended":true})");
+    EXPECT_EQ(start, (StartRequest{"sim", "clause7/full", "GX-2", "SN 0042", "Li Wei", true}));
+}
+
+TEST(DecodeRequest, StartUnattendedDefaultsToFalse) {
+    const auto start = command_of<StartRequest>(
+        R"({"verb":"start","station":"s","procedure":"p","instrument_model":"m",)"
+        R"("instrument_serial":"n","operator":"o"})");
+    EXPECT_FALSE(start.unattended);
+}
+
+TEST(DecodeRequest, StatusWithAndWithoutSession) {
+    EXPECT_EQ(command_of<StatusRequest>(R"({"verb":"status"})").session, std::nullopt);
+    EXPECT_EQ(command_of<StatusRequest>(R"({"verb":"status","session":"s-7"})").session,
+              std::optional<std::string>{"s-7"});
+}
+
+TEST(DecodeRequest, PauseDeferredAndImmediate) {
+    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1"})"),
+              (PauseRequest{"s1", false}));
+    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1","immediate":true})"),
+              (PauseRequest{"s1", true}));
+}
+
+TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
+    EXPECT_EQ(command_of<ResumeRequest>(R"({"verb":"resume","session":"a"})").session, "a");
+    EXPECT_EQ(command_of<AbortRequest>(R"({"verb":"abort","session":"b"})").session, "b");
+    EXPECT_EQ(command_of<ShowRequest>(R"({"verb":"show","session":"c"})").session, "c");
+    EXPECT_EQ(command_of<ResultsRequest>(R"({"verb":"results","session":"d"})").session, "d");
+    EXPECT_EQ(command_of<CertificateRequest>(R"({"verb":"certificate","session":"e"})").session,
+              "e");
+}
+
+TEST(DecodeRequest, ConfirmWithAndWithoutPromptId) {
+    EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s"})"),
+              (ConfirmRequest{"s", std::nullopt}));
+    EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s","prompt_id":"p3"})"),
+              (ConfirmRequest{"s", "p3"}));
+}
+
+TEST(DecodeRequest, ListAndSubscribe) {
+    EXPECT_EQ(verb_of(decode_ok(R"({"verb":"list"})").command), Verb::list);
+    EXPECT_EQ(command_of<SubscribeRequest>(R"({"verb":"subscribe"})").session, std::nullopt);
+    EXPECT_EQ(command_of<SubscribeRequest>(R"({"verb":"subscribe","session":"s"})").session,
+              std::optional<std::string>{"s"});
+}
+
+TEST(DecodeRequest, WhitespaceAroundTheObjectIsFine) {
+    EXPECT_EQ(verb_of(decode_ok("  { \"verb\" : \"list\" }  ").command), Verb::list);
+}
+
+TEST(DecodeRequest, VerbNamesRoundTrip) {
+    for (const auto verb : kVerbs) {
+        EXPECT_EQ(parse_verb(to_string(verb)), verb);
+    }
+    EXPECT_EQ(parse_verb("START"), std::nullopt);  // verbs are case-sensitive
+}
+
+TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
+    const std::vector<Command> commands{
+        StartRequest{"sim", "p", "m", "n", "o", true},
+        StatusRequest{"s"},
+        StatusRequest{},
+        PauseRequest{"s", true},
+        ResumeRequest{"s"},
+        AbortRequest{"s"},
+        ConfirmRequest{"s", "p1"},
+        ConfirmRequest{"s", std::nullopt},
+        ListRequest{},
+        ShowRequest{"s"},
+        ResultsRequest{"s"},
+        CertificateRequest{"s"},
+        SubscribeRequest{},
+    };
+    int n = 0;
+    for (const auto& command : commands) {
+        const std::string line = encode_request(Request{Json(++n), command});
+        ASSERT_EQ(line.back(), '\n');
+        const auto back = decode_ok(line.substr(0, line.size() - 1));
+        EXPECT_EQ(back.id, Json(n));
+        EXPECT_EQ(back.command, command) << line;
+    }
+    EXPECT_EQ(encode_request(Request{Json("a"), PauseRequest{"s9", false}}),
+              "{\"id\":\"a\",\"verb\":\"pause\",\"session\":\"s9\",\"immediate\":false}\n");
+}
+
+// --- id echo ----------------------------------------------------------------------------------
+
+TEST(DecodeRequest, IdIsKeptForNumbersStringsAndOtherScalars) {
+    EXPECT_EQ(decode_ok(R"({"id":42,"verb":"list"})").id, Json(42));
+    EXPECT_EQ(decode_ok(R"({"id":-7,"verb":"list"})").id, Json(-7));
+    EXPECT_EQ(decode_ok(R"({"id":2.5,"verb":"list"})").id, Json(2.5));
+    EXPECT_EQ(decode_ok(R"({"id":"req-1","verb":"list"})").id, Json("req-1"));
+    EXPECT_EQ(decode_ok(R"({"id":true,"verb":"list"})").id, Json(true));
+    EXPECT_TRUE(decode_ok(R"({"id":null,"verb":"list"})").id.is_null());
+    EXPECT_TRUE(decode_ok(R"({"verb":"list"})").id.is_null());
+}
+
+TEST(DecodeRequest, ErrorsCarryTheIdOnceItIsRead) {
+    EXPECT_EQ(decode_fails(R"({"id":"x9","verb":"fly"})").id, Json("x9"));
+    EXPECT_EQ(decode_fails(R"({"id":5,"verb":"pause"})").id, Json(5));
+    EXPECT_TRUE(decode_fails(R"({"id":5,"verb":)").id.is_null());  // malformed: id unread
+}
+
+TEST(DecodeRequest, StructuredIdIsRefused) {
+    const auto error = decode_fails(R"({"id":{"n":1},"verb":"list"})");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_EQ(error.message,
+              "field 'id' must be a JSON scalar (string, number, boolean or null), got an object");
+    EXPECT_TRUE(error.id.is_null());
+    EXPECT_THAT(decode_fails(R"({"id":[1],"verb":"list"})").message, HasSubstr("got an array"));
+}
+
+// --- bad requests -----------------------------------------------------------------------------
+
+TEST(DecodeRequest, GarbageIsMalformedJsonAtByteOne) {
+    const auto error = decode_fails("garbage");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_THAT(error.message, HasSubstr("malformed JSON at byte 1:"));
+    EXPECT_THAT(error.message, HasSubstr("invalid literal"));
+}
+
+TEST(DecodeRequest, BinaryGarbageIsMalformedJson) {
+    const auto error = decode_fails(std::string{"\xff\xfe\x00\x01", 4});
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_THAT(error.message, HasSubstr("malformed JSON at byte 1:"));
+}
+
+TEST(DecodeRequest, TruncatedJsonReportsTheEndOfInput) {
+    // 14 bytes; the parser fails reading byte 15, past the end.
+    const auto error = decode_fails(R"({"verb":"list")");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_THAT(error.message, HasSubstr("malformed JSON at byte 15:"));
+    EXPECT_THAT(error.message, HasSubstr("unexpected end of input"));
+}
+
+TEST(DecodeRequest, MissingColonReportsItsByte) {
+    // {"verb" "list"}: the second string starts at byte 9 and is read through byte 14.
+    EXPECT_THAT(decode_fails(R"({"verb" "list"})").message,
+                HasSubstr("malformed JSON at byte 14:"));
+}
+
+TEST(DecodeRequest, NotAnObject) {
+    EXPECT_EQ(decode_fails("[1,2,3]").message, "a request must be a JSON object, got an array");
+    EXPECT_EQ(decode_fails("\"list\"").message, "a request must be a JSON object, got a string");
+    EXPECT_EQ(decode_fails("17").code, ErrorCode::bad_request);
+    EXPECT_EQ(decode_fails("null").message, "a request must be a JSON object, got null");
+}
+
+TEST(DecodeRequest, MissingVerb) {
+    const auto error = decode_fails(R"({"id":1,"session":"s"})");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_THAT(error.message, HasSubstr("field 'verb' is missing"));
+}
+
+TEST(DecodeRequest, VerbOfTheWrongType) {
+    const auto error = decode_fails(R"({"verb":3})");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_EQ(error.message, "field 'verb' must be a string, got a number");
+}
+
+TEST(DecodeRequest, UnknownVerbListsTheKnownOnes) {
+    const auto error = decode_fails(R"({"id":1,"verb":"calibrate-everything"})");
+    EXPECT_EQ(error.code, ErrorCode::unknown_verb);
+    EXPECT_EQ(error.message,
+              "unknown verb 'calibrate-everything' (known: start, status, pause, resume, abort, "
+              "confirm, list, show, results, certificate, subscribe)");
+}
+
+TEST(DecodeRequest, MissingFieldIsNamedWithItsType) {
+    const auto error =
+        decode_fails(R"({"verb":"start","station":"sim","procedure":"p","instrument_model":"m",)"
+                     R"("operator":"o"})");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_EQ(error.message, "field 'instrument_serial' is missing (expected a non-empty string)");
+    EXPECT_EQ(decode_fails(R"({"verb":"abort"})").message,
+              "field 'session' is missing (expected a non-empty string)");
+}
+
+TEST(DecodeRequest, FirstMissingFieldInSchemaOrder) {
+    // start with no fields at all: station comes first in the schema.
+    EXPECT_EQ(decode_fails(R"({"verb":"start"})").message,
+              "field 'station' is missing (expected a non-empty string)");
+}
+
+TEST(DecodeRequest, WrongTypesAreNamed) {
+    EXPECT_EQ(decode_fails(R"({"verb":"show","session":12})").message,
+              "field 'session' must be a non-empty string, got a number");
+    EXPECT_EQ(decode_fails(R"({"verb":"pause","session":"s","immediate":"yes"})").message,
+              "field 'immediate' must be a boolean, got a string");
+    EXPECT_EQ(decode_fails(R"({"verb":"pause","session":"s","immediate":1})").message,
+              "field 'immediate' must be a boolean, got a number");
+    EXPECT_EQ(decode_fails(R"({"verb":"status","session":null})").message,
+              "field 'session' must be a non-empty string, got null");
+    EXPECT_EQ(decode_fails(R"({"verb":"confirm","session":"s","prompt_id":["p"]})").message,
+              "field 'prompt_id' must be a non-empty string, got an array");
+    const auto start = decode_fails(
+        R"({"verb":"start","station":"s","procedure":{"name":"p"},"instrument_model":"m",)"
+        R"("instrument_serial":"n","operator":"o","unattended":"no"})");
+    EXPECT_EQ(start.code, ErrorCode::bad_request);
+    EXPECT_EQ(start.message, "field 'procedure' must be a non-empty string, got an object");
+}
+
+TEST(DecodeRequest, EmptyStringIsRefused) {
+    EXPECT_EQ(decode_fails(R"({"verb":"resume","session":""})").message,
+              "field 'session' must be a non-empty string, got an empty string");
+}
+
+TEST(DecodeRequest, UnknownFieldsAreRefused) {
+    const auto error = decode_fails(R"({"id":3,"verb":"pause","sesion":"s"})");
+    EXPECT_EQ(error.code, ErrorCode::bad_request);
+    EXPECT_EQ(error.message,
+              "unknown field 'sesion' for verb 'pause' (accepted: session, immediate)");
+    EXPECT_EQ(error.id, Json(3));
+    EXPECT_EQ(decode_fails(R"({"verb":"list","session":"s"})").message,
+              "unknown field 'session' for verb 'list' (accepted: none)");
+}
+
+}  // namespace
+}  // namespace gyrocal::control
