@@ -1,2 +1,3 @@
 add_subdirectory(journal)
+add_subdirectory(protocol)
 add_subdirectory(cli)
