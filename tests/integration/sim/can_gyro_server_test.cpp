@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -144,10 +145,12 @@ TEST_F(CanGyro, CounterNearItsWrap) {
 
 TEST_F(CanGyro, BusOffErrorFrame) {
     faults_.error_frames = 1;
-    const auto fs = frames_in(bus_, 1000, 1);
-    ASSERT_FALSE(fs.empty());
-    EXPECT_NE(fs[0].can_id & CAN_ERR_FLAG, 0U);
-    EXPECT_NE(fs[0].can_id & CAN_ERR_BUSOFF, 0U);
+    // The server may have sent its first heartbeat before the fault was set: look past it.
+    const auto fs = frames_in(bus_, 1000, 2);
+    const auto err = std::find_if(
+        fs.begin(), fs.end(), [](const can_frame& f) { return (f.can_id & CAN_ERR_FLAG) != 0; });
+    ASSERT_NE(err, fs.end());
+    EXPECT_NE(err->can_id & CAN_ERR_BUSOFF, 0U);
 }
 
 TEST(CanGyroUnix, ClientsConnectToTheSocketPath) {
