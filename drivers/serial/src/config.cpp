@@ -66,87 +66,79 @@ LinkParams read_link(YamlMapReader& r) {
     return p;
 }
 
+// The steps every driver's parameter block shares: a mapping, `type` already known to the
+// registry, the driver's own keys (read_keys), no unknown key, and nothing at all returned
+// when any of it was wrong.
+template <class Params, class ReadKeys>
+std::optional<Params> read_params(const YAML::Node& node, const std::string& prefix,
+                                  const std::string& file, DiagnosticSink& sink,
+                                  ReadKeys&& read_keys) {
+    const std::size_t before = sink.size();
+    YamlMapReader r(node, prefix, file, sink);
+    if (!r.valid()) {
+        return std::nullopt;
+    }
+    r.skip("type");
+    Params p;
+    read_keys(r, p);
+    r.reject_unknown();
+    if (sink.size() != before) {
+        return std::nullopt;
+    }
+    return p;
+}
+
 }  // namespace
 
 std::optional<TurntableParams> read_turntable_params(const YAML::Node& node,
                                                      const std::string& prefix,
                                                      const std::string& file,
                                                      DiagnosticSink& sink) {
-    const std::size_t before = sink.size();
-    YamlMapReader r(node, prefix, file, sink);
-    if (!r.valid()) {
-        return std::nullopt;
-    }
-    r.skip("type");
-    TurntableParams p;
-    const LinkParams link = read_link(r);
-    if (auto v = r.number("max_rate_deg_s", 1e-6, 10'000.0)) {
-        p.max_rate_deg_s = *v;
-    }
-    if (auto v = r.number("accel_deg_s2", 0.0, 1e6)) {
-        p.accel_deg_s2 = *v;
-    }
-    r.reject_unknown();
-    if (sink.size() != before) {
-        return std::nullopt;
-    }
-    p.link = link;
-    return p;
+    return read_params<TurntableParams>(
+        node, prefix, file, sink, [](YamlMapReader& r, TurntableParams& p) {
+            p.link = read_link(r);
+            if (auto v = r.number("max_rate_deg_s", 1e-6, 10'000.0)) {
+                p.max_rate_deg_s = *v;
+            }
+            if (auto v = r.number("accel_deg_s2", 0.0, 1e6)) {
+                p.accel_deg_s2 = *v;
+            }
+        });
 }
 
 std::optional<GyroParams> read_gyro_params(const YAML::Node& node, const std::string& prefix,
                                            const std::string& file, DiagnosticSink& sink) {
-    const std::size_t before = sink.size();
-    YamlMapReader r(node, prefix, file, sink);
-    if (!r.valid()) {
-        return std::nullopt;
-    }
-    r.skip("type");
-    GyroParams p;
-    const LinkParams link = read_link(r);
-    if (auto bits = r.integer("counter_bits", 1, 64)) {
-        if (*bits == 16 || *bits == 32) {
-            p.counter_bits = static_cast<int>(*bits);
-        } else {
-            r.error("counter_bits", "must be 16 or 32, got " + std::to_string(*bits));
+    return read_params<GyroParams>(node, prefix, file, sink, [](YamlMapReader& r, GyroParams& p) {
+        p.link = read_link(r);
+        if (auto bits = r.integer("counter_bits", 1, 64)) {
+            if (*bits == 16 || *bits == 32) {
+                p.counter_bits = static_cast<int>(*bits);
+            } else {
+                r.error("counter_bits", "must be 16 or 32, got " + std::to_string(*bits));
+            }
         }
-    }
-    r.reject_unknown();
-    if (sink.size() != before) {
-        return std::nullopt;
-    }
-    p.link = link;
-    return p;
+    });
 }
 
 std::optional<ModemTriggerParams> read_modem_trigger_params(const YAML::Node& node,
                                                             const std::string& prefix,
                                                             const std::string& file,
                                                             DiagnosticSink& sink) {
-    const std::size_t before = sink.size();
-    YamlMapReader r(node, prefix, file, sink);
-    if (!r.valid()) {
-        return std::nullopt;
-    }
-    r.skip("type");
-    ModemTriggerParams p;
-    if (auto device = read_device(r)) {
-        p.device = *device;
-    }
-    if (auto line = r.word("line", {"rts", "dtr"})) {
-        p.line = *line == "rts" ? ModemLine::rts : ModemLine::dtr;
-    }
-    if (auto v = r.number("pulse_ms", 0.001, 10'000.0)) {
-        p.pulse_ms = *v;
-    }
-    if (auto v = r.boolean("active_low")) {
-        p.active_low = *v;
-    }
-    r.reject_unknown();
-    if (sink.size() != before) {
-        return std::nullopt;
-    }
-    return p;
+    return read_params<ModemTriggerParams>(
+        node, prefix, file, sink, [](YamlMapReader& r, ModemTriggerParams& p) {
+            if (auto device = read_device(r)) {
+                p.device = *device;
+            }
+            if (auto line = r.word("line", {"rts", "dtr"})) {
+                p.line = *line == "rts" ? ModemLine::rts : ModemLine::dtr;
+            }
+            if (auto v = r.number("pulse_ms", 0.001, 10'000.0)) {
+                p.pulse_ms = *v;
+            }
+            if (auto v = r.boolean("active_low")) {
+                p.active_low = *v;
+            }
+        });
 }
 
 }  // namespace gyrocal::drivers::serial
