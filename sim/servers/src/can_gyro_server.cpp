@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "gyrocal/api/protocol/gyro_status.hpp"
+#include "wire_sample.hpp"
 
 namespace gyrocal::sim {
 
@@ -182,12 +183,7 @@ void CanGyroServer::pump() {
             ++lost_;
             continue;
         }
-        protocol::GyroSampleWire wire;
-        wire.counter = s.reading.counter;
-        wire.sequence = static_cast<std::uint8_t>(s.sequence & 0xFFU);
-        wire.status = s.latched ? protocol::kStatusLatched : protocol::kStatusStreaming;
-        wire.trigger_id = static_cast<std::uint16_t>(s.trigger_id & 0xFFFFU);
-        wire.angle_ndeg = std::llround(s.reading.angle_deg * 1e9);
+        const auto wire = to_wire_sample<protocol::GyroSampleWire>(s);
         const auto frames = protocol::encode_sample(layout_, wire);
         if (frames) {
             broadcast(frames.value().first);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gyrocal/api/protocol/gyro_status.hpp"
+#include "wire_sample.hpp"
 
 namespace gyrocal::sim {
 
@@ -61,12 +62,7 @@ void SerialGyroServer::tick() {
         if (LinkFaults::take(faults().lose_frames)) {
             continue;
         }
-        protocol::SerialGyroSample wire;
-        wire.counter = s.reading.counter;
-        wire.sequence = static_cast<std::uint16_t>(s.sequence & 0xFFFFU);
-        wire.status = s.latched ? protocol::kStatusLatched : protocol::kStatusStreaming;
-        wire.trigger_id = static_cast<std::uint16_t>(s.trigger_id & 0xFFFFU);
-        wire.angle_ndeg = std::llround(s.reading.angle_deg * 1e9);
+        const auto wire = to_wire_sample<protocol::SerialGyroSample>(s);
         send(protocol::encode_sample(wire));
         ++sent_;
     }
