@@ -25,10 +25,6 @@ void SortedSink::throw_if_any() {
     throw InputError(std::exchange(diagnostics_, {}));
 }
 
-SourceLocation location(const std::string& file, const YAML::Mark& mark) {
-    return {file, mark.line >= 0 ? mark.line + 1 : 0, mark.column >= 0 ? mark.column + 1 : 0};
-}
-
 std::string read_text(const std::filesystem::path& path) {
     const std::string file = path.string();
     std::ifstream in(path, std::ios::binary);
@@ -42,14 +38,6 @@ std::string read_text(const std::filesystem::path& path) {
         throw InputError(Diagnostic{{file, 0, 0}, "", "cannot read"});
     }
     return text.str();
-}
-
-YAML::Node parse_yaml(std::string_view text, const std::string& file) {
-    try {
-        return YAML::Load(std::string{text});
-    } catch (const YAML::ParserException& e) {
-        throw InputError(Diagnostic{location(file, e.mark), "", "YAML syntax: " + e.msg});
-    }
 }
 
 std::optional<std::int64_t> parse_integer(std::string_view text) {

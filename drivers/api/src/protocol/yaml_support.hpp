@@ -1,7 +1,7 @@
 #pragma once
 // Private helpers shared by the protocol loaders: reading a file into text, parsing it with
 // every error placed at file:line:column, and integers written in decimal or 0x hex (CAN ids
-// read best in hex). yaml-cpp stays out of the public headers, so it is linked PRIVATE.
+// read best in hex).
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
 
 namespace gyrocal::protocol::detail {
 
@@ -28,14 +29,15 @@ class SortedSink {
     std::vector<Diagnostic> diagnostics_;
 };
 
-// yaml-cpp marks are 0-based; a null mark (-1) means unknown.
-SourceLocation location(const std::string& file, const YAML::Mark& mark);
+// Marks to file:line:column and parsing with located syntax errors: the project's own
+// (gyrocal/api/yaml_reader.hpp), so every config reports errors the same way.
+using gyrocal::parse_yaml;
+inline SourceLocation location(const std::string& file, const YAML::Mark& mark) {
+    return yaml_location(file, mark);
+}
 
 // The whole file as text; InputError "cannot open" when it cannot be read.
 std::string read_text(const std::filesystem::path& path);
-
-// Parses one YAML document; InputError at the mark of a syntax error.
-YAML::Node parse_yaml(std::string_view text, const std::string& file);
 
 // "42", "+42", "-7", "0x181" (any case): the value; nullopt for anything else ("2.5", "1e3",
 // "0x", "twelve") and for values beyond int64.
