@@ -176,8 +176,9 @@ inline CampaignOutcome run_campaign(const std::filesystem::path& procedure, Camp
     runner::Runner runner(plan, limits, *devices, clock, options);
     runner.on_prompt([](const std::string&) { return true; });
     const auto start = clock.now();
-    runner.on_reading([&](const analysis::RawReading&) {
+    runner.on_reading([&](const runner::ReadingRecord&) -> Result<void> {
         out.reading_station_s.push_back(seconds_between(start, clock.now()));
+        return {};
     });
     const auto wall0 = std::chrono::steady_clock::now();
     const Result<void> r = runner.run();

@@ -223,6 +223,7 @@ CREATE TABLE runs (
     state        TEXT NOT NULL CHECK (state IN ('started', 'committed')),
     started_at   TEXT NOT NULL,
     committed_at TEXT,
+    end_station_time_s REAL,
     PRIMARY KEY (session_id, run_key)
 );
 CREATE TABLE readings (
@@ -242,10 +243,19 @@ CREATE TABLE readings (
     table_deg      REAL,
     gyro_counts    INTEGER,
     gyro_deg       REAL,
+    temperature_c  REAL,
+    humidity_pct   REAL,
     UNIQUE (session_id, reading_index),
     FOREIGN KEY (session_id, run_key) REFERENCES runs (session_id, run_key)
 );
 CREATE INDEX readings_by_run ON readings (session_id, run_key);
+CREATE TABLE flags (
+    id         INTEGER PRIMARY KEY,
+    session_id TEXT NOT NULL REFERENCES sessions (id),
+    run_key    TEXT,
+    code       TEXT NOT NULL,
+    message    TEXT NOT NULL
+);
 CREATE TABLE results (
     session_id   TEXT PRIMARY KEY NOT NULL REFERENCES sessions (id),
     results_json TEXT NOT NULL
@@ -380,9 +390,11 @@ std::vector<RunRecord> select_runs(sqlite3* db, const std::filesystem::path& pat
                                    std::string_view id, bool committed_only) {
     Statement s(db, path,
                 committed_only
-                    ? "SELECT run_key, run_index, state, started_at, committed_at FROM runs "
+                    ? "SELECT run_key, run_index, state, started_at, committed_at, "
+                      "end_station_time_s FROM runs "
                       "WHERE session_id = ? AND state = 'committed' ORDER BY run_index, run_key"
-                    : "SELECT run_key, run_index, state, started_at, committed_at FROM runs "
+                    : "SELECT run_key, run_index, state, started_at, committed_at, "
+                      "end_station_time_s FROM runs "
                       "WHERE session_id = ? ORDER BY run_index, run_key");
     s.text(1, id);
     std::vector<RunRecord> runs;
@@ -393,9 +405,18 @@ std::vector<RunRecord> select_runs(sqlite3* db, const std::filesystem::path& pat
         r.state = s.column_text(2) == "committed" ? RunState::committed : RunState::started;
         r.started_at = s.column_text(3);
         r.committed_at = s.column_text(4);
+        r.end_station_time_s = s.column_opt_real(5);
         runs.push_back(std::move(r));
     }
     return runs;
+}
+
+void insert_flag(sqlite3* db, const std::filesystem::path& path, std::string_view session_id,
+                 std::optional<std::string_view> run_key, const analysis::Flag& flag) {
+    Statement s(db, path,
+                "INSERT INTO flags (session_id, run_key, code, message) VALUES (?, ?, ?, ?)");
+    s.text(1, session_id).opt_text(2, run_key).text(3, flag.code).text(4, flag.message);
+    s.run();
 }
 
 }  // namespace
@@ -772,8 +793,8 @@ Result<void> Journal::commit_reading(std::string_view session_id, const JournalR
         Statement s(db_.get(), path_,
                     "INSERT INTO readings (session_id, run_key, reading_index, trigger_id, "
                     "station_time_s, host_time, item, repeat, rate_deg_s, pointing, point_deg, "
-                    "t_s, table_deg, gyro_counts, gyro_deg) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                    "t_s, table_deg, gyro_counts, gyro_deg, temperature_c, humidity_pct) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
         s.text(1, session_id)
             .text(2, r.run_key)
             .integer(3, r.reading_index)
@@ -789,13 +810,17 @@ Result<void> Journal::commit_reading(std::string_view session_id, const JournalR
             .opt_real(12, x.t_s)
             .opt_real(13, x.table_deg)
             .opt_integer(14, x.gyro_counts)
-            .opt_real(15, x.gyro_deg);
+            .opt_real(15, x.gyro_deg)
+            .opt_real(16, r.temperature_c)
+            .opt_real(17, r.humidity_pct);
         s.run();
         tx.commit();  // synchronous=FULL: the WAL is synced before COMMIT returns
     });
 }
 
-Result<void> Journal::commit_run(std::string_view session_id, std::string_view run_key) {
+Result<void> Journal::commit_run(std::string_view session_id, std::string_view run_key,
+                                 std::optional<double> end_station_time_s,
+                                 std::span<const analysis::Flag> flags) {
     return guard([&] {
         Transaction tx(db_.get(), path_);
         const auto state = run_state(db_.get(), path_, session_id, run_key);
@@ -808,10 +833,13 @@ Result<void> Journal::commit_run(std::string_view session_id, std::string_view r
                  prefix(path_) + describe_run(session_id, run_key) + " is already committed");
         }
         Statement s(db_.get(), path_,
-                    "UPDATE runs SET state = 'committed', committed_at = ? "
+                    "UPDATE runs SET state = 'committed', committed_at = ?, end_station_time_s = ? "
                     "WHERE session_id = ? AND run_key = ?");
-        s.text(1, utc_now()).text(2, session_id).text(3, run_key);
+        s.text(1, utc_now()).opt_real(2, end_station_time_s).text(3, session_id).text(4, run_key);
         s.run();
+        for (const auto& f : flags) {
+            insert_flag(db_.get(), path_, session_id, run_key, f);
+        }
         tx.commit();
     });
 }
@@ -888,7 +916,8 @@ Result<std::vector<JournalReading>> Journal::readings(std::string_view session_i
         Statement s(db_.get(), path_,
                     "SELECT run_key, reading_index, trigger_id, station_time_s, host_time, item, "
                     "repeat, rate_deg_s, pointing, point_deg, t_s, table_deg, gyro_counts, "
-                    "gyro_deg FROM readings WHERE session_id = ? ORDER BY reading_index");
+                    "gyro_deg, temperature_c, humidity_pct FROM readings WHERE session_id = ? "
+                    "ORDER BY reading_index");
         s.text(1, session_id);
         std::vector<JournalReading> out;
         while (s.step()) {
@@ -912,9 +941,33 @@ Result<std::vector<JournalReading>> Journal::readings(std::string_view session_i
             x.table_deg = s.column_opt_real(11);
             x.gyro_counts = s.column_opt_integer(12);
             x.gyro_deg = s.column_opt_real(13);
+            r.temperature_c = s.column_opt_real(14);
+            r.humidity_pct = s.column_opt_real(15);
             x.row = SourceLocation{path_.string() + "#" + std::string{session_id},
                                    static_cast<int>(r.reading_index), 0};
             out.push_back(std::move(r));
+        }
+        return out;
+    });
+}
+
+Result<void> Journal::append_flag(std::string_view session_id, const analysis::Flag& flag) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_);
+        require_session(db_.get(), path_, session_id);
+        insert_flag(db_.get(), path_, session_id, std::nullopt, flag);
+        tx.commit();
+    });
+}
+
+Result<std::vector<analysis::Flag>> Journal::flags(std::string_view session_id) const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    "SELECT code, message FROM flags WHERE session_id = ? ORDER BY id");
+        s.text(1, session_id);
+        std::vector<analysis::Flag> out;
+        while (s.step()) {
+            out.push_back({s.column_text(0), s.column_text(1)});
         }
         return out;
     });

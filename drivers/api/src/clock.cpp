@@ -41,6 +41,14 @@ void VirtualClock::advance(duration d) {
     }
 }
 
+void VirtualClock::advance_to(time_point t) {
+    std::int64_t current = now_ns_.load(std::memory_order_acquire);
+    const std::int64_t target = t.time_since_epoch().count();
+    while (target > current &&
+           !now_ns_.compare_exchange_weak(current, target, std::memory_order_acq_rel)) {
+    }
+}
+
 ScaledClock::ScaledClock(double speed) : epoch_(std::chrono::steady_clock::now()), speed_(speed) {
     if (!(speed > 0.0)) {
         throw std::invalid_argument("ScaledClock: speed must be positive");

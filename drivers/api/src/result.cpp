@@ -16,6 +16,8 @@ std::string_view to_string(Errc code) {
             return "not_supported";
         case Errc::fault:
             return "fault";
+        case Errc::interrupted:
+            return "interrupted";
     }
     return "unknown";
 }

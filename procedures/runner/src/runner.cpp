@@ -60,17 +60,63 @@ double Runner::now_s() const {
 
 void Runner::flag(std::string code, std::string message) {
     flags_.push_back({std::move(code), std::move(message)});
-}
-
-void Runner::note_environment() {
-    if (devices_.environment) {
-        if (const auto e = devices_.environment->read()) {
-            conditions_.add(e.value().temperature_c, e.value().humidity_pct);
-        }
+    if (current_run_ == engine::kNoRun && flag_) {
+        flag_(flags_.back());
     }
 }
 
-Result<void> Runner::run() {
+std::optional<std::pair<double, double>> Runner::note_environment() {
+    if (devices_.environment) {
+        if (const auto e = devices_.environment->read()) {
+            conditions_.add(e.value().temperature_c, e.value().humidity_pct);
+            return std::pair{e.value().temperature_c, e.value().humidity_pct};
+        }
+    }
+    return std::nullopt;
+}
+
+Result<void> Runner::check_interrupt() const {
+    if (interrupt_ && interrupt_()) {
+        return make_error(Errc::interrupted, "interrupted");
+    }
+    return {};
+}
+
+Result<void> Runner::wait_for(Clock::duration d) {
+    const auto slice = std::chrono::duration_cast<Clock::duration>(options_.interrupt_slice);
+    while (d > Clock::duration::zero()) {
+        if (auto r = check_interrupt(); !r) {
+            return r;
+        }
+        const auto step = std::min(d, slice);
+        clock_.sleep_for(step);
+        d -= step;
+    }
+    return {};
+}
+
+Result<void> Runner::begin_run(const engine::Run& run) {
+    current_run_ = run.index;
+    run_flags_begin_ = flags_.size();
+    if (run_start_) {
+        if (auto r = run_start_(run); !r) {
+            return r;
+        }
+    }
+    return {};
+}
+
+Result<void> Runner::end_run(const engine::Run& run) {
+    const std::span<const analysis::Flag> flags{flags_.data() + run_flags_begin_,
+                                                flags_.size() - run_flags_begin_};
+    current_run_ = engine::kNoRun;
+    if (run_end_) {
+        return run_end_(run, flags);
+    }
+    return {};
+}
+
+Result<void> Runner::run(StartAt from) {
     if (!devices_.turntable || !devices_.gyro) {
         return make_error(Errc::invalid_state, "the station needs a turntable and a gyro");
     }
@@ -83,22 +129,62 @@ Result<void> Runner::run() {
         if (auto r = d->connect(); !r) {
             return make_error(r.error().code, d->name() + ": connect: " + r.error().message);
         }
+        if (d->state() == drivers::DeviceState::active) {
+            continue;  // a resumed runner on the devices of the last one
+        }
         if (auto r = d->activate(); !r) {
             return make_error(r.error().code, d->name() + ": activate: " + r.error().message);
         }
     }
-    start_ = clock_.now();
-    run_zero_ = start_;
+    if (from.run > plan_.runs.size() || (from.run > 0 && from.run == plan_.runs.size())) {
+        return make_error(Errc::invalid_state, "no run " + std::to_string(from.run + 1) +
+                                                   " in a plan of " +
+                                                   std::to_string(plan_.runs.size()));
+    }
     durations_ = engine::op_durations_s(plan_, limits_);
     const double total = std::accumulate(durations_.begin(), durations_.end(), 0.0);
-    double done = 0.0;
-    note_environment();
-    for (std::size_t i = 0; i < plan_.ops.size(); ++i) {
+    std::size_t first_op = 0;
+    if (from.run > 0) {
+        // Resume: the axis as run r − 1 left it, the laboratory's clock where it was, then
+        // the ops between the runs (engine/plan.hpp).
+        const engine::Run& previous = plan_.runs[from.run - 1];
+        first_op = previous.end_op;
+        engine::Op fixup{engine::SetPointing{previous.pointing, limits_.motorised_pointing},
+                         plan_.runs[from.run].where, engine::kNoRun};
+        if (auto r = set_pointing(std::get<engine::SetPointing>(fixup.kind), fixup); !r) {
+            (void)devices_.turntable->stop();
+            return r;
+        }
+        if (from.station_time && clock_.is_virtual()) {
+            static_cast<VirtualClock&>(clock_).advance_to(*from.station_time);
+        }
+    }
+    start_ = clock_.now();
+    run_zero_ = start_;
+    double done = std::accumulate(durations_.begin(),
+                                  durations_.begin() + static_cast<std::ptrdiff_t>(first_op), 0.0);
+    std::size_t taken = 0;
+    for (std::size_t i = first_op; i < plan_.ops.size(); ++i) {
         const engine::Op& op = plan_.ops[i];
-        if (auto r = execute(op); !r) {
+        const bool starts_run = op.run != engine::kNoRun && plan_.runs[op.run].first_op == i;
+        const bool ends_run = op.run != engine::kNoRun && plan_.runs[op.run].end_op == i + 1;
+        auto r = check_interrupt();
+        if (r && starts_run) {
+            r = begin_run(plan_.runs[op.run]);
+        }
+        if (r) {
+            r = execute(op);
+        }
+        if (r && ends_run) {
+            r = end_run(plan_.runs[op.run]);
+        }
+        if (!r) {
             // Any fault stops the table (a controlled stop; the device may be gone already).
             (void)devices_.turntable->stop();
             return r;
+        }
+        if (std::holds_alternative<engine::Sample>(op.kind)) {
+            ++taken;
         }
         done += durations_[i];
         if (progress_) {
@@ -107,7 +193,8 @@ Result<void> Runner::run() {
             p.ops = plan_.ops.size();
             p.run = op.run;
             p.runs = plan_.runs.size();
-            p.readings = readings_.size();
+            p.readings = taken;
+            p.readings_total = plan_.readings;
             p.elapsed_s = now_s();
             p.eta_s = std::max(0.0, total - done);
             p.percent = total > 0.0 ? 100.0 * done / total : 100.0;
@@ -115,7 +202,6 @@ Result<void> Runner::run() {
             progress_(p);
         }
     }
-    note_environment();
     return {};
 }
 
@@ -134,8 +220,7 @@ Result<void> Runner::execute(const engine::Op& op) {
                 return {};
             } else if constexpr (std::is_same_v<T, engine::Settle> ||
                                  std::is_same_v<T, engine::Dwell>) {
-                clock_.sleep_for(to_duration(k.duration_s));
-                return {};
+                return wait_for(to_duration(k.duration_s));
             } else if constexpr (std::is_same_v<T, engine::Sample>) {
                 return sample(k, op);
             } else if constexpr (std::is_same_v<T, engine::SetPointing>) {
@@ -174,11 +259,9 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
         if (now >= deadline) {
             return make_error(Errc::timeout, at(op) + "the table did not reach its position");
         }
-        if (now < arrival) {
-            // On its way: the next look is at the arrival, or one watch interval on.
-            clock_.sleep_for(std::min(watch, arrival - now));
-        } else {
-            clock_.sleep_for(poll);
+        // On its way: the next look is at the arrival, or one watch interval on.
+        if (auto w = wait_for(now < arrival ? std::min(watch, arrival - now) : poll); !w) {
+            return w;
         }
     }
 }
@@ -257,9 +340,12 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     double table_sum = 0.0;
     double counts_sum = 0.0;
     double t_sum = 0.0;
+    std::uint32_t first_trigger = 0;
     for (std::size_t k = 0; k < n; ++k) {
         if (k > 0) {
-            clock_.sleep_for(to_duration(spacing));
+            if (auto w = wait_for(to_duration(spacing)); !w) {
+                return w;
+            }
         }
         const auto id = trigger();
         if (!id) {
@@ -283,6 +369,9 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
             }
             table_deg = p.value().angle.deg();
         }
+        if (k == 0) {
+            first_trigger = id.value();
+        }
         gyro_sum += g.value().angle.deg();
         counts_sum += static_cast<double>(g.value().counts);
         table_sum += *table_deg;
@@ -291,7 +380,9 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     // The window is n spacings long (the dry run's estimate and the procedures' timing, e.g.
     // 7.3's dwell of interval − average, count a sample as its whole averaging window): the
     // last trigger's spacing is waited out, so readings come at the procedure's interval.
-    clock_.sleep_for(to_duration(spacing));
+    if (auto w = wait_for(to_duration(spacing)); !w) {
+        return w;
+    }
     const double nd = static_cast<double>(n);
     analysis::RawReading r;
     r.item = item_of(s.labels.item);
@@ -314,10 +405,16 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
                                num(*s.max_delay_s) + " s (Appendix A)");
     }
     readings_.push_back(r);
+    const auto lab = note_environment();
     if (reading_) {
-        reading_(readings_.back());  // committed before the runner moves on
+        ReadingRecord record{readings_.back(), op.run, s.reading, first_trigger,
+                             seconds_between(Clock::time_point{}, clock_.now()),
+                             lab ? std::optional{lab->first} : std::nullopt,
+                             lab ? std::optional{lab->second} : std::nullopt};
+        if (auto c = reading_(record); !c) {  // committed before the runner moves on
+            return located(op, c.error());
+        }
     }
-    note_environment();
     return {};
 }
 

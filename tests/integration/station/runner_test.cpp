@@ -67,7 +67,10 @@ TEST_F(RunnerOnSim, AFaultStopsTheSessionAndKeepsTheReadings) {
     const engine::Plan plan = compile(kTwoRuns);
     Runner runner(plan, limits_, devices_, clock_);
     int committed = 0;
-    runner.on_reading([&](const analysis::RawReading&) { ++committed; });
+    runner.on_reading([&](const ReadingRecord&) -> Result<void> {
+        ++committed;
+        return {};
+    });
     // The operator "answers" while someone hits the e-stop: the next move must fail.
     runner.on_prompt([&](const std::string&) {
         sim().press_estop();

@@ -22,10 +22,12 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/api/result.hpp"
 
@@ -96,6 +98,7 @@ struct RunRecord {
     RunState state = RunState::started;
     std::string started_at;
     std::string committed_at;  // empty while started
+    std::optional<double> end_station_time_s;  // the station clock when it was committed
 };
 
 // A reading as journalled: the raw reading plus where and when it was taken.
@@ -106,6 +109,8 @@ struct JournalReading {
     std::optional<double> station_time_s;
     std::string host_time;  // UTC, ISO 8601; filled in by commit_reading when empty
     analysis::RawReading reading;
+    std::optional<double> temperature_c;  // the laboratory with the reading (clause 6.2)
+    std::optional<double> humidity_pct;
 };
 
 struct SessionSummary {
@@ -169,8 +174,15 @@ class Journal {
     // Durable before it returns. Refuses a run that is not started, or already committed, and a
     // reading_index the session already holds.
     Result<void> commit_reading(std::string_view session_id, const JournalReading& reading);
-    // Marks a started run committed, atomically.
-    Result<void> commit_run(std::string_view session_id, std::string_view run_key);
+    // Marks a started run committed, with the station time it ended at and the flags raised
+    // during it, atomically (a discarded run's flags are never stored).
+    Result<void> commit_run(std::string_view session_id, std::string_view run_key,
+                            std::optional<double> end_station_time_s = std::nullopt,
+                            std::span<const analysis::Flag> flags = {});
+    // A flag raised between runs.
+    Result<void> append_flag(std::string_view session_id, const analysis::Flag& flag);
+    // Every stored flag, in the order raised.
+    Result<std::vector<analysis::Flag>> flags(std::string_view session_id) const;
     // Deletes a started-but-not-committed run and its readings in one transaction; returns the
     // number of readings deleted. Refuses a committed run; an unknown run deletes nothing.
     Result<std::size_t> discard_uncommitted_run(std::string_view session_id,

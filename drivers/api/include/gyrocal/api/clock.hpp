@@ -57,6 +57,8 @@ class VirtualClock final : public Clock {
     bool is_virtual() const override { return true; }
     // Moves time forward without a sleeper, e.g. a test stepping the physics. Never backwards.
     void advance(duration d);
+    // Moves time to t when t is later; never backwards.
+    void advance_to(time_point t);
 
   private:
     std::atomic<std::int64_t> now_ns_;

@@ -18,6 +18,7 @@ enum class Errc {
     invalid_state,  // the request does not fit the device's lifecycle state
     not_supported,  // the device cannot do this (e.g. a table that cannot point its own axis)
     fault,          // the device reports a fault (drive fault, e-stop, bus-off)
+    interrupted,    // the caller asked the operation to stop (pause, abort, suspend, shutdown)
 };
 
 std::string_view to_string(Errc code);

@@ -7,12 +7,21 @@
 // prompted), and the laboratory conditions.
 //
 // Thread: one (the caller's); every wait goes through the station Clock, so on a VirtualClock
-// a whole campaign runs in seconds. A reading is handed to the ReadingSink before the runner
-// moves on (the daemon commits it to its journal there).
+// a whole campaign runs in seconds. A reading is handed to on_reading before the runner moves
+// on (the daemon commits it to its journal there; an error there stops the runner).
+//
+// Runs are the checkpoint unit (engine/plan.hpp). The runner tells every device and its
+// caller when a run starts and ends, and can start at any run (resume). Every wait is sliced
+// and asks on_interrupt_check between slices, so a pause, an abort, a suspender or a shutdown
+// stops the table within one slice; run() then returns Errc::interrupted and the interrupted
+// run is to be redone.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -36,6 +45,27 @@ struct RunnerOptions {
     Seconds latch_timeout{2.0};         // for a latched gyro sample
     double samples_per_second = 10.0;   // triggers per second of a sample's averaging window
     Seconds move_timeout_margin{30.0};  // beyond the predicted move time before giving up
+    Seconds interrupt_slice{1.0};       // longest wait between two interrupt checks
+};
+
+// Where run() starts. A resumed session starts at its first unfinished run r: the runner
+// points the axis as it was at the end of run r − 1, moves a virtual clock on to
+// `station_time` (the end of run r − 1 as journalled, so a simulated laboratory is where it
+// was), then executes the ops between runs r − 1 and r and everything after.
+struct StartAt {
+    std::size_t run = 0;
+    std::optional<Clock::time_point> station_time;
+};
+
+// A reading as the runner hands it over, with where and when it was taken.
+struct ReadingRecord {
+    const analysis::RawReading& reading;
+    std::size_t run = 0;        // index into Plan::runs
+    std::size_t index = 0;      // the reading's position in the plan (engine::Sample::reading)
+    std::uint32_t trigger_id = 0;  // the first trigger of its averaging window
+    double station_time_s = 0.0;   // after its window, on the station clock
+    std::optional<double> temperature_c;  // the laboratory right after the reading
+    std::optional<double> humidity_pct;
 };
 
 struct Progress {
@@ -43,7 +73,8 @@ struct Progress {
     std::size_t ops = 0;
     std::size_t run = engine::kNoRun;
     std::size_t runs = 0;
-    std::size_t readings = 0;
+    std::size_t readings = 0;        // taken by this run() call
+    std::size_t readings_total = 0;  // in the plan
     double elapsed_s = 0.0;  // station time since the start
     double eta_s = 0.0;      // station time still to go, from the dry-run estimate
     double percent = 0.0;
@@ -62,7 +93,15 @@ class Runner {
     // Answers an operator prompt (a pointing change the table cannot make itself, a `prompt:`
     // step): true to go on, false to abort the session.
     using PromptFn = std::function<bool(const std::string& text)>;
-    using ReadingFn = std::function<void(const analysis::RawReading&)>;
+    using ReadingFn = std::function<Result<void>(const ReadingRecord&)>;
+    // A run's start (before its first op) and end (after its last reading): an error stops
+    // the runner. The end comes with the flags raised during the run.
+    using RunStartFn = std::function<Result<void>(const engine::Run&)>;
+    using RunEndFn = std::function<Result<void>(const engine::Run&, std::span<const analysis::Flag>)>;
+    // A flag raised between runs (an environment check, a pointing change).
+    using FlagFn = std::function<void(const analysis::Flag&)>;
+    // Asked between wait slices and ops: true stops the table and returns Errc::interrupted.
+    using InterruptFn = std::function<bool()>;
 
     Runner(const engine::Plan& plan, const engine::StationLimits& limits,
            drivers::StationDevices& devices, Clock& clock, RunnerOptions options = {});
@@ -70,10 +109,14 @@ class Runner {
     void on_progress(ProgressFn f) { progress_ = std::move(f); }
     void on_prompt(PromptFn f) { prompt_ = std::move(f); }
     void on_reading(ReadingFn f) { reading_ = std::move(f); }
+    void on_run_start(RunStartFn f) { run_start_ = std::move(f); }
+    void on_run_end(RunEndFn f) { run_end_ = std::move(f); }
+    void on_flag(FlagFn f) { flag_ = std::move(f); }
+    void on_interrupt_check(InterruptFn f) { interrupt_ = std::move(f); }
 
-    // Connects and activates the devices, then runs every op. An error stops the table and
-    // returns; the readings taken so far stay available.
-    Result<void> run();
+    // Connects and activates the devices, then runs the ops from `from`. An error (or an
+    // interrupt) stops the table and returns; the readings taken so far stay available.
+    Result<void> run(StartAt from = {});
 
     const std::vector<analysis::RawReading>& readings() const { return readings_; }
     const std::vector<analysis::Flag>& flags() const { return flags_; }
@@ -91,8 +134,14 @@ class Runner {
     Result<void> set_pointing(const engine::SetPointing& p, const engine::Op& op);
     Result<void> check_environment(const engine::CheckEnvironment& c, const engine::Op& op);
     Result<std::uint32_t> trigger();
+    // Waits d on the station clock in slices, checking for an interrupt between them.
+    Result<void> wait_for(Clock::duration d);
+    Result<void> check_interrupt() const;
+    Result<void> begin_run(const engine::Run& run);
+    Result<void> end_run(const engine::Run& run);
     void flag(std::string code, std::string message);
-    void note_environment();
+    // Reads the laboratory's conditions into conditions_; nullopt without a sensor.
+    std::optional<std::pair<double, double>> note_environment();
     double now_s() const;
 
     const engine::Plan& plan_;
@@ -103,6 +152,12 @@ class Runner {
     ProgressFn progress_;
     PromptFn prompt_;
     ReadingFn reading_;
+    RunStartFn run_start_;
+    RunEndFn run_end_;
+    FlagFn flag_;
+    InterruptFn interrupt_;
+    std::size_t current_run_ = engine::kNoRun;
+    std::size_t run_flags_begin_ = 0;  // flags_ index where the current run's flags start
 
     Clock::time_point start_;
     Clock::time_point run_zero_;  // the last zero of both readings: t_s counts from it
