@@ -47,9 +47,12 @@ add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(daemon)
+add_subdirectory(systemd)
 
 if(GYROCAL_BUILD_TESTS AND BUILD_TESTING)
     add_subdirectory(tests)
 endif()
 
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/config)
+# config/gyrocald.yaml.in is a template; systemd/ installs what it generates to the sysconfdir.
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/config
+        PATTERN "*.in" EXCLUDE)

@@ -1,0 +1,30 @@
+# The files that name the directories of an install: gyrocald.service (ExecStart=, --config)
+# and gyrocald.yaml (plugins, stations, procedures). They are generated for the prefix they are
+# installed into: once at configure time, into the build tree (for reading, and for
+# `systemd-analyze security --offline=yes build/systemd/gyrocald.service`), and again by
+# `cmake --install` (systemd/CMakeLists.txt), whose --prefix may differ from the prefix the
+# project was configured with. Runs in both contexts, so it uses only script-mode commands.
+
+# A GNUInstallDirs directory the way install(DESTINATION) takes it: relative to the prefix, or
+# absolute as given (-DCMAKE_INSTALL_SYSCONFDIR=/etc for a /usr install). The generated files
+# then name exactly the places the files are installed to.
+function(gyrocal_full_dir out dir)
+    if(IS_ABSOLUTE "${dir}")
+        set(${out} "${dir}" PARENT_SCOPE)
+    else()
+        set(${out} "${CMAKE_INSTALL_PREFIX}/${dir}" PARENT_SCOPE)
+    endif()
+endfunction()
+
+# gyrocal_configure_installed_files(OUT_DIR SOURCE_DIR SBINDIR SYSCONFDIR DATADIR PLUGINDIR)
+# Writes OUT_DIR/gyrocald.service and OUT_DIR/gyrocald.yaml for CMAKE_INSTALL_PREFIX.
+function(gyrocal_configure_installed_files out_dir source_dir sbindir sysconfdir datadir
+                                           plugindir)
+    gyrocal_full_dir(GYROCAL_FULL_SBINDIR "${sbindir}")
+    gyrocal_full_dir(GYROCAL_FULL_SYSCONFDIR "${sysconfdir}")
+    gyrocal_full_dir(GYROCAL_FULL_DATADIR "${datadir}")
+    gyrocal_full_dir(GYROCAL_FULL_PLUGINDIR "${plugindir}")
+    configure_file("${source_dir}/systemd/gyrocald.service.in" "${out_dir}/gyrocald.service"
+                   @ONLY)
+    configure_file("${source_dir}/config/gyrocald.yaml.in" "${out_dir}/gyrocald.yaml" @ONLY)
+endfunction()
