@@ -1,3 +1,5 @@
 add_subdirectory(journal)
 add_subdirectory(protocol)
+add_subdirectory(session)
+add_subdirectory(gyrocald)
 add_subdirectory(cli)

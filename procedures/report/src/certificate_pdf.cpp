@@ -888,6 +888,12 @@ Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesy
         ("session " + in.identity.session_id + ", serial " + in.identity.instrument_serial)
             .c_str());
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "gyrocal");
+    // The creation date is the certificate's own date, not the moment it was drawn: the same
+    // session's readings give the same bytes, whenever (and however often) it is drawn.
+    if (in.identity.date.size() == 10) {
+        cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE,
+                                       (in.identity.date + "T00:00:00Z").c_str());
+    }
     draw(surface, in);
     cairo_surface_finish(surface);
     const cairo_status_t status = cairo_surface_status(surface);

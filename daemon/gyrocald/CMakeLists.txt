@@ -1,0 +1,17 @@
+# gyrocald, the station daemon: its config, log, control socket and sessions over a library
+# the tests link, and a thin main().
+add_library(gyrocal_daemon
+    src/config.cpp
+    src/logging.cpp
+    src/sd_notify.cpp
+    src/server.cpp)
+add_library(gyrocal::daemon ALIAS gyrocal_daemon)
+target_include_directories(gyrocal_daemon PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gyrocal_daemon
+    PUBLIC gyrocal::session gyrocal::control_protocol gyrocal::journal gyrocal::api Boost::headers
+    PRIVATE gyrocal::engine spdlog::spdlog yaml-cpp gyrocal_warnings)
+
+add_executable(gyrocald src/main.cpp)
+target_link_libraries(gyrocald PRIVATE gyrocal::daemon spdlog::spdlog gyrocal_warnings)
+install(TARGETS gyrocald RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

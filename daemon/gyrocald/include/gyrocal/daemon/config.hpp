@@ -1,0 +1,40 @@
+#pragma once
+// gyrocald's configuration file (config/gyrocald.yaml.in documents every key). Read and
+// checked whole before the daemon does anything: every problem is reported at file:line:column
+// (InputError), and gyrocald exits 2.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "gyrocal/session/suspenders.hpp"
+
+namespace gyrocal::daemon {
+
+struct LogConfig {
+    std::string level = "info";     // trace, debug, info, warn, error
+    std::string sink = "stderr";    // stderr, journald, file
+    std::filesystem::path file;     // for sink: file
+    double max_size_mb = 10.0;
+    int max_files = 5;
+};
+
+struct DaemonConfig {
+    std::string source;  // the file it came from
+    std::filesystem::path socket;
+    std::optional<std::string> socket_group;
+    std::filesystem::path database;
+    std::optional<std::filesystem::path> plugins;  // default: PluginRegistry::default_directory()
+    std::filesystem::path stations;
+    std::filesystem::path procedures;
+    LogConfig log;
+    double sim_speed = 0.0;  // simulated stations' pace: station s per real s; 0 as fast as possible
+    session::SuspenderLimits suspenders;
+    double watchdog_stall_s = 120.0;  // a session thread silent this long stops the watchdog pings
+    std::size_t subscriber_queue_bytes = 1 << 20;  // a subscriber further behind is dropped
+};
+
+// Relative paths resolve against the file's folder. Throws InputError.
+DaemonConfig load_daemon_config(const std::filesystem::path& file);
+
+}  // namespace gyrocal::daemon

@@ -1,0 +1,103 @@
+#include "gyrocal/daemon/config.hpp"
+
+#include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
+
+namespace gyrocal::daemon {
+
+namespace {
+
+std::filesystem::path resolve(const std::filesystem::path& base, const std::string& p) {
+    const std::filesystem::path path{p};
+    return path.is_absolute() ? path : (base / path).lexically_normal();
+}
+
+}  // namespace
+
+DaemonConfig load_daemon_config(const std::filesystem::path& file) {
+    const std::string name = file.string();
+    const YAML::Node root = load_yaml_file(name);
+    const std::filesystem::path base = std::filesystem::absolute(file).parent_path();
+    DiagnosticSink sink;
+    DaemonConfig c;
+    c.source = name;
+    YamlMapReader r(root, "", name, sink);
+    if (!r.valid()) {
+        sink.add(yaml_location(name, root.Mark()), "", "the configuration must be a mapping");
+        sink.throw_if_any();
+    }
+    const auto required_path = [&](std::string_view key, std::filesystem::path& out) {
+        if (const auto v = r.string(key)) {
+            out = resolve(base, *v);
+        } else if (!r.has(key)) {
+            r.error(key, "'" + std::string{key} + "' is required");
+        }
+    };
+    required_path("socket", c.socket);
+    required_path("database", c.database);
+    required_path("stations", c.stations);
+    required_path("procedures", c.procedures);
+    c.socket_group = r.string("socket_group");
+    if (const auto p = r.string("plugins")) {
+        c.plugins = resolve(base, *p);
+    }
+    if (const auto v = r.number("sim_speed", 0.0, 1e9)) {
+        c.sim_speed = *v;
+    }
+    if (const auto v = r.number("watchdog_stall_s", 1.0, 86400.0)) {
+        c.watchdog_stall_s = *v;
+    }
+    if (const auto v = r.integer("subscriber_queue_kib", 16, 1 << 20)) {
+        c.subscriber_queue_bytes = static_cast<std::size_t>(*v) * 1024U;
+    }
+    YamlMapReader log = r.child("log");
+    if (const auto v = log.word("level", {"trace", "debug", "info", "warn", "error"})) {
+        c.log.level = *v;
+    }
+    if (const auto v = log.word("sink", {"stderr", "journald", "file"})) {
+        c.log.sink = *v;
+    }
+    if (const auto v = log.string("file")) {
+        c.log.file = resolve(base, *v);
+    }
+    if (const auto v = log.number("max_size_mb", 0.01, 100000.0)) {
+        c.log.max_size_mb = *v;
+    }
+    if (const auto v = log.integer("max_files", 1, 1000)) {
+        c.log.max_files = static_cast<int>(*v);
+    }
+    if (c.log.sink == "file" && c.log.file.empty()) {
+        log.error("file", "log.sink is file but log.file is not given");
+    }
+    log.reject_unknown();
+    YamlMapReader s = r.child("suspenders");
+    auto& l = c.suspenders;
+    const auto num = [&](std::string_view key, double& out, double lo, double hi) {
+        if (const auto v = s.number(key, lo, hi)) {
+            out = *v;
+        }
+    };
+    num("temperature_low_c", l.temperature_low_c, -50.0, 100.0);
+    num("temperature_high_c", l.temperature_high_c, -50.0, 100.0);
+    num("temperature_hysteresis_c", l.temperature_hysteresis_c, 0.0, 10.0);
+    num("max_drift_c_h", l.max_drift_c_h, 0.0, 100.0);
+    num("drift_hysteresis_c_h", l.drift_hysteresis_c_h, 0.0, 100.0);
+    num("drift_window_s", l.drift_window_s, 1.0, 86400.0);
+    num("humidity_low_pct", l.humidity_low_pct, 0.0, 100.0);
+    num("humidity_high_pct", l.humidity_high_pct, 0.0, 100.0);
+    num("humidity_hysteresis_pct", l.humidity_hysteresis_pct, 0.0, 50.0);
+    num("settle_s", l.settle_s, 0.0, 86400.0);
+    num("poll_s", l.poll_s, 0.1, 3600.0);
+    if (l.temperature_low_c + 2 * l.temperature_hysteresis_c >= l.temperature_high_c) {
+        s.error("temperature_high_c", "the temperature band must be wider than twice its hysteresis");
+    }
+    if (l.humidity_low_pct + 2 * l.humidity_hysteresis_pct >= l.humidity_high_pct) {
+        s.error("humidity_high_pct", "the humidity band must be wider than twice its hysteresis");
+    }
+    s.reject_unknown();
+    r.reject_unknown();
+    sink.throw_if_any();
+    return c;
+}
+
+}  // namespace gyrocal::daemon

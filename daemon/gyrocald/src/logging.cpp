@@ -1,0 +1,71 @@
+#include "gyrocal/daemon/logging.hpp"
+
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/sinks/rotating_file_sink.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <mutex>
+
+namespace gyrocal::daemon {
+
+namespace {
+
+// stderr lines "<3>message": journald's priority prefix (sd-daemon(3)).
+class JournaldStderrSink final : public spdlog::sinks::base_sink<std::mutex> {
+  protected:
+    void sink_it_(const spdlog::details::log_msg& msg) override {
+        int prio = 6;  // info
+        switch (msg.level) {
+            case spdlog::level::trace:
+            case spdlog::level::debug:
+                prio = 7;
+                break;
+            case spdlog::level::info:
+                prio = 6;
+                break;
+            case spdlog::level::warn:
+                prio = 4;
+                break;
+            case spdlog::level::err:
+                prio = 3;
+                break;
+            case spdlog::level::critical:
+                prio = 2;
+                break;
+            default:
+                break;
+        }
+        spdlog::memory_buf_t formatted;
+        formatter_->format(msg, formatted);
+        std::fprintf(stderr, "<%d>%.*s", prio, static_cast<int>(formatted.size()),
+                     formatted.data());
+    }
+    void flush_() override { std::fflush(stderr); }
+};
+
+}  // namespace
+
+std::shared_ptr<spdlog::logger> make_logger(const LogConfig& config) {
+    spdlog::sink_ptr sink;
+    std::string pattern = "%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v";
+    if (config.sink == "journald") {
+        sink = std::make_shared<JournaldStderrSink>();
+        pattern = "%v";  // journald stamps the time and the level itself
+    } else if (config.sink == "file") {
+        sink = std::make_shared<spdlog::sinks::rotating_file_sink_mt>(
+            config.file.string(), static_cast<std::size_t>(config.max_size_mb * 1024 * 1024),
+            static_cast<std::size_t>(config.max_files));
+    } else {
+        sink = std::make_shared<spdlog::sinks::stderr_sink_mt>();
+    }
+    auto logger = std::make_shared<spdlog::logger>("gyrocald", sink);
+    logger->set_pattern(pattern);
+    logger->set_level(spdlog::level::from_str(config.level));
+    logger->flush_on(spdlog::level::info);
+    spdlog::set_default_logger(logger);
+    return logger;
+}
+
+}  // namespace gyrocal::daemon

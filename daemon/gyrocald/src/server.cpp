@@ -1,0 +1,862 @@
+#include "gyrocal/daemon/server.hpp"
+
+#include <grp.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <boost/asio/post.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
+#include <deque>
+#include <random>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "gyrocal/api/sha256.hpp"
+#include "gyrocal/api/station_devices.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/control/banner.hpp"
+#include "gyrocal/control/line_assembler.hpp"
+#include "gyrocal/control/reply.hpp"
+#include "gyrocal/daemon/sd_notify.hpp"
+#include "gyrocal/engine/compiler.hpp"
+#include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/session/outputs.hpp"
+
+namespace gyrocal::daemon {
+
+namespace asio = boost::asio;
+using local = asio::local::stream_protocol;
+using control::ErrorCode;
+using control::Json;
+
+inline constexpr const char* kRelease = "0.2.0";
+
+struct Server::Client {
+    explicit Client(local::socket s) : socket(std::move(s)) {}
+    local::socket socket;
+    control::LineAssembler lines;
+    std::array<char, 4096> buffer{};
+    std::deque<std::string> out;
+    std::size_t queued = 0;  // bytes in `out`
+    bool writing = false;
+    bool subscribed = false;
+    std::optional<std::string> filter;  // one session's events, or all
+    bool closed = false;
+};
+
+namespace {
+
+std::string base64(const std::vector<std::uint8_t>& data) {
+    static constexpr char kAlphabet[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((data.size() + 2) / 3 * 4);
+    std::size_t i = 0;
+    for (; i + 2 < data.size(); i += 3) {
+        const std::uint32_t v = (std::uint32_t{data[i]} << 16U) |
+                                (std::uint32_t{data[i + 1]} << 8U) | data[i + 2];
+        out += kAlphabet[(v >> 18U) & 63U];
+        out += kAlphabet[(v >> 12U) & 63U];
+        out += kAlphabet[(v >> 6U) & 63U];
+        out += kAlphabet[v & 63U];
+    }
+    if (i + 1 == data.size()) {
+        const std::uint32_t v = std::uint32_t{data[i]} << 16U;
+        out += kAlphabet[(v >> 18U) & 63U];
+        out += kAlphabet[(v >> 12U) & 63U];
+        out += "==";
+    } else if (i + 2 == data.size()) {
+        const std::uint32_t v = (std::uint32_t{data[i]} << 16U) | (std::uint32_t{data[i + 1]} << 8U);
+        out += kAlphabet[(v >> 18U) & 63U];
+        out += kAlphabet[(v >> 12U) & 63U];
+        out += kAlphabet[(v >> 6U) & 63U];
+        out += '=';
+    }
+    return out;
+}
+
+std::string new_session_id(const std::string& station) {
+    const std::string now = journal::utc_now();  // 2024-05-01T12:34:56.789Z
+    std::string stamp;
+    for (const char ch : now.substr(0, 19)) {
+        if (ch != '-' && ch != ':') {
+            stamp += ch;
+        }
+    }
+    std::random_device rd;
+    char tail[8];
+    std::snprintf(tail, sizeof tail, "%04x", rd() & 0xFFFFU);
+    return station + "-" + stamp + "-" + tail;
+}
+
+std::string diagnostics_text(const InputError& e) {
+    std::string text;
+    for (const auto& d : e.diagnostics()) {
+        text += (text.empty() ? "" : "; ") + d.describe();
+    }
+    return text;
+}
+
+// Ops that need somebody at the station: a prompt, or a pointing change the table cannot make.
+std::optional<std::string> needs_operator(const engine::Plan& plan) {
+    for (const auto& op : plan.ops) {
+        if (std::holds_alternative<engine::Prompt>(op.kind) ||
+            (std::holds_alternative<engine::SetPointing>(op.kind) &&
+             !std::get<engine::SetPointing>(op.kind).motorised)) {
+            return op.where.describe() + ": " + engine::describe(op);
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+Server::Server(asio::io_context& io, DaemonConfig config, journal::Journal journal,
+               drivers::PluginRegistry& registry)
+    : io_(io),
+      config_(std::move(config)),
+      journal_(std::move(journal)),
+      registry_(registry),
+      timer_(io),
+      watchdog_(watchdog_interval()) {}
+
+Server::~Server() {
+    stop();
+}
+
+// ---- stations ----
+
+void Server::probe_stations() {
+    stations_.clear();
+    std::error_code ec;
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(config_.stations, ec)) {
+        if (e.is_regular_file() && e.path().extension() == ".yaml") {
+            files.push_back(e.path());
+        }
+    }
+    if (ec) {
+        spdlog::error("stations: {}: {}", config_.stations.string(), ec.message());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+        StationInfo st{f.stem().string(), std::filesystem::absolute(f), false, ""};
+        try {
+            (void)engine::load_station_limits(st.file.string());
+            RealClock clock;  // a probe moves nothing: connect and let go
+            VirtualClock vclock;
+            const YAML::Node root = load_yaml_file(st.file.string());
+            Clock& c = root.IsMap() && root["sim"].IsDefined() ? static_cast<Clock&>(vclock)
+                                                               : static_cast<Clock&>(clock);
+            drivers::StationDevices devices = drivers::load_station_devices(st.file, registry_, c);
+            st.online = true;
+            for (drivers::Device* d : std::initializer_list<drivers::Device*>{
+                     devices.turntable.get(), devices.gyro.get(), devices.trigger.get(),
+                     devices.environment.get()}) {
+                if (d == nullptr) {
+                    continue;
+                }
+                if (auto r = d->connect(); !r) {
+                    st.online = false;
+                    st.reason = d->name() + ": " + r.error().describe();
+                    break;
+                }
+            }
+            for (drivers::Device* d : std::initializer_list<drivers::Device*>{
+                     devices.turntable.get(), devices.gyro.get(), devices.trigger.get(),
+                     devices.environment.get()}) {
+                if (d != nullptr) {
+                    d->disconnect();
+                }
+            }
+        } catch (const InputError& e) {
+            st.reason = diagnostics_text(e);
+        }
+        if (st.online) {
+            spdlog::info("station {}: {}: drivers connected", st.name, st.file.string());
+        } else {
+            spdlog::error("station {}: {}: not available: {}", st.name, st.file.string(),
+                          st.reason);
+        }
+        stations_.push_back(std::move(st));
+    }
+    if (stations_.empty()) {
+        spdlog::warn("no station files (*.yaml) in {}", config_.stations.string());
+    }
+}
+
+const StationInfo* Server::station(const std::string& name) const {
+    for (const auto& s : stations_) {
+        if (s.name == name) {
+            return &s;
+        }
+    }
+    return nullptr;
+}
+
+std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord record,
+                                                       const StationInfo& st, bool resumed,
+                                                       std::string& why) {
+    session::SessionConfig sc;
+    sc.journal = config_.database;
+    sc.registry = &registry_;
+    sc.station = st.name;
+    sc.station_file = st.file.string();
+    sc.suspenders = config_.suspenders;
+    sc.sim_pace = config_.sim_speed;
+    sc.resumed = resumed;
+    try {
+        sc.limits = engine::load_station_limits(sc.station_file);
+    } catch (const InputError& e) {
+        why = "station " + st.name + ": " + diagnostics_text(e);
+        return nullptr;
+    }
+    engine::CompileResult compiled = engine::compile_procedure(record.procedure_file, sc.limits);
+    if (!compiled.ok()) {
+        why = "procedure " + record.procedure_file + ": " + compiled.errors.front().describe();
+        return nullptr;
+    }
+    sc.plan = std::move(compiled.plan);
+    if (resumed) {
+        const std::string station_hash = sha256_hex(session::read_text_file(sc.station_file));
+        if (station_hash != record.station_sha256) {
+            why = "the station file " + sc.station_file + " changed since the session started";
+            return nullptr;
+        }
+        if (sha256_hex(session::procedure_text(sc.plan)) != record.procedure_sha256) {
+            why = "the procedure files of " + record.procedure_file +
+                  " changed since the session started";
+            return nullptr;
+        }
+    }
+    sc.record = std::move(record);
+    return std::make_unique<session::Session>(
+        std::move(sc), [this](const std::string& s, const std::string& kind,
+                              const session::Json& fields) { on_event(s, kind, fields); });
+}
+
+void Server::resume_unfinished() {
+    auto unfinished = journal_.unfinished_sessions();
+    if (!unfinished) {
+        spdlog::error("journal: {}", unfinished.error().describe());
+        return;
+    }
+    for (auto& rec : unfinished.value()) {
+        const StationInfo* st = nullptr;
+        for (const auto& s : stations_) {
+            if (s.file.string() == rec.station_file) {
+                st = &s;
+            }
+        }
+        std::string why;
+        std::unique_ptr<session::Session> s;
+        if (st == nullptr) {
+            why = "its station file " + rec.station_file + " is no longer among the stations";
+        } else if (std::any_of(sessions_.begin(), sessions_.end(),
+                               [&](const auto& kv) { return kv.second->station() == st->name; })) {
+            why = "station " + st->name + " already resumed another session";
+        } else {
+            s = make_session(rec, *st, true, why);
+        }
+        if (!s) {
+            spdlog::error("session {}: cannot resume: {}", rec.id, why);
+            (void)journal_.mark_broken(rec.id, "cannot resume: " + why);
+            continue;
+        }
+        spdlog::info("session {}: resuming ({} on station {})", rec.id, rec.procedure_file,
+                     st->name);
+        s->start();
+        sessions_.emplace(rec.id, std::move(s));
+    }
+}
+
+// ---- socket ----
+
+Result<void> Server::listen() {
+    const auto& path = config_.socket;
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (std::filesystem::exists(path)) {
+        // A daemon still answering there is another gyrocald; a dead socket file is stale.
+        local::socket probe(io_);
+        boost::system::error_code bec;
+        probe.connect(local::endpoint(path.string()), bec);
+        if (!bec) {
+            return make_error(Errc::invalid_state,
+                              path.string() + ": another gyrocald is listening there");
+        }
+        std::filesystem::remove(path, ec);
+    }
+    try {
+        acceptor_ = std::make_unique<local::acceptor>(io_, local::endpoint(path.string()));
+    } catch (const boost::system::system_error& e) {
+        return make_error(Errc::io, path.string() + ": cannot listen: " + e.what());
+    }
+    if (::chmod(path.c_str(), 0660) != 0) {
+        return make_error(Errc::io, path.string() + ": chmod 0660: " + std::strerror(errno));
+    }
+    if (config_.socket_group) {
+        const group* g = ::getgrnam(config_.socket_group->c_str());
+        struct stat st{};
+        if (g == nullptr) {
+            spdlog::warn("socket_group {}: no such group; the socket keeps its group",
+                         *config_.socket_group);
+        } else if (::stat(path.c_str(), &st) == 0 && st.st_gid != g->gr_gid &&
+                   ::chown(path.c_str(), static_cast<uid_t>(-1), g->gr_gid) != 0) {
+            spdlog::warn("socket_group {}: {}", *config_.socket_group, std::strerror(errno));
+        }
+    }
+    spdlog::info("listening on {}", path.string());
+    accept();
+    tick();
+    return {};
+}
+
+void Server::accept() {
+    acceptor_->async_accept([this](boost::system::error_code ec, local::socket s) {
+        if (ec || stopping_) {
+            return;
+        }
+        auto c = std::make_shared<Client>(std::move(s));
+        clients_.insert(c);
+        send(c, control::encode_banner({kRelease, 1, 0}));
+        read(c);
+        accept();
+    });
+}
+
+void Server::read(const std::shared_ptr<Client>& c) {
+    c->socket.async_read_some(
+        asio::buffer(c->buffer), [this, c](boost::system::error_code ec, std::size_t n) {
+            if (ec || c->closed) {
+                drop(c, "");
+                return;
+            }
+            for (auto& frame : c->lines.feed(std::string_view{c->buffer.data(), n})) {
+                if (const auto* line = std::get_if<std::string>(&frame)) {
+                    send(c, handle(c, *line));
+                } else {
+                    send(c, control::encode_oversized(c->lines.limit()));
+                }
+            }
+            if (!c->closed) {
+                read(c);
+            }
+        });
+}
+
+void Server::send(const std::shared_ptr<Client>& c, std::string line) {
+    if (c->closed) {
+        return;
+    }
+    c->queued += line.size();
+    c->out.push_back(std::move(line));
+    write(c);
+}
+
+void Server::write(const std::shared_ptr<Client>& c) {
+    if (c->writing || c->out.empty() || c->closed) {
+        return;
+    }
+    c->writing = true;
+    asio::async_write(c->socket, asio::buffer(c->out.front()),
+                      [this, c](boost::system::error_code ec, std::size_t) {
+                          c->writing = false;
+                          if (ec) {
+                              drop(c, "");
+                              return;
+                          }
+                          c->queued -= c->out.front().size();
+                          c->out.pop_front();
+                          write(c);
+                      });
+}
+
+void Server::drop(const std::shared_ptr<Client>& c, const std::string& why) {
+    if (!why.empty()) {
+        spdlog::warn("client dropped: {}", why);
+    }
+    c->closed = true;
+    boost::system::error_code ignored;
+    c->socket.close(ignored);
+    clients_.erase(c);
+}
+
+void Server::on_event(const std::string& session, const std::string& kind,
+                      const session::Json& fields) {
+    // On the session's thread: format here, hand over to the loop.
+    std::string line = control::encode_event(session, kind, fields);
+    if (kind != "progress" && kind != "reading") {
+        spdlog::info("session {}: {}{}{}", session, kind,
+                     fields.contains("reason") && !fields["reason"].get<std::string>().empty()
+                         ? ": "
+                         : "",
+                     fields.contains("reason") ? fields["reason"].get<std::string>() : "");
+    }
+    asio::post(io_, [this, session, line = std::move(line)] { broadcast(session, line); });
+}
+
+void Server::broadcast(const std::string& session, const std::string& line) {
+    std::vector<std::shared_ptr<Client>> slow;
+    for (const auto& c : clients_) {
+        if (!c->subscribed || (c->filter && *c->filter != session)) {
+            continue;
+        }
+        if (c->queued + line.size() > config_.subscriber_queue_bytes) {
+            slow.push_back(c);
+            continue;
+        }
+        send(c, line);
+    }
+    for (const auto& c : slow) {
+        drop(c, "a subscriber fell " + std::to_string(c->queued) +
+                    " bytes behind its event stream");
+    }
+}
+
+void Server::tick() {
+    // Reap ended sessions, then tell systemd we live if every session's thread does.
+    for (auto it = sessions_.begin(); it != sessions_.end();) {
+        if (it->second->done()) {
+            it->second->join();
+            it = sessions_.erase(it);
+        } else {
+            ++it;
+        }
+    }
+    if (watchdog_) {
+        const auto now = std::chrono::steady_clock::now();
+        bool healthy = true;
+        for (const auto& [id, s] : sessions_) {
+            if (now - s->heartbeat() > std::chrono::duration<double>(config_.watchdog_stall_s)) {
+                spdlog::error("session {}: its thread has been silent for more than {} s; "
+                              "withholding the watchdog ping",
+                              id, config_.watchdog_stall_s);
+                healthy = false;
+            }
+        }
+        if (healthy && now - last_ping_ >= *watchdog_ / 2) {
+            sd_notify("WATCHDOG=1");
+            last_ping_ = now;
+        }
+    }
+    timer_.expires_after(std::chrono::milliseconds(500));
+    timer_.async_wait([this](boost::system::error_code ec) {
+        if (!ec && !stopping_) {
+            tick();
+        }
+    });
+}
+
+void Server::stop() {
+    if (stopping_) {
+        return;
+    }
+    stopping_ = true;
+    boost::system::error_code ignored;
+    if (acceptor_) {
+        acceptor_->close(ignored);
+        std::error_code ec;
+        std::filesystem::remove(config_.socket, ec);
+    }
+    timer_.cancel();
+    for (auto& [id, s] : sessions_) {
+        s->shutdown();
+    }
+    for (auto& [id, s] : sessions_) {
+        s->join();
+        spdlog::info("session {}: checkpointed ({})", id, journal::to_string(s->state()));
+    }
+    sessions_.clear();
+    for (const auto& c : std::vector<std::shared_ptr<Client>>(clients_.begin(), clients_.end())) {
+        drop(c, "");
+    }
+}
+
+// ---- requests ----
+
+std::string Server::handle(const std::shared_ptr<Client>& c, std::string_view line) {
+    const control::DecodedRequest decoded = control::decode_request(line);
+    if (!decoded) {
+        return control::encode_error(decoded.error());
+    }
+    try {
+        return dispatch(c, decoded.request());
+    } catch (const std::exception& e) {
+        spdlog::error("request failed: {}", e.what());
+        return control::encode_error(decoded.request().id, ErrorCode::internal, e.what());
+    }
+}
+
+session::Session* Server::live(const Json& id, const std::string& session,
+                               const std::optional<std::string>& by, std::string& reply) {
+    const auto it = sessions_.find(session);
+    if (it == sessions_.end() || it->second->done()) {
+        auto rec = journal_.session(session);
+        if (rec) {
+            reply = control::encode_error(id, ErrorCode::invalid_state,
+                                          "session " + session + " is " +
+                                              std::string{journal::to_string(rec.value().state)} +
+                                              (rec.value().state_reason.empty()
+                                                   ? ""
+                                                   : ": " + rec.value().state_reason));
+        } else {
+            reply = control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
+        }
+        return nullptr;
+    }
+    if (by && *by != it->second->operator_name()) {
+        reply = control::encode_error(id, ErrorCode::forbidden,
+                                      "session " + session + " belongs to operator '" +
+                                          it->second->operator_name() + "', not '" + *by + "'");
+        return nullptr;
+    }
+    return it->second.get();
+}
+
+std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Request& request) {
+    const Json& id = request.id;
+    const auto refused = [&](const session::Refusal& r) {
+        return control::encode_error(id,
+                                     r.kind == session::Refusal::Kind::not_found
+                                         ? ErrorCode::not_found
+                                         : ErrorCode::invalid_state,
+                                     r.message);
+    };
+    return std::visit(
+        [&](const auto& r) -> std::string {
+            using T = std::decay_t<decltype(r)>;
+            if constexpr (std::is_same_v<T, control::StartRequest>) {
+                return start(id, r);
+            } else if constexpr (std::is_same_v<T, control::StatusRequest>) {
+                return status(id, r);
+            } else if constexpr (std::is_same_v<T, control::ListRequest>) {
+                return list(id);
+            } else if constexpr (std::is_same_v<T, control::ShowRequest>) {
+                return show(id, r.session);
+            } else if constexpr (std::is_same_v<T, control::ResultsRequest>) {
+                return results(id, r.session);
+            } else if constexpr (std::is_same_v<T, control::CertificateRequest>) {
+                return certificate(id, r.session);
+            } else if constexpr (std::is_same_v<T, control::SubscribeRequest>) {
+                if (r.session && !journal_.session(*r.session)) {
+                    return control::encode_error(id, ErrorCode::not_found,
+                                                 "no session '" + *r.session + "'");
+                }
+                c->subscribed = true;
+                c->filter = r.session;
+                return control::encode_ok(
+                    id, {{"subscribed", r.session ? Json(*r.session) : Json(nullptr)}});
+            } else {
+                // pause, resume, abort, confirm: the live session, its operator's.
+                std::string reply;
+                session::Session* s = live(id, r.session, r.operator_name, reply);
+                if (s == nullptr) {
+                    return reply;
+                }
+                std::optional<session::Refusal> refusal;
+                Json body{{"session", r.session}};
+                if constexpr (std::is_same_v<T, control::PauseRequest>) {
+                    refusal = s->pause(r.immediate);
+                    body["deferred"] = !r.immediate;
+                } else if constexpr (std::is_same_v<T, control::ResumeRequest>) {
+                    refusal = s->resume();
+                } else if constexpr (std::is_same_v<T, control::AbortRequest>) {
+                    refusal = s->abort(r.operator_name ? "operator " + *r.operator_name
+                                                       : "a client of the control API");
+                } else {
+                    refusal = s->confirm(r.prompt_id);
+                }
+                if (refusal) {
+                    return refused(*refusal);
+                }
+                body["state"] = journal::to_string(s->state());
+                return control::encode_ok(id, body);
+            }
+        },
+        request.command);
+}
+
+std::string Server::start(const Json& id, const control::StartRequest& r) {
+    const StationInfo* st = station(r.station);
+    if (st == nullptr) {
+        std::string names;
+        for (const auto& s : stations_) {
+            names += (names.empty() ? "" : ", ") + s.name;
+        }
+        return control::encode_error(id, ErrorCode::not_found,
+                                     "no station '" + r.station + "' (stations: " +
+                                         (names.empty() ? "none" : names) + ")");
+    }
+    for (const auto& [sid, s] : sessions_) {
+        if (s->station() == st->name && !s->done()) {
+            return control::encode_error(id, ErrorCode::busy,
+                                         "station " + st->name + " is running session " + sid +
+                                             " (" + std::string{journal::to_string(s->state())} +
+                                             "); one session per station");
+        }
+    }
+    // The procedure: a path under the procedures folder, ".yaml" optional.
+    std::filesystem::path rel{r.procedure};
+    if (rel.is_absolute() || std::any_of(rel.begin(), rel.end(),
+                                         [](const auto& part) { return part == ".."; })) {
+        return control::encode_error(id, ErrorCode::bad_request,
+                                     "procedure: '" + r.procedure +
+                                         "' must be a path inside the procedures folder " +
+                                         config_.procedures.string());
+    }
+    std::filesystem::path file = config_.procedures / rel;
+    if (!std::filesystem::exists(file) && file.extension() != ".yaml") {
+        file += ".yaml";
+    }
+    if (!std::filesystem::is_regular_file(file)) {
+        return control::encode_error(id, ErrorCode::not_found,
+                                     "procedure: no file '" + r.procedure + "' in " +
+                                         config_.procedures.string());
+    }
+    engine::StationLimits limits;
+    try {
+        limits = engine::load_station_limits(st->file.string());
+    } catch (const InputError& e) {
+        return control::encode_error(id, ErrorCode::invalid_state,
+                                     "station " + st->name + ": " + diagnostics_text(e));
+    }
+    const engine::CompileResult compiled = engine::compile_procedure(file.string(), limits);
+    if (!compiled.ok()) {
+        std::string text;
+        for (std::size_t i = 0; i < compiled.errors.size() && i < 5; ++i) {
+            text += (i ? "; " : "") + compiled.errors[i].describe();
+        }
+        return control::encode_error(id, ErrorCode::bad_request,
+                                     "procedure " + r.procedure + " does not compile: " + text);
+    }
+    if (r.unattended) {
+        if (const auto why = needs_operator(compiled.plan)) {
+            return control::encode_error(
+                id, ErrorCode::invalid_state,
+                "an unattended session cannot need an operator, but " + *why +
+                    (limits.motorised_pointing ? "" : " (the table cannot point its own axis)"));
+        }
+    }
+    journal::SessionRecord rec;
+    rec.id = new_session_id(st->name);
+    rec.state = journal::SessionState::running;
+    rec.station_file = st->file.string();
+    rec.station_snapshot = session::read_text_file(rec.station_file);
+    rec.station_sha256 = sha256_hex(rec.station_snapshot);
+    rec.procedure_file = std::filesystem::absolute(file).lexically_normal().string();
+    rec.procedure_snapshot = session::procedure_text(compiled.plan);
+    rec.procedure_sha256 = sha256_hex(rec.procedure_snapshot);
+    rec.instrument_model = r.instrument_model;
+    rec.instrument_serial = r.instrument_serial;
+    rec.operator_name = r.operator_name;
+    rec.unattended = r.unattended;
+    if (auto created = journal_.create_session(rec); !created) {
+        return control::encode_error(id, ErrorCode::internal, created.error().describe());
+    }
+    auto stored = journal_.session(rec.id);
+    if (stored) {
+        rec = stored.value();
+    }
+    (void)journal_.append_event(rec.id, journal::EventKind::start,
+                                "operator " + rec.operator_name + ": " + r.procedure + " on " +
+                                    st->name + " for " + rec.instrument_model + " " +
+                                    rec.instrument_serial + (r.unattended ? " (unattended)" : ""),
+                                0.0);
+    std::string why;
+    auto s = make_session(rec, *st, false, why);
+    if (!s) {
+        (void)journal_.mark_broken(rec.id, why);
+        return control::encode_error(id, ErrorCode::internal, why);
+    }
+    spdlog::info("session {}: started by {}: {} on {}", rec.id, rec.operator_name, r.procedure,
+                 st->name);
+    s->start();
+    sessions_.emplace(rec.id, std::move(s));
+    return control::encode_ok(
+        id, {{"session", rec.id},
+             {"state", "running"},
+             {"runs", compiled.plan.runs.size()},
+             {"readings", compiled.plan.readings},
+             {"estimate_s", engine::estimate_duration(compiled.plan, limits)}});
+}
+
+std::string Server::status(const Json& id, const control::StatusRequest& r) {
+    if (r.session) {
+        const auto it = sessions_.find(*r.session);
+        if (it != sessions_.end()) {
+            return control::encode_ok(id, {{"session", it->second->status()}});
+        }
+        auto rec = journal_.session(*r.session);
+        if (!rec) {
+            return control::encode_error(id, ErrorCode::not_found,
+                                         "no session '" + *r.session + "'");
+        }
+        // A session that is not live: what the journal knows.
+        const auto& x = rec.value();
+        auto readings = journal_.readings(x.id);
+        Json s{{"id", x.id},
+               {"station", std::filesystem::path(x.station_file).stem().string()},
+               {"procedure", x.procedure_file},
+               {"state", journal::to_string(x.state)},
+               {"reason", x.state == journal::SessionState::broken ? x.broken_reason
+                                                                   : x.state_reason},
+               {"operator", x.operator_name},
+               {"instrument", {{"model", x.instrument_model}, {"serial", x.instrument_serial}}},
+               {"unattended", x.unattended},
+               {"step", ""},
+               {"run", {{"index", nullptr}, {"key", nullptr}, {"count", nullptr}}},
+               {"progress_pct", x.state == journal::SessionState::finished ? 100.0 : 0.0},
+               {"eta_s", 0.0},
+               {"elapsed_s", nullptr},
+               {"readings",
+                {{"committed", readings ? readings.value().size() : 0}, {"total", nullptr}}},
+               {"last_readings", Json::array()},
+               {"suspenders", Json::array()},
+               {"prompt", nullptr},
+               {"pause_requested", false}};
+        return control::encode_ok(id, {{"session", s}});
+    }
+    Json all = Json::array();
+    for (const auto& [sid, s] : sessions_) {
+        all.push_back(s->status());
+    }
+    return control::encode_ok(id, {{"sessions", all}});
+}
+
+std::string Server::list(const Json& id) {
+    Json stations = Json::array();
+    for (const auto& st : stations_) {
+        std::optional<std::string> current;
+        for (const auto& [sid, s] : sessions_) {
+            if (s->station() == st.name) {
+                current = sid;
+            }
+        }
+        stations.push_back({{"name", st.name},
+                            {"file", st.file.string()},
+                            {"online", st.online},
+                            {"reason", st.reason},
+                            {"session", current ? Json(*current) : Json(nullptr)}});
+    }
+    Json sessions = Json::array();
+    auto all = journal_.list_sessions();
+    if (!all) {
+        return control::encode_error(id, ErrorCode::internal, all.error().describe());
+    }
+    for (const auto& s : all.value()) {
+        auto rec = journal_.session(s.id);
+        sessions.push_back(
+            {{"id", s.id},
+             {"state", journal::to_string(s.state)},
+             {"station",
+              rec ? std::filesystem::path(rec.value().station_file).stem().string() : ""},
+             {"procedure", s.procedure_file},
+             {"instrument_model", s.instrument_model},
+             {"instrument_serial", s.instrument_serial},
+             {"operator", s.operator_name},
+             {"created_at", s.created_at},
+             {"updated_at", s.updated_at}});
+    }
+    return control::encode_ok(id, {{"stations", stations}, {"sessions", sessions}});
+}
+
+std::string Server::show(const Json& id, const std::string& session) {
+    auto rec = journal_.session(session);
+    if (!rec) {
+        return control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
+    }
+    const auto& x = rec.value();
+    Json events = Json::array();
+    if (auto ev = journal_.events(session)) {
+        for (const auto& e : ev.value()) {
+            events.push_back({{"seq", e.seq},
+                              {"kind", journal::to_string(e.kind)},
+                              {"reason", e.reason},
+                              {"station_time_s", e.station_time_s ? Json(*e.station_time_s)
+                                                                  : Json(nullptr)},
+                              {"wall_time", e.wall_time}});
+        }
+    }
+    std::size_t committed = 0;
+    if (auto runs = journal_.committed_runs(session)) {
+        committed = runs.value().size();
+    }
+    std::optional<std::size_t> total;
+    if (const auto it = sessions_.find(session); it != sessions_.end()) {
+        total = it->second->status()["run"]["count"].get<std::size_t>();
+    }
+    auto readings = journal_.readings(session);
+    return control::encode_ok(
+        id, {{"session",
+              {{"id", x.id},
+               {"state", journal::to_string(x.state)},
+               {"reason", x.state_reason},
+               {"station", std::filesystem::path(x.station_file).stem().string()},
+               {"station_file", x.station_file},
+               {"station_sha256", x.station_sha256},
+               {"procedure_file", x.procedure_file},
+               {"procedure_sha256", x.procedure_sha256},
+               {"instrument_model", x.instrument_model},
+               {"instrument_serial", x.instrument_serial},
+               {"operator", x.operator_name},
+               {"unattended", x.unattended},
+               {"created_at", x.created_at},
+               {"updated_at", x.updated_at},
+               {"broken_reason", x.broken_reason}}},
+             {"events", events},
+             {"runs", {{"committed", committed}, {"total", total ? Json(*total) : Json(nullptr)}}},
+             {"readings", readings ? readings.value().size() : 0}});
+}
+
+std::string Server::results(const Json& id, const std::string& session) {
+    if (!journal_.session(session)) {
+        return control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
+    }
+    auto res = journal_.results(session);
+    auto readings = journal_.readings(session);
+    if (!res || !readings) {
+        return control::encode_error(id, ErrorCode::internal,
+                                     (!res ? res.error() : readings.error()).describe());
+    }
+    std::vector<analysis::RawReading> raw;
+    for (const auto& r : readings.value()) {
+        raw.push_back(r.reading);
+    }
+    const Json parsed = res.value() ? Json::parse(*res.value()) : Json(nullptr);
+    // The same first line as the raw.csv of `gyrocal run` (session::make_outputs).
+    std::ostringstream csv;
+    csv << "# gyrocal raw readings: session " << session;
+    if (parsed.is_object() && parsed.contains("session")) {
+        csv << ", procedure " << parsed["session"]["procedure"]["name"].get<std::string>();
+    }
+    csv << "\n";
+    analysis::write_raw_csv(csv, raw);
+    Json body{{"session", session}};
+    body["results"] = parsed;
+    body["raw_csv"] = csv.str();
+    return control::encode_ok(id, body);
+}
+
+std::string Server::certificate(const Json& id, const std::string& session) {
+    auto rec = journal_.session(session);
+    if (!rec) {
+        return control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
+    }
+    auto pdf = journal_.certificate(session);
+    if (!pdf) {
+        return control::encode_error(id, ErrorCode::internal, pdf.error().describe());
+    }
+    if (!pdf.value()) {
+        return control::encode_error(id, ErrorCode::not_found,
+                                     "session " + session + " has no certificate (it is " +
+                                         std::string{journal::to_string(rec.value().state)} +
+                                         ")");
+    }
+    return control::encode_ok(id, {{"session", session}, {"pdf_base64", base64(*pdf.value())}});
+}
+
+}  // namespace gyrocal::daemon

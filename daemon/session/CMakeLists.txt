@@ -1,0 +1,13 @@
+# A calibration session as the daemon runs it (resume, pause, suspenders, prompts over the
+# journal), and the outputs `gyrocal run` shares with it.
+add_library(gyrocal_session
+    src/outputs.cpp
+    src/session.cpp
+    src/suspenders.cpp)
+add_library(gyrocal::session ALIAS gyrocal_session)
+target_include_directories(gyrocal_session PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gyrocal_session
+    PUBLIC gyrocal::runner gyrocal::journal gyrocal::engine gyrocal::analysis gyrocal::api
+           nlohmann_json::nlohmann_json
+    PRIVATE gyrocal::report yaml-cpp Threads::Threads gyrocal_warnings)

@@ -1,0 +1,159 @@
+#pragma once
+// One calibration session as the daemon runs it, on a thread of its own: the procedure's
+// runs executed by runner::Runner against the station's devices, every reading committed to
+// the journal before the runner moves on, and the session's life around it (DESIGN
+// "Sessions, persistence, resume"):
+//   - resume: the first unfinished run (journal), after a pause, a suspension or a restart;
+//   - pause: deferred to the next run boundary, or immediate (the table stops, the
+//     interrupted run is redone);
+//   - suspenders (suspenders.hpp) on the laboratory and on every device link;
+//   - operator prompts, answered by confirm();
+//   - faults: the table stops and the session pauses with the reason;
+//   - shutdown (SIGTERM): the table stops, a checkpoint is recorded, the thread ends; the
+//     session stays unfinished so the next daemon resumes it.
+//
+// Threads: the session's own runs everything with the devices and its own journal
+// connection; the control thread calls the commands and status(), which only take the lock.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "gyrocal/api/plugin_registry.hpp"
+#include "gyrocal/api/station_devices.hpp"
+#include "gyrocal/engine/plan.hpp"
+#include "gyrocal/journal/journal.hpp"
+#include "gyrocal/session/suspenders.hpp"
+
+namespace gyrocal::session {
+
+using Json = nlohmann::ordered_json;
+
+struct SessionConfig {
+    std::filesystem::path journal;
+    const drivers::PluginRegistry* registry = nullptr;
+    std::string station;       // the station's name
+    std::string station_file;  // absolute
+    engine::StationLimits limits;
+    engine::Plan plan;
+    journal::SessionRecord record;  // as journalled (state: where the session was)
+    SuspenderLimits suspenders;
+    double sim_pace = 0.0;  // simulated stations: station seconds per real second (0: no wait)
+    bool resumed = false;   // found unfinished when the daemon started
+};
+
+// Why a command was refused; the control API's error codes of the same names.
+struct Refusal {
+    enum class Kind { invalid_state, not_found };
+    Kind kind;
+    std::string message;
+};
+
+class Session {
+  public:
+    // kind: a journal event kind or "progress", "reading", "state"; called on the session's
+    // thread, so it must only hand the event on.
+    using EventFn = std::function<void(const std::string& session, const std::string& kind,
+                                       const Json& fields)>;
+
+    Session(SessionConfig config, EventFn on_event);
+    ~Session();  // shuts down and joins
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    void start();
+    const std::string& id() const { return config_.record.id; }
+    const std::string& station() const { return config_.station; }
+    const std::string& operator_name() const { return config_.record.operator_name; }
+
+    std::optional<Refusal> pause(bool immediate);
+    std::optional<Refusal> resume();
+    std::optional<Refusal> abort(const std::string& by);
+    std::optional<Refusal> confirm(const std::optional<std::string>& prompt_id);
+    // SIGTERM: stop the table, checkpoint, end the thread (the session stays resumable).
+    void shutdown();
+    void join();
+
+    journal::SessionState state() const;
+    bool done() const { return done_.load(); }  // the thread has ended
+    Json status() const;
+    // Last sign of life of the session's thread (for the watchdog).
+    std::chrono::steady_clock::time_point heartbeat() const;
+
+  private:
+    enum class Stop { none, shutdown, abort, pause, suspend };
+
+    void main();
+    void body();
+    bool load_devices();
+    void loop();
+    void finish();
+    // Waits while paused; returns false when the thread must end (abort or shutdown).
+    bool wait_paused();
+    // Waits until the suspenders have settled; false when the thread must end.
+    bool wait_suspended();
+    bool reconnect_devices();
+    void poll_laboratory(bool force);
+    Stop pending_stop() const;
+    bool interrupt_check();
+    bool prompt(const std::string& text);
+    void set_state(journal::SessionState s, const std::string& reason);
+    void event(journal::EventKind kind, const std::string& reason);
+    void publish(const std::string& kind, const Json& fields);
+    double station_now() const;
+    void beat();
+    // Sleeps `s` of station time (a virtual clock: at its pace), or real time, waking for a
+    // command; false when the thread must end.
+    bool nap(double s);
+
+    SessionConfig config_;
+    EventFn on_event_;
+    std::thread thread_;
+    std::unique_ptr<journal::Journal> journal_;
+    std::unique_ptr<Clock> clock_;
+    drivers::StationDevices devices_;
+    Suspenders suspenders_;
+    std::optional<double> last_poll_s_;
+
+    mutable std::mutex mutex_;
+    std::condition_variable cv_;
+    journal::SessionState state_ = journal::SessionState::running;
+    std::string reason_;
+    bool shutdown_ = false;
+    bool abort_ = false;
+    std::string abort_by_;
+    bool pause_deferred_ = false;
+    bool pause_immediate_ = false;
+    bool resume_ = false;
+    bool suspend_ = false;
+    struct PendingPrompt {
+        std::string id;
+        std::string text;
+    };
+    std::optional<PendingPrompt> prompt_;
+    bool confirmed_ = false;
+    int prompts_ = 0;
+    // Status.
+    std::string step_;
+    std::optional<std::size_t> run_;
+    double percent_ = 0.0;
+    double eta_s_ = 0.0;
+    double elapsed_s_ = 0.0;
+    std::size_t committed_ = 0;
+    std::deque<Json> last_readings_;
+    std::vector<Tripped> suspended_by_;
+    std::chrono::steady_clock::time_point last_progress_event_{};
+    std::atomic<std::int64_t> heartbeat_ns_{0};
+    std::atomic<bool> done_{false};
+};
+
+}  // namespace gyrocal::session

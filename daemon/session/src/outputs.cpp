@@ -1,0 +1,169 @@
+#include "gyrocal/session/outputs.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "gyrocal/analysis/station_inputs.hpp"
+#include "gyrocal/api/sha256.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/report/certificate_pdf.hpp"
+#include "gyrocal/report/results_json.hpp"
+
+namespace gyrocal::session {
+
+namespace {
+
+// The station's name and the standard (the turntable) as the station file states them.
+void describe_station(const std::string& station, report::CertificateInput& in) {
+    const YAML::Node root = load_yaml_file(station);
+    const auto text = [](const YAML::Node& n, const char* key) {
+        if (!n.IsDefined() || !n.IsMap()) {
+            return std::string{};
+        }
+        const YAML::Node v = n[key];
+        return v.IsDefined() && v.IsScalar() ? v.Scalar() : std::string{};
+    };
+    in.identity.station_name = text(root["station"], "name");
+    const YAML::Node table = root["turntable"];
+    report::StandardUsed standard;
+    standard.name = "low-speed turntable (reference standard, clause 6.1)";
+    standard.model = text(table, "model");
+    standard.serial = text(table, "serial");
+    standard.certificate = text(table, "certificate");
+    in.standards.push_back(standard);
+}
+
+std::vector<analysis::Flag> unique_flags(const std::vector<analysis::Flag>& flags) {
+    // A resumed session replays the checks between runs; the same finding counts once.
+    std::vector<analysis::Flag> out;
+    for (const auto& f : flags) {
+        if (std::none_of(out.begin(), out.end(), [&](const analysis::Flag& g) {
+                return g.code == f.code && g.message == f.message;
+            })) {
+            out.push_back(f);
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string read_text_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string procedure_text(const engine::Plan& plan) {
+    std::string text;
+    for (const auto& f : plan.files) {
+        text += read_text_file(f);
+    }
+    return text;
+}
+
+std::string utc_date() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[16];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+    return buf;
+}
+
+Result<Outputs> make_outputs(const OutputsInput& in) {
+    const engine::Plan& plan = *in.plan;
+    Outputs out;
+    analysis::RawDataSet data;
+    data.source = "raw.csv";
+    data.readings = in.readings;
+    // Each reading's row is its line in raw.csv (after the comment and the header), whichever
+    // path the readings came by.
+    for (std::size_t i = 0; i < data.readings.size(); ++i) {
+        data.readings[i].row = SourceLocation{"raw.csv", static_cast<int>(i + 3), 1};
+    }
+    std::ostringstream csv;
+    csv << "# gyrocal raw readings: session " << in.identity.id << ", procedure "
+        << plan.procedure << "\n";
+    analysis::write_raw_csv(csv, data.readings);
+    out.raw_csv = csv.str();
+
+    const analysis::StationInputs inputs = analysis::load_station_inputs(in.station_file);
+    analysis::AnalysisOptions options;
+    options.consistency = plan.consistency == "range"
+                              ? metrology::ConsistencyVariant::range
+                              : metrology::ConsistencyVariant::from_reference;
+    out.analysed = analysis::analyze(data, inputs, options);
+    for (const auto& f : unique_flags(in.flags)) {
+        out.analysed.flags.push_back(f);
+    }
+    nlohmann::ordered_json j = report::results_json(out.analysed);
+    const std::string text = procedure_text(plan);
+    const std::string procedure_hash = sha256_hex(text);
+    const auto& c = in.conditions;
+    const auto opt = [](const std::optional<double>& v) {
+        return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+    };
+    j["session"] = {
+        {"id", in.identity.id},
+        {"instrument",
+         {{"model", in.identity.instrument_model}, {"serial", in.identity.instrument_serial}}},
+        {"operator", in.identity.operator_name},
+        {"date", in.identity.date},
+        {"station",
+         {{"file", in.station_file}, {"sha256", sha256_hex(read_text_file(in.station_file))}}},
+        {"procedure",
+         {{"name", plan.procedure}, {"files", plan.files}, {"sha256", procedure_hash}}},
+        {"clock", in.virtual_clock ? "virtual" : "real"},
+        {"station_time_s", in.station_time_s},
+        {"readings", data.readings.size()},
+        {"conditions",
+         {{"temperature_min_c", opt(c.temperature_min_c)},
+          {"temperature_max_c", opt(c.temperature_max_c)},
+          {"humidity_min_pct", opt(c.humidity_min_pct)},
+          {"humidity_max_pct", opt(c.humidity_max_pct)}}}};
+    out.results_json = j.dump(2) + "\n";
+
+    report::CertificateInput cert;
+    cert.identity.session_id = in.identity.id;
+    cert.identity.instrument_model = in.identity.instrument_model;
+    cert.identity.instrument_serial = in.identity.instrument_serial;
+    cert.identity.operator_name = in.identity.operator_name;
+    cert.identity.date = in.identity.date;
+    cert.identity.procedure = plan.procedure;
+    cert.identity.procedure_hash = "sha256:" + procedure_hash;
+    cert.conditions = {c.temperature_min_c, c.temperature_max_c, c.humidity_min_pct,
+                       c.humidity_max_pct};
+    describe_station(in.station_file, cert);
+    cert.result = &out.analysed;
+    cert.raw = &data;
+    // Drawn into a private temporary file, read back, removed.
+    char name[] = "/tmp/gyrocal-certificate-XXXXXX";
+    const int fd = ::mkstemp(name);
+    if (fd < 0) {
+        return make_error(Errc::io, "cannot create a temporary file for the certificate");
+    }
+    ::close(fd);
+    const std::filesystem::path tmp = name;
+    auto written = report::write_certificate_pdf(cert, tmp);
+    if (written) {
+        std::ifstream pdf(tmp, std::ios::binary);
+        out.certificate_pdf.assign(std::istreambuf_iterator<char>(pdf),
+                                   std::istreambuf_iterator<char>());
+    }
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    if (!written) {
+        return written.error();
+    }
+    return out;
+}
+
+}  // namespace gyrocal::session

@@ -1,0 +1,707 @@
+#include "gyrocal/session/session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/runner/runner.hpp"
+#include "gyrocal/session/outputs.hpp"
+
+namespace gyrocal::session {
+
+namespace {
+
+constexpr std::size_t kLastReadings = 5;
+constexpr auto kProgressEvery = std::chrono::milliseconds(200);
+
+bool station_is_simulated(const std::string& station) {
+    const YAML::Node root = load_yaml_file(station);
+    return root.IsMap() && root["sim"].IsDefined();
+}
+
+// A link error: the device did not answer, or its link failed. The drivers retried already.
+bool is_link_error(Errc code) {
+    return code == Errc::io || code == Errc::timeout || code == Errc::protocol;
+}
+
+std::vector<drivers::Device*> device_list(drivers::StationDevices& d) {
+    std::vector<drivers::Device*> out;
+    for (drivers::Device* p : std::initializer_list<drivers::Device*>{
+             d.turntable.get(), d.gyro.get(), d.trigger.get(), d.environment.get()}) {
+        if (p != nullptr) {
+            out.push_back(p);
+        }
+    }
+    return out;
+}
+
+Json opt(const std::optional<double>& v) {
+    return v ? Json(*v) : Json(nullptr);
+}
+
+}  // namespace
+
+Session::Session(SessionConfig config, EventFn on_event)
+    : config_(std::move(config)), on_event_(std::move(on_event)), suspenders_(config_.suspenders) {
+    state_ = config_.record.state == journal::SessionState::created ? journal::SessionState::running
+                                                                     : config_.record.state;
+    reason_ = config_.record.state_reason;
+    beat();
+}
+
+Session::~Session() {
+    shutdown();
+    join();
+}
+
+void Session::start() {
+    thread_ = std::thread([this] { main(); });
+}
+
+void Session::join() {
+    if (thread_.joinable()) {
+        thread_.join();
+    }
+}
+
+void Session::beat() {
+    heartbeat_ns_.store(std::chrono::steady_clock::now().time_since_epoch().count());
+}
+
+std::chrono::steady_clock::time_point Session::heartbeat() const {
+    return std::chrono::steady_clock::time_point{
+        std::chrono::steady_clock::duration{heartbeat_ns_.load()}};
+}
+
+journal::SessionState Session::state() const {
+    const std::lock_guard lock(mutex_);
+    return state_;
+}
+
+double Session::station_now() const {
+    return clock_ ? seconds_between(Clock::time_point{}, clock_->now()) : 0.0;
+}
+
+// ---- commands (control thread) ----
+
+std::optional<Refusal> Session::pause(bool immediate) {
+    const std::lock_guard lock(mutex_);
+    if (state_ != journal::SessionState::running) {
+        return Refusal{Refusal::Kind::invalid_state,
+                       "session " + id() + " is " + std::string{journal::to_string(state_)} +
+                           ", not running"};
+    }
+    (immediate ? pause_immediate_ : pause_deferred_) = true;
+    cv_.notify_all();
+    return std::nullopt;
+}
+
+std::optional<Refusal> Session::resume() {
+    const std::lock_guard lock(mutex_);
+    if (state_ != journal::SessionState::paused) {
+        return Refusal{Refusal::Kind::invalid_state,
+                       "session " + id() + " is " + std::string{journal::to_string(state_)} +
+                           ", not paused" +
+                           (state_ == journal::SessionState::suspended
+                                ? " (a suspended session resumes by itself once its conditions "
+                                  "hold)"
+                                : "")};
+    }
+    resume_ = true;
+    cv_.notify_all();
+    return std::nullopt;
+}
+
+std::optional<Refusal> Session::abort(const std::string& by) {
+    const std::lock_guard lock(mutex_);
+    if (journal::is_final(state_) || done_) {
+        return Refusal{Refusal::Kind::invalid_state,
+                       "session " + id() + " is " + std::string{journal::to_string(state_)}};
+    }
+    abort_ = true;
+    abort_by_ = by;
+    cv_.notify_all();
+    return std::nullopt;
+}
+
+std::optional<Refusal> Session::confirm(const std::optional<std::string>& prompt_id) {
+    const std::lock_guard lock(mutex_);
+    if (!prompt_) {
+        return Refusal{Refusal::Kind::invalid_state, "session " + id() + " has no pending prompt"};
+    }
+    if (prompt_id && *prompt_id != prompt_->id) {
+        return Refusal{Refusal::Kind::not_found, "session " + id() + " has no prompt '" +
+                                                     *prompt_id + "' (pending: '" + prompt_->id +
+                                                     "')"};
+    }
+    confirmed_ = true;
+    cv_.notify_all();
+    return std::nullopt;
+}
+
+void Session::shutdown() {
+    const std::lock_guard lock(mutex_);
+    shutdown_ = true;
+    cv_.notify_all();
+}
+
+Json Session::status() const {
+    const std::lock_guard lock(mutex_);
+    const auto& r = config_.record;
+    Json j;
+    j["id"] = r.id;
+    j["station"] = config_.station;
+    j["procedure"] = r.procedure_file;
+    j["state"] = journal::to_string(state_);
+    j["reason"] = reason_;
+    j["operator"] = r.operator_name;
+    j["instrument"] = {{"model", r.instrument_model}, {"serial", r.instrument_serial}};
+    j["unattended"] = r.unattended;
+    j["step"] = step_;
+    j["run"] = {{"index", run_ ? Json(*run_) : Json(nullptr)},
+                {"key", run_ ? Json(config_.plan.runs[*run_].key) : Json(nullptr)},
+                {"count", config_.plan.runs.size()}};
+    j["progress_pct"] = percent_;
+    j["eta_s"] = eta_s_;
+    j["elapsed_s"] = elapsed_s_;
+    j["readings"] = {{"committed", committed_}, {"total", config_.plan.readings}};
+    j["last_readings"] = Json::array();
+    for (const auto& x : last_readings_) {
+        j["last_readings"].push_back(x);
+    }
+    j["suspenders"] = Json::array();
+    for (const auto& t : suspended_by_) {
+        j["suspenders"].push_back(
+            {{"condition", to_string(t.condition)}, {"reason", t.reason}, {"since_s", t.since_s}});
+    }
+    j["prompt"] = prompt_ ? Json{{"id", prompt_->id}, {"text", prompt_->text}} : Json(nullptr);
+    j["pause_requested"] = pause_deferred_ || pause_immediate_;
+    return j;
+}
+
+// ---- the session's thread ----
+
+void Session::publish(const std::string& kind, const Json& fields) {
+    if (on_event_) {
+        on_event_(id(), kind, fields);
+    }
+}
+
+void Session::event(journal::EventKind kind, const std::string& reason) {
+    const double t = station_now();
+    auto e = journal_->append_event(id(), kind, reason, t);
+    Json fields{{"reason", reason}, {"station_time_s", t}};
+    if (e) {
+        fields["seq"] = e.value().seq;
+    }
+    publish(std::string{journal::to_string(kind)}, fields);
+}
+
+void Session::set_state(journal::SessionState s, const std::string& reason) {
+    {
+        const std::lock_guard lock(mutex_);
+        state_ = s;
+        reason_ = reason;
+    }
+    (void)journal_->set_state(id(), s, reason);
+    publish("state", {{"state", journal::to_string(s)}, {"reason", reason}});
+}
+
+Session::Stop Session::pending_stop() const {
+    const std::lock_guard lock(mutex_);
+    if (shutdown_) {
+        return Stop::shutdown;
+    }
+    if (abort_) {
+        return Stop::abort;
+    }
+    if (suspend_) {
+        return Stop::suspend;
+    }
+    if (pause_immediate_) {
+        return Stop::pause;
+    }
+    return Stop::none;
+}
+
+void Session::main() {
+    try {
+        body();
+    } catch (const std::exception& e) {
+        // Nothing may leave the thread; the session is left resumable for the next start.
+        if (journal_) {
+            (void)journal_->append_event(id(), journal::EventKind::fault,
+                                         std::string{"internal error: "} + e.what());
+        }
+    }
+    for (drivers::Device* d : device_list(devices_)) {
+        d->disconnect();
+    }
+    done_ = true;
+    publish("state", {{"state", journal::to_string(state())}, {"reason", "session thread ended"}});
+}
+
+void Session::body() {
+    auto j = journal::Journal::open(config_.journal);
+    if (!j) {
+        const std::lock_guard lock(mutex_);
+        reason_ = "cannot open the journal: " + j.error().describe();
+        return;
+    }
+    journal_ = std::make_unique<journal::Journal>(std::move(j.value()));
+    if (!load_devices()) {
+        return;
+    }
+    // A run left started (a crash, an interrupt) is redone whole: its readings go.
+    if (auto keys = journal_->uncommitted_run_keys(id())) {
+        for (const auto& k : keys.value()) {
+            (void)journal_->discard_uncommitted_run(id(), k);
+        }
+    }
+    if (auto n = journal_->readings(id())) {
+        const std::lock_guard lock(mutex_);
+        committed_ = n.value().size();
+    }
+    if (config_.resumed) {
+        const auto keys = [&] {
+            std::vector<std::string> k;
+            for (const auto& r : config_.plan.runs) {
+                k.push_back(r.key);
+            }
+            return k;
+        }();
+        const auto first = journal_->first_unfinished_run_index(id(), keys);
+        const std::size_t r = first && first.value() ? *first.value() : config_.plan.runs.size();
+        event(journal::EventKind::resume,
+              "the daemon restarted: resuming at run " + std::to_string(r + 1) + " of " +
+                  std::to_string(config_.plan.runs.size()) +
+                  (state() == journal::SessionState::paused ? " once resumed" : ""));
+    }
+    if (state() == journal::SessionState::suspended) {
+        set_state(journal::SessionState::running, "resuming after a restart");
+    }
+    loop();
+}
+
+bool Session::load_devices() {
+    try {
+        if (station_is_simulated(config_.station_file)) {
+            // A simulated station runs in virtual time from 0 in every daemon, so a resumed
+            // session's laboratory is where the journal says it was (runner::StartAt).
+            auto v = std::make_unique<VirtualClock>();
+            v->set_pace(config_.sim_pace);
+            clock_ = std::move(v);
+        } else {
+            clock_ = std::make_unique<RealClock>();
+        }
+        devices_ = drivers::load_station_devices(config_.station_file, *config_.registry, *clock_);
+        return true;
+    } catch (const InputError& e) {
+        std::string why = "the station file cannot be loaded:";
+        for (const auto& d : e.diagnostics()) {
+            why += " " + d.describe();
+        }
+        (void)journal_->mark_broken(id(), why);
+        const std::lock_guard lock(mutex_);
+        state_ = journal::SessionState::broken;
+        reason_ = why;
+        return false;
+    }
+}
+
+bool Session::interrupt_check() {
+    beat();
+    poll_laboratory(false);
+    return pending_stop() != Stop::none;
+}
+
+void Session::poll_laboratory(bool force) {
+    if (!devices_.environment) {
+        return;
+    }
+    const double now = station_now();
+    if (!force && last_poll_s_ && now - *last_poll_s_ < config_.suspenders.poll_s) {
+        return;
+    }
+    last_poll_s_ = now;
+    const auto e = devices_.environment->read();
+    std::vector<Tripped> tripped;
+    if (!e) {
+        suspenders_.link_lost(now, devices_.environment->name() + ": " + e.error().describe());
+        tripped.push_back(suspenders_.active().back());
+    } else {
+        tripped = suspenders_.observe(now, e.value().temperature_c, e.value().humidity_pct);
+    }
+    const std::lock_guard lock(mutex_);
+    suspended_by_ = suspenders_.active();
+    if (!tripped.empty()) {
+        suspend_ = true;
+    }
+}
+
+bool Session::prompt(const std::string& text) {
+    std::string pid;
+    {
+        const std::lock_guard lock(mutex_);
+        pid = "p" + std::to_string(++prompts_);
+        prompt_ = PendingPrompt{pid, text};
+        confirmed_ = false;
+    }
+    event(journal::EventKind::prompt, pid + ": " + text);
+    publish("prompt", {{"prompt_id", pid}, {"text", text}});
+    std::unique_lock lock(mutex_);
+    while (!confirmed_ && !abort_ && !shutdown_) {
+        cv_.wait_for(lock, std::chrono::seconds(1));
+        beat();
+    }
+    const bool ok = confirmed_;
+    prompt_.reset();
+    confirmed_ = false;
+    lock.unlock();
+    if (ok) {
+        event(journal::EventKind::confirm, pid + ": " + text);
+    }
+    return ok;
+}
+
+bool Session::nap(double s) {
+    beat();
+    if (clock_->is_virtual()) {
+        // Station time must pass for a simulated laboratory to change; a command still wins.
+        clock_->sleep_for(std::chrono::duration_cast<Clock::duration>(Seconds{s}));
+        return pending_stop() != Stop::shutdown && pending_stop() != Stop::abort;
+    }
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, std::chrono::duration<double>(std::min(s, 1.0)),
+                 [&] { return shutdown_ || abort_; });
+    return !shutdown_ && !abort_;
+}
+
+bool Session::wait_paused() {
+    std::unique_lock lock(mutex_);
+    while (!resume_ && !abort_ && !shutdown_) {
+        cv_.wait_for(lock, std::chrono::seconds(1));
+        beat();
+    }
+    const bool resumed = resume_ && !abort_ && !shutdown_;
+    resume_ = false;
+    lock.unlock();
+    if (resumed) {
+        // A fault the operator has cleared at the table is cleared in the drive too.
+        if (devices_.turntable) {
+            (void)devices_.turntable->clear_fault();
+        }
+        event(journal::EventKind::resume, "resumed by the operator");
+        set_state(journal::SessionState::running, "");
+    }
+    return resumed;
+}
+
+bool Session::reconnect_devices() {
+    for (drivers::Device* d : device_list(devices_)) {
+        if (d->state() == drivers::DeviceState::active) {
+            continue;
+        }
+        d->disconnect();
+        if (auto r = d->connect(); !r) {
+            return false;
+        }
+        if (auto r = d->activate(); !r) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool Session::wait_suspended() {
+    const double poll = config_.suspenders.poll_s;
+    while (true) {
+        if (!nap(poll)) {
+            return false;
+        }
+        const double now = station_now();
+        bool link_ok = true;
+        if (std::any_of(suspenders_.active().begin(), suspenders_.active().end(),
+                        [](const Tripped& t) { return t.condition == Condition::link; })) {
+            link_ok = reconnect_devices();
+            if (link_ok) {
+                suspenders_.link_restored(now);
+            }
+        }
+        if (link_ok) {
+            poll_laboratory(true);
+        }
+        {
+            const std::lock_guard lock(mutex_);
+            suspended_by_ = suspenders_.active();
+        }
+        if (suspenders_.settled(now)) {
+            return true;
+        }
+    }
+}
+
+void Session::loop() {
+    std::vector<std::string> keys;
+    for (const auto& r : config_.plan.runs) {
+        keys.push_back(r.key);
+    }
+    while (true) {
+        if (state() == journal::SessionState::paused && !wait_paused()) {
+            break;
+        }
+        if (pending_stop() == Stop::shutdown) {
+            break;
+        }
+        if (pending_stop() == Stop::abort) {
+            set_state(journal::SessionState::aborted, "aborted by " + abort_by_);
+            event(journal::EventKind::abort, "aborted by " + abort_by_);
+            return;
+        }
+        const auto first = journal_->first_unfinished_run_index(id(), keys);
+        if (!first) {
+            event(journal::EventKind::fault, "journal: " + first.error().describe());
+            return;
+        }
+        if (!first.value()) {
+            finish();
+            return;
+        }
+        const std::size_t r = *first.value();
+        runner::StartAt from{r, std::nullopt};
+        if (r > 0) {
+            // The station time the previous run ended at (a virtual clock is moved there).
+            if (auto runs = journal_->committed_runs(id())) {
+                for (const auto& rec : runs.value()) {
+                    if (rec.run_key == config_.plan.runs[r - 1].key && rec.end_station_time_s) {
+                        from.station_time =
+                            Clock::time_point{} + std::chrono::duration_cast<Clock::duration>(
+                                                      Seconds{*rec.end_station_time_s});
+                    }
+                }
+            }
+        }
+        runner::Runner runner(config_.plan, config_.limits, devices_, *clock_);
+        runner.on_interrupt_check([this] { return interrupt_check(); });
+        runner.on_prompt([this](const std::string& text) { return prompt(text); });
+        runner.on_run_start([this](const engine::Run& run) -> Result<void> {
+            {
+                const std::lock_guard lock(mutex_);
+                if (pause_deferred_) {
+                    pause_immediate_ = true;  // the boundary: pause here
+                }
+            }
+            if (pending_stop() != Stop::none) {
+                return make_error(Errc::interrupted, "interrupted at a run boundary");
+            }
+            if (auto d = journal_->discard_uncommitted_run(id(), run.key); !d) {
+                return d.error();
+            }
+            if (auto b = journal_->begin_run(id(), run.key, static_cast<std::int64_t>(run.index));
+                !b) {
+                return b.error();
+            }
+            {
+                const std::lock_guard lock(mutex_);
+                run_ = run.index;
+            }
+            (void)journal_->append_event(id(), journal::EventKind::step,
+                                         "run " + std::to_string(run.index + 1) + "/" +
+                                             std::to_string(config_.plan.runs.size()) + " " +
+                                             run.key,
+                                         station_now());
+            return {};
+        });
+        runner.on_run_end(
+            [this](const engine::Run& run, std::span<const analysis::Flag> flags) -> Result<void> {
+                return journal_->commit_run(id(), run.key, station_now(), flags);
+            });
+        runner.on_flag([this](const analysis::Flag& f) { (void)journal_->append_flag(id(), f); });
+        runner.on_reading([this](const runner::ReadingRecord& rec) -> Result<void> {
+            journal::JournalReading jr;
+            jr.run_key = config_.plan.runs[rec.run].key;
+            jr.reading_index = static_cast<std::int64_t>(rec.index);
+            jr.trigger_id = rec.trigger_id;
+            jr.station_time_s = rec.station_time_s;
+            jr.reading = rec.reading;
+            jr.temperature_c = rec.temperature_c;
+            jr.humidity_pct = rec.humidity_pct;
+            if (auto c = journal_->commit_reading(id(), jr); !c) {
+                return c.error();
+            }
+            const auto& x = rec.reading;
+            Json fields{{"index", rec.index},
+                        {"run_key", jr.run_key},
+                        {"item", analysis::to_string(x.item)},
+                        {"t_s", opt(x.t_s)},
+                        {"gyro_deg", opt(x.gyro_deg)},
+                        {"table_deg", opt(x.table_deg)}};
+            {
+                const std::lock_guard lock(mutex_);
+                ++committed_;
+                last_readings_.push_back(fields);
+                if (last_readings_.size() > kLastReadings) {
+                    last_readings_.pop_front();
+                }
+            }
+            publish("reading", fields);
+            return {};
+        });
+        runner.on_progress([this](const runner::Progress& p) {
+            const auto now = std::chrono::steady_clock::now();
+            Json fields;
+            bool send = false;
+            {
+                const std::lock_guard lock(mutex_);
+                step_ = p.step;
+                percent_ = p.percent;
+                eta_s_ = p.eta_s;
+                elapsed_s_ = station_now();
+                if (now - last_progress_event_ >= kProgressEvery || p.op == p.ops) {
+                    last_progress_event_ = now;
+                    send = true;
+                    fields = {{"percent", p.percent},          {"eta_s", p.eta_s},
+                              {"elapsed_s", elapsed_s_},       {"run", run_ ? Json(*run_ + 1) : Json(nullptr)},
+                              {"runs", p.runs},                {"readings", committed_},
+                              {"readings_total", p.readings_total}, {"step", p.step}};
+                }
+            }
+            if (send) {
+                publish("progress", fields);
+            }
+        });
+
+        const auto result = runner.run(from);
+        if (result) {
+            continue;  // every run committed: finish() on the next turn
+        }
+        // The interrupted run is redone: its readings go now.
+        if (auto k = journal_->uncommitted_run_keys(id())) {
+            for (const auto& key : k.value()) {
+                (void)journal_->discard_uncommitted_run(id(), key);
+            }
+        }
+        const std::string at =
+            "run " + std::to_string(r + 1) + "/" + std::to_string(config_.plan.runs.size());
+        switch (pending_stop()) {
+            case Stop::shutdown:
+                event(journal::EventKind::pause,
+                      "checkpoint: the daemon is stopping; the table is stopped and the session "
+                      "resumes at its first unfinished run when the daemon starts again");
+                return;
+            case Stop::abort:
+                continue;  // recorded at the top of the loop
+            case Stop::pause: {
+                bool deferred = false;
+                {
+                    const std::lock_guard lock(mutex_);
+                    deferred = pause_deferred_;
+                    pause_deferred_ = pause_immediate_ = false;
+                    resume_ = false;
+                }
+                const std::string why =
+                    deferred ? "paused by the operator at a run boundary"
+                             : "paused by the operator (immediate): the table is stopped and the "
+                               "interrupted run is redone";
+                event(journal::EventKind::pause, why);
+                set_state(journal::SessionState::paused, why);
+                continue;
+            }
+            case Stop::suspend:
+            case Stop::none:
+                break;
+        }
+        bool suspend = false;
+        {
+            const std::lock_guard lock(mutex_);
+            suspend = suspend_;
+            suspend_ = false;
+        }
+        if (!suspend && result.error().code != Errc::interrupted &&
+            is_link_error(result.error().code)) {
+            suspenders_.link_lost(station_now(), result.error().describe());
+            suspend = true;
+            const std::lock_guard lock(mutex_);
+            suspended_by_ = suspenders_.active();
+        }
+        if (suspend) {
+            std::string why;
+            for (const auto& t : suspenders_.active()) {
+                why += (why.empty() ? "" : "; ") + std::string{to_string(t.condition)} + ": " +
+                       t.reason;
+            }
+            why += " (" + at + " is redone)";
+            event(journal::EventKind::suspend, why);
+            set_state(journal::SessionState::suspended, why);
+            if (!wait_suspended()) {
+                continue;  // shutdown or abort: handled at the top
+            }
+            event(journal::EventKind::resume,
+                  "conditions held for " +
+                      std::to_string(static_cast<int>(config_.suspenders.settle_s)) +
+                      " s: resuming at " + at);
+            set_state(journal::SessionState::running, "");
+            {
+                const std::lock_guard lock(mutex_);
+                suspended_by_.clear();
+            }
+            continue;
+        }
+        // A fault, or a prompt nobody answered: the table is stopped (runner); the operator
+        // clears the cause and resumes.
+        const std::string why = result.error().describe();
+        event(journal::EventKind::fault, why);
+        set_state(journal::SessionState::paused,
+                  "fault: " + why + " (clear the cause, then resume)");
+    }
+}
+
+void Session::finish() {
+    auto stored = journal_->readings(id());
+    auto flags = journal_->flags(id());
+    if (!stored || !flags) {
+        event(journal::EventKind::fault,
+              "journal: " + (!stored ? stored.error() : flags.error()).describe());
+        return;
+    }
+    OutputsInput in;
+    in.plan = &config_.plan;
+    in.station_file = config_.station_file;
+    const auto& r = config_.record;
+    in.identity = {r.id, r.instrument_model, r.instrument_serial, r.operator_name,
+                   r.created_at.substr(0, 10)};
+    for (const auto& x : stored.value()) {
+        in.readings.push_back(x.reading);
+        if (x.temperature_c && x.humidity_pct) {
+            in.conditions.add(*x.temperature_c, *x.humidity_pct);
+        }
+    }
+    in.flags = flags.value();
+    in.virtual_clock = clock_->is_virtual();
+    in.station_time_s = station_now();
+    try {
+        auto out = make_outputs(in);
+        if (!out) {
+            (void)journal_->mark_broken(id(), "cannot make the outputs: " + out.error().describe());
+            return;
+        }
+        (void)journal_->store_results(id(), out.value().results_json);
+        (void)journal_->store_certificate(id(), out.value().certificate_pdf);
+    } catch (const InputError& e) {
+        std::string why = "cannot analyse:";
+        for (const auto& d : e.diagnostics()) {
+            why += " " + d.describe();
+        }
+        (void)journal_->mark_broken(id(), why);
+        const std::lock_guard lock(mutex_);
+        state_ = journal::SessionState::broken;
+        reason_ = why;
+        return;
+    }
+    event(journal::EventKind::finish,
+          std::to_string(stored.value().size()) + " readings; results and certificate stored");
+    set_state(journal::SessionState::finished, "");
+}
+
+}  // namespace gyrocal::session
