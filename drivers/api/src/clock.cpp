@@ -32,6 +32,11 @@ Clock::time_point VirtualClock::now() const {
 }
 
 void VirtualClock::sleep_for(duration d) {
+    const double p = pace();
+    if (p > 0.0 && d > duration::zero()) {
+        const std::chrono::duration<double, std::nano> real{static_cast<double>(d.count()) / p};
+        std::this_thread::sleep_for(std::chrono::duration_cast<std::chrono::nanoseconds>(real));
+    }
     advance(d);
 }
 
@@ -39,6 +44,19 @@ void VirtualClock::advance(duration d) {
     if (d > duration::zero()) {
         now_ns_.fetch_add(d.count(), std::memory_order_acq_rel);
     }
+}
+
+void VirtualClock::advance_to(time_point t) {
+    const std::int64_t target = t.time_since_epoch().count();
+    std::int64_t current = now_ns_.load(std::memory_order_acquire);
+    while (target > current &&
+           !now_ns_.compare_exchange_weak(current, target, std::memory_order_acq_rel)) {
+    }
+}
+
+void VirtualClock::set_pace(double station_seconds_per_real_second) {
+    const double p = station_seconds_per_real_second;
+    pace_.store(p > 0.0 ? p : 0.0, std::memory_order_relaxed);
 }
 
 ScaledClock::ScaledClock(double speed) : epoch_(std::chrono::steady_clock::now()), speed_(speed) {

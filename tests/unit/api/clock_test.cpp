@@ -37,6 +37,37 @@ TEST(VirtualClock, NegativeAdvanceIsIgnored) {
     EXPECT_EQ(clock.now().time_since_epoch().count(), 0);
 }
 
+TEST(VirtualClock, AdvanceToMovesForwardOnly) {
+    VirtualClock clock;
+    clock.advance_to(Clock::time_point{30s});
+    EXPECT_EQ(clock.now(), Clock::time_point{30s});
+    clock.advance_to(Clock::time_point{10s});  // earlier: ignored
+    EXPECT_EQ(clock.now(), Clock::time_point{30s});
+    clock.advance_to(Clock::time_point{30s});  // the same instant: unchanged
+    EXPECT_EQ(clock.now(), Clock::time_point{30s});
+    clock.advance_to(Clock::time_point{45500ms});
+    EXPECT_DOUBLE_EQ(seconds_between(Clock::time_point{}, clock.now()), 45.5);
+}
+
+TEST(VirtualClock, IsUnpacedByDefault) {
+    VirtualClock clock;
+    EXPECT_EQ(clock.pace(), 0.0);
+    clock.set_pace(-3.0);  // nonsense means "as fast as possible"
+    EXPECT_EQ(clock.pace(), 0.0);
+}
+
+TEST(VirtualClock, PacedSleepTakesRealTimeAndAdvancesExactly) {
+    VirtualClock clock;
+    clock.set_pace(1000.0);
+    EXPECT_EQ(clock.pace(), 1000.0);
+    const auto t0 = clock.now();
+    const auto wall0 = std::chrono::steady_clock::now();
+    clock.sleep_for(2s);  // 2 s / 1000 = 2 ms of real time
+    const auto wall = std::chrono::steady_clock::now() - wall0;
+    EXPECT_GE(wall, 2ms);  // a lower bound only: the machine may be slow, never faster
+    EXPECT_EQ(clock.now() - t0, std::chrono::nanoseconds(2s));
+}
+
 TEST(RealClock, IsMonotonicAndSleeps) {
     RealClock clock;
     const auto t0 = clock.now();

@@ -49,6 +49,11 @@ class RealClock final : public Clock {
 
 // Simulation time: sleep_for(d) returns at once, after advancing now() by d. An hour of dwell
 // costs nothing, and two runs with the same requests see the same times.
+//
+// Pacing (set_pace(p), p > 0): sleep_for(d) first really sleeps d/p of steady time, then
+// advances now() by exactly d. now() stays purely virtual, so everything that depends on
+// station time stays deterministic; pacing only lets people and tests watch or interact with a
+// simulated campaign in progress. 0, the default, runs as fast as possible.
 class VirtualClock final : public Clock {
   public:
     explicit VirtualClock(time_point start = time_point{});
@@ -57,9 +62,16 @@ class VirtualClock final : public Clock {
     bool is_virtual() const override { return true; }
     // Moves time forward without a sleeper, e.g. a test stepping the physics. Never backwards.
     void advance(duration d);
+    // Moves time to t if t is later than now(); never backwards. Thread-safe, like advance().
+    void advance_to(time_point t);
+
+    // Station seconds per real second; 0 (or less) for as fast as possible. Any thread.
+    void set_pace(double station_seconds_per_real_second);
+    double pace() const { return pace_.load(std::memory_order_relaxed); }
 
   private:
     std::atomic<std::int64_t> now_ns_;
+    std::atomic<double> pace_{0.0};
 };
 
 // Real time sped up by a factor: for a separately started simulator serving a daemon in near

@@ -65,6 +65,12 @@ class Device {
     void deactivate();
     void disconnect();
 
+    // Called by the session's runner at the start of every run, before the run's first
+    // operation, with the run's stable key ("7.4/rate=60/pointing=up/repeat=3"). Real drivers
+    // may ignore it (a DAQ could log a marker); the simulator uses it to make readings depend
+    // on the run alone (sim.run_scoped), so a resumed session repeats an uninterrupted one.
+    Result<void> begin_run(std::string_view run_key);
+
     DeviceState state() const { return state_.load(); }
     DeviceKind kind() const { return kind_; }
     const std::string& name() const { return name_; }
@@ -75,6 +81,7 @@ class Device {
     virtual Result<void> do_activate() { return {}; }
     virtual void do_deactivate() {}
     virtual void do_disconnect() = 0;
+    virtual Result<void> do_begin_run(std::string_view /*run_key*/) { return {}; }
 
     // For the public methods of the device kinds: fails unless the device is active (or, with
     // `connected_ok`, at least connected), naming the device and the operation.
