@@ -1,6 +1,7 @@
 #include "gyrocal/sim/sim_station.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -18,12 +19,61 @@ SimStation::SimStation(const SimParams& params, Clock& clock)
     : params_(params),
       clock_(clock),
       epoch_(clock.now()),
+      origin_(epoch_),
       table_(params.turntable, mix64(params.seed ^ kTableSeedSalt)),
       gyro_(params.gyro, params.site, mix64(params.seed ^ kGyroSeedSalt)),
       env_(params.environment) {}
 
 double SimStation::now_s() const {
     return seconds_between(epoch_, clock_.now());
+}
+
+double SimStation::model_now_s() const {
+    return seconds_between(origin_, clock_.now());
+}
+
+double SimStation::station_time(double model_t) const {
+    if (origin_ == epoch_) {
+        return model_t;
+    }
+    // Through the clock's nanoseconds, so that a model time read at now() maps back onto
+    // exactly now_s().
+    const auto since_origin =
+        std::chrono::round<Clock::duration>(std::chrono::duration<double>(model_t));
+    return seconds_between(epoch_, origin_ + since_origin);
+}
+
+GyroReading SimStation::reading_locked() const {
+    GyroReading r = gyro_.reading();
+    r.t = station_time(r.t);
+    return r;
+}
+
+void SimStation::begin_run(std::string_view run_key) {
+    if (!params_.run_scoped) {
+        return;
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const Clock::time_point start = clock_.now();
+    TurntableParams table_params = params_.turntable;
+    table_params.initial_pointing = table_.pointing(seconds_between(origin_, start));
+    const std::uint64_t key = fnv1a64(run_key);
+    origin_ = start;
+    table_ = TurntableModel(table_params, mix64(mix64(params_.seed ^ kTableSeedSalt) ^ key));
+    gyro_ = GyroModel(params_.gyro, params_.site, mix64(mix64(params_.seed ^ kGyroSeedSalt) ^ key));
+    t_ = 0.0;
+    latch_.reset();
+    for (auto& port : ports_) {
+        // Samples from before the run are meaningless. Hand their sequence numbers out again,
+        // unless a later one has been (an unlatched read), so a reader sees no gap.
+        if (!port.queue.empty() && port.queue.back().sequence + 1 == port.sequence) {
+            port.sequence = port.queue.front().sequence;
+        }
+        port.queue.clear();
+        if (port.rate_hz > 0.0) {
+            port.next_tick = 1;  // the first tick strictly after the new origin
+        }
+    }
 }
 
 void SimStation::push_locked(DaqPort& port, GyroSample sample) {
@@ -59,7 +109,7 @@ void SimStation::advance_locked(double t) {
             gyro_.advance(next_t, table_);
             t_ = next_t;
         }
-        push_locked(*next, GyroSample{0, 0, false, gyro_.reading()});
+        push_locked(*next, GyroSample{0, 0, false, reading_locked()});
         ++next->next_tick;
     }
     gyro_.advance(t, table_);
@@ -101,12 +151,8 @@ Result<void> SimStation::set_pointing(Pointing pointing) {
 
 TableSnapshot SimStation::table() {
     return at_now([&](double now) {
-        return TableSnapshot{now,
-                             table_.position(now),
-                             table_.rate(now),
-                             table_.target(),
-                             table_.status(now),
-                             table_.pointing(now)};
+        return TableSnapshot{station_time(now), table_.position(now), table_.rate(now),
+                             table_.target(),   table_.status(now),   table_.pointing(now)};
     });
 }
 
@@ -148,7 +194,7 @@ std::vector<GyroSample> SimStation::daq_drain(int port) {
 GyroSample SimStation::daq_read(int port) {
     return at_now([&](double /*now*/) {
         DaqPort& p = ports_.at(static_cast<std::size_t>(port));
-        return GyroSample{p.sequence++, 0, false, gyro_.reading()};
+        return GyroSample{p.sequence++, 0, false, reading_locked()};
     });
 }
 
@@ -159,8 +205,8 @@ std::uint64_t SimStation::daq_overruns(int port) {
 
 void SimStation::trigger(std::uint32_t trigger_id) {
     at_now([&](double now) {
-        latch_ = TableLatch{trigger_id, now, table_.position(now)};
-        const GyroReading r = gyro_.reading();
+        latch_ = TableLatch{trigger_id, station_time(now), table_.position(now)};
+        const GyroReading r = reading_locked();
         for (auto& port : ports_) {
             push_locked(port, GyroSample{0, trigger_id, true, r});
         }
@@ -205,6 +251,32 @@ void SimStation::add_humidity_excursion(double delta_pct, double ramp_s, double 
     env_.add_humidity_excursion({now_s(), delta_pct, ramp_s, hold_s});
 }
 
+void SimStation::add_temperature_excursion(const Excursion& e) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    env_.add_temperature_excursion(e);
+}
+
+void SimStation::add_humidity_excursion(const Excursion& e) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    env_.add_humidity_excursion(e);
+}
+
+void SimStation::add_link_loss(const LinkLossWindow& window) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    link_losses_.push_back(window);
+}
+
+bool SimStation::link_lost(drivers::DeviceKind device, double t_s) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return std::any_of(link_losses_.begin(), link_losses_.end(), [&](const LinkLossWindow& w) {
+        return w.device == device && t_s >= w.start_s && t_s < w.start_s + w.duration_s;
+    });
+}
+
+bool SimStation::link_lost(drivers::DeviceKind device) const {
+    return link_lost(device, now_s());
+}
+
 void SimStation::set_counter_near_wrap(std::uint32_t counts_before_wrap) {
     at_now([&](double /*now*/) { gyro_.set_counter_near_wrap(counts_before_wrap); });
 }
@@ -212,9 +284,8 @@ void SimStation::set_counter_near_wrap(std::uint32_t counts_before_wrap) {
 Truth SimStation::truth() {
     return at_now([&](double now) {
         const GyroReading r = gyro_.reading();
-        return Truth{now,           table_.true_angle(now), table_.position(now),
-                     r.sensed_deg,  gyro_.k_true(),         gyro_.bias_deg_h(),
-                     table_.moves()};
+        return Truth{station_time(now), table_.true_angle(now), table_.position(now), r.sensed_deg,
+                     gyro_.k_true(),    gyro_.bias_deg_h(),     table_.moves()};
     });
 }
 

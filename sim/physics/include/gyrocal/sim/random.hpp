@@ -5,6 +5,7 @@
 // distribution algorithms, which differ between implementations.
 
 #include <cstdint>
+#include <string_view>
 
 namespace gyrocal::sim {
 
@@ -14,6 +15,15 @@ constexpr std::uint64_t mix64(std::uint64_t x) {
     x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
     x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
     return x ^ (x >> 31U);
+}
+
+// 64-bit FNV-1a (Fowler, Noll, Vo): a stable hash of a run key, to seed a run's noise.
+constexpr std::uint64_t fnv1a64(std::string_view text) {
+    std::uint64_t h = 0xCBF29CE484222325ULL;
+    for (const char c : text) {
+        h = (h ^ static_cast<unsigned char>(c)) * 0x100000001B3ULL;
+    }
+    return h;
 }
 
 // Streams of independent draws.

@@ -5,15 +5,23 @@
 // Thread safety: every public method locks; servers call it from their own threads. Time:
 // the station never advances the clock; it integrates its physics up to clock.now() on each
 // call (DESIGN "Time": only the runner thread advances virtual time).
+//
+// Station time (every `t` the station reports, and the time of the environment and of the
+// scheduled faults) is seconds since the clock's time at construction. The table and the
+// gyro run on their own model time, which is station time unless `run_scoped` is on: then
+// begin_run() powers both up afresh, so a reading depends only on the run being measured and
+// a session resumed after a crash repeats the readings of an uninterrupted one.
 
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/device.hpp"
 #include "gyrocal/api/pointing.hpp"
 #include "gyrocal/api/result.hpp"
 #include "gyrocal/sim/environment_model.hpp"
@@ -25,6 +33,9 @@ namespace gyrocal::sim {
 
 struct SimParams {
     std::uint64_t seed = 1;
+    // begin_run() restarts the table and the gyro with noise seeded by the run key
+    // (sim.run_scoped); off, the physics runs continuously from power-on.
+    bool run_scoped = false;
     TurntableParams turntable;
     GyroParams gyro;
     SiteParams site;
@@ -70,11 +81,28 @@ struct Truth {
     std::uint64_t moves = 0;
 };
 
+// A scheduled loss of an in-process device's link (sim.faults.link_loss): every operation
+// of that device fails during [start_s, start_s + duration_s) of station time.
+struct LinkLossWindow {
+    drivers::DeviceKind device = drivers::DeviceKind::gyro;
+    double start_s = 0.0;
+    double duration_s = 0.0;
+};
+
 class SimStation {
   public:
     SimStation(const SimParams& params, Clock& clock);
     SimStation(const SimStation&) = delete;
     SimStation& operator=(const SimStation&) = delete;
+
+    // The start of a run (engine::Run, called through the sim turntable's begin_run). With
+    // run_scoped on, at the current instant: a new table and gyro, seeded from the station's
+    // seed and the run key's FNV-1a hash, with their own time origin here, so that noise,
+    // bias state, positioning-error draws, the table's unwrapped angle (0) and the gyro's
+    // integrated angle (0) all restart. The axis keeps the pointing in effect now (not busy);
+    // a motion in progress is abandoned (the new table is at rest); the latch and the DAQ
+    // ports' pending samples are dropped. The environment keeps running. Off: does nothing.
+    void begin_run(std::string_view run_key);
 
     // Turntable commands.
     Result<void> move_to(double target_deg, double rate_deg_s);
@@ -110,6 +138,12 @@ class SimStation {
     void release_estop();
     void add_temperature_excursion(double delta_c, double ramp_s, double hold_s);
     void add_humidity_excursion(double delta_pct, double ramp_s, double hold_s);
+    // Excursions scheduled at e.start_s of station time (sim.faults).
+    void add_temperature_excursion(const Excursion& e);
+    void add_humidity_excursion(const Excursion& e);
+    void add_link_loss(const LinkLossWindow& window);
+    bool link_lost(drivers::DeviceKind device, double t_s) const;
+    bool link_lost(drivers::DeviceKind device) const;  // at now_s()
     void set_counter_near_wrap(std::uint32_t counts_before_wrap);
 
     Truth truth();
@@ -126,19 +160,28 @@ class SimStation {
         std::deque<GyroSample> queue;
     };
     void advance_locked(double t);
-    // Locks, integrates the physics up to now, and runs f(now) under the lock.
+    // Locks, integrates the physics up to now, and runs f(now) under the lock; `now` is model
+    // time (see model_now_s).
     template <class F>
     auto at_now(F&& f) {
         const std::lock_guard<std::mutex> lock(mutex_);
-        const double now = now_s();
+        const double now = model_now_s();
         advance_locked(now);
         return f(now);
     }
     void push_locked(DaqPort& port, GyroSample sample);
+    // Model time of the table and the gyro: seconds since origin_, from the clock's integer
+    // nanoseconds, so that the same instants of a run give the same doubles wherever the run
+    // starts. Station time is the same with epoch_ in place of origin_.
+    double model_now_s() const;
+    double station_time(double model_t) const;  // model time → station time
+    GyroReading reading_locked() const;         // the gyro's reading, t in station time
 
     SimParams params_;
     Clock& clock_;
     Clock::time_point epoch_;
+    Clock::time_point origin_;  // model time 0: epoch_, or the start of the current run
+    std::vector<LinkLossWindow> link_losses_;
     mutable std::mutex mutex_;
     TurntableModel table_;
     GyroModel gyro_;
