@@ -144,7 +144,64 @@ void read_servers(YamlMapReader r, ServerConfig& s, const std::filesystem::path&
     r.reject_unknown();
 }
 
-void read_faults(YamlMapReader r, InitialFaults& f) {
+std::optional<ExcursionSettings> read_excursion(YamlMapReader& r, std::string_view key,
+                                                std::string_view delta_key, double delta_max) {
+    if (!r.has(key)) {
+        r.skip(key);
+        return std::nullopt;
+    }
+    YamlMapReader e = r.child(key);
+    ExcursionSettings x;
+    set(e.number("start_s", 0.0, 1e9), x.start_s);
+    set(e.number(delta_key, -delta_max, delta_max), x.delta);
+    set(e.number("ramp_s", 0.0, 1e6), x.ramp_s);
+    set(e.number("hold_s", 0.0, 1e7), x.hold_s);
+    e.reject_unknown();
+    return x;
+}
+
+// sim.faults.link_loss: a list of { device, start_s, duration_s }.
+void read_link_loss(const YAML::Node& list, const std::string& file, DiagnosticSink& sink,
+                    std::vector<LinkLossWindow>& out) {
+    using drivers::DeviceKind;
+    if (list.IsNull()) {
+        return;
+    }
+    if (!list.IsSequence()) {
+        sink.add(yaml_location(file, list.Mark()), "sim.faults.link_loss",
+                 "expected a list of { device, start_s, duration_s }");
+        return;
+    }
+    std::size_t index = 0;
+    for (const YAML::Node& entry : list) {
+        YamlMapReader e(entry, "sim.faults.link_loss[" + std::to_string(index++) + "]", file, sink);
+        LinkLossWindow w;
+        const auto device = e.word("device", {"turntable", "gyro", "trigger", "environment"});
+        const auto start = e.number("start_s", 0.0, 1e9);
+        const auto duration = e.number("duration_s", 0.0, 1e9);
+        e.reject_unknown();
+        if (!e.valid()) {
+            continue;
+        }
+        for (const char* key : {"device", "start_s", "duration_s"}) {
+            if (!e.has(key)) {
+                e.error(key, std::string{"missing '"} + key + "'");
+            }
+        }
+        if (!device || !start || !duration) {
+            continue;
+        }
+        w.device = *device == "turntable" ? DeviceKind::turntable
+                   : *device == "gyro"    ? DeviceKind::gyro
+                   : *device == "trigger" ? DeviceKind::trigger
+                                          : DeviceKind::environment;
+        w.start_s = *start;
+        w.duration_s = *duration;
+        out.push_back(w);
+    }
+}
+
+void read_faults(YamlMapReader r, const YAML::Node& node, DiagnosticSink& sink, InitialFaults& f) {
     const auto count = [](YamlMapReader& l, std::string_view key, int& out) {
         if (const auto v = l.integer(key, 0, 1000000)) {
             out = static_cast<int>(*v);
@@ -174,22 +231,29 @@ void read_faults(YamlMapReader r, InitialFaults& f) {
     if (const auto v = r.integer("counter_before_wrap", 0, 4294967295LL)) {
         f.counter_before_wrap = static_cast<std::uint32_t>(*v);
     }
-    if (r.has("temperature_excursion")) {
-        YamlMapReader e = r.child("temperature_excursion");
-        ExcursionSettings x;
-        set(e.number("delta_c", -50.0, 50.0), x.delta);
-        set(e.number("ramp_s", 0.0, 1e6), x.ramp_s);
-        set(e.number("hold_s", 0.0, 1e7), x.hold_s);
-        e.reject_unknown();
-        f.temperature_excursion = x;
-    } else {
-        r.skip("temperature_excursion");
-    }
+    f.temperature_excursion = read_excursion(r, "temperature_excursion", "delta_c", 50.0);
+    f.humidity_excursion = read_excursion(r, "humidity_excursion", "delta_pct", 100.0);
     set(r.boolean("estop_pressed"), f.estop_pressed);
+    r.skip("link_loss");
+    if (node.IsMap() && node["link_loss"].IsDefined()) {
+        read_link_loss(node["link_loss"], r.file(), sink, f.link_loss);
+    }
     r.reject_unknown();
 }
 
 }  // namespace
+
+void schedule_faults(SimStation& station, const InitialFaults& faults) {
+    if (const auto& e = faults.temperature_excursion) {
+        station.add_temperature_excursion(Excursion{e->start_s, e->delta, e->ramp_s, e->hold_s});
+    }
+    if (const auto& e = faults.humidity_excursion) {
+        station.add_humidity_excursion(Excursion{e->start_s, e->delta, e->ramp_s, e->hold_s});
+    }
+    for (const auto& w : faults.link_loss) {
+        station.add_link_loss(w);
+    }
+}
 
 SimConfig load_sim_config(const std::filesystem::path& path) {
     const std::string file = path.string();
@@ -216,11 +280,16 @@ SimConfig load_sim_config(const std::filesystem::path& path) {
     if (const auto seed = sim.integer("seed", 0, INT64_MAX)) {
         config.params.seed = static_cast<std::uint64_t>(*seed);
     }
+    set(sim.boolean("run_scoped"), config.params.run_scoped);
     read_turntable(sim.child("turntable"), config.params.turntable, config.params.gyro);
     read_gyro(sim.child("gyro"), config.params.gyro);
     read_environment(sim.child("environment"), config.params.environment);
     read_servers(sim.child("servers"), config.servers, path.parent_path());
-    read_faults(sim.child("faults"), config.faults);
+    const YAML::Node sim_node = root["sim"];
+    // (A missing key of a const node is an invalid node, usable only through IsDefined().)
+    const bool has_faults = sim_node.IsMap() && sim_node["faults"].IsDefined();
+    const YAML::Node faults_node = has_faults ? sim_node["faults"] : YAML::Node{};
+    read_faults(sim.child("faults"), faults_node, sink, config.faults);
     sim.reject_unknown();
     sink.throw_if_any();
     return config;

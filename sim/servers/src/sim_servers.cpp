@@ -53,9 +53,7 @@ SimServers::SimServers(const SimConfig& config, Clock& clock,
     if (config.faults.counter_before_wrap > 0) {
         station_->set_counter_near_wrap(config.faults.counter_before_wrap);
     }
-    if (const auto& e = config.faults.temperature_excursion) {
-        station_->add_temperature_excursion(e->delta, e->ramp_s, e->hold_s);
-    }
+    schedule_faults(*station_, config.faults);
     if (config.faults.estop_pressed) {
         station_->press_estop();
     }

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
+
 #include "gyrocal/api/diagnostic.hpp"
 #include "temp_file.hpp"
 
@@ -72,6 +75,99 @@ TEST(SimConfig, InitialFaultsPerLinkAndPhysical) {
     EXPECT_TRUE(c.faults.estop_pressed);
     EXPECT_THAT(error_of(dir.write("t.yaml", "sim:\n  faults:\n    line: { drops: 1 }\n")),
                 HasSubstr(":3:13: sim.faults.line.drops: unknown key"));
+}
+
+TEST(SimConfig, RunScopedIsOffUnlessAsked) {
+    gyrocal::test::TempDir dir;
+    EXPECT_FALSE(load_sim_config(dir.write("a.yaml", "sim: { seed: 3 }\n")).params.run_scoped);
+    EXPECT_TRUE(
+        load_sim_config(dir.write("b.yaml", "sim:\n  run_scoped: true\n")).params.run_scoped);
+    const std::string e = error_of(dir.write("c.yaml",
+                                             "sim:\n"
+                                             "  run_scoped: maybe\n"
+                                             "  runscoped: true\n"));
+    EXPECT_THAT(e, HasSubstr(":2:15: sim.run_scoped: expected true or false, got 'maybe'"));
+    EXPECT_THAT(e, HasSubstr(":3:3: sim.runscoped: unknown key"));
+}
+
+TEST(SimConfig, ExcursionsStartAtTheirScheduledTime) {
+    gyrocal::test::TempDir dir;
+    const auto p = dir.write(
+        "s.yaml",
+        "sim:\n"
+        "  environment: { temperature_drift_c_h: 0, temperature_swing_c: 0,"
+        " humidity_drift_pct_h: 0 }\n"
+        "  faults:\n"
+        "    temperature_excursion: { start_s: 100, delta_c: 2, ramp_s: 60, hold_s: 600 }\n"
+        "    humidity_excursion: { start_s: 1000, delta_pct: -10, ramp_s: 100, hold_s: 50 }\n");
+    const SimConfig c = load_sim_config(p);
+    ASSERT_TRUE(c.faults.humidity_excursion.has_value());
+    EXPECT_EQ(c.faults.humidity_excursion->start_s, 1000.0);
+    VirtualClock clock;
+    SimStation station(c.params, clock);
+    schedule_faults(station, c.faults);
+    const auto at = [&](double t_s) {
+        clock.advance_to(Clock::time_point{std::chrono::milliseconds{std::lround(t_s * 1000)}});
+        return station.environment();
+    };
+    // A linear trapezoid on a flat 20 °C / 45 %RH laboratory. Temperature: up by 2 °C over
+    // [100, 160] s, held to 760 s, down by 820 s.
+    EXPECT_DOUBLE_EQ(at(99.0).temperature_c, 20.0);   // before the start
+    EXPECT_DOUBLE_EQ(at(130.0).temperature_c, 21.0);  // 30 of 60 s up the ramp: 20 + 2·0.5
+    EXPECT_DOUBLE_EQ(at(400.0).temperature_c, 22.0);  // holding
+    // Humidity: down by 10 %RH over [1000, 1100] s, held to 1150 s, back up by 1250 s.
+    EXPECT_DOUBLE_EQ(at(1000.0).temperature_c, 20.0);  // temperature long since back
+    EXPECT_DOUBLE_EQ(at(1000.0).humidity_pct, 45.0);
+    EXPECT_DOUBLE_EQ(at(1050.0).humidity_pct, 40.0);  // 45 − 10·50/100
+    EXPECT_DOUBLE_EQ(at(1120.0).humidity_pct, 35.0);  // holding
+    EXPECT_DOUBLE_EQ(at(1175.0).humidity_pct, 37.5);  // 25 s down: 45 − 10·(1 − 25/100)
+    EXPECT_DOUBLE_EQ(at(1300.0).humidity_pct, 45.0);
+}
+
+TEST(SimConfig, AnExcursionWithoutAStartBeginsAtPowerOn) {
+    gyrocal::test::TempDir dir;
+    const SimConfig c = load_sim_config(
+        dir.write("s.yaml", "sim:\n  faults:\n    temperature_excursion: { delta_c: 1 }\n"));
+    ASSERT_TRUE(c.faults.temperature_excursion.has_value());
+    EXPECT_EQ(c.faults.temperature_excursion->start_s, 0.0);
+    EXPECT_FALSE(c.faults.humidity_excursion.has_value());
+}
+
+TEST(SimConfig, LinkLossIsAListOfWindows) {
+    gyrocal::test::TempDir dir;
+    const SimConfig c = load_sim_config(
+        dir.write("s.yaml",
+                  "sim:\n"
+                  "  faults:\n"
+                  "    link_loss:\n"
+                  "      - { device: gyro, start_s: 50, duration_s: 10 }\n"
+                  "      - { device: environment, start_s: 7.5, duration_s: 0.5 }\n"));
+    ASSERT_EQ(c.faults.link_loss.size(), 2U);
+    EXPECT_EQ(c.faults.link_loss[0].device, drivers::DeviceKind::gyro);
+    EXPECT_EQ(c.faults.link_loss[0].start_s, 50.0);
+    EXPECT_EQ(c.faults.link_loss[0].duration_s, 10.0);
+    EXPECT_EQ(c.faults.link_loss[1].device, drivers::DeviceKind::environment);
+    VirtualClock clock;
+    SimStation station(c.params, clock);
+    schedule_faults(station, c.faults);
+    EXPECT_FALSE(station.link_lost(drivers::DeviceKind::gyro, 49.0));
+    EXPECT_TRUE(station.link_lost(drivers::DeviceKind::gyro, 55.0));
+    EXPECT_FALSE(station.link_lost(drivers::DeviceKind::gyro, 61.0));
+    EXPECT_TRUE(station.link_lost(drivers::DeviceKind::environment, 7.75));
+
+    const std::string e =
+        error_of(dir.write("t.yaml",
+                           "sim:\n"
+                           "  faults:\n"
+                           "    link_loss:\n"
+                           "      - { device: table, start_s: 5, duration_s: 1 }\n"
+                           "      - { device: gyro, start_s: 5 }\n"
+                           "      - { device: gyro, start_s: 5, duration_s: 1, every_s: 3 }\n"));
+    EXPECT_THAT(e, HasSubstr(":4:19: sim.faults.link_loss[0].device: unknown value 'table'"));
+    EXPECT_THAT(e, HasSubstr(":5:9: sim.faults.link_loss[1].duration_s: missing 'duration_s'"));
+    EXPECT_THAT(e, HasSubstr(":6:52: sim.faults.link_loss[2].every_s: unknown key"));
+    EXPECT_THAT(error_of(dir.write("u.yaml", "sim:\n  faults:\n    link_loss: { device: gyro }\n")),
+                HasSubstr(":3:16: sim.faults.link_loss: expected a list"));
 }
 
 TEST(SimConfig, MissingSimSectionAndSyntaxErrors) {

@@ -6,16 +6,19 @@
 //   site: { latitude_deg: 40 }
 //   sim:
 //     seed: 1
+//     run_scoped: false   # true: every run powers the table and gyro up afresh (begin_run)
 //     turntable:   { accel_deg_s2: 120, positioning_error_arcsec: 0.08, … }
 //     gyro:        { k_nominal: 2768, tilt_deg: 0.1, compensation: { mode: tracking }, … }
 //     environment: { temperature_c: 20, … }
 //     servers:     { bind: 127.0.0.1, modbus_tcp: { port: 0 }, can: { carrier: socketpair }, … }
 //     faults:      { modbus_tcp: { delay_ms: 50 }, temperature_excursion: { delta_c: 2 }, … }
+//       link_loss: [ { device: gyro, start_s: 50, duration_s: 10 } ]   # in-process devices
 
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gyrocal/sim/sim_station.hpp"
 
@@ -56,6 +59,7 @@ struct LinkFaultSettings {
 };
 
 struct ExcursionSettings {
+    double start_s = 0.0;  // station time the ramp starts
     double delta = 0.0;
     double ramp_s = 60.0;
     double hold_s = 600.0;
@@ -64,9 +68,15 @@ struct ExcursionSettings {
 struct InitialFaults {
     std::map<std::string, LinkFaultSettings> links;
     std::uint32_t counter_before_wrap = 0;                   // 0: no wrap injected
-    std::optional<ExcursionSettings> temperature_excursion;  // starting at t = 0
+    std::optional<ExcursionSettings> temperature_excursion;  // delta in °C
+    std::optional<ExcursionSettings> humidity_excursion;     // delta in %RH
     bool estop_pressed = false;
+    std::vector<LinkLossWindow> link_loss;  // honoured by the in-process sim devices
 };
+
+// Puts the faults that are scheduled in station time (the excursions, the link losses) into
+// a station: the in-process sim plugin and SimServers both call it at start-up.
+void schedule_faults(SimStation& station, const InitialFaults& faults);
 
 struct SimConfig {
     std::string source;
