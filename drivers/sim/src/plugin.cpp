@@ -21,7 +21,9 @@ std::shared_ptr<SimStation> shared_station(const FactoryArgs& args) {
             throw std::invalid_argument("the sim devices need the station's clock");
         }
         const auto config = gyrocal::sim::load_sim_config(args.file);
-        slot = std::make_shared<SimStation>(config.params, *args.host->clock);
+        auto station = std::make_shared<SimStation>(config.params, *args.host->clock);
+        gyrocal::sim::schedule_faults(*station, config.faults);
+        slot = station;
     }
     return std::static_pointer_cast<SimStation>(slot);
 }

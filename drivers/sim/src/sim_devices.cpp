@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace gyrocal::drivers::sim {
 
@@ -28,6 +29,19 @@ TableStatus convert(const gyrocal::sim::TurntableStatus& s) {
     return t;
 }
 
+// The error of an operation while the station says the device's link is lost.
+std::optional<Error> lost_link(const SimStation& station, const Device& device) {
+    if (!station.link_lost(device.kind())) {
+        return std::nullopt;
+    }
+    return make_error(Errc::io, device.name() + ": link lost (simulated, sim.faults.link_loss)");
+}
+
+void count_failure(DeviceStats& st) {
+    ++st.requests;
+    ++st.errors;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- SimTurntable
@@ -38,8 +52,35 @@ SimTurntable::SimTurntable(std::string name, std::shared_ptr<SimStation> station
     set_limits(TableLimits{AngularRate::deg_per_s(p.max_rate_deg_s), p.accel_deg_s2});
 }
 
+Result<void> SimTurntable::link() {
+    if (auto e = lost_link(*station_, *this)) {
+        update_stats(count_failure);
+        return fail(std::move(*e));
+    }
+    return {};
+}
+
+Result<void> SimTurntable::do_connect() {
+    return link();
+}
+
+Result<void> SimTurntable::do_activate() {
+    return link();
+}
+
+Result<void> SimTurntable::do_begin_run(std::string_view run_key) {
+    if (auto r = link(); !r) {
+        return r;
+    }
+    station_->begin_run(run_key);
+    return {};
+}
+
 template <class F>
 Result<void> SimTurntable::counted(F&& f) {
+    if (auto l = link(); !l) {
+        return l;
+    }
     Result<void> r = f();
     update_stats([&](DeviceStats& s) {
         ++s.requests;
@@ -82,6 +123,9 @@ Result<void> SimTurntable::set_pointing(Pointing pointing) {
 }
 
 Result<TablePosition> SimTurntable::do_position() {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     const auto s = station_->table();
     update_stats([](DeviceStats& st) { ++st.requests; });
     return TablePosition{Angle::degrees(s.position_deg), station_time(*station_, s.t),
@@ -89,15 +133,24 @@ Result<TablePosition> SimTurntable::do_position() {
 }
 
 Result<TableStatus> SimTurntable::do_status() {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     update_stats([](DeviceStats& st) { ++st.requests; });
     return convert(station_->table().status);
 }
 
 Result<Pointing> SimTurntable::do_pointing() {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     return station_->table().pointing;
 }
 
 Result<TablePosition> SimTurntable::latched_position(std::uint32_t trigger) {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     const auto latch = station_->table_latch();
     if (!latch || latch->trigger_id != trigger) {
         return make_error(Errc::invalid_state,
@@ -115,9 +168,40 @@ SimGyroDaq::SimGyroDaq(std::string name, std::shared_ptr<SimStation> station, Se
       poll_interval_(poll_interval),
       unwrapper_(station_->params().gyro.counter_bits) {}
 
+Result<void> SimGyroDaq::link() {
+    if (auto e = lost_link(*station_, *this)) {
+        update_stats(count_failure);
+        return fail(std::move(*e));
+    }
+    return {};
+}
+
 Result<void> SimGyroDaq::do_connect() {
+    if (auto l = link(); !l) {
+        return l;
+    }
     if (port_ < 0) {
         port_ = station_->open_daq_port();
+    }
+    return {};
+}
+
+Result<void> SimGyroDaq::do_activate() {
+    return link();
+}
+
+Result<void> SimGyroDaq::do_begin_run(std::string_view /*run_key*/) {
+    if (auto l = link(); !l) {
+        return l;
+    }
+    if (station_->params().run_scoped) {
+        // The instrument is powered up afresh (the turntable's begin_run restarts it): what
+        // this DAQ holds from before is meaningless, and its counter starts over.
+        ingest();
+        streamed_.clear();
+        latched_.clear();
+        unwrapper_.reset();
+        baseline_ = 0;
     }
     return {};
 }
@@ -149,6 +233,9 @@ void SimGyroDaq::ingest() {
 }
 
 Result<void> SimGyroDaq::do_zero() {
+    if (auto l = link(); !l) {
+        return l;
+    }
     ingest();  // samples before the zero keep their own baseline
     station_->daq_zero();
     const auto r = station_->daq_read(port_);
@@ -162,6 +249,9 @@ Result<GyroSample> SimGyroDaq::do_read_latched(std::uint32_t trigger, Seconds ti
     Clock& clock = station_->clock();
     const auto deadline = clock.now() + std::chrono::duration_cast<Clock::duration>(timeout);
     while (true) {
+        if (auto l = link(); !l) {
+            return l.error();
+        }
         ingest();
         for (auto it = latched_.begin(); it != latched_.end(); ++it) {
             if (it->trigger == trigger) {
@@ -183,16 +273,25 @@ Result<GyroSample> SimGyroDaq::do_read_latched(std::uint32_t trigger, Seconds ti
 }
 
 Result<void> SimGyroDaq::do_start_stream(double rate_hz) {
+    if (auto l = link(); !l) {
+        return l;
+    }
     station_->daq_stream(port_, rate_hz);
     return {};
 }
 
 Result<void> SimGyroDaq::do_stop_stream() {
+    if (auto l = link(); !l) {
+        return l;
+    }
     station_->daq_stream(port_, 0.0);
     return {};
 }
 
 Result<std::vector<GyroSample>> SimGyroDaq::do_take_samples() {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     ingest();
     std::vector<GyroSample> out(streamed_.begin(), streamed_.end());
     streamed_.clear();
@@ -200,6 +299,9 @@ Result<std::vector<GyroSample>> SimGyroDaq::do_take_samples() {
 }
 
 Result<void> SimGyroDaq::do_software_trigger(std::uint32_t trigger) {
+    if (auto l = link(); !l) {
+        return l;
+    }
     station_->trigger(trigger);
     return {};
 }
@@ -209,7 +311,18 @@ Result<void> SimGyroDaq::do_software_trigger(std::uint32_t trigger) {
 SimTrigger::SimTrigger(std::string name, std::shared_ptr<SimStation> station)
     : TriggerTimer(std::move(name)), station_(std::move(station)) {}
 
+Result<void> SimTrigger::link() {
+    if (auto e = lost_link(*station_, *this)) {
+        update_stats(count_failure);
+        return fail(std::move(*e));
+    }
+    return {};
+}
+
 Result<TriggerEvent> SimTrigger::do_fire(std::uint32_t id) {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     // The simulated trigger line reaches the DAQ and the table's latch at once.
     const auto t = station_->clock().now();
     station_->trigger(id);
@@ -224,7 +337,18 @@ Result<TriggerEvent> SimTrigger::do_fire(std::uint32_t id) {
 SimEnvironment::SimEnvironment(std::string name, std::shared_ptr<SimStation> station)
     : EnvironmentSensor(std::move(name)), station_(std::move(station)) {}
 
+Result<void> SimEnvironment::link() {
+    if (auto e = lost_link(*station_, *this)) {
+        update_stats(count_failure);
+        return fail(std::move(*e));
+    }
+    return {};
+}
+
 Result<EnvironmentReading> SimEnvironment::do_read() {
+    if (auto l = link(); !l) {
+        return l.error();
+    }
     const auto e = station_->environment();
     return EnvironmentReading{e.temperature_c, e.humidity_pct, station_time(*station_, e.t)};
 }

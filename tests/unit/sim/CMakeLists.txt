@@ -6,3 +6,8 @@ gyrocal_add_test(sim_physics_test LABEL unit
         sim_station_test.cpp
         turntable_model_test.cpp
     LIBS gyrocal::sim_physics)
+
+# The in-process sim devices on a SimStation of their own (no plugin, no station file).
+gyrocal_add_test(sim_devices_test LABEL unit
+    SOURCES sim_devices_test.cpp
+    LIBS gyrocal::drivers_sim)

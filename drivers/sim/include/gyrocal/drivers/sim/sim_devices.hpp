@@ -2,6 +2,12 @@
 // In-process simulated devices: the station's embedded default (config/sim.yaml). They drive
 // the simulator's physics directly (no protocol in between), on the station's Clock, so a
 // whole campaign runs in virtual time. All devices of one station share one SimStation.
+//
+// Faults in station time (sim.faults.link_loss): while the station says a device's link is
+// lost, every operation of that device, connect() and activate() included, fails with
+// Errc::io and marks it faulted; after the window, connect() (or disconnect(), connect())
+// and activate() bring it back. Run-scoped physics (sim.run_scoped): the turntable's
+// begin_run() restarts the station's table and gyro; the DAQ's drops the samples it holds.
 
 #include <deque>
 #include <memory>
@@ -26,8 +32,10 @@ class SimTurntable final : public Turntable, public AxisPointer, public Position
     Result<TablePosition> latched_position(std::uint32_t trigger) override;
 
   protected:
-    Result<void> do_connect() override { return {}; }
+    Result<void> do_connect() override;
+    Result<void> do_activate() override;
     void do_disconnect() override {}
+    Result<void> do_begin_run(std::string_view run_key) override;
     Result<void> do_zero() override;
     Result<void> do_move_to(Angle target, AngularRate rate) override;
     Result<void> do_move_by(Angle delta, AngularRate rate) override;
@@ -42,6 +50,7 @@ class SimTurntable final : public Turntable, public AxisPointer, public Position
   private:
     template <class F>
     Result<void> counted(F&& f);
+    Result<void> link();  // fails (and faults the device) while the link is lost
     std::shared_ptr<SimStation> station_;
 };
 
@@ -51,7 +60,9 @@ class SimGyroDaq final : public GyroDaq {
 
   protected:
     Result<void> do_connect() override;
+    Result<void> do_activate() override;
     void do_disconnect() override {}
+    Result<void> do_begin_run(std::string_view run_key) override;
     Result<void> do_zero() override;
     Result<GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override;
     Result<void> do_start_stream(double rate_hz) override;
@@ -60,6 +71,7 @@ class SimGyroDaq final : public GyroDaq {
     Result<void> do_software_trigger(std::uint32_t trigger) override;
 
   private:
+    Result<void> link();
     void ingest();  // drains the station's port into the queues below
     GyroSample convert(const gyrocal::sim::GyroSample& s);
 
@@ -78,12 +90,14 @@ class SimTrigger final : public TriggerTimer {
     SimTrigger(std::string name, std::shared_ptr<SimStation> station);
 
   protected:
-    Result<void> do_connect() override { return {}; }
+    Result<void> do_connect() override { return link(); }
+    Result<void> do_activate() override { return link(); }
     void do_disconnect() override {}
     Result<TriggerEvent> do_fire(std::uint32_t id) override;
     Clock& clock() override { return station_->clock(); }
 
   private:
+    Result<void> link();
     std::shared_ptr<SimStation> station_;
 };
 
@@ -92,11 +106,13 @@ class SimEnvironment final : public EnvironmentSensor {
     SimEnvironment(std::string name, std::shared_ptr<SimStation> station);
 
   protected:
-    Result<void> do_connect() override { return {}; }
+    Result<void> do_connect() override { return link(); }
+    Result<void> do_activate() override { return link(); }
     void do_disconnect() override {}
     Result<EnvironmentReading> do_read() override;
 
   private:
+    Result<void> link();
     std::shared_ptr<SimStation> station_;
 };
 
