@@ -2,6 +2,12 @@ gyrocal_add_test(sim_physics_test LABEL unit
     SOURCES
         environment_model_test.cpp
         gyro_model_test.cpp
+        run_scoped_test.cpp
         sim_station_test.cpp
         turntable_model_test.cpp
     LIBS gyrocal::sim_physics)
+
+# The in-process sim devices on a SimStation of their own (no plugin, no station file).
+gyrocal_add_test(sim_devices_test LABEL unit
+    SOURCES sim_devices_test.cpp
+    LIBS gyrocal::drivers_sim)
