@@ -114,16 +114,18 @@ class FieldReader {
 constexpr std::array<const char*, 6> kStartFields{
     "station", "procedure", "instrument_model", "instrument_serial", "operator", "unattended"};
 constexpr std::array<const char*, 1> kSessionFields{"session"};
-constexpr std::array<const char*, 2> kPauseFields{"session", "immediate"};
-constexpr std::array<const char*, 2> kConfirmFields{"session", "prompt_id"};
+constexpr std::array<const char*, 2> kControlFields{"session", "operator"};
+constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "operator"};
+constexpr std::array<const char*, 3> kConfirmFields{"session", "prompt_id", "operator"};
 
 std::span<const char* const> fields_of(Verb verb) {
     switch (verb) {
         case Verb::start:
             return kStartFields;
-        case Verb::status:
         case Verb::resume:
         case Verb::abort:
+            return kControlFields;
+        case Verb::status:
         case Verb::show:
         case Verb::results:
         case Verb::certificate:
@@ -183,16 +185,26 @@ Command read_command(Verb verb, FieldReader& in) {
             PauseRequest pause;
             pause.session = in.required_string("session");
             pause.immediate = in.optional_bool("immediate");
+            pause.operator_name = in.optional_string("operator");
             return pause;
         }
-        case Verb::resume:
-            return ResumeRequest{in.required_string("session")};
-        case Verb::abort:
-            return AbortRequest{in.required_string("session")};
+        case Verb::resume: {
+            ResumeRequest resume;
+            resume.session = in.required_string("session");
+            resume.operator_name = in.optional_string("operator");
+            return resume;
+        }
+        case Verb::abort: {
+            AbortRequest abort;
+            abort.session = in.required_string("session");
+            abort.operator_name = in.optional_string("operator");
+            return abort;
+        }
         case Verb::confirm: {
             ConfirmRequest confirm;
             confirm.session = in.required_string("session");
             confirm.prompt_id = in.optional_string("prompt_id");
+            confirm.operator_name = in.optional_string("operator");
             return confirm;
         }
         case Verb::list:
@@ -308,9 +320,15 @@ std::string encode_request(const Request& request) {
             } else if constexpr (std::is_same_v<T, PauseRequest>) {
                 out["session"] = command.session;
                 out["immediate"] = command.immediate;
+                put_optional(out, "operator", command.operator_name);
             } else if constexpr (std::is_same_v<T, ConfirmRequest>) {
                 out["session"] = command.session;
                 put_optional(out, "prompt_id", command.prompt_id);
+                put_optional(out, "operator", command.operator_name);
+            } else if constexpr (std::is_same_v<T, ResumeRequest> ||
+                                 std::is_same_v<T, AbortRequest>) {
+                out["session"] = command.session;
+                put_optional(out, "operator", command.operator_name);
             } else if constexpr (std::is_same_v<T, ListRequest>) {
                 // no fields
             } else {

@@ -58,9 +58,9 @@ TEST(DecodeRequest, StatusWithAndWithoutSession) {
 
 TEST(DecodeRequest, PauseDeferredAndImmediate) {
     EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1"})"),
-              (PauseRequest{"s1", false}));
+              (PauseRequest{"s1", false, std::nullopt}));
     EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1","immediate":true})"),
-              (PauseRequest{"s1", true}));
+              (PauseRequest{"s1", true, std::nullopt}));
 }
 
 TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
@@ -74,9 +74,9 @@ TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
 
 TEST(DecodeRequest, ConfirmWithAndWithoutPromptId) {
     EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s"})"),
-              (ConfirmRequest{"s", std::nullopt}));
+              (ConfirmRequest{"s", std::nullopt, std::nullopt}));
     EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s","prompt_id":"p3"})"),
-              (ConfirmRequest{"s", "p3"}));
+              (ConfirmRequest{"s", "p3", std::nullopt}));
 }
 
 TEST(DecodeRequest, ListAndSubscribe) {
@@ -102,11 +102,16 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         StartRequest{"sim", "p", "m", "n", "o", true},
         StatusRequest{"s"},
         StatusRequest{},
-        PauseRequest{"s", true},
-        ResumeRequest{"s"},
-        AbortRequest{"s"},
-        ConfirmRequest{"s", "p1"},
-        ConfirmRequest{"s", std::nullopt},
+        PauseRequest{"s", true, std::nullopt},
+        ResumeRequest{"s", std::nullopt},
+        AbortRequest{"s", std::nullopt},
+        ConfirmRequest{"s", "p1", std::nullopt},
+        ConfirmRequest{"s", std::nullopt, std::nullopt},
+        PauseRequest{"s", false, "Li Wei"},
+        ResumeRequest{"s", "Li Wei"},
+        AbortRequest{"s", "Li Wei"},
+        ConfirmRequest{"s", "p2", "Li Wei"},
+        ConfirmRequest{"s", std::nullopt, "Li Wei"},
         ListRequest{},
         ShowRequest{"s"},
         ResultsRequest{"s"},
@@ -121,8 +126,58 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         EXPECT_EQ(back.id, Json(n));
         EXPECT_EQ(back.command, command) << line;
     }
-    EXPECT_EQ(encode_request(Request{Json("a"), PauseRequest{"s9", false}}),
+    EXPECT_EQ(encode_request(Request{Json("a"), PauseRequest{"s9", false, std::nullopt}}),
               "{\"id\":\"a\",\"verb\":\"pause\",\"session\":\"s9\",\"immediate\":false}\n");
+}
+
+TEST(DecodeRequest, ControlVerbsTakeAnOptionalOperator) {
+    EXPECT_EQ(command_of<PauseRequest>(
+                  R"({"verb":"pause","session":"s1","immediate":true,"operator":"Li Wei"})"),
+              (PauseRequest{"s1", true, "Li Wei"}));
+    EXPECT_EQ(command_of<ResumeRequest>(R"({"verb":"resume","session":"a","operator":"Ana"})"),
+              (ResumeRequest{"a", "Ana"}));
+    EXPECT_EQ(command_of<AbortRequest>(R"({"verb":"abort","session":"b","operator":"Ana"})"),
+              (AbortRequest{"b", "Ana"}));
+    EXPECT_EQ(command_of<ConfirmRequest>(
+                  R"({"verb":"confirm","session":"c","prompt_id":"p1","operator":"Ana"})"),
+              (ConfirmRequest{"c", "p1", "Ana"}));
+    // Left out, there is no operator to check against.
+    EXPECT_EQ(command_of<ResumeRequest>(R"({"verb":"resume","session":"a"})").operator_name,
+              std::nullopt);
+    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"a"})").operator_name,
+              std::nullopt);
+}
+
+TEST(DecodeRequest, OperatorMustBeANonEmptyString) {
+    EXPECT_EQ(decode_fails(R"({"verb":"abort","session":"s","operator":7})").message,
+              "field 'operator' must be a non-empty string, got a number");
+    EXPECT_EQ(decode_fails(R"({"verb":"pause","session":"s","operator":""})").message,
+              "field 'operator' must be a non-empty string, got an empty string");
+    EXPECT_EQ(decode_fails(R"({"verb":"resume","session":"s","operator":null})").message,
+              "field 'operator' must be a non-empty string, got null");
+    const auto confirm = decode_fails(R"({"id":4,"verb":"confirm","session":"s","operator":[]})");
+    EXPECT_EQ(confirm.code, ErrorCode::bad_request);
+    EXPECT_EQ(confirm.message, "field 'operator' must be a non-empty string, got an array");
+    EXPECT_EQ(confirm.id, Json(4));
+}
+
+TEST(DecodeRequest, OnlyControlVerbsAcceptAnOperator) {
+    EXPECT_EQ(decode_fails(R"({"verb":"show","session":"s","operator":"o"})").message,
+              "unknown field 'operator' for verb 'show' (accepted: session)");
+    EXPECT_EQ(decode_fails(R"({"verb":"resume","session":"s","prompt_id":"p"})").message,
+              "unknown field 'prompt_id' for verb 'resume' (accepted: session, operator)");
+}
+
+TEST(DecodeRequest, EncodeWritesTheOperatorOnlyWhenSet) {
+    EXPECT_EQ(encode_request(Request{Json(1), AbortRequest{"s9", "Ana"}}),
+              "{\"id\":1,\"verb\":\"abort\",\"session\":\"s9\",\"operator\":\"Ana\"}\n");
+    EXPECT_EQ(encode_request(Request{Json(2), AbortRequest{"s9", std::nullopt}}),
+              "{\"id\":2,\"verb\":\"abort\",\"session\":\"s9\"}\n");
+    EXPECT_EQ(encode_request(Request{Json(3), ConfirmRequest{"s9", std::nullopt, "Ana"}}),
+              "{\"id\":3,\"verb\":\"confirm\",\"session\":\"s9\",\"operator\":\"Ana\"}\n");
+    EXPECT_EQ(encode_request(Request{Json(4), PauseRequest{"s9", true, "Ana"}}),
+              "{\"id\":4,\"verb\":\"pause\",\"session\":\"s9\",\"immediate\":true,"
+              "\"operator\":\"Ana\"}\n");
 }
 
 // --- id echo ----------------------------------------------------------------------------------
@@ -251,7 +306,7 @@ TEST(DecodeRequest, UnknownFieldsAreRefused) {
     const auto error = decode_fails(R"({"id":3,"verb":"pause","sesion":"s"})");
     EXPECT_EQ(error.code, ErrorCode::bad_request);
     EXPECT_EQ(error.message,
-              "unknown field 'sesion' for verb 'pause' (accepted: session, immediate)");
+              "unknown field 'sesion' for verb 'pause' (accepted: session, immediate, operator)");
     EXPECT_EQ(error.id, Json(3));
     EXPECT_EQ(decode_fails(R"({"verb":"list","session":"s"})").message,
               "unknown field 'session' for verb 'list' (accepted: none)");

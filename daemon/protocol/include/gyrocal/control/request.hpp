@@ -7,18 +7,23 @@
 //   start        station, procedure, instrument_model, instrument_serial, operator: string;
 //                unattended: boolean (optional, false)
 //   status       session: string (optional: every station's current session)
-//   pause        session: string; immediate: boolean (optional, false: at the next run boundary)
-//   resume       session: string
-//   abort        session: string
-//   confirm      session: string; prompt_id: string (optional: the pending prompt)
+//   pause        session: string; immediate: boolean (optional, false: at the next run boundary);
+//                operator: string (optional)
+//   resume       session: string; operator: string (optional)
+//   abort        session: string; operator: string (optional)
+//   confirm      session: string; prompt_id: string (optional: the pending prompt);
+//                operator: string (optional)
 //   list         —
 //   show         session: string
 //   results      session: string
 //   certificate  session: string
 //   subscribe    session: string (optional: every session's events)
 //
-// Required strings must be non-empty. Decoding never throws: each way a line can be wrong is a
-// RequestError, which encode_error() turns into the reply.
+// A control verb's "operator" names who asks; the daemon refuses it (forbidden) when it is not
+// the session's operator. Left out, the request is not checked against an operator.
+//
+// Required strings, and optional ones when present, must be non-empty. Decoding never throws: each
+// way a line can be wrong is a RequestError, which encode_error() turns into the reply.
 
 #include <array>
 #include <cstddef>
@@ -70,19 +75,23 @@ struct StatusRequest {
 struct PauseRequest {
     std::string session;
     bool immediate = false;
+    std::optional<std::string> operator_name;  // "operator" on the wire
     bool operator==(const PauseRequest&) const = default;
 };
 struct ResumeRequest {
     std::string session;
+    std::optional<std::string> operator_name;  // "operator" on the wire
     bool operator==(const ResumeRequest&) const = default;
 };
 struct AbortRequest {
     std::string session;
+    std::optional<std::string> operator_name;  // "operator" on the wire
     bool operator==(const AbortRequest&) const = default;
 };
 struct ConfirmRequest {
     std::string session;
     std::optional<std::string> prompt_id;
+    std::optional<std::string> operator_name;  // "operator" on the wire
     bool operator==(const ConfirmRequest&) const = default;
 };
 struct ListRequest {
