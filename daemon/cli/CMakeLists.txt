@@ -1,6 +1,7 @@
 # The gyrocal command line: a thin main() over a library the tests link.
 add_library(gyrocal_cli
     src/analyze_command.cpp
+    src/atomic_file.cpp
     src/cli.cpp
     src/drivers_command.cpp
     src/run_command.cpp

@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 
+#include "atomic_file.hpp"
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
@@ -89,28 +90,6 @@ std::string read_file(const std::string& path) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-// Writes `text` to dir/name through a temporary file and a rename: a reader never sees half.
-bool write_atomically(const std::filesystem::path& dir, const std::string& name,
-                      const std::string& text, std::ostream& err) {
-    const auto tmp = dir / ("." + name + ".tmp");
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.flush();
-        if (!out) {
-            err << "error: " << tmp.string() << ": cannot write\n";
-            return false;
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, dir / name, ec);
-    if (ec) {
-        err << "error: " << (dir / name).string() << ": " << ec.message() << "\n";
-        return false;
-    }
-    return true;
 }
 
 std::string hms(double s) {
@@ -245,7 +224,7 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         csv << "# gyrocal raw readings: session " << a.session_id << ", procedure "
             << plan.procedure << "\n";
         analysis::write_raw_csv(csv, data.readings);
-        if (!write_atomically(dir, "raw.csv", csv.str(), err)) {
+        if (!write_atomically(dir / "raw.csv", csv.str(), err)) {
             return kExitFailure;
         }
         if (!result) {
@@ -289,7 +268,7 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
               {"temperature_max_c", opt(c.temperature_max_c)},
               {"humidity_min_pct", opt(c.humidity_min_pct)},
               {"humidity_max_pct", opt(c.humidity_max_pct)}}}};
-        if (!write_atomically(dir, "results.json", j.dump(2) + "\n", err)) {
+        if (!write_atomically(dir / "results.json", j.dump(2) + "\n", err)) {
             return kExitFailure;
         }
         report::CertificateInput cert;
