@@ -2,14 +2,22 @@
 add_library(gyrocal_cli
     src/analyze_command.cpp
     src/atomic_file.cpp
+    src/base64.cpp
     src/cli.cpp
+    src/client_connection.cpp
+    src/client_support.cpp
+    src/control_commands.cpp
     src/drivers_command.cpp
+    src/export_command.cpp
+    src/query_commands.cpp
     src/run_command.cpp
-    src/validate_command.cpp)
+    src/validate_command.cpp
+    src/watch_command.cpp)
 add_library(gyrocal::cli ALIAS gyrocal_cli)
 target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(gyrocal_cli PUBLIC gyrocal::report
+# PUBLIC: client_connection.hpp hands out the control protocol's types.
+target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
                             PRIVATE gyrocal::engine gyrocal::runner yaml-cpp gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)

@@ -1,6 +1,10 @@
 gyrocal_add_test(cli_test LABEL unit
     SOURCES
         analyze_command_test.cpp
+        base64_test.cpp
+        client_commands_test.cpp
+        client_connection_test.cpp
+        fake_daemon.cpp
         validate_command_test.cpp
     LIBS gyrocal::cli nlohmann_json::nlohmann_json)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -1,0 +1,209 @@
+// `gyrocal start`, `status`, and the control verbs pause, resume, abort and confirm.
+
+#include <cstdio>
+#include <ostream>
+
+#include "client_commands.hpp"
+#include "gyrocal/cli/cli.hpp"
+
+namespace gyrocal::cli {
+
+using control::Json;
+
+namespace {
+
+std::string percent_text(const Json& percent) {
+    if (!percent.is_number()) {
+        return "-";
+    }
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.1f%%", percent.get<double>());
+    return buffer;
+}
+
+const Json& field(const Json& object, const char* name) {
+    static const Json kNull;
+    if (!object.is_object()) {
+        return kNull;
+    }
+    const auto it = object.find(name);
+    return it == object.end() ? kNull : *it;
+}
+
+}  // namespace
+
+void print_status(std::ostream& out, const Json& status) {
+    const std::string id = text_of(field(status, "id"));
+    out << "session    " << id << " (station " << text_of(field(status, "station"))
+        << ", procedure " << text_of(field(status, "procedure")) << ")\n";
+    const Json& instrument = field(status, "instrument");
+    out << "operator   " << text_of(field(status, "operator")) << ", instrument "
+        << text_of(field(instrument, "model")) << " " << text_of(field(instrument, "serial"))
+        << (field(status, "unattended") == true ? ", unattended" : "") << "\n";
+    out << "state      " << text_of(field(status, "state"));
+    if (const Json& reason = field(status, "reason"); reason.is_string() && !reason.empty()) {
+        out << " (" << reason.get<std::string>() << ")";
+    }
+    if (field(status, "pause_requested") == true) {
+        out << ", pause requested at the next run boundary";
+    }
+    out << "\n";
+    out << "step       " << text_of(field(status, "step")) << "\n";
+    const Json& run = field(status, "run");
+    out << "run        " << run_of(field(run, "index"), field(run, "count"));
+    if (const Json& key = field(run, "key"); key.is_string()) {
+        out << "  " << key.get<std::string>();
+    }
+    out << "\n";
+    out << "progress   " << percent_text(field(status, "progress_pct")) << "  ETA "
+        << format_hms(field(status, "eta_s")) << "  elapsed "
+        << format_hms(field(status, "elapsed_s")) << "\n";
+    const Json& readings = field(status, "readings");
+    out << "readings   " << text_of(field(readings, "committed")) << "/"
+        << text_of(field(readings, "total")) << " committed\n";
+    const Json& suspenders = field(status, "suspenders");
+    if (suspenders.is_array() && !suspenders.empty()) {
+        bool first = true;
+        for (const auto& s : suspenders) {
+            out << (first ? "suspended  " : "           ") << text_of(field(s, "condition")) << ": "
+                << text_of(field(s, "reason")) << " (since " << format_hms(field(s, "since_s"))
+                << ")\n";
+            first = false;
+        }
+    } else {
+        out << "suspended  no\n";
+    }
+    const Json& prompt = field(status, "prompt");
+    if (prompt.is_object()) {
+        const std::string prompt_id = text_of(field(prompt, "id"));
+        out << "prompt     " << prompt_id << ": " << text_of(field(prompt, "text")) << "\n"
+            << "           confirm with: gyrocal confirm " << id << " --prompt " << prompt_id
+            << "\n";
+    }
+}
+
+int start_command(std::span<const std::string> args, const ClientOptions& options,
+                  std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    if (auto problem = parse_verb_args(
+            args,
+            {"--station", "--procedure", "--instrument-model", "--instrument-serial", "--operator"},
+            {"--unattended", "--json"}, 0, a)) {
+        return usage_error(err, "start", *problem);
+    }
+    for (const char* required :
+         {"--station", "--procedure", "--instrument-model", "--instrument-serial", "--operator"}) {
+        if (!a.value(required)) {
+            return usage_error(err, "start", std::string{required} + " is required");
+        }
+    }
+    control::StartRequest start;
+    start.station = *a.value("--station");
+    start.procedure = *a.value("--procedure");
+    start.instrument_model = *a.value("--instrument-model");
+    start.instrument_serial = *a.value("--instrument-serial");
+    start.operator_name = *a.value("--operator");
+    start.unattended = a.flag("--unattended");
+    Json body;
+    if (const int code = call(options, start, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    // The id alone on the first line: `id=$(gyrocal start ...)`.
+    const std::string id = text_of(field(body, "session"));
+    out << id << "\n";
+    err << "session " << id << " " << text_of(field(body, "state")) << " on station "
+        << start.station << ": " << text_of(field(body, "runs")) << " runs, "
+        << text_of(field(body, "readings")) << " readings, estimated "
+        << format_hms(field(body, "estimate_s")) << " of station time\n"
+        << "follow it with: gyrocal watch " << id << "\n";
+    return kExitOk;
+}
+
+int status_command(std::span<const std::string> args, const ClientOptions& options,
+                   std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    if (auto problem = parse_verb_args(args, {}, {"--json"}, 1, a)) {
+        return usage_error(err, "status", *problem);
+    }
+    control::StatusRequest status;
+    if (!a.positional.empty()) {
+        status.session = a.positional.front();
+    }
+    Json body;
+    if (const int code = call(options, status, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    if (status.session) {
+        print_status(out, field(body, "session"));
+        return kExitOk;
+    }
+    const Json& sessions = field(body, "sessions");
+    if (!sessions.is_array() || sessions.empty()) {
+        out << "no live sessions\n";
+        return kExitOk;
+    }
+    bool first = true;
+    for (const auto& s : sessions) {
+        out << (first ? "" : "\n");
+        print_status(out, s);
+        first = false;
+    }
+    return kExitOk;
+}
+
+int control_command(const std::string& verb, std::span<const std::string> args,
+                    const ClientOptions& options, std::ostream& out, std::ostream& err) {
+    std::set<std::string> with_value{"--operator"};
+    std::set<std::string> flags{"--json"};
+    if (verb == "pause") {
+        flags.insert("--immediate");
+    }
+    if (verb == "confirm") {
+        with_value.insert("--prompt");
+    }
+    VerbArgs a;
+    if (auto problem = parse_verb_args(args, with_value, flags, 1, a)) {
+        return usage_error(err, verb, *problem);
+    }
+    if (a.positional.empty()) {
+        return usage_error(err, verb, "SESSION is required");
+    }
+    const std::string& session = a.positional.front();
+    const auto operator_name = a.value("--operator");
+    control::Command command;
+    if (verb == "pause") {
+        command = control::PauseRequest{session, a.flag("--immediate"), operator_name};
+    } else if (verb == "resume") {
+        command = control::ResumeRequest{session, operator_name};
+    } else if (verb == "abort") {
+        command = control::AbortRequest{session, operator_name};
+    } else {
+        command = control::ConfirmRequest{session, a.value("--prompt"), operator_name};
+    }
+    Json body;
+    if (const int code = call(options, command, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    const std::string state = text_of(field(body, "state"));
+    if (verb == "pause" && field(body, "deferred") == true) {
+        out << "session " << session << ": pause requested, taking effect at the next run "
+            << "boundary (state " << state << ")\n";
+    } else {
+        out << "session " << session << ": " << state << "\n";
+    }
+    return kExitOk;
+}
+
+}  // namespace gyrocal::cli

@@ -1,0 +1,146 @@
+// `gyrocal certificate SESSION --out FILE` and `gyrocal export SESSION --out DIR`: a session's
+// files saved from the daemon, each written atomically.
+
+#include <filesystem>
+#include <ostream>
+
+#include "atomic_file.hpp"
+#include "client_commands.hpp"
+#include "gyrocal/cli/base64.hpp"
+#include "gyrocal/cli/cli.hpp"
+
+namespace gyrocal::cli {
+
+using control::Json;
+
+namespace {
+
+std::optional<std::string> session_and_out(const std::string& verb,
+                                           std::span<const std::string> args, VerbArgs& a,
+                                           std::ostream& err, int& code) {
+    if (auto problem = parse_verb_args(args, {"--out"}, {}, 1, a)) {
+        code = usage_error(err, verb, *problem);
+        return std::nullopt;
+    }
+    if (a.positional.empty()) {
+        code = usage_error(err, verb, "SESSION is required");
+        return std::nullopt;
+    }
+    if (!a.value("--out")) {
+        code = usage_error(err, verb, "--out is required");
+        return std::nullopt;
+    }
+    return a.positional.front();
+}
+
+// The certificate's bytes out of a certificate reply, or nothing after printing why.
+std::optional<std::string> pdf_of(const Json& body, std::ostream& err) {
+    const Json encoded = body.value("pdf_base64", Json{});
+    if (!encoded.is_string()) {
+        err << "gyrocal: the certificate reply has no pdf_base64 string\n";
+        return std::nullopt;
+    }
+    auto pdf = decode_base64(encoded.get<std::string>());
+    if (!pdf) {
+        err << "gyrocal: the certificate reply's pdf_base64 is not valid: " << pdf.error().message
+            << "\n";
+        return std::nullopt;
+    }
+    return std::move(pdf).value();
+}
+
+}  // namespace
+
+int certificate_command(std::span<const std::string> args, const ClientOptions& options,
+                        std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    int code = kExitOk;
+    const auto session = session_and_out("certificate", args, a, err, code);
+    if (!session) {
+        return code;
+    }
+    Json body;
+    if (code = call(options, control::CertificateRequest{*session}, body, err); code != kExitOk) {
+        return code;
+    }
+    const auto pdf = pdf_of(body, err);
+    if (!pdf) {
+        return kExitFailure;
+    }
+    const std::filesystem::path file = *a.value("--out");
+    if (!write_atomically(file, *pdf, err)) {
+        return kExitFailure;
+    }
+    out << "wrote " << file.string() << " (" << pdf->size() << " bytes)\n";
+    return kExitOk;
+}
+
+int export_command(std::span<const std::string> args, const ClientOptions& options,
+                   std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    int code = kExitOk;
+    const auto session = session_and_out("export", args, a, err, code);
+    if (!session) {
+        return code;
+    }
+    auto connection = connect(options, err);
+    if (!connection) {
+        return kExitUnreachable;
+    }
+    // The state decides what there is to save: a session that has not finished has readings
+    // but neither results nor a certificate.
+    Json shown;
+    if (code = exchange(*connection, control::ShowRequest{*session}, shown, err); code != kExitOk) {
+        return code;
+    }
+    const std::string state =
+        text_of(shown.value("session", Json::object()).value("state", Json{}));
+    Json results;
+    if (code = exchange(*connection, control::ResultsRequest{*session}, results, err);
+        code != kExitOk) {
+        return code;
+    }
+
+    const std::filesystem::path dir = *a.value("--out");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+        err << "error: " << dir.string() << ": " << ec.message() << "\n";
+        return kExitFailure;
+    }
+    const Json raw_csv = results.value("raw_csv", Json{});
+    if (!raw_csv.is_string()) {
+        err << "gyrocal: the results reply has no raw_csv text\n";
+        return kExitFailure;
+    }
+    if (!write_atomically(dir / "raw.csv", raw_csv.get<std::string>(), err)) {
+        return kExitFailure;
+    }
+    if (state != "finished") {
+        err << "gyrocal: session " << *session << " is " << (is_final_state(state) ? "" : "still ")
+            << state << ", not finished: wrote " << (dir / "raw.csv").string() << " only\n";
+        return kExitFailure;
+    }
+    const Json analysed = results.value("results", Json{});
+    if (!analysed.is_object()) {
+        err << "gyrocal: session " << *session << " is finished but the daemon sent no results\n";
+        return kExitFailure;
+    }
+    if (!write_atomically(dir / "results.json", analysed.dump(2) + "\n", err)) {
+        return kExitFailure;
+    }
+    Json certificate;
+    if (code = exchange(*connection, control::CertificateRequest{*session}, certificate, err);
+        code != kExitOk) {
+        return code;
+    }
+    const auto pdf = pdf_of(certificate, err);
+    if (!pdf || !write_atomically(dir / "certificate.pdf", *pdf, err)) {
+        return kExitFailure;
+    }
+    out << "wrote " << (dir / "raw.csv").string() << ", " << (dir / "results.json").string()
+        << " and " << (dir / "certificate.pdf").string() << "\n";
+    return kExitOk;
+}
+
+}  // namespace gyrocal::cli

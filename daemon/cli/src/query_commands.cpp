@@ -1,0 +1,155 @@
+// `gyrocal list`, `show` and `results`: what the daemon and its journal hold.
+
+#include <iomanip>
+#include <ostream>
+
+#include "client_commands.hpp"
+#include "gyrocal/cli/cli.hpp"
+
+namespace gyrocal::cli {
+
+using control::Json;
+
+namespace {
+
+std::string get(const Json& object, const char* name) {
+    if (!object.is_object()) {
+        return "-";
+    }
+    const auto it = object.find(name);
+    return it == object.end() ? std::string{"-"} : text_of(*it);
+}
+
+// SESSION and --json, the arguments of show and results.
+std::optional<std::string> session_and_json(const std::string& verb,
+                                            std::span<const std::string> args, VerbArgs& a,
+                                            std::ostream& err, int& code) {
+    if (auto problem = parse_verb_args(args, {}, {"--json"}, 1, a)) {
+        code = usage_error(err, verb, *problem);
+        return std::nullopt;
+    }
+    if (a.positional.empty()) {
+        code = usage_error(err, verb, "SESSION is required");
+        return std::nullopt;
+    }
+    return a.positional.front();
+}
+
+}  // namespace
+
+int list_command(std::span<const std::string> args, const ClientOptions& options, std::ostream& out,
+                 std::ostream& err) {
+    VerbArgs a;
+    if (auto problem = parse_verb_args(args, {}, {"--json"}, 0, a)) {
+        return usage_error(err, "list", *problem);
+    }
+    Json body;
+    if (const int code = call(options, control::ListRequest{}, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    out << "stations:\n";
+    const Json stations = body.value("stations", Json::array());
+    if (stations.empty()) {
+        out << "  (none)\n";
+    }
+    for (const auto& s : stations) {
+        const bool online = s.value("online", false);
+        out << "  " << std::left << std::setw(16) << get(s, "name") << std::setw(9)
+            << (online ? "online" : "offline") << "session " << std::setw(18) << get(s, "session")
+            << get(s, "file");
+        if (const auto reason = get(s, "reason"); !online && reason != "-" && !reason.empty()) {
+            out << "  (" << reason << ")";
+        }
+        out << "\n";
+    }
+    out << "sessions:\n";
+    const Json sessions = body.value("sessions", Json::array());
+    if (sessions.empty()) {
+        out << "  (none)\n";
+    }
+    for (const auto& s : sessions) {
+        out << "  " << std::left << std::setw(18) << get(s, "id") << std::setw(10)
+            << get(s, "state") << std::setw(12) << get(s, "station") << get(s, "procedure") << "  "
+            << get(s, "instrument_model") << " " << get(s, "instrument_serial") << "  "
+            << get(s, "operator") << "  updated " << get(s, "updated_at") << "\n";
+    }
+    return kExitOk;
+}
+
+int show_command(std::span<const std::string> args, const ClientOptions& options, std::ostream& out,
+                 std::ostream& err) {
+    VerbArgs a;
+    int code = kExitOk;
+    const auto session = session_and_json("show", args, a, err, code);
+    if (!session) {
+        return code;
+    }
+    Json body;
+    if (code = call(options, control::ShowRequest{*session}, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    const Json s = body.value("session", Json::object());
+    out << "session     " << get(s, "id") << ": " << get(s, "state");
+    if (const auto reason = get(s, "reason"); reason != "-" && !reason.empty()) {
+        out << " (" << reason << ")";
+    }
+    out << "\n"
+        << "station     " << get(s, "station") << "  " << get(s, "station_file") << "  sha256 "
+        << get(s, "station_sha256") << "\n"
+        << "procedure   " << get(s, "procedure_file") << "  sha256 " << get(s, "procedure_sha256")
+        << "\n"
+        << "instrument  " << get(s, "instrument_model") << " " << get(s, "instrument_serial")
+        << "\n"
+        << "operator    " << get(s, "operator")
+        << (s.value("unattended", false) ? " (unattended)" : "") << "\n"
+        << "created     " << get(s, "created_at") << ", updated " << get(s, "updated_at") << "\n";
+    if (const auto broken = get(s, "broken_reason"); broken != "-" && !broken.empty()) {
+        out << "broken      " << broken << "\n";
+    }
+    const Json runs = body.value("runs", Json::object());
+    out << "runs        " << get(runs, "committed") << "/" << get(runs, "total") << " committed, "
+        << get(body, "readings") << " readings\n"
+        << "events:\n";
+    for (const auto& e : body.value("events", Json::array())) {
+        out << "  " << std::right << std::setw(4) << get(e, "seq") << "  " << get(e, "wall_time")
+            << "  t=" << format_hms(e.value("station_time_s", Json{})) << "  " << std::left
+            << std::setw(8) << get(e, "kind") << " " << get(e, "reason") << "\n";
+    }
+    return kExitOk;
+}
+
+int results_command(std::span<const std::string> args, const ClientOptions& options,
+                    std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    int code = kExitOk;
+    const auto session = session_and_json("results", args, a, err, code);
+    if (!session) {
+        return code;
+    }
+    Json body;
+    if (code = call(options, control::ResultsRequest{*session}, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    const Json results = body.value("results", Json{});
+    if (results.is_null()) {
+        out << "session " << *session << " has no results yet (the session has not finished); "
+            << "`gyrocal export " << *session << " --out DIR` saves its raw readings\n";
+        return kExitOk;
+    }
+    out << results.dump(2) << "\n";
+    return kExitOk;
+}
+
+}  // namespace gyrocal::cli
