@@ -12,6 +12,11 @@ target_link_libraries(gyrocal_daemon
     PUBLIC gyrocal::session gyrocal::control_protocol gyrocal::journal gyrocal::api Boost::headers
     PRIVATE gyrocal::engine spdlog::spdlog yaml-cpp gyrocal_warnings)
 
+# GCC 12 at -O2 reports a null dereference inside Boost.Asio's scheduler (inlined into our
+# files, so it is not silenced as a system header): a false positive in code we do not own.
+set_source_files_properties(src/server.cpp src/main.cpp PROPERTIES
+    COMPILE_OPTIONS -Wno-null-dereference)
+
 add_executable(gyrocald src/main.cpp)
 target_link_libraries(gyrocald PRIVATE gyrocal::daemon spdlog::spdlog gyrocal_warnings)
 install(TARGETS gyrocald RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

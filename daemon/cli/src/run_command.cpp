@@ -28,6 +28,7 @@
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
+#include "gyrocal/session/outputs.hpp"
 
 namespace gyrocal::cli {
 
@@ -44,6 +45,7 @@ struct RunArgs {
     std::string instrument_serial = "unknown";
     std::string operator_name = "unknown";
     std::string session_id;
+    std::string date;  // the certificate's, YYYY-MM-DD; today (UTC) by default
 };
 
 std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) {
@@ -59,6 +61,7 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
                               : k == "--instrument-serial" ? &a.instrument_serial
                               : k == "--operator"          ? &a.operator_name
                               : k == "--session-id"        ? &a.session_id
+                              : k == "--date"              ? &a.date
                                                            : nullptr;
         if (target != nullptr) {
             const auto v = value();
@@ -85,48 +88,12 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
     return std::nullopt;
 }
 
-std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 std::string hms(double s) {
     const auto total = static_cast<long long>(std::llround(std::max(0.0, s)));
     char buf[32];
     std::snprintf(buf, sizeof buf, "%lldh%02lldm%02llds", total / 3600, (total / 60) % 60,
                   total % 60);
     return buf;
-}
-
-std::string utc_date() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[16];
-    std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-    return buf;
-}
-
-// The station's name and the standard (the turntable) as the station file states them.
-void describe_station(const std::string& station, report::CertificateInput& in) {
-    const YAML::Node root = load_yaml_file(station);
-    const auto text = [](const YAML::Node& n, const char* key) {
-        if (!n.IsDefined() || !n.IsMap()) {
-            return std::string{};
-        }
-        const YAML::Node v = n[key];
-        return v.IsDefined() && v.IsScalar() ? v.Scalar() : std::string{};
-    };
-    in.identity.station_name = text(root["station"], "name");
-    const YAML::Node table = root["turntable"];
-    report::StandardUsed standard;
-    standard.name = "low-speed turntable (reference standard, clause 6.1)";
-    standard.model = text(table, "model");
-    standard.serial = text(table, "serial");
-    standard.certificate = text(table, "certificate");
-    in.standards.push_back(standard);
 }
 
 bool station_is_simulated(const std::string& station) {
@@ -142,7 +109,7 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         err << "gyrocal run: " << *problem << "\n"
             << "usage: gyrocal run --station FILE --procedure FILE --out DIR [--json]\n"
                "       [--instrument-model M] [--instrument-serial S] [--operator NAME]\n"
-               "       [--session-id ID] [--plugins DIR] [--yes]\n";
+               "       [--session-id ID] [--date YYYY-MM-DD] [--plugins DIR] [--yes]\n";
         return kExitBadInput;
     }
     try {
@@ -217,79 +184,46 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
             err << "\n";
         }
 
-        analysis::RawDataSet data;
-        data.source = (dir / "raw.csv").string();
-        data.readings = run.readings();
-        std::ostringstream csv;
-        csv << "# gyrocal raw readings: session " << a.session_id << ", procedure "
-            << plan.procedure << "\n";
-        analysis::write_raw_csv(csv, data.readings);
-        if (!write_atomically(dir / "raw.csv", csv.str(), err)) {
-            return kExitFailure;
-        }
+        session::OutputsInput in;
+        in.plan = &plan;
+        in.station_file = a.station;
+        in.identity = {a.session_id, a.instrument_model, a.instrument_serial, a.operator_name,
+                       a.date.empty() ? session::utc_date() : a.date};
+        in.readings = run.readings();
+        in.flags = run.flags();
+        in.conditions = run.conditions();
+        in.virtual_clock = clock->is_virtual();
+        in.station_time_s = seconds_between(Clock::time_point{}, clock->now());
         if (!result) {
+            // The readings taken are kept: raw.csv alone, as the daemon's export would give.
+            std::ostringstream csv;
+            csv << "# gyrocal raw readings: session " << a.session_id << ", procedure "
+                << plan.procedure << "\n";
+            analysis::write_raw_csv(csv, in.readings);
+            if (!write_atomically(dir / "raw.csv", csv.str(), err)) {
+                return kExitFailure;
+            }
             err << "error: " << result.error().describe() << "\n"
-                << "the " << data.readings.size() << " readings taken are in " << data.source
-                << "\n";
+                << "the " << in.readings.size() << " readings taken are in "
+                << (dir / "raw.csv").string() << "\n";
             return kExitFailure;
         }
-
-        analysis::AnalysisOptions options;
-        options.consistency = plan.consistency == "range"
-                                  ? metrology::ConsistencyVariant::range
-                                  : metrology::ConsistencyVariant::from_reference;
-        analysis::AnalysisResult analysed = analysis::analyze(data, inputs, options);
-        for (const auto& f : run.flags()) {
-            analysed.flags.push_back(f);
-        }
-        nlohmann::ordered_json j = report::results_json(analysed);
-        std::string procedure_text;
-        for (const auto& f : plan.files) {
-            procedure_text += read_file(f);
-        }
-        const auto& c = run.conditions();
-        const auto opt = [](const std::optional<double>& v) {
-            return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
-        };
-        j["session"] = {
-            {"id", a.session_id},
-            {"instrument", {{"model", a.instrument_model}, {"serial", a.instrument_serial}}},
-            {"operator", a.operator_name},
-            {"station", {{"file", a.station}, {"sha256", sha256_hex(read_file(a.station))}}},
-            {"procedure",
-             {{"name", plan.procedure},
-              {"files", plan.files},
-              {"sha256", sha256_hex(procedure_text)}}},
-            {"clock", clock->is_virtual() ? "virtual" : "real"},
-            {"station_time_s", seconds_between(Clock::time_point{}, clock->now())},
-            {"readings", data.readings.size()},
-            {"conditions",
-             {{"temperature_min_c", opt(c.temperature_min_c)},
-              {"temperature_max_c", opt(c.temperature_max_c)},
-              {"humidity_min_pct", opt(c.humidity_min_pct)},
-              {"humidity_max_pct", opt(c.humidity_max_pct)}}}};
-        if (!write_atomically(dir / "results.json", j.dump(2) + "\n", err)) {
+        // The same outputs, byte for byte, as the daemon makes from its journal.
+        auto made = session::make_outputs(in);
+        if (!made) {
+            err << "error: " << made.error().describe() << "\n";
             return kExitFailure;
         }
-        report::CertificateInput cert;
-        cert.identity.session_id = a.session_id;
-        cert.identity.instrument_model = a.instrument_model;
-        cert.identity.instrument_serial = a.instrument_serial;
-        cert.identity.operator_name = a.operator_name;
-        cert.identity.date = utc_date();
-        cert.identity.procedure = plan.procedure;
-        cert.identity.procedure_hash = "sha256:" + sha256_hex(procedure_text);
-        cert.conditions = {c.temperature_min_c, c.temperature_max_c, c.humidity_min_pct,
-                           c.humidity_max_pct};
-        describe_station(a.station, cert);
-        cert.result = &analysed;
-        cert.raw = &data;
-        if (auto r = report::write_certificate_pdf(cert, dir / "certificate.pdf"); !r) {
-            err << "error: " << r.error().describe() << "\n";
+        const session::Outputs& o = made.value();
+        const std::string pdf(o.certificate_pdf.begin(), o.certificate_pdf.end());
+        if (!write_atomically(dir / "raw.csv", o.raw_csv, err) ||
+            !write_atomically(dir / "results.json", o.results_json, err) ||
+            !write_atomically(dir / "certificate.pdf", pdf, err)) {
             return kExitFailure;
         }
+        const analysis::AnalysisResult& analysed = o.analysed;
         if (a.json) {
-            out << j.dump(2) << "\n";
+            out << o.results_json;
         } else {
             report::write_appendix_b_table(out, analysed);
             out << "\nwrote " << (dir / "raw.csv").string() << ", "

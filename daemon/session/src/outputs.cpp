@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
+#include <cstdio>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "gyrocal/analysis/station_inputs.hpp"
@@ -55,10 +56,16 @@ std::vector<analysis::Flag> unique_flags(const std::vector<analysis::Flag>& flag
 }  // namespace
 
 std::string read_text_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    std::string text;
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+        char buf[8192];
+        std::size_t n = 0;
+        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+            text.append(buf, n);
+        }
+        std::fclose(f);
+    }
+    return text;
 }
 
 std::string procedure_text(const engine::Plan& plan) {
@@ -154,9 +161,8 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     const std::filesystem::path tmp = name;
     auto written = report::write_certificate_pdf(cert, tmp);
     if (written) {
-        std::ifstream pdf(tmp, std::ios::binary);
-        out.certificate_pdf.assign(std::istreambuf_iterator<char>(pdf),
-                                   std::istreambuf_iterator<char>());
+        const std::string bytes = read_text_file(tmp.string());
+        out.certificate_pdf.assign(bytes.begin(), bytes.end());
     }
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

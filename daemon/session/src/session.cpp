@@ -562,7 +562,7 @@ void Session::loop() {
                     last_progress_event_ = now;
                     send = true;
                     fields = {{"percent", p.percent},          {"eta_s", p.eta_s},
-                              {"elapsed_s", elapsed_s_},       {"run", run_ ? Json(*run_ + 1) : Json(nullptr)},
+                              {"elapsed_s", elapsed_s_},       {"run", run_ ? Json(*run_) : Json(nullptr)},
                               {"runs", p.runs},                {"readings", committed_},
                               {"readings_total", p.readings_total}, {"step", p.step}};
                 }
