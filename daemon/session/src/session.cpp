@@ -448,8 +448,8 @@ void Session::loop() {
         keys.push_back(r.key);
     }
     while (true) {
-        if (state() == journal::SessionState::paused && !wait_paused()) {
-            break;
+        if (state() == journal::SessionState::paused) {
+            (void)wait_paused();
         }
         if (pending_stop() == Stop::shutdown) {
             break;

@@ -100,6 +100,10 @@ Result<void> Device::begin_run(std::string_view run_key) {
     return do_begin_run(run_key);
 }
 
+Result<void> Device::end_run(std::string_view run_key) {
+    return do_end_run(run_key);
+}
+
 Result<void> Device::require_active(std::string_view operation, bool connected_ok) const {
     const DeviceState s = state();
     if (s == DeviceState::active || (connected_ok && s == DeviceState::connected)) {

@@ -76,6 +76,12 @@ Result<void> SimTurntable::do_begin_run(std::string_view run_key) {
     return {};
 }
 
+Result<void> SimTurntable::do_end_run(std::string_view run_key) {
+    // Between runs the station is also fresh (keyed on the run just ended), so whatever the
+    // session does before the next run meets the same table after a resume as without one.
+    return do_begin_run(std::string{run_key} + "/after");
+}
+
 template <class F>
 Result<void> SimTurntable::counted(F&& f) {
     if (auto l = link(); !l) {
@@ -188,6 +194,10 @@ Result<void> SimGyroDaq::do_connect() {
 
 Result<void> SimGyroDaq::do_activate() {
     return link();
+}
+
+Result<void> SimGyroDaq::do_end_run(std::string_view run_key) {
+    return do_begin_run(run_key);
 }
 
 Result<void> SimGyroDaq::do_begin_run(std::string_view /*run_key*/) {

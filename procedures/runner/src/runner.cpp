@@ -103,13 +103,35 @@ Result<void> Runner::begin_run(const engine::Run& run) {
             return r;
         }
     }
+    for (drivers::Device* d : devices()) {
+        if (auto r = d->begin_run(run.key); !r) {
+            return r;
+        }
+    }
     return {};
+}
+
+std::vector<drivers::Device*> Runner::devices() const {
+    std::vector<drivers::Device*> out;
+    for (drivers::Device* d : std::initializer_list<drivers::Device*>{
+             devices_.turntable.get(), devices_.gyro.get(), devices_.trigger.get(),
+             devices_.environment.get()}) {
+        if (d != nullptr) {
+            out.push_back(d);
+        }
+    }
+    return out;
 }
 
 Result<void> Runner::end_run(const engine::Run& run) {
     const std::span<const analysis::Flag> flags{flags_.data() + run_flags_begin_,
                                                 flags_.size() - run_flags_begin_};
     current_run_ = engine::kNoRun;
+    for (drivers::Device* d : devices()) {
+        if (auto r = d->end_run(run.key); !r) {
+            return r;
+        }
+    }
     if (run_end_) {
         return run_end_(run, flags);
     }
@@ -450,7 +472,8 @@ Result<void> Runner::check_environment(const engine::CheckEnvironment& c, const 
     if (!e) {
         return located(op, e.error());
     }
-    conditions_.add(e.value().temperature_c, e.value().humidity_pct);
+    // Not added to conditions_: those are the laboratory's with the readings (one note each,
+    // journalled with it), so a resumed session states the same conditions.
     if (c.temperature_c && (e.value().temperature_c < c.temperature_c->low ||
                             e.value().temperature_c > c.temperature_c->high)) {
         flag("environment", at(op) + "temperature " + num(e.value().temperature_c) +

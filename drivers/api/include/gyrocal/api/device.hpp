@@ -70,6 +70,10 @@ class Device {
     // may ignore it (a DAQ could log a marker); the simulator uses it to make readings depend
     // on the run alone (sim.run_scoped), so a resumed session repeats an uninterrupted one.
     Result<void> begin_run(std::string_view run_key);
+    // Called after the run's last operation. The simulator (sim.run_scoped) restarts its table
+    // and gyro here too, so the operations between runs meet the same state whether or not
+    // the session was interrupted.
+    Result<void> end_run(std::string_view run_key);
 
     DeviceState state() const { return state_.load(); }
     DeviceKind kind() const { return kind_; }
@@ -82,6 +86,7 @@ class Device {
     virtual void do_deactivate() {}
     virtual void do_disconnect() = 0;
     virtual Result<void> do_begin_run(std::string_view /*run_key*/) { return {}; }
+    virtual Result<void> do_end_run(std::string_view /*run_key*/) { return {}; }
 
     // For the public methods of the device kinds: fails unless the device is active (or, with
     // `connected_ok`, at least connected), naming the device and the operation.

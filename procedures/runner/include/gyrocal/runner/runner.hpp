@@ -81,6 +81,7 @@ struct Progress {
     std::string step;  // describe(op)
 };
 
+// The laboratory's conditions over the readings: noted right after each one.
 struct Conditions {
     std::optional<double> temperature_min_c, temperature_max_c;
     std::optional<double> humidity_min_pct, humidity_max_pct;
@@ -139,6 +140,7 @@ class Runner {
     Result<void> check_interrupt() const;
     Result<void> begin_run(const engine::Run& run);
     Result<void> end_run(const engine::Run& run);
+    std::vector<drivers::Device*> devices() const;  // those the station has
     void flag(std::string code, std::string message);
     // Reads the laboratory's conditions into conditions_; nullopt without a sensor.
     std::optional<std::pair<double, double>> note_environment();

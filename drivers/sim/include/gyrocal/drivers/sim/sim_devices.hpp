@@ -36,6 +36,7 @@ class SimTurntable final : public Turntable, public AxisPointer, public Position
     Result<void> do_activate() override;
     void do_disconnect() override {}
     Result<void> do_begin_run(std::string_view run_key) override;
+    Result<void> do_end_run(std::string_view run_key) override;
     Result<void> do_zero() override;
     Result<void> do_move_to(Angle target, AngularRate rate) override;
     Result<void> do_move_by(Angle delta, AngularRate rate) override;
@@ -63,6 +64,7 @@ class SimGyroDaq final : public GyroDaq {
     Result<void> do_activate() override;
     void do_disconnect() override {}
     Result<void> do_begin_run(std::string_view run_key) override;
+    Result<void> do_end_run(std::string_view run_key) override;
     Result<void> do_zero() override;
     Result<GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override;
     Result<void> do_start_stream(double rate_hz) override;

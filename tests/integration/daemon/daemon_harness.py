@@ -1,0 +1,144 @@
+"""A gyrocald on a temporary station folder, driven through the gyrocal CLI, for the daemon's
+integration tests. Every wait is bounded; every process is killed at the end."""
+
+import json
+import os
+import shutil
+import signal
+import sqlite3
+import subprocess
+import tempfile
+import time
+
+
+class Daemon:
+    def __init__(self, build, source, station_extra="", speed=0.0, suspenders=None):
+        self.build = os.path.abspath(build)
+        self.source = os.path.abspath(source)
+        build, source = self.build, self.source
+        self.dir = tempfile.mkdtemp(prefix="gyrocald-test-")
+        self.stations = os.path.join(self.dir, "stations")
+        os.makedirs(self.stations)
+        shutil.copytree(os.path.join(source, "config", "protocols"),
+                        os.path.join(self.stations, "protocols"))
+        with open(os.path.join(source, "config", "sim.yaml")) as f:
+            text = f.read()
+        # The sim: section is last in sim.yaml; extra keys go at its top.
+        text = text.replace("\nsim:\n", "\nsim:\n" + station_extra, 1)
+        with open(os.path.join(self.stations, "sim.yaml"), "w") as f:
+            f.write(text)
+        self.socket = os.path.join(self.dir, "run", "gyrocald.sock")
+        self.database = os.path.join(self.dir, "journal.sqlite")
+        self.config = os.path.join(self.dir, "gyrocald.yaml")
+        lines = [
+            f"socket: {self.socket}",
+            f"database: {self.database}",
+            f"plugins: {os.path.join(build, 'plugins')}",
+            f"stations: {self.stations}",
+            f"procedures: {os.path.join(source, 'procedures')}",
+            "log: { level: info, sink: stderr }",
+            f"sim_speed: {speed}",
+        ]
+        if suspenders:
+            lines.append("suspenders: " + json.dumps(suspenders))
+        with open(self.config, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        self.proc = None
+        self.log = open(os.path.join(self.dir, "gyrocald.log"), "ab")
+
+    def gyrocald(self):
+        return os.path.join(self.build, "daemon", "gyrocald", "gyrocald")
+
+    def gyrocal(self):
+        return os.path.join(self.build, "daemon", "cli", "gyrocal")
+
+    def start(self):
+        self.proc = subprocess.Popen([self.gyrocald(), "--config", self.config],
+                                     stdout=self.log, stderr=self.log)
+        deadline = time.time() + 20
+        while time.time() < deadline:
+            if self.proc.poll() is not None:
+                raise AssertionError(f"gyrocald exited with {self.proc.returncode}; "
+                                     f"log: {self.log_text()}")
+            if os.path.exists(self.socket):
+                r = self.cli("list", check=False)
+                if r.returncode == 0:
+                    return
+            time.sleep(0.05)
+        raise AssertionError("gyrocald did not come up; log: " + self.log_text())
+
+    def kill9(self):
+        self.proc.send_signal(signal.SIGKILL)
+        self.proc.wait(timeout=10)
+
+    def term(self):
+        self.proc.send_signal(signal.SIGTERM)
+        return self.proc.wait(timeout=60)
+
+    def cli(self, *args, check=True, timeout=120):
+        r = subprocess.run([self.gyrocal(), "--socket", self.socket] + list(args),
+                           capture_output=True, text=True, timeout=timeout)
+        if check and r.returncode != 0:
+            raise AssertionError(f"gyrocal {' '.join(args)} exited {r.returncode}: "
+                                 f"{r.stdout}{r.stderr}")
+        return r
+
+    def json(self, *args):
+        return json.loads(self.cli(*args, "--json").stdout)
+
+    def status(self, session):
+        return self.json("status", session)["session"]
+
+    def start_session(self, procedure, operator="alice", unattended=False):
+        args = ["start", "--station", "sim", "--procedure", procedure,
+                "--instrument-model", "FOG-1", "--instrument-serial", "SN42",
+                "--operator", operator]
+        if unattended:
+            args.append("--unattended")
+        return self.cli(*args).stdout.splitlines()[0].strip()
+
+    def wait_for(self, session, predicate, what, seconds=120):
+        deadline = time.time() + seconds
+        s = None
+        while time.time() < deadline:
+            s = self.status(session)
+            if predicate(s):
+                return s
+            time.sleep(0.05)
+        raise AssertionError(f"timed out waiting for {what}; last status {s}; "
+                             f"log: {self.log_text()}")
+
+    def events(self, session):
+        return self.json("show", session)["events"]
+
+    def readings(self, session):
+        db = sqlite3.connect(self.database)
+        try:
+            return db.execute("SELECT reading_index, run_key FROM readings WHERE session_id = ? "
+                              "ORDER BY reading_index", (session,)).fetchall()
+        finally:
+            db.close()
+
+    def log_text(self):
+        self.log.flush()
+        with open(os.path.join(self.dir, "gyrocald.log"), errors="replace") as f:
+            return f.read()[-4000:]
+
+    def reference_run(self, procedure, session, date, out):
+        """The same procedure by `gyrocal run`, in-process, for the same seed and identity."""
+        r = subprocess.run([self.gyrocal(), "run", "--station",
+                            os.path.join(self.stations, "sim.yaml"), "--procedure",
+                            os.path.join(self.source, "procedures", procedure), "--out", out,
+                            "--session-id", session, "--date", date, "--instrument-model",
+                            "FOG-1", "--instrument-serial", "SN42", "--operator", "alice",
+                            "--plugins", os.path.join(self.build, "plugins"), "--yes"],
+                           capture_output=True, text=True, timeout=300)
+        if r.returncode != 0:
+            raise AssertionError("gyrocal run failed: " + r.stderr)
+
+    def close(self):
+        if self.proc and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait(timeout=10)
+        self.log.close()
+        shutil.rmtree(self.dir, ignore_errors=True)
