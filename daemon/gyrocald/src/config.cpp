@@ -89,7 +89,8 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     num("settle_s", l.settle_s, 0.0, 86400.0);
     num("poll_s", l.poll_s, 0.1, 3600.0);
     if (l.temperature_low_c + 2 * l.temperature_hysteresis_c >= l.temperature_high_c) {
-        s.error("temperature_high_c", "the temperature band must be wider than twice its hysteresis");
+        s.error("temperature_high_c",
+                "the temperature band must be wider than twice its hysteresis");
     }
     if (l.humidity_low_pct + 2 * l.humidity_hysteresis_pct >= l.humidity_high_pct) {
         s.error("humidity_high_pct", "the humidity band must be wider than twice its hysteresis");

@@ -5,12 +5,13 @@
 // sessions resumed, the socket; then READY=1 to systemd. SIGTERM and SIGINT stop every
 // session's table, checkpoint it and exit 0.
 
+#include <spdlog/spdlog.h>
+
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
 #include <cstring>
 #include <iostream>
-#include <spdlog/spdlog.h>
 #include <string>
 
 #include "gyrocal/api/diagnostic.hpp"

@@ -1,6 +1,7 @@
 #include "gyrocal/daemon/server.hpp"
 
 #include <grp.h>
+#include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -11,8 +12,6 @@
 #include <deque>
 #include <random>
 #include <sstream>
-
-#include <spdlog/spdlog.h>
 
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/station_devices.hpp"
@@ -56,8 +55,8 @@ std::string base64(const std::vector<std::uint8_t>& data) {
     out.reserve((data.size() + 2) / 3 * 4);
     std::size_t i = 0;
     for (; i + 2 < data.size(); i += 3) {
-        const std::uint32_t v = (std::uint32_t{data[i]} << 16U) |
-                                (std::uint32_t{data[i + 1]} << 8U) | data[i + 2];
+        const std::uint32_t v =
+            (std::uint32_t{data[i]} << 16U) | (std::uint32_t{data[i + 1]} << 8U) | data[i + 2];
         out += kAlphabet[(v >> 18U) & 63U];
         out += kAlphabet[(v >> 12U) & 63U];
         out += kAlphabet[(v >> 6U) & 63U];
@@ -69,7 +68,8 @@ std::string base64(const std::vector<std::uint8_t>& data) {
         out += kAlphabet[(v >> 12U) & 63U];
         out += "==";
     } else if (i + 2 == data.size()) {
-        const std::uint32_t v = (std::uint32_t{data[i]} << 16U) | (std::uint32_t{data[i + 1]} << 8U);
+        const std::uint32_t v =
+            (std::uint32_t{data[i]} << 16U) | (std::uint32_t{data[i + 1]} << 8U);
         out += kAlphabet[(v >> 18U) & 63U];
         out += kAlphabet[(v >> 12U) & 63U];
         out += kAlphabet[(v >> 6U) & 63U];
@@ -300,7 +300,7 @@ Result<void> Server::listen() {
     }
     if (config_.socket_group) {
         const group* g = ::getgrnam(config_.socket_group->c_str());
-        struct stat st{};
+        struct stat st {};
         if (g == nullptr) {
             spdlog::warn("socket_group {}: no such group; the socket keeps its group",
                          *config_.socket_group);
@@ -390,11 +390,10 @@ void Server::on_event(const std::string& session, const std::string& kind,
     // On the session's thread: format here, hand over to the loop.
     std::string line = control::encode_event(session, kind, fields);
     if (kind != "progress" && kind != "reading") {
-        spdlog::info("session {}: {}{}{}", session, kind,
-                     fields.contains("reason") && !fields["reason"].get<std::string>().empty()
-                         ? ": "
-                         : "",
-                     fields.contains("reason") ? fields["reason"].get<std::string>() : "");
+        spdlog::info(
+            "session {}: {}{}{}", session, kind,
+            fields.contains("reason") && !fields["reason"].get<std::string>().empty() ? ": " : "",
+            fields.contains("reason") ? fields["reason"].get<std::string>() : "");
     }
     asio::post(io_, [this, session, line = std::move(line)] { broadcast(session, line); });
 }
@@ -412,8 +411,8 @@ void Server::broadcast(const std::string& session, const std::string& line) {
         send(c, line);
     }
     for (const auto& c : slow) {
-        drop(c, "a subscriber fell " + std::to_string(c->queued) +
-                    " bytes behind its event stream");
+        drop(c,
+             "a subscriber fell " + std::to_string(c->queued) + " bytes behind its event stream");
     }
 }
 
@@ -432,9 +431,10 @@ void Server::tick() {
         bool healthy = true;
         for (const auto& [id, s] : sessions_) {
             if (now - s->heartbeat() > std::chrono::duration<double>(config_.watchdog_stall_s)) {
-                spdlog::error("session {}: its thread has been silent for more than {} s; "
-                              "withholding the watchdog ping",
-                              id, config_.watchdog_stall_s);
+                spdlog::error(
+                    "session {}: its thread has been silent for more than {} s; "
+                    "withholding the watchdog ping",
+                    id, config_.watchdog_stall_s);
                 healthy = false;
             }
         }
@@ -497,12 +497,10 @@ session::Session* Server::live(const Json& id, const std::string& session,
     if (it == sessions_.end() || it->second->done()) {
         auto rec = journal_.session(session);
         if (rec) {
-            reply = control::encode_error(id, ErrorCode::invalid_state,
-                                          "session " + session + " is " +
-                                              std::string{journal::to_string(rec.value().state)} +
-                                              (rec.value().state_reason.empty()
-                                                   ? ""
-                                                   : ": " + rec.value().state_reason));
+            reply = control::encode_error(
+                id, ErrorCode::invalid_state,
+                "session " + session + " is " + std::string{journal::to_string(rec.value().state)} +
+                    (rec.value().state_reason.empty() ? "" : ": " + rec.value().state_reason));
         } else {
             reply = control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
         }
@@ -587,9 +585,9 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
         for (const auto& s : stations_) {
             names += (names.empty() ? "" : ", ") + s.name;
         }
-        return control::encode_error(id, ErrorCode::not_found,
-                                     "no station '" + r.station + "' (stations: " +
-                                         (names.empty() ? "none" : names) + ")");
+        return control::encode_error(
+            id, ErrorCode::not_found,
+            "no station '" + r.station + "' (stations: " + (names.empty() ? "none" : names) + ")");
     }
     for (const auto& [sid, s] : sessions_) {
         if (s->station() == st->name && !s->done()) {
@@ -601,8 +599,8 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
     }
     // The procedure: a path under the procedures folder, ".yaml" optional.
     std::filesystem::path rel{r.procedure};
-    if (rel.is_absolute() || std::any_of(rel.begin(), rel.end(),
-                                         [](const auto& part) { return part == ".."; })) {
+    if (rel.is_absolute() ||
+        std::any_of(rel.begin(), rel.end(), [](const auto& part) { return part == ".."; })) {
         return control::encode_error(id, ErrorCode::bad_request,
                                      "procedure: '" + r.procedure +
                                          "' must be a path inside the procedures folder " +
@@ -613,9 +611,9 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
         file += ".yaml";
     }
     if (!std::filesystem::is_regular_file(file)) {
-        return control::encode_error(id, ErrorCode::not_found,
-                                     "procedure: no file '" + r.procedure + "' in " +
-                                         config_.procedures.string());
+        return control::encode_error(
+            id, ErrorCode::not_found,
+            "procedure: no file '" + r.procedure + "' in " + config_.procedures.string());
     }
     engine::StationLimits limits;
     try {
@@ -676,12 +674,12 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
                  st->name);
     s->start();
     sessions_.emplace(rec.id, std::move(s));
-    return control::encode_ok(
-        id, {{"session", rec.id},
-             {"state", "running"},
-             {"runs", compiled.plan.runs.size()},
-             {"readings", compiled.plan.readings},
-             {"estimate_s", engine::estimate_duration(compiled.plan, limits)}});
+    return control::encode_ok(id,
+                              {{"session", rec.id},
+                               {"state", "running"},
+                               {"runs", compiled.plan.runs.size()},
+                               {"readings", compiled.plan.readings},
+                               {"estimate_s", engine::estimate_duration(compiled.plan, limits)}});
 }
 
 std::string Server::status(const Json& id, const control::StatusRequest& r) {
@@ -698,26 +696,26 @@ std::string Server::status(const Json& id, const control::StatusRequest& r) {
         // A session that is not live: what the journal knows.
         const auto& x = rec.value();
         auto readings = journal_.readings(x.id);
-        Json s{{"id", x.id},
-               {"station", std::filesystem::path(x.station_file).stem().string()},
-               {"procedure", x.procedure_file},
-               {"state", journal::to_string(x.state)},
-               {"reason", x.state == journal::SessionState::broken ? x.broken_reason
-                                                                   : x.state_reason},
-               {"operator", x.operator_name},
-               {"instrument", {{"model", x.instrument_model}, {"serial", x.instrument_serial}}},
-               {"unattended", x.unattended},
-               {"step", ""},
-               {"run", {{"index", nullptr}, {"key", nullptr}, {"count", nullptr}}},
-               {"progress_pct", x.state == journal::SessionState::finished ? 100.0 : 0.0},
-               {"eta_s", 0.0},
-               {"elapsed_s", nullptr},
-               {"readings",
-                {{"committed", readings ? readings.value().size() : 0}, {"total", nullptr}}},
-               {"last_readings", Json::array()},
-               {"suspenders", Json::array()},
-               {"prompt", nullptr},
-               {"pause_requested", false}};
+        Json s{
+            {"id", x.id},
+            {"station", std::filesystem::path(x.station_file).stem().string()},
+            {"procedure", x.procedure_file},
+            {"state", journal::to_string(x.state)},
+            {"reason", x.state == journal::SessionState::broken ? x.broken_reason : x.state_reason},
+            {"operator", x.operator_name},
+            {"instrument", {{"model", x.instrument_model}, {"serial", x.instrument_serial}}},
+            {"unattended", x.unattended},
+            {"step", ""},
+            {"run", {{"index", nullptr}, {"key", nullptr}, {"count", nullptr}}},
+            {"progress_pct", x.state == journal::SessionState::finished ? 100.0 : 0.0},
+            {"eta_s", 0.0},
+            {"elapsed_s", nullptr},
+            {"readings",
+             {{"committed", readings ? readings.value().size() : 0}, {"total", nullptr}}},
+            {"last_readings", Json::array()},
+            {"suspenders", Json::array()},
+            {"prompt", nullptr},
+            {"pause_requested", false}};
         return control::encode_ok(id, {{"session", s}});
     }
     Json all = Json::array();
@@ -773,12 +771,12 @@ std::string Server::show(const Json& id, const std::string& session) {
     Json events = Json::array();
     if (auto ev = journal_.events(session)) {
         for (const auto& e : ev.value()) {
-            events.push_back({{"seq", e.seq},
-                              {"kind", journal::to_string(e.kind)},
-                              {"reason", e.reason},
-                              {"station_time_s", e.station_time_s ? Json(*e.station_time_s)
-                                                                  : Json(nullptr)},
-                              {"wall_time", e.wall_time}});
+            events.push_back(
+                {{"seq", e.seq},
+                 {"kind", journal::to_string(e.kind)},
+                 {"reason", e.reason},
+                 {"station_time_s", e.station_time_s ? Json(*e.station_time_s) : Json(nullptr)},
+                 {"wall_time", e.wall_time}});
         }
     }
     std::size_t committed = 0;
@@ -853,8 +851,7 @@ std::string Server::certificate(const Json& id, const std::string& session) {
     if (!pdf.value()) {
         return control::encode_error(id, ErrorCode::not_found,
                                      "session " + session + " has no certificate (it is " +
-                                         std::string{journal::to_string(rec.value().state)} +
-                                         ")");
+                                         std::string{journal::to_string(rec.value().state)} + ")");
     }
     return control::encode_ok(id, {{"session", session}, {"pdf_base64", base64(*pdf.value())}});
 }

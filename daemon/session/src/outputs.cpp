@@ -3,9 +3,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <cstdio>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -97,8 +97,8 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
         data.readings[i].row = SourceLocation{"raw.csv", static_cast<int>(i + 3), 1};
     }
     std::ostringstream csv;
-    csv << "# gyrocal raw readings: session " << in.identity.id << ", procedure "
-        << plan.procedure << "\n";
+    csv << "# gyrocal raw readings: session " << in.identity.id << ", procedure " << plan.procedure
+        << "\n";
     analysis::write_raw_csv(csv, data.readings);
     out.raw_csv = csv.str();
 

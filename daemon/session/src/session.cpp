@@ -45,7 +45,7 @@ Json opt(const std::optional<double>& v) {
 Session::Session(SessionConfig config, EventFn on_event)
     : config_(std::move(config)), on_event_(std::move(on_event)), suspenders_(config_.suspenders) {
     state_ = config_.record.state == journal::SessionState::created ? journal::SessionState::running
-                                                                     : config_.record.state;
+                                                                    : config_.record.state;
     reason_ = config_.record.state_reason;
     beat();
 }
@@ -88,9 +88,9 @@ double Session::station_now() const {
 std::optional<Refusal> Session::pause(bool immediate) {
     const std::lock_guard lock(mutex_);
     if (state_ != journal::SessionState::running) {
-        return Refusal{Refusal::Kind::invalid_state,
-                       "session " + id() + " is " + std::string{journal::to_string(state_)} +
-                           ", not running"};
+        return Refusal{
+            Refusal::Kind::invalid_state,
+            "session " + id() + " is " + std::string{journal::to_string(state_)} + ", not running"};
     }
     (immediate ? pause_immediate_ : pause_deferred_) = true;
     cv_.notify_all();
@@ -561,10 +561,14 @@ void Session::loop() {
                 if (now - last_progress_event_ >= kProgressEvery || p.op == p.ops) {
                     last_progress_event_ = now;
                     send = true;
-                    fields = {{"percent", p.percent},          {"eta_s", p.eta_s},
-                              {"elapsed_s", elapsed_s_},       {"run", run_ ? Json(*run_) : Json(nullptr)},
-                              {"runs", p.runs},                {"readings", committed_},
-                              {"readings_total", p.readings_total}, {"step", p.step}};
+                    fields = {{"percent", p.percent},
+                              {"eta_s", p.eta_s},
+                              {"elapsed_s", elapsed_s_},
+                              {"run", run_ ? Json(*run_) : Json(nullptr)},
+                              {"runs", p.runs},
+                              {"readings", committed_},
+                              {"readings_total", p.readings_total},
+                              {"step", p.step}};
                 }
             }
             if (send) {

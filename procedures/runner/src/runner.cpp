@@ -429,7 +429,10 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     readings_.push_back(r);
     const auto lab = note_environment();
     if (reading_) {
-        ReadingRecord record{readings_.back(), op.run, s.reading, first_trigger,
+        ReadingRecord record{readings_.back(),
+                             op.run,
+                             s.reading,
+                             first_trigger,
                              seconds_between(Clock::time_point{}, clock_.now()),
                              lab ? std::optional{lab->first} : std::nullopt,
                              lab ? std::optional{lab->second} : std::nullopt};

@@ -94,8 +94,8 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     }
     sqlite3_finalize(s);
     sqlite3_close(db);
-    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "readings", "results",
-                                                "runs", "sessions"}));
+    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "flags", "readings",
+                                                "results", "runs", "sessions"}));
 }
 
 TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {

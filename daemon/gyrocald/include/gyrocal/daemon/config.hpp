@@ -12,9 +12,9 @@
 namespace gyrocal::daemon {
 
 struct LogConfig {
-    std::string level = "info";     // trace, debug, info, warn, error
-    std::string sink = "stderr";    // stderr, journald, file
-    std::filesystem::path file;     // for sink: file
+    std::string level = "info";   // trace, debug, info, warn, error
+    std::string sink = "stderr";  // stderr, journald, file
+    std::filesystem::path file;   // for sink: file
     double max_size_mb = 10.0;
     int max_files = 5;
 };
@@ -28,7 +28,8 @@ struct DaemonConfig {
     std::filesystem::path stations;
     std::filesystem::path procedures;
     LogConfig log;
-    double sim_speed = 0.0;  // simulated stations' pace: station s per real s; 0 as fast as possible
+    double sim_speed =
+        0.0;  // simulated stations' pace: station s per real s; 0 as fast as possible
     session::SuspenderLimits suspenders;
     double watchdog_stall_s = 120.0;  // a session thread silent this long stops the watchdog pings
     std::size_t subscriber_queue_bytes = 1 << 20;  // a subscriber further behind is dropped

@@ -68,8 +68,7 @@ class Server {
     // The live session `id`, or an error reply in `reply`.
     session::Session* live(const control::Json& id, const std::string& session,
                            const std::optional<std::string>& by, std::string& reply);
-    void on_event(const std::string& session, const std::string& kind,
-                  const session::Json& fields);
+    void on_event(const std::string& session, const std::string& kind, const session::Json& fields);
     void broadcast(const std::string& session, const std::string& line);
     void tick();
     const StationInfo* station(const std::string& name) const;

@@ -21,8 +21,8 @@
 #include <functional>
 #include <optional>
 #include <span>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gyrocal/analysis/analyze.hpp"
@@ -60,8 +60,8 @@ struct StartAt {
 // A reading as the runner hands it over, with where and when it was taken.
 struct ReadingRecord {
     const analysis::RawReading& reading;
-    std::size_t run = 0;        // index into Plan::runs
-    std::size_t index = 0;      // the reading's position in the plan (engine::Sample::reading)
+    std::size_t run = 0;           // index into Plan::runs
+    std::size_t index = 0;         // the reading's position in the plan (engine::Sample::reading)
     std::uint32_t trigger_id = 0;  // the first trigger of its averaging window
     double station_time_s = 0.0;   // after its window, on the station clock
     std::optional<double> temperature_c;  // the laboratory right after the reading
@@ -75,8 +75,8 @@ struct Progress {
     std::size_t runs = 0;
     std::size_t readings = 0;        // taken by this run() call
     std::size_t readings_total = 0;  // in the plan
-    double elapsed_s = 0.0;  // station time since the start
-    double eta_s = 0.0;      // station time still to go, from the dry-run estimate
+    double elapsed_s = 0.0;          // station time since the start
+    double eta_s = 0.0;              // station time still to go, from the dry-run estimate
     double percent = 0.0;
     std::string step;  // describe(op)
 };
@@ -98,7 +98,8 @@ class Runner {
     // A run's start (before its first op) and end (after its last reading): an error stops
     // the runner. The end comes with the flags raised during the run.
     using RunStartFn = std::function<Result<void>(const engine::Run&)>;
-    using RunEndFn = std::function<Result<void>(const engine::Run&, std::span<const analysis::Flag>)>;
+    using RunEndFn =
+        std::function<Result<void>(const engine::Run&, std::span<const analysis::Flag>)>;
     // A flag raised between runs (an environment check, a pointing change).
     using FlagFn = std::function<void(const analysis::Flag&)>;
     // Asked between wait slices and ops: true stops the table and returns Errc::interrupted.
