@@ -108,8 +108,7 @@ int main(int argc, char** argv) {
         server.stop();
         io.stop();
     });
-    gyrocal::daemon::sd_notify("READY=1");
-    spdlog::info("ready");
+    server.ready();
     io.run();
     spdlog::info("gyrocald stopped");
     return kExitOk;

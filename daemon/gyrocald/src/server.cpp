@@ -311,8 +311,15 @@ Result<void> Server::listen() {
     }
     spdlog::info("listening on {}", path.string());
     accept();
-    tick();
     return {};
+}
+
+void Server::ready() {
+    sd_notify("READY=1");
+    spdlog::info("ready{}", watchdog_
+                                ? " (watchdog " + std::to_string(watchdog_->count() / 1000) + " ms)"
+                                : "");
+    tick();
 }
 
 void Server::accept() {
@@ -443,7 +450,12 @@ void Server::tick() {
             last_ping_ = now;
         }
     }
-    timer_.expires_after(std::chrono::milliseconds(500));
+    // Twice a second, or four times per watchdog interval when that is shorter.
+    auto period = std::chrono::microseconds(500000);
+    if (watchdog_) {
+        period = std::min(period, *watchdog_ / 4);
+    }
+    timer_.expires_after(period);
     timer_.async_wait([this](boost::system::error_code ec) {
         if (!ec && !stopping_) {
             tick();

@@ -10,3 +10,4 @@ function(gyrocal_daemon_test name script)
 endfunction()
 
 gyrocal_daemon_test(kill_9_ten_times_same_certificate kill_test.py 10)
+gyrocal_daemon_test(sd_notify_ready_watchdog_stopping notify_test.py)

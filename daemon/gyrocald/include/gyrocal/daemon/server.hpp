@@ -45,6 +45,9 @@ class Server {
     void resume_unfinished();
     // Binds the socket (mode 0660); an error names the path.
     Result<void> listen();
+    // Tells systemd the daemon is ready (after probe_stations, resume_unfinished and listen),
+    // and starts the watchdog pings and the reaping of ended sessions.
+    void ready();
     // SIGTERM: stops accepting, checkpoints every session, joins their threads.
     void stop();
 
