@@ -10,3 +10,11 @@ function(gyrocal_daemon_test name script)
 endfunction()
 
 gyrocal_daemon_test(kill_9_ten_times_same_certificate kill_test.py 10)
+
+# One file per theme, each well under a minute of wall time.
+gyrocal_daemon_test(cli_flow cli_flow_test.py)
+gyrocal_daemon_test(bad_requests bad_requests_test.py)
+gyrocal_daemon_test(suspenders suspenders_test.py)
+gyrocal_daemon_test(lifecycle lifecycle_test.py)
+set_tests_properties(daemon.cli_flow daemon.bad_requests daemon.suspenders daemon.lifecycle
+                     PROPERTIES TIMEOUT 60)

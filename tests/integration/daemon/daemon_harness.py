@@ -5,6 +5,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import sqlite3
 import subprocess
 import tempfile
@@ -12,7 +13,10 @@ import time
 
 
 class Daemon:
-    def __init__(self, build, source, station_extra="", speed=0.0, suspenders=None):
+    def __init__(self, build, source, station_extra="", speed=0.0, suspenders=None,
+                 extra_procedures=None, extra_config=""):
+        """extra_procedures: {relative path: YAML text} added to a temporary copy of the
+        repository's procedures/, which the daemon's `procedures:` then points at."""
         self.build = os.path.abspath(build)
         self.source = os.path.abspath(source)
         build, source = self.build, self.source
@@ -27,6 +31,15 @@ class Daemon:
         text = text.replace("\nsim:\n", "\nsim:\n" + station_extra, 1)
         with open(os.path.join(self.stations, "sim.yaml"), "w") as f:
             f.write(text)
+        self.procedures = os.path.join(source, "procedures")
+        if extra_procedures:
+            self.procedures = os.path.join(self.dir, "procedures")
+            shutil.copytree(os.path.join(source, "procedures"), self.procedures)
+            for rel, body in extra_procedures.items():
+                path = os.path.join(self.procedures, rel)
+                os.makedirs(os.path.dirname(path), exist_ok=True)
+                with open(path, "w") as f:
+                    f.write(body)
         self.socket = os.path.join(self.dir, "run", "gyrocald.sock")
         self.database = os.path.join(self.dir, "journal.sqlite")
         self.config = os.path.join(self.dir, "gyrocald.yaml")
@@ -35,12 +48,14 @@ class Daemon:
             f"database: {self.database}",
             f"plugins: {os.path.join(build, 'plugins')}",
             f"stations: {self.stations}",
-            f"procedures: {os.path.join(source, 'procedures')}",
+            f"procedures: {self.procedures}",
             "log: { level: info, sink: stderr }",
             f"sim_speed: {speed}",
         ]
         if suspenders:
             lines.append("suspenders: " + json.dumps(suspenders))
+        if extra_config:
+            lines.append(extra_config.rstrip("\n"))
         with open(self.config, "w") as f:
             f.write("\n".join(lines) + "\n")
         self.proc = None
@@ -90,6 +105,7 @@ class Daemon:
         return self.json("status", session)["session"]
 
     def start_session(self, procedure, operator="alice", unattended=False):
+        """The id `gyrocal start` prints alone on the first line of its stdout."""
         args = ["start", "--station", "sim", "--procedure", procedure,
                 "--instrument-model", "FOG-1", "--instrument-serial", "SN42",
                 "--operator", operator]
@@ -108,8 +124,17 @@ class Daemon:
         raise AssertionError(f"timed out waiting for {what}; last status {s}; "
                              f"log: {self.log_text()}")
 
-    def events(self, session):
-        return self.json("show", session)["events"]
+    def events(self, session, kind=None):
+        events = self.json("show", session)["events"]
+        return [e for e in events if kind is None or e["kind"] == kind]
+
+    def wait_exit(self, seconds=60):
+        """The daemon's exit code, once it has exited on its own."""
+        return self.proc.wait(timeout=seconds)
+
+    def raw(self):
+        """A raw control connection (banner already read)."""
+        return RawClient(self.socket)
 
     def readings(self, session):
         db = sqlite3.connect(self.database)
@@ -142,3 +167,49 @@ class Daemon:
             self.proc.wait(timeout=10)
         self.log.close()
         shutil.rmtree(self.dir, ignore_errors=True)
+
+
+class RawClient:
+    """One control connection by the socket module: line-delimited JSON, every read bounded."""
+
+    def __init__(self, path, timeout=10.0):
+        self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        self.sock.settimeout(timeout)
+        self.sock.connect(path)
+        self.pending = b""
+        self.banner = json.loads(self.line())
+
+    def send_bytes(self, data):
+        self.sock.sendall(data)
+
+    def send(self, obj):
+        self.sock.sendall((json.dumps(obj) + "\n").encode())
+
+    def line(self, timeout=10.0):
+        """The next line, or AssertionError when none comes within `timeout`; b"" at EOF."""
+        deadline = time.time() + timeout
+        while b"\n" not in self.pending:
+            left = deadline - time.time()
+            if left <= 0:
+                raise AssertionError(f"no reply line within {timeout} s")
+            self.sock.settimeout(left)
+            chunk = self.sock.recv(65536)
+            if not chunk:
+                raise EOFError("the daemon closed the connection")
+            self.pending += chunk
+        line, _, self.pending = self.pending.partition(b"\n")
+        return line.decode()
+
+    def reply(self, timeout=10.0):
+        """The next reply (event lines skipped)."""
+        while True:
+            msg = json.loads(self.line(timeout))
+            if msg.get("class") != "EVENT":
+                return msg
+
+    def request(self, obj, timeout=10.0):
+        self.send(obj)
+        return self.reply(timeout)
+
+    def close(self):
+        self.sock.close()
