@@ -45,7 +45,7 @@ Json opt(const std::optional<double>& v) {
 Session::Session(SessionConfig config, EventFn on_event)
     : config_(std::move(config)), on_event_(std::move(on_event)), suspenders_(config_.suspenders) {
     state_ = config_.record.state == journal::SessionState::created ? journal::SessionState::running
-                                                                     : config_.record.state;
+                                                                    : config_.record.state;
     reason_ = config_.record.state_reason;
     beat();
 }
@@ -88,9 +88,9 @@ double Session::station_now() const {
 std::optional<Refusal> Session::pause(bool immediate) {
     const std::lock_guard lock(mutex_);
     if (state_ != journal::SessionState::running) {
-        return Refusal{Refusal::Kind::invalid_state,
-                       "session " + id() + " is " + std::string{journal::to_string(state_)} +
-                           ", not running"};
+        return Refusal{
+            Refusal::Kind::invalid_state,
+            "session " + id() + " is " + std::string{journal::to_string(state_)} + ", not running"};
     }
     (immediate ? pause_immediate_ : pause_deferred_) = true;
     cv_.notify_all();
@@ -340,6 +340,21 @@ void Session::poll_laboratory(bool force) {
     }
 }
 
+void Session::forget_discarded(const std::vector<std::string>& run_keys) {
+    // The status counts what the journal holds: without this, a pause, suspension or fault
+    // inside a run left its discarded readings counted (and shown) until the daemon restarted,
+    // and the redone run counted them twice.
+    const auto stored = journal_->readings(id());
+    const std::lock_guard lock(mutex_);
+    if (stored) {
+        committed_ = stored.value().size();
+    }
+    std::erase_if(last_readings_, [&](const Json& r) {
+        return std::find(run_keys.begin(), run_keys.end(), r["run_key"].get<std::string>()) !=
+               run_keys.end();
+    });
+}
+
 bool Session::prompt(const std::string& text) {
     std::string pid;
     {
@@ -561,10 +576,14 @@ void Session::loop() {
                 if (now - last_progress_event_ >= kProgressEvery || p.op == p.ops) {
                     last_progress_event_ = now;
                     send = true;
-                    fields = {{"percent", p.percent},          {"eta_s", p.eta_s},
-                              {"elapsed_s", elapsed_s_},       {"run", run_ ? Json(*run_) : Json(nullptr)},
-                              {"runs", p.runs},                {"readings", committed_},
-                              {"readings_total", p.readings_total}, {"step", p.step}};
+                    fields = {{"percent", p.percent},
+                              {"eta_s", p.eta_s},
+                              {"elapsed_s", elapsed_s_},
+                              {"run", run_ ? Json(*run_) : Json(nullptr)},
+                              {"runs", p.runs},
+                              {"readings", committed_},
+                              {"readings_total", p.readings_total},
+                              {"step", p.step}};
                 }
             }
             if (send) {
@@ -581,6 +600,7 @@ void Session::loop() {
             for (const auto& key : k.value()) {
                 (void)journal_->discard_uncommitted_run(id(), key);
             }
+            forget_discarded(k.value());
         }
         const std::string at =
             "run " + std::to_string(r + 1) + "/" + std::to_string(config_.plan.runs.size());

@@ -115,9 +115,11 @@ def test_run_pause_resume_export(d, keys):
     check(len(pauses) == 1 and "run boundary" in pauses[0]["reason"], f"pause events {pauses}")
     shown = d.json("show", session)
     check(shown["runs"]["committed"] == 1 and shown["readings"] == 1, f"show {shown['runs']}")
+    # The reply carries the state at the moment of the request; the session's thread
+    # resumes right after.
     r = d.cli("resume", session)
-    check("running" in r.stdout, f"resume reply {r.stdout}")
-    check(d.status(session)["state"] == "running", "not running after resume")
+    check(r.stdout.startswith(f"session {session}: "), f"resume reply {r.stdout}")
+    d.wait_for(session, lambda s: s["state"] == "running", "running after resume", 5)
 
     # Immediate pause during run 2's rest (reading 2 committed): run 2 is interrupted, its
     # reading discarded, and it is redone from its start after the resume.

@@ -106,6 +106,8 @@ class Session {
     Stop pending_stop() const;
     bool interrupt_check();
     bool prompt(const std::string& text);
+    // After the readings of these (uncommitted) runs were discarded: the status forgets them.
+    void forget_discarded(const std::vector<std::string>& run_keys);
     void set_state(journal::SessionState s, const std::string& reason);
     void event(journal::EventKind kind, const std::string& reason);
     void publish(const std::string& kind, const Json& fields);
