@@ -602,8 +602,14 @@ void Session::loop() {
             }
             forget_discarded(k.value());
         }
+        // The run to do next: the first unfinished one now, not `r`, where this runner
+        // started (it went on through the runs after it).
+        std::size_t next = r;
+        if (const auto f = journal_->first_unfinished_run_index(id(), keys); f && f.value()) {
+            next = *f.value();
+        }
         const std::string at =
-            "run " + std::to_string(r + 1) + "/" + std::to_string(config_.plan.runs.size());
+            "run " + std::to_string(next + 1) + "/" + std::to_string(config_.plan.runs.size());
         switch (pending_stop()) {
             case Stop::shutdown:
                 event(journal::EventKind::pause,

@@ -193,7 +193,10 @@ class RawClient:
             if left <= 0:
                 raise AssertionError(f"no reply line within {timeout} s")
             self.sock.settimeout(left)
-            chunk = self.sock.recv(65536)
+            try:
+                chunk = self.sock.recv(65536)
+            except socket.timeout:
+                continue
             if not chunk:
                 raise EOFError("the daemon closed the connection")
             self.pending += chunk
