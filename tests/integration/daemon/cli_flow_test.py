@@ -26,9 +26,9 @@ from daemon_harness import Daemon  # noqa: E402
 K_SCALE = "clause7/k-scale-factor"
 RUNS = 6       # six stops in the for_each
 READINGS = 6   # one sample per run
-# At 40 station s per real s the 60 s rest after each reading lasts 1.5 s of wall time: room
+# At 30 station s per real s the 60 s rest after each reading lasts 2 s of wall time: room
 # enough for the CLI to land a pause inside it.
-SPEED = 40
+SPEED = 30
 SESSION_ID = re.compile(r"^sim-\d{8}T\d{6}-[0-9a-f]{4}$")
 
 
@@ -107,7 +107,7 @@ def test_run_pause_resume_export(d, keys):
     s = d.wait_for(session, lambda s: s["state"] == "paused", "the deferred pause", 20)
     check(s["readings"]["committed"] == 1, f"paused at a boundary with {s['readings']}")
     check(len(d.readings(session)) == 1, "the journal disagrees with the status")
-    time.sleep(1.0)  # 40 station s at this pace: a running session would have moved on
+    time.sleep(1.0)  # 30 station s at this pace: a running session would have moved on
     s = d.status(session)
     check(s["state"] == "paused" and s["readings"]["committed"] == 1,
           f"while paused: {s['state']} {s['readings']}")
