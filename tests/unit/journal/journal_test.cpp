@@ -94,8 +94,9 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     }
     sqlite3_finalize(s);
     sqlite3_close(db);
-    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "readings", "results",
-                                                "runs", "sessions"}));
+    // flags: the analysis flags of each run (added with the run end times, 072122f).
+    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "flags", "readings",
+                                                "results", "runs", "sessions"}));
 }
 
 TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
