@@ -340,6 +340,21 @@ void Session::poll_laboratory(bool force) {
     }
 }
 
+void Session::forget_discarded(const std::vector<std::string>& run_keys) {
+    // The status counts what the journal holds: without this, a pause, suspension or fault
+    // inside a run left its discarded readings counted (and shown) until the daemon restarted,
+    // and the redone run counted them twice.
+    const auto stored = journal_->readings(id());
+    const std::lock_guard lock(mutex_);
+    if (stored) {
+        committed_ = stored.value().size();
+    }
+    std::erase_if(last_readings_, [&](const Json& r) {
+        return std::find(run_keys.begin(), run_keys.end(), r["run_key"].get<std::string>()) !=
+               run_keys.end();
+    });
+}
+
 bool Session::prompt(const std::string& text) {
     std::string pid;
     {
@@ -585,9 +600,16 @@ void Session::loop() {
             for (const auto& key : k.value()) {
                 (void)journal_->discard_uncommitted_run(id(), key);
             }
+            forget_discarded(k.value());
+        }
+        // The run to do next: the first unfinished one now, not `r`, where this runner
+        // started (it went on through the runs after it).
+        std::size_t next = r;
+        if (const auto f = journal_->first_unfinished_run_index(id(), keys); f && f.value()) {
+            next = *f.value();
         }
         const std::string at =
-            "run " + std::to_string(r + 1) + "/" + std::to_string(config_.plan.runs.size());
+            "run " + std::to_string(next + 1) + "/" + std::to_string(config_.plan.runs.size());
         switch (pending_stop()) {
             case Stop::shutdown:
                 event(journal::EventKind::pause,
