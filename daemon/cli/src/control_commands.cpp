@@ -196,13 +196,22 @@ int control_command(const std::string& verb, std::span<const std::string> args,
         out << body.dump(2) << "\n";
         return kExitOk;
     }
+    // The reply comes as soon as the session has the request; its thread acts on it next.
     const std::string state = text_of(field(body, "state"));
+    out << "session " << session << ": ";
     if (verb == "pause" && field(body, "deferred") == true) {
-        out << "session " << session << ": pause requested, taking effect at the next run "
-            << "boundary (state " << state << ")\n";
+        out << "pause requested, taking effect at the next run boundary";
+    } else if (verb == "pause") {
+        out << "pause requested: the table stops now and the interrupted run is redone on "
+               "resume";
+    } else if (verb == "resume") {
+        out << "resume requested: the session goes on at its first unfinished run";
+    } else if (verb == "abort") {
+        out << "abort requested: the table stops and the session ends aborted";
     } else {
-        out << "session " << session << ": " << state << "\n";
+        out << "confirmed: the session goes on";
     }
+    out << " (state " << state << ")\n";
     return kExitOk;
 }
 

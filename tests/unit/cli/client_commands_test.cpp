@@ -204,7 +204,7 @@ TEST(ClientCommands, ConfirmSendsThePromptAndPrintsTheState) {
         {Exchange{"confirm", {test::ok({{"session", "s-1"}, {"state", "running"}})}}}};
     const Outcome o = gyrocal(daemon, {"confirm", "s-1", "--prompt", "p1"});
     EXPECT_EQ(o.code, kExitOk) << o.err;
-    EXPECT_EQ(o.out, "session s-1: running\n");
+    EXPECT_EQ(o.out, "session s-1: confirmed: the session goes on (state running)\n");
     EXPECT_EQ(daemon.requests().at(0),
               (Json{{"id", 1}, {"verb", "confirm"}, {"session", "s-1"}, {"prompt_id", "p1"}}));
 }
