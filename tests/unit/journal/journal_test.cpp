@@ -94,8 +94,8 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     }
     sqlite3_finalize(s);
     sqlite3_close(db);
-    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "readings", "results",
-                                                "runs", "sessions"}));
+    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "flags", "readings",
+                                                "results", "runs", "sessions"}));
 }
 
 TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
@@ -485,6 +485,130 @@ TEST(JournalResume, FirstUnfinishedRunIsTheFirstKeyNotCommitted) {
     EXPECT_EQ(first_unfinished_run(plan, {"a", "b"}), std::optional<std::size_t>{2});
     EXPECT_EQ(first_unfinished_run(plan, {"a", "b", "c"}), std::nullopt);
     EXPECT_EQ(first_unfinished_run(plan, {"x"}), std::optional<std::size_t>{0});
+}
+
+// The flags as "code: message" lines, to compare in one go.
+std::vector<std::string> flag_lines(const std::vector<analysis::Flag>& fs) {
+    std::vector<std::string> out;
+    for (const auto& f : fs) {
+        out.push_back(f.code + ": " + f.message);
+    }
+    return out;
+}
+
+TEST(JournalRuns, CommitRunStoresTheEndStationTimeAndItsFlags) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    {
+        auto j = open_ok(path);
+        expect_ok(j.create_session(make_session("a")));
+        expect_ok(j.begin_run("a", "r0", 0));
+        expect_ok(j.commit_reading("a", k_reading("r0", 0)));
+        const std::vector<analysis::Flag> flags{{"read_delay", "run r0 read 31 s late"},
+                                                {"bs_readings", "only 11 Bs readings"}};
+        expect_ok(j.commit_run("a", "r0", 1234.5, flags));
+        expect_ok(j.begin_run("a", "r1", 1));
+        expect_ok(j.commit_reading("a", k_reading("r1", 1)));
+        expect_ok(j.commit_run("a", "r1"));  // no end time, no flags
+        expect_ok(j.begin_run("a", "r2", 2));
+    }
+    auto j = open_ok(path);
+    const auto runs = j.runs("a").value();
+    ASSERT_EQ(runs.size(), 3U);
+    EXPECT_EQ(runs[0].end_station_time_s, std::optional<double>{1234.5});
+    EXPECT_FALSE(runs[1].end_station_time_s.has_value());
+    EXPECT_EQ(runs[2].state, RunState::started);
+    EXPECT_FALSE(runs[2].end_station_time_s.has_value());
+    EXPECT_EQ(flag_lines(j.flags("a").value()),
+              (std::vector<std::string>{"read_delay: run r0 read 31 s late",
+                                        "bs_readings: only 11 Bs readings"}));
+}
+
+TEST(JournalFlags, ADiscardedOrRefusedRunsFlagsNeverAppear) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("a")));
+    expect_ok(j.begin_run("a", "r0", 0));
+    expect_ok(j.commit_reading("a", k_reading("r0", 0)));
+    expect_ok(j.commit_run("a", "r0", 10.0, std::vector<analysis::Flag>{{"f0", "from r0"}}));
+
+    // r1 is begun, takes a reading, and is discarded (a crash mid-run): it never reached
+    // commit_run, so whatever it had found is not in the journal.
+    expect_ok(j.begin_run("a", "r1", 1));
+    expect_ok(j.commit_reading("a", k_reading("r1", 1)));
+    EXPECT_EQ(j.discard_uncommitted_run("a", "r1").value(), 1U);
+    EXPECT_EQ(flag_lines(j.flags("a").value()), (std::vector<std::string>{"f0: from r0"}));
+
+    // A refused commit_run stores none of its flags: committing r0 again, or a run not begun.
+    const std::vector<analysis::Flag> stray{{"stray", "must not be stored"}};
+    EXPECT_FALSE(j.commit_run("a", "r0", 20.0, stray).ok());
+    EXPECT_FALSE(j.commit_run("a", "r9", 20.0, stray).ok());
+    EXPECT_EQ(j.runs("a").value()[0].end_station_time_s, std::optional<double>{10.0});
+
+    // The redone r1 commits with its own flag, once.
+    expect_ok(j.begin_run("a", "r1", 1));
+    expect_ok(j.commit_reading("a", k_reading("r1", 1)));
+    expect_ok(j.commit_run("a", "r1", 30.0, std::vector<analysis::Flag>{{"f1", "from r1"}}));
+    EXPECT_EQ(flag_lines(j.flags("a").value()),
+              (std::vector<std::string>{"f0: from r0", "f1: from r1"}));
+}
+
+TEST(JournalFlags, AppendFlagKeepsTheOrderRaisedPerSession) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    {
+        auto j = open_ok(path);
+        expect_ok(j.create_session(make_session("a")));
+        expect_ok(j.create_session(make_session("b")));
+        EXPECT_TRUE(j.flags("a").value().empty());
+        expect_ok(j.append_flag("a", {"z_first", "raised before any run"}));
+        expect_ok(j.begin_run("a", "r0", 0));
+        expect_ok(j.commit_run("a", "r0", 5.0, std::vector<analysis::Flag>{{"m_run", "in r0"}}));
+        expect_ok(j.append_flag("b", {"other", "session b"}));
+        expect_ok(j.append_flag("a", {"a_last", "raised after r0"}));
+        // The same finding twice is stored twice: collapsing repeats is the outputs' business.
+        expect_ok(j.append_flag("a", {"a_last", "raised after r0"}));
+        EXPECT_FALSE(j.append_flag("nobody", {"x", "no such session"}).ok());
+    }
+    auto j = open_ok(path);
+    EXPECT_EQ(flag_lines(j.flags("a").value()),
+              (std::vector<std::string>{"z_first: raised before any run", "m_run: in r0",
+                                        "a_last: raised after r0", "a_last: raised after r0"}));
+    EXPECT_EQ(flag_lines(j.flags("b").value()), (std::vector<std::string>{"other: session b"}));
+    EXPECT_TRUE(j.flags("nobody").value().empty());
+}
+
+TEST(JournalReadings, TemperatureAndHumidityRoundTripIncludingNull) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    {
+        auto j = open_ok(path);
+        expect_ok(j.create_session(make_session("a")));
+        expect_ok(j.begin_run("a", "r0", 0));
+        auto both = k_reading("r0", 0);
+        both.temperature_c = 20.125;
+        both.humidity_pct = 45.5;
+        auto t_only = k_reading("r0", 1);
+        t_only.temperature_c = -3.75;  // a real station's sensor may read anything
+        auto rh_only = k_reading("r0", 2);
+        rh_only.humidity_pct = 0.0;  // zero is a value, not an absence
+        const auto neither = k_reading("r0", 3);
+        for (const auto& r : {both, t_only, rh_only, neither}) {
+            expect_ok(j.commit_reading("a", r));
+        }
+        expect_ok(j.commit_run("a", "r0"));
+    }
+    auto j = open_ok(path);
+    const auto rs = j.readings("a").value();
+    ASSERT_EQ(rs.size(), 4U);
+    EXPECT_EQ(rs[0].temperature_c, std::optional<double>{20.125});
+    EXPECT_EQ(rs[0].humidity_pct, std::optional<double>{45.5});
+    EXPECT_EQ(rs[1].temperature_c, std::optional<double>{-3.75});
+    EXPECT_FALSE(rs[1].humidity_pct.has_value());
+    EXPECT_FALSE(rs[2].temperature_c.has_value());
+    EXPECT_EQ(rs[2].humidity_pct, std::optional<double>{0.0});
+    EXPECT_FALSE(rs[3].temperature_c.has_value());
+    EXPECT_FALSE(rs[3].humidity_pct.has_value());
 }
 
 TEST(JournalNames, StatesAndKindsRoundTrip) {
