@@ -1,0 +1,5 @@
+# The session library's pure parts: the suspenders (clause 6.2) and the outputs.
+gyrocal_add_test(session_test LABEL unit
+    SOURCES
+        suspenders_test.cpp
+    LIBS gyrocal::session gyrocal::analysis)
