@@ -1,0 +1,188 @@
+#include "gyrocal/session/outputs.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gyrocal/analysis/raw_readings.hpp"
+
+namespace gyrocal::session {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const std::string kData = GYROCAL_TEST_DATA_DIR;
+
+// The example campaign (tests/data/example-session.csv, 249 readings: 6 K, 15 Bs, 228 E) on
+// the example station, as a finished session would hand it in.
+struct Fixture {
+    engine::Plan plan;
+    OutputsInput in;
+
+    Fixture() {
+        plan.procedure = "p";  // no files: the procedure text is empty
+        in.plan = &plan;
+        in.station_file = kData + "/example-station.yaml";
+        in.identity.id = "S-0001";
+        in.identity.instrument_model = "FOG-1";
+        in.identity.instrument_serial = "SN42";
+        in.identity.operator_name = "alice";
+        in.identity.date = "2026-12-13";
+        in.readings = analysis::read_raw_csv(kData + "/example-session.csv").readings;
+        in.conditions.add(20.1, 45.0);
+        in.conditions.add(20.3, 44.0);
+        in.virtual_clock = true;
+        in.station_time_s = 26444.0;
+    }
+};
+
+Outputs make(const OutputsInput& in) {
+    auto r = make_outputs(in);
+    if (!r) {
+        throw std::runtime_error(r.error().describe());
+    }
+    return std::move(r).value();
+}
+
+std::string as_text(const std::vector<std::uint8_t>& bytes) {
+    return {bytes.begin(), bytes.end()};
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        out.push_back(line);
+    }
+    return out;
+}
+
+TEST(SessionOutputs, TheSameReadingsGiveTheSameCertificateBytes) {
+    Fixture f;
+    const Outputs a = make(f.in);
+    const Outputs b = make(f.in);
+    ASSERT_GT(a.certificate_pdf.size(), 1000U);
+    EXPECT_THAT(as_text(a.certificate_pdf), StartsWith("%PDF-"));
+    EXPECT_TRUE(a.certificate_pdf == b.certificate_pdf)
+        << a.certificate_pdf.size() << " and " << b.certificate_pdf.size() << " bytes";
+    EXPECT_EQ(a.raw_csv, b.raw_csv);
+    EXPECT_EQ(a.results_json, b.results_json);
+}
+
+// The value of the PDF's /CreationDate, without the optional "D:" prefix (cairo 1.16 writes
+// none, later versions do).
+std::string creation_date(const std::vector<std::uint8_t>& pdf) {
+    const std::string text = as_text(pdf);
+    const std::string key = "/CreationDate (";
+    const auto at = text.find(key);
+    if (at == std::string::npos) {
+        return "(no /CreationDate)";
+    }
+    std::string value = text.substr(at + key.size(), text.find(')', at) - at - key.size());
+    return value.rfind("D:", 0) == 0 ? value.substr(2) : value;
+}
+
+TEST(SessionOutputs, ThePdfCreationDateIsTheCertificatesDate) {
+    Fixture f;
+    // identity.date 2026-12-13 is handed to cairo as 2026-12-13T00:00:00Z, which it writes in
+    // the PDF date form YYYYMMDDHHmmSS and the zone (PDF 1.7, 7.9.4): 20261213000000Z.
+    EXPECT_EQ(creation_date(make(f.in).certificate_pdf), "20261213000000Z");
+    f.in.identity.date = "2027-01-02";
+    EXPECT_EQ(creation_date(make(f.in).certificate_pdf), "20270102000000Z");
+}
+
+TEST(SessionOutputs, RawCsvHasACommentTheHeaderAndEveryReadingInOrder) {
+    Fixture f;
+    const Outputs out = make(f.in);
+    const auto lines = lines_of(out.raw_csv);
+    // 251 lines in the example file: its comment, the header and 249 readings.
+    ASSERT_EQ(lines.size(), 2U + 249U);
+    EXPECT_EQ(lines[0], "# gyrocal raw readings: session S-0001, procedure p");
+    EXPECT_EQ(lines[1],
+              "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,"
+              "gyro_deg");
+    // The example's first and last rows, numbers in shortest form ("5.000" is written "5").
+    EXPECT_EQ(lines[2], "K,1,60,up,60,5,60,166125,");
+    EXPECT_EQ(lines.back(), "E,1,60,east,360,10,360.00001173,,360.000198347");
+    const auto counted = [&](const std::string& prefix) {
+        return std::count_if(lines.begin() + 2, lines.end(),
+                             [&](const std::string& l) { return l.rfind(prefix, 0) == 0; });
+    };
+    EXPECT_EQ(counted("K,"), 6);
+    EXPECT_EQ(counted("Bs,"), 15);
+    EXPECT_EQ(counted("E,"), 228);
+
+    // Read back, every value is the input's.
+    const auto back = analysis::parse_raw_csv(out.raw_csv, "raw.csv").readings;
+    ASSERT_EQ(back.size(), f.in.readings.size());
+    for (std::size_t i = 0; i < back.size(); ++i) {
+        const auto& x = back[i];
+        const auto& y = f.in.readings[i];
+        EXPECT_EQ(x.item, y.item) << i;
+        EXPECT_EQ(x.repeat, y.repeat) << i;
+        EXPECT_EQ(x.rate_deg_s, y.rate_deg_s) << i;
+        EXPECT_EQ(x.pointing, y.pointing) << i;
+        EXPECT_EQ(x.point_deg, y.point_deg) << i;
+        EXPECT_EQ(x.t_s, y.t_s) << i;
+        EXPECT_EQ(x.table_deg, y.table_deg) << i;
+        EXPECT_EQ(x.gyro_counts, y.gyro_counts) << i;
+        EXPECT_EQ(x.gyro_deg, y.gyro_deg) << i;
+    }
+}
+
+TEST(SessionOutputs, ResultsJsonCarriesTheSessionsIdentity) {
+    Fixture f;
+    const Outputs out = make(f.in);
+    EXPECT_EQ(out.results_json.back(), '\n');
+    EXPECT_THAT(out.results_json, HasSubstr(R"("id": "S-0001")"));
+    EXPECT_THAT(out.results_json, HasSubstr(R"("date": "2026-12-13")"));
+    EXPECT_THAT(out.results_json, HasSubstr(R"("clock": "virtual")"));
+    EXPECT_THAT(out.results_json, HasSubstr(R"("readings": 249)"));
+    EXPECT_THAT(out.results_json, HasSubstr(R"("temperature_min_c": 20.1)"));
+    EXPECT_THAT(out.results_json, HasSubstr(R"("humidity_max_pct": 45.0)"));
+    // SHA-256 of the empty procedure text (no files), the standard's test vector.
+    EXPECT_THAT(out.results_json,
+                HasSubstr("e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"));
+}
+
+TEST(SessionOutputs, DuplicateFlagsCountOnce) {
+    Fixture f;
+    const Outputs plain = make(f.in);
+    // A resumed session replays its checks: the same finding arrives twice (and a third time
+    // after another flag). Same code, other message: a different finding, kept.
+    f.in.flags = {{"read_delay", "run 3 read 31 s after its start"},
+                  {"read_delay", "run 3 read 31 s after its start"},
+                  {"suspended", "temperature out of band"},
+                  {"read_delay", "run 3 read 31 s after its start"},
+                  {"read_delay", "run 4 read 32 s after its start"}};
+    const Outputs out = make(f.in);
+    ASSERT_EQ(out.analysed.flags.size(), plain.analysed.flags.size() + 3U);
+    const auto count = [&](const std::string& message) {
+        return std::count_if(out.analysed.flags.begin(), out.analysed.flags.end(),
+                             [&](const analysis::Flag& g) { return g.message == message; });
+    };
+    EXPECT_EQ(count("run 3 read 31 s after its start"), 1);
+    EXPECT_EQ(count("run 4 read 32 s after its start"), 1);
+    EXPECT_EQ(count("temperature out of band"), 1);
+    // The session's flags follow the analysis's own, in the order first raised.
+    const auto& tail = out.analysed.flags;
+    const std::size_t n = tail.size();
+    EXPECT_EQ(tail[n - 3].message, "run 3 read 31 s after its start");
+    EXPECT_EQ(tail[n - 2].message, "temperature out of band");
+    EXPECT_EQ(tail[n - 1].message, "run 4 read 32 s after its start");
+    // results.json lists it once too.
+    std::size_t hits = 0;
+    for (std::size_t p = 0; (p = out.results_json.find("run 3 read 31 s", p)) != std::string::npos;
+         ++p) {
+        ++hits;
+    }
+    EXPECT_EQ(hits, 1U);
+}
+
+}  // namespace
+}  // namespace gyrocal::session
