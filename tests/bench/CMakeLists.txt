@@ -25,3 +25,14 @@ target_link_libraries(bench_campaign PRIVATE gyrocal::runner gyrocal::report gyr
                                              nlohmann_json::nlohmann_json gyrocal_warnings)
 target_include_directories(bench_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(bench_campaign PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# gyrocald's footprint, the real daemon on the simulated station: idle RSS (target <= 20 MB),
+# idle CPU (target <= 0.1 % of one core) and RSS growth from one full campaign to the next
+# (target: none, within 1 MB of allocator noise). A Python program, generated here with the
+# build and source folders filled in; the bench_daemon target builds what it starts.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+configure_file(bench_daemon.py ${CMAKE_CURRENT_BINARY_DIR}/bench_daemon @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                WORLD_READ WORLD_EXECUTE)
+add_custom_target(bench_daemon ALL)
+add_dependencies(bench_daemon gyrocald gyrocal gyrocal_plugin_sim)
