@@ -56,6 +56,14 @@ def rss_bytes(pid):
     return status_kib(pid, "VmRSS") * 1024
 
 
+def alive(d, during):
+    """Raises, with the exit status and the log's tail, if gyrocald has gone."""
+    code = d.proc.poll()
+    if code is not None:
+        how = f"signal {-code}" if code < 0 else f"exit {code}"
+        raise AssertionError(f"gyrocald ended ({how}) during {during}; log:\n{d.log_text()}")
+
+
 def cpu_ticks(pid):
     """utime + stime of the whole process (every thread), in clock ticks."""
     with open(f"/proc/{pid}/stat") as f:
@@ -78,6 +86,18 @@ def run_ns(pid):
     return total
 
 
+def pss_kib(pid):
+    """Proportional set size (shared library pages divided among their users), in KiB."""
+    try:
+        with open(f"/proc/{pid}/smaps_rollup") as f:
+            for line in f:
+                if line.startswith("Pss:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return "?"
+
+
 def threads(pid):
     return len(os.listdir(f"/proc/{pid}/task"))
 
@@ -97,6 +117,7 @@ def campaign(d, n):
     confirmed = 0
     deadline = t0 + 900
     while True:
+        alive(d, f"campaign {n}")
         peak = max(peak, rss_bytes(pid))
         samples += 1
         s = d.status(session)
@@ -115,6 +136,7 @@ def campaign(d, n):
     # The server reaps an ended session on its next tick (every 0.5 s): let it, then let the
     # session's thread go, before the "after" figure.
     time.sleep(1.5)
+    alive(d, f"the end of campaign {n}")
     after = rss_bytes(pid)
     readings = len(d.readings(session))
     print(f"campaign {n}: session {session}, {readings} readings, {confirmed} prompt(s) "
@@ -155,7 +177,8 @@ def main():
         print(f"gyrocald pid {pid}: {d.gyrocald()}")
         print(f"  VmRSS {status_kib(pid, 'VmRSS')} kB = RssAnon {status_kib(pid, 'RssAnon')} + "
               f"RssFile {status_kib(pid, 'RssFile')} + RssShmem {status_kib(pid, 'RssShmem')} kB;"
-              f" VmHWM {status_kib(pid, 'VmHWM')} kB; {threads(pid)} threads")
+              f" VmHWM {status_kib(pid, 'VmHWM')} kB; Pss {pss_kib(pid)} kB; "
+              f"{threads(pid)} threads")
         ok = mb(idle_rss) <= RSS_TARGET_MB
         failed |= not ok
         print(f"idle RSS after start-up: {mb(idle_rss):.2f} MB (target <= {RSS_TARGET_MB:g} MB) "
@@ -164,6 +187,7 @@ def main():
         hz = os.sysconf("SC_CLK_TCK")
         t0, c0, n0 = time.monotonic(), cpu_ticks(pid), run_ns(pid)
         time.sleep(args.idle_seconds)
+        alive(d, "the idle period")
         t1, c1, n1 = time.monotonic(), cpu_ticks(pid), run_ns(pid)
         elapsed = t1 - t0
         pct = (c1 - c0) / hz / elapsed * 100.0
@@ -173,6 +197,9 @@ def main():
         print(f"idle CPU over {elapsed:.1f} s: {pct:.3f} % of one core ({c1 - c0} ticks of "
               f"1/{hz} s; resolution {resolution:.3f} %) (target <= {CPU_TARGET_PCT:g} %) "
               f"{verdict(ok)}")
+        if resolution > CPU_TARGET_PCT:
+            print(f"  note: {elapsed:.0f} s resolves only {resolution:.2f} %, coarser than the "
+                  f"target; one tick fails it. Take the figure from a 60 s run.")
         if n0 is not None and n1 is not None:
             print(f"  cross-check, schedstat run time of every thread: "
                   f"{(n1 - n0) / 1e9 / elapsed * 100.0:.4f} % of one core")
@@ -190,8 +217,10 @@ def main():
         print(f"RSS growth from the end of campaign 1 to the end of campaign {len(ends)}: "
               f"{mb(growth):+.2f} MB ({growth // 1024:+d} kB; per campaign {between} MB) "
               f"(target <= {args.tolerance_mb:g} MB, allocator noise) {verdict(ok)}")
+        # Measured with smaps: about half is cairo, freetype, fontconfig and the DejaVu fonts
+        # paged in by the first certificate, the rest the heap and an anonymous arena.
         print(f"RSS growth from idle to the end of campaign 1: {mb(ends[0] - idle_after):+.2f} MB "
-              f"(the journal's page cache, a session's thread arena: not a verdict)")
+              f"(the first certificate pages in cairo, fontconfig and the fonts: not a verdict)")
         code = d.term()
         print(f"gyrocald stopped on SIGTERM, exit {code}")
     finally:
