@@ -223,7 +223,6 @@ CREATE TABLE runs (
     state        TEXT NOT NULL CHECK (state IN ('started', 'committed')),
     started_at   TEXT NOT NULL,
     committed_at TEXT,
-    end_station_time_s REAL,
     PRIMARY KEY (session_id, run_key)
 );
 CREATE TABLE readings (
@@ -243,19 +242,10 @@ CREATE TABLE readings (
     table_deg      REAL,
     gyro_counts    INTEGER,
     gyro_deg       REAL,
-    temperature_c  REAL,
-    humidity_pct   REAL,
     UNIQUE (session_id, reading_index),
     FOREIGN KEY (session_id, run_key) REFERENCES runs (session_id, run_key)
 );
 CREATE INDEX readings_by_run ON readings (session_id, run_key);
-CREATE TABLE flags (
-    id         INTEGER PRIMARY KEY,
-    session_id TEXT NOT NULL REFERENCES sessions (id),
-    run_key    TEXT,
-    code       TEXT NOT NULL,
-    message    TEXT NOT NULL
-);
 CREATE TABLE results (
     session_id   TEXT PRIMARY KEY NOT NULL REFERENCES sessions (id),
     results_json TEXT NOT NULL
@@ -266,7 +256,24 @@ CREATE TABLE certificates (
 );
 PRAGMA user_version = 1;
 )sql";
-static_assert(kSchemaVersion == 1, "add the migration to the new version");
+// Version 2: what a resumed session needs to make the same certificate as an uninterrupted
+// one: the station time each run ended at (a virtual clock is moved back there), the
+// laboratory with each reading (the certificate's conditions), and the flags raised, kept
+// with their run (a discarded run's never appear).
+constexpr const char* kMigrationV2 = R"sql(
+ALTER TABLE runs ADD COLUMN end_station_time_s REAL;
+ALTER TABLE readings ADD COLUMN temperature_c REAL;
+ALTER TABLE readings ADD COLUMN humidity_pct REAL;
+CREATE TABLE flags (
+    id         INTEGER PRIMARY KEY,
+    session_id TEXT NOT NULL REFERENCES sessions (id),
+    run_key    TEXT,
+    code       TEXT NOT NULL,
+    message    TEXT NOT NULL
+);
+PRAGMA user_version = 2;
+)sql";
+static_assert(kSchemaVersion == 2, "add the migration to the new version");
 
 analysis::Item parse_item(std::string_view text) {
     if (text == "K") {
@@ -572,17 +579,22 @@ Result<Journal> Journal::open(const std::filesystem::path& path) {
         }
         exec(db.get(), path, "PRAGMA synchronous = FULL");
         exec(db.get(), path, "PRAGMA foreign_keys = ON");
-        if (version == 0) {
+        if (version < kSchemaVersion) {
+            // Create or migrate in one transaction; another process may have done it since
+            // the version was read.
             Transaction tx(db.get(), path);
-            // Another process may have created the schema since the version was read.
-            bool empty = false;
+            int current = 0;
             {
                 Statement s(db.get(), path, "PRAGMA user_version");
                 s.step();
-                empty = s.column_integer(0) == 0;
+                current = static_cast<int>(s.column_integer(0));
             }
-            if (empty) {
+            if (current == 0) {
                 exec(db.get(), path, kSchemaV1);
+                current = 1;
+            }
+            if (current == 1) {
+                exec(db.get(), path, kMigrationV2);
             }
             tx.commit();
         }

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -76,7 +77,7 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     auto j = open_ok(path);
     EXPECT_TRUE(std::filesystem::exists(path));
     EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
-    EXPECT_EQ(j.schema_version().value(), 1);
+    EXPECT_EQ(j.schema_version().value(), 2);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);  // FULL
 
@@ -98,6 +99,52 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
                                                 "results", "runs", "sessions"}));
 }
 
+// A journal of release 0.1 (schema 1, tests/data/journal-v1.sql) with a session, a committed
+// run and a reading: opening it migrates to 2 in place, keeps the data (the new columns are
+// null for old rows), and the new features work on it.
+TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.db";
+    std::string v1;
+    if (std::FILE* f = std::fopen(GYROCAL_TEST_DATA_DIR "/journal-v1.sql", "rb")) {
+        char buf[4096];
+        std::size_t n = 0;
+        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+            v1.append(buf, n);
+        }
+        std::fclose(f);
+    }
+    ASSERT_NE(v1.find("PRAGMA user_version = 1"), std::string::npos);
+    {
+        sqlite3* db = nullptr;
+        ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+        const std::string rows =
+            "INSERT INTO sessions VALUES ('old', 'running', 's.yaml', 'h', 'snap', 'p.yaml', "
+            "'h', 'snap', 'M', 'SN', 'op', 0, '2026-01-01T00:00:00Z', '2026-01-01T00:00:00Z', "
+            "'', '');"
+            "INSERT INTO runs VALUES ('old', 'r0', 0, 'committed', 't', 't');"
+            "INSERT INTO readings (session_id, run_key, reading_index, trigger_id, host_time, "
+            "item, t_s, gyro_deg) VALUES ('old', 'r0', 0, 7, 't', 'Bs', 1.5, 0.25);";
+        ASSERT_EQ(sqlite3_exec(db, (v1 + rows).c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+            << sqlite3_errmsg(db);
+        sqlite3_close(db);
+    }
+    auto j = open_ok(path);
+    EXPECT_EQ(j.schema_version().value(), 2);
+    const auto readings = j.readings("old");
+    ASSERT_TRUE(readings.ok()) << readings.error().describe();
+    ASSERT_EQ(readings.value().size(), 1U);
+    EXPECT_EQ(readings.value()[0].trigger_id, 7U);
+    EXPECT_EQ(readings.value()[0].reading.gyro_deg, 0.25);
+    EXPECT_FALSE(readings.value()[0].temperature_c.has_value());
+    const auto runs = j.committed_runs("old");
+    ASSERT_TRUE(runs.ok());
+    ASSERT_EQ(runs.value().size(), 1U);
+    EXPECT_FALSE(runs.value()[0].end_station_time_s.has_value());
+    expect_ok(j.append_flag("old", {"environment", "checked after the migration"}));
+    ASSERT_EQ(j.flags("old").value().size(), 1U);
+}
+
 TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
     test::TempDir dir;
     const auto path = dir.path() / "journal.db";
@@ -106,7 +153,7 @@ TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
         expect_ok(j.create_session(make_session("s1")));
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 1);
+    EXPECT_EQ(j.schema_version().value(), 2);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);
     const auto s = j.session("s1");
@@ -131,7 +178,7 @@ TEST(JournalOpen, RefusesASchemaNewerThanThisProgram) {
     EXPECT_EQ(j.error().code, Errc::not_supported);
     const std::string m = j.error().message;
     EXPECT_NE(m.find(path.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("schema version 99 is newer than this program's (1)"), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version 99 is newer than this program's (2)"), std::string::npos) << m;
 }
 
 TEST(JournalOpen, ACorruptFileIsAnErrorNamingIt) {

@@ -36,7 +36,7 @@ struct sqlite3;
 namespace gyrocal::journal {
 
 // PRAGMA user_version of the schema this program writes.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;  // 1: release 0.1; 2 adds run end times, flags, conditions
 
 enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
 std::string_view to_string(SessionState state);
@@ -97,7 +97,7 @@ struct RunRecord {
     std::int64_t run_index = 0;
     RunState state = RunState::started;
     std::string started_at;
-    std::string committed_at;  // empty while started
+    std::string committed_at;                  // empty while started
     std::optional<double> end_station_time_s;  // the station clock when it was committed
 };
 
