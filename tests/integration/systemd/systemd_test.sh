@@ -84,6 +84,9 @@ paths)
         grep -qxF "$line" "$config" || fail "gyrocald.yaml lacks '$line'"
     done
     ! grep -nE '@[A-Z_]+@' "$config" || fail "an unsubstituted @VARIABLE@ in gyrocald.yaml"
+    # The daemon accepts its installed config: every key known, every value in range.
+    "$prefix/$sbindir/gyrocald" --config "$config" --check \
+        || fail "gyrocald --check refuses the installed gyrocald.yaml"
     echo "unit and config name $prefix"
     ;;
 
