@@ -92,14 +92,6 @@ std::string new_session_id(const std::string& station) {
     return station + "-" + stamp + "-" + tail;
 }
 
-std::string diagnostics_text(const InputError& e) {
-    std::string text;
-    for (const auto& d : e.diagnostics()) {
-        text += (text.empty() ? "" : "; ") + d.describe();
-    }
-    return text;
-}
-
 // Ops that need somebody at the station: a prompt, or a pointing change the table cannot make.
 std::optional<std::string> needs_operator(const engine::Plan& plan) {
     for (const auto& op : plan.ops) {
@@ -153,27 +145,18 @@ void Server::probe_stations() {
                                                                : static_cast<Clock&>(clock);
             drivers::StationDevices devices = drivers::load_station_devices(st.file, registry_, c);
             st.online = true;
-            for (drivers::Device* d : std::initializer_list<drivers::Device*>{
-                     devices.turntable.get(), devices.gyro.get(), devices.trigger.get(),
-                     devices.environment.get()}) {
-                if (d == nullptr) {
-                    continue;
-                }
+            for (drivers::Device* d : devices.all()) {
                 if (auto r = d->connect(); !r) {
                     st.online = false;
                     st.reason = d->name() + ": " + r.error().describe();
                     break;
                 }
             }
-            for (drivers::Device* d : std::initializer_list<drivers::Device*>{
-                     devices.turntable.get(), devices.gyro.get(), devices.trigger.get(),
-                     devices.environment.get()}) {
-                if (d != nullptr) {
-                    d->disconnect();
-                }
+            for (drivers::Device* d : devices.all()) {
+                d->disconnect();
             }
         } catch (const InputError& e) {
-            st.reason = diagnostics_text(e);
+            st.reason = e.summary();
         }
         if (st.online) {
             spdlog::info("station {}: {}: drivers connected", st.name, st.file.string());
@@ -211,7 +194,7 @@ std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord re
     try {
         sc.limits = engine::load_station_limits(sc.station_file);
     } catch (const InputError& e) {
-        why = "station " + st.name + ": " + diagnostics_text(e);
+        why = "station " + st.name + ": " + e.summary();
         return nullptr;
     }
     engine::CompileResult compiled = engine::compile_procedure(record.procedure_file, sc.limits);
@@ -632,7 +615,7 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
         limits = engine::load_station_limits(st->file.string());
     } catch (const InputError& e) {
         return control::encode_error(id, ErrorCode::invalid_state,
-                                     "station " + st->name + ": " + diagnostics_text(e));
+                                     "station " + st->name + ": " + e.summary());
     }
     const engine::CompileResult compiled = engine::compile_procedure(file.string(), limits);
     if (!compiled.ok()) {

@@ -25,17 +25,6 @@ bool is_link_error(Errc code) {
     return code == Errc::io || code == Errc::timeout || code == Errc::protocol;
 }
 
-std::vector<drivers::Device*> device_list(drivers::StationDevices& d) {
-    std::vector<drivers::Device*> out;
-    for (drivers::Device* p : std::initializer_list<drivers::Device*>{
-             d.turntable.get(), d.gyro.get(), d.trigger.get(), d.environment.get()}) {
-        if (p != nullptr) {
-            out.push_back(p);
-        }
-    }
-    return out;
-}
-
 Json opt(const std::optional<double>& v) {
     return v ? Json(*v) : Json(nullptr);
 }
@@ -198,6 +187,17 @@ void Session::event(journal::EventKind kind, const std::string& reason) {
     publish(std::string{journal::to_string(kind)}, fields);
 }
 
+void Session::mark_broken(const std::string& why) {
+    (void)journal_->mark_broken(id(), why);
+    {
+        const std::lock_guard lock(mutex_);
+        state_ = journal::SessionState::broken;
+        reason_ = why;
+    }
+    publish("broken", {{"reason", why}, {"station_time_s", station_now()}});
+    publish("state", {{"state", "broken"}, {"reason", why}});
+}
+
 void Session::set_state(journal::SessionState s, const std::string& reason) {
     {
         const std::lock_guard lock(mutex_);
@@ -235,7 +235,7 @@ void Session::main() {
                                          std::string{"internal error: "} + e.what());
         }
     }
-    for (drivers::Device* d : device_list(devices_)) {
+    for (drivers::Device* d : devices_.all()) {
         d->disconnect();
     }
     done_ = true;
@@ -298,14 +298,7 @@ bool Session::load_devices() {
         devices_ = drivers::load_station_devices(config_.station_file, *config_.registry, *clock_);
         return true;
     } catch (const InputError& e) {
-        std::string why = "the station file cannot be loaded:";
-        for (const auto& d : e.diagnostics()) {
-            why += " " + d.describe();
-        }
-        (void)journal_->mark_broken(id(), why);
-        const std::lock_guard lock(mutex_);
-        state_ = journal::SessionState::broken;
-        reason_ = why;
+        mark_broken("the station file cannot be loaded: " + e.summary());
         return false;
     }
 }
@@ -414,7 +407,7 @@ bool Session::wait_paused() {
 }
 
 bool Session::reconnect_devices() {
-    for (drivers::Device* d : device_list(devices_)) {
+    for (drivers::Device* d : devices_.all()) {
         if (d->state() == drivers::DeviceState::active) {
             continue;
         }
@@ -709,20 +702,13 @@ void Session::finish() {
     try {
         auto out = make_outputs(in);
         if (!out) {
-            (void)journal_->mark_broken(id(), "cannot make the outputs: " + out.error().describe());
+            mark_broken("cannot make the outputs: " + out.error().describe());
             return;
         }
         (void)journal_->store_results(id(), out.value().results_json);
         (void)journal_->store_certificate(id(), out.value().certificate_pdf);
     } catch (const InputError& e) {
-        std::string why = "cannot analyse:";
-        for (const auto& d : e.diagnostics()) {
-            why += " " + d.describe();
-        }
-        (void)journal_->mark_broken(id(), why);
-        const std::lock_guard lock(mutex_);
-        state_ = journal::SessionState::broken;
-        reason_ = why;
+        mark_broken("cannot analyse the readings: " + e.summary());
         return;
     }
     event(journal::EventKind::finish,

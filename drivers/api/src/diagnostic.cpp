@@ -43,6 +43,14 @@ InputError::InputError(std::vector<Diagnostic> diagnostics)
 InputError::InputError(Diagnostic diagnostic)
     : InputError(std::vector<Diagnostic>{std::move(diagnostic)}) {}
 
+std::string InputError::summary() const {
+    std::string text;
+    for (const auto& d : diagnostics_) {
+        text += (text.empty() ? "" : "; ") + d.describe();
+    }
+    return text;
+}
+
 void DiagnosticSink::add(SourceLocation where, std::string field, std::string message) {
     diagnostics_.push_back(Diagnostic{std::move(where), std::move(field), std::move(message)});
 }

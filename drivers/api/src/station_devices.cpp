@@ -4,6 +4,17 @@
 
 namespace gyrocal::drivers {
 
+std::vector<Device*> StationDevices::all() const {
+    std::vector<Device*> out;
+    for (Device* d : std::initializer_list<Device*>{turntable.get(), gyro.get(), trigger.get(),
+                                                    environment.get()}) {
+        if (d != nullptr) {
+            out.push_back(d);
+        }
+    }
+    return out;
+}
+
 StationDevices::~StationDevices() {
     environment.reset();
     trigger.reset();

@@ -103,7 +103,7 @@ Result<void> Runner::begin_run(const engine::Run& run) {
             return r;
         }
     }
-    for (drivers::Device* d : devices()) {
+    for (drivers::Device* d : devices_.all()) {
         if (auto r = d->begin_run(run.key); !r) {
             return r;
         }
@@ -111,23 +111,11 @@ Result<void> Runner::begin_run(const engine::Run& run) {
     return {};
 }
 
-std::vector<drivers::Device*> Runner::devices() const {
-    std::vector<drivers::Device*> out;
-    for (drivers::Device* d : std::initializer_list<drivers::Device*>{
-             devices_.turntable.get(), devices_.gyro.get(), devices_.trigger.get(),
-             devices_.environment.get()}) {
-        if (d != nullptr) {
-            out.push_back(d);
-        }
-    }
-    return out;
-}
-
 Result<void> Runner::end_run(const engine::Run& run) {
     const std::span<const analysis::Flag> flags{flags_.data() + run_flags_begin_,
                                                 flags_.size() - run_flags_begin_};
     current_run_ = engine::kNoRun;
-    for (drivers::Device* d : devices()) {
+    for (drivers::Device* d : devices_.all()) {
         if (auto r = d->end_run(run.key); !r) {
             return r;
         }
@@ -142,12 +130,7 @@ Result<void> Runner::run(StartAt from) {
     if (!devices_.turntable || !devices_.gyro) {
         return make_error(Errc::invalid_state, "the station needs a turntable and a gyro");
     }
-    for (drivers::Device* d : std::initializer_list<drivers::Device*>{
-             devices_.turntable.get(), devices_.gyro.get(), devices_.trigger.get(),
-             devices_.environment.get()}) {
-        if (d == nullptr) {
-            continue;
-        }
+    for (drivers::Device* d : devices_.all()) {
         if (auto r = d->connect(); !r) {
             return make_error(r.error().code, d->name() + ": connect: " + r.error().message);
         }

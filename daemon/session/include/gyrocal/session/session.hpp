@@ -109,6 +109,8 @@ class Session {
     // After the readings of these (uncommitted) runs were discarded: the status forgets them.
     void forget_discarded(const std::vector<std::string>& run_keys);
     void set_state(journal::SessionState s, const std::string& reason);
+    // The session cannot go on: journalled broken with `why` (never left running).
+    void mark_broken(const std::string& why);
     void event(journal::EventKind kind, const std::string& reason);
     void publish(const std::string& kind, const Json& fields);
     double station_now() const;

@@ -34,6 +34,8 @@ class InputError : public std::runtime_error {
     explicit InputError(std::vector<Diagnostic> diagnostics);
     explicit InputError(Diagnostic diagnostic);
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+    // Every diagnostic on one line, "; " between them (for a log line or an error reply).
+    std::string summary() const;
 
   private:
     std::vector<Diagnostic> diagnostics_;

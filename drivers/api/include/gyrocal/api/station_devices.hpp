@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "gyrocal/api/environment_sensor.hpp"
 #include "gyrocal/api/gyro_daq.hpp"
@@ -32,6 +33,9 @@ struct StationDevices {
     StationDevices(StationDevices&&) = default;
     StationDevices& operator=(StationDevices&&) = default;
     ~StationDevices();  // devices first, then the host context
+
+    // The devices the station has, turntable first.
+    std::vector<Device*> all() const;
 };
 
 // Creates every device the file names. Throws InputError with every problem at

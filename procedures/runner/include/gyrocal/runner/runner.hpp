@@ -141,7 +141,6 @@ class Runner {
     Result<void> check_interrupt() const;
     Result<void> begin_run(const engine::Run& run);
     Result<void> end_run(const engine::Run& run);
-    std::vector<drivers::Device*> devices() const;  // those the station has
     void flag(std::string code, std::string message);
     // Reads the laboratory's conditions into conditions_; nullopt without a sensor.
     std::optional<std::pair<double, double>> note_environment();
