@@ -92,6 +92,10 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
         s.error("temperature_high_c",
                 "the temperature band must be wider than twice its hysteresis");
     }
+    if (l.drift_hysteresis_c_h >= l.max_drift_c_h) {
+        s.error("drift_hysteresis_c_h",
+                "the drift hysteresis must be below max_drift_c_h, or a drift could never clear");
+    }
     if (l.humidity_low_pct + 2 * l.humidity_hysteresis_pct >= l.humidity_high_pct) {
         s.error("humidity_high_pct", "the humidity band must be wider than twice its hysteresis");
     }

@@ -5,7 +5,10 @@
 // sessions resumed, the socket; then READY=1 to systemd. SIGTERM and SIGINT stop every
 // session's table, checkpoint it and exit 0.
 
+#include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -76,6 +79,17 @@ int main(int argc, char** argv) {
     // A client that goes away mid-reply must not kill the daemon.
     std::signal(SIGPIPE, SIG_IGN);
 
+    // One daemon per journal: a second one must not resume (and so disturb) the first one's
+    // sessions, nor touch its devices. The lock goes with the process, even on SIGKILL.
+    const std::string lock_path = config.database.string() + ".lock";
+    const int lock_fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0640);
+    if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+        spdlog::critical("{}: {}", lock_path,
+                         lock_fd < 0 ? std::strerror(errno)
+                                     : "another gyrocald has this journal open; stop it first");
+        return kExitFailure;
+    }
+
     auto journal = gyrocal::journal::Journal::open(config.database);
     if (!journal) {
         spdlog::critical("journal: {}", journal.error().describe());
@@ -92,13 +106,15 @@ int main(int argc, char** argv) {
 
     boost::asio::io_context io;
     gyrocal::daemon::Server server(io, config, std::move(journal.value()), registry);
+    // Before any session thread starts: a SIGTERM from here on stops every table under control.
+    boost::asio::signal_set signals(io, SIGTERM, SIGINT);
     server.probe_stations();
     server.resume_unfinished();
     if (auto r = server.listen(); !r) {
         spdlog::critical("{}", r.error().describe());
+        server.stop();
         return kExitFailure;
     }
-    boost::asio::signal_set signals(io, SIGTERM, SIGINT);
     signals.async_wait([&](const boost::system::error_code& ec, int signo) {
         if (ec) {
             return;

@@ -32,14 +32,22 @@ using control::ErrorCode;
 using control::Json;
 
 inline constexpr const char* kRelease = "0.2.0";
+// Unread replies a client may leave queued (a certificate is a few hundred KiB of base64).
+inline constexpr std::size_t kClientQueueLimit = 64U << 20U;
 
 struct Server::Client {
     explicit Client(local::socket s) : socket(std::move(s)) {}
     local::socket socket;
     control::LineAssembler lines;
     std::array<char, 4096> buffer{};
-    std::deque<std::string> out;
-    std::size_t queued = 0;  // bytes in `out`
+    struct Line {
+        std::string text;
+        bool event = false;
+    };
+    std::deque<Line> out;
+    std::size_t queued = 0;         // bytes in `out`
+    std::size_t queued_events = 0;  // of which events (the subscriber limit counts these)
+    bool eof = false;               // the client has sent all it will; close once `out` drains
     bool writing = false;
     bool subscribed = false;
     std::optional<std::string> filter;  // one session's events, or all
@@ -321,6 +329,10 @@ void Server::accept() {
 void Server::read(const std::shared_ptr<Client>& c) {
     c->socket.async_read_some(
         asio::buffer(c->buffer), [this, c](boost::system::error_code ec, std::size_t n) {
+            if (ec == asio::error::eof && !c->closed && !c->out.empty()) {
+                c->eof = true;  // `echo request | socat`: the replies still go out
+                return;
+            }
             if (ec || c->closed) {
                 drop(c, "");
                 return;
@@ -338,12 +350,20 @@ void Server::read(const std::shared_ptr<Client>& c) {
         });
 }
 
-void Server::send(const std::shared_ptr<Client>& c, std::string line) {
+void Server::send(const std::shared_ptr<Client>& c, std::string line, bool event) {
     if (c->closed) {
         return;
     }
+    // A client that asks and never reads cannot make the daemon hold its replies forever.
+    if (c->queued + line.size() > kClientQueueLimit) {
+        drop(c, "a client left " + std::to_string(c->queued) + " bytes of replies unread");
+        return;
+    }
     c->queued += line.size();
-    c->out.push_back(std::move(line));
+    if (event) {
+        c->queued_events += line.size();
+    }
+    c->out.push_back({std::move(line), event});
     write(c);
 }
 
@@ -352,15 +372,22 @@ void Server::write(const std::shared_ptr<Client>& c) {
         return;
     }
     c->writing = true;
-    asio::async_write(c->socket, asio::buffer(c->out.front()),
+    asio::async_write(c->socket, asio::buffer(c->out.front().text),
                       [this, c](boost::system::error_code ec, std::size_t) {
                           c->writing = false;
                           if (ec) {
                               drop(c, "");
                               return;
                           }
-                          c->queued -= c->out.front().size();
+                          c->queued -= c->out.front().text.size();
+                          if (c->out.front().event) {
+                              c->queued_events -= c->out.front().text.size();
+                          }
                           c->out.pop_front();
+                          if (c->out.empty() && c->eof) {
+                              drop(c, "");
+                              return;
+                          }
                           write(c);
                       });
 }
@@ -394,15 +421,15 @@ void Server::broadcast(const std::string& session, const std::string& line) {
         if (!c->subscribed || (c->filter && *c->filter != session)) {
             continue;
         }
-        if (c->queued + line.size() > config_.subscriber_queue_bytes) {
+        if (c->queued_events + line.size() > config_.subscriber_queue_bytes) {
             slow.push_back(c);
             continue;
         }
-        send(c, line);
+        send(c, line, true);
     }
     for (const auto& c : slow) {
-        drop(c,
-             "a subscriber fell " + std::to_string(c->queued) + " bytes behind its event stream");
+        drop(c, "a subscriber fell " + std::to_string(c->queued_events) +
+                    " bytes behind its event stream");
     }
 }
 
@@ -411,6 +438,12 @@ void Server::tick() {
     for (auto it = sessions_.begin(); it != sessions_.end();) {
         if (it->second->done()) {
             it->second->join();
+            if (!journal::is_final(it->second->state()) && !stopping_) {
+                // Its thread could not even record why (no journal): never left running.
+                const std::string why = "the session's thread ended: " + it->second->reason();
+                spdlog::error("session {}: {}", it->first, why);
+                (void)journal_.mark_broken(it->first, why);
+            }
             it = sessions_.erase(it);
         } else {
             ++it;

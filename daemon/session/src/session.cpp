@@ -25,6 +25,12 @@ bool is_link_error(Errc code) {
     return code == Errc::io || code == Errc::timeout || code == Errc::protocol;
 }
 
+// A journal that cannot write (a full disk, a lock held too long) is not a device link: the
+// session must pause with the reason, not wait for a link that never broke.
+Error journal_fault(const Error& e) {
+    return make_error(Errc::fault, "journal: " + e.describe());
+}
+
 Json opt(const std::optional<double>& v) {
     return v ? Json(*v) : Json(nullptr);
 }
@@ -61,6 +67,11 @@ void Session::beat() {
 std::chrono::steady_clock::time_point Session::heartbeat() const {
     return std::chrono::steady_clock::time_point{
         std::chrono::steady_clock::duration{heartbeat_ns_.load()}};
+}
+
+std::string Session::reason() const {
+    const std::lock_guard lock(mutex_);
+    return reason_;
 }
 
 journal::SessionState Session::state() const {
@@ -219,7 +230,7 @@ Session::Stop Session::pending_stop() const {
     if (suspend_) {
         return Stop::suspend;
     }
-    if (pause_immediate_) {
+    if (pause_immediate_ || boundary_pause_) {
         return Stop::pause;
     }
     return Stop::none;
@@ -229,11 +240,29 @@ void Session::main() {
     try {
         body();
     } catch (const std::exception& e) {
-        // Nothing may leave the thread; the session is left resumable for the next start.
+        // Nothing may leave the thread.
         if (journal_) {
             (void)journal_->append_event(id(), journal::EventKind::fault,
                                          std::string{"internal error: "} + e.what());
         }
+        if (devices_.turntable) {
+            (void)devices_.turntable->stop();  // whatever went wrong, the table stops
+        }
+        const std::lock_guard lock(mutex_);
+        reason_ = std::string{"internal error: "} + e.what();
+    }
+    bool stopping = false;
+    std::string why;
+    {
+        const std::lock_guard lock(mutex_);
+        stopping = shutdown_;
+        why = reason_;
+    }
+    // Ended, but not by a shutdown (which leaves the session for the next daemon) and not in
+    // a final state: it cannot go on, so it is broken with its reason, never left running.
+    if (!stopping && !journal::is_final(state()) && journal_) {
+        mark_broken("the session could not go on: " +
+                    (why.empty() ? std::string{"its thread ended"} : why));
     }
     for (drivers::Device* d : devices_.all()) {
         d->disconnect();
@@ -374,16 +403,28 @@ bool Session::prompt(const std::string& text) {
 }
 
 bool Session::nap(double s) {
-    beat();
-    if (clock_->is_virtual()) {
-        // Station time must pass for a simulated laboratory to change; a command still wins.
-        clock_->sleep_for(std::chrono::duration_cast<Clock::duration>(Seconds{s}));
-        return pending_stop() != Stop::shutdown && pending_stop() != Stop::abort;
+    // In slices of at most a second (station time on a virtual clock, which must pass for a
+    // simulated laboratory to change; real time otherwise), so a stop is seen within one.
+    const auto must_end = [&] { return shutdown_ || abort_; };
+    double left = s;
+    while (left > 0.0) {
+        beat();
+        const double slice = std::min(left, 1.0);
+        if (clock_->is_virtual()) {
+            clock_->sleep_for(std::chrono::duration_cast<Clock::duration>(Seconds{slice}));
+            const std::lock_guard lock(mutex_);
+            if (must_end()) {
+                return false;
+            }
+        } else {
+            std::unique_lock lock(mutex_);
+            if (cv_.wait_for(lock, std::chrono::duration<double>(slice), must_end)) {
+                return false;
+            }
+        }
+        left -= slice;
     }
-    std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, std::chrono::duration<double>(std::min(s, 1.0)),
-                 [&] { return shutdown_ || abort_; });
-    return !shutdown_ && !abort_;
+    return true;
 }
 
 bool Session::wait_paused() {
@@ -463,13 +504,18 @@ void Session::loop() {
             break;
         }
         if (pending_stop() == Stop::abort) {
-            set_state(journal::SessionState::aborted, "aborted by " + abort_by_);
-            event(journal::EventKind::abort, "aborted by " + abort_by_);
+            std::string by;
+            {
+                const std::lock_guard lock(mutex_);
+                by = abort_by_;
+            }
+            set_state(journal::SessionState::aborted, "aborted by " + by);
+            event(journal::EventKind::abort, "aborted by " + by);
             return;
         }
         const auto first = journal_->first_unfinished_run_index(id(), keys);
         if (!first) {
-            event(journal::EventKind::fault, "journal: " + first.error().describe());
+            mark_broken("journal: " + first.error().describe());
             return;
         }
         if (!first.value()) {
@@ -497,18 +543,18 @@ void Session::loop() {
             {
                 const std::lock_guard lock(mutex_);
                 if (pause_deferred_) {
-                    pause_immediate_ = true;  // the boundary: pause here
+                    boundary_pause_ = true;  // the boundary: pause here
                 }
             }
             if (pending_stop() != Stop::none) {
                 return make_error(Errc::interrupted, "interrupted at a run boundary");
             }
             if (auto d = journal_->discard_uncommitted_run(id(), run.key); !d) {
-                return d.error();
+                return journal_fault(d.error());
             }
             if (auto b = journal_->begin_run(id(), run.key, static_cast<std::int64_t>(run.index));
                 !b) {
-                return b.error();
+                return journal_fault(b.error());
             }
             {
                 const std::lock_guard lock(mutex_);
@@ -521,11 +567,20 @@ void Session::loop() {
                                          station_now());
             return {};
         });
+        // Flags raised between runs are kept with the next run's commit: a redone run replays
+        // the checks before it, and must not journal their findings twice.
+        between_flags_.clear();
         runner.on_run_end(
             [this](const engine::Run& run, std::span<const analysis::Flag> flags) -> Result<void> {
-                return journal_->commit_run(id(), run.key, station_now(), flags);
+                std::vector<analysis::Flag> all = between_flags_;
+                all.insert(all.end(), flags.begin(), flags.end());
+                if (auto c = journal_->commit_run(id(), run.key, station_now(), all); !c) {
+                    return journal_fault(c.error());
+                }
+                between_flags_.clear();
+                return {};
             });
-        runner.on_flag([this](const analysis::Flag& f) { (void)journal_->append_flag(id(), f); });
+        runner.on_flag([this](const analysis::Flag& f) { between_flags_.push_back(f); });
         runner.on_reading([this](const runner::ReadingRecord& rec) -> Result<void> {
             journal::JournalReading jr;
             jr.run_key = config_.plan.runs[rec.run].key;
@@ -536,7 +591,7 @@ void Session::loop() {
             jr.temperature_c = rec.temperature_c;
             jr.humidity_pct = rec.humidity_pct;
             if (auto c = journal_->commit_reading(id(), jr); !c) {
-                return c.error();
+                return journal_fault(c.error());
             }
             const auto& x = rec.reading;
             Json fields{{"index", rec.index},
@@ -614,9 +669,11 @@ void Session::loop() {
             case Stop::pause: {
                 bool deferred = false;
                 {
+                    // An immediate pause wins over a deferred one asked for before it: the
+                    // run was cut, and the message must say so.
                     const std::lock_guard lock(mutex_);
-                    deferred = pause_deferred_;
-                    pause_deferred_ = pause_immediate_ = false;
+                    deferred = boundary_pause_ && !pause_immediate_;
+                    pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
                     resume_ = false;
                 }
                 const std::string why =
@@ -670,6 +727,11 @@ void Session::loop() {
         // A fault, or a prompt nobody answered: the table is stopped (runner); the operator
         // clears the cause and resumes.
         const std::string why = result.error().describe();
+        {
+            // The operator's resume after clearing the fault must not meet an old pause.
+            const std::lock_guard lock(mutex_);
+            pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
+        }
         event(journal::EventKind::fault, why);
         set_state(journal::SessionState::paused,
                   "fault: " + why + " (clear the cause, then resume)");
@@ -677,11 +739,14 @@ void Session::loop() {
 }
 
 void Session::finish() {
+    for (const auto& f : between_flags_) {  // those after the last run
+        (void)journal_->append_flag(id(), f);
+    }
+    between_flags_.clear();
     auto stored = journal_->readings(id());
     auto flags = journal_->flags(id());
     if (!stored || !flags) {
-        event(journal::EventKind::fault,
-              "journal: " + (!stored ? stored.error() : flags.error()).describe());
+        mark_broken("journal: " + (!stored ? stored.error() : flags.error()).describe());
         return;
     }
     OutputsInput in;
@@ -705,8 +770,14 @@ void Session::finish() {
             mark_broken("cannot make the outputs: " + out.error().describe());
             return;
         }
-        (void)journal_->store_results(id(), out.value().results_json);
-        (void)journal_->store_certificate(id(), out.value().certificate_pdf);
+        if (auto sr = journal_->store_results(id(), out.value().results_json); !sr) {
+            mark_broken("cannot store the results: " + sr.error().describe());
+            return;
+        }
+        if (auto c = journal_->store_certificate(id(), out.value().certificate_pdf); !c) {
+            mark_broken("cannot store the certificate: " + c.error().describe());
+            return;
+        }
     } catch (const InputError& e) {
         mark_broken("cannot analyse the readings: " + e.summary());
         return;

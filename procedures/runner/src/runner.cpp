@@ -154,11 +154,20 @@ Result<void> Runner::run(StartAt from) {
         // the ops between the runs (engine/plan.hpp).
         const engine::Run& previous = plan_.runs[from.run - 1];
         first_op = previous.end_op;
+        // Only where the plan changed the pointing before: a plan that never re-points needs
+        // no fix-up, and so no operator at a table that cannot report its pointing.
+        const bool repointed = std::any_of(
+            plan_.ops.begin(), plan_.ops.begin() + static_cast<std::ptrdiff_t>(first_op),
+            [](const engine::Op& op) {
+                return std::holds_alternative<engine::SetPointing>(op.kind);
+            });
         engine::Op fixup{engine::SetPointing{previous.pointing, limits_.motorised_pointing},
                          plan_.runs[from.run].where, engine::kNoRun};
-        if (auto r = set_pointing(std::get<engine::SetPointing>(fixup.kind), fixup); !r) {
-            (void)devices_.turntable->stop();
-            return r;
+        if (repointed) {
+            if (auto r = set_pointing(std::get<engine::SetPointing>(fixup.kind), fixup); !r) {
+                (void)devices_.turntable->stop();
+                return r;
+            }
         }
         if (from.station_time && clock_.is_virtual()) {
             static_cast<VirtualClock&>(clock_).advance_to(*from.station_time);

@@ -20,3 +20,4 @@ gyrocal_daemon_test(lifecycle lifecycle_test.py)
 set_tests_properties(daemon.cli_flow daemon.bad_requests daemon.suspenders daemon.lifecycle
                      PROPERTIES TIMEOUT 60)
 
+gyrocal_daemon_test(single_instance single_instance_test.py)

@@ -5,13 +5,15 @@ runs: it is dropped, and the daemon still answers.
 
 usage: bad_requests_test.py BUILD_DIR SOURCE_DIR"""
 
+import base64
+import json
 import os
 import socket
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import Daemon  # noqa: E402
+from daemon_harness import Daemon, RawClient  # noqa: E402
 
 # A procedure with a misspelt step. Counting by hand: `spin_to` is on line 7, and its key
 # starts in column 5 ("  - " takes columns 1-4).
@@ -205,6 +207,32 @@ def test_slow_subscriber(d):
     still_up(d)
 
 
+def test_half_closed_client(d):
+    """`echo request | socat - UNIX-CONNECT:...`: the client shuts its write side right after
+    the request. The whole reply still arrives (here `list`, and the 30 KB certificate of a
+    finished session), then the daemon closes."""
+    session = d.start_session("clause7/k-scale-factor")
+    d.wait_for(session, lambda s: s["state"] == "finished", "the short session to finish", 60)
+    for req in ({"id": 1, "verb": "list"}, {"id": 2, "verb": "certificate", "session": session}):
+        c = RawClient(d.socket)
+        c.send(req)
+        c.sock.shutdown(socket.SHUT_WR)
+        reply = json.loads(c.line(timeout=10))
+        check(reply.get("id") == req["id"] and reply.get("ok") is True,
+              f"reply to a half-closed {req['verb']}: {str(reply)[:200]}")
+        if req["verb"] == "certificate":
+            pdf = base64.b64decode(reply["pdf_base64"])
+            check(pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF"),
+                  f"a whole PDF ({len(pdf)} bytes)")
+        try:
+            rest = c.line(timeout=5)
+        except EOFError:
+            rest = None
+        check(rest is None, f"the daemon closes after the reply, not {rest!r}")
+        c.close()
+    still_up(d)
+
+
 def main():
     build, source = sys.argv[1], sys.argv[2]
     d = Daemon(build, source, extra_procedures={"bad/bad-step.yaml": BAD_PROCEDURE},
@@ -214,6 +242,7 @@ def main():
         test_malformed(d)
         test_session_errors(d)
         test_slow_subscriber(d)
+        test_half_closed_client(d)
         print("bad requests: ok")
     finally:
         d.close()

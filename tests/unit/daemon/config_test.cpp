@@ -248,6 +248,19 @@ TEST(DaemonConfig, ABandNarrowerThanTwiceItsHysteresisIsAnError) {
     EXPECT_EQ(the_diagnostic(ds, "suspenders.humidity_high_pct").where.line, 5);
 }
 
+TEST(DaemonConfig, ADriftHysteresisAsLargeAsTheLimitIsAnError) {
+    // max 0.1 °C/h, hysteresis 0.5: a drift clears at ≤ 0.1 − 0.5 < 0, which never happens.
+    test::TempDir dir;
+    const auto file = dir.write("g.yaml", std::string{kMinimal} +
+                                              "suspenders:\n"                    // line 5
+                                              "  max_drift_c_h: 0.1\n"           // line 6
+                                              "  drift_hysteresis_c_h: 0.5\n");  // line 7, col 25
+    const auto d = the_diagnostic(diagnostics_of(file), "suspenders.drift_hysteresis_c_h");
+    EXPECT_EQ(d.describe(), file.string() +
+                                ":7:25: suspenders.drift_hysteresis_c_h: the drift hysteresis "
+                                "must be below max_drift_c_h, or a drift could never clear");
+}
+
 TEST(DaemonConfig, AnUnreadableFileIsNamed) {
     test::TempDir dir;
     const auto file = dir.path() / "absent.yaml";

@@ -57,7 +57,7 @@ class Server {
     struct Client;
     void accept();
     void read(const std::shared_ptr<Client>& c);
-    void send(const std::shared_ptr<Client>& c, std::string line);
+    void send(const std::shared_ptr<Client>& c, std::string line, bool event = false);
     void write(const std::shared_ptr<Client>& c);
     void drop(const std::shared_ptr<Client>& c, const std::string& why);
     std::string handle(const std::shared_ptr<Client>& c, std::string_view line);

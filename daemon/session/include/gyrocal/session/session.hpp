@@ -84,6 +84,7 @@ class Session {
     void join();
 
     journal::SessionState state() const;
+    std::string reason() const;                 // why it is in its state
     bool done() const { return done_.load(); }  // the thread has ended
     Json status() const;
     // Last sign of life of the session's thread (for the watchdog).
@@ -127,6 +128,7 @@ class Session {
     drivers::StationDevices devices_;
     Suspenders suspenders_;
     std::optional<double> last_poll_s_;
+    std::vector<analysis::Flag> between_flags_;  // raised since the last run ended
 
     mutable std::mutex mutex_;
     std::condition_variable cv_;
@@ -137,6 +139,7 @@ class Session {
     std::string abort_by_;
     bool pause_deferred_ = false;
     bool pause_immediate_ = false;
+    bool boundary_pause_ = false;  // a deferred pause has reached its run boundary
     bool resume_ = false;
     bool suspend_ = false;
     struct PendingPrompt {
