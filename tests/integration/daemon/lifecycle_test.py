@@ -8,6 +8,7 @@ usage: lifecycle_test.py BUILD_DIR SOURCE_DIR"""
 import os
 import sqlite3
 import subprocess
+import stat
 import sys
 import tempfile
 import time
@@ -169,9 +170,36 @@ def test_station_changed(build, source):
         d.close()
 
 
+def test_socket_is_local_and_group_only(build, source):
+    """The control socket is a Unix socket of mode 0660 (owner and group, nobody else), and
+    the daemon listens on nothing else: no TCP or UDP socket of its own in /proc/net."""
+    d = Daemon(build, source)
+    try:
+        d.start()
+        st = os.stat(d.socket)
+        check(stat.S_ISSOCK(st.st_mode), "the control path is a socket")
+        check(stat.S_IMODE(st.st_mode) == 0o660, f"mode {oct(stat.S_IMODE(st.st_mode))}")
+        inodes = set()
+        for fd in os.listdir(f"/proc/{d.proc.pid}/fd"):
+            try:
+                target = os.readlink(f"/proc/{d.proc.pid}/fd/{fd}")
+            except OSError:
+                continue
+            if target.startswith("socket:["):
+                inodes.add(target[8:-1])
+        for table in ("tcp", "tcp6", "udp", "udp6"):
+            with open(f"/proc/net/{table}") as f:
+                for row in f.readlines()[1:]:
+                    inode = row.split()[9]
+                    check(inode not in inodes, f"the daemon has a {table} socket: {row.strip()}")
+    finally:
+        d.close()
+
+
 def main():
     build, source = sys.argv[1], sys.argv[2]
     t0 = time.time()
+    test_socket_is_local_and_group_only(build, source)
     test_bad_configs(build, source)
     test_sigterm_resume(build, source)
     test_station_changed(build, source)
