@@ -774,18 +774,15 @@ std::string Server::list(const Json& id) {
         return control::encode_error(id, ErrorCode::internal, all.error().describe());
     }
     for (const auto& s : all.value()) {
-        auto rec = journal_.session(s.id);
-        sessions.push_back(
-            {{"id", s.id},
-             {"state", journal::to_string(s.state)},
-             {"station",
-              rec ? std::filesystem::path(rec.value().station_file).stem().string() : ""},
-             {"procedure", s.procedure_file},
-             {"instrument_model", s.instrument_model},
-             {"instrument_serial", s.instrument_serial},
-             {"operator", s.operator_name},
-             {"created_at", s.created_at},
-             {"updated_at", s.updated_at}});
+        sessions.push_back({{"id", s.id},
+                            {"state", journal::to_string(s.state)},
+                            {"station", std::filesystem::path(s.station_file).stem().string()},
+                            {"procedure", s.procedure_file},
+                            {"instrument_model", s.instrument_model},
+                            {"instrument_serial", s.instrument_serial},
+                            {"operator", s.operator_name},
+                            {"created_at", s.created_at},
+                            {"updated_at", s.updated_at}});
     }
     return control::encode_ok(id, {{"stations", stations}, {"sessions", sessions}});
 }

@@ -678,7 +678,8 @@ Result<std::vector<SessionSummary>> Journal::list_sessions() const {
     return guard([&] {
         Statement s(db_.get(), path_,
                     "SELECT id, state, procedure_file, instrument_model, instrument_serial, "
-                    "operator, created_at, updated_at FROM sessions ORDER BY created_at, id");
+                    "operator, created_at, updated_at, station_file FROM sessions "
+                    "ORDER BY created_at, id");
         std::vector<SessionSummary> out;
         while (s.step()) {
             SessionSummary m;
@@ -690,6 +691,7 @@ Result<std::vector<SessionSummary>> Journal::list_sessions() const {
             m.operator_name = s.column_text(5);
             m.created_at = s.column_text(6);
             m.updated_at = s.column_text(7);
+            m.station_file = s.column_text(8);
             out.push_back(std::move(m));
         }
         return out;

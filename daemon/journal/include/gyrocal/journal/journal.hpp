@@ -122,6 +122,7 @@ struct SessionSummary {
     std::string operator_name;
     std::string created_at;
     std::string updated_at;
+    std::string station_file;
 };
 
 // The index in `plan_keys` (the plan's run keys, in order) of the first run whose key is not
