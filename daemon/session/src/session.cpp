@@ -387,10 +387,15 @@ bool Session::prompt(const std::string& text) {
     }
     event(journal::EventKind::prompt, pid + ": " + text);
     publish("prompt", {{"prompt_id", pid}, {"text", text}});
+    // An immediate pause and the suspenders hold while the operator is awaited too: the prompt
+    // is withdrawn, and asked again when its run is redone.
     std::unique_lock lock(mutex_);
-    while (!confirmed_ && !abort_ && !shutdown_) {
+    while (!confirmed_ && !abort_ && !shutdown_ && !pause_immediate_ && !suspend_) {
         cv_.wait_for(lock, std::chrono::seconds(1));
+        lock.unlock();
         beat();
+        poll_laboratory(false);
+        lock.lock();
     }
     const bool ok = confirmed_;
     prompt_.reset();

@@ -208,11 +208,19 @@ def test_confirm(d):
     check("prompt     p1: Mount the instrument" in human, f"human status {human}")
     time.sleep(0.5)
     check(d.status(session)["prompt"]["id"] == "p1", "the prompt went away unanswered")
+    # An immediate pause withdraws the prompt; resuming asks it again (p2: its run is redone).
+    d.cli("pause", session, "--immediate")
+    s = d.wait_for(session, lambda s: s["state"] == "paused", "the pause during the prompt", 10)
+    check(s["prompt"] is None, f"a paused session keeps no prompt: {s['prompt']}")
+    d.cli("resume", session)
+    s = d.wait_for(session, lambda s: s["prompt"] is not None, "the prompt asked again", 10)
+    check(s["prompt"]["id"] == "p2" and s["prompt"]["text"].startswith("Mount the instrument"),
+          f"the prompt again: {s['prompt']}")
     d.cli("confirm", session)
     s = d.wait_for(session, lambda s: s["prompt"] is None and s["step"] != "", "the next step", 10)
     check(s["state"] == "running", f"after confirm: {s['state']}")
     confirms = d.events(session, "confirm")
-    check(len(confirms) == 1 and confirms[0]["reason"].startswith("p1: Mount the instrument"),
+    check(len(confirms) == 1 and confirms[0]["reason"].startswith("p2: Mount the instrument"),
           f"confirm events {confirms}")
     r = d.cli("confirm", session, check=False)
     check(r.returncode == 1 and "no pending prompt" in r.stderr,
