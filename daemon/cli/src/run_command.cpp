@@ -96,11 +96,6 @@ std::string hms(double s) {
     return buf;
 }
 
-bool station_is_simulated(const std::string& station) {
-    const YAML::Node root = load_yaml_file(station);
-    return root.IsMap() && root["sim"].IsDefined();
-}
-
 }  // namespace
 
 int run_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
@@ -131,7 +126,7 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         }
         // A simulated station runs in virtual time: hours of dwell in seconds.
         std::unique_ptr<Clock> clock;
-        if (station_is_simulated(a.station)) {
+        if (drivers::station_is_simulated(a.station)) {
             clock = std::make_unique<VirtualClock>();
         } else {
             clock = std::make_unique<RealClock>();

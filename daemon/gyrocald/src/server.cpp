@@ -146,12 +146,12 @@ void Server::probe_stations() {
         StationInfo st{f.stem().string(), std::filesystem::absolute(f), false, ""};
         try {
             (void)engine::load_station_limits(st.file.string());
-            RealClock clock;  // a probe moves nothing: connect and let go
-            VirtualClock vclock;
-            const YAML::Node root = load_yaml_file(st.file.string());
-            Clock& c = root.IsMap() && root["sim"].IsDefined() ? static_cast<Clock&>(vclock)
-                                                               : static_cast<Clock&>(clock);
-            drivers::StationDevices devices = drivers::load_station_devices(st.file, registry_, c);
+            RealClock real;  // a probe moves nothing: connect and let go
+            VirtualClock simulated;
+            Clock& clock = drivers::station_is_simulated(st.file) ? static_cast<Clock&>(simulated)
+                                                                  : static_cast<Clock&>(real);
+            drivers::StationDevices devices =
+                drivers::load_station_devices(st.file, registry_, clock);
             st.online = true;
             for (drivers::Device* d : devices.all()) {
                 if (auto r = d->connect(); !r) {
@@ -190,6 +190,7 @@ const StationInfo* Server::station(const std::string& name) const {
 
 std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord record,
                                                        const StationInfo& st, bool resumed,
+                                                       std::optional<engine::Plan> plan,
                                                        std::string& why) {
     session::SessionConfig sc;
     sc.journal = config_.database;
@@ -205,12 +206,17 @@ std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord re
         why = "station " + st.name + ": " + e.summary();
         return nullptr;
     }
-    engine::CompileResult compiled = engine::compile_procedure(record.procedure_file, sc.limits);
-    if (!compiled.ok()) {
-        why = "procedure " + record.procedure_file + ": " + compiled.errors.front().describe();
-        return nullptr;
+    if (!plan) {
+        // Resuming: the plan is compiled again from the files, whose hashes are checked below.
+        engine::CompileResult compiled =
+            engine::compile_procedure(record.procedure_file, sc.limits);
+        if (!compiled.ok()) {
+            why = "procedure " + record.procedure_file + ": " + compiled.errors.front().describe();
+            return nullptr;
+        }
+        plan = std::move(compiled.plan);
     }
-    sc.plan = std::move(compiled.plan);
+    sc.plan = std::move(*plan);
     if (resumed) {
         const std::string station_hash = sha256_hex(session::read_text_file(sc.station_file));
         if (station_hash != record.station_sha256) {
@@ -250,7 +256,7 @@ void Server::resume_unfinished() {
                                [&](const auto& kv) { return kv.second->station() == st->name; })) {
             why = "station " + st->name + " already resumed another session";
         } else {
-            s = make_session(rec, *st, true, why);
+            s = make_session(rec, *st, true, std::nullopt, why);
         }
         if (!s) {
             spdlog::error("session {}: cannot resume: {}", rec.id, why);
@@ -650,7 +656,7 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
         return control::encode_error(id, ErrorCode::invalid_state,
                                      "station " + st->name + ": " + e.summary());
     }
-    const engine::CompileResult compiled = engine::compile_procedure(file.string(), limits);
+    engine::CompileResult compiled = engine::compile_procedure(file.string(), limits);
     if (!compiled.ok()) {
         std::string text;
         for (std::size_t i = 0; i < compiled.errors.size() && i < 5; ++i) {
@@ -692,8 +698,14 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
                                     st->name + " for " + rec.instrument_model + " " +
                                     rec.instrument_serial + (r.unattended ? " (unattended)" : ""),
                                 0.0);
+    // The plan just compiled and snapshotted is the one the session runs.
+    Json reply{{"session", rec.id},
+               {"state", "running"},
+               {"runs", compiled.plan.runs.size()},
+               {"readings", compiled.plan.readings},
+               {"estimate_s", engine::estimate_duration(compiled.plan, limits)}};
     std::string why;
-    auto s = make_session(rec, *st, false, why);
+    auto s = make_session(rec, *st, false, std::move(compiled.plan), why);
     if (!s) {
         (void)journal_.mark_broken(rec.id, why);
         return control::encode_error(id, ErrorCode::internal, why);
@@ -702,12 +714,7 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
                  st->name);
     s->start();
     sessions_.emplace(rec.id, std::move(s));
-    return control::encode_ok(id,
-                              {{"session", rec.id},
-                               {"state", "running"},
-                               {"runs", compiled.plan.runs.size()},
-                               {"readings", compiled.plan.readings},
-                               {"estimate_s", engine::estimate_duration(compiled.plan, limits)}});
+    return control::encode_ok(id, reply);
 }
 
 std::string Server::status(const Json& id, const control::StatusRequest& r) {

@@ -15,11 +15,6 @@ namespace {
 constexpr std::size_t kLastReadings = 5;
 constexpr auto kProgressEvery = std::chrono::milliseconds(200);
 
-bool station_is_simulated(const std::string& station) {
-    const YAML::Node root = load_yaml_file(station);
-    return root.IsMap() && root["sim"].IsDefined();
-}
-
 // A link error: the device did not answer, or its link failed. The drivers retried already.
 bool is_link_error(Errc code) {
     return code == Errc::io || code == Errc::timeout || code == Errc::protocol;
@@ -315,7 +310,7 @@ void Session::body() {
 
 bool Session::load_devices() {
     try {
-        if (station_is_simulated(config_.station_file)) {
+        if (drivers::station_is_simulated(config_.station_file)) {
             // A simulated station runs in virtual time from 0 in every daemon, so a resumed
             // session's laboratory is where the journal says it was (runner::StartAt).
             auto v = std::make_unique<VirtualClock>();

@@ -71,6 +71,11 @@ std::unique_ptr<Device> make(const YAML::Node& root, const char* role, DeviceKin
 
 }  // namespace
 
+bool station_is_simulated(const std::filesystem::path& station_file) {
+    const YAML::Node root = load_yaml_file(station_file.string());
+    return root.IsMap() && root["sim"].IsDefined();
+}
+
 StationDevices load_station_devices(const std::filesystem::path& station_file,
                                     const PluginRegistry& registry, Clock& clock) {
     const std::string file = station_file.string();

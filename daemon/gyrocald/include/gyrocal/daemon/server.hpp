@@ -77,6 +77,7 @@ class Server {
     const StationInfo* station(const std::string& name) const;
     std::unique_ptr<session::Session> make_session(journal::SessionRecord record,
                                                    const StationInfo& st, bool resumed,
+                                                   std::optional<engine::Plan> plan,
                                                    std::string& why);
 
     boost::asio::io_context& io_;

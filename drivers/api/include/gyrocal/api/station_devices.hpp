@@ -45,4 +45,8 @@ struct StationDevices {
 StationDevices load_station_devices(const std::filesystem::path& station_file,
                                     const PluginRegistry& registry, Clock& clock);
 
+// A station file with a `sim:` section is the simulated station: it runs on a virtual clock.
+// Throws InputError when the file cannot be read or parsed.
+bool station_is_simulated(const std::filesystem::path& station_file);
+
 }  // namespace gyrocal::drivers
