@@ -5,6 +5,7 @@ add_library(gyrocal_control_protocol
     src/line_assembler.cpp
     src/reply.cpp
     src/request.cpp
+    src/text.cpp
     src/wire.cpp)
 add_library(gyrocal::control_protocol ALIAS gyrocal_control_protocol)
 target_include_directories(gyrocal_control_protocol PUBLIC

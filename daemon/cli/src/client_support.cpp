@@ -7,6 +7,7 @@
 
 #include "client_commands.hpp"
 #include "gyrocal/cli/cli.hpp"
+#include "gyrocal/control/text.hpp"
 
 namespace gyrocal::cli {
 
@@ -147,7 +148,9 @@ std::string text_of(const Json& value) {
         return "-";
     }
     if (value.is_string()) {
-        return value.get<std::string>();
+        // What the daemon holds came from clients and files: no raw ESC or line break reaches
+        // the operator's terminal (issue 14.8).
+        return control::printable(value.get<std::string>());
     }
     return value.dump();
 }

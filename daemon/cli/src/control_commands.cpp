@@ -42,7 +42,7 @@ void print_status(std::ostream& out, const Json& status) {
         << (field(status, "unattended") == true ? ", unattended" : "") << "\n";
     out << "state      " << text_of(field(status, "state"));
     if (const Json& reason = field(status, "reason"); reason.is_string() && !reason.empty()) {
-        out << " (" << reason.get<std::string>() << ")";
+        out << " (" << text_of(reason) << ")";
     }
     if (field(status, "pause_requested") == true) {
         out << ", pause requested at the next run boundary";
@@ -52,7 +52,7 @@ void print_status(std::ostream& out, const Json& status) {
     const Json& run = field(status, "run");
     out << "run        " << run_of(field(run, "index"), field(run, "count"));
     if (const Json& key = field(run, "key"); key.is_string()) {
-        out << "  " << key.get<std::string>();
+        out << "  " << text_of(key);
     }
     out << "\n";
     out << "progress   " << percent_text(field(status, "progress_pct")) << "  ETA "
@@ -177,7 +177,12 @@ int control_command(const std::string& verb, std::span<const std::string> args,
         return usage_error(err, verb, "SESSION is required");
     }
     const std::string& session = a.positional.front();
-    const auto operator_name = a.value("--operator");
+    // The daemon acts only for the session's own operator (README "Talking to the daemon").
+    const auto given_operator = a.value("--operator");
+    if (!given_operator) {
+        return usage_error(err, verb, "--operator NAME is required (the session's operator)");
+    }
+    const std::string operator_name = *given_operator;
     control::Command command;
     if (verb == "pause") {
         command = control::PauseRequest{session, a.flag("--immediate"), operator_name};

@@ -1,5 +1,6 @@
 #include "gyrocal/daemon/logging.hpp"
 
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/rotating_file_sink.h>
 #include <spdlog/sinks/stdout_sinks.h>
@@ -8,9 +9,40 @@
 #include <cstdio>
 #include <mutex>
 
+#include "gyrocal/control/text.hpp"
+
 namespace gyrocal::daemon {
 
 namespace {
+
+// Formats a line with its message's control characters escaped (control::printable): a name or
+// a reason that came from a client or a file cannot end the line early and forge the next one,
+// carry a "<0>" priority to journald, or send ESC sequences to whoever tails the log.
+class EscapingFormatter final : public spdlog::formatter {
+  public:
+    explicit EscapingFormatter(std::string pattern)
+        : pattern_(std::move(pattern)),
+          inner_(std::make_unique<spdlog::pattern_formatter>(pattern_)) {}
+
+    void format(const spdlog::details::log_msg& msg, spdlog::memory_buf_t& dest) override {
+        const std::string_view payload{msg.payload.data(), msg.payload.size()};
+        const std::string escaped = control::printable(payload);
+        if (escaped.size() == payload.size()) {
+            inner_->format(msg, dest);
+            return;
+        }
+        spdlog::details::log_msg copy = msg;
+        copy.payload = spdlog::string_view_t{escaped.data(), escaped.size()};
+        inner_->format(copy, dest);
+    }
+    std::unique_ptr<spdlog::formatter> clone() const override {
+        return std::make_unique<EscapingFormatter>(pattern_);
+    }
+
+  private:
+    std::string pattern_;
+    std::unique_ptr<spdlog::pattern_formatter> inner_;
+};
 
 // stderr lines "<3>message": journald's priority prefix (sd-daemon(3)).
 class JournaldStderrSink final : public spdlog::sinks::base_sink<std::mutex> {
@@ -61,7 +93,7 @@ std::shared_ptr<spdlog::logger> make_logger(const LogConfig& config) {
         sink = std::make_shared<spdlog::sinks::stderr_sink_mt>();
     }
     auto logger = std::make_shared<spdlog::logger>("gyrocald", sink);
-    logger->set_pattern(pattern);
+    logger->set_formatter(std::make_unique<EscapingFormatter>(pattern));
     logger->set_level(spdlog::level::from_str(config.level));
     logger->flush_on(spdlog::level::info);
     spdlog::set_default_logger(logger);

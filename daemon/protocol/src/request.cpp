@@ -1,8 +1,12 @@
 #include "gyrocal/control/request.hpp"
 
+#include <set>
 #include <span>
 #include <type_traits>
 #include <utility>
+#include <vector>
+
+#include "gyrocal/control/text.hpp"
 
 namespace gyrocal::control {
 
@@ -40,6 +44,136 @@ std::string strip_exception_tag(std::string_view what) {
         }
     }
     return std::string{what};
+}
+
+// Parses one request line into `out` through nlohmann's SAX interface, so that the limits hold
+// while parsing (not after a DOM of any depth exists) and an error can name the field it is in:
+// nesting deeper than kMaxRequestDepth, a number beyond a double (`1e400`, nlohmann's
+// out_of_range.406) and a duplicate key are refused. Returns why the line is not a request's
+// JSON, or nothing.
+class RequestSax {
+  public:
+    using Dom = nlohmann::detail::json_sax_dom_parser<Json>;
+
+    explicit RequestSax(Json& out) : dom_(out, false) {}
+
+    bool null() { return value() && dom_.null(); }
+    bool boolean(bool v) { return value() && dom_.boolean(v); }
+    bool number_integer(Json::number_integer_t v) { return value() && dom_.number_integer(v); }
+    bool number_unsigned(Json::number_unsigned_t v) { return value() && dom_.number_unsigned(v); }
+    bool number_float(Json::number_float_t v, const std::string& text) {
+        return value() && dom_.number_float(v, text);
+    }
+    bool string(std::string& v) { return value() && dom_.string(v); }
+    bool binary(Json::binary_t& v) { return value() && dom_.binary(v); }
+    bool start_object(std::size_t n) { return open(true) && dom_.start_object(n); }
+    bool end_object() {
+        levels_.pop_back();
+        return dom_.end_object();
+    }
+    bool start_array(std::size_t n) { return open(false) && dom_.start_array(n); }
+    bool end_array() {
+        levels_.pop_back();
+        return dom_.end_array();
+    }
+    bool key(std::string& k) {
+        Level& level = levels_.back();
+        if (!level.keys.insert(k).second) {
+            problem_ = "duplicate field " + in_quotes(where(k)) + " (each field once)";
+            return false;
+        }
+        level.key = k;
+        return dom_.key(k);
+    }
+    bool parse_error(std::size_t byte, const std::string& /*token*/,
+                     const nlohmann::detail::exception& error) {
+        std::string message = strip_exception_tag(error.what());
+        if (error.id == 406) {  // out_of_range: a number no double holds
+            problem_ = "field " + in_quotes(current(true)) + ": " + message +
+                       " (numbers must fit a double)";
+        } else {
+            problem_ = "malformed JSON at byte " + std::to_string(byte) + ": " + message;
+        }
+        return false;
+    }
+
+    const std::optional<std::string>& problem() const { return problem_; }
+
+  private:
+    struct Level {
+        bool object = false;
+        std::string key;             // the object's current key
+        std::size_t index = 0;       // the array's next index
+        std::set<std::string> keys;  // keys seen so far (objects)
+    };
+
+    // A value at the current position: count it when inside an array.
+    bool value() {
+        if (!levels_.empty() && !levels_.back().object) {
+            ++levels_.back().index;
+        }
+        return true;
+    }
+    bool open(bool object) {
+        value();
+        if (levels_.size() >= kMaxRequestDepth) {
+            problem_ = "field " + in_quotes(current()) + " nests deeper than the limit of " +
+                       std::to_string(kMaxRequestDepth) + " levels";
+            return false;
+        }
+        levels_.push_back(Level{object, {}, 0, {}});
+        return true;
+    }
+    // The field being read, as "a.b[2]". A value being parsed when an error strikes is not
+    // counted in its array yet (`pending`); a container being opened is.
+    std::string path(std::size_t levels, bool pending) const {
+        std::string text;
+        for (std::size_t i = 0; i < levels; ++i) {
+            const Level& level = levels_[i];
+            if (level.object) {
+                if (!level.key.empty()) {
+                    text += (text.empty() ? "" : ".") + level.key;
+                }
+            } else {
+                const bool last = i + 1 == levels_.size();
+                const std::size_t index =
+                    (last && pending) || level.index == 0 ? level.index : level.index - 1;
+                text += "[" + std::to_string(index) + "]";
+            }
+        }
+        return text;
+    }
+    std::string current(bool pending = false) const {
+        const std::string text = path(levels_.size(), pending);
+        return text.empty() ? std::string{"(the request)"} : text;
+    }
+    // A key of the innermost object: the path to that object, then the key.
+    std::string where(const std::string& key) const {
+        const std::string text = path(levels_.empty() ? 0 : levels_.size() - 1, false);
+        return text.empty() ? key : text + "." + key;
+    }
+
+    Dom dom_;
+    std::vector<Level> levels_;
+    std::optional<std::string> problem_;
+};
+
+std::optional<std::string> parse_request_json(std::string_view line, Json& out) {
+    RequestSax sax{out};
+    try {
+        const bool ok = Json::sax_parse(line, &sax);
+        if (sax.problem()) {
+            return sax.problem();
+        }
+        if (!ok) {
+            return std::string{"malformed JSON"};
+        }
+    } catch (const std::exception& error) {
+        // The DOM parser's own checks (e.g. out_of_range.408) and allocation failures: still a
+        // bad line, never an exception out of the decoder.
+        return "malformed JSON: " + strip_exception_tag(error.what());
+    }
+    return std::nullopt;
 }
 
 RequestError bad_request(std::string message, const Json& id) {
@@ -94,6 +228,12 @@ class FieldReader {
         auto text = value.get<std::string>();
         if (text.empty()) {
             fail(quoted_field(name) + " must be a non-empty string, got an empty string");
+            return std::nullopt;
+        }
+        const std::size_t limit =
+            std::string_view{name} == "procedure" ? kMaxPathBytes : kMaxNameBytes;
+        if (const auto problem = text_problem(text, limit)) {
+            fail(quoted_field(name) + " " + *problem);
             return std::nullopt;
         }
         return text;
@@ -185,26 +325,26 @@ Command read_command(Verb verb, FieldReader& in) {
             PauseRequest pause;
             pause.session = in.required_string("session");
             pause.immediate = in.optional_bool("immediate");
-            pause.operator_name = in.optional_string("operator");
+            pause.operator_name = in.required_string("operator");
             return pause;
         }
         case Verb::resume: {
             ResumeRequest resume;
             resume.session = in.required_string("session");
-            resume.operator_name = in.optional_string("operator");
+            resume.operator_name = in.required_string("operator");
             return resume;
         }
         case Verb::abort: {
             AbortRequest abort;
             abort.session = in.required_string("session");
-            abort.operator_name = in.optional_string("operator");
+            abort.operator_name = in.required_string("operator");
             return abort;
         }
         case Verb::confirm: {
             ConfirmRequest confirm;
             confirm.session = in.required_string("session");
             confirm.prompt_id = in.optional_string("prompt_id");
-            confirm.operator_name = in.optional_string("operator");
+            confirm.operator_name = in.required_string("operator");
             return confirm;
         }
         case Verb::list:
@@ -249,12 +389,8 @@ Verb verb_of(const Command& command) {
 
 DecodedRequest decode_request(std::string_view line) {
     Json object;
-    try {
-        object = Json::parse(line);
-    } catch (const Json::parse_error& error) {
-        return bad_request("malformed JSON at byte " + std::to_string(error.byte) + ": " +
-                               strip_exception_tag(error.what()),
-                           Json{});
+    if (auto problem = parse_request_json(line, object)) {
+        return bad_request(std::move(*problem), Json{});
     }
     if (!object.is_object()) {
         return bad_request(
@@ -320,15 +456,15 @@ std::string encode_request(const Request& request) {
             } else if constexpr (std::is_same_v<T, PauseRequest>) {
                 out["session"] = command.session;
                 out["immediate"] = command.immediate;
-                put_optional(out, "operator", command.operator_name);
+                out["operator"] = command.operator_name;
             } else if constexpr (std::is_same_v<T, ConfirmRequest>) {
                 out["session"] = command.session;
                 put_optional(out, "prompt_id", command.prompt_id);
-                put_optional(out, "operator", command.operator_name);
+                out["operator"] = command.operator_name;
             } else if constexpr (std::is_same_v<T, ResumeRequest> ||
                                  std::is_same_v<T, AbortRequest>) {
                 out["session"] = command.session;
-                put_optional(out, "operator", command.operator_name);
+                out["operator"] = command.operator_name;
             } else if constexpr (std::is_same_v<T, ListRequest>) {
                 // no fields
             } else {

@@ -184,7 +184,7 @@ TEST(ClientCommands, ErrorReplyExitsOneWithItsMessage) {
 TEST(ClientCommands, EveryRefusalCodeExitsOne) {
     for (const char* code : {"busy", "not_found", "invalid_state", "forbidden", "internal"}) {
         FakeDaemon daemon{{Exchange{"abort", {test::error_reply(code, "no")}}}};
-        EXPECT_EQ(gyrocal(daemon, {"abort", "s-1"}).code, kExitFailure) << code;
+        EXPECT_EQ(gyrocal(daemon, {"abort", "s-1", "--operator", "o"}).code, kExitFailure) << code;
     }
 }
 
@@ -202,19 +202,33 @@ TEST(ClientCommands, BadRequestReplyExitsTwo) {
 TEST(ClientCommands, ConfirmSendsThePromptAndPrintsTheState) {
     FakeDaemon daemon{
         {Exchange{"confirm", {test::ok({{"session", "s-1"}, {"state", "running"}})}}}};
-    const Outcome o = gyrocal(daemon, {"confirm", "s-1", "--prompt", "p1"});
+    const Outcome o = gyrocal(daemon, {"confirm", "s-1", "--prompt", "p1", "--operator", "Ana"});
     EXPECT_EQ(o.code, kExitOk) << o.err;
     EXPECT_EQ(o.out, "session s-1: confirmed: the session goes on (state running)\n");
-    EXPECT_EQ(daemon.requests().at(0),
-              (Json{{"id", 1}, {"verb", "confirm"}, {"session", "s-1"}, {"prompt_id", "p1"}}));
+    EXPECT_EQ(daemon.requests().at(0), (Json{{"id", 1},
+                                             {"verb", "confirm"},
+                                             {"session", "s-1"},
+                                             {"prompt_id", "p1"},
+                                             {"operator", "Ana"}}));
 }
 
 TEST(ClientCommands, DeferredPauseSaysSo) {
     FakeDaemon daemon{{Exchange{
         "pause", {test::ok({{"session", "s-1"}, {"state", "running"}, {"deferred", true}})}}}};
-    const Outcome o = gyrocal(daemon, {"pause", "s-1"});
+    const Outcome o = gyrocal(daemon, {"pause", "s-1", "--operator", "Ana"});
     EXPECT_EQ(o.code, kExitOk) << o.err;
     EXPECT_THAT(o.out, HasSubstr("next run boundary"));
+}
+
+// Issue 14.10: the daemon acts for the session's operator only, so the CLI asks for the name.
+TEST(ClientCommands, ControlVerbsWithoutOperatorAreUsageErrors) {
+    for (const char* verb : {"pause", "resume", "abort", "confirm"}) {
+        FakeDaemon daemon{{}};
+        const Outcome o = gyrocal(daemon, {verb, "s-1"});
+        EXPECT_EQ(o.code, kExitBadInput) << verb;
+        EXPECT_THAT(o.err, HasSubstr("--operator NAME is required")) << verb;
+        EXPECT_TRUE(daemon.requests().empty()) << verb;
+    }
 }
 
 // --- reaching the daemon ------------------------------------------------------------------------

@@ -57,15 +57,19 @@ TEST(DecodeRequest, StatusWithAndWithoutSession) {
 }
 
 TEST(DecodeRequest, PauseDeferredAndImmediate) {
-    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1"})"),
-              (PauseRequest{"s1", false, std::nullopt}));
-    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1","immediate":true})"),
-              (PauseRequest{"s1", true, std::nullopt}));
+    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"s1","operator":"o"})"),
+              (PauseRequest{"s1", false, "o"}));
+    EXPECT_EQ(command_of<PauseRequest>(
+                  R"({"verb":"pause","session":"s1","immediate":true,"operator":"o"})"),
+              (PauseRequest{"s1", true, "o"}));
 }
 
 TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
-    EXPECT_EQ(command_of<ResumeRequest>(R"({"verb":"resume","session":"a"})").session, "a");
-    EXPECT_EQ(command_of<AbortRequest>(R"({"verb":"abort","session":"b"})").session, "b");
+    EXPECT_EQ(
+        command_of<ResumeRequest>(R"({"verb":"resume","session":"a","operator":"o"})").session,
+        "a");
+    EXPECT_EQ(command_of<AbortRequest>(R"({"verb":"abort","session":"b","operator":"o"})").session,
+              "b");
     EXPECT_EQ(command_of<ShowRequest>(R"({"verb":"show","session":"c"})").session, "c");
     EXPECT_EQ(command_of<ResultsRequest>(R"({"verb":"results","session":"d"})").session, "d");
     EXPECT_EQ(command_of<CertificateRequest>(R"({"verb":"certificate","session":"e"})").session,
@@ -73,10 +77,11 @@ TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
 }
 
 TEST(DecodeRequest, ConfirmWithAndWithoutPromptId) {
-    EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s"})"),
-              (ConfirmRequest{"s", std::nullopt, std::nullopt}));
-    EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s","prompt_id":"p3"})"),
-              (ConfirmRequest{"s", "p3", std::nullopt}));
+    EXPECT_EQ(command_of<ConfirmRequest>(R"({"verb":"confirm","session":"s","operator":"o"})"),
+              (ConfirmRequest{"s", std::nullopt, "o"}));
+    EXPECT_EQ(command_of<ConfirmRequest>(
+                  R"({"verb":"confirm","session":"s","prompt_id":"p3","operator":"o"})"),
+              (ConfirmRequest{"s", "p3", "o"}));
 }
 
 TEST(DecodeRequest, ListAndSubscribe) {
@@ -102,11 +107,11 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         StartRequest{"sim", "p", "m", "n", "o", true},
         StatusRequest{"s"},
         StatusRequest{},
-        PauseRequest{"s", true, std::nullopt},
-        ResumeRequest{"s", std::nullopt},
-        AbortRequest{"s", std::nullopt},
-        ConfirmRequest{"s", "p1", std::nullopt},
-        ConfirmRequest{"s", std::nullopt, std::nullopt},
+        PauseRequest{"s", true, "o"},
+        ResumeRequest{"s", "o"},
+        AbortRequest{"s", "o"},
+        ConfirmRequest{"s", "p1", "o"},
+        ConfirmRequest{"s", std::nullopt, "o"},
         PauseRequest{"s", false, "Li Wei"},
         ResumeRequest{"s", "Li Wei"},
         AbortRequest{"s", "Li Wei"},
@@ -126,11 +131,12 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         EXPECT_EQ(back.id, Json(n));
         EXPECT_EQ(back.command, command) << line;
     }
-    EXPECT_EQ(encode_request(Request{Json("a"), PauseRequest{"s9", false, std::nullopt}}),
-              "{\"id\":\"a\",\"verb\":\"pause\",\"session\":\"s9\",\"immediate\":false}\n");
+    EXPECT_EQ(encode_request(Request{Json("a"), PauseRequest{"s9", false, "o"}}),
+              "{\"id\":\"a\",\"verb\":\"pause\",\"session\":\"s9\",\"immediate\":false,"
+              "\"operator\":\"o\"}\n");
 }
 
-TEST(DecodeRequest, ControlVerbsTakeAnOptionalOperator) {
+TEST(DecodeRequest, ControlVerbsNameTheirOperator) {
     EXPECT_EQ(command_of<PauseRequest>(
                   R"({"verb":"pause","session":"s1","immediate":true,"operator":"Li Wei"})"),
               (PauseRequest{"s1", true, "Li Wei"}));
@@ -141,11 +147,17 @@ TEST(DecodeRequest, ControlVerbsTakeAnOptionalOperator) {
     EXPECT_EQ(command_of<ConfirmRequest>(
                   R"({"verb":"confirm","session":"c","prompt_id":"p1","operator":"Ana"})"),
               (ConfirmRequest{"c", "p1", "Ana"}));
-    // Left out, there is no operator to check against.
-    EXPECT_EQ(command_of<ResumeRequest>(R"({"verb":"resume","session":"a"})").operator_name,
-              std::nullopt);
-    EXPECT_EQ(command_of<PauseRequest>(R"({"verb":"pause","session":"a"})").operator_name,
-              std::nullopt);
+}
+
+// Issue 14.10: without an operator, an abort used to act on anyone's session.
+TEST(DecodeRequest, ControlVerbsRequireTheOperator) {
+    for (const char* verb : {"pause", "resume", "abort", "confirm"}) {
+        const auto e =
+            decode_fails(std::string{R"({"id":3,"verb":")"} + verb + R"(","session":"s"})");
+        EXPECT_EQ(e.code, ErrorCode::bad_request) << verb;
+        EXPECT_EQ(e.message, "field 'operator' is missing (expected a non-empty string)") << verb;
+        EXPECT_EQ(e.id, Json(3));
+    }
 }
 
 TEST(DecodeRequest, OperatorMustBeANonEmptyString) {
@@ -168,11 +180,9 @@ TEST(DecodeRequest, OnlyControlVerbsAcceptAnOperator) {
               "unknown field 'prompt_id' for verb 'resume' (accepted: session, operator)");
 }
 
-TEST(DecodeRequest, EncodeWritesTheOperatorOnlyWhenSet) {
+TEST(DecodeRequest, EncodeWritesTheOperator) {
     EXPECT_EQ(encode_request(Request{Json(1), AbortRequest{"s9", "Ana"}}),
               "{\"id\":1,\"verb\":\"abort\",\"session\":\"s9\",\"operator\":\"Ana\"}\n");
-    EXPECT_EQ(encode_request(Request{Json(2), AbortRequest{"s9", std::nullopt}}),
-              "{\"id\":2,\"verb\":\"abort\",\"session\":\"s9\"}\n");
     EXPECT_EQ(encode_request(Request{Json(3), ConfirmRequest{"s9", std::nullopt, "Ana"}}),
               "{\"id\":3,\"verb\":\"confirm\",\"session\":\"s9\",\"operator\":\"Ana\"}\n");
     EXPECT_EQ(encode_request(Request{Json(4), PauseRequest{"s9", true, "Ana"}}),
@@ -310,6 +320,82 @@ TEST(DecodeRequest, UnknownFieldsAreRefused) {
     EXPECT_EQ(error.id, Json(3));
     EXPECT_EQ(decode_fails(R"({"verb":"list","session":"s"})").message,
               "unknown field 'session' for verb 'list' (accepted: none)");
+}
+
+}  // namespace
+}  // namespace gyrocal::control
+
+// --- hostile lines (issue 14.1, 14.2, 14.8) ----------------------------------------------------
+
+namespace gyrocal::control {
+namespace {
+
+// `{"id":1e400,...}` ended gyrocald with nlohmann's out_of_range.406 (only parse_error was
+// caught). 1e400 is beyond DBL_MAX (about 1.8e308), in any field.
+TEST(HostileRequest, NumberBeyondADoubleIsABadRequestNamingTheField) {
+    const auto in_id = decode_fails(R"({"id":1e400,"verb":"list"})");
+    EXPECT_EQ(in_id.code, ErrorCode::bad_request);
+    EXPECT_THAT(in_id.message, HasSubstr("field 'id'"));
+    EXPECT_THAT(in_id.message, HasSubstr("1e400"));
+    const auto in_flag =
+        decode_fails(R"({"verb":"pause","session":"s","operator":"o","immediate":-1e999})");
+    EXPECT_THAT(in_flag.message, HasSubstr("field 'immediate'"));
+    const auto nested = decode_fails(R"({"verb":"list","x":{"y":[1,2,1E+400]}})");
+    EXPECT_THAT(nested.message, HasSubstr("field 'x.y[2]'"));
+    // The largest double is still a number (refused for its type, not its size).
+    EXPECT_THAT(decode_fails(R"({"verb":"pause","session":"s","operator":"o","immediate":1.7e308})")
+                    .message,
+                HasSubstr("must be a boolean"));
+}
+
+// 20,000 nested arrays overflowed the stack in basic_json's copy under ASan. The decoder stops
+// at kMaxRequestDepth (64) levels while parsing.
+TEST(HostileRequest, NestingPastTheLimitIsRefusedWhileParsing) {
+    const std::string deep =
+        R"({"verb":"list","x":)" + std::string(20000, '[') + std::string(20000, ']') + "}";
+    const auto e = decode_fails(deep);
+    EXPECT_EQ(e.code, ErrorCode::bad_request);
+    EXPECT_THAT(e.message, HasSubstr("nests deeper than the limit of 64 levels"));
+    EXPECT_THAT(e.message, HasSubstr("field 'x"));
+    // 64 levels in all (the request object is the first) are accepted by the parser; the
+    // verb then refuses the unknown field.
+    const std::string at_limit =
+        R"({"verb":"list","x":)" + std::string(63, '[') + std::string(63, ']') + "}";
+    EXPECT_THAT(decode_fails(at_limit).message, HasSubstr("unknown field 'x'"));
+    const std::string past =
+        R"({"verb":"list","x":)" + std::string(64, '[') + std::string(64, ']') + "}";
+    EXPECT_THAT(decode_fails(past).message, HasSubstr("nests deeper"));
+}
+
+TEST(HostileRequest, DuplicateFieldsAreRefused) {
+    const auto e = decode_fails(R"({"verb":"list","verb":"start"})");
+    EXPECT_EQ(e.message, "duplicate field 'verb' (each field once)");
+}
+
+// A name with a line feed, ESC or a syslog prefix forged log lines; "bob", NUL, "mallory" was
+// stored as "bob".
+TEST(HostileRequest, NamesWithControlCharactersOrNulAreRefused) {
+    const auto start = [](const std::string& op) {
+        return R"({"verb":"start","station":"s","procedure":"p","instrument_model":"m",)"
+               R"("instrument_serial":"n","operator":")" +
+               op + R"("})";
+    };
+    EXPECT_THAT(decode_fails(start(R"(bob\nFORGED line)")).message,
+                HasSubstr("field 'operator' contains the control character U+000A at byte 3"));
+    EXPECT_THAT(decode_fails(start(R"(bob\u0000mallory)")).message, HasSubstr("U+0000 at byte 3"));
+    EXPECT_THAT(decode_fails(start(R"(\u001b[31mred)")).message, HasSubstr("U+001B at byte 0"));
+    EXPECT_THAT(decode_fails(start(R"(a\u0085b)")).message, HasSubstr("U+0085"));  // C1 NEL
+    EXPECT_THAT(decode_fails(start(R"(abc\u202Egnp.exe)")).message, HasSubstr("U+202E"));
+    // The syslog prefix itself is printable; only the line break before it forged a line.
+    EXPECT_TRUE(decode_request(start("<3>bob")).ok());
+    EXPECT_TRUE(decode_request(start("李伟")).ok());
+    const auto long_name = decode_fails(start(std::string(257, 'a')));
+    EXPECT_THAT(long_name.message,
+                HasSubstr("field 'operator' is 257 bytes long, more than the limit of 256"));
+    EXPECT_TRUE(decode_request(start(std::string(256, 'a'))).ok());
+    // Every string field is checked, not only the operator.
+    EXPECT_THAT(decode_fails(R"({"verb":"abort","session":"s\tx","operator":"o"})").message,
+                HasSubstr("field 'session' contains the control character U+0009"));
 }
 
 }  // namespace

@@ -8,22 +8,25 @@
 //                unattended: boolean (optional, false)
 //   status       session: string (optional: every station's current session)
 //   pause        session: string; immediate: boolean (optional, false: at the next run boundary);
-//                operator: string (optional)
-//   resume       session: string; operator: string (optional)
-//   abort        session: string; operator: string (optional)
+//                operator: string
+//   resume       session: string; operator: string
+//   abort        session: string; operator: string
 //   confirm      session: string; prompt_id: string (optional: the pending prompt);
-//                operator: string (optional)
+//                operator: string
 //   list         —
 //   show         session: string
 //   results      session: string
 //   certificate  session: string
 //   subscribe    session: string (optional: every session's events)
 //
-// A control verb's "operator" names who asks; the daemon refuses it (forbidden) when it is not
-// the session's operator. Left out, the request is not checked against an operator.
+// A control verb's "operator" names who asks, and is required; the daemon refuses the request
+// (forbidden) when it is not the session's operator.
 //
-// Required strings, and optional ones when present, must be non-empty. Decoding never throws: each
-// way a line can be wrong is a RequestError, which encode_error() turns into the reply.
+// Required strings, and optional ones when present, must be non-empty printable UTF-8 of at most
+// kMaxNameBytes (the procedure: kMaxPathBytes; see text.hpp). A request nests at most
+// kMaxRequestDepth levels, its numbers fit a double and its keys are unique. Decoding never
+// throws: each way a line can be wrong is a RequestError naming the field, which encode_error()
+// turns into the reply.
 
 #include <array>
 #include <cstddef>
@@ -35,6 +38,10 @@
 #include "gyrocal/control/wire.hpp"
 
 namespace gyrocal::control {
+
+// Objects and arrays a request may nest: a request is one flat object, so this is only a bound
+// on what a hostile line can make the parser and the DOM hold.
+inline constexpr std::size_t kMaxRequestDepth = 64;
 
 enum class Verb {
     start,
@@ -75,23 +82,23 @@ struct StatusRequest {
 struct PauseRequest {
     std::string session;
     bool immediate = false;
-    std::optional<std::string> operator_name;  // "operator" on the wire
+    std::string operator_name;  // "operator" on the wire
     bool operator==(const PauseRequest&) const = default;
 };
 struct ResumeRequest {
     std::string session;
-    std::optional<std::string> operator_name;  // "operator" on the wire
+    std::string operator_name;  // "operator" on the wire
     bool operator==(const ResumeRequest&) const = default;
 };
 struct AbortRequest {
     std::string session;
-    std::optional<std::string> operator_name;  // "operator" on the wire
+    std::string operator_name;  // "operator" on the wire
     bool operator==(const AbortRequest&) const = default;
 };
 struct ConfirmRequest {
     std::string session;
     std::optional<std::string> prompt_id;
-    std::optional<std::string> operator_name;  // "operator" on the wire
+    std::string operator_name;  // "operator" on the wire
     bool operator==(const ConfirmRequest&) const = default;
 };
 struct ListRequest {

@@ -1,0 +1,116 @@
+#include "gyrocal/control/text.hpp"
+
+#include <cstdint>
+#include <cstdio>
+
+namespace gyrocal::control {
+
+namespace {
+
+// One UTF-8 sequence decoded at `text[i]`: its code point and length, or length 0 when the
+// bytes are not well-formed UTF-8 (overlong forms, surrogates and values past U+10FFFF too).
+struct Decoded {
+    char32_t code = 0;
+    std::size_t length = 0;
+};
+
+Decoded decode_utf8(std::string_view text, std::size_t i) {
+    const auto byte = [&](std::size_t k) { return static_cast<std::uint8_t>(text[i + k]); };
+    const std::uint8_t b0 = byte(0);
+    if (b0 < 0x80U) {
+        return {b0, 1};
+    }
+    std::size_t length = 0;
+    char32_t code = 0;
+    char32_t min = 0;
+    if ((b0 & 0xE0U) == 0xC0U) {
+        length = 2, code = b0 & 0x1FU, min = 0x80;
+    } else if ((b0 & 0xF0U) == 0xE0U) {
+        length = 3, code = b0 & 0x0FU, min = 0x800;
+    } else if ((b0 & 0xF8U) == 0xF0U) {
+        length = 4, code = b0 & 0x07U, min = 0x10000;
+    } else {
+        return {};
+    }
+    if (i + length > text.size()) {
+        return {};
+    }
+    for (std::size_t k = 1; k < length; ++k) {
+        if ((byte(k) & 0xC0U) != 0x80U) {
+            return {};
+        }
+        code = (code << 6U) | (byte(k) & 0x3FU);
+    }
+    if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
+        return {};
+    }
+    return {code, length};
+}
+
+bool refused(char32_t c) {
+    return c < 0x20 || c == 0x7F || (c >= 0x80 && c <= 0x9F) || c == 0x2028 || c == 0x2029 ||
+           (c >= 0x202A && c <= 0x202E) || (c >= 0x2066 && c <= 0x2069);
+}
+
+std::string hex_byte(std::uint8_t b) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "\\x%02X", b);
+    return buf;
+}
+
+}  // namespace
+
+std::optional<std::string> text_problem(std::string_view text, std::size_t max_bytes) {
+    if (text.size() > max_bytes) {
+        return "is " + std::to_string(text.size()) + " bytes long, more than the limit of " +
+               std::to_string(max_bytes);
+    }
+    for (std::size_t i = 0; i < text.size();) {
+        const Decoded d = decode_utf8(text, i);
+        if (d.length == 0) {
+            return "is not valid UTF-8 (byte " + std::to_string(i) + ")";
+        }
+        if (refused(d.code)) {
+            char buf[16];
+            std::snprintf(buf, sizeof buf, "U+%04X", static_cast<unsigned>(d.code));
+            return std::string{"contains the control character "} + buf + " at byte " +
+                   std::to_string(i) + " (names are printable text)";
+        }
+        i += d.length;
+    }
+    return std::nullopt;
+}
+
+std::string printable(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    for (std::size_t i = 0; i < text.size();) {
+        const Decoded d = decode_utf8(text, i);
+        if (d.length == 0) {
+            out += hex_byte(static_cast<std::uint8_t>(text[i]));
+            ++i;
+            continue;
+        }
+        if (!refused(d.code)) {
+            out.append(text.substr(i, d.length));
+        } else if (d.code == '\n') {
+            out += "\\n";
+        } else if (d.code == '\r') {
+            out += "\\r";
+        } else if (d.code == '\t') {
+            out += "\\t";
+        } else if (d.code == 0x1B) {
+            out += "\\e";
+        } else if (d.code < 0x80) {
+            out += hex_byte(static_cast<std::uint8_t>(d.code));
+        } else {
+            char buf[16];
+            std::snprintf(buf, sizeof buf, "\\u{%04X}", static_cast<unsigned>(d.code));
+            out += buf;
+        }
+        i += d.length;
+    }
+    return out;
+}
+
+}  // namespace gyrocal::control
