@@ -14,7 +14,7 @@ set(_checks
     every_file_installed layout
     unit_and_config_name_the_install_prefix paths
     unit_passes_verify verify
-    unit_exposure_at_most_2_0 exposure
+    unit_exposure_at_most_1_4 exposure
     sysusers_tmpfiles_make_the_user_and_directories accounts
     temporary_prefix_removed clean)
 set(_names)

@@ -6,7 +6,7 @@
 #             included), and the installed station and procedures load together
 #   paths     the installed unit and gyrocald.yaml name the prefix they were installed to
 #   verify    `systemd-analyze verify` passes on the installed unit, without a warning about it
-#   exposure  `systemd-analyze security --offline=yes` rates the unit at most 2.0
+#   exposure  `systemd-analyze security --offline=yes` rates the unit at most 1.4 (issue 14)
 #   accounts  sysusers.d and tmpfiles.d, applied to an empty root, make the user, its groups
 #             and the directories with the unit's owners and modes (needs root: skipped as 77)
 #   clean     removes PREFIX
@@ -109,10 +109,14 @@ exposure)
     score="$(sed -n 's/.*Overall exposure level for [^:]*: \([0-9][0-9.]*\).*/\1/p' <<<"$out")"
     [ -n "$score" ] || fail "no exposure level in: $out"
     echo "exposure: $score"
-    awk -v s="$score" 'BEGIN { exit !(s <= 2.0) }' || {
+    awk -v s="$score" 'BEGIN { exit !(s <= 1.4) }' || {
         grep '✗' <<<"$out" >&2 || true
-        fail "exposure $score is above 2.0"
+        fail "exposure $score is above 1.4"
     }
+    # The limits that keep one client or procedure from taking the PC down with the daemon.
+    for key in LimitNOFILE MemoryMax TasksMax IPAddressDeny PrivateUsers; do
+        grep -q "^$key=" "$unit" || fail "the unit sets no $key="
+    done
     ;;
 
 accounts)
