@@ -50,6 +50,26 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     if (const auto v = r.integer("subscriber_queue_kib", 16, 1 << 20)) {
         c.subscriber_queue_bytes = static_cast<std::size_t>(*v) * 1024U;
     }
+    YamlMapReader clients = r.child("clients");
+    if (const auto v = clients.integer("max_connections", 1, 65536)) {
+        c.clients.max_connections = static_cast<std::size_t>(*v);
+    }
+    if (const auto v = clients.number("idle_s", 1.0, 86400.0 * 7)) {
+        c.clients.idle_s = *v;
+    }
+    if (const auto v = clients.number("partial_line_s", 0.1, 3600.0)) {
+        c.clients.partial_line_s = *v;
+    }
+    if (const auto v = clients.integer("reply_queue_kib", 64, 1 << 20)) {
+        c.clients.reply_queue_bytes = static_cast<std::size_t>(*v) * 1024U;
+    }
+    if (const auto v = clients.integer("total_reply_kib", 64, 1 << 22)) {
+        c.clients.total_reply_bytes = static_cast<std::size_t>(*v) * 1024U;
+    }
+    if (c.clients.reply_queue_bytes > c.clients.total_reply_bytes) {
+        clients.error("reply_queue_kib", "one client's queue cannot exceed total_reply_kib");
+    }
+    clients.reject_unknown();
     YamlMapReader log = r.child("log");
     if (const auto v = log.word("level", {"trace", "debug", "info", "warn", "error"})) {
         c.log.level = *v;

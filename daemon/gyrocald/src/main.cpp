@@ -8,8 +8,10 @@
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
@@ -78,6 +80,13 @@ int main(int argc, char** argv) {
     }
     // A client that goes away mid-reply must not kill the daemon.
     std::signal(SIGPIPE, SIG_IGN);
+    // The soft descriptor limit up to the hard one (systemd's default soft limit of 1024 is
+    // for select(); Asio uses epoll). The server gives clients at most half of it.
+    if (struct rlimit nofile{};
+        ::getrlimit(RLIMIT_NOFILE, &nofile) == 0 && nofile.rlim_cur < nofile.rlim_max) {
+        nofile.rlim_cur = std::min<rlim_t>(nofile.rlim_max, 65536);
+        (void)::setrlimit(RLIMIT_NOFILE, &nofile);
+    }
 
     // One daemon per journal: a second one must not resume (and so disturb) the first one's
     // sessions, nor touch its devices. The lock goes with the process, even on SIGKILL.
@@ -125,7 +134,20 @@ int main(int argc, char** argv) {
         io.stop();
     });
     server.ready();
-    io.run();
+    // Every request handler answers its own errors; should anything still escape a handler,
+    // the loop goes on (Asio allows run() again) rather than the station going down.
+    for (;;) {
+        try {
+            io.run();
+            break;
+        } catch (const std::exception& e) {
+            spdlog::critical("an event handler failed: {}; the daemon goes on", e.what());
+        } catch (...) {
+            spdlog::critical(
+                "an event handler failed with an unknown exception; the daemon "
+                "goes on");
+        }
+    }
     spdlog::info("gyrocald stopped");
     return kExitOk;
 }

@@ -2,6 +2,8 @@
 
 #include <grp.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -32,8 +34,9 @@ using control::ErrorCode;
 using control::Json;
 
 inline constexpr const char* kRelease = "0.2.0";
-// Unread replies a client may leave queued (a certificate is a few hundred KiB of base64).
-inline constexpr std::size_t kClientQueueLimit = 64U << 20U;
+// Replies a client may have queued before the daemon stops reading its further requests until
+// it reads (back-pressure, as TCP's window does); the hard caps are ClientLimits'.
+inline constexpr std::size_t kReadPauseBytes = 1U << 20U;
 
 struct Server::Client {
     explicit Client(local::socket s) : socket(std::move(s)) {}
@@ -45,13 +48,19 @@ struct Server::Client {
         bool event = false;
     };
     std::deque<Line> out;
-    std::size_t queued = 0;         // bytes in `out`
-    std::size_t queued_events = 0;  // of which events (the subscriber limit counts these)
-    bool eof = false;               // the client has sent all it will; close once `out` drains
+    std::deque<control::Frame> pending;  // lines received, not yet handled (back-pressure)
+    std::size_t queued = 0;              // bytes in `out`
+    std::size_t queued_events = 0;       // of which events (the subscriber limit counts these)
+    bool eof = false;      // the client has sent all it will; close once everything is answered
+    bool reading = false;  // a read is armed
+    bool paused = false;   // not read until it reads its replies
     bool writing = false;
     bool subscribed = false;
     std::optional<std::string> filter;  // one session's events, or all
     bool closed = false;
+    std::chrono::steady_clock::time_point last_active = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point line_started{};  // first byte of an unfinished line
+    std::string peer;  // "uid 1000 (pid 4242)", from SO_PEERCRED, for the log
 };
 
 namespace {
@@ -100,6 +109,22 @@ std::string new_session_id(const std::string& station) {
     return station + "-" + stamp + "-" + tail;
 }
 
+// Who is at the other end of a Unix socket, for the log (the kernel's word, not the client's).
+std::string peer_of(local::socket& socket) {
+    struct ucred cred {};
+    socklen_t len = sizeof cred;
+    if (::getsockopt(socket.native_handle(), SOL_SOCKET, SO_PEERCRED, &cred, &len) != 0) {
+        return "(unknown peer)";
+    }
+    return "uid " + std::to_string(cred.uid) + " (pid " + std::to_string(cred.pid) + ")";
+}
+
+std::string format_seconds(double s) {
+    std::ostringstream out;
+    out << s << " s";
+    return out.str();
+}
+
 // Ops that need somebody at the station: a prompt, or a pointing change the table cannot make.
 std::optional<std::string> needs_operator(const engine::Plan& plan) {
     for (const auto& op : plan.ops) {
@@ -121,7 +146,17 @@ Server::Server(asio::io_context& io, DaemonConfig config, journal::Journal journ
       journal_(std::move(journal)),
       registry_(registry),
       timer_(io),
-      watchdog_(watchdog_interval()) {}
+      accept_timer_(io),
+      watchdog_(watchdog_interval()) {
+    // Half the descriptors the process may open, at most, go to clients: the journal's
+    // connections (three files each), the device links, the plugins and the log need the rest.
+    struct rlimit nofile {};
+    std::size_t fd_share = config_.clients.max_connections;
+    if (::getrlimit(RLIMIT_NOFILE, &nofile) == 0 && nofile.rlim_cur != RLIM_INFINITY) {
+        fd_share = std::max<std::size_t>(4, static_cast<std::size_t>(nofile.rlim_cur) / 2);
+    }
+    max_clients_ = std::min(config_.clients.max_connections, fd_share);
+}
 
 Server::~Server() {
     stop();
@@ -306,7 +341,7 @@ Result<void> Server::listen() {
             spdlog::warn("socket_group {}: {}", *config_.socket_group, std::strerror(errno));
         }
     }
-    spdlog::info("listening on {}", path.string());
+    spdlog::info("listening on {} (at most {} clients)", path.string(), max_clients_);
     accept();
     return {};
 }
@@ -321,51 +356,156 @@ void Server::ready() {
 
 void Server::accept() {
     acceptor_->async_accept([this](boost::system::error_code ec, local::socket s) {
-        if (ec || stopping_) {
+        if (stopping_ || ec == asio::error::operation_aborted) {
             return;
         }
+        if (ec) {
+            // EMFILE/ENFILE (out of descriptors), ENOBUFS, ECONNABORTED: the listener is fine;
+            // wait a little (descriptors come back as idle clients are closed) and accept again.
+            // Never stop accepting: a daemon nobody can reach is as good as down.
+            accept_backoff_ = std::min(std::max(accept_backoff_ * 2, std::chrono::milliseconds(10)),
+                                       std::chrono::milliseconds(1000));
+            if (std::chrono::steady_clock::now() - last_accept_error_log_ >
+                std::chrono::seconds(10)) {
+                spdlog::error("accept on {}: {}; retrying every {} ms at most (clients: {})",
+                              config_.socket.string(), ec.message(), accept_backoff_.count(),
+                              clients_.size());
+                last_accept_error_log_ = std::chrono::steady_clock::now();
+            }
+            accept_timer_.expires_after(accept_backoff_);
+            accept_timer_.async_wait([this](boost::system::error_code e) {
+                if (!e && !stopping_) {
+                    accept();
+                }
+            });
+            return;
+        }
+        accept_backoff_ = std::chrono::milliseconds(0);
         auto c = std::make_shared<Client>(std::move(s));
+        c->peer = peer_of(c->socket);
         clients_.insert(c);
-        send(c, control::encode_banner({kRelease, 1, 0}));
-        read(c);
+        if (clients_.size() > max_clients_) {
+            ++refused_;
+            const auto now = std::chrono::steady_clock::now();
+            if (now - last_refusal_log_ > std::chrono::seconds(10)) {
+                spdlog::warn(
+                    "client {} refused: {} connections open, the limit is {} ({} refused "
+                    "since the last such line)",
+                    c->peer, clients_.size() - 1, max_clients_, refused_);
+                last_refusal_log_ = now;
+                refused_ = 0;
+            }
+            send(c, control::encode_error(Json{}, ErrorCode::busy,
+                                          "too many connections (" + std::to_string(max_clients_) +
+                                              "); try again later"));
+            c->eof = true;  // closed once the line is out
+            finish_if_done(c);
+        } else {
+            send(c, control::encode_banner({kRelease, 1, 0}));
+            read(c);
+        }
         accept();
     });
 }
 
 void Server::read(const std::shared_ptr<Client>& c) {
+    if (c->reading || c->closed || c->eof) {
+        return;
+    }
+    if (c->paused) {
+        // The client was not read while it caught up with its replies: its unfinished line's
+        // clock starts again now.
+        c->paused = false;
+        c->line_started = std::chrono::steady_clock::now();
+    }
+    c->reading = true;
     c->socket.async_read_some(
         asio::buffer(c->buffer), [this, c](boost::system::error_code ec, std::size_t n) {
-            if (ec == asio::error::eof && !c->closed && !c->out.empty()) {
-                c->eof = true;  // `echo request | socat`: the replies still go out
+            c->reading = false;
+            if (c->closed) {
                 return;
             }
-            if (ec || c->closed) {
+            if (ec == asio::error::eof) {
+                // `echo request | socat`: the replies to what it sent still go out.
+                c->eof = true;
+                process(c);
+                finish_if_done(c);
+                return;
+            }
+            if (ec) {
                 drop(c, "");
                 return;
             }
-            for (auto& frame : c->lines.feed(std::string_view{c->buffer.data(), n})) {
-                if (const auto* line = std::get_if<std::string>(&frame)) {
-                    send(c, handle(c, *line));
-                } else {
-                    send(c, control::encode_oversized(c->lines.limit()));
-                }
+            const auto now = std::chrono::steady_clock::now();
+            c->last_active = now;
+            const bool had_partial = c->lines.buffered() > 0 || c->lines.discarding();
+            auto frames = c->lines.feed(std::string_view{c->buffer.data(), n});
+            const bool partial = c->lines.buffered() > 0 || c->lines.discarding();
+            if (partial && (!had_partial || !frames.empty())) {
+                c->line_started = now;  // a new unfinished line begins
             }
-            if (!c->closed) {
-                read(c);
+            for (auto& frame : frames) {
+                c->pending.push_back(std::move(frame));
             }
+            process(c);
         });
+}
+
+void Server::process(const std::shared_ptr<Client>& c) {
+    // Handle what has arrived while the client keeps up with its replies; past kReadPauseBytes
+    // unread, its further lines wait (and its socket is not read) until it reads.
+    while (!c->closed && !c->pending.empty() && c->queued <= kReadPauseBytes) {
+        control::Frame frame = std::move(c->pending.front());
+        c->pending.pop_front();
+        std::string reply;
+        try {
+            if (const auto* line = std::get_if<std::string>(&frame)) {
+                reply = handle(c, *line);
+            } else {
+                reply = control::encode_oversized(c->lines.limit());
+            }
+        } catch (...) {
+            // handle() answers every std::exception itself; this is the last net, so that no
+            // request, whatever it throws, ends the daemon.
+            spdlog::error("client {}: a request failed with an unknown exception", c->peer);
+            reply = control::encode_error(Json{}, ErrorCode::internal, "the request failed");
+        }
+        send(c, std::move(reply));
+    }
+    if (!c->closed && c->pending.empty() && c->queued <= kReadPauseBytes) {
+        read(c);
+    } else if (!c->closed) {
+        c->paused = true;
+    }
+}
+
+void Server::finish_if_done(const std::shared_ptr<Client>& c) {
+    if (!c->closed && c->eof && c->pending.empty() && c->out.empty()) {
+        drop(c, "");
+    }
 }
 
 void Server::send(const std::shared_ptr<Client>& c, std::string line, bool event) {
     if (c->closed) {
         return;
     }
-    // A client that asks and never reads cannot make the daemon hold its replies forever.
-    if (c->queued + line.size() > kClientQueueLimit) {
-        drop(c, "a client left " + std::to_string(c->queued) + " bytes of replies unread");
+    // A client that asks and never reads cannot make the daemon hold its replies forever, nor
+    // can many such clients together.
+    const auto& lim = config_.clients;
+    if (c->queued + line.size() > lim.reply_queue_bytes) {
+        drop(c, "client " + c->peer + " left " + std::to_string(c->queued) +
+                    " bytes of replies unread (the limit is " +
+                    std::to_string(lim.reply_queue_bytes) + ")");
+        return;
+    }
+    if (total_queued_ + line.size() > lim.total_reply_bytes) {
+        drop(c, "client " + c->peer + ": the clients together left " +
+                    std::to_string(total_queued_) + " bytes of replies unread (the limit is " +
+                    std::to_string(lim.total_reply_bytes) + ")");
         return;
     }
     c->queued += line.size();
+    total_queued_ += line.size();
     if (event) {
         c->queued_events += line.size();
     }
@@ -381,31 +521,67 @@ void Server::write(const std::shared_ptr<Client>& c) {
     asio::async_write(c->socket, asio::buffer(c->out.front().text),
                       [this, c](boost::system::error_code ec, std::size_t) {
                           c->writing = false;
+                          if (c->closed) {
+                              return;
+                          }
                           if (ec) {
                               drop(c, "");
                               return;
                           }
-                          c->queued -= c->out.front().text.size();
+                          const std::size_t n = c->out.front().text.size();
+                          c->queued -= n;
+                          total_queued_ -= n;
                           if (c->out.front().event) {
-                              c->queued_events -= c->out.front().text.size();
+                              c->queued_events -= n;
                           }
                           c->out.pop_front();
-                          if (c->out.empty() && c->eof) {
-                              drop(c, "");
-                              return;
-                          }
+                          c->last_active = std::chrono::steady_clock::now();
+                          process(c);
+                          finish_if_done(c);
                           write(c);
                       });
 }
 
 void Server::drop(const std::shared_ptr<Client>& c, const std::string& why) {
+    if (c->closed) {
+        return;
+    }
     if (!why.empty()) {
         spdlog::warn("client dropped: {}", why);
     }
     c->closed = true;
+    total_queued_ -= c->queued;
+    c->queued = 0;
+    c->queued_events = 0;
+    c->out.clear();
+    c->pending.clear();
     boost::system::error_code ignored;
     c->socket.close(ignored);
     clients_.erase(c);
+}
+
+void Server::sweep_clients() {
+    // Idle and half-line clients hold a descriptor each: close them (README "Control API").
+    const auto now = std::chrono::steady_clock::now();
+    const auto idle = std::chrono::duration<double>(config_.clients.idle_s);
+    const auto partial = std::chrono::duration<double>(config_.clients.partial_line_s);
+    std::vector<std::pair<std::shared_ptr<Client>, std::string>> stale;
+    for (const auto& c : clients_) {
+        if (!c->reading) {
+            continue;  // the daemon owes it replies or has paused it: nothing to wait for
+        }
+        const bool unfinished = c->lines.buffered() > 0 || c->lines.discarding();
+        if (unfinished && now - c->line_started > partial) {
+            stale.emplace_back(c, "client " + c->peer + " left a line unfinished for more than " +
+                                      format_seconds(config_.clients.partial_line_s));
+        } else if (!c->subscribed && c->out.empty() && now - c->last_active > idle) {
+            stale.emplace_back(c, "client " + c->peer + " was idle for more than " +
+                                      format_seconds(config_.clients.idle_s));
+        }
+    }
+    for (const auto& [c, why] : stale) {
+        drop(c, why);
+    }
 }
 
 void Server::on_event(const std::string& session, const std::string& kind,
@@ -439,16 +615,79 @@ void Server::broadcast(const std::string& session, const std::string& line) {
     }
 }
 
+void Server::check_journal() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_journal_check_ < std::chrono::seconds(2)) {
+        return;
+    }
+    last_journal_check_ = now;
+    const auto ok = journal_.check_file();
+    if (!ok) {
+        const std::string why = ok.error().message;
+        if (journal_problem_ != why) {
+            spdlog::error("{}", why);
+            journal_problem_ = why;
+        }
+        for (const auto& [id, s] : sessions_) {
+            s->journal_lost(why);  // each session pauses once; a paused one is left as it is
+        }
+    } else if (!journal_problem_.empty()) {
+        spdlog::info("journal {}: the file is back and writable", journal_.path().string());
+        journal_problem_.clear();
+    }
+    // States the sessions could not record (a full disk): recorded as soon as the journal
+    // takes them; meanwhile every reply gives them from memory.
+    for (auto it = unrecorded_.begin(); it != unrecorded_.end();) {
+        const auto& [state, reason] = it->second;
+        const auto r = state == journal::SessionState::broken
+                           ? journal_.mark_broken(it->first, reason)
+                           : journal_.set_state(it->first, state, reason);
+        if (r) {
+            spdlog::info("session {}: its state {} is recorded now", it->first,
+                         journal::to_string(state));
+            it = unrecorded_.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+journal::SessionState Server::shown_state(const std::string& id, journal::SessionState journalled,
+                                          std::string* reason) const {
+    const auto it = unrecorded_.find(id);
+    if (it == unrecorded_.end()) {
+        return journalled;
+    }
+    if (reason != nullptr) {
+        *reason = it->second.second + " (not yet recorded in the journal)";
+    }
+    return it->second.first;
+}
+
 void Server::tick() {
+    sweep_clients();
+    check_journal();
     // Reap ended sessions, then tell systemd we live if every session's thread does.
     for (auto it = sessions_.begin(); it != sessions_.end();) {
         if (it->second->done()) {
             it->second->join();
-            if (!journal::is_final(it->second->state()) && !stopping_) {
-                // Its thread could not even record why (no journal): never left running.
-                const std::string why = "the session's thread ended: " + it->second->reason();
-                spdlog::error("session {}: {}", it->first, why);
-                (void)journal_.mark_broken(it->first, why);
+            const auto state = it->second->state();
+            if (!stopping_ && (!journal::is_final(state) || !it->second->state_recorded())) {
+                // Its thread could not record where it ended (no journal, a full disk): never
+                // left "running" in the journal. Shown from memory until recorded.
+                const bool final_state = journal::is_final(state);
+                const std::string why = final_state
+                                            ? it->second->reason()
+                                            : "the session's thread ended: " + it->second->reason();
+                const auto shown = final_state ? state : journal::SessionState::broken;
+                const auto r = shown == journal::SessionState::broken
+                                   ? journal_.mark_broken(it->first, why)
+                                   : journal_.set_state(it->first, shown, why);
+                if (!r) {
+                    spdlog::error("session {}: {} ({}), but the journal cannot record it yet: {}",
+                                  it->first, journal::to_string(shown), why, r.error().describe());
+                    unrecorded_[it->first] = {shown, why};
+                }
             }
             it = sessions_.erase(it);
         } else {
@@ -497,6 +736,7 @@ void Server::stop() {
         std::filesystem::remove(config_.socket, ec);
     }
     timer_.cancel();
+    accept_timer_.cancel();
     for (auto& [id, s] : sessions_) {
         s->shutdown();
     }
@@ -525,25 +765,27 @@ std::string Server::handle(const std::shared_ptr<Client>& c, std::string_view li
     }
 }
 
-session::Session* Server::live(const Json& id, const std::string& session,
-                               const std::optional<std::string>& by, std::string& reply) {
+session::Session* Server::live(const Json& id, const std::string& session, const std::string& by,
+                               std::string& reply) {
     const auto it = sessions_.find(session);
     if (it == sessions_.end() || it->second->done()) {
         auto rec = journal_.session(session);
         if (rec) {
-            reply = control::encode_error(
-                id, ErrorCode::invalid_state,
-                "session " + session + " is " + std::string{journal::to_string(rec.value().state)} +
-                    (rec.value().state_reason.empty() ? "" : ": " + rec.value().state_reason));
+            std::string why = rec.value().state_reason;
+            const auto state = shown_state(session, rec.value().state, &why);
+            reply = control::encode_error(id, ErrorCode::invalid_state,
+                                          "session " + session + " is " +
+                                              std::string{journal::to_string(state)} +
+                                              (why.empty() ? "" : ": " + why));
         } else {
             reply = control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
         }
         return nullptr;
     }
-    if (by && *by != it->second->operator_name()) {
+    if (by != it->second->operator_name()) {
         reply = control::encode_error(id, ErrorCode::forbidden,
                                       "session " + session + " belongs to operator '" +
-                                          it->second->operator_name() + "', not '" + *by + "'");
+                                          it->second->operator_name() + "', not '" + by + "'");
         return nullptr;
     }
     return it->second.get();
@@ -597,8 +839,7 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
                 } else if constexpr (std::is_same_v<T, control::ResumeRequest>) {
                     refusal = s->resume();
                 } else if constexpr (std::is_same_v<T, control::AbortRequest>) {
-                    refusal = s->abort(r.operator_name ? "operator " + *r.operator_name
-                                                       : "a client of the control API");
+                    refusal = s->abort("operator " + r.operator_name);
                 } else {
                     refusal = s->confirm(r.prompt_id);
                 }
@@ -731,26 +972,28 @@ std::string Server::status(const Json& id, const control::StatusRequest& r) {
         // A session that is not live: what the journal knows.
         const auto& x = rec.value();
         auto readings = journal_.readings(x.id);
-        Json s{
-            {"id", x.id},
-            {"station", std::filesystem::path(x.station_file).stem().string()},
-            {"procedure", x.procedure_file},
-            {"state", journal::to_string(x.state)},
-            {"reason", x.state == journal::SessionState::broken ? x.broken_reason : x.state_reason},
-            {"operator", x.operator_name},
-            {"instrument", {{"model", x.instrument_model}, {"serial", x.instrument_serial}}},
-            {"unattended", x.unattended},
-            {"step", ""},
-            {"run", {{"index", nullptr}, {"key", nullptr}, {"count", nullptr}}},
-            {"progress_pct", x.state == journal::SessionState::finished ? 100.0 : 0.0},
-            {"eta_s", 0.0},
-            {"elapsed_s", nullptr},
-            {"readings",
-             {{"committed", readings ? readings.value().size() : 0}, {"total", nullptr}}},
-            {"last_readings", Json::array()},
-            {"suspenders", Json::array()},
-            {"prompt", nullptr},
-            {"pause_requested", false}};
+        std::string why =
+            x.state == journal::SessionState::broken ? x.broken_reason : x.state_reason;
+        const auto state = shown_state(x.id, x.state, &why);
+        Json s{{"id", x.id},
+               {"station", std::filesystem::path(x.station_file).stem().string()},
+               {"procedure", x.procedure_file},
+               {"state", journal::to_string(state)},
+               {"reason", why},
+               {"operator", x.operator_name},
+               {"instrument", {{"model", x.instrument_model}, {"serial", x.instrument_serial}}},
+               {"unattended", x.unattended},
+               {"step", ""},
+               {"run", {{"index", nullptr}, {"key", nullptr}, {"count", nullptr}}},
+               {"progress_pct", state == journal::SessionState::finished ? 100.0 : 0.0},
+               {"eta_s", 0.0},
+               {"elapsed_s", nullptr},
+               {"readings",
+                {{"committed", readings ? readings.value().size() : 0}, {"total", nullptr}}},
+               {"last_readings", Json::array()},
+               {"suspenders", Json::array()},
+               {"prompt", nullptr},
+               {"pause_requested", false}};
         return control::encode_ok(id, {{"session", s}});
     }
     Json all = Json::array();
@@ -782,7 +1025,7 @@ std::string Server::list(const Json& id) {
     }
     for (const auto& s : all.value()) {
         sessions.push_back({{"id", s.id},
-                            {"state", journal::to_string(s.state)},
+                            {"state", journal::to_string(shown_state(s.id, s.state))},
                             {"station", std::filesystem::path(s.station_file).stem().string()},
                             {"procedure", s.procedure_file},
                             {"instrument_model", s.instrument_model},
@@ -800,6 +1043,8 @@ std::string Server::show(const Json& id, const std::string& session) {
         return control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
     }
     const auto& x = rec.value();
+    std::string shown_reason = x.state_reason;
+    const auto state = shown_state(x.id, x.state, &shown_reason);
     Json events = Json::array();
     if (auto ev = journal_.events(session)) {
         for (const auto& e : ev.value()) {
@@ -823,8 +1068,8 @@ std::string Server::show(const Json& id, const std::string& session) {
     return control::encode_ok(
         id, {{"session",
               {{"id", x.id},
-               {"state", journal::to_string(x.state)},
-               {"reason", x.state_reason},
+               {"state", journal::to_string(state)},
+               {"reason", shown_reason},
                {"station", std::filesystem::path(x.station_file).stem().string()},
                {"station_file", x.station_file},
                {"station_sha256", x.station_sha256},

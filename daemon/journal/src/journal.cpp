@@ -1,11 +1,15 @@
 #include "gyrocal/journal/journal.hpp"
 
 #include <sqlite3.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <new>
 #include <type_traits>
@@ -160,10 +164,43 @@ void exec(sqlite3* db, const std::filesystem::path& path, const char* sql) {
     }
 }
 
-// BEGIN IMMEDIATE … COMMIT; rolled back unless committed.
+// Throws unless `path` still names the file `id` (see Journal::check_file).
+void check_same_file(const std::filesystem::path& path, const JournalFileId& id) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+        const int e = errno;
+        fail(Errc::io,
+             prefix(path) + (e == ENOENT
+                                 ? std::string{"the file was deleted while the daemon had it "
+                                               "open; nothing more is written to it (what "
+                                               "is written to an unlinked file is lost): "
+                                               "restore it or restart gyrocald"}
+                                 : std::string{"cannot stat: "} + std::strerror(e)));
+    }
+    if (static_cast<std::uint64_t>(st.st_dev) != id.dev ||
+        static_cast<std::uint64_t>(st.st_ino) != id.ino) {
+        fail(Errc::io, prefix(path) +
+                           "the file was replaced while the daemon had it open (another inode is "
+                           "at its path now); nothing more is written: restart gyrocald");
+    }
+    if (st.st_nlink == 0) {
+        fail(Errc::io, prefix(path) + "the file has no links left; nothing more is written");
+    }
+    if (::access(path.c_str(), W_OK) != 0) {
+        fail(Errc::io, prefix(path) + "the file is not writable now (" + std::strerror(errno) +
+                           "); nothing more can be recorded");
+    }
+}
+
+// BEGIN IMMEDIATE … COMMIT; rolled back unless committed. With `file`, checks first that the
+// journal's path still names the file it opened.
 class Transaction {
   public:
-    Transaction(sqlite3* db, const std::filesystem::path& path) : db_(db), path_(&path) {
+    Transaction(sqlite3* db, const std::filesystem::path& path, const JournalFileId* file = nullptr)
+        : db_(db), path_(&path) {
+        if (file != nullptr) {
+            check_same_file(path, *file);
+        }
         exec(db_, *path_, "BEGIN IMMEDIATE");
     }
     Transaction(const Transaction&) = delete;
@@ -554,6 +591,22 @@ Result<Journal> Journal::open(const std::filesystem::path& path) {
         }
         sqlite3_extended_result_codes(db.get(), 1);
         sqlite3_busy_timeout(db.get(), 5000);
+        // SQLite falls back to reading a file it cannot write (read-only, immutable, on a
+        // read-only mount); a journal that cannot record must stop the daemon at start, not
+        // fault its sessions later.
+        const int access_error = ::access(path.c_str(), W_OK) != 0 ? errno : 0;
+        if (sqlite3_db_readonly(db.get(), "main") == 1 || access_error != 0) {
+            fail(Errc::io, prefix(path) + "is read-only (" +
+                               (access_error != 0 ? std::strerror(access_error)
+                                                  : "SQLite could open it only for reading") +
+                               "): the journal must be writable");
+        }
+        const auto folder = path.has_parent_path() ? path.parent_path() : ".";
+        if (::access(folder.c_str(), W_OK) != 0) {
+            fail(Errc::io, prefix(path) + "its folder " + folder.string() + " is not writable (" +
+                               std::strerror(errno) +
+                               "): SQLite keeps its -wal and -shm files there");
+        }
 
         // Reading the version is the first access to the file: a file that is not a database
         // fails here, before anything is written to it.
@@ -598,8 +651,19 @@ Result<Journal> Journal::open(const std::filesystem::path& path) {
             }
             tx.commit();
         }
-        return Journal(path, std::move(db));
+        struct stat st {};
+        if (::stat(path.c_str(), &st) != 0) {
+            fail(Errc::io, prefix(path) + "cannot stat: " + std::strerror(errno));
+        }
+        Journal journal(path, std::move(db));
+        journal.file_ = {static_cast<std::uint64_t>(st.st_dev),
+                         static_cast<std::uint64_t>(st.st_ino)};
+        return journal;
     });
+}
+
+Result<void> Journal::check_file() const {
+    return guard([&] { check_same_file(path_, file_); });
 }
 
 Result<std::string> Journal::journal_mode() const {
@@ -631,7 +695,7 @@ Result<void> Journal::create_session(const SessionRecord& r) {
         if (r.id.empty()) {
             fail(Errc::invalid_state, prefix(path_) + "a session needs an id");
         }
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         if (session_state(db_.get(), path_, r.id)) {
             fail(Errc::invalid_state, prefix(path_) + "session '" + r.id + "' already exists");
         }
@@ -714,7 +778,7 @@ Result<std::vector<SessionRecord>> Journal::unfinished_sessions() const {
 
 Result<void> Journal::set_state(std::string_view id, SessionState state, std::string_view reason) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         update_state(db_.get(), path_, id, state, reason);
         tx.commit();
     });
@@ -722,7 +786,7 @@ Result<void> Journal::set_state(std::string_view id, SessionState state, std::st
 
 Result<void> Journal::mark_broken(std::string_view id, std::string_view reason) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         update_state(db_.get(), path_, id, SessionState::broken, reason);
         insert_event(db_.get(), path_, id, EventKind::broken, reason, std::nullopt);
         tx.commit();
@@ -732,7 +796,7 @@ Result<void> Journal::mark_broken(std::string_view id, std::string_view reason) 
 Result<Event> Journal::append_event(std::string_view session_id, EventKind kind,
                                     std::string_view reason, std::optional<double> station_time_s) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         require_session(db_.get(), path_, session_id);
         Event e = insert_event(db_.get(), path_, session_id, kind, reason, station_time_s);
         tx.commit();
@@ -765,7 +829,7 @@ Result<std::vector<Event>> Journal::events(std::string_view session_id) const {
 Result<void> Journal::begin_run(std::string_view session_id, std::string_view run_key,
                                 std::int64_t run_index) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         require_session(db_.get(), path_, session_id);
         if (const auto state = run_state(db_.get(), path_, session_id, run_key)) {
             fail(Errc::invalid_state, prefix(path_) + describe_run(session_id, run_key) +
@@ -782,7 +846,7 @@ Result<void> Journal::begin_run(std::string_view session_id, std::string_view ru
 
 Result<void> Journal::commit_reading(std::string_view session_id, const JournalReading& r) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         const auto state = run_state(db_.get(), path_, session_id, r.run_key);
         if (!state) {
             fail(Errc::invalid_state,
@@ -836,7 +900,7 @@ Result<void> Journal::commit_run(std::string_view session_id, std::string_view r
                                  std::optional<double> end_station_time_s,
                                  std::span<const analysis::Flag> flags) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         const auto state = run_state(db_.get(), path_, session_id, run_key);
         if (!state) {
             fail(Errc::invalid_state,
@@ -861,7 +925,7 @@ Result<void> Journal::commit_run(std::string_view session_id, std::string_view r
 Result<std::size_t> Journal::discard_uncommitted_run(std::string_view session_id,
                                                      std::string_view run_key) {
     return guard([&]() -> std::size_t {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         const auto state = run_state(db_.get(), path_, session_id, run_key);
         if (!state) {
             return 0;
@@ -967,7 +1031,7 @@ Result<std::vector<JournalReading>> Journal::readings(std::string_view session_i
 
 Result<void> Journal::append_flag(std::string_view session_id, const analysis::Flag& flag) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         require_session(db_.get(), path_, session_id);
         insert_flag(db_.get(), path_, session_id, std::nullopt, flag);
         tx.commit();
@@ -989,7 +1053,7 @@ Result<std::vector<analysis::Flag>> Journal::flags(std::string_view session_id) 
 
 Result<void> Journal::store_results(std::string_view session_id, std::string_view results_json) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         require_session(db_.get(), path_, session_id);
         Statement s(db_.get(), path_,
                     "INSERT OR REPLACE INTO results (session_id, results_json) VALUES (?, ?)");
@@ -1013,7 +1077,7 @@ Result<std::optional<std::string>> Journal::results(std::string_view session_id)
 Result<void> Journal::store_certificate(std::string_view session_id,
                                         const std::vector<std::uint8_t>& pdf) {
     return guard([&] {
-        Transaction tx(db_.get(), path_);
+        Transaction tx(db_.get(), path_, &file_);
         require_session(db_.get(), path_, session_id);
         Statement s(db_.get(), path_,
                     "INSERT OR REPLACE INTO certificates (session_id, pdf) VALUES (?, ?)");

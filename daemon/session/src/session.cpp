@@ -23,7 +23,9 @@ bool is_link_error(Errc code) {
 // A journal that cannot write (a full disk, a lock held too long) is not a device link: the
 // session must pause with the reason, not wait for a link that never broke.
 Error journal_fault(const Error& e) {
-    return make_error(Errc::fault, "journal: " + e.describe());
+    // The journal's messages begin "journal <path>: "; a code in front would only repeat it.
+    return make_error(Errc::fault,
+                      e.message.rfind("journal", 0) == 0 ? e.message : "journal: " + e.message);
 }
 
 Json opt(const std::optional<double>& v) {
@@ -67,6 +69,11 @@ std::chrono::steady_clock::time_point Session::heartbeat() const {
 std::string Session::reason() const {
     const std::lock_guard lock(mutex_);
     return reason_;
+}
+
+bool Session::state_recorded() const {
+    const std::lock_guard lock(mutex_);
+    return state_recorded_;
 }
 
 journal::SessionState Session::state() const {
@@ -141,6 +148,14 @@ void Session::shutdown() {
     cv_.notify_all();
 }
 
+void Session::journal_lost(const std::string& why) {
+    const std::lock_guard lock(mutex_);
+    if (state_ == journal::SessionState::running) {
+        fault_ = why;
+        cv_.notify_all();
+    }
+}
+
 Json Session::status() const {
     const std::lock_guard lock(mutex_);
     const auto& r = config_.record;
@@ -194,11 +209,12 @@ void Session::event(journal::EventKind kind, const std::string& reason) {
 }
 
 void Session::mark_broken(const std::string& why) {
-    (void)journal_->mark_broken(id(), why);
+    const bool recorded = journal_ && journal_->mark_broken(id(), why).ok();
     {
         const std::lock_guard lock(mutex_);
         state_ = journal::SessionState::broken;
         reason_ = why;
+        state_recorded_ = recorded;
     }
     publish("broken", {{"reason", why}, {"station_time_s", station_now()}});
     publish("state", {{"state", "broken"}, {"reason", why}});
@@ -210,7 +226,11 @@ void Session::set_state(journal::SessionState s, const std::string& reason) {
         state_ = s;
         reason_ = reason;
     }
-    (void)journal_->set_state(id(), s, reason);
+    const bool recorded = journal_->set_state(id(), s, reason).ok();
+    {
+        const std::lock_guard lock(mutex_);
+        state_recorded_ = recorded;
+    }
     publish("state", {{"state", journal::to_string(s)}, {"reason", reason}});
 }
 
@@ -221,6 +241,9 @@ Session::Stop Session::pending_stop() const {
     }
     if (abort_) {
         return Stop::abort;
+    }
+    if (fault_) {
+        return Stop::fault;
     }
     if (suspend_) {
         return Stop::suspend;
@@ -666,6 +689,20 @@ void Session::loop() {
                 return;
             case Stop::abort:
                 continue;  // recorded at the top of the loop
+            case Stop::fault: {
+                std::string why;
+                {
+                    const std::lock_guard lock(mutex_);
+                    why = fault_.value_or("");
+                    fault_.reset();
+                    pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
+                }
+                event(journal::EventKind::fault, why);
+                set_state(
+                    journal::SessionState::paused,
+                    "fault: " + why + " (clear the cause, then resume; " + at + " is redone)");
+                continue;
+            }
             case Stop::pause: {
                 bool deferred = false;
                 {
@@ -726,7 +763,10 @@ void Session::loop() {
         }
         // A fault, or a prompt nobody answered: the table is stopped (runner); the operator
         // clears the cause and resumes.
-        const std::string why = result.error().describe();
+        // The error's own words; describe() would prefix its code ("fault: journal: …"), and the
+        // state's reason says "fault: " already.
+        const std::string why =
+            result.error().message.empty() ? result.error().describe() : result.error().message;
         {
             // The operator's resume after clearing the fault must not meet an old pause.
             const std::lock_guard lock(mutex_);
@@ -780,6 +820,24 @@ void Session::finish() {
         }
     } catch (const InputError& e) {
         mark_broken("cannot analyse the readings: " + e.summary());
+        return;
+    }
+    // An abort acknowledged while the results were being made is honoured, not dropped: the
+    // state is decided under the lock that abort() takes, so abort either sees a final state
+    // (and is refused) or wins here. The results stay stored either way.
+    std::optional<std::string> aborted_by;
+    {
+        const std::lock_guard lock(mutex_);
+        if (abort_) {
+            aborted_by = abort_by_;
+        }
+        state_ = aborted_by ? journal::SessionState::aborted : journal::SessionState::finished;
+    }
+    if (aborted_by) {
+        const std::string why = "aborted by " + *aborted_by +
+                                " after its last reading (the results and certificate are stored)";
+        event(journal::EventKind::abort, why);
+        set_state(journal::SessionState::aborted, why);
         return;
     }
     event(journal::EventKind::finish,

@@ -21,3 +21,10 @@ set_tests_properties(daemon.cli_flow daemon.bad_requests daemon.suspenders daemo
                      PROPERTIES TIMEOUT 60)
 
 gyrocal_daemon_test(single_instance single_instance_test.py)
+
+# Issue 14: a hostile or careless client, one check per test.
+foreach(check numbers names descriptors idle amplification abort_race journal_deleted
+              journal_read_only disk_full)
+    gyrocal_daemon_test(hostile.${check} hostile_test.py ${check})
+    set_tests_properties(daemon.hostile.${check} PROPERTIES TIMEOUT 120)
+endforeach()

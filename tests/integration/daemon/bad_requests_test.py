@@ -129,7 +129,7 @@ def test_session_errors(d):
              "sim-19700101T000000-dead")
     error_of(c.request({"verb": "show", "session": "nope"}), "not_found")
     error_of(c.request({"verb": "certificate", "session": "nope"}), "not_found")
-    error_of(c.request({"verb": "abort", "session": "nope"}), "not_found")
+    error_of(c.request({"verb": "abort", "session": "nope", "operator": "alice"}), "not_found")
     still_up(d, c)
 
     r = c.request(start_req("clause7/k-scale-factor"))
@@ -137,21 +137,27 @@ def test_session_errors(d):
           and r["readings"] == 6, f"start {r}")
     session = r["session"]
     # No prompt in k-scale-factor.
-    error_of(c.request({"verb": "confirm", "session": session}), "invalid_state",
-             "no pending prompt")
+    error_of(c.request({"verb": "confirm", "session": session, "operator": "alice"}),
+             "invalid_state", "no pending prompt")
     # Another client, another operator.
     other = d.raw()
     for verb in ("abort", "pause", "resume", "confirm"):
         error_of(other.request({"verb": verb, "session": session, "operator": "bob"}),
                  "forbidden", "alice", "bob")
     check(d.status(session)["state"] == "running", "a forbidden abort touched the session")
+    # A control verb without its operator is refused whoever asks (issue 14.10).
+    for verb in ("abort", "pause", "resume", "confirm"):
+        error_of(other.request({"verb": verb, "session": session}), "bad_request",
+                 "'operator' is missing")
+    check(d.status(session)["state"] == "running", "an abort without operator touched it")
     # Resume of a running session.
-    error_of(other.request({"verb": "resume", "session": session}), "invalid_state",
-             "not paused")
+    error_of(other.request({"verb": "resume", "session": session, "operator": "alice"}),
+             "invalid_state", "not paused")
     r = other.request({"verb": "abort", "session": session, "operator": "alice"})
     check(r.get("ok") is True, f"alice's abort {r}")
     d.wait_for(session, lambda s: s["state"] == "aborted", "the abort", 10)
-    error_of(other.request({"verb": "abort", "session": session}), "invalid_state", "aborted")
+    error_of(other.request({"verb": "abort", "session": session, "operator": "alice"}),
+             "invalid_state", "aborted")
     other.close()
     still_up(d, c)
     c.close()

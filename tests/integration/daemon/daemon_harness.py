@@ -67,9 +67,16 @@ class Daemon:
     def gyrocal(self):
         return os.path.join(self.build, "daemon", "cli", "gyrocal")
 
-    def start(self):
+    def start(self, nofile=None):
+        """nofile: the daemon's RLIMIT_NOFILE (soft and hard), as systemd's LimitNOFILE= sets."""
+        preexec = None
+        if nofile is not None:
+            import resource
+
+            def preexec():
+                resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile))
         self.proc = subprocess.Popen([self.gyrocald(), "--config", self.config],
-                                     stdout=self.log, stderr=self.log)
+                                     stdout=self.log, stderr=self.log, preexec_fn=preexec)
         deadline = time.time() + 20
         while time.time() < deadline:
             if self.proc.poll() is not None:
@@ -91,7 +98,12 @@ class Daemon:
         return self.proc.wait(timeout=60)
 
     def cli(self, *args, check=True, timeout=120):
-        r = subprocess.run([self.gyrocal(), "--socket", self.socket] + list(args),
+        args = list(args)
+        # Control verbs name the session's operator; the tests' sessions are alice's unless a
+        # test says otherwise.
+        if args and args[0] in ("pause", "resume", "abort", "confirm") and "--operator" not in args:
+            args += ["--operator", "alice"]
+        r = subprocess.run([self.gyrocal(), "--socket", self.socket] + args,
                            capture_output=True, text=True, timeout=timeout)
         if check and r.returncode != 0:
             raise AssertionError(f"gyrocal {' '.join(args)} exited {r.returncode}: "
@@ -111,7 +123,17 @@ class Daemon:
                 "--operator", operator]
         if unattended:
             args.append("--unattended")
-        return self.cli(*args).stdout.splitlines()[0].strip()
+        # A session just aborted keeps its station until its thread has stopped the table.
+        deadline = time.time() + 10
+        while True:
+            r = self.cli(*args, check=False)
+            if r.returncode == 0 or "(busy)" not in r.stderr or time.time() > deadline:
+                break
+            time.sleep(0.1)
+        if r.returncode != 0:
+            raise AssertionError(f"gyrocal {' '.join(args)} exited {r.returncode}: "
+                                 f"{r.stdout}{r.stderr}")
+        return r.stdout.splitlines()[0].strip()
 
     def wait_for(self, session, predicate, what, seconds=120):
         deadline = time.time() + seconds
@@ -144,10 +166,23 @@ class Daemon:
         finally:
             db.close()
 
-    def log_text(self):
+    def log_text(self, tail=4000):
         self.log.flush()
         with open(os.path.join(self.dir, "gyrocald.log"), errors="replace") as f:
-            return f.read()[-4000:]
+            text = f.read()
+        return text if tail is None else text[-tail:]
+
+    def log_bytes(self):
+        self.log.flush()
+        with open(os.path.join(self.dir, "gyrocald.log"), "rb") as f:
+            return f.read()
+
+    def rss_kib(self):
+        with open(f"/proc/{self.proc.pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+        return 0
 
     def reference_run(self, procedure, session, date, out):
         """The same procedure by `gyrocal run`, in-process, for the same seed and identity."""

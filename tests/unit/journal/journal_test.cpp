@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -666,6 +667,57 @@ TEST(JournalNames, StatesAndKindsRoundTrip) {
     EXPECT_EQ(parse_event_kind("finish"), EventKind::finish);
     EXPECT_TRUE(is_final(SessionState::aborted));
     EXPECT_FALSE(is_final(SessionState::paused));
+}
+
+// --- the journal's own file (issue 14.7) ------------------------------------------------------
+
+// `rm journal.sqlite*` under a running daemon: the commits went into the unlinked inode, and
+// status showed readings that were gone after a restart. Now the write itself fails.
+TEST(JournalFile, AWriteAfterTheFileIsDeletedFailsSayingSo) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.sqlite";
+    auto j = open_ok(path);
+    expect_ok(j.create_session(make_session("s1")));
+    expect_ok(j.check_file());
+    for (const char* suffix : {"", "-wal", "-shm"}) {
+        std::filesystem::remove(path.string() + suffix);
+    }
+    const auto e = j.append_event("s1", EventKind::step, "after rm");
+    ASSERT_FALSE(e.ok());
+    EXPECT_EQ(e.error().code, Errc::io);
+    EXPECT_NE(e.error().message.find("deleted while the daemon had it open"), std::string::npos)
+        << e.error().message;
+    EXPECT_FALSE(j.check_file().ok());
+}
+
+TEST(JournalFile, AReplacedFileIsRefusedToo) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.sqlite";
+    auto j = open_ok(path);
+    expect_ok(j.create_session(make_session("s1")));
+    // Another journal moved over its path (a restore from a backup, say): another inode.
+    { auto other = open_ok(dir.path() / "other.sqlite"); }
+    std::filesystem::rename(dir.path() / "other.sqlite", path);
+    const auto r = j.set_state("s1", SessionState::paused, "x");
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("was replaced"), std::string::npos) << r.error().message;
+}
+
+// An immutable file (chattr +i) opens read-only in SQLite without an error; the daemon came up
+// and its sessions faulted later. Needs root and a file system with the attribute (ext4,
+// tmpfs on recent kernels); skipped with the reason otherwise.
+TEST(JournalFile, AnImmutableJournalIsRefusedAtOpen) {
+    test::TempDir dir;
+    const auto path = dir.path() / "journal.sqlite";
+    { auto j = open_ok(path); }
+    const std::string chattr = "chattr +i '" + path.string() + "' 2>/dev/null";
+    if (std::system(chattr.c_str()) != 0) {
+        GTEST_SKIP() << "chattr +i is not possible here (not root, or no attribute support)";
+    }
+    const auto j = Journal::open(path);
+    (void)std::system(("chattr -i '" + path.string() + "'").c_str());
+    ASSERT_FALSE(j.ok());
+    EXPECT_NE(j.error().message.find("is read-only"), std::string::npos) << j.error().message;
 }
 
 }  // namespace

@@ -19,6 +19,17 @@ struct LogConfig {
     int max_files = 5;
 };
 
+// What one client of the socket may hold of the daemon (gyrocald.yaml `clients:`). Every
+// connection costs a file descriptor and its queued replies memory, so both are bounded: a
+// careless script or a hostile peer can lose its own connection, never the daemon's.
+struct ClientLimits {
+    std::size_t max_connections = 64;  // further ones get one `busy` line and are closed
+    double idle_s = 600.0;  // a client (not a subscriber) that sends nothing this long is closed
+    double partial_line_s = 10.0;  // a line begun and not finished this long closes the client
+    std::size_t reply_queue_bytes = 8U << 20U;   // one client's unread replies
+    std::size_t total_reply_bytes = 32U << 20U;  // all clients' unread replies together
+};
+
 struct DaemonConfig {
     std::string source;  // the file it came from
     std::filesystem::path socket;
@@ -33,6 +44,7 @@ struct DaemonConfig {
     session::SuspenderLimits suspenders;
     double watchdog_stall_s = 120.0;  // a session thread silent this long stops the watchdog pings
     std::size_t subscriber_queue_bytes = 1 << 20;  // a subscriber further behind is dropped
+    ClientLimits clients;
 };
 
 // Relative paths resolve against the file's folder. Throws InputError.

@@ -57,6 +57,9 @@ class Server {
     struct Client;
     void accept();
     void read(const std::shared_ptr<Client>& c);
+    void process(const std::shared_ptr<Client>& c);
+    void finish_if_done(const std::shared_ptr<Client>& c);
+    void sweep_clients();
     void send(const std::shared_ptr<Client>& c, std::string line, bool event = false);
     void write(const std::shared_ptr<Client>& c);
     void drop(const std::shared_ptr<Client>& c, const std::string& why);
@@ -70,10 +73,14 @@ class Server {
     std::string certificate(const control::Json& id, const std::string& session);
     // The live session `id`, or an error reply in `reply`.
     session::Session* live(const control::Json& id, const std::string& session,
-                           const std::optional<std::string>& by, std::string& reply);
+                           const std::string& by, std::string& reply);
     void on_event(const std::string& session, const std::string& kind, const session::Json& fields);
     void broadcast(const std::string& session, const std::string& line);
     void tick();
+    void check_journal();
+    // A session that is not live, as the journal has it, corrected by unrecorded_.
+    journal::SessionState shown_state(const std::string& id, journal::SessionState journalled,
+                                      std::string* reason = nullptr) const;
     const StationInfo* station(const std::string& name) const;
     std::unique_ptr<session::Session> make_session(journal::SessionRecord record,
                                                    const StationInfo& st, bool resumed,
@@ -86,9 +93,20 @@ class Server {
     drivers::PluginRegistry& registry_;
     std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;
     boost::asio::steady_timer timer_;
+    boost::asio::steady_timer accept_timer_;  // the back-off after a failed accept
+    std::chrono::milliseconds accept_backoff_{0};
+    std::chrono::steady_clock::time_point last_accept_error_log_{};
+    std::size_t max_clients_ = 64;
+    std::size_t refused_ = 0;  // connections refused since the last log line about it
+    std::chrono::steady_clock::time_point last_refusal_log_{};
+    std::size_t total_queued_ = 0;  // unread reply bytes of every client
     std::set<std::shared_ptr<Client>> clients_;
     std::vector<StationInfo> stations_;
     std::map<std::string, std::unique_ptr<session::Session>> sessions_;  // live, by id
+    // Ended sessions whose final state the journal did not take yet, by id.
+    std::map<std::string, std::pair<journal::SessionState, std::string>> unrecorded_;
+    std::string journal_problem_;  // why the journal's file cannot be written, if it cannot
+    std::chrono::steady_clock::time_point last_journal_check_{};
     std::optional<std::chrono::microseconds> watchdog_;
     std::chrono::steady_clock::time_point last_ping_{};
     bool stopping_ = false;

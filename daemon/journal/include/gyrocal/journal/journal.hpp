@@ -133,11 +133,18 @@ std::optional<std::size_t> first_unfinished_run(const std::vector<std::string>& 
 // UTC now, "2024-05-01T12:34:56.789Z".
 std::string utc_now();
 
+// Which file a journal opened (st_dev, st_ino), to tell it from whatever its path names later.
+struct JournalFileId {
+    std::uint64_t dev = 0;
+    std::uint64_t ino = 0;
+};
+
 class Journal {
   public:
     // Opens (creating if need be) the journal at `path`: WAL, synchronous=FULL,
     // foreign_keys=ON, a busy timeout; creates the schema on first open. Refuses a file whose
-    // schema is newer than kSchemaVersion, and a file that is not a readable SQLite database.
+    // schema is newer than kSchemaVersion, a file that is not a readable SQLite database, and
+    // one it could open only for reading (read-only, immutable, or in a read-only folder).
     static Result<Journal> open(const std::filesystem::path& path);
 
     Journal(Journal&&) noexcept;
@@ -147,6 +154,13 @@ class Journal {
     ~Journal();
 
     const std::filesystem::path& path() const { return path_; }
+
+    // Whether the path still names the file this journal opened, with a link, writable. A
+    // journal deleted (`rm journal.sqlite*`) or replaced under a running daemon would take
+    // every later commit into an unlinked inode, lost at the next start; so every write checks
+    // this first and fails (Errc::io, with the reason) instead, and the daemon checks it every
+    // few seconds.
+    Result<void> check_file() const;
 
     // PRAGMA values as the connection reports them (for checks and tests).
     Result<std::string> journal_mode() const;
@@ -214,6 +228,7 @@ class Journal {
 
     std::filesystem::path path_;
     std::unique_ptr<sqlite3, Closer> db_;
+    JournalFileId file_;
 };
 
 }  // namespace gyrocal::journal

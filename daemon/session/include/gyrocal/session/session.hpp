@@ -81,17 +81,23 @@ class Session {
     std::optional<Refusal> confirm(const std::optional<std::string>& prompt_id);
     // SIGTERM: stop the table, checkpoint, end the thread (the session stays resumable).
     void shutdown();
+    // The daemon found the journal deleted, replaced or read-only: a fault at once (the table
+    // stops, the session pauses with `why`), not at the next commit, which may be an hour away.
+    void journal_lost(const std::string& why);
     void join();
 
     journal::SessionState state() const;
     std::string reason() const;                 // why it is in its state
     bool done() const { return done_.load(); }  // the thread has ended
+    // The journal holds the state() the session is in (false after a write that failed, e.g.
+    // on a full disk or a deleted journal: the daemon then records it when it can).
+    bool state_recorded() const;
     Json status() const;
     // Last sign of life of the session's thread (for the watchdog).
     std::chrono::steady_clock::time_point heartbeat() const;
 
   private:
-    enum class Stop { none, shutdown, abort, pause, suspend };
+    enum class Stop { none, shutdown, abort, fault, pause, suspend };
 
     void main();
     void body();
@@ -134,7 +140,9 @@ class Session {
     std::condition_variable cv_;
     journal::SessionState state_ = journal::SessionState::running;
     std::string reason_;
+    bool state_recorded_ = true;
     bool shutdown_ = false;
+    std::optional<std::string> fault_;  // journal_lost()'s reason, until the loop acts on it
     bool abort_ = false;
     std::string abort_by_;
     bool pause_deferred_ = false;
