@@ -1,12 +1,159 @@
 #include "gyrocal/api/yaml_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/eventhandler.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace gyrocal {
+
+namespace {
+
+// "1048576 bytes (1 MiB)"
+std::string bytes_text(std::size_t n) {
+    std::string s = std::to_string(n) + " bytes";
+    if (n % (std::size_t{1} << 20) == 0) {
+        s += " (" + std::to_string(n >> 20) + " MiB)";
+    }
+    return s;
+}
+
+// Refuses a text longer than kMaxYamlFileBytes at the first byte beyond the limit, so the
+// message has a line and column like every other.
+[[noreturn]] void refuse_size(std::string_view text, const std::string& file, std::uintmax_t size) {
+    const std::string_view head = text.substr(0, kMaxYamlFileBytes);
+    const auto newlines = std::count(head.begin(), head.end(), '\n');
+    const std::size_t last = head.rfind('\n');
+    const std::size_t column =
+        last == std::string_view::npos ? head.size() : head.size() - last - 1;
+    throw InputError(
+        Diagnostic{{file, static_cast<int>(newlines) + 1, static_cast<int>(column) + 1},
+                   "",
+                   "the file is " + std::to_string(size) + " bytes, more than the limit of " +
+                       bytes_text(kMaxYamlFileBytes) + " for a YAML file"});
+}
+
+class LimitExceeded : public std::runtime_error {
+  public:
+    LimitExceeded(const YAML::Mark& mark, const std::string& message)
+        : std::runtime_error(message), mark_(mark) {}
+    const YAML::Mark& mark() const { return mark_; }
+
+  private:
+    YAML::Mark mark_;
+};
+
+// Walks the parser's events as a walk of the tree would, with every alias expanded, without
+// building or expanding anything: nesting depth and node count, each alias counted as the
+// size of its anchored node. So an alias bomb is refused at the alias that crosses
+// kMaxYamlNodes in time and memory linear in the text, and an alias inside its own anchored
+// node (a cycle: yaml-cpp builds it, and a walk would never end) is refused too.
+class LimitChecker : public YAML::EventHandler {
+  public:
+    void OnDocumentStart(const YAML::Mark&) override {}
+    void OnDocumentEnd() override {}
+    void OnAnchor(const YAML::Mark&, const std::string& name) override { next_name_ = name; }
+    void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+    void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  const std::string&) override {
+        leaf(mark, anchor);
+    }
+    void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+        const std::string name = anchor < names_.size() ? names_[anchor] : std::string{};
+        if (anchor >= sizes_.size() || sizes_[anchor] == kOpen) {
+            throw LimitExceeded(
+                mark, "the alias *" + name + " is inside the node it names: a cycle no walk ends");
+        }
+        add(mark, sizes_[anchor], &name);
+    }
+    void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                         YAML::EmitterStyle::value) override {
+        open(mark, anchor);
+    }
+    void OnSequenceEnd() override { close(); }
+    void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                    YAML::EmitterStyle::value) override {
+        open(mark, anchor);
+    }
+    void OnMapEnd() override { close(); }
+
+  private:
+    static constexpr std::size_t kOpen = std::numeric_limits<std::size_t>::max();
+
+    struct Frame {
+        YAML::anchor_t anchor = YAML::NullAnchor;
+        std::size_t size = 1;  // this collection and everything in it, aliases expanded
+    };
+
+    void name(YAML::anchor_t anchor, std::size_t size) {
+        if (anchor == YAML::NullAnchor) {
+            return;
+        }
+        if (anchor >= sizes_.size()) {
+            sizes_.resize(anchor + 1, 0);
+            names_.resize(anchor + 1);
+        }
+        sizes_[anchor] = size;
+        names_[anchor] = std::exchange(next_name_, {});
+    }
+    // Counts `size` more nodes of the expanded document: one node, or an alias's.
+    void add(const YAML::Mark& mark, std::size_t size, const std::string* alias = nullptr) {
+        total_ += size;
+        if (total_ > kMaxYamlNodes) {
+            const std::string limit =
+                "more than the limit of " + std::to_string(kMaxYamlNodes) + " YAML nodes";
+            throw LimitExceeded(mark, alias == nullptr
+                                          ? "the document has " + limit
+                                          : "the alias *" + *alias + " (" + std::to_string(size) +
+                                                " nodes) expands the document to " + limit +
+                                                ": a walk visits an alias's nodes each time");
+        }
+        if (!frames_.empty()) {
+            frames_.back().size += size;
+        }
+    }
+    void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+        name(anchor, 1);
+        add(mark, 1);
+    }
+    void open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+        if (frames_.size() >= static_cast<std::size_t>(kMaxYamlDepth)) {
+            throw LimitExceeded(mark, "YAML nesting deeper than the limit of " +
+                                          std::to_string(kMaxYamlDepth) + " levels");
+        }
+        name(anchor, kOpen);
+        add(mark, 1);
+        frames_.push_back(Frame{anchor, 1});
+    }
+    void close() {
+        const Frame done = frames_.back();
+        frames_.pop_back();
+        if (done.anchor != YAML::NullAnchor) {
+            sizes_[done.anchor] = done.size;
+        }
+        if (!frames_.empty()) {
+            frames_.back().size += done.size - 1;  // its own node was counted at its start
+        }
+    }
+
+    std::vector<Frame> frames_;
+    std::vector<std::size_t> sizes_;  // by anchor: its node's expanded size, kOpen until closed
+    std::vector<std::string> names_;
+    std::string next_name_;
+    std::size_t total_ = 0;
+};
+
+}  // namespace
 
 SourceLocation yaml_location(const std::string& file, const YAML::Mark& mark) {
     // yaml-cpp marks are 0-based; −1 means unknown.
@@ -14,22 +161,81 @@ SourceLocation yaml_location(const std::string& file, const YAML::Mark& mark) {
 }
 
 YAML::Node parse_yaml(std::string_view text, const std::string& file) {
+    if (text.size() > kMaxYamlFileBytes) {
+        refuse_size(text, file, text.size());
+    }
     try {
+        // Two passes: the limits on the parser's events first, then the tree, which is only
+        // built when it is small and acyclic.
+        std::istringstream in{std::string{text}};
+        YAML::Parser parser(in);
+        LimitChecker checker;
+        parser.HandleNextDocument(checker);
         return YAML::Load(std::string{text});
+    } catch (const LimitExceeded& e) {
+        throw InputError(Diagnostic{yaml_location(file, e.mark()), "", e.what()});
     } catch (const YAML::ParserException& e) {
         throw InputError(Diagnostic{yaml_location(file, e.mark), "", "YAML syntax: " + e.msg});
     }
 }
 
-YAML::Node load_yaml_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw InputError(
-            Diagnostic{{path, 0, 0}, "", std::string{"cannot open: "} + std::strerror(errno)});
+std::string read_yaml_text(const std::string& path) {
+    const auto fail = [&path](const std::string& message) {
+        throw InputError(Diagnostic{{path, 0, 0}, "", message});
+    };
+    // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0) {
+        fail(std::string{"cannot open: "} + std::strerror(errno));
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_yaml(text.str(), path);
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+        fail(std::string{"cannot read: "} + std::strerror(errno));
+    }
+    if (!S_ISREG(st.st_mode)) {
+        const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                           : S_ISFIFO(st.st_mode) ? "a FIFO"
+                           : S_ISCHR(st.st_mode)  ? "a character device"
+                           : S_ISBLK(st.st_mode)  ? "a block device"
+                           : S_ISSOCK(st.st_mode) ? "a socket"
+                                                  : "a special file";
+        fail(std::string{"not a regular file ("} + kind + ")");
+    }
+    // One byte beyond the limit tells a file that is too long, whatever st_size said.
+    std::string text(
+        std::min<std::uintmax_t>(static_cast<std::uintmax_t>(st.st_size), kMaxYamlFileBytes) + 1,
+        '\0');
+    std::size_t got = 0;
+    while (got <= kMaxYamlFileBytes) {
+        if (got == text.size()) {
+            text.resize(std::min(text.size() * 2, kMaxYamlFileBytes + 1));
+        }
+        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0) {
+            fail(std::string{"cannot read: "} + std::strerror(errno));
+        }
+        if (n == 0) {
+            break;
+        }
+        got += static_cast<std::size_t>(n);
+    }
+    text.resize(got);
+    if (got > kMaxYamlFileBytes) {
+        refuse_size(text, path,
+                    std::max<std::uintmax_t>(static_cast<std::uintmax_t>(st.st_size), got));
+    }
+    return text;
+}
+
+YAML::Node load_yaml_file(const std::string& path) {
+    return parse_yaml(read_yaml_text(path), path);
 }
 
 YamlMapReader::YamlMapReader(YAML::Node map, std::string prefix, std::string file,

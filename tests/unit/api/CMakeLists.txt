@@ -6,7 +6,9 @@ gyrocal_add_test(api_test LABEL unit
         result_test.cpp
         sha256_test.cpp
         units_test.cpp
+        yaml_reader_test.cpp
     LIBS gyrocal::api)
+target_include_directories(api_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # The wire-protocol codecs, tested on bytes without any I/O.
 gyrocal_add_test(protocol_test LABEL unit
