@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "gyrocal/engine/limits.hpp"
+
 namespace gyrocal::engine {
 
 namespace {
@@ -26,7 +28,8 @@ bool is_unit_char(char c) {
 // Recursive descent over: expr := term (('+'|'-') term)*; term := unary (('*'|'/') unary)*;
 // unary := '-' unary | primary; primary := number [unit] | $name | '(' expr ')'.
 // A failed sub-expression yields nullopt ("poisoned") without a second message, so each
-// mistake is reported once.
+// mistake is reported once. The recursion is bounded by kMaxExpressionDepth (issue 14: 10,000
+// nested '(' overflowed the stack).
 class Parser {
   public:
     Parser(std::string_view text, const VariableLookup& lookup, Evaluation& out)
@@ -114,10 +117,34 @@ class Parser {
         }
     }
 
+    // Counts one level of '(' or unary '-' while it is parsed; false (with the error) at the
+    // level beyond kMaxExpressionDepth, which then parses nothing more.
+    class Level {
+      public:
+        Level(Parser& p, std::size_t at) : p_(p) {
+            ok_ = ++p_.depth_ <= kMaxExpressionDepth;
+            if (!ok_) {
+                p_.syntax(at, "expression nested deeper than the limit of " +
+                                  std::to_string(kMaxExpressionDepth) + " levels");
+            }
+        }
+        Level(const Level&) = delete;
+        Level& operator=(const Level&) = delete;
+        ~Level() { --p_.depth_; }
+        bool ok() const { return ok_; }
+
+      private:
+        Parser& p_;
+        bool ok_ = false;
+    };
+
     std::optional<Quantity> unary() {
         skip_space();
         if (pos_ < text_.size() && text_[pos_] == '-') {
-            ++pos_;
+            const Level level(*this, pos_++);
+            if (!level.ok()) {
+                return std::nullopt;
+            }
             auto q = unary();
             if (q) {
                 q->value = -q->value;
@@ -136,6 +163,10 @@ class Parser {
         const char c = text_[pos_];
         if (c == '(') {
             const std::size_t open = pos_++;
+            const Level level(*this, open);
+            if (!level.ok()) {
+                return std::nullopt;
+            }
             auto q = expr();
             skip_space();
             if (pos_ >= text_.size() || text_[pos_] != ')') {
@@ -219,6 +250,7 @@ class Parser {
     const VariableLookup& lookup_;
     Evaluation& out_;
     std::size_t pos_ = 0;
+    int depth_ = 0;
     bool failed_syntax_ = false;
 };
 
@@ -242,6 +274,12 @@ Evaluation evaluate(std::string_view text, const VariableLookup& lookup) {
     const std::string_view t = trim(text, lead);
     if (t.empty()) {
         out.errors.push_back({0, "empty value"});
+        return out;
+    }
+    if (t.size() > kMaxExpressionLength) {
+        out.errors.push_back({lead, "expression of " + std::to_string(t.size()) +
+                                        " characters, more than the limit of " +
+                                        std::to_string(kMaxExpressionLength)});
         return out;
     }
     // A single word is a word value ("up", "max", "E").

@@ -1,6 +1,7 @@
 gyrocal_add_test(engine_test LABEL unit
     SOURCES
         expression_test.cpp
+        limits_test.cpp
         procedures_test.cpp
         validation_test.cpp
     LIBS gyrocal::engine)
