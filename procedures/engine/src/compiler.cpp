@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/engine/expression.hpp"
+#include "gyrocal/engine/limits.hpp"
 
 namespace gyrocal::engine {
 
@@ -63,9 +63,12 @@ struct Binding {
     bool is_repeat = false;  // the counter of a repeat: its value is the reading's repeat label
 };
 
+const std::vector<std::string> kNoLines;
+
 struct FileInfo {
     std::string path;
-    std::vector<std::string> lines;
+    // The file's text by line, shared (Compiler::lines_), not copied for every message.
+    const std::vector<std::string>* lines = &kNoLines;
     std::string clause;
 };
 
@@ -86,13 +89,15 @@ struct Override {
 class Compiler {
   public:
     Compiler(const StationLimits& limits, CompileResult& out)
-        : limits_(limits), out_(out), pointing_(limits.initial_pointing) {}
+        : limits_(limits), out_(out), pointing_(limits.initial_pointing), dry_run_(limits) {}
 
     void compile_top(const std::filesystem::path& file) {
         out_.plan.source = file.string();
         std::map<std::string, Override> none;
         compile_file(file, none, true, SourceLocation{file.string(), 0, 0});
-        check_analysis();
+        if (!exhausted_) {  // a plan cut short would lack readings it was going to take
+            check_analysis();
+        }
         finalize();
     }
 
@@ -106,8 +111,9 @@ class Compiler {
             // A quoted scalar's mark is at its opening quote.
             const auto line = static_cast<std::size_t>(loc.line - 1);
             const auto col = static_cast<std::size_t>(loc.column - 1);
-            if (line < f.lines.size() && col < f.lines[line].size() &&
-                (f.lines[line][col] == '"' || f.lines[line][col] == '\'')) {
+            const std::vector<std::string>& lines = *f.lines;
+            if (line < lines.size() && col < lines[line].size() &&
+                (lines[line][col] == '"' || lines[line][col] == '\'')) {
                 offset += 1;
             }
             loc.column += static_cast<int>(offset);
@@ -142,6 +148,9 @@ class Compiler {
             error(f, node, field, "expected a mapping with keys: " + join(allowed));
             return false;
         }
+        if (!visit(f, node, field, node.size())) {
+            return false;
+        }
         std::set<std::string> seen;
         for (const auto& kv : node) {
             const std::string key = kv.first.Scalar();
@@ -153,6 +162,116 @@ class Compiler {
             }
         }
         return true;
+    }
+
+    // --- budgets (limits.hpp, issue 14) ----------------------------------------------------
+    // A budget refused stops the compile (exhausted_): what follows would only spend more.
+
+    void exhaust(SourceLocation loc, const std::string& field, const std::string& message) {
+        error(std::move(loc), field, message);
+        exhausted_ = true;
+    }
+
+    // Counts `n` YAML nodes about to be visited at `node`; false once kMaxNodeVisits is
+    // passed. Loops and includes visit their nodes again each time, so this bounds the work
+    // of a loop that yields no operations (its steps are wrong) or walks a long list.
+    bool visit(const FileInfo& f, const YAML::Node& node, const std::string& field,
+               std::size_t n = 1) {
+        if (exhausted_) {
+            return false;
+        }
+        visits_ += n;
+        if (visits_ > kMaxNodeVisits) {
+            exhaust(where(f, node), field,
+                    "compiling the procedure visits more than the limit of " +
+                        std::to_string(kMaxNodeVisits) +
+                        " YAML nodes (loops and includes count theirs each time)");
+            return false;
+        }
+        return true;
+    }
+
+    // One step's time within kMaxStepTimeS (`dwell: 1e15 s` was accepted).
+    bool step_time(const FileInfo& f, const YAML::Node& node, const std::string& field, double t_s,
+                   const std::string& what) {
+        if (t_s <= kMaxStepTimeS) {
+            return true;
+        }
+        error(f, node, field,
+              what + " " + format_number(t_s) + " s is longer than the limit of " +
+                  format_number(kMaxStepTimeS) + " s (24 h) for one step");
+        return false;
+    }
+
+    // Adds the memory of what was just added to the plan: the structures and the text they
+    // hold (an op's file name and prompt; a run's key, which grows with the loop variables in
+    // scope). A count of operations alone would let each carry a long prompt or key.
+    bool plan_memory(SourceLocation loc, const std::string& field, std::size_t bytes) {
+        if (exhausted_) {
+            return false;
+        }
+        plan_bytes_ += bytes;
+        if (plan_bytes_ > kMaxPlanBytes) {
+            exhaust(std::move(loc), field,
+                    "the plan would take more than the limit of " +
+                        std::to_string(kMaxPlanBytes >> 20) + " MiB of memory");
+        }
+        return !exhausted_;
+    }
+    static std::size_t bytes_of(const Op& op) {
+        const auto* p = std::get_if<Prompt>(&op.kind);
+        return sizeof(Op) + op.where.file.size() + (p != nullptr ? p->text.size() : 0);
+    }
+    static std::size_t bytes_of(const Run& r) {
+        return sizeof(Run) + r.key.size() + r.spec_clause.size() + r.where.file.size();
+    }
+
+    // Where the plan stands, to undo a reused iteration and to project a loop's cost.
+    struct Mark {
+        std::size_t ops = 0;
+        std::size_t visits = 0;
+        std::size_t bytes = 0;
+        double time_s = 0.0;
+        DryRun dry_run;
+    };
+    Mark mark() const {
+        return Mark{out_.plan.ops.size(), visits_, plan_bytes_, station_time_s_, dry_run_};
+    }
+
+    // After a loop's first iteration, its cost times `count` against the budgets, before the
+    // other iterations spend the memory and time (10^5 × 10^5 repeats took 5.7 GB before
+    // bad_alloc). Exact for iterations alike; the budgets are checked again as ops are added.
+    bool project(const FileInfo& f, const YAML::Node& key, const std::string& field,
+                 std::size_t count, const Mark& start) {
+        if (exhausted_) {  // an inner loop has been refused already
+            return false;
+        }
+        const auto n = static_cast<std::uint64_t>(count);
+        const std::uint64_t ops = start.ops + (out_.plan.ops.size() - start.ops) * n;
+        const std::uint64_t visits = start.visits + (visits_ - start.visits) * n;
+        const std::uint64_t bytes = start.bytes + (plan_bytes_ - start.bytes) * n;
+        const double time_s =
+            start.time_s + (station_time_s_ - start.time_s) * static_cast<double>(count);
+        if (ops > kMaxOperations) {
+            exhaust(where(f, key), field,
+                    "the plan would have " + std::to_string(ops) +
+                        " operations, more than the limit of " + std::to_string(kMaxOperations));
+        } else if (visits > kMaxNodeVisits) {
+            exhaust(where(f, key), field,
+                    "compiling the loop would visit " + std::to_string(visits) +
+                        " YAML nodes, more than the limit of " + std::to_string(kMaxNodeVisits));
+        } else if (bytes > kMaxPlanBytes) {
+            exhaust(where(f, key), field,
+                    "the plan would take " + std::to_string(bytes) +
+                        " bytes of memory, more than the limit of " +
+                        std::to_string(kMaxPlanBytes >> 20) + " MiB");
+        } else if (time_s > kMaxStationTimeS) {
+            exhaust(where(f, key), field,
+                    "the plan would take " + format_number(std::round(time_s)) +
+                        " s of station time, more than the limit of " +
+                        format_number(kMaxStationTimeS) + " s (7 days)");
+        }
+        return !exhausted_;
     }
 
     bool require(const FileInfo& f, const YAML::Node& map, const std::string& field,
@@ -291,6 +410,9 @@ class Compiler {
         for (std::size_t i = 0; i < seq.size(); ++i) {
             const YAML::Node item = seq[i];
             const std::string at = field + "[" + std::to_string(i) + "]";
+            if (!visit(f, item, at, std::max<std::size_t>(1, item.size()))) {
+                return;
+            }
             if (!item.IsMap() || item.size() == 0) {
                 error(f, item, at,
                       "a step is a mapping with one key, its name (" + join(kStepNames) + ")");
@@ -313,9 +435,29 @@ class Compiler {
         }
     }
 
-    void push(OpKind kind, SourceLocation loc) {
-        Op op{std::move(kind), std::move(loc), in_run_ ? out_.plan.runs.size() - 1 : kNoRun};
+    // Adds an op to the plan within the budgets of operations and station time.
+    void push(OpKind kind, SourceLocation loc, const std::string& field) {
+        if (exhausted_) {
+            return;
+        }
+        if (out_.plan.ops.size() >= kMaxOperations) {
+            exhaust(std::move(loc), field,
+                    "the plan would have more than the limit of " + std::to_string(kMaxOperations) +
+                        " operations");
+            return;
+        }
+        Op op{std::move(kind), loc, in_run_ ? out_.plan.runs.size() - 1 : kNoRun};
+        station_time_s_ += dry_run_.advance(op);
+        const std::size_t bytes = bytes_of(op);
         out_.plan.ops.push_back(std::move(op));
+        if (!plan_memory(loc, field, bytes)) {
+            return;
+        }
+        if (station_time_s_ > kMaxStationTimeS) {
+            exhaust(std::move(loc), field,
+                    "the plan would take more than the limit of " +
+                        format_number(kMaxStationTimeS) + " s (7 days) of station time");
+        }
     }
 
     void step(const FileInfo& f, const Scope& scope, const std::string& name, const YAML::Node& key,
@@ -329,12 +471,12 @@ class Compiler {
             const auto t = quantity(f, scope, body, field, kTime);
             if (t && t->value < 0.0) {
                 error(f, body, field, "a time cannot be negative");
-            } else if (t) {
+            } else if (t && step_time(f, body, field, t->value, name)) {
                 since_zero_s_ += t->value;
                 if (name == "settle") {
-                    push(Settle{t->value}, loc);
+                    push(Settle{t->value}, loc, field);
                 } else {
-                    push(Dwell{t->value}, loc);
+                    push(Dwell{t->value}, loc, field);
                 }
             }
         } else if (name == "sample") {
@@ -353,7 +495,7 @@ class Compiler {
             if (!body.IsScalar() || body.Scalar().empty()) {
                 error(f, body, field, "expected the text to show the operator");
             } else {
-                push(Prompt{body.Scalar()}, loc);
+                push(Prompt{body.Scalar()}, loc, field);
             }
         } else if (name == "check_environment") {
             check_environment(f, scope, loc, body, field);
@@ -369,7 +511,7 @@ class Compiler {
             return;
         }
         pointing_ = p;
-        push(SetPointing{p, limits_.motorised_pointing}, std::move(loc));
+        push(SetPointing{p, limits_.motorised_pointing}, std::move(loc), field);
     }
 
     void move(const FileInfo& f, const Scope& scope, bool absolute, SourceLocation loc,
@@ -388,6 +530,10 @@ class Compiler {
         }
         if (body["max_time"]) {
             max_time = quantity(f, scope, body["max_time"], field + ".max_time", kTime);
+            if (max_time &&
+                !step_time(f, body["max_time"], field + ".max_time", max_time->value, "max_time")) {
+                max_time.reset();
+            }
         }
         if (angle && std::abs(angle->value) > limits_.max_angle_deg + kEpsilon) {
             error(f, body["angle"], field + ".angle",
@@ -401,6 +547,9 @@ class Compiler {
         }
         const double target = absolute ? angle->value : position_deg_ + angle->value;
         const double t = move_time_s(std::abs(target - position_deg_), *r, limits_.accel_deg_s2);
+        if (!step_time(f, body, field, t, "the move takes")) {
+            return;
+        }
         if (max_time && t > max_time->value + kEpsilon) {
             error(f, body["max_time"], field + ".max_time",
                   "the station cannot meet this bound: the move takes " + format_number(t) +
@@ -416,9 +565,9 @@ class Compiler {
             bound = max_time->value;
         }
         if (absolute) {
-            push(MoveTo{angle->value, *r, bound}, std::move(loc));
+            push(MoveTo{angle->value, *r, bound}, std::move(loc), field);
         } else {
-            push(MoveBy{angle->value, *r, bound}, std::move(loc));
+            push(MoveBy{angle->value, *r, bound}, std::move(loc), field);
         }
     }
 
@@ -434,6 +583,9 @@ class Compiler {
             }
         };
         if (body.IsSequence()) {
+            if (!visit(f, body, field, body.size())) {
+                return;
+            }
             for (const auto& n : body) {
                 one(n);
             }
@@ -447,7 +599,7 @@ class Compiler {
             position_deg_ = 0.0;
         }
         since_zero_s_ = 0.0;
-        push(z, std::move(loc));
+        push(z, std::move(loc), field);
     }
 
     void sample(const FileInfo& f, const Scope& scope, SourceLocation loc, const YAML::Node& body,
@@ -468,12 +620,14 @@ class Compiler {
             const auto a = quantity(f, scope, body["average"], field + ".average", kTime);
             if (a && a->value < 0.0) {
                 error(f, body["average"], field + ".average", "a time cannot be negative");
-            } else if (a) {
+            } else if (a &&
+                       step_time(f, body["average"], field + ".average", a->value, "average")) {
                 s.average_s = a->value;
             }
         }
         if (body["max_delay"]) {
-            if (const auto d = quantity(f, scope, body["max_delay"], field + ".max_delay", kTime)) {
+            if (const auto d = quantity(f, scope, body["max_delay"], field + ".max_delay", kTime);
+                d && step_time(f, body["max_delay"], field + ".max_delay", d->value, "max_delay")) {
                 s.max_delay_s = d->value;
             }
         }
@@ -527,7 +681,7 @@ class Compiler {
                 run_rate_ = s.labels.rate_deg_s;
             }
         }
-        push(s, std::move(loc));
+        push(s, std::move(loc), field);
     }
 
     int repeat_label() const { return repeat_stack_.empty() ? 1 : repeat_stack_.back(); }
@@ -566,6 +720,7 @@ class Compiler {
             }
         }
         done.key = key;
+        plan_memory(done.where, field, bytes_of(done));
     }
 
     void loop(const FileInfo& f, const Scope& scope, bool is_repeat, const YAML::Node& key,
@@ -610,7 +765,10 @@ class Compiler {
         } else if (!is_repeat) {
             error(f, body, field, "missing key 'var'");
         }
+        // A repeat's counter is made for each iteration, not stored: 10^5 of them in each of
+        // a few hundred nested repeats would take gigabytes before the first is compiled.
         std::vector<Value> values;
+        std::size_t count = 0;
         if (is_repeat) {
             if (!require(f, body, field, "count")) {
                 return;
@@ -619,13 +777,14 @@ class Compiler {
             if (!n) {
                 return;
             }
-            if (n->value < 1.0 || n->value > 100000.0 || std::floor(n->value) != n->value) {
-                error(f, body["count"], field + ".count", "expected a whole number ≥ 1");
+            if (n->value < 1.0 || n->value > static_cast<double>(kMaxRepeatCount) ||
+                std::floor(n->value) != n->value) {
+                error(f, body["count"], field + ".count",
+                      "expected a whole number from 1 to the limit of " +
+                          std::to_string(kMaxRepeatCount));
                 return;
             }
-            for (int i = 1; i <= static_cast<int>(n->value); ++i) {
-                values.emplace_back(Quantity{static_cast<double>(i), kNumber, false});
-            }
+            count = static_cast<std::size_t>(n->value);
         } else {
             if (!require(f, body, field, "values")) {
                 return;
@@ -633,6 +792,9 @@ class Compiler {
             const YAML::Node list = body["values"];
             if (!list.IsSequence() || list.size() == 0) {
                 error(f, list, field + ".values", "expected a non-empty list of values");
+                return;
+            }
+            if (!visit(f, list, field + ".values", list.size())) {
                 return;
             }
             std::optional<Value> first;
@@ -657,10 +819,13 @@ class Compiler {
                 }
                 values.push_back(*v);
             }
+            count = values.size();
         }
-        for (std::size_t i = 0; i < values.size(); ++i) {
+        const Mark start = mark();
+        for (std::size_t i = 0; i < count && !exhausted_; ++i) {
             Scope inner_scope = scope;
-            const Value& v = values[i];
+            const Value v =
+                is_repeat ? Value{Quantity{static_cast<double>(i + 1), kNumber, false}} : values[i];
             const std::string text = std::holds_alternative<std::string>(v)
                                          ? std::get<std::string>(v)
                                          : format_number(std::get<Quantity>(v).value);
@@ -671,7 +836,7 @@ class Compiler {
             if (is_repeat) {
                 repeat_stack_.push_back(static_cast<int>(i) + 1);
             }
-            const std::size_t ops_before = out_.plan.ops.size();
+            const Mark before = mark();
             const std::size_t runs_before = out_.plan.runs.size();
             const double position_before = position_deg_;
             const Pointing pointing_before = pointing_;
@@ -683,6 +848,9 @@ class Compiler {
             if (is_repeat) {
                 repeat_stack_.pop_back();
             }
+            if (i == 0 && count > 1 && !project(f, key, field, count, start)) {
+                break;
+            }
             if (reuse && out_.plan.runs.size() > runs_before) {
                 bool all_known = true;
                 for (std::size_t r = runs_before; r < out_.plan.runs.size(); ++r) {
@@ -693,11 +861,18 @@ class Compiler {
                     all_known = all_known && known;
                 }
                 if (all_known) {
+                    std::size_t reused_bytes = 0;
                     for (std::size_t r = runs_before; r < out_.plan.runs.size(); ++r) {
                         out_.plan.reused.push_back({out_.plan.runs[r].key, where(f, key)});
+                        reused_bytes += sizeof(Reuse) + out_.plan.reused.back().key.size() +
+                                        out_.plan.reused.back().where.file.size();
                     }
-                    out_.plan.ops.resize(ops_before);
+                    out_.plan.ops.resize(before.ops);
                     out_.plan.runs.resize(runs_before);
+                    station_time_s_ = before.time_s;
+                    dry_run_ = before.dry_run;
+                    plan_bytes_ = before.bytes;
+                    plan_memory(where(f, key), field, reused_bytes);
                     position_deg_ = position_before;
                     pointing_ = pointing_before;
                 }
@@ -718,7 +893,7 @@ class Compiler {
             if (const YAML::Node params = body["parameters"]) {
                 if (!params.IsMap()) {
                     error(f, params, field + ".parameters", "expected a mapping name: value");
-                } else {
+                } else if (visit(f, params, field + ".parameters", params.size())) {
                     for (const auto& kv : params) {
                         const std::string name = kv.first.Scalar();
                         if (auto v = value(f, scope, kv.second, field + ".parameters." + name)) {
@@ -754,9 +929,22 @@ class Compiler {
             error(f, file_node, field, "circular include: " + chain);
             return;
         }
+        // stack_ holds the top file and the includes open below it.
+        if (stack_.size() > kMaxIncludeDepth) {
+            exhaust(where(f, file_node), field,
+                    "includes nested deeper than the limit of " + std::to_string(kMaxIncludeDepth) +
+                        " below " + std::filesystem::path(out_.plan.source).filename().string());
+            return;
+        }
+        if (++includes_ > kMaxIncludes) {
+            exhaust(where(f, file_node), field,
+                    "more than the limit of " + std::to_string(kMaxIncludes) +
+                        " includes in one procedure (each counted every time it is compiled)");
+            return;
+        }
         compile_file(target, overrides, false, where(f, key));
         for (const auto& [name, o] : overrides) {
-            if (!o.used) {
+            if (!o.used && !exhausted_) {  // a compile cut short has not asked for them all
                 error(f, o.node, field + ".parameters." + name,
                       "unknown parameter '" + name + "' of " + target.filename().string());
             }
@@ -833,29 +1021,54 @@ class Compiler {
         if (body["humidity"]) {
             c.humidity_pct = band(f, scope, body["humidity"], field + ".humidity", kPercent);
         }
-        push(c, std::move(loc));
+        push(c, std::move(loc), field);
     }
 
     // --- files ---------------------------------------------------------------------------
 
     void compile_file(const std::filesystem::path& path, std::map<std::string, Override>& overrides,
                       bool top, const SourceLocation& included_at) {
-        FileInfo f;
-        f.path = path.string();
-        std::ifstream in(path, std::ios::binary);
-        if (!in) {
-            error(included_at, "include", "cannot open procedure file " + f.path);
+        if (exhausted_) {
             return;
         }
-        std::stringstream text;
-        text << in.rdbuf();
-        for (std::string line; std::getline(text, line);) {
-            f.lines.push_back(line);
+        FileInfo f;
+        f.path = path.string();
+        std::string text;
+        try {
+            text = read_yaml_text(f.path);
+        } catch (const InputError& e) {
+            for (const auto& d : e.diagnostics()) {
+                if (d.where.line > 0) {
+                    error(d.where, d.field, d.message);  // too long: where the limit is passed
+                } else {
+                    std::string_view why = d.message;
+                    if (why.starts_with("cannot open: ")) {
+                        why.remove_prefix(std::string_view{"cannot open: "}.size());
+                    }
+                    error(included_at, "include",
+                          "cannot open procedure file " + f.path + ": " + std::string{why});
+                }
+            }
+            return;
         }
-        lines_[f.path] = f.lines;
+        source_bytes_ += text.size();
+        if (source_bytes_ > kMaxSourceBytes) {
+            exhaust(included_at, "include",
+                    "the procedure's files come to more than the limit of " +
+                        std::to_string(kMaxSourceBytes >> 20) +
+                        " MiB of source (each counted every time it is included)");
+            return;
+        }
+        std::vector<std::string>& lines = lines_[f.path];
+        lines.clear();
+        std::istringstream split(text);
+        for (std::string line; std::getline(split, line);) {
+            lines.push_back(line);
+        }
+        f.lines = &lines;
         YAML::Node root;
         try {
-            root = parse_yaml(text.str(), f.path);
+            root = parse_yaml(text, f.path);
         } catch (const InputError& e) {
             for (const auto& d : e.diagnostics()) {
                 error(d.where, d.field, d.message);
@@ -907,7 +1120,7 @@ class Compiler {
                 }
             }
         }
-        if (require(f, root, "steps", "steps")) {
+        if (require(f, root, "steps", "steps") && !exhausted_) {
             steps(f, scope, root["steps"], "steps");
         }
         stack_.pop_back();
@@ -924,6 +1137,9 @@ class Compiler {
         }
         if (!params.IsMap()) {
             error(f, params, "parameters", "expected a mapping name: value with unit");
+            return;
+        }
+        if (!visit(f, params, "parameters", params.size())) {
             return;
         }
         for (const auto& kv : params) {
@@ -991,9 +1207,9 @@ class Compiler {
         }
     }
 
-    std::vector<std::string> lines_of(const std::string& file) const {
+    const std::vector<std::string>* lines_of(const std::string& file) const {
         const auto it = lines_.find(file);
-        return it == lines_.end() ? std::vector<std::string>{} : it->second;
+        return it == lines_.end() ? &kNoLines : &it->second;
     }
 
     void analysis(const FileInfo& f, const YAML::Node& a, bool top) {
@@ -1014,6 +1230,9 @@ class Compiler {
         const YAML::Node items = a["items"];
         if (!items.IsSequence()) {
             error(f, items, "analysis.items", "expected a list of items: K, Kl, Bs, E, R, Cv, Cg");
+            return;
+        }
+        if (!visit(f, items, "analysis.items", items.size())) {
             return;
         }
         static const std::vector<std::pair<std::string, AnalysisItem>> kItems = {
@@ -1152,6 +1371,15 @@ class Compiler {
     std::optional<double> last_rate_;
     std::optional<double> run_rate_;
     std::vector<int> repeat_stack_;
+
+    // Budgets (limits.hpp): what the compile has spent so far.
+    bool exhausted_ = false;
+    std::size_t visits_ = 0;
+    std::size_t includes_ = 0;
+    std::size_t source_bytes_ = 0;
+    std::size_t plan_bytes_ = 0;
+    double station_time_s_ = 0.0;
+    DryRun dry_run_;
 };
 
 }  // namespace

@@ -18,38 +18,42 @@ double move_time_s(double distance_deg, double rate_deg_s, double accel_deg_s2) 
     return 2.0 * std::sqrt(d / accel_deg_s2);  // triangle: the rate is never reached
 }
 
+double DryRun::advance(const Op& op) {
+    const StationLimits& limits = *limits_;
+    double t = 0.0;
+    if (const auto* m = std::get_if<MoveTo>(&op.kind)) {
+        t = move_time_s(m->angle_deg - position_deg_,
+                        std::min(m->rate_deg_s, limits.max_rate_deg_s), limits.accel_deg_s2);
+        position_deg_ = m->angle_deg;
+    } else if (const auto* b = std::get_if<MoveBy>(&op.kind)) {
+        t = move_time_s(b->delta_deg, std::min(b->rate_deg_s, limits.max_rate_deg_s),
+                        limits.accel_deg_s2);
+        position_deg_ += b->delta_deg;
+    } else if (const auto* z = std::get_if<Zero>(&op.kind)) {
+        if (z->turntable) {
+            position_deg_ = 0.0;
+        }
+    } else if (const auto* s = std::get_if<Settle>(&op.kind)) {
+        t = s->duration_s;
+    } else if (const auto* d = std::get_if<Dwell>(&op.kind)) {
+        t = d->duration_s;
+    } else if (const auto* r = std::get_if<Sample>(&op.kind)) {
+        t = r->average_s;
+    } else if (const auto* p = std::get_if<SetPointing>(&op.kind)) {
+        if (p->pointing != pointing_) {
+            t = limits.pointing_time_s;
+            pointing_ = p->pointing;
+        }
+    }
+    return t;
+}
+
 std::vector<double> op_durations_s(const Plan& plan, const StationLimits& limits) {
     std::vector<double> out;
     out.reserve(plan.ops.size());
-    double position = 0.0;
-    Pointing pointing = limits.initial_pointing;
+    DryRun dry(limits);
     for (const auto& op : plan.ops) {
-        double t = 0.0;
-        if (const auto* m = std::get_if<MoveTo>(&op.kind)) {
-            t = move_time_s(m->angle_deg - position, std::min(m->rate_deg_s, limits.max_rate_deg_s),
-                            limits.accel_deg_s2);
-            position = m->angle_deg;
-        } else if (const auto* b = std::get_if<MoveBy>(&op.kind)) {
-            t = move_time_s(b->delta_deg, std::min(b->rate_deg_s, limits.max_rate_deg_s),
-                            limits.accel_deg_s2);
-            position += b->delta_deg;
-        } else if (const auto* z = std::get_if<Zero>(&op.kind)) {
-            if (z->turntable) {
-                position = 0.0;
-            }
-        } else if (const auto* s = std::get_if<Settle>(&op.kind)) {
-            t = s->duration_s;
-        } else if (const auto* d = std::get_if<Dwell>(&op.kind)) {
-            t = d->duration_s;
-        } else if (const auto* r = std::get_if<Sample>(&op.kind)) {
-            t = r->average_s;
-        } else if (const auto* p = std::get_if<SetPointing>(&op.kind)) {
-            if (p->pointing != pointing) {
-                t = limits.pointing_time_s;
-                pointing = p->pointing;
-            }
-        }
-        out.push_back(t);
+        out.push_back(dry.advance(op));
     }
     return out;
 }

@@ -3,7 +3,8 @@
 // every error in every file is collected with its file:line:column (an unknown step or key,
 // a missing parameter or key, a missing or wrong unit, a rate or angle beyond the station's
 // limits, an undefined variable, a circular include, an analysis item whose readings the
-// procedure never takes, a spec bound the station cannot meet).
+// procedure never takes, a spec bound the station cannot meet), and each limit of limits.hpp
+// and of the YAML reader at the place it is passed (a refused budget ends the compile).
 //
 // The language (README "Procedure files"): a file is a mapping with `procedure`, `spec_clause`,
 // `title`, `requires`, `parameters`, `steps` and `analysis`; each step is a one-key mapping:

@@ -14,6 +14,21 @@ namespace gyrocal::engine {
 //   d ≥ v²/a: t = d/v + v/a;  otherwise t = 2·√(d/a).
 double move_time_s(double distance_deg, double rate_deg_s, double accel_deg_s2);
 
+// The dry run one op at a time, so the compiler can keep the plan's station time as it adds
+// ops (the kMaxStationTimeS budget) with the same figures as op_durations_s.
+class DryRun {
+  public:
+    explicit DryRun(const StationLimits& limits)
+        : limits_(&limits), pointing_(limits.initial_pointing) {}
+    // Station seconds of `op` from the state the previous ops left.
+    double advance(const Op& op);
+
+  private:
+    const StationLimits* limits_;
+    double position_deg_ = 0.0;
+    Pointing pointing_;
+};
+
 // Station seconds of each op, in plan order: moves by the trapezoid from the position the
 // previous ops left (0° at start; a turntable zero resets it), settles and dwells by their
 // length, samples by their averaging time, a pointing change by limits.pointing_time_s
