@@ -1,12 +1,8 @@
 #include "yaml_support.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
-#include <cstring>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <utility>
 
 namespace gyrocal::protocol::detail {
@@ -26,18 +22,9 @@ void SortedSink::throw_if_any() {
 }
 
 std::string read_text(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw InputError(
-            Diagnostic{{file, 0, 0}, "", std::string{"cannot open: "} + std::strerror(errno)});
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) {
-        throw InputError(Diagnostic{{file, 0, 0}, "", "cannot read"});
-    }
-    return text.str();
+    // Through the YAML reader's checked read: a regular file, never read past its size limit
+    // (a protocol file named /dev/zero must not exhaust memory).
+    return read_yaml_text(path.string());
 }
 
 std::optional<std::int64_t> parse_integer(std::string_view text) {
