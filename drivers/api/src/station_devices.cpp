@@ -32,19 +32,21 @@ std::unique_ptr<T> downcast(std::unique_ptr<Device> d) {
     return std::unique_ptr<T>(static_cast<T*>(d.release()));
 }
 
-std::unique_ptr<Device> make(const YAML::Node& root, const char* role, DeviceKind kind,
-                             bool required, const std::string& file, const PluginRegistry& registry,
-                             HostContext& host, DiagnosticSink& sink) {
+// The role's driver: mapping, or an undefined node (with the reason in `sink` when the role
+// is required or its section is malformed).
+YAML::Node driver_of(const YAML::Node& root, const char* role, bool required,
+                     const std::string& file, DiagnosticSink& sink) {
+    const YAML::Node none{YAML::NodeType::Undefined};
     const YAML::Node section = root[role];
     if (!section.IsDefined() || section.IsNull()) {
         if (required) {
             sink.add(yaml_location(file, root.Mark()), role,
                      std::string{"the station has no "} + role + ": section with a driver:");
         }
-        return nullptr;
+        return none;
     }
     if (!section.IsMap()) {
-        return nullptr;  // reported by the station file's own reader
+        return none;  // reported by the station file's own reader
     }
     const YAML::Node driver = section["driver"];
     if (!driver.IsDefined()) {
@@ -52,42 +54,63 @@ std::unique_ptr<Device> make(const YAML::Node& root, const char* role, DeviceKin
             sink.add(yaml_location(file, section.Mark()), std::string{role} + ".driver",
                      "missing: which driver runs this device");
         }
-        return nullptr;
+        return none;
     }
     if (!driver.IsMap()) {
         sink.add(yaml_location(file, driver.Mark()), std::string{role} + ".driver",
                  "expected a mapping with a type: key");
-        return nullptr;
+        return none;
     }
     const YAML::Node type = driver["type"];
     if (!type.IsDefined() || !type.IsScalar()) {
         sink.add(yaml_location(file, driver.Mark()), std::string{role} + ".driver.type",
                  "missing: the driver's type name (gyrocal drivers lists them)");
+        return none;
+    }
+    return driver;
+}
+
+std::unique_ptr<Device> make(const YAML::Node& root, const char* role, DeviceKind kind,
+                             bool required, const std::string& file, const PluginRegistry& registry,
+                             HostContext& host, DiagnosticSink& sink) {
+    const YAML::Node driver = driver_of(root, role, required, file, sink);
+    if (!driver.IsDefined()) {
         return nullptr;
     }
+    const YAML::Node type = driver["type"];
     FactoryArgs args{role, driver, file, &host};
     return registry.create(type.Scalar(), kind, args, yaml_location(file, type.Mark()), sink);
 }
 
-}  // namespace
-
-bool station_is_simulated(const std::filesystem::path& station_file) {
-    const YAML::Node root = load_yaml_file(station_file.string());
-    return root.IsMap() && root["sim"].IsDefined();
-}
-
-StationDevices load_station_devices(const std::filesystem::path& station_file,
-                                    const PluginRegistry& registry, Clock& clock) {
-    const std::string file = station_file.string();
-    const YAML::Node root = load_yaml_file(file);
-    if (!root.IsMap()) {
-        throw InputError(Diagnostic{yaml_location(file, root.Mark()), "",
+void require_mapping(const StationDocument& station) {
+    if (!station.root.IsMap()) {
+        throw InputError(Diagnostic{yaml_location(station.file, station.root.Mark()), "",
                                     "a station file is a YAML mapping (turntable:, gyro:, …)"});
     }
+}
+
+}  // namespace
+
+void check_station_drivers(const StationDocument& station, DiagnosticSink& sink) {
+    if (!station.root.IsMap()) {
+        return;  // the station file's own reader says so
+    }
+    const YAML::Node& root = station.root;
+    for (const char* role : {"turntable", "gyro", "trigger", "environment"}) {
+        (void)driver_of(root, role, false, station.file, sink);
+    }
+}
+
+StationDevices load_station_devices(const StationDocument& station, const PluginRegistry& registry,
+                                    Clock& clock) {
+    require_mapping(station);
+    const YAML::Node& root = station.root;
+    const std::string& file = station.file;
     StationDevices s;
     s.host = std::make_unique<HostContext>();
     s.host->clock = &clock;
-    s.host->config_dir = station_file.parent_path();
+    s.host->config_dir = station.config_dir;
+    s.host->station = root;
     DiagnosticSink sink;
     s.turntable = downcast<Turntable>(
         make(root, "turntable", DeviceKind::turntable, true, file, registry, *s.host, sink));
@@ -99,6 +122,18 @@ StationDevices load_station_devices(const std::filesystem::path& station_file,
         make(root, "environment", DeviceKind::environment, false, file, registry, *s.host, sink));
     sink.throw_if_any();  // s is destroyed on the way out: nothing half-made escapes
     return s;
+}
+
+StationDevices load_station_devices(const std::filesystem::path& station_file,
+                                    const PluginRegistry& registry, Clock& clock) {
+    const std::string file = station_file.string();
+    return load_station_devices(
+        StationDocument{file, station_file.parent_path(), load_yaml_file(file)}, registry, clock);
+}
+
+bool station_is_simulated(const std::filesystem::path& station_file) {
+    const YAML::Node root = load_yaml_file(station_file.string());
+    return root.IsMap() && root["sim"].IsDefined();
 }
 
 }  // namespace gyrocal::drivers

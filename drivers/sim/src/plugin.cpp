@@ -1,5 +1,5 @@
 // The `sim` plugin: factories for the in-process simulated devices. The first sim device of a
-// station builds the SimStation from the station file's sim: section; the others share it.
+// station builds the SimStation from the station document's sim: section; the others share it.
 
 #include "gyrocal/api/plugin.hpp"
 
@@ -20,7 +20,9 @@ std::shared_ptr<SimStation> shared_station(const FactoryArgs& args) {
         if (args.host->clock == nullptr) {
             throw std::invalid_argument("the sim devices need the station's clock");
         }
-        const auto config = gyrocal::sim::load_sim_config(args.file);
+        // The station as the host parsed it (a session's is its journal snapshot), not the file.
+        const auto config =
+            gyrocal::sim::parse_sim_config(args.host->station, args.file, args.host->config_dir);
         auto station = std::make_shared<SimStation>(config.params, *args.host->clock);
         gyrocal::sim::schedule_faults(*station, config.faults);
         slot = station;
@@ -37,9 +39,10 @@ YamlMapReader params(const FactoryArgs& args, DiagnosticSink& sink) {
 
 Device* create_turntable(const FactoryArgs* a, DiagnosticSink* sink) {
     return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        const std::size_t before = s.size();
         YamlMapReader r = params(args, s);
         r.reject_unknown();
-        if (!s.empty()) {
+        if (s.size() != before) {  // the sink may hold other devices' problems
             return nullptr;
         }
         return new SimTurntable(args.instance, shared_station(args));
@@ -48,10 +51,11 @@ Device* create_turntable(const FactoryArgs* a, DiagnosticSink* sink) {
 
 Device* create_gyro(const FactoryArgs* a, DiagnosticSink* sink) {
     return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        const std::size_t before = s.size();
         YamlMapReader r = params(args, s);
         const double poll_ms = r.number("poll_interval_ms", 0.1, 10000.0).value_or(5.0);
         r.reject_unknown();
-        if (!s.empty()) {
+        if (s.size() != before) {  // the sink may hold other devices' problems
             return nullptr;
         }
         return new SimGyroDaq(args.instance, shared_station(args), Seconds{poll_ms / 1000.0});
@@ -60,9 +64,10 @@ Device* create_gyro(const FactoryArgs* a, DiagnosticSink* sink) {
 
 Device* create_trigger(const FactoryArgs* a, DiagnosticSink* sink) {
     return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        const std::size_t before = s.size();
         YamlMapReader r = params(args, s);
         r.reject_unknown();
-        if (!s.empty()) {
+        if (s.size() != before) {  // the sink may hold other devices' problems
             return nullptr;
         }
         return new SimTrigger(args.instance, shared_station(args));
@@ -71,9 +76,10 @@ Device* create_trigger(const FactoryArgs* a, DiagnosticSink* sink) {
 
 Device* create_environment(const FactoryArgs* a, DiagnosticSink* sink) {
     return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
+        const std::size_t before = s.size();
         YamlMapReader r = params(args, s);
         r.reject_unknown();
-        if (!s.empty()) {
+        if (s.size() != before) {  // the sink may hold other devices' problems
             return nullptr;
         }
         return new SimEnvironment(args.instance, shared_station(args));

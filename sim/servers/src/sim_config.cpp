@@ -257,7 +257,11 @@ void schedule_faults(SimStation& station, const InitialFaults& faults) {
 
 SimConfig load_sim_config(const std::filesystem::path& path) {
     const std::string file = path.string();
-    const YAML::Node root = load_yaml_file(file);
+    return parse_sim_config(load_yaml_file(file), file, path.parent_path());
+}
+
+SimConfig parse_sim_config(const YAML::Node& root, const std::string& file,
+                           const std::filesystem::path& config_dir) {
     DiagnosticSink sink;
     SimConfig config;
     config.source = file;
@@ -284,7 +288,7 @@ SimConfig load_sim_config(const std::filesystem::path& path) {
     read_turntable(sim.child("turntable"), config.params.turntable, config.params.gyro);
     read_gyro(sim.child("gyro"), config.params.gyro);
     read_environment(sim.child("environment"), config.params.environment);
-    read_servers(sim.child("servers"), config.servers, path.parent_path());
+    read_servers(sim.child("servers"), config.servers, config_dir);
     const YAML::Node sim_node = root["sim"];
     // (A missing key of a const node is an invalid node, usable only through IsDefined().)
     const bool has_faults = sim_node.IsMap() && sim_node["faults"].IsDefined();

@@ -136,7 +136,7 @@ TEST(HostTriggerPlugin, LoadsAndRejectsParameters) {
     ASSERT_NE(info, nullptr);
     EXPECT_EQ(info->kind, DeviceKind::trigger);
     VirtualClock clock;
-    HostContext host{&clock, ".", {}};
+    HostContext host{&clock, ".", {}, {}};
     DiagnosticSink ok_sink;
     FactoryArgs ok{"trigger", parse_yaml("type: host-trigger\n", "s.yaml"), "s.yaml", &host};
     auto device =

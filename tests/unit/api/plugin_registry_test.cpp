@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "gyrocal/api/station_devices.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::drivers {
@@ -32,7 +33,7 @@ TEST(PluginRegistry, RefusesAWrongAbiVersion) {
     PluginRegistry registry;
     const auto r = registry.load(kFakes / "wrong_abi" / "gyrocal-fake.so");
     ASSERT_FALSE(r.ok());
-    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 1"));
+    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 2"));
     EXPECT_TRUE(registry.factories().empty());  // nothing half-loaded
 }
 
@@ -118,16 +119,21 @@ TEST_F(Create, AFactoryFailingSilentlyStillGetsAReason) {
     EXPECT_THAT(errors(), HasSubstr("the fake-turntable-silent factory failed without a reason"));
 }
 
+// The parsed document alone: no file of that name exists, and none is read.
+StationDocument document(const std::string& text) {
+    const std::string file = "/nonexistent/station.yaml";
+    return {file, "/nonexistent", parse_yaml(text, file)};
+}
+
 TEST(StationDevices, MissingAndMalformedDriversAreReportedTogether) {
     PluginRegistry registry;
     ASSERT_TRUE(registry.load(kFakes / "good" / "gyrocal-fake.so").ok());
-    test::TempDir dir;
-    const auto file = dir.write("station.yaml",
-                                "turntable:\n  driver: fake-turntable\n"
-                                "environment:\n  driver: { kind: x }\n");
+    const StationDocument station = document(
+        "turntable:\n  driver: fake-turntable\n"
+        "environment:\n  driver: { kind: x }\n");
     VirtualClock clock;
     try {
-        (void)load_station_devices(file, registry, clock);
+        (void)load_station_devices(station, registry, clock);
         FAIL() << "expected InputError";
     } catch (const InputError& e) {
         const std::string what = e.what();
@@ -136,6 +142,39 @@ TEST(StationDevices, MissingAndMalformedDriversAreReportedTogether) {
         EXPECT_THAT(what, HasSubstr("gyro: the station has no gyro: section with a driver:"));
         EXPECT_THAT(what, HasSubstr(":4:11: environment.driver.type: missing"));
     }
+}
+
+TEST(StationDevices, AKindMismatchIsLocatedInTheDocument) {
+    PluginRegistry registry;
+    ASSERT_TRUE(registry.load(kFakes / "good" / "gyrocal-fake.so").ok());
+    const StationDocument station = document(
+        "turntable:\n  driver: { type: fake-turntable }\n"
+        "gyro:\n  driver: { type: fake-turntable }\n");
+    VirtualClock clock;
+    try {
+        (void)load_station_devices(station, registry, clock);
+        FAIL() << "expected InputError";
+    } catch (const InputError& e) {
+        // Line 4: "  driver: { type: " is 18 characters.
+        EXPECT_THAT(e.what(), HasSubstr("/nonexistent/station.yaml:4:19: gyro.driver.type: driver "
+                                        "type 'fake-turntable' makes a turntable, not a gyro"));
+    }
+}
+
+TEST(StationDevices, TheShapeCheckWithoutPluginsNeedsNoDevices) {
+    DiagnosticSink sink;
+    check_station_drivers(document("turntable: { mpe_arcsec: 0.1 }\n"), sink);
+    EXPECT_TRUE(sink.empty());
+    check_station_drivers(document("turntable:\n  driver: fake-turntable\n"
+                                   "gyro:\n  driver: { counter_bits: 32 }\n"),
+                          sink);
+    ASSERT_EQ(sink.size(), 2U);
+    EXPECT_EQ(sink.diagnostics()[0].describe(),
+              "/nonexistent/station.yaml:2:11: turntable.driver: expected a mapping with a type: "
+              "key");
+    EXPECT_EQ(sink.diagnostics()[1].describe(),
+              "/nonexistent/station.yaml:4:11: gyro.driver.type: missing: the driver's type name "
+              "(gyrocal drivers lists them)");
 }
 
 }  // namespace

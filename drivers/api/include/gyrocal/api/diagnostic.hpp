@@ -47,6 +47,7 @@ class DiagnosticSink {
     void add(SourceLocation where, std::string field, std::string message);
     bool empty() const { return diagnostics_.empty(); }
     std::size_t size() const { return diagnostics_.size(); }
+    const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
     void throw_if_any();
 
   private:

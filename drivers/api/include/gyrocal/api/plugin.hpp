@@ -25,7 +25,8 @@
 
 namespace gyrocal::drivers {
 
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+// 2: HostContext carries the station document (a plugin no longer reads the station file).
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 // What the host lends every device of a station.
 struct HostContext {
@@ -34,6 +35,10 @@ struct HostContext {
     // Objects shared by the devices of one station, by key: e.g. the in-process simulator
     // that the sim turntable and the sim gyro both drive.
     std::map<std::string, std::shared_ptr<void>> shared;
+    // The whole station document, parsed once by the host (the file may have changed since,
+    // and a session runs from its journal's snapshot): a plugin that needs a section beyond
+    // its own driver: mapping (the sim plugin: sim:) reads it here, never from the file.
+    YAML::Node station;
 };
 
 struct FactoryArgs {

@@ -1,5 +1,5 @@
 #pragma once
-// The devices of one station, made from its station file's driver: mappings by the plugins
+// The devices of one station, made from its parsed station file's driver: mappings by the plugins
 // that provide their types:
 //
 //   turntable:   { driver: { type: modbus-turntable, transport: tcp, host: …, … } }
@@ -10,10 +10,14 @@
 // Ownership: the registry must outlive the devices (their code is in its plugins), and the
 // devices must go before `host` (they may hold what it shares).
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/environment_sensor.hpp"
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
@@ -38,15 +42,30 @@ struct StationDevices {
     std::vector<Device*> all() const;
 };
 
-// Creates every device the file names. Throws InputError with every problem at
-// file:line:column (a missing turntable or gyro, a driver: that is not a mapping or lacks
-// `type`, an unknown type, a type of the wrong kind, a plugin's own parameter errors);
-// nothing is half-made: on any error no device is returned.
+// A station file as parsed once (procedures/station's Station holds one): what the device
+// factories need of it. The file name is for diagnostics only; nothing here reads it.
+struct StationDocument {
+    std::string file;
+    std::filesystem::path config_dir;  // relative paths in driver parameters resolve against it
+    YAML::Node root;
+};
+
+// Creates every device the document names, through the plugins; connects none of them.
+// Throws InputError with every problem at file:line:column (a missing turntable or gyro, a
+// driver: that is not a mapping or lacks `type`, an unknown type, a type of the wrong kind, a
+// plugin's own parameter errors); nothing is half-made: on any error no device is returned.
+StationDevices load_station_devices(const StationDocument& station, const PluginRegistry& registry,
+                                    Clock& clock);
+
+// The driver: sections' shape without the plugins (for a reader that makes no device, e.g.
+// `gyrocal analyze`): every driver: present is a mapping with a type. A station without
+// devices is no error here; load_station_devices requires the turntable and the gyro.
+void check_station_drivers(const StationDocument& station, DiagnosticSink& sink);
+
+// Reads and parses the file, then as above. (Until every consumer takes the parsed station.)
 StationDevices load_station_devices(const std::filesystem::path& station_file,
                                     const PluginRegistry& registry, Clock& clock);
-
 // A station file with a `sim:` section is the simulated station: it runs on a virtual clock.
-// Throws InputError when the file cannot be read or parsed.
 bool station_is_simulated(const std::filesystem::path& station_file);
 
 }  // namespace gyrocal::drivers

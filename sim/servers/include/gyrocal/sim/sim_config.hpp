@@ -14,6 +14,8 @@
 //     faults:      { modbus_tcp: { delay_ms: 50 }, temperature_excursion: { delta_c: 2 }, … }
 //       link_loss: [ { device: gyro, start_s: 50, duration_s: 10 } ]   # in-process devices
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -89,5 +91,10 @@ struct SimConfig {
 // (unknown keys under `sim:` included). Protocol files default to config/protocols/ beside the
 // config file.
 SimConfig load_sim_config(const std::filesystem::path& path);
+// The same from a station document already parsed (`file` names it in diagnostics; protocol
+// files resolve against `config_dir`): the in-process sim plugin reads the station the host
+// parsed, not the file again.
+SimConfig parse_sim_config(const YAML::Node& root, const std::string& file,
+                           const std::filesystem::path& config_dir);
 
 }  // namespace gyrocal::sim
