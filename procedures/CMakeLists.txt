@@ -2,6 +2,7 @@ add_subdirectory(metrology)
 add_subdirectory(analysis)
 add_subdirectory(report)
 add_subdirectory(engine)
+add_subdirectory(station)
 
 # The clause 7 procedures, for `gyrocal validate|run --procedure`.
 install(DIRECTORY clause7/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/procedures

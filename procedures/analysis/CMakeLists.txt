@@ -9,5 +9,5 @@ target_include_directories(gyrocal_analysis PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_analysis
-    PUBLIC gyrocal::metrology
-    PRIVATE yaml-cpp gyrocal_warnings)
+    PUBLIC gyrocal::metrology gyrocal::api
+    PRIVATE gyrocal_warnings)

@@ -36,6 +36,31 @@ std::optional<double> positive(YamlMapReader& r, std::string_view key, double ma
 
 }  // namespace
 
+StationInputs read_station_inputs(YamlMapReader& site, YamlMapReader& turntable,
+                                  YamlMapReader& gyro, YamlMapReader& procedure) {
+    StationInputs inputs;
+    inputs.source = turntable.file();
+    inputs.latitude_deg = site.number("latitude_deg", -90.0, 90.0);
+    if (const auto v = positive(turntable, "mpe_arcsec", 3600.0)) {
+        inputs.table_mpe_arcsec = *v;
+        inputs.mpe_from_station = true;
+    }
+    if (const auto v = gyro.number("tilt_deg", 0.0, 89.999)) {
+        inputs.tilt_deg = *v;
+        inputs.tilt_from_station = true;
+    }
+    if (const auto v = gyro.number("drift_deg_h", 0.0, 1000.0)) {
+        inputs.drift_deg_h = *v;
+        inputs.drift_from_station = true;
+    }
+    if (const auto v = positive(procedure, "max_read_delay_s", 86400.0)) {
+        inputs.max_read_delay_s = *v;
+        inputs.delay_from_station = true;
+    }
+    return inputs;
+}
+
+// (Until every consumer takes the parsed station.)
 StationInputs load_station_inputs(const std::filesystem::path& path) {
     const std::string file = path.string();
     const YAML::Node root = load_yaml_file(file);
@@ -43,12 +68,7 @@ StationInputs load_station_inputs(const std::filesystem::path& path) {
         throw InputError(Diagnostic{yaml_location(file, root.Mark()), "",
                                     "a station file is a YAML mapping (turntable:, gyro:, …)"});
     }
-    StationInputs inputs;
-    inputs.source = file;
     DiagnosticSink sink;
-    // The station file's schema (README "Station file"): every section is checked here, so a
-    // misspelt key is an error rather than a silent fall-back to Appendix A's figure. The
-    // driver: mappings and the sim: section belong to their own readers.
     YamlMapReader top(root, "", file, sink);
     {
         YamlMapReader station = top.child("station");
@@ -57,57 +77,31 @@ StationInputs load_station_inputs(const std::filesystem::path& path) {
         station.string("location");
         station.reject_unknown();
     }
-    {
-        YamlMapReader site = top.child("site");
-        inputs.latitude_deg = site.number("latitude_deg", -90.0, 90.0);
-        site.string("name");
-        site.reject_unknown();
-    }
-    {
-        YamlMapReader table = top.child("turntable");
-        if (const auto v = positive(table, "mpe_arcsec", 3600.0)) {
-            inputs.table_mpe_arcsec = *v;
-            inputs.mpe_from_station = true;
-        }
-        // The table's limits, read by the procedure engine (gyrocal validate, the dry run);
-        // checked here so the schema stays one. The sim: section states them for the sim.
-        table.number("max_rate_deg_s", 1e-6, 1e5);
-        table.number("accel_deg_s2", 1e-6, 1e6);
-        table.number("pointing_time_s", 0.0, 86400.0);
-        table.boolean("motorised_pointing");
-        table.word("initial_pointing", {"up", "north", "south", "east", "west"});
-        table.string("model");
-        table.string("serial");
-        table.string("certificate");
-        table.skip("driver");
-        table.reject_unknown();
-    }
-    {
-        YamlMapReader gyro = top.child("gyro");
-        if (const auto v = gyro.number("tilt_deg", 0.0, 89.999)) {
-            inputs.tilt_deg = *v;
-            inputs.tilt_from_station = true;
-        }
-        if (const auto v = gyro.number("drift_deg_h", 0.0, 1000.0)) {
-            inputs.drift_deg_h = *v;
-            inputs.drift_from_station = true;
-        }
-        gyro.skip("driver");
-        gyro.reject_unknown();
-    }
+    YamlMapReader site = top.child("site");
+    YamlMapReader table = top.child("turntable");
+    YamlMapReader gyro = top.child("gyro");
+    YamlMapReader procedure = top.child("procedure");
+    const StationInputs inputs = read_station_inputs(site, table, gyro, procedure);
+    site.string("name");
+    site.reject_unknown();
+    table.number("max_rate_deg_s", 1e-6, 1e5);
+    table.number("accel_deg_s2", 1e-6, 1e6);
+    table.number("pointing_time_s", 0.0, 86400.0);
+    table.boolean("motorised_pointing");
+    table.word("initial_pointing", {"up", "north", "south", "east", "west"});
+    table.string("model");
+    table.string("serial");
+    table.string("certificate");
+    table.skip("driver");
+    table.reject_unknown();
+    gyro.skip("driver");
+    gyro.reject_unknown();
     for (const char* device : {"trigger", "environment"}) {
         YamlMapReader d = top.child(device);
         d.skip("driver");
         d.reject_unknown();
     }
-    {
-        YamlMapReader procedure = top.child("procedure");
-        if (const auto v = positive(procedure, "max_read_delay_s", 86400.0)) {
-            inputs.max_read_delay_s = *v;
-            inputs.delay_from_station = true;
-        }
-        procedure.reject_unknown();
-    }
+    procedure.reject_unknown();
     top.skip("sim");
     top.reject_unknown();
     sink.throw_if_any();

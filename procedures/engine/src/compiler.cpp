@@ -1391,15 +1391,8 @@ CompileResult compile_procedure(const std::filesystem::path& file, const Station
     return out;
 }
 
-StationLimits load_station_limits(const std::filesystem::path& station_file) {
-    const std::string file = station_file.string();
-    const YAML::Node root = load_yaml_file(file);
+StationLimits read_station_limits(YamlMapReader& table, YamlMapReader& sim_table) {
     StationLimits limits;
-    DiagnosticSink sink;
-    YamlMapReader top(root, "", file, sink);
-    YamlMapReader sim = top.child("sim");
-    YamlMapReader sim_table = sim.child("turntable");
-    YamlMapReader table = top.child("turntable");
     const auto number = [&](std::string_view key, double min, double max) {
         auto v = sim_table.number(key, min, max);
         return v ? v : table.number(key, min, max);
@@ -1424,6 +1417,18 @@ StationLimits load_station_limits(const std::filesystem::path& station_file) {
     if (initial) {
         limits.initial_pointing = parse_pointing(*initial).value_or(Pointing::up);
     }
+    return limits;
+}
+
+StationLimits load_station_limits(const std::filesystem::path& station_file) {
+    const std::string file = station_file.string();
+    const YAML::Node root = load_yaml_file(file);
+    DiagnosticSink sink;
+    YamlMapReader top(root, "", file, sink);
+    YamlMapReader sim = top.child("sim");
+    YamlMapReader sim_table = sim.child("turntable");
+    YamlMapReader table = top.child("turntable");
+    const StationLimits limits = read_station_limits(table, sim_table);
     sink.throw_if_any();
     return limits;
 }

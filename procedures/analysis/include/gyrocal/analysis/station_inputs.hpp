@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/metrology/appendix_a.hpp"
 
 namespace gyrocal::analysis {
@@ -43,9 +44,15 @@ struct StationInputs {
 // Appendix A's own figures; used when no station file is given.
 StationInputs default_station_inputs();
 
-// Loads the keys above from a station YAML file; absent keys keep Appendix A's figures.
-// Throws InputError (file:line:column and key) for an unreadable file, a YAML syntax error, a
-// section that is not a mapping, a value that is not a number, or a value out of range.
+// Reads the keys above from the parsed station's sections (the station model,
+// procedures/station, hands them in; absent sections are empty readers); absent keys keep
+// Appendix A's figures. A bad value (not a number, out of range) goes to the readers' sink;
+// every key read is marked known to its reader (the model rejects the rest).
+StationInputs read_station_inputs(YamlMapReader& site, YamlMapReader& turntable,
+                                  YamlMapReader& gyro, YamlMapReader& procedure);
+
+// Loads the keys above from a station YAML file and checks its schema. Throws InputError.
+// (Until every consumer takes the parsed station.)
 StationInputs load_station_inputs(const std::filesystem::path& path);
 
 }  // namespace gyrocal::analysis

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/engine/plan.hpp"
 
 namespace gyrocal::engine {
@@ -39,9 +40,14 @@ struct CompileResult {
 
 CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits);
 
-// Reads the station's limits: sim.turntable.{max_rate_deg_s, accel_deg_s2, pointing_time_s,
-// motorised_pointing, initial_pointing} when present, else the same keys under turntable:,
-// else the StationLimits defaults. Throws InputError for an unreadable file or a bad value.
+// Reads the station's limits from its parsed turntable: and sim.turntable: sections (the
+// station model, procedures/station, hands them in): sim.turntable.{max_rate_deg_s,
+// accel_deg_s2, pointing_time_s, motorised_pointing, initial_pointing} when present, else the
+// same keys under turntable:, else the StationLimits defaults. A bad value goes to the
+// readers' sink; every key read is marked known to its reader (the model rejects the rest).
+StationLimits read_station_limits(YamlMapReader& turntable, YamlMapReader& sim_turntable);
+
+// Reads and parses the file, then as above. (Until every consumer takes the parsed station.)
 StationLimits load_station_limits(const std::filesystem::path& station_file);
 
 }  // namespace gyrocal::engine

@@ -1,0 +1,166 @@
+#include "gyrocal/station/station.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <set>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/sha256.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/engine/compiler.hpp"
+
+namespace gyrocal::station {
+
+namespace {
+
+// Every mapping of the document, walked without recursion (a deep document must not take the
+// stack with it): a key given twice is an error at its second place. yaml-cpp keeps both and
+// answers a lookup with the first, so without this the second would be dropped in silence
+// wherever no reader lists its keys (the driver: mappings, the sim: section).
+std::vector<Diagnostic> duplicate_keys(const YAML::Node& root, const std::string& file) {
+    std::vector<Diagnostic> out;
+    std::vector<std::pair<YAML::Node, std::string>> stack{{root, ""}};
+    while (!stack.empty()) {
+        auto [node, path] = std::move(stack.back());
+        stack.pop_back();
+        if (node.IsMap()) {
+            std::set<std::string> seen;
+            for (const auto& kv : node) {
+                const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+                const std::string field = path.empty() ? key : path + "." + key;
+                if (kv.first.IsScalar() && !seen.insert(key).second) {
+                    out.push_back({yaml_location(file, kv.first.Mark()), field, "duplicate key"});
+                }
+                stack.emplace_back(kv.second, field);
+            }
+        } else if (node.IsSequence()) {
+            for (std::size_t i = 0; i < node.size(); ++i) {
+                stack.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+            }
+        }
+    }
+    return out;
+}
+
+bool same_place(const SourceLocation& a, const SourceLocation& b) {
+    return a.file == b.file && a.line == b.line && a.column == b.column;
+}
+
+// The devices made through the plugins and let go unconnected: each factory checks its own
+// parameters. A check moves nothing, so any clock will do; the station's kind is used.
+void check_devices(const Station& s, const drivers::PluginRegistry& plugins, DiagnosticSink& sink) {
+    std::unique_ptr<Clock> clock;
+    if (s.simulated) {
+        clock = std::make_unique<VirtualClock>();
+    } else {
+        clock = std::make_unique<RealClock>();
+    }
+    try {
+        (void)drivers::load_station_devices(s.document(), plugins, *clock);
+    } catch (const InputError& e) {
+        for (const auto& d : e.diagnostics()) {
+            sink.add(d.where, d.field, d.message);
+        }
+    }
+}
+
+std::string text_of(YamlMapReader& r, std::string_view key) {
+    return r.string(key).value_or("");
+}
+
+}  // namespace
+
+drivers::StationDocument Station::document() const {
+    return {file, config_dir, root};
+}
+
+Station parse_station(std::string text, std::string file, const drivers::PluginRegistry* plugins) {
+    Station s;
+    s.sha256 = sha256_hex(text);
+    s.root = parse_yaml(text, file);  // a syntax error ends the parse: nothing after it is known
+    s.text = std::move(text);
+    s.file = std::move(file);
+    s.config_dir = std::filesystem::path(s.file).parent_path();
+    if (!s.root.IsMap()) {
+        throw InputError(Diagnostic{yaml_location(s.file, s.root.Mark()), "",
+                                    "a station file is a YAML mapping (turntable:, gyro:, …)"});
+    }
+    const YAML::Node& root = s.root;
+    s.simulated = root["sim"].IsDefined();
+
+    DiagnosticSink sink;
+    YamlMapReader top(root, "", s.file, sink);
+    YamlMapReader station = top.child("station");
+    YamlMapReader site = top.child("site");
+    YamlMapReader table = top.child("turntable");
+    YamlMapReader gyro = top.child("gyro");
+    YamlMapReader procedure = top.child("procedure");
+    // sim: is the sim plugin's, but for the table limits the simulator states.
+    YamlMapReader sim_table = top.child("sim").child("turntable");
+
+    s.limits = engine::read_station_limits(table, sim_table);
+    s.inputs = analysis::read_station_inputs(site, table, gyro, procedure);
+    s.name = text_of(station, "name");
+    station.string("id");
+    station.string("location");
+    site.string("name");
+    s.turntable = {text_of(table, "model"), text_of(table, "serial"),
+                   text_of(table, "certificate")};
+    table.skip("driver");
+    gyro.skip("driver");
+    for (YamlMapReader* r : {&station, &site, &table, &gyro, &procedure}) {
+        r->reject_unknown();
+    }
+    for (const char* device : {"trigger", "environment"}) {
+        YamlMapReader d = top.child(device);
+        d.skip("driver");
+        d.reject_unknown();
+    }
+    top.reject_unknown();
+
+    if (plugins != nullptr) {
+        check_devices(s, *plugins, sink);
+    } else {
+        drivers::check_station_drivers(s.document(), sink);
+    }
+
+    // Every problem once, in file order. A duplicate the readers found is not repeated by the
+    // walk over the whole document, and two readers of one key (sim.turntable's limits are
+    // also the sim plugin's) say the same thing once.
+    std::vector<Diagnostic> all = sink.diagnostics();
+    for (auto& d : duplicate_keys(root, s.file)) {
+        if (std::none_of(all.begin(), all.end(), [&](const Diagnostic& x) {
+                return x.message == d.message && same_place(x.where, d.where);
+            })) {
+            all.push_back(std::move(d));
+        }
+    }
+    std::stable_sort(all.begin(), all.end(), [](const Diagnostic& a, const Diagnostic& b) {
+        return std::tie(a.where.line, a.where.column) < std::tie(b.where.line, b.where.column);
+    });
+    std::vector<Diagnostic> unique;
+    for (auto& d : all) {
+        if (std::none_of(unique.begin(), unique.end(),
+                         [&](const Diagnostic& x) { return x.describe() == d.describe(); })) {
+            unique.push_back(std::move(d));
+        }
+    }
+    if (!unique.empty()) {
+        throw InputError(std::move(unique));
+    }
+    return s;
+}
+
+Station load_station(const std::filesystem::path& path, const drivers::PluginRegistry* plugins) {
+    return parse_station(read_yaml_text(path.string()), path.string(), plugins);
+}
+
+drivers::StationDevices make_devices(const Station& station, const drivers::PluginRegistry& plugins,
+                                     Clock& clock) {
+    return drivers::load_station_devices(station.document(), plugins, clock);
+}
+
+}  // namespace gyrocal::station
