@@ -9,7 +9,8 @@ add_library(gyrocal::daemon ALIAS gyrocal_daemon)
 target_include_directories(gyrocal_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_daemon
-    PUBLIC gyrocal::session gyrocal::control_protocol gyrocal::journal gyrocal::api Boost::headers
+    PUBLIC gyrocal::session gyrocal::station gyrocal::control_protocol gyrocal::journal gyrocal::api
+           Boost::headers
     PRIVATE gyrocal::engine spdlog::spdlog yaml-cpp gyrocal_warnings)
 
 # GCC 12 at -O2 reports a null dereference inside Boost.Asio's scheduler (inlined into our

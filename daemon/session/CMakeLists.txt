@@ -8,6 +8,6 @@ add_library(gyrocal::session ALIAS gyrocal_session)
 target_include_directories(gyrocal_session PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_session
-    PUBLIC gyrocal::runner gyrocal::journal gyrocal::engine gyrocal::analysis gyrocal::api
-           nlohmann_json::nlohmann_json
+    PUBLIC gyrocal::runner gyrocal::journal gyrocal::station gyrocal::engine gyrocal::analysis
+           gyrocal::api nlohmann_json::nlohmann_json
     PRIVATE gyrocal::report yaml-cpp Threads::Threads gyrocal_warnings)

@@ -1,5 +1,3 @@
-#include <yaml-cpp/yaml.h>
-
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -17,6 +15,7 @@
 #include "gyrocal/report/appendix_b_table.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::cli {
 
@@ -50,24 +49,17 @@ std::string today() {
     return buf;
 }
 
-// The station's name (station.name in its YAML), else the file's name; load_station_inputs
-// has already checked that the file reads.
-std::string station_name(const std::optional<std::string>& station) {
-    if (!station) {
+// The station's name (station.name in its YAML), else the file's name.
+std::string station_name(const std::optional<station::Station>& st) {
+    if (!st) {
         return "none (Appendix A's own figures)";
     }
-    try {
-        const YAML::Node name = YAML::LoadFile(*station)["station"]["name"];
-        if (name && name.IsScalar()) {
-            return name.as<std::string>();
-        }
-    } catch (const YAML::Exception&) {
-        // fall through: the file name still identifies the station
-    }
-    return std::filesystem::path(*station).filename().string();
+    return !st->name.empty() ? st->name : std::filesystem::path(st->file).filename().string();
 }
 
-report::CertificateInput certificate_input(const AnalyzeArgs& a, const analysis::RawDataSet& data,
+report::CertificateInput certificate_input(const AnalyzeArgs& a,
+                                           const std::optional<station::Station>& st,
+                                           const analysis::RawDataSet& data,
                                            const analysis::AnalysisResult& result) {
     report::CertificateInput in;
     const std::string date = today();
@@ -76,7 +68,7 @@ report::CertificateInput certificate_input(const AnalyzeArgs& a, const analysis:
                      : "analyze-" + std::filesystem::path(a.data).stem().string() + "-" + date;
     in.identity.instrument_model = a.instrument_model;
     in.identity.instrument_serial = a.instrument_serial;
-    in.identity.station_name = station_name(a.station);
+    in.identity.station_name = station_name(st);
     in.identity.operator_name = a.operator_name;
     in.identity.date = date;
     in.identity.procedure = "gyrocal analyze (re-analysis of the raw readings " +
@@ -178,11 +170,14 @@ int analyze_command(std::span<const std::string> args, std::ostream& out, std::o
         return kExitBadInput;
     }
     try {
-        const analysis::StationInputs station = a.station
-                                                    ? analysis::load_station_inputs(*a.station)
-                                                    : analysis::default_station_inputs();
+        // The station's Type B inputs; no device is made, so no driver need be installed.
+        std::optional<station::Station> st;
+        if (a.station) {
+            st = station::load_station(*a.station);
+        }
         const analysis::RawDataSet data = analysis::read_raw_csv(a.data);
-        const analysis::AnalysisResult result = analysis::analyze(data, station, a.options);
+        const analysis::AnalysisResult result = analysis::analyze(
+            data, st ? st->inputs : analysis::default_station_inputs(), a.options);
         // Render completely before writing, so a failure never leaves half an answer.
         std::ostringstream rendered;
         if (a.json) {
@@ -191,8 +186,8 @@ int analyze_command(std::span<const std::string> args, std::ostream& out, std::o
             report::write_appendix_b_table(rendered, result);
         }
         if (a.certificate) {
-            const auto written =
-                report::write_certificate_pdf(certificate_input(a, data, result), *a.certificate);
+            const auto written = report::write_certificate_pdf(
+                certificate_input(a, st, data, result), *a.certificate);
             if (!written) {
                 err << "gyrocal analyze: " << written.error().describe() << "\n";
                 return kExitFailure;

@@ -16,11 +16,8 @@
 
 #include "atomic_file.hpp"
 #include "gyrocal/analysis/analyze.hpp"
-#include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
-#include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/station_devices.hpp"
-#include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
@@ -29,6 +26,7 @@
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
 #include "gyrocal/session/outputs.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::cli {
 
@@ -108,8 +106,16 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         return kExitBadInput;
     }
     try {
-        // Everything that can be wrong with the inputs is found before anything moves.
-        const engine::StationLimits limits = engine::load_station_limits(a.station);
+        drivers::PluginRegistry registry;
+        for (const auto& e :
+             registry.load_directory(a.plugins ? std::filesystem::path{*a.plugins}
+                                               : drivers::PluginRegistry::default_directory())) {
+            err << "warning: " << e.message << "\n";
+        }
+        // Everything that can be wrong with the inputs is found before anything moves: the
+        // station checked whole (its devices made, not connected), the procedure against it.
+        const station::Station st = station::load_station(a.station, &registry);
+        const engine::StationLimits& limits = st.limits;
         const engine::CompileResult compiled = engine::compile_procedure(a.procedure, limits);
         if (!compiled.ok()) {
             for (const auto& d : compiled.errors) {
@@ -117,22 +123,16 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
             }
             return kExitBadInput;
         }
-        const analysis::StationInputs inputs = analysis::load_station_inputs(a.station);
-        drivers::PluginRegistry registry;
-        for (const auto& e :
-             registry.load_directory(a.plugins ? std::filesystem::path{*a.plugins}
-                                               : drivers::PluginRegistry::default_directory())) {
-            err << "warning: " << e.message << "\n";
-        }
+        // What the results record is what was compiled, not what the files say hours later.
+        const std::string procedure_text = session::procedure_text(compiled.plan);
         // A simulated station runs in virtual time: hours of dwell in seconds.
         std::unique_ptr<Clock> clock;
-        if (drivers::station_is_simulated(a.station)) {
+        if (st.simulated) {
             clock = std::make_unique<VirtualClock>();
         } else {
             clock = std::make_unique<RealClock>();
         }
-        drivers::StationDevices devices =
-            drivers::load_station_devices(a.station, registry, *clock);
+        drivers::StationDevices devices = station::make_devices(st, registry, *clock);
         const std::filesystem::path dir = a.out;
         std::filesystem::create_directories(dir);
 
@@ -181,7 +181,8 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
 
         session::OutputsInput in;
         in.plan = &plan;
-        in.station_file = a.station;
+        in.station = &st;
+        in.procedure_text = procedure_text;
         in.identity = {a.session_id, a.instrument_model, a.instrument_serial, a.operator_name,
                        a.date.empty() ? session::utc_date() : a.date};
         in.readings = run.readings();

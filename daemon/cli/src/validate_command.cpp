@@ -1,16 +1,18 @@
-// `gyrocal validate --station S --procedure P [--json]`: compiles a procedure against the
-// station's limits and prints the plan, its station time and every error. A dry run: it
-// opens no device and moves nothing.
+// `gyrocal validate --station S --procedure P [--json] [--plugins DIR]`: checks the station
+// whole with the checker behind gyrocald's `start` and `--check` (its devices made through the
+// plugins, none connected), compiles the procedure against its limits, and prints the plan,
+// its station time and every error. A dry run: it opens no device and moves nothing.
 
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <sstream>
 
-#include "gyrocal/analysis/station_inputs.hpp"
+#include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::cli {
 
@@ -67,8 +69,10 @@ nlohmann::json plan_json(const engine::Plan& plan, const engine::StationLimits& 
 int validate_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
     std::optional<std::string> station;
     std::optional<std::string> procedure;
+    std::optional<std::string> plugins;
     bool json = false;
-    const char* usage = "usage: gyrocal validate --station FILE --procedure FILE [--json]\n";
+    const char* usage =
+        "usage: gyrocal validate --station FILE --procedure FILE [--json] [--plugins DIR]\n";
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (args[i] == "--json") {
             json = true;
@@ -76,6 +80,8 @@ int validate_command(std::span<const std::string> args, std::ostream& out, std::
             station = args[++i];
         } else if (args[i] == "--procedure" && i + 1 < args.size()) {
             procedure = args[++i];
+        } else if (args[i] == "--plugins" && i + 1 < args.size()) {
+            plugins = args[++i];
         } else {
             err << "gyrocal validate: unexpected argument '" << args[i] << "'\n" << usage;
             return kExitBadInput;
@@ -86,12 +92,15 @@ int validate_command(std::span<const std::string> args, std::ostream& out, std::
             << usage;
         return kExitBadInput;
     }
+    drivers::PluginRegistry registry;
+    for (const auto& e :
+         registry.load_directory(plugins ? std::filesystem::path{*plugins}
+                                         : drivers::PluginRegistry::default_directory())) {
+        err << "warning: " << e.message << "\n";
+    }
     engine::StationLimits limits;
     try {
-        // The analysis reader checks the station file's whole schema (a misspelt key is an
-        // error); the engine reads the turntable's limits from it.
-        (void)analysis::load_station_inputs(*station);
-        limits = engine::load_station_limits(*station);
+        limits = station::load_station(*station, &registry).limits;
     } catch (const InputError& e) {
         for (const auto& d : e.diagnostics()) {
             err << "error: " << d.describe() << "\n";

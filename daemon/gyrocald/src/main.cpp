@@ -1,6 +1,7 @@
 // gyrocald: the station daemon. `gyrocald --config FILE` (see config/gyrocald.yaml.in).
 //
-// Start-up order: the config (exit 2 on any error, before anything else happens), the log,
+// Start-up order: the config (exit 2 on any error, before anything else happens; --check then
+// checks every station file and stops), the log,
 // the journal, the plugins, the stations (their drivers connected once), the unfinished
 // sessions resumed, the socket; then READY=1 to systemd. SIGTERM and SIGINT stop every
 // session's table, checkpoint it and exit 0.
@@ -25,12 +26,53 @@
 #include "gyrocal/daemon/logging.hpp"
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/daemon/server.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitBadConfig = 2;
+
+// --check: the configuration (already read), then every station file of its `stations:`
+// folder with the checker behind `start` (each file read once and checked whole, its devices
+// made through the plugins and let go unconnected). Creates nothing, connects nothing.
+int check(const gyrocal::daemon::DaemonConfig& config, const std::string& config_file) {
+    gyrocal::drivers::PluginRegistry registry;
+    const auto plugin_dir =
+        config.plugins ? *config.plugins : gyrocal::drivers::PluginRegistry::default_directory();
+    for (const auto& e : registry.load_directory(plugin_dir)) {
+        std::cerr << "gyrocald: warning: plugins: " << e.message << "\n";
+    }
+    std::error_code ec;
+    const auto files = gyrocal::daemon::list_station_files(config.stations, ec);
+    if (ec) {
+        std::cerr << "gyrocald: error: stations: " << config.stations.string() << ": "
+                  << ec.message() << "\n";
+        return kExitBadConfig;
+    }
+    if (files.empty()) {
+        std::cerr << "gyrocald: warning: no station files (*.yaml) in " << config.stations.string()
+                  << "\n";
+    }
+    bool valid = true;
+    for (const auto& f : files) {
+        try {
+            (void)gyrocal::station::load_station(f, &registry);
+            std::cout << f.string() << ": valid\n";
+        } catch (const gyrocal::InputError& e) {
+            valid = false;
+            for (const auto& d : e.diagnostics()) {
+                std::cerr << "gyrocald: error: " << d.describe() << "\n";
+            }
+        }
+    }
+    if (!valid) {
+        return kExitBadConfig;
+    }
+    std::cout << config_file << ": valid\n";
+    return kExitOk;
+}
 
 int usage(const char* why) {
     std::cerr << "gyrocald: " << why << "\nusage: gyrocald --config FILE [--check]\n";
@@ -50,7 +92,8 @@ int main(int argc, char** argv) {
             check_only = true;
         } else if (a == "--help" || a == "-h") {
             std::cout << "usage: gyrocald --config FILE [--check]\n"
-                         "  --check  validate the configuration and exit (0 valid, 2 not)\n";
+                         "  --check  validate the configuration and every station file, and exit\n"
+                         "           (0 valid, 2 not)\n";
             return kExitOk;
         } else {
             return usage(("unexpected argument '" + a + "'").c_str());
@@ -69,8 +112,7 @@ int main(int argc, char** argv) {
         return kExitBadConfig;
     }
     if (check_only) {
-        std::cout << config_file << ": valid\n";
-        return kExitOk;
+        return check(config, config_file);
     }
     try {
         gyrocal::daemon::make_logger(config.log);

@@ -25,6 +25,7 @@
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/session/outputs.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::daemon {
 
@@ -164,29 +165,36 @@ Server::~Server() {
 
 // ---- stations ----
 
-void Server::probe_stations() {
-    stations_.clear();
-    std::error_code ec;
+std::vector<std::filesystem::path> list_station_files(const std::filesystem::path& dir,
+                                                      std::error_code& ec) {
     std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(config_.stations, ec)) {
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
         if (e.is_regular_file() && e.path().extension() == ".yaml") {
             files.push_back(e.path());
         }
     }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+void Server::probe_stations() {
+    stations_.clear();
+    std::error_code ec;
+    const std::vector<std::filesystem::path> files = list_station_files(config_.stations, ec);
     if (ec) {
         spdlog::error("stations: {}: {}", config_.stations.string(), ec.message());
     }
-    std::sort(files.begin(), files.end());
     for (const auto& f : files) {
-        StationInfo st{f.stem().string(), std::filesystem::absolute(f), false, ""};
+        StationInfo st{f.stem().string(), std::filesystem::absolute(f), false, "", {}, {}};
         try {
-            (void)engine::load_station_limits(st.file.string());
+            // The checker behind `start` and `--check`: the file read once, checked whole, its
+            // devices made through the plugins.
+            station::Station parsed = station::load_station(st.file, &registry_);
             RealClock real;  // a probe moves nothing: connect and let go
             VirtualClock simulated;
-            Clock& clock = drivers::station_is_simulated(st.file) ? static_cast<Clock&>(simulated)
-                                                                  : static_cast<Clock&>(real);
-            drivers::StationDevices devices =
-                drivers::load_station_devices(st.file, registry_, clock);
+            Clock& clock =
+                parsed.simulated ? static_cast<Clock&>(simulated) : static_cast<Clock&>(real);
+            drivers::StationDevices devices = station::make_devices(parsed, registry_, clock);
             st.online = true;
             for (drivers::Device* d : devices.all()) {
                 if (auto r = d->connect(); !r) {
@@ -198,7 +206,9 @@ void Server::probe_stations() {
             for (drivers::Device* d : devices.all()) {
                 d->disconnect();
             }
+            st.parsed = std::move(parsed);
         } catch (const InputError& e) {
+            st.errors = e.diagnostics();
             st.reason = e.summary();
         }
         if (st.online) {
@@ -231,20 +241,20 @@ std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord re
     sc.journal = config_.database;
     sc.registry = &registry_;
     sc.station = st.name;
-    sc.station_file = st.file.string();
     sc.suspenders = config_.suspenders;
     sc.sim_pace = config_.sim_speed;
     sc.resumed = resumed;
+    // The session works from the journal's snapshot of the station, never from the file.
     try {
-        sc.limits = engine::load_station_limits(sc.station_file);
+        sc.snapshot = session::snapshot_station(record, &registry_);
     } catch (const InputError& e) {
-        why = "station " + st.name + ": " + e.summary();
+        why = "station " + st.name + " as the journal snapshotted it: " + e.summary();
         return nullptr;
     }
     if (!plan) {
         // Resuming: the plan is compiled again from the files, whose hashes are checked below.
         engine::CompileResult compiled =
-            engine::compile_procedure(record.procedure_file, sc.limits);
+            engine::compile_procedure(record.procedure_file, sc.snapshot.limits);
         if (!compiled.ok()) {
             why = "procedure " + record.procedure_file + ": " + compiled.errors.front().describe();
             return nullptr;
@@ -253,14 +263,19 @@ std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord re
     }
     sc.plan = std::move(*plan);
     if (resumed) {
-        const std::string station_hash = sha256_hex(session::read_text_file(sc.station_file));
-        if (station_hash != record.station_sha256) {
-            why = "the station file " + sc.station_file + " changed since the session started";
-            return nullptr;
-        }
-        if (sha256_hex(session::procedure_text(sc.plan)) != record.procedure_sha256) {
-            why = "the procedure files of " + record.procedure_file +
-                  " changed since the session started";
+        try {
+            if (sha256_hex(read_yaml_text(record.station_file)) != record.station_sha256) {
+                why = "the station file " + record.station_file +
+                      " changed since the session started";
+                return nullptr;
+            }
+            if (sha256_hex(session::procedure_text(sc.plan)) != record.procedure_sha256) {
+                why = "the procedure files of " + record.procedure_file +
+                      " changed since the session started";
+                return nullptr;
+            }
+        } catch (const InputError& e) {
+            why = "a file of the session cannot be read: " + e.summary();
             return nullptr;
         }
     }
@@ -890,13 +905,16 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
             id, ErrorCode::not_found,
             "procedure: no file '" + r.procedure + "' in " + config_.procedures.string());
     }
-    engine::StationLimits limits;
+    // The station as the file is now (an edit since the probe is seen), checked whole with its
+    // devices made: every problem at file:line:column, before any session or journal row.
+    station::Station parsed;
     try {
-        limits = engine::load_station_limits(st->file.string());
+        parsed = station::load_station(st->file, &registry_);
     } catch (const InputError& e) {
         return control::encode_error(id, ErrorCode::invalid_state,
                                      "station " + st->name + ": " + e.summary());
     }
+    const engine::StationLimits& limits = parsed.limits;
     engine::CompileResult compiled = engine::compile_procedure(file.string(), limits);
     if (!compiled.ok()) {
         std::string text;
@@ -918,10 +936,15 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
     rec.id = new_session_id(st->name);
     rec.state = journal::SessionState::running;
     rec.station_file = st->file.string();
-    rec.station_snapshot = session::read_text_file(rec.station_file);
-    rec.station_sha256 = sha256_hex(rec.station_snapshot);
+    rec.station_snapshot = parsed.text;  // exactly the text checked above
+    rec.station_sha256 = parsed.sha256;
     rec.procedure_file = std::filesystem::absolute(file).lexically_normal().string();
-    rec.procedure_snapshot = session::procedure_text(compiled.plan);
+    try {
+        rec.procedure_snapshot = session::procedure_text(compiled.plan);
+    } catch (const InputError& e) {
+        return control::encode_error(id, ErrorCode::bad_request,
+                                     "procedure " + r.procedure + ": " + e.summary());
+    }
     rec.procedure_sha256 = sha256_hex(rec.procedure_snapshot);
     rec.instrument_model = r.instrument_model;
     rec.instrument_serial = r.instrument_serial;

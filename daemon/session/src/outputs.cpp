@@ -3,14 +3,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
@@ -21,22 +20,13 @@ namespace gyrocal::session {
 namespace {
 
 // The station's name and the standard (the turntable) as the station file states them.
-void describe_station(const std::string& station, report::CertificateInput& in) {
-    const YAML::Node root = load_yaml_file(station);
-    const auto text = [](const YAML::Node& n, const char* key) {
-        if (!n.IsDefined() || !n.IsMap()) {
-            return std::string{};
-        }
-        const YAML::Node v = n[key];
-        return v.IsDefined() && v.IsScalar() ? v.Scalar() : std::string{};
-    };
-    in.identity.station_name = text(root["station"], "name");
-    const YAML::Node table = root["turntable"];
+void describe_station(const station::Station& station, report::CertificateInput& in) {
+    in.identity.station_name = station.name;
     report::StandardUsed standard;
     standard.name = "low-speed turntable (reference standard, clause 6.1)";
-    standard.model = text(table, "model");
-    standard.serial = text(table, "serial");
-    standard.certificate = text(table, "certificate");
+    standard.model = station.turntable.model;
+    standard.serial = station.turntable.serial;
+    standard.certificate = station.turntable.certificate;
     in.standards.push_back(standard);
 }
 
@@ -55,23 +45,10 @@ std::vector<analysis::Flag> unique_flags(const std::vector<analysis::Flag>& flag
 
 }  // namespace
 
-std::string read_text_file(const std::string& path) {
-    std::string text;
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-        char buf[8192];
-        std::size_t n = 0;
-        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
-            text.append(buf, n);
-        }
-        std::fclose(f);
-    }
-    return text;
-}
-
 std::string procedure_text(const engine::Plan& plan) {
     std::string text;
     for (const auto& f : plan.files) {
-        text += read_text_file(f);
+        text += read_yaml_text(f);
     }
     return text;
 }
@@ -102,7 +79,8 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     analysis::write_raw_csv(csv, data.readings);
     out.raw_csv = csv.str();
 
-    const analysis::StationInputs inputs = analysis::load_station_inputs(in.station_file);
+    const station::Station& station = *in.station;
+    const analysis::StationInputs& inputs = station.inputs;
     analysis::AnalysisOptions options;
     options.consistency = plan.consistency == "range"
                               ? metrology::ConsistencyVariant::range
@@ -112,8 +90,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
         out.analysed.flags.push_back(f);
     }
     nlohmann::ordered_json j = report::results_json(out.analysed);
-    const std::string text = procedure_text(plan);
-    const std::string procedure_hash = sha256_hex(text);
+    const std::string procedure_hash = sha256_hex(in.procedure_text);
     const auto& c = in.conditions;
     const auto opt = [](const std::optional<double>& v) {
         return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
@@ -124,8 +101,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
          {{"model", in.identity.instrument_model}, {"serial", in.identity.instrument_serial}}},
         {"operator", in.identity.operator_name},
         {"date", in.identity.date},
-        {"station",
-         {{"file", in.station_file}, {"sha256", sha256_hex(read_text_file(in.station_file))}}},
+        {"station", {{"file", station.file}, {"sha256", station.sha256}}},
         {"procedure",
          {{"name", plan.procedure}, {"files", plan.files}, {"sha256", procedure_hash}}},
         {"clock", in.virtual_clock ? "virtual" : "real"},
@@ -148,7 +124,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     cert.identity.procedure_hash = "sha256:" + procedure_hash;
     cert.conditions = {c.temperature_min_c, c.temperature_max_c, c.humidity_min_pct,
                        c.humidity_max_pct};
-    describe_station(in.station_file, cert);
+    describe_station(station, cert);
     cert.result = &out.analysed;
     cert.raw = &data;
     // Drawn into a private temporary file, read back, removed.
@@ -161,8 +137,13 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     const std::filesystem::path tmp = name;
     auto written = report::write_certificate_pdf(cert, tmp);
     if (written) {
-        const std::string bytes = read_text_file(tmp.string());
-        out.certificate_pdf.assign(bytes.begin(), bytes.end());
+        // Our own file, just drawn: read back whole (no input, so none of an input's limits).
+        std::ifstream pdf(tmp, std::ios::binary);
+        out.certificate_pdf.assign(std::istreambuf_iterator<char>(pdf),
+                                   std::istreambuf_iterator<char>());
+        if (!pdf.is_open() || pdf.bad()) {
+            written = make_error(Errc::io, tmp.string() + ": cannot read the certificate back");
+        }
     }
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

@@ -34,6 +34,11 @@ Json opt(const std::optional<double>& v) {
 
 }  // namespace
 
+station::Station snapshot_station(const journal::SessionRecord& record,
+                                  const drivers::PluginRegistry* plugins) {
+    return station::parse_station(record.station_snapshot, record.station_file, plugins);
+}
+
 Session::Session(SessionConfig config, EventFn on_event)
     : config_(std::move(config)), on_event_(std::move(on_event)), suspenders_(config_.suspenders) {
     state_ = config_.record.state == journal::SessionState::created ? journal::SessionState::running
@@ -333,7 +338,7 @@ void Session::body() {
 
 bool Session::load_devices() {
     try {
-        if (drivers::station_is_simulated(config_.station_file)) {
+        if (config_.snapshot.simulated) {
             // A simulated station runs in virtual time from 0 in every daemon, so a resumed
             // session's laboratory is where the journal says it was (runner::StartAt).
             auto v = std::make_unique<VirtualClock>();
@@ -342,10 +347,10 @@ bool Session::load_devices() {
         } else {
             clock_ = std::make_unique<RealClock>();
         }
-        devices_ = drivers::load_station_devices(config_.station_file, *config_.registry, *clock_);
+        devices_ = station::make_devices(config_.snapshot, *config_.registry, *clock_);
         return true;
     } catch (const InputError& e) {
-        mark_broken("the station file cannot be loaded: " + e.summary());
+        mark_broken("the station's devices cannot be made: " + e.summary());
         return false;
     }
 }
@@ -559,7 +564,7 @@ void Session::loop() {
                 }
             }
         }
-        runner::Runner runner(config_.plan, config_.limits, devices_, *clock_);
+        runner::Runner runner(config_.plan, config_.snapshot.limits, devices_, *clock_);
         runner.on_interrupt_check([this] { return interrupt_check(); });
         runner.on_prompt([this](const std::string& text) { return prompt(text); });
         runner.on_run_start([this](const engine::Run& run) -> Result<void> {
@@ -791,7 +796,10 @@ void Session::finish() {
     }
     OutputsInput in;
     in.plan = &config_.plan;
-    in.station_file = config_.station_file;
+    // The journal's snapshots, as the session began: an edit of the files since changes
+    // neither the Type B inputs nor the hashes the results record.
+    in.station = &config_.snapshot;
+    in.procedure_text = config_.record.procedure_snapshot;
     const auto& r = config_.record;
     in.identity = {r.id, r.instrument_model, r.instrument_serial, r.operator_name,
                    r.created_at.substr(0, 10)};

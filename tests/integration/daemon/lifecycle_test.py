@@ -34,7 +34,9 @@ def test_bad_configs(build, source):
     base = tempfile.mkdtemp(prefix="gyrocald-config-")
     sock = os.path.join(base, "run", "gyrocald.sock")
     db = os.path.join(base, "journal.sqlite")
-    good = [f"socket: {sock}", f"database: {db}", f"stations: {base}",
+    # An empty stations folder of its own: --check reads every *.yaml there as a station.
+    stations = tempfile.mkdtemp(prefix="gyrocald-stations-")
+    good = [f"socket: {sock}", f"database: {db}", f"stations: {stations}",
             f"procedures: {os.path.join(source, 'procedures')}",
             "log: { level: info, sink: stderr }"]
     # (name, lines, line:column of the problem, words of the message), counted by hand:

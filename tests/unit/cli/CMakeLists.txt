@@ -9,7 +9,7 @@ gyrocal_add_test(cli_test LABEL unit
     LIBS gyrocal::cli nlohmann_json::nlohmann_json)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(cli_test PRIVATE GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
-add_dependencies(cli_test gyrocal_plugin_sim)
+add_dependencies(cli_test gyrocal_plugin_sim gyrocal_plugin_serial)
 # GCC 12 at -O2 sees a null dereference inside nlohmann::json::value() (a false positive).
 set_source_files_properties(fake_daemon.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 

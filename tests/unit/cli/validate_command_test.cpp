@@ -99,6 +99,9 @@ TEST(ValidateCommand, StationLimitsFromTheTurntableSection) {
   accel_deg_s2: 100
   pointing_time_s: 600
   motorised_pointing: false
+  driver: { type: serial-turntable, device: /dev/ttyUSB0 }
+gyro:
+  driver: { type: serial-gyro, device: /dev/ttyUSB1 }
 )");
     const Outcome o = gyrocal({"validate", "--station", station.string(), "--procedure",
                                kProcedures + "position-deviation.yaml", "--json"});
@@ -109,6 +112,29 @@ TEST(ValidateCommand, StationLimitsFromTheTurntableSection) {
     ASSERT_FALSE(j["errors"].empty());
     EXPECT_THAT(j["errors"][0]["message"].get<std::string>(),
                 HasSubstr("beyond the station's maximum rate of 50 deg/s"));
+}
+
+TEST(ValidateCommand, TheStationIsCheckedWholeWithItsDrivers) {
+    // The checker behind gyrocald's start: the devices are made (none connected), so a driver
+    // parameter out of range is an error. Line 4, "  driver: { type: serial-gyro, " is 31
+    // characters and "counter_bits: " 14: the value starts at column 46.
+    test::TempDir dir;
+    const auto station = dir.write("lab.yaml", R"(turntable:
+  driver: { type: serial-turntable, device: /dev/ttyUSB0 }
+gyro:
+  driver: { type: serial-gyro, counter_bits: 24, device: /dev/ttyUSB1 }
+)");
+    const Outcome o = gyrocal({"validate", "--station", station.string(), "--procedure",
+                               kProcedures + "position-deviation.yaml"});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_THAT(o.err, HasSubstr(station.string() + ":4:46: gyro.driver.counter_bits"));
+    EXPECT_TRUE(o.out.empty());
+    // A station without its devices cannot run a procedure.
+    const auto bare = dir.write("bare.yaml", "turntable: { mpe_arcsec: 0.1 }\n");
+    const Outcome b = gyrocal({"validate", "--station", bare.string(), "--procedure",
+                               kProcedures + "position-deviation.yaml"});
+    EXPECT_EQ(b.code, kExitBadInput);
+    EXPECT_THAT(b.err, HasSubstr("gyro: the station has no gyro: section with a driver:"));
 }
 
 TEST(ValidateCommand, UsageAndStationErrors) {

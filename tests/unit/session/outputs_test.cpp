@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/api/sha256.hpp"
+#include "gyrocal/session/session.hpp"
 
 namespace gyrocal::session {
 namespace {
@@ -22,12 +24,13 @@ const std::string kData = GYROCAL_TEST_DATA_DIR;
 // the example station, as a finished session would hand it in.
 struct Fixture {
     engine::Plan plan;
+    station::Station station = station::load_station(kData + "/example-station.yaml");
     OutputsInput in;
 
     Fixture() {
         plan.procedure = "p";  // no files: the procedure text is empty
         in.plan = &plan;
-        in.station_file = kData + "/example-station.yaml";
+        in.station = &station;
         in.identity.id = "S-0001";
         in.identity.instrument_model = "FOG-1";
         in.identity.instrument_serial = "SN42";
@@ -148,6 +151,32 @@ TEST(SessionOutputs, ResultsJsonCarriesTheSessionsIdentity) {
     // SHA-256 of the empty procedure text (no files), the standard's test vector.
     EXPECT_THAT(out.results_json,
                 HasSubstr("e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"));
+}
+
+TEST(SessionOutputs, TheStationAndProcedureAreTheValuesHandedInNotTheFiles) {
+    // No file has this name: the outputs take everything from the value (the daemon's is
+    // parsed from the journal's snapshot), read nothing from disk.
+    const std::string text =
+        "station: { name: bay 9 }\n"
+        "turntable: { mpe_arcsec: 0.25, model: T-9, serial: S-9 }\n"
+        "gyro: { tilt_deg: 0.3 }\n";
+    const station::Station bay9 = station::parse_station(text, "/nonexistent/bay9.yaml");
+    Fixture f;
+    f.in.station = &bay9;
+    f.in.procedure_text = "steps: []\n";
+    const Outputs out = make(f.in);
+    const Json j = Json::parse(out.results_json);
+    EXPECT_EQ(j["session"]["station"]["file"], "/nonexistent/bay9.yaml");
+    // The hashes of the texts handed in (sha256_hex is checked on FIPS 180-4's vectors).
+    EXPECT_EQ(j["session"]["station"]["sha256"], sha256_hex(text));
+    EXPECT_EQ(j["session"]["procedure"]["sha256"], sha256_hex("steps: []\n"));
+    const Json& type_b = j["inputs"]["type_b"];
+    EXPECT_EQ(type_b["turntable.mpe_arcsec"]["value"], 0.25);
+    EXPECT_EQ(type_b["turntable.mpe_arcsec"]["from"], "station");
+    EXPECT_EQ(type_b["gyro.tilt_deg"]["value"], 0.3);
+    // Not stated: Appendix A's 0.005 °/h.
+    EXPECT_EQ(type_b["gyro.drift_deg_h"]["value"], 0.005);
+    EXPECT_EQ(type_b["gyro.drift_deg_h"]["from"], "Appendix A");
 }
 
 TEST(SessionOutputs, DuplicateFlagsCountOnce) {

@@ -10,16 +10,21 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/control/request.hpp"
 #include "gyrocal/daemon/config.hpp"
 #include "gyrocal/journal/journal.hpp"
 #include "gyrocal/session/session.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::daemon {
 
@@ -28,7 +33,15 @@ struct StationInfo {
     std::filesystem::path file;
     bool online = false;
     std::string reason;  // why not online
+    // The probe's outcome: the station checked whole, or every problem with it.
+    std::optional<station::Station> parsed;
+    std::vector<Diagnostic> errors;
 };
+
+// The station files of a `stations:` folder: its regular *.yaml files, sorted by name (a
+// station's name is its file's stem).
+std::vector<std::filesystem::path> list_station_files(const std::filesystem::path& dir,
+                                                      std::error_code& ec);
 
 class Server {
   public:

@@ -2,7 +2,9 @@
 // A finished session's outputs, made one way for `gyrocal run` and for the daemon: raw.csv
 // (every reading), results.json (the analysis and the session's identity) and the
 // certificate (Appendix B, PDF). Both callers hand in the readings, flags and conditions they
-// hold (the runner's, or the journal's), so the same readings give byte-identical files.
+// hold (the runner's, or the journal's), so the same readings give byte-identical files, and
+// the station and procedure as they were when the session began (the daemon: the journal's
+// snapshots), never the files as they are now.
 
 #include <cstdint>
 #include <optional>
@@ -14,6 +16,7 @@
 #include "gyrocal/api/result.hpp"
 #include "gyrocal/engine/plan.hpp"
 #include "gyrocal/runner/runner.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::session {
 
@@ -27,7 +30,9 @@ struct SessionIdentity {
 
 struct OutputsInput {
     const engine::Plan* plan = nullptr;
-    std::string station_file;  // for the identity block and the station's inputs
+    // The station the session ran on: its Type B inputs, identity and SHA-256.
+    const station::Station* station = nullptr;
+    std::string procedure_text;  // the plan's files as compiled: what the SHA-256 is taken over
     SessionIdentity identity;
     std::vector<analysis::RawReading> readings;  // in plan order
     std::vector<analysis::Flag> flags;           // raised while measuring; repeats are dropped
@@ -43,12 +48,11 @@ struct Outputs {
     analysis::AnalysisResult analysed;
 };
 
-// The concatenated text of the plan's files (what the procedure's SHA-256 is taken over).
+// The concatenated text of the plan's files (what the procedure's SHA-256 is taken over), read
+// now. Throws InputError naming a file that cannot be read (read_yaml_text).
 std::string procedure_text(const engine::Plan& plan);
-std::string read_text_file(const std::string& path);
 
-// Analyses the readings and draws the certificate. Errors: the station's inputs (InputError is
-// thrown, as load_station_inputs does) or the PDF (Errc::io).
+// Analyses the readings and draws the certificate. Errors: the PDF (Errc::io).
 Result<Outputs> make_outputs(const OutputsInput& in);
 
 // Today's date, UTC, YYYY-MM-DD.

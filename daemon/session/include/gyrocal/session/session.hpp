@@ -33,6 +33,7 @@
 #include "gyrocal/engine/plan.hpp"
 #include "gyrocal/journal/journal.hpp"
 #include "gyrocal/session/suspenders.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::session {
 
@@ -41,15 +42,23 @@ using Json = nlohmann::ordered_json;
 struct SessionConfig {
     std::filesystem::path journal;
     const drivers::PluginRegistry* registry = nullptr;
-    std::string station;       // the station's name
-    std::string station_file;  // absolute
-    engine::StationLimits limits;
+    std::string station;  // the station's name
+    // The station as the journal snapshotted it (snapshot_station(record)): the session's
+    // devices, limits and analysis inputs, and the hash its results record. Never the file,
+    // which may have been edited since the session began.
+    station::Station snapshot;
     engine::Plan plan;
     journal::SessionRecord record;  // as journalled (state: where the session was)
     SuspenderLimits suspenders;
     double sim_pace = 0.0;  // simulated stations: station seconds per real second (0: no wait)
     bool resumed = false;   // found unfinished when the daemon started
 };
+
+// The station a session runs on, parsed from its record's station_snapshot (under the name
+// station_file) and checked whole; with `plugins` its devices are made and let go, as at
+// `start`. Throws InputError with every problem.
+station::Station snapshot_station(const journal::SessionRecord& record,
+                                  const drivers::PluginRegistry* plugins);
 
 // Why a command was refused; the control API's error codes of the same names.
 struct Refusal {
