@@ -19,9 +19,10 @@ target_compile_definitions(bench_modbus_overhead PRIVATE
 # real protocols: station time / wall time (target >= 5,000x over real protocols) and station
 # time / the spec's minimum (target <= 1.10).
 add_executable(bench_campaign bench_campaign.cpp)
-target_link_libraries(bench_campaign PRIVATE gyrocal::runner gyrocal::report gyrocal::drivers_sim
-                                             gyrocal::drivers_modbus gyrocal::drivers_can
-                                             gyrocal::drivers_trigger gyrocal::sim_servers
+target_link_libraries(bench_campaign PRIVATE gyrocal::runner gyrocal::station gyrocal::report
+                                             gyrocal::drivers_sim gyrocal::drivers_modbus
+                                             gyrocal::drivers_can gyrocal::drivers_trigger
+                                             gyrocal::sim_servers
                                              nlohmann_json::nlohmann_json gyrocal_warnings)
 target_include_directories(bench_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(bench_campaign PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

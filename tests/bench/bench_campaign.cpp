@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
                  : test::source_dir() / "procedures/clause7/full.yaml";
     try {
         const auto station_file = test::source_dir() / "config/sim.yaml";
-        const engine::StationLimits limits = engine::load_station_limits(station_file);
+        const engine::StationLimits limits = station::load_station(station_file).limits;
         const engine::Plan plan = test::compile_or_throw(procedure, limits);
         const Minimum minimum = spec_minimum(plan, limits);
         const std::vector<double> durations = engine::op_durations_s(plan, limits);

@@ -28,7 +28,6 @@
 #include <vector>
 
 #include "gyrocal/analysis/analyze.hpp"
-#include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/protocol/gyro_can.hpp"
 #include "gyrocal/api/protocol/register_map.hpp"
@@ -43,6 +42,7 @@
 #include "gyrocal/runner/runner.hpp"
 #include "gyrocal/sim/sim_config.hpp"
 #include "gyrocal/sim/sim_servers.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::test {
 
@@ -155,7 +155,9 @@ inline engine::Plan compile_or_throw(const std::filesystem::path& procedure,
 inline CampaignOutcome run_campaign(const std::filesystem::path& procedure, CampaignPath path,
                                     runner::RunnerOptions options = {}) {
     const auto station_file = source_dir() / "config/sim.yaml";
-    const engine::StationLimits limits = engine::load_station_limits(station_file);
+    // The devices are made here, not by the plugins: the station is checked without them.
+    const station::Station station = station::load_station(station_file);
+    const engine::StationLimits& limits = station.limits;
     const engine::Plan plan = compile_or_throw(procedure, limits);
     const sim::SimConfig config = sim::load_sim_config(station_file);
 
@@ -196,8 +198,7 @@ inline CampaignOutcome run_campaign(const std::filesystem::path& procedure, Camp
         analysis::AnalysisOptions a;
         a.consistency = plan.consistency == "range" ? metrology::ConsistencyVariant::range
                                                     : metrology::ConsistencyVariant::from_reference;
-        out.results = report::results_json(
-            analysis::analyze(data, analysis::load_station_inputs(station_file), a));
+        out.results = report::results_json(analysis::analyze(data, station.inputs, a));
     }
     return out;
 }

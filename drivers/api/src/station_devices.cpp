@@ -124,16 +124,4 @@ StationDevices load_station_devices(const StationDocument& station, const Plugin
     return s;
 }
 
-StationDevices load_station_devices(const std::filesystem::path& station_file,
-                                    const PluginRegistry& registry, Clock& clock) {
-    const std::string file = station_file.string();
-    return load_station_devices(
-        StationDocument{file, station_file.parent_path(), load_yaml_file(file)}, registry, clock);
-}
-
-bool station_is_simulated(const std::filesystem::path& station_file) {
-    const YAML::Node root = load_yaml_file(station_file.string());
-    return root.IsMap() && root["sim"].IsDefined();
-}
-
 }  // namespace gyrocal::drivers

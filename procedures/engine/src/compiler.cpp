@@ -1420,17 +1420,4 @@ StationLimits read_station_limits(YamlMapReader& table, YamlMapReader& sim_table
     return limits;
 }
 
-StationLimits load_station_limits(const std::filesystem::path& station_file) {
-    const std::string file = station_file.string();
-    const YAML::Node root = load_yaml_file(file);
-    DiagnosticSink sink;
-    YamlMapReader top(root, "", file, sink);
-    YamlMapReader sim = top.child("sim");
-    YamlMapReader sim_table = sim.child("turntable");
-    YamlMapReader table = top.child("turntable");
-    const StationLimits limits = read_station_limits(table, sim_table);
-    sink.throw_if_any();
-    return limits;
-}
-
 }  // namespace gyrocal::engine

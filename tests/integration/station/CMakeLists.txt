@@ -2,7 +2,7 @@
 # in-process sim devices), exercised as a procedure would.
 gyrocal_add_test(station_test LABEL integration
     SOURCES sim_station_devices_test.cpp
-    LIBS gyrocal::api gyrocal::sim_physics)
+    LIBS gyrocal::station gyrocal::sim_physics)
 target_compile_definitions(station_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
 add_dependencies(station_test gyrocal_plugin_sim gyrocal_plugin_modbus gyrocal_plugin_can
@@ -18,7 +18,7 @@ add_dependencies(run_command_test gyrocal_plugin_sim)
 
 gyrocal_add_test(runner_test LABEL integration
     SOURCES runner_test.cpp
-    LIBS gyrocal::runner gyrocal::sim_physics)
+    LIBS gyrocal::runner gyrocal::station gyrocal::sim_physics)
 target_include_directories(runner_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(runner_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")

@@ -9,6 +9,7 @@
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/sim/sim_station.hpp"
+#include "gyrocal/station/station.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::runner {
@@ -22,8 +23,9 @@ class RunnerOnSim : public ::testing::Test {
   protected:
     void SetUp() override {
         ASSERT_TRUE(registry_.load_directory(GYROCAL_PLUGIN_BUILD_DIR).empty());
-        limits_ = engine::load_station_limits(kStation);
-        devices_ = drivers::load_station_devices(kStation, registry_, clock_);
+        const station::Station s = station::load_station(kStation, &registry_);
+        limits_ = s.limits;
+        devices_ = station::make_devices(s, registry_, clock_);
     }
     engine::Plan compile(const std::string& yaml) {
         const auto file = dir_.write("p.yaml", yaml);

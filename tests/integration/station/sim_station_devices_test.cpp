@@ -9,6 +9,7 @@
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/api/station_devices.hpp"
 #include "gyrocal/sim/sim_station.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::drivers {
 namespace {
@@ -21,8 +22,9 @@ class SimStationDevices : public ::testing::Test {
         for (const auto& e : registry_.load_directory(GYROCAL_PLUGIN_BUILD_DIR)) {
             ADD_FAILURE() << e.describe();
         }
-        devices_ = load_station_devices(std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml",
-                                        registry_, clock_);
+        devices_ = station::make_devices(
+            station::load_station(std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml", &registry_),
+            registry_, clock_);
         for (Device* d :
              std::initializer_list<Device*>{devices_.turntable.get(), devices_.gyro.get(),
                                             devices_.trigger.get(), devices_.environment.get()}) {
@@ -129,8 +131,9 @@ namespace gyrocal::drivers {
 namespace {
 
 TEST(LabExampleStation, EveryDeviceIsMadeFromTheExampleConfig) {
-    // config/lab-example.yaml names real hardware (Modbus TCP, SocketCAN, Modbus RTU): making
-    // the devices validates every parameter without connecting to anything.
+    // config/lab-example.yaml names real hardware (Modbus TCP, SocketCAN, Modbus RTU): the
+    // station checker makes the devices, which validates every parameter without connecting
+    // to anything; then they are made again for use.
     PluginRegistry registry;
     for (const auto& e : registry.load_directory(GYROCAL_PLUGIN_BUILD_DIR)) {
         ADD_FAILURE() << e.describe();
@@ -138,8 +141,10 @@ TEST(LabExampleStation, EveryDeviceIsMadeFromTheExampleConfig) {
     VirtualClock clock;
     StationDevices d;
     try {
-        d = load_station_devices(std::string{GYROCAL_SOURCE_DIR} + "/config/lab-example.yaml",
-                                 registry, clock);
+        const station::Station s = station::load_station(
+            std::string{GYROCAL_SOURCE_DIR} + "/config/lab-example.yaml", &registry);
+        EXPECT_FALSE(s.simulated);
+        d = station::make_devices(s, registry, clock);
     } catch (const InputError& e) {
         FAIL() << e.what();
     }

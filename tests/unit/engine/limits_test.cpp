@@ -18,6 +18,7 @@
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/engine/expression.hpp"
+#include "gyrocal/station/station.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::engine {
@@ -388,7 +389,7 @@ TEST_F(Limits, TheDeepestProcedureWithinTheLimitsCompiles) {
 TEST(LimitsMargin, TheClause7CampaignIsFarWithinTheLimits) {
     const std::string dir = std::string{GYROCAL_SOURCE_DIR} + "/procedures/clause7/";
     const StationLimits sim =
-        load_station_limits(std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml");
+        station::load_station(std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml").limits;
     const CompileResult r = compile_procedure(dir + "full.yaml", sim);
     ASSERT_TRUE(r.ok()) << r.errors.front().describe();
     EXPECT_LT(r.plan.ops.size() * 50, kMaxOperations);

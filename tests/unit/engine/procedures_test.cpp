@@ -10,6 +10,7 @@
 
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/station/station.hpp"
 
 namespace gyrocal::engine {
 namespace {
@@ -18,7 +19,7 @@ const std::string kDir = std::string{GYROCAL_SOURCE_DIR} + "/procedures/clause7/
 const std::string kSimStation = std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml";
 
 StationLimits sim() {
-    return load_station_limits(kSimStation);
+    return station::load_station(kSimStation).limits;
 }
 
 CompileResult compile(const std::string& name) {

@@ -2,5 +2,5 @@
 gyrocal_add_test(report_test LABEL unit
     SOURCES
         certificate_pdf_test.cpp
-    LIBS gyrocal::report)
+    LIBS gyrocal::report gyrocal::station)
 target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -14,7 +14,7 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
-#include "gyrocal/analysis/station_inputs.hpp"
+#include "gyrocal/station/station.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::report {
@@ -113,7 +113,7 @@ const Example& example() {
     static const Example ex = [] {
         Example e;
         e.raw = analysis::read_raw_csv(kData);
-        e.result = analysis::analyze(e.raw, analysis::load_station_inputs(kStation));
+        e.result = analysis::analyze(e.raw, station::load_station(kStation).inputs);
         return e;
     }();
     return ex;

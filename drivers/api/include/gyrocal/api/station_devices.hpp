@@ -62,10 +62,4 @@ StationDevices load_station_devices(const StationDocument& station, const Plugin
 // devices is no error here; load_station_devices requires the turntable and the gyro.
 void check_station_drivers(const StationDocument& station, DiagnosticSink& sink);
 
-// Reads and parses the file, then as above. (Until every consumer takes the parsed station.)
-StationDevices load_station_devices(const std::filesystem::path& station_file,
-                                    const PluginRegistry& registry, Clock& clock);
-// A station file with a `sim:` section is the simulated station: it runs on a virtual clock.
-bool station_is_simulated(const std::filesystem::path& station_file);
-
 }  // namespace gyrocal::drivers

@@ -8,7 +8,6 @@
 //   gyro:      { tilt_deg: 0.1, drift_deg_h: 0.005 }
 //   procedure: { max_read_delay_s: 30 }
 
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,9 +49,5 @@ StationInputs default_station_inputs();
 // every key read is marked known to its reader (the model rejects the rest).
 StationInputs read_station_inputs(YamlMapReader& site, YamlMapReader& turntable,
                                   YamlMapReader& gyro, YamlMapReader& procedure);
-
-// Loads the keys above from a station YAML file and checks its schema. Throws InputError.
-// (Until every consumer takes the parsed station.)
-StationInputs load_station_inputs(const std::filesystem::path& path);
 
 }  // namespace gyrocal::analysis

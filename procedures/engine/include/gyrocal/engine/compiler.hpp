@@ -47,7 +47,4 @@ CompileResult compile_procedure(const std::filesystem::path& file, const Station
 // readers' sink; every key read is marked known to its reader (the model rejects the rest).
 StationLimits read_station_limits(YamlMapReader& turntable, YamlMapReader& sim_turntable);
 
-// Reads and parses the file, then as above. (Until every consumer takes the parsed station.)
-StationLimits load_station_limits(const std::filesystem::path& station_file);
-
 }  // namespace gyrocal::engine

@@ -37,7 +37,7 @@ enum class AnalysisItem { K, Kl, Bs, E, R, Cv, Cg };
 std::string_view to_string(AnalysisItem item);
 
 // The station's capabilities the validator and the dry run need. Read from the station file
-// (see load_station_limits).
+// (read_station_limits, through the station model of procedures/station).
 struct StationLimits {
     double max_rate_deg_s = 300.0;  // clause 6.1: 0–300 °/s
     double accel_deg_s2 = 120.0;
