@@ -17,8 +17,9 @@ gyrocal_daemon_test(cli_flow cli_flow_test.py)
 gyrocal_daemon_test(bad_requests bad_requests_test.py)
 gyrocal_daemon_test(suspenders suspenders_test.py)
 gyrocal_daemon_test(lifecycle lifecycle_test.py)
+gyrocal_daemon_test(station station_test.py)
 set_tests_properties(daemon.cli_flow daemon.bad_requests daemon.suspenders daemon.lifecycle
-                     PROPERTIES TIMEOUT 60)
+                     daemon.station PROPERTIES TIMEOUT 60)
 
 gyrocal_daemon_test(single_instance single_instance_test.py)
 
