@@ -139,9 +139,11 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     if (written) {
         // Our own file, just drawn: read back whole (no input, so none of an input's limits).
         std::ifstream pdf(tmp, std::ios::binary);
-        out.certificate_pdf.assign(std::istreambuf_iterator<char>(pdf),
-                                   std::istreambuf_iterator<char>());
-        if (!pdf.is_open() || pdf.bad()) {
+        std::ostringstream bytes;
+        if (pdf.is_open() && (bytes << pdf.rdbuf())) {
+            const std::string b = bytes.str();
+            out.certificate_pdf.assign(b.begin(), b.end());
+        } else {
             written = make_error(Errc::io, tmp.string() + ": cannot read the certificate back");
         }
     }
