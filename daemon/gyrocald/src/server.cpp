@@ -10,6 +10,7 @@
 #include <array>
 #include <boost/asio/post.hpp>
 #include <boost/asio/read.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <boost/asio/write.hpp>
 #include <deque>
 #include <random>
@@ -55,6 +56,7 @@ struct Server::Client {
     bool eof = false;      // the client has sent all it will; close once everything is answered
     bool reading = false;  // a read is armed
     bool paused = false;   // not read until it reads its replies
+    bool busy = false;     // a reply is being prepared off the loop (start); the rest waits
     bool writing = false;
     bool subscribed = false;
     std::optional<std::string> filter;  // one session's events, or all
@@ -469,10 +471,10 @@ void Server::read(const std::shared_ptr<Client>& c) {
 void Server::process(const std::shared_ptr<Client>& c) {
     // Handle what has arrived while the client keeps up with its replies; past kReadPauseBytes
     // unread, its further lines wait (and its socket is not read) until it reads.
-    while (!c->closed && !c->pending.empty() && c->queued <= kReadPauseBytes) {
+    while (!c->closed && !c->busy && !c->pending.empty() && c->queued <= kReadPauseBytes) {
         control::Frame frame = std::move(c->pending.front());
         c->pending.pop_front();
-        std::string reply;
+        std::optional<std::string> reply;
         try {
             if (const auto* line = std::get_if<std::string>(&frame)) {
                 reply = handle(c, *line);
@@ -485,9 +487,11 @@ void Server::process(const std::shared_ptr<Client>& c) {
             spdlog::error("client {}: a request failed with an unknown exception", c->peer);
             reply = control::encode_error(Json{}, ErrorCode::internal, "the request failed");
         }
-        send(c, std::move(reply));
+        if (reply) {
+            send(c, std::move(*reply));
+        }
     }
-    if (!c->closed && c->pending.empty() && c->queued <= kReadPauseBytes) {
+    if (!c->closed && !c->busy && c->pending.empty() && c->queued <= kReadPauseBytes) {
         read(c);
     } else if (!c->closed) {
         c->paused = true;
@@ -495,7 +499,7 @@ void Server::process(const std::shared_ptr<Client>& c) {
 }
 
 void Server::finish_if_done(const std::shared_ptr<Client>& c) {
-    if (!c->closed && c->eof && c->pending.empty() && c->out.empty()) {
+    if (!c->closed && !c->busy && c->eof && c->pending.empty() && c->out.empty()) {
         drop(c, "");
     }
 }
@@ -752,6 +756,9 @@ void Server::stop() {
     }
     timer_.cancel();
     accept_timer_.cancel();
+    // A compile under way finishes (the engine's limits bound it); its reply is dropped.
+    compile_pool_.stop();
+    compile_pool_.join();
     for (auto& [id, s] : sessions_) {
         s->shutdown();
     }
@@ -767,12 +774,15 @@ void Server::stop() {
 
 // ---- requests ----
 
-std::string Server::handle(const std::shared_ptr<Client>& c, std::string_view line) {
+std::optional<std::string> Server::handle(const std::shared_ptr<Client>& c, std::string_view line) {
     const control::DecodedRequest decoded = control::decode_request(line);
     if (!decoded) {
         return control::encode_error(decoded.error());
     }
     try {
+        if (const auto* r = std::get_if<control::StartRequest>(&decoded.request().command)) {
+            return start(c, decoded.request().id, *r);  // its reply may come later
+        }
         return dispatch(c, decoded.request());
     } catch (const std::exception& e) {
         spdlog::error("request failed: {}", e.what());
@@ -819,7 +829,7 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
         [&](const auto& r) -> std::string {
             using T = std::decay_t<decltype(r)>;
             if constexpr (std::is_same_v<T, control::StartRequest>) {
-                return start(id, r);
+                return control::encode_error(id, ErrorCode::internal, "start is handled apart");
             } else if constexpr (std::is_same_v<T, control::StatusRequest>) {
                 return status(id, r);
             } else if constexpr (std::is_same_v<T, control::ListRequest>) {
@@ -868,7 +878,21 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
         request.command);
 }
 
-std::string Server::start(const Json& id, const control::StartRequest& r) {
+// ---- start: checked on the loop, compiled off it, committed on it ----
+
+// What the compile worker makes of a start request: the station read and checked whole, and the
+// plan compiled against it, or the error reply. Made off the event loop, because a station file
+// and a procedure with its includes can take a second to read and compile (within the engine's
+// limits), and every client and the watchdog would wait meanwhile.
+struct Server::PreparedStart {
+    std::optional<std::string> error;  // the reply, when the request is refused
+    station::Station parsed;
+    engine::CompileResult compiled;
+    std::string procedure_text;
+};
+
+std::optional<std::string> Server::start(const std::shared_ptr<Client>& c, const Json& id,
+                                         const control::StartRequest& r) {
     const StationInfo* st = station(r.station);
     if (st == nullptr) {
         std::string names;
@@ -905,25 +929,90 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
             id, ErrorCode::not_found,
             "procedure: no file '" + r.procedure + "' in " + config_.procedures.string());
     }
+    // The checks that need the files: on the compile worker. The client's further requests
+    // wait for this reply (c->busy), so its replies stay in order.
+    c->busy = true;
+    const std::string station_name = st->name;
+    const std::filesystem::path station_file = st->file;
+    asio::post(compile_pool_, [this, c, id, r, station_name, station_file, file] {
+        auto job = std::make_shared<PreparedStart>();
+        try {
+            prepare_start(*job, id, r, station_name, station_file, file);
+        } catch (const std::exception& e) {
+            job->error = control::encode_error(id, ErrorCode::internal,
+                                               std::string{"start failed: "} + e.what());
+        } catch (...) {
+            job->error = control::encode_error(id, ErrorCode::internal, "start failed");
+        }
+        asio::post(io_, [this, c, id, r, file, job] {
+            std::string reply;
+            try {
+                reply = job->error ? *job->error : commit_start(id, r, file, *job);
+            } catch (const std::exception& e) {
+                reply = control::encode_error(id, ErrorCode::internal,
+                                              std::string{"start failed: "} + e.what());
+            }
+            c->busy = false;
+            send(c, std::move(reply));
+            process(c);
+            finish_if_done(c);
+        });
+    });
+    return std::nullopt;
+}
+
+// On the compile worker: touches no member but the registry (whose factories are called from
+// session threads too) and nothing of the loop's.
+void Server::prepare_start(PreparedStart& job, const Json& id, const control::StartRequest& r,
+                           const std::string& station_name,
+                           const std::filesystem::path& station_file,
+                           const std::filesystem::path& file) {
     // The station as the file is now (an edit since the probe is seen), checked whole with its
     // devices made: every problem at file:line:column, before any session or journal row.
-    station::Station parsed;
     try {
-        parsed = station::load_station(st->file, &registry_);
+        job.parsed = station::load_station(station_file, &registry_);
     } catch (const InputError& e) {
-        return control::encode_error(id, ErrorCode::invalid_state,
-                                     "station " + st->name + ": " + e.summary());
+        job.error = control::encode_error(id, ErrorCode::invalid_state,
+                                          "station " + station_name + ": " + e.summary());
+        return;
     }
-    const engine::StationLimits& limits = parsed.limits;
-    engine::CompileResult compiled = engine::compile_procedure(file.string(), limits);
-    if (!compiled.ok()) {
+    job.compiled = engine::compile_procedure(file.string(), job.parsed.limits);
+    if (!job.compiled.ok()) {
         std::string text;
-        for (std::size_t i = 0; i < compiled.errors.size() && i < 5; ++i) {
-            text += (i ? "; " : "") + compiled.errors[i].describe();
+        for (std::size_t i = 0; i < job.compiled.errors.size() && i < 5; ++i) {
+            text += (i ? "; " : "") + job.compiled.errors[i].describe();
         }
-        return control::encode_error(id, ErrorCode::bad_request,
-                                     "procedure " + r.procedure + " does not compile: " + text);
+        job.error = control::encode_error(
+            id, ErrorCode::bad_request, "procedure " + r.procedure + " does not compile: " + text);
+        return;
     }
+    try {
+        job.procedure_text = session::procedure_text(job.compiled.plan);
+    } catch (const InputError& e) {
+        job.error = control::encode_error(id, ErrorCode::bad_request,
+                                          "procedure " + r.procedure + ": " + e.summary());
+    }
+}
+
+// Back on the loop: the station may have been taken meanwhile; then the journal and the session.
+std::string Server::commit_start(const Json& id, const control::StartRequest& r,
+                                 const std::filesystem::path& file, PreparedStart& job) {
+    const StationInfo* st = station(r.station);
+    if (st == nullptr) {
+        return control::encode_error(id, ErrorCode::not_found, "no station '" + r.station + "'");
+    }
+    for (const auto& [sid, s] : sessions_) {
+        if (s->station() == st->name && !s->done()) {
+            return control::encode_error(id, ErrorCode::busy,
+                                         "station " + st->name + " is running session " + sid +
+                                             " (" + std::string{journal::to_string(s->state())} +
+                                             "); one session per station");
+        }
+    }
+    station::Station& parsed = job.parsed;
+    engine::CompileResult& compiled = job.compiled;
+    const engine::StationLimits& limits = parsed.limits;
+
     if (r.unattended) {
         if (const auto why = needs_operator(compiled.plan)) {
             return control::encode_error(
@@ -939,12 +1028,7 @@ std::string Server::start(const Json& id, const control::StartRequest& r) {
     rec.station_snapshot = parsed.text;  // exactly the text checked above
     rec.station_sha256 = parsed.sha256;
     rec.procedure_file = std::filesystem::absolute(file).lexically_normal().string();
-    try {
-        rec.procedure_snapshot = session::procedure_text(compiled.plan);
-    } catch (const InputError& e) {
-        return control::encode_error(id, ErrorCode::bad_request,
-                                     "procedure " + r.procedure + ": " + e.summary());
-    }
+    rec.procedure_snapshot = job.procedure_text;
     rec.procedure_sha256 = sha256_hex(rec.procedure_snapshot);
     rec.instrument_model = r.instrument_model;
     rec.instrument_serial = r.instrument_serial;

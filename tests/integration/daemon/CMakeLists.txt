@@ -25,7 +25,7 @@ gyrocal_daemon_test(single_instance single_instance_test.py)
 
 # Issue 14: a hostile or careless client, one check per test.
 foreach(check numbers names descriptors idle amplification abort_race journal_deleted
-              journal_read_only disk_full)
+              journal_read_only disk_full compile_off_loop)
     gyrocal_daemon_test(hostile.${check} hostile_test.py ${check})
     set_tests_properties(daemon.hostile.${check} PROPERTIES TIMEOUT 120)
 endforeach()

@@ -412,6 +412,48 @@ def test_disk_full(build, source):
         d.close()
 
 
+# 60 campaigns in one procedure: the engine's budget refuses it (30 of them are estimated at
+# 5.9 days of station time, the limit is a week), but only after compiling some 35 of them,
+# which takes a while.
+SLOW_TO_COMPILE = "procedure: slow\nspec_clause: \"7\"\ntitle: Sixty campaigns\n" \
+    "requires: { axis: up }\nsteps:\n" + "  - include: ../clause7/full.yaml\n" * 60 + \
+    "analysis:\n  items: [K]\n"
+
+
+def test_compile_off_loop(build, source):
+    """A start whose procedure takes long to compile must not hold up other clients: the
+    compile runs off the event loop (issue 14.3), so `list` on another connection is answered
+    while it runs."""
+    d = Daemon(build, source, extra_procedures={"test/slow.yaml": SLOW_TO_COMPILE})
+    try:
+        d.start()
+        slow = d.raw()
+        other = d.raw()
+        t0 = time.time()
+        slow.send(start_req(procedure="test/slow"))
+        r = other.request({"verb": "list"})
+        t_list = time.time() - t0
+        check(r.get("ok") is True, f"list {r}")
+        # The start's reply has not come yet: the list did not wait for the compile.
+        slow.sock.setblocking(False)
+        try:
+            early = slow.sock.recv(65536)
+        except BlockingIOError:
+            early = b""
+        slow.sock.setblocking(True)
+        slow.pending += early
+        check(b"\n" not in slow.pending,
+              f"the start was answered before a list sent after it: {slow.pending[:300]}")
+        reply = slow.reply(timeout=60)
+        t_start = time.time() - t0
+        error_of(reply, "bad_request", "does not compile", "limit")
+        still_up(d)
+        print(f"compile off the loop: list answered after {t_list:.3f} s while the start's "
+              f"compile took {t_start:.2f} s ({reply['error']['message'][:100]})")
+    finally:
+        d.close()
+
+
 CHECKS = {
     "numbers": test_numbers_and_nesting,
     "names": test_control_characters,
@@ -422,6 +464,7 @@ CHECKS = {
     "journal_deleted": test_journal_deleted,
     "journal_read_only": test_journal_read_only,
     "disk_full": test_disk_full,
+    "compile_off_loop": test_compile_off_loop,
 }
 
 

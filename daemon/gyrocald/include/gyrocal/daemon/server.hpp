@@ -10,6 +10,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -76,9 +77,17 @@ class Server {
     void send(const std::shared_ptr<Client>& c, std::string line, bool event = false);
     void write(const std::shared_ptr<Client>& c);
     void drop(const std::shared_ptr<Client>& c, const std::string& why);
-    std::string handle(const std::shared_ptr<Client>& c, std::string_view line);
+    // The reply, or nothing when it comes later (start: compiled off the loop).
+    std::optional<std::string> handle(const std::shared_ptr<Client>& c, std::string_view line);
     std::string dispatch(const std::shared_ptr<Client>& c, const control::Request& request);
-    std::string start(const control::Json& id, const control::StartRequest& r);
+    struct PreparedStart;
+    std::optional<std::string> start(const std::shared_ptr<Client>& c, const control::Json& id,
+                                     const control::StartRequest& r);
+    void prepare_start(PreparedStart& job, const control::Json& id, const control::StartRequest& r,
+                       const std::string& station_name, const std::filesystem::path& station_file,
+                       const std::filesystem::path& file);
+    std::string commit_start(const control::Json& id, const control::StartRequest& r,
+                             const std::filesystem::path& file, PreparedStart& job);
     std::string status(const control::Json& id, const control::StatusRequest& r);
     std::string list(const control::Json& id);
     std::string show(const control::Json& id, const std::string& session);
@@ -106,7 +115,8 @@ class Server {
     drivers::PluginRegistry& registry_;
     std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;
     boost::asio::steady_timer timer_;
-    boost::asio::steady_timer accept_timer_;  // the back-off after a failed accept
+    boost::asio::steady_timer accept_timer_;    // the back-off after a failed accept
+    boost::asio::thread_pool compile_pool_{1};  // start's station check and compile
     std::chrono::milliseconds accept_backoff_{0};
     std::chrono::steady_clock::time_point last_accept_error_log_{};
     std::size_t max_clients_ = 64;
