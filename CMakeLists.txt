@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(gyrocal VERSION 0.1.0 DESCRIPTION "Calibration station for optical gyro goniometers"
+project(gyrocal VERSION 0.3.0 DESCRIPTION "Calibration station for optical gyro goniometers"
         LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -11,6 +11,7 @@ function(gyrocal_add_test name)
                                           gyrocal_warnings)
     target_compile_definitions(${name} PRIVATE
         GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        GYROCAL_PROJECT_VERSION="${PROJECT_VERSION}"
         GYROCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
     gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 30)
 endfunction()

@@ -8,12 +8,11 @@
 #include <ostream>
 
 #include "client_commands.hpp"
+#include "gyrocal/control/banner.hpp"
 
 namespace gyrocal::cli {
 
 namespace {
-
-constexpr const char* kVersion = "0.1.0";
 
 void usage(std::ostream& out) {
     out << "usage: gyrocal [--socket PATH] [--timeout SECONDS] <command> [options]\n"
@@ -187,7 +186,7 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
             return kExitOk;
         }
         if (command == "version" || command == "--version") {
-            out << "gyrocal " << kVersion << "\n";
+            out << "gyrocal " << control::current_version().release << "\n";  // project(VERSION)
             return kExitOk;
         }
     } catch (const std::exception& e) {

@@ -35,7 +35,6 @@ using local = asio::local::stream_protocol;
 using control::ErrorCode;
 using control::Json;
 
-inline constexpr const char* kRelease = "0.2.0";
 // Replies a client may have queued before the daemon stops reading its further requests until
 // it reads (back-pressure, as TCP's window does); the hard caps are ClientLimits'.
 inline constexpr std::size_t kReadPauseBytes = 1U << 20U;
@@ -418,7 +417,7 @@ void Server::accept() {
             c->eof = true;  // closed once the line is out
             finish_if_done(c);
         } else {
-            send(c, control::encode_banner({kRelease, 1, 0}));
+            send(c, control::encode_banner(control::current_version()));
             read(c);
         }
         accept();

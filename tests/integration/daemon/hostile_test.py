@@ -56,6 +56,9 @@ def test_numbers_and_nesting(build, source):
     try:
         d.start()
         c = d.raw()
+        # One version (issue 15): the banner's release is what `gyrocal --version` says.
+        version = d.cli("--version").stdout.split()[-1]
+        check(c.banner["release"] == version, f"banner {c.banner} against --version {version}")
         # Six of these exhausted StartLimitBurst=5 before: each one was exit 134.
         for _ in range(6):
             c.send_bytes(b'{"id":1e400,"verb":"list"}\n')

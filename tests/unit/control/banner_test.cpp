@@ -9,10 +9,12 @@
 namespace gyrocal::control {
 namespace {
 
+// The release is CMake's project(VERSION), the one version of --version, the banner and the
+// certificate (issue 15).
 TEST(Banner, ThisBuildAnnouncesReleaseAndProtocol) {
     EXPECT_EQ(encode_banner(current_version()),
-              "{\"class\":\"VERSION\",\"release\":\"0.1.0\",\"proto_major\":1,\"proto_minor\":0}"
-              "\n");
+              std::string{"{\"class\":\"VERSION\",\"release\":\""} + GYROCAL_PROJECT_VERSION +
+                  "\",\"proto_major\":1,\"proto_minor\":0}\n");
 }
 
 TEST(Banner, RoundTrips) {
