@@ -74,6 +74,47 @@ TEST(LineAssembler, OversizedIsReportedOnceAndAsSoonAsTheLimitIsPassed) {
     EXPECT_FALSE(assembler.discarding());
 }
 
+// Found by fuzz_line_assembler (tests/fuzz/corpus/line_assembler/crash-cr-*): a '\r' was stripped
+// or counted depending on which feed() call it arrived in.
+TEST(LineAssembler, OneCarriageReturnIsDroppedHoweverTheStreamIsSplit) {
+    // "a\r\r\n": the line is "a\r", its ending "\r\n". In one chunk both '\r's were dropped.
+    LineAssembler whole;
+    EXPECT_EQ(whole.feed("a\r\r\n"), lines({"a\r"}));
+    LineAssembler bytewise;
+    std::vector<Frame> got;
+    for (const char c : std::string{"a\r\r\n"}) {
+        for (auto& frame : bytewise.feed(std::string(1, c))) {
+            got.push_back(std::move(frame));
+        }
+    }
+    EXPECT_EQ(got, lines({"a\r"}));
+}
+
+TEST(LineAssembler, CarriageReturnBeforeItsNewlineDoesNotCountAgainstTheLimit) {
+    // Eight bytes and the '\r' of a CRLF ending fit a limit of 8 in one chunk; they must when
+    // the '\n' comes in the next chunk too (it was refused as oversized).
+    LineAssembler assembler{8};
+    EXPECT_EQ(assembler.feed("12345678\r"), lines({}));
+    EXPECT_EQ(assembler.buffered(), 8U);
+    EXPECT_FALSE(assembler.discarding());
+    EXPECT_EQ(assembler.feed("\n"), lines({"12345678"}));
+    // The fuzzer's input: limit 1, "\r\r" then "\n" is the one-byte line "\r".
+    LineAssembler tiny{1};
+    EXPECT_EQ(tiny.feed("\r\r"), lines({}));
+    EXPECT_EQ(tiny.feed("\n"), lines({"\r"}));
+}
+
+TEST(LineAssembler, HeldCarriageReturnCountsOnceMoreOfTheLineComes) {
+    // "12345678\rx" is ten bytes of line content: over a limit of 8 as soon as the 'x' shows
+    // that the '\r' was not the ending.
+    LineAssembler assembler{8};
+    EXPECT_EQ(assembler.feed("12345678\r"), lines({}));
+    const auto frames = assembler.feed("x\nok\n");
+    ASSERT_EQ(frames.size(), 2U);
+    EXPECT_EQ(frames[0], Frame{OversizedLine{8}});
+    EXPECT_EQ(frames[1], Frame{std::string{"ok"}});
+}
+
 // A 10 MB request line fed in 4 KiB pieces, as a socket delivers it: one `oversized`, the
 // buffer never above the 64 KiB limit, and the request after it still read.
 TEST(LineAssembler, TenMegabyteLineIsDiscardedWithBoundedMemory) {

@@ -4,8 +4,9 @@
 // A line longer than the limit is reported once, as soon as it passes the limit (so the daemon
 // can answer `oversized` without waiting for a newline that may never come), and the rest of it
 // is skipped up to its '\n' without being buffered: the buffer never holds more than `limit`
-// bytes, whatever the peer sends. A trailing '\r' is dropped; empty and blank lines (spaces,
-// tabs) are ignored.
+// bytes, whatever the peer sends. One trailing '\r' is dropped and does not count against the
+// limit; empty and blank lines (spaces, tabs) are ignored. The frames do not depend on how the
+// stream is split into feed() calls.
 
 #include <cstddef>
 #include <string>
@@ -35,18 +36,22 @@ class LineAssembler {
     // for the next call.
     std::vector<Frame> feed(std::string_view bytes);
 
-    // Bytes of the unfinished line held now; never more than limit().
+    // Bytes of the unfinished line held now; never more than limit(). A '\r' that ends the
+    // bytes fed so far is not counted: it may turn out to be the line's ending.
     std::size_t buffered() const { return buffer_.size(); }
     // The assembler is skipping the rest of an oversized line.
     bool discarding() const { return discarding_; }
     std::size_t limit() const { return limit_; }
 
   private:
+    // Adds bytes of the current line to the buffer, or reports the line oversized.
+    void append(std::vector<Frame>& frames, std::string_view text);
     void complete_line(std::vector<Frame>& frames);
 
     std::size_t limit_;
     std::string buffer_;
     bool discarding_ = false;
+    bool pending_cr_ = false;  // the last byte fed was a '\r', held out of buffer_
 };
 
 }  // namespace gyrocal::control
