@@ -12,6 +12,7 @@ endif()
 
 option(GYROCAL_BUILD_TESTS "Build the unit, integration tests and benchmarks" ON)
 option(GYROCAL_WERROR "Treat compiler warnings as errors" OFF)
+option(GYROCAL_FUZZ "Build the libFuzzer targets of tests/fuzz, and no tests (clang only)" OFF)
 
 include(GNUInstallDirs)
 include(CTest)
@@ -39,6 +40,18 @@ target_compile_options(gyrocal_warnings INTERFACE
     -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
     $<$<BOOL:${GYROCAL_WERROR}>:-Werror>)
 
+# A fuzz build instruments every library a target links for libFuzzer's coverage and checks it
+# with ASan and UBSan; a UBSan report aborts, so libFuzzer counts it as a crash instead of a
+# line it scrolls past. scripts/fuzz configures it in its own folder (build-fuzz).
+if(GYROCAL_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "GYROCAL_FUZZ needs clang (scripts/fuzz configures clang++-14)")
+    endif()
+    set(GYROCAL_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all)
+    add_compile_options(-fsanitize=fuzzer-no-link ${GYROCAL_SANITIZERS} -fno-omit-frame-pointer)
+    add_link_options(${GYROCAL_SANITIZERS})
+endif()
+
 # Plugins land in one folder of the build tree, so tests and the uninstalled programs find them.
 set(GYROCAL_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
 set(GYROCAL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/gyrocal/plugins)
@@ -51,7 +64,9 @@ add_subdirectory(procedures)
 add_subdirectory(daemon)
 add_subdirectory(systemd)
 
-if(GYROCAL_BUILD_TESTS AND BUILD_TESTING)
+if(GYROCAL_FUZZ)
+    add_subdirectory(tests/fuzz)
+elseif(GYROCAL_BUILD_TESTS AND BUILD_TESTING)
     add_subdirectory(tests)
 endif()
 

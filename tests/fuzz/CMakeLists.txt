@@ -1,0 +1,45 @@
+# Fuzz targets: <name>.cpp defines LLVMFuzzerTestOneInput and corpus/<name>/ holds its seed
+# inputs; <name>.dict and <name>.options, where there are any, are the dictionary and the
+# libFuzzer flags scripts/fuzz gives it (README "Development").
+#
+# In a fuzz build (GYROCAL_FUZZ, clang) each becomes fuzz/fuzz_<name>, linked with libFuzzer,
+# for scripts/fuzz. In every other build each is linked with replay_main.cpp instead and runs
+# its corpus once as the unit test fuzz_replay.<name>, so the corpora, and every crash input
+# added to them, keep passing between fuzz runs.
+set(GYROCAL_FUZZ_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+if(GYROCAL_FUZZ)
+    add_custom_target(gyrocal_fuzzers)
+endif()
+
+function(gyrocal_add_fuzz_target name)
+    cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+    if(GYROCAL_FUZZ)
+        set(target fuzz_${name})
+        add_executable(${target} ${name}.cpp)
+        target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+        target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+        set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+        add_dependencies(gyrocal_fuzzers ${target})
+    else()
+        set(target fuzz_replay_${name})
+        add_executable(${target} ${name}.cpp replay_main.cpp)
+        add_test(NAME fuzz_replay.${name} COMMAND ${target} ${GYROCAL_FUZZ_CORPUS_DIR}/${name})
+        set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS unit TIMEOUT 60)
+    endif()
+    target_link_libraries(${target} PRIVATE ${ARG_LIBS} gyrocal_warnings)
+    target_compile_definitions(${target} PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# The control API (daemon/protocol).
+gyrocal_add_fuzz_target(line_assembler LIBS gyrocal::control_protocol)
+gyrocal_add_fuzz_target(request LIBS gyrocal::control_protocol)
+# Readings and station files (procedures/analysis, procedures/engine).
+gyrocal_add_fuzz_target(raw_csv LIBS gyrocal::analysis)
+gyrocal_add_fuzz_target(procedure LIBS gyrocal::engine)
+gyrocal_add_fuzz_target(station LIBS gyrocal::analysis gyrocal::engine)
+# The wire-protocol codecs (drivers/api/src/protocol).
+gyrocal_add_fuzz_target(can_frame LIBS gyrocal::api)
+gyrocal_add_fuzz_target(gyro_can_layout LIBS gyrocal::api)
+gyrocal_add_fuzz_target(serial_gyro LIBS gyrocal::api)
+gyrocal_add_fuzz_target(line_protocol LIBS gyrocal::api)
+gyrocal_add_fuzz_target(register_map LIBS gyrocal::api)

@@ -1,0 +1,3 @@
+sample_id: 0x100
+sync_id: 0x100
+angle_id: 0x181
