@@ -12,6 +12,8 @@ endif()
 
 option(GYROCAL_BUILD_TESTS "Build the unit, integration tests and benchmarks" ON)
 option(GYROCAL_WERROR "Treat compiler warnings as errors" OFF)
+set(GYROCAL_SANITIZE "" CACHE STRING
+    "Sanitizers for every target and link: address,undefined or thread (empty: none)")
 
 include(GNUInstallDirs)
 include(CTest)
@@ -30,6 +32,24 @@ find_package(spdlog REQUIRED)
 if(GYROCAL_BUILD_TESTS)
     find_package(GTest REQUIRED)
     include(GoogleTest)
+endif()
+
+# Sanitizers apply to every target, plugins and tests included: a plugin built without them
+# would hide its own bugs and, under TSan, report races on memory it touches as false ones.
+# -fno-sanitize-recover makes UB end the test instead of only printing a line.
+if(GYROCAL_SANITIZE)
+    set(_known "^(address,undefined|undefined,address|address|undefined|thread)$")
+    if(NOT GYROCAL_SANITIZE MATCHES "${_known}")
+        message(FATAL_ERROR "GYROCAL_SANITIZE=${GYROCAL_SANITIZE}: expected address,undefined, "
+                            "address, undefined or thread")
+    endif()
+    # -O1 after the build type's -O2: what the sanitizers' documentation advises (the reports'
+    # stacks keep their frames), and it compiles faster.
+    add_compile_options(-fsanitize=${GYROCAL_SANITIZE} -fno-omit-frame-pointer -O1)
+    if(GYROCAL_SANITIZE MATCHES "undefined")
+        add_compile_options(-fno-sanitize-recover=undefined)
+    endif()
+    add_link_options(-fsanitize=${GYROCAL_SANITIZE})
 endif()
 
 # Warnings are an INTERFACE target linked PRIVATE, so they never leak to consumers.

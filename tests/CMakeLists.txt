@@ -1,3 +1,21 @@
+# Sanitized code runs slower (ASan about 2x, TSan 5-15x): every test's ctest timeout, and the
+# tests' own waits on the real clock (GYROCAL_TEST_TIME_SCALE, read by the daemon harness and
+# the C++ tests' waits), stretch by this factor in a sanitizer's build folder.
+if(GYROCAL_SANITIZE STREQUAL "thread")
+    set(GYROCAL_TEST_TIME_SCALE 10)
+elseif(GYROCAL_SANITIZE)
+    set(GYROCAL_TEST_TIME_SCALE 3)
+else()
+    set(GYROCAL_TEST_TIME_SCALE 1)
+endif()
+
+# gyrocal_test_timeout(<seconds> <test>...): the tests' TIMEOUT, and the time scale they run at.
+function(gyrocal_test_timeout seconds)
+    math(EXPR timeout "${seconds} * ${GYROCAL_TEST_TIME_SCALE}")
+    set_tests_properties(${ARGN} PROPERTIES TIMEOUT ${timeout}
+                         ENVIRONMENT GYROCAL_TEST_TIME_SCALE=${GYROCAL_TEST_TIME_SCALE})
+endfunction()
+
 # gyrocal_add_test(<name> LABEL <unit|integration|slow> SOURCES ... LIBS ...)
 # One GoogleTest executable per folder-level concern; tests are discovered individually and
 # labelled so that `ctest -L unit` is the fast loop.
@@ -12,7 +30,10 @@ function(gyrocal_add_test name)
     target_compile_definitions(${name} PRIVATE
         GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         GYROCAL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 30)
+    math(EXPR discovery_timeout "30 * ${GYROCAL_TEST_TIME_SCALE}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${discovery_timeout}
+                         PROPERTIES LABELS ${ARG_LABEL}
+                                    ENVIRONMENT GYROCAL_TEST_TIME_SCALE=${GYROCAL_TEST_TIME_SCALE})
 endfunction()
 
 add_subdirectory(unit)

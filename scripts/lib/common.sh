@@ -45,13 +45,18 @@ gyrocal_ensure_packages() {
 }
 
 # Configures (once) and builds with two jobs; warnings are errors here so they stay at zero.
+# GYROCAL_CMAKE_ARGS (an array) adds options to the first configure, e.g. the sanitizers.
 gyrocal_build() {
-    local generator=()
+    local generator=() launcher=()
     command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+    # The sanitizer folders rebuild everything once; a shared ccache makes the second time cheap.
+    command -v ccache >/dev/null 2>&1 &&
+        launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
     if [ ! -f "$GYROCAL_BUILD/CMakeCache.txt" ]; then
         gyrocal_log "configuring $GYROCAL_BUILD"
-        cmake -S "$GYROCAL_ROOT" -B "$GYROCAL_BUILD" "${generator[@]}" \
-            -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGYROCAL_WERROR=ON >/dev/null
+        cmake -S "$GYROCAL_ROOT" -B "$GYROCAL_BUILD" "${generator[@]}" "${launcher[@]}" \
+            -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGYROCAL_WERROR=ON \
+            "${GYROCAL_CMAKE_ARGS[@]}" >/dev/null
     fi
     gyrocal_log "building"
     cmake --build "$GYROCAL_BUILD" -j"${GYROCAL_JOBS:-2}"

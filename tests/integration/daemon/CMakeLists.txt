@@ -6,7 +6,8 @@ function(gyrocal_daemon_test name script)
     add_test(NAME daemon.${name}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
                      ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${ARGN})
-    set_tests_properties(daemon.${name} PROPERTIES LABELS integration TIMEOUT 600)
+    set_tests_properties(daemon.${name} PROPERTIES LABELS integration)
+    gyrocal_test_timeout(600 daemon.${name})
 endfunction()
 
 gyrocal_daemon_test(kill_9_ten_times_same_certificate kill_test.py 10)
@@ -17,7 +18,6 @@ gyrocal_daemon_test(cli_flow cli_flow_test.py)
 gyrocal_daemon_test(bad_requests bad_requests_test.py)
 gyrocal_daemon_test(suspenders suspenders_test.py)
 gyrocal_daemon_test(lifecycle lifecycle_test.py)
-set_tests_properties(daemon.cli_flow daemon.bad_requests daemon.suspenders daemon.lifecycle
-                     PROPERTIES TIMEOUT 60)
+gyrocal_test_timeout(60 daemon.cli_flow daemon.bad_requests daemon.suspenders daemon.lifecycle)
 
 gyrocal_daemon_test(single_instance single_instance_test.py)

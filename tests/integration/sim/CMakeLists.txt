@@ -15,4 +15,5 @@ add_test(NAME gyrocal_sim.process_endpoints_mbpoll_signals
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gyrocal_sim_test.sh $<TARGET_FILE:gyrocal-sim>
                  ${PROJECT_SOURCE_DIR}/config/sim.yaml)
 set_tests_properties(gyrocal_sim.process_endpoints_mbpoll_signals PROPERTIES
-    LABELS integration TIMEOUT 120)
+    LABELS integration)
+gyrocal_test_timeout(120 gyrocal_sim.process_endpoints_mbpoll_signals)

@@ -18,14 +18,16 @@ using Bytes = std::vector<std::uint8_t>;
 
 // CRC-16/CCITT-FALSE, bit by bit, independent of the project's table or loop.
 std::uint16_t crc_ccitt(const Bytes& b) {
-    std::uint16_t crc = 0xFFFF;
+    // unsigned, not uint16_t: a uint16_t is promoted to int by <<, and with UBSan's shift checks
+    // GCC no longer sees that the int is non-negative and warns (-Wsign-conversion).
+    unsigned crc = 0xFFFFU;
     for (std::uint8_t byte : b) {
-        crc = static_cast<std::uint16_t>(crc ^ (byte << 8U));
+        crc ^= unsigned{byte} << 8U;
         for (int i = 0; i < 8; ++i) {
-            crc = static_cast<std::uint16_t>((crc & 0x8000U) ? (crc << 1U) ^ 0x1021U : crc << 1U);
+            crc = ((crc & 0x8000U) ? (crc << 1U) ^ 0x1021U : crc << 1U) & 0xFFFFU;
         }
     }
-    return crc;
+    return static_cast<std::uint16_t>(crc);
 }
 
 Bytes frame(std::uint8_t type, Bytes payload) {
