@@ -15,13 +15,12 @@ usage: cli_flow_test.py BUILD_DIR SOURCE_DIR"""
 import json
 import os
 import re
-import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import Daemon  # noqa: E402
+from daemon_harness import Daemon, run  # noqa: E402
 
 K_SCALE = "clause7/k-scale-factor"
 RUNS = 6       # six stops in the for_each
@@ -42,17 +41,16 @@ def committed(d, session):
 
 
 def validate_counts(d):
-    r = subprocess.run([d.gyrocal(), "validate", "--station",
-                        os.path.join(d.stations, "sim.yaml"), "--procedure",
-                        os.path.join(d.source, "procedures", K_SCALE + ".yaml"), "--json"],
-                       capture_output=True, text=True, timeout=60)
+    r = run([d.gyrocal(), "validate", "--station", os.path.join(d.stations, "sim.yaml"),
+             "--procedure", os.path.join(d.source, "procedures", K_SCALE + ".yaml"), "--json"],
+            60)
     check(r.returncode == 0, f"validate exited {r.returncode}: {r.stderr}")
     plan = json.loads(r.stdout)
     check(plan["valid"] is True, f"k-scale-factor is not valid: {plan['errors']}")
     check(len(plan["runs"]) == RUNS, f"validate: {len(plan['runs'])} runs, expected {RUNS}")
     check(plan["readings"] == READINGS,
           f"validate: {plan['readings']} readings, expected {READINGS}")
-    return [run["key"] for run in plan["runs"]]
+    return [entry["key"] for entry in plan["runs"]]
 
 
 def test_unattended(d):

@@ -1,5 +1,12 @@
 """A gyrocald on a temporary station folder, driven through the gyrocal CLI, for the daemon's
-integration tests. Every wait is bounded; every process is killed at the end."""
+integration tests. Every wait is bounded; every process is stopped at the end.
+
+Under a sanitizer (scripts/test --sanitize) the daemon's log is where its reports land, and the
+log lives in a temporary folder deleted at the end: so close() stops the daemon with SIGTERM
+(LeakSanitizer reports only on a normal exit), prints the log to stderr when the test failed
+or the log holds a report, and then fails the test on a report. The CLI's stderr is checked
+the same way. GYROCAL_TEST_TIME_SCALE (ctest sets it in a sanitizer's build folder) stretches
+every wait."""
 
 import json
 import os
@@ -9,7 +16,38 @@ import socket
 import sqlite3
 import subprocess
 import tempfile
+import sys
 import time
+
+# The first line of each sanitizer's report (ASan, UBSan, TSan, LSan).
+SANITIZER_MARKERS = ("ERROR: AddressSanitizer", "runtime error:", "WARNING: ThreadSanitizer",
+                     "ERROR: LeakSanitizer")
+TIME_SCALE = float(os.environ.get("GYROCAL_TEST_TIME_SCALE", "1"))
+
+
+def scaled(seconds):
+    """A wait bound for the real clock, stretched for a slow (sanitized) build."""
+    return seconds * TIME_SCALE
+
+
+def sanitizer_report(text):
+    """The first marker of a sanitizer report found in `text`, or None."""
+    return next((m for m in SANITIZER_MARKERS if m in text), None)
+
+
+def check_no_sanitizer_report(what, text):
+    marker = sanitizer_report(text)
+    if marker:
+        sys.stderr.write(f"--- {what} ---\n{text}\n--- end of {what} ---\n")
+        raise AssertionError(f"{what}: sanitizer report ({marker})")
+
+
+def run(args, timeout):
+    """subprocess.run of one of our programs, output captured; its stderr must hold no
+    sanitizer report, whatever its exit code."""
+    r = subprocess.run(args, capture_output=True, text=True, timeout=scaled(timeout))
+    check_no_sanitizer_report(f"{os.path.basename(args[0])} stderr", r.stderr)
+    return r
 
 
 class Daemon:
@@ -70,7 +108,7 @@ class Daemon:
     def start(self):
         self.proc = subprocess.Popen([self.gyrocald(), "--config", self.config],
                                      stdout=self.log, stderr=self.log)
-        deadline = time.time() + 20
+        deadline = time.time() + scaled(20)
         while time.time() < deadline:
             if self.proc.poll() is not None:
                 raise AssertionError(f"gyrocald exited with {self.proc.returncode}; "
@@ -84,15 +122,15 @@ class Daemon:
 
     def kill9(self):
         self.proc.send_signal(signal.SIGKILL)
-        self.proc.wait(timeout=10)
+        self.proc.wait(timeout=scaled(10))
 
     def term(self):
         self.proc.send_signal(signal.SIGTERM)
-        return self.proc.wait(timeout=60)
+        return self.proc.wait(timeout=scaled(60))
 
     def cli(self, *args, check=True, timeout=120):
-        r = subprocess.run([self.gyrocal(), "--socket", self.socket] + list(args),
-                           capture_output=True, text=True, timeout=timeout)
+        # Even where the exit code does not matter (check=False), a report does.
+        r = run([self.gyrocal(), "--socket", self.socket] + list(args), timeout)
         if check and r.returncode != 0:
             raise AssertionError(f"gyrocal {' '.join(args)} exited {r.returncode}: "
                                  f"{r.stdout}{r.stderr}")
@@ -114,7 +152,7 @@ class Daemon:
         return self.cli(*args).stdout.splitlines()[0].strip()
 
     def wait_for(self, session, predicate, what, seconds=120):
-        deadline = time.time() + seconds
+        deadline = time.time() + scaled(seconds)
         s = None
         while time.time() < deadline:
             s = self.status(session)
@@ -130,7 +168,7 @@ class Daemon:
 
     def wait_exit(self, seconds=60):
         """The daemon's exit code, once it has exited on its own."""
-        return self.proc.wait(timeout=seconds)
+        return self.proc.wait(timeout=scaled(seconds))
 
     def raw(self):
         """A raw control connection (banner already read)."""
@@ -151,22 +189,44 @@ class Daemon:
 
     def reference_run(self, procedure, session, date, out):
         """The same procedure by `gyrocal run`, in-process, for the same seed and identity."""
-        r = subprocess.run([self.gyrocal(), "run", "--station",
-                            os.path.join(self.stations, "sim.yaml"), "--procedure",
-                            os.path.join(self.source, "procedures", procedure), "--out", out,
-                            "--session-id", session, "--date", date, "--instrument-model",
-                            "FOG-1", "--instrument-serial", "SN42", "--operator", "alice",
-                            "--plugins", os.path.join(self.build, "plugins"), "--yes"],
-                           capture_output=True, text=True, timeout=300)
+        r = run([self.gyrocal(), "run", "--station", os.path.join(self.stations, "sim.yaml"),
+                 "--procedure", os.path.join(self.source, "procedures", procedure), "--out", out,
+                 "--session-id", session, "--date", date, "--instrument-model", "FOG-1",
+                 "--instrument-serial", "SN42", "--operator", "alice",
+                 "--plugins", os.path.join(self.build, "plugins"), "--yes"], 300)
         if r.returncode != 0:
             raise AssertionError("gyrocal run failed: " + r.stderr)
 
     def close(self):
+        """Stops the daemon, then fails on a sanitizer report in its log. Called from a
+        `finally:`, so an exception on its way out means the test failed: the log is printed."""
+        failed = sys.exc_info()[0] is not None
+        hung = False
         if self.proc and self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.wait(timeout=10)
+            # SIGTERM, not SIGKILL: LeakSanitizer runs only when the daemon exits by itself.
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=scaled(60))
+            except subprocess.TimeoutExpired:
+                hung = True
+                self.proc.kill()
+                self.proc.wait(timeout=scaled(10))
         self.log.close()
-        shutil.rmtree(self.dir, ignore_errors=True)
+        try:
+            with open(os.path.join(self.dir, "gyrocald.log"), errors="replace") as f:
+                text = f.read()
+            marker = sanitizer_report(text)
+            if failed or hung or marker:
+                sys.stderr.write(f"--- gyrocald log ---\n{text}\n--- end of gyrocald log ---\n")
+            if failed:
+                return  # the test's own exception goes on
+            if marker:
+                raise AssertionError(f"gyrocald: sanitizer report ({marker}); its log is above")
+            if hung:
+                raise AssertionError(f"gyrocald did not exit within {scaled(60):.0f} s of "
+                                     "SIGTERM; its log is above")
+        finally:
+            shutil.rmtree(self.dir, ignore_errors=True)
 
 
 class RawClient:
@@ -174,7 +234,7 @@ class RawClient:
 
     def __init__(self, path, timeout=10.0):
         self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        self.sock.settimeout(timeout)
+        self.sock.settimeout(scaled(timeout))
         self.sock.connect(path)
         self.pending = b""
         self.banner = json.loads(self.line())
@@ -187,11 +247,11 @@ class RawClient:
 
     def line(self, timeout=10.0):
         """The next line, or AssertionError when none comes within `timeout`; b"" at EOF."""
-        deadline = time.time() + timeout
+        deadline = time.time() + scaled(timeout)
         while b"\n" not in self.pending:
             left = deadline - time.time()
             if left <= 0:
-                raise AssertionError(f"no reply line within {timeout} s")
+                raise AssertionError(f"no reply line within {scaled(timeout)} s")
             self.sock.settimeout(left)
             try:
                 chunk = self.sock.recv(65536)

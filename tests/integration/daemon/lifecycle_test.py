@@ -7,14 +7,13 @@ usage: lifecycle_test.py BUILD_DIR SOURCE_DIR"""
 
 import os
 import sqlite3
-import subprocess
 import stat
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import Daemon  # noqa: E402
+from daemon_harness import Daemon, run  # noqa: E402
 
 K_SCALE = "clause7/k-scale-factor"
 RUNS = READINGS = 6  # six stops, one sample each
@@ -26,8 +25,7 @@ def check(cond, what):
 
 
 def run_gyrocald(build, *args):
-    return subprocess.run([os.path.join(build, "daemon", "gyrocald", "gyrocald")] + list(args),
-                          capture_output=True, text=True, timeout=30)
+    return run([os.path.join(build, "daemon", "gyrocald", "gyrocald")] + list(args), 30)
 
 
 def test_bad_configs(build, source):

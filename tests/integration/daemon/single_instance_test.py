@@ -5,11 +5,10 @@ its run not discarded, it goes on and finishes).
 usage: single_instance_test.py BUILD_DIR SOURCE_DIR"""
 
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import Daemon  # noqa: E402
+from daemon_harness import Daemon, run  # noqa: E402
 
 
 def check(cond, what):
@@ -24,8 +23,7 @@ def main():
         d.start()
         session = d.start_session("clause7/k-scale-factor")
         d.wait_for(session, lambda s: s["run"]["index"] is not None, "the first run", 20)
-        second = subprocess.run([d.gyrocald(), "--config", d.config], capture_output=True,
-                                text=True, timeout=30)
+        second = run([d.gyrocald(), "--config", d.config], 30)
         check(second.returncode == 1, f"the second daemon exited {second.returncode}")
         check("another gyrocald" in second.stderr, f"its message: {second.stderr[-500:]}")
         check(d.proc.poll() is None, "the first daemon is still up")

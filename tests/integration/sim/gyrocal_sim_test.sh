@@ -16,7 +16,14 @@ cleanup() {
     rm -rf "$work"
 }
 trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# The simulator's stderr goes to files; a failure shows them, where a sanitizer report would be.
+fail() {
+    echo "FAIL: $*" >&2
+    for f in "$work"/err*; do
+        [ -s "$f" ] && { echo "--- $(basename "$f") ---"; cat "$f"; } >&2
+    done
+    exit 1
+}
 
 command -v mbpoll >/dev/null || fail "mbpoll is not installed (scripts/test installs it)"
 
