@@ -136,9 +136,18 @@ def test_session_errors(d):
     check(r.get("ok") is True and r["state"] == "running" and r["runs"] == 6
           and r["readings"] == 6, f"start {r}")
     session = r["session"]
-    # No prompt in k-scale-factor.
+    # No prompt in k-scale-factor, running or finished.
     error_of(c.request({"verb": "confirm", "session": session}), "invalid_state",
              "no pending prompt")
+    # In virtual time k-scale-factor may finish before the next request arrives (it does under
+    # a sanitizer), and a finished session refuses everything with invalid_state. The checks
+    # below need a session that is certainly still running: clause7/full waits at its first
+    # prompt ("Mount the instrument") until it is confirmed.
+    d.wait_for(session, lambda s: s["state"] == "finished", "k-scale-factor to finish", 60)
+    r = c.request(start_req("clause7/full"))
+    check(r.get("ok") is True, f"start {r}")
+    session = r["session"]
+    d.wait_for(session, lambda s: s["prompt"] is not None, "the first prompt", 10)
     # Another client, another operator.
     other = d.raw()
     for verb in ("abort", "pause", "resume", "confirm"):
