@@ -14,8 +14,15 @@ target_link_libraries(gyrocal_daemon
 
 # GCC 12 at -O2 reports a null dereference inside Boost.Asio's scheduler (inlined into our
 # files, so it is not silenced as a system header): a false positive in code we do not own.
+# Under TSan GCC also warns that std::atomic_thread_fence, which Asio's std_fenced_block puts
+# around every handler it runs, is not modelled: that can only make TSan report a race the
+# fence orders, never hide one, and our code has no fence.
+set(_asio_false_positives -Wno-null-dereference)
+if(GYROCAL_SANITIZE STREQUAL "thread")
+    list(APPEND _asio_false_positives -Wno-tsan)
+endif()
 set_source_files_properties(src/server.cpp src/main.cpp PROPERTIES
-    COMPILE_OPTIONS -Wno-null-dereference)
+    COMPILE_OPTIONS "${_asio_false_positives}")
 
 add_executable(gyrocald src/main.cpp)
 target_link_libraries(gyrocald PRIVATE gyrocal::daemon spdlog::spdlog gyrocal_warnings)

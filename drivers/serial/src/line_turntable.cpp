@@ -55,7 +55,12 @@ Error malformed(std::string_view reply) {
 // command, 5 bad request).
 Error err_reply(const std::string& request, std::string_view reply) {
     const auto w = words(reply);
-    const auto code = w.size() >= 2 ? to_integer<int>(w[1]) : std::nullopt;
+    // Assigned in an if, not by a ternary with std::nullopt: GCC 12 at -O1 (the sanitizer
+    // builds) takes the ternary's empty branch for an uninitialised read (-Wmaybe-uninitialized).
+    std::optional<int> code;
+    if (w.size() >= 2) {
+        code = to_integer<int>(w[1]);
+    }
     Errc errc = Errc::protocol;
     if (code == 1) {
         errc = Errc::invalid_state;
