@@ -380,6 +380,21 @@ registers:
     EXPECT_TRUE(errors.back().starts_with("map.yaml:36:14: ")) << all;
 }
 
+// Found by fuzz_register_map (tests/fuzz/corpus/register_map/crash-address-int64-max.yaml):
+// address + words overflowed int64 for the largest addresses, so the range check wrapped and
+// the field was kept at address -1 (static_cast<int> of 2^63 - 1).
+TEST(RegisterMap, AddressNearInt64MaxIsBeyondTheLastRegister) {
+    // "  - { name: a, address: " is 24 characters: the value starts at column 25.
+    for (const char* address : {"0x7FFFFFFFFFFFFFFF", "9223372036854775806"}) {
+        const std::string yaml = std::string{"name: m\nregisters:\n  - { name: a, address: "} +
+                                 address + ", type: float64 }\n";
+        const auto errors = errors_of(yaml);
+        const std::string all = joined(errors);
+        ASSERT_EQ(errors.size(), 1U) << all;
+        EXPECT_TRUE(contains(errors, "map.yaml:3:25: a: ", "beyond register 65535")) << all;
+    }
+}
+
 TEST(RegisterMap, DuplicateAndOverlapNameBothFields) {
     // a is int32 at 0 (registers 0-1); b at 1 overlaps it; the second a is a duplicate. Each
     // flow entry starts at column 5 ("  - " then '{').

@@ -196,7 +196,7 @@ void parse_entry(const YAML::Node& entry, std::size_t index, const std::string& 
             sink.add(where, field, "address: expected an integer, got '" + *address_text + "'");
         } else if (*a < 0) {
             sink.add(where, field, "address: must not be negative, got " + *address_text);
-        } else if (*a + words > kAddressSpace) {
+        } else if (*a > kAddressSpace - words) {  // *a + words would overflow for huge *a
             sink.add(where, field,
                      "address: " + *address_text + " puts the last of " + std::to_string(words) +
                          " word(s) beyond register 65535");
