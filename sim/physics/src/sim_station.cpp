@@ -78,6 +78,12 @@ void SimStation::begin_run(std::string_view run_key) {
 
 void SimStation::push_locked(DaqPort& port, GyroSample sample) {
     sample.sequence = port.sequence++;
+    const double t = station_time(sample.reading.t);
+    for (const GyroStatusWindow& w : gyro_status_) {
+        if (t >= w.start_s && t < w.start_s + w.duration_s) {
+            sample.status |= w.bits;
+        }
+    }
     if (port.queue.size() >= kQueueLimit) {
         port.queue.pop_front();
         ++port.overruns;
@@ -205,11 +211,30 @@ std::uint64_t SimStation::daq_overruns(int port) {
 
 void SimStation::trigger(std::uint32_t trigger_id) {
     at_now([&](double now) {
-        latch_ = TableLatch{trigger_id, station_time(now), table_.position(now)};
         const GyroReading r = reading_locked();
         for (auto& port : ports_) {
             push_locked(port, GyroSample{0, trigger_id, true, r});
         }
+        if (params_.coupled_trigger) {
+            latch_ = TableLatch{trigger_id, station_time(now), table_.position(now)};
+        }
+    });
+}
+
+void SimStation::latch_table(std::uint32_t trigger_id) {
+    if (params_.coupled_trigger) {
+        bool latched = false;
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            latched = latch_ && latch_->trigger_id == trigger_id;
+        }
+        if (!latched) {  // else the line has fired for this id already (a host trigger's DAQ)
+            trigger(trigger_id);
+        }
+        return;
+    }
+    at_now([&](double now) {
+        latch_ = TableLatch{trigger_id, station_time(now), table_.position(now)};
     });
 }
 
@@ -264,6 +289,11 @@ void SimStation::add_humidity_excursion(const Excursion& e) {
 void SimStation::add_link_loss(const LinkLossWindow& window) {
     const std::lock_guard<std::mutex> lock(mutex_);
     link_losses_.push_back(window);
+}
+
+void SimStation::add_gyro_status(const GyroStatusWindow& window) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    gyro_status_.push_back(window);
 }
 
 bool SimStation::link_lost(drivers::DeviceKind device, double t_s) const {

@@ -126,7 +126,7 @@ std::string LineTurntableServer::answer(const std::string& request) {
         if (ec != std::errc{} || ptr != w[1].data() + w[1].size()) {
             return "ERR 5 expected a trigger id";
         }
-        station_.trigger(id);
+        station_.latch_table(id);
         return "OK TRG " + w[1];
     }
     return "ERR 4 unknown command '" + cmd + "'";

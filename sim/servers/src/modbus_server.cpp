@@ -131,7 +131,7 @@ void TurntableRegisters::written(std::span<std::uint16_t> regs, int /*address*/,
             }
             break;
         case 9:
-            station_.trigger(static_cast<std::uint32_t>(get(regs, "cmd_trigger_id")));
+            station_.latch_table(static_cast<std::uint32_t>(get(regs, "cmd_trigger_id")));
             break;
         default:
             r = make_error(Errc::not_supported, "unknown command");

@@ -1,5 +1,6 @@
 #include "gyrocal/sim/sim_config.hpp"
 
+#include "gyrocal/api/protocol/gyro_status.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 
 namespace gyrocal::sim {
@@ -201,6 +202,38 @@ void read_link_loss(const YAML::Node& list, const std::string& file, DiagnosticS
     }
 }
 
+// sim.faults.gyro_status: a list of { status: warmup | fault, start_s, duration_s }.
+void read_gyro_status(const YAML::Node& list, const std::string& file, DiagnosticSink& sink,
+                      std::vector<GyroStatusWindow>& out) {
+    if (list.IsNull()) {
+        return;
+    }
+    if (!list.IsSequence()) {
+        sink.add(yaml_location(file, list.Mark()), "sim.faults.gyro_status",
+                 "expected a list of { status, start_s, duration_s }");
+        return;
+    }
+    std::size_t index = 0;
+    for (const YAML::Node& entry : list) {
+        YamlMapReader e(entry, "sim.faults.gyro_status[" + std::to_string(index++) + "]", file,
+                        sink);
+        const auto status = e.word("status", {"warmup", "fault"});
+        const auto start = e.number("start_s", 0.0, 1e9);
+        const auto duration = e.number("duration_s", 0.0, 1e9);
+        e.reject_unknown();
+        for (const char* key : {"status", "start_s", "duration_s"}) {
+            if (e.valid() && !e.has(key)) {
+                e.error(key, std::string{"missing '"} + key + "'");
+            }
+        }
+        if (!status || !start || !duration) {
+            continue;
+        }
+        out.push_back({*status == "fault" ? protocol::kStatusFault : protocol::kStatusWarmup,
+                       *start, *duration});
+    }
+}
+
 void read_faults(YamlMapReader r, const YAML::Node& node, DiagnosticSink& sink, InitialFaults& f) {
     const auto count = [](YamlMapReader& l, std::string_view key, int& out) {
         if (const auto v = l.integer(key, 0, 1000000)) {
@@ -238,6 +271,10 @@ void read_faults(YamlMapReader r, const YAML::Node& node, DiagnosticSink& sink, 
     if (node.IsMap() && node["link_loss"].IsDefined()) {
         read_link_loss(node["link_loss"], r.file(), sink, f.link_loss);
     }
+    r.skip("gyro_status");
+    if (node.IsMap() && node["gyro_status"].IsDefined()) {
+        read_gyro_status(node["gyro_status"], r.file(), sink, f.gyro_status);
+    }
     r.reject_unknown();
 }
 
@@ -252,6 +289,9 @@ void schedule_faults(SimStation& station, const InitialFaults& faults) {
     }
     for (const auto& w : faults.link_loss) {
         station.add_link_loss(w);
+    }
+    for (const auto& w : faults.gyro_status) {
+        station.add_gyro_status(w);
     }
 }
 
@@ -285,6 +325,7 @@ SimConfig parse_sim_config(const YAML::Node& root, const std::string& file,
         config.params.seed = static_cast<std::uint64_t>(*seed);
     }
     set(sim.boolean("run_scoped"), config.params.run_scoped);
+    set(sim.boolean("coupled_trigger"), config.params.coupled_trigger);
     read_turntable(sim.child("turntable"), config.params.turntable, config.params.gyro);
     read_gyro(sim.child("gyro"), config.params.gyro);
     read_environment(sim.child("environment"), config.params.environment);

@@ -15,7 +15,8 @@ Wire to_wire_sample(const GyroSample& s) {
     Wire w;
     w.counter = s.reading.counter;
     w.sequence = static_cast<decltype(w.sequence)>(s.sequence);  // modulo its width
-    w.status = s.latched ? protocol::kStatusLatched : protocol::kStatusStreaming;
+    w.status = static_cast<std::uint8_t>(
+        (s.latched ? protocol::kStatusLatched : protocol::kStatusStreaming) | s.status);
     w.trigger_id = static_cast<decltype(w.trigger_id)>(s.trigger_id);  // low 16 bits
     w.angle_ndeg = std::llround(s.reading.angle_deg * 1e9);
     return w;

@@ -36,6 +36,11 @@ struct SimParams {
     // begin_run() restarts the table and the gyro with noise seeded by the run key
     // (sim.run_scoped); off, the physics runs continuously from power-on.
     bool run_scoped = false;
+    // One trigger line wired to both the DAQ and the controller's latch input (true, the
+    // default), so a trigger at either latches both; false: separate controllers, the table
+    // latching only when told (Modbus command 9, TRG) and the gyro only on its own trigger
+    // (a software trigger, SYNC, the trigger line), as issue 10's decoupled simulator.
+    bool coupled_trigger = true;
     TurntableParams turntable;
     GyroParams gyro;
     SiteParams site;
@@ -62,6 +67,7 @@ struct GyroSample {
     std::uint32_t trigger_id = 0;  // 0 for streamed samples
     bool latched = false;          // answers a trigger
     GyroReading reading;
+    std::uint8_t status = 0;  // the instrument's own bits (warm-up 0x04, fault 0x80) at the time
 };
 
 struct EnvironmentReading {
@@ -83,6 +89,14 @@ struct Truth {
 
 // A scheduled loss of an in-process device's link (sim.faults.link_loss): every operation
 // of that device fails during [start_s, start_s + duration_s) of station time.
+// sim.faults.gyro_status: the instrument reports `bits` (protocol/gyro_status.hpp: warm-up
+// 0x04, fault 0x80) in every sample taken in [start_s, start_s + duration_s) of station time.
+struct GyroStatusWindow {
+    std::uint8_t bits = 0;
+    double start_s = 0.0;
+    double duration_s = 0.0;
+};
+
 struct LinkLossWindow {
     drivers::DeviceKind device = drivers::DeviceKind::gyro;
     double start_s = 0.0;
@@ -125,8 +139,14 @@ class SimStation {
     GyroSample daq_read(int port);  // an instantaneous, unlatched reading
     std::uint64_t daq_overruns(int port);
 
-    // The trigger line: latches the table position and a gyro sample at the same instant.
+    // The DAQ's trigger input (its software trigger, SYNC, the trigger line): latches a gyro
+    // sample under `trigger_id` on every port; coupled, the table's position too.
     void trigger(std::uint32_t trigger_id);
+    // The controller's latch request (Modbus command 9, TRG): latches the table's position
+    // under `trigger_id`; coupled, a gyro sample too, unless the table is latched under this
+    // id already (a host trigger reaches the DAQ, then the table: one line, one latch).
+    void latch_table(std::uint32_t trigger_id);
+    bool coupled_trigger() const { return params_.coupled_trigger; }
 
     EnvironmentReading environment();
 
@@ -142,6 +162,7 @@ class SimStation {
     void add_temperature_excursion(const Excursion& e);
     void add_humidity_excursion(const Excursion& e);
     void add_link_loss(const LinkLossWindow& window);
+    void add_gyro_status(const GyroStatusWindow& window);
     bool link_lost(drivers::DeviceKind device, double t_s) const;
     bool link_lost(drivers::DeviceKind device) const;  // at now_s()
     void set_counter_near_wrap(std::uint32_t counts_before_wrap);
@@ -182,6 +203,7 @@ class SimStation {
     Clock::time_point epoch_;
     Clock::time_point origin_;  // model time 0: epoch_, or the start of the current run
     std::vector<LinkLossWindow> link_losses_;
+    std::vector<GyroStatusWindow> gyro_status_;
     mutable std::mutex mutex_;
     TurntableModel table_;
     GyroModel gyro_;

@@ -74,6 +74,7 @@ struct InitialFaults {
     std::optional<ExcursionSettings> humidity_excursion;     // delta in %RH
     bool estop_pressed = false;
     std::vector<LinkLossWindow> link_loss;  // honoured by the in-process sim devices
+    std::vector<GyroStatusWindow> gyro_status;
 };
 
 // Puts the faults that are scheduled in station time (the excursions, the link losses) into
