@@ -5,6 +5,7 @@ add_library(gyrocal_api
     src/clock.cpp
     src/device.cpp
     src/diagnostic.cpp
+    src/host_trigger.cpp
     src/plugin_registry.cpp
     src/station_devices.cpp
     src/pointing.cpp

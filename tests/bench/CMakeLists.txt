@@ -21,7 +21,7 @@ target_compile_definitions(bench_modbus_overhead PRIVATE
 add_executable(bench_campaign bench_campaign.cpp)
 target_link_libraries(bench_campaign PRIVATE gyrocal::runner gyrocal::station gyrocal::report
                                              gyrocal::drivers_sim gyrocal::drivers_modbus
-                                             gyrocal::drivers_can gyrocal::drivers_trigger
+                                             gyrocal::drivers_can
                                              gyrocal::sim_servers
                                              nlohmann_json::nlohmann_json gyrocal_warnings)
 target_include_directories(bench_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -29,13 +29,13 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/host_trigger.hpp"
 #include "gyrocal/api/protocol/gyro_can.hpp"
 #include "gyrocal/api/protocol/register_map.hpp"
 #include "gyrocal/api/station_devices.hpp"
 #include "gyrocal/drivers/can/socketcan_gyro.hpp"
 #include "gyrocal/drivers/modbus/modbus_turntable.hpp"
 #include "gyrocal/drivers/sim/sim_devices.hpp"
-#include "gyrocal/drivers/trigger/host_trigger.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/report/results_json.hpp"
@@ -120,10 +120,9 @@ inline std::unique_ptr<ProtocolStation> make_protocol_station(const sim::SimConf
     gyro.layout = protocol::load_gyro_can_layout(source_dir() / "config/protocols/gyro-can.yaml");
     auto daq = std::make_unique<drivers::SocketCanGyro>(
         "gyro", clock, gyro, drivers::socketpair_carrier_factory(s->can_fd));
-    auto trigger = std::make_unique<drivers::HostTrigger>("trigger", clock);
-    trigger->attach(*daq);  // a trigger is the gyro's SYNC; the table latches on it too
+    // A host trigger: the gyro's SYNC, then the table's latch command (wire_triggers).
     s->devices.gyro = std::move(daq);
-    s->devices.trigger = std::move(trigger);
+    s->devices.trigger = std::make_unique<drivers::HostTrigger>("trigger", clock);
     s->devices.host = std::make_unique<drivers::HostContext>();
     s->devices.host->clock = &clock;
     return s;

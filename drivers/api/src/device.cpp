@@ -1,11 +1,13 @@
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "gyrocal/api/environment_sensor.hpp"
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/api/turntable.hpp"
+#include "gyrocal/api/yaml_reader.hpp"
 
 namespace gyrocal::drivers {
 
@@ -35,6 +37,32 @@ std::string_view to_string(DeviceKind kind) {
             return "environment";
     }
     return "?";
+}
+
+std::string_view to_string(LatchMode mode) {
+    switch (mode) {
+        case LatchMode::command:
+            return "command";
+        case LatchMode::hardware:
+            return "hardware";
+        case LatchMode::none:
+            return "none";
+    }
+    return "?";
+}
+
+std::optional<LatchMode> parse_latch_mode(std::string_view text) {
+    for (const LatchMode m : {LatchMode::command, LatchMode::hardware, LatchMode::none}) {
+        if (text == to_string(m)) {
+            return m;
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<LatchMode> read_latch_mode(YamlMapReader& reader) {
+    const auto word = reader.word("latch", {"command", "hardware", "none"});
+    return word ? parse_latch_mode(*word) : std::nullopt;
 }
 
 void DeviceStats::record_latency(double ms) {
@@ -272,10 +300,30 @@ Result<TriggerEvent> TriggerTimer::fire() {
         return r.error();
     }
     const std::uint32_t id = next_id_++;
-    if (next_id_ == 0) {
-        next_id_ = 1;  // 0 means "no trigger" on the wire
+    if (next_id_ > 0xFFFFU) {
+        next_id_ = 1;  // the CAN and serial links carry 16 bits; 0 means "no trigger" on them
     }
-    return do_fire(id);
+    auto event = do_fire(id);
+    if (!event) {
+        return event;
+    }
+    // Every target is called even when one fails (each is a separate device); the first
+    // failure is the answer, naming the trigger.
+    std::optional<Error> first_failure;
+    for (TriggerTarget* target : targets_) {
+        update_stats([](DeviceStats& s) { ++s.requests; });
+        if (auto r = target->on_trigger(id); !r) {
+            update_stats([](DeviceStats& s) { ++s.errors; });
+            if (!first_failure) {
+                first_failure = Error{r.error().code, name() + ": trigger " + std::to_string(id) +
+                                                          ": " + r.error().message};
+            }
+        }
+    }
+    if (first_failure) {
+        return *first_failure;
+    }
+    return event;
 }
 
 Result<std::vector<TriggerEvent>> TriggerTimer::fire_train(std::size_t count, Seconds period) {

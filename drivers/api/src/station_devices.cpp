@@ -1,5 +1,6 @@
 #include "gyrocal/api/station_devices.hpp"
 
+#include "gyrocal/api/host_trigger.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 
 namespace gyrocal::drivers {
@@ -18,9 +19,52 @@ std::vector<Device*> StationDevices::all() const {
 StationDevices::~StationDevices() {
     environment.reset();
     trigger.reset();
+    trigger_targets.clear();
     gyro.reset();
     turntable.reset();
     host.reset();
+}
+
+namespace {
+
+class DaqSoftwareTrigger final : public TriggerTarget {
+  public:
+    explicit DaqSoftwareTrigger(GyroDaq& gyro) : gyro_(gyro) {}
+    Result<void> on_trigger(std::uint32_t id) override { return gyro_.software_trigger(id); }
+
+  private:
+    GyroDaq& gyro_;
+};
+
+class TableLatchRequest final : public TriggerTarget {
+  public:
+    explicit TableLatchRequest(PositionLatch& latch) : latch_(latch) {}
+    Result<void> on_trigger(std::uint32_t id) override { return latch_.request_latch(id); }
+
+  private:
+    PositionLatch& latch_;
+};
+
+}  // namespace
+
+void wire_triggers(StationDevices& devices, Clock& clock) {
+    if (!devices.trigger) {
+        devices.trigger = std::make_unique<HostTrigger>("trigger", clock);
+    }
+    TriggerTimer& trigger = *devices.trigger;
+    trigger.detach_all();
+    devices.trigger_targets.clear();
+    if (devices.gyro && !trigger.reaches_daq()) {
+        devices.trigger_targets.push_back(std::make_unique<DaqSoftwareTrigger>(*devices.gyro));
+    }
+    if (devices.turntable && devices.turntable->latch_mode() == LatchMode::command) {
+        if (PositionLatch* latch = devices.turntable->position_latch()) {
+            devices.trigger_targets.push_back(std::make_unique<TableLatchRequest>(*latch));
+        }
+    }
+    for (const auto& target : devices.trigger_targets) {
+        trigger.attach(*target);
+    }
 }
 
 namespace {
@@ -121,6 +165,7 @@ StationDevices load_station_devices(const StationDocument& station, const Plugin
     s.environment = downcast<EnvironmentSensor>(
         make(root, "environment", DeviceKind::environment, false, file, registry, *s.host, sink));
     sink.throw_if_any();  // s is destroyed on the way out: nothing half-made escapes
+    wire_triggers(s, clock);
     return s;
 }
 

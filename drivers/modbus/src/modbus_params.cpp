@@ -24,7 +24,9 @@ const char* const kTurntableParameters =
     "reconnect_backoff_ms: wait before a repeated reconnect, doubling (100)\n"
     "reconnect_backoff_max_ms: cap of that wait (5000)\n"
     "poll_interval_ms: between polls of a command's acknowledgement or a latch (20)\n"
-    "command_timeout_ms: wait for a command's acknowledgement or a latch (1000)\n";
+    "command_timeout_ms: wait for a command's acknowledgement or a latch (1000)\n"
+    "latch: command, hardware or none: how the position is latched at a trigger (command when "
+    "the map has the latch fields)\n";
 
 const char* const kEnvironmentParameters =
     "transport: rtu or tcp (rtu)\n"
@@ -143,6 +145,7 @@ std::optional<TurntableConfig> parse_turntable_config(const FactoryArgs& args,
     read_link(r, Transport::tcp, c.link);
     set_int(r, "poll_interval_ms", c.poll_interval_ms, 1, 10000);
     set_int(r, "command_timeout_ms", c.command_timeout_ms, 1, 600000);
+    c.latch = read_latch_mode(r);
     auto map = read_map(r, args, ModbusTurntable::kRequiredFields, sink);
     r.reject_unknown();
     if (!map || sink.size() != before) {

@@ -40,6 +40,11 @@ Result<void> command_outcome(const std::string& who, const char* what, int resul
     }
 }
 
+std::string hex2(unsigned v) {
+    static constexpr char kDigits[] = "0123456789ABCDEF";
+    return {kDigits[(v >> 4) & 0xFU], kDigits[v & 0xFU]};
+}
+
 Clock::duration millis(int ms) {
     return std::chrono::milliseconds{ms};
 }
@@ -73,6 +78,25 @@ ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock
     }
     block_address_ = lo;
     block_count_ = hi - lo;
+
+    const bool readable =
+        field("latch_trigger_id") != nullptr && field("latch_position_deg") != nullptr;
+    const bool requestable = readable && field("cmd_trigger_id") != nullptr;
+    const LatchMode mode =
+        config_.latch.value_or(requestable ? LatchMode::command : LatchMode::none);
+    if (mode == LatchMode::command && !requestable) {
+        throw std::invalid_argument(
+            "latch: command needs the register map's cmd_trigger_id, "
+            "latch_trigger_id and latch_position_deg ('" +
+            config_.map.name + "' lacks one)");
+    }
+    if (mode == LatchMode::hardware && !readable) {
+        throw std::invalid_argument(
+            "latch: hardware needs the register map's latch_trigger_id "
+            "and latch_position_deg ('" +
+            config_.map.name + "' lacks one)");
+    }
+    set_latch_mode(mode);
 }
 
 ModbusTurntable::~ModbusTurntable() = default;
@@ -82,9 +106,7 @@ AxisPointer* ModbusTurntable::axis_pointer() {
 }
 
 PositionLatch* ModbusTurntable::position_latch() {
-    const bool has = field("cmd_trigger_id") != nullptr && field("latch_trigger_id") != nullptr &&
-                     field("latch_position_deg") != nullptr;
-    return has ? this : nullptr;
+    return latch_mode() != LatchMode::none ? this : nullptr;
 }
 
 // ---------------------------------------------------------------- register access
@@ -271,8 +293,10 @@ Result<void> ModbusTurntable::request_latch(std::uint32_t trigger) {
     if (auto r = require_active("request_latch"); !r) {
         return r;
     }
-    if (position_latch() == nullptr) {
-        return make_error(Errc::not_supported, name() + ": the register map has no latch fields");
+    if (latch_mode() != LatchMode::command) {
+        return make_error(Errc::not_supported, name() + ": latch is " +
+                                                   std::string{to_string(latch_mode())} +
+                                                   ", not command: the host does not request it");
     }
     Command c{TableCommand::latch};
     c.trigger = trigger;
@@ -280,6 +304,17 @@ Result<void> ModbusTurntable::request_latch(std::uint32_t trigger) {
 }
 
 // ---------------------------------------------------------------- reads
+
+Result<void> ModbusTurntable::fault_in_status(unsigned bits, const char* operation) {
+    const bool fault = ((bits >> 3) & 1U) != 0;
+    const bool estop = ((bits >> 4) & 1U) != 0;
+    if (!fault && !estop) {
+        return {};
+    }
+    return make_error(Errc::fault, name() + ": " + operation + ": the table reports " +
+                                       (estop ? "an e-stop" : "a fault") + " (status 0x" +
+                                       hex2(bits) + ")");
+}
 
 Result<TablePosition> ModbusTurntable::do_position() {
     auto v = read_field(*field("position_deg"));
@@ -340,24 +375,29 @@ Result<TablePosition> ModbusTurntable::latched_position(std::uint32_t trigger) {
     const RegisterField* latch_time = field("latch_time_s");
     const RegisterField* time = field("time_s");
     const bool timed = latch_time != nullptr && time != nullptr;
+    // The status rides along: a fault or an e-stop in any reply is a device fault at once
+    // (issue 16.3), not a latched position.
     std::vector<const RegisterField*> fields = {field("latch_trigger_id"),
-                                                field("latch_position_deg")};
+                                                field("latch_position_deg"), field("status")};
     if (timed) {
         fields.push_back(latch_time);
         fields.push_back(time);
     }
     const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
     for (;;) {
-        std::array<double, 4> v{};
+        std::array<double, 5> v{};
         if (auto r = read_fields(fields, std::span(v).first(fields.size())); !r) {
             return r.error();
+        }
+        if (auto f = fault_in_status(static_cast<unsigned>(v[2]), "latched_position"); !f) {
+            return f.error();
         }
         const auto now = clock_.now();
         if (static_cast<std::uint32_t>(v[0]) == trigger) {
             Clock::time_point t = now;
             if (timed) {
                 // The controller's clock is not ours: take only the age of the latch from it.
-                t -= std::chrono::duration_cast<Clock::duration>(Seconds{v[3] - v[2]});
+                t -= std::chrono::duration_cast<Clock::duration>(Seconds{v[4] - v[3]});
             }
             return TablePosition{Angle::degrees(v[1]), t, trigger};
         }

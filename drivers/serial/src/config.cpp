@@ -11,7 +11,8 @@ const char* const kTurntableParameters =
     "retries: further attempts after a timeout or a damaged reply (2)\n"
     "poll_interval_ms: station-clock step while waiting for a latched position (10)\n"
     "max_rate_deg_s: the table's rate limit, deg/s (300)\n"
-    "accel_deg_s2: the table's acceleration, deg/s^2, 0 if unknown (0)\n";
+    "accel_deg_s2: the table's acceleration, deg/s^2, 0 if unknown (0)\n"
+    "latch: command (TRG at each trigger), hardware (a wired latch input) or none (command)\n";
 
 const char* const kGyroParameters =
     "device: serial device path (required)\n"
@@ -102,6 +103,9 @@ std::optional<TurntableParams> read_turntable_params(const YAML::Node& node,
             }
             if (auto v = r.number("accel_deg_s2", 0.0, 1e6)) {
                 p.accel_deg_s2 = *v;
+            }
+            if (auto m = read_latch_mode(r)) {
+                p.latch = *m;
             }
         });
 }

@@ -338,8 +338,4 @@ Result<void> FramedGyro::do_software_trigger(std::uint32_t trigger_id) {
     return trigger(static_cast<std::uint16_t>(trigger_id));
 }
 
-Result<void> FramedGyro::on_trigger(std::uint32_t id) {
-    return software_trigger(id);
-}
-
 }  // namespace gyrocal::drivers::serial

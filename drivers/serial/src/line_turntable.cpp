@@ -105,6 +105,7 @@ bool checksum_shaped(std::string_view line) {
 LineTurntable::LineTurntable(std::string name, TurntableParams params, Clock& clock)
     : Turntable(std::move(name)), params_(std::move(params)), clock_(clock) {
     set_limits(TableLimits{AngularRate::deg_per_s(params_.max_rate_deg_s), params_.accel_deg_s2});
+    set_latch_mode(params_.latch);
 }
 
 LineTurntable::~LineTurntable() {
@@ -289,9 +290,15 @@ Result<TablePosition> LineTurntable::do_position() {
     // POS <position_deg> <rate_deg_s> <status_hex> <time_s>
     const auto w = words(r.value());
     const auto deg = w.size() == 5 ? to_double(w[1]) : std::nullopt;
-    if (!deg) {
+    const auto bits = w.size() == 5 ? to_integer<unsigned>(w[3], 16) : std::nullopt;
+    if (!deg || !bits) {
         update_stats([](DeviceStats& s) { ++s.errors; });
         return malformed(r.value());
+    }
+    if ((*bits & 0x18U) != 0) {  // bit 3 fault, bit 4 e-stop
+        return make_error(Errc::fault, name() + ": position: the table reports " +
+                                           ((*bits & 0x10U) != 0 ? "an e-stop" : "a fault") +
+                                           " (status " + std::string{w[3]} + ")");
     }
     return TablePosition{Angle::degrees(*deg), clock_.now(), std::nullopt};
 }
@@ -376,9 +383,14 @@ Result<TablePosition> LineTurntable::latched_position(std::uint32_t trigger) {
     }
 }
 
-Result<void> LineTurntable::on_trigger(std::uint32_t id) {
-    if (auto r = require_active("trigger", true); !r) {
+Result<void> LineTurntable::request_latch(std::uint32_t id) {
+    if (auto r = require_active("request_latch", true); !r) {
         return r;
+    }
+    if (latch_mode() != LatchMode::command) {
+        return make_error(Errc::not_supported, name() + ": latch is " +
+                                                   std::string{to_string(latch_mode())} +
+                                                   ", not command: the host does not request it");
     }
     auto r = transact("TRG " + std::to_string(id), "OK", Retry::unsafe);
     if (!r) {

@@ -41,11 +41,12 @@ Device* create_turntable(const FactoryArgs* a, DiagnosticSink* sink) {
     return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink& s) -> Device* {
         const std::size_t before = s.size();
         YamlMapReader r = params(args, s);
+        const auto latch = read_latch_mode(r);
         r.reject_unknown();
         if (s.size() != before) {  // the sink may hold other devices' problems
             return nullptr;
         }
-        return new SimTurntable(args.instance, shared_station(args));
+        return new SimTurntable(args.instance, shared_station(args), latch);
     });
 }
 

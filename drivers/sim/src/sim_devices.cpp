@@ -46,10 +46,13 @@ void count_failure(DeviceStats& st) {
 
 // ---------------------------------------------------------------- SimTurntable
 
-SimTurntable::SimTurntable(std::string name, std::shared_ptr<SimStation> station)
+SimTurntable::SimTurntable(std::string name, std::shared_ptr<SimStation> station,
+                           std::optional<LatchMode> latch)
     : Turntable(std::move(name)), station_(std::move(station)) {
     const auto& p = station_->params().turntable;
     set_limits(TableLimits{AngularRate::deg_per_s(p.max_rate_deg_s), p.accel_deg_s2});
+    set_latch_mode(
+        latch.value_or(station_->coupled_trigger() ? LatchMode::hardware : LatchMode::command));
 }
 
 Result<void> SimTurntable::link() {
@@ -153,6 +156,15 @@ Result<Pointing> SimTurntable::do_pointing() {
     return station_->table().pointing;
 }
 
+Result<void> SimTurntable::request_latch(std::uint32_t trigger) {
+    if (auto l = link(); !l) {
+        return l;
+    }
+    update_stats([](DeviceStats& st) { ++st.requests; });
+    station_->latch_table(trigger);
+    return {};
+}
+
 Result<TablePosition> SimTurntable::latched_position(std::uint32_t trigger) {
     if (auto l = link(); !l) {
         return l.error();
@@ -228,7 +240,7 @@ GyroSample SimGyroDaq::convert(const gyrocal::sim::GyroSample& s) {
     if (s.latched) {
         g.trigger = s.trigger_id;
     }
-    g.status = s.latched ? 0x01 : 0x02;
+    g.status = static_cast<std::uint8_t>((s.latched ? 0x01 : 0x02) | s.status);
     if (g.lost_before > 0) {
         update_stats([&](DeviceStats& st) { st.frames_lost += g.lost_before; });
     }
@@ -333,14 +345,9 @@ Result<TriggerEvent> SimTrigger::do_fire(std::uint32_t id) {
     if (auto l = link(); !l) {
         return l.error();
     }
-    // The simulated trigger line reaches the DAQ and the table's latch at once.
+    // The simulated trigger line reaches the DAQ (and, coupled, the table's latch) at once.
     const auto t = station_->clock().now();
     station_->trigger(id);
-    for (TriggerTarget* target : targets()) {
-        if (auto r = target->on_trigger(id); !r) {
-            return r.error();
-        }
-    }
     return TriggerEvent{id, t};
 }
 

@@ -4,8 +4,8 @@
 
 #include <memory>
 
+#include "gyrocal/api/host_trigger.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
-#include "gyrocal/drivers/trigger/host_trigger.hpp"
 
 namespace gyrocal::drivers {
 namespace {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "gyrocal/api/protocol/gyro_status.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
 
@@ -42,6 +43,12 @@ std::string num(double v) {
     return buf;
 }
 
+std::string hex2(unsigned v) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "%02X", v & 0xFFU);
+    return buf;
+}
+
 }  // namespace
 
 void Conditions::add(double temperature_c, double humidity_pct) {
@@ -53,7 +60,10 @@ void Conditions::add(double temperature_c, double humidity_pct) {
 
 Runner::Runner(const engine::Plan& plan, const engine::StationLimits& limits,
                drivers::StationDevices& devices, Clock& clock, RunnerOptions options)
-    : plan_(plan), limits_(limits), devices_(devices), clock_(clock), options_(options) {}
+    : plan_(plan), limits_(limits), devices_(devices), clock_(clock), options_(options) {
+    // Devices made by hand (tests, tools) meet the same trigger contract as a station file's.
+    drivers::wire_triggers(devices_, clock_);
+}
 
 double Runner::now_s() const {
     return seconds_between(start_, clock_.now());
@@ -330,23 +340,105 @@ Result<void> Runner::zero(const engine::Zero& z) {
     return {};
 }
 
-Result<std::uint32_t> Runner::trigger() {
-    if (devices_.trigger) {
-        const auto e = devices_.trigger->fire();
-        if (!e) {
-            return e.error();
+Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& notes) {
+    const drivers::LatchMode mode = devices_.turntable->latch_mode();
+    drivers::PositionLatch* latch = devices_.turntable->position_latch();
+    for (int attempt = 0;; ++attempt) {
+        const auto event = devices_.trigger->fire();
+        if (!event) {
+            return located(op, event.error());
         }
-        return e.value().id;
+        const std::uint32_t id = event.value().id;
+        // Unlatched, the table is read at the trigger instant, before the gyro's sample is
+        // waited for; the reading carries the measured skew (README "Trigger contract").
+        std::optional<drivers::TablePosition> table;
+        if (mode == drivers::LatchMode::none || latch == nullptr) {
+            auto p = devices_.turntable->position();
+            if (!p) {
+                return located(op, p.error());
+            }
+            table = p.value();
+        }
+        auto g = devices_.gyro->read_latched(id, options_.latch_timeout);
+        if (!g) {
+            // A lost or damaged latched sample (a dropped frame, a bad CRC, mismatched halves)
+            // is retried with a new trigger, a bounded number of times (issue 16.1).
+            if (g.error().code == Errc::timeout && attempt < options_.latch_retries) {
+                ++notes.retried;
+                notes.retry_reason = g.error().message;
+                continue;
+            }
+            if (g.error().code == Errc::timeout) {
+                return located(
+                    op, make_error(Errc::timeout, g.error().message + " (the sample was lost at " +
+                                                      std::to_string(attempt + 1) + " triggers)"));
+            }
+            return located(op, g.error());
+        }
+        const drivers::GyroSample& sample = g.value();
+        if ((sample.status & protocol::kStatusFault) != 0) {
+            return located(op, make_error(Errc::fault, devices_.gyro->name() +
+                                                           ": the instrument reports a fault "
+                                                           "(status 0x" +
+                                                           hex2(sample.status) + ") at trigger " +
+                                                           std::to_string(id)));
+        }
+        notes.warmup = notes.warmup || (sample.status & protocol::kStatusWarmup) != 0;
+        notes.frames_lost += sample.lost_before;
+        if (!table) {
+            auto p = latch->latched_position(id);
+            if (!p && p.error().code == Errc::fault) {
+                return located(op, p.error());
+            }
+            if (p) {
+                table = p.value();
+            } else {
+                // Asked for and not latched: read now, flagged with its skew, never a wait.
+                auto now = devices_.turntable->position();
+                if (!now) {
+                    return located(op, now.error());
+                }
+                table = now.value();
+                notes.unlatched_reason = p.error().message;
+            }
+        }
+        if (!table->trigger) {
+            ++notes.unlatched;
+            notes.max_skew_s =
+                std::max(notes.max_skew_s, std::abs(seconds_between(event.value().t, table->t)));
+        }
+        return Latched{sample, table->angle.deg(), id};
     }
-    // No trigger line: the DAQ's own software trigger, ids counted here (0 is reserved).
-    const std::uint32_t id = next_trigger_++;
-    if (next_trigger_ > 0xFFFFU) {
-        next_trigger_ = 1;  // the serial and CAN links carry 16 bits
+}
+
+void Runner::flag_reading(const engine::Sample& s, const engine::Op& op,
+                          const ReadingNotes& notes) {
+    const std::string reading = at(op) + "reading " + std::to_string(s.reading + 1) + ": ";
+    if (notes.retried > 0) {
+        flag("sample_retried", reading + std::to_string(notes.retried) +
+                                   " latched sample(s) lost and retried with a new trigger (" +
+                                   notes.retry_reason + ")");
     }
-    if (auto r = devices_.gyro->software_trigger(id); !r) {
-        return r.error();
+    if (notes.frames_lost > 0) {
+        flag("frames_lost", reading + std::to_string(notes.frames_lost) +
+                                " gyro frame(s) lost in the DAQ's sequence during the reading");
     }
-    return id;
+    if (notes.warmup) {
+        flag("gyro_warmup", reading + "the instrument reported warm-up (status bit 0x04)");
+    }
+    if (notes.unlatched > 0) {
+        std::string why = devices_.turntable->latch_mode() == drivers::LatchMode::none
+                              ? "the table has no latch (latch: none)"
+                              : notes.unlatched_reason;
+        flag("table_unlatched", reading + "the table's position was read, not latched, at " +
+                                    std::to_string(notes.unlatched) + " trigger(s), up to " +
+                                    num(notes.max_skew_s * 1e3) + " ms from the trigger (" + why +
+                                    ")");
+    }
+    if (notes.not_in_position) {
+        flag("table_not_in_position",
+             reading + "the table did not report in position after the reading");
+    }
 }
 
 Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
@@ -358,42 +450,43 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     double counts_sum = 0.0;
     double t_sum = 0.0;
     std::uint32_t first_trigger = 0;
+    ReadingNotes notes;
     for (std::size_t k = 0; k < n; ++k) {
         if (k > 0) {
             if (auto w = wait_for(to_duration(spacing)); !w) {
                 return w;
             }
         }
-        const auto id = trigger();
-        if (!id) {
-            return located(op, id.error());
+        auto latched = latch_one(op, notes);
+        if (!latched) {
+            return latched.error();
         }
-        const auto g = devices_.gyro->read_latched(id.value(), options_.latch_timeout);
-        if (!g) {
-            return located(op, g.error());
-        }
-        std::optional<double> table_deg;
-        if (drivers::PositionLatch* latch = devices_.turntable->position_latch()) {
-            if (const auto p = latch->latched_position(id.value())) {
-                table_deg = p.value().angle.deg();
-            }
-        }
-        if (!table_deg) {
-            // At rest the position does not change between the trigger and this read.
-            const auto p = devices_.turntable->position();
-            if (!p) {
-                return located(op, p.error());
-            }
-            table_deg = p.value().angle.deg();
-        }
+        const Latched& l = latched.value();
         if (k == 0) {
-            first_trigger = id.value();
+            first_trigger = l.trigger;
         }
-        gyro_sum += g.value().angle.deg();
-        counts_sum += static_cast<double>(g.value().counts);
-        table_sum += *table_deg;
-        t_sum += seconds_between(run_zero_, g.value().t);
+        gyro_sum += l.gyro.angle.deg();
+        counts_sum += static_cast<double>(l.gyro.counts);
+        table_sum += l.table_deg;
+        t_sum += seconds_between(run_zero_, l.gyro.t);
     }
+    // The table's state over the window: a fault or an e-stop makes the reading no reading
+    // (issue 16.3); one status read a reading.
+    if (const auto st = devices_.turntable->status()) {
+        if (st.value().fault || st.value().estop) {
+            return make_error(
+                Errc::fault,
+                at(op) + "the table reports " +
+                    (st.value().estop
+                         ? std::string{"an e-stop"}
+                         : "a fault (code " + std::to_string(st.value().fault_code) + ")") +
+                    " after reading " + std::to_string(s.reading + 1));
+        }
+        notes.not_in_position = !st.value().in_position;
+    } else {
+        return located(op, st.error());
+    }
+    flag_reading(s, op, notes);
     // The window is n spacings long (the dry run's estimate and the procedures' timing, e.g.
     // 7.3's dwell of interval − average, count a sample as its whole averaging window): the
     // last trigger's spacing is waited out, so readings come at the procedure's interval.

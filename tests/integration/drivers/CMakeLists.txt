@@ -17,7 +17,7 @@ gyrocal_add_test(drivers_can_test LABEL integration
     LIBS gyrocal::drivers_can gyrocal::sim_servers)
 gyrocal_add_test(drivers_trigger_test LABEL integration
     SOURCES host_trigger_test.cpp
-    LIBS gyrocal::drivers_trigger gyrocal::drivers_can gyrocal::sim_servers)
+    LIBS gyrocal::drivers_can gyrocal::sim_servers)
 foreach(t drivers_can_test drivers_trigger_test)
     target_include_directories(${t} PRIVATE
         ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/unit/sim)

@@ -1,7 +1,7 @@
 // host-trigger: fires its attached targets in software, on the station clock; reaches the CAN
 // gyro driver (a TriggerTarget) over the socketpair carrier of the simulator.
 
-#include "gyrocal/drivers/trigger/host_trigger.hpp"
+#include "gyrocal/api/host_trigger.hpp"
 
 #include <gtest/gtest.h>
 
@@ -111,8 +111,14 @@ TEST(HostTrigger, ReachesTheCanGyroDriver) {
     ASSERT_TRUE(gyro.connect().ok());
     ASSERT_TRUE(gyro.activate().ok());
     ASSERT_TRUE(gyro.zero().ok());
+    // What wire_triggers attaches for a DAQ a host timer does not reach.
+    struct DaqTarget final : TriggerTarget {
+        GyroDaq& daq;
+        explicit DaqTarget(GyroDaq& d) : daq(d) {}
+        Result<void> on_trigger(std::uint32_t id) override { return daq.software_trigger(id); }
+    } target(gyro);
     HostTrigger trigger("trigger", clock);
-    trigger.attach(gyro);
+    trigger.attach(target);
     ASSERT_TRUE(trigger.connect().ok());
     ASSERT_TRUE(trigger.activate().ok());
     ASSERT_TRUE(station.move_to(30.0, 60.0).ok());

@@ -176,9 +176,8 @@ TEST_P(ModbusTurntableTest, PointsItsOwnAxis) {
 TEST_P(ModbusTurntableTest, LatchesThePositionAtATrigger) {
     ASSERT_TRUE(table().move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0)));
     sim_.clock.sleep_for(2s);  // at rest on 90° (see MoveToReachesTheTarget)
-    TriggerTarget& target = table();
     const auto t_trigger = sim_.clock.now();
-    ASSERT_TRUE(target.on_trigger(7));
+    ASSERT_TRUE(table().request_latch(7));
     // The latch is read 1 s later: its host time is still the trigger's.
     sim_.clock.sleep_for(1s);
     PositionLatch* latch = table().position_latch();

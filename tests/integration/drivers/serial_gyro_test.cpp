@@ -130,8 +130,7 @@ TEST_F(SerialGyro, ATableTriggerLatchesTheGyroAtTheSameInstant) {
     ASSERT_TRUE(gyro_.zero().ok());
     ASSERT_TRUE(table.move_to(Angle::degrees(360.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(3s);  // 15° + 60·2.5 = 165°
-    TriggerTarget& target = table;
-    ASSERT_TRUE(target.on_trigger(11).ok());
+    ASSERT_TRUE(table.request_latch(11).ok());
     auto g = gyro_.read_latched(11, 1s);
     ASSERT_TRUE(g.ok()) << g.error().describe();
     auto t = table.latched_position(11);

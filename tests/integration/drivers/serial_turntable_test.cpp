@@ -117,8 +117,7 @@ TEST_F(SerialTurntable, PointsItsAxis) {
 TEST_F(SerialTurntable, TriggerLatchesThePosition) {
     ASSERT_TRUE(table_.move_to(Angle::degrees(360.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(3s);  // 15° of ramp + 60 °/s · 2.5 s = 165°
-    TriggerTarget& target = table_;
-    ASSERT_TRUE(target.on_trigger(42).ok());
+    ASSERT_TRUE(table_.request_latch(42).ok());
     ASSERT_NE(table_.position_latch(), nullptr);
     auto latched = table_.position_latch()->latched_position(42);
     ASSERT_TRUE(latched.ok()) << latched.error().describe();
@@ -221,7 +220,12 @@ TEST_F(SerialTurntable, EstopIsAFaultAndNoMotionUntilCleared) {
     EXPECT_TRUE(s.value().estop);
     EXPECT_FALSE(s.value().moving);
     EXPECT_EQ(s.value().fault_code, 2);  // 2: e-stop
-    const double stopped = position_deg();
+    // A POS? reply with the e-stop bit is a device fault, not a position (issue 16.3).
+    const auto during = table_.position();
+    ASSERT_FALSE(during.ok());
+    EXPECT_EQ(during.error().code, Errc::fault);
+    EXPECT_NE(during.error().message.find("e-stop"), std::string::npos);
+    const double stopped = station_.table().position_deg;
     // At 45° and 60 °/s after 1 s; braking adds 60²/(2·1200) = 1.5°: 46.5°.
     EXPECT_NEAR(stopped, 46.5, 1e-6);
     const std::uint64_t moves = station_.truth().moves;
@@ -233,7 +237,7 @@ TEST_F(SerialTurntable, EstopIsAFaultAndNoMotionUntilCleared) {
     ASSERT_FALSE(refused_spin.ok());
     EXPECT_EQ(refused_spin.error().code, Errc::fault);
     clock_.sleep_for(1s);
-    EXPECT_NEAR(position_deg(), stopped, 1e-9);
+    EXPECT_NEAR(station_.table().position_deg, stopped, 1e-9);
     EXPECT_EQ(station_.truth().moves, moves);
     EXPECT_EQ(table_.state(), DeviceState::active);  // the link is fine, the table is not
 

@@ -4,6 +4,6 @@
 gyrocal_add_test(protocol_campaign_test LABEL integration
     SOURCES protocol_campaign_test.cpp
     LIBS gyrocal::runner gyrocal::station gyrocal::report gyrocal::drivers_sim
-         gyrocal::drivers_modbus gyrocal::drivers_can gyrocal::drivers_trigger gyrocal::sim_servers
+         gyrocal::drivers_modbus gyrocal::drivers_can gyrocal::sim_servers
          nlohmann_json::nlohmann_json)
 target_include_directories(protocol_campaign_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

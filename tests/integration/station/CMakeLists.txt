@@ -17,9 +17,9 @@ target_compile_definitions(run_command_test PRIVATE
 add_dependencies(run_command_test gyrocal_plugin_sim)
 
 gyrocal_add_test(runner_test LABEL integration
-    SOURCES runner_test.cpp
+    SOURCES runner_test.cpp trigger_contract_test.cpp
     LIBS gyrocal::runner gyrocal::station gyrocal::sim_physics)
 target_include_directories(runner_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(runner_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
-add_dependencies(runner_test gyrocal_plugin_sim)
+add_dependencies(runner_test gyrocal_plugin_sim gyrocal_plugin_trigger)

@@ -254,7 +254,9 @@ TEST(Station, TheDevicesComeFromTheParsedTextNotTheFile) {
     const drivers::StationDevices d = make_devices(s, plugins(), clock);
     ASSERT_NE(d.turntable, nullptr);
     ASSERT_NE(d.gyro, nullptr);
-    EXPECT_EQ(d.trigger, nullptr);
+    // No trigger: in the file: the host's, which reaches the DAQ by its software trigger.
+    ASSERT_NE(d.trigger, nullptr);
+    EXPECT_FALSE(d.trigger->reaches_daq());
     EXPECT_EQ(d.environment, nullptr);
 }
 

@@ -1,9 +1,10 @@
 #pragma once
-// `host-trigger`: a TriggerTimer that fires in software, by calling its attached
-// TriggerTargets (TriggerTimer::attach): a DAQ's software trigger, a table's latch. The
-// targets are reached one after another at the same station time, the event's timestamp; a
-// target that fails does not stop the others, and fire() returns the first failure (counted in
-// stats.errors). With no target attached a fire is still an event (a timestamp on record).
+// `host-trigger`: a TriggerTimer whose medium is software: a fire is its attached
+// TriggerTargets (TriggerTimer::attach), the DAQ's software trigger and a table's latch
+// request, called one after another; the event's timestamp is the station time before the
+// first. A target that fails does not stop the others, and fire() returns the first failure
+// (counted in stats.errors). With no target attached a fire is still an event. A station file
+// without a trigger gets one of these from the host (wire_triggers).
 //
 // Lifecycle (Device): there is no link; connect() and activate() always succeed. Ids come
 // from TriggerTimer (1, 2, …); trains are paced on the station clock by the calling thread,
@@ -20,6 +21,8 @@ class HostTrigger final : public TriggerTimer {
   public:
     HostTrigger(std::string name, Clock& clock) : TriggerTimer(std::move(name)), clock_(clock) {}
     ~HostTrigger() override { disconnect(); }
+
+    bool reaches_daq() const override { return false; }
 
   protected:
     Result<void> do_connect() override { return {}; }

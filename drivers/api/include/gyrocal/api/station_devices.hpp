@@ -30,8 +30,10 @@ struct StationDevices {
     std::unique_ptr<HostContext> host;
     std::unique_ptr<Turntable> turntable;
     std::unique_ptr<GyroDaq> gyro;
-    std::unique_ptr<TriggerTimer> trigger;           // may be absent
+    std::unique_ptr<TriggerTimer> trigger;           // a host trigger when the file has none
     std::unique_ptr<EnvironmentSensor> environment;  // may be absent
+    // What wire_triggers attached to the trigger (it holds pointers to them).
+    std::vector<std::unique_ptr<TriggerTarget>> trigger_targets;
 
     StationDevices() = default;
     StationDevices(StationDevices&&) = default;
@@ -56,6 +58,14 @@ struct StationDocument {
 // plugin's own parameter errors); nothing is half-made: on any error no device is returned.
 StationDevices load_station_devices(const StationDocument& station, const PluginRegistry& registry,
                                     Clock& clock);
+
+// The trigger contract (README "Trigger contract"): makes every trigger reach what it must.
+// A station without a trigger gets a HostTrigger named "trigger" (the DAQ's own software
+// trigger is then the trigger). Attached to the trigger, in this order: the DAQ's software
+// trigger when the medium does not reach the DAQ (a host timer), then the table's latch
+// request when its latch is `command`. A `hardware` latch is wired outside the host; `none`
+// is read at the trigger instant by the runner. Idempotent: the targets are attached afresh.
+void wire_triggers(StationDevices& devices, Clock& clock);
 
 // The driver: sections' shape without the plugins (for a reader that makes no device, e.g.
 // `gyrocal analyze`): every driver: present is a mapping with a type. A station without

@@ -1,9 +1,12 @@
 #pragma once
-// The trigger (DESIGN "Devices"): fires one trigger or a train at a period; each has an id and
-// a timestamp, and reaches the DAQ (and the table, where it latches its position) over its
-// medium: a host timer calling the devices' software triggers, a serial modem-line pulse, a
-// CAN SYNC frame. Lifecycle and threading as Device; a train is paced on the station clock by
-// the calling thread, so it runs in virtual time too.
+// The trigger (DESIGN "Devices", README "Trigger contract"): fires one trigger or a train at a
+// period; each has an id (1…65535, then 1 again: the CAN and serial links carry 16 bits) and a
+// timestamp, and reaches the DAQ over its medium (a serial modem-line pulse, a CAN SYNC frame)
+// or, for a host timer, through the DAQ's software trigger. Whatever the medium, a fire then
+// calls every attached target in order: the devices the medium does not reach (the DAQ under
+// a host timer, a table whose latch is requested by command). The station attaches them
+// (wire_triggers, station_devices.hpp). Lifecycle and threading as Device; a train is paced
+// on the station clock by the calling thread, so it runs in virtual time too.
 
 #include <cstdint>
 #include <vector>
@@ -33,13 +36,16 @@ class TriggerTimer : public Device {
     Result<TriggerEvent> fire();
     // `count` triggers, `period` apart on the station clock.
     Result<std::vector<TriggerEvent>> fire_train(std::size_t count, Seconds period);
-    // Targets a host-timer trigger calls; other media ignore them (their wire reaches the DAQ).
+    // Targets a fire calls after its medium, in the order attached.
     void attach(TriggerTarget& target) { targets_.push_back(&target); }
+    void detach_all() { targets_.clear(); }
+    // Whether the medium itself reaches the DAQ (a wire, a bus); a host timer's does not.
+    virtual bool reaches_daq() const { return true; }
 
   protected:
+    // Fires the medium under `id`; fire() then calls the targets.
     virtual Result<TriggerEvent> do_fire(std::uint32_t id) = 0;
     virtual Clock& clock() = 0;
-    const std::vector<TriggerTarget*>& targets() const { return targets_; }
 
   private:
     std::uint32_t next_id_ = 1;

@@ -4,11 +4,16 @@
 // a move_to beyond 360° is a move through more than one turn (the axis is unwrapped).
 
 #include <optional>
+#include <string_view>
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/device.hpp"
 #include "gyrocal/api/pointing.hpp"
 #include "gyrocal/api/units.hpp"
+
+namespace gyrocal {
+class YamlMapReader;
+}
 
 namespace gyrocal::drivers {
 
@@ -42,10 +47,27 @@ class AxisPointer {
     virtual Result<void> set_pointing(Pointing pointing) = 0;
 };
 
+// How the table's position is latched at a trigger (README "Trigger contract"), the driver
+// section's `latch:`:
+//   command   the host asks for it: at each trigger the station sends the controller a latch
+//             request under the trigger's id (Modbus command 9, line protocol TRG);
+//   hardware  the trigger's line (or the DAQ's trigger output) is wired to the controller's
+//             latch input: the host only reads the latch back;
+//   none      nothing latches: the position is read right after the trigger and the reading
+//             carries the measured skew and a flag.
+enum class LatchMode { command, hardware, none };
+std::string_view to_string(LatchMode mode);
+std::optional<LatchMode> parse_latch_mode(std::string_view text);
+// A driver section's `latch:` (one of the three words), or nullopt when absent or wrong (the
+// reader has the diagnostic).
+std::optional<LatchMode> read_latch_mode(YamlMapReader& reader);
+
 // Optional capability: a controller that latches its position on a trigger.
 class PositionLatch {
   public:
     virtual ~PositionLatch() = default;
+    // Latches the position now under `trigger` (latch: command).
+    virtual Result<void> request_latch(std::uint32_t trigger) = 0;
     // The position latched at `trigger`, once the controller has it.
     virtual Result<TablePosition> latched_position(std::uint32_t trigger) = 0;
 };
@@ -66,6 +88,9 @@ class Turntable : public Device {
     Result<TableStatus> status();
     Result<Pointing> pointing();
     TableLimits limits() const { return limits_; }
+    // How the position is latched at a trigger; none unless the driver says (and then
+    // position_latch() is non-null for command and hardware).
+    LatchMode latch_mode() const { return latch_mode_; }
 
     virtual AxisPointer* axis_pointer() { return nullptr; }
     virtual PositionLatch* position_latch() { return nullptr; }
@@ -82,9 +107,11 @@ class Turntable : public Device {
     virtual Result<TableStatus> do_status() = 0;
     virtual Result<Pointing> do_pointing() = 0;
     void set_limits(TableLimits limits) { limits_ = limits; }
+    void set_latch_mode(LatchMode mode) { latch_mode_ = mode; }
 
   private:
     TableLimits limits_;
+    LatchMode latch_mode_ = LatchMode::none;
 };
 
 }  // namespace gyrocal::drivers

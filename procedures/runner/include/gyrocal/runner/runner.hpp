@@ -43,6 +43,7 @@ struct RunnerOptions {
     Seconds status_poll{0.002};         // between status polls once the table is due in position
     Seconds motion_watch{0.5};          // between fault checks while it is still on its way
     Seconds latch_timeout{2.0};         // for a latched gyro sample
+    int latch_retries = 2;              // new triggers after a lost latched sample
     double samples_per_second = 10.0;   // triggers per second of a sample's averaging window
     Seconds move_timeout_margin{30.0};  // beyond the predicted move time before giving up
     Seconds interrupt_slice{1.0};       // longest wait between two interrupt checks
@@ -137,7 +138,26 @@ class Runner {
     Result<void> check_environment(const engine::CheckEnvironment& c, const engine::Op& op);
     Result<void> compensate_earth_rate(const engine::EarthRateCompensation& c,
                                        const engine::Op& op);
-    Result<std::uint32_t> trigger();
+    // What one reading's triggers noticed, for its flags.
+    struct ReadingNotes {
+        int retried = 0;  // latched samples lost and retried
+        std::string retry_reason;
+        std::uint64_t frames_lost = 0;
+        bool warmup = false;
+        int unlatched = 0;  // triggers at which the table was read, not latched
+        double max_skew_s = 0.0;
+        std::string unlatched_reason;
+        bool not_in_position = false;
+    };
+    struct Latched {
+        drivers::GyroSample gyro;
+        double table_deg = 0.0;
+        std::uint32_t trigger = 0;
+    };
+    // One trigger of a reading: the gyro's latched sample and the table's position, retrying
+    // a lost sample; a fault bit in either is Errc::fault.
+    Result<Latched> latch_one(const engine::Op& op, ReadingNotes& notes);
+    void flag_reading(const engine::Sample& s, const engine::Op& op, const ReadingNotes& notes);
     // Waits d on the station clock in slices, checking for an interrupt between them.
     Result<void> wait_for(Clock::duration d);
     Result<void> check_interrupt() const;
@@ -169,7 +189,6 @@ class Runner {
     std::vector<analysis::RawReading> readings_;
     std::vector<analysis::Flag> flags_;
     Conditions conditions_;
-    std::uint32_t next_trigger_ = 1;
     std::optional<Pointing> compensated_for_;  // the pointing of the last Earth-rate compensation
 };
 

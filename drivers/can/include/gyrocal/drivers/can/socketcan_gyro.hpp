@@ -33,8 +33,8 @@
 // Before the first zero(), counts are relative to the first sample received.
 //
 // Triggers. software_trigger() sends SYNC with the trigger id's low 16 bits (the wire's
-// width); read_latched() matches those 16 bits and reports the caller's full id. As a
-// TriggerTarget, a host trigger reaches it through on_trigger().
+// width); read_latched() matches those 16 bits and reports the caller's full id. A host
+// trigger reaches it through software_trigger() (wire_triggers, station_devices.hpp).
 //
 // Error frames (CAN_ERR_FLAG) are counted in stats.errors; bus-off (CAN_ERR_BUSOFF) is a
 // fault: the call that saw it returns Errc::fault and the device is in `fault`.
@@ -51,7 +51,6 @@
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/protocol/counter_unwrapper.hpp"
 #include "gyrocal/api/protocol/gyro_can.hpp"
-#include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/drivers/can/can_carrier.hpp"
 
 namespace gyrocal::drivers {
@@ -62,7 +61,7 @@ struct CanGyroOptions {
     Seconds poll_interval{0.01};  // the station-clock step of every wait
 };
 
-class SocketCanGyro final : public GyroDaq, public TriggerTarget {
+class SocketCanGyro final : public GyroDaq {
   public:
     // Real-time wait on the carrier in each poll of a wait: short, so virtual time is not
     // held up, long enough for a local peer (the simulator's thread) to answer.
@@ -80,8 +79,6 @@ class SocketCanGyro final : public GyroDaq, public TriggerTarget {
 
     SocketCanGyro(std::string name, Clock& clock, CanGyroOptions options, CarrierFactory carrier);
     ~SocketCanGyro() override;
-
-    Result<void> on_trigger(std::uint32_t id) override { return software_trigger(id); }
 
     const CanGyroOptions& options() const { return options_; }
     // Error frames seen since construction (also in stats.errors).

@@ -21,7 +21,6 @@
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/protocol/register_map.hpp"
-#include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/api/turntable.hpp"
 #include "gyrocal/drivers/modbus/modbus_link.hpp"
 
@@ -32,6 +31,8 @@ struct TurntableConfig {
     protocol::RegisterMap map;
     int poll_interval_ms = 20;      // between polls of command_ack and of the latch
     int command_timeout_ms = 1000;  // station time to wait for command_ack or a latch
+    // `latch:`; absent: command when the map has the latch fields and cmd_trigger_id, else none.
+    std::optional<LatchMode> latch;
 };
 
 // Command codes of cmd_code (README "Protocols").
@@ -47,10 +48,7 @@ enum class TableCommand : std::uint16_t {
     latch = 9,
 };
 
-class ModbusTurntable final : public Turntable,
-                              public AxisPointer,
-                              public PositionLatch,
-                              public TriggerTarget {
+class ModbusTurntable final : public Turntable, public AxisPointer, public PositionLatch {
   public:
     // Fields the map must have; the rest (fault_code, pointing, latch_*, time_s, limits,
     // cmd_pointing, cmd_trigger_id) are optional and enable what they carry.
@@ -58,12 +56,13 @@ class ModbusTurntable final : public Turntable,
         "status",         "position_deg",   "command_result", "command_ack",
         "cmd_target_deg", "cmd_rate_deg_s", "cmd_code",       "cmd_seq"};
 
-    // Throws std::invalid_argument when the map lacks a required field or its command block
-    // does not fit one write request (123 registers).
+    // Throws std::invalid_argument when the map lacks a required field, its command block
+    // does not fit one write request (123 registers), or `latch` asks for what the map cannot
+    // do (command: cmd_trigger_id and the latch fields; hardware: the latch fields).
     ModbusTurntable(std::string name, TurntableConfig config, Clock& clock);
     ~ModbusTurntable() override;
 
-    // Present when the map has pointing and cmd_pointing / the latch fields and cmd_trigger_id.
+    // Present when the map has pointing and cmd_pointing / when latch is command or hardware.
     AxisPointer* axis_pointer() override;
     PositionLatch* position_latch() override;
 
@@ -73,9 +72,7 @@ class ModbusTurntable final : public Turntable,
     // command_timeout_ms). t is host time: now − (time_s − latch_time_s) on the controller.
     Result<TablePosition> latched_position(std::uint32_t trigger) override;
     // Command 9 with cmd_trigger_id: the controller latches its position now under `trigger`.
-    Result<void> request_latch(std::uint32_t trigger);
-    // TriggerTarget: a host-timer trigger latches the table (request_latch).
-    Result<void> on_trigger(std::uint32_t id) override { return request_latch(id); }
+    Result<void> request_latch(std::uint32_t trigger) override;
 
     const LinkConfig& link_config() const { return link_.config(); }
 
@@ -107,6 +104,8 @@ class ModbusTurntable final : public Turntable,
     Result<void> read_fields(std::span<const protocol::RegisterField* const> fields,
                              std::span<double> values);
     Result<double> read_field(const protocol::RegisterField& field);
+    // Errc::fault naming the operation when the status bits say fault (3) or e-stop (4).
+    Result<void> fault_in_status(unsigned bits, const char* operation);
     const protocol::RegisterField* field(const char* name) const { return config_.map.find(name); }
 
     TurntableConfig config_;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/turntable.hpp"
 #include "gyrocal/drivers/serial/serial_link.hpp"
 
 namespace gyrocal::drivers::serial {
@@ -26,7 +27,8 @@ struct LinkParams {
 struct TurntableParams {
     LinkParams link;
     double max_rate_deg_s = 300.0;
-    double accel_deg_s2 = 0.0;  // 0: the controller does not say
+    double accel_deg_s2 = 0.0;             // 0: the controller does not say
+    LatchMode latch = LatchMode::command;  // TRG then LAT?; hardware: LAT? only; none
 };
 
 struct GyroParams {

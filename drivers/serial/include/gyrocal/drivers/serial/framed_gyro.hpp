@@ -34,13 +34,12 @@
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/protocol/counter_unwrapper.hpp"
 #include "gyrocal/api/protocol/serial_gyro.hpp"
-#include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/drivers/serial/config.hpp"
 #include "gyrocal/drivers/serial/serial_link.hpp"
 
 namespace gyrocal::drivers::serial {
 
-class FramedGyro final : public GyroDaq, public TriggerTarget {
+class FramedGyro final : public GyroDaq {
   public:
     // Trigger id the driver uses for its own baseline latch at zero(); refused from callers.
     static constexpr std::uint16_t kBaselineTrigger = 0;
@@ -50,9 +49,6 @@ class FramedGyro final : public GyroDaq, public TriggerTarget {
 
     FramedGyro(std::string name, GyroParams params, Clock& clock);
     ~FramedGyro() override;
-
-    // TriggerTarget: a host-timer trigger reaches the DAQ as a software trigger.
-    Result<void> on_trigger(std::uint32_t id) override;
 
     const GyroParams& params() const { return params_; }
 

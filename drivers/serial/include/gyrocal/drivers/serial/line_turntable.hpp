@@ -14,6 +14,8 @@
 //
 // An e-stop is the table's state, not the link's: status() reports it (fault, estop) and the
 // controller refuses motion (ERR 2 → Errc::fault) until clear_fault(); the device stays active.
+// A POS? reply whose status carries the fault or e-stop bit is Errc::fault at once (issue
+// 16.3): a position read from a faulted table is no reading.
 //
 // Lifecycle and threading as Device: unconfigured → connected (port open, controller answered
 // IDN?) → active. One thread calls it.
@@ -24,31 +26,29 @@
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/protocol/line_protocol.hpp"
-#include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/api/turntable.hpp"
 #include "gyrocal/drivers/serial/config.hpp"
 #include "gyrocal/drivers/serial/serial_link.hpp"
 
 namespace gyrocal::drivers::serial {
 
-class LineTurntable final : public Turntable,
-                            public AxisPointer,
-                            public PositionLatch,
-                            public TriggerTarget {
+class LineTurntable final : public Turntable, public AxisPointer, public PositionLatch {
   public:
     LineTurntable(std::string name, TurntableParams params, Clock& clock);
     ~LineTurntable() override;
 
     AxisPointer* axis_pointer() override { return this; }
-    PositionLatch* position_latch() override { return this; }
+    PositionLatch* position_latch() override {
+        return latch_mode() != LatchMode::none ? this : nullptr;
+    }
 
     // AxisPointer: PNT.
     Result<void> set_pointing(Pointing pointing) override;
     // PositionLatch: polls LAT? on the station clock (every poll_interval_ms, up to
     // timeout_ms) until the controller reports the latch of `trigger`.
     Result<TablePosition> latched_position(std::uint32_t trigger) override;
-    // TriggerTarget: TRG <id>, so a host-timer trigger latches the table's position.
-    Result<void> on_trigger(std::uint32_t id) override;
+    // PositionLatch: TRG <id> (latch: command).
+    Result<void> request_latch(std::uint32_t trigger) override;
 
     const TurntableParams& params() const { return params_; }
 

@@ -11,6 +11,7 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 
 #include "gyrocal/api/environment_sensor.hpp"
 #include "gyrocal/api/gyro_daq.hpp"
@@ -25,10 +26,14 @@ using gyrocal::sim::SimStation;
 
 class SimTurntable final : public Turntable, public AxisPointer, public PositionLatch {
   public:
-    SimTurntable(std::string name, std::shared_ptr<SimStation> station);
+    // latch: hardware with the simulator's coupled trigger line, command without it, unless
+    // the station file's driver section says (`latch:`).
+    SimTurntable(std::string name, std::shared_ptr<SimStation> station,
+                 std::optional<LatchMode> latch = std::nullopt);
     AxisPointer* axis_pointer() override { return this; }
     PositionLatch* position_latch() override { return this; }
     Result<void> set_pointing(Pointing pointing) override;
+    Result<void> request_latch(std::uint32_t trigger) override;
     Result<TablePosition> latched_position(std::uint32_t trigger) override;
 
   protected:
