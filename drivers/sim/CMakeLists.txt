@@ -7,4 +7,4 @@ target_include_directories(gyrocal_drivers_sim PUBLIC
 target_link_libraries(gyrocal_drivers_sim PUBLIC gyrocal::api gyrocal::sim_physics
                                           PRIVATE gyrocal_warnings)
 
-gyrocal_add_plugin(sim SOURCES src/plugin.cpp LIBS gyrocal::drivers_sim gyrocal::sim_servers)
+gyrocal_add_plugin(sim SOURCES src/plugin.cpp LIBS gyrocal::drivers_sim gyrocal::sim_config)

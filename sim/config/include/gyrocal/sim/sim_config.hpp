@@ -3,6 +3,12 @@
 // the station's `site:`. One file is both the embedded station config and the simulator's
 // truth, so the station and its simulator can never disagree about the site.
 //
+// The one parser of that section, for both of its readers: gyrocal-sim and its protocol
+// servers (sim/servers), and the in-process sim plugin (sim/devices). It is a library of its
+// own (gyrocal::sim_config) so that the plugin takes it without the servers and libmodbus;
+// `servers:` is parsed here too, as plain data, so an unknown key under sim: is an error for
+// both readers alike.
+//
 //   site: { latitude_deg: 40 }
 //   sim:
 //     seed: 1
