@@ -1,4 +1,5 @@
 add_subdirectory(physics)
 add_subdirectory(config)
+add_subdirectory(devices)
 add_subdirectory(servers)
 add_subdirectory(app)

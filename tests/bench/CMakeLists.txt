@@ -20,7 +20,7 @@ target_compile_definitions(bench_modbus_overhead PRIVATE
 # time / the spec's minimum (target <= 1.10).
 add_executable(bench_campaign bench_campaign.cpp)
 target_link_libraries(bench_campaign PRIVATE gyrocal::runner gyrocal::station gyrocal::report
-                                             gyrocal::drivers_sim gyrocal::drivers_modbus
+                                             gyrocal::sim_devices gyrocal::drivers_modbus
                                              gyrocal::drivers_can gyrocal::drivers_trigger
                                              gyrocal::sim_servers
                                              nlohmann_json::nlohmann_json gyrocal_warnings)

@@ -2,7 +2,7 @@
 // One procedure run by runner::Runner on a VirtualClock against the simulated station, by
 // either of two paths with the same SimParams (config/sim.yaml, its seed included):
 //
-//   in_process  the sim-* devices of config/sim.yaml (drivers/sim), driving a SimStation
+//   in_process  the sim-* devices of config/sim.yaml (sim/devices), driving a SimStation
 //               directly, as `gyrocal run` does on the embedded station;
 //   protocols   the drivers over their real protocols against the simulator's servers
 //               (sim::SimServers) in this process: modbus-turntable over Modbus TCP on
@@ -13,7 +13,7 @@
 //               RTU over a pty only, and conditions feed no result.
 //
 // For the integration test in tests/integration/protocols and the benchmark
-// tests/bench/bench_campaign. Header-only; link gyrocal::runner, report, drivers_sim,
+// tests/bench/bench_campaign. Header-only; link gyrocal::runner, report, sim_devices,
 // drivers_modbus, drivers_can, drivers_trigger and sim_servers.
 
 #include <unistd.h>
@@ -34,12 +34,12 @@
 #include "gyrocal/api/station_devices.hpp"
 #include "gyrocal/drivers/can/socketcan_gyro.hpp"
 #include "gyrocal/drivers/modbus/modbus_turntable.hpp"
-#include "gyrocal/drivers/sim/sim_devices.hpp"
 #include "gyrocal/drivers/trigger/host_trigger.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
+#include "gyrocal/sim/devices/sim_devices.hpp"
 #include "gyrocal/sim/sim_config.hpp"
 #include "gyrocal/sim/sim_servers.hpp"
 #include "gyrocal/station/station.hpp"
@@ -134,11 +134,11 @@ inline drivers::StationDevices make_in_process_devices(const sim::SimConfig& con
     drivers::StationDevices d;
     d.host = std::make_unique<drivers::HostContext>();
     d.host->clock = &clock;
-    d.turntable = std::make_unique<drivers::sim::SimTurntable>("turntable", station);
+    d.turntable = std::make_unique<sim::devices::SimTurntable>("turntable", station);
     // 5 ms: the sim plugin's default poll interval.
-    d.gyro = std::make_unique<drivers::sim::SimGyroDaq>("gyro", station, Seconds{0.005});
-    d.trigger = std::make_unique<drivers::sim::SimTrigger>("trigger", station);
-    d.environment = std::make_unique<drivers::sim::SimEnvironment>("environment", station);
+    d.gyro = std::make_unique<sim::devices::SimGyroDaq>("gyro", station, Seconds{0.005});
+    d.trigger = std::make_unique<sim::devices::SimTrigger>("trigger", station);
+    d.environment = std::make_unique<sim::devices::SimEnvironment>("environment", station);
     return d;
 }
 

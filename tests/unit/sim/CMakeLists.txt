@@ -10,4 +10,4 @@ gyrocal_add_test(sim_physics_test LABEL unit
 # The in-process sim devices on a SimStation of their own (no plugin, no station file).
 gyrocal_add_test(sim_devices_test LABEL unit
     SOURCES sim_devices_test.cpp
-    LIBS gyrocal::drivers_sim)
+    LIBS gyrocal::sim_devices)

@@ -1,7 +1,7 @@
 // The in-process sim devices on their own SimStation: scheduled link losses
 // (sim.faults.link_loss) and the run hook that restarts run-scoped physics.
 
-#include "gyrocal/drivers/sim/sim_devices.hpp"
+#include "gyrocal/sim/devices/sim_devices.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,11 +11,13 @@
 
 #include "quiet_params.hpp"
 
-namespace gyrocal::drivers::sim {
+namespace gyrocal::sim::devices {
 namespace {
 
 using namespace std::chrono_literals;
-using gyrocal::sim::LinkLossWindow;
+using drivers::Device;
+using drivers::DeviceKind;
+using drivers::DeviceState;
 using ::testing::HasSubstr;
 
 std::shared_ptr<SimStation> station_with_gyro_loss(VirtualClock& clock) {
@@ -137,4 +139,4 @@ TEST(SimDevicesRun, BeginRunChangesNothingWithoutRunScope) {
 }
 
 }  // namespace
-}  // namespace gyrocal::drivers::sim
+}  // namespace gyrocal::sim::devices

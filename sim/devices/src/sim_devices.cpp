@@ -1,10 +1,10 @@
-#include "gyrocal/drivers/sim/sim_devices.hpp"
+#include "gyrocal/sim/devices/sim_devices.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <optional>
 
-namespace gyrocal::drivers::sim {
+namespace gyrocal::sim::devices {
 
 namespace {
 
@@ -30,7 +30,7 @@ TableStatus convert(const gyrocal::sim::TurntableStatus& s) {
 }
 
 // The error of an operation while the station says the device's link is lost.
-std::optional<Error> lost_link(const SimStation& station, const Device& device) {
+std::optional<Error> lost_link(const SimStation& station, const drivers::Device& device) {
     if (!station.link_lost(device.kind())) {
         return std::nullopt;
     }
@@ -49,7 +49,7 @@ void count_failure(DeviceStats& st) {
 SimTurntable::SimTurntable(std::string name, std::shared_ptr<SimStation> station)
     : Turntable(std::move(name)), station_(std::move(station)) {
     const auto& p = station_->params().turntable;
-    set_limits(TableLimits{AngularRate::deg_per_s(p.max_rate_deg_s), p.accel_deg_s2});
+    set_limits(drivers::TableLimits{AngularRate::deg_per_s(p.max_rate_deg_s), p.accel_deg_s2});
 }
 
 Result<void> SimTurntable::link() {
@@ -336,7 +336,7 @@ Result<TriggerEvent> SimTrigger::do_fire(std::uint32_t id) {
     // The simulated trigger line reaches the DAQ and the table's latch at once.
     const auto t = station_->clock().now();
     station_->trigger(id);
-    for (TriggerTarget* target : targets()) {
+    for (drivers::TriggerTarget* target : targets()) {
         if (auto r = target->on_trigger(id); !r) {
             return r.error();
         }
@@ -363,4 +363,4 @@ Result<EnvironmentReading> SimEnvironment::do_read() {
     return EnvironmentReading{e.temperature_c, e.humidity_pct, station_time(*station_, e.t)};
 }
 
-}  // namespace gyrocal::drivers::sim
+}  // namespace gyrocal::sim::devices

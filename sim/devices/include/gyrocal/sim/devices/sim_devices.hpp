@@ -2,6 +2,9 @@
 // In-process simulated devices: the station's embedded default (config/sim.yaml). They drive
 // the simulator's physics directly (no protocol in between), on the station's Clock, so a
 // whole campaign runs in virtual time. All devices of one station share one SimStation.
+// They implement the device interfaces of drivers/api like any driver, but belong to the
+// simulator (sim/devices, above the physics), since nothing in drivers/ may know sim/; the
+// `sim` plugin (gyrocal-sim.so, sim/devices/src/plugin.cpp) makes them from a station file.
 //
 // Faults in station time (sim.faults.link_loss): while the station says a device's link is
 // lost, every operation of that device, connect() and activate() included, fails with
@@ -19,9 +22,22 @@
 #include "gyrocal/api/turntable.hpp"
 #include "gyrocal/sim/sim_station.hpp"
 
-namespace gyrocal::drivers::sim {
+namespace gyrocal::sim::devices {
 
-using gyrocal::sim::SimStation;
+// The device interfaces' types by their short names. Here they hide the physics' own
+// GyroSample and EnvironmentReading, which this file spells gyrocal::sim::.
+using drivers::AxisPointer;
+using drivers::DeviceStats;
+using drivers::EnvironmentReading;
+using drivers::EnvironmentSensor;
+using drivers::GyroDaq;
+using drivers::GyroSample;
+using drivers::PositionLatch;
+using drivers::TablePosition;
+using drivers::TableStatus;
+using drivers::TriggerEvent;
+using drivers::TriggerTimer;
+using drivers::Turntable;
 
 class SimTurntable final : public Turntable, public AxisPointer, public PositionLatch {
   public:
@@ -118,4 +134,4 @@ class SimEnvironment final : public EnvironmentSensor {
     std::shared_ptr<SimStation> station_;
 };
 
-}  // namespace gyrocal::drivers::sim
+}  // namespace gyrocal::sim::devices

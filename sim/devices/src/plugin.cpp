@@ -1,16 +1,24 @@
-// The `sim` plugin: factories for the in-process simulated devices. The first sim device of a
-// station builds the SimStation from the station document's sim: section; the others share it.
+// The `sim` plugin (gyrocal-sim.so): factories for the in-process simulated devices. The first
+// sim device of a station builds the SimStation from the station document's sim: section
+// (parsed by sim/config, the parser gyrocal-sim uses too); the others share it. It links the
+// physics and that parser only, never the protocol servers or libmodbus.
 
 #include "gyrocal/api/plugin.hpp"
 
 #include <memory>
 
 #include "gyrocal/api/yaml_reader.hpp"
-#include "gyrocal/drivers/sim/sim_devices.hpp"
+#include "gyrocal/sim/devices/sim_devices.hpp"
 #include "gyrocal/sim/sim_config.hpp"
 
-namespace gyrocal::drivers::sim {
+namespace gyrocal::sim::devices {
 namespace {
+
+using drivers::Device;
+using drivers::DeviceKind;
+using drivers::FactoryArgs;
+using drivers::guarded_create;
+using drivers::kPluginAbiVersion;
 
 constexpr const char* kSharedStation = "sim.station";
 
@@ -21,10 +29,9 @@ std::shared_ptr<SimStation> shared_station(const FactoryArgs& args) {
             throw std::invalid_argument("the sim devices need the station's clock");
         }
         // The station as the host parsed it (a session's is its journal snapshot), not the file.
-        const auto config =
-            gyrocal::sim::parse_sim_config(args.host->station, args.file, args.host->config_dir);
+        const auto config = parse_sim_config(args.host->station, args.file, args.host->config_dir);
         auto station = std::make_shared<SimStation>(config.params, *args.host->clock);
-        gyrocal::sim::schedule_faults(*station, config.faults);
+        schedule_faults(*station, config.faults);
         slot = station;
     }
     return std::static_pointer_cast<SimStation>(slot);
@@ -102,8 +109,8 @@ constexpr gyrocal_factory_v1 kFactories[] = {
 constexpr gyrocal_plugin_v1 kPlugin = {kPluginAbiVersion, "sim", std::size(kFactories), kFactories};
 
 }  // namespace
-}  // namespace gyrocal::drivers::sim
+}  // namespace gyrocal::sim::devices
 
 GYROCAL_PLUGIN_EXPORT const gyrocal_plugin_v1* gyrocal_plugin_entry() {
-    return &gyrocal::drivers::sim::kPlugin;
+    return &gyrocal::sim::devices::kPlugin;
 }
