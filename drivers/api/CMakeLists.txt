@@ -1,9 +1,11 @@
-# Vocabulary types shared by every layer: units, time, results and input diagnostics; the YAML
-# reader every config goes through; and the pure wire-protocol codecs that the simulator
-# serves and the drivers speak.
+# Vocabulary types shared by every layer: units, time, results and input diagnostics; the plugin
+# ABI, its registry and the rate-limited loggers a host lends its devices; the YAML reader every
+# config goes through; and the pure wire-protocol codecs that the simulator serves and the
+# drivers speak.
 add_library(gyrocal_api
     src/clock.cpp
     src/device.cpp
+    src/device_log.cpp
     src/diagnostic.cpp
     src/plugin_registry.cpp
     src/station_devices.cpp
@@ -23,8 +25,9 @@ add_library(gyrocal::api ALIAS gyrocal_api)
 target_include_directories(gyrocal_api PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# PUBLIC: yaml_reader.hpp hands out YAML nodes.
-target_link_libraries(gyrocal_api PUBLIC yaml-cpp ${CMAKE_DL_LIBS} PRIVATE gyrocal_warnings)
+# PUBLIC: yaml_reader.hpp hands out YAML nodes, plugin.hpp and device_log.hpp spdlog loggers.
+target_link_libraries(gyrocal_api PUBLIC yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS}
+                                  PRIVATE gyrocal_warnings)
 target_compile_definitions(gyrocal_api PRIVATE
     GYROCAL_BUILD_PLUGIN_DIR="${GYROCAL_PLUGIN_BUILD_DIR}"
     GYROCAL_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")

@@ -102,7 +102,7 @@ void check_station_drivers(const StationDocument& station, DiagnosticSink& sink)
 }
 
 StationDevices load_station_devices(const StationDocument& station, const PluginRegistry& registry,
-                                    Clock& clock) {
+                                    Clock& clock, std::shared_ptr<spdlog::logger> log) {
     require_mapping(station);
     const YAML::Node& root = station.root;
     const std::string& file = station.file;
@@ -111,6 +111,7 @@ StationDevices load_station_devices(const StationDocument& station, const Plugin
     s.host->clock = &clock;
     s.host->config_dir = station.config_dir;
     s.host->station = root;
+    s.host->log = std::move(log);
     DiagnosticSink sink;
     s.turntable = downcast<Turntable>(
         make(root, "turntable", DeviceKind::turntable, true, file, registry, *s.host, sink));

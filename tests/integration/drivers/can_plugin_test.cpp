@@ -59,7 +59,9 @@ TEST(CanPlugin, ParameterErrorsAreLocated) {
     PluginRegistry registry;
     ASSERT_TRUE(registry.load(kPlugin).ok());
     VirtualClock clock;
-    HostContext host{&clock, GYROCAL_SOURCE_DIR "/config", {}, {}};
+    HostContext host;
+    host.clock = &clock;
+    host.config_dir = GYROCAL_SOURCE_DIR "/config";
     // Line 2: the unix carrier without its path (reported at the mapping, 1:1); line 3 col 1:
     // an unknown key; line 4 col 13: 0 is below timeout_ms's minimum of 1.
     const auto m = make(registry, "socketcan-gyro", DeviceKind::gyro,
@@ -94,7 +96,9 @@ TEST(CanPlugin, ABadLayoutFileIsReportedAtItsLine) {
     gyrocal::test::TempDir dir;
     dir.write("layout.yaml", "sample_id: 0x181\ncounter_bits: 24\n");
     VirtualClock clock;
-    HostContext host{&clock, dir.path(), {}, {}};
+    HostContext host;
+    host.clock = &clock;
+    host.config_dir = dir.path();
     const auto m = make(registry, "can-sync-trigger", DeviceKind::trigger,
                         "type: can-sync-trigger\ncarrier: unix\npath: can.sock\n"
                         "layout: layout.yaml\n",
@@ -121,7 +125,9 @@ TEST(CanPlugin, GyroAndSyncTriggerOverTheUnixCarrier) {
     server->start();
 
     // The layout resolves against the config directory, the socket path is absolute.
-    HostContext host{&clock, GYROCAL_SOURCE_DIR "/config", {}, {}};
+    HostContext host;
+    host.clock = &clock;
+    host.config_dir = GYROCAL_SOURCE_DIR "/config";
     auto g = make(registry, "socketcan-gyro", DeviceKind::gyro,
                   "type: socketcan-gyro\ncarrier: unix\npath: " + socket +
                       "\nlayout: protocols/gyro-can.yaml\ntimeout_ms: 1000\npoll_interval_ms: 5\n",

@@ -136,7 +136,9 @@ TEST(HostTriggerPlugin, LoadsAndRejectsParameters) {
     ASSERT_NE(info, nullptr);
     EXPECT_EQ(info->kind, DeviceKind::trigger);
     VirtualClock clock;
-    HostContext host{&clock, ".", {}, {}};
+    HostContext host;
+    host.clock = &clock;
+    host.config_dir = ".";
     DiagnosticSink ok_sink;
     FactoryArgs ok{"trigger", parse_yaml("type: host-trigger\n", "s.yaml"), "s.yaml", &host};
     auto device =

@@ -2,6 +2,7 @@ add_subdirectory(plugins)
 gyrocal_add_test(api_test LABEL unit
     SOURCES
         clock_test.cpp
+        device_log_test.cpp
         diagnostic_test.cpp
         result_test.cpp
         sha256_test.cpp

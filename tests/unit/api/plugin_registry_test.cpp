@@ -4,6 +4,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <spdlog/logger.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
 
 #include <fstream>
 
@@ -33,7 +35,7 @@ TEST(PluginRegistry, RefusesAWrongAbiVersion) {
     PluginRegistry registry;
     const auto r = registry.load(kFakes / "wrong_abi" / "gyrocal-fake.so");
     ASSERT_FALSE(r.ok());
-    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 2"));
+    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 3"));
     EXPECT_TRUE(registry.factories().empty());  // nothing half-loaded
 }
 
@@ -94,6 +96,25 @@ TEST_F(Create, MakesADeviceOfTheRightKind) {
     EXPECT_EQ(d->kind(), DeviceKind::turntable);
     EXPECT_EQ(d->name(), "turntable");
     EXPECT_TRUE(sink_.empty());
+}
+
+TEST_F(Create, ADeviceLogsToTheHostsLogUnderItsRole) {
+    auto lines = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(8);
+    host_.log = std::make_shared<spdlog::logger>("bay-2", lines);
+    VirtualClock clock;
+    host_.clock = &clock;
+    auto d = create("fake-turntable", DeviceKind::turntable);
+    ASSERT_NE(d, nullptr);
+    ASSERT_TRUE(d->connect());
+    // The line crossed the plugin boundary into the host's sink, named after the station's
+    // log and the device's role.
+    const auto logged = lines->last_raw();
+    ASSERT_EQ(logged.size(), 1U);
+    EXPECT_EQ(std::string(logged[0].logger_name.data(), logged[0].logger_name.size()),
+              "bay-2.turntable");
+    EXPECT_EQ(logged[0].level, spdlog::level::info);
+    EXPECT_EQ(std::string(logged[0].payload.data(), logged[0].payload.size()),
+              "connected to nothing");
 }
 
 TEST_F(Create, UnknownTypeListsTheKnownOnes) {

@@ -2,6 +2,8 @@
 // wrong ABI version, one whose factories throw or fail, one repeating a type, one without an
 // entry point. They exercise the registry's refusals one by one.
 
+#include <spdlog/logger.h>
+
 #include <stdexcept>
 
 #include "gyrocal/api/plugin.hpp"
@@ -12,12 +14,17 @@ namespace {
 using namespace gyrocal;
 using namespace gyrocal::drivers;
 
+// Says "connected" through the logger its host lends it, as a real driver reports its link.
 class FakeTable final : public Turntable {
   public:
-    explicit FakeTable(std::string n) : Turntable(std::move(n)) {}
+    FakeTable(std::string n, std::shared_ptr<spdlog::logger> log)
+        : Turntable(std::move(n)), log_(std::move(log)) {}
 
   protected:
-    Result<void> do_connect() override { return {}; }
+    Result<void> do_connect() override {
+        log_->info("connected to nothing");
+        return {};
+    }
     void do_disconnect() override {}
     Result<void> do_zero() override { return {}; }
     Result<void> do_move_to(Angle, AngularRate) override { return {}; }
@@ -29,11 +36,14 @@ class FakeTable final : public Turntable {
     Result<TablePosition> do_position() override { return TablePosition{}; }
     Result<TableStatus> do_status() override { return TableStatus{}; }
     Result<Pointing> do_pointing() override { return Pointing::up; }
+
+  private:
+    std::shared_ptr<spdlog::logger> log_;
 };
 
 Device* create_good(const FactoryArgs* a, DiagnosticSink* sink) {
     return guarded_create(a, sink, [](const FactoryArgs& args, DiagnosticSink&) -> Device* {
-        return new FakeTable(args.instance);
+        return new FakeTable(args.instance, args.host->logger(args.instance));
     });
 }
 

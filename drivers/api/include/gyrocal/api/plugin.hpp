@@ -9,6 +9,8 @@
 // parameter errors at file:line:column. Devices are C++ objects shared across the boundary
 // (host and plugins are built together, against this header, with one compiler); no exception
 // may cross it: every factory catches and reports (GYROCAL_PLUGIN_FACTORY does it for you).
+// A plugin writes nothing to the standard streams: each device logs through the logger the
+// host lends it (HostContext::logger), under its role's name.
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,15 +20,19 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/device.hpp"
+#include "gyrocal/api/device_log.hpp"
 #include "gyrocal/api/diagnostic.hpp"
 
 namespace gyrocal::drivers {
 
 // 2: HostContext carries the station document (a plugin no longer reads the station file).
-inline constexpr std::uint32_t kPluginAbiVersion = 2;
+// 3: HostContext carries the host's log and its rate limit (two members more, so its layout
+//    changed) and lends each device a named logger: a plugin no longer writes to stderr.
+inline constexpr std::uint32_t kPluginAbiVersion = 3;
 
 // What the host lends every device of a station.
 struct HostContext {
@@ -39,6 +45,17 @@ struct HostContext {
     // and a session runs from its journal's snapshot): a plugin that needs a section beyond
     // its own driver: mapping (the sim plugin: sim:) reads it here, never from the file.
     YAML::Node station;
+    // The host's log (the daemon's, `gyrocal run`'s stderr); null: the devices' lines go
+    // nowhere. Its sinks, level and name are what logger() hands on; log_limit bounds each
+    // device's lines.
+    std::shared_ptr<spdlog::logger> log;
+    LogRateLimit log_limit;
+
+    // The logger for the device `name` (its role in the station: "turntable", FactoryArgs::
+    // instance): make_device_logger(log, name, log_limit, *clock), so its lines read
+    // "<log's name>.turntable" and are rate-limited on the station clock. A factory calls it
+    // and hands the logger to its device; the device keeps it for its life.
+    std::shared_ptr<spdlog::logger> logger(std::string_view name) const;
 };
 
 struct FactoryArgs {

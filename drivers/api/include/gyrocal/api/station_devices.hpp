@@ -10,6 +10,7 @@
 // Ownership: the registry must outlive the devices (their code is in its plugins), and the
 // devices must go before `host` (they may hold what it shares).
 
+#include <spdlog/fwd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -51,11 +52,13 @@ struct StationDocument {
 };
 
 // Creates every device the document names, through the plugins; connects none of them.
+// `log` is the host's log (HostContext::log): each device logs to it under its role's name,
+// "<log's name>.turntable", rate-limited on `clock`; null: the devices' lines go nowhere.
 // Throws InputError with every problem at file:line:column (a missing turntable or gyro, a
 // driver: that is not a mapping or lacks `type`, an unknown type, a type of the wrong kind, a
 // plugin's own parameter errors); nothing is half-made: on any error no device is returned.
 StationDevices load_station_devices(const StationDocument& station, const PluginRegistry& registry,
-                                    Clock& clock);
+                                    Clock& clock, std::shared_ptr<spdlog::logger> log = nullptr);
 
 // The driver: sections' shape without the plugins (for a reader that makes no device, e.g.
 // `gyrocal analyze`): every driver: present is a mapping with a type. A station without
