@@ -7,12 +7,13 @@
 namespace gyrocal::drivers::modbus {
 
 ModbusEnvironmentSensor::ModbusEnvironmentSensor(std::string name, EnvironmentConfig config,
-                                                 Clock& clock)
+                                                 Clock& clock, std::shared_ptr<spdlog::logger> log)
     : EnvironmentSensor(std::move(name)),
       config_(std::move(config)),
       clock_(clock),
-      link_(config_.link, clock, this->name(),
-            [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }) {
+      link_(
+          config_.link, clock, this->name(),
+          [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }, std::move(log)) {
     for (const char* required : kRequiredFields) {
         if (config_.map.find(required) == nullptr) {
             throw std::invalid_argument("register map '" + config_.map.name + "' has no field '" +

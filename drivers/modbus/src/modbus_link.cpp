@@ -1,19 +1,17 @@
 #include "gyrocal/drivers/modbus/modbus_link.hpp"
 
 #include <modbus/modbus.h>
+#include <spdlog/logger.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <iostream>
 
 namespace gyrocal::drivers::modbus {
 
 namespace {
 
 using std::chrono::milliseconds;
-
-constexpr auto kLogInterval = std::chrono::seconds(10);
 
 std::string errno_text(int err) {
     return std::string{modbus_strerror(err)} + " (errno " + std::to_string(err) + ")";
@@ -29,42 +27,15 @@ std::string LinkConfig::describe() const {
            std::to_string(stop_bits) + " unit " + std::to_string(unit_id);
 }
 
-// ---------------------------------------------------------------- rate-limited log
-
-RateLimitedLog::RateLimitedLog(Clock& clock, Clock::duration interval, Sink sink)
-    : clock_(clock), interval_(interval), sink_(std::move(sink)) {
-    if (!sink_) {
-        sink_ = [](const std::string& line) { std::cerr << line << '\n'; };
-    }
-}
-
-bool RateLimitedLog::log(std::string_view key, const std::string& message) {
-    const auto now = clock_.now();
-    auto it = entries_.find(key);
-    if (it != entries_.end() && now - it->second.last < interval_) {
-        ++it->second.held_back;
-        return false;
-    }
-    std::string line = message;
-    if (it != entries_.end() && it->second.held_back > 0) {
-        line += " (" + std::to_string(it->second.held_back) + " more like it held back)";
-    }
-    if (it == entries_.end()) {
-        it = entries_.emplace(std::string{key}, Entry{}).first;
-    }
-    it->second = Entry{now, 0};
-    sink_(line);
-    return true;
-}
-
 // ---------------------------------------------------------------- the link
 
-ModbusLink::ModbusLink(LinkConfig config, Clock& clock, std::string name, StatsUpdate stats)
+ModbusLink::ModbusLink(LinkConfig config, Clock& clock, std::string name, StatsUpdate stats,
+                       std::shared_ptr<spdlog::logger> log)
     : config_(std::move(config)),
       clock_(clock),
       name_(std::move(name)),
       stats_(std::move(stats)),
-      log_(clock, kLogInterval) {}
+      log_(std::move(log)) {}
 
 ModbusLink::~ModbusLink() {
     close();
@@ -78,8 +49,10 @@ void ModbusLink::close() {
     }
 }
 
-void ModbusLink::log(std::string_view key, const std::string& message) {
-    log_.log(key, "gyrocal-modbus: " + name_ + " (" + config_.describe() + "): " + message);
+void ModbusLink::warn(std::string_view what) {
+    if (log_) {
+        log_->warn("{}", what);
+    }
 }
 
 Result<void> ModbusLink::open() {
@@ -95,8 +68,10 @@ Result<void> ModbusLink::open_now() {
                         : modbus_new_rtu(config_.device.c_str(), config_.baud, config_.parity,
                                          config_.data_bits, config_.stop_bits);
     if (ctx == nullptr) {
-        return make_error(
-            Errc::io, name_ + ": cannot set up " + config_.describe() + ": " + errno_text(errno));
+        const int err = errno;
+        const std::string what = "cannot set up " + config_.describe() + ": " + errno_text(err);
+        warn(what);
+        return make_error(Errc::io, name_ + ": " + what);
     }
     const auto timeout_us = static_cast<std::uint32_t>(config_.response_timeout_ms) * 1000U;
     modbus_set_response_timeout(ctx, timeout_us / 1000000U, timeout_us % 1000000U);
@@ -104,8 +79,9 @@ Result<void> ModbusLink::open_now() {
     if (modbus_connect(ctx) != 0) {
         const int err = errno;
         modbus_free(ctx);
-        return make_error(Errc::io,
-                          name_ + ": cannot open " + config_.describe() + ": " + errno_text(err));
+        const std::string what = "cannot open " + config_.describe() + ": " + errno_text(err);
+        warn(what);
+        return make_error(Errc::io, name_ + ": " + what);
     }
     if (config_.transport == Transport::rtu) {
         modbus_flush(ctx);  // a late reply to a request that timed out is not ours
@@ -144,8 +120,7 @@ Result<void> ModbusLink::ensure_open() {
     if (!r) {
         stats_([](DeviceStats& s) { ++s.errors; });
         link_failed();
-        log("open", r.error().message);
-        return r;
+        return r;  // open_now logged it
     }
     ever_opened_ = true;
     if (reopening) {
@@ -215,10 +190,11 @@ Result<void> ModbusLink::transact(const char* op, int address, int count, Reques
                 ++s.timeouts;
             }
         });
-        std::string message = name_ + ": " + op + " of " + std::to_string(count) +
-                              " registers at " + std::to_string(address) +
-                              " failed: " + errno_text(rc >= 0 ? EMBMDATA : err);
-        log(std::to_string(err), message);
+        const std::string what = std::string{op} + " of " + std::to_string(count) +
+                                 " registers at " + std::to_string(address) +
+                                 " failed: " + errno_text(rc >= 0 ? EMBMDATA : err);
+        warn(config_.describe() + ": " + what);
+        std::string message = name_ + ": " + what;
         Errc code = Errc::protocol;
         switch (failure) {
             case Failure::timeout:

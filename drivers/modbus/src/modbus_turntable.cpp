@@ -46,12 +46,14 @@ Clock::duration millis(int ms) {
 
 }  // namespace
 
-ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock& clock)
+ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock& clock,
+                                 std::shared_ptr<spdlog::logger> log)
     : Turntable(std::move(name)),
       config_(std::move(config)),
       clock_(clock),
-      link_(config_.link, clock, this->name(),
-            [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }) {
+      link_(
+          config_.link, clock, this->name(),
+          [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }, std::move(log)) {
     for (const char* required : kRequiredFields) {
         if (field(required) == nullptr) {
             throw std::invalid_argument("register map '" + config_.map.name + "' has no field '" +

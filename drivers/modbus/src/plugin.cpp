@@ -21,7 +21,7 @@ Device* create_turntable(const FactoryArgs* args, DiagnosticSink* sink) {
             return nullptr;
         }
         return std::make_unique<modbus::ModbusTurntable>(a.instance, std::move(*config),
-                                                         *a.host->clock)
+                                                         *a.host->clock, a.host->logger(a.instance))
             .release();
     });
 }
@@ -32,8 +32,8 @@ Device* create_environment(const FactoryArgs* args, DiagnosticSink* sink) {
         if (!config) {
             return nullptr;
         }
-        return std::make_unique<modbus::ModbusEnvironmentSensor>(a.instance, std::move(*config),
-                                                                 *a.host->clock)
+        return std::make_unique<modbus::ModbusEnvironmentSensor>(
+                   a.instance, std::move(*config), *a.host->clock, a.host->logger(a.instance))
             .release();
     });
 }

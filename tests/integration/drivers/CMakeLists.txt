@@ -37,4 +37,4 @@ gyrocal_add_test(modbus_drivers_test LABEL integration
 target_include_directories(modbus_drivers_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/sim)
 target_compile_definitions(modbus_drivers_test PRIVATE
     GYROCAL_TEST_PLUGIN_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
-add_dependencies(modbus_drivers_test gyrocal_plugin_modbus)
+add_dependencies(modbus_drivers_test gyrocal_plugin_modbus gyrocal_plugin_serial)

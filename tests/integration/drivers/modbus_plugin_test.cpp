@@ -2,11 +2,14 @@
 // YAML parameters, and parameter errors at file:line:column.
 
 #include <gtest/gtest.h>
+#include <spdlog/logger.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
 
 #include <algorithm>
 #include <chrono>
 
 #include "gyrocal/api/plugin_registry.hpp"
+#include "gyrocal/api/station_devices.hpp"
 #include "gyrocal/api/turntable.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 #include "modbus_test_support.hpp"
@@ -189,6 +192,44 @@ TEST_F(ModbusPluginTest, MapLackingTurntableFieldsIsRefused) {
     // command_result, command_ack, cmd_target_deg, cmd_rate_deg_s, cmd_code, cmd_seq) less
     // status = 7.
     EXPECT_EQ(diagnostics(sink).size(), 7U);
+}
+
+// A station's turntable whose controller is not there, made the way the daemon makes it
+// (load_station_devices with the station's log): its failures reach the host's log under the
+// station's and the role's name, and a connect retried every 20 ms for a second gives the
+// rate limit's 3 lines (3 a key in 10 s by default), then the summary once the window ends.
+TEST_F(ModbusPluginTest, AStationsTurntableLogsToTheHostsLogUnderItsRole) {
+    auto serial = registry_.load(std::string{GYROCAL_TEST_PLUGIN_DIR} + "/gyrocal-serial.so");
+    ASSERT_TRUE(serial) << serial.error().describe();
+    const std::string file = std::string{GYROCAL_TEST_DATA_DIR} + "/unplugged-station.yaml";
+    const StationDocument station{file, std::string{GYROCAL_SOURCE_DIR} + "/config",
+                                  load_yaml_file(file)};
+    auto lines = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(100);
+    StationDevices devices = load_station_devices(station, registry_, clock_,
+                                                  std::make_shared<spdlog::logger>("bay-2", lines));
+    for (int i = 0; i < 50; ++i) {
+        EXPECT_FALSE(devices.turntable->connect());
+        clock_.sleep_for(20ms);
+    }
+    const auto text = [](const spdlog::details::log_msg_buffer& m) {
+        return std::string{m.payload.data(), m.payload.size()};
+    };
+    auto logged = lines->last_raw();
+    ASSERT_EQ(logged.size(), 3U);
+    for (const auto& m : logged) {
+        EXPECT_EQ(std::string(m.logger_name.data(), m.logger_name.size()), "bay-2.turntable");
+        EXPECT_EQ(m.level, spdlog::level::warn);
+        EXPECT_EQ(text(m).rfind("cannot open rtu /nonexistent/ttyUSB9 ", 0), 0U) << text(m);
+    }
+    clock_.sleep_for(9s);  // 10 s after the first line: the window has ended
+    EXPECT_FALSE(devices.turntable->connect());
+    logged = lines->last_raw();
+    ASSERT_EQ(logged.size(), 5U);
+    EXPECT_EQ(text(logged[3]).rfind("suppressed 47 similar lines in 10 s; the last: cannot open "
+                                    "rtu /nonexistent/ttyUSB9 ",
+                                    0),
+              0U)
+        << text(logged[3]);
 }
 
 }  // namespace

@@ -5,12 +5,13 @@
 #include "gyrocal/drivers/modbus/modbus_turntable.hpp"
 
 #include <gtest/gtest.h>
+#include <spdlog/logger.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
 
 #include <atomic>
 #include <chrono>
 #include <thread>
 
-#include "gyrocal/drivers/modbus/rate_limited_log.hpp"
 #include "modbus_test_support.hpp"
 
 namespace gyrocal::drivers::modbus {
@@ -360,12 +361,21 @@ TEST(ModbusTurntableLink, UnreachableControllerFailsTheConnect) {
     config.link.transport = Transport::rtu;
     config.link.device = "/nonexistent/ttyUSB9";
     config.map = protocol::load_register_map(test::kMaps + "turntable-modbus.yaml");
-    ModbusTurntable table("turntable", std::move(config), clock);
+    auto lines = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(8);
+    ModbusTurntable table("turntable", std::move(config), clock,
+                          std::make_shared<spdlog::logger>("turntable", lines));
     auto r = table.connect();
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().code, Errc::io);
     EXPECT_NE(r.error().message.find("/nonexistent/ttyUSB9"), std::string::npos);
     EXPECT_EQ(table.state(), DeviceState::unconfigured);
+    // The failure also goes to the device's logger, a warning naming the endpoint (and not the
+    // device again: the logger's name does).
+    const auto logged = lines->last_raw();
+    ASSERT_EQ(logged.size(), 1U);
+    EXPECT_EQ(logged[0].level, spdlog::level::warn);
+    const std::string text{logged[0].payload.data(), logged[0].payload.size()};
+    EXPECT_EQ(text.rfind("cannot open rtu /nonexistent/ttyUSB9 ", 0), 0U) << text;
 }
 
 TEST(ModbusTurntableLink, MapWithoutACommandFieldIsRefused) {
@@ -374,23 +384,6 @@ TEST(ModbusTurntableLink, MapWithoutACommandFieldIsRefused) {
     config.map = protocol::parse_register_map(
         "name: bare\nregisters:\n  - { name: status, address: 0, type: uint16 }\n", "bare.yaml");
     EXPECT_THROW(ModbusTurntable("turntable", std::move(config), clock), std::invalid_argument);
-}
-
-TEST(RateLimitedLog, HoldsBackRepeatsAndCountsThem) {
-    VirtualClock clock;
-    std::vector<std::string> lines;
-    RateLimitedLog log(clock, 10s, [&](const std::string& l) { lines.push_back(l); });
-    EXPECT_TRUE(log.log("timeout", "a"));
-    EXPECT_FALSE(log.log("timeout", "b"));
-    EXPECT_FALSE(log.log("timeout", "c"));
-    EXPECT_TRUE(log.log("crc", "d"));  // another key has its own limit
-    clock.sleep_for(10s);
-    EXPECT_TRUE(log.log("timeout", "e"));
-    // a, d, then e with the two held back (b, c).
-    ASSERT_EQ(lines.size(), 3U);
-    EXPECT_EQ(lines[0], "a");
-    EXPECT_EQ(lines[1], "d");
-    EXPECT_EQ(lines[2], "e (2 more like it held back)");
 }
 
 }  // namespace

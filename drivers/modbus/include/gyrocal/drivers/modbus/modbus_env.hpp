@@ -22,8 +22,10 @@ class ModbusEnvironmentSensor final : public EnvironmentSensor {
   public:
     static constexpr const char* kRequiredFields[] = {"temperature_c", "humidity_pct"};
 
-    // Throws std::invalid_argument when the map lacks a required field.
-    ModbusEnvironmentSensor(std::string name, EnvironmentConfig config, Clock& clock);
+    // Throws std::invalid_argument when the map lacks a required field. `log`: the host's
+    // logger for this device (HostContext::logger); null: its link's failures go nowhere.
+    ModbusEnvironmentSensor(std::string name, EnvironmentConfig config, Clock& clock,
+                            std::shared_ptr<spdlog::logger> log = nullptr);
 
   protected:
     Result<void> do_connect() override;

@@ -6,8 +6,10 @@
 // station clock: requests made meanwhile fail at once with Errc::io instead of each timing out
 // in turn (EPICS modbus #6), and the first request after it reopens the link. CRC errors, malformed
 // replies and transient exception replies (busy, acknowledge, server failure, gateway) are retried
-// up to `retries` times on the same link. Repeated errors are logged with a rate limit. Every
-// request, error, timeout, retry, reconnect and latency is counted through the owner's statistics.
+// up to `retries` times on the same link. Every failure is logged, as a warning naming the
+// endpoint, to the owner's logger (the host's: HostContext::logger, which rate-limits repeats).
+// Every request, error, timeout, retry, reconnect and latency is counted through the owner's
+// statistics.
 //
 // Lifecycle: closed ──open()──▶ open; a timeout or broken connection closes it, the next
 // request reopens it. Threading: one thread (the device's caller) uses a link.
@@ -15,8 +17,11 @@
 // A retried write sends the same registers again: the turntable's command block carries its
 // cmd_seq, so a controller that already executed it does not execute it twice.
 
+#include <spdlog/fwd.h>
+
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -24,7 +29,6 @@
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/device.hpp"
 #include "gyrocal/api/result.hpp"
-#include "gyrocal/drivers/modbus/rate_limited_log.hpp"
 
 struct _modbus;
 
@@ -56,7 +60,9 @@ class ModbusLink {
     // Applies f to the owner's statistics (under the owner's lock).
     using StatsUpdate = std::function<void(const std::function<void(DeviceStats&)>&)>;
 
-    ModbusLink(LinkConfig config, Clock& clock, std::string name, StatsUpdate stats);
+    // `log`: where failures are reported (null: nowhere).
+    ModbusLink(LinkConfig config, Clock& clock, std::string name, StatsUpdate stats,
+               std::shared_ptr<spdlog::logger> log);
     ModbusLink(const ModbusLink&) = delete;
     ModbusLink& operator=(const ModbusLink&) = delete;
     ~ModbusLink();
@@ -89,13 +95,13 @@ class ModbusLink {
     // A timeout, a broken connection or a failed open: closes and schedules the next open.
     void link_failed();
     static Failure classify(int err);
-    void log(std::string_view key, const std::string& message);
+    void warn(std::string_view what);
 
     LinkConfig config_;
     Clock& clock_;
     std::string name_;
     StatsUpdate stats_;
-    RateLimitedLog log_;
+    std::shared_ptr<spdlog::logger> log_;
     _modbus* ctx_ = nullptr;
     bool ever_opened_ = false;
     int link_failures_ = 0;  // consecutive timeouts, broken connections and failed opens

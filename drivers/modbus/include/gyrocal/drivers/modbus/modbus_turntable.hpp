@@ -59,8 +59,10 @@ class ModbusTurntable final : public Turntable,
         "cmd_target_deg", "cmd_rate_deg_s", "cmd_code",       "cmd_seq"};
 
     // Throws std::invalid_argument when the map lacks a required field or its command block
-    // does not fit one write request (123 registers).
-    ModbusTurntable(std::string name, TurntableConfig config, Clock& clock);
+    // does not fit one write request (123 registers). `log`: the host's logger for this device
+    // (HostContext::logger); null: its link's failures are reported nowhere.
+    ModbusTurntable(std::string name, TurntableConfig config, Clock& clock,
+                    std::shared_ptr<spdlog::logger> log = nullptr);
     ~ModbusTurntable() override;
 
     // Present when the map has pointing and cmd_pointing / the latch fields and cmd_trigger_id.
