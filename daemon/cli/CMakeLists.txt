@@ -19,7 +19,7 @@ target_include_directories(gyrocal_cli PUBLIC
 # PUBLIC: client_connection.hpp hands out the control protocol's types.
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
                             PRIVATE gyrocal::engine gyrocal::runner gyrocal::session gyrocal::station
-                                    gyrocal_warnings)
+                                    spdlog::spdlog gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)
 target_link_libraries(gyrocal PRIVATE gyrocal::cli gyrocal_warnings)

@@ -3,6 +3,8 @@
 // analyze` format) and DIR/results.json (the analysis plus the session's identity), each
 // atomically.
 
+#include <spdlog/logger.h>
+#include <spdlog/sinks/ostream_sink.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -132,7 +134,11 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         } else {
             clock = std::make_unique<RealClock>();
         }
-        drivers::StationDevices devices = station::make_devices(st, registry, *clock);
+        // The devices log to stderr, "warning: turntable: …", among the run's own lines.
+        auto device_log = std::make_shared<spdlog::logger>(
+            "", std::make_shared<spdlog::sinks::ostream_sink_mt>(err, true));
+        device_log->set_pattern("%l: %n: %v");
+        drivers::StationDevices devices = station::make_devices(st, registry, *clock, device_log);
         const std::filesystem::path dir = a.out;
         std::filesystem::create_directories(dir);
 

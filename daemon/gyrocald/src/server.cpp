@@ -22,6 +22,7 @@
 #include "gyrocal/control/banner.hpp"
 #include "gyrocal/control/line_assembler.hpp"
 #include "gyrocal/control/reply.hpp"
+#include "gyrocal/daemon/logging.hpp"
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
@@ -197,7 +198,8 @@ void Server::probe_stations() {
             VirtualClock simulated;
             Clock& clock =
                 parsed.simulated ? static_cast<Clock&>(simulated) : static_cast<Clock&>(real);
-            drivers::StationDevices devices = station::make_devices(parsed, registry_, clock);
+            drivers::StationDevices devices =
+                station::make_devices(parsed, registry_, clock, station_log(st.name));
             st.online = true;
             for (drivers::Device* d : devices.all()) {
                 if (auto r = d->connect(); !r) {
@@ -244,6 +246,7 @@ std::unique_ptr<session::Session> Server::make_session(journal::SessionRecord re
     sc.journal = config_.database;
     sc.registry = &registry_;
     sc.station = st.name;
+    sc.device_log = station_log(st.name);
     sc.suspenders = config_.suspenders;
     sc.sim_pace = config_.sim_speed;
     sc.resumed = resumed;

@@ -347,7 +347,8 @@ bool Session::load_devices() {
         } else {
             clock_ = std::make_unique<RealClock>();
         }
-        devices_ = station::make_devices(config_.snapshot, *config_.registry, *clock_);
+        devices_ =
+            station::make_devices(config_.snapshot, *config_.registry, *clock_, config_.device_log);
         return true;
     } catch (const InputError& e) {
         mark_broken("the station's devices cannot be made: " + e.summary());

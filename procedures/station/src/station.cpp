@@ -168,8 +168,8 @@ Station load_station(const std::filesystem::path& path, const drivers::PluginReg
 }
 
 drivers::StationDevices make_devices(const Station& station, const drivers::PluginRegistry& plugins,
-                                     Clock& clock) {
-    return drivers::load_station_devices(station.document(), plugins, clock);
+                                     Clock& clock, std::shared_ptr<spdlog::logger> log) {
+    return drivers::load_station_devices(station.document(), plugins, clock, std::move(log));
 }
 
 }  // namespace gyrocal::station

@@ -10,6 +10,8 @@ certified from its journal's snapshot only.
 - `gyrocald --check` checks every station file with the same checker, each error reported.
 - The station file edited while a session runs (issue 12): the results' Type B inputs, the
   certificate's, and the recorded station SHA-256 are the snapshot's, not the edited file's.
+- A driver's own lines are in the daemon's log under the station's and the device's name
+  (issue 10), not on a stream of their own.
 
 usage: station_test.py BUILD_DIR SOURCE_DIR"""
 
@@ -172,6 +174,24 @@ def test_check_every_station_file(build, source):
         d.close()
 
 
+def test_driver_lines_reach_the_daemon_log(build, source):
+    d = Daemon(build, source)
+    try:
+        # Its turntable controller is not there; the protocols/ beside it are the daemon's.
+        shutil.copy(os.path.join(source, "tests", "data", "unplugged-station.yaml"),
+                    os.path.join(d.stations, "bay2.yaml"))
+        d.start()  # the stations are probed (connected once) before the socket listens
+        log = d.log_text()
+        line = [l for l in log.splitlines() if "bay2.turntable: " in l]
+        check(len(line) == 1, f"the turntable's lines in the log: {line}; log: {log}")
+        check(" warning bay2.turntable: cannot open rtu /nonexistent/ttyUSB9 " in line[0],
+              f"the turntable's line: {line[0]}")
+        check("station bay2: " in log and "not available" in log, f"log: {log}")
+        print(f"driver line in the daemon's log: {line[0]}")
+    finally:
+        d.close()
+
+
 def pdf_text(path):
     return subprocess.run(["pdftotext", "-layout", path, "-"], capture_output=True, text=True,
                           check=True, timeout=60).stdout
@@ -242,6 +262,7 @@ def main():
     finally:
         d.close()
     test_check_every_station_file(build, source)
+    test_driver_lines_reach_the_daemon_log(build, source)
     test_edit_during_session_keeps_the_snapshot(build, source)
     print(f"station: ok in {time.time() - t0:.1f} s")
 

@@ -14,7 +14,7 @@ gyrocal_add_test(run_command_test LABEL integration
 target_include_directories(run_command_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(run_command_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
-add_dependencies(run_command_test gyrocal_plugin_sim)
+add_dependencies(run_command_test gyrocal_plugin_sim gyrocal_plugin_modbus gyrocal_plugin_serial)
 
 gyrocal_add_test(runner_test LABEL integration
     SOURCES runner_test.cpp

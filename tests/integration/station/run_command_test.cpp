@@ -160,5 +160,21 @@ TEST(RunCommand, APromptWithoutAnOperatorStopsTheSession) {
     EXPECT_THAT(o.err, HasSubstr("the 0 readings taken are in"));
 }
 
+TEST(RunCommand, TheDevicesLogToStderrUnderTheirRoles) {
+    // A station whose turntable controller is not there: the run stops at the connect, and
+    // the driver's own line reaches stderr named after its role.
+    test::TempDir dir;
+    const auto station = dir.path() / "bay-2.yaml";
+    std::filesystem::copy(GYROCAL_TEST_DATA_DIR "/unplugged-station.yaml", station);
+    std::filesystem::copy(kSource + "/config/protocols", dir.path() / "protocols",
+                          std::filesystem::copy_options::recursive);
+    const Outcome o = gyrocal({"run", "--station", station.string(), "--procedure",
+                               kSource + "/procedures/clause7/position-deviation.yaml", "--out",
+                               (dir.path() / "s").string(), "--plugins", GYROCAL_PLUGIN_BUILD_DIR});
+    EXPECT_EQ(o.code, kExitFailure) << o.err;
+    EXPECT_THAT(o.err, HasSubstr("warning: turntable: cannot open rtu /nonexistent/ttyUSB9 "))
+        << o.err;
+}
+
 }  // namespace
 }  // namespace gyrocal::cli

@@ -15,6 +15,8 @@
 // Threads: the session's own runs everything with the devices and its own journal
 // connection; the control thread calls the commands and status(), which only take the lock.
 
+#include <spdlog/fwd.h>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -47,6 +49,8 @@ struct SessionConfig {
     // devices, limits and analysis inputs, and the hash its results record. Never the file,
     // which may have been edited since the session began.
     station::Station snapshot;
+    // The log the station's devices are lent (drivers::HostContext::log); null: nowhere.
+    std::shared_ptr<spdlog::logger> device_log;
     engine::Plan plan;
     journal::SessionRecord record;  // as journalled (state: where the session was)
     SuspenderLimits suspenders;

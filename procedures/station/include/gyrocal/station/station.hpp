@@ -22,9 +22,11 @@
 // Threads: a Station's `root` is shared by its copies (yaml-cpp nodes share their document),
 // so a Station and its copies are used by one thread at a time; a session parses its own.
 
+#include <spdlog/fwd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "gyrocal/analysis/station_inputs.hpp"
@@ -76,8 +78,9 @@ Station parse_station(std::string text, std::string file,
 Station load_station(const std::filesystem::path& path,
                      const drivers::PluginRegistry* plugins = nullptr);
 
-// The station's devices, unconnected (drivers::load_station_devices on its document).
+// The station's devices, unconnected (drivers::load_station_devices on its document), each
+// logging to `log` under its role's name (null: nowhere).
 drivers::StationDevices make_devices(const Station& station, const drivers::PluginRegistry& plugins,
-                                     Clock& clock);
+                                     Clock& clock, std::shared_ptr<spdlog::logger> log = nullptr);
 
 }  // namespace gyrocal::station
