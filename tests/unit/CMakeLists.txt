@@ -1,4 +1,5 @@
 add_subdirectory(api)
+add_subdirectory(drivers)
 add_subdirectory(metrology)
 add_subdirectory(analysis)
 add_subdirectory(cli)
