@@ -58,8 +58,11 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
 
     // Throws std::invalid_argument when the map lacks a required field, its command block
     // does not fit one write request (123 registers), or `latch` asks for what the map cannot
-    // do (command: cmd_trigger_id and the latch fields; hardware: the latch fields).
-    ModbusTurntable(std::string name, TurntableConfig config, Clock& clock);
+    // do (command: cmd_trigger_id and the latch fields; hardware: the latch fields). `log`: the
+    // host's logger for this device (HostContext::logger); null: its link's failures are
+    // reported nowhere.
+    ModbusTurntable(std::string name, TurntableConfig config, Clock& clock,
+                    std::shared_ptr<spdlog::logger> log = nullptr);
     ~ModbusTurntable() override;
 
     // Present when the map has pointing and cmd_pointing / when latch is command or hardware.
