@@ -17,6 +17,7 @@ add_library(gyrocal_api
     src/protocol/line_protocol.cpp
     src/protocol/modbus_crc.cpp
     src/protocol/register_map.cpp
+    src/protocol/sample_sequencer.cpp
     src/protocol/serial_gyro.cpp
     src/protocol/yaml_support.cpp)
 add_library(gyrocal::api ALIAS gyrocal_api)

@@ -17,6 +17,7 @@ gyrocal_add_test(protocol_test LABEL unit
         gyro_can_test.cpp
         line_protocol_test.cpp
         register_map_test.cpp
+        sample_sequencer_test.cpp
         serial_gyro_test.cpp
     LIBS gyrocal::api)
 target_include_directories(protocol_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -41,9 +41,11 @@ struct DeviceStats {
     std::uint64_t timeouts = 0;
     std::uint64_t retries = 0;
     std::uint64_t reconnects = 0;
-    std::uint64_t frames_lost = 0;    // samples missing from a sequence
-    std::uint64_t garbage = 0;        // bytes or lines discarded as not part of any frame
-    std::uint64_t bad_checksums = 0;  // frames or lines rejected for CRC/checksum
+    std::uint64_t frames_lost = 0;       // samples missing from a sequence
+    std::uint64_t frames_duplicate = 0;  // repeats discarded (protocol/sample_sequencer.hpp)
+    std::uint64_t frames_late = 0;       // late (reordered) samples discarded
+    std::uint64_t garbage = 0;           // bytes or lines discarded as not part of any frame
+    std::uint64_t bad_checksums = 0;     // frames or lines rejected for CRC/checksum
     double last_latency_ms = 0.0;
     double max_latency_ms = 0.0;
     std::array<std::uint64_t, kLatencyBucketCount> latency_histogram{};
