@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <limits>
 
 #include "gyrocal/api/protocol/gyro_status.hpp"
 
@@ -30,6 +31,7 @@ SocketCanGyro::SocketCanGyro(std::string name, Clock& clock, CanGyroOptions opti
       clock_(clock),
       options_(options),
       factory_(std::move(carrier)),
+      sequencer_(std::numeric_limits<decltype(protocol::GyroSampleWire::sequence)>::digits),
       unwrapper_(options.layout.counter_bits) {}
 
 SocketCanGyro::~SocketCanGyro() {
@@ -38,7 +40,7 @@ SocketCanGyro::~SocketCanGyro() {
 
 void SocketCanGyro::reset_link_state() {
     pending_a_.reset();
-    have_sequence_ = false;
+    sequencer_.reset();
     lost_carry_ = 0;
     baseline_pending_ = false;
     held_.clear();
@@ -177,27 +179,19 @@ Result<void> SocketCanGyro::handle(const ReceivedFrame& received, Clock::time_po
 }
 
 void SocketCanGyro::handle_sample(const protocol::GyroSampleWire& wire, Clock::time_point t) {
-    std::uint32_t lost = 0;
-    if (have_sequence_) {
-        const auto expected = static_cast<std::uint8_t>(last_wire_sequence_ + 1U);
-        lost = static_cast<std::uint8_t>(wire.sequence - expected);
-        sequence_ += 1U + lost;
-    } else {
-        have_sequence_ = true;
-        sequence_ = wire.sequence;
-    }
-    last_wire_sequence_ = wire.sequence;
-    if (lost != 0) {
-        update_stats([lost](DeviceStats& s) { s.frames_lost += lost; });
+    const protocol::SequenceOutcome seq = sequencer_.next(wire.sequence);
+    update_stats([&seq](DeviceStats& s) { protocol::count_in(s, seq); });
+    if (seq.verdict != protocol::SequenceVerdict::accepted) {
+        return;  // a repeat or a late frame: discarded
     }
 
     GyroSample s;
-    s.sequence = sequence_;
+    s.sequence = seq.sequence;
     s.counts = unwrapper_.unwrap(wire.counter);  // absolute until the baseline is applied
     s.angle = Angle::degrees(static_cast<double>(wire.angle_ndeg) / 1e9);
     s.t = t;
     s.status = wire.status;
-    s.lost_before = lost_carry_ + lost;
+    s.lost_before = protocol::add_lost(lost_carry_, seq.lost_before);
     lost_carry_ = 0;
     const bool latched = (wire.status & protocol::kStatusLatched) != 0;
     if (latched) {
@@ -241,11 +235,10 @@ void SocketCanGyro::deliver(GyroSample sample) {
         latched_.push_back(std::move(sample));
         return;
     }
-    if (stream_.size() >= kMaxQueuedSamples) {
-        stream_.pop_front();
-        update_stats([](DeviceStats& s) { ++s.errors; });  // the caller did not keep up
+    // The caller did not keep up if this pushes out the oldest: lost, not an error.
+    if (const std::size_t dropped = stream_.push(std::move(sample)); dropped > 0) {
+        update_stats([dropped](DeviceStats& s) { s.frames_lost += dropped; });
     }
-    stream_.push_back(std::move(sample));
 }
 
 template <class Done>
@@ -377,10 +370,7 @@ Result<std::vector<GyroSample>> SocketCanGyro::do_take_samples() {
     if (auto r = ingest(std::chrono::milliseconds{0}); !r) {
         return r.error();
     }
-    std::vector<GyroSample> out(std::make_move_iterator(stream_.begin()),
-                                std::make_move_iterator(stream_.end()));
-    stream_.clear();
-    return out;
+    return stream_.take();
 }
 
 Result<void> SocketCanGyro::do_software_trigger(std::uint32_t trigger) {

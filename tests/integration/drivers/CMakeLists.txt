@@ -13,7 +13,7 @@ target_compile_definitions(serial_drivers_test PRIVATE
 add_dependencies(serial_drivers_test gyrocal_plugin_serial)
 
 gyrocal_add_test(drivers_can_test LABEL integration
-    SOURCES socketcan_gyro_test.cpp can_plugin_test.cpp
+    SOURCES socketcan_gyro_test.cpp can_gyro_sequencing_test.cpp can_plugin_test.cpp
     LIBS gyrocal::drivers_can gyrocal::sim_servers)
 gyrocal_add_test(drivers_trigger_test LABEL integration
     SOURCES host_trigger_test.cpp

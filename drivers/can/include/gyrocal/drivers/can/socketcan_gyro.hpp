@@ -17,9 +17,13 @@
 //
 // Samples. Frames A (counter, sequence, status, trigger id) and B (angle, sequence) are paired
 // by their sequence number; an A without its B (or a B without its A) is counted in
-// stats.errors and dropped. The 8-bit sequence numbers are unwrapped into GyroSample::sequence;
-// a gap of N is N lost samples: stats.frames_lost += N and the next sample reports
-// lost_before = N (a gap of more than 255 samples cannot be told from a shorter one). The
+// stats.errors and dropped. The 8-bit sequence numbers go through protocol::SampleSequencer
+// (its header's table is the rule): a repeat is discarded (stats.frames_duplicate), a frame
+// older than the last accepted one is discarded (stats.frames_late), a gap of N is N lost
+// samples (stats.frames_lost += N, the next sample reports lost_before = N; 127 or more in a
+// row cannot be told from a late frame). Streamed samples wait for take_samples() in a
+// protocol::SampleQueue of kStreamQueueCapacity: past it the oldest are dropped and counted
+// as lost (not an error), and the next sample taken says so. The
 // 16- or 32-bit counter is unwrapped into int64 (protocol::CounterUnwrapper), which needs
 // successive samples less than half the counter's range apart: 2^15 counts, about 11.8° at
 // 2768 counts/°, for a 16-bit counter. Keep a stream running while the table moves if the
@@ -51,6 +55,7 @@
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/protocol/counter_unwrapper.hpp"
 #include "gyrocal/api/protocol/gyro_can.hpp"
+#include "gyrocal/api/protocol/sample_sequencer.hpp"
 #include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/drivers/can/can_carrier.hpp"
 
@@ -71,8 +76,6 @@ class SocketCanGyro final : public GyroDaq, public TriggerTarget {
     static constexpr std::chrono::milliseconds kAnswerGrace{100};
     // Frames ingested per call at most, so a flooded bus cannot hold a caller forever.
     static constexpr std::size_t kMaxFramesPerIngest = 4096;
-    // Streamed samples kept for take_samples(); beyond, the oldest are dropped (stats.errors).
-    static constexpr std::size_t kMaxQueuedSamples = 65536;
     // Latched samples kept for read_latched().
     static constexpr std::size_t kMaxLatchedSamples = 256;
     // The SYNC trigger id of the zero's baseline sample.
@@ -129,16 +132,14 @@ class SocketCanGyro final : public GyroDaq, public TriggerTarget {
     bool streaming_ = false;
 
     std::optional<PendingA> pending_a_;
-    bool have_sequence_ = false;
-    std::uint8_t last_wire_sequence_ = 0;
-    std::uint64_t sequence_ = 0;
-    std::uint32_t lost_carry_ = 0;  // lost before a sample the caller does not see
+    protocol::SampleSequencer sequencer_;  // the 8-bit wire sequence numbers
+    std::uint32_t lost_carry_ = 0;         // lost before a sample the caller does not see
     protocol::CounterUnwrapper unwrapper_;
     std::optional<std::int64_t> baseline_;
     bool baseline_pending_ = false;
     std::vector<GyroSample> held_;  // counts absolute, while the baseline is pending
 
-    std::deque<GyroSample> stream_;
+    protocol::SampleQueue<GyroSample> stream_;  // kStreamQueueCapacity
     std::deque<GyroSample> latched_;
     std::vector<std::pair<protocol::GyroCommand, std::uint8_t>> replies_;
     std::optional<std::uint8_t> heartbeat_;
