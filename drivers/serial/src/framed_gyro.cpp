@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace gyrocal::drivers::serial {
 
@@ -19,7 +20,8 @@ FramedGyro::FramedGyro(std::string name, GyroParams params, Clock& clock)
     : GyroDaq(std::move(name)),
       params_(std::move(params)),
       clock_(clock),
-      unwrapper_(params_.counter_bits) {}
+      unwrapper_(params_.counter_bits),
+      sequencer_(std::numeric_limits<decltype(protocol::SerialGyroSample::sequence)>::digits) {}
 
 FramedGyro::~FramedGyro() {
     link_.close();
@@ -52,7 +54,7 @@ Result<void> FramedGyro::do_connect() {
     // A new link starts a new count: the baseline is taken again by zero().
     unwrapper_.reset();
     baseline_ = 0;
-    last_sequence_.reset();
+    sequencer_.reset();
     acks_.clear();
     latched_.clear();
     latched_order_.clear();
@@ -108,27 +110,18 @@ void FramedGyro::accept(const protocol::SerialFrame& frame) {
 }
 
 void FramedGyro::accept_sample(const protocol::SerialGyroSample& wire) {
-    std::uint32_t lost = 0;
-    if (last_sequence_) {
-        // Sequence numbers are 16-bit and wrap; a gap of 2^15 or more is a repeat or a reorder,
-        // not a loss of half the sequence space.
-        const auto gap = static_cast<std::uint16_t>(wire.sequence - *last_sequence_ - 1U);
-        lost = gap < 0x8000U ? gap : 0U;
-        sequence_ += std::uint64_t{lost} + 1U;
-    } else {
-        sequence_ = wire.sequence;
-    }
-    last_sequence_ = wire.sequence;
-    if (lost > 0) {
-        update_stats([&](DeviceStats& s) { s.frames_lost += lost; });
+    const protocol::SequenceOutcome seq = sequencer_.next(wire.sequence);
+    update_stats([&seq](DeviceStats& s) { protocol::count_in(s, seq); });
+    if (seq.verdict != protocol::SequenceVerdict::accepted) {
+        return;  // a repeat or a late frame: discarded
     }
 
     GyroSample s;
-    s.sequence = sequence_;
+    s.sequence = seq.sequence;
     s.counts = unwrapper_.unwrap(wire.counter) - baseline_;
     s.angle = Angle::degrees(static_cast<double>(wire.angle_ndeg) * 1e-9);
     s.t = clock_.now();
-    s.lost_before = lost;
+    s.lost_before = seq.lost_before;
     s.status = wire.status;
     if ((wire.status & protocol::kStatusLatched) != 0) {
         s.trigger = wire.trigger_id;
@@ -140,9 +133,9 @@ void FramedGyro::accept_sample(const protocol::SerialGyroSample& wire) {
             latched_order_.pop_front();
         }
     } else {
-        stream_.push_back(s);
-        while (stream_.size() > kMaxQueued) {
-            stream_.pop_front();
+        // The caller did not keep up if this pushes out the oldest: lost, not an error.
+        if (const std::size_t dropped = stream_.push(s); dropped > 0) {
+            update_stats([dropped](DeviceStats& st) { st.frames_lost += dropped; });
         }
     }
 }
@@ -322,9 +315,7 @@ Result<std::vector<GyroSample>> FramedGyro::do_take_samples() {
     if (auto r = pump(std::chrono::milliseconds(0)); !r) {
         return r.error();
     }
-    std::vector<GyroSample> out(stream_.begin(), stream_.end());
-    stream_.clear();
-    return out;
+    return stream_.take();
 }
 
 Result<void> FramedGyro::do_software_trigger(std::uint32_t trigger_id) {

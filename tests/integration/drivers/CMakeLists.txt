@@ -3,6 +3,7 @@
 gyrocal_add_test(serial_drivers_test LABEL integration
     SOURCES
         modem_trigger_test.cpp
+        serial_gyro_sequencing_test.cpp
         serial_gyro_test.cpp
         serial_plugin_test.cpp
         serial_turntable_test.cpp

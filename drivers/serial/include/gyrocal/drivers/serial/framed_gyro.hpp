@@ -9,9 +9,13 @@
 // for read_latched(), a streamed one queued for take_samples(). The DAQ's 16- or 32-bit
 // counter is unwrapped into int64 (protocol::CounterUnwrapper; every sample feeds it, so with a
 // 16-bit counter the DAQ must be read — streamed — often enough that successive samples differ
-// by less than 2^15 counts) and reported relative to the baseline taken at zero(). A gap in the
-// 16-bit sequence numbers is reported on the next sample (GyroSample::lost_before) and added to
-// DeviceStats::frames_lost.
+// by less than 2^15 counts) and reported relative to the baseline taken at zero(). The 16-bit
+// sequence numbers go through protocol::SampleSequencer (its header's table is the rule): a
+// repeat is discarded (DeviceStats::frames_duplicate), a frame older than the last accepted one
+// is discarded (frames_late), a gap is reported on the next sample (GyroSample::lost_before)
+// and added to frames_lost. Streamed samples wait for take_samples() in a protocol::SampleQueue
+// of kStreamQueueCapacity: past it the oldest are dropped and counted as lost, and the next
+// sample taken says so.
 //
 // zero() sends 0x10, waits for its ack and then takes the count baseline from a sample latched
 // by a software trigger with the reserved id 0 (the DAQ zeroes its angle output, not its free-
@@ -33,6 +37,7 @@
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/protocol/counter_unwrapper.hpp"
+#include "gyrocal/api/protocol/sample_sequencer.hpp"
 #include "gyrocal/api/protocol/serial_gyro.hpp"
 #include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/drivers/serial/config.hpp"
@@ -44,9 +49,8 @@ class FramedGyro final : public GyroDaq, public TriggerTarget {
   public:
     // Trigger id the driver uses for its own baseline latch at zero(); refused from callers.
     static constexpr std::uint16_t kBaselineTrigger = 0;
-    // Oldest latched samples are forgotten beyond this many; streamed ones beyond kMaxQueued.
+    // Oldest latched samples are forgotten beyond this many (streamed ones: kStreamQueueCapacity).
     static constexpr std::size_t kMaxLatched = 256;
-    static constexpr std::size_t kMaxQueued = 1'000'000;
 
     FramedGyro(std::string name, GyroParams params, Clock& clock);
     ~FramedGyro() override;
@@ -87,12 +91,11 @@ class FramedGyro final : public GyroDaq, public TriggerTarget {
     std::uint64_t bad_crc_base_ = 0;
     protocol::CounterUnwrapper unwrapper_;
     std::int64_t baseline_ = 0;
-    std::optional<std::uint16_t> last_sequence_;
-    std::uint64_t sequence_ = 0;  // unwrapped
+    protocol::SampleSequencer sequencer_;  // the 16-bit wire sequence numbers
     std::deque<protocol::SerialAck> acks_;
     std::map<std::uint16_t, GyroSample> latched_;
     std::deque<std::uint16_t> latched_order_;
-    std::deque<GyroSample> stream_;
+    protocol::SampleQueue<GyroSample> stream_;  // kStreamQueueCapacity
 };
 
 }  // namespace gyrocal::drivers::serial

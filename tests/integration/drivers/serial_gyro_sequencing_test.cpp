@@ -1,0 +1,153 @@
+// serial-gyro applies the one sequencing rule (protocol/sample_sequencer.hpp, tested there case
+// by case): here only that the driver routes a repeat, a late frame and a gap into its samples
+// and stats. A scripted DAQ on a pty stands in for the instrument: it acknowledges every
+// command, answers a trigger with a latched sample numbered as the test says, and sends the
+// streamed samples the test writes.
+
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "gyrocal/api/protocol/gyro_status.hpp"
+#include "gyrocal/api/protocol/serial_gyro.hpp"
+#include "gyrocal/drivers/serial/framed_gyro.hpp"
+#include "gyrocal/sim/pty.hpp"
+
+namespace gyrocal::drivers::serial {
+namespace {
+
+using namespace std::chrono_literals;
+
+class ScriptedDaq {
+  public:
+    ScriptedDaq() : thread_([this] { serve(); }) {}
+    ScriptedDaq(const ScriptedDaq&) = delete;
+    ScriptedDaq& operator=(const ScriptedDaq&) = delete;
+    ~ScriptedDaq() {
+        stop_ = true;
+        thread_.join();
+    }
+
+    const std::string& device() const { return pty_.slave_path(); }
+    // The wire sequence number of the next latched sample.
+    void number_next_latch(std::uint16_t sequence) { latch_sequence_ = sequence; }
+    void send_sample(std::uint16_t sequence, std::uint8_t status = protocol::kStatusStreaming,
+                     std::uint16_t trigger = 0) {
+        protocol::SerialGyroSample s;
+        s.sequence = sequence;
+        s.status = status;
+        s.trigger_id = trigger;
+        send(protocol::encode_sample(s));
+    }
+
+  private:
+    void send(const protocol::SerialFrame& frame) {
+        const auto bytes = protocol::encode_frame(frame);
+        const std::lock_guard<std::mutex> lock(write_mutex_);
+        std::size_t done = 0;
+        while (done < bytes.size()) {
+            const ssize_t n = ::write(pty_.master(), bytes.data() + done, bytes.size() - done);
+            if (n > 0) {
+                done += static_cast<std::size_t>(n);
+            } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
+                return;
+            } else {
+                std::this_thread::sleep_for(1ms);
+            }
+        }
+    }
+    void serve() {
+        std::uint8_t buf[256];
+        while (!stop_) {
+            pollfd p{pty_.master(), POLLIN, 0};
+            if (::poll(&p, 1, 5) <= 0) {
+                continue;
+            }
+            const ssize_t n = ::read(pty_.master(), buf, sizeof buf);
+            if (n <= 0) {
+                continue;
+            }
+            for (const auto& frame :
+                 framer_.push(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)))) {
+                send(protocol::encode_ack({frame.type, 0}));
+                const auto trigger =
+                    protocol::decode_u16_argument(frame, protocol::SerialType::trigger);
+                if (trigger) {
+                    send_sample(latch_sequence_, protocol::kStatusLatched, trigger.value());
+                }
+            }
+        }
+    }
+
+    sim::Pty pty_;
+    protocol::SerialFramer framer_;
+    std::mutex write_mutex_;
+    std::atomic<std::uint16_t> latch_sequence_{0};
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+};
+
+class SerialGyroSequencing : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        ASSERT_TRUE(gyro_.connect().ok());
+        ASSERT_TRUE(gyro_.activate().ok());
+    }
+    // Takes streamed samples until `n` are in (or `wait` of real time has passed).
+    std::vector<GyroSample> gather(std::size_t n, std::chrono::milliseconds wait = 1s) {
+        std::vector<GyroSample> all;
+        const auto give_up = std::chrono::steady_clock::now() + wait;
+        while (all.size() < n && std::chrono::steady_clock::now() < give_up) {
+            auto got = gyro_.take_samples();
+            EXPECT_TRUE(got.ok());
+            if (!got.ok()) {
+                break;
+            }
+            all.insert(all.end(), got.value().begin(), got.value().end());
+            std::this_thread::sleep_for(2ms);
+        }
+        return all;
+    }
+    static GyroParams params(const std::string& device) {
+        GyroParams p;
+        p.link.device = device;
+        p.link.timeout_ms = 200;
+        return p;
+    }
+
+    ScriptedDaq daq_;
+    VirtualClock clock_;
+    FramedGyro gyro_{"gyro", params(daq_.device()), clock_};
+};
+
+TEST_F(SerialGyroSequencing, ARepeatIsADuplicateAndALateFrameIsDiscarded) {
+    // 100 twice (a repeat: once it came out twice and numbered the next 102), 103 (102
+    // lost), 102 (late: stays lost), 104.
+    for (const int seq : {100, 100, 101, 103, 102, 104}) {
+        daq_.send_sample(static_cast<std::uint16_t>(seq));
+    }
+    const auto s = gather(4);
+    ASSERT_EQ(s.size(), 4U);
+    EXPECT_EQ(s[0].sequence, 100U);
+    EXPECT_EQ(s[1].sequence, 101U);
+    EXPECT_EQ(s[2].sequence, 103U);
+    EXPECT_EQ(s[2].lost_before, 1U);
+    EXPECT_EQ(s[3].sequence, 104U);
+    EXPECT_EQ(s[3].lost_before, 0U);
+    EXPECT_TRUE(gather(1, 50ms).empty());  // nothing more: the repeat and the late one are gone
+    const DeviceStats st = gyro_.stats();
+    EXPECT_EQ(st.frames_lost, 1U);
+    EXPECT_EQ(st.frames_duplicate, 1U);
+    EXPECT_EQ(st.frames_late, 1U);
+    EXPECT_EQ(st.errors, 0U);
+}
+
+}  // namespace
+}  // namespace gyrocal::drivers::serial
