@@ -55,6 +55,7 @@ Result<void> FramedGyro::do_connect() {
     unwrapper_.reset();
     baseline_ = 0;
     sequencer_.reset();
+    lost_carry_ = 0;
     acks_.clear();
     latched_.clear();
     latched_order_.clear();
@@ -121,10 +122,14 @@ void FramedGyro::accept_sample(const protocol::SerialGyroSample& wire) {
     s.counts = unwrapper_.unwrap(wire.counter) - baseline_;
     s.angle = Angle::degrees(static_cast<double>(wire.angle_ndeg) * 1e-9);
     s.t = clock_.now();
-    s.lost_before = seq.lost_before;
+    s.lost_before = protocol::add_lost(lost_carry_, seq.lost_before);
+    lost_carry_ = 0;
     s.status = wire.status;
     if ((wire.status & protocol::kStatusLatched) != 0) {
         s.trigger = wire.trigger_id;
+        if (wire.trigger_id == kBaselineTrigger) {
+            lost_carry_ = s.lost_before;  // the caller never sees it: told on the next sample
+        }
         if (latched_.insert_or_assign(wire.trigger_id, s).second) {
             latched_order_.push_back(wire.trigger_id);
         }

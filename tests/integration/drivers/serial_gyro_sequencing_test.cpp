@@ -149,5 +149,21 @@ TEST_F(SerialGyroSequencing, ARepeatIsADuplicateAndALateFrameIsDiscarded) {
     EXPECT_EQ(st.errors, 0U);
 }
 
+TEST_F(SerialGyroSequencing, ALossBeforeTheZerosBaselineSampleIsToldOnTheNextSample) {
+    daq_.send_sample(1);
+    daq_.send_sample(2);
+    ASSERT_EQ(gather(2).size(), 2U);
+    // The zero's baseline latch comes as 5: 3 and 4 are lost before a sample only the driver
+    // sees, so the next one the caller takes, 6, reports them.
+    daq_.number_next_latch(5);
+    ASSERT_TRUE(gyro_.zero().ok());
+    daq_.send_sample(6);
+    const auto s = gather(1);
+    ASSERT_EQ(s.size(), 1U);
+    EXPECT_EQ(s[0].sequence, 6U);
+    EXPECT_EQ(s[0].lost_before, 2U);
+    EXPECT_EQ(gyro_.stats().frames_lost, 2U);
+}
+
 }  // namespace
 }  // namespace gyrocal::drivers::serial

@@ -92,6 +92,7 @@ class FramedGyro final : public GyroDaq, public TriggerTarget {
     protocol::CounterUnwrapper unwrapper_;
     std::int64_t baseline_ = 0;
     protocol::SampleSequencer sequencer_;  // the 16-bit wire sequence numbers
+    std::uint32_t lost_carry_ = 0;         // lost before the zero's baseline sample
     std::deque<protocol::SerialAck> acks_;
     std::map<std::uint16_t, GyroSample> latched_;
     std::deque<std::uint16_t> latched_order_;
