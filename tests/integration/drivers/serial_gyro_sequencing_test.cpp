@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "can_test_support.hpp"  // test::collect, for any GyroDaq
 #include "gyrocal/api/protocol/gyro_status.hpp"
 #include "gyrocal/api/protocol/serial_gyro.hpp"
 #include "gyrocal/drivers/serial/framed_gyro.hpp"
@@ -100,19 +101,10 @@ class SerialGyroSequencing : public ::testing::Test {
         ASSERT_TRUE(gyro_.connect().ok());
         ASSERT_TRUE(gyro_.activate().ok());
     }
-    // Takes streamed samples until `n` are in (or `wait` of real time has passed).
-    std::vector<GyroSample> gather(std::size_t n, std::chrono::milliseconds wait = 1s) {
+    // Takes streamed samples until `n` are in (or `real_ms` of real time has passed).
+    std::vector<GyroSample> gather(std::size_t n, int real_ms = 1000) {
         std::vector<GyroSample> all;
-        const auto give_up = std::chrono::steady_clock::now() + wait;
-        while (all.size() < n && std::chrono::steady_clock::now() < give_up) {
-            auto got = gyro_.take_samples();
-            EXPECT_TRUE(got.ok());
-            if (!got.ok()) {
-                break;
-            }
-            all.insert(all.end(), got.value().begin(), got.value().end());
-            std::this_thread::sleep_for(2ms);
-        }
+        test::collect(gyro_, all, n, real_ms);
         return all;
     }
     static GyroParams params(const std::string& device) {
@@ -141,7 +133,7 @@ TEST_F(SerialGyroSequencing, ARepeatIsADuplicateAndALateFrameIsDiscarded) {
     EXPECT_EQ(s[2].lost_before, 1U);
     EXPECT_EQ(s[3].sequence, 104U);
     EXPECT_EQ(s[3].lost_before, 0U);
-    EXPECT_TRUE(gather(1, 50ms).empty());  // nothing more: the repeat and the late one are gone
+    EXPECT_TRUE(gather(1, 50).empty());  // nothing more: the repeat and the late one are gone
     const DeviceStats st = gyro_.stats();
     EXPECT_EQ(st.frames_lost, 1U);
     EXPECT_EQ(st.frames_duplicate, 1U);
