@@ -32,7 +32,9 @@ SocketCanGyro::SocketCanGyro(std::string name, Clock& clock, CanGyroOptions opti
       options_(options),
       factory_(std::move(carrier)),
       sequencer_(std::numeric_limits<decltype(protocol::GyroSampleWire::sequence)>::digits),
-      unwrapper_(options.layout.counter_bits) {}
+      unwrapper_(options.layout.counter_bits) {
+    set_counter_bits(options.layout.counter_bits);
+}
 
 SocketCanGyro::~SocketCanGyro() {
     disconnect();

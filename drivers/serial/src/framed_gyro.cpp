@@ -21,7 +21,9 @@ FramedGyro::FramedGyro(std::string name, GyroParams params, Clock& clock)
       params_(std::move(params)),
       clock_(clock),
       unwrapper_(params_.counter_bits),
-      sequencer_(std::numeric_limits<decltype(protocol::SerialGyroSample::sequence)>::digits) {}
+      sequencer_(std::numeric_limits<decltype(protocol::SerialGyroSample::sequence)>::digits) {
+    set_counter_bits(params_.counter_bits);
+}
 
 FramedGyro::~FramedGyro() {
     link_.close();

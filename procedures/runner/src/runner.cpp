@@ -293,6 +293,72 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
     }
 }
 
+// A counter of `bits` bits is unwrapped right only if successive samples differ by less than
+// half its range, 2^(bits−1) counts (protocol/counter_unwrapper.hpp). A move of d degrees at
+// v °/s turns it by K·d counts at K·v counts/s: when K·d reaches a quarter of the range the
+// runner streams through the move at f = 4·K·v/2^(bits−1) Hz, so consecutive samples are a
+// quarter of that half apart (issue 16.2). 16 bits at 2768 counts/°: from 5.9° on; 20.3 Hz at
+// 60 °/s, 101.4 Hz at 300 °/s.
+Result<double> Runner::counter_follow_rate(double distance_deg, double rate_deg_s,
+                                           const engine::Op& op) const {
+    const int bits = devices_.gyro->counter_bits();
+    const double half = std::ldexp(1.0, bits - 1);
+    const auto& k = limits_.gyro_counts_per_deg;
+    if (!k) {
+        if (bits < 32) {
+            return make_error(Errc::invalid_state,
+                              at(op) + "the gyro's " + std::to_string(bits) +
+                                  "-bit counter can wrap unseen during a move: the station file "
+                                  "must give gyro.counts_per_deg for the runner to follow it");
+        }
+        return 0.0;  // a 32-bit counter: 2^31 counts is 776,000° at 2768 counts/°
+    }
+    if (*k * distance_deg < half / 4.0) {
+        return 0.0;
+    }
+    return std::max(10.0, std::ceil(4.0 * *k * rate_deg_s / half));
+}
+
+// After a followed move: every streamed sample's gap to the one before it is (lost + 1)/f; a
+// gap in which the counter could turn by half its range or more means it could have wrapped
+// unseen, and the run stops rather than take a wrong count (issue 16.2).
+Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg_s, double rate_hz,
+                                            const engine::Op& op) {
+    const auto stopped = devices_.gyro->stop_stream();
+    const auto samples = devices_.gyro->take_samples();
+    if (!stopped) {
+        return located(op, stopped.error());
+    }
+    if (!samples) {
+        return located(op, samples.error());
+    }
+    const int bits = devices_.gyro->counter_bits();
+    const double half = std::ldexp(1.0, bits - 1);
+    const double k = *limits_.gyro_counts_per_deg;
+    // 5 % above the commanded rate: the table's own rate error and overshoot.
+    const double counts_per_s = k * rate_deg_s * 1.05;
+    const std::string what = at(op) + "the gyro's " + std::to_string(bits) + "-bit counter ";
+    if (samples.value().empty()) {
+        return make_error(Errc::protocol, what + "was not sampled during a move of " +
+                                              num(distance_deg) +
+                                              "°: it could have wrapped unseen (no stream "
+                                              "sample at " +
+                                              num(rate_hz) + " Hz arrived)");
+    }
+    for (const auto& sample : samples.value()) {
+        const double gap_s = (static_cast<double>(sample.lost_before) + 1.0) / rate_hz;
+        if (gap_s * counts_per_s >= half) {
+            return make_error(
+                Errc::protocol,
+                what + "could have wrapped unseen: " + std::to_string(sample.lost_before) +
+                    " stream samples lost in a row during the move, " + num(gap_s) +
+                    " s in which it turns by " + num(gap_s * counts_per_s) +
+                    " counts, half its range or more");
+        }
+    }
+    return {};
+}
+
 Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
                           bool relative, const engine::Op& op) {
     const auto before = devices_.turntable->position();
@@ -305,13 +371,28 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     const auto t0 = clock_.now();
     const auto target = Angle::degrees(target_deg);
     const auto rate = AngularRate::deg_per_s(rate_deg_s);
+    const auto follow = counter_follow_rate(distance, rate_deg_s, op);
+    if (!follow) {
+        return follow.error();
+    }
+    if (follow.value() > 0.0) {
+        if (auto st = devices_.gyro->start_stream(follow.value()); !st) {
+            return located(op, st.error());
+        }
+    }
     auto r = relative ? devices_.turntable->move_by(target, rate)
                       : devices_.turntable->move_to(target, rate);
     if (!r) {
         return located(op, r.error());
     }
     const auto arrival = t0 + to_duration(predicted);
-    if (auto w = wait_in_position(arrival, options_.move_timeout_margin, op); !w) {
+    auto w = wait_in_position(arrival, options_.move_timeout_margin, op);
+    if (follow.value() > 0.0) {
+        if (auto c = check_counter_followed(distance, rate_deg_s, follow.value(), op); !c && w) {
+            return c;
+        }
+    }
+    if (!w) {
         return w;
     }
     // The rotation time of clause 7.1/7.4: from the command to the stop (as the station saw

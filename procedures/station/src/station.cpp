@@ -109,6 +109,8 @@ Station parse_station(std::string text, std::string file, const drivers::PluginR
                                            : *mode == "automatic" ? C::automatic
                                                                   : C::none;
     }
+    // The instrument's nominal scale factor, for following a narrow counter through a move.
+    s.limits.gyro_counts_per_deg = gyro.number("counts_per_deg", 1e-3, 1e12);
     s.limits.latitude_deg = s.inputs.latitude_deg;
     s.inputs.accel_deg_s2 = s.limits.accel_deg_s2;
     s.limits.max_read_delay_s = s.inputs.max_read_delay_s;

@@ -184,7 +184,9 @@ SimGyroDaq::SimGyroDaq(std::string name, std::shared_ptr<SimStation> station, Se
     : GyroDaq(std::move(name)),
       station_(std::move(station)),
       poll_interval_(poll_interval),
-      unwrapper_(station_->params().gyro.counter_bits) {}
+      unwrapper_(station_->params().gyro.counter_bits) {
+    set_counter_bits(station_->params().gyro.counter_bits);
+}
 
 Result<void> SimGyroDaq::link() {
     if (auto e = lost_link(*station_, *this)) {

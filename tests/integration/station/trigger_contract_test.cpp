@@ -2,12 +2,13 @@
 // from config/sim.yaml by the plugins with the station file's trigger and latch changed and the
 // simulator's coupling between the devices switched off (sim.coupled_trigger: false), so that
 // the table latches only when told and the gyro only on its own trigger, as separate
-// controllers do. Issue 10 items 1, 2 and 4; issue 16 item 3.
+// controllers do. Issue 10 items 1, 2 and 4; issue 16 items 2 and 3.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -215,6 +216,71 @@ TEST_F(TriggerContract, ALatchTheMapCannotDoIsRefusedWhenTheStationIsLoaded) {
     } catch (const InputError& e) {
         EXPECT_THAT(e.what(), HasSubstr("turntable.driver.latch"));
     }
+}
+
+// Clause 7.1's six K runs (60° … 360° at 60 °/s, returns at 300 °/s) on the simulated gyro.
+struct KRun {
+    std::vector<analysis::RawReading> readings;
+    std::optional<Error> error;
+};
+
+class CounterWidth : public TriggerContract {
+  protected:
+    KRun run_k(int counter_bits, std::optional<double> counts_per_deg) {
+        make_station([&](YAML::Node& root) {
+            root["sim"]["gyro"]["counter_bits"] = counter_bits;
+            if (counts_per_deg) {
+                root["gyro"]["counts_per_deg"] = *counts_per_deg;
+            }
+        });
+        const auto file =
+            std::string{GYROCAL_SOURCE_DIR} + "/procedures/clause7/k-scale-factor.yaml";
+        auto c = engine::compile_procedure(file, station_.limits);
+        EXPECT_TRUE(c.ok());
+        Runner runner(c.plan, station_.limits, devices_, clock_);
+        KRun out;
+        if (auto r = runner.run(); !r) {
+            out.error = r.error();
+        }
+        out.readings = runner.readings();
+        return out;
+    }
+};
+
+TEST_F(CounterWidth, ASixteenBitCounterIsFollowedThroughEveryMove) {
+    // 2768 counts/°: a 16-bit counter wraps every 65536/2768 = 23.7°, 15 times in the 360°
+    // run. Followed (streamed through each move), the unwrapped counts are those of a 32-bit
+    // counter on the same physics, count for count: the same station, seed and schedule.
+    const KRun wide = run_k(32, 2768.0);
+    const KRun narrow = run_k(16, 2768.0);
+    ASSERT_FALSE(wide.error) << wide.error->describe();
+    ASSERT_FALSE(narrow.error) << narrow.error->describe();
+    ASSERT_EQ(narrow.readings.size(), 6U);
+    ASSERT_EQ(wide.readings.size(), 6U);
+    for (std::size_t i = 0; i < 6; ++i) {
+        const double theta = 60.0 * static_cast<double>(i + 1);
+        EXPECT_EQ(*narrow.readings[i].gyro_counts, *wide.readings[i].gyro_counts) << theta;
+        // And each Kᵢ = Cᵢ/θᵢ is the sim's 2768 · (1 + 0.4 ppm) within its quantisation and
+        // the stated errors, once θᵢ is taken in inertial space (README "The formulas"): the
+        // axis up at 40°, Ω = 7.292115e-5 rad/s · sin 40° = 2.6858e-3 °/s over the reading's
+        // t_s (4–10 s, 30 to 75 counts). Bound: ±1 count of the zero and the reading, the 0.5″
+        // nonlinearity (2768 · 0.5/3600 = 0.38 count), 0.1 count for bias and noise, over θ.
+        const double omega_deg_s = 7.292115e-5 * 180.0 / M_PI * std::sin(40.0 * M_PI / 180.0);
+        const double inertial = theta + omega_deg_s * *narrow.readings[i].t_s;
+        const double k_i = *narrow.readings[i].gyro_counts / inertial;
+        const double bound = (1.0 + 0.39 + 0.1) / theta;
+        EXPECT_NEAR(k_i, 2768.0 * (1.0 + 0.4e-6), bound) << theta;
+    }
+}
+
+TEST_F(CounterWidth, ASixteenBitCounterWithoutTheScaleFactorIsRefusedBeforeItMoves) {
+    const KRun narrow = run_k(16, std::nullopt);
+    ASSERT_TRUE(narrow.error);
+    EXPECT_EQ(narrow.error->code, Errc::invalid_state);
+    EXPECT_THAT(narrow.error->message,
+                HasSubstr("16-bit counter can wrap unseen during a move: the station file must "
+                          "give gyro.counts_per_deg"));
+    EXPECT_TRUE(narrow.readings.empty());
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ class GyroDaq : public Device {
     Result<std::vector<GyroSample>> take_samples();
     // Software trigger over the DAQ's own link, for stations without a trigger line.
     Result<void> software_trigger(std::uint32_t trigger);
+    // The width of the DAQ's pulse counter (16 or 32 bits): the unwrapper sees every wrap only
+    // if successive samples differ by less than half of 2^bits counts.
+    int counter_bits() const { return counter_bits_; }
 
   protected:
     virtual Result<void> do_zero() = 0;
@@ -48,6 +51,10 @@ class GyroDaq : public Device {
     virtual Result<void> do_stop_stream() = 0;
     virtual Result<std::vector<GyroSample>> do_take_samples() = 0;
     virtual Result<void> do_software_trigger(std::uint32_t trigger) = 0;
+    void set_counter_bits(int bits) { counter_bits_ = bits; }
+
+  private:
+    int counter_bits_ = 32;
 };
 
 }  // namespace gyrocal::drivers

@@ -54,6 +54,10 @@ struct StationLimits {
     std::optional<double> latitude_deg;  // site.latitude_deg, for the rate the step states
     // procedure.max_read_delay_s: the Appendix A bound the analysis times late readings by.
     std::optional<double> max_read_delay_s;
+    // gyro.counts_per_deg: the instrument's nominal scale factor. With it the runner follows a
+    // counter that could wrap during a move (a 16-bit counter wraps every 23.7° at 2768
+    // counts/°) by streaming through the move; without it such a counter is refused.
+    std::optional<double> gyro_counts_per_deg;
 };
 
 // The labels a reading carries into raw.csv (the `gyrocal analyze` columns the plan knows;

@@ -129,6 +129,12 @@ class Runner {
     Result<void> execute(const engine::Op& op);
     Result<void> move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
                       bool relative, const engine::Op& op);
+    // The stream rate that follows a narrow gyro counter through a move, 0 when none is needed.
+    Result<double> counter_follow_rate(double distance_deg, double rate_deg_s,
+                                       const engine::Op& op) const;
+    // Stops that stream and refuses the move if the counter could have wrapped unseen.
+    Result<void> check_counter_followed(double distance_deg, double rate_deg_s, double rate_hz,
+                                        const engine::Op& op);
     // Waits until the table is in position: watching until `arrival` (the predicted end of
     // the motion), then polling, up to `timeout` after `arrival`.
     Result<void> wait_in_position(Clock::time_point arrival, Seconds timeout, const engine::Op& op);
