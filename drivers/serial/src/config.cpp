@@ -10,6 +10,7 @@ const char* const kTurntableParameters =
     "timeout_ms: reply timeout per request, ms (500)\n"
     "retries: further attempts after a timeout or a damaged reply (2)\n"
     "poll_interval_ms: station-clock step while waiting for a latched position (10)\n"
+    "reconnect_ms: real time a hung-up device has to reappear at its path (5000)\n"
     "max_rate_deg_s: the table's rate limit, deg/s (300)\n"
     "accel_deg_s2: the table's acceleration, deg/s^2, 0 if unknown (0)\n"
     "latch: command (TRG at each trigger), hardware (a wired latch input) or none (command)\n";
@@ -20,6 +21,7 @@ const char* const kGyroParameters =
     "timeout_ms: acknowledgement timeout per command, ms (500)\n"
     "retries: further attempts after a timeout or a damaged acknowledgement (2)\n"
     "poll_interval_ms: station-clock step while waiting for a latched sample (10)\n"
+    "reconnect_ms: real time a hung-up device has to reappear at its path (5000)\n"
     "counter_bits: the DAQ's counter width, 16 or 32 (32)\n";
 
 const char* const kModemTriggerParameters =
@@ -63,6 +65,9 @@ LinkParams read_link(YamlMapReader& r) {
     }
     if (auto v = r.integer("poll_interval_ms", 1, 10'000)) {
         p.poll_interval_ms = static_cast<int>(*v);
+    }
+    if (auto v = r.integer("reconnect_ms", 0, 600'000)) {
+        p.reconnect_ms = static_cast<int>(*v);
     }
     return p;
 }

@@ -58,6 +58,7 @@ Result<void> FramedGyro::do_connect() {
     baseline_ = 0;
     sequencer_.reset();
     lost_carry_ = 0;
+    stream_rate_hz_ = 0;
     acks_.clear();
     latched_.clear();
     latched_order_.clear();
@@ -79,10 +80,45 @@ void FramedGyro::do_disconnect() {
     link_.close();
 }
 
+// A hang-up (end of file, a USB adapter unplugged): the same path is reopened with a bounded
+// back-off (issue 16.4). The DAQ and its counter run on, so the unwrapper and the zero's
+// baseline stay; what was in flight is gone, so the sequence restarts and the next sample says
+// kLostAtReconnect samples were lost (an unknown number: a narrow counter followed through a
+// move is then refused, README "Trigger contract"), and a stream that ran is started again.
+Result<void> FramedGyro::reconnect(const std::string& cause) {
+    link_.close();
+    auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms));
+    if (!r) {
+        return failed(make_error(Errc::io, name() + ": " + link_.device() + " " + cause +
+                                               " and did not come back: " + r.error().message));
+    }
+    update_stats([](DeviceStats& s) { ++s.reconnects; });
+    garbage_base_ += framer_.garbage_bytes();
+    bad_crc_base_ += framer_.bad_checksums();
+    framer_ = protocol::SerialFramer{};
+    sequencer_.reset();
+    lost_carry_ = kLostAtReconnect;
+    acks_.clear();
+    if (stream_rate_hz_ > 0) {
+        const auto rate = static_cast<std::uint16_t>(stream_rate_hz_);
+        if (auto w = link_.write(protocol::encode_frame(protocol::encode_stream_start(rate))); !w) {
+            return failed(w.error());
+        }
+    }
+    return {};
+}
+
 Result<void> FramedGyro::pump(std::chrono::milliseconds wait) {
     auto bytes = link_.read_some(wait);
     if (!bytes) {
-        return failed(make_error(Errc::io, name() + ": " + bytes.error().message));
+        const std::string cause = "hung up (" + bytes.error().message + ")";
+        if (auto r = reconnect(cause); !r) {
+            return r;
+        }
+        // Errc::timeout: what was awaited is lost, the link is back; the caller may ask again
+        // (a command is resent, a lost latched sample is retried by the runner).
+        return make_error(Errc::timeout, name() + ": " + link_.device() + " " + cause +
+                                             "; reopened, what was in flight is lost");
     }
     if (!bytes.value().empty()) {
         for (const auto& frame : framer_.push(bytes.value())) {
@@ -171,12 +207,20 @@ Result<void> FramedGyro::command(const protocol::SerialFrame& frame, const char*
         acks_.clear();
         const auto sent = SteadyClock::now();
         if (auto w = link_.write(bytes); !w) {
-            return failed(w.error());
+            if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
+                return r;
+            }
+            continue;  // nothing was sent: the next attempt sends it
         }
         const auto deadline = sent + std::chrono::milliseconds(params_.link.timeout_ms);
-        while (left_until(deadline).count() > 0) {
+        bool reopened = false;
+        while (!reopened && left_until(deadline).count() > 0) {
             if (auto r = pump(left_until(deadline)); !r) {
-                return r;
+                if (r.error().code != Errc::timeout) {
+                    return r;
+                }
+                reopened = true;  // the link hung up and is back: send it again
+                break;
             }
             while (!acks_.empty()) {
                 const protocol::SerialAck ack = acks_.front();
@@ -214,7 +258,13 @@ Result<void> FramedGyro::trigger(std::uint16_t id) {
     acks_.clear();
     const auto sent = SteadyClock::now();
     if (auto w = link_.write(protocol::encode_frame(protocol::encode_trigger(id))); !w) {
-        return failed(w.error());
+        if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
+            return r;
+        }
+        // Nothing was sent; the trigger's moment has passed: the runner fires a new one.
+        return make_error(Errc::timeout, name() + ": " + link_.device() +
+                                             " hung up before trigger " + std::to_string(id) +
+                                             " went out; reopened");
     }
     const auto trigger_type = static_cast<std::uint8_t>(protocol::SerialType::trigger);
     const auto deadline = sent + std::chrono::milliseconds(params_.link.timeout_ms);
@@ -311,10 +361,16 @@ Result<void> FramedGyro::do_start_stream(double rate_hz) {
         return make_error(Errc::not_supported,
                           name() + ": the serial DAQ streams at whole rates of 1 to 65535 Hz");
     }
-    return command(protocol::encode_stream_start(static_cast<std::uint16_t>(rate)), "stream start");
+    auto r =
+        command(protocol::encode_stream_start(static_cast<std::uint16_t>(rate)), "stream start");
+    if (r) {
+        stream_rate_hz_ = static_cast<int>(rate);
+    }
+    return r;
 }
 
 Result<void> FramedGyro::do_stop_stream() {
+    stream_rate_hz_ = 0;
     return command(protocol::encode_stream_stop(), "stream stop");
 }
 

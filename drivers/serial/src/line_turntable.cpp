@@ -149,10 +149,25 @@ void LineTurntable::do_disconnect() {
     link_.close();
 }
 
+Result<void> LineTurntable::reconnect(const std::string& cause) {
+    link_.close();
+    auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms));
+    if (!r) {
+        return failed(make_error(Errc::io, name() + ": " + link_.device() + " " + cause +
+                                               " and did not come back: " + r.error().message));
+    }
+    update_stats([](DeviceStats& s) { ++s.reconnects; });
+    framer_ = protocol::LineFramer{};
+    partial_pending_ = false;
+    return {};
+}
+
 Result<std::string> LineTurntable::transact(const std::string& request, std::string_view keyword,
                                             Retry retry) {
     if (!link_.is_open()) {
-        return failed(make_error(Errc::io, name() + ": " + link_.device() + " is not open"));
+        if (auto r = reconnect("was closed"); !r) {
+            return r.error();
+        }
     }
     update_stats([](DeviceStats& s) { ++s.requests; });
     const std::string framed = protocol::frame_line(request);
@@ -172,7 +187,13 @@ Result<std::string> LineTurntable::transact(const std::string& request, std::str
 
         const auto sent = SteadyClock::now();
         if (auto w = link_.write(framed); !w) {
-            return failed(w.error());
+            // Nothing was sent: reopen and send it again, whatever the request (issue 16.4).
+            if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
+                return r.error();
+            }
+            if (auto again = link_.write(framed); !again) {
+                return failed(again.error());
+            }
         }
         // Latency is the link's real round trip, so it is measured on the steady clock, not the
         // station clock (which stands still in virtual time).
@@ -186,7 +207,17 @@ Result<std::string> LineTurntable::transact(const std::string& request, std::str
             }
             auto bytes = link_.read_some(left);
             if (!bytes) {
-                return failed(make_error(Errc::io, name() + ": " + bytes.error().message));
+                // A hang-up while waiting for the reply: the request may have reached the
+                // controller. Reopened, a safe request is asked again; MVR and TRG are not.
+                const std::string cause = "hung up (" + bytes.error().message + ")";
+                if (auto r = reconnect(cause); !r) {
+                    return r.error();
+                }
+                // Errc::protocol: the reply was lost, the link is back (not a lost device).
+                last = make_error(Errc::protocol, name() + ": " + link_.device() + " " + cause +
+                                                      " during '" + request + "'; reopened");
+                damaged = true;
+                break;
             }
             if (bytes.value().empty()) {
                 continue;

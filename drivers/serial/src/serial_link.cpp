@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <thread>
 
 namespace gyrocal::drivers::serial {
 
@@ -104,9 +105,32 @@ bool SerialLink::is_open() const {
     return port_ && port_->IsOpen();
 }
 
+Result<int> SerialLink::reopen(std::chrono::milliseconds budget) {
+    const auto start = std::chrono::steady_clock::now();
+    auto wait = std::chrono::milliseconds{50};
+    for (int attempt = 1;; ++attempt) {
+        auto r = open(device_, baud_);
+        if (r) {
+            return attempt;
+        }
+        const auto spent = std::chrono::steady_clock::now() - start;
+        if (spent + wait > budget) {
+            return make_error(
+                r.error().code,
+                r.error().message + " (" + std::to_string(attempt) + " attempts over " +
+                    std::to_string(
+                        std::chrono::duration_cast<std::chrono::milliseconds>(spent).count()) +
+                    " ms)");
+        }
+        std::this_thread::sleep_for(wait);
+        wait = std::min(wait * 2, std::chrono::milliseconds{1000});
+    }
+}
+
 Result<void> SerialLink::open(const std::string& device, std::int64_t baud) {
     close();
     device_ = device;
+    baud_ = baud;
     LibSerial::BaudRate rate = LibSerial::BaudRate::BAUD_115200;
     bool known = false;
     for (const auto& b : kBauds) {

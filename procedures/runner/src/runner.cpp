@@ -427,6 +427,12 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
     for (int attempt = 0;; ++attempt) {
         const auto event = devices_.trigger->fire();
         if (!event) {
+            // A trigger lost on its way (a hang-up before it went out) is retried the same way.
+            if (event.error().code == Errc::timeout && attempt < options_.latch_retries) {
+                ++notes.retried;
+                notes.retry_reason = event.error().message;
+                continue;
+            }
             return located(op, event.error());
         }
         const std::uint32_t id = event.value().id;

@@ -26,6 +26,7 @@ GyroParams gyro_params(const std::string& device, int bits = 32) {
     p.link.timeout_ms = 200;
     p.link.retries = 2;
     p.link.poll_interval_ms = 10;
+    p.link.reconnect_ms = 0;  // a hung-up test pty is gone for good: one try to reopen it
     p.counter_bits = bits;
     return p;
 }

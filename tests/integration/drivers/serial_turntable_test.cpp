@@ -4,8 +4,11 @@
 // max rate 300 °/s, acceleration 120 °/s².
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
+#include <thread>
 
 #include "gyrocal/drivers/serial/line_turntable.hpp"
 #include "gyrocal/sim/line_turntable_server.hpp"
@@ -195,18 +198,81 @@ TEST_F(SerialTurntable, ASilentControllerTimesOutAfterEveryAttempt) {
     EXPECT_EQ(st.retries, 3U);
 }
 
-TEST_F(SerialTurntable, AHangUpIsALostDevice) {
+TEST(SerialTurntableHangUp, ADeviceThatDoesNotComeBackIsLost) {
+    VirtualClock clock_;
+    sim::SimStation station_(sim::test::quiet_params(), clock_);
+    sim::LinkFaults faults_;
+    sim::LineTurntableServer server_{station_, faults_};
+    server_.start();
+    TurntableParams params = table_params(server_.endpoint());
+    params.link.reconnect_ms = 0;  // one try: the pty is gone for good
+    LineTurntable table_{"turntable", params, clock_};
+    ASSERT_TRUE(table_.connect().ok());
+    ASSERT_TRUE(table_.activate().ok());
     faults_.close_next = 1;
     auto p = table_.position();
     ASSERT_FALSE(p.ok());
     EXPECT_EQ(p.error().code, Errc::io);
     EXPECT_NE(p.error().message.find("end of file"), std::string::npos) << p.error().message;
+    EXPECT_NE(p.error().message.find("and did not come back"), std::string::npos)
+        << p.error().message;
     EXPECT_EQ(table_.state(), DeviceState::fault);
     EXPECT_EQ(table_.stats().errors, 1U);
     // Nothing more is sent to a faulted device.
     auto again = table_.move_to(Angle::degrees(1.0), AngularRate::deg_per_s(1.0));
     ASSERT_FALSE(again.ok());
     EXPECT_EQ(again.error().code, Errc::invalid_state);
+    server_.stop();
+}
+
+// A USB adapter unplugged and plugged back in: the device disappears and reappears at the same
+// path (here a symlink, as /dev/serial/by-id/… is, re-pointed at a new pty). The driver reopens
+// it and the request is answered: nothing faults (issue 16.4).
+TEST(SerialTurntableHangUp, ADeviceThatReappearsAtItsPathIsReopened) {
+    VirtualClock clock;
+    sim::SimStation station(sim::test::quiet_params(), clock);
+    sim::LinkFaults first_faults;
+    sim::LinkFaults second_faults;
+    auto first = std::make_unique<sim::LineTurntableServer>(station, first_faults);
+    first->start();
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("gyrocal-hangup-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const auto link = dir / "ttyUSB0";
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink(first->endpoint(), link);
+    LineTurntable table{"turntable", table_params(link.string()), clock};
+    ASSERT_TRUE(table.connect().ok());
+    ASSERT_TRUE(table.activate().ok());
+    ASSERT_TRUE(table.move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
+    clock.sleep_for(2s);
+
+    // The adapter goes at the next request and is back 300 ms later at the same path.
+    first_faults.close_next = 1;
+    sim::LineTurntableServer second(station, second_faults);
+    std::thread replug([&] {
+        std::this_thread::sleep_for(300ms);
+        second.start();
+        const auto tmp = dir / "ttyUSB0.new";
+        std::filesystem::remove(tmp);
+        std::filesystem::create_symlink(second.endpoint(), tmp);
+        std::filesystem::rename(tmp, link);  // atomic, as udev re-creating the link
+    });
+    auto p = table.position();
+    replug.join();
+    ASSERT_TRUE(p.ok()) << p.error().describe();
+    EXPECT_NEAR(p.value().angle.deg(), 30.0, 1e-9);  // the controller kept its state
+    EXPECT_EQ(table.state(), DeviceState::active);
+    EXPECT_EQ(table.stats().reconnects, 1U);
+    ASSERT_TRUE(table.move_by(Angle::degrees(10.0), AngularRate::deg_per_s(60.0)).ok());
+    clock.sleep_for(2s);
+    auto q = table.position();
+    ASSERT_TRUE(q.ok()) << q.error().describe();
+    EXPECT_NEAR(q.value().angle.deg(), 40.0, 1e-9);
+    table.disconnect();
+    first->stop();
+    second.stop();
+    std::filesystem::remove_all(dir);
 }
 
 TEST_F(SerialTurntable, EstopIsAFaultAndNoMotionUntilCleared) {

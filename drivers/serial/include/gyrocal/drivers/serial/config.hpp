@@ -22,6 +22,7 @@ struct LinkParams {
     int timeout_ms = 500;       // real time for one reply (the serial read timeout)
     int retries = 2;            // further attempts after a timeout or a damaged reply
     int poll_interval_ms = 10;  // station-clock step while waiting for a latch
+    int reconnect_ms = 5000;    // real time a hung-up device has to reappear (0: one try)
 };
 
 struct TurntableParams {

@@ -68,6 +68,7 @@ class FramedGyro final : public GyroDaq {
 
   private:
     // Reads what arrives within `wait` (real time) and sorts every complete frame.
+    Result<void> reconnect(const std::string& cause);
     Result<void> pump(std::chrono::milliseconds wait);
     void accept(const protocol::SerialFrame& frame);
     void accept_sample(const protocol::SerialGyroSample& wire);
@@ -89,6 +90,9 @@ class FramedGyro final : public GyroDaq {
     std::int64_t baseline_ = 0;
     protocol::SampleSequencer sequencer_;  // the 16-bit wire sequence numbers
     std::uint32_t lost_carry_ = 0;         // lost before the zero's baseline sample
+    int stream_rate_hz_ = 0;               // the stream running, 0 for none
+    // What the next sample reports lost after a reconnect: an unknown number.
+    static constexpr std::uint32_t kLostAtReconnect = 0xFFFF;
     std::deque<protocol::SerialAck> acks_;
     std::map<std::uint16_t, GyroSample> latched_;
     std::deque<std::uint16_t> latched_order_;

@@ -8,9 +8,11 @@
 // checksum in DeviceStats::bad_checksums. A timeout or a damaged reply is retried up to
 // `retries` more times, except for the requests that must not run twice (MVR, a relative move;
 // TRG, a latch): their damaged reply is an error, since the controller may have acted on them.
-// End of file on the port (the controller hung up) is Errc::io and the device goes to
-// DeviceState::fault; connect() reopens it. ERR replies map to Errc: 1 invalid_state,
-// 2 fault, 3 not_supported, anything else protocol.
+// End of file on the port (the controller hung up, a USB adapter unplugged) reopens the same
+// path with a bounded back-off (reconnect_ms, counted in DeviceStats::reconnects) and asks a
+// safe request again; MVR and TRG are not resent (their error says the port hung up and was
+// reopened). A device that does not come back in time is Errc::io and DeviceState::fault. ERR
+// replies map to Errc: 1 invalid_state, 2 fault, 3 not_supported, anything else protocol.
 //
 // An e-stop is the table's state, not the link's: status() reports it (fault, estop) and the
 // controller refuses motion (ERR 2 → Errc::fault) until clear_fault(); the device stays active.
@@ -73,6 +75,9 @@ class LineTurntable final : public Turntable, public AxisPointer, public Positio
     Result<std::string> transact(const std::string& request, std::string_view keyword, Retry retry);
     // transact() for a command answered "OK <command>".
     Result<void> command(const std::string& request, std::string_view command_name, Retry retry);
+    // Reopens a hung-up port (SerialLink::reopen, reconnect_ms), counting the reconnect; on
+    // failure the device is faulted with a message saying what happened.
+    Result<void> reconnect(const std::string& cause);
     // Counts a line that was not the reply: bad checksum or garbage.
     void discard(const std::string& line);
     Error failed(Error error);

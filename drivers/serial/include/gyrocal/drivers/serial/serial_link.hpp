@@ -40,6 +40,12 @@ class SerialLink {
     Result<void> open(const std::string& device, std::int64_t baud);
     void close() noexcept;
     bool is_open() const;
+    // After a hang-up (a USB adapter unplugged and plugged back in reappears at the same
+    // path): opens the device last opened again, trying at 50 ms, then doubling up to 1 s
+    // between attempts, on the steady clock (the device comes back in real time), until
+    // `budget` has passed. Returns the attempts it took, or the last failure naming how long
+    // it tried. A budget of 0 tries once.
+    Result<int> reopen(std::chrono::milliseconds budget);
     const std::string& device() const { return device_; }
 
     Result<void> write(std::span<const std::uint8_t> bytes);
@@ -62,6 +68,7 @@ class SerialLink {
 
     std::unique_ptr<LibSerial::SerialPort> port_;
     std::string device_;
+    std::int64_t baud_ = 115200;
 };
 
 }  // namespace gyrocal::drivers::serial
