@@ -1,6 +1,7 @@
 # A calibration session as the daemon runs it (resume, pause, suspenders, prompts over the
 # journal), and the outputs `gyrocal run` shares with it.
 add_library(gyrocal_session
+    src/device_stats.cpp
     src/outputs.cpp
     src/session.cpp
     src/suspenders.cpp)

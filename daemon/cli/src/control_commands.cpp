@@ -5,6 +5,8 @@
 
 #include "client_commands.hpp"
 #include "gyrocal/cli/cli.hpp"
+#include "gyrocal/control/text.hpp"
+#include "gyrocal/session/device_stats.hpp"
 
 namespace gyrocal::cli {
 
@@ -72,6 +74,18 @@ void print_status(std::ostream& out, const Json& status) {
         }
     } else {
         out << "suspended  no\n";
+    }
+    // Each device's state and what it did since the daemon made it (README "Talking to the
+    // daemon"): the first place to look when a run faults at 3 a.m.
+    const Json& devices = field(status, "devices");
+    if (devices.is_array()) {
+        bool first = true;
+        for (const auto& d : devices) {
+            out << (first ? "devices    " : "           ") << text_of(field(d, "role")) << " "
+                << text_of(field(d, "device")) << " (" << text_of(field(d, "state"))
+                << "): " << control::printable(session::stats_line(d)) << "\n";
+            first = false;
+        }
     }
     const Json& prompt = field(status, "prompt");
     if (prompt.is_object()) {

@@ -5,6 +5,8 @@
 
 #include "client_commands.hpp"
 #include "gyrocal/cli/cli.hpp"
+#include "gyrocal/control/text.hpp"
+#include "gyrocal/session/device_stats.hpp"
 
 namespace gyrocal::cli {
 
@@ -116,8 +118,18 @@ int show_command(std::span<const std::string> args, const ClientOptions& options
     }
     const Json runs = body.value("runs", Json::object());
     out << "runs        " << get(runs, "committed") << "/" << get(runs, "total") << " committed, "
-        << get(body, "readings") << " readings\n"
-        << "events:\n";
+        << get(body, "readings") << " readings\n";
+    // What each device did over the committed runs (the journal's device_stats), then the runs
+    // in which one did more than answer.
+    for (const auto& d : body.value("devices", Json::array())) {
+        out << "device      " << get(d, "role") << " " << get(d, "device") << " over "
+            << get(d, "runs") << " runs: " << control::printable(session::stats_line(d)) << "\n";
+    }
+    for (const auto& r : body.value("device_runs", Json::array())) {
+        out << "  run " << get(r, "run_key") << ", " << get(r, "role") << ": "
+            << control::printable(session::stats_line(r)) << "\n";
+    }
+    out << "events:\n";
     for (const auto& e : body.value("events", Json::array())) {
         out << "  " << std::right << std::setw(4) << get(e, "seq") << "  " << get(e, "wall_time")
             << "  t=" << format_hms(e.value("station_time_s", Json{})) << "  " << std::left

@@ -26,6 +26,7 @@
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/session/device_stats.hpp"
 #include "gyrocal/session/outputs.hpp"
 #include "gyrocal/station/station.hpp"
 
@@ -1104,7 +1105,8 @@ std::string Server::status(const Json& id, const control::StatusRequest& r) {
                {"last_readings", Json::array()},
                {"suspenders", Json::array()},
                {"prompt", nullptr},
-               {"pause_requested", false}};
+               {"pause_requested", false},
+               {"devices", Json::array()}};  // no devices outside a live session
         return control::encode_ok(id, {{"session", s}});
     }
     Json all = Json::array();
@@ -1176,6 +1178,24 @@ std::string Server::show(const Json& id, const std::string& session) {
         total = it->second->status()["run"]["count"].get<std::size_t>();
     }
     auto readings = journal_.readings(session);
+    // The devices over the committed runs: their totals, and the runs in which a device did
+    // more than answer (an error, a retry, a timeout, a reconnect, a lost or damaged frame).
+    Json devices = Json::array();
+    Json troubled = Json::array();
+    if (auto stats = journal_.device_stats(session)) {
+        devices = session::stats_totals(stats.value());
+        for (const auto& r : stats.value()) {
+            const auto& st = r.stats;
+            if (st.errors + st.timeouts + st.retries + st.reconnects + st.frames_lost +
+                        st.frames_duplicate + st.frames_late + st.garbage + st.bad_checksums >
+                    0 ||
+                !st.last_error.empty()) {
+                Json j{{"run_key", r.run_key}, {"role", r.role}, {"device", r.device}};
+                j.update(session::stats_json(st, false));
+                troubled.push_back(std::move(j));
+            }
+        }
+    }
     return control::encode_ok(
         id, {{"session",
               {{"id", x.id},
@@ -1195,7 +1215,9 @@ std::string Server::show(const Json& id, const std::string& session) {
                {"broken_reason", x.broken_reason}}},
              {"events", events},
              {"runs", {{"committed", committed}, {"total", total ? Json(*total) : Json(nullptr)}}},
-             {"readings", readings ? readings.value().size() : 0}});
+             {"readings", readings ? readings.value().size() : 0},
+             {"devices", devices},
+             {"device_runs", troubled}});
 }
 
 std::string Server::results(const Json& id, const std::string& session) {

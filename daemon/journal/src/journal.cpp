@@ -310,7 +310,30 @@ CREATE TABLE flags (
 );
 PRAGMA user_version = 2;
 )sql";
-static_assert(kSchemaVersion == 2, "add the migration to the new version");
+// Version 3: each committed run's device statistics (issue 10), one row per device.
+constexpr const char* kMigrationV3 = R"sql(
+CREATE TABLE device_stats (
+    id               INTEGER PRIMARY KEY,
+    session_id       TEXT NOT NULL REFERENCES sessions (id),
+    run_key          TEXT NOT NULL,
+    role             TEXT NOT NULL,
+    device           TEXT NOT NULL,
+    requests         INTEGER NOT NULL,
+    errors           INTEGER NOT NULL,
+    timeouts         INTEGER NOT NULL,
+    retries          INTEGER NOT NULL,
+    reconnects       INTEGER NOT NULL,
+    frames_lost      INTEGER NOT NULL,
+    frames_duplicate INTEGER NOT NULL,
+    frames_late      INTEGER NOT NULL,
+    garbage          INTEGER NOT NULL,
+    bad_checksums    INTEGER NOT NULL,
+    last_error       TEXT NOT NULL
+);
+CREATE INDEX device_stats_by_session ON device_stats (session_id, id);
+PRAGMA user_version = 3;
+)sql";
+static_assert(kSchemaVersion == 3, "add the migration to the new version");
 
 analysis::Item parse_item(std::string_view text) {
     if (text == "K") {
@@ -460,6 +483,25 @@ void insert_flag(sqlite3* db, const std::filesystem::path& path, std::string_vie
     Statement s(db, path,
                 "INSERT INTO flags (session_id, run_key, code, message) VALUES (?, ?, ?, ?)");
     s.text(1, session_id).opt_text(2, run_key).text(3, flag.code).text(4, flag.message);
+    s.run();
+}
+
+void insert_device_stats(sqlite3* db, const std::filesystem::path& path,
+                         std::string_view session_id, std::string_view run_key,
+                         const RunDeviceStats& d) {
+    Statement s(db, path,
+                "INSERT INTO device_stats (session_id, run_key, role, device, requests, errors, "
+                "timeouts, retries, reconnects, frames_lost, frames_duplicate, frames_late, "
+                "garbage, bad_checksums, last_error) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    const auto& x = d.stats;
+    const auto count = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
+    s.text(1, session_id).text(2, run_key).text(3, d.role).text(4, d.device);
+    s.integer(5, count(x.requests)).integer(6, count(x.errors)).integer(7, count(x.timeouts));
+    s.integer(8, count(x.retries)).integer(9, count(x.reconnects));
+    s.integer(10, count(x.frames_lost)).integer(11, count(x.frames_duplicate));
+    s.integer(12, count(x.frames_late)).integer(13, count(x.garbage));
+    s.integer(14, count(x.bad_checksums)).text(15, x.last_error);
     s.run();
 }
 
@@ -648,6 +690,10 @@ Result<Journal> Journal::open(const std::filesystem::path& path) {
             }
             if (current == 1) {
                 exec(db.get(), path, kMigrationV2);
+                current = 2;
+            }
+            if (current == 2) {
+                exec(db.get(), path, kMigrationV3);
             }
             tx.commit();
         }
@@ -898,7 +944,8 @@ Result<void> Journal::commit_reading(std::string_view session_id, const JournalR
 
 Result<void> Journal::commit_run(std::string_view session_id, std::string_view run_key,
                                  std::optional<double> end_station_time_s,
-                                 std::span<const analysis::Flag> flags) {
+                                 std::span<const analysis::Flag> flags,
+                                 std::span<const RunDeviceStats> device_stats) {
     return guard([&] {
         Transaction tx(db_.get(), path_, &file_);
         const auto state = run_state(db_.get(), path_, session_id, run_key);
@@ -917,6 +964,9 @@ Result<void> Journal::commit_run(std::string_view session_id, std::string_view r
         s.run();
         for (const auto& f : flags) {
             insert_flag(db_.get(), path_, session_id, run_key, f);
+        }
+        for (const auto& d : device_stats) {
+            insert_device_stats(db_.get(), path_, session_id, run_key, d);
         }
         tx.commit();
     });
@@ -1046,6 +1096,39 @@ Result<std::vector<analysis::Flag>> Journal::flags(std::string_view session_id) 
         std::vector<analysis::Flag> out;
         while (s.step()) {
             out.push_back({s.column_text(0), s.column_text(1)});
+        }
+        return out;
+    });
+}
+
+Result<std::vector<RunDeviceStats>> Journal::device_stats(std::string_view session_id) const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    "SELECT run_key, role, device, requests, errors, timeouts, retries, "
+                    "reconnects, frames_lost, frames_duplicate, frames_late, garbage, "
+                    "bad_checksums, last_error FROM device_stats WHERE session_id = ? ORDER BY id");
+        s.text(1, session_id);
+        std::vector<RunDeviceStats> out;
+        while (s.step()) {
+            RunDeviceStats d;
+            d.run_key = s.column_text(0);
+            d.role = s.column_text(1);
+            d.device = s.column_text(2);
+            const auto count = [&](int c) {
+                return static_cast<std::uint64_t>(s.column_integer(c));
+            };
+            d.stats.requests = count(3);
+            d.stats.errors = count(4);
+            d.stats.timeouts = count(5);
+            d.stats.retries = count(6);
+            d.stats.reconnects = count(7);
+            d.stats.frames_lost = count(8);
+            d.stats.frames_duplicate = count(9);
+            d.stats.frames_late = count(10);
+            d.stats.garbage = count(11);
+            d.stats.bad_checksums = count(12);
+            d.stats.last_error = s.column_text(13);
+            out.push_back(std::move(d));
         }
         return out;
     });

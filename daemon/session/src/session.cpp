@@ -6,6 +6,7 @@
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/runner/runner.hpp"
+#include "gyrocal/session/device_stats.hpp"
 #include "gyrocal/session/outputs.hpp"
 
 namespace gyrocal::session {
@@ -192,6 +193,7 @@ Json Session::status() const {
     }
     j["prompt"] = prompt_ ? Json{{"id", prompt_->id}, {"text", prompt_->text}} : Json(nullptr);
     j["pause_requested"] = pause_deferred_ || pause_immediate_;
+    j["devices"] = device_status_;
     return j;
 }
 
@@ -349,11 +351,40 @@ bool Session::load_devices() {
         }
         devices_ =
             station::make_devices(config_.snapshot, *config_.registry, *clock_, config_.device_log);
+        stats_base_.clear();
+        (void)take_device_stats("");
         return true;
     } catch (const InputError& e) {
         mark_broken("the station's devices cannot be made: " + e.summary());
         return false;
     }
+}
+
+std::vector<journal::RunDeviceStats> Session::take_device_stats(const std::string& run_key) {
+    const auto roles = station_roles(devices_);
+    stats_base_.resize(roles.size());
+    std::vector<journal::RunDeviceStats> runs;
+    for (std::size_t i = 0; i < roles.size(); ++i) {
+        const drivers::DeviceStats now = roles[i].device->stats();
+        runs.push_back(
+            {run_key, roles[i].role, roles[i].device->name(), stats_since(now, stats_base_[i])});
+        stats_base_[i] = now;
+    }
+    refresh_device_status();
+    return runs;
+}
+
+void Session::refresh_device_status() {
+    Json shown = Json::array();
+    for (const auto& r : station_roles(devices_)) {
+        Json d{{"role", r.role},
+               {"device", r.device->name()},
+               {"state", std::string{drivers::to_string(r.device->state())}}};
+        d.update(stats_json(r.device->stats(), true));
+        shown.push_back(std::move(d));
+    }
+    const std::lock_guard lock(mutex_);
+    device_status_ = std::move(shown);
 }
 
 bool Session::interrupt_check() {
@@ -494,6 +525,7 @@ bool Session::reconnect_devices() {
 
 bool Session::wait_suspended() {
     const double poll = config_.suspenders.poll_s;
+    refresh_device_status();  // status shows the lost device and its last error meanwhile
     while (true) {
         if (!nap(poll)) {
             return false;
@@ -503,6 +535,7 @@ bool Session::wait_suspended() {
         if (std::any_of(suspenders_.active().begin(), suspenders_.active().end(),
                         [](const Tripped& t) { return t.condition == Condition::link; })) {
             link_ok = reconnect_devices();
+            refresh_device_status();
             if (link_ok) {
                 suspenders_.link_restored(now);
             }
@@ -603,7 +636,8 @@ void Session::loop() {
             [this](const engine::Run& run, std::span<const analysis::Flag> flags) -> Result<void> {
                 std::vector<analysis::Flag> all = between_flags_;
                 all.insert(all.end(), flags.begin(), flags.end());
-                if (auto c = journal_->commit_run(id(), run.key, station_now(), all); !c) {
+                const auto stats = take_device_stats(run.key);
+                if (auto c = journal_->commit_run(id(), run.key, station_now(), all, stats); !c) {
                     return journal_fault(c.error());
                 }
                 between_flags_.clear();
@@ -629,6 +663,7 @@ void Session::loop() {
                         {"t_s", opt(x.t_s)},
                         {"gyro_deg", opt(x.gyro_deg)},
                         {"table_deg", opt(x.table_deg)}};
+            refresh_device_status();
             {
                 const std::lock_guard lock(mutex_);
                 ++committed_;
@@ -778,6 +813,7 @@ void Session::loop() {
             const std::lock_guard lock(mutex_);
             pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
         }
+        refresh_device_status();  // the faulted device's state and last error
         event(journal::EventKind::fault, why);
         set_state(journal::SessionState::paused,
                   "fault: " + why + " (clear the cause, then resume)");

@@ -86,7 +86,7 @@ Result<void> Device::connect() {
     if (state() == DeviceState::connected || state() == DeviceState::active) {
         return {};
     }
-    auto r = do_connect();
+    auto r = noted(do_connect());
     if (r) {
         set_state(DeviceState::connected);
     }
@@ -102,7 +102,7 @@ Result<void> Device::activate() {
                                                    ": activate needs a connected device (it is " +
                                                    std::string{to_string(state())} + ")");
     }
-    auto r = do_activate();
+    auto r = noted(do_activate());
     if (r) {
         set_state(DeviceState::active);
     }
@@ -125,11 +125,11 @@ void Device::disconnect() {
 }
 
 Result<void> Device::begin_run(std::string_view run_key) {
-    return do_begin_run(run_key);
+    return noted(do_begin_run(run_key));
 }
 
 Result<void> Device::end_run(std::string_view run_key) {
-    return do_end_run(run_key);
+    return noted(do_end_run(run_key));
 }
 
 Result<void> Device::require_active(std::string_view operation, bool connected_ok) const {
@@ -144,7 +144,12 @@ Result<void> Device::require_active(std::string_view operation, bool connected_o
 
 Error Device::fail(Error error) {
     set_state(DeviceState::fault);
+    note_error(error);
     return error;
+}
+
+void Device::note_error(const Error& error) {
+    update_stats([&](DeviceStats& s) { s.last_error = error.message; });
 }
 
 // ---------------------------------------------------------------- Turntable
@@ -167,7 +172,7 @@ Result<void> Turntable::zero() {
     if (auto r = require_active("zero"); !r) {
         return r;
     }
-    return do_zero();
+    return noted(do_zero());
 }
 
 Result<void> Turntable::move_to(Angle target, AngularRate rate) {
@@ -180,7 +185,7 @@ Result<void> Turntable::move_to(Angle target, AngularRate rate) {
     if (!std::isfinite(target.deg())) {
         return make_error(Errc::invalid_state, name() + ": target is not a finite angle");
     }
-    return do_move_to(target, rate);
+    return noted(do_move_to(target, rate));
 }
 
 Result<void> Turntable::move_by(Angle delta, AngularRate rate) {
@@ -193,7 +198,7 @@ Result<void> Turntable::move_by(Angle delta, AngularRate rate) {
     if (!std::isfinite(delta.deg())) {
         return make_error(Errc::invalid_state, name() + ": increment is not a finite angle");
     }
-    return do_move_by(delta, rate);
+    return noted(do_move_by(delta, rate));
 }
 
 Result<void> Turntable::spin(AngularRate rate) {
@@ -203,47 +208,47 @@ Result<void> Turntable::spin(AngularRate rate) {
     if (auto r = check_rate(name(), rate, limits_, true); !r) {
         return r;
     }
-    return do_spin(rate);
+    return noted(do_spin(rate));
 }
 
 Result<void> Turntable::stop() {
     if (auto r = require_active("stop", true); !r) {
         return r;
     }
-    return do_stop();
+    return noted(do_stop());
 }
 
 Result<void> Turntable::emergency_stop() {
     // Whatever the state, try: refusing an e-stop for bookkeeping reasons is never right.
-    return do_emergency_stop();
+    return noted(do_emergency_stop());
 }
 
 Result<void> Turntable::clear_fault() {
     if (auto r = require_active("clear_fault", true); !r) {
         return r;
     }
-    return do_clear_fault();
+    return noted(do_clear_fault());
 }
 
 Result<TablePosition> Turntable::position() {
     if (auto r = require_active("position", true); !r) {
         return r.error();
     }
-    return do_position();
+    return noted(do_position());
 }
 
 Result<TableStatus> Turntable::status() {
     if (auto r = require_active("status", true); !r) {
         return r.error();
     }
-    return do_status();
+    return noted(do_status());
 }
 
 Result<Pointing> Turntable::pointing() {
     if (auto r = require_active("pointing", true); !r) {
         return r.error();
     }
-    return do_pointing();
+    return noted(do_pointing());
 }
 
 // ---------------------------------------------------------------- GyroDaq
@@ -252,14 +257,14 @@ Result<void> GyroDaq::zero() {
     if (auto r = require_active("zero"); !r) {
         return r;
     }
-    return do_zero();
+    return noted(do_zero());
 }
 
 Result<GyroSample> GyroDaq::read_latched(std::uint32_t trigger, Seconds timeout) {
     if (auto r = require_active("read_latched"); !r) {
         return r.error();
     }
-    return do_read_latched(trigger, timeout);
+    return noted(do_read_latched(trigger, timeout));
 }
 
 Result<void> GyroDaq::start_stream(double rate_hz) {
@@ -269,28 +274,28 @@ Result<void> GyroDaq::start_stream(double rate_hz) {
     if (!(rate_hz > 0.0) || rate_hz > 65535.0) {
         return make_error(Errc::invalid_state, name() + ": stream rate must lie in (0, 65535] Hz");
     }
-    return do_start_stream(rate_hz);
+    return noted(do_start_stream(rate_hz));
 }
 
 Result<void> GyroDaq::stop_stream() {
     if (auto r = require_active("stop_stream", true); !r) {
         return r;
     }
-    return do_stop_stream();
+    return noted(do_stop_stream());
 }
 
 Result<std::vector<GyroSample>> GyroDaq::take_samples() {
     if (auto r = require_active("take_samples"); !r) {
         return r.error();
     }
-    return do_take_samples();
+    return noted(do_take_samples());
 }
 
 Result<void> GyroDaq::software_trigger(std::uint32_t trigger) {
     if (auto r = require_active("software_trigger"); !r) {
         return r;
     }
-    return do_software_trigger(trigger);
+    return noted(do_software_trigger(trigger));
 }
 
 // ---------------------------------------------------------------- TriggerTimer
@@ -303,7 +308,7 @@ Result<TriggerEvent> TriggerTimer::fire() {
     if (next_id_ > 0xFFFFU) {
         next_id_ = 1;  // the CAN and serial links carry 16 bits; 0 means "no trigger" on them
     }
-    auto event = do_fire(id);
+    auto event = noted(do_fire(id));
     if (!event) {
         return event;
     }
@@ -321,6 +326,7 @@ Result<TriggerEvent> TriggerTimer::fire() {
         }
     }
     if (first_failure) {
+        note_error(*first_failure);
         return *first_failure;
     }
     return event;
@@ -350,7 +356,7 @@ Result<EnvironmentReading> EnvironmentSensor::read() {
     if (auto r = require_active("read", true); !r) {
         return r.error();
     }
-    return do_read();
+    return noted(do_read());
 }
 
 }  // namespace gyrocal::drivers

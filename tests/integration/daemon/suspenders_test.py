@@ -140,11 +140,35 @@ def test_link_loss(build, source):
     try:
         d.start()
         session = d.start_session(PROCEDURE)
-        s, _ = watch_suspension(d, session, "link")
+        s, human = watch_suspension(d, session, "link")
         t = s["suspenders"][0]
         check(FAULT_AT_S <= t["since_s"] < back_at, f"link lost at {t['since_s']} s")
         check("gyro" in t["reason"] and "link lost" in t["reason"], f"reason {t['reason']}")
+        # The devices' statistics in status (issue 10): every device by role, the lost gyro
+        # with its last error, in the JSON and in the text an operator reads.
+        devices = {x["role"]: x for x in s["devices"]}
+        check(sorted(devices) == ["environment", "gyro", "trigger", "turntable"],
+              f"devices in status: {s['devices']}")
+        gyro = devices["gyro"]
+        check("link lost" in gyro["last_error"], f"the gyro's last error: {gyro}")
+        check(devices["turntable"]["requests"] > 0, f"the turntable: {devices['turntable']}")
+        for key in ("requests", "errors", "timeouts", "retries", "reconnects", "frames_lost"):
+            check(isinstance(gyro[key], int), f"the gyro's {key}: {gyro}")
+        lines = [l for l in human.splitlines() if " gyro gyro (" in l]
+        check(len(lines) == 1 and "last error: gyro: link lost" in lines[0],
+              f"status text: {human}")
         finish_and_check(d, session)
+        # In the journal, per run (gyrocal show): the redone run's gyro carries the loss, and
+        # the totals cover every committed run of every device.
+        shown = d.json("show", session)
+        totals = {x["role"]: x for x in shown["devices"]}
+        check(all(totals[r]["runs"] == RUNS for r in ("turntable", "gyro", "trigger")),
+              f"device totals: {shown['devices']}")
+        lost = [r for r in shown["device_runs"]
+                if r["role"] == "gyro" and "link lost" in r["last_error"]]
+        check(len(lost) == 1, f"the runs with device trouble: {shown['device_runs']}")
+        text = d.cli("show", session).stdout
+        check(f"device      gyro gyro over {RUNS} runs: requests " in text, f"show: {text}")
         sus = d.events(session, "suspend")
         res = d.events(session, "resume")
         check(len(sus) == 1 and len(res) == 1, f"suspend {sus} resume {res}")

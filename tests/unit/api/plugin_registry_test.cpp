@@ -35,7 +35,7 @@ TEST(PluginRegistry, RefusesAWrongAbiVersion) {
     PluginRegistry registry;
     const auto r = registry.load(kFakes / "wrong_abi" / "gyrocal-fake.so");
     ASSERT_FALSE(r.ok());
-    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 3"));
+    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 4"));
     EXPECT_TRUE(registry.factories().empty());  // nothing half-loaded
 }
 

@@ -78,7 +78,7 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     auto j = open_ok(path);
     EXPECT_TRUE(std::filesystem::exists(path));
     EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
-    EXPECT_EQ(j.schema_version().value(), 2);
+    EXPECT_EQ(j.schema_version().value(), 3);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);  // FULL
 
@@ -96,13 +96,13 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     }
     sqlite3_finalize(s);
     sqlite3_close(db);
-    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "events", "flags", "readings",
-                                                "results", "runs", "sessions"}));
+    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "device_stats", "events", "flags",
+                                                "readings", "results", "runs", "sessions"}));
 }
 
 // A journal of release 0.1 (schema 1, tests/data/journal-v1.sql) with a session, a committed
-// run and a reading: opening it migrates to 2 in place, keeps the data (the new columns are
-// null for old rows), and the new features work on it.
+// run and a reading: opening it migrates to 3 (through 2) in place, keeps the data (the new columns
+// are null for old rows), and the new features work on it.
 TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
     test::TempDir dir;
     const auto path = dir.path() / "journal.db";
@@ -131,7 +131,7 @@ TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
         sqlite3_close(db);
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 2);
+    EXPECT_EQ(j.schema_version().value(), 3);
     const auto readings = j.readings("old");
     ASSERT_TRUE(readings.ok()) << readings.error().describe();
     ASSERT_EQ(readings.value().size(), 1U);
@@ -144,6 +144,58 @@ TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
     EXPECT_FALSE(runs.value()[0].end_station_time_s.has_value());
     expect_ok(j.append_flag("old", {"environment", "checked after the migration"}));
     ASSERT_EQ(j.flags("old").value().size(), 1U);
+    EXPECT_TRUE(j.device_stats("old").value().empty());  // no statistics for old runs
+}
+
+// Each committed run's device statistics (issue 10) are stored with the run, in the same
+// transaction, and read back as stored, per device, in order; a discarded run has none.
+TEST(JournalDeviceStats, AreStoredWithTheirRunAndReadBackInOrder) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    expect_ok(j.create_session(make_session("s1")));
+    expect_ok(j.begin_run("s1", "r0", 0));
+    drivers::DeviceStats table;
+    table.requests = 120;
+    table.retries = 2;
+    table.timeouts = 1;
+    table.reconnects = 1;
+    table.last_error = "turntable: no reply to POS? within 500 ms";
+    drivers::DeviceStats gyro;
+    gyro.requests = 40;
+    gyro.frames_lost = 3;
+    gyro.frames_duplicate = 1;
+    gyro.frames_late = 4;
+    gyro.garbage = 17;
+    gyro.bad_checksums = 5;
+    gyro.errors = 6;
+    const std::vector<RunDeviceStats> stats{{"r0", "turntable", "bay2 table", table},
+                                            {"r0", "gyro", "bay2 gyro", gyro}};
+    expect_ok(j.commit_run("s1", "r0", 12.5, {}, stats));
+    expect_ok(j.begin_run("s1", "r1", 1));
+    ASSERT_TRUE(j.discard_uncommitted_run("s1", "r1").ok());
+
+    const auto back = j.device_stats("s1");
+    ASSERT_TRUE(back.ok()) << back.error().describe();
+    ASSERT_EQ(back.value().size(), 2U);
+    const auto& t = back.value()[0];
+    EXPECT_EQ(t.run_key, "r0");
+    EXPECT_EQ(t.role, "turntable");
+    EXPECT_EQ(t.device, "bay2 table");
+    EXPECT_EQ(t.stats.requests, 120U);
+    EXPECT_EQ(t.stats.retries, 2U);
+    EXPECT_EQ(t.stats.timeouts, 1U);
+    EXPECT_EQ(t.stats.reconnects, 1U);
+    EXPECT_EQ(t.stats.last_error, "turntable: no reply to POS? within 500 ms");
+    const auto& g = back.value()[1];
+    EXPECT_EQ(g.role, "gyro");
+    EXPECT_EQ(g.stats.frames_lost, 3U);
+    EXPECT_EQ(g.stats.frames_duplicate, 1U);
+    EXPECT_EQ(g.stats.frames_late, 4U);
+    EXPECT_EQ(g.stats.garbage, 17U);
+    EXPECT_EQ(g.stats.bad_checksums, 5U);
+    EXPECT_EQ(g.stats.errors, 6U);
+    EXPECT_EQ(g.stats.last_error, "");
+    EXPECT_TRUE(j.device_stats("other").value().empty());
 }
 
 TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
@@ -154,7 +206,7 @@ TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
         expect_ok(j.create_session(make_session("s1")));
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 2);
+    EXPECT_EQ(j.schema_version().value(), 3);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);
     const auto s = j.session("s1");
@@ -179,7 +231,7 @@ TEST(JournalOpen, RefusesASchemaNewerThanThisProgram) {
     EXPECT_EQ(j.error().code, Errc::not_supported);
     const std::string m = j.error().message;
     EXPECT_NE(m.find(path.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("schema version 99 is newer than this program's (2)"), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version 99 is newer than this program's (3)"), std::string::npos) << m;
 }
 
 TEST(JournalOpen, ACorruptFileIsAnErrorNamingIt) {

@@ -1,6 +1,7 @@
 # The session library's pure parts: the suspenders (clause 6.2) and the outputs.
 gyrocal_add_test(session_test LABEL unit
     SOURCES
+        device_stats_test.cpp
         outputs_test.cpp
         suspenders_test.cpp
     LIBS gyrocal::session gyrocal::analysis)

@@ -29,6 +29,7 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/api/device.hpp"
 #include "gyrocal/api/result.hpp"
 
 struct sqlite3;
@@ -36,7 +37,8 @@ struct sqlite3;
 namespace gyrocal::journal {
 
 // PRAGMA user_version of the schema this program writes.
-inline constexpr int kSchemaVersion = 2;  // 1: release 0.1; 2 adds run end times, flags, conditions
+// 1: release 0.1; 2 adds run end times, flags, conditions; 3 adds each run's device statistics.
+inline constexpr int kSchemaVersion = 3;
 
 enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
 std::string_view to_string(SessionState state);
@@ -99,6 +101,18 @@ struct RunRecord {
     std::string started_at;
     std::string committed_at;                  // empty while started
     std::optional<double> end_station_time_s;  // the station clock when it was committed
+};
+
+// What one device did during one committed run (issue 10: requests, retries, timeouts,
+// reconnects, lost frames and the last error, per device, per run): the counts are the run's
+// own (the difference over the run; operations between runs count in the next run), the last
+// error is the device's last one if it changed during the run, else empty. Latencies are not
+// kept per run.
+struct RunDeviceStats {
+    std::string run_key;
+    std::string role;    // turntable, gyro, trigger, environment
+    std::string device;  // the device's name
+    drivers::DeviceStats stats;
 };
 
 // A reading as journalled: the raw reading plus where and when it was taken.
@@ -191,9 +205,13 @@ class Journal {
     Result<void> commit_reading(std::string_view session_id, const JournalReading& reading);
     // Marks a started run committed, with the station time it ended at and the flags raised
     // during it, atomically (a discarded run's flags are never stored).
+    // With the devices' statistics over the run, in the same transaction.
     Result<void> commit_run(std::string_view session_id, std::string_view run_key,
                             std::optional<double> end_station_time_s = std::nullopt,
-                            std::span<const analysis::Flag> flags = {});
+                            std::span<const analysis::Flag> flags = {},
+                            std::span<const RunDeviceStats> device_stats = {});
+    // Every committed run's device statistics, by run then in the order stored.
+    Result<std::vector<RunDeviceStats>> device_stats(std::string_view session_id) const;
     // A flag raised between runs.
     Result<void> append_flag(std::string_view session_id, const analysis::Flag& flag);
     // Every stored flag, in the order raised.

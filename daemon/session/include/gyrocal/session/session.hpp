@@ -122,6 +122,10 @@ class Session {
     // Waits until the suspenders have settled; false when the thread must end.
     bool wait_suspended();
     bool reconnect_devices();
+    // The devices' statistics: shown in status() (since the devices were made), and each run's
+    // own returned for the journal (what they did since the last call).
+    std::vector<journal::RunDeviceStats> take_device_stats(const std::string& run_key);
+    void refresh_device_status();
     void poll_laboratory(bool force);
     Stop pending_stop() const;
     bool interrupt_check();
@@ -147,12 +151,14 @@ class Session {
     drivers::StationDevices devices_;
     Suspenders suspenders_;
     std::optional<double> last_poll_s_;
-    std::vector<analysis::Flag> between_flags_;  // raised since the last run ended
+    std::vector<analysis::Flag> between_flags_;     // raised since the last run ended
+    std::vector<drivers::DeviceStats> stats_base_;  // each device's at the last run's end
 
     mutable std::mutex mutex_;
     std::condition_variable cv_;
     journal::SessionState state_ = journal::SessionState::running;
     std::string reason_;
+    Json device_status_ = Json::array();  // the devices' state and statistics, for status()
     bool state_recorded_ = true;
     bool shutdown_ = false;
     std::optional<std::string> fault_;  // journal_lost()'s reason, until the loop acts on it

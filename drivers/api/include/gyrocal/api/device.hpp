@@ -49,6 +49,9 @@ struct DeviceStats {
     double last_latency_ms = 0.0;
     double max_latency_ms = 0.0;
     std::array<std::uint64_t, kLatencyBucketCount> latency_histogram{};
+    // The last error an operation of the device returned (its message), empty if none has: what
+    // an operator reads first in `gyrocal status` and `gyrocal show`.
+    std::string last_error;
 
     void record_latency(double ms);
 };
@@ -95,6 +98,15 @@ class Device {
     Result<void> require_active(std::string_view operation, bool connected_ok = false) const;
     // Marks the device faulted (a lost link, a device fault) and returns the error unchanged.
     Error fail(Error error);
+    // Records a failed result's message as the device's last error; returns it unchanged.
+    template <class T>
+    Result<T> noted(Result<T> r) {
+        if (!r) {
+            note_error(r.error());
+        }
+        return r;
+    }
+    void note_error(const Error& error);
     void set_state(DeviceState s) { state_ = s; }
 
     // Statistics, updated by the driver (under a lock: stats() is read from other threads).

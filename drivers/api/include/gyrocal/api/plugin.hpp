@@ -32,7 +32,8 @@ namespace gyrocal::drivers {
 // 2: HostContext carries the station document (a plugin no longer reads the station file).
 // 3: HostContext carries the host's log and its rate limit (two members more, so its layout
 //    changed) and lends each device a named logger: a plugin no longer writes to stderr.
-inline constexpr std::uint32_t kPluginAbiVersion = 3;
+// 4: DeviceStats carries the device's last error (a std::string member: its layout changed).
+inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 // What the host lends every device of a station.
 struct HostContext {
