@@ -1,6 +1,6 @@
 // gyrocal-sim: the simulated station behind its real wire protocols, in one process.
 //
-//   gyrocal-sim --config config/sim.yaml [--speed N | --realtime]
+//   gyrocal-sim --config config/sim.yaml [--speed N | --realtime] [--decoupled]
 //
 // Starts every server the config enables, prints one JSON line naming the endpoints, serves
 // until SIGINT or SIGTERM, then exits 0. A bad config is reported at file:line:column, exit 2.
@@ -29,9 +29,11 @@ namespace {
 constexpr int kExitBadInput = 2;
 
 void usage(std::ostream& out) {
-    out << "usage: gyrocal-sim --config FILE [--speed N | --realtime]\n"
+    out << "usage: gyrocal-sim --config FILE [--speed N | --realtime] [--decoupled]\n"
            "  --speed N     station time runs N times faster than wall time (N > 0)\n"
-           "  --realtime    station time is wall time (the default)\n";
+           "  --realtime    station time is wall time (the default)\n"
+           "  --decoupled   sim.coupled_trigger: false whatever the config says: the table\n"
+           "                latches only when told, the gyro only on its own trigger\n";
 }
 
 std::filesystem::path make_runtime_dir() {
@@ -47,6 +49,7 @@ std::filesystem::path make_runtime_dir() {
 int main(int argc, char** argv) {
     std::optional<std::string> config_path;
     double speed = 1.0;
+    bool decoupled = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--config" && i + 1 < argc) {
@@ -62,6 +65,8 @@ int main(int argc, char** argv) {
             }
         } else if (a == "--realtime") {
             speed = 1.0;
+        } else if (a == "--decoupled") {
+            decoupled = true;
         } else if (a == "--help" || a == "-h") {
             usage(std::cout);
             return 0;
@@ -86,7 +91,10 @@ int main(int argc, char** argv) {
 
     std::filesystem::path runtime_dir;
     try {
-        const gyrocal::sim::SimConfig config = gyrocal::sim::load_sim_config(*config_path);
+        gyrocal::sim::SimConfig config = gyrocal::sim::load_sim_config(*config_path);
+        if (decoupled) {
+            config.params.coupled_trigger = false;
+        }
         runtime_dir = make_runtime_dir();
         std::unique_ptr<gyrocal::Clock> clock;
         if (speed == 1.0) {
@@ -111,6 +119,7 @@ int main(int argc, char** argv) {
         line["env_unit_id"] = config.servers.env_unit_id;
         line["speed"] = speed;
         line["seed"] = config.params.seed;
+        line["coupled_trigger"] = config.params.coupled_trigger;
         line["pid"] = ::getpid();
         std::cout << line.dump() << std::endl;
 

@@ -11,6 +11,14 @@
 //               SYNC; the table's PositionLatch reads back over Modbus the latch that the SYNC
 //               set in the simulator). No environment sensor: the simulator serves it on Modbus
 //               RTU over a pty only, and conditions feed no result.
+// and, for the trigger contract (README "Trigger contract"), each of them with the simulator
+// decoupled (sim.coupled_trigger: false: the table latches only when told, the gyro only on
+// its own trigger, as separate controllers do) and a host-trigger wired by wire_triggers:
+//
+//   in_process_decoupled  the sim-* devices, host-trigger: the gyro's software trigger, then
+//                         the table's latch command;
+//   protocols_decoupled   as protocols, but the SYNC latches only the gyro: the table latches
+//                         on Modbus command 9, sent by the host trigger after the SYNC.
 //
 // For the integration test in tests/integration/protocols and the benchmark
 // tests/bench/bench_campaign. Header-only; link gyrocal::runner, report, sim_devices,
@@ -46,10 +54,24 @@
 
 namespace gyrocal::test {
 
-enum class CampaignPath { in_process, protocols };
+enum class CampaignPath { in_process, protocols, in_process_decoupled, protocols_decoupled };
 
 inline const char* to_string(CampaignPath p) {
-    return p == CampaignPath::in_process ? "in-process" : "protocols";
+    switch (p) {
+        case CampaignPath::in_process:
+            return "in-process";
+        case CampaignPath::protocols:
+            return "protocols";
+        case CampaignPath::in_process_decoupled:
+            return "in-process, decoupled, host-trigger";
+        case CampaignPath::protocols_decoupled:
+            return "protocols, decoupled";
+    }
+    return "?";
+}
+
+inline bool decoupled(CampaignPath p) {
+    return p == CampaignPath::in_process_decoupled || p == CampaignPath::protocols_decoupled;
 }
 
 struct CampaignOutcome {
@@ -128,7 +150,8 @@ inline std::unique_ptr<ProtocolStation> make_protocol_station(const sim::SimConf
     return s;
 }
 
-inline drivers::StationDevices make_in_process_devices(const sim::SimConfig& config, Clock& clock) {
+inline drivers::StationDevices make_in_process_devices(const sim::SimConfig& config, Clock& clock,
+                                                       bool host_trigger = false) {
     auto station = std::make_shared<sim::SimStation>(config.params, clock);
     drivers::StationDevices d;
     d.host = std::make_unique<drivers::HostContext>();
@@ -136,7 +159,11 @@ inline drivers::StationDevices make_in_process_devices(const sim::SimConfig& con
     d.turntable = std::make_unique<sim::devices::SimTurntable>("turntable", station);
     // 5 ms: the sim plugin's default poll interval.
     d.gyro = std::make_unique<sim::devices::SimGyroDaq>("gyro", station, Seconds{0.005});
-    d.trigger = std::make_unique<sim::devices::SimTrigger>("trigger", station);
+    if (host_trigger) {
+        d.trigger = std::make_unique<drivers::HostTrigger>("trigger", clock);
+    } else {
+        d.trigger = std::make_unique<sim::devices::SimTrigger>("trigger", station);
+    }
     d.environment = std::make_unique<sim::devices::SimEnvironment>("environment", station);
     return d;
 }
@@ -158,17 +185,18 @@ inline CampaignOutcome run_campaign(const std::filesystem::path& procedure, Camp
     const station::Station station = station::load_station(station_file);
     const engine::StationLimits& limits = station.limits;
     const engine::Plan plan = compile_or_throw(procedure, limits);
-    const sim::SimConfig config = sim::load_sim_config(station_file);
+    sim::SimConfig config = sim::load_sim_config(station_file);
+    config.params.coupled_trigger = !decoupled(path);
 
     VirtualClock clock;
     std::unique_ptr<ProtocolStation> protocols;
     drivers::StationDevices in_process;
     drivers::StationDevices* devices = nullptr;
-    if (path == CampaignPath::protocols) {
+    if (path == CampaignPath::protocols || path == CampaignPath::protocols_decoupled) {
         protocols = make_protocol_station(config, clock);
         devices = &protocols->devices;
     } else {
-        in_process = make_in_process_devices(config, clock);
+        in_process = make_in_process_devices(config, clock, decoupled(path));
         devices = &in_process;
     }
 

@@ -202,7 +202,7 @@ void read_link_loss(const YAML::Node& list, const std::string& file, DiagnosticS
     }
 }
 
-// sim.faults.gyro_status: a list of { status: warmup | fault, start_s, duration_s }.
+// sim.faults.gyro_status: a list of { status: warmup | fault | lose_frame, start_s, duration_s }.
 void read_gyro_status(const YAML::Node& list, const std::string& file, DiagnosticSink& sink,
                       std::vector<GyroStatusWindow>& out) {
     if (list.IsNull()) {
@@ -217,7 +217,7 @@ void read_gyro_status(const YAML::Node& list, const std::string& file, Diagnosti
     for (const YAML::Node& entry : list) {
         YamlMapReader e(entry, "sim.faults.gyro_status[" + std::to_string(index++) + "]", file,
                         sink);
-        const auto status = e.word("status", {"warmup", "fault"});
+        const auto status = e.word("status", {"warmup", "fault", "lose_frame"});
         const auto start = e.number("start_s", 0.0, 1e9);
         const auto duration = e.number("duration_s", 0.0, 1e9);
         e.reject_unknown();
@@ -229,8 +229,15 @@ void read_gyro_status(const YAML::Node& list, const std::string& file, Diagnosti
         if (!status || !start || !duration) {
             continue;
         }
-        out.push_back({*status == "fault" ? protocol::kStatusFault : protocol::kStatusWarmup,
-                       *start, *duration});
+        GyroStatusWindow w;
+        w.start_s = *start;
+        w.duration_s = *duration;
+        if (*status == "lose_frame") {
+            w.lose_frame = true;
+        } else {
+            w.bits = *status == "fault" ? protocol::kStatusFault : protocol::kStatusWarmup;
+        }
+        out.push_back(w);
     }
 }
 

@@ -230,12 +230,16 @@ Result<void> SimGyroDaq::do_begin_run(std::string_view /*run_key*/) {
     return {};
 }
 
-GyroSample SimGyroDaq::convert(const gyrocal::sim::GyroSample& s) {
+std::optional<GyroSample> SimGyroDaq::convert(const gyrocal::sim::GyroSample& s) {
+    const auto outcome = sequencer_.next(static_cast<std::uint32_t>(s.sequence));
+    update_stats([&](DeviceStats& st) { protocol::count_in(st, outcome); });
+    if (outcome.verdict != protocol::SequenceVerdict::accepted) {
+        return std::nullopt;
+    }
     GyroSample g;
-    // Sequence numbers are contiguous in-process; a gap would mean the station's FIFO overran.
-    g.lost_before = static_cast<std::uint32_t>(s.sequence - next_sequence_);
-    next_sequence_ = s.sequence + 1;
-    g.sequence = s.sequence;
+    g.lost_before = protocol::add_lost(outcome.lost_before, lost_carry_);
+    lost_carry_ = 0;
+    g.sequence = outcome.sequence;
     g.counts = unwrapper_.unwrap(s.reading.counter) - baseline_;
     g.angle = Angle::degrees(s.reading.angle_deg);
     g.t = station_time(*station_, s.reading.t);
@@ -243,16 +247,20 @@ GyroSample SimGyroDaq::convert(const gyrocal::sim::GyroSample& s) {
         g.trigger = s.trigger_id;
     }
     g.status = static_cast<std::uint8_t>((s.latched ? 0x01 : 0x02) | s.status);
-    if (g.lost_before > 0) {
-        update_stats([&](DeviceStats& st) { st.frames_lost += g.lost_before; });
-    }
     return g;
 }
 
 void SimGyroDaq::ingest() {
     for (const auto& s : station_->daq_drain(port_)) {
-        GyroSample g = convert(s);
-        (g.trigger ? latched_ : streamed_).push_back(g);
+        auto g = convert(s);
+        if (!g) {
+            continue;
+        }
+        if (g->trigger) {
+            latched_.push_back(*g);
+        } else if (const std::size_t dropped = streamed_.push(*g); dropped > 0) {
+            update_stats([&](DeviceStats& st) { st.frames_lost += dropped; });
+        }
     }
 }
 
@@ -263,7 +271,11 @@ Result<void> SimGyroDaq::do_zero() {
     ingest();  // samples before the zero keep their own baseline
     station_->daq_zero();
     const auto r = station_->daq_read(port_);
-    next_sequence_ = r.sequence + 1;
+    // The baseline sample is the caller's never: its place in the sequence is taken, and what
+    // was lost before it is said by the next sample.
+    const auto outcome = sequencer_.next(static_cast<std::uint32_t>(r.sequence));
+    update_stats([&](DeviceStats& st) { protocol::count_in(st, outcome); });
+    lost_carry_ = protocol::add_lost(lost_carry_, outcome.lost_before);
     baseline_ = unwrapper_.unwrap(r.reading.counter);
     update_stats([](DeviceStats& st) { ++st.requests; });
     return {};
@@ -317,9 +329,7 @@ Result<std::vector<GyroSample>> SimGyroDaq::do_take_samples() {
         return l.error();
     }
     ingest();
-    std::vector<GyroSample> out(streamed_.begin(), streamed_.end());
-    streamed_.clear();
-    return out;
+    return streamed_.take();
 }
 
 Result<void> SimGyroDaq::do_software_trigger(std::uint32_t trigger) {

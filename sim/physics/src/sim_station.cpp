@@ -77,13 +77,16 @@ void SimStation::begin_run(std::string_view run_key) {
 }
 
 void SimStation::push_locked(DaqPort& port, GyroSample sample) {
-    sample.sequence = port.sequence++;
     const double t = station_time(sample.reading.t);
     for (const GyroStatusWindow& w : gyro_status_) {
         if (t >= w.start_s && t < w.start_s + w.duration_s) {
             sample.status |= w.bits;
+            if (w.lose_frame) {
+                ++port.sequence;  // the number of a frame that never reaches the host
+            }
         }
     }
+    sample.sequence = port.sequence++;
     if (port.queue.size() >= kQueueLimit) {
         port.queue.pop_front();
         ++port.overruns;

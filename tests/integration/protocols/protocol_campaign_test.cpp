@@ -55,19 +55,28 @@ class ProtocolCampaign : public ::testing::Test {
         const auto full = source_dir() / "procedures/clause7/full.yaml";
         protocols_ = new CampaignOutcome(run_campaign(full, CampaignPath::protocols));
         in_process_ = new CampaignOutcome(run_campaign(full, CampaignPath::in_process));
+        protocols_decoupled_ =
+            new CampaignOutcome(run_campaign(full, CampaignPath::protocols_decoupled));
+        in_process_decoupled_ =
+            new CampaignOutcome(run_campaign(full, CampaignPath::in_process_decoupled));
     }
     static void TearDownTestSuite() {
-        delete protocols_;
-        delete in_process_;
-        protocols_ = nullptr;
-        in_process_ = nullptr;
+        for (CampaignOutcome** o :
+             {&protocols_, &in_process_, &protocols_decoupled_, &in_process_decoupled_}) {
+            delete *o;
+            *o = nullptr;
+        }
     }
     static CampaignOutcome* protocols_;
     static CampaignOutcome* in_process_;
+    static CampaignOutcome* protocols_decoupled_;
+    static CampaignOutcome* in_process_decoupled_;
 };
 
 CampaignOutcome* ProtocolCampaign::protocols_ = nullptr;
 CampaignOutcome* ProtocolCampaign::in_process_ = nullptr;
+CampaignOutcome* ProtocolCampaign::protocols_decoupled_ = nullptr;
+CampaignOutcome* ProtocolCampaign::in_process_decoupled_ = nullptr;
 
 TEST_F(ProtocolCampaign, BothPathsCompleteTheWholeCampaign) {
     ASSERT_FALSE(protocols_->error) << protocols_->error->describe();
@@ -188,6 +197,42 @@ TEST_F(ProtocolCampaign, TheRunnerRaisesTheSameFlags) {
         s.push_back(f.code + ": " + f.message);
     }
     EXPECT_EQ(p, s);
+}
+
+// The trigger contract (README "Trigger contract", issue 10): with the simulator decoupled, a
+// host-trigger reaches the gyro by its software trigger and the table by its latch command, on
+// the in-process devices and over the protocols (a CAN SYNC, then Modbus command 9). Both are
+// sent at the trigger's instant of station time, so each reading is the coupled one: the same
+// station time, the same counts and the same latched angle, and no reading is flagged
+// table_unlatched or sample_retried (a latch that never came would be read and flagged).
+TEST_F(ProtocolCampaign, AHostTriggerOnADecoupledSimulatorTakesTheCoupledReadings) {
+    for (const auto& [decoupled, coupled] : {std::pair{protocols_decoupled_, protocols_},
+                                             std::pair{in_process_decoupled_, in_process_}}) {
+        ASSERT_FALSE(decoupled->error) << decoupled->error->describe();
+        ASSERT_EQ(decoupled->readings.size(), coupled->readings.size());
+        EXPECT_EQ(decoupled->station_s, coupled->station_s);
+        for (std::size_t i = 0; i < coupled->readings.size(); ++i) {
+            const auto& d = decoupled->readings[i];
+            const auto& c = coupled->readings[i];
+            SCOPED_TRACE("reading " + std::to_string(i + 1) + " (" + c.row.describe() + ")");
+            ASSERT_EQ(decoupled->reading_station_s[i], coupled->reading_station_s[i]);
+            EXPECT_EQ(d.gyro_counts, c.gyro_counts);
+            EXPECT_EQ(d.table_deg, c.table_deg);
+            EXPECT_EQ(d.gyro_deg, c.gyro_deg);
+        }
+        std::vector<std::string> d;
+        std::vector<std::string> c;
+        for (const auto& f : decoupled->flags) {
+            EXPECT_NE(f.code, "table_unlatched") << f.message;
+            EXPECT_NE(f.code, "sample_retried") << f.message;
+            d.push_back(f.code + ": " + f.message);
+        }
+        for (const auto& f : coupled->flags) {
+            c.push_back(f.code + ": " + f.message);
+        }
+        EXPECT_EQ(d, c);
+        EXPECT_EQ(decoupled->results.dump(), coupled->results.dump());
+    }
 }
 
 }  // namespace

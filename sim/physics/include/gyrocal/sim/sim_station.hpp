@@ -90,9 +90,12 @@ struct Truth {
 // A scheduled loss of an in-process device's link (sim.faults.link_loss): every operation
 // of that device fails during [start_s, start_s + duration_s) of station time.
 // sim.faults.gyro_status: the instrument reports `bits` (protocol/gyro_status.hpp: warm-up
-// 0x04, fault 0x80) in every sample taken in [start_s, start_s + duration_s) of station time.
+// 0x04, fault 0x80) in every sample taken in [start_s, start_s + duration_s) of station time;
+// or, with `lose_frame`, every such sample follows one the host never receives (its sequence
+// number skips one, as after a frame lost on the link).
 struct GyroStatusWindow {
     std::uint8_t bits = 0;
+    bool lose_frame = false;
     double start_s = 0.0;
     double duration_s = 0.0;
 };

@@ -19,6 +19,7 @@
 #include "gyrocal/api/environment_sensor.hpp"
 #include "gyrocal/api/gyro_daq.hpp"
 #include "gyrocal/api/protocol/counter_unwrapper.hpp"
+#include "gyrocal/api/protocol/sample_sequencer.hpp"
 #include "gyrocal/api/trigger_timer.hpp"
 #include "gyrocal/api/turntable.hpp"
 #include "gyrocal/sim/sim_station.hpp"
@@ -97,15 +98,19 @@ class SimGyroDaq final : public GyroDaq {
   private:
     Result<void> link();
     void ingest();  // drains the station's port into the queues below
-    GyroSample convert(const gyrocal::sim::GyroSample& s);
+    // The sample as the drivers give it, or nothing for a repeat or a late one (the one rule
+    // of protocol/sample_sequencer.hpp, as the CAN and serial drivers apply it).
+    std::optional<GyroSample> convert(const gyrocal::sim::GyroSample& s);
 
     std::shared_ptr<SimStation> station_;
     Seconds poll_interval_;
     int port_ = -1;
     protocol::CounterUnwrapper unwrapper_;
     std::int64_t baseline_ = 0;
-    std::uint64_t next_sequence_ = 0;
-    std::deque<GyroSample> streamed_;
+    // The station numbers a port's samples from 0 with 64 bits; the low 32 are the wire's.
+    protocol::SampleSequencer sequencer_{32};
+    std::uint32_t lost_carry_ = 0;  // lost before the zero's baseline, passed on to the next
+    protocol::SampleQueue<GyroSample> streamed_;
     std::deque<GyroSample> latched_;
 };
 

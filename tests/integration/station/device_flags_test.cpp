@@ -1,0 +1,110 @@
+// What the gyro's DAQ reports reaches the record (issue 10, "Readings carry device status"):
+// `gyrocal run` on the embedded simulated station with the instrument in warm-up at the start
+// and a frame lost before every sample, then results.json and the certificate's text.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gyrocal/cli/cli.hpp"
+#include "temp_file.hpp"
+
+namespace gyrocal::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using json = nlohmann::json;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string pdf_text(const std::filesystem::path& pdf) {
+    std::string text;
+    const std::string command = "pdftotext -layout '" + pdf.string() + "' - 2>&1";
+    if (std::FILE* p = ::popen(command.c_str(), "r")) {
+        char buf[4096];
+        std::size_t n = 0;
+        while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) {
+            text.append(buf, n);
+        }
+        ::pclose(p);
+    }
+    return text;
+}
+
+// config/sim.yaml with `faults` put at the top of its sim: section (the last section).
+std::filesystem::path station_with(const std::filesystem::path& dir, const std::string& faults) {
+    std::string text = slurp(kSource + "/config/sim.yaml");
+    const auto at = text.find("\nsim:\n");
+    text.insert(at + 6, faults);
+    const auto path = dir / "sim.yaml";
+    std::ofstream(path) << text;
+    std::filesystem::copy(kSource + "/config/protocols", dir / "protocols");
+    return path;
+}
+
+// 7.4 on the simulated station: twelve runs, one reading of 1 s (ten triggers) each.
+// - warm-up during the first 30 s of station time: only the first run's reading, taken a few
+//   seconds in (0° to 30° at 60 °/s, a settle, then the reading), carries the bit;
+// - lose_frame throughout: each of a reading's ten latched samples follows a sequence number
+//   that never came, so every reading has exactly 10 frames lost before its samples (the
+//   zero's baseline sample is read, not pushed, so it skips none).
+TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) {
+    test::TempDir dir;
+    const auto station =
+        station_with(dir.path(),
+                     "  faults:\n"
+                     "    gyro_status:\n"
+                     "      - { status: warmup, start_s: 0, duration_s: 30 }\n"
+                     "      - { status: lose_frame, start_s: 0, duration_s: 1e8 }\n");
+    const auto out = dir.path() / "session";
+    std::ostringstream o;
+    std::ostringstream e;
+    const std::vector<std::string> args{"run",
+                                        "--station",
+                                        station.string(),
+                                        "--procedure",
+                                        kSource + "/procedures/clause7/position-deviation.yaml",
+                                        "--out",
+                                        out.string(),
+                                        "--plugins",
+                                        GYROCAL_PLUGIN_BUILD_DIR,
+                                        "--yes"};
+    const int code = run(args, o, e);
+    ASSERT_EQ(code, kExitOk) << e.str();
+
+    const json r = json::parse(slurp(out / "results.json"));
+    int warmup = 0;
+    int lost = 0;
+    for (const auto& f : r["flags"]) {
+        const std::string c = f["code"];
+        const std::string m = f["message"];
+        if (c == "gyro_warmup") {
+            ++warmup;
+            EXPECT_THAT(m, HasSubstr("warm-up (status bit 0x04)"));
+        } else if (c == "frames_lost") {
+            ++lost;
+            EXPECT_THAT(m, HasSubstr(": 10 gyro frame(s) lost"));
+        }
+    }
+    EXPECT_EQ(warmup, 1);
+    EXPECT_EQ(lost, 12);
+
+    const std::string text = pdf_text(out / "certificate.pdf");
+    EXPECT_THAT(text, HasSubstr("[gyro_warmup]"));
+    EXPECT_THAT(text, HasSubstr("[frames_lost]"));
+    EXPECT_THAT(text, HasSubstr("reading 12: 10 gyro frame(s)"));
+}
+
+}  // namespace
+}  // namespace gyrocal::cli
