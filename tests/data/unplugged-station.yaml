@@ -1,7 +1,8 @@
 # A station whose turntable controller is not there: its RTU device does not exist, so every
-# connect fails with the driver's own line ("cannot open rtu /nonexistent/ttyUSB9 …"), which
-# the tests look for in the host's log. The gyro is never reached (a connect stops at the
-# first device that fails). register_map resolves against the folder of config/protocols/.
+# connect fails with the driver's own line ("cannot open rtu /nonexistent/ttyUSB9 …", at debug
+# level: the failure is returned, and its caller reports it), which the tests look for in the
+# host's log. The gyro is never reached (a connect stops at the first device that fails).
+# register_map resolves against the folder of config/protocols/.
 site: { latitude_deg: 40.0 }
 turntable:
   mpe_arcsec: 0.10

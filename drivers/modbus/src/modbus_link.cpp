@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <optional>
 
 namespace gyrocal::drivers::modbus {
 
@@ -49,9 +50,9 @@ void ModbusLink::close() {
     }
 }
 
-void ModbusLink::warn(std::string_view what) {
+void ModbusLink::log(bool retried, std::string_view what) {
     if (log_) {
-        log_->warn("{}", what);
+        log_->log(retried ? spdlog::level::warn : spdlog::level::debug, "{}", what);
     }
 }
 
@@ -70,7 +71,7 @@ Result<void> ModbusLink::open_now() {
     if (ctx == nullptr) {
         const int err = errno;
         const std::string what = "cannot set up " + config_.describe() + ": " + errno_text(err);
-        warn(what);
+        log(false, what);
         return make_error(Errc::io, name_ + ": " + what);
     }
     const auto timeout_us = static_cast<std::uint32_t>(config_.response_timeout_ms) * 1000U;
@@ -80,7 +81,7 @@ Result<void> ModbusLink::open_now() {
         const int err = errno;
         modbus_free(ctx);
         const std::string what = "cannot open " + config_.describe() + ": " + errno_text(err);
-        warn(what);
+        log(false, what);
         return make_error(Errc::io, name_ + ": " + what);
     }
     if (config_.transport == Transport::rtu) {
@@ -193,8 +194,8 @@ Result<void> ModbusLink::transact(const char* op, int address, int count, Reques
         const std::string what = std::string{op} + " of " + std::to_string(count) +
                                  " registers at " + std::to_string(address) +
                                  " failed: " + errno_text(rc >= 0 ? EMBMDATA : err);
-        warn(config_.describe() + ": " + what);
-        std::string message = name_ + ": " + what;
+        const std::string message = name_ + ": " + what;
+        std::optional<Error> give_up;
         Errc code = Errc::protocol;
         switch (failure) {
             case Failure::timeout:
@@ -204,8 +205,8 @@ Result<void> ModbusLink::transact(const char* op, int address, int count, Reques
                 link_failed();
                 code = failure == Failure::timeout ? Errc::timeout : Errc::io;
                 if (clock_.now() < next_open_at_) {
-                    return make_error(code,
-                                      message + "; link closed, reconnecting after a backoff");
+                    give_up =
+                        make_error(code, message + "; link closed, reconnecting after a backoff");
                 }
                 break;
             case Failure::retriable:
@@ -213,11 +214,16 @@ Result<void> ModbusLink::transact(const char* op, int address, int count, Reques
                 break;
             case Failure::fatal:
             case Failure::none:
-                return make_error(Errc::protocol, message);
+                give_up = make_error(Errc::protocol, message);
+                break;
         }
-        if (attempt >= config_.retries) {
-            return make_error(code, message + " (after " + std::to_string(attempt + 1) +
-                                        (attempt == 0 ? " attempt)" : " attempts)"));
+        if (!give_up && attempt >= config_.retries) {
+            give_up = make_error(code, message + " (after " + std::to_string(attempt + 1) +
+                                           (attempt == 0 ? " attempt)" : " attempts)"));
+        }
+        log(!give_up, config_.describe() + ": " + what);
+        if (give_up) {
+            return *give_up;
         }
         ++attempt;
         stats_([](DeviceStats& s) { ++s.retries; });

@@ -177,14 +177,20 @@ def test_check_every_station_file(build, source):
 def test_driver_lines_reach_the_daemon_log(build, source):
     d = Daemon(build, source)
     try:
-        # Its turntable controller is not there; the protocols/ beside it are the daemon's.
+        # Its turntable controller is not there; the protocols/ beside it are the daemon's. The
+        # link logs the connect's failure at debug level only (it returns it, and the daemon
+        # says it: "not available"), so the daemon logs at debug.
         shutil.copy(os.path.join(source, "tests", "data", "unplugged-station.yaml"),
                     os.path.join(d.stations, "bay2.yaml"))
+        with open(d.config) as f:
+            config = f.read()
+        with open(d.config, "w") as f:
+            f.write(config.replace("log: { level: info,", "log: { level: debug,"))
         d.start()  # the stations are probed (connected once) before the socket listens
         log = d.log_text()
         line = [l for l in log.splitlines() if "bay2.turntable: " in l]
         check(len(line) == 1, f"the turntable's lines in the log: {line}; log: {log}")
-        check(" warning bay2.turntable: cannot open rtu /nonexistent/ttyUSB9 " in line[0],
+        check(" debug bay2.turntable: cannot open rtu /nonexistent/ttyUSB9 " in line[0],
               f"the turntable's line: {line[0]}")
         check("station bay2: " in log and "not available" in log, f"log: {log}")
         print(f"driver line in the daemon's log: {line[0]}")

@@ -196,8 +196,9 @@ TEST_F(ModbusPluginTest, MapLackingTurntableFieldsIsRefused) {
 
 // A station's turntable whose controller is not there, made the way the daemon makes it
 // (load_station_devices with the station's log): its failures reach the host's log under the
-// station's and the role's name, and a connect retried every 20 ms for a second gives the
-// rate limit's 3 lines (3 a key in 10 s by default), then the summary once the window ends.
+// station's and the role's name (at debug level: each connect returns its failure), and a
+// connect retried every 20 ms for a second gives the rate limit's 3 lines (3 a key in 10 s by
+// default), then the summary once the window ends.
 TEST_F(ModbusPluginTest, AStationsTurntableLogsToTheHostsLogUnderItsRole) {
     auto serial = registry_.load(std::string{GYROCAL_TEST_PLUGIN_DIR} + "/gyrocal-serial.so");
     ASSERT_TRUE(serial) << serial.error().describe();
@@ -205,8 +206,9 @@ TEST_F(ModbusPluginTest, AStationsTurntableLogsToTheHostsLogUnderItsRole) {
     const StationDocument station{file, std::string{GYROCAL_SOURCE_DIR} + "/config",
                                   load_yaml_file(file)};
     auto lines = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(100);
-    StationDevices devices = load_station_devices(station, registry_, clock_,
-                                                  std::make_shared<spdlog::logger>("bay-2", lines));
+    auto log = std::make_shared<spdlog::logger>("bay-2", lines);
+    log->set_level(spdlog::level::debug);
+    StationDevices devices = load_station_devices(station, registry_, clock_, log);
     for (int i = 0; i < 50; ++i) {
         EXPECT_FALSE(devices.turntable->connect());
         clock_.sleep_for(20ms);
@@ -218,7 +220,7 @@ TEST_F(ModbusPluginTest, AStationsTurntableLogsToTheHostsLogUnderItsRole) {
     ASSERT_EQ(logged.size(), 3U);
     for (const auto& m : logged) {
         EXPECT_EQ(std::string(m.logger_name.data(), m.logger_name.size()), "bay-2.turntable");
-        EXPECT_EQ(m.level, spdlog::level::warn);
+        EXPECT_EQ(m.level, spdlog::level::debug);
         EXPECT_EQ(text(m).rfind("cannot open rtu /nonexistent/ttyUSB9 ", 0), 0U) << text(m);
     }
     clock_.sleep_for(9s);  // 10 s after the first line: the window has ended

@@ -361,18 +361,20 @@ TEST(ModbusTurntableLink, UnreachableControllerFailsTheConnect) {
     config.link.device = "/nonexistent/ttyUSB9";
     config.map = protocol::load_register_map(test::kMaps + "turntable-modbus.yaml");
     auto lines = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(8);
-    ModbusTurntable table("turntable", std::move(config), clock,
-                          std::make_shared<spdlog::logger>("turntable", lines));
+    auto logger = std::make_shared<spdlog::logger>("turntable", lines);
+    logger->set_level(spdlog::level::debug);
+    ModbusTurntable table("turntable", std::move(config), clock, logger);
     auto r = table.connect();
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error().code, Errc::io);
     EXPECT_NE(r.error().message.find("/nonexistent/ttyUSB9"), std::string::npos);
     EXPECT_EQ(table.state(), DeviceState::unconfigured);
-    // The failure also goes to the device's logger, a warning naming the endpoint (and not the
-    // device again: the logger's name does).
+    // The failure also goes to the device's logger, naming the endpoint (and not the device
+    // again: the logger's name does), at debug level only: it is returned, and its caller
+    // reports it (issue 16.5: as a warning too, gyrocal run printed it twice).
     const auto logged = lines->last_raw();
     ASSERT_EQ(logged.size(), 1U);
-    EXPECT_EQ(logged[0].level, spdlog::level::warn);
+    EXPECT_EQ(logged[0].level, spdlog::level::debug);
     const std::string text{logged[0].payload.data(), logged[0].payload.size()};
     EXPECT_EQ(text.rfind("cannot open rtu /nonexistent/ttyUSB9 ", 0), 0U) << text;
 }

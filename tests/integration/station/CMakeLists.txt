@@ -12,9 +12,12 @@ gyrocal_add_test(run_command_test LABEL integration
     SOURCES run_command_test.cpp
     LIBS gyrocal::cli nlohmann_json::nlohmann_json)
 target_include_directories(run_command_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+# GYROCAL_CLI: the program itself, run as a child process where its whole stderr is counted.
 target_compile_definitions(run_command_test PRIVATE
-    GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
-add_dependencies(run_command_test gyrocal_plugin_sim gyrocal_plugin_modbus gyrocal_plugin_serial)
+    GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}"
+    GYROCAL_CLI="$<TARGET_FILE:gyrocal>")
+add_dependencies(run_command_test gyrocal gyrocal_plugin_sim gyrocal_plugin_modbus
+                 gyrocal_plugin_serial)
 
 gyrocal_add_test(runner_test LABEL integration
     SOURCES runner_test.cpp trigger_contract_test.cpp

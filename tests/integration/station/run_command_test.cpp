@@ -1,20 +1,33 @@
 // `gyrocal run` on the embedded simulated station, in virtual time, end to end.
 
+#include <arpa/inet.h>
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
+#include <thread>
 
 #include "gyrocal/cli/cli.hpp"
 #include "temp_file.hpp"
+#include "text_lines.hpp"
 
 namespace gyrocal::cli {
 namespace {
 
 using ::testing::HasSubstr;
 using json = nlohmann::json;
+using test::lines_of;
 
 const std::string kSource = GYROCAL_SOURCE_DIR;
 
@@ -160,20 +173,199 @@ TEST(RunCommand, APromptWithoutAnOperatorStopsTheSession) {
     EXPECT_THAT(o.err, HasSubstr("the 0 readings taken are in"));
 }
 
-TEST(RunCommand, TheDevicesLogToStderrUnderTheirRoles) {
-    // A station whose turntable controller is not there: the run stops at the connect, and
-    // the driver's own line reaches stderr named after its role.
+// One 7.4-style run: from 0° with both readings zeroed to `point` at 60 °/s, one E reading.
+std::string e_run(const std::string& point) {
+    return "  - run:\n"
+           "      - move_to: { angle: 0 deg, rate: 60 deg/s }\n"
+           "      - zero: [turntable, gyro]\n"
+           "      - move_to: { angle: " +
+           point +
+           ", rate: 60 deg/s }\n"
+           "      - settle: 2 s\n"
+           "      - sample: { item: E, point: " +
+           point + ", average: 1 s }\n";
+}
+
+// A procedure that points the axis north for one E reading at 30°, then up for one at 90°,
+// analysing `items`. Cg would compare north's 30° with the up reading there, and up has none.
+std::string repointing_procedure(const std::string& items) {
+    return "procedure: repoint\n"
+           "spec_clause: \"7.7\"\n"
+           "title: E with the axis pointed north, then up\n"
+           "steps:\n"
+           "  - set_pointing: north\n" +
+           e_run("30 deg") + "  - set_pointing: up\n" + e_run("90 deg") +
+           "  - move_to: { angle: 0 deg, rate: 60 deg/s }\n"
+           "analysis:\n"
+           "  items: " +
+           items + "\n";
+}
+
+// `gyrocal` as its own process, its standard error captured whole (the devices' own lines
+// included, which an in-process run's `err` stream would not see).
+struct Process {
+    int code = -1;
+    std::string err;
+};
+Process gyrocal_process(const std::vector<std::string>& args, const test::TempDir& dir) {
+    std::string binary = GYROCAL_CLI;
+    std::vector<char*> argv{binary.data()};
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) {
+        argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+    const std::string err_file = (dir.path() / "stderr.txt").string();
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    pid_t pid = -1;
+    const int spawned = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    Process p;
+    if (spawned != 0) {
+        p.err = std::string{"posix_spawn: "} + std::strerror(spawned);
+        return p;
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    p.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    p.err = slurp(err_file);
+    return p;
+}
+
+std::size_t lines_with(const std::string& text, const std::string& part) {
+    std::size_t n = 0;
+    for (const auto& line : lines_of(text)) {
+        n += line.find(part) != std::string::npos ? 1U : 0U;
+    }
+    return n;
+}
+
+// config/sim.yaml with `from` replaced by `to`.
+std::string sim_station_with(const std::string& from, const std::string& to) {
+    std::string text = slurp(kSource + "/config/sim.yaml");
+    const auto at = text.find(from);
+    if (at == std::string::npos) {
+        ADD_FAILURE() << "config/sim.yaml has no '" << from << "'";
+        return text;
+    }
+    return text.replace(at, from.size(), to);
+}
+
+TEST(RunCommand, ADeviceFailingMidRunIsReportedOnceOnStandardError) {
+    // Issue 16.5. The sim turntable's link is lost 30 s into the run: the dry run has the north
+    // reading at 20 s + 4 s, then 20 s of re-pointing, so one reading is taken, then the table
+    // fails. One fatal error: one line naming it.
     test::TempDir dir;
-    const auto station = dir.path() / "bay-2.yaml";
-    std::filesystem::copy(GYROCAL_TEST_DATA_DIR "/unplugged-station.yaml", station);
-    std::filesystem::copy(kSource + "/config/protocols", dir.path() / "protocols",
-                          std::filesystem::copy_options::recursive);
+    const auto station = dir.write(
+        "station.yaml", sim_station_with("\nsim:\n",
+                                         "\nsim:\n  faults:\n    link_loss:\n      - { device: "
+                                         "turntable, start_s: 30, duration_s: 100000 }\n"));
+    const auto procedure = dir.write("repoint.yaml", repointing_procedure("[E]"));
+    const auto out = dir.path() / "s";
+    const Process p =
+        gyrocal_process({"run", "--station", station.string(), "--procedure", procedure.string(),
+                         "--out", out.string(), "--plugins", GYROCAL_PLUGIN_BUILD_DIR, "--yes"},
+                        dir);
+    EXPECT_EQ(p.code, kExitFailure) << p.err;
+    EXPECT_EQ(lines_with(p.err, "link lost"), 1U) << p.err;
+    EXPECT_EQ(lines_with(p.err, "error:"), 1U) << p.err;
+    EXPECT_THAT(p.err, HasSubstr("the 1 readings taken are in"));
+}
+
+TEST(RunCommand, AModbusTurntableThatCannotBeReachedIsReportedOnceOnStandardError) {
+    // Issue 16.5: the Modbus link logged the failure it returned, and `gyrocal run` printed
+    // it again. A socket bound but not listening refuses the connection.
+    const int sock = ::socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(sock, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof addr;
+    ASSERT_EQ(::bind(sock, reinterpret_cast<sockaddr*>(&addr), len), 0);
+    ASSERT_EQ(::getsockname(sock, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+    const std::string port = std::to_string(ntohs(addr.sin_port));
+    test::TempDir dir;
+    const auto station = dir.write(
+        "station.yaml",
+        sim_station_with("driver: { type: sim-turntable }",
+                         "driver: { type: modbus-turntable, host: 127.0.0.1, port: " + port +
+                             ", register_map: " + kSource +
+                             "/config/protocols/turntable-modbus.yaml }"));
+    const Process p = gyrocal_process(
+        {"run", "--station", station.string(), "--procedure",
+         kSource + "/procedures/clause7/position-deviation.yaml", "--out",
+         (dir.path() / "s").string(), "--plugins", GYROCAL_PLUGIN_BUILD_DIR, "--yes"},
+        dir);
+    ::close(sock);
+    EXPECT_EQ(p.code, kExitFailure) << p.err;
+    EXPECT_EQ(lines_with(p.err, "Connection refused"), 1U) << p.err;
+    EXPECT_THAT(p.err, HasSubstr("error: io: turntable: connect: "));
+    EXPECT_THAT(p.err, HasSubstr("the 0 readings taken are in"));
+}
+
+// A Modbus TCP controller on loopback that accepts every connection and closes it at once:
+// each request fails as a broken link.
+class HangingUpController {
+  public:
+    HangingUpController() {
+        fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in addr{};
+        addr.sin_family = AF_INET;
+        addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        socklen_t len = sizeof addr;
+        if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), len) != 0 ||
+            ::listen(fd_, 8) != 0 ||
+            ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
+            throw std::runtime_error(std::string{"cannot listen: "} + std::strerror(errno));
+        }
+        port_ = ntohs(addr.sin_port);
+        thread_ = std::thread([this] {
+            for (int c; (c = ::accept(fd_, nullptr, nullptr)) >= 0;) {
+                ::close(c);
+            }
+        });
+    }
+    HangingUpController(const HangingUpController&) = delete;
+    HangingUpController& operator=(const HangingUpController&) = delete;
+    ~HangingUpController() {
+        ::shutdown(fd_, SHUT_RDWR);  // ends the accept
+        thread_.join();
+        ::close(fd_);
+    }
+    std::string port() const { return std::to_string(port_); }
+
+  private:
+    int fd_ = -1;
+    int port_ = 0;
+    std::thread thread_;
+};
+
+TEST(RunCommand, TheDevicesLogToStderrUnderTheirRoles) {
+    // The controller hangs up on every connection: the link retries the connect's first read
+    // on a new connection, a failure only the driver's own line (a warning, named after the
+    // device's role) tells; the second is the connect's error, which gyrocal run prints.
+    const HangingUpController controller;
+    test::TempDir dir;
+    const auto station = dir.write(
+        "station.yaml",
+        sim_station_with(
+            "driver: { type: sim-turntable }",
+            "driver: { type: modbus-turntable, host: 127.0.0.1, port: " + controller.port() +
+                ", register_map: " + kSource + "/config/protocols/turntable-modbus.yaml }"));
     const Outcome o = gyrocal({"run", "--station", station.string(), "--procedure",
                                kSource + "/procedures/clause7/position-deviation.yaml", "--out",
                                (dir.path() / "s").string(), "--plugins", GYROCAL_PLUGIN_BUILD_DIR});
     EXPECT_EQ(o.code, kExitFailure) << o.err;
-    EXPECT_THAT(o.err, HasSubstr("warning: turntable: cannot open rtu /nonexistent/ttyUSB9 "))
+    EXPECT_EQ(lines_with(o.err, "warning: turntable: tcp 127.0.0.1:" + controller.port() +
+                                    " unit 1: read of "),
+              1U)
         << o.err;
+    EXPECT_EQ(lines_with(o.err, "error: io: turntable: connect: "), 1U) << o.err;
 }
 
 }  // namespace

@@ -6,9 +6,10 @@
 // station clock: requests made meanwhile fail at once with Errc::io instead of each timing out
 // in turn (EPICS modbus #6), and the first request after it reopens the link. CRC errors, malformed
 // replies and transient exception replies (busy, acknowledge, server failure, gateway) are retried
-// up to `retries` times on the same link. Every failure is logged, as a warning naming the
-// endpoint, to the owner's logger (the host's: HostContext::logger, which rate-limits repeats).
-// Every request, error, timeout, retry, reconnect and latency is counted through the owner's
+// up to `retries` times on the same link. Every failure is logged to the owner's logger (the
+// host's: HostContext::logger, which rate-limits repeats), naming the endpoint: one the link
+// retries as a warning, one it returns at debug level only, since its caller reports it. Every
+// request, error, timeout, retry, reconnect and latency is counted through the owner's
 // statistics.
 //
 // Lifecycle: closed ──open()──▶ open; a timeout or broken connection closes it, the next
@@ -95,7 +96,9 @@ class ModbusLink {
     // A timeout, a broken connection or a failed open: closes and schedules the next open.
     void link_failed();
     static Failure classify(int err);
-    void warn(std::string_view what);
+    // A failure the link retries is a warning, as no caller sees it; one it returns is a debug
+    // line only, as its caller reports it (a warning too would say a fatal error twice).
+    void log(bool retried, std::string_view what);
 
     LinkConfig config_;
     Clock& clock_;
