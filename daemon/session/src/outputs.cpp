@@ -72,7 +72,96 @@ std::optional<analysis::Flag> rotation_bounds(const engine::Plan& plan) {
     return analysis::Flag{"rotation_time_bound", text};
 }
 
+bool listed(const engine::Plan& plan, engine::AnalysisItem item) {
+    return std::find(plan.analysis.begin(), plan.analysis.end(), item) != plan.analysis.end();
+}
+
+// The readings the items the procedure lists are formed from (README "Which readings feed
+// which item"): K and Kl from the K runs; Bs from its readings; E from the first repeat at the
+// reference rate and pointing, R from every repeat there, Cv and Cg from the other rates and
+// pointings against it. A reading no listed item needs is left out, so an item the procedure
+// does not analyse can neither fail the analysis nor show in its results. A procedure that
+// lists no item has every reading analysed, as `gyrocal analyze` does.
+std::vector<analysis::RawReading> readings_to_analyse(const engine::Plan& plan,
+                                                      const std::vector<analysis::RawReading>& all,
+                                                      const analysis::AnalysisOptions& options) {
+    using engine::AnalysisItem;
+    if (plan.analysis.empty()) {
+        return all;
+    }
+    // The analysis's own grid: rates equal to the µ°/s are one condition.
+    const auto reference_rate = [&](const analysis::RawReading& r) {
+        return r.rate_deg_s && std::llround(*r.rate_deg_s * 1e6) ==
+                                   std::llround(options.reference_rate_deg_s * 1e6);
+    };
+    const auto reference_pointing = [&](const analysis::RawReading& r) {
+        return r.pointing == options.reference_pointing;
+    };
+    const bool want_e = listed(plan, AnalysisItem::E);
+    const bool want_r = listed(plan, AnalysisItem::R);
+    const bool want_cv = listed(plan, AnalysisItem::Cv);
+    const bool want_cg = listed(plan, AnalysisItem::Cg);
+    std::optional<int> first_repeat;  // at the reference conditions
+    for (const auto& x : all) {
+        if (x.item == analysis::Item::E && reference_rate(x) && reference_pointing(x) && x.repeat) {
+            first_repeat = std::min(first_repeat.value_or(*x.repeat), *x.repeat);
+        }
+    }
+    std::vector<analysis::RawReading> out;
+    for (const auto& x : all) {
+        bool keep = false;
+        switch (x.item) {
+            case analysis::Item::K:
+                keep = listed(plan, AnalysisItem::K) || listed(plan, AnalysisItem::Kl);
+                break;
+            case analysis::Item::Bs:
+                keep = listed(plan, AnalysisItem::Bs);
+                break;
+            case analysis::Item::E:
+                if (reference_rate(x) && reference_pointing(x)) {
+                    keep = want_r || ((want_e || want_cv || want_cg) && x.repeat == first_repeat);
+                } else if (reference_rate(x)) {
+                    keep = want_cg;
+                } else if (reference_pointing(x)) {
+                    keep = want_cv;
+                }
+                break;
+        }
+        if (keep) {
+            out.push_back(x);
+        }
+    }
+    return out;
+}
+
+// What the record says of the readings the procedure's items do not analyse.
+std::optional<analysis::Flag> readings_left_out(const engine::Plan& plan, std::size_t analysed,
+                                                std::size_t taken) {
+    if (analysed == taken) {
+        return std::nullopt;
+    }
+    std::string items;
+    for (const auto item : plan.analysis) {
+        items += (items.empty() ? "" : ", ") + std::string{engine::to_string(item)};
+    }
+    return analysis::Flag{
+        "readings_not_analysed",
+        std::to_string(taken - analysed) + " of the " + std::to_string(taken) +
+            " readings feed no item the procedure analyses (" + items +
+            "): they are in raw.csv, not in these results (gyrocal analyze of raw.csv analyses "
+            "every reading)"};
+}
+
 }  // namespace
+
+std::string raw_csv(const std::string& session_id, const engine::Plan& plan,
+                    const std::vector<analysis::RawReading>& readings) {
+    std::ostringstream csv;
+    csv << "# gyrocal raw readings: session " << session_id << ", procedure " << plan.procedure
+        << "\n";
+    analysis::write_raw_csv(csv, readings);
+    return csv.str();
+}
 
 std::string procedure_text(const engine::Plan& plan) {
     std::string text;
@@ -102,11 +191,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     for (std::size_t i = 0; i < data.readings.size(); ++i) {
         data.readings[i].row = SourceLocation{"raw.csv", static_cast<int>(i + 3), 1};
     }
-    std::ostringstream csv;
-    csv << "# gyrocal raw readings: session " << in.identity.id << ", procedure " << plan.procedure
-        << "\n";
-    analysis::write_raw_csv(csv, data.readings);
-    out.raw_csv = csv.str();
+    out.raw_csv = raw_csv(in.identity.id, plan, data.readings);
 
     const station::Station& station = *in.station;
     const analysis::StationInputs& inputs = station.inputs;
@@ -114,7 +199,11 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     options.consistency = plan.consistency == "range"
                               ? metrology::ConsistencyVariant::range
                               : metrology::ConsistencyVariant::from_reference;
-    out.analysed = analysis::analyze(data, inputs, options);
+    analysis::RawDataSet analysed;
+    analysed.source = data.source;
+    analysed.readings = readings_to_analyse(plan, data.readings, options);
+    out.analysed = analysis::analyze(analysed, inputs, options);
+    out.analysed.rows = data.readings.size();  // raw.csv's, the readings left out included
     for (const auto& f : unique_flags(in.flags)) {
         // The analysis raises every late reading from raw.csv's t_s itself, on the runner's
         // convention (README "Read delay"), so `gyrocal analyze raw.csv` gives these flags too.
@@ -126,6 +215,9 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     }
     if (auto bounds = rotation_bounds(plan)) {
         out.analysed.records.push_back(std::move(*bounds));
+    }
+    if (auto left_out = readings_left_out(plan, analysed.readings.size(), data.readings.size())) {
+        out.analysed.records.push_back(std::move(*left_out));
     }
     nlohmann::ordered_json j = report::results_json(out.analysed);
     const std::string procedure_hash = sha256_hex(in.procedure_text);
@@ -164,7 +256,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
                        c.humidity_max_pct};
     describe_station(station, cert);
     cert.result = &out.analysed;
-    cert.raw = &data;
+    cert.raw = &analysed;
     // Drawn into a private temporary file, read back, removed.
     char name[] = "/tmp/gyrocal-certificate-XXXXXX";
     const int fd = ::mkstemp(name);

@@ -4,3 +4,4 @@ gyrocal_add_test(session_test LABEL unit
         outputs_test.cpp
         suspenders_test.cpp
     LIBS gyrocal::session gyrocal::analysis)
+target_include_directories(session_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

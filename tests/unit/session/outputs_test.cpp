@@ -11,10 +11,12 @@
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/session/session.hpp"
+#include "text_lines.hpp"
 
 namespace gyrocal::session {
 namespace {
 
+using test::lines_of;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -54,15 +56,6 @@ Outputs make(const OutputsInput& in) {
 
 std::string as_text(const std::vector<std::uint8_t>& bytes) {
     return {bytes.begin(), bytes.end()};
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> out;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) {
-        out.push_back(line);
-    }
-    return out;
 }
 
 TEST(SessionOutputs, TheSameReadingsGiveTheSameCertificateBytes) {
@@ -221,6 +214,72 @@ TEST(SessionOutputs, DuplicateFlagsCountOnce) {
         ++hits;
     }
     EXPECT_EQ(hits, 1U);
+}
+
+// The record of the readings a procedure's items leave out, or "" when there is none.
+std::string not_analysed(const Outputs& out) {
+    for (const auto& r : out.analysed.records) {
+        if (r.code == "readings_not_analysed") {
+            return r.message;
+        }
+    }
+    return "";
+}
+
+TEST(SessionOutputs, OnlyTheItemsTheProcedureListsAreAnalysed) {
+    // Issue 10.3. The example's 249 readings: 6 K, 15 Bs and 228 E: 10 repeats of the 12 points
+    // at 60 °/s pointing up, 12 at each of seven more rates and at two more pointings. E alone
+    // is formed from the first repeat's 12, so 249 − 12 = 237 are left out.
+    Fixture f;
+    f.plan.analysis = {engine::AnalysisItem::E};
+    const Outputs e = make(f.in);
+    EXPECT_TRUE(e.analysed.e.has_value());
+    EXPECT_FALSE(e.analysed.k || e.analysed.bs || e.analysed.r || e.analysed.cv || e.analysed.cg);
+    EXPECT_THAT(not_analysed(e), StartsWith("237 of the 249 readings feed no item the "
+                                            "procedure analyses (E)"));
+    // raw.csv and the session's count keep every reading, left out or not.
+    EXPECT_EQ(lines_of(e.raw_csv).size(), 2U + 249U);
+    const Json j = Json::parse(e.results_json);
+    EXPECT_EQ(j["session"]["readings"], 249);
+    EXPECT_EQ(j["inputs"]["rows"], 249);
+
+    // R takes every repeat there, 120 readings: 249 − 120 = 129 left out; E comes with it.
+    f.plan.analysis = {engine::AnalysisItem::R};
+    const Outputs r = make(f.in);
+    EXPECT_TRUE(r.analysed.e && r.analysed.r);
+    EXPECT_FALSE(r.analysed.cv || r.analysed.cg);
+    EXPECT_THAT(not_analysed(r), StartsWith("129 of the 249 readings"));
+
+    // Every item listed: nothing is left out, and nothing is recorded.
+    f.plan.analysis = {engine::AnalysisItem::K, engine::AnalysisItem::Kl, engine::AnalysisItem::Bs,
+                       engine::AnalysisItem::E, engine::AnalysisItem::R,  engine::AnalysisItem::Cv,
+                       engine::AnalysisItem::Cg};
+    const Outputs all = make(f.in);
+    EXPECT_TRUE(all.analysed.k && all.analysed.bs && all.analysed.cv && all.analysed.cg);
+    EXPECT_EQ(not_analysed(all), "");
+}
+
+TEST(SessionOutputs, AnItemTheProcedureDoesNotListCannotFailTheAnalysis) {
+    // The example's last reading, line 251 of raw.csv (the comment, the header, then reading
+    // 249), is the east sequence's 360°. Moved to 45°, where the up reference has no reading
+    // (its points are 30°, 60°, …, 360°), it makes Cg impossible.
+    Fixture f;
+    ASSERT_EQ(f.in.readings.back().pointing, metrology::Pointing::east);
+    f.in.readings.back().point_deg = 45.0;
+    try {
+        (void)make_outputs(f.in);  // no items listed: every one is analysed
+        ADD_FAILURE() << "Cg was formed without a reference at 45°";
+    } catch (const InputError& e) {
+        EXPECT_THAT(e.summary(), HasSubstr("raw.csv:251:"));
+        EXPECT_THAT(e.summary(), HasSubstr("Cg (7.7): no reference reading (up) at point 45°"));
+    }
+    // A procedure that lists E and Cv does not form Cg: its readings are left out (the 24 at
+    // north and east, 9 repeats of 12 up, 6 K and 15 Bs: 24 + 108 + 21 = 153).
+    f.plan.analysis = {engine::AnalysisItem::E, engine::AnalysisItem::Cv};
+    const Outputs out = make(f.in);
+    EXPECT_TRUE(out.analysed.e && out.analysed.cv);
+    EXPECT_FALSE(out.analysed.cg);
+    EXPECT_THAT(not_analysed(out), StartsWith("153 of the 249 readings"));
 }
 
 }  // namespace

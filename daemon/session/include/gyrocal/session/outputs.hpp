@@ -52,7 +52,16 @@ struct Outputs {
 // now. Throws InputError naming a file that cannot be read (read_yaml_text).
 std::string procedure_text(const engine::Plan& plan);
 
-// Analyses the readings and draws the certificate. Errors: the PDF (Errc::io).
+// raw.csv's text: a comment naming the session and the procedure, the header, then every
+// reading in order (the `gyrocal analyze` format). The outputs' raw_csv, and what a session
+// that made no results leaves.
+std::string raw_csv(const std::string& session_id, const engine::Plan& plan,
+                    const std::vector<analysis::RawReading>& readings);
+
+// Analyses the readings of the items the plan lists (all of them when it lists none), the
+// others left out and recorded (code readings_not_analysed), and draws the certificate.
+// Throws InputError at raw.csv's rows (raw.csv:LINE) when a listed item cannot be formed from
+// them. Errors: the PDF (Errc::io).
 Result<Outputs> make_outputs(const OutputsInput& in);
 
 // Today's date, UTC, YYYY-MM-DD.
