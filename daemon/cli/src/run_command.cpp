@@ -1,7 +1,7 @@
 // `gyrocal run --station S --procedure P --out DIR`: a calibration in-process, without the
 // daemon, for the demo and for scripts. Writes DIR/raw.csv (every reading, the `gyrocal
-// analyze` format) and DIR/results.json (the analysis plus the session's identity), each
-// atomically.
+// analyze` format) as soon as the run ends, then DIR/results.json (the analysis of the items
+// the procedure lists, plus the session's identity) and DIR/certificate.pdf, each atomically.
 
 #include <spdlog/logger.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -14,7 +14,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "atomic_file.hpp"
 #include "gyrocal/analysis/analyze.hpp"
@@ -96,6 +95,123 @@ std::string hms(double s) {
     return buf;
 }
 
+void print_diagnostics(const InputError& e, std::ostream& err) {
+    for (const auto& d : e.diagnostics()) {
+        err << "error: " << d.describe() << "\n";
+    }
+}
+
+// Runs the plan and writes its outputs. From here on the table may move, so nothing is bad
+// input any more: every failure exits 1, after raw.csv has every reading taken.
+int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Station& st,
+                  const std::string& procedure_text, drivers::StationDevices& devices, Clock& clock,
+                  const std::filesystem::path& dir, std::ostream& out, std::ostream& err) {
+    runner::Runner run(plan, st.limits, devices, clock);
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    std::size_t last_run = engine::kNoRun;
+    int last_percent = -1;
+    run.on_progress([&](const runner::Progress& p) {
+        const int percent = static_cast<int>(p.percent);
+        if (p.run == last_run && percent == last_percent) {
+            return;
+        }
+        last_run = p.run;
+        last_percent = percent;
+        char line[256];
+        std::snprintf(line, sizeof line, "[%3d%%] run %zu/%zu, %zu readings, ETA %s: %s", percent,
+                      p.run == engine::kNoRun ? 0 : p.run + 1, p.runs, p.readings,
+                      hms(p.eta_s).c_str(), p.step.c_str());
+        err << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n");
+    });
+    run.on_prompt([&](const std::string& text) {
+        if (a.yes) {
+            err << "\nprompt: " << text << " (--yes: confirmed)\n";
+            return true;
+        }
+        if (::isatty(STDIN_FILENO) == 0) {
+            err << "\nprompt: " << text << " (no operator: refusing)\n";
+            return false;
+        }
+        err << "\n" << text << " [y/N] ";
+        std::string answer;
+        std::getline(std::cin, answer);
+        return answer == "y" || answer == "Y" || answer == "yes";
+    });
+    std::optional<std::string> failed;  // the run's error line
+    try {
+        if (auto r = run.run(); !r) {
+            failed = "error: " + r.error().describe();
+        }
+    } catch (const std::exception& e) {
+        failed = std::string{"gyrocal: internal error: "} + e.what();
+    }
+    if (tty) {
+        err << "\n";
+    }
+
+    session::OutputsInput in;
+    in.plan = &plan;
+    in.station = &st;
+    in.procedure_text = procedure_text;
+    in.identity = {a.session_id, a.instrument_model, a.instrument_serial, a.operator_name,
+                   a.date.empty() ? session::utc_date() : a.date};
+    in.readings = run.readings();
+    in.flags = run.flags();
+    in.conditions = run.conditions();
+    in.virtual_clock = clock.is_virtual();
+    in.station_time_s = seconds_between(Clock::time_point{}, clock.now());
+    // The readings first, whatever becomes of the analysis; no results of an earlier run are
+    // left beside them.
+    const std::filesystem::path raw = dir / "raw.csv";
+    std::error_code ec;
+    std::filesystem::remove(dir / "results.json", ec);
+    std::filesystem::remove(dir / "certificate.pdf", ec);
+    if (!write_atomically(raw, session::raw_csv(a.session_id, plan, in.readings), err)) {
+        if (failed) {
+            err << *failed << "\n";
+        }
+        return kExitFailure;
+    }
+    const std::string kept =
+        "the " + std::to_string(in.readings.size()) + " readings taken are in " + raw.string();
+    if (failed) {
+        err << *failed << "\n" << kept << "\n";
+        return kExitFailure;
+    }
+    // The same outputs, byte for byte, as the daemon makes from its journal.
+    std::optional<session::Outputs> made;
+    try {
+        auto o = session::make_outputs(in);
+        if (o) {
+            made = std::move(o).value();
+        } else {
+            err << "error: " << o.error().describe() << "\n";
+        }
+    } catch (const InputError& e) {
+        print_diagnostics(e, err);
+    } catch (const std::exception& e) {
+        err << "gyrocal: internal error: " << e.what() << "\n";
+    }
+    if (!made) {
+        err << "the analysis failed: " << kept << "; no results.json or certificate.pdf\n";
+        return kExitFailure;
+    }
+    const session::Outputs& o = *made;
+    const std::string pdf(o.certificate_pdf.begin(), o.certificate_pdf.end());
+    if (!write_atomically(dir / "results.json", o.results_json, err) ||
+        !write_atomically(dir / "certificate.pdf", pdf, err)) {
+        return kExitFailure;
+    }
+    if (a.json) {
+        out << o.results_json;
+    } else {
+        report::write_appendix_b_table(out, o.analysed);
+        out << "\nwrote " << raw.string() << ", " << (dir / "results.json").string() << " and "
+            << (dir / "certificate.pdf").string() << "\n";
+    }
+    return kExitOk;
+}
+
 }  // namespace
 
 int run_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
@@ -117,8 +233,7 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         // Everything that can be wrong with the inputs is found before anything moves: the
         // station checked whole (its devices made, not connected), the procedure against it.
         const station::Station st = station::load_station(a.station, &registry);
-        const engine::StationLimits& limits = st.limits;
-        const engine::CompileResult compiled = engine::compile_procedure(a.procedure, limits);
+        const engine::CompileResult compiled = engine::compile_procedure(a.procedure, st.limits);
         if (!compiled.ok()) {
             for (const auto& d : compiled.errors) {
                 err << "error: " << d.describe() << "\n";
@@ -141,102 +256,15 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         drivers::StationDevices devices = station::make_devices(st, registry, *clock, device_log);
         const std::filesystem::path dir = a.out;
         std::filesystem::create_directories(dir);
-
         if (a.session_id.empty()) {
             const auto now = std::chrono::system_clock::now().time_since_epoch();
             a.session_id =
                 "run-" +
                 std::to_string(std::chrono::duration_cast<std::chrono::seconds>(now).count());
         }
-        const engine::Plan& plan = compiled.plan;
-        runner::Runner run(plan, limits, devices, *clock);
-        const bool tty = ::isatty(STDERR_FILENO) != 0;
-        std::size_t last_run = engine::kNoRun;
-        int last_percent = -1;
-        run.on_progress([&](const runner::Progress& p) {
-            const int percent = static_cast<int>(p.percent);
-            if (p.run == last_run && percent == last_percent) {
-                return;
-            }
-            last_run = p.run;
-            last_percent = percent;
-            char line[256];
-            std::snprintf(line, sizeof line, "[%3d%%] run %zu/%zu, %zu readings, ETA %s: %s",
-                          percent, p.run == engine::kNoRun ? 0 : p.run + 1, p.runs, p.readings,
-                          hms(p.eta_s).c_str(), p.step.c_str());
-            err << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n");
-        });
-        run.on_prompt([&](const std::string& text) {
-            if (a.yes) {
-                err << "\nprompt: " << text << " (--yes: confirmed)\n";
-                return true;
-            }
-            if (::isatty(STDIN_FILENO) == 0) {
-                err << "\nprompt: " << text << " (no operator: refusing)\n";
-                return false;
-            }
-            err << "\n" << text << " [y/N] ";
-            std::string answer;
-            std::getline(std::cin, answer);
-            return answer == "y" || answer == "Y" || answer == "yes";
-        });
-        const auto result = run.run();
-        if (tty) {
-            err << "\n";
-        }
-
-        session::OutputsInput in;
-        in.plan = &plan;
-        in.station = &st;
-        in.procedure_text = procedure_text;
-        in.identity = {a.session_id, a.instrument_model, a.instrument_serial, a.operator_name,
-                       a.date.empty() ? session::utc_date() : a.date};
-        in.readings = run.readings();
-        in.flags = run.flags();
-        in.conditions = run.conditions();
-        in.virtual_clock = clock->is_virtual();
-        in.station_time_s = seconds_between(Clock::time_point{}, clock->now());
-        if (!result) {
-            // The readings taken are kept: raw.csv alone, as the daemon's export would give.
-            std::ostringstream csv;
-            csv << "# gyrocal raw readings: session " << a.session_id << ", procedure "
-                << plan.procedure << "\n";
-            analysis::write_raw_csv(csv, in.readings);
-            if (!write_atomically(dir / "raw.csv", csv.str(), err)) {
-                return kExitFailure;
-            }
-            err << "error: " << result.error().describe() << "\n"
-                << "the " << in.readings.size() << " readings taken are in "
-                << (dir / "raw.csv").string() << "\n";
-            return kExitFailure;
-        }
-        // The same outputs, byte for byte, as the daemon makes from its journal.
-        auto made = session::make_outputs(in);
-        if (!made) {
-            err << "error: " << made.error().describe() << "\n";
-            return kExitFailure;
-        }
-        const session::Outputs& o = made.value();
-        const std::string pdf(o.certificate_pdf.begin(), o.certificate_pdf.end());
-        if (!write_atomically(dir / "raw.csv", o.raw_csv, err) ||
-            !write_atomically(dir / "results.json", o.results_json, err) ||
-            !write_atomically(dir / "certificate.pdf", pdf, err)) {
-            return kExitFailure;
-        }
-        const analysis::AnalysisResult& analysed = o.analysed;
-        if (a.json) {
-            out << o.results_json;
-        } else {
-            report::write_appendix_b_table(out, analysed);
-            out << "\nwrote " << (dir / "raw.csv").string() << ", "
-                << (dir / "results.json").string() << " and " << (dir / "certificate.pdf").string()
-                << "\n";
-        }
-        return kExitOk;
+        return run_and_write(a, compiled.plan, st, procedure_text, devices, *clock, dir, out, err);
     } catch (const InputError& e) {
-        for (const auto& d : e.diagnostics()) {
-            err << "error: " << d.describe() << "\n";
-        }
+        print_diagnostics(e, err);
         return kExitBadInput;
     }
 }

@@ -201,6 +201,85 @@ std::string repointing_procedure(const std::string& items) {
            items + "\n";
 }
 
+TEST(RunCommand, AProcedureAnalysingOnlyEDoesNotFormCgAfterARepointing) {
+    // Issue 10.3: with `items: [E]` the north reading feeds no listed item; formed, Cg would
+    // fail (no up reading at 30°, as the next test shows).
+    test::TempDir dir;
+    const auto procedure = dir.write("repoint.yaml", repointing_procedure("[E]"));
+    const auto out = dir.path() / "s";
+    const Outcome o = gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure",
+                               procedure.string(), "--out", out.string(), "--plugins",
+                               GYROCAL_PLUGIN_BUILD_DIR, "--yes"});
+    ASSERT_EQ(o.code, kExitOk) << o.err;
+    const auto csv = lines_of(slurp(out / "raw.csv"));
+    ASSERT_EQ(csv.size(), 2U + 2U);  // the comment, the header, both readings
+    EXPECT_THAT(csv[2], ::testing::StartsWith("E,1,60,north,30,"));
+    EXPECT_THAT(csv[3], ::testing::StartsWith("E,1,60,up,90,"));
+    const json r = json::parse(slurp(out / "results.json"));
+    EXPECT_TRUE(r["Cg"].is_null());
+    ASSERT_TRUE(r["E"].is_object());
+    EXPECT_EQ(r["E"]["points"].size(), 1U);  // the up reading at 90°
+    EXPECT_EQ(r["session"]["readings"], 2);
+    std::string left_out;
+    for (const auto& x : r["records"]) {
+        if (x["code"] == "readings_not_analysed") {
+            left_out = x["message"];
+        }
+    }
+    EXPECT_THAT(left_out, ::testing::StartsWith("1 of the 2 readings feed no item the procedure "
+                                                "analyses (E)"));
+}
+
+TEST(RunCommand, AnAnalysisFailureAfterMotionKeepsRawCsvAndExitsOne) {
+    // Cg listed: the north reading at 30° has no up reference there (7.7 compares a pointing's
+    // reading with the up one at the same point), once both readings are taken.
+    test::TempDir dir;
+    const auto procedure = dir.write("repoint.yaml", repointing_procedure("[E, Cg]"));
+    const auto out = dir.path() / "s";
+    std::filesystem::create_directories(out);
+    test::TempDir earlier;  // an earlier run's results in DIR must not stay beside new readings
+    std::filesystem::copy_file(earlier.write("results.json", "{}\n"), out / "results.json");
+    std::filesystem::copy_file(earlier.write("certificate.pdf", "%PDF-"), out / "certificate.pdf");
+    const Outcome o = gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure",
+                               procedure.string(), "--out", out.string(), "--plugins",
+                               GYROCAL_PLUGIN_BUILD_DIR, "--yes"});
+    EXPECT_EQ(o.code, kExitFailure);
+    EXPECT_EQ(o.out, "");
+    // The reason at its row: the north reading is raw.csv's line 3 (after the comment and the
+    // header).
+    EXPECT_THAT(o.err, HasSubstr("error: raw.csv:3: point_deg: Cg (7.7): no reference reading "
+                                 "(up) at point 30°\n"));
+    EXPECT_THAT(o.err, HasSubstr("the analysis failed: the 2 readings taken are in " +
+                                 (out / "raw.csv").string()));
+    const auto csv = lines_of(slurp(out / "raw.csv"));
+    ASSERT_EQ(csv.size(), 2U + 2U);
+    EXPECT_THAT(csv[2], ::testing::StartsWith("E,1,60,north,30,"));
+    EXPECT_THAT(csv[3], ::testing::StartsWith("E,1,60,up,90,"));
+    EXPECT_FALSE(std::filesystem::exists(out / "results.json"));
+    EXPECT_FALSE(std::filesystem::exists(out / "certificate.pdf"));
+}
+
+TEST(RunCommand, AnItemTheProcedureCannotFormIsBadInputBeforeAnythingMoves) {
+    // Cg needs readings at another pointing than up; this procedure takes none, which the
+    // compiler sees: exit 2, and DIR is never made.
+    test::TempDir dir;
+    const auto procedure = dir.write("up-only.yaml",
+                                     "procedure: up-only\n"
+                                     "spec_clause: \"7.7\"\n"
+                                     "title: Cg without another pointing\n"
+                                     "steps:\n" +
+                                         e_run("90 deg") + "analysis:\n  items: [E, Cg]\n");
+    const auto out = dir.path() / "never";
+    const Outcome o = gyrocal({"run", "--station", kSource + "/config/sim.yaml", "--procedure",
+                               procedure.string(), "--out", out.string(), "--plugins",
+                               GYROCAL_PLUGIN_BUILD_DIR, "--yes"});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_THAT(o.err, HasSubstr("up-only.yaml:12:"));
+    EXPECT_THAT(o.err, HasSubstr("item Cg needs"));
+    EXPECT_THAT(o.err, ::testing::Not(HasSubstr("run 1/1")));  // no progress: nothing ran
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // `gyrocal` as its own process, its standard error captured whole (the devices' own lines
 // included, which an in-process run's `err` stream would not see).
 struct Process {

@@ -27,7 +27,9 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
 // `gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch] [--consistency V]`
 int analyze_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
-// `gyrocal run --station S --procedure P --out DIR [...]`: a calibration in-process.
+// `gyrocal run --station S --procedure P --out DIR [...]`: a calibration in-process. Exit 2
+// only before anything moved; once the run has begun every failure (a device, a prompt, the
+// analysis of a listed item) is exit 1, with DIR/raw.csv holding the readings taken.
 int run_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 // `gyrocal drivers [--plugins DIR]`: exit 1 when a plugin in DIR failed to load.
