@@ -642,7 +642,13 @@ void page_budget(Writer& w, const CertificateInput& in) {
     }
 
     if (!r.records.empty()) {
-        w.heading("Records: Earth-rate compensation (clause 7), rotation-time bounds");
+        std::string heading = "Records: Earth-rate compensation (clause 7), rotation-time bounds";
+        if (std::any_of(r.records.begin(), r.records.end(), [](const analysis::Flag& f) {
+                return f.code == "readings_not_analysed";
+            })) {
+            heading += ", readings not analysed";
+        }
+        w.heading(heading);
         for (const auto& f : r.records) {
             w.paragraph(f.message, 9.0);
         }
