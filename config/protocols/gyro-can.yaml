@@ -8,4 +8,4 @@ sync_id: 0x080        # host -> DAQ: trigger carrying a 16-bit trigger id
 command_id: 0x601     # host -> DAQ: zero, stream start/stop, status request
 reply_id: 0x581       # DAQ -> host: command code echoed, result
 heartbeat_id: 0x701   # DAQ -> host: status bits
-counter_bits: 32      # 16 or 32: the counter wraps at 2^counter_bits
+counter_bits: 32      # 16 or 32, the DAQ's own width: a 16-bit DAQ sends 0 in bytes 2..3
