@@ -154,10 +154,10 @@ Result<void> check_rate(const std::string& name, AngularRate rate, const TableLi
                         bool allow_zero) {
     const double v = std::abs(rate.deg_s());
     if (!std::isfinite(v) || (!allow_zero && v == 0.0) || v > limits.max_rate.deg_s()) {
-        return make_error(Errc::invalid_state, name + ": rate " + std::to_string(rate.deg_s()) +
-                                                   " deg/s outside the table's limit of " +
-                                                   std::to_string(limits.max_rate.deg_s()) +
-                                                   " deg/s");
+        return make_error(Errc::invalid_argument, name + ": rate " + std::to_string(rate.deg_s()) +
+                                                      " deg/s outside the table's limit of " +
+                                                      std::to_string(limits.max_rate.deg_s()) +
+                                                      " deg/s");
     }
     return {};
 }
@@ -178,7 +178,7 @@ Result<void> Turntable::move_to(Angle target, AngularRate rate) {
         return r;
     }
     if (!std::isfinite(target.deg())) {
-        return make_error(Errc::invalid_state, name() + ": target is not a finite angle");
+        return make_error(Errc::invalid_argument, name() + ": target is not a finite angle");
     }
     return do_move_to(target, rate);
 }
@@ -191,7 +191,7 @@ Result<void> Turntable::move_by(Angle delta, AngularRate rate) {
         return r;
     }
     if (!std::isfinite(delta.deg())) {
-        return make_error(Errc::invalid_state, name() + ": increment is not a finite angle");
+        return make_error(Errc::invalid_argument, name() + ": increment is not a finite angle");
     }
     return do_move_by(delta, rate);
 }
@@ -267,7 +267,8 @@ Result<void> GyroDaq::start_stream(double rate_hz) {
         return r;
     }
     if (!(rate_hz > 0.0) || rate_hz > 65535.0) {
-        return make_error(Errc::invalid_state, name() + ": stream rate must lie in (0, 65535] Hz");
+        return make_error(Errc::invalid_argument,
+                          name() + ": stream rate must lie in (0, 65535] Hz");
     }
     return do_start_stream(rate_hz);
 }
@@ -328,7 +329,7 @@ Result<TriggerEvent> TriggerTimer::fire() {
 
 Result<std::vector<TriggerEvent>> TriggerTimer::fire_train(std::size_t count, Seconds period) {
     if (!(period.count() >= 0.0)) {
-        return make_error(Errc::invalid_state, name() + ": a train needs a period >= 0");
+        return make_error(Errc::invalid_argument, name() + ": a train needs a period >= 0");
     }
     std::vector<TriggerEvent> events;
     auto next = clock().now();

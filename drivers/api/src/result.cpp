@@ -18,6 +18,8 @@ std::string_view to_string(Errc code) {
             return "fault";
         case Errc::interrupted:
             return "interrupted";
+        case Errc::invalid_argument:
+            return "invalid_argument";
     }
     return "unknown";
 }

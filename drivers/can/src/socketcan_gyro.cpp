@@ -301,9 +301,13 @@ Result<void> SocketCanGyro::command(protocol::GyroCommand command, std::uint16_t
     update_stats([latency_ms](DeviceStats& s) { s.record_latency(latency_ms); });
     if (*result != 0) {
         update_stats([](DeviceStats& s) { ++s.errors; });
-        return make_error(Errc::protocol, name() + ": the DAQ refused " +
-                                              std::string{protocol::to_string(command)} +
-                                              " (error " + std::to_string(*result) + ")");
+        // README "Protocols": 1 unknown command, 2 bad argument.
+        const Errc code = *result == 1   ? Errc::not_supported
+                          : *result == 2 ? Errc::invalid_argument
+                                         : Errc::protocol;
+        return make_error(code, name() + ": the DAQ refused " +
+                                    std::string{protocol::to_string(command)} + " (error " +
+                                    std::to_string(*result) + ")");
     }
     return {};
 }

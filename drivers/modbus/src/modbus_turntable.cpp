@@ -34,6 +34,8 @@ Result<void> command_outcome(const std::string& who, const char* what, int resul
             return make_error(Errc::not_supported, prefix + "not supported (command_result 3)");
         case 4:
             return make_error(Errc::not_supported, prefix + "unknown command (command_result 4)");
+        case 5:
+            return make_error(Errc::invalid_argument, prefix + "bad parameter (command_result 5)");
         default:
             return make_error(Errc::protocol,
                               prefix + "unexpected command_result " + std::to_string(result));

@@ -14,6 +14,13 @@ std::chrono::milliseconds left_until(SteadyClock::time_point deadline) {
     return std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SteadyClock::now());
 }
 
+// An ack's result (README "Protocols"): 1 unknown type, 2 bad argument.
+Errc ack_errc(std::uint8_t result) {
+    return result == 1   ? Errc::not_supported
+           : result == 2 ? Errc::invalid_argument
+                         : Errc::protocol;
+}
+
 }  // namespace
 
 FramedGyro::FramedGyro(std::string name, GyroParams params, Clock& clock)
@@ -190,7 +197,7 @@ Result<void> FramedGyro::command(const protocol::SerialFrame& frame, const char*
                     return {};
                 }
                 return failed(
-                    make_error(ack.result == 1 ? Errc::not_supported : Errc::protocol,
+                    make_error(ack_errc(ack.result),
                                name() + ": the DAQ refused " + what + " with result " +
                                    std::to_string(ack.result) +
                                    (ack.result == 1 ? " (unknown command)" : " (bad argument)")));
@@ -227,9 +234,10 @@ Result<void> FramedGyro::trigger(std::uint16_t id) {
                 update_stats([&](DeviceStats& s) { s.record_latency(ms); });
                 acks_.clear();
                 if (ack.result != 0) {
-                    return failed(make_error(
-                        Errc::protocol, name() + ": the DAQ refused trigger " + std::to_string(id) +
-                                            " with result " + std::to_string(ack.result)));
+                    return failed(
+                        make_error(ack_errc(ack.result), name() + ": the DAQ refused trigger " +
+                                                             std::to_string(id) + " with result " +
+                                                             std::to_string(ack.result)));
                 }
                 return {};
             }

@@ -66,8 +66,10 @@ Error err_reply(const std::string& request, std::string_view reply) {
         errc = Errc::invalid_state;
     } else if (code == 2) {
         errc = Errc::fault;
-    } else if (code == 3) {
+    } else if (code == 3 || code == 4) {
         errc = Errc::not_supported;
+    } else if (code == 5) {
+        errc = Errc::invalid_argument;
     }
     const auto text_at = reply.find(' ', 4);
     const std::string text =

@@ -44,6 +44,8 @@ TEST(Errc, EveryCodeHasItsName) {
     EXPECT_EQ(to_string(Errc::invalid_state), "invalid_state");
     EXPECT_EQ(to_string(Errc::not_supported), "not_supported");
     EXPECT_EQ(to_string(Errc::fault), "fault");
+    EXPECT_EQ(to_string(Errc::interrupted), "interrupted");
+    EXPECT_EQ(to_string(Errc::invalid_argument), "invalid_argument");
 }
 
 }  // namespace

@@ -19,6 +19,9 @@ enum class Errc {
     not_supported,  // the device cannot do this (e.g. a table that cannot point its own axis)
     fault,          // the device reports a fault (drive fault, e-stop, bus-off)
     interrupted,    // the caller asked the operation to stop (pause, abort, suspend, shutdown)
+    // A parameter the device refuses whatever its state: not finite, a rate out of its range,
+    // an unknown pointing (Modbus command_result 5, line protocol ERR 5, DAQ result 2).
+    invalid_argument,
 };
 
 std::string_view to_string(Errc code);
