@@ -60,6 +60,7 @@ void SimStation::begin_run(std::string_view run_key) {
     const std::uint64_t key = fnv1a64(run_key);
     origin_ = start;
     table_ = TurntableModel(table_params, mix64(mix64(params_.seed ^ kTableSeedSalt) ^ key));
+    table_.set_remote(remote_);
     gyro_ = GyroModel(params_.gyro, params_.site, mix64(mix64(params_.seed ^ kGyroSeedSalt) ^ key));
     t_ = 0.0;
     latch_.reset();
@@ -76,14 +77,24 @@ void SimStation::begin_run(std::string_view run_key) {
     }
 }
 
-void SimStation::push_locked(DaqPort& port, GyroSample sample) {
-    sample.sequence = port.sequence++;
-    const double t = station_time(sample.reading.t);
+std::uint8_t SimStation::gyro_status_locked(double station_t) const {
+    std::uint8_t bits = 0;
     for (const GyroStatusWindow& w : gyro_status_) {
-        if (t >= w.start_s && t < w.start_s + w.duration_s) {
-            sample.status |= w.bits;
+        if (station_t >= w.start_s && station_t < w.start_s + w.duration_s) {
+            bits |= w.bits;
         }
     }
+    return bits;
+}
+
+std::uint8_t SimStation::daq_status() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return gyro_status_locked(now_s());
+}
+
+void SimStation::push_locked(DaqPort& port, GyroSample sample) {
+    sample.sequence = port.sequence++;
+    sample.status |= gyro_status_locked(station_time(sample.reading.t));
     if (port.queue.size() >= kQueueLimit) {
         port.queue.pop_front();
         ++port.overruns;
@@ -264,6 +275,12 @@ void SimStation::press_estop() {
 void SimStation::release_estop() {
     const std::lock_guard<std::mutex> lock(mutex_);
     table_.release_estop();
+}
+
+void SimStation::set_remote(bool remote) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    remote_ = remote;
+    table_.set_remote(remote);
 }
 
 void SimStation::add_temperature_excursion(double delta_c, double ramp_s, double hold_s) {

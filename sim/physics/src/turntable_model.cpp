@@ -107,13 +107,34 @@ TurntableStatus TurntableModel::status(double t) const {
                                  : kFaultNone;
     s.pointing_busy = t < pointing_done_;
     s.moving = in_motion || (stalled_ && !stall_fault);
-    s.in_position = !s.moving && !spinning_ &&
+    s.remote = remote_;
+    s.in_position = positioned_ && !s.moving && !spinning_ && !s.pointing_busy &&
                     std::abs(position(t) - target_) <= params_.in_position_window_arcsec * kArcsec;
-    s.ready = !s.fault && !s.moving && !s.pointing_busy;
+    s.ready = s.remote && !s.fault && !s.moving && !s.pointing_busy;
     return s;
 }
 
-Result<void> TurntableModel::check_can_move(double t, double rate_deg_s) const {
+Result<void> TurntableModel::check_move_rate(double rate_deg_s) const {
+    if (!(rate_deg_s > 0.0) || rate_deg_s > params_.max_rate_deg_s) {
+        char text[96];
+        std::snprintf(text, sizeof text, "rate %g deg/s outside (0, %g]", rate_deg_s,
+                      params_.max_rate_deg_s);
+        return make_error(Errc::invalid_argument, text);
+    }
+    return {};
+}
+
+Result<void> TurntableModel::check_remote() const {
+    if (!remote_) {
+        return make_error(Errc::invalid_state, "table under local control (remote is off)");
+    }
+    return {};
+}
+
+Result<void> TurntableModel::check_can_move(double t) const {
+    if (auto r = check_remote(); !r) {
+        return r;
+    }
     const TurntableStatus s = status(t);
     if (s.estop) {
         return make_error(Errc::fault, "emergency stop latched: clear it first");
@@ -127,12 +148,6 @@ Result<void> TurntableModel::check_can_move(double t, double rate_deg_s) const {
     }
     if (s.pointing_busy) {
         return make_error(Errc::invalid_state, "axis is being re-pointed");
-    }
-    if (!(rate_deg_s > 0.0) || rate_deg_s > params_.max_rate_deg_s) {
-        char text[96];
-        std::snprintf(text, sizeof text, "rate %g deg/s outside (0, %g]", rate_deg_s,
-                      params_.max_rate_deg_s);
-        return make_error(Errc::invalid_state, text);
     }
     return {};
 }
@@ -217,9 +232,12 @@ void TurntableModel::plan_move(double t, double true_target, double rate_deg_s) 
 
 Result<void> TurntableModel::move_to(double t, double target_deg, double rate_deg_s) {
     if (!std::isfinite(target_deg)) {
-        return make_error(Errc::invalid_state, "target is not a finite angle");
+        return make_error(Errc::invalid_argument, "target is not a finite angle");
     }
-    if (auto ok = check_can_move(t, rate_deg_s); !ok) {
+    if (auto ok = check_move_rate(rate_deg_s); !ok) {
+        return ok;
+    }
+    if (auto ok = check_can_move(t); !ok) {
         return ok;
     }
     const double current = position(t);
@@ -233,6 +251,7 @@ Result<void> TurntableModel::move_to(double t, double target_deg, double rate_de
         short_by_arcsec_.reset();
     }
     target_ = target_deg;
+    positioned_ = true;  // in position once the move has run to its end
     plan_move(t, true_target, rate_deg_s);
     ++moves_;
     return {};
@@ -240,15 +259,28 @@ Result<void> TurntableModel::move_to(double t, double target_deg, double rate_de
 
 Result<void> TurntableModel::move_by(double t, double delta_deg, double rate_deg_s) {
     if (!std::isfinite(delta_deg)) {
-        return make_error(Errc::invalid_state, "increment is not a finite angle");
+        return make_error(Errc::invalid_argument, "increment is not a finite angle");
     }
-    // Relative to the last target, so that repeated steps do not accumulate positioning error.
-    const TurntableStatus s = status(t);
-    const double base = s.in_position ? target_ : position(t);
+    if (auto ok = check_move_rate(rate_deg_s); !ok) {
+        return ok;
+    }
+    if (auto ok = check_can_move(t); !ok) {
+        return ok;
+    }
+    // Relative to the last target, so that repeated steps do not accumulate positioning error
+    // (a move that landed short is corrected by the next); from where the table rests when a
+    // stop, a spin, an e-stop or a fault cut the last move short.
+    const double base = positioned_ ? target_ : position(t);
     return move_to(t, base + delta_deg, rate_deg_s);
 }
 
 Result<void> TurntableModel::spin(double t, double rate_deg_s) {
+    if (!std::isfinite(rate_deg_s) || std::abs(rate_deg_s) > params_.max_rate_deg_s) {
+        return make_error(Errc::invalid_argument, "spin rate outside the table's limits");
+    }
+    if (auto ok = check_remote(); !ok) {
+        return ok;
+    }
     const TurntableStatus s = status(t);
     if (s.estop || s.fault || stalled_) {
         return make_error(Errc::fault, "table faulted: clear the fault first");
@@ -256,11 +288,11 @@ Result<void> TurntableModel::spin(double t, double rate_deg_s) {
     if (s.pointing_busy) {
         return make_error(Errc::invalid_state, "axis is being re-pointed");
     }
-    if (!std::isfinite(rate_deg_s) || std::abs(rate_deg_s) > params_.max_rate_deg_s) {
-        return make_error(Errc::invalid_state, "spin rate outside the table's limits");
-    }
     if (t < motion_end() && !spinning_) {
         return make_error(Errc::invalid_state, "table is executing a move: stop it first");
+    }
+    if (rate_deg_s != 0.0) {
+        positioned_ = false;  // a spin ends position control; spin 0 at rest changes nothing
     }
     plan_ramp(t, rate_deg_s, params_.accel_deg_s2);
     move_t0_ = move_t1_ = t;
@@ -268,9 +300,11 @@ Result<void> TurntableModel::spin(double t, double rate_deg_s) {
 }
 
 Result<void> TurntableModel::stop(double t) {
+    // Accepted under the local panel too: the host can always stop the table (README).
     if (t < motion_end()) {
         plan_ramp(t, 0.0, params_.accel_deg_s2);
         move_t1_ = std::min(move_t1_, t);
+        positioned_ = false;  // the move, if one ran, was cut short
     }
     return {};
 }
@@ -280,10 +314,14 @@ void TurntableModel::emergency_stop(double t) {
     if (t < motion_end()) {
         plan_ramp(t, 0.0, params_.estop_decel_deg_s2);
         move_t1_ = std::min(move_t1_, t);
+        positioned_ = false;
     }
 }
 
 Result<void> TurntableModel::clear_fault(double t) {
+    if (auto ok = check_remote(); !ok) {
+        return ok;
+    }
     if (estop_button_) {
         return make_error(Errc::fault, "emergency stop button still pressed");
     }
@@ -297,6 +335,9 @@ Result<void> TurntableModel::clear_fault(double t) {
 }
 
 Result<void> TurntableModel::zero(double t) {
+    if (auto ok = check_remote(); !ok) {
+        return ok;
+    }
     const TurntableStatus s = status(t);
     if (s.moving) {
         return make_error(Errc::invalid_state, "cannot zero while moving");
@@ -304,14 +345,19 @@ Result<void> TurntableModel::zero(double t) {
     if (s.fault) {
         return make_error(Errc::fault, "cannot zero a faulted table");
     }
+    // The table is where its target is: position, target_deg 0, in position.
     zero_offset_ = true_angle(t) - delta_at(t);
     target_ = 0.0;
+    positioned_ = true;
     return {};
 }
 
 Result<void> TurntableModel::set_pointing(double t, Pointing p) {
     if (!params_.motorised_pointing) {
         return make_error(Errc::not_supported, "this table cannot point its own axis");
+    }
+    if (auto ok = check_remote(); !ok) {
+        return ok;
     }
     const TurntableStatus s = status(t);
     if (s.fault) {
@@ -327,12 +373,14 @@ Result<void> TurntableModel::set_pointing(double t, Pointing p) {
 }
 
 void TurntableModel::inject_stall(double t) {
+    positioned_ = positioned_ && t >= motion_end();  // a move it stalls in never ends
     halt(t);
     stalled_ = true;
     stall_t_ = t;
 }
 
 void TurntableModel::inject_drive_fault(double t) {
+    positioned_ = positioned_ && t >= motion_end();
     halt(t);
     drive_fault_ = true;
 }

@@ -140,9 +140,24 @@ void CanGyroServer::handle(const protocol::CanFrame& frame) {
         station_.trigger(*id);
         return;
     }
+    if (frame.id != layout_.command_id || frame.len < 1) {
+        return;  // someone else's frame on the bus
+    }
     const auto command = protocol::decode_command(layout_, frame);
     if (!command) {
-        return;  // someone else's frame on the bus
+        // A code this DAQ does not know answers 1, a known one of the wrong length 2.
+        const bool known =
+            frame.data[0] >= static_cast<std::uint8_t>(protocol::GyroCommand::zero) &&
+            frame.data[0] <= static_cast<std::uint8_t>(protocol::GyroCommand::status);
+        protocol::CanFrame reply;
+        reply.id = layout_.reply_id;
+        reply.len = 2;
+        reply.data[0] = frame.data[0];
+        reply.data[1] = known ? 2 : 1;
+        if (!LinkFaults::take(faults_.drop_replies)) {
+            broadcast(reply);
+        }
+        return;
     }
     std::uint8_t result = 0;
     switch (command.value().first) {
@@ -192,7 +207,7 @@ void CanGyroServer::pump() {
     }
     const double now = station_.now_s();
     if (now >= next_heartbeat_s_) {
-        broadcast(protocol::encode_heartbeat(layout_, 0));
+        broadcast(protocol::encode_heartbeat(layout_, station_.daq_status()));
         next_heartbeat_s_ = std::floor(now) + 1.0;
     }
 }

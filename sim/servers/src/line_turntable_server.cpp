@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -34,14 +36,39 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
     return buf;
 }
 
+// README "Protocols": 1 invalid state, 2 fault, 3 not supported, 5 bad request (4, unknown
+// command, is decided before the station is asked).
 std::string result_text(const Result<void>& r, const std::string& ok) {
     if (r.ok()) {
         return "OK " + ok;
     }
-    const int code = r.error().code == Errc::invalid_state ? 1
-                     : r.error().code == Errc::fault       ? 2
-                                                           : 3;
+    int code = 3;
+    switch (r.error().code) {
+        case Errc::invalid_state:
+            code = 1;
+            break;
+        case Errc::fault:
+            code = 2;
+            break;
+        case Errc::invalid_argument:
+            code = 5;
+            break;
+        default:
+            break;
+    }
     return "ERR " + std::to_string(code) + " " + r.error().message;
+}
+
+// The number of arguments each request takes; absent: not a request of this table.
+std::optional<std::size_t> arity(const std::string& cmd) {
+    static const std::map<std::string, std::size_t, std::less<>> kArity = {
+        {"IDN?", 0}, {"POS?", 0}, {"STA?", 0}, {"LAT?", 0}, {"MOV", 2}, {"MVR", 2}, {"SPN", 1},
+        {"STP", 0},  {"EST", 0},  {"CLR", 0},  {"ZER", 0},  {"PNT", 1}, {"TRG", 1}};
+    const auto it = kArity.find(cmd);
+    if (it == kArity.end()) {
+        return std::nullopt;
+    }
+    return it->second;
 }
 
 }  // namespace
@@ -59,25 +86,32 @@ std::string LineTurntableServer::answer(const std::string& request) {
         return "ERR 5 empty request";
     }
     const std::string& cmd = w[0];
-    const auto args = [&](std::size_t n) { return w.size() == n + 1; };
-    if (cmd == "IDN?" && args(0)) {
+    const auto n = arity(cmd);
+    if (!n) {
+        return "ERR 4 unknown command '" + cmd + "'";
+    }
+    if (w.size() != *n + 1) {
+        return "ERR 5 " + cmd + " takes " + std::to_string(*n) +
+               (*n == 1 ? " argument" : " arguments");
+    }
+    if (cmd == "IDN?") {
         return "IDN gyrocal-sim turntable";
     }
-    if (cmd == "POS?" && args(0)) {
+    if (cmd == "POS?") {
         const TableSnapshot s = station_.table();
         char buf[160];
         std::snprintf(buf, sizeof buf, "POS %.9f %.6f %04X %.6f", s.position_deg, s.rate_deg_s,
                       s.status.bits(), s.t);
         return buf;
     }
-    if (cmd == "STA?" && args(0)) {
+    if (cmd == "STA?") {
         const TableSnapshot s = station_.table();
         char buf[96];
         std::snprintf(buf, sizeof buf, "STA %04X %u %s", s.status.bits(), s.status.fault_code,
                       std::string{to_string(s.pointing)}.c_str());
         return buf;
     }
-    if (cmd == "LAT?" && args(0)) {
+    if (cmd == "LAT?") {
         const auto latch = station_.table_latch();
         if (!latch) {
             return "ERR 1 no position latched yet";
@@ -85,7 +119,7 @@ std::string LineTurntableServer::answer(const std::string& request) {
         return "LAT " + std::to_string(latch->trigger_id) +
                fmt(" %.9f %.6f", latch->position_deg, latch->t);
     }
-    if ((cmd == "MOV" || cmd == "MVR") && args(2)) {
+    if (cmd == "MOV" || cmd == "MVR") {
         const auto a = number(w[1]);
         const auto r = number(w[2]);
         if (!a || !r) {
@@ -93,34 +127,34 @@ std::string LineTurntableServer::answer(const std::string& request) {
         }
         return result_text(cmd == "MOV" ? station_.move_to(*a, *r) : station_.move_by(*a, *r), cmd);
     }
-    if (cmd == "SPN" && args(1)) {
+    if (cmd == "SPN") {
         const auto r = number(w[1]);
         if (!r) {
             return "ERR 5 expected a rate";
         }
         return result_text(station_.spin(*r), cmd);
     }
-    if (cmd == "STP" && args(0)) {
+    if (cmd == "STP") {
         return result_text(station_.stop(), cmd);
     }
-    if (cmd == "EST" && args(0)) {
+    if (cmd == "EST") {
         station_.emergency_stop();
         return "OK EST";
     }
-    if (cmd == "CLR" && args(0)) {
+    if (cmd == "CLR") {
         return result_text(station_.clear_fault(), cmd);
     }
-    if (cmd == "ZER" && args(0)) {
+    if (cmd == "ZER") {
         return result_text(station_.zero_table(), cmd);
     }
-    if (cmd == "PNT" && args(1)) {
+    if (cmd == "PNT") {
         const auto p = parse_pointing(w[1]);
         if (!p) {
             return "ERR 5 unknown pointing '" + w[1] + "'";
         }
         return result_text(station_.set_pointing(*p), cmd);
     }
-    if (cmd == "TRG" && args(1)) {
+    if (cmd == "TRG") {
         std::uint32_t id = 0;
         const auto [ptr, ec] = std::from_chars(w[1].data(), w[1].data() + w[1].size(), id);
         if (ec != std::errc{} || ptr != w[1].data() + w[1].size()) {
@@ -129,15 +163,18 @@ std::string LineTurntableServer::answer(const std::string& request) {
         station_.latch_table(id);
         return "OK TRG " + w[1];
     }
-    return "ERR 4 unknown command '" + cmd + "'";
+    return "ERR 4 unknown command '" + cmd + "'";  // not reached: arity() knows every request
 }
 
 void LineTurntableServer::received(std::span<const std::uint8_t> bytes) {
     for (const std::string& line : framer_.push(bytes)) {
         const auto payload = protocol::parse_line(line);
-        const std::string response =
-            payload ? answer(payload.value()) : "ERR 5 " + payload.error().message;
-        const std::string framed = protocol::frame_line(response);
+        if (!payload) {
+            // A bad checksum or a line that is no `<payload>*XX`: discarded unanswered, so a
+            // reply always answers a request received whole (README "Protocols").
+            continue;
+        }
+        const std::string framed = protocol::frame_line(answer(payload.value()));
         reply({reinterpret_cast<const std::uint8_t*>(framed.data()), framed.size()});
     }
 }

@@ -11,6 +11,7 @@
 #include <array>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <thread>
@@ -22,7 +23,6 @@ namespace gyrocal::sim {
 namespace {
 
 constexpr int kReadHolding = 0x03;
-constexpr int kReadInput = 0x04;
 constexpr int kWriteSingle = 0x06;
 constexpr int kWriteMultiple = 0x10;
 
@@ -32,6 +32,69 @@ std::uint16_t be16(const std::uint8_t* p) {
 
 std::runtime_error modbus_failure(const std::string& what) {
     return std::runtime_error(what + ": " + modbus_strerror(errno));
+}
+
+// An integer register holds its raw value modulo 2^bits, as a counter does (README
+// "Protocols": position_mdeg past ±2147483.647° goes on from the other end).
+double wrapped(const protocol::RegisterField& f, double value) {
+    int bits = 0;
+    bool is_signed = false;
+    switch (f.type) {
+        case protocol::RegisterType::int16:
+            bits = 16;
+            is_signed = true;
+            break;
+        case protocol::RegisterType::uint16:
+            bits = 16;
+            break;
+        case protocol::RegisterType::int32:
+            bits = 32;
+            is_signed = true;
+            break;
+        case protocol::RegisterType::uint32:
+            bits = 32;
+            break;
+        case protocol::RegisterType::float32:
+        case protocol::RegisterType::float64:
+            return value;
+    }
+    const double raw = std::round(value / f.scale);
+    if (!std::isfinite(raw)) {
+        return value;  // encode_field refuses it
+    }
+    const double modulus = std::ldexp(1.0, bits);
+    double r = std::fmod(raw, modulus);
+    if (r < 0.0) {
+        r += modulus;
+    }
+    if (is_signed && r >= modulus / 2.0) {
+        r -= modulus;
+    }
+    return r * f.scale;
+}
+
+// A refusal's command_result (README "Protocols"): 1 invalid state, 2 fault, 3 not supported,
+// 5 bad parameter (4, unknown command, is decided before the station is asked).
+std::int16_t command_result(const Result<void>& r) {
+    if (r.ok()) {
+        return 0;
+    }
+    switch (r.error().code) {
+        case Errc::invalid_state:
+            return 1;
+        case Errc::fault:
+            return 2;
+        case Errc::invalid_argument:
+            return 5;
+        default:
+            return 3;
+    }
+}
+
+// libmodbus sleeps a server's response timeout before it answers a request it flushes (more
+// than 125 registers: ILLEGAL DATA VALUE). A controller answers at once: 1 ms.
+void answer_at_once(modbus_t* ctx) {
+    modbus_set_response_timeout(ctx, 0, 1000);
 }
 
 }  // namespace
@@ -49,9 +112,7 @@ void TurntableRegisters::put(std::span<std::uint16_t> regs, const char* name, do
     const auto address = static_cast<std::size_t>(f->address);
     const auto words = protocol::word_count(f->type);
     if (address + words <= regs.size()) {
-        // A value the type cannot hold (a 32-bit millidegree count after 600 turns) keeps its
-        // last register contents rather than wrapping into nonsense.
-        (void)protocol::encode_field(*f, value, regs.subspan(address, words));
+        (void)protocol::encode_field(*f, wrapped(*f, value), regs.subspan(address, words));
     }
 }
 
@@ -94,7 +155,10 @@ void TurntableRegisters::written(std::span<std::uint16_t> regs, int /*address*/,
     const std::lock_guard<std::mutex> lock(mutex_);
     const auto seq = static_cast<std::uint16_t>(get(regs, "cmd_seq"));
     if (seq == last_seq_) {
-        return;  // a retried or partial write: the command already ran (or none was sent)
+        // No new cmd_seq (a retry, or a write of parameters only): nothing runs. A write that
+        // makes cmd_seq differ from command_ack runs the block as the registers now hold it,
+        // so a lone write of cmd_seq runs the last command's code and parameters again.
+        return;
     }
     const auto code = static_cast<int>(get(regs, "cmd_code"));
     const double target = get(regs, "cmd_target_deg");
@@ -125,7 +189,7 @@ void TurntableRegisters::written(std::span<std::uint16_t> regs, int /*address*/,
             break;
         case 8:
             if (pointing_code < 0 || pointing_code > 4) {
-                r = make_error(Errc::invalid_state, "unknown pointing code");
+                r = make_error(Errc::invalid_argument, "unknown pointing code");
             } else {
                 r = station_.set_pointing(static_cast<Pointing>(pointing_code));
             }
@@ -139,10 +203,7 @@ void TurntableRegisters::written(std::span<std::uint16_t> regs, int /*address*/,
             last_seq_ = seq;
             return;
     }
-    last_result_ = r.ok()                                  ? 0
-                   : r.error().code == Errc::invalid_state ? 1
-                   : r.error().code == Errc::fault         ? 2
-                                                           : 3;
+    last_result_ = command_result(r);
     last_seq_ = seq;
 }
 
@@ -187,6 +248,7 @@ std::unique_ptr<ModbusServer> ModbusServer::tcp(ModbusDevice& device, LinkFaults
     if (s->ctx_ == nullptr) {
         throw modbus_failure("modbus_new_tcp");
     }
+    answer_at_once(s->ctx_);
     s->listen_fd_ = modbus_tcp_listen(s->ctx_, 4);
     if (s->listen_fd_ < 0) {
         throw modbus_failure("modbus_tcp_listen on " + s->bind_ + ":" + std::to_string(port));
@@ -211,6 +273,7 @@ std::unique_ptr<ModbusServer> ModbusServer::rtu(ModbusDevice& device, LinkFaults
         throw modbus_failure("modbus_new_rtu");
     }
     modbus_set_slave(s->ctx_, unit_id);
+    answer_at_once(s->ctx_);
     modbus_set_socket(s->ctx_, s->pty_->master());
     return s;
 }
@@ -327,12 +390,12 @@ void ModbusServer::apply_write(const std::uint8_t* query) {
 }
 
 // Answers with a reply whose integrity check fails: a wrong CRC on RTU, a wrong transaction
-// id on TCP. Only the functions the drivers use are built by hand; others get an exception.
+// id on TCP, for the three functions served.
 bool ModbusServer::reply_faulted(int fd, const std::uint8_t* query, int /*length*/) {
     const int h = modbus_get_header_length(ctx_);
     const int function = query[h];
     std::vector<std::uint8_t> pdu{static_cast<std::uint8_t>(function)};
-    if (function == kReadHolding || function == kReadInput) {
+    if (function == kReadHolding) {
         const int address = be16(query + h + 1);
         const int count = std::min<int>(be16(query + h + 3), 125);
         pdu.push_back(static_cast<std::uint8_t>(2 * count));
@@ -402,28 +465,51 @@ void ModbusServer::serve(int fd) {
     const int function = query[static_cast<std::size_t>(h)];
     const std::span<std::uint16_t> regs(mapping_->tab_registers,
                                         static_cast<std::size_t>(mapping_->nb_registers));
-    if (function == kReadHolding || function == kReadInput) {
+    // RTU unit 0 is a broadcast: a write is executed and nothing is answered, a read is
+    // ignored (Modbus over serial line, 2.1). libmodbus has filtered out other units.
+    const bool broadcast = rtu_ && query[0] == MODBUS_BROADCAST_ADDRESS;
+    const bool write = function == kWriteSingle || function == kWriteMultiple;
+    if (function != kReadHolding && !write) {
+        // Coils, inputs, input registers, mask and read/write functions: none is served.
+        if (!broadcast) {
+            modbus_reply_exception(ctx_, query.data(), MODBUS_EXCEPTION_ILLEGAL_FUNCTION);
+        }
+        return;
+    }
+    if (broadcast && !write) {
+        return;
+    }
+    if (!write) {
         device_.refresh(regs);
     }
     if (LinkFaults::take(faults_.exception_replies)) {
-        modbus_reply_exception(ctx_, query.data(), MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY);
+        if (!broadcast) {
+            modbus_reply_exception(ctx_, query.data(), MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY);
+        }
         return;
     }
     if (writes_read_only(query.data())) {
-        modbus_reply_exception(ctx_, query.data(), MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS);
+        if (!broadcast) {
+            modbus_reply_exception(ctx_, query.data(), MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS);
+        }
+        return;
+    }
+    if (broadcast) {
+        apply_write(query.data());
+        device_.written(regs, be16(query.data() + h + 1), 0);
         return;
     }
     if (LinkFaults::take(faults_.corrupt_replies)) {
         // The request itself is good and takes effect; only the answer is damaged, so the
         // client sees a CRC (RTU) or transaction (TCP) error and retries.
-        if (function == kWriteSingle || function == kWriteMultiple) {
+        if (write) {
             apply_write(query.data());
             device_.written(regs, be16(query.data() + h + 1), 0);
         }
         reply_faulted(fd, query.data(), length);
         return;
     }
-    if (function == kWriteSingle || function == kWriteMultiple) {
+    if (write) {
         // Act before acknowledging, as a controller does: once the client has the reply, the
         // command has taken effect (it may advance virtual time the very next moment).
         apply_write(query.data());

@@ -22,10 +22,16 @@ void SerialGyroServer::send(const protocol::SerialFrame& frame) {
 void SerialGyroServer::received(std::span<const std::uint8_t> bytes) {
     using protocol::SerialType;
     for (const auto& frame : framer_.push(bytes)) {
+        // README "Protocols": every frame is acknowledged, 0 ok, 1 unknown type, 2 bad argument
+        // (a payload length wrong for the type, rate 0); a refused frame changes nothing.
         std::uint8_t result = 0;
         switch (static_cast<SerialType>(frame.type)) {
             case SerialType::zero:
-                station_.daq_zero();
+                if (frame.payload.empty()) {
+                    station_.daq_zero();
+                } else {
+                    result = 2;
+                }
                 break;
             case SerialType::trigger: {
                 const auto id = protocol::decode_u16_argument(frame, SerialType::trigger);
@@ -46,14 +52,18 @@ void SerialGyroServer::received(std::span<const std::uint8_t> bytes) {
                 break;
             }
             case SerialType::stream_stop:
-                station_.daq_stream(port_, 0.0);
+                if (frame.payload.empty()) {
+                    station_.daq_stream(port_, 0.0);
+                } else {
+                    result = 2;
+                }
                 break;
             default:
                 result = 1;  // not a command this DAQ knows
                 break;
         }
         send(protocol::encode_ack({frame.type, result}));
-        tick();  // a trigger's latched sample follows its acknowledgement at once
+        tick();  // the ack first, then at once a trigger's latched sample (README)
     }
 }
 

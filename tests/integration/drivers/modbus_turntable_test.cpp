@@ -122,6 +122,24 @@ TEST_P(ModbusTurntableTest, SpinThenStop) {
     EXPECT_EQ(sim_.station.table().rate_deg_s, 0.0);
 }
 
+// README "Protocols": command_result 1 (here: the local panel) → invalid_state, so the
+// driver need not read the remote bit first; 5 (bad request) → invalid_argument. A pointing
+// code outside 0…4 is sent as it is, so the controller's own check answers.
+TEST_P(ModbusTurntableTest, CommandResultsMapToErrc) {
+    sim_.station.set_remote(false);
+    auto local = table().move_to(Angle::degrees(10.0), AngularRate::deg_per_s(10.0));
+    ASSERT_FALSE(local);
+    EXPECT_EQ(local.error().code, Errc::invalid_state);
+    EXPECT_NE(local.error().message.find("command_result 1"), std::string::npos);
+    EXPECT_TRUE(table().stop());
+    sim_.station.set_remote(true);
+    auto bad = table().set_pointing(static_cast<Pointing>(7));
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().code, Errc::invalid_argument);
+    EXPECT_NE(bad.error().message.find("command_result 5"), std::string::npos);
+    EXPECT_EQ(sim_.station.truth().moves, 0U);
+}
+
 TEST_P(ModbusTurntableTest, EmergencyStopRefusesMotionUntilCleared) {
     ASSERT_TRUE(table().emergency_stop());
     auto s = table().status();

@@ -258,7 +258,8 @@ TEST(SerialTurntableRefusals, ErrRepliesMapToErrc) {
     sim::LineTurntableServer server{station, faults};
     server.start();
     // A driver configured for a faster table than the sim's 300 °/s, so the controller itself
-    // refuses: "ERR 1 rate 400 deg/s outside (0, 300]" → invalid_state.
+    // refuses: "ERR 5 rate 400 deg/s outside (0, 300]" → invalid_argument (README: 5 bad
+    // request).
     TurntableParams p = table_params(server.endpoint());
     p.max_rate_deg_s = 1000.0;
     LineTurntable table{"turntable", p, clock};
@@ -266,8 +267,21 @@ TEST(SerialTurntableRefusals, ErrRepliesMapToErrc) {
     ASSERT_TRUE(table.activate().ok());
     auto r = table.move_to(Angle::degrees(90.0), AngularRate::deg_per_s(400.0));
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().code, Errc::invalid_state);
-    EXPECT_NE(r.error().message.find("ERR 1"), std::string::npos) << r.error().message;
+    EXPECT_EQ(r.error().code, Errc::invalid_argument);
+    EXPECT_NE(r.error().message.find("ERR 5"), std::string::npos) << r.error().message;
+    // Under the local panel the controller answers ERR 1 → invalid_state; the driver need not
+    // read the remote bit first. A stop is still taken.
+    station.set_remote(false);
+    auto local = table.move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0));
+    ASSERT_FALSE(local.ok());
+    EXPECT_EQ(local.error().code, Errc::invalid_state);
+    EXPECT_NE(local.error().message.find("ERR 1"), std::string::npos) << local.error().message;
+    EXPECT_TRUE(table.stop().ok());
+    auto st = table.status();
+    ASSERT_TRUE(st.ok());
+    EXPECT_FALSE(st.value().remote);
+    EXPECT_FALSE(st.value().ready);
+    station.set_remote(true);
     // A latch before any trigger: ERR 1 "no position latched yet", polled until the timeout.
     auto latch = table.latched_position(5);
     ASSERT_FALSE(latch.ok());

@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <utility>
 
+#include "gyrocal/api/protocol/gyro_status.hpp"
 #include "quiet_params.hpp"
 #include "raw_io.hpp"
 #include "temp_file.hpp"
@@ -151,6 +153,91 @@ TEST_F(CanGyro, BusOffErrorFrame) {
         fs.begin(), fs.end(), [](const can_frame& f) { return (f.can_id & CAN_ERR_FLAG) != 0; });
     ASSERT_NE(err, fs.end());
     EXPECT_NE(err->can_id & CAN_ERR_BUSOFF, 0U);
+}
+
+// README "Protocols": reply [1] 0 ok, 1 unknown command, 2 bad argument; the stream rate is
+// u16 little-endian: 0x64 0x00 is 100 Hz (big-endian it would be 25600 Hz).
+TEST_F(CanGyro, CommandResultsAndTheStreamRateIsLittleEndian) {
+    // Sends a command and returns its reply's [0] and [1] (or -1, -1 when none came).
+    const auto reply_to = [&](std::initializer_list<std::uint8_t> data) {
+        send(make(0x601, data));
+        const auto r = only(frames_in(bus_, 300, 8), 0x581);
+        return r.size() == 1 && r[0].len == 2 ? std::pair<int, int>{r[0].data[0], r[0].data[1]}
+                                              : std::pair<int, int>{-1, -1};
+    };
+    EXPECT_EQ(reply_to({0x02, 0x64, 0x00}), (std::pair<int, int>{2, 0}));
+    clock_.sleep_for(100ms);  // 10 samples at 100 Hz
+    EXPECT_EQ(only(frames_in(bus_, 500, 40), 0x181).size(), 10U);
+    EXPECT_EQ(reply_to({0x03}), (std::pair<int, int>{3, 0}));              // stream stop
+    EXPECT_EQ(reply_to({0x02, 0x00, 0x00}), (std::pair<int, int>{2, 2}));  // rate 0
+    EXPECT_EQ(reply_to({0x02, 0x64}), (std::pair<int, int>{2, 2}));        // half a rate
+    EXPECT_EQ(reply_to({0x01, 0xFF}), (std::pair<int, int>{1, 2}));        // zero, a byte too many
+    EXPECT_EQ(reply_to({0x09}), (std::pair<int, int>{9, 1}));              // no such command
+}
+
+// The heartbeat carries the instrument's bits (warm-up 0x04 here), as the samples do beside
+// their own 0x01 latched.
+TEST_F(CanGyro, HeartbeatAndSamplesCarryTheWarmupBit) {
+    station_.add_gyro_status({protocol::kStatusWarmup, 0.0, 10.0});
+    clock_.sleep_for(1s);  // the next heartbeat is due at 1 s (the one at 0 s may precede)
+    const auto beats = only(frames_in(bus_, 500, 8), 0x701);
+    ASSERT_FALSE(beats.empty());
+    EXPECT_EQ(beats.back().len, 1);
+    EXPECT_EQ(beats.back().data[0], 0x04);
+    send(make(0x080, {0x02, 0x00}));
+    const auto a = only(frames_in(bus_, 1000, 2), 0x181);
+    ASSERT_EQ(a.size(), 1U);
+    EXPECT_EQ(a[0].data[5], 0x01 | 0x04);
+}
+
+// A zero sets the angle to 0 and leaves the counter counting: 30° is 83040 counts either side.
+TEST_F(CanGyro, ZeroResetsTheAngleNotTheCounter) {
+    ASSERT_TRUE(station_.move_to(30.0, 60.0).ok());
+    clock_.sleep_for(2s);
+    send(make(0x601, {0x01}));
+    const auto reply = only(frames_in(bus_, 300, 8), 0x581);
+    ASSERT_EQ(reply.size(), 1U);
+    EXPECT_EQ(reply[0].data[1], 0);
+    send(make(0x080, {0x03, 0x00}));
+    const auto fs = frames_in(bus_, 1000, 2);
+    const auto a = only(fs, 0x181);
+    const auto b = only(fs, 0x281);
+    ASSERT_EQ(a.size(), 1U);
+    ASSERT_EQ(b.size(), 1U);
+    EXPECT_EQ(counter_of(a[0]), 83040U);
+    EXPECT_EQ(angle_of(b[0]), 0);
+}
+
+// A 16-bit DAQ under the default layout (counter_bits: 32) sends its own 16-bit count, bytes
+// 2..3 zero, and wraps at 2^16: 100 counts before the wrap is 65436 = 0xFF9C; 1° (2768
+// counts) later, 2768 − 100 = 2668.
+TEST(CanGyro16Bit, SendsItsOwnCountUnderA32BitLayout) {
+    VirtualClock clock;
+    SimParams p = test::quiet_params();
+    p.gyro.counter_bits = 16;
+    SimStation station(p, clock);
+    LinkFaults faults;
+    int fd = -1;
+    auto server = CanGyroServer::socketpair(station, faults, protocol::GyroCanLayout{}, &fd);
+    gyrocal::test::RawFd bus(fd);
+    server->start();
+    station.set_counter_near_wrap(100);
+    const can_frame sync1 = make(0x080, {0x01, 0x00});
+    ASSERT_EQ(::send(fd, &sync1, sizeof sync1, 0), 16);
+    auto a = only(frames_in(bus, 1000, 2), 0x181);
+    ASSERT_EQ(a.size(), 1U);
+    EXPECT_EQ(a[0].data[0], 0x9C);
+    EXPECT_EQ(a[0].data[1], 0xFF);
+    EXPECT_EQ(a[0].data[2], 0x00);
+    EXPECT_EQ(a[0].data[3], 0x00);
+    ASSERT_TRUE(station.move_to(1.0, 10.0).ok());
+    clock.sleep_for(2s);
+    const can_frame sync2 = make(0x080, {0x02, 0x00});
+    ASSERT_EQ(::send(fd, &sync2, sizeof sync2, 0), 16);
+    a = only(frames_in(bus, 1000, 2), 0x181);
+    ASSERT_EQ(a.size(), 1U);
+    EXPECT_EQ(counter_of(a[0]), 2668U);
+    server->stop();
 }
 
 TEST(CanGyroUnix, ClientsConnectToTheSocketPath) {

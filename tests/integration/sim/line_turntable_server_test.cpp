@@ -62,14 +62,90 @@ TEST_F(LineServer, MovesAndReportsPosition) {
 }
 
 TEST_F(LineServer, RefusalsAreErrorLines) {
-    EXPECT_EQ(ask("MOV 90 400"), framed("ERR 1 rate 400 deg/s outside (0, 300]"));
     EXPECT_EQ(ask("FLY"), framed("ERR 4 unknown command 'FLY'"));
     EXPECT_EQ(ask("MOV ninety 60"), framed("ERR 5 expected two numbers"));
-    // A request with a wrong checksum is refused, not acted on.
-    tty_.write_all(std::string{"MOV 90 60*00\r\n"});
-    const std::string reply = tty_.read_line(1000);
-    EXPECT_EQ(reply.rfind("ERR 5 ", 0), 0U) << reply;
+    // README: 5 for a parameter no state makes acceptable, as Modbus command_result 5.
+    EXPECT_EQ(ask("MOV 90 400"), framed("ERR 5 rate 400 deg/s outside (0, 300]"));
+    EXPECT_EQ(ask("MOV 90 -60"), framed("ERR 5 rate -60 deg/s outside (0, 300]"));
+    EXPECT_EQ(ask("MOV nan 60"), framed("ERR 5 expected two numbers"));
+    EXPECT_EQ(ask("SPN 400"), framed("ERR 5 spin rate outside the table's limits"));
+    EXPECT_EQ(ask("PNT sideways"), framed("ERR 5 unknown pointing 'sideways'"));
+    EXPECT_EQ(ask("STP now"), framed("ERR 5 STP takes 0 arguments"));
+    EXPECT_EQ(ask("MOV 90"), framed("ERR 5 MOV takes 2 arguments"));
     EXPECT_EQ(station_.truth().moves, 0U);
+    // 1 for a state: a move while one runs.
+    EXPECT_EQ(ask("MOV 90 60"), framed("OK MOV"));
+    EXPECT_EQ(ask("MOV 10 60"), framed("ERR 1 table is moving"));
+}
+
+// README: a line whose checksum does not match is discarded, neither acted on nor answered;
+// the next good request is answered as usual.
+TEST_F(LineServer, BadChecksumIsDiscardedUnanswered) {
+    tty_.write_all(std::string{"MOV 90 60*00\r\n"});  // the right checksum is 0x5B
+    EXPECT_EQ(tty_.read_line(300), "");
+    EXPECT_EQ(station_.truth().moves, 0U);
+    tty_.write_all(std::string{"no checksum at all\r\n"});
+    EXPECT_EQ(tty_.read_line(300), "");
+    EXPECT_EQ(ask("IDN?"), framed("IDN gyrocal-sim turntable"));
+}
+
+// <status_hex>: four uppercase hex digits of the Modbus status word; STA names the pointing.
+TEST_F(LineServer, StatusWordAndPointingByName) {
+    EXPECT_EQ(ask("STA?"), framed("STA 0025 0 up"));  // 0x01 ready | 0x04 in position | 0x20
+    EXPECT_EQ(ask("PNT north"), framed("OK PNT"));
+    // 0x40 re-pointing | 0x20 remote; the pointing is up until it ends (20 s).
+    EXPECT_EQ(ask("STA?"), framed("STA 0060 0 up"));
+    clock_.sleep_for(21s);
+    EXPECT_EQ(ask("STA?"), framed("STA 0025 0 north"));
+}
+
+// Under the local panel every request but STP, EST, TRG and the queries answers ERR 1; a bad
+// parameter is still ERR 5 (parameters first). Status: 0x04 in position only.
+TEST_F(LineServer, LocalPanelRefusesAllButStopEstopAndLatch) {
+    station_.set_remote(false);
+    EXPECT_EQ(ask("STA?"), framed("STA 0004 0 up"));
+    const std::string local = "table under local control (remote is off)";
+    EXPECT_EQ(ask("MOV 10 10"), framed("ERR 1 " + local));
+    EXPECT_EQ(ask("MVR 10 10"), framed("ERR 1 " + local));
+    EXPECT_EQ(ask("SPN 10"), framed("ERR 1 " + local));
+    EXPECT_EQ(ask("ZER"), framed("ERR 1 " + local));
+    EXPECT_EQ(ask("CLR"), framed("ERR 1 " + local));
+    EXPECT_EQ(ask("PNT north"), framed("ERR 1 " + local));
+    EXPECT_EQ(ask("MOV 10 0"), framed("ERR 5 rate 0 deg/s outside (0, 300]"));
+    EXPECT_EQ(ask("STP"), framed("OK STP"));
+    EXPECT_EQ(ask("TRG 3"), framed("OK TRG 3"));
+    EXPECT_EQ(ask("LAT?"), framed("LAT 3 0.000000000 0.000000"));
+    EXPECT_EQ(ask("EST"), framed("OK EST"));
+    EXPECT_EQ(ask("STA?"), framed("STA 001C 2 up"));  // 0x04 | 0x08 fault | 0x10 e-stop
+}
+
+// TRG latches the table. Coupled (the fixture's default), it fires the one trigger line, so
+// the DAQ latches too; decoupled, only the table latches.
+TEST_F(LineServer, TriggerFiresTheDaqOnlyWhenCoupled) {
+    const int port = station_.open_daq_port();
+    EXPECT_EQ(ask("TRG 8"), framed("OK TRG 8"));
+    const auto samples = station_.daq_drain(port);
+    ASSERT_EQ(samples.size(), 1U);
+    EXPECT_EQ(samples[0].trigger_id, 8U);
+}
+
+TEST(LineServerDecoupled, TriggerLatchesTheTableOnly) {
+    VirtualClock clock;
+    SimParams p = test::quiet_params();
+    p.coupled_trigger = false;
+    SimStation station{p, clock};
+    LinkFaults faults;
+    LineTurntableServer server{station, faults};
+    server.start();
+    const int port = station.open_daq_port();
+    auto tty = gyrocal::test::RawFd::open_tty(server.endpoint());
+    ASSERT_GE(tty.get(), 0);
+    tty.write_all(framed("TRG 8"));
+    EXPECT_EQ(tty.read_line(1000), framed("OK TRG 8"));
+    tty.write_all(framed("LAT?"));
+    EXPECT_EQ(tty.read_line(1000), framed("LAT 8 0.000000000 0.000000"));
+    EXPECT_TRUE(station.daq_drain(port).empty());
+    server.stop();
 }
 
 TEST_F(LineServer, TriggerLatchesThePosition) {

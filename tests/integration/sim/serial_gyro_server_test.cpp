@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <cstring>
+#include <utility>
 
+#include "gyrocal/api/protocol/gyro_status.hpp"
 #include "quiet_params.hpp"
 #include "raw_io.hpp"
 
@@ -158,6 +160,59 @@ TEST_F(SerialGyro, CorruptCrcAndGarbage) {
     const Bytes tail(got.end() - static_cast<long>(good.size()), got.end());
     EXPECT_NE(tail, good);                                                // the CRC is broken
     EXPECT_TRUE(std::equal(good.begin(), good.end() - 1, tail.begin()));  // only the CRC
+}
+
+// README "Protocols": every frame is acknowledged, 0 ok, 1 unknown type, 2 bad argument (a
+// payload length wrong for the type, rate 0).
+TEST_F(SerialGyro, AckResultCodes) {
+    const std::pair<Bytes, Bytes> cases[] = {
+        {frame(0x42, {}), frame(0x20, {0x42, 0x01})},            // no such type
+        {frame(0x10, {0x01}), frame(0x20, {0x10, 0x02})},        // zero with a payload
+        {frame(0x11, {0x07}), frame(0x20, {0x11, 0x02})},        // trigger id of one byte
+        {frame(0x12, {0x00, 0x00}), frame(0x20, {0x12, 0x02})},  // rate 0
+        {frame(0x13, {0x00}), frame(0x20, {0x13, 0x02})},        // stream stop with a payload
+        {frame(0x13, {}), frame(0x20, {0x13, 0x00})},
+    };
+    for (const auto& [request, ack] : cases) {
+        tty_.write_all(request);
+        EXPECT_EQ(tty_.read_for(1000, 8), ack);
+    }
+}
+
+// A frame whose CRC does not match is discarded unanswered; the next good one is answered.
+TEST_F(SerialGyro, BadCrcIsDiscardedUnanswered) {
+    Bytes bad = frame(0x11, {0x07, 0x00});
+    bad.back() ^= 0x01U;
+    const int port = station_.open_daq_port();
+    tty_.write_all(bad);
+    EXPECT_TRUE(tty_.read_for(300).empty());
+    EXPECT_TRUE(station_.daq_drain(port).empty());  // the trigger was not acted on
+    tty_.write_all(frame(0x10, {}));
+    EXPECT_EQ(tty_.read_for(1000, 8), frame(0x20, {0x10, 0x00}));
+}
+
+// The instrument's warm-up (0x04) and fault (0x80) bits ride on the latched sample's 0x01.
+TEST_F(SerialGyro, SamplesCarryTheWarmupAndFaultBits) {
+    station_.add_gyro_status({protocol::kStatusWarmup | protocol::kStatusFault, 0.0, 10.0});
+    tty_.write_all(frame(0x11, {0x04, 0x00}));
+    const auto fs = frames_of(tty_.read_for(1000, 8 + 23));
+    ASSERT_EQ(fs.size(), 2U);
+    EXPECT_EQ(fs[0], frame(0x20, {0x11, 0x00}));  // the ack first
+    EXPECT_EQ(sample_of(fs[1]).status, 0x01 | 0x04 | 0x80);
+}
+
+// A zero sets the angle to 0 and leaves the counter: 30° is 83040 counts before and after.
+TEST_F(SerialGyro, ZeroResetsTheAngleNotTheCounter) {
+    ASSERT_TRUE(station_.move_to(30.0, 60.0).ok());
+    clock_.sleep_for(2s);
+    tty_.write_all(frame(0x10, {}));
+    ASSERT_EQ(tty_.read_for(1000, 8), frame(0x20, {0x10, 0x00}));
+    tty_.write_all(frame(0x11, {0x05, 0x00}));
+    const auto fs = frames_of(tty_.read_for(1000, 8 + 23));
+    ASSERT_EQ(fs.size(), 2U);
+    const Sample s = sample_of(fs[1]);
+    EXPECT_EQ(s.counter, 83040U);
+    EXPECT_EQ(s.angle_ndeg, 0);
 }
 
 }  // namespace

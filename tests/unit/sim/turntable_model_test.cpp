@@ -78,11 +78,33 @@ TEST(TurntableModel, ZeroMakesThePositionReadZero) {
 
 TEST(TurntableModel, RefusesMotionWhileMovingOrBeyondItsRate) {
     TurntableModel table(exact_table(), 1);
-    EXPECT_EQ(table.move_to(0.0, 30.0, 301.0).error().code, Errc::invalid_state);
-    EXPECT_EQ(table.move_to(0.0, 30.0, 0.0).error().code, Errc::invalid_state);
+    // README "Protocols": a parameter no state makes acceptable is invalid_argument (result 5).
+    EXPECT_EQ(table.move_to(0.0, 30.0, 301.0).error().code, Errc::invalid_argument);
+    EXPECT_EQ(table.move_to(0.0, 30.0, 0.0).error().code, Errc::invalid_argument);
+    EXPECT_EQ(table.move_by(0.0, std::nan(""), 60.0).error().code, Errc::invalid_argument);
+    EXPECT_EQ(table.spin(0.0, -301.0).error().code, Errc::invalid_argument);
     ASSERT_TRUE(table.move_to(0.0, 30.0, 60.0).ok());
     EXPECT_EQ(table.move_to(0.1, 60.0, 60.0).error().code, Errc::invalid_state);
     EXPECT_EQ(table.zero(0.1).error().code, Errc::invalid_state);
+    // Parameters are checked before the state: moving, a bad rate is still invalid_argument.
+    EXPECT_EQ(table.move_to(0.1, 60.0, -1.0).error().code, Errc::invalid_argument);
+}
+
+// The local key: everything but a stop and the e-stop is invalid_state; ready drops.
+TEST(TurntableModel, UnderTheLocalPanelOnlyAStopAndTheEstopAreTaken) {
+    TurntableModel table(exact_table(), 1);
+    table.set_remote(false);
+    EXPECT_FALSE(table.status(0.0).remote);
+    EXPECT_FALSE(table.status(0.0).ready);
+    EXPECT_TRUE(table.status(0.0).in_position);
+    EXPECT_EQ(table.move_to(0.0, 30.0, 60.0).error().code, Errc::invalid_state);
+    EXPECT_EQ(table.spin(0.0, 10.0).error().code, Errc::invalid_state);
+    EXPECT_EQ(table.zero(0.0).error().code, Errc::invalid_state);
+    EXPECT_EQ(table.clear_fault(0.0).error().code, Errc::invalid_state);
+    EXPECT_EQ(table.set_pointing(0.0, Pointing::north).error().code, Errc::invalid_state);
+    EXPECT_TRUE(table.stop(0.0).ok());
+    table.emergency_stop(0.0);
+    EXPECT_TRUE(table.status(0.0).estop);
 }
 
 TEST(TurntableModel, ControlledStopDeceleratesAtTheLimit) {
@@ -148,6 +170,11 @@ TEST(TurntableModel, RepointingTakesItsTimeAndNeedsAMotorisedAxis) {
     TurntableModel table(p, 1);
     ASSERT_TRUE(table.set_pointing(0.0, Pointing::north).ok());
     EXPECT_TRUE(table.status(10.0).pointing_busy);
+    // README: neither ready nor in position while re-pointing; both again once it ends.
+    EXPECT_FALSE(table.status(10.0).ready);
+    EXPECT_FALSE(table.status(10.0).in_position);
+    EXPECT_TRUE(table.status(20.0).ready);
+    EXPECT_TRUE(table.status(20.0).in_position);
     EXPECT_EQ(table.pointing(10.0), Pointing::up);
     EXPECT_EQ(table.pointing(20.0), Pointing::north);
     EXPECT_EQ(table.move_to(10.0, 30.0, 60.0).error().code, Errc::invalid_state);

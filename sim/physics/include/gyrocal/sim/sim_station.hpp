@@ -138,6 +138,9 @@ class SimStation {
     std::vector<GyroSample> daq_drain(int port);
     GyroSample daq_read(int port);  // an instantaneous, unlatched reading
     std::uint64_t daq_overruns(int port);
+    // The instrument's own status bits now (warm-up 0x04, fault 0x80; sim.faults.gyro_status),
+    // as every sample taken now carries them and the CAN heartbeat reports them.
+    std::uint8_t daq_status() const;
 
     // The DAQ's trigger input (its software trigger, SYNC, the trigger line): latches a gyro
     // sample under `trigger_id` on every port; coupled, the table's position too.
@@ -156,6 +159,7 @@ class SimStation {
     void inject_short_of_position(double arcsec);
     void press_estop();
     void release_estop();
+    void set_remote(bool remote);  // the panel's local/remote key (TurntableModel::set_remote)
     void add_temperature_excursion(double delta_c, double ramp_s, double hold_s);
     void add_humidity_excursion(double delta_pct, double ramp_s, double hold_s);
     // Excursions scheduled at e.start_s of station time (sim.faults).
@@ -197,6 +201,7 @@ class SimStation {
     double model_now_s() const;
     double station_time(double model_t) const;  // model time → station time
     GyroReading reading_locked() const;         // the gyro's reading, t in station time
+    std::uint8_t gyro_status_locked(double station_t) const;
 
     SimParams params_;
     Clock& clock_;
@@ -209,6 +214,7 @@ class SimStation {
     GyroModel gyro_;
     EnvironmentModel env_;
     std::optional<TableLatch> latch_;
+    bool remote_ = true;  // kept across begin_run: the key is the panel's, not the model's
     std::vector<DaqPort> ports_;
     double t_ = 0.0;
 };

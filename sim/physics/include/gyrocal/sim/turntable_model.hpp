@@ -22,13 +22,15 @@
 
 namespace gyrocal::sim {
 
+// The status bits as README "Protocols" defines them.
 struct TurntableStatus {
-    bool ready = true;  // accepts motion commands
-    bool moving = false;
-    bool in_position = true;  // at rest within the window of the last target
+    bool ready = true;  // accepts a motion command now: remote, no fault, at rest, not re-pointing
+    bool moving = false;  // the axis turns (a move, a spin, braking) or a stalled move is pending
+    bool in_position =
+        true;  // the last move ran to its end, at rest in its window, not re-pointing
     bool fault = false;
     bool estop = false;
-    bool remote = true;  // under host control (false: local panel)
+    bool remote = true;  // under host control (false: the local panel has the table)
     bool pointing_busy = false;
     std::uint16_t fault_code = 0;  // kFault* below
 
@@ -45,7 +47,9 @@ class TurntableModel {
     TurntableModel(const TurntableParams& params, std::uint64_t seed);
 
     // Commands, each at time t (the current station time). A refused command changes nothing
-    // and says why (Errc::invalid_state, or Errc::fault while faulted or e-stopped).
+    // and says why: Errc::invalid_argument for a parameter it cannot take (checked first,
+    // whatever the state), Errc::invalid_state for a state it cannot act in (under the local
+    // panel, moving, re-pointing), Errc::fault while faulted or e-stopped.
     Result<void> move_to(double t, double target_deg, double rate_deg_s);
     Result<void> move_by(double t, double delta_deg, double rate_deg_s);
     Result<void> spin(double t, double rate_deg_s);  // constant rate, either sign; 0 = stop
@@ -61,6 +65,10 @@ class TurntableModel {
     void inject_short_of_position(double arcsec);  // the next stop lands this far short
     void press_estop(double t);                    // the physical button: e-stop until released
     void release_estop();
+    // The panel's local/remote key: false hands the table to the local panel, where every
+    // command but a stop and the e-stop is refused (Errc::invalid_state; the latch still
+    // works: it is no command to the axis).
+    void set_remote(bool remote) { remote_ = remote; }
 
     // State at time t (t ≥ the last command's time).
     double true_angle(double t) const;  // deg, unwrapped mechanical angle
@@ -93,7 +101,9 @@ class TurntableModel {
     std::vector<Segment> segments(double from, double to) const;
 
   private:
-    Result<void> check_can_move(double t, double rate_deg_s) const;
+    Result<void> check_move_rate(double rate_deg_s) const;
+    Result<void> check_remote() const;
+    Result<void> check_can_move(double t) const;
     void plan_move(double t, double true_target, double rate_deg_s);
     void plan_ramp(double t, double omega_target, double accel);
     void halt(double t);  // stop dead where the table is at t
@@ -112,6 +122,8 @@ class TurntableModel {
     double move_t0_ = 0.0;
     double move_t1_ = 0.0;
     double target_ = 0.0;
+    bool positioned_ = true;  // the last move ran to its end (or the table was zeroed)
+    bool remote_ = true;
     std::optional<double> short_by_arcsec_;
     std::uint64_t moves_ = 0;
 
