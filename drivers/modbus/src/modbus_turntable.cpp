@@ -170,7 +170,7 @@ Result<void> ModbusTurntable::command(const char* what, const Command& c) {
         auto r = protocol::encode_field(
             *f, value, std::span(block).subspan(offset, protocol::word_count(f->type)));
         if (!r) {
-            return make_error(Errc::invalid_state,
+            return make_error(Errc::invalid_argument,
                               name() + ": " + what + ": " + key + ": " + r.error().message);
         }
         return {};

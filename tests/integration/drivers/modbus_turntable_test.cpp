@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <string>
 #include <thread>
 
 #include "modbus_test_support.hpp"
@@ -393,6 +395,38 @@ TEST(ModbusTurntableLink, UnreachableControllerFailsTheConnect) {
     EXPECT_EQ(logged[0].level, spdlog::level::warn);
     const std::string text{logged[0].payload.data(), logged[0].payload.size()};
     EXPECT_EQ(text.rfind("cannot open rtu /nonexistent/ttyUSB9 ", 0), 0U) << text;
+}
+
+// A vendor map whose cmd_target_deg is int32 millidegrees holds ±2147483.647° at most: a
+// target of 3,000,000° (3·10⁹ m° > 2³¹ − 1) is refused by the driver as invalid_argument,
+// before anything is written.
+TEST(ModbusTurntableTcp, ATargetTheVendorMapCannotHoldIsABadArgument) {
+    test::SimTable sim(false);
+    std::ifstream in(test::kMaps + "turntable-modbus.yaml");
+    std::string text;
+    for (std::string line; std::getline(in, line);) {
+        text += line + "\n";
+    }
+    const std::string from = "name: cmd_target_deg, address: 100, type: float64, order: big,";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(),
+                 "name: cmd_target_deg, address: 100, type: int32, order: big, scale: 0.001,");
+    TurntableConfig config;
+    config.link = test::quick_link();
+    config.link.port = sim.server->port();
+    config.map = protocol::parse_register_map(text, "vendor.yaml");
+    config.poll_interval_ms = 10;
+    config.command_timeout_ms = 500;
+    ModbusTurntable table("turntable", std::move(config), sim.clock);
+    ASSERT_TRUE(table.connect());
+    ASSERT_TRUE(table.activate());
+    auto r = table.move_to(Angle::degrees(3'000'000.0), AngularRate::deg_per_s(10.0));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, Errc::invalid_argument);
+    EXPECT_NE(r.error().message.find("cmd_target_deg"), std::string::npos) << r.error().message;
+    EXPECT_EQ(sim.station.truth().moves, 0U);
+    table.disconnect();
 }
 
 TEST(ModbusTurntableLink, MapWithoutACommandFieldIsRefused) {
