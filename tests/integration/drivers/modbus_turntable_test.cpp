@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <string>
 #include <thread>
 
 #include "modbus_test_support.hpp"
@@ -120,6 +122,24 @@ TEST_P(ModbusTurntableTest, SpinThenStop) {
     ASSERT_TRUE(s);
     EXPECT_FALSE(s.value().moving);
     EXPECT_EQ(sim_.station.table().rate_deg_s, 0.0);
+}
+
+// README "Protocols": command_result 1 (here: the local panel) → invalid_state, so the
+// driver need not read the remote bit first; 5 (bad request) → invalid_argument. A pointing
+// code outside 0…4 is sent as it is, so the controller's own check answers.
+TEST_P(ModbusTurntableTest, CommandResultsMapToErrc) {
+    sim_.station.set_remote(false);
+    auto local = table().move_to(Angle::degrees(10.0), AngularRate::deg_per_s(10.0));
+    ASSERT_FALSE(local);
+    EXPECT_EQ(local.error().code, Errc::invalid_state);
+    EXPECT_NE(local.error().message.find("command_result 1"), std::string::npos);
+    EXPECT_TRUE(table().stop());
+    sim_.station.set_remote(true);
+    auto bad = table().set_pointing(static_cast<Pointing>(7));
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().code, Errc::invalid_argument);
+    EXPECT_NE(bad.error().message.find("command_result 5"), std::string::npos);
+    EXPECT_EQ(sim_.station.truth().moves, 0U);
 }
 
 TEST_P(ModbusTurntableTest, EmergencyStopRefusesMotionUntilCleared) {
@@ -377,6 +397,38 @@ TEST(ModbusTurntableLink, UnreachableControllerFailsTheConnect) {
     EXPECT_EQ(logged[0].level, spdlog::level::debug);
     const std::string text{logged[0].payload.data(), logged[0].payload.size()};
     EXPECT_EQ(text.rfind("cannot open rtu /nonexistent/ttyUSB9 ", 0), 0U) << text;
+}
+
+// A vendor map whose cmd_target_deg is int32 millidegrees holds ±2147483.647° at most: a
+// target of 3,000,000° (3·10⁹ m° > 2³¹ − 1) is refused by the driver as invalid_argument,
+// before anything is written.
+TEST(ModbusTurntableTcp, ATargetTheVendorMapCannotHoldIsABadArgument) {
+    test::SimTable sim(false);
+    std::ifstream in(test::kMaps + "turntable-modbus.yaml");
+    std::string text;
+    for (std::string line; std::getline(in, line);) {
+        text += line + "\n";
+    }
+    const std::string from = "name: cmd_target_deg, address: 100, type: float64, order: big,";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(),
+                 "name: cmd_target_deg, address: 100, type: int32, order: big, scale: 0.001,");
+    TurntableConfig config;
+    config.link = test::quick_link();
+    config.link.port = sim.server->port();
+    config.map = protocol::parse_register_map(text, "vendor.yaml");
+    config.poll_interval_ms = 10;
+    config.command_timeout_ms = 500;
+    ModbusTurntable table("turntable", std::move(config), sim.clock);
+    ASSERT_TRUE(table.connect());
+    ASSERT_TRUE(table.activate());
+    auto r = table.move_to(Angle::degrees(3'000'000.0), AngularRate::deg_per_s(10.0));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, Errc::invalid_argument);
+    EXPECT_NE(r.error().message.find("cmd_target_deg"), std::string::npos) << r.error().message;
+    EXPECT_EQ(sim.station.truth().moves, 0U);
+    table.disconnect();
 }
 
 TEST(ModbusTurntableLink, MapWithoutACommandFieldIsRefused) {
