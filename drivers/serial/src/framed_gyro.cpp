@@ -282,6 +282,13 @@ Result<GyroSample> FramedGyro::do_read_latched(std::uint32_t trigger_id, Seconds
     const auto id = static_cast<std::uint16_t>(trigger_id & 0xFFFFU);
     const auto deadline = clock_.now() + std::chrono::duration_cast<Clock::duration>(timeout);
     const auto poll = std::chrono::milliseconds(params_.link.poll_interval_ms);
+    // The sample usually came with the trigger's acknowledgement (trigger() parsed both): taken
+    // at once, not after a poll interval of waiting for bytes that already came (10 ms a
+    // trigger on the real clock, 0.1 s a one-second reading).
+    if (auto s = take_latched(id)) {
+        s->trigger = trigger_id;
+        return *s;
+    }
     while (true) {
         // One poll interval of real time for the serial line (the read timeout), then the
         // station clock moves on by the same step.
