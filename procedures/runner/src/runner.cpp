@@ -106,6 +106,11 @@ Result<void> Runner::wait_for(Clock::duration d) {
     return {};
 }
 
+Result<void> Runner::wait_until(Clock::time_point t) {
+    const auto now = clock_.now();
+    return t > now ? wait_for(t - now) : Result<void>{};
+}
+
 Result<void> Runner::begin_run(const engine::Run& run) {
     current_run_ = run.index;
     run_flags_begin_ = flags_.size();
@@ -532,15 +537,26 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     double t_sum = 0.0;
     std::uint32_t first_trigger = 0;
     ReadingNotes notes;
+    // Trigger k fires at the window's start + k spacings: a latch's own round trips (a trigger,
+    // a latch request and its read-back, about 1 ms on the real clock) do not push the next
+    // one later, so the window is the n spacings the dry run counts, not n × (spacing +
+    // latch). A latch that overran its slot (a lost sample retried after latch_timeout) moves
+    // the rest of the window on: the next trigger comes one spacing after it, never at once.
+    const auto step = to_duration(spacing);
+    auto slot = clock_.now();
     for (std::size_t k = 0; k < n; ++k) {
         if (k > 0) {
-            if (auto w = wait_for(to_duration(spacing)); !w) {
+            if (auto w = wait_until(slot); !w) {
                 return w;
             }
         }
         auto latched = latch_one(op, notes);
         if (!latched) {
             return latched.error();
+        }
+        slot += step;
+        if (const auto now = clock_.now(); now > slot) {
+            slot = now + step;
         }
         const Latched& l = latched.value();
         if (k == 0) {
@@ -570,8 +586,9 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     flag_reading(s, op, notes);
     // The window is n spacings long (the dry run's estimate and the procedures' timing, e.g.
     // 7.3's dwell of interval − average, count a sample as its whole averaging window): the
-    // last trigger's spacing is waited out, so readings come at the procedure's interval.
-    if (auto w = wait_for(to_duration(spacing)); !w) {
+    // last trigger's spacing is waited out, the status read above within it, so readings
+    // come at the procedure's interval.
+    if (auto w = wait_until(slot); !w) {
         return w;
     }
     const double nd = static_cast<double>(n);

@@ -166,6 +166,8 @@ class Runner {
     void flag_reading(const engine::Sample& s, const engine::Op& op, const ReadingNotes& notes);
     // Waits d on the station clock in slices, checking for an interrupt between them.
     Result<void> wait_for(Clock::duration d);
+    // The same, until t; at once when t has passed.
+    Result<void> wait_until(Clock::time_point t);
     Result<void> check_interrupt() const;
     Result<void> begin_run(const engine::Run& run);
     Result<void> end_run(const engine::Run& run);
