@@ -23,3 +23,17 @@ target_include_directories(runner_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/suppo
 target_compile_definitions(runner_test PRIVATE
     GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
 add_dependencies(runner_test gyrocal_plugin_sim gyrocal_plugin_trigger)
+
+# The short procedure on the real clock against a separate, decoupled gyrocal-sim, one test
+# per device combination (issues 10 and 16): exit 0, the readings and no flag; no timing.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(combination modbus:can modbus:serial line:can line:serial)
+    string(REPLACE ":" ";" parts ${combination})
+    list(GET parts 0 turntable)
+    list(GET parts 1 gyro)
+    add_test(NAME real_clock.${turntable}_${gyro}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/real_clock_test.py
+                     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${turntable} ${gyro})
+    set_tests_properties(real_clock.${turntable}_${gyro} PROPERTIES LABELS integration)
+    gyrocal_test_timeout(120 real_clock.${turntable}_${gyro})
+endforeach()
