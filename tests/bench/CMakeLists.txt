@@ -37,3 +37,14 @@ configure_file(bench_daemon.py ${CMAKE_CURRENT_BINARY_DIR}/bench_daemon @ONLY
                                 WORLD_READ WORLD_EXECUTE)
 add_custom_target(bench_daemon ALL)
 add_dependencies(bench_daemon gyrocald gyrocal gyrocal_plugin_sim)
+
+# The short procedure (tests/data/real-clock/short.yaml: three moves, three readings) by
+# `gyrocal run` on the real clock against a separate, decoupled gyrocal-sim, for the four
+# turntable + gyro combinations: wall time / the dry run's estimate (target <= 1.05). A Python
+# program generated like bench_daemon; the bench_real_clock target builds what it starts.
+configure_file(bench_real_clock.py ${CMAKE_CURRENT_BINARY_DIR}/bench_real_clock @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                WORLD_READ WORLD_EXECUTE)
+add_custom_target(bench_real_clock ALL)
+add_dependencies(bench_real_clock gyrocal gyrocal-sim gyrocal_plugin_modbus gyrocal_plugin_can
+                 gyrocal_plugin_serial gyrocal_plugin_trigger)
