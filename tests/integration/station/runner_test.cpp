@@ -185,6 +185,62 @@ steps:
     EXPECT_DOUBLE_EQ(*runner.readings()[0].gyro_counts, 166'200.5);
 }
 
+// Forwards to the simulated gyro, but each latched read costs `kLatency` of station time first,
+// as a real link's round trips do (a trigger, a latch request and its read-back).
+class SlowLatchGyro : public drivers::GyroDaq {
+  public:
+    static constexpr auto kLatency = std::chrono::milliseconds(4);
+    SlowLatchGyro(std::unique_ptr<drivers::GyroDaq> inner, Clock& clock)
+        : GyroDaq("slow"), inner_(std::move(inner)), clock_(clock) {}
+
+  protected:
+    Result<void> do_connect() override { return inner_->connect(); }
+    Result<void> do_activate() override { return inner_->activate(); }
+    void do_deactivate() override { inner_->deactivate(); }
+    void do_disconnect() override { inner_->disconnect(); }
+    Result<void> do_zero() override { return inner_->zero(); }
+    Result<drivers::GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override {
+        clock_.sleep_for(kLatency);
+        return inner_->read_latched(trigger, timeout);
+    }
+    Result<void> do_start_stream(double rate_hz) override { return inner_->start_stream(rate_hz); }
+    Result<void> do_stop_stream() override { return inner_->stop_stream(); }
+    Result<std::vector<drivers::GyroSample>> do_take_samples() override {
+        return inner_->take_samples();
+    }
+    Result<void> do_software_trigger(std::uint32_t trigger) override {
+        return inner_->software_trigger(trigger);
+    }
+
+  private:
+    std::unique_ptr<drivers::GyroDaq> inner_;
+    Clock& clock_;
+};
+
+TEST_F(RunnerOnSim, LatchRoundTripsDoNotStretchAReadingsWindow) {
+    // Two 1 s readings back to back, each latch costing 4 ms. Triggers fire at the window's
+    // start + k × 0.1 s, so the second window starts exactly 1 s after the first, and its ten
+    // triggers (hence the mean time t_s of its samples) 1 s after the first's. Had each latch
+    // pushed the next trigger on, a window would be 10 × (0.1 + 0.004) = 1.04 s and the
+    // difference 1.04 s: 3 % of every reading, 0.12 s of a 12 s procedure.
+    devices_.gyro = std::make_unique<SlowLatchGyro>(std::move(devices_.gyro), clock_);
+    const engine::Plan plan = compile(R"(procedure: slow-latch
+spec_clause: "7.4"
+steps:
+  - run:
+      - move_to: { angle: 0 deg, rate: 60 deg/s }
+      - zero: [turntable, gyro]
+      - move_to: { angle: 30 deg, rate: 60 deg/s }
+      - settle: 2 s
+      - sample: { item: E, point: 30 deg, average: 1 s }
+      - sample: { item: E, point: 30 deg, average: 1 s }
+)");
+    Runner runner(plan, limits_, devices_, clock_);
+    ASSERT_TRUE(runner.run().ok());
+    ASSERT_EQ(runner.readings().size(), 2U);
+    EXPECT_NEAR(*runner.readings()[1].t_s - *runner.readings()[0].t_s, 1.0, 1e-9);
+}
+
 // Two compensations for "up" around a run, then a re-pointing north and one for north.
 constexpr const char* kCompensated = R"(procedure: compensated
 spec_clause: "7"
