@@ -26,7 +26,6 @@ add_dependencies(runner_test gyrocal_plugin_sim gyrocal_plugin_trigger)
 
 # The short procedure on the real clock against a separate, decoupled gyrocal-sim, one test
 # per device combination (issues 10 and 16): exit 0, the readings and no flag; no timing.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(combination modbus:can modbus:serial line:can line:serial)
     string(REPLACE ":" ";" parts ${combination})
     list(GET parts 0 turntable)
