@@ -43,3 +43,5 @@ gyrocal_add_fuzz_target(gyro_can_layout LIBS gyrocal::api)
 gyrocal_add_fuzz_target(serial_gyro LIBS gyrocal::api)
 gyrocal_add_fuzz_target(line_protocol LIBS gyrocal::api)
 gyrocal_add_fuzz_target(register_map LIBS gyrocal::api)
+# The simulator's captures (sim/capture), which `gyrocal-sim --replay` reads from outside.
+gyrocal_add_fuzz_target(capture LIBS gyrocal::sim_capture)

@@ -11,3 +11,8 @@ gyrocal_add_test(sim_physics_test LABEL unit
 gyrocal_add_test(sim_devices_test LABEL unit
     SOURCES sim_devices_test.cpp
     LIBS gyrocal::sim_devices)
+
+# The capture format of record and replay (sim/capture).
+gyrocal_add_test(sim_capture_test LABEL unit
+    SOURCES capture_test.cpp
+    LIBS gyrocal::sim_capture)
