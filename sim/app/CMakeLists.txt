@@ -1,4 +1,6 @@
-add_executable(gyrocal-sim main.cpp)
-target_link_libraries(gyrocal-sim PRIVATE gyrocal::sim_servers nlohmann_json::nlohmann_json
-                                          Threads::Threads gyrocal_warnings)
+add_executable(gyrocal-sim main.cpp recording.cpp)
+target_link_libraries(gyrocal-sim PRIVATE gyrocal::sim_servers gyrocal::sim_capture
+                                          nlohmann_json::nlohmann_json Threads::Threads
+                                          gyrocal_warnings)
+target_compile_definitions(gyrocal-sim PRIVATE GYROCAL_RELEASE="${PROJECT_VERSION}")
 install(TARGETS gyrocal-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

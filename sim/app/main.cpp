@@ -1,37 +1,166 @@
 // gyrocal-sim: the simulated station behind its real wire protocols, in one process.
 //
-//   gyrocal-sim --config config/sim.yaml [--speed N | --realtime]
+//   gyrocal-sim --config config/sim.yaml [--speed N | --realtime] [--record DIR]
+//   gyrocal-sim --replay DIR
 //
-// Starts every server the config enables, prints one JSON line naming the endpoints, serves
-// until SIGINT or SIGTERM, then exits 0. A bad config is reported at file:line:column, exit 2.
+// Starts every server the config enables (or, with --replay, one replayer per capture in
+// DIR), prints one JSON line naming the endpoints, serves until SIGINT or SIGTERM, then exits
+// 0. A bad config or capture is reported at file:line:column, exit 2. A replay the host
+// diverged from, or did not finish, exits 3 (README "Record and replay").
 
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/sha256.hpp"
+#include "gyrocal/sim/capture.hpp"
+#include "gyrocal/sim/replay.hpp"
 #include "gyrocal/sim/sim_config.hpp"
 #include "gyrocal/sim/sim_servers.hpp"
+#include "recording.hpp"
 
 namespace {
 
 constexpr int kExitBadInput = 2;
+constexpr int kExitReplayDiverged = 3;
 
 void usage(std::ostream& out) {
-    out << "usage: gyrocal-sim --config FILE [--speed N | --realtime]\n"
+    out << "usage: gyrocal-sim --config FILE [--speed N | --realtime] [--record DIR]\n"
+           "       gyrocal-sim --replay DIR\n"
            "  --speed N     station time runs N times faster than wall time (N > 0)\n"
-           "  --realtime    station time is wall time (the default)\n";
+           "  --realtime    station time is wall time (the default)\n"
+           "  --record DIR  write every wire exchange to DIR/<link>.capture\n"
+           "  --replay DIR  serve the captures of DIR back on their endpoints\n";
+}
+
+std::string utc_now() {
+    const std::time_t t = std::time(nullptr);
+    std::tm tm{};
+    ::gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+std::string file_sha256(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    return gyrocal::sha256_hex(bytes.str());
+}
+
+void print_endpoints(const gyrocal::sim::SimEndpoints& e, nlohmann::ordered_json& line) {
+    const auto put = [&](const char* key, const std::optional<std::string>& v) {
+        line[key] = v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+    };
+    put("modbus_tcp", e.modbus_tcp);
+    put("modbus_rtu", e.modbus_rtu);
+    put("line", e.line);
+    put("serial_gyro", e.serial_gyro);
+    put("env_rtu", e.env_rtu);
+    put("can", e.can);
+}
+
+sigset_t block_stop_signals() {
+    // Blocked before any server thread starts, so every thread inherits the mask and sigwait
+    // is the only receiver.
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+    return stop_signals;
+}
+
+// --replay DIR: every DIR/*.capture, each on its own endpoint.
+int replay(const std::filesystem::path& dir, const std::filesystem::path& runtime_dir,
+           const sigset_t& stop_signals) {
+    std::vector<std::filesystem::path> files;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+        if (entry.path().extension() == ".capture") {
+            files.push_back(entry.path());
+        }
+    }
+    if (ec) {
+        throw gyrocal::InputError(
+            gyrocal::Diagnostic{{dir.string(), 0, 0}, "", "cannot read: " + ec.message()});
+    }
+    if (files.empty()) {
+        throw gyrocal::InputError(
+            gyrocal::Diagnostic{{dir.string(), 0, 0}, "", "no *.capture files to replay"});
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<gyrocal::sim::Capture> captures;
+    std::vector<gyrocal::Diagnostic> problems;
+    for (const auto& f : files) {
+        try {
+            captures.push_back(gyrocal::sim::read_capture(f));
+        } catch (const gyrocal::InputError& e) {
+            problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+        }
+    }
+    if (!problems.empty()) {
+        throw gyrocal::InputError(std::move(problems));
+    }
+    std::mutex report_mutex;
+    const auto report = [&report_mutex](const std::string& message) {
+        std::lock_guard lock(report_mutex);
+        std::cerr << "gyrocal-sim: replay: " << message << std::endl;
+    };
+    std::vector<std::unique_ptr<gyrocal::sim::ReplayServer>> servers;
+    gyrocal::sim::SimEndpoints e;
+    for (auto& c : captures) {
+        const std::string link = c.header.link;
+        for (const auto& s : servers) {
+            if (s->link() == link) {
+                throw std::runtime_error(c.file + ": a second capture of link " + link);
+            }
+        }
+        servers.push_back(
+            std::make_unique<gyrocal::sim::ReplayServer>(std::move(c), runtime_dir, report));
+        (link == "modbus_tcp" ? e.modbus_tcp : e.can) = servers.back()->endpoint();
+    }
+    nlohmann::ordered_json line;
+    print_endpoints(e, line);
+    line["can_carrier"] = e.can ? nlohmann::ordered_json("unix") : nlohmann::ordered_json(nullptr);
+    line["replay"] = dir.string();
+    line["pid"] = ::getpid();
+    for (const auto& s : servers) {
+        s->start();
+    }
+    std::cout << line.dump() << std::endl;
+
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    bool ok = true;
+    for (const auto& s : servers) {
+        s->stop();
+        ok = ok && s->complete() && !s->failed();
+        report(s->summary());
+    }
+    std::cerr << "gyrocal-sim: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped\n";
+    return ok ? 0 : kExitReplayDiverged;
 }
 
 std::filesystem::path make_runtime_dir() {
@@ -46,11 +175,18 @@ std::filesystem::path make_runtime_dir() {
 
 int main(int argc, char** argv) {
     std::optional<std::string> config_path;
+    std::optional<std::string> record_dir;
+    std::optional<std::string> replay_dir;
     double speed = 1.0;
+    bool speed_given = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--config" && i + 1 < argc) {
             config_path = argv[++i];
+        } else if (a == "--record" && i + 1 < argc) {
+            record_dir = argv[++i];
+        } else if (a == "--replay" && i + 1 < argc) {
+            replay_dir = argv[++i];
         } else if (a == "--speed" && i + 1 < argc) {
             const std::string v = argv[++i];
             const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), speed);
@@ -60,8 +196,10 @@ int main(int argc, char** argv) {
                           << "'\n";
                 return kExitBadInput;
             }
+            speed_given = true;
         } else if (a == "--realtime") {
             speed = 1.0;
+            speed_given = true;
         } else if (a == "--help" || a == "-h") {
             usage(std::cout);
             return 0;
@@ -71,21 +209,26 @@ int main(int argc, char** argv) {
             return kExitBadInput;
         }
     }
-    if (!config_path) {
+    if (replay_dir && (config_path || record_dir || speed_given)) {
+        std::cerr << "gyrocal-sim: --replay takes no --config, --record or --speed: the "
+                     "captures say what was recorded and on which clock\n";
+        return kExitBadInput;
+    }
+    if (!config_path && !replay_dir) {
         usage(std::cerr);
         return kExitBadInput;
     }
 
-    // Block the stop signals before any server thread starts, so every thread inherits the
-    // mask and sigwait below is the only receiver.
-    sigset_t stop_signals;
-    sigemptyset(&stop_signals);
-    sigaddset(&stop_signals, SIGINT);
-    sigaddset(&stop_signals, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+    const sigset_t stop_signals = block_stop_signals();
 
     std::filesystem::path runtime_dir;
     try {
+        if (replay_dir) {
+            runtime_dir = make_runtime_dir();
+            const int rc = replay(*replay_dir, runtime_dir, stop_signals);
+            std::filesystem::remove_all(runtime_dir);
+            return rc;
+        }
         const gyrocal::sim::SimConfig config = gyrocal::sim::load_sim_config(*config_path);
         runtime_dir = make_runtime_dir();
         std::unique_ptr<gyrocal::Clock> clock;
@@ -94,33 +237,55 @@ int main(int argc, char** argv) {
         } else {
             clock = std::make_unique<gyrocal::ScaledClock>(speed);
         }
-        gyrocal::sim::SimServers servers(config, *clock, runtime_dir);
-        const auto& e = servers.endpoints();
+        std::unique_ptr<gyrocal::sim::SimServers> servers;
+        std::unique_ptr<gyrocal::sim::RecordingServers> recording;
+        if (record_dir) {
+            gyrocal::sim::RecordingProvenance p;
+            p.config = *config_path;
+            p.config_sha256 = file_sha256(*config_path);
+            std::ostringstream clock_name;
+            clock_name << "scaled " << speed;
+            p.clock = speed == 1.0 ? "real" : clock_name.str();
+            p.date = utc_now();
+            recording = std::make_unique<gyrocal::sim::RecordingServers>(
+                config, *clock, runtime_dir, *record_dir, p);
+            for (const auto& n : recording->not_recorded()) {
+                std::cerr << "gyrocal-sim: --record: " << n << " is served but not recorded\n";
+            }
+        } else {
+            servers = std::make_unique<gyrocal::sim::SimServers>(config, *clock, runtime_dir);
+        }
+        const auto& e = recording ? recording->endpoints() : servers->endpoints();
         nlohmann::ordered_json line;
-        const auto put = [&](const char* key, const std::optional<std::string>& v) {
-            line[key] = v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
-        };
-        put("modbus_tcp", e.modbus_tcp);
-        put("modbus_rtu", e.modbus_rtu);
-        put("line", e.line);
-        put("serial_gyro", e.serial_gyro);
-        put("env_rtu", e.env_rtu);
-        put("can", e.can);
+        print_endpoints(e, line);
         line["can_carrier"] = config.servers.can_carrier;
         line["turntable_unit_id"] = config.servers.turntable_unit_id;
         line["env_unit_id"] = config.servers.env_unit_id;
         line["speed"] = speed;
         line["seed"] = config.params.seed;
+        if (record_dir) {
+            line["record"] = *record_dir;
+        }
         line["pid"] = ::getpid();
         std::cout << line.dump() << std::endl;
 
         int sig = 0;
         sigwait(&stop_signals, &sig);
-        servers.stop();
+        if (recording) {
+            recording->stop();
+            for (const auto& c : recording->captures()) {
+                std::cerr << "gyrocal-sim: recorded " << c.string() << "\n";
+            }
+        } else {
+            servers->stop();
+        }
         std::cerr << "gyrocal-sim: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped\n";
     } catch (const gyrocal::InputError& e) {
         for (const auto& d : e.diagnostics()) {
             std::cerr << "error: " << d.describe() << "\n";
+        }
+        if (!runtime_dir.empty()) {
+            std::filesystem::remove_all(runtime_dir);
         }
         return kExitBadInput;
     } catch (const std::exception& e) {
