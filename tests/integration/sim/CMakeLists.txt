@@ -5,9 +5,10 @@ gyrocal_add_test(sim_servers_test LABEL integration
         can_gyro_server_test.cpp
         line_turntable_server_test.cpp
         modbus_server_test.cpp
+        replay_server_test.cpp
         serial_gyro_server_test.cpp
         sim_config_test.cpp
-    LIBS gyrocal::sim_servers PkgConfig::MODBUS)
+    LIBS gyrocal::sim_servers gyrocal::sim_capture PkgConfig::MODBUS)
 target_include_directories(sim_servers_test PRIVATE
     ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/unit/sim)
 
@@ -17,3 +18,11 @@ add_test(NAME gyrocal_sim.process_endpoints_mbpoll_signals
 set_tests_properties(gyrocal_sim.process_endpoints_mbpoll_signals PROPERTIES
     LABELS integration)
 gyrocal_test_timeout(120 gyrocal_sim.process_endpoints_mbpoll_signals)
+
+# Record and replay: gyrocal run against gyrocal-sim --replay of the committed capture.
+add_test(NAME gyrocal_sim.replay_committed_capture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh $<TARGET_FILE:gyrocal-sim>
+                 $<TARGET_FILE:gyrocal> ${GYROCAL_PLUGIN_BUILD_DIR}
+                 ${PROJECT_SOURCE_DIR}/tests/data/captures/k-short)
+set_tests_properties(gyrocal_sim.replay_committed_capture PROPERTIES LABELS integration)
+gyrocal_test_timeout(180 gyrocal_sim.replay_committed_capture)
