@@ -310,7 +310,8 @@ CREATE TABLE flags (
 );
 PRAGMA user_version = 2;
 )sql";
-// Version 3: each committed run's device statistics (issue 10), one row per device.
+// Version 3: each committed run's device statistics (issue 10), one row per device, and each
+// reading's flags (raw.csv's flags column).
 constexpr const char* kMigrationV3 = R"sql(
 CREATE TABLE device_stats (
     id               INTEGER PRIMARY KEY,
@@ -331,6 +332,7 @@ CREATE TABLE device_stats (
     last_error       TEXT NOT NULL
 );
 CREATE INDEX device_stats_by_session ON device_stats (session_id, id);
+ALTER TABLE readings ADD COLUMN flags TEXT;  -- the reading's flag codes joined by ';'
 PRAGMA user_version = 3;
 )sql";
 static_assert(kSchemaVersion == 3, "add the migration to the new version");
@@ -917,8 +919,12 @@ Result<void> Journal::commit_reading(std::string_view session_id, const JournalR
         Statement s(db_.get(), path_,
                     "INSERT INTO readings (session_id, run_key, reading_index, trigger_id, "
                     "station_time_s, host_time, item, repeat, rate_deg_s, pointing, point_deg, "
-                    "t_s, table_deg, gyro_counts, gyro_deg, temperature_c, humidity_pct) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                    "t_s, table_deg, gyro_counts, gyro_deg, temperature_c, humidity_pct, flags) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        std::string flags;
+        for (const auto& f : x.flags) {
+            flags += (flags.empty() ? "" : ";") + f;
+        }
         s.text(1, session_id)
             .text(2, r.run_key)
             .integer(3, r.reading_index)
@@ -936,7 +942,8 @@ Result<void> Journal::commit_reading(std::string_view session_id, const JournalR
             .opt_real(14, x.gyro_counts)
             .opt_real(15, x.gyro_deg)
             .opt_real(16, r.temperature_c)
-            .opt_real(17, r.humidity_pct);
+            .opt_real(17, r.humidity_pct)
+            .text(18, flags);
         s.run();
         tx.commit();  // synchronous=FULL: the WAL is synced before COMMIT returns
     });
@@ -1044,8 +1051,8 @@ Result<std::vector<JournalReading>> Journal::readings(std::string_view session_i
         Statement s(db_.get(), path_,
                     "SELECT run_key, reading_index, trigger_id, station_time_s, host_time, item, "
                     "repeat, rate_deg_s, pointing, point_deg, t_s, table_deg, gyro_counts, "
-                    "gyro_deg, temperature_c, humidity_pct FROM readings WHERE session_id = ? "
-                    "ORDER BY reading_index");
+                    "gyro_deg, temperature_c, humidity_pct, flags FROM readings "
+                    "WHERE session_id = ? ORDER BY reading_index");
         s.text(1, session_id);
         std::vector<JournalReading> out;
         while (s.step()) {
@@ -1071,6 +1078,15 @@ Result<std::vector<JournalReading>> Journal::readings(std::string_view session_i
             x.gyro_deg = s.column_opt_real(13);
             r.temperature_c = s.column_opt_real(14);
             r.humidity_pct = s.column_opt_real(15);
+            if (!s.is_null(16)) {
+                const std::string text = s.column_text(16);
+                std::string_view rest = text;
+                while (!rest.empty()) {
+                    const auto semi = rest.find(';');
+                    x.flags.emplace_back(rest.substr(0, semi));
+                    rest.remove_prefix(semi == std::string_view::npos ? rest.size() : semi + 1);
+                }
+            }
             x.row = SourceLocation{path_.string() + "#" + std::string{session_id},
                                    static_cast<int>(r.reading_index), 0};
             out.push_back(std::move(r));

@@ -199,6 +199,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     options.consistency = plan.consistency == "range"
                               ? metrology::ConsistencyVariant::range
                               : metrology::ConsistencyVariant::from_reference;
+    options.reading_flags = false;  // the runner's own, with what it measured, follow below
     analysis::RawDataSet analysed;
     analysed.source = data.source;
     analysed.readings = readings_to_analyse(plan, data.readings, options);

@@ -79,6 +79,13 @@ class Analyzer {
         std::vector<const RawReading*> e_rows;
         for (const auto& r : data_.readings) {
             (r.item == Item::K ? k_rows : r.item == Item::Bs ? bs_rows : e_rows).push_back(&r);
+            if (result_.options.reading_flags) {
+                for (const auto& code : r.flags) {
+                    // README "Raw data CSV": what the station saw while it took the reading.
+                    flag(code, r.row.describe() + ": the station flagged this " +
+                                   std::string{to_string(r.item)} + " reading " + code);
+                }
+            }
         }
         if (!k_rows.empty()) {
             analyze_k(k_rows);

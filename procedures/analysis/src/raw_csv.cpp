@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -159,6 +160,35 @@ std::vector<Column> required_columns(Item item) {
     return {};
 }
 
+// A flags cell: codes of kReadingFlagCodes joined by ';', each at most once, or empty.
+void parse_flags(const Cell& cell, DiagnosticSink& sink, const std::string& file, int line,
+                 std::vector<std::string>& out) {
+    std::string_view rest = cell.text;
+    int column = cell.column;
+    while (!rest.empty()) {
+        const auto semi = rest.find(';');
+        const std::string_view word = trim(rest.substr(0, semi));
+        const auto known = std::find(kReadingFlagCodes.begin(), kReadingFlagCodes.end(), word);
+        if (known == kReadingFlagCodes.end()) {
+            sink.add({file, line, column}, "flags",
+                     "unknown flag '" + std::string{word} +
+                         "' (expected sample_retried, frames_lost, gyro_warmup, "
+                         "table_unlatched or table_not_in_position, joined by ';')");
+            return;
+        }
+        if (std::find(out.begin(), out.end(), word) != out.end()) {
+            sink.add({file, line, column}, "flags", "flag '" + std::string{word} + "' twice");
+            return;
+        }
+        out.emplace_back(word);
+        if (semi == std::string_view::npos) {
+            break;
+        }
+        column += static_cast<int>(semi) + 1;
+        rest.remove_prefix(semi + 1);
+    }
+}
+
 }  // namespace
 
 RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
@@ -167,6 +197,7 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
     DiagnosticSink sink;
     // header_index[c] = position of column c in this file's rows
     std::array<std::size_t, kColumnCount> header_index{};
+    std::optional<std::size_t> flags_index;  // the optional flags column's position
     std::size_t header_cells = 0;
     bool have_header = false;
     int line_no = 0;
@@ -199,11 +230,18 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
                 while (c < kColumnCount && kColumnNames[c] != cells[i].text) {
                     ++c;
                 }
-                if (c == kColumnCount) {
+                if (c == kColumnCount && cells[i].text == "flags") {
+                    if (flags_index) {
+                        sink.add({data.source, line_no, cells[i].column}, "",
+                                 "column 'flags' appears twice");
+                    }
+                    flags_index = i;
+                } else if (c == kColumnCount) {
                     sink.add({data.source, line_no, cells[i].column}, "",
                              "unknown column '" + std::string{cells[i].text} +
                                  "' in the header (expected: item,repeat,rate_deg_s,pointing,"
-                                 "point_deg,t_s,table_deg,gyro_counts,gyro_deg)");
+                                 "point_deg,t_s,table_deg,gyro_counts,gyro_deg and optionally "
+                                 "flags)");
                 } else if (seen[c]) {
                     sink.add({data.source, line_no, cells[i].column}, "",
                              "column '" + std::string{cells[i].text} + "' appears twice");
@@ -275,6 +313,11 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
         r.table_deg = p.bounded(cell(Column::table_deg), Column::table_deg, kMaxAngleDeg);
         r.gyro_counts = p.bounded(cell(Column::gyro_counts), Column::gyro_counts, kMaxCounts);
         r.gyro_deg = p.bounded(cell(Column::gyro_deg), Column::gyro_deg, kMaxAngleDeg);
+        if (flags_index) {
+            const Cell& f = cells[*flags_index];
+            r.flags_column = f.column;
+            parse_flags(f, sink, data.source, line_no, r.flags);
+        }
         if (sink.size() != before) {
             continue;
         }
@@ -334,10 +377,12 @@ void put(std::ostream& out, const std::optional<T>& v) {
 }  // namespace
 
 void write_raw_csv(std::ostream& out, const std::vector<RawReading>& readings) {
+    const bool flags = std::any_of(readings.begin(), readings.end(),
+                                   [](const RawReading& r) { return !r.flags.empty(); });
     for (std::size_t c = 0; c < kColumnCount; ++c) {
         out << (c ? "," : "") << kColumnNames[c];
     }
-    out << '\n';
+    out << (flags ? ",flags\n" : "\n");
     for (const auto& r : readings) {
         out << to_string(r.item) << ',';
         put(out, r.repeat);
@@ -357,6 +402,12 @@ void write_raw_csv(std::ostream& out, const std::vector<RawReading>& readings) {
         put(out, r.gyro_counts);
         out << ',';
         put(out, r.gyro_deg);
+        if (flags) {
+            out << ',';
+            for (std::size_t i = 0; i < r.flags.size(); ++i) {
+                out << (i ? ";" : "") << r.flags[i];
+            }
+        }
         out << '\n';
     }
 }

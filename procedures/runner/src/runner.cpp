@@ -503,34 +503,41 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
     }
 }
 
-void Runner::flag_reading(const engine::Sample& s, const engine::Op& op,
-                          const ReadingNotes& notes) {
+std::vector<std::string> Runner::flag_reading(const engine::Sample& s, const engine::Op& op,
+                                              const ReadingNotes& notes) {
+    std::vector<std::string> codes;
     const std::string reading = at(op) + "reading " + std::to_string(s.reading + 1) + ": ";
     if (notes.retried > 0) {
+        codes.emplace_back("sample_retried");
         flag("sample_retried", reading + std::to_string(notes.retried) +
                                    " latched sample(s) lost and retried with a new trigger (" +
                                    notes.retry_reason + ")");
     }
     if (notes.frames_lost > 0) {
+        codes.emplace_back("frames_lost");
         flag("frames_lost", reading + std::to_string(notes.frames_lost) +
                                 " gyro frame(s) lost in the DAQ's sequence during the reading");
     }
     if (notes.warmup) {
+        codes.emplace_back("gyro_warmup");
         flag("gyro_warmup", reading + "the instrument reported warm-up (status bit 0x04)");
     }
     if (notes.unlatched > 0) {
         std::string why = devices_.turntable->latch_mode() == drivers::LatchMode::none
                               ? "the table has no latch (latch: none)"
                               : notes.unlatched_reason;
+        codes.emplace_back("table_unlatched");
         flag("table_unlatched", reading + "the table's position was read, not latched, at " +
                                     std::to_string(notes.unlatched) + " trigger(s), up to " +
                                     num(notes.max_skew_s * 1e3) + " ms from the trigger (" + why +
                                     ")");
     }
     if (notes.not_in_position) {
+        codes.emplace_back("table_not_in_position");
         flag("table_not_in_position",
              reading + "the table did not report in position after the reading");
     }
+    return codes;
 }
 
 Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
@@ -589,7 +596,7 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     } else {
         return located(op, st.error());
     }
-    flag_reading(s, op, notes);
+    std::vector<std::string> reading_flags = flag_reading(s, op, notes);
     // The window is n spacings long (the dry run's estimate and the procedures' timing, e.g.
     // 7.3's dwell of interval − average, count a sample as its whole averaging window): the
     // last trigger's spacing is waited out, the status read above within it, so readings
@@ -614,6 +621,7 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
         r.gyro_counts = counts_sum / nd;
     }
     r.row = op.where;
+    r.flags = std::move(reading_flags);
     if (s.max_delay_s && *r.t_s > *s.max_delay_s) {
         flag("read_delay", at(op) + "reading " + std::to_string(s.reading + 1) + " came " +
                                num(*r.t_s) + " s after its run's zero, beyond " +

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -99,6 +100,34 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
     }
     EXPECT_EQ(warmup, 1);
     EXPECT_EQ(lost, 12);
+
+    // raw.csv keeps each reading's flags (README "Raw data CSV"): the first reading was taken
+    // in warm-up and after lost frames, every other one after lost frames only; `gyrocal
+    // analyze` of it raises the same flags, one a reading.
+    const std::string csv = slurp(out / "raw.csv");
+    EXPECT_THAT(csv, HasSubstr(",gyro_deg,flags\n"));
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12 + 2);
+    std::size_t rows_lost = 0;
+    for (std::size_t at = csv.find(",frames_lost"); at != std::string::npos;
+         at = csv.find(",frames_lost", at + 1)) {
+        ++rows_lost;
+    }
+    EXPECT_EQ(rows_lost, 12U);
+    EXPECT_THAT(csv, HasSubstr(",frames_lost;gyro_warmup\n"));
+    std::ostringstream ao;
+    std::ostringstream ae;
+    const std::vector<std::string> analyze{"analyze", (out / "raw.csv").string(), "--station",
+                                           station.string(), "--json"};
+    ASSERT_EQ(run(analyze, ao, ae), kExitOk) << ae.str();
+    const json a = json::parse(ao.str());
+    int a_warmup = 0;
+    int a_lost = 0;
+    for (const auto& f : a["flags"]) {
+        a_warmup += f["code"] == "gyro_warmup" ? 1 : 0;
+        a_lost += f["code"] == "frames_lost" ? 1 : 0;
+    }
+    EXPECT_EQ(a_warmup, 1);
+    EXPECT_EQ(a_lost, 12);
 
     const std::string text = pdf_text(out / "certificate.pdf");
     EXPECT_THAT(text, HasSubstr("[gyro_warmup]"));

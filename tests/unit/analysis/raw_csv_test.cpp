@@ -183,5 +183,43 @@ TEST(RawCsv, WriteThenReadGivesTheSameReadings) {
     }
 }
 
+// The optional flags column (README "Raw data CSV"): what the station flagged each reading
+// with, codes joined by ';', read back as written; anything else is refused at its cell.
+TEST(RawCsv, TheFlagsColumnCarriesTheStationsReadingFlags) {
+    const std::string header =
+        "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg,flags\n";
+    const RawDataSet data =
+        parse_raw_csv(header +
+                          "E,1,60,up,30,4.5,30,,30.00002,frames_lost;gyro_warmup\n"
+                          "E,1,60,up,60,4.5,60,,60.00001,\n",
+                      "run.csv");
+    ASSERT_EQ(data.readings.size(), 2U);
+    EXPECT_EQ(data.readings[0].flags, (std::vector<std::string>{"frames_lost", "gyro_warmup"}));
+    EXPECT_TRUE(data.readings[1].flags.empty());
+    // "E,1,60,up,30,4.5,30,,30.00002," is 30 characters: the cell starts at column 31.
+    EXPECT_EQ(data.readings[0].flags_column, 31);
+
+    std::ostringstream out;
+    write_raw_csv(out, data.readings);
+    EXPECT_THAT(out.str(), HasSubstr(",gyro_deg,flags\n"));
+    EXPECT_THAT(out.str(), HasSubstr(",30.00002,frames_lost;gyro_warmup\n"));
+    const RawDataSet again = parse_raw_csv(out.str(), "again.csv");
+    EXPECT_EQ(again.readings[0].flags, data.readings[0].flags);
+
+    // Without a flag anywhere the column is not written: the nine columns as before.
+    std::ostringstream plain;
+    write_raw_csv(plain, {data.readings[1]});
+    EXPECT_EQ(plain.str().substr(0, plain.str().find('\n') + 1), kHeader);
+
+    // Column 31 again; the second word starts at 31 + len("frames_lost;") = 43.
+    EXPECT_THAT(errors_of(header + "E,1,60,up,30,4.5,30,,30.00002,frames_lost;sunny\n"),
+                HasSubstr("run.csv:2:43: flags: unknown flag 'sunny'"));
+    EXPECT_THAT(errors_of(header + "E,1,60,up,30,4.5,30,,30.00002,gyro_warmup;gyro_warmup\n"),
+                HasSubstr("flag 'gyro_warmup' twice"));
+    EXPECT_THAT(errors_of("item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,"
+                          "gyro_deg,flags,flags\nE,1,60,up,30,4.5,30,,30,,\n"),
+                HasSubstr("column 'flags' appears twice"));
+}
+
 }  // namespace
 }  // namespace gyrocal::analysis

@@ -28,6 +28,10 @@ struct AnalysisOptions {
     metrology::ConsistencyVariant consistency = metrology::ConsistencyVariant::from_reference;
     double reference_rate_deg_s = 60.0;                                // 7.6
     metrology::Pointing reference_pointing = metrology::Pointing::up;  // 7.7
+    // Raise a flag for each reading flag of the data (raw.csv's `flags` column), as `gyrocal
+    // analyze` does. A session sets it false: its runner raised those flags itself, with what
+    // it measured (the retry's cause, the skew), and they are passed on instead.
+    bool reading_flags = true;
 };
 
 // A condition the metrologist should see: not an error, but the data strays from the

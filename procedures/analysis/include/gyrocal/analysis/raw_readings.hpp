@@ -2,7 +2,9 @@
 // Raw readings of a calibration session, one row per reading, in the format `gyrocal analyze`
 // reads and `gyrocal run` writes (README "Raw data CSV"):
 //
-//   item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg
+//   item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg[,flags]
+//
+// flags (optional): what the station flagged the reading with, kReadingFlagCodes joined by ';'.
 //
 // item K  (7.1): point_deg = θᵢ, gyro_counts = Cᵢ counted from the run's zero (the mean of the
 //                reading's latched counts, so it may have decimals), t_s = time from the zero
@@ -45,6 +47,13 @@ inline constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
     "item", "repeat",    "rate_deg_s",  "pointing", "point_deg",
     "t_s",  "table_deg", "gyro_counts", "gyro_deg"};
 
+// The flags a station raises for one reading (README "Trigger contract"), the only words a
+// raw.csv `flags` cell may hold.
+inline constexpr std::array<std::string_view, 5> kReadingFlagCodes = {
+    "sample_retried", "frames_lost", "gyro_warmup", "table_unlatched", "table_not_in_position"};
+// The most codes one cell may hold (each once).
+inline constexpr std::size_t kMaxReadingFlags = kReadingFlagCodes.size();
+
 struct RawReading {
     Item item = Item::E;
     std::optional<int> repeat;
@@ -57,11 +66,14 @@ struct RawReading {
     // is kept (at 60° a whole count is 3 ppm of Kᵢ, the size of a good instrument's Kl).
     std::optional<double> gyro_counts;
     std::optional<double> gyro_deg;
+    // Codes of kReadingFlagCodes the station raised for this reading, in the order raised.
+    std::vector<std::string> flags;
 
     // Where the row came from, and each cell's column, so that the analysis can point at the
     // cell that makes a set of readings unusable.
     SourceLocation row;
     std::array<int, kColumnCount> cell_column{};
+    int flags_column = 0;  // the flags cell's, 0 without the column
 
     SourceLocation at(Column c) const {
         return {row.file, row.line, cell_column[static_cast<std::size_t>(c)]};
@@ -81,7 +93,8 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name);
 // Reads and parses a file; an unreadable file is an InputError naming it.
 RawDataSet read_raw_csv(const std::filesystem::path& path);
 
-// Writes readings in the same format (header first), numbers in shortest round-trip form.
+// Writes readings in the same format (header first), numbers in shortest round-trip form; the
+// flags column only when some reading has a flag.
 void write_raw_csv(std::ostream& out, const std::vector<RawReading>& readings);
 
 }  // namespace gyrocal::analysis

@@ -163,7 +163,9 @@ class Runner {
     // One trigger of a reading: the gyro's latched sample and the table's position, retrying
     // a lost sample; a fault bit in either is Errc::fault.
     Result<Latched> latch_one(const engine::Op& op, ReadingNotes& notes);
-    void flag_reading(const engine::Sample& s, const engine::Op& op, const ReadingNotes& notes);
+    // Raises the reading's flags; returns their codes (raw.csv's `flags` cell).
+    std::vector<std::string> flag_reading(const engine::Sample& s, const engine::Op& op,
+                                          const ReadingNotes& notes);
     // Waits d on the station clock in slices, checking for an interrupt between them.
     Result<void> wait_for(Clock::duration d);
     // The same, until t; at once when t has passed.
