@@ -875,6 +875,8 @@ class CanGyro:
                 if len(fr) < 16:
                     continue
                 can_id, dlc = struct.unpack("<IB", fr[:5])
+                if self.args.trace:
+                    log("can rx %s" % fr.hex())
                 data = fr[8:8 + min(dlc, 8)]
                 self.handle(can_id & 0x1FFFFFFF, data)
         except OSError:
@@ -911,7 +913,7 @@ class CanGyro:
             elif c == 4:
                 st = 0x80 if (self.args.gyro_fault_from
                               and self.gyro.latched >= self.args.gyro_fault_from) else 0
-                self.broadcast(can_frame(self.REPLY, [4, 0, st]))
+                self.broadcast(can_frame(self.REPLY, [4, 0]))
             else:
                 self.broadcast(can_frame(self.REPLY, [c, 4]))
 
@@ -953,6 +955,7 @@ def main():
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",
                     help="close the serial gyro pty T s after its first byte, reopen after D s")
+    ap.add_argument("--trace", action="store_true", help="log every frame received")
     args = ap.parse_args()
 
     os.makedirs(args.dir, exist_ok=True)

@@ -1,0 +1,399 @@
+#!/usr/bin/python3
+"""`gyrocal run` on the real drivers against the independent peer (peer_station.py).
+
+    peer_test.py BUILD_DIR SOURCE_DIR CASE [CASE...]     (CASE "all" runs every case)
+
+Each case starts the peer with its fault options, writes a station file that points the real
+drivers at it (modbus-turntable or serial-turntable; socketcan-gyro on the unix carrier or
+serial-gyro; host-trigger), runs `gyrocal run` on a small K procedure (three runs, three
+moves, three readings) and checks the exit status, results.json and raw.csv. Every wait is
+bounded; the wall time of each run is printed.
+
+Exit codes used (README "gyrocal run"): 0 success, 2 a procedure or station error (nothing
+opened), 1 a device fault ("On a device fault the table is stopped, the readings taken so far
+are written to raw.csv, and the exit status is 1").
+
+K's bound, derived by hand. The peer's table lands exactly on its target and stands still
+through the zero and the reading, and the counter is C(phi) = start + round(K_true * phi) of
+the physical angle phi. A run zeroes at phi0 and reads at phi0 + theta, so its counts
+Ci = round(K_true (phi0 + theta)) - round(K_true phi0) differ from K_true * theta by at most
+two half counts: |Ci - K_true theta| <= 1, the mean of the ten latched counts being the same
+count ten times. Ki = Ci / theta (theta = point_deg, the nominal stop, which the peer's table
+meets exactly), so |Ki - K_true| <= 1 / theta and K = mean Ki is within mean(1 / theta_i) of
+K_true. For 30, 60, 90 deg: 0.0204 counts/deg (7.4 ppm); for 120, 240, 360 deg: 0.0051. The
+peer has no Earth rate (the station gives no latitude, so no correction is applied either),
+no noise and no positioning error. K_true = 2768.4321 differs from the DAQ's nominal 2768 by
+156 ppm, far outside the bound, so a driver reporting nominal-scaled angles fails the check.
+"""
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PEER = os.path.join(HERE, "peer_station.py")
+PY = "/usr/bin/python3"
+TIME_SCALE = float(os.environ.get("GYROCAL_TEST_TIME_SCALE", "1"))
+
+K_TRUE = 2768.4321
+K_NOMINAL = 2768
+RUN_TIMEOUT_S = 90 * TIME_SCALE
+
+PROCEDURE = """\
+procedure: peer-k
+spec_clause: "7.1"
+title: K on the independent peer, three runs
+parameters:
+  rate: {rate} deg/s
+steps:
+  - for_each:
+      var: angle
+      values: [{angles}]
+      run:
+        - move_to: {{ angle: 0 deg, rate: max }}
+        - settle: 0.5 s
+        - zero: [turntable, gyro]
+        - move_to: {{ angle: $angle, rate: $rate }}
+        - settle: 0.5 s
+        - sample: {{ item: K, point: $angle, average: 1 s }}
+analysis:
+  items: [K, Kl]
+"""
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, msg):
+    if not cond:
+        raise Failure(msg)
+
+
+def find_gyrocal(build):
+    for cand in ("daemon/cli/gyrocal", "gyrocal", "bin/gyrocal"):
+        p = os.path.join(build, cand)
+        if os.path.isfile(p) and os.access(p, os.X_OK):
+            return p
+    for root, _, files in os.walk(build):
+        if "gyrocal" in files and os.access(os.path.join(root, "gyrocal"), os.X_OK):
+            return os.path.join(root, "gyrocal")
+    raise Failure("no gyrocal binary under " + build)
+
+
+class Peer:
+    def __init__(self, workdir, options):
+        self.dir = os.path.join(workdir, "peer")
+        self.err_path = os.path.join(workdir, "peer.stderr")
+        self.err = open(self.err_path, "w")
+        self.proc = subprocess.Popen([PY, PEER, "--dir", self.dir, "--k-true", str(K_TRUE),
+                                      "--k-nominal", str(K_NOMINAL)] + options,
+                                     stdout=subprocess.PIPE, stderr=self.err, text=True)
+        line = self._readline(10.0)
+        check(line, "peer printed no endpoints (see %s)" % self.err_path)
+        self.info = json.loads(line)
+
+    def _readline(self, timeout):
+        import select
+        r, _, _ = select.select([self.proc.stdout], [], [], timeout)
+        return self.proc.stdout.readline() if r else ""
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5)
+        self.err.close()
+
+    def log(self):
+        with open(self.err_path) as f:
+            return f.read()
+
+
+def station_yaml(workdir, peer, table, gyro, counter_bits):
+    info = peer.info
+    if table == "modbus":
+        tdrv = ("{ type: modbus-turntable, transport: tcp, host: 127.0.0.1, port: %d, "
+                "unit_id: 1, register_map: %s, response_timeout_ms: 500, latch: command }"
+                % (info["modbus_port"], os.path.join(SOURCE, "config/protocols/turntable-modbus.yaml")))
+    else:
+        tdrv = ("{ type: serial-turntable, device: %s, max_rate_deg_s: 300, accel_deg_s2: 120, "
+                "latch: command }" % info["line"])
+    if gyro == "can":
+        layout = os.path.join(workdir, "gyro-can.yaml")
+        with open(layout, "w") as f:
+            f.write("counter_bits: %d\n" % counter_bits)
+        gdrv = "{ type: socketcan-gyro, carrier: unix, path: %s, layout: %s }" % (info["can"], layout)
+    else:
+        gdrv = "{ type: serial-gyro, device: %s, counter_bits: %d }" % (info["serial_gyro"],
+                                                                     counter_bits)
+    return """\
+station: {{ name: peer station }}
+turntable:
+  mpe_arcsec: 0.10
+  max_rate_deg_s: 300
+  accel_deg_s2: 120
+  motorised_pointing: false
+  driver: {tdrv}
+gyro:
+  tilt_deg: 0.1
+  drift_deg_h: 0.005
+  counts_per_deg: {k}
+  driver: {gdrv}
+trigger: {{ driver: {{ type: host-trigger }} }}
+procedure: {{ max_read_delay_s: 30 }}
+""".format(tdrv=tdrv, gdrv=gdrv, k=K_NOMINAL)
+
+
+def flag_codes(results):
+    codes = []
+
+    def walk(x):
+        if isinstance(x, dict):
+            if "code" in x and isinstance(x["code"], str):
+                codes.append(x["code"])
+            for v in x.values():
+                walk(v)
+        elif isinstance(x, list):
+            for v in x:
+                walk(v)
+
+    walk(results.get("flags", []))
+    return codes
+
+
+def raw_rows(path):
+    rows = []
+    if not os.path.exists(path):
+        return rows
+    with open(path) as f:
+        lines = [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
+    if not lines:
+        return rows
+    head = lines[0].split(",")
+    for ln in lines[1:]:
+        rows.append(dict(zip(head, ln.split(","))))
+    return rows
+
+
+def k_bound(angles):
+    return sum(1.0 / a for a in angles) / len(angles)
+
+
+def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 90), rate=60,
+             expect_rc=0, expect_flags=(), check_k=True, fault_reading_absent_from=None):
+    """One `gyrocal run` against a fresh peer. Returns a summary line."""
+    workdir = tempfile.mkdtemp(prefix="gyrocal-peer-%s-" % name)
+    peer = Peer(workdir, list(peer_opts) + ["--counter-bits", str(counter_bits)])
+    ok = False
+    try:
+        station = os.path.join(workdir, "station.yaml")
+        with open(station, "w") as f:
+            f.write(station_yaml(workdir, peer, table, gyro, counter_bits))
+        proc_path = os.path.join(workdir, "k.yaml")
+        with open(proc_path, "w") as f:
+            f.write(PROCEDURE.format(rate=rate,
+                                     angles=", ".join("%g deg" % a for a in angles)))
+        out = os.path.join(workdir, "out")
+        cmd = [GYROCAL, "run", "--station", station, "--procedure", proc_path, "--out", out,
+               "--yes", "--json", "--plugins", os.path.join(BUILD, "plugins"),
+               "--session-id", "peer-" + name]
+        t0 = time.monotonic()
+        try:
+            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               timeout=RUN_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            raise Failure("gyrocal run did not finish within %g s" % RUN_TIMEOUT_S)
+        wall = time.monotonic() - t0
+        diag = "\n--- gyrocal stderr (tail) ---\n%s\n--- peer log (tail) ---\n%s" % (
+            "\n".join(p.stderr.splitlines()[-25:]), "\n".join(peer.log().splitlines()[-25:]))
+        check(p.returncode == expect_rc, "exit status %d, expected %d%s"
+              % (p.returncode, expect_rc, diag))
+        results_path = os.path.join(out, "results.json")
+        rows = raw_rows(os.path.join(out, "raw.csv"))
+        summary = "%s: exit %d in %.1f s wall" % (name, p.returncode, wall)
+        if expect_rc == 0:
+            check(os.path.exists(results_path), "no results.json" + diag)
+            with open(results_path) as f:
+                results = json.load(f)
+            codes = flag_codes(results)
+            for fl in expect_flags:
+                check(fl in codes, "flag %r missing from results.json flags %r%s"
+                      % (fl, codes, diag))
+            check(len(rows) == len(angles), "raw.csv has %d rows, expected %d%s"
+                  % (len(rows), len(angles), diag))
+            if check_k:
+                K = results["K"]["value"]
+                bound = k_bound(angles)
+                check(abs(K - K_TRUE) <= bound,
+                      "K = %.6f, K_true = %.6f: off by %.6f counts/deg, bound %.6f%s"
+                      % (K, K_TRUE, K - K_TRUE, bound, diag))
+                summary += ", K = %.5f (K_true %.4f, |dK| %.5f <= %.5f)" % (
+                    K, K_TRUE, abs(K - K_TRUE), bound)
+            summary += ", flags %s" % sorted(set(codes))
+        else:
+            # A device fault: the readings written must be whole, good readings; the faulted
+            # one is not among them.
+            for r in rows:
+                theta = float(r["point_deg"])
+                ki = float(r["gyro_counts"]) / theta
+                check(abs(ki - K_TRUE) <= 1.0 / theta,
+                      "raw.csv row %r: Ki %.5f is not the truth (faulted data?)%s"
+                      % (r, ki, diag))
+            if fault_reading_absent_from is not None:
+                check(len(rows) <= fault_reading_absent_from,
+                      "raw.csv has %d rows; the faulted reading (#%d) must not be among them%s"
+                      % (len(rows), fault_reading_absent_from + 1, diag))
+            if os.path.exists(results_path):
+                with open(results_path) as f:
+                    results = json.load(f)
+                kv = (results.get("K") or {}).get("Ki") or []
+                check(len(kv) <= len(rows), "results.json has %d Ki for %d raw rows%s"
+                      % (len(kv), len(rows), diag))
+            err_tail = [ln for ln in p.stderr.splitlines() if ln.strip()][-3:]
+            summary += ", %d good readings written, results.json %s; stderr: %s" % (
+                len(rows), "present" if os.path.exists(results_path) else "absent",
+                " | ".join(err_tail))
+        ok = True
+        return summary
+    finally:
+        peer.stop()
+        if ok and not os.environ.get("GYROCAL_PEER_KEEP"):
+            shutil.rmtree(workdir, ignore_errors=True)
+        else:
+            sys.stderr.write("kept %s\n" % workdir)
+
+
+# Latched samples: a run may latch one baseline sample at its zero and then ten for its
+# reading, so run 1's reading holds latched samples 1..11 and run 2's 11..22. Sample 6 is
+# inside run 1's reading either way, sample 16 inside run 2's.
+CASES = {}
+
+
+def case(fn):
+    CASES[fn.__name__] = fn
+    return fn
+
+
+def _clean(table, gyro):
+    return run_case("clean_%s_%s" % (table, gyro), table, gyro)
+
+
+@case
+def clean_modbus_can():
+    return _clean("modbus", "can")
+
+
+@case
+def clean_modbus_serial():
+    return _clean("modbus", "serial")
+
+
+@case
+def clean_line_can():
+    return _clean("line", "can")
+
+
+@case
+def clean_line_serial():
+    return _clean("line", "serial")
+
+
+@case
+def retry_can_dropped_frame():
+    return run_case("retry_can_dropped_frame", "line", "can", ["--drop-latched", "6"],
+                    expect_flags=["sample_retried"])
+
+
+@case
+def retry_serial_dropped_frame():
+    return run_case("retry_serial_dropped_frame", "line", "serial", ["--drop-latched", "6"],
+                    expect_flags=["sample_retried"])
+
+
+@case
+def retry_serial_bad_crc():
+    return run_case("retry_serial_bad_crc", "line", "serial", ["--bad-crc", "6"],
+                    expect_flags=["sample_retried"])
+
+
+@case
+def retry_can_sequence_mismatch():
+    return run_case("retry_can_sequence_mismatch", "line", "can", ["--can-seq-mismatch", "6"],
+                    expect_flags=["sample_retried"])
+
+
+@case
+def fault_gyro_bit_can():
+    return run_case("fault_gyro_bit_can", "line", "can", ["--gyro-fault-from", "16"],
+                    expect_rc=1, fault_reading_absent_from=1)
+
+
+@case
+def fault_gyro_bit_serial():
+    return run_case("fault_gyro_bit_serial", "line", "serial", ["--gyro-fault-from", "16"],
+                    expect_rc=1, fault_reading_absent_from=1)
+
+
+@case
+def fault_table_pos_status():
+    # From the 40th POS? on, every POS? reply carries status bits 0x18 (fault, e-stop).
+    return run_case("fault_table_pos_status", "line", "serial", ["--table-fault-pos", "40"],
+                    expect_rc=1)
+
+
+@case
+def counter16_can_360():
+    return run_case("counter16_can_360", "modbus", "can", counter_bits=16,
+                    angles=(120, 240, 360), rate=120)
+
+
+@case
+def counter16_serial_360():
+    return run_case("counter16_serial_360", "line", "serial", counter_bits=16,
+                    angles=(120, 240, 360), rate=120)
+
+
+@case
+def hangup_line_turntable():
+    # The line pty closes 3 s after its first request (in run 1 or 2) and a new pty appears
+    # at the same path 2 s later.
+    return run_case("hangup_line_turntable", "line", "can", ["--line-hangup", "3:2"])
+
+
+@case
+def hangup_serial_gyro():
+    return run_case("hangup_serial_gyro", "modbus", "serial", ["--serial-gyro-hangup", "3:2"])
+
+
+def main():
+    global BUILD, SOURCE, GYROCAL
+    if len(sys.argv) < 4:
+        sys.stderr.write(__doc__.split("\n\n")[1] + "\ncases: %s\n" % " ".join(CASES))
+        return 2
+    BUILD, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    GYROCAL = find_gyrocal(BUILD)
+    names = list(CASES) if sys.argv[3:] == ["all"] else sys.argv[3:]
+    failed = 0
+    for n in names:
+        if n not in CASES:
+            sys.stderr.write("unknown case %s\n" % n)
+            return 2
+        try:
+            print("PASS " + CASES[n](), flush=True)
+        except Failure as e:
+            failed += 1
+            print("FAIL %s: %s" % (n, e), flush=True)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
