@@ -557,6 +557,7 @@ class LineTable:
         self.table = table
         self.args = args
         self.pos_queries = 0
+        self.pos_faulted = False
         self.buf = b""
         self.pty = PtyLink("line", link_path, parse_hangup(args.line_hangup))
         threading.Thread(target=self.pty.run, args=(self.on_bytes,), daemon=True).start()
@@ -581,6 +582,8 @@ class LineTable:
             if cs.upper() != line_checksum(payload):
                 continue  # bad checksum: discarded
             reply = self.handle(payload)
+            if self.args.trace:
+                log("line rx %r -> %r" % (payload, reply))
             if reply is not None:
                 self.pty.write(("%s*%s\r\n" % (reply, line_checksum(reply))).encode("ascii"))
 
@@ -607,16 +610,22 @@ class LineTable:
                     return "IDN gyrocal-sim turntable"
                 if cmd == "POS?":
                     self.pos_queries += 1
-                    if self.args.table_fault_pos and self.pos_queries >= self.args.table_fault_pos:
-                        if not tb.forced_status_bits:
-                            log("line: table fault/e-stop bits 0x18 from POS? #%d"
-                                % self.pos_queries)
-                        tb.forced_status_bits = 0x18
                     pos, rate, st, t = tb.sample()
+                    n = self.args.table_fault_pos
+                    if n and self.pos_queries >= n:
+                        if not self.pos_faulted:
+                            log("line: POS? #%d and later carry status bits 0x18 (scope %s)"
+                                % (self.pos_queries, self.args.table_fault_scope))
+                            self.pos_faulted = True
+                            if self.args.table_fault_scope == "all":
+                                tb.forced_status_bits = 0x18
+                                tb.fault_code = 1
+                        st = (st & ~0x01) | 0x18
                     return "POS %.9f %.9f %02X %.6f" % (pos, rate, st, t)
+                if self.pos_faulted and cmd not in ("STA?", "LAT?", "TRG", "IDN?"):
+                    log("line: %r received after a POS? reply with the fault bits" % payload)
                 if cmd == "STA?":
-                    return "STA %02X %d %d" % (tb.status(), tb.fault_code
-                                               or (1 if tb.forced_status_bits else 0), tb.pointing)
+                    return "STA %02X %d %d" % (tb.status(), tb.fault_code, tb.pointing)
                 if cmd == "MOV":
                     return ok(tb.move_to(num(0), num(1)), "MOV")
                 if cmd == "MVR":
@@ -951,6 +960,9 @@ def main():
                     help="set the gyro fault bit 0x80 from latched sample N on")
     ap.add_argument("--table-fault-pos", type=int, default=0, metavar="N",
                     help="line table: status carries fault and e-stop (0x18) from POS? #N on")
+    ap.add_argument("--table-fault-scope", choices=("pos", "all"), default="pos",
+                    help="pos: only the POS? replies carry the bits (the table moves on); "
+                         "all: the table is faulted (fault code 1) from then on")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",

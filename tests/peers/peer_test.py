@@ -189,7 +189,8 @@ def k_bound(angles):
 
 
 def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 90), rate=60,
-             expect_rc=0, expect_flags=(), check_k=True, fault_reading_absent_from=None):
+             expect_rc=0, expect_flags=(), check_k=True, fault_reading_absent_from=None,
+             peer_log_forbids=()):
     """One `gyrocal run` against a fresh peer. Returns a summary line."""
     workdir = tempfile.mkdtemp(prefix="gyrocal-peer-%s-" % name)
     peer = Peer(workdir, list(peer_opts) + ["--counter-bits", str(counter_bits)])
@@ -258,6 +259,10 @@ def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 9
                 kv = (results.get("K") or {}).get("Ki") or []
                 check(len(kv) <= len(rows), "results.json has %d Ki for %d raw rows%s"
                       % (len(kv), len(rows), diag))
+            plog = peer.log()
+            for bad in peer_log_forbids:
+                check(bad not in plog, "the peer saw %r after the fault:\n%s"
+                      % (bad, "\n".join(ln for ln in plog.splitlines() if bad in ln)))
             err_tail = [ln for ln in p.stderr.splitlines() if ln.strip()][-3:]
             summary += ", %d good readings written, results.json %s; stderr: %s" % (
                 len(rows), "present" if os.path.exists(results_path) else "absent",
@@ -345,9 +350,23 @@ def fault_gyro_bit_serial():
 
 @case
 def fault_table_pos_status():
-    # From the 40th POS? on, every POS? reply carries status bits 0x18 (fault, e-stop).
-    return run_case("fault_table_pos_status", "line", "serial", ["--table-fault-pos", "40"],
-                    expect_rc=1)
+    # The line table's POS? replies are 1 before run 1's move to 0, 2 at its zero, 3 after its
+    # reading (before run 2's move to 0), then two a run. From POS? #3 on they carry status
+    # bits 0x18 (fault, e-stop) and nothing else says so: "A table reply carrying the fault or
+    # e-stop bit (the line protocol's POS?, ...) is a device fault at once", so the run stops
+    # there with run 1's reading only and the table is not moved again.
+    return run_case("fault_table_pos_status", "line", "serial", ["--table-fault-pos", "3"],
+                    expect_rc=1, fault_reading_absent_from=1,
+                    peer_log_forbids=("'MOV", "'MVR", "'SPN"))
+
+
+@case
+def fault_table_faulted():
+    # The same, the table faulted from then on (STA? too, fault code 1).
+    return run_case("fault_table_faulted", "line", "serial",
+                    ["--table-fault-pos", "3", "--table-fault-scope", "all"],
+                    expect_rc=1, fault_reading_absent_from=1,
+                    peer_log_forbids=("'MOV", "'MVR", "'SPN"))
 
 
 @case
