@@ -341,6 +341,8 @@ class ModbusTable:
         code = c[9]
         trig = (c[11] << 16) | c[12]
         tb = self.table
+        if self.args.trace:
+            log("modbus cmd %d seq %d target %g rate %g trigger %d" % (code, seq, target, rate, trig))
         if code == 1:
             res = tb.move_to(target, rate)
         elif code == 2:
@@ -805,6 +807,15 @@ class SerialGyro:
 # CAN gyro DAQ on an AF_UNIX SOCK_SEQPACKET socket path
 
 
+def outq(sock):
+    """Bytes sent on sock that its peer has not read yet (SIOCOUTQ)."""
+    import fcntl
+    try:
+        return struct.unpack("i", fcntl.ioctl(sock.fileno(), 0x5411, b"\0" * 4))[0]
+    except OSError:
+        return -1
+
+
 def can_frame(can_id, data):
     return struct.pack("<IB3x", can_id, len(data)) + bytes(data).ljust(8, b"\0")
 
@@ -817,6 +828,7 @@ class CanGyro:
         self.args = args
         self.path = path
         self.clients = []
+        self.overflows = 0
         self.clock = threading.Lock()
         try:
             os.unlink(path)
@@ -830,10 +842,20 @@ class CanGyro:
         threading.Thread(target=self.heartbeat, daemon=True).start()
 
     def broadcast(self, fr):
+        # A CAN controller never waits for a receiver: a frame that finds the receiver's
+        # queue full is lost there (as a SocketCAN socket's receive-buffer overflow), and the
+        # DAQ streams on at its rate. --can-blocking sends as a blocking socket would.
         with self.clock:
             for c in list(self.clients):
                 try:
-                    c.send(fr)
+                    if self.args.can_blocking:
+                        c.send(fr)
+                    else:
+                        c.send(fr, socket.MSG_DONTWAIT)
+                except BlockingIOError:
+                    self.overflows += 1
+                    if self.overflows in (1, 10, 100, 1000) or self.overflows % 10000 == 0:
+                        log("can: receiver queue full, %d frames lost so far" % self.overflows)
                 except OSError:
                     self.clients.remove(c)
 
@@ -845,6 +867,8 @@ class CanGyro:
             self.broadcast(can_frame(self.HB, [st]))
 
     def send_sample(self, s):
+        if self.args.trace:
+            log("can sample %r" % s)
         seq = s["seq"] & 0xFF
         a = can_frame(self.A, struct.pack("<IBBH", s["counter"] & 0xFFFFFFFF, seq, s["status"],
                                           s["trigger"]))
@@ -870,9 +894,12 @@ class CanGyro:
                 conn, _ = self.sock.accept()
             except OSError:
                 return
+            if self.args.can_sndbuf:
+                conn.setsockopt(socket.SOL_SOCKET, 32, self.args.can_sndbuf)  # SO_SNDBUFFORCE
             with self.clock:
                 self.clients.append(conn)
-            log("can: client connected")
+            log("can: client connected (send buffer %d bytes)"
+                % conn.getsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF))
             threading.Thread(target=self.serve, args=(conn,), daemon=True).start()
 
     def serve(self, conn):
@@ -885,7 +912,7 @@ class CanGyro:
                     continue
                 can_id, dlc = struct.unpack("<IB", fr[:5])
                 if self.args.trace:
-                    log("can rx %s" % fr.hex())
+                    log("can rx %s (bytes unread by the client: %d)" % (fr.hex(), outq(conn)))
                 data = fr[8:8 + min(dlc, 8)]
                 self.handle(can_id & 0x1FFFFFFF, data)
         except OSError:
@@ -967,6 +994,10 @@ def main():
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",
                     help="close the serial gyro pty T s after its first byte, reopen after D s")
+    ap.add_argument("--can-blocking", action="store_true",
+                    help="CAN: block on a full receiver queue instead of losing the frame")
+    ap.add_argument("--can-sndbuf", type=int, default=0, metavar="BYTES",
+                    help="CAN: the send buffer of a client's socket (default: the system's)")
     ap.add_argument("--trace", action="store_true", help="log every frame received")
     args = ap.parse_args()
 
@@ -986,8 +1017,8 @@ def main():
                       "pid": os.getpid()}), flush=True)
     while not stop.wait(0.2):
         pass
-    log("stopping: modbus reads %d, line POS? %d, latched samples %d"
-        % (mb.reads, line.pos_queries, gyro.latched))
+    log("stopping: modbus reads %d, line POS? %d, latched samples %d, CAN frames lost to a "
+        "full receiver queue %d" % (mb.reads, line.pos_queries, gyro.latched, can.overflows))
     return 0
 
 
