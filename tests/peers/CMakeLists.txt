@@ -1,0 +1,21 @@
+# The real drivers (modbus-turntable, serial-turntable, socketcan-gyro on the unix carrier,
+# serial-gyro, host-trigger) through `gyrocal run` against an independent device peer written
+# from the README's protocol contract alone (peer_station.py, Python stdlib). One test a case;
+# each starts its own peer, runs a three-reading K procedure on the real clock and bounds every
+# wait. `peer_test.py BUILD SOURCE all` runs them all by hand.
+set(GYROCAL_PEER_CASES
+    clean_modbus_can clean_modbus_serial clean_line_can clean_line_serial
+    retry_can_dropped_frame retry_serial_dropped_frame retry_serial_bad_crc
+    retry_can_sequence_mismatch
+    fault_gyro_bit_can fault_gyro_bit_serial fault_table_pos_status fault_table_faulted
+    counter16_can_360 counter16_serial_360
+    hangup_line_turntable hangup_serial_gyro)
+
+foreach(case ${GYROCAL_PEER_CASES})
+    add_test(NAME peers.${case}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_test.py
+                     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(peers.${case} PROPERTIES LABELS integration)
+    # A case takes 3-25 s of wall time; its own gyrocal run is killed at 90 s (scaled).
+    gyrocal_test_timeout(120 peers.${case})
+endforeach()
