@@ -785,7 +785,8 @@ class SerialGyro:
                 self.ack(ftype, 5)
                 return
             (tid,) = struct.unpack("<H", payload[:2])
-            self.ack(ftype)
+            if not self.args.no_trigger_ack:
+                self.ack(ftype)
             self.send_sample(self.gyro.make_sample(tid, latched=True))
         elif ftype == 0x12:
             if len(payload) < 2:
@@ -998,6 +999,8 @@ def main():
                     help="CAN: block on a full receiver queue instead of losing the frame")
     ap.add_argument("--can-sndbuf", type=int, default=0, metavar="BYTES",
                     help="CAN: the send buffer of a client's socket (default: the system's)")
+    ap.add_argument("--no-trigger-ack", action="store_true",
+                    help="serial gyro: answer a trigger (0x11) with its sample only, no 0x20 ack")
     ap.add_argument("--trace", action="store_true", help="log every frame received")
     args = ap.parse_args()
 

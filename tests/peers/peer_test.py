@@ -382,6 +382,18 @@ def counter16_serial_360():
 
 
 @case
+def counter32_wrap_can():
+    # The 32-bit counter starts 100,000 counts below its wrap: it wraps in run 2's and run 3's moves (166k, 249k counts).
+    return run_case("counter32_wrap_can", "line", "can", ["--counter-start", str(2**32 - 100000)])
+
+
+@case
+def counter32_wrap_serial():
+    return run_case("counter32_wrap_serial", "modbus", "serial",
+                    ["--counter-start", str(2**32 - 100000)])
+
+
+@case
 def hangup_line_turntable():
     # The line pty closes 3 s after its first request (in run 1 or 2) and a new pty appears
     # at the same path 2 s later.
