@@ -383,7 +383,8 @@ def counter16_serial_360():
 
 @case
 def counter32_wrap_can():
-    # The 32-bit counter starts 100,000 counts below its wrap: it wraps in run 2's and run 3's moves (166k, 249k counts).
+    # The 32-bit counter starts 100,000 counts below its wrap: it wraps in run 2's and
+    # run 3's moves (166k, 249k counts).
     return run_case("counter32_wrap_can", "line", "can", ["--counter-start", str(2**32 - 100000)])
 
 
