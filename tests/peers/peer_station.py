@@ -342,7 +342,8 @@ class ModbusTable:
         trig = (c[11] << 16) | c[12]
         tb = self.table
         if self.args.trace:
-            log("modbus cmd %d seq %d target %g rate %g trigger %d" % (code, seq, target, rate, trig))
+            log("modbus cmd %d seq %d target %g rate %g trigger %d"
+                % (code, seq, target, rate, trig))
         if code == 1:
             res = tb.move_to(target, rate)
         elif code == 2:

@@ -123,7 +123,8 @@ def station_yaml(workdir, peer, table, gyro, counter_bits):
     if table == "modbus":
         tdrv = ("{ type: modbus-turntable, transport: tcp, host: 127.0.0.1, port: %d, "
                 "unit_id: 1, register_map: %s, response_timeout_ms: 500, latch: command }"
-                % (info["modbus_port"], os.path.join(SOURCE, "config/protocols/turntable-modbus.yaml")))
+                % (info["modbus_port"],
+                   os.path.join(SOURCE, "config/protocols/turntable-modbus.yaml")))
     else:
         tdrv = ("{ type: serial-turntable, device: %s, max_rate_deg_s: 300, accel_deg_s2: 120, "
                 "latch: command }" % info["line"])
@@ -131,7 +132,8 @@ def station_yaml(workdir, peer, table, gyro, counter_bits):
         layout = os.path.join(workdir, "gyro-can.yaml")
         with open(layout, "w") as f:
             f.write("counter_bits: %d\n" % counter_bits)
-        gdrv = "{ type: socketcan-gyro, carrier: unix, path: %s, layout: %s }" % (info["can"], layout)
+        gdrv = ("{ type: socketcan-gyro, carrier: unix, path: %s, layout: %s }"
+                % (info["can"], layout))
     else:
         gdrv = "{ type: serial-gyro, device: %s, counter_bits: %d }" % (info["serial_gyro"],
                                                                      counter_bits)
