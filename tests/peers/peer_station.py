@@ -863,7 +863,15 @@ class CanGyro:
 
     def heartbeat(self):
         while True:
-            time.sleep(1.0)
+            if self.args.trace:
+                for _ in range(4):
+                    time.sleep(0.25)
+                    with self.clock:
+                        q = [outq(c) for c in self.clients]
+                    log("can: bytes unread by the clients %r, frames lost %d"
+                        % (q, self.overflows))
+            else:
+                time.sleep(1.0)
             st = 0x80 if (self.args.gyro_fault_from
                           and self.gyro.latched >= self.args.gyro_fault_from) else 0
             self.broadcast(can_frame(self.HB, [st]))
