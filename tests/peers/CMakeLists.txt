@@ -8,6 +8,7 @@ set(GYROCAL_PEER_CASES
     retry_can_dropped_frame retry_serial_dropped_frame retry_serial_bad_crc
     retry_can_sequence_mismatch
     fault_gyro_bit_can fault_gyro_bit_serial fault_table_pos_status fault_table_faulted
+    fault_table_modbus_latch_status
     counter16_can_360 counter16_serial_360 counter32_wrap_can counter32_wrap_serial
     hangup_line_turntable hangup_serial_gyro)
 

@@ -304,6 +304,8 @@ class ModbusTable:
         self.sock.listen(8)
         self.port = self.sock.getsockname()[1]
         self.reads = 0
+        self.latches = 0
+        self.latch_faulted = False
         threading.Thread(target=self.accept_loop, daemon=True).start()
 
     def registers(self):
@@ -311,6 +313,8 @@ class ModbusTable:
         pos, rate, st, t = tb.sample()
         lid, lpos, lt = tb.latch
         r = [0] * self.NREG
+        if self.latch_faulted:
+            st = (st & ~0x01) | 0x18
         r[0] = st
         r[1] = tb.fault_code
         r[2:6] = f64_words(pos)
@@ -341,6 +345,8 @@ class ModbusTable:
         code = c[9]
         trig = (c[11] << 16) | c[12]
         tb = self.table
+        if self.latch_faulted and code in (1, 2, 3):
+            log("modbus: command %d received after a status with the fault bits" % code)
         if self.args.trace:
             log("modbus cmd %d seq %d target %g rate %g trigger %d"
                 % (code, seq, target, rate, trig))
@@ -362,6 +368,12 @@ class ModbusTable:
             res = tb.set_pointing(pointing)
         elif code == 9:
             res = tb.do_latch(trig)
+            self.latches += 1
+            n = self.args.modbus_latch_fault
+            if n and self.latches >= n and not self.latch_faulted:
+                self.latch_faulted = True
+                log("modbus: status carries 0x18 from latch command #%d (trigger %d) on"
+                    % (self.latches, trig))
         else:
             res = 4
         if res == 5:  # no "bad request" in the Modbus result codes: invalid state
@@ -417,6 +429,8 @@ class ModbusTable:
                     return exc(2)
                 self.reads += 1
                 regs = self.registers()[addr:addr + count]
+                if self.args.trace:
+                    log("modbus read %d..%d" % (addr, addr + count - 1))
                 return bytes([fc, 2 * count]) + struct.pack(">%dH" % count, *regs)
             if fc == 6:
                 if len(pdu) != 5:
@@ -1000,6 +1014,9 @@ def main():
     ap.add_argument("--table-fault-scope", choices=("pos", "all"), default="pos",
                     help="pos: only the POS? replies carry the bits (the table moves on); "
                          "all: the table is faulted (fault code 1) from then on")
+    ap.add_argument("--modbus-latch-fault", type=int, default=0, metavar="N",
+                    help="Modbus table: status (register 0) carries 0x18 from the Nth latch "
+                         "command (9) on")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",

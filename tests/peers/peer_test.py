@@ -372,6 +372,16 @@ def fault_table_faulted():
 
 
 @case
+def fault_table_modbus_latch_status():
+    # The Modbus table latches ten times a reading (no latch at the zero): from latch #15
+    # (run 2's reading) on, register 0 carries 0x18. "A table reply carrying the fault or
+    # e-stop bit (..., the Modbus latch read) is a device fault at once."
+    return run_case("fault_table_modbus_latch_status", "modbus", "can",
+                    ["--modbus-latch-fault", "15"], expect_rc=1, fault_reading_absent_from=1,
+                    peer_log_forbids=("received after a status with the fault bits",))
+
+
+@case
 def counter16_can_360():
     return run_case("counter16_can_360", "modbus", "can", counter_bits=16,
                     angles=(120, 240, 360), rate=120)
