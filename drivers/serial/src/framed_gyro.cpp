@@ -14,6 +14,13 @@ std::chrono::milliseconds left_until(SteadyClock::time_point deadline) {
     return std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SteadyClock::now());
 }
 
+// An ack's result (README "Protocols"): 1 unknown type, 2 bad argument.
+Errc ack_errc(std::uint8_t result) {
+    return result == 1   ? Errc::not_supported
+           : result == 2 ? Errc::invalid_argument
+                         : Errc::protocol;
+}
+
 }  // namespace
 
 FramedGyro::FramedGyro(std::string name, GyroParams params, Clock& clock)
@@ -58,6 +65,7 @@ Result<void> FramedGyro::do_connect() {
     baseline_ = 0;
     sequencer_.reset();
     lost_carry_ = 0;
+    stream_rate_hz_ = 0;
     acks_.clear();
     latched_.clear();
     latched_order_.clear();
@@ -79,10 +87,45 @@ void FramedGyro::do_disconnect() {
     link_.close();
 }
 
+// A hang-up (end of file, a USB adapter unplugged): the same path is reopened with a bounded
+// back-off (issue 16.4). The DAQ and its counter run on, so the unwrapper and the zero's
+// baseline stay; what was in flight is gone, so the sequence restarts and the next sample says
+// kLostAtReconnect samples were lost (an unknown number: a narrow counter followed through a
+// move is then refused, README "Trigger contract"), and a stream that ran is started again.
+Result<void> FramedGyro::reconnect(const std::string& cause) {
+    link_.close();
+    auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms));
+    if (!r) {
+        return failed(make_error(Errc::io, name() + ": " + link_.device() + " " + cause +
+                                               " and did not come back: " + r.error().message));
+    }
+    update_stats([](DeviceStats& s) { ++s.reconnects; });
+    garbage_base_ += framer_.garbage_bytes();
+    bad_crc_base_ += framer_.bad_checksums();
+    framer_ = protocol::SerialFramer{};
+    sequencer_.reset();
+    lost_carry_ = kLostAtReconnect;
+    acks_.clear();
+    if (stream_rate_hz_ > 0) {
+        const auto rate = static_cast<std::uint16_t>(stream_rate_hz_);
+        if (auto w = link_.write(protocol::encode_frame(protocol::encode_stream_start(rate))); !w) {
+            return failed(w.error());
+        }
+    }
+    return {};
+}
+
 Result<void> FramedGyro::pump(std::chrono::milliseconds wait) {
     auto bytes = link_.read_some(wait);
     if (!bytes) {
-        return failed(make_error(Errc::io, name() + ": " + bytes.error().message));
+        const std::string cause = "hung up (" + bytes.error().message + ")";
+        if (auto r = reconnect(cause); !r) {
+            return r;
+        }
+        // Errc::timeout: what was awaited is lost, the link is back; the caller may ask again
+        // (a command is resent, a lost latched sample is retried by the runner).
+        return make_error(Errc::timeout, name() + ": " + link_.device() + " " + cause +
+                                             "; reopened, what was in flight is lost");
     }
     if (!bytes.value().empty()) {
         for (const auto& frame : framer_.push(bytes.value())) {
@@ -171,12 +214,20 @@ Result<void> FramedGyro::command(const protocol::SerialFrame& frame, const char*
         acks_.clear();
         const auto sent = SteadyClock::now();
         if (auto w = link_.write(bytes); !w) {
-            return failed(w.error());
+            if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
+                return r;
+            }
+            continue;  // nothing was sent: the next attempt sends it
         }
         const auto deadline = sent + std::chrono::milliseconds(params_.link.timeout_ms);
-        while (left_until(deadline).count() > 0) {
+        bool reopened = false;
+        while (!reopened && left_until(deadline).count() > 0) {
             if (auto r = pump(left_until(deadline)); !r) {
-                return r;
+                if (r.error().code != Errc::timeout) {
+                    return r;
+                }
+                reopened = true;  // the link hung up and is back: send it again
+                break;
             }
             while (!acks_.empty()) {
                 const protocol::SerialAck ack = acks_.front();
@@ -192,7 +243,7 @@ Result<void> FramedGyro::command(const protocol::SerialFrame& frame, const char*
                     return {};
                 }
                 return failed(
-                    make_error(ack.result == 1 ? Errc::not_supported : Errc::protocol,
+                    make_error(ack_errc(ack.result),
                                name() + ": the DAQ refused " + what + " with result " +
                                    std::to_string(ack.result) +
                                    (ack.result == 1 ? " (unknown command)" : " (bad argument)")));
@@ -214,7 +265,13 @@ Result<void> FramedGyro::trigger(std::uint16_t id) {
     acks_.clear();
     const auto sent = SteadyClock::now();
     if (auto w = link_.write(protocol::encode_frame(protocol::encode_trigger(id))); !w) {
-        return failed(w.error());
+        if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
+            return r;
+        }
+        // Nothing was sent; the trigger's moment has passed: the runner fires a new one.
+        return make_error(Errc::timeout, name() + ": " + link_.device() +
+                                             " hung up before trigger " + std::to_string(id) +
+                                             " went out; reopened");
     }
     const auto trigger_type = static_cast<std::uint8_t>(protocol::SerialType::trigger);
     const auto deadline = sent + std::chrono::milliseconds(params_.link.timeout_ms);
@@ -229,9 +286,10 @@ Result<void> FramedGyro::trigger(std::uint16_t id) {
                 update_stats([&](DeviceStats& s) { s.record_latency(ms); });
                 acks_.clear();
                 if (ack.result != 0) {
-                    return failed(make_error(
-                        Errc::protocol, name() + ": the DAQ refused trigger " + std::to_string(id) +
-                                            " with result " + std::to_string(ack.result)));
+                    return failed(
+                        make_error(ack_errc(ack.result), name() + ": the DAQ refused trigger " +
+                                                             std::to_string(id) + " with result " +
+                                                             std::to_string(ack.result)));
                 }
                 return {};
             }
@@ -282,6 +340,13 @@ Result<GyroSample> FramedGyro::do_read_latched(std::uint32_t trigger_id, Seconds
     const auto id = static_cast<std::uint16_t>(trigger_id & 0xFFFFU);
     const auto deadline = clock_.now() + std::chrono::duration_cast<Clock::duration>(timeout);
     const auto poll = std::chrono::milliseconds(params_.link.poll_interval_ms);
+    // The sample usually came with the trigger's acknowledgement (trigger() parsed both): taken
+    // at once, not after a poll interval of waiting for bytes that already came (10 ms a
+    // trigger on the real clock, 0.1 s a one-second reading).
+    if (auto s = take_latched(id)) {
+        s->trigger = trigger_id;
+        return *s;
+    }
     while (true) {
         // One poll interval of real time for the serial line (the read timeout), then the
         // station clock moves on by the same step.
@@ -311,10 +376,16 @@ Result<void> FramedGyro::do_start_stream(double rate_hz) {
         return make_error(Errc::not_supported,
                           name() + ": the serial DAQ streams at whole rates of 1 to 65535 Hz");
     }
-    return command(protocol::encode_stream_start(static_cast<std::uint16_t>(rate)), "stream start");
+    auto r =
+        command(protocol::encode_stream_start(static_cast<std::uint16_t>(rate)), "stream start");
+    if (r) {
+        stream_rate_hz_ = static_cast<int>(rate);
+    }
+    return r;
 }
 
 Result<void> FramedGyro::do_stop_stream() {
+    stream_rate_hz_ = 0;
     return command(protocol::encode_stream_stop(), "stream stop");
 }
 
