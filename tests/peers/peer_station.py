@@ -5,11 +5,15 @@
 One process hosts a minimal device per documented protocol, all sharing one physics model:
 
   * a turntable behind Modbus TCP on 127.0.0.1 (holding registers of
-    config/protocols/turntable-modbus.yaml, function codes 3, 4, 6 and 16, command 9 latch);
+    config/protocols/turntable-modbus.yaml, function codes 3, 6 and 16, command 9 latch);
   * the same turntable behind the ASCII line protocol on a pseudo-terminal;
   * a gyro DAQ behind the framed serial protocol on a pseudo-terminal (CRC-16/CCITT-FALSE);
   * the same gyro DAQ as CAN frames (struct can_frame, 16 bytes a datagram) on an
     AF_UNIX SOCK_SEQPACKET socket path (the peer listens, a driver connects).
+
+Where the README answers a protocol question (the status word, result codes, addresses and
+functions, STA's pointing by name, acknowledgements) the peer follows it as of the merge of
+main with the serial reconnect (415e8f8).
 
 Physics: the table angle follows a trapezoidal profile (rate and acceleration limits); the gyro
 senses the table's physical angle (plus an optional constant Earth-rate term) and its counter is
@@ -64,7 +68,8 @@ class Table:
         # current segment: start time, start position, start velocity, kind, params
         self.seg = ("rest", now(), 0.0)
         self.target = 0.0
-        self.latch = (0, 0.0, 0.0)  # trigger id, reported position, time
+        self.latch = None  # (trigger id, reported position, time) once latched
+        self.arrived_ok = True  # the last move ran to its end (or a zero): in position
         self.forced_status_bits = 0  # fault injection
 
     # -- profile --------------------------------------------------------------------------
@@ -128,13 +133,13 @@ class Table:
             _, _, moving = self._state(t)
             st = 0x20  # remote
             if self.fault_code or self.estop:
-                st |= 0x08 if self.fault_code not in (0, 2) else 0
+                st |= 0x08
                 st |= 0x10 if self.estop else 0
-            else:
+            elif not moving:
                 st |= 0x01
             if moving:
                 st |= 0x02
-            elif self.seg[0] in ("rest", "move"):
+            elif self.arrived_ok:
                 st |= 0x04
             return st | self.forced_status_bits
 
@@ -142,37 +147,46 @@ class Table:
         return bool(self.fault_code or self.estop or self.forced_status_bits & 0x18)
 
     def _freeze(self, t):
-        p, _, _ = self._state(t)
+        p, _, moving = self._state(t)
+        if moving:
+            self.arrived_ok = False  # cut short
         self.seg = ("rest", t, p)
         return p
+
+    def _moving(self):
+        return self._state(now())[2]
 
     # -- commands (each returns 0 ok or an error code of the protocol) ----------------------
     def move_to(self, target, rate):
         with self.lock:
+            if not (math.isfinite(target) and math.isfinite(rate)) or not 0 < rate <= self.max_rate:
+                return 5
             if self.faulted():
                 return 2
-            if not (rate > 0) or not math.isfinite(target):
-                return 5
-            rate = min(rate, self.max_rate)
+            if self._moving():
+                return 1
             t = now()
             p = self._freeze(t)
             self.target = target
+            self.arrived_ok = True
             self.seg = ("move", t, p, target + self.zero_offset, rate)
             return 0
 
     def move_by(self, delta, rate):
         with self.lock:
             p, _, _ = self._state(now())
-            base = self.target if self.seg[0] == "move" else p - self.zero_offset
+            base = self.target if self.arrived_ok else p - self.zero_offset
             return self.move_to(base + delta, rate)
 
     def spin(self, rate):
         with self.lock:
+            if not math.isfinite(rate) or abs(rate) > self.max_rate:
+                return 5
             if self.faulted():
                 return 2
-            rate = max(-self.max_rate, min(self.max_rate, rate))
             t = now()
             p = self._freeze(t)
+            self.arrived_ok = False
             self.seg = ("spin", t, p, rate)
             return 0
 
@@ -196,11 +210,14 @@ class Table:
 
     def zero(self):
         with self.lock:
-            if self.seg[0] != "rest" and self._state(now())[2]:
+            if self.faulted():
+                return 2
+            if self._moving():
                 return 1
             p = self._freeze(now())
             self.zero_offset = p
             self.target = 0.0
+            self.arrived_ok = True
             return 0
 
     def set_pointing(self, code):
@@ -311,7 +328,7 @@ class ModbusTable:
     def registers(self):
         tb = self.table
         pos, rate, st, t = tb.sample()
-        lid, lpos, lt = tb.latch
+        lid, lpos, lt = tb.latch or (0, 0.0, 0.0)
         r = [0] * self.NREG
         if self.latch_faulted:
             st = (st & ~0x01) | 0x18
@@ -336,9 +353,8 @@ class ModbusTable:
     def execute(self):
         c = self.cmd
         seq = c[10]
-        if seq == self.last_seq:
+        if seq == self.ack:
             return
-        self.last_seq = seq
         target = struct.unpack(">d", struct.pack(">4H", *c[0:4]))[0]
         rate = struct.unpack(">d", struct.pack(">4H", *c[4:8]))[0]
         pointing = c[8]
@@ -376,8 +392,6 @@ class ModbusTable:
                     % (self.latches, trig))
         else:
             res = 4
-        if res == 5:  # no "bad request" in the Modbus result codes: invalid state
-            res = 1
         self.result = res
         self.ack = seq
 
@@ -419,7 +433,7 @@ class ModbusTable:
             return bytes([fc | 0x80, code])
 
         with self.lock, self.table.lock:
-            if fc in (3, 4):
+            if fc == 3:
                 if len(pdu) != 5:
                     return exc(3)
                 addr, count = struct.unpack(">HH", pdu[1:5])
@@ -614,6 +628,13 @@ class LineTable:
         def num(i):
             return float(a[i])
 
+        nargs = {"IDN?": 0, "POS?": 0, "STA?": 0, "LAT?": 0, "STP": 0, "EST": 0, "CLR": 0,
+                 "ZER": 0, "MOV": 2, "MVR": 2, "SPN": 1, "PNT": 1, "TRG": 1}
+        if cmd not in nargs:
+            return "ERR 4 unknown command"
+        if len(a) != nargs[cmd]:
+            return "ERR 5 bad request"
+
         def ok(res, name):
             if res == 0:
                 return "OK " + name
@@ -638,11 +659,12 @@ class LineTable:
                                 tb.forced_status_bits = 0x18
                                 tb.fault_code = 1
                         st = (st & ~0x01) | 0x18
-                    return "POS %.9f %.9f %02X %.6f" % (pos, rate, st, t)
+                    return "POS %.9f %.9f %04X %.6f" % (pos, rate, st, t)
                 if self.pos_faulted and cmd not in ("STA?", "LAT?", "TRG", "IDN?"):
                     log("line: %r received after a POS? reply with the fault bits" % payload)
                 if cmd == "STA?":
-                    return "STA %02X %d %d" % (tb.status(), tb.fault_code, tb.pointing)
+                    return "STA %04X %d %s" % (tb.status(), tb.fault_code,
+                                               POINTINGS[tb.pointing])
                 if cmd == "MOV":
                     return ok(tb.move_to(num(0), num(1)), "MOV")
                 if cmd == "MVR":
@@ -666,6 +688,8 @@ class LineTable:
                     tb.do_latch(tid)
                     return "OK TRG %d" % tid
                 if cmd == "LAT?":
+                    if tb.latch is None:
+                        return "ERR 1 no latch yet"
                     lid, lpos, lt = tb.latch
                     return "LAT %d %.9f %.6f" % (lid, lpos, lt)
                 return "ERR 4 unknown command"
@@ -796,16 +820,16 @@ class SerialGyro:
             self.gyro.zero()
             self.ack(ftype)
         elif ftype == 0x11:
-            if len(payload) < 2:
-                self.ack(ftype, 5)
+            if len(payload) != 2:
+                self.ack(ftype, 2)
                 return
             (tid,) = struct.unpack("<H", payload[:2])
             if not self.args.no_trigger_ack:
                 self.ack(ftype)
             self.send_sample(self.gyro.make_sample(tid, latched=True))
         elif ftype == 0x12:
-            if len(payload) < 2:
-                self.ack(ftype, 5)
+            if len(payload) != 2 or payload == b"\0\0":
+                self.ack(ftype, 2)
                 return
             (rate,) = struct.unpack("<H", payload[:2])
             self.ack(ftype)
@@ -816,7 +840,7 @@ class SerialGyro:
             self.ack(ftype)
             log("serial_gyro: stream stop")
         else:
-            self.ack(ftype, 4)
+            self.ack(ftype, 1)
 
 
 # --------------------------------------------------------------------------------------------
@@ -958,11 +982,18 @@ class CanGyro:
             if not data:
                 return
             c = data[0]
+            want = {1: 1, 2: 3, 3: 1, 4: 1}
+            if c not in want:
+                self.broadcast(can_frame(self.REPLY, [c, 1]))
+                return
+            if len(data) != want[c] or (c == 2 and data[1:3] == b"\0\0"):
+                self.broadcast(can_frame(self.REPLY, [c, 2]))
+                return
             if c == 1:
                 self.gyro.zero()
                 self.broadcast(can_frame(self.REPLY, [1, 0]))
             elif c == 2:
-                rate = struct.unpack("<H", bytes(data[1:3]).ljust(2, b"\0"))[0]
+                rate = struct.unpack("<H", data[1:3])[0]
                 log("can: stream start %d Hz" % rate)
                 self.streamer.start(rate)
                 self.broadcast(can_frame(self.REPLY, [2, 0]))
@@ -970,12 +1001,8 @@ class CanGyro:
                 self.streamer.stop()
                 log("can: stream stop")
                 self.broadcast(can_frame(self.REPLY, [3, 0]))
-            elif c == 4:
-                st = 0x80 if (self.args.gyro_fault_from
-                              and self.gyro.latched >= self.args.gyro_fault_from) else 0
+            elif c == 4:  # answered 0: the status bits come on the heartbeat
                 self.broadcast(can_frame(self.REPLY, [4, 0]))
-            else:
-                self.broadcast(can_frame(self.REPLY, [c, 4]))
 
 
 # --------------------------------------------------------------------------------------------
