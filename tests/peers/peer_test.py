@@ -192,7 +192,7 @@ def k_bound(angles):
 
 def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 90), rate=60,
              expect_rc=0, expect_flags=(), check_k=True, fault_reading_absent_from=None,
-             peer_log_forbids=()):
+             peer_log_forbids=(), peer_log_requires=()):
     """One `gyrocal run` against a fresh peer. Returns a summary line."""
     workdir = tempfile.mkdtemp(prefix="gyrocal-peer-%s-" % name)
     peer = Peer(workdir, list(peer_opts) + ["--counter-bits", str(counter_bits)])
@@ -220,6 +220,9 @@ def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 9
             "\n".join(p.stderr.splitlines()[-25:]), "\n".join(peer.log().splitlines()[-25:]))
         check(p.returncode == expect_rc, "exit status %d, expected %d%s"
               % (p.returncode, expect_rc, diag))
+        for need in peer_log_requires:
+            check(need in peer.log(), "the peer's log lacks %r: the fault never happened%s"
+                  % (need, diag))
         results_path = os.path.join(out, "results.json")
         rows = raw_rows(os.path.join(out, "raw.csv"))
         summary = "%s: exit %d in %.1f s wall" % (name, p.returncode, wall)
@@ -410,12 +413,14 @@ def counter32_wrap_serial():
 def hangup_line_turntable():
     # The line pty closes 3 s after its first request (in run 1 or 2) and a new pty appears
     # at the same path 2 s later.
-    return run_case("hangup_line_turntable", "line", "can", ["--line-hangup", "3:2"])
+    return run_case("hangup_line_turntable", "line", "can", ["--line-hangup", "3:2"],
+                    peer_log_requires=("line: back",))
 
 
 @case
 def hangup_serial_gyro():
-    return run_case("hangup_serial_gyro", "modbus", "serial", ["--serial-gyro-hangup", "3:2"])
+    return run_case("hangup_serial_gyro", "modbus", "serial", ["--serial-gyro-hangup", "3:2"],
+                    peer_log_requires=("serial_gyro: back",))
 
 
 def main():
