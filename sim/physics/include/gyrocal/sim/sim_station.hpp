@@ -95,9 +95,9 @@ struct Truth {
 // number skips one, as after a frame lost on the link).
 struct GyroStatusWindow {
     std::uint8_t bits = 0;
-    bool lose_frame = false;
     double start_s = 0.0;
     double duration_s = 0.0;
+    bool lose_frame = false;
 };
 
 struct LinkLossWindow {
