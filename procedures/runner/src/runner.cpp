@@ -93,8 +93,15 @@ Result<void> Runner::check_interrupt() const {
     return {};
 }
 
+// How often a followed move's stream is drained: 10 samples at 100 Hz, far from any receive
+// queue's limit (a Linux socket's default holds about 278 CAN frames).
+constexpr auto kFollowDrain = std::chrono::milliseconds{100};
+
 Result<void> Runner::wait_for(Clock::duration d) {
-    const auto slice = std::chrono::duration_cast<Clock::duration>(options_.interrupt_slice);
+    auto slice = std::chrono::duration_cast<Clock::duration>(options_.interrupt_slice);
+    if (following_) {
+        slice = std::min<Clock::duration>(slice, kFollowDrain);
+    }
     while (d > Clock::duration::zero()) {
         if (auto r = check_interrupt(); !r) {
             return r;
@@ -102,6 +109,13 @@ Result<void> Runner::wait_for(Clock::duration d) {
         const auto step = std::min(d, slice);
         clock_.sleep_for(step);
         d -= step;
+        if (following_) {
+            auto taken = devices_.gyro->take_samples();
+            if (!taken) {
+                return taken.error();
+            }
+            followed_.insert(followed_.end(), taken.value().begin(), taken.value().end());
+        }
     }
     return {};
 }
@@ -329,14 +343,17 @@ Result<double> Runner::counter_follow_rate(double distance_deg, double rate_deg_
 // unseen, and the run stops rather than take a wrong count (issue 16.2).
 Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg_s, double rate_hz,
                                             const engine::Op& op) {
+    following_ = false;
     const auto stopped = devices_.gyro->stop_stream();
-    const auto samples = devices_.gyro->take_samples();
+    auto samples = devices_.gyro->take_samples();
     if (!stopped) {
         return located(op, stopped.error());
     }
     if (!samples) {
         return located(op, samples.error());
     }
+    samples.value().insert(samples.value().begin(), followed_.begin(), followed_.end());
+    followed_.clear();
     const int bits = devices_.gyro->counter_bits();
     const double half = std::ldexp(1.0, bits - 1);
     const double k = *limits_.gyro_counts_per_deg;
@@ -384,10 +401,14 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
         if (auto st = devices_.gyro->start_stream(follow.value()); !st) {
             return located(op, st.error());
         }
+        following_ = true;
+        followed_.clear();
     }
     auto r = relative ? devices_.turntable->move_by(target, rate)
                       : devices_.turntable->move_to(target, rate);
     if (!r) {
+        following_ = false;
+        followed_.clear();
         return located(op, r.error());
     }
     const auto arrival = t0 + to_duration(predicted);

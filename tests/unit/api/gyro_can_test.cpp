@@ -300,6 +300,17 @@ TEST(GyroCanCommand, Replies) {
     bad = f;
     bad.data[0] = 0x09;
     EXPECT_FALSE(decode_reply(layout, bad).ok());
+    bad = f;
+    bad.len = 1;
+    EXPECT_FALSE(decode_reply(layout, bad).ok());
+    // A longer reply is its first two bytes: status 4 answered [4, 0, 0x04].
+    auto longer = encode_reply(layout, GyroCommand::status, 0);
+    longer.len = 3;
+    longer.data[2] = 0x04;
+    const auto l = decode_reply(layout, longer);
+    ASSERT_TRUE(l.ok());
+    EXPECT_EQ(l.value().first, GyroCommand::status);
+    EXPECT_EQ(l.value().second, 0);
 }
 
 TEST(GyroCanSync, GoldenFrameAndOthersIgnored) {

@@ -289,8 +289,11 @@ Result<std::pair<GyroCommand, std::uint8_t>> decode_reply(const GyroCanLayout& l
     if (frame.id != layout.reply_id) {
         return frame_error("reply", frame, "expected id " + hex_id(layout.reply_id));
     }
-    if (frame.len != 2) {
-        return frame_error("reply", frame, "expected len 2");
+    // [0] and [1] are the reply; a DAQ that sends more (a status, a vendor's extra bytes) is
+    // answered by its first two, never taken for no reply at all (found by the independent
+    // peer: a status reply of DLC 3 gave "no reply to status within 500 ms").
+    if (frame.len < 2) {
+        return frame_error("reply", frame, "expected len 2 or more");
     }
     const auto command = command_from_code(frame.data[0]);
     if (!command) {

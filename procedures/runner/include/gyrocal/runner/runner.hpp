@@ -195,6 +195,13 @@ class Runner {
 
     Clock::time_point start_;
     Clock::time_point run_zero_;  // the last zero of both readings: t_s counts from it
+    // While a move is followed (a narrow counter streamed through it): the stream samples
+    // taken so far. wait_for drains the DAQ into it every kFollowDrain, as a host must: a CAN
+    // receive queue left unread overflows in about a second at 100 Hz and the bus drops the
+    // frames, so the wraps they carried would be lost (issue 16.2, found by the
+    // independent peer).
+    bool following_ = false;
+    std::vector<drivers::GyroSample> followed_;
     std::vector<double> durations_;
     std::vector<analysis::RawReading> readings_;
     std::vector<analysis::Flag> flags_;
