@@ -115,23 +115,12 @@ int main(int argc, char** argv) {
                 "minimum %.4f; %zu readings\n",
                 test::to_string(path), o.station_s, o.wall_s, o.station_s / o.wall_s,
                 o.station_s / minimum.total(), o.readings.size());
-            // Where the difference goes: a reading's n triggers open its n slots of the window
-            // (the last slot is not waited out), and each wait for the table ends at most one
-            // status poll after it is in position.
-            const runner::RunnerOptions options;
-            double unwaited_s = 0.0;
-            for (const engine::Op& op : plan.ops) {
-                if (const auto* r = std::get_if<engine::Sample>(&op.kind)) {
-                    const double n =
-                        std::max(1.0, std::round(r->average_s * options.samples_per_second));
-                    unwaited_s += r->average_s / n;
-                }
-            }
-            std::printf(
-                "%-10s station - minimum = %+.3f s: readings' last slots %+.3f s, the "
-                "rest (polls, rounding) %+.3f s\n",
-                "", o.station_s - minimum.total(), -unwaited_s,
-                o.station_s - minimum.total() + unwaited_s);
+            // Where the difference goes: a reading's window is waited out whole (its last
+            // slot too, so readings come at the procedure's interval), and each wait for the
+            // table ends at most one status poll after it is in position: the rest is polls
+            // and rounding.
+            std::printf("%-10s station - minimum = %+.3f s (polls, rounding)\n", "",
+                        o.station_s - minimum.total());
         }
         std::printf("targets: >= 5000x over real protocols, station / minimum <= 1.10\n");
         return ok ? 0 : 1;
