@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "gyrocal/api/protocol/gyro_status.hpp"
+#include "gyrocal/api/protocol/sample_sequencer.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
 
@@ -497,7 +498,11 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
                                                            std::to_string(id)));
         }
         notes.warmup = notes.warmup || (sample.status & protocol::kStatusWarmup) != 0;
-        notes.frames_lost += sample.lost_before;
+        if (sample.lost_before >= protocol::kLostUnknown) {
+            notes.lost_unknown = true;  // the link was reopened: how many is not known
+        } else {
+            notes.frames_lost += sample.lost_before;
+        }
         if (!table) {
             auto p = latch->latched_position(id);
             if (!p && p.error().code == Errc::fault) {
@@ -534,7 +539,15 @@ std::vector<std::string> Runner::flag_reading(const engine::Sample& s, const eng
                                    " latched sample(s) lost and retried with a new trigger (" +
                                    notes.retry_reason + ")");
     }
-    if (notes.frames_lost > 0) {
+    if (notes.lost_unknown) {
+        codes.emplace_back("frames_lost");
+        flag("frames_lost",
+             reading +
+                 "gyro frames lost in the DAQ's sequence during the reading, how "
+                 "many unknown: the DAQ's link was reopened" +
+                 (notes.frames_lost > 0 ? " (and " + std::to_string(notes.frames_lost) + " more)"
+                                        : std::string{}));
+    } else if (notes.frames_lost > 0) {
         codes.emplace_back("frames_lost");
         flag("frames_lost", reading + std::to_string(notes.frames_lost) +
                                 " gyro frame(s) lost in the DAQ's sequence during the reading");

@@ -92,7 +92,7 @@ class FramedGyro final : public GyroDaq {
     std::uint32_t lost_carry_ = 0;         // lost before the zero's baseline sample
     int stream_rate_hz_ = 0;               // the stream running, 0 for none
     // What the next sample reports lost after a reconnect: an unknown number.
-    static constexpr std::uint32_t kLostAtReconnect = 0xFFFF;
+    static constexpr std::uint32_t kLostAtReconnect = protocol::kLostUnknown;
     std::deque<protocol::SerialAck> acks_;
     std::map<std::uint16_t, GyroSample> latched_;
     std::deque<std::uint16_t> latched_order_;
