@@ -40,7 +40,18 @@ std::string pdf_text(const std::filesystem::path& pdf) {
         }
         ::pclose(p);
     }
-    return text;
+    // Lines wrap where the page is full, which depends on the paths in the flags' messages:
+    // every run of white space is one space, so a phrase matches wherever it wraps.
+    std::string flat;
+    for (const char c : text) {
+        const bool space = c == ' ' || c == '\n' || c == '\t' || c == '\f' || c == '\r';
+        if (!space) {
+            flat += c;
+        } else if (!flat.empty() && flat.back() != ' ') {
+            flat += ' ';
+        }
+    }
+    return flat;
 }
 
 // config/sim.yaml with `faults` put at the top of its sim: section (the last section).
