@@ -28,6 +28,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 if(GYROCAL_BUILD_TESTS)

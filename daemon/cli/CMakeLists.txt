@@ -2,7 +2,6 @@
 add_library(gyrocal_cli
     src/analyze_command.cpp
     src/atomic_file.cpp
-    src/base64.cpp
     src/cli.cpp
     src/client_connection.cpp
     src/client_support.cpp

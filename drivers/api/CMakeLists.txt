@@ -3,6 +3,7 @@
 # config goes through; and the pure wire-protocol codecs that the simulator serves and the
 # drivers speak.
 add_library(gyrocal_api
+    src/base64.cpp
     src/clock.cpp
     src/device.cpp
     src/device_log.cpp
@@ -28,8 +29,9 @@ target_include_directories(gyrocal_api PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # PUBLIC: yaml_reader.hpp hands out YAML nodes, plugin.hpp and device_log.hpp spdlog loggers.
+# PRIVATE: libcrypto (SHA-256, base64) stays behind sha256.hpp and base64.hpp.
 target_link_libraries(gyrocal_api PUBLIC yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS}
-                                  PRIVATE gyrocal_warnings)
+                                  PRIVATE OpenSSL::Crypto gyrocal_warnings)
 target_compile_definitions(gyrocal_api PRIVATE
     GYROCAL_BUILD_PLUGIN_DIR="${GYROCAL_PLUGIN_BUILD_DIR}"
     GYROCAL_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")

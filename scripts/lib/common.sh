@@ -8,7 +8,7 @@ GYROCAL_BUILD="${GYROCAL_BUILD:-$GYROCAL_ROOT/build}"
 GYROCAL_PACKAGES=(
     cmake ninja-build g++ pkg-config
     libboost-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
-    nlohmann-json3-dev libsqlite3-dev
+    nlohmann-json3-dev libsqlite3-dev libssl-dev
     libcairo2-dev fonts-dejavu-core poppler-utils python3
     libgtest-dev libgmock-dev
     mbpoll

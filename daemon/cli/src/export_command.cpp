@@ -6,7 +6,7 @@
 
 #include "atomic_file.hpp"
 #include "client_commands.hpp"
-#include "gyrocal/cli/base64.hpp"
+#include "gyrocal/api/base64.hpp"
 #include "gyrocal/cli/cli.hpp"
 
 namespace gyrocal::cli {

@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 
+#include "gyrocal/api/base64.hpp"
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/station_devices.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
@@ -68,36 +69,6 @@ struct Server::Client {
 };
 
 namespace {
-
-std::string base64(const std::vector<std::uint8_t>& data) {
-    static constexpr char kAlphabet[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((data.size() + 2) / 3 * 4);
-    std::size_t i = 0;
-    for (; i + 2 < data.size(); i += 3) {
-        const std::uint32_t v =
-            (std::uint32_t{data[i]} << 16U) | (std::uint32_t{data[i + 1]} << 8U) | data[i + 2];
-        out += kAlphabet[(v >> 18U) & 63U];
-        out += kAlphabet[(v >> 12U) & 63U];
-        out += kAlphabet[(v >> 6U) & 63U];
-        out += kAlphabet[v & 63U];
-    }
-    if (i + 1 == data.size()) {
-        const std::uint32_t v = std::uint32_t{data[i]} << 16U;
-        out += kAlphabet[(v >> 18U) & 63U];
-        out += kAlphabet[(v >> 12U) & 63U];
-        out += "==";
-    } else if (i + 2 == data.size()) {
-        const std::uint32_t v =
-            (std::uint32_t{data[i]} << 16U) | (std::uint32_t{data[i + 1]} << 8U);
-        out += kAlphabet[(v >> 18U) & 63U];
-        out += kAlphabet[(v >> 12U) & 63U];
-        out += kAlphabet[(v >> 6U) & 63U];
-        out += '=';
-    }
-    return out;
-}
 
 std::string new_session_id(const std::string& station) {
     const std::string now = journal::utc_now();  // 2024-05-01T12:34:56.789Z
@@ -1263,7 +1234,8 @@ std::string Server::certificate(const Json& id, const std::string& session) {
                                      "session " + session + " has no certificate (it is " +
                                          std::string{journal::to_string(rec.value().state)} + ")");
     }
-    return control::encode_ok(id, {{"session", session}, {"pdf_base64", base64(*pdf.value())}});
+    return control::encode_ok(id,
+                              {{"session", session}, {"pdf_base64", encode_base64(*pdf.value())}});
 }
 
 }  // namespace gyrocal::daemon

@@ -1,114 +1,70 @@
 #include "gyrocal/api/sha256.hpp"
 
+#include <openssl/evp.h>
+
+#include <stdexcept>
+
 namespace gyrocal {
 
 namespace {
 
-constexpr std::array<std::uint32_t, 64> kK = {
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-
-constexpr std::uint32_t rotr(std::uint32_t x, unsigned n) {
-    return (x >> n) | (x << (32U - n));
-}
-
-}  // namespace
-
-Sha256::Sha256()
-    : h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-         0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
-
-void Sha256::block(const std::uint8_t* p) {
-    std::array<std::uint32_t, 64> w{};
-    for (std::size_t i = 0; i < 16; ++i) {
-        w[i] = (std::uint32_t{p[4 * i]} << 24U) | (std::uint32_t{p[4 * i + 1]} << 16U) |
-               (std::uint32_t{p[4 * i + 2]} << 8U) | std::uint32_t{p[4 * i + 3]};
-    }
-    for (std::size_t i = 16; i < 64; ++i) {
-        const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3U);
-        const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10U);
-        w[i] = w[i - 16] + s0 + w[i - 7] + s1;
-    }
-    auto [a, b, c, d, e, f, g, h] = h_;
-    for (std::size_t i = 0; i < 64; ++i) {
-        const std::uint32_t s1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
-        const std::uint32_t ch = (e & f) ^ (~e & g);
-        const std::uint32_t t1 = h + s1 + ch + kK[i] + w[i];
-        const std::uint32_t s0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
-        const std::uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
-        const std::uint32_t t2 = s0 + maj;
-        h = g;
-        g = f;
-        f = e;
-        e = d + t1;
-        d = c;
-        c = b;
-        b = a;
-        a = t1 + t2;
-    }
-    const std::array<std::uint32_t, 8> add{a, b, c, d, e, f, g, h};
-    for (std::size_t i = 0; i < 8; ++i) {
-        h_[i] += add[i];
-    }
-}
-
-void Sha256::update(std::string_view bytes) {
-    length_ += bytes.size();
-    for (char ch : bytes) {
-        buffer_[used_++] = static_cast<std::uint8_t>(ch);
-        if (used_ == 64) {
-            block(buffer_.data());
-            used_ = 0;
-        }
-    }
-}
-
-std::array<std::uint8_t, 32> Sha256::digest() {
-    const std::uint64_t bits = length_ * 8U;
-    buffer_[used_++] = 0x80;
-    if (used_ > 56) {
-        while (used_ < 64) {
-            buffer_[used_++] = 0;
-        }
-        block(buffer_.data());
-        used_ = 0;
-    }
-    while (used_ < 56) {
-        buffer_[used_++] = 0;
-    }
-    for (int i = 7; i >= 0; --i) {
-        buffer_[used_++] = static_cast<std::uint8_t>(bits >> (8U * static_cast<unsigned>(i)));
-    }
-    block(buffer_.data());
-    std::array<std::uint8_t, 32> out{};
-    for (std::size_t i = 0; i < 8; ++i) {
-        for (std::size_t j = 0; j < 4; ++j) {
-            out[4 * i + j] = static_cast<std::uint8_t>(h_[i] >> (24U - 8U * j));
-        }
+std::string to_hex(const std::array<std::uint8_t, 32>& d) {
+    static constexpr char kDigits[] = "0123456789abcdef";
+    std::string out;
+    out.reserve(2 * d.size());
+    for (const std::uint8_t b : d) {
+        out += kDigits[b >> 4U];
+        out += kDigits[b & 0x0FU];
     }
     return out;
 }
 
-std::string Sha256::hex() {
-    static constexpr char kHex[] = "0123456789abcdef";
-    std::string s;
-    for (std::uint8_t b : digest()) {
-        s.push_back(kHex[b >> 4U]);
-        s.push_back(kHex[b & 0xFU]);
+// libcrypto fails only on allocation or a broken provider set-up: nothing a caller can handle.
+void check(int ok, const char* what) {
+    if (ok != 1) {
+        throw std::runtime_error(std::string{"SHA-256: "} + what + " failed in libcrypto");
     }
-    return s;
+}
+
+}  // namespace
+
+struct Sha256::Context {
+    struct Free {
+        void operator()(EVP_MD_CTX* c) const { EVP_MD_CTX_free(c); }
+    };
+    std::unique_ptr<EVP_MD_CTX, Free> ctx{EVP_MD_CTX_new()};
+};
+
+Sha256::Sha256() : context_(std::make_unique<Context>()) {
+    check(context_->ctx != nullptr ? 1 : 0, "EVP_MD_CTX_new");
+    check(EVP_DigestInit_ex(context_->ctx.get(), EVP_sha256(), nullptr), "EVP_DigestInit_ex");
+}
+
+Sha256::~Sha256() = default;
+
+void Sha256::update(std::string_view bytes) {
+    check(EVP_DigestUpdate(context_->ctx.get(), bytes.data(), bytes.size()), "EVP_DigestUpdate");
+}
+
+std::array<std::uint8_t, 32> Sha256::digest() {
+    std::array<std::uint8_t, 32> out{};
+    unsigned int size = 0;
+    check(EVP_DigestFinal_ex(context_->ctx.get(), out.data(), &size), "EVP_DigestFinal_ex");
+    check(size == out.size() ? 1 : 0, "the digest's length");
+    return out;
+}
+
+std::string Sha256::hex() {
+    return to_hex(digest());
 }
 
 std::string sha256_hex(std::string_view bytes) {
-    Sha256 h;
-    h.update(bytes);
-    return h.hex();
+    std::array<std::uint8_t, 32> out{};
+    unsigned int size = 0;
+    check(EVP_Digest(bytes.data(), bytes.size(), out.data(), &size, EVP_sha256(), nullptr),
+          "EVP_Digest");
+    check(size == out.size() ? 1 : 0, "the digest's length");
+    return to_hex(out);
 }
 
 }  // namespace gyrocal

@@ -1,6 +1,7 @@
 add_subdirectory(plugins)
 gyrocal_add_test(api_test LABEL unit
     SOURCES
+        base64_test.cpp
         clock_test.cpp
         device_log_test.cpp
         diagnostic_test.cpp

@@ -1,7 +1,6 @@
 gyrocal_add_test(cli_test LABEL unit
     SOURCES
         analyze_command_test.cpp
-        base64_test.cpp
         client_commands_test.cpp
         client_connection_test.cpp
         fake_daemon.cpp
