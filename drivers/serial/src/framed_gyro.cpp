@@ -93,11 +93,8 @@ void FramedGyro::do_disconnect() {
 // kLostAtReconnect samples were lost (an unknown number: a narrow counter followed through a
 // move is then refused, README "Trigger contract"), and a stream that ran is started again.
 Result<void> FramedGyro::reconnect(const std::string& cause) {
-    link_.close();
-    auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms));
-    if (!r) {
-        return failed(make_error(Errc::io, name() + ": " + link_.device() + " " + cause +
-                                               " and did not come back: " + r.error().message));
+    if (auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms), cause); !r) {
+        return failed(make_error(Errc::io, name() + ": " + r.error().message));
     }
     update_stats([](DeviceStats& s) { ++s.reconnects; });
     garbage_base_ += framer_.garbage_bytes();

@@ -152,11 +152,8 @@ void LineTurntable::do_disconnect() {
 }
 
 Result<void> LineTurntable::reconnect(const std::string& cause) {
-    link_.close();
-    auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms));
-    if (!r) {
-        return failed(make_error(Errc::io, name() + ": " + link_.device() + " " + cause +
-                                               " and did not come back: " + r.error().message));
+    if (auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms), cause); !r) {
+        return failed(make_error(Errc::io, name() + ": " + r.error().message));
     }
     update_stats([](DeviceStats& s) { ++s.reconnects; });
     framer_ = protocol::LineFramer{};

@@ -105,7 +105,8 @@ bool SerialLink::is_open() const {
     return port_ && port_->IsOpen();
 }
 
-Result<int> SerialLink::reopen(std::chrono::milliseconds budget) {
+Result<int> SerialLink::reopen(std::chrono::milliseconds budget, const std::string& cause) {
+    close();
     const auto start = std::chrono::steady_clock::now();
     auto wait = std::chrono::milliseconds{50};
     for (int attempt = 1;; ++attempt) {
@@ -116,8 +117,9 @@ Result<int> SerialLink::reopen(std::chrono::milliseconds budget) {
         const auto spent = std::chrono::steady_clock::now() - start;
         if (spent + wait > budget) {
             return make_error(
-                r.error().code,
-                r.error().message + " (" + std::to_string(attempt) + " attempts over " +
+                Errc::io,
+                device_ + " " + cause + " and did not come back: " + r.error().message + " (" +
+                    std::to_string(attempt) + " attempts over " +
                     std::to_string(
                         std::chrono::duration_cast<std::chrono::milliseconds>(spent).count()) +
                     " ms)");

@@ -129,13 +129,11 @@ steps:
     EXPECT_THAT(runner.flags()[0].message, HasSubstr("beyond 5 s (Appendix A)"));
 }
 
-// Forwards to the simulated gyro, but reports the count n at an even trigger and n + 1 at an
-// odd one, as a count sitting on a pulse edge does.
-class EdgeCountGyro : public drivers::GyroDaq {
+// Forwards every operation to the simulated gyro; a test overrides what it changes.
+class ForwardingGyro : public drivers::GyroDaq {
   public:
-    static constexpr std::int64_t kBase = 166'200;
-    explicit EdgeCountGyro(std::unique_ptr<drivers::GyroDaq> inner)
-        : GyroDaq("edge"), inner_(std::move(inner)) {}
+    ForwardingGyro(std::string name, std::unique_ptr<drivers::GyroDaq> inner)
+        : GyroDaq(std::move(name)), inner_(std::move(inner)) {}
 
   protected:
     Result<void> do_connect() override { return inner_->connect(); }
@@ -144,11 +142,7 @@ class EdgeCountGyro : public drivers::GyroDaq {
     void do_disconnect() override { inner_->disconnect(); }
     Result<void> do_zero() override { return inner_->zero(); }
     Result<drivers::GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override {
-        auto s = inner_->read_latched(trigger, timeout);
-        if (s) {
-            s.value().counts = kBase + static_cast<std::int64_t>(trigger % 2U);
-        }
-        return s;
+        return inner_->read_latched(trigger, timeout);
     }
     Result<void> do_start_stream(double rate_hz) override { return inner_->start_stream(rate_hz); }
     Result<void> do_stop_stream() override { return inner_->stop_stream(); }
@@ -161,6 +155,24 @@ class EdgeCountGyro : public drivers::GyroDaq {
 
   private:
     std::unique_ptr<drivers::GyroDaq> inner_;
+};
+
+// Forwards to the simulated gyro, but reports the count n at an even trigger and n + 1 at an
+// odd one, as a count sitting on a pulse edge does.
+class EdgeCountGyro : public ForwardingGyro {
+  public:
+    static constexpr std::int64_t kBase = 166'200;
+    explicit EdgeCountGyro(std::unique_ptr<drivers::GyroDaq> inner)
+        : ForwardingGyro("edge", std::move(inner)) {}
+
+  protected:
+    Result<drivers::GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override {
+        auto s = ForwardingGyro::do_read_latched(trigger, timeout);
+        if (s) {
+            s.value().counts = kBase + static_cast<std::int64_t>(trigger % 2U);
+        }
+        return s;
+    }
 };
 
 TEST_F(RunnerOnSim, AKReadingKeepsTheFractionOfItsMeanCount) {
@@ -187,33 +199,19 @@ steps:
 
 // Forwards to the simulated gyro, but each latched read costs `kLatency` of station time first,
 // as a real link's round trips do (a trigger, a latch request and its read-back).
-class SlowLatchGyro : public drivers::GyroDaq {
+class SlowLatchGyro : public ForwardingGyro {
   public:
     static constexpr auto kLatency = std::chrono::milliseconds(4);
     SlowLatchGyro(std::unique_ptr<drivers::GyroDaq> inner, Clock& clock)
-        : GyroDaq("slow"), inner_(std::move(inner)), clock_(clock) {}
+        : ForwardingGyro("slow", std::move(inner)), clock_(clock) {}
 
   protected:
-    Result<void> do_connect() override { return inner_->connect(); }
-    Result<void> do_activate() override { return inner_->activate(); }
-    void do_deactivate() override { inner_->deactivate(); }
-    void do_disconnect() override { inner_->disconnect(); }
-    Result<void> do_zero() override { return inner_->zero(); }
     Result<drivers::GyroSample> do_read_latched(std::uint32_t trigger, Seconds timeout) override {
         clock_.sleep_for(kLatency);
-        return inner_->read_latched(trigger, timeout);
-    }
-    Result<void> do_start_stream(double rate_hz) override { return inner_->start_stream(rate_hz); }
-    Result<void> do_stop_stream() override { return inner_->stop_stream(); }
-    Result<std::vector<drivers::GyroSample>> do_take_samples() override {
-        return inner_->take_samples();
-    }
-    Result<void> do_software_trigger(std::uint32_t trigger) override {
-        return inner_->software_trigger(trigger);
+        return ForwardingGyro::do_read_latched(trigger, timeout);
     }
 
   private:
-    std::unique_ptr<drivers::GyroDaq> inner_;
     Clock& clock_;
 };
 

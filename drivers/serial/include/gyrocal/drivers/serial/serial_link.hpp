@@ -44,8 +44,9 @@ class SerialLink {
     // path): opens the device last opened again, trying at 50 ms, then doubling up to 1 s
     // between attempts, on the steady clock (the device comes back in real time), until
     // `budget` has passed. Returns the attempts it took, or the last failure naming how long
-    // it tried. A budget of 0 tries once.
-    Result<int> reopen(std::chrono::milliseconds budget);
+    // it tried. A budget of 0 tries once. Closes the port first; `cause` says what happened
+    // ("hung up (end of file)"), for the error: "<device> <cause> and did not come back: …".
+    Result<int> reopen(std::chrono::milliseconds budget, const std::string& cause);
     const std::string& device() const { return device_; }
 
     Result<void> write(std::span<const std::uint8_t> bytes);
