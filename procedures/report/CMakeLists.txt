@@ -2,6 +2,7 @@
 # certificate PDF (cairo).
 add_library(gyrocal_report
     src/appendix_b_table.cpp
+    src/certificate_data.cpp
     src/certificate_pdf.cpp
     src/results_json.cpp
     src/statements.cpp)

@@ -9,49 +9,11 @@
 // (E, R, Bs, Cv, Cg in that order; a plot whose data is absent is left out).
 
 #include <filesystem>
-#include <optional>
-#include <string>
-#include <vector>
 
-#include "gyrocal/analysis/analyze.hpp"
-#include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/api/result.hpp"
+#include "gyrocal/report/certificate_data.hpp"
 
 namespace gyrocal::report {
-
-struct CertificateIdentity {
-    std::string session_id;
-    std::string instrument_model;
-    std::string instrument_serial;
-    std::string station_name;
-    std::string operator_name;
-    std::string date;  // ISO 8601
-    std::string procedure;
-    std::string procedure_hash;
-};
-
-// Environment during the session; an absent bound is printed as "not recorded".
-struct CertificateConditions {
-    std::optional<double> temperature_min_c;
-    std::optional<double> temperature_max_c;
-    std::optional<double> humidity_min_pct;
-    std::optional<double> humidity_max_pct;
-};
-
-struct StandardUsed {
-    std::string name;
-    std::string model;
-    std::string serial;
-    std::string certificate;
-};
-
-struct CertificateInput {
-    CertificateIdentity identity;
-    CertificateConditions conditions;
-    std::vector<StandardUsed> standards;
-    const analysis::AnalysisResult* result = nullptr;  // required
-    const analysis::RawDataSet* raw = nullptr;         // for the Bs, Cv and Cg plots; optional
-};
 
 // Pages the certificate for `result` has: the results page, the budget page and as many
 // pages as its text runs on to (flags, records), then ⌈plots / 3⌉, the plots being E, R, Bs
