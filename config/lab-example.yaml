@@ -10,9 +10,12 @@ site:
   latitude_deg: 39.98            # for the Earth-rate correction of 7.1
 turntable:
   mpe_arcsec: 0.10               # from the turntable's own calibration certificate
+  manufacturer: the turntable's maker
   model: precision low-speed turntable
   serial: T-0001
-  certificate: calibration certificate of the turntable, valid to 2027-06
+  certificate: the turntable's calibration certificate number
+  calibrated_by: the body that calibrated it
+  due: 2027-06-30                # `start` and `gyrocal run` refuse it after this date
   driver:
     type: modbus-turntable
     transport: tcp

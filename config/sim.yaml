@@ -7,7 +7,13 @@ site:
   latitude_deg: 40.0
 turntable:
   mpe_arcsec: 0.10            # the standard's stated positioning MPE (clause 6.1)
+  # The standard's identity, for the certificate (17025 7.8.4.1) and the due-date check.
+  manufacturer: gyrocal project
   model: gyrocal-sim turntable
+  serial: SIM-T-0001
+  certificate: SIM-CAL-T-2026-001
+  calibrated_by: the simulator's own model (no real calibration)
+  due: 2030-06-30
   driver: { type: sim-turntable }
 gyro:
   tilt_deg: 0.1               # stated bound on ψ (A.4.2)
@@ -15,8 +21,18 @@ gyro:
   earth_rate_compensation: automatic  # it tracks its pointing (sim.gyro.compensation: tracking)
   driver: { type: sim-gyro }
 trigger:
+  model: gyrocal-sim trigger timer
+  serial: SIM-TRG-0001
+  certificate: SIM-CAL-TRG-2026-001
+  calibrated_by: the simulator's own model (no real calibration)
+  due: 2030-06-30
   driver: { type: sim-trigger }
 environment:
+  model: gyrocal-sim environment sensor
+  serial: SIM-ENV-0001
+  certificate: SIM-CAL-ENV-2026-001
+  calibrated_by: the simulator's own model (no real calibration)
+  due: 2030-06-30
   driver: { type: sim-environment }
 procedure:
   max_read_delay_s: 30        # Appendix A: 0.5 min

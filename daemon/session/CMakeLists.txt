@@ -12,3 +12,5 @@ target_link_libraries(gyrocal_session
     PUBLIC gyrocal::runner gyrocal::journal gyrocal::station gyrocal::engine gyrocal::analysis
            gyrocal::api nlohmann_json::nlohmann_json
     PRIVATE gyrocal::report yaml-cpp Threads::Threads gyrocal_warnings)
+# One version, project(VERSION): what the outputs record as their software.
+target_compile_definitions(gyrocal_session PRIVATE GYROCAL_RELEASE="${PROJECT_VERSION}")

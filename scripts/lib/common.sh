@@ -9,7 +9,7 @@ GYROCAL_PACKAGES=(
     cmake ninja-build g++ pkg-config
     libboost-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
     nlohmann-json3-dev libsqlite3-dev libssl-dev
-    libcairo2-dev fonts-dejavu-core poppler-utils python3
+    libcairo2-dev fonts-dejavu-core fonts-noto-cjk poppler-utils python3
     libgtest-dev libgmock-dev
     mbpoll
 )

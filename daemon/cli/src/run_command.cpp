@@ -27,6 +27,7 @@
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
 #include "gyrocal/session/outputs.hpp"
+#include "gyrocal/station/laboratory.hpp"
 #include "gyrocal/station/station.hpp"
 
 namespace gyrocal::cli {
@@ -44,7 +45,13 @@ struct RunArgs {
     std::string instrument_serial = "unknown";
     std::string operator_name = "unknown";
     std::string session_id;
-    std::string date;  // the certificate's, YYYY-MM-DD; today (UTC) by default
+    std::string date;        // the certificate's, YYYY-MM-DD; today (UTC) by default
+    std::string laboratory;  // the laboratory file; empty: none
+    std::string customer;
+    std::string customer_address;
+    std::string manufacturer;
+    std::optional<std::string> override_reason;  // runs with a standard past its due date
+    std::string language = "zh-en";
 };
 
 std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) {
@@ -61,6 +68,11 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
                               : k == "--operator"          ? &a.operator_name
                               : k == "--session-id"        ? &a.session_id
                               : k == "--date"              ? &a.date
+                              : k == "--laboratory"        ? &a.laboratory
+                              : k == "--customer"          ? &a.customer
+                              : k == "--customer-address"  ? &a.customer_address
+                              : k == "--manufacturer"      ? &a.manufacturer
+                              : k == "--language"          ? &a.language
                                                            : nullptr;
         if (target != nullptr) {
             const auto v = value();
@@ -73,6 +85,11 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
             if (!a.plugins) {
                 return "--plugins needs a directory";
             }
+        } else if (k == "--override") {
+            a.override_reason = value();
+            if (!a.override_reason || a.override_reason->empty()) {
+                return "--override needs a reason";
+            }
         } else if (k == "--json") {
             a.json = true;
         } else if (k == "--yes") {
@@ -83,6 +100,12 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
     }
     if (a.station.empty() || a.procedure.empty() || a.out.empty()) {
         return "--station, --procedure and --out are required";
+    }
+    if (!report::parse_language(a.language)) {
+        return "--language " + a.language + ": expected zh-en, zh or en";
+    }
+    if (!a.date.empty() && !station::is_iso_date(a.date)) {
+        return "--date " + a.date + ": expected a date YYYY-MM-DD";
     }
     return std::nullopt;
 }
@@ -104,6 +127,8 @@ void print_diagnostics(const InputError& e, std::ostream& err) {
 // Runs the plan and writes its outputs. From here on the table may move, so nothing is bad
 // input any more: every failure exits 1, after raw.csv has every reading taken.
 int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Station& st,
+                  const std::optional<station::Laboratory>& lab,
+                  const std::vector<report::OverrideRecord>& overrides,
                   const std::string& procedure_text, drivers::StationDevices& devices, Clock& clock,
                   const std::filesystem::path& dir, std::ostream& out, std::ostream& err) {
     runner::Runner run(plan, st.limits, devices, clock);
@@ -155,6 +180,11 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     in.procedure_text = procedure_text;
     in.identity = {a.session_id, a.instrument_model, a.instrument_serial, a.operator_name,
                    a.date.empty() ? session::utc_date() : a.date};
+    in.certificate.language = *report::parse_language(a.language);
+    in.certificate.laboratory = lab ? &*lab : nullptr;
+    in.certificate.customer = {a.customer, a.customer_address};
+    in.certificate.instrument_manufacturer = a.manufacturer;
+    in.certificate.overrides = overrides;
     in.readings = run.readings();
     in.flags = run.flags();
     in.conditions = run.conditions();
@@ -220,7 +250,9 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
         err << "gyrocal run: " << *problem << "\n"
             << "usage: gyrocal run --station FILE --procedure FILE --out DIR [--json]\n"
                "       [--instrument-model M] [--instrument-serial S] [--operator NAME]\n"
-               "       [--session-id ID] [--date YYYY-MM-DD] [--plugins DIR] [--yes]\n";
+               "       [--session-id ID] [--date YYYY-MM-DD] [--plugins DIR] [--yes]\n"
+               "       [--laboratory FILE] [--customer NAME] [--customer-address A]\n"
+               "       [--manufacturer M] [--language zh-en|zh|en] [--override REASON]\n";
         return kExitBadInput;
     }
     try {
@@ -238,6 +270,30 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
             for (const auto& d : compiled.errors) {
                 err << "error: " << d.describe() << "\n";
             }
+            return kExitBadInput;
+        }
+        std::optional<station::Laboratory> lab;
+        if (!a.laboratory.empty()) {
+            lab = station::load_laboratory(a.laboratory);
+        }
+        // A standard past its due date stops the calibration before anything moves, unless
+        // the operator overrides it with a reason, which the certificate then states.
+        const std::string today = a.date.empty() ? session::utc_date() : a.date;
+        std::vector<report::OverrideRecord> overrides;
+        const auto due = station::standards_due(st.standards, today);
+        for (const auto& d : due) {
+            if (!a.override_reason) {
+                err << "error: " << st.file << ": " << station::describe_due(d)
+                    << ": a standard past its due date is refused\n";
+            } else {
+                overrides.push_back(
+                    {station::describe_due(d), *a.override_reason, a.operator_name});
+                err << "warning: " << station::describe_due(d) << ": overridden ("
+                    << *a.override_reason << ")\n";
+            }
+        }
+        if (!due.empty() && !a.override_reason) {
+            err << "gyrocal run: --override REASON runs it, and the certificate says so\n";
             return kExitBadInput;
         }
         // What the results record is what was compiled, not what the files say hours later.
@@ -262,7 +318,8 @@ int run_command(std::span<const std::string> args, std::ostream& out, std::ostre
                 "run-" +
                 std::to_string(std::chrono::duration_cast<std::chrono::seconds>(now).count());
         }
-        return run_and_write(a, compiled.plan, st, procedure_text, devices, *clock, dir, out, err);
+        return run_and_write(a, compiled.plan, st, lab, overrides, procedure_text, devices, *clock,
+                             dir, out, err);
     } catch (const InputError& e) {
         print_diagnostics(e, err);
         return kExitBadInput;

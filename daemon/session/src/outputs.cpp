@@ -12,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "gyrocal/api/sha256.hpp"
@@ -23,15 +24,59 @@ namespace gyrocal::session {
 
 namespace {
 
-// The station's name and the standard (the turntable) as the station file states them.
-void describe_station(const station::Station& station, report::CertificateInput& in) {
-    in.identity.station_name = station.name;
-    report::StandardUsed standard;
-    standard.name = "low-speed turntable (reference standard, clause 6.1)";
-    standard.model = station.turntable.model;
-    standard.serial = station.turntable.serial;
-    standard.certificate = station.turntable.certificate;
-    in.standards.push_back(standard);
+// The station's name and place and its standards as the station file states them, and the
+// laboratory, customer and status as the session gives them.
+void describe(const OutputsInput& in, report::CertificateInput& cert) {
+    const station::Station& station = *in.station;
+    const CertificateContext& c = in.certificate;
+    cert.identity.station_name = station.name;
+    for (const auto& s : station.standards) {
+        report::StandardUsed used;
+        used.role = s.role;
+        used.name = s.role == "turntable" ? "low-speed turntable (clause 6.1)"
+                    : s.role == "trigger" ? "trigger timer (clause 6.1)"
+                                          : "environment sensor (clause 6.2)";
+        used.manufacturer = s.manufacturer;
+        used.model = s.model;
+        used.serial = s.serial;
+        used.certificate = s.certificate;
+        used.calibrated_by = s.calibrated_by;
+        used.due = s.due;
+        cert.standards.push_back(std::move(used));
+    }
+    if (c.laboratory != nullptr) {
+        cert.laboratory = c.laboratory->identity;
+    }
+    cert.identity.place = !station.location.empty() ? station.location : cert.laboratory.address;
+    cert.language = c.language;
+    cert.customer = c.customer;
+    cert.overrides = c.overrides;
+    cert.status = c.status;
+    cert.identity.instrument_manufacturer = c.instrument_manufacturer;
+    cert.identity.calibration_first =
+        c.calibration_first.empty() ? in.identity.date : c.calibration_first;
+    cert.identity.calibration_last =
+        c.calibration_last.empty() ? cert.identity.calibration_first : c.calibration_last;
+    cert.identity.software = software_version();
+}
+
+// The rates, ascending, and the pointings, in the order first used, of the readings.
+void conditions_used(const std::vector<analysis::RawReading>& readings,
+                     report::CertificateInput& cert) {
+    std::set<double> rates;
+    for (const auto& r : readings) {
+        if (r.rate_deg_s) {
+            rates.insert(*r.rate_deg_s);
+        }
+        if (r.pointing) {
+            const std::string p{to_string(*r.pointing)};
+            if (std::find(cert.pointings.begin(), cert.pointings.end(), p) ==
+                cert.pointings.end()) {
+                cert.pointings.push_back(p);
+            }
+        }
+    }
+    cert.rates_deg_s.assign(rates.begin(), rates.end());
 }
 
 std::vector<analysis::Flag> unique_flags(const std::vector<analysis::Flag>& flags) {
@@ -171,6 +216,10 @@ std::string procedure_text(const engine::Plan& plan) {
     return text;
 }
 
+std::string software_version() {
+    return std::string{"gyrocal "} + GYROCAL_RELEASE;
+}
+
 std::string utc_date() {
     const std::time_t t = std::time(nullptr);
     std::tm tm{};
@@ -243,6 +292,39 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
           {"temperature_max_c", opt(c.temperature_max_c)},
           {"humidity_min_pct", opt(c.humidity_min_pct)},
           {"humidity_max_pct", opt(c.humidity_max_pct)}}}};
+    const CertificateContext& cc = in.certificate;
+    j["session"]["instrument"]["manufacturer"] = cc.instrument_manufacturer;
+    j["session"]["raw_csv_sha256"] = sha256_hex(out.raw_csv);
+    j["session"]["software"] = software_version();
+    j["session"]["customer"] = {{"name", cc.customer.name}, {"address", cc.customer.address}};
+    j["session"]["laboratory"] =
+        cc.laboratory == nullptr ? nlohmann::ordered_json(nullptr)
+                                 : nlohmann::ordered_json{{"name", cc.laboratory->identity.name},
+                                                          {"file", cc.laboratory->file},
+                                                          {"sha256", cc.laboratory->sha256}};
+    nlohmann::ordered_json standards = nlohmann::ordered_json::array();
+    for (const auto& st : station.standards) {
+        standards.push_back({{"role", st.role},
+                             {"manufacturer", st.manufacturer},
+                             {"model", st.model},
+                             {"serial", st.serial},
+                             {"certificate", st.certificate},
+                             {"calibrated_by", st.calibrated_by},
+                             {"due", st.due}});
+    }
+    j["session"]["standards"] = std::move(standards);
+    nlohmann::ordered_json overrides = nlohmann::ordered_json::array();
+    for (const auto& o : cc.overrides) {
+        overrides.push_back({{"what", o.what}, {"reason", o.reason}, {"by", o.by}});
+    }
+    j["session"]["overrides"] = std::move(overrides);
+    j["certificate"] = {{"issued", cc.status.issued},
+                        {"number", cc.status.number},
+                        {"issue_date", cc.status.issue_date},
+                        {"signatory", cc.status.signatory.name},
+                        {"replaces", cc.status.replaces},
+                        {"correction", cc.status.correction},
+                        {"language", report::to_string(cc.language)}};
     out.results_json = j.dump(2) + "\n";
 
     report::CertificateInput cert;
@@ -255,7 +337,9 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     cert.identity.procedure_hash = "sha256:" + procedure_hash;
     cert.conditions = {c.temperature_min_c, c.temperature_max_c, c.humidity_min_pct,
                        c.humidity_max_pct};
-    describe_station(station, cert);
+    describe(in, cert);
+    conditions_used(data.readings, cert);
+    cert.identity.raw_sha256 = sha256_hex(out.raw_csv);
     cert.result = &out.analysed;
     cert.raw = &analysed;
     // Drawn into a private temporary file, read back, removed.

@@ -19,6 +19,7 @@
 
 #include "format.hpp"
 #include "gyrocal/metrology/rounding.hpp"
+#include "gyrocal/report/flag_text.hpp"
 #include "statements.hpp"
 
 namespace gyrocal::report {
@@ -41,8 +42,51 @@ constexpr double kPageH = 841.890;
 constexpr double kMargin = 56.69;
 constexpr double kContentW = kPageW - 2.0 * kMargin;
 constexpr double kBottom = kPageH - kMargin - 18.0;  // above the page footer
+// DejaVu Sans has the ″ ° ᵢ ₆₀ glyphs; Noto Sans CJK SC (fonts-noto-cjk) the Chinese. cairo's
+// text API takes one face at a time, so text is drawn in runs, each in the face that has it.
 constexpr const char* kFont = "DejaVu Sans";
+constexpr const char* kFontCjk = "Noto Sans CJK SC";
+
+// The code point at s[i] and its length in bytes (a malformed byte counts as one).
+std::pair<char32_t, std::size_t> decode(const std::string& s, std::size_t i) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const std::size_t n = b < 0x80           ? 1
+                          : (b >> 5) == 0x6  ? 2
+                          : (b >> 4) == 0xE  ? 3
+                          : (b >> 3) == 0x1E ? 4
+                                             : 1;
+    if (n == 1 || i + n > s.size()) {
+        return {b, 1};
+    }
+    char32_t c = b & (0x7F >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+        c = (c << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+    }
+    return {c, n};
+}
+
+// CJK radicals to ideographs, CJK punctuation, compatibility ideographs, full-width forms.
+bool is_cjk(char32_t c) {
+    return (c >= 0x2E80 && c <= 0x9FFF) || (c >= 0xF900 && c <= 0xFAFF) ||
+           (c >= 0xFE30 && c <= 0xFE4F) || (c >= 0xFF00 && c <= 0xFFEF);
+}
+
+// The text in runs of one face: {run, is CJK}.
+std::vector<std::pair<std::string, bool>> face_runs(const std::string& s) {
+    std::vector<std::pair<std::string, bool>> runs;
+    for (std::size_t i = 0; i < s.size();) {
+        const auto [c, n] = decode(s, i);
+        const bool cjk = is_cjk(c);
+        if (runs.empty() || runs.back().second != cjk) {
+            runs.emplace_back(std::string{}, cjk);
+        }
+        runs.back().first.append(s, i, n);
+        i += n;
+    }
+    return runs;
+}
 constexpr int kPlotsPerPage = 3;
+constexpr double kKeyWidth = 165.0;  // the key column of the certificate's fields
 
 // ---------------------------------------------------------------- data for the plots
 
@@ -266,19 +310,32 @@ class Writer {
     Writer(cairo_t* cr, const CertificateInput& in, int pages) : cr_(cr), in_(in), pages_(pages) {}
 
     void font(double size, bool bold = false) {
-        cairo_select_font_face(cr_, kFont, CAIRO_FONT_SLANT_NORMAL,
-                               bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-        cairo_set_font_size(cr_, size);
         size_ = size;
+        bold_ = bold;
+        face(false);
     }
     double width(const std::string& s) {
-        cairo_text_extents_t e;
-        cairo_text_extents(cr_, s.c_str(), &e);
-        return e.x_advance;
+        double w = 0.0;
+        for (const auto& [run, cjk] : face_runs(s)) {
+            face(cjk);
+            cairo_text_extents_t e;
+            cairo_text_extents(cr_, run.c_str(), &e);
+            w += e.x_advance;
+        }
+        face(false);
+        return w;
+    }
+    // Draws `s` at the current point, run by run (each run advances the point).
+    void show(const std::string& s) {
+        for (const auto& [run, cjk] : face_runs(s)) {
+            face(cjk);
+            cairo_show_text(cr_, run.c_str());
+        }
+        face(false);
     }
     void text(double x, double baseline, const std::string& s) {
         cairo_move_to(cr_, x, baseline);
-        cairo_show_text(cr_, s.c_str());
+        show(s);
     }
     void text_right(double x, double baseline, const std::string& s) {
         text(x - width(s), baseline, s);
@@ -287,25 +344,58 @@ class Writer {
         text(x - width(s) / 2.0, baseline, s);
     }
 
-    // Splits text into lines no wider than `w` at the current font, breaking at spaces.
+    // Splits text into lines no wider than `w` at the current font: at spaces, between Chinese
+    // characters (which take no spaces), and inside a word wider than a line (a hash, a path),
+    // so no line runs past the margin whatever the text.
     std::vector<std::string> wrap(const std::string& s, double w) {
-        std::vector<std::string> lines;
-        std::string line;
+        struct Piece {
+            std::string text;
+            bool space_before;
+        };
+        std::vector<Piece> pieces;
         std::size_t pos = 0;
         while (pos <= s.size()) {
             std::size_t end = s.find(' ', pos);
             if (end == std::string::npos) {
                 end = s.size();
             }
-            const std::string word = s.substr(pos, end - pos);
-            const std::string candidate = line.empty() ? word : line + " " + word;
+            bool first = true;
+            std::string part;
+            const auto flush = [&] {
+                if (!part.empty()) {
+                    pieces.push_back({part, first && pos != 0});
+                    first = false;
+                    part.clear();
+                }
+            };
+            for (std::size_t i = pos; i < end;) {
+                const auto [c, n] = decode(s, i);
+                if (is_cjk(c)) {
+                    flush();
+                    part.assign(s, i, n);
+                    flush();
+                } else {
+                    if (!part.empty() && width(part + s.substr(i, n)) > w) {
+                        flush();
+                    }
+                    part.append(s, i, n);
+                }
+                i += n;
+            }
+            flush();
+            pos = end + 1;
+        }
+        std::vector<std::string> lines;
+        std::string line;
+        for (const auto& p : pieces) {
+            const std::string candidate =
+                line.empty() ? p.text : line + (p.space_before ? " " : "") + p.text;
             if (!line.empty() && width(candidate) > w) {
                 lines.push_back(line);
-                line = word;
+                line = p.text;
             } else {
                 line = candidate;
             }
-            pos = end + 1;
         }
         if (!line.empty() || lines.empty()) {
             lines.push_back(line);
@@ -313,7 +403,9 @@ class Writer {
         return lines;
     }
 
-    double line_height() const { return size_ * 1.35; }
+    // Noto Sans CJK's boxes are 1.45 em tall (DejaVu's 1.16): lines holding Chinese are set
+    // at 1.5 em, so no line's glyphs reach into the next one's.
+    double line_height() const { return size_ * (chinese() ? 1.5 : 1.35); }
 
     // A paragraph at the left margin from y_, wrapped to the content width.
     void paragraph(const std::string& s, double size, bool bold = false, double indent = 0.0) {
@@ -375,9 +467,9 @@ class Writer {
     void fields(const std::vector<std::pair<std::string, std::string>>& kv, double key_w = 120.0) {
         for (const auto& [k, v] : kv) {
             font(9.5);
-            need(9.5 * 1.35 * static_cast<double>(wrap(v, kContentW - key_w).size()));
+            need(line_height() * static_cast<double>(wrap(v, kContentW - key_w).size()));
             font(9.5, true);
-            y_ += 9.5 * 1.35;
+            y_ += line_height();
             text(kMargin, y_, k);
             font(9.5);
             const auto lines = wrap(v, kContentW - key_w);
@@ -391,18 +483,72 @@ class Writer {
     }
 
     // Starts page `n` (1-based): the running header and footer.
+    // A label in the certificate's language(s): "校准日期 Calibration date", or one of them.
+    std::string L(const char* zh, const std::string& en) const {
+        switch (in_.language) {
+            case Language::zh:
+                return zh;
+            case Language::en:
+                return en;
+            case Language::zh_en:
+                break;
+        }
+        return std::string{zh} + " " + en;
+    }
+    bool chinese() const { return in_.language != Language::en; }
+    // `s` cut, with an ellipsis, to fit `w` at the current font.
+    std::string fit(std::string s, double w) {
+        if (width(s) <= w) {
+            return s;
+        }
+        while (!s.empty() && width(s + "…") > w) {
+            do {
+                s.pop_back();
+            } while (!s.empty() && (static_cast<unsigned char>(s.back()) & 0xC0) == 0x80);
+            if (!s.empty() && static_cast<unsigned char>(s.back()) >= 0xC0) {
+                s.pop_back();
+            }
+        }
+        return s + "…";
+    }
+    bool english() const { return in_.language != Language::zh; }
+
+    // "No. GC-2026-0001", or the draft's name: every page carries it (17025 7.8.2.1 d).
+    std::string document_id() const {
+        if (in_.status.issued) {
+            return L("证书编号", "Certificate No.") + " " + in_.status.number;
+        }
+        return L("草稿", "DRAFT") + " · " + L("会话", "session") + " " + in_.identity.session_id;
+    }
+    std::string page_of(int n) const {
+        const std::string i = std::to_string(n);
+        const std::string total = std::to_string(pages_);
+        std::string out;
+        if (chinese()) {
+            out = "第 " + i + " 页 共 " + total + " 页";
+        }
+        if (english()) {
+            out += (out.empty() ? "" : " · ") + std::string{"page "} + i + " of " + total;
+        }
+        return out;
+    }
+
+    // Starts page `n` (1-based): the running header (the certificate's number) and footer
+    // ("page i of n" with the number again, the laboratory and the instrument).
     void begin_page(int n) {
         page_ = n;
         y_ = kMargin;
         cairo_set_source_rgb(cr_, 0.35, 0.35, 0.35);
         font(7.5);
         text(kMargin, kMargin - 18.0,
-             "gyrocal calibration certificate · session " + in_.identity.session_id);
-        text_right(kMargin + kContentW, kMargin - 18.0, in_.identity.date);
-        const std::string foot = "instrument " + in_.identity.instrument_model + ", serial " +
-                                 in_.identity.instrument_serial + " · page " + std::to_string(n) +
-                                 " of " + std::to_string(pages_);
-        text(kMargin, kPageH - kMargin + 4.0, foot);
+             L("校准证书", "Calibration certificate") + " · " + document_id());
+        text_right(kMargin + kContentW, kMargin - 18.0, page_of(n));
+        const std::string right = document_id() + " · " + page_of(n);
+        text_right(kMargin + kContentW, kPageH - kMargin + 4.0, right);
+        std::string left =
+            (in_.laboratory.name.empty() ? std::string{} : in_.laboratory.name + " · ") +
+            in_.identity.instrument_model + " " + in_.identity.instrument_serial;
+        text(kMargin, kPageH - kMargin + 4.0, fit(left, kContentW - width(right) - 12.0));
         cairo_set_source_rgb(cr_, 0.0, 0.0, 0.0);
     }
     void end_page() { cairo_show_page(cr_); }
@@ -428,6 +574,13 @@ class Writer {
     int page_ = 0;
     double y_ = kMargin;
     double size_ = 10.0;
+    bool bold_ = false;
+
+    void face(bool cjk) {
+        cairo_select_font_face(cr_, cjk ? kFontCjk : kFont, CAIRO_FONT_SLANT_NORMAL,
+                               bold_ ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_set_font_size(cr_, size_);
+    }
 };
 
 std::string range_text(const std::optional<double>& lo, const std::optional<double>& hi,
@@ -456,48 +609,129 @@ std::string or_unknown(const std::string& s) {
 
 // ---------------------------------------------------------------- page 1
 
+std::string dates_text(const CertificateIdentity& id) {
+    if (id.calibration_first.empty()) {
+        return or_unknown(id.calibration_last);
+    }
+    if (id.calibration_last.empty() || id.calibration_last == id.calibration_first) {
+        return id.calibration_first;
+    }
+    return id.calibration_first + " – " + id.calibration_last;
+}
+
+std::string rates_text(const CertificateInput& in) {
+    std::string out;
+    for (const double r : in.rates_deg_s) {
+        out += (out.empty() ? "" : ", ") + fmt("%g", r);
+    }
+    return out.empty() ? "not recorded" : out + " °/s";
+}
+
+std::string join(const std::vector<std::string>& parts, const char* sep) {
+    std::string out;
+    for (const auto& p : parts) {
+        out += (out.empty() ? "" : sep) + p;
+    }
+    return out;
+}
+
+// 17025 7.8.4.1 c): how the results are traceable. The laboratory's own statement when it
+// gives one.
+std::string traceability_text(const Writer& w, const CertificateInput& in) {
+    if (!in.laboratory.traceability.empty()) {
+        return in.laboratory.traceability;
+    }
+    return w.L(
+        "本次校准所用测量标准（转台、计时器、环境传感器）经上表所列证书溯源至国家计量基准"
+        "（JJG 2057 平面角计量器具检定系统）。",
+        "The results are traceable to the national standards of plane angle (JJG 2057) "
+        "through the calibration certificates of the standards listed above.");
+}
+
+// The deviations from the method, summarised where a reader of page 1 sees them: the overrides,
+// and the flags by kind (each one, with its reading, is on the budget page).
+std::vector<std::string> deviations(const Writer& w, const CertificateInput& in) {
+    std::vector<std::string> out;
+    for (const auto& o : in.overrides) {
+        out.push_back(w.L("规则被覆盖：", "Override: ") + o.what +
+                      (w.english() ? "; reason: " : "；原因：") + o.reason +
+                      (o.by.empty() ? "" : " (" + o.by + ")"));
+    }
+    const auto& flags = in.result->flags;
+    if (!flags.empty()) {
+        std::string text;
+        if (w.chinese()) {
+            text = "测量中标记 " + std::to_string(flags.size()) + " 项（" +
+                   flag_summary(flags, true) + "），逐项见“偏离与标记”。";
+        }
+        if (w.english()) {
+            text += (text.empty() ? "" : " ") + std::to_string(flags.size()) + " flag" +
+                    (flags.size() == 1 ? "" : "s") + " raised while measuring (" +
+                    flag_summary(flags, false) +
+                    "), each listed with its reading under \"Deviations and flags\".";
+        }
+        out.push_back(text);
+    }
+    return out;
+}
+
 void page_results(Writer& w, const CertificateInput& in) {
     const analysis::AnalysisResult& r = *in.result;
     const auto& id = in.identity;
-    w.paragraph("Calibration certificate — optical gyro goniometer", 17.0, true);
-    w.y() += 2.0;
-    w.paragraph(
-        "Calibrated after the calibration specification for optical gyro goniometers (JJF, "
-        "“Calibration Specification for Optical Gyro Goniometers”), clause 7, with the "
-        "uncertainty of Appendix A; this page is the inner page of Appendix B.",
-        9.0);
-
-    w.heading("Identity");
-    w.fields({{"Instrument model", or_unknown(id.instrument_model)},
-              {"Serial number", or_unknown(id.instrument_serial)},
-              {"Station", or_unknown(id.station_name)},
-              {"Operator", or_unknown(id.operator_name)},
-              {"Date", or_unknown(id.date)},
-              {"Session", or_unknown(id.session_id)},
-              {"Procedure", or_unknown(id.procedure)},
-              {"Procedure hash", or_unknown(id.procedure_hash)},
-              {"Raw readings", (r.source.empty() ? std::string{"—"} : r.source) + " (" +
-                                   std::to_string(r.rows) + " readings)"}});
-
-    w.heading("Conditions during the session");
-    w.fields({{"Temperature",
-               range_text(in.conditions.temperature_min_c, in.conditions.temperature_max_c, "°C")},
-              {"Relative humidity",
-               range_text(in.conditions.humidity_min_pct, in.conditions.humidity_max_pct, "%")}});
-
-    w.heading("Standards used");
-    if (in.standards.empty()) {
-        w.paragraph("none recorded", 9.5);
-    } else {
-        std::vector<std::vector<std::string>> rows;
-        for (const auto& s : in.standards) {
-            rows.push_back({s.name, s.model, s.serial, s.certificate});
+    const auto& lab = in.laboratory;
+    // The issuer first (17025 7.8.2.1 b), then what and for whom, then the results: page 1
+    // holds Appendix B's inner page and the summary of every deviation, whatever follows.
+    if (!lab.name.empty()) {
+        w.paragraph(lab.name, 11.0, true);
+        std::string line = lab.address;
+        if (!lab.accreditation.empty()) {
+            line += (line.empty() ? "" : " · ") + lab.accreditation;
         }
-        w.table({150.0, 110.0, 90.0, kContentW - 350.0},
-                {"standard", "model", "serial", "certificate"}, rows);
+        if (!line.empty()) {
+            w.paragraph(line, 8.0);
+        }
+        w.y() += 4.0;
     }
+    w.paragraph(w.L("光学陀螺测角仪校准证书", "Calibration certificate — optical gyro goniometer"),
+                15.0, true);
+    if (!in.status.issued) {
+        w.paragraph(w.L("草稿：尚未签发，不作为校准证书使用。",
+                        "DRAFT: not issued; not valid as a calibration certificate until a "
+                        "signatory issues it."),
+                    9.5, true);
+    } else if (!in.status.replaces.empty()) {
+        const bool amend = in.status.correction == "amendment";
+        w.paragraph((amend ? w.L("本证书修改证书", "This certificate amends certificate")
+                           : w.L("本证书替代证书", "This certificate replaces certificate")) +
+                        " " + in.status.replaces + ": " + in.status.correction_reason,
+                    9.5, true);
+    }
+    w.y() += 2.0;
+    w.paragraph(w.L(kSpecificationZh, "Calibrated after") + " " +
+                    (w.english() ? std::string{kSpecificationEn} +
+                                       ", clause 7, with the "
+                                       "uncertainty of Appendix A; the results are Appendix B's "
+                                       "inner page."
+                                 : std::string{"第 7 章，不确定度按附录 A。"}),
+                8.0);
+    w.y() += 2.0;
+    const auto customer = in.customer.address.empty()
+                              ? or_unknown(in.customer.name)
+                              : or_unknown(in.customer.name) + ", " + in.customer.address;
+    w.fields(
+        {{w.L("证书编号", "Certificate No."),
+          in.status.issued ? in.status.number : w.L("草稿，未编号", "draft, no number yet")},
+         {w.L("委托方", "Customer"), customer},
+         {w.L("被校仪器", "Instrument"),
+          w.L("光学陀螺测角仪", "optical gyro goniometer") + ", " +
+              join({or_unknown(id.instrument_manufacturer), or_unknown(id.instrument_model)}, " ") +
+              ", " + w.L("编号", "serial") + " " + or_unknown(id.instrument_serial)},
+         {w.L("校准日期", "Calibrated on"), dates_text(id)},
+         {w.L("签发日期", "Issued on"),
+          in.status.issued ? or_unknown(in.status.issue_date) : w.L("未签发", "not issued")}},
+        kKeyWidth);
 
-    w.heading("Calibration results (Appendix B)");
+    w.heading(w.L("校准结果（附录 B）", "Calibration results (Appendix B)"));
     const int d = r.uncertainty ? decimals_for(r.uncertainty->quantum) : 2;
     std::vector<std::vector<std::string>> rows;
     if (r.k) {
@@ -510,71 +744,150 @@ void page_results(Writer& w, const CertificateInput& in) {
                            : std::string{"; Earth rate corrected"})
                     : std::string{"; Earth rate not corrected"};
         note += fmt("; u(K) = %.2g counts/°", metrology::round_up_significant(r.k->result.u_k, 2));
-        rows.push_back({"1", "scale factor K", fmt("%.7g counts/°", r.k->result.k), note});
+        rows.push_back(
+            {"1", w.L("标度因数 K", "scale factor K"), fmt("%.7g counts/°", r.k->result.k), note});
     } else {
-        rows.push_back({"1", "scale factor K", kNotMeasured, ""});
+        rows.push_back({"1", w.L("标度因数 K", "scale factor K"), w.L("未测", kNotMeasured), ""});
     }
     if (r.k && r.k->result.linearity_percent) {
-        rows.push_back({"2", "scale-factor linearity Kl",
+        rows.push_back({"2", w.L("标度因数线性度 Kl", "scale-factor linearity Kl"),
                         fmt("%.3g %%", *r.k->result.linearity_percent),
                         std::to_string(r.k->runs) + " runs"});
     } else {
-        rows.push_back({"2", "scale-factor linearity Kl", kNotMeasured, ""});
+        rows.push_back({"2", w.L("标度因数线性度 Kl", "scale-factor linearity Kl"),
+                        w.L("未测", kNotMeasured), ""});
     }
     if (r.bs) {
-        rows.push_back({"3", "zero drift Bs", fmt("%.3g °/h", r.bs->bs.deg_h()),
+        rows.push_back({"3", w.L("零位漂移 Bs", "zero drift Bs"), fmt("%.3g °/h", r.bs->bs.deg_h()),
                         fmt("range-based %.3g °/h; ", r.bs->range_based.deg_h()) +
                             std::to_string(r.bs->readings) + " readings"});
     } else {
-        rows.push_back({"3", "zero drift Bs", kNotMeasured, ""});
+        rows.push_back({"3", w.L("零位漂移 Bs", "zero drift Bs"), w.L("未测", kNotMeasured), ""});
     }
-    rows.push_back({"4", "angular position deviation E",
-                    r.e ? "±" + fixed(r.e->result.e.arcsec(), d) + "″" : kNotMeasured,
+    rows.push_back({"4", w.L("角位置测量偏差 E", "angular position deviation E"),
+                    r.e ? "±" + fixed(r.e->result.e.arcsec(), d) + "″" : w.L("未测", kNotMeasured),
                     r.e ? "repeat " + std::to_string(r.e->repeat) + " at " +
                               condition_text(r.options.reference_rate_deg_s) + ", axis " +
                               std::string{to_string(r.options.reference_pointing)}
                         : ""});
-    rows.push_back({"5", "angular position repeatability R",
-                    r.r ? fixed(r.r->r.arcsec(), d) + "″" : kNotMeasured,
+    rows.push_back({"5", w.L("角位置测量重复性 R", "angular position repeatability R"),
+                    r.r ? fixed(r.r->r.arcsec(), d) + "″" : w.L("未测", kNotMeasured),
                     r.r ? "max Rᵢ over " + std::to_string(r.r->points.size()) + " points" +
                               fmt("; pooled %.2g″", r.r->pooled.arcsec()) +
                               fmt(" (ν = %.0f)", static_cast<double>(r.r->pooled_dof))
                         : ""});
-    rows.push_back({"6", "rate consistency Cv", r.cv ? consistency_text(*r.cv) : kNotMeasured,
+    rows.push_back({"6", w.L("速率一致性 Cv", "rate consistency Cv"),
+                    r.cv ? consistency_text(*r.cv) : w.L("未测", kNotMeasured),
                     r.cv ? "worst at " + condition_label(r.cv->result.worst_condition) + ", " +
                                fmt("%g°", r.cv->result.worst_point.deg())
                          : ""});
-    rows.push_back({"7", "pointing consistency Cg", r.cg ? consistency_text(*r.cg) : kNotMeasured,
+    rows.push_back({"7", w.L("指向一致性 Cg", "pointing consistency Cg"),
+                    r.cg ? consistency_text(*r.cg) : w.L("未测", kNotMeasured),
                     r.cg ? "worst at " + r.cg->result.worst_condition + ", " +
                                fmt("%g°", r.cg->result.worst_point.deg())
                          : ""});
-    w.table({18.0, 170.0, 120.0, kContentW - 308.0}, {"#", "item", "result", "remarks"}, rows, 9.5);
+    w.table({18.0, 170.0, 120.0, kContentW - 308.0},
+            {"#", w.L("校准项目", "item"), w.L("校准结果", "result"), w.L("说明", "remarks")}, rows,
+            9.5);
 
     w.y() += 4.0;
+    // Appendix B's footer, with the coverage probability 17025 7.8.4.1 a) and JJF 1059.1 ask
+    // beside k: k = 2 is taken for about 95 %.
+    const std::string coverage =
+        w.L("包含概率约为 95 %", "coverage probability approximately 95 %");
     if (r.uncertainty) {
-        w.paragraph("Measurement uncertainty of the angular position deviation: " +
-                        u_statement(*r.uncertainty),
+        w.paragraph(w.L("角位置测量偏差的测量不确定度：",
+                        "Measurement uncertainty of the angular position deviation: ") +
+                        u_statement(*r.uncertainty) + ", " + coverage,
                     10.0, true);
     } else {
-        w.paragraph(
-            "Measurement uncertainty of the angular position deviation: not evaluated (needs "
-            "the 7.5 repeats)",
-            10.0, true);
+        w.paragraph(w.L("角位置测量偏差的测量不确定度：未评定（需 7.5 的重复测量）",
+                        "Measurement uncertainty of the angular position deviation: not evaluated "
+                        "(needs the 7.5 repeats)"),
+                    10.0, true);
     }
     if (!r.conformity.empty()) {
         w.y() += 4.0;
-        w.paragraph(
-            "Statement of conformity (the probabilities take the measurand's PDF as "
-            "N(y, u_c²)):",
-            9.0, true);
+        w.paragraph(w.L("符合性声明", "Statement of conformity") +
+                        " (the probabilities take the measurand's PDF as N(y, u_c²)):",
+                    9.0, true);
         for (const auto& c : r.conformity) {
             w.paragraph(conformity_text(c), 8.5);
         }
     }
-    w.y() += 6.0;
+
+    w.heading(w.L("偏离", "Deviations from the method"));
+    const auto devs = deviations(w, in);
+    if (devs.empty()) {
+        w.paragraph(
+            w.L("无：校准按第 7 章和附录 A 进行，无偏离。",
+                "none: the calibration followed clause 7 and Appendix A without deviation."),
+            9.0);
+    }
+    for (const auto& line : devs) {
+        w.paragraph("• " + line, 9.0);
+    }
+
+    w.heading(w.L("校准", "Calibration"));
+    w.fields({{w.L("校准地点", "Place"), or_unknown(id.place)},
+              {w.L("测量站", "Station"), or_unknown(id.station_name)},
+              {w.L("校准员", "Operator"), or_unknown(id.operator_name)},
+              {w.L("速率", "Rates used"), rates_text(in)},
+              {w.L("指向", "Pointings used"),
+               in.pointings.empty() ? std::string{"not recorded"} : join(in.pointings, ", ")},
+              {w.L("会话", "Session"), or_unknown(id.session_id)},
+              {w.L("程序", "Procedure"),
+               or_unknown(id.procedure) + " (" + or_unknown(id.procedure_hash) + ")"},
+              {w.L("原始数据", "Raw data"),
+               (r.source.empty() ? std::string{"—"} : r.source) + ", " + std::to_string(r.rows) +
+                   (w.english() ? " readings, sha256:" : " 个读数，sha256:") +
+                   or_unknown(id.raw_sha256)},
+              {w.L("软件", "Software"), or_unknown(id.software)}},
+             kKeyWidth);
+
+    w.heading(w.L("校准环境条件", "Conditions during the calibration"));
+    w.fields({{w.L("温度", "Temperature"),
+               range_text(in.conditions.temperature_min_c, in.conditions.temperature_max_c, "°C")},
+              {w.L("相对湿度", "Relative humidity"),
+               range_text(in.conditions.humidity_min_pct, in.conditions.humidity_max_pct, "%")}},
+             kKeyWidth);
+
+    w.heading(w.L("所用测量标准", "Standards used"));
+    if (in.standards.empty()) {
+        w.paragraph(w.L("未记录", "none recorded"), 9.5);
+    } else {
+        std::vector<std::vector<std::string>> standards;
+        for (const auto& st : in.standards) {
+            standards.push_back({st.name, join({st.manufacturer, st.model}, " "),
+                                 or_unknown(st.serial),
+                                 or_unknown(st.certificate) +
+                                     (st.calibrated_by.empty() ? "" : ", " + st.calibrated_by),
+                                 or_unknown(st.due)});
+        }
+        w.table({130.0, 90.0, 70.0, kContentW - 350.0, 60.0},
+                {w.L("标准", "standard"), w.L("型号", "model"), w.L("编号", "serial"),
+                 w.L("证书", "certificate, by"), w.L("有效期至", "due")},
+                standards, 8.5);
+    }
+    w.paragraph(traceability_text(w, in), 8.5);
+
+    w.heading(w.L("签发", "Authorisation"));
+    if (in.status.issued) {
+        w.fields({{w.L("签发人", "Signatory"),
+                   in.status.signatory.name + (in.status.signatory.function.empty()
+                                                   ? ""
+                                                   : ", " + in.status.signatory.function)},
+                  {w.L("签发日期", "Date of issue"), in.status.issue_date}},
+                 kKeyWidth);
+    } else {
+        w.paragraph(w.L("尚未签发（草稿）。", "Not issued (draft)."), 9.0);
+    }
+    w.y() += 4.0;
     w.paragraph(
-        "The results relate only to the instrument calibrated, at the time and under the "
-        "conditions stated. Recommended recalibration interval: at most 12 months (clause 9).",
+        w.L("校准结果仅对被校仪器在所述时间和条件下有效。建议复校时间间隔不超过 12 个月（第 9 "
+            "章）。",
+            "The results relate only to the instrument calibrated, at the time and under the "
+            "conditions stated. Recommended recalibration interval: at most 12 months (clause 9)."),
         8.0);
 }
 
@@ -582,7 +895,8 @@ void page_results(Writer& w, const CertificateInput& in) {
 
 void page_budget(Writer& w, const CertificateInput& in) {
     const analysis::AnalysisResult& r = *in.result;
-    w.heading("Uncertainty budget of the angular position deviation (Appendix A)");
+    w.heading(w.L("角位置测量偏差的测量不确定度评定（附录 A）",
+                  "Uncertainty budget of the angular position deviation (Appendix A)"));
     if (r.uncertainty) {
         const auto& u = *r.uncertainty;
         const int d = decimals_for(u.quantum);
@@ -596,7 +910,9 @@ void page_budget(Writer& w, const CertificateInput& in) {
                             fixed(u.components_reported[i], d) + "″"});
         }
         w.table({62.0, kContentW - 62.0 - 36.0 - 72.0 - 62.0, 36.0, 72.0, 62.0},
-                {"component", "source", "type", "distribution", "u(xᵢ)"}, rows);
+                {w.L("分量", "component"), w.L("来源", "source"), w.L("类别", "type"),
+                 w.L("分布", "distribution"), "u(xᵢ)"},
+                rows);
         w.y() += 2.0;
         w.fields({{"Combined u_c", fixed(u.uc_reported, decimals_for(u.uc_quantum)) + "″ (" +
                                        fmt("%.4f", u.expanded.uc) + "″ unrounded)"},
@@ -621,7 +937,7 @@ void page_budget(Writer& w, const CertificateInput& in) {
         w.paragraph("Not evaluated: the budget's Type A component needs the 7.5 repeats.", 9.5);
     }
 
-    w.heading("Type B inputs");
+    w.heading(w.L("B 类评定的输入", "Type B inputs"));
     std::vector<std::vector<std::string>> inputs;
     for (const auto& p : r.station.provenance()) {
         inputs.push_back({p.key, fmt("%g", p.value),
@@ -632,12 +948,27 @@ void page_budget(Writer& w, const CertificateInput& in) {
         w.paragraph("station file: " + r.station.source, 8.0);
     }
 
-    w.heading("Flags");
+    w.heading(w.L("偏离与标记", "Deviations and flags"));
+    for (const auto& o : in.overrides) {
+        w.paragraph("• " + w.L("规则被覆盖", "Override") + ": " + o.what + "; " + o.reason +
+                        (o.by.empty() ? "" : " (" + o.by + ")"),
+                    9.0);
+    }
     if (r.flags.empty()) {
-        w.paragraph("none: the data follow the specification's conditions", 9.5);
+        w.paragraph(w.L("无标记：数据符合规范的条件。",
+                        "no flags: the data follow the specification's conditions"),
+                    9.5);
     } else {
         for (const auto& f : r.flags) {
-            w.paragraph("[" + f.code + "] " + f.message, 9.0);
+            const PlainFlag p = plain_flag(f);
+            std::string head = w.L(p.title_zh.c_str(), p.title_en);
+            if (p.reading) {
+                head += " — " + w.L("读数", "reading") + " " + std::to_string(*p.reading);
+            }
+            if (!p.where.empty()) {
+                head += " (" + p.where + ")";
+            }
+            w.paragraph("• " + head + ": " + p.detail, 8.5, false, 0.0);
         }
     }
 
@@ -648,13 +979,13 @@ void page_budget(Writer& w, const CertificateInput& in) {
             })) {
             heading += ", readings not analysed";
         }
-        w.heading(heading);
+        w.heading(w.L("记录", heading));
         for (const auto& f : r.records) {
             w.paragraph(f.message, 9.0);
         }
     }
 
-    w.heading("Method notes (Decisions used)");
+    w.heading(w.L("方法说明", "Method notes (Decisions used)"));
     std::vector<std::string> notes;
     if (r.k) {
         notes.push_back("K (7.1): the mean of Kᵢ = Cᵢ / θᵢ over " + std::to_string(r.k->runs) +
@@ -807,7 +1138,7 @@ void draw_plot(Writer& w, const Plot& p, double top, double height) {
     cairo_save(cr);
     cairo_move_to(cr, kMargin + 8.0, (ptop + pbottom) / 2.0 + w.width(p.y_label) / 2.0);
     cairo_rotate(cr, -std::numbers::pi / 2.0);
-    cairo_show_text(cr, p.y_label.c_str());
+    w.show(p.y_label);
     cairo_restore(cr);
 
     // Data: error bars, lines, markers.

@@ -71,7 +71,86 @@ std::string text_of(YamlMapReader& r, std::string_view key) {
     return r.string(key).value_or("");
 }
 
+// A standard's identity keys, bounded like every name the certificate prints.
+constexpr std::size_t kIdentityMax = 256;
+
+StandardIdentity read_standard(YamlMapReader& r, std::string role) {
+    StandardIdentity out;
+    out.role = std::move(role);
+    const auto read = [&](std::string_view key, std::string& into) {
+        into = text_of(r, key);
+        if (into.size() > kIdentityMax) {
+            r.error(key, "at most " + std::to_string(kIdentityMax) + " bytes");
+            into.clear();
+        }
+    };
+    read("manufacturer", out.manufacturer);
+    read("model", out.model);
+    read("serial", out.serial);
+    read("certificate", out.certificate);
+    read("calibrated_by", out.calibrated_by);
+    read("due", out.due);
+    if (!out.due.empty() && !is_iso_date(out.due)) {
+        r.error("due", "'" + out.due + "' is not a date YYYY-MM-DD");
+        out.due.clear();
+    }
+    return out;
+}
+
+bool stated(const StandardIdentity& s) {
+    return !(s.manufacturer.empty() && s.model.empty() && s.serial.empty() &&
+             s.certificate.empty() && s.calibrated_by.empty() && s.due.empty());
+}
+
 }  // namespace
+
+bool is_iso_date(const std::string& t) {
+    if (t.size() != 10 || t[4] != '-' || t[7] != '-') {
+        return false;
+    }
+    for (const std::size_t i : {0u, 1u, 2u, 3u, 5u, 6u, 8u, 9u}) {
+        if (t[i] < '0' || t[i] > '9') {
+            return false;
+        }
+    }
+    const int year = std::stoi(t.substr(0, 4));
+    const int month = std::stoi(t.substr(5, 2));
+    const int day = std::stoi(t.substr(8, 2));
+    if (month < 1 || month > 12 || day < 1) {
+        return false;
+    }
+    constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+    return day <= kDays[month - 1] + (month == 2 && leap ? 1 : 0);
+}
+
+std::vector<StandardIdentity> standards_due(const std::vector<StandardIdentity>& standards,
+                                            const std::string& date) {
+    std::vector<StandardIdentity> out;
+    for (const auto& s : standards) {
+        // ISO dates of one length compare as their text does.
+        if (!s.due.empty() && s.due < date) {
+            out.push_back(s);
+        }
+    }
+    return out;
+}
+
+std::string describe_due(const StandardIdentity& s) {
+    std::string name = s.role;
+    for (const std::string* part : {&s.manufacturer, &s.model}) {
+        if (!part->empty()) {
+            name += " " + *part;
+        }
+    }
+    if (!s.serial.empty()) {
+        name += " serial " + s.serial;
+    }
+    if (!s.certificate.empty()) {
+        name += " (certificate " + s.certificate + ")";
+    }
+    return name + " was due " + s.due;
+}
 
 drivers::StationDocument Station::document() const {
     return {file, config_dir, root};
@@ -116,10 +195,10 @@ Station parse_station(std::string text, std::string file, const drivers::PluginR
     s.limits.max_read_delay_s = s.inputs.max_read_delay_s;
     s.name = text_of(station, "name");
     station.string("id");
-    station.string("location");
+    s.location = text_of(station, "location");
     site.string("name");
-    s.turntable = {text_of(table, "model"), text_of(table, "serial"),
-                   text_of(table, "certificate")};
+    s.turntable = read_standard(table, "turntable");
+    s.standards.push_back(s.turntable);
     table.skip("driver");
     gyro.skip("driver");
     for (YamlMapReader* r : {&station, &site, &table, &gyro, &procedure}) {
@@ -128,6 +207,9 @@ Station parse_station(std::string text, std::string file, const drivers::PluginR
     for (const char* device : {"trigger", "environment"}) {
         YamlMapReader d = top.child(device);
         d.skip("driver");
+        if (StandardIdentity id = read_standard(d, device); stated(id)) {
+            s.standards.push_back(std::move(id));
+        }
         d.reject_unknown();
     }
     top.reject_unknown();

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "gyrocal/cli/cli.hpp"
+#include "pdf_tools.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::cli {
@@ -19,6 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using json = nlohmann::json;
+using test::pdf_text;
 
 const std::string kSource = GYROCAL_SOURCE_DIR;
 
@@ -27,31 +29,6 @@ std::string slurp(const std::filesystem::path& p) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-std::string pdf_text(const std::filesystem::path& pdf) {
-    std::string text;
-    const std::string command = "pdftotext -layout '" + pdf.string() + "' - 2>&1";
-    if (std::FILE* p = ::popen(command.c_str(), "r")) {
-        char buf[4096];
-        std::size_t n = 0;
-        while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) {
-            text.append(buf, n);
-        }
-        ::pclose(p);
-    }
-    // Lines wrap where the page is full, which depends on the paths in the flags' messages:
-    // every run of white space is one space, so a phrase matches wherever it wraps.
-    std::string flat;
-    for (const char c : text) {
-        const bool space = c == ' ' || c == '\n' || c == '\t' || c == '\f' || c == '\r';
-        if (!space) {
-            flat += c;
-        } else if (!flat.empty() && flat.back() != ' ') {
-            flat += ' ';
-        }
-    }
-    return flat;
 }
 
 // config/sim.yaml with `faults` put at the top of its sim: section (the last section).

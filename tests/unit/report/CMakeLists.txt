@@ -2,6 +2,7 @@
 gyrocal_add_test(report_test LABEL unit
     SOURCES
         appendix_b_table_test.cpp
+        certificate_layout_test.cpp
         certificate_pdf_test.cpp
     LIBS gyrocal::report gyrocal::station)
 target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -15,6 +15,7 @@
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/station/station.hpp"
+#include "pdf_tools.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::report {
@@ -27,30 +28,9 @@ using ::testing::Not;
 const std::string kData = std::string{GYROCAL_TEST_DATA_DIR} + "/example-session.csv";
 const std::string kStation = std::string{GYROCAL_TEST_DATA_DIR} + "/example-station.yaml";
 
-struct Run {
-    int status = -1;
-    std::string output;  // stdout and stderr
-};
-
-Run shell(const std::string& command) {
-    Run r;
-    std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-    if (p == nullptr) {
-        return r;
-    }
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) {
-        r.output.append(buf, n);
-    }
-    const int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-std::string quoted(const fs::path& p) {
-    return "'" + p.string() + "'";
-}
+using Run = test::ToolRun;
+using test::quoted;
+const auto shell = test::run_tool;
 
 // The poppler tools are a test dependency: missing, the test fails (never skips) and says how
 // to get them.
@@ -74,9 +54,7 @@ int pdf_pages(const fs::path& pdf) {
 }
 
 std::string pdf_text(const fs::path& pdf) {
-    const Run r = shell("pdftotext -layout " + quoted(pdf) + " -");
-    EXPECT_EQ(r.status, 0) << r.output;
-    return r.output;
+    return test::pdf_text(pdf);
 }
 
 // Renders every page at 30 dpi and checks one PNG per page came out.
@@ -121,10 +99,23 @@ const Example& example() {
 
 CertificateInput example_input() {
     CertificateInput in;
-    in.identity = {"S-2024-0117", "RLG-90 goniometer", "SN 4711-B", "example lab, bay 2",
-                   "A. Operator", "2024-05-17",        "full.yaml", "sha256:0123abcd"};
+    in.language = Language::en;  // the labels these tests look for; zh-en has its own tests
+    in.identity.session_id = "S-2024-0117";
+    in.identity.instrument_model = "RLG-90 goniometer";
+    in.identity.instrument_serial = "SN 4711-B";
+    in.identity.station_name = "example lab, bay 2";
+    in.identity.operator_name = "A. Operator";
+    in.identity.date = "2024-05-17";
+    in.identity.procedure = "full.yaml";
+    in.identity.procedure_hash = "sha256:0123abcd";
     in.conditions = {19.8, 20.4, 41.0, 47.5};
-    in.standards = {{"precision low-speed turntable", "LT-300", "T-0042", "CNAS 2024-118"}};
+    StandardUsed table;
+    table.role = "turntable";
+    table.name = "precision low-speed turntable";
+    table.model = "LT-300";
+    table.serial = "T-0042";
+    table.certificate = "CNAS 2024-118";
+    in.standards = {table};
     in.result = &example().result;
     in.raw = &example().raw;
     return in;
@@ -149,12 +140,13 @@ TEST(CertificatePdf, FullCampaignHasFivePagesWithTheItemsAndU) {
     ASSERT_TRUE(fs::exists(pdf));
     EXPECT_FALSE(fs::exists(dir.path() / ".certificate.pdf.tmp"));
 
-    // Page 1 Appendix B, page 2 the budget, the Monte Carlo, the inputs and the 16 flags,
-    // which run on to page 3 with the method notes (text flows on at the footer), then the
-    // plots three to a page: E, R, Bs on page 4, Cv and Cg on page 5 (the example campaign
-    // has all five).
-    EXPECT_EQ(pdf_pages(pdf), 5);
-    EXPECT_EQ(certificate_page_count(in), 5);
+    // Page 1 the identity, Appendix B and the deviations' summary, running on to page 2 with
+    // the calibration's details, conditions, standards and authorisation; page 3 the budget,
+    // the Monte Carlo, the inputs and the 17 flags, which run on to page 4 with the method
+    // notes (text flows on at the footer), then the plots three to a page: E, R, Bs on page 5,
+    // Cv and Cg on page 6 (the example campaign has all five).
+    EXPECT_EQ(pdf_pages(pdf), 6);
+    EXPECT_EQ(certificate_page_count(in), 6);
 
     const std::string text = pdf_text(pdf);
     for (const char* item : {"scale factor K", "scale-factor linearity Kl", "zero drift Bs",
@@ -178,15 +170,15 @@ TEST(CertificatePdf, FullCampaignHasFivePagesWithTheItemsAndU) {
     EXPECT_THAT(text, HasSubstr("u(θψ)"));
     EXPECT_THAT(text, HasSubstr("Zero drift: gyro readings"));
     EXPECT_THAT(text, HasSubstr("Pointing consistency: change against"));
-    EXPECT_THAT(text, HasSubstr("page 3 of 5"));
-    EXPECT_THAT(text, HasSubstr("page 5 of 5"));
-    // Nothing is drawn below the footer: the flags continue on page 3, after its header.
-    const auto page3 = text.find("page 2 of 5");  // the footer ends page 2
-    ASSERT_NE(page3, std::string::npos);
-    EXPECT_NE(text.find("[read_delay]", page3), std::string::npos);
+    EXPECT_THAT(text, HasSubstr("page 3 of 6"));
+    EXPECT_THAT(text, HasSubstr("page 6 of 6"));
+    // Nothing is drawn below the footer: the flags continue on page 4, after its header.
+    const auto page4 = text.rfind("page 3 of 6");  // the footer ends page 3
+    ASSERT_NE(page4, std::string::npos);
+    EXPECT_NE(text.find("reading taken late", page4), std::string::npos);
     EXPECT_THAT(text, HasSubstr("Monte Carlo (JCGM 101)"));
 
-    expect_renders(pdf, 5, dir.path());
+    expect_renders(pdf, 6, dir.path());
 }
 
 TEST(CertificatePdf, WithoutRawReadingsOnlyThePlotsOfTheResultRemain) {
@@ -196,12 +188,12 @@ TEST(CertificatePdf, WithoutRawReadingsOnlyThePlotsOfTheResultRemain) {
     CertificateInput in = example_input();
     in.raw = nullptr;  // E and R come from the result; Bs, Cv and Cg need the readings
     ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
-    // Pages 1–3 as in the full campaign, one page of plots.
-    EXPECT_EQ(pdf_pages(pdf), 4);
+    // Pages 1–4 as in the full campaign, one page of plots.
+    EXPECT_EQ(pdf_pages(pdf), 5);
     const std::string text = pdf_text(pdf);
     EXPECT_THAT(text, HasSubstr("Repeatability Rᵢ per calibration point"));
     EXPECT_THAT(text, Not(HasSubstr("Zero drift: gyro readings")));
-    expect_renders(pdf, 4, dir.path());
+    expect_renders(pdf, 5, dir.path());
 }
 
 TEST(CertificatePdf, AbsentItemsSayNotMeasuredAndNoPlotPageIsMade) {
@@ -217,16 +209,18 @@ TEST(CertificatePdf, AbsentItemsSayNotMeasuredAndNoPlotPageIsMade) {
         analysis::analyze(raw, analysis::default_station_inputs());
     CertificateInput in;
     in.identity.session_id = "k-only";
+    in.language = Language::en;
     in.result = &result;
     in.raw = &raw;
     const fs::path pdf = dir.path() / "c.pdf";
     ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
-    EXPECT_EQ(pdf_pages(pdf), 2);
+    // The results page runs on to a second, then the budget page: no plot page.
+    EXPECT_EQ(pdf_pages(pdf), 3);
     const std::string text = pdf_text(pdf);
     EXPECT_THAT(text, HasSubstr("not measured"));
     EXPECT_THAT(text, HasSubstr("not evaluated"));
     EXPECT_THAT(text, HasSubstr("not recorded"));  // no conditions given
-    expect_renders(pdf, 2, dir.path());
+    expect_renders(pdf, 3, dir.path());
 }
 
 TEST(CertificatePdf, MissingDirectoryIsAnIoErrorAndLeavesNothing) {

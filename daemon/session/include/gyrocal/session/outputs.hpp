@@ -15,7 +15,9 @@
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/api/result.hpp"
 #include "gyrocal/engine/plan.hpp"
+#include "gyrocal/report/certificate_data.hpp"
 #include "gyrocal/runner/runner.hpp"
+#include "gyrocal/station/laboratory.hpp"
 #include "gyrocal/station/station.hpp"
 
 namespace gyrocal::session {
@@ -28,12 +30,26 @@ struct SessionIdentity {
     std::string date;  // YYYY-MM-DD (UTC): the certificate's date and the PDF's creation date
 };
 
+// What the certificate says beyond the measurement (17025 7.8.2 and 7.8.4): who issues it, for
+// whom, in which language, whether it is issued yet, and the rules overridden at start.
+struct CertificateContext {
+    report::Language language = report::Language::zh_en;
+    const station::Laboratory* laboratory = nullptr;  // null: no laboratory file
+    report::CustomerIdentity customer;
+    std::string instrument_manufacturer;
+    std::vector<report::OverrideRecord> overrides;
+    report::CertificateStatus status;  // a draft unless issued
+    std::string calibration_first;     // YYYY-MM-DD; empty: the identity's date
+    std::string calibration_last;
+};
+
 struct OutputsInput {
     const engine::Plan* plan = nullptr;
     // The station the session ran on: its Type B inputs, identity and SHA-256.
     const station::Station* station = nullptr;
     std::string procedure_text;  // the plan's files as compiled: what the SHA-256 is taken over
     SessionIdentity identity;
+    CertificateContext certificate;
     std::vector<analysis::RawReading> readings;  // in plan order
     std::vector<analysis::Flag> flags;           // raised while measuring; repeats are dropped
     runner::Conditions conditions;
@@ -63,6 +79,9 @@ std::string raw_csv(const std::string& session_id, const engine::Plan& plan,
 // Throws InputError at raw.csv's rows (raw.csv:LINE) when a listed item cannot be formed from
 // them. Errors: the PDF (Errc::io).
 Result<Outputs> make_outputs(const OutputsInput& in);
+
+// "gyrocal 0.3.0": the software and version the outputs record (project(VERSION)).
+std::string software_version();
 
 // Today's date, UTC, YYYY-MM-DD.
 std::string utc_date();

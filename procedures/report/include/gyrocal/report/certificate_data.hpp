@@ -58,7 +58,7 @@ struct StandardUsed {
 struct OverrideRecord {
     std::string what;  // "turntable ACME T-1 serial 42 was due 2026-01-31"
     std::string reason;
-    std::string by;    // the operator who gave it
+    std::string by;  // the operator who gave it
 };
 
 // Draft or issued (17025 7.8.8): a finished session's certificate is a draft until a signatory
@@ -111,7 +111,7 @@ struct CertificateInput {
     std::vector<double> rates_deg_s;     // the rates the readings were taken at, ascending
     std::vector<std::string> pointings;  // the pointings, in the order first used
     const analysis::AnalysisResult* result = nullptr;  // required
-    const analysis::RawDataSet* raw = nullptr;  // for the Bs, Cv and Cg plots; optional
+    const analysis::RawDataSet* raw = nullptr;         // for the Bs, Cv and Cg plots; optional
 };
 
 // The specification the calibration follows, as its title page designates it (a draft: its

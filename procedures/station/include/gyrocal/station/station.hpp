@@ -10,10 +10,10 @@
 //   station:     { name, id, location }                        this model
 //   site:        { latitude_deg (analysis), name }
 //   turntable:   { mpe_arcsec (analysis), max_rate_deg_s, accel_deg_s2, pointing_time_s,
-//                  motorised_pointing, initial_pointing (engine), model, serial, certificate,
-//                  driver (the plugins) }
+//                  motorised_pointing, initial_pointing (engine), driver (the plugins), and
+//                  the standard's manufacturer, model, serial, certificate, calibrated_by, due }
 //   gyro:        { tilt_deg, drift_deg_h (analysis), driver }
-//   trigger:     { driver }        environment: { driver }
+//   trigger:     { driver, the standard's keys }   environment: { driver, the standard's keys }
 //   procedure:   { max_read_delay_s (analysis) }
 //   sim:         the sim plugin (sim.turntable's limits: the engine)
 // An unknown key, a duplicate key anywhere in the document, a wrong type or a value out of
@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/api/clock.hpp"
@@ -37,12 +38,29 @@
 
 namespace gyrocal::station {
 
-// The identity of a reference standard as the station file states it, for the certificate.
+// A reference standard or piece of measuring equipment as the station file states it, for the
+// certificate (17025 7.8.4.1) and the check of its due date: the turntable (clause 6.1), the
+// trigger timer and the environment sensor (clause 6.2), each from the keys
+// {manufacturer, model, serial, certificate, calibrated_by, due} of its section.
 struct StandardIdentity {
+    std::string role;  // turntable, trigger, environment
+    std::string manufacturer;
     std::string model;
     std::string serial;
-    std::string certificate;
+    std::string certificate;    // its own calibration certificate's number
+    std::string calibrated_by;  // who calibrated it
+    std::string due;            // YYYY-MM-DD, checked; empty when not stated
 };
+
+// "2026-01-31": four digits, a month 01–12, a day that month has (leap years too).
+bool is_iso_date(const std::string& text);
+
+// The standards whose due date lies before `date` (YYYY-MM-DD): what `start` and `gyrocal run`
+// refuse without `--override`.
+std::vector<StandardIdentity> standards_due(const std::vector<StandardIdentity>& standards,
+                                            const std::string& date);
+// "turntable ACME T-1 serial 42 (certificate C-1) was due 2026-01-31".
+std::string describe_due(const StandardIdentity& standard);
 
 struct Station {
     std::string file;                  // the name it was read under (diagnostics, records)
@@ -51,7 +69,11 @@ struct Station {
     std::string sha256;                // of `text`, 64 lowercase hex digits
     YAML::Node root;                   // the parsed document
     std::string name;                  // station.name; empty when absent
-    StandardIdentity turntable;        // turntable.{model, serial, certificate}
+    std::string location;              // station.location; empty when absent
+    StandardIdentity turntable;        // turntable.{manufacturer, model, serial, …}
+    // The standards with any identity stated: the turntable always, the trigger and the
+    // environment sensor when their sections say what they are.
+    std::vector<StandardIdentity> standards;
     engine::StationLimits limits;
     analysis::StationInputs inputs;
     bool simulated = false;  // it has a sim: section: it runs on a virtual clock

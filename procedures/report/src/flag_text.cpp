@@ -1,0 +1,168 @@
+#include "gyrocal/report/flag_text.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <utility>
+
+namespace gyrocal::report {
+
+namespace {
+
+struct Title {
+    const char* code;
+    const char* zh;
+    const char* en;
+};
+
+// Every code the runner and the analysis raise (README "Flags"); an unknown one keeps its code.
+constexpr Title kTitles[] = {
+    {"read_delay", "读数延迟", "reading taken late"},
+    {"rotation_time", "转动时间超限", "rotation took longer than its bound"},
+    {"rotation_bound", "转动时间超限", "rotation took longer than its bound"},
+    {"sample_retried", "采样丢失后重新触发", "sample lost and taken again"},
+    {"frames_lost", "陀螺数据帧丢失", "gyro data frames lost"},
+    {"gyro_warmup", "仪器处于预热状态", "instrument still warming up"},
+    {"table_unlatched", "转台位置未锁存", "table position read, not latched"},
+    {"table_not_in_position", "转台未到位", "table not reported in position"},
+    {"environment", "环境条件", "laboratory conditions"},
+    {"k_runs", "标度因数测量次数不足", "fewer scale-factor runs than 7.1 asks"},
+    {"k_earth_rate", "地球自转角速度", "Earth rate"},
+    {"earth_rate_uncompensated", "未补偿地球自转", "Earth rate not compensated"},
+    {"bs_readings", "零位漂移读数", "zero-drift readings"},
+    {"r_repeats", "重复测量次数不足", "fewer repeats than 7.5 asks"},
+    {"station_flag", "测量站标记", "flagged by the station"},
+};
+
+// "/a/b/clause7/e.yaml:29:11: rest" → {"e.yaml", 29, "rest"}; nullopt when it does not start
+// with a location.
+struct Located {
+    std::string file;
+    long line = 0;
+    std::string rest;
+};
+
+std::optional<Located> take_location(const std::string& s) {
+    // The location ends at the first ": " after FILE:LINE[:COLUMN].
+    const auto end = s.find(": ");
+    if (end == std::string::npos) {
+        return std::nullopt;
+    }
+    const std::string head = s.substr(0, end);
+    if (head.find(' ') != std::string::npos) {
+        return std::nullopt;
+    }
+    std::size_t colon = head.find(':');
+    if (colon == std::string::npos || colon == 0) {
+        return std::nullopt;
+    }
+    char* stop = nullptr;
+    const long line = std::strtol(head.c_str() + colon + 1, &stop, 10);
+    if (stop == head.c_str() + colon + 1 || line <= 0 || (*stop != '\0' && *stop != ':')) {
+        return std::nullopt;
+    }
+    Located out;
+    const std::string path = head.substr(0, colon);
+    const auto slash = path.rfind('/');
+    out.file = slash == std::string::npos ? path : path.substr(slash + 1);
+    out.line = line;
+    out.rest = s.substr(end + 2);
+    return out;
+}
+
+// "reading 142: rest" → 142 and "rest".
+std::optional<std::pair<long, std::string>> take_reading(const std::string& s) {
+    static constexpr std::string_view kWord = "reading ";
+    if (s.compare(0, kWord.size(), kWord) != 0) {
+        return std::nullopt;
+    }
+    char* stop = nullptr;
+    const long n = std::strtol(s.c_str() + kWord.size(), &stop, 10);
+    if (stop == s.c_str() + kWord.size() || n <= 0 || *stop != ':') {
+        return std::nullopt;
+    }
+    std::string rest = stop + 1;
+    while (!rest.empty() && rest.front() == ' ') {
+        rest.erase(0, 1);
+    }
+    return std::pair{n, rest};
+}
+
+// Any other absolute path left in the text is cut to its last part: a reader needs the file's
+// name, not where the build put it.
+std::string strip_paths(std::string s) {
+    std::size_t pos = 0;
+    while ((pos = s.find('/', pos)) != std::string::npos) {
+        const bool starts = pos == 0 || s[pos - 1] == ' ' || s[pos - 1] == '(';
+        if (!starts) {
+            ++pos;
+            continue;
+        }
+        std::size_t end = pos;
+        while (end < s.size() && s[end] != ' ' && s[end] != ':' && s[end] != ')' && s[end] != ',') {
+            ++end;
+        }
+        const auto last = s.rfind('/', end - 1);
+        s.erase(pos, last + 1 - pos);
+    }
+    return s;
+}
+
+const Title* find_title(const std::string& code) {
+    for (const auto& t : kTitles) {
+        if (code == t.code) {
+            return &t;
+        }
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+PlainFlag plain_flag(const analysis::Flag& flag) {
+    PlainFlag out;
+    out.code = flag.code;
+    if (const Title* t = find_title(flag.code)) {
+        out.title_zh = t->zh;
+        out.title_en = t->en;
+    } else {
+        out.title_zh = flag.code;
+        out.title_en = flag.code;
+    }
+    std::string rest = flag.message;
+    if (auto loc = take_location(rest)) {
+        const bool csv = loc->file.size() >= 4 && loc->file.substr(loc->file.size() - 4) == ".csv";
+        out.where = (csv ? "" : "procedure ") + loc->file + ", line " + std::to_string(loc->line);
+        rest = loc->rest;
+    }
+    if (auto r = take_reading(rest)) {
+        out.reading = r->first;
+        rest = r->second;
+    }
+    out.detail = strip_paths(rest);
+    return out;
+}
+
+std::string flag_summary(const std::vector<analysis::Flag>& flags, bool chinese) {
+    std::vector<std::pair<const analysis::Flag*, int>> counts;
+    for (const auto& f : flags) {
+        auto it = std::find_if(counts.begin(), counts.end(),
+                               [&](const auto& c) { return c.first->code == f.code; });
+        if (it == counts.end()) {
+            counts.emplace_back(&f, 1);
+        } else {
+            ++it->second;
+        }
+    }
+    std::string out;
+    for (const auto& [f, n] : counts) {
+        const PlainFlag p = plain_flag(*f);
+        out += (out.empty() ? ""
+                : chinese   ? "；"
+                            : ", ") +
+               (chinese ? p.title_zh : p.title_en) + " × " + std::to_string(n);
+    }
+    return out;
+}
+
+}  // namespace gyrocal::report
