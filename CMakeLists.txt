@@ -98,3 +98,8 @@ endif()
 # config/gyrocald.yaml.in is a template; systemd/ installs what it generates to the sysconfdir.
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/config
         PATTERN "*.in" EXCLUDE)
+# The DCC schemas (PTB DCC 3.2.1, D-SI 2.1.0, W3C XML Signature) and the catalog that maps
+# dcc.xsd's imports to them, so that users validate certificate.xml offline (data/dcc/README.md).
+install(FILES data/dcc/dcc.xsd data/dcc/SI_Format.xsd data/dcc/xmldsig-core-schema.xsd
+              data/dcc/catalog.xml data/dcc/README.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/dcc)
