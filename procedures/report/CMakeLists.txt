@@ -4,6 +4,7 @@ add_library(gyrocal_report
     src/appendix_b_table.cpp
     src/certificate_data.cpp
     src/certificate_pdf.cpp
+    src/dcc_xml.cpp
     src/results_json.cpp
     src/statements.cpp)
 add_library(gyrocal::report ALIAS gyrocal_report)
