@@ -34,6 +34,7 @@ find_package(spdlog REQUIRED)
 if(GYROCAL_BUILD_TESTS)
     find_package(GTest REQUIRED)
     include(GoogleTest)
+    pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)  # the DCC test's XPath
 endif()
 
 # Sanitizers apply to every target, plugins and tests included: a plugin built without them

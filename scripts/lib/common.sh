@@ -10,6 +10,7 @@ GYROCAL_PACKAGES=(
     libboost-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
     nlohmann-json3-dev libsqlite3-dev libssl-dev
     libcairo2-dev fonts-dejavu-core poppler-utils python3
+    libxml2-dev libxml2-utils
     libgtest-dev libgmock-dev
     mbpoll
 )
