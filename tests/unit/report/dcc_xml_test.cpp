@@ -311,6 +311,11 @@ TEST(DccXml, FullDraftValidatesAndStatesEveryItem) {
     EXPECT_EQ(doc.one(quantity("angular position repeatability R") + "/si:unit"), "\\arcsecond");
     EXPECT_EQ(std::stod(doc.one(quantity("rate consistency Cv") + "/si:value")), r.cv->value());
     EXPECT_EQ(doc.one(quantity("rate consistency Cv") + "/si:unit"), "\\percent");
+    // Cv's U as the PDF states it: k·u rounded up to two significant digits.
+    ASSERT_TRUE(r.cv->u_percent);
+    EXPECT_NEAR(
+        std::stod(doc.one(quantity("rate consistency Cv") + "/si:expandedUnc/si:uncertainty")),
+        round_up_two_digits(r.cv->k * *r.cv->u_percent), 1e-15);
     EXPECT_EQ(std::stod(doc.one(quantity("pointing consistency Cg") + "/si:value")), r.cg->value());
     EXPECT_EQ(doc.one(quantity("pointing consistency Cg") + "/si:unit"), "\\percent");
 
@@ -414,6 +419,36 @@ TEST(DccXml, IssuedCorrectionWithOverrideFlagsAndConformityValidates) {
                         "dcc:content, 'flag ')]"),
               r.flags.size());
     EXPECT_EQ(doc.one("//dcc:document/dcc:dataBase64"), "JVBERgD/gAo=");  // RFC 4648 by hand
+}
+
+// When the GUM interval fails its validation, U is the Monte Carlo's symmetric interval, which
+// has no coverage factor: E carries it as an si:coverageInterval about E.
+TEST(DccXml, AUFromTheMonteCarloIsACoverageInterval) {
+    REQUIRE_XMLLINT();
+    const test::TempDir dir;
+    analysis::AnalysisResult result = example().result;
+    ASSERT_TRUE(result.uncertainty && result.uncertainty->monte_carlo);
+    result.uncertainty->u_from_monte_carlo = true;
+    result.uncertainty->u_reported = 0.25;
+    CertificateInput in = draft_input();
+    in.result = &result;
+
+    const std::string xml = dcc_xml(in, {});
+    const Outcome v = validate(xml, dir.path());
+    ASSERT_EQ(v.status, 0) << v.output;
+    const XPathDoc doc(xml);
+    const std::string e = quantity("angular position deviation E");
+    const double e_arcsec = result.e->result.e.arcsec();
+    EXPECT_EQ(doc.count(e + "/si:expandedUnc"), 0U);
+    EXPECT_NEAR(std::stod(doc.one(e + "/si:coverageInterval/si:intervalMin")), e_arcsec - 0.25,
+                1e-12);
+    EXPECT_NEAR(std::stod(doc.one(e + "/si:coverageInterval/si:intervalMax")), e_arcsec + 0.25,
+                1e-12);
+    EXPECT_EQ(std::stod(doc.one(e + "/si:coverageInterval/si:standardUnc")),
+              result.uncertainty->monte_carlo->standard_uncertainty);
+    EXPECT_EQ(doc.one(e + "/si:coverageInterval/si:coverageProbability"), "0.95");
+    // The per-point list then carries no U either.
+    EXPECT_EQ(doc.count("//si:expandedUncXMLList"), 0U);
 }
 
 TEST(DccXml, AnItemNotMeasuredIsLeftOut) {
