@@ -440,7 +440,7 @@ void resp_persons(Doc& d) {
 
 // One dcc:statement: a name, then its parts in the schema's order.
 struct Statement {
-    Statement(Label name_, std::string field_) : name(name_), field(std::move(field_)) {}
+    Statement(Label title, std::string names) : name(title), field(std::move(names)) {}
     Label name;
     std::string field;  // names the declaration in an error
     std::string declaration;
