@@ -15,6 +15,7 @@
 #include "gyrocal/report/appendix_b_table.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
+#include "gyrocal/session/outputs.hpp"
 #include "gyrocal/station/station.hpp"
 
 namespace gyrocal::cli {
@@ -74,6 +75,14 @@ report::CertificateInput certificate_input(const AnalyzeArgs& a,
     in.identity.procedure = "gyrocal analyze (re-analysis of the raw readings " +
                             std::filesystem::path(a.data).filename().string() + ")";
     in.identity.procedure_hash = "none (no procedure file was run)";
+    in.identity.calibration_first = date;
+    in.identity.calibration_last = date;
+    in.identity.software = session::software_version();
+    in.identity.raw_sha256 = data.sha256;
+    if (st) {
+        in.standards = session::standards_used(*st);
+        in.identity.place = st->location;
+    }
     in.result = &result;
     in.raw = &data;
     return in;

@@ -7,6 +7,7 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -100,6 +101,17 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
     }
     if (a.station.empty() || a.procedure.empty() || a.out.empty()) {
         return "--station, --procedure and --out are required";
+    }
+    for (const auto& [name, text] :
+         {std::pair{"--customer", &a.customer}, std::pair{"--customer-address", &a.customer_address},
+          std::pair{"--manufacturer", &a.manufacturer}, std::pair{"--operator", &a.operator_name},
+          std::pair{"--instrument-model", &a.instrument_model},
+          std::pair{"--instrument-serial", &a.instrument_serial}}) {
+        if (text->size() > 256 || std::any_of(text->begin(), text->end(), [](char c) {
+                return static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+            })) {
+            return std::string{name} + ": at most 256 bytes, without control characters";
+        }
     }
     if (!report::parse_language(a.language)) {
         return "--language " + a.language + ": expected zh-en, zh or en";
@@ -196,6 +208,7 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     std::error_code ec;
     std::filesystem::remove(dir / "results.json", ec);
     std::filesystem::remove(dir / "certificate.pdf", ec);
+    std::filesystem::remove(dir / "certificate.xml", ec);
     if (!write_atomically(raw, session::raw_csv(a.session_id, plan, in.readings), err)) {
         if (failed) {
             err << *failed << "\n";
@@ -229,15 +242,17 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     const session::Outputs& o = *made;
     const std::string pdf(o.certificate_pdf.begin(), o.certificate_pdf.end());
     if (!write_atomically(dir / "results.json", o.results_json, err) ||
-        !write_atomically(dir / "certificate.pdf", pdf, err)) {
+        !write_atomically(dir / "certificate.pdf", pdf, err) ||
+        !write_atomically(dir / "certificate.xml", o.certificate_xml, err)) {
         return kExitFailure;
     }
     if (a.json) {
         out << o.results_json;
     } else {
         report::write_appendix_b_table(out, o.analysed);
-        out << "\nwrote " << raw.string() << ", " << (dir / "results.json").string() << " and "
-            << (dir / "certificate.pdf").string() << "\n";
+        out << "\nwrote " << raw.string() << ", " << (dir / "results.json").string() << ", "
+            << (dir / "certificate.pdf").string() << " and " << (dir / "certificate.xml").string()
+            << "\n";
     }
     return kExitOk;
 }

@@ -18,6 +18,7 @@
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
+#include "gyrocal/report/dcc_xml.hpp"
 #include "gyrocal/report/results_json.hpp"
 
 namespace gyrocal::session {
@@ -30,20 +31,7 @@ void describe(const OutputsInput& in, report::CertificateInput& cert) {
     const station::Station& station = *in.station;
     const CertificateContext& c = in.certificate;
     cert.identity.station_name = station.name;
-    for (const auto& s : station.standards) {
-        report::StandardUsed used;
-        used.role = s.role;
-        used.name = s.role == "turntable" ? "low-speed turntable (clause 6.1)"
-                    : s.role == "trigger" ? "trigger timer (clause 6.1)"
-                                          : "environment sensor (clause 6.2)";
-        used.manufacturer = s.manufacturer;
-        used.model = s.model;
-        used.serial = s.serial;
-        used.certificate = s.certificate;
-        used.calibrated_by = s.calibrated_by;
-        used.due = s.due;
-        cert.standards.push_back(std::move(used));
-    }
+    cert.standards = standards_used(station);
     if (c.laboratory != nullptr) {
         cert.laboratory = c.laboratory->identity;
     }
@@ -216,6 +204,25 @@ std::string procedure_text(const engine::Plan& plan) {
     return text;
 }
 
+std::vector<report::StandardUsed> standards_used(const station::Station& station) {
+    std::vector<report::StandardUsed> out;
+    for (const auto& s : station.standards) {
+        report::StandardUsed used;
+        used.role = s.role;
+        used.name = s.role == "turntable" ? "low-speed turntable (clause 6.1)"
+                    : s.role == "trigger" ? "trigger timer (clause 6.1)"
+                                          : "environment sensor (clause 6.2)";
+        used.manufacturer = s.manufacturer;
+        used.model = s.model;
+        used.serial = s.serial;
+        used.certificate = s.certificate;
+        used.calibrated_by = s.calibrated_by;
+        used.due = s.due;
+        out.push_back(std::move(used));
+    }
+    return out;
+}
+
 std::string software_version() {
     return std::string{"gyrocal "} + GYROCAL_RELEASE;
 }
@@ -366,6 +373,11 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     std::filesystem::remove(tmp, ec);
     if (!written) {
         return written.error();
+    }
+    try {
+        out.certificate_xml = report::dcc_xml(cert, out.certificate_pdf);
+    } catch (const report::DccError& e) {
+        return make_error(Errc::invalid_argument, e.what());
     }
     return out;
 }

@@ -11,6 +11,8 @@
 
 #include "gyrocal/analysis/raw_readings.hpp"
 
+#include "gyrocal/api/sha256.hpp"
+
 namespace gyrocal::analysis {
 
 std::string_view to_string(Item item) {
@@ -194,6 +196,7 @@ void parse_flags(const Cell& cell, DiagnosticSink& sink, const std::string& file
 RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
     RawDataSet data;
     data.source = std::move(source_name);
+    data.sha256 = sha256_hex(text);  // what a certificate made from these readings records
     DiagnosticSink sink;
     // header_index[c] = position of column c in this file's rows
     std::array<std::size_t, kColumnCount> header_index{};

@@ -9,7 +9,7 @@ add_dependencies(station_test gyrocal_plugin_sim gyrocal_plugin_modbus gyrocal_p
                  gyrocal_plugin_serial gyrocal_plugin_trigger)
 
 gyrocal_add_test(run_command_test LABEL integration
-    SOURCES run_command_test.cpp device_flags_test.cpp
+    SOURCES run_command_test.cpp device_flags_test.cpp certificate_run_test.cpp
     LIBS gyrocal::cli nlohmann_json::nlohmann_json)
 target_include_directories(run_command_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # GYROCAL_CLI: the program itself, run as a child process where its whole stderr is counted.

@@ -118,9 +118,16 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
     EXPECT_EQ(a_lost, 12);
 
     const std::string text = pdf_text(out / "certificate.pdf");
-    EXPECT_THAT(text, HasSubstr("[gyro_warmup]"));
-    EXPECT_THAT(text, HasSubstr("[frames_lost]"));
-    EXPECT_THAT(text, HasSubstr("reading 12: 10 gyro frame(s)"));
+    // In plain words, with the reading and the procedure's line (issue 12), both languages.
+    EXPECT_THAT(text, HasSubstr("仪器处于预热状态 instrument still warming up — 读数 reading 1 "
+                                "(procedure position-deviation.yaml, line"));
+    EXPECT_THAT(text, HasSubstr("陀螺数据帧丢失 gyro data frames lost — 读数 reading 12 "
+                                "(procedure position-deviation.yaml, line"));
+    EXPECT_THAT(text, HasSubstr("10 gyro frame(s) lost in the DAQ's sequence"));
+    // Page 1 counts them by kind.
+    EXPECT_THAT(test::pdf_text(out / "certificate.pdf", 1, 1),
+                HasSubstr("13 flags raised while measuring (gyro data frames lost × 12, "
+                          "instrument still warming up × 1)"));
 }
 
 }  // namespace

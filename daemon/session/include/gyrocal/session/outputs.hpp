@@ -61,6 +61,7 @@ struct Outputs {
     std::string raw_csv;
     std::string results_json;  // pretty-printed, with a trailing newline
     std::vector<std::uint8_t> certificate_pdf;
+    std::string certificate_xml;  // the DCC (report/dcc_xml.hpp), the PDF embedded
     analysis::AnalysisResult analysed;
 };
 
@@ -77,8 +78,13 @@ std::string raw_csv(const std::string& session_id, const engine::Plan& plan,
 // Analyses the readings of the items the plan lists (all of them when it lists none), the
 // others left out and recorded (code readings_not_analysed), and draws the certificate.
 // Throws InputError at raw.csv's rows (raw.csv:LINE) when a listed item cannot be formed from
-// them. Errors: the PDF (Errc::io).
+// them. Errors: the PDF (Errc::io); a text the DCC cannot carry (Errc::invalid_argument,
+// naming the field).
 Result<Outputs> make_outputs(const OutputsInput& in);
+
+// The station's standards as the certificate lists them (its turntable, trigger timer and
+// environment sensor, each with what the station file states of it).
+std::vector<report::StandardUsed> standards_used(const station::Station& station);
 
 // "gyrocal 0.3.0": the software and version the outputs record (project(VERSION)).
 std::string software_version();

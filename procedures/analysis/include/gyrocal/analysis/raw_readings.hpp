@@ -83,6 +83,7 @@ struct RawReading {
 struct RawDataSet {
     std::string source;  // file name, for diagnostics
     std::vector<RawReading> readings;
+    std::string sha256;  // of the text parsed (parse_raw_csv); empty for readings made in memory
 };
 
 // Parses CSV text. Throws InputError listing every malformed row and cell (file:line:column):
