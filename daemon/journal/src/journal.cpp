@@ -4,16 +4,21 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <new>
+#include <tuple>
 #include <type_traits>
 #include <utility>
+
+#include "gyrocal/api/sha256.hpp"
 
 namespace gyrocal::journal {
 
@@ -101,7 +106,10 @@ class Statement {
         return value ? text(i, *value) : null(i);
     }
     Statement& blob(int i, const std::vector<std::uint8_t>& bytes) {
-        check(sqlite3_bind_blob64(stmt_.get(), i, bytes.data(), bytes.size(), kTransient));
+        // An empty vector's data() may be null, which SQLite would store as NULL.
+        check(bytes.empty()
+                  ? sqlite3_bind_zeroblob(stmt_.get(), i, 0)
+                  : sqlite3_bind_blob64(stmt_.get(), i, bytes.data(), bytes.size(), kTransient));
         return *this;
     }
 
@@ -141,6 +149,29 @@ class Statement {
         const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_.get(), c));
         const int n = sqlite3_column_bytes(stmt_.get(), c);
         return p == nullptr ? std::vector<std::uint8_t>{} : std::vector<std::uint8_t>(p, p + n);
+    }
+
+    // A column as the chain encodes it (chain_bytes): its storage class and its bytes.
+    ChainValue column_value(int c) const {
+        switch (sqlite3_column_type(stmt_.get(), c)) {
+            case SQLITE_INTEGER:
+                return {'I', std::to_string(column_integer(c))};
+            case SQLITE_FLOAT: {
+                std::array<char, 64> buf{};
+                const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), column_real(c));
+                return {'R', std::string{buf.data(), end.ptr}};
+            }
+            case SQLITE_TEXT:
+                return {'T', column_text(c)};
+            case SQLITE_BLOB: {
+                const auto* p = static_cast<const char*>(sqlite3_column_blob(stmt_.get(), c));
+                const int n = sqlite3_column_bytes(stmt_.get(), c);
+                return {'B',
+                        p == nullptr ? std::string{} : std::string{p, static_cast<std::size_t>(n)}};
+            }
+            default:
+                return {'N', {}};
+        }
     }
 
   private:
@@ -335,7 +366,277 @@ CREATE INDEX device_stats_by_session ON device_stats (session_id, id);
 ALTER TABLE readings ADD COLUMN flags TEXT;  -- the reading's flag codes joined by ';'
 PRAGMA user_version = 3;
 )sql";
-static_assert(kSchemaVersion == 3, "add the migration to the new version");
+// Version 4 (issue 12, ISO/IEC 17025 7.5 and 7.8.8): a hash chain per session over every row
+// that records an observation or an event (chain_seq, chain_hash; the session keeps its first
+// link, chain_genesis, and its head), the certificates issued, the session's customer,
+// laboratory, overrides and language, and the event kinds override, issue and reanalyse (the
+// events table is rebuilt: SQLite cannot change a CHECK). Journal::open then links the old rows,
+// in the order they were written, and sets user_version 4.
+constexpr const char* kMigrationV4 = R"sql(
+ALTER TABLE sessions ADD COLUMN instrument_manufacturer TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN customer_name TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN customer_address TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN laboratory_file TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN laboratory_snapshot TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN overrides TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN language TEXT NOT NULL DEFAULT 'zh-en';
+ALTER TABLE sessions ADD COLUMN chain_genesis TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN chain_head_seq INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN chain_head_hash TEXT NOT NULL DEFAULT '';
+CREATE TABLE events_v4 (
+    id             INTEGER PRIMARY KEY,
+    session_id     TEXT NOT NULL REFERENCES sessions (id),
+    seq            INTEGER NOT NULL CHECK (seq >= 1),
+    kind           TEXT NOT NULL CHECK (kind IN ('start', 'step', 'pause', 'suspend', 'resume',
+                       'fault', 'prompt', 'confirm', 'abort', 'finish', 'broken', 'override',
+                       'issue', 'reanalyse')),
+    reason         TEXT NOT NULL DEFAULT '',
+    station_time_s REAL,
+    wall_time      TEXT NOT NULL,
+    chain_seq      INTEGER,
+    chain_hash     TEXT,
+    UNIQUE (session_id, seq)
+);
+INSERT INTO events_v4 (id, session_id, seq, kind, reason, station_time_s, wall_time)
+    SELECT id, session_id, seq, kind, reason, station_time_s, wall_time FROM events;
+DROP TABLE events;
+ALTER TABLE events_v4 RENAME TO events;
+ALTER TABLE readings ADD COLUMN chain_seq INTEGER;
+ALTER TABLE readings ADD COLUMN chain_hash TEXT;
+ALTER TABLE runs ADD COLUMN chain_seq INTEGER;  -- set when the run is committed
+ALTER TABLE runs ADD COLUMN chain_hash TEXT;
+ALTER TABLE flags ADD COLUMN chain_seq INTEGER;
+ALTER TABLE flags ADD COLUMN chain_hash TEXT;
+ALTER TABLE device_stats ADD COLUMN chain_seq INTEGER;
+ALTER TABLE device_stats ADD COLUMN chain_hash TEXT;
+CREATE INDEX flags_by_session ON flags (session_id, id);
+CREATE TABLE issued_certificates (
+    serial             INTEGER PRIMARY KEY CHECK (serial >= 1),
+    number             TEXT NOT NULL UNIQUE,
+    session_id         TEXT NOT NULL REFERENCES sessions (id),
+    signatory          TEXT NOT NULL,
+    signatory_function TEXT NOT NULL,
+    issued_by          TEXT NOT NULL,
+    issued_at          TEXT NOT NULL,
+    replaces           TEXT NOT NULL DEFAULT '',
+    correction         TEXT NOT NULL CHECK (correction IN ('', 'amendment', 'substitution')),
+    reason             TEXT NOT NULL DEFAULT '',
+    pdf                BLOB NOT NULL,
+    xml                TEXT NOT NULL DEFAULT '',
+    chain_seq          INTEGER,
+    chain_hash         TEXT
+);
+CREATE INDEX issued_by_session ON issued_certificates (session_id, serial);
+-- The links of the readings a discarded run took with it (discard_uncommitted_run): their place
+-- in the chain and their hash, so the chain still verifies without them.
+CREATE TABLE chain_discarded (
+    session_id   TEXT NOT NULL REFERENCES sessions (id),
+    chain_seq    INTEGER NOT NULL,
+    table_name   TEXT NOT NULL,
+    row_id       INTEGER NOT NULL,
+    chain_hash   TEXT NOT NULL,
+    discarded_at TEXT NOT NULL,
+    PRIMARY KEY (session_id, chain_seq)
+);
+)sql";
+static_assert(kSchemaVersion == 4, "add the migration to the new version");
+
+// The chained tables: every column but chain_hash, in the order they are encoded, and how a
+// row is named in a report.
+struct ChainTable {
+    const char* name;
+    const char* columns;
+    const char* key;  // an SQL expression
+};
+constexpr std::array<ChainTable, 6> kChainTables{{
+    {"events", "id, session_id, seq, kind, reason, station_time_s, wall_time, chain_seq",
+     "CAST(id AS TEXT)"},
+    {"readings",
+     "id, session_id, run_key, reading_index, trigger_id, station_time_s, host_time, item, "
+     "repeat, rate_deg_s, pointing, point_deg, t_s, table_deg, gyro_counts, gyro_deg, "
+     "temperature_c, humidity_pct, flags, chain_seq",
+     "CAST(id AS TEXT)"},
+    {"runs",
+     "session_id, run_key, run_index, state, started_at, committed_at, end_station_time_s, "
+     "chain_seq",
+     " || run_key || "},
+    {"flags", "id, session_id, run_key, code, message, chain_seq", "CAST(id AS TEXT)"},
+    {"device_stats",
+     "id, session_id, run_key, role, device, requests, errors, timeouts, retries, reconnects, "
+     "frames_lost, frames_duplicate, frames_late, garbage, bad_checksums, last_error, chain_seq",
+     "CAST(id AS TEXT)"},
+    {"issued_certificates",
+     "serial, number, session_id, signatory, signatory_function, issued_by, issued_at, "
+     "replaces, correction, reason, pdf, xml, chain_seq",
+     "CAST(serial AS TEXT)"},
+}};
+enum ChainTableIndex : std::size_t { kEvents, kReadings, kRuns, kFlags, kDeviceStats, kIssued };
+
+// The session's immutable identity: link 0 of its chain.
+constexpr const char* kIdentityColumns =
+    "id, station_file, station_sha256, station_snapshot, procedure_file, procedure_sha256, "
+    "procedure_snapshot, instrument_model, instrument_serial, operator, unattended, created_at, "
+    "instrument_manufacturer, customer_name, customer_address, laboratory_file, "
+    "laboratory_snapshot, overrides, language";
+
+const std::string kZeroHash(64, '0');
+
+std::vector<std::string> split_columns(std::string_view list) {
+    std::vector<std::string> out;
+    while (!list.empty()) {
+        const auto comma = list.find(',');
+        std::string_view name = list.substr(0, comma);
+        while (!name.empty() && name.front() == ' ') {
+            name.remove_prefix(1);
+        }
+        out.emplace_back(name);
+        list.remove_prefix(comma == std::string_view::npos ? list.size() : comma + 1);
+    }
+    return out;
+}
+
+// chain_bytes of the columns `names` of a statement's row, read from column `first` on.
+std::string row_bytes(std::string_view table, const std::vector<std::string>& names,
+                      const Statement& s, int first) {
+    std::vector<std::pair<std::string, ChainValue>> columns;
+    columns.reserve(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        columns.emplace_back(names[i], s.column_value(first + static_cast<int>(i)));
+    }
+    return chain_bytes(table, columns);
+}
+
+// Link 0: chain_link(64 zeros, the session's identity).
+std::optional<std::string> session_genesis(sqlite3* db, const std::filesystem::path& path,
+                                           std::string_view id) {
+    Statement s(db, path,
+                std::string{"SELECT "} + kIdentityColumns + " FROM sessions WHERE id = ?");
+    s.text(1, id);
+    if (!s.step()) {
+        return std::nullopt;
+    }
+    return chain_link(kZeroHash, row_bytes("sessions", split_columns(kIdentityColumns), s, 0));
+}
+
+void start_chain(sqlite3* db, const std::filesystem::path& path, std::string_view id) {
+    const auto genesis = session_genesis(db, path, id);
+    if (!genesis) {
+        fail(Errc::invalid_state, prefix(path) + "no session '" + std::string{id} + "'");
+    }
+    Statement s(db, path,
+                "UPDATE sessions SET chain_genesis = ?, chain_head_seq = 0, chain_head_hash = ? "
+                "WHERE id = ?");
+    s.text(1, *genesis).text(2, *genesis).text(3, id);
+    s.run();
+}
+
+// Makes the row `rowid` of `table` the session's next link and moves the head to it; inside
+// the transaction that wrote the row.
+void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,
+              std::int64_t rowid, std::string_view session_id) {
+    const ChainTable& t = kChainTables[table];
+    std::int64_t seq = 0;
+    std::string previous;
+    {
+        Statement s(db, path, "SELECT chain_head_seq, chain_head_hash FROM sessions WHERE id = ?");
+        s.text(1, session_id);
+        if (!s.step()) {
+            fail(Errc::invalid_state,
+                 prefix(path) + "no session '" + std::string{session_id} + "'");
+        }
+        seq = s.column_integer(0) + 1;
+        previous = s.column_text(1);
+    }
+    {
+        Statement s(db, path,
+                    std::string{"UPDATE "} + t.name + " SET chain_seq = ? WHERE rowid = ?");
+        s.integer(1, seq).integer(2, rowid);
+        s.run();
+    }
+    std::string hash;
+    {
+        // Read back as stored, so the bytes are the ones verify() will read.
+        Statement s(db, path,
+                    std::string{"SELECT "} + t.columns + " FROM " + t.name + " WHERE rowid = ?");
+        s.integer(1, rowid);
+        if (!s.step()) {
+            fail(Errc::io, prefix(path) + "cannot read back " + t.name + " row " +
+                               std::to_string(rowid) + " to chain it");
+        }
+        hash = chain_link(previous, row_bytes(t.name, split_columns(t.columns), s, 0));
+    }
+    {
+        Statement s(db, path,
+                    std::string{"UPDATE "} + t.name + " SET chain_hash = ? WHERE rowid = ?");
+        s.text(1, hash).integer(2, rowid);
+        s.run();
+    }
+    Statement s(db, path,
+                "UPDATE sessions SET chain_head_seq = ?, chain_head_hash = ? WHERE id = ?");
+    s.integer(1, seq).text(2, hash).text(3, session_id);
+    s.run();
+}
+
+// The migration to 4 links every session's old rows in the order they were written: by time
+// (events' wall_time, readings' host_time, runs' committed_at; a run's flags and device
+// statistics with its commit, a flag raised between runs with the flag stored before it), ties
+// in the order readings, events, runs, flags, device_stats, then by id.
+void chain_old_rows(sqlite3* db, const std::filesystem::path& path) {
+    std::vector<std::pair<std::string, std::string>> sessions;  // id, created_at
+    {
+        Statement s(db, path, "SELECT id, created_at FROM sessions ORDER BY created_at, id");
+        while (s.step()) {
+            sessions.emplace_back(s.column_text(0), s.column_text(1));
+        }
+    }
+    struct Row {
+        std::string time;
+        int rank = 0;
+        std::int64_t rowid = 0;
+        ChainTableIndex table = kEvents;
+    };
+    for (const auto& [id, created_at] : sessions) {
+        start_chain(db, path, id);
+        std::vector<Row> rows;
+        const auto collect = [&](const char* sql, int rank, ChainTableIndex table) {
+            Statement s(db, path, sql);
+            s.text(1, id);
+            while (s.step()) {
+                rows.push_back({s.column_text(0), rank, s.column_integer(1), table});
+            }
+        };
+        collect("SELECT host_time, id FROM readings WHERE session_id = ?", 0, kReadings);
+        collect("SELECT wall_time, id FROM events WHERE session_id = ?", 1, kEvents);
+        collect(
+            "SELECT committed_at, rowid FROM runs WHERE session_id = ? AND state = "
+            "'committed'",
+            2, kRuns);
+        collect(
+            "SELECT COALESCE(r.committed_at, ''), d.id FROM device_stats d LEFT JOIN runs r "
+            "ON r.session_id = d.session_id AND r.run_key = d.run_key WHERE d.session_id = ?",
+            4, kDeviceStats);
+        {
+            Statement s(db, path,
+                        "SELECT f.run_key IS NULL, COALESCE(r.committed_at, ''), f.id FROM flags "
+                        "f LEFT JOIN runs r ON r.session_id = f.session_id AND r.run_key = "
+                        "f.run_key WHERE f.session_id = ? ORDER BY f.id");
+            s.text(1, id);
+            std::string last = created_at;
+            while (s.step()) {
+                if (s.column_integer(0) == 0) {
+                    last = s.column_text(1);
+                }
+                rows.push_back({last, 3, s.column_integer(2), kFlags});
+            }
+        }
+        std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+            return std::tie(a.time, a.rank, a.rowid) < std::tie(b.time, b.rank, b.rowid);
+        });
+        for (const auto& r : rows) {
+            link_row(db, path, r.table, r.rowid, id);
+        }
+    }
+}
 
 analysis::Item parse_item(std::string_view text) {
     if (text == "K") {
@@ -350,7 +651,8 @@ analysis::Item parse_item(std::string_view text) {
 constexpr const char* kSessionColumns =
     "id, state, station_file, station_sha256, station_snapshot, procedure_file, "
     "procedure_sha256, procedure_snapshot, instrument_model, instrument_serial, operator, "
-    "unattended, created_at, updated_at, state_reason, broken_reason";
+    "unattended, created_at, updated_at, state_reason, broken_reason, instrument_manufacturer, "
+    "customer_name, customer_address, laboratory_file, laboratory_snapshot, overrides, language";
 
 SessionRecord read_session(const Statement& s) {
     SessionRecord r;
@@ -370,6 +672,13 @@ SessionRecord read_session(const Statement& s) {
     r.updated_at = s.column_text(13);
     r.state_reason = s.column_text(14);
     r.broken_reason = s.column_text(15);
+    r.instrument_manufacturer = s.column_text(16);
+    r.customer_name = s.column_text(17);
+    r.customer_address = s.column_text(18);
+    r.laboratory_file = s.column_text(19);
+    r.laboratory_snapshot = s.column_text(20);
+    r.overrides = s.column_text(21);
+    r.language = s.column_text(22);
     return r;
 }
 
@@ -428,6 +737,7 @@ Event insert_event(sqlite3* db, const std::filesystem::path& path, std::string_v
         .text(6, e.wall_time);
     s.run();
     e.id = sqlite3_last_insert_rowid(db);
+    link_row(db, path, kEvents, e.id, id);
     return e;
 }
 
@@ -486,6 +796,7 @@ void insert_flag(sqlite3* db, const std::filesystem::path& path, std::string_vie
                 "INSERT INTO flags (session_id, run_key, code, message) VALUES (?, ?, ?, ?)");
     s.text(1, session_id).opt_text(2, run_key).text(3, flag.code).text(4, flag.message);
     s.run();
+    link_row(db, path, kFlags, sqlite3_last_insert_rowid(db), session_id);
 }
 
 void insert_device_stats(sqlite3* db, const std::filesystem::path& path,
@@ -505,6 +816,7 @@ void insert_device_stats(sqlite3* db, const std::filesystem::path& path,
     s.integer(12, count(x.frames_late)).integer(13, count(x.garbage));
     s.integer(14, count(x.bad_checksums)).text(15, x.last_error);
     s.run();
+    link_row(db, path, kDeviceStats, sqlite3_last_insert_rowid(db), session_id);
 }
 
 }  // namespace
@@ -569,6 +881,12 @@ std::string_view to_string(EventKind kind) {
             return "finish";
         case EventKind::broken:
             return "broken";
+        case EventKind::override:
+            return "override";
+        case EventKind::issue:
+            return "issue";
+        case EventKind::reanalyse:
+            return "reanalyse";
     }
     return "?";
 }
@@ -576,7 +894,8 @@ std::string_view to_string(EventKind kind) {
 std::optional<EventKind> parse_event_kind(std::string_view text) {
     for (auto k : {EventKind::start, EventKind::step, EventKind::pause, EventKind::suspend,
                    EventKind::resume, EventKind::fault, EventKind::prompt, EventKind::confirm,
-                   EventKind::abort, EventKind::finish, EventKind::broken}) {
+                   EventKind::abort, EventKind::finish, EventKind::broken, EventKind::override,
+                   EventKind::issue, EventKind::reanalyse}) {
         if (text == to_string(k)) {
             return k;
         }
@@ -696,6 +1015,12 @@ Result<Journal> Journal::open(const std::filesystem::path& path) {
             }
             if (current == 2) {
                 exec(db.get(), path, kMigrationV3);
+                current = 3;
+            }
+            if (current == 3) {
+                exec(db.get(), path, kMigrationV4);
+                chain_old_rows(db.get(), path);
+                exec(db.get(), path, "PRAGMA user_version = 4");
             }
             tx.commit();
         }
@@ -750,7 +1075,8 @@ Result<void> Journal::create_session(const SessionRecord& r) {
         const std::string now = utc_now();
         Statement s(db_.get(), path_,
                     std::string{"INSERT INTO sessions ("} + kSessionColumns +
-                        ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                        ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                        "?, ?)");
         s.text(1, r.id)
             .text(2, to_string(r.state))
             .text(3, r.station_file)
@@ -768,8 +1094,16 @@ Result<void> Journal::create_session(const SessionRecord& r) {
             .text(15, r.state_reason)
             .opt_text(16, r.broken_reason.empty()
                               ? std::nullopt
-                              : std::optional<std::string_view>{r.broken_reason});
+                              : std::optional<std::string_view>{r.broken_reason})
+            .text(17, r.instrument_manufacturer)
+            .text(18, r.customer_name)
+            .text(19, r.customer_address)
+            .text(20, r.laboratory_file)
+            .text(21, r.laboratory_snapshot)
+            .text(22, r.overrides)
+            .text(23, r.language);
         s.run();
+        start_chain(db_.get(), path_, r.id);
         tx.commit();
     });
 }
@@ -945,6 +1279,7 @@ Result<void> Journal::commit_reading(std::string_view session_id, const JournalR
             .opt_real(17, r.humidity_pct)
             .text(18, flags);
         s.run();
+        link_row(db_.get(), path_, kReadings, sqlite3_last_insert_rowid(db_.get()), session_id);
         tx.commit();  // synchronous=FULL: the WAL is synced before COMMIT returns
     });
 }
@@ -969,6 +1304,13 @@ Result<void> Journal::commit_run(std::string_view session_id, std::string_view r
                     "WHERE session_id = ? AND run_key = ?");
         s.text(1, utc_now()).opt_real(2, end_station_time_s).text(3, session_id).text(4, run_key);
         s.run();
+        {
+            Statement r(db_.get(), path_,
+                        "SELECT rowid FROM runs WHERE session_id = ? AND run_key = ?");
+            r.text(1, session_id).text(2, run_key);
+            r.step();
+            link_row(db_.get(), path_, kRuns, r.column_integer(0), session_id);
+        }
         for (const auto& f : flags) {
             insert_flag(db_.get(), path_, session_id, run_key, f);
         }
@@ -992,6 +1334,16 @@ Result<std::size_t> Journal::discard_uncommitted_run(std::string_view session_id
                                           " is committed; its readings are kept");
         }
         std::size_t deleted = 0;
+        {
+            // The readings' links stay in the chain as tombstones (their seq and hash).
+            Statement s(db_.get(), path_,
+                        "INSERT INTO chain_discarded (session_id, chain_seq, table_name, row_id, "
+                        "chain_hash, discarded_at) SELECT session_id, chain_seq, 'readings', id, "
+                        "chain_hash, ? FROM readings WHERE session_id = ? AND run_key = ? AND "
+                        "chain_seq IS NOT NULL");
+            s.text(1, utc_now()).text(2, session_id).text(3, run_key);
+            s.run();
+        }
         {
             Statement s(db_.get(), path_,
                         "DELETE FROM readings WHERE session_id = ? AND run_key = ?");
@@ -1195,6 +1547,435 @@ Result<std::optional<std::vector<std::uint8_t>>> Journal::certificate(
             return std::nullopt;
         }
         return s.column_blob(0);
+    });
+}
+
+// --- the hash chain and the issued certificates (issue 12) ------------------------------------
+
+std::string chain_bytes(std::string_view table,
+                        const std::vector<std::pair<std::string, ChainValue>>& columns) {
+    std::string out;
+    const auto field = [&out](char tag, std::string_view bytes) {
+        out += tag;
+        out += std::to_string(bytes.size());
+        out += ':';
+        out += bytes;
+    };
+    field('T', table);
+    for (const auto& [name, value] : columns) {
+        field('T', name);
+        field(value.tag, value.bytes);
+    }
+    return out;
+}
+
+std::string chain_link(std::string_view previous_hash, std::string_view bytes) {
+    Sha256 h;
+    h.update(previous_hash);
+    h.update(bytes);
+    return h.hex();
+}
+
+std::string_view to_string(ChainReport::Problem problem) {
+    switch (problem) {
+        case ChainReport::Problem::altered:
+            return "altered";
+        case ChainReport::Problem::removed:
+            return "removed";
+        case ChainReport::Problem::added:
+            return "added";
+        case ChainReport::Problem::head_mismatch:
+            return "head mismatch";
+    }
+    return "?";
+}
+
+std::string ChainReport::describe() const {
+    if (!first_bad) {
+        return "journal chain of session " + session_id + ": " + std::to_string(rows) +
+               " rows, intact";
+    }
+    const auto& b = *first_bad;
+    std::string where =
+        b.chain_seq ? (b.table == "sessions" && b.problem == Problem::head_mismatch ? "chain head "
+                                                                                    : "chain ") +
+                          std::to_string(*b.chain_seq)
+                    : std::string{"no chain"};
+    return b.table + " row " + b.key + " (" + where + "): " + std::string{to_string(b.problem)} +
+           ": " + b.detail;
+}
+
+Result<Journal> Journal::open_read_only(const std::filesystem::path& path) {
+    return guard([&]() -> Journal {
+        sqlite3* raw = nullptr;
+        const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+        std::unique_ptr<sqlite3, Closer> db(raw);
+        if (rc != SQLITE_OK) {
+            fail(Errc::io, prefix(path) + "cannot open for reading: " +
+                               (raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc)));
+        }
+        sqlite3_extended_result_codes(db.get(), 1);
+        sqlite3_busy_timeout(db.get(), 5000);
+        int version = 0;
+        {
+            Statement s(db.get(), path, "PRAGMA user_version");
+            s.step();
+            version = static_cast<int>(s.column_integer(0));
+        }
+        if (version != kSchemaVersion) {
+            fail(Errc::not_supported,
+                 prefix(path) + "schema version " + std::to_string(version) +
+                     (version > kSchemaVersion
+                          ? " is newer than this program's (" + std::to_string(kSchemaVersion) +
+                                "); use a newer gyrocal"
+                          : " is older than this program's (" + std::to_string(kSchemaVersion) +
+                                "); it is migrated (and chained) when gyrocald opens it"));
+        }
+        struct stat st {};
+        if (::stat(path.c_str(), &st) != 0) {
+            fail(Errc::io, prefix(path) + "cannot stat: " + std::strerror(errno));
+        }
+        Journal journal(path, std::move(db));
+        journal.file_ = {static_cast<std::uint64_t>(st.st_dev),
+                         static_cast<std::uint64_t>(st.st_ino)};
+        return journal;
+    });
+}
+
+namespace {
+
+constexpr const char* kIssuedColumns =
+    "serial, number, session_id, signatory, signatory_function, issued_by, issued_at, replaces, "
+    "correction, reason, pdf, xml";
+
+IssuedCertificate read_issued(const Statement& s) {
+    IssuedCertificate c;
+    c.serial = s.column_integer(0);
+    c.number = s.column_text(1);
+    c.session_id = s.column_text(2);
+    c.signatory = s.column_text(3);
+    c.signatory_function = s.column_text(4);
+    c.issued_by = s.column_text(5);
+    c.issued_at = s.column_text(6);
+    c.replaces = s.column_text(7);
+    c.correction = s.column_text(8);
+    c.reason = s.column_text(9);
+    c.pdf = s.column_blob(10);
+    c.xml = s.column_text(11);
+    return c;
+}
+
+std::vector<IssuedCertificate> select_issued(sqlite3* db, const std::filesystem::path& path,
+                                             std::string_view session_id) {
+    Statement s(db, path,
+                std::string{"SELECT "} + kIssuedColumns +
+                    " FROM issued_certificates WHERE session_id = ? ORDER BY serial");
+    s.text(1, session_id);
+    std::vector<IssuedCertificate> out;
+    while (s.step()) {
+        out.push_back(read_issued(s));
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<std::int64_t> Journal::next_certificate_serial() const {
+    return guard([&] {
+        Statement s(db_.get(), path_,
+                    "SELECT COALESCE(MAX(serial), 0) + 1 FROM issued_certificates");
+        s.step();
+        return s.column_integer(0);
+    });
+}
+
+Result<IssuedCertificate> Journal::store_issued(const IssuedCertificate& c) {
+    return guard([&] {
+        const auto refuse = [&](const std::string& why) {
+            fail(Errc::invalid_state,
+                 prefix(path_) + "certificate " +
+                     (c.number.empty() ? std::string{"(no number)"} : "'" + c.number + "'") +
+                     " of session '" + c.session_id + "': " + why);
+        };
+        if (c.serial < 1) {
+            refuse("serial " + std::to_string(c.serial) + " is not 1 or more");
+        }
+        if (c.number.empty()) {
+            refuse("a certificate needs a number");
+        }
+        if (c.correction != "" && c.correction != "amendment" && c.correction != "substitution") {
+            refuse("correction '" + c.correction + "' is none of amendment, substitution");
+        }
+        if (c.replaces.empty() != c.correction.empty()) {
+            refuse(c.replaces.empty()
+                       ? "a " + c.correction + " must name the certificate it replaces"
+                       : "replacing '" + c.replaces +
+                             "' needs a correction (amendment or substitution)");
+        }
+        if (!c.correction.empty() && c.reason.empty()) {
+            refuse("a correction needs a reason");
+        }
+        Transaction tx(db_.get(), path_, &file_);
+        const auto state = session_state(db_.get(), path_, c.session_id);
+        if (!state) {
+            fail(Errc::invalid_state, prefix(path_) + "no session '" + c.session_id + "'");
+        }
+        if (*state != SessionState::finished) {
+            refuse("the session is " + std::string{to_string(*state)} +
+                   "; only a finished session's certificate is issued");
+        }
+        {
+            Statement s(db_.get(), path_,
+                        "SELECT serial, number FROM issued_certificates WHERE serial = ? OR "
+                        "number = ?");
+            s.integer(1, c.serial).text(2, c.number);
+            if (s.step()) {
+                refuse(s.column_integer(0) == c.serial
+                           ? "serial " + std::to_string(c.serial) + " is taken (by '" +
+                                 s.column_text(1) + "')"
+                           : "the number is taken (by serial " +
+                                 std::to_string(s.column_integer(0)) + ")");
+            }
+        }
+        if (!c.replaces.empty()) {
+            Statement s(db_.get(), path_,
+                        "SELECT session_id FROM issued_certificates WHERE number = ?");
+            s.text(1, c.replaces);
+            if (!s.step() || s.column_text(0) != c.session_id) {
+                refuse("it replaces '" + c.replaces +
+                       "', which is no certificate issued for this session");
+            }
+            Statement t(db_.get(), path_,
+                        "SELECT number FROM issued_certificates WHERE replaces = ?");
+            t.text(1, c.replaces);
+            if (t.step()) {
+                refuse("'" + c.replaces + "' is already replaced by '" + t.column_text(0) + "'");
+            }
+        }
+        IssuedCertificate stored = c;
+        if (stored.issued_at.empty()) {
+            stored.issued_at = utc_now();
+        }
+        {
+            Statement s(db_.get(), path_,
+                        std::string{"INSERT INTO issued_certificates ("} + kIssuedColumns +
+                            ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+            s.integer(1, stored.serial)
+                .text(2, stored.number)
+                .text(3, stored.session_id)
+                .text(4, stored.signatory)
+                .text(5, stored.signatory_function)
+                .text(6, stored.issued_by)
+                .text(7, stored.issued_at)
+                .text(8, stored.replaces)
+                .text(9, stored.correction)
+                .text(10, stored.reason)
+                .blob(11, stored.pdf)
+                .text(12, stored.xml);
+            s.run();
+        }
+        link_row(db_.get(), path_, kIssued, stored.serial, stored.session_id);
+        const std::string reason =
+            stored.correction.empty()
+                ? "certificate " + stored.number + " issued by " + stored.issued_by
+                : "certificate " + stored.number + " (" + stored.correction + " of " +
+                      stored.replaces + ") issued by " + stored.issued_by + ": " + stored.reason;
+        insert_event(db_.get(), path_, stored.session_id, EventKind::issue, reason, std::nullopt);
+        tx.commit();
+        return stored;
+    });
+}
+
+Result<std::vector<IssuedCertificate>> Journal::issued(std::string_view session_id) const {
+    return guard([&] { return select_issued(db_.get(), path_, session_id); });
+}
+
+Result<std::optional<IssuedCertificate>> Journal::current_issued(
+    std::string_view session_id) const {
+    return guard([&]() -> std::optional<IssuedCertificate> {
+        auto all = select_issued(db_.get(), path_, session_id);
+        std::set<std::string> replaced;
+        for (const auto& c : all) {
+            if (!c.replaces.empty()) {
+                replaced.insert(c.replaces);
+            }
+        }
+        for (auto it = all.rbegin(); it != all.rend(); ++it) {
+            if (replaced.count(it->number) == 0) {
+                return std::move(*it);
+            }
+        }
+        return std::nullopt;
+    });
+}
+
+namespace {
+
+// One link as stored: a row of a chained table, or the tombstone of a discarded reading.
+struct StoredLink {
+    std::int64_t seq = 0;
+    std::string table;
+    std::int64_t rowid = 0;
+    std::string key;
+    std::optional<std::string> hash;   // null when the row has no hash
+    std::optional<std::string> bytes;  // nullopt for a tombstone
+};
+
+}  // namespace
+
+Result<ChainReport> Journal::verify(std::string_view session_id) const {
+    return guard([&] {
+        sqlite3* db = db_.get();
+        ChainReport report;
+        report.session_id = std::string{session_id};
+        const std::string session_key = "'" + std::string{session_id} + "'";
+        std::string genesis;
+        std::int64_t head_seq = 0;
+        std::string head_hash;
+        {
+            Statement s(db, path_,
+                        "SELECT chain_genesis, chain_head_seq, chain_head_hash FROM sessions "
+                        "WHERE id = ?");
+            s.text(1, session_id);
+            if (!s.step()) {
+                fail(Errc::invalid_state,
+                     prefix(path_) + "no session '" + std::string{session_id} + "'");
+            }
+            genesis = s.column_text(0);
+            head_seq = s.column_integer(1);
+            head_hash = s.column_text(2);
+        }
+        const auto bad = [&](std::string table, std::int64_t rowid, std::string key,
+                             std::optional<std::int64_t> seq, ChainReport::Problem problem,
+                             std::string detail, std::int64_t missing = 0) {
+            report.first_bad = ChainReport::BadRow{std::move(table), rowid,   std::move(key),   seq,
+                                                   problem,          missing, std::move(detail)};
+            return report;
+        };
+        if (session_genesis(db, path_, session_id) != genesis) {
+            return bad("sessions", 0, session_key, 0, ChainReport::Problem::altered,
+                       "its identity (files, snapshots, instrument, customer, laboratory) no "
+                       "longer matches the start of its chain");
+        }
+
+        std::vector<StoredLink> links;
+        std::optional<StoredLink> unlinked;
+        for (const auto& t : kChainTables) {
+            const auto names = split_columns(t.columns);
+            Statement s(db, path_,
+                        std::string{"SELECT rowid, "} + t.key + ", chain_seq, chain_hash, " +
+                            (std::string_view{t.name} == "runs" ? "state = 'committed'" : "1") +
+                            ", " + t.columns + " FROM " + t.name + " WHERE session_id = ?");
+            s.text(1, session_id);
+            while (s.step()) {
+                StoredLink l;
+                l.table = t.name;
+                l.rowid = s.column_integer(0);
+                l.key = s.column_text(1);
+                if (!s.is_null(3)) {
+                    l.hash = s.column_text(3);
+                }
+                l.bytes = row_bytes(t.name, names, s, 5);
+                if (s.is_null(2)) {
+                    // A run is linked when it is committed; a started one has no link yet.
+                    if (s.column_integer(4) != 0 && !unlinked) {
+                        unlinked = std::move(l);
+                    }
+                    continue;
+                }
+                l.seq = s.column_integer(2);
+                links.push_back(std::move(l));
+            }
+        }
+        {
+            Statement s(db, path_,
+                        "SELECT chain_seq, table_name, row_id, chain_hash FROM chain_discarded "
+                        "WHERE session_id = ?");
+            s.text(1, session_id);
+            while (s.step()) {
+                StoredLink l;
+                l.seq = s.column_integer(0);
+                l.table = s.column_text(1);
+                l.rowid = s.column_integer(2);
+                l.key = std::to_string(l.rowid);
+                l.hash = s.column_text(3);
+                links.push_back(std::move(l));
+            }
+        }
+        std::stable_sort(links.begin(), links.end(),
+                         [](const StoredLink& a, const StoredLink& b) { return a.seq < b.seq; });
+
+        std::string previous = genesis;
+        std::int64_t expected = 1;
+        const auto matches = [&](const StoredLink& l) {
+            return l.hash && (!l.bytes || chain_link(previous, *l.bytes) == *l.hash);
+        };
+        for (std::size_t i = 0; i < links.size();) {
+            const StoredLink& l = links[i];
+            if (l.seq < expected) {
+                return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::added,
+                           l.seq < 1 ? "chain " + std::to_string(l.seq) + " is no link number"
+                                     : "a second row with chain " + std::to_string(l.seq));
+            }
+            if (l.seq > expected) {
+                const std::int64_t last_missing = l.seq - 1;
+                return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::removed,
+                           (last_missing == expected
+                                ? "chain " + std::to_string(expected) + " before it is missing"
+                                : "chains " + std::to_string(expected) + " to " +
+                                      std::to_string(last_missing) + " before it are missing"),
+                           expected);
+            }
+            if (l.seq > head_seq) {
+                return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::added,
+                           "chain " + std::to_string(l.seq) +
+                               " is beyond the session's head (chain " + std::to_string(head_seq) +
+                               ")");
+            }
+            // Rows sharing this seq: the one that links is kept, any other was added.
+            std::size_t end = i + 1;
+            while (end < links.size() && links[end].seq == l.seq) {
+                ++end;
+            }
+            std::size_t good = end;
+            for (std::size_t k = i; k < end && good == end; ++k) {
+                if (matches(links[k])) {
+                    good = k;
+                }
+            }
+            if (good == end) {
+                return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::altered,
+                           l.hash ? "its content no longer matches its hash" : "it has no hash");
+            }
+            if (end - i > 1) {
+                const StoredLink& other = links[good == i ? i + 1 : i];
+                return bad(other.table, other.rowid, other.key, other.seq,
+                           ChainReport::Problem::added,
+                           "a second row with chain " + std::to_string(other.seq));
+            }
+            if (!links[good].bytes) {
+                ++report.discarded;
+            }
+            previous = *links[good].hash;
+            ++expected;
+            ++report.rows;
+            i = end;
+        }
+        if (unlinked) {
+            return bad(unlinked->table, unlinked->rowid, unlinked->key, std::nullopt,
+                       ChainReport::Problem::added, "it has no link in the chain");
+        }
+        const std::int64_t last = expected - 1;
+        if (last != head_seq || previous != head_hash) {
+            return bad("sessions", 0, session_key, head_seq, ChainReport::Problem::head_mismatch,
+                       last < head_seq
+                           ? "the session's head is chain " + std::to_string(head_seq) +
+                                 " but its rows end at chain " + std::to_string(last) +
+                                 " (the rows after it were removed)"
+                           : "the session's head hash is not chain " + std::to_string(last) + "'s",
+                       head_seq);
+        }
+        return report;
     });
 }
 

@@ -25,6 +25,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gyrocal/analysis/analyze.hpp"
@@ -37,8 +38,10 @@ struct sqlite3;
 namespace gyrocal::journal {
 
 // PRAGMA user_version of the schema this program writes.
-// 1: release 0.1; 2 adds run end times, flags, conditions; 3 adds each run's device statistics.
-inline constexpr int kSchemaVersion = 3;
+// 1: release 0.1; 2 adds run end times, flags, conditions; 3 adds each run's device statistics;
+// 4 adds the hash chain per session, the issued certificates and the session's customer,
+// laboratory, overrides and language.
+inline constexpr int kSchemaVersion = 4;
 
 enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
 std::string_view to_string(SessionState state);
@@ -57,7 +60,10 @@ enum class EventKind {
     confirm,
     abort,
     finish,
-    broken
+    broken,
+    override,   // a rule overridden at start; the reason says which and why
+    issue,      // a certificate issued (store_issued)
+    reanalyse,  // the results recomputed from the journal's readings
 };
 std::string_view to_string(EventKind kind);
 std::optional<EventKind> parse_event_kind(std::string_view text);
@@ -78,7 +84,14 @@ struct SessionRecord {
     std::string instrument_serial;
     std::string operator_name;
     bool unattended = false;
-    std::string created_at;  // UTC, ISO 8601; filled in by create_session when empty
+    std::string instrument_manufacturer;
+    std::string customer_name;
+    std::string customer_address;
+    std::string laboratory_file;
+    std::string laboratory_snapshot;  // the laboratory file's text as it was at start
+    std::string overrides;            // the override reason given at start; empty for none
+    std::string language = "zh-en";   // the certificate's languages
+    std::string created_at;           // UTC, ISO 8601; filled in by create_session when empty
     std::string updated_at;
     std::string state_reason;   // why the session entered its current state; may be empty
     std::string broken_reason;  // set when the state is broken
@@ -139,6 +152,69 @@ struct SessionSummary {
     std::string station_file;
 };
 
+// A certificate as issued (ISO/IEC 17025 7.8.8): the laboratory's number, who signed it and who
+// asked for it, and, for a correction, which certificate it replaces and why. Kept for ever: a
+// corrected certificate is replaced, never deleted.
+struct IssuedCertificate {
+    std::int64_t serial = 0;  // 1, 2, 3… across the whole journal (next_certificate_serial)
+    std::string number;       // the laboratory's number, made by the caller from serial; unique
+    std::string session_id;
+    std::string signatory;
+    std::string signatory_function;
+    std::string issued_by;   // who asked for it (the client's user/operator)
+    std::string issued_at;   // UTC ISO 8601; filled in by store_issued when empty
+    std::string replaces;    // the number it replaces; empty for an original
+    std::string correction;  // "", "amendment", "substitution"
+    std::string reason;      // why (required for a correction)
+    std::vector<std::uint8_t> pdf;
+    std::string xml;  // the DCC; may be empty
+};
+
+// What Journal::verify found on a session's hash chain (README "The journal's chain"). Each
+// observation row (events, readings, committed runs, flags, device_stats, issued_certificates)
+// is one link: chain_seq 1, 2, 3… per session and chain_hash = SHA-256 hex of the previous
+// link's hash and the row's canonical bytes (chain_bytes); link 0 is the session's identity.
+struct ChainReport {
+    enum class Problem {
+        altered,        // the row's content no longer matches its hash
+        removed,        // a gap: chain `missing_seq` is not there before this row
+        added,          // a row without a valid link, a duplicate seq, or a seq beyond the head
+        head_mismatch,  // the session's head names a link the rows do not end with
+    };
+    struct BadRow {
+        std::string table;       // "readings", …; "sessions" for link 0 and the head
+        std::int64_t rowid = 0;  // SQLite's rowid (= id, or serial for issued_certificates)
+        std::string key;         // how the row is named: "143", "'r0'" (a run), "'S1'" (a session)
+        std::optional<std::int64_t> chain_seq;  // nullopt for a row without a link
+        Problem problem = Problem::altered;
+        std::int64_t missing_seq = 0;  // removed: the first seq missing; head_mismatch: the head's
+        std::string detail;            // what is wrong, in words
+    };
+    std::string session_id;
+    std::int64_t rows = 0;       // links verified (not counting link 0)
+    std::int64_t discarded = 0;  // links of discarded runs' readings, accepted by their tombstone
+    std::optional<BadRow> first_bad;
+
+    bool ok() const { return !first_bad.has_value(); }
+    // One line for an operator: "journal chain of session S: N rows, intact", or
+    // "readings row 143 (chain 151): altered: its content no longer matches its hash".
+    std::string describe() const;
+};
+std::string_view to_string(ChainReport::Problem problem);
+
+// The canonical bytes of one row, as chained: the table name then, per column, its name and its
+// value, each a field `<tag><length>:<bytes>`, the tag T text, I integer (decimal), R real (the
+// shortest decimal that reads back the same, std::to_chars), B blob, N null (length 0), the
+// length the byte count in decimal. `columns` pairs each column's name with its value.
+struct ChainValue {
+    char tag = 'N';  // T, I, R, B or N
+    std::string bytes;
+};
+std::string chain_bytes(std::string_view table,
+                        const std::vector<std::pair<std::string, ChainValue>>& columns);
+// SHA-256 hex of `previous_hash` (64 hex digits) followed by `bytes`.
+std::string chain_link(std::string_view previous_hash, std::string_view bytes);
+
 // The index in `plan_keys` (the plan's run keys, in order) of the first run whose key is not
 // in `committed`; nullopt when every run is committed.
 std::optional<std::size_t> first_unfinished_run(const std::vector<std::string>& plan_keys,
@@ -160,6 +236,10 @@ class Journal {
     // schema is newer than kSchemaVersion, a file that is not a readable SQLite database, and
     // one it could open only for reading (read-only, immutable, or in a read-only folder).
     static Result<Journal> open(const std::filesystem::path& path);
+    // Opens an existing journal for reading only (gyrocal verify --journal): no schema is made
+    // or migrated (a journal of another version is refused, Errc::not_supported) and every write
+    // fails.
+    static Result<Journal> open_read_only(const std::filesystem::path& path);
 
     Journal(Journal&&) noexcept;
     Journal& operator=(Journal&&) noexcept;
@@ -237,6 +317,22 @@ class Journal {
     Result<void> store_certificate(std::string_view session_id,
                                    const std::vector<std::uint8_t>& pdf);
     Result<std::optional<std::vector<std::uint8_t>>> certificate(std::string_view session_id) const;
+
+    // Issued certificates (17025 7.8.8). max(serial) + 1 over the journal, 1 for none.
+    Result<std::int64_t> next_certificate_serial() const;
+    // Stores `c` (serial from next_certificate_serial) and an `issue` event ("certificate N
+    // issued by S" / "certificate N (amendment of M) issued by S: reason", S its issued_by) in
+    // one transaction, both chained; returns it as stored. Errc::invalid_state when the serial
+    // or the number is taken (a race: the caller retries), when `replaces` names no issued
+    // certificate of the session or one already replaced, when a correction lacks its kind or
+    // reason, and when the session is not finished.
+    Result<IssuedCertificate> store_issued(const IssuedCertificate& c);
+    Result<std::vector<IssuedCertificate>> issued(std::string_view session_id) const;  // by serial
+    // The latest (by serial) that no other replaces; nullopt when none was issued.
+    Result<std::optional<IssuedCertificate>> current_issued(std::string_view session_id) const;
+
+    // Recomputes the session's hash chain; Errc::invalid_state for an unknown session.
+    Result<ChainReport> verify(std::string_view session_id) const;
 
   private:
     struct Closer {
