@@ -11,7 +11,7 @@ GYROCAL_PACKAGES=(
     nlohmann-json3-dev libsqlite3-dev libssl-dev
     libcairo2-dev fonts-dejavu-core poppler-utils python3
     libgtest-dev libgmock-dev
-    mbpoll
+    mbpoll sqlite3
 )
 
 gyrocal_log() { printf '==> %s\n' "$*" >&2; }

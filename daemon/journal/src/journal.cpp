@@ -459,7 +459,7 @@ constexpr std::array<ChainTable, 6> kChainTables{{
     {"runs",
      "session_id, run_key, run_index, state, started_at, committed_at, end_station_time_s, "
      "chain_seq",
-     " || run_key || "},
+     "'''' || run_key || ''''"},
     {"flags", "id, session_id, run_key, code, message, chain_seq", "CAST(id AS TEXT)"},
     {"device_stats",
      "id, session_id, run_key, role, device, requests, errors, timeouts, retries, reconnects, "
@@ -579,8 +579,9 @@ void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex ta
 
 // The migration to 4 links every session's old rows in the order they were written: by time
 // (events' wall_time, readings' host_time, runs' committed_at; a run's flags and device
-// statistics with its commit, a flag raised between runs with the flag stored before it), ties
-// in the order readings, events, runs, flags, device_stats, then by id.
+// statistics with its commit, a flag raised between runs after the flag stored before it and
+// that flag's run's rows), ties in the order readings, events, runs, flags, device_stats, flags
+// between runs, then by id.
 void chain_old_rows(sqlite3* db, const std::filesystem::path& path) {
     std::vector<std::pair<std::string, std::string>> sessions;  // id, created_at
     {
@@ -623,10 +624,13 @@ void chain_old_rows(sqlite3* db, const std::filesystem::path& path) {
             s.text(1, id);
             std::string last = created_at;
             while (s.step()) {
-                if (s.column_integer(0) == 0) {
+                const bool between_runs = s.column_integer(0) != 0;
+                if (!between_runs) {
                     last = s.column_text(1);
                 }
-                rows.push_back({last, 3, s.column_integer(2), kFlags});
+                // A flag between runs was appended after the commit, and its devices' rows,
+                // of the flag before it.
+                rows.push_back({last, between_runs ? 5 : 3, s.column_integer(2), kFlags});
             }
         }
         std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
