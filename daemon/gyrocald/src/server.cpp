@@ -114,6 +114,37 @@ std::optional<std::string> needs_operator(const engine::Plan& plan) {
     return std::nullopt;
 }
 
+// The verify verb: the session's hash chain in the journal recomputed. The reply's own "ok" is
+// the request's; the chain's verdict is "intact", with the first bad row when it is not.
+std::string verify_chain(const journal::Journal& journal, const Json& id,
+                         const std::string& session) {
+    auto report = journal.verify(session);
+    if (!report) {
+        return control::encode_error(
+            id,
+            report.error().code == Errc::invalid_state ? ErrorCode::not_found : ErrorCode::internal,
+            report.error().describe());
+    }
+    const auto& r = report.value();
+    Json body{{"session", session},
+              {"intact", r.ok()},
+              {"rows", r.rows},
+              {"discarded", r.discarded},
+              {"message", r.describe()}};
+    if (r.first_bad) {
+        const auto& b = *r.first_bad;
+        body["first_bad"] = {
+            {"table", b.table},
+            {"rowid", b.rowid},
+            {"key", b.key},
+            {"chain_seq", b.chain_seq ? Json(*b.chain_seq) : Json(nullptr)},
+            {"problem", std::string{journal::to_string(b.problem)}},
+            {"missing_seq", b.missing_seq != 0 ? Json(b.missing_seq) : Json(nullptr)},
+            {"detail", b.detail}};
+    }
+    return control::encode_ok(id, body);
+}
+
 }  // namespace
 
 Server::Server(asio::io_context& io, DaemonConfig config, journal::Journal journal,
@@ -816,6 +847,8 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
                 return results(id, r.session);
             } else if constexpr (std::is_same_v<T, control::CertificateRequest>) {
                 return certificate(id, r.session);
+            } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {
+                return verify_chain(journal_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::SubscribeRequest>) {
                 if (r.session && !journal_.session(*r.session)) {
                     return control::encode_error(id, ErrorCode::not_found,

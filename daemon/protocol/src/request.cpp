@@ -14,7 +14,7 @@ namespace {
 
 constexpr std::array<std::string_view, kVerbs.size()> kVerbNames{
     "start", "status", "pause",   "resume",      "abort",     "confirm",
-    "list",  "show",   "results", "certificate", "subscribe",
+    "list",  "show",   "results", "certificate", "subscribe", "verify",
 };
 
 std::string known_verbs() {
@@ -270,6 +270,7 @@ std::span<const char* const> fields_of(Verb verb) {
         case Verb::results:
         case Verb::certificate:
         case Verb::subscribe:
+        case Verb::verify:
             return kSessionFields;
         case Verb::pause:
             return kPauseFields;
@@ -357,6 +358,8 @@ Command read_command(Verb verb, FieldReader& in) {
             return CertificateRequest{in.required_string("session")};
         case Verb::subscribe:
             return SubscribeRequest{in.optional_string("session")};
+        case Verb::verify:
+            return VerifyRequest{in.required_string("session")};
     }
     return ListRequest{};
 }

@@ -72,6 +72,7 @@ TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
               "b");
     EXPECT_EQ(command_of<ShowRequest>(R"({"verb":"show","session":"c"})").session, "c");
     EXPECT_EQ(command_of<ResultsRequest>(R"({"verb":"results","session":"d"})").session, "d");
+    EXPECT_EQ(command_of<VerifyRequest>(R"({"verb":"verify","session":"v"})").session, "v");
     EXPECT_EQ(command_of<CertificateRequest>(R"({"verb":"certificate","session":"e"})").session,
               "e");
 }
@@ -122,6 +123,7 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         ResultsRequest{"s"},
         CertificateRequest{"s"},
         SubscribeRequest{},
+        VerifyRequest{"s"},
     };
     int n = 0;
     for (const auto& command : commands) {
@@ -270,7 +272,7 @@ TEST(DecodeRequest, UnknownVerbListsTheKnownOnes) {
     EXPECT_EQ(error.code, ErrorCode::unknown_verb);
     EXPECT_EQ(error.message,
               "unknown verb 'calibrate-everything' (known: start, status, pause, resume, abort, "
-              "confirm, list, show, results, certificate, subscribe)");
+              "confirm, list, show, results, certificate, subscribe, verify)");
 }
 
 TEST(DecodeRequest, MissingFieldIsNamedWithItsType) {

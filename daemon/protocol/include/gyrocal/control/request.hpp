@@ -18,6 +18,7 @@
 //   results      session: string
 //   certificate  session: string
 //   subscribe    session: string (optional: every session's events)
+//   verify       session: string
 //
 // A control verb's "operator" names who asks, and is required; the daemon refuses the request
 // (forbidden) when it is not the session's operator.
@@ -55,11 +56,12 @@ enum class Verb {
     results,
     certificate,
     subscribe,
+    verify,
 };
 
-inline constexpr std::array<Verb, 11> kVerbs{
+inline constexpr std::array<Verb, 12> kVerbs{
     Verb::start, Verb::status, Verb::pause,   Verb::resume,      Verb::abort,     Verb::confirm,
-    Verb::list,  Verb::show,   Verb::results, Verb::certificate, Verb::subscribe,
+    Verb::list,  Verb::show,   Verb::results, Verb::certificate, Verb::subscribe, Verb::verify,
 };
 
 std::string_view to_string(Verb verb);
@@ -120,11 +122,16 @@ struct SubscribeRequest {
     std::optional<std::string> session;
     bool operator==(const SubscribeRequest&) const = default;
 };
+// The session's hash chain in the journal, recomputed (Journal::verify).
+struct VerifyRequest {
+    std::string session;
+    bool operator==(const VerifyRequest&) const = default;
+};
 
 // Alternatives in the order of Verb.
 using Command = std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
                              ConfirmRequest, ListRequest, ShowRequest, ResultsRequest,
-                             CertificateRequest, SubscribeRequest>;
+                             CertificateRequest, SubscribeRequest, VerifyRequest>;
 
 Verb verb_of(const Command& command);
 
