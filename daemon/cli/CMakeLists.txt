@@ -11,13 +11,15 @@ add_library(gyrocal_cli
     src/query_commands.cpp
     src/run_command.cpp
     src/validate_command.cpp
+    src/verify_command.cpp
     src/watch_command.cpp)
 add_library(gyrocal::cli ALIAS gyrocal_cli)
 target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: client_connection.hpp hands out the control protocol's types.
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
-                            PRIVATE gyrocal::engine gyrocal::runner gyrocal::session gyrocal::station
+                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::runner gyrocal::session
+                                    gyrocal::station
                                     spdlog::spdlog gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)

@@ -60,6 +60,10 @@ void usage(std::ostream& out) {
            "      writes DIR/raw.csv, results.json and certificate.pdf; a session that has\n"
            "      not finished gets raw.csv only, and exit 1\n"
            "  subscribe [SESSION]     print event lines (JSON) as they come\n"
+           "  verify SESSION [--json]\n"
+           "      recompute the session's hash chain in the journal: exit 0 intact, 1 with the\n"
+           "      first altered, removed or added row; --journal PATH reads the SQLite file\n"
+           "      itself (no daemon)\n"
            "\n"
            "  help       this text\n"
            "  version    the program's version\n"
@@ -70,8 +74,9 @@ void usage(std::ostream& out) {
 }
 
 bool is_client_verb(const std::string& name) {
-    for (const char* verb : {"start", "status", "watch", "pause", "resume", "abort", "confirm",
-                             "list", "show", "results", "certificate", "export", "subscribe"}) {
+    for (const char* verb :
+         {"start", "status", "watch", "pause", "resume", "abort", "confirm", "list", "show",
+          "results", "certificate", "export", "subscribe", "verify"}) {
         if (name == verb) {
             return true;
         }
@@ -107,6 +112,9 @@ int client_verb(const std::string& verb, std::span<const std::string> args,
     }
     if (verb == "subscribe") {
         return subscribe_command(args, options, out, err);
+    }
+    if (verb == "verify") {
+        return verify_command(args, options, out, err);
     }
     return control_command(verb, args, options, out, err);
 }

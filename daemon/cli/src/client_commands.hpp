@@ -93,6 +93,9 @@ int watch_command(std::span<const std::string> args, const ClientOptions& option
                   std::ostream& out, std::ostream& err);
 int subscribe_command(std::span<const std::string> args, const ClientOptions& options,
                       std::ostream& out, std::ostream& err);
+// The session's journal chain, by the daemon or (--journal PATH) from the file itself.
+int verify_command(std::span<const std::string> args, const ClientOptions& options,
+                   std::ostream& out, std::ostream& err);
 
 // The STATUS object (api.md) as the lines `gyrocal status` prints.
 void print_status(std::ostream& out, const control::Json& status);

@@ -32,6 +32,7 @@ const char* usage_of(const std::string& verb) {
         {"certificate", "gyrocal certificate SESSION --out FILE.pdf"},
         {"export", "gyrocal export SESSION --out DIR"},
         {"subscribe", "gyrocal subscribe [SESSION]"},
+        {"verify", "gyrocal verify [--journal PATH] SESSION [--json]"},
     };
     const auto it = kUsage.find(verb);
     return it == kUsage.end() ? "gyrocal help" : it->second;

@@ -1,0 +1,54 @@
+// `gyrocal verify SESSION`: the session's hash chain in the journal, recomputed (issue 12, ISO/IEC
+// 17025 7.5), by the daemon or, with --journal PATH, here from the SQLite file opened for reading
+// (an offline check, no daemon needed). Exit 0 when the chain is intact, 1 with the first bad
+// row when it is not.
+
+#include <ostream>
+
+#include "client_commands.hpp"
+#include "gyrocal/cli/cli.hpp"
+#include "gyrocal/control/text.hpp"
+#include "gyrocal/journal/journal.hpp"
+
+namespace gyrocal::cli {
+
+using control::Json;
+
+int verify_command(std::span<const std::string> args, const ClientOptions& options,
+                   std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    if (auto problem = parse_verb_args(args, {"--journal"}, {"--json"}, 1, a)) {
+        return usage_error(err, "verify", *problem);
+    }
+    if (a.positional.empty()) {
+        return usage_error(err, "verify", "SESSION is required");
+    }
+    const std::string& session = a.positional.front();
+    if (const auto path = a.value("--journal")) {
+        auto journal = journal::Journal::open_read_only(*path);
+        if (!journal) {
+            err << "gyrocal verify: " << journal.error().describe() << "\n";
+            return kExitFailure;
+        }
+        const auto report = journal.value().verify(session);
+        if (!report) {
+            err << "gyrocal verify: " << report.error().describe() << "\n";
+            return kExitFailure;
+        }
+        out << control::printable(report.value().describe()) << "\n";
+        return report.value().ok() ? kExitOk : kExitFailure;
+    }
+    Json body;
+    if (const int code = call(options, control::VerifyRequest{session}, body, err);
+        code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+    } else {
+        out << control::printable(body.value("message", std::string{})) << "\n";
+    }
+    return body.value("intact", false) ? kExitOk : kExitFailure;
+}
+
+}  // namespace gyrocal::cli
