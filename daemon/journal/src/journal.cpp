@@ -1815,6 +1815,22 @@ Result<std::optional<IssuedCertificate>> Journal::current_issued(
 
 namespace {
 
+// BEGIN … ROLLBACK around reads: in WAL mode every read inside sees one snapshot, so rows a
+// session thread links meanwhile (on its own connection) cannot make a consistent chain look
+// broken.
+class ReadSnapshot {
+  public:
+    ReadSnapshot(sqlite3* db, const std::filesystem::path& path) : db_(db) {
+        exec(db, path, "BEGIN");
+    }
+    ReadSnapshot(const ReadSnapshot&) = delete;
+    ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+    ~ReadSnapshot() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr); }
+
+  private:
+    sqlite3* db_;
+};
+
 // One link as stored: a row of a chained table, or the tombstone of a discarded reading.
 struct StoredLink {
     std::int64_t seq = 0;
@@ -1830,6 +1846,7 @@ struct StoredLink {
 Result<ChainReport> Journal::verify(std::string_view session_id) const {
     return guard([&] {
         sqlite3* db = db_.get();
+        const ReadSnapshot snapshot(db, path_);
         ChainReport report;
         report.session_id = std::string{session_id};
         const std::string session_key = "'" + std::string{session_id} + "'";
