@@ -4,6 +4,7 @@ add_library(gyrocal_daemon
     src/config.cpp
     src/logging.cpp
     src/sd_notify.cpp
+    src/issue.cpp
     src/server.cpp)
 add_library(gyrocal::daemon ALIAS gyrocal_daemon)
 target_include_directories(gyrocal_daemon PUBLIC
@@ -22,7 +23,7 @@ set(_asio_false_positives -Wno-null-dereference)
 if(GYROCAL_SANITIZE STREQUAL "thread")
     list(APPEND _asio_false_positives -Wno-tsan)
 endif()
-set_source_files_properties(src/server.cpp src/main.cpp PROPERTIES
+set_source_files_properties(src/server.cpp src/issue.cpp src/main.cpp PROPERTIES
     COMPILE_OPTIONS "${_asio_false_positives}")
 
 add_executable(gyrocald src/main.cpp)

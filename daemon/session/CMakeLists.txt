@@ -3,6 +3,7 @@
 add_library(gyrocal_session
     src/device_stats.cpp
     src/outputs.cpp
+    src/record_outputs.cpp
     src/session.cpp
     src/suspenders.cpp)
 add_library(gyrocal::session ALIAS gyrocal_session)

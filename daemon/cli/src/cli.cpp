@@ -28,8 +28,11 @@ void usage(std::ostream& out) {
            "  run --station FILE --procedure FILE --out DIR [--json] [--instrument-model M]\n"
            "      [--instrument-serial S] [--operator NAME] [--session-id ID] [--plugins DIR] "
            "[--yes]\n"
-           "      run a calibration in-process; writes DIR/raw.csv, results.json and\n"
-           "      certificate.pdf\n"
+           "      [--laboratory FILE] [--customer C] [--customer-address A] [--manufacturer M]\n"
+           "      [--language zh-en|zh|en] [--override REASON] [--date YYYY-MM-DD]\n"
+           "      run a calibration in-process; writes DIR/raw.csv, results.json, the draft\n"
+           "      certificate.pdf and certificate.xml (the DCC); a standard past its due date\n"
+           "      is refused unless --override gives the reason, which the certificate states\n"
            "  drivers [--plugins DIR]\n"
            "      list the device driver types the plugins provide, with their parameters\n"
            "  validate --station FILE --procedure FILE [--json]\n"
@@ -39,7 +42,9 @@ void usage(std::ostream& out) {
            "daemon commands (talk to gyrocald over its socket; --socket PATH, default\n"
            "$GYROCAL_SOCKET or /run/gyrocald/gyrocald.sock; --timeout SECONDS for a reply, 10):\n"
            "  start --station NAME --procedure PATH --instrument-model M\n"
-           "        --instrument-serial S --operator O [--unattended] [--json]\n"
+           "        --instrument-serial S --operator O [--unattended] [--manufacturer M]\n"
+           "        [--customer C] [--customer-address A] [--language zh-en|zh|en]\n"
+           "        [--override REASON] [--json]\n"
            "      start a session; prints its id alone on the first line of stdout\n"
            "  status [SESSION] [--json]\n"
            "      state, step, run, progress, ETA, readings, suspenders and pending prompt\n"
@@ -55,10 +60,15 @@ void usage(std::ostream& out) {
            "  show SESSION [--json]   a session's journal record and events\n"
            "  results SESSION [--json]\n"
            "      the session's results object (--json: with raw_csv)\n"
-           "  certificate SESSION --out FILE.pdf\n"
+           "  certificate SESSION --out FILE [--xml]\n"
+           "      the issued certificate (else the draft): its PDF, or with --xml its DCC\n"
            "  export SESSION --out DIR\n"
-           "      writes DIR/raw.csv, results.json and certificate.pdf; a session that has\n"
-           "      not finished gets raw.csv only, and exit 1\n"
+           "      writes DIR/raw.csv, results.json, certificate.pdf and certificate.xml; a\n"
+           "      session that has not finished gets raw.csv only, and exit 1\n"
+           "  issue SESSION --signatory NAME [--operator O]\n"
+           "        [--replaces NUMBER --correction amendment|substitution --reason WHY]\n"
+           "      issue the finished session's certificate: the laboratory's next number,\n"
+           "      frozen; prints the number; a correction replaces the current one\n"
            "  subscribe [SESSION]     print event lines (JSON) as they come\n"
            "  verify SESSION [--json]\n"
            "      recompute the session's hash chain in the journal: exit 0 intact, 1 with the\n"
@@ -76,7 +86,7 @@ void usage(std::ostream& out) {
 bool is_client_verb(const std::string& name) {
     for (const char* verb :
          {"start", "status", "watch", "pause", "resume", "abort", "confirm", "list", "show",
-          "results", "certificate", "export", "subscribe", "verify"}) {
+          "results", "certificate", "export", "subscribe", "verify", "issue"}) {
         if (name == verb) {
             return true;
         }
@@ -115,6 +125,9 @@ int client_verb(const std::string& verb, std::span<const std::string> args,
     }
     if (verb == "verify") {
         return verify_command(args, options, out, err);
+    }
+    if (verb == "issue") {
+        return issue_command(args, options, out, err);
     }
     return control_command(verb, args, options, out, err);
 }

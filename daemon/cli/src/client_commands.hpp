@@ -76,6 +76,8 @@ int start_command(std::span<const std::string> args, const ClientOptions& option
                   std::ostream& out, std::ostream& err);
 int status_command(std::span<const std::string> args, const ClientOptions& options,
                    std::ostream& out, std::ostream& err);
+int issue_command(std::span<const std::string> args, const ClientOptions& options,
+                  std::ostream& out, std::ostream& err);
 // pause, resume, abort, confirm
 int control_command(const std::string& verb, std::span<const std::string> args,
                     const ClientOptions& options, std::ostream& out, std::ostream& err);

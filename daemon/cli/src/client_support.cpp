@@ -19,7 +19,11 @@ const char* usage_of(const std::string& verb) {
     static const std::map<std::string, const char*> kUsage{
         {"start",
          "gyrocal start --station NAME --procedure PATH --instrument-model M "
-         "--instrument-serial S --operator O [--unattended] [--json]"},
+         "--instrument-serial S --operator O [--unattended] [--manufacturer M] [--customer C] "
+         "[--customer-address A] [--language zh-en|zh|en] [--override REASON] [--json]"},
+        {"issue",
+         "gyrocal issue SESSION --signatory NAME [--operator O] [--replaces NUMBER "
+         "--correction amendment|substitution --reason WHY] [--json]"},
         {"status", "gyrocal status [SESSION] [--json]"},
         {"watch", "gyrocal watch SESSION"},
         {"pause", "gyrocal pause SESSION [--immediate] [--operator O] [--json]"},
@@ -29,7 +33,7 @@ const char* usage_of(const std::string& verb) {
         {"list", "gyrocal list [--json]"},
         {"show", "gyrocal show SESSION [--json]"},
         {"results", "gyrocal results SESSION [--json]"},
-        {"certificate", "gyrocal certificate SESSION --out FILE.pdf"},
+        {"certificate", "gyrocal certificate SESSION --out FILE [--xml]"},
         {"export", "gyrocal export SESSION --out DIR"},
         {"subscribe", "gyrocal subscribe [SESSION]"},
         {"verify", "gyrocal verify [--journal PATH] SESSION [--json]"},

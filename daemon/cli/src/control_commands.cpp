@@ -101,7 +101,8 @@ int start_command(std::span<const std::string> args, const ClientOptions& option
     VerbArgs a;
     if (auto problem = parse_verb_args(
             args,
-            {"--station", "--procedure", "--instrument-model", "--instrument-serial", "--operator"},
+            {"--station", "--procedure", "--instrument-model", "--instrument-serial", "--operator",
+             "--manufacturer", "--customer", "--customer-address", "--language", "--override"},
             {"--unattended", "--json"}, 0, a)) {
         return usage_error(err, "start", *problem);
     }
@@ -118,6 +119,11 @@ int start_command(std::span<const std::string> args, const ClientOptions& option
     start.instrument_serial = *a.value("--instrument-serial");
     start.operator_name = *a.value("--operator");
     start.unattended = a.flag("--unattended");
+    start.manufacturer = a.value("--manufacturer").value_or("");
+    start.customer = a.value("--customer").value_or("");
+    start.customer_address = a.value("--customer-address").value_or("");
+    start.language = a.value("--language").value_or("zh-en");
+    start.override_reason = a.value("--override");
     Json body;
     if (const int code = call(options, start, body, err); code != kExitOk) {
         return code;
@@ -134,6 +140,51 @@ int start_command(std::span<const std::string> args, const ClientOptions& option
         << text_of(field(body, "readings")) << " readings, estimated "
         << format_hms(field(body, "estimate_s")) << " of station time\n"
         << "follow it with: gyrocal watch " << id << "\n";
+    return kExitOk;
+}
+
+// `gyrocal issue SESSION --signatory NAME`: the certificate issued, numbered and frozen; a
+// correction names the number it replaces, how (amendment or substitution) and why.
+int issue_command(std::span<const std::string> args, const ClientOptions& options,
+                  std::ostream& out, std::ostream& err) {
+    VerbArgs a;
+    if (auto problem = parse_verb_args(
+            args, {"--signatory", "--operator", "--replaces", "--correction", "--reason"},
+            {"--json"}, 1, a)) {
+        return usage_error(err, "issue", *problem);
+    }
+    if (a.positional.empty()) {
+        return usage_error(err, "issue", "SESSION is required");
+    }
+    if (!a.value("--signatory")) {
+        return usage_error(err, "issue", "--signatory NAME is required");
+    }
+    control::IssueRequest issue;
+    issue.session = a.positional.front();
+    issue.signatory = *a.value("--signatory");
+    // Who asks is journalled with the issue; the signatory, unless someone else says so.
+    issue.operator_name = a.value("--operator").value_or(issue.signatory);
+    issue.replaces = a.value("--replaces");
+    issue.correction = a.value("--correction");
+    issue.reason = a.value("--reason");
+    Json body;
+    if (const int code = call(options, issue, body, err); code != kExitOk) {
+        return code;
+    }
+    if (a.flag("--json")) {
+        out << body.dump(2) << "\n";
+        return kExitOk;
+    }
+    // The number alone on the first line: `number=$(gyrocal issue ...)`.
+    out << text_of(field(body, "number")) << "\n";
+    err << "session " << issue.session << ": certificate " << text_of(field(body, "number"))
+        << " issued by " << text_of(field(body, "signatory")) << " at "
+        << text_of(field(body, "issued_at"));
+    if (!text_of(field(body, "replaces")).empty() && text_of(field(body, "replaces")) != "-") {
+        err << " (" << text_of(field(body, "correction")) << " of "
+            << text_of(field(body, "replaces")) << ")";
+    }
+    err << "\n";
     return kExitOk;
 }
 

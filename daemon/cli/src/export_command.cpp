@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <ostream>
+#include <set>
 
 #include "atomic_file.hpp"
 #include "client_commands.hpp"
@@ -17,8 +18,9 @@ namespace {
 
 std::optional<std::string> session_and_out(const std::string& verb,
                                            std::span<const std::string> args, VerbArgs& a,
-                                           std::ostream& err, int& code) {
-    if (auto problem = parse_verb_args(args, {"--out"}, {}, 1, a)) {
+                                           std::ostream& err, int& code,
+                                           const std::set<std::string>& flags = {}) {
+    if (auto problem = parse_verb_args(args, {"--out"}, flags, 1, a)) {
         code = usage_error(err, verb, *problem);
         return std::nullopt;
     }
@@ -49,29 +51,50 @@ std::optional<std::string> pdf_of(const Json& body, std::ostream& err) {
     return std::move(pdf).value();
 }
 
+// The DCC's text out of a certificate reply with format xml, or nothing after printing why.
+std::optional<std::string> xml_of(const Json& body, std::ostream& err) {
+    const Json xml = body.value("xml", Json{});
+    if (!xml.is_string() || xml.get<std::string>().empty()) {
+        err << "gyrocal: the certificate reply has no xml text\n";
+        return std::nullopt;
+    }
+    return xml.get<std::string>();
+}
+
+// "draft" or "certificate GC-2026-0001".
+std::string status_of(const Json& body) {
+    if (body.value("issued", false)) {
+        return "certificate " + body.value("number", std::string{"?"});
+    }
+    return "draft (not issued)";
+}
+
 }  // namespace
 
 int certificate_command(std::span<const std::string> args, const ClientOptions& options,
                         std::ostream& out, std::ostream& err) {
     VerbArgs a;
     int code = kExitOk;
-    const auto session = session_and_out("certificate", args, a, err, code);
+    const auto session = session_and_out("certificate", args, a, err, code, {"--xml"});
     if (!session) {
         return code;
     }
+    const bool xml = a.flag("--xml");
     Json body;
-    if (code = call(options, control::CertificateRequest{*session}, body, err); code != kExitOk) {
+    if (code = call(options, control::CertificateRequest{*session, xml}, body, err);
+        code != kExitOk) {
         return code;
     }
-    const auto pdf = pdf_of(body, err);
-    if (!pdf) {
+    const auto bytes = xml ? xml_of(body, err) : pdf_of(body, err);
+    if (!bytes) {
         return kExitFailure;
     }
     const std::filesystem::path file = *a.value("--out");
-    if (!write_atomically(file, *pdf, err)) {
+    if (!write_atomically(file, *bytes, err)) {
         return kExitFailure;
     }
-    out << "wrote " << file.string() << " (" << pdf->size() << " bytes)\n";
+    out << "wrote " << file.string() << " (" << bytes->size() << " bytes, " << status_of(body)
+        << ")\n";
     return kExitOk;
 }
 
@@ -138,8 +161,18 @@ int export_command(std::span<const std::string> args, const ClientOptions& optio
     if (!pdf || !write_atomically(dir / "certificate.pdf", *pdf, err)) {
         return kExitFailure;
     }
-    out << "wrote " << (dir / "raw.csv").string() << ", " << (dir / "results.json").string()
-        << " and " << (dir / "certificate.pdf").string() << "\n";
+    Json dcc;
+    if (code = exchange(*connection, control::CertificateRequest{*session, true}, dcc, err);
+        code != kExitOk) {
+        return code;
+    }
+    const auto xml = xml_of(dcc, err);
+    if (!xml || !write_atomically(dir / "certificate.xml", *xml, err)) {
+        return kExitFailure;
+    }
+    out << "wrote " << (dir / "raw.csv").string() << ", " << (dir / "results.json").string() << ", "
+        << (dir / "certificate.pdf").string() << " and " << (dir / "certificate.xml").string()
+        << ": " << status_of(certificate) << "\n";
     return kExitOk;
 }
 

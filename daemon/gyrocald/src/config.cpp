@@ -38,6 +38,15 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     required_path("stations", c.stations);
     required_path("procedures", c.procedures);
     c.socket_group = r.string("socket_group");
+    if (const auto lab = r.string("laboratory")) {
+        try {
+            c.laboratory = station::load_laboratory(resolve(base, *lab));
+        } catch (const InputError& e) {
+            for (const auto& d : e.diagnostics()) {
+                sink.add(d.where, d.field, d.message);
+            }
+        }
+    }
     if (const auto p = r.string("plugins")) {
         c.plugins = resolve(base, *p);
     }

@@ -29,7 +29,9 @@
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/session/device_stats.hpp"
 #include "gyrocal/session/outputs.hpp"
+#include "gyrocal/session/record_outputs.hpp"
 #include "gyrocal/station/station.hpp"
+#include "issue.hpp"
 
 namespace gyrocal::daemon {
 
@@ -790,6 +792,9 @@ std::optional<std::string> Server::handle(const std::shared_ptr<Client>& c, std:
         if (const auto* r = std::get_if<control::StartRequest>(&decoded.request().command)) {
             return start(c, decoded.request().id, *r);  // its reply may come later
         }
+        if (const auto* r = std::get_if<control::IssueRequest>(&decoded.request().command)) {
+            return issue(c, decoded.request().id, *r);  // its reply comes later
+        }
         return dispatch(c, decoded.request());
     } catch (const std::exception& e) {
         spdlog::error("request failed: {}", e.what());
@@ -835,8 +840,9 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
     return std::visit(
         [&](const auto& r) -> std::string {
             using T = std::decay_t<decltype(r)>;
-            if constexpr (std::is_same_v<T, control::StartRequest>) {
-                return control::encode_error(id, ErrorCode::internal, "start is handled apart");
+            if constexpr (std::is_same_v<T, control::StartRequest> ||
+                          std::is_same_v<T, control::IssueRequest>) {
+                return control::encode_error(id, ErrorCode::internal, "handled apart");
             } else if constexpr (std::is_same_v<T, control::StatusRequest>) {
                 return status(id, r);
             } else if constexpr (std::is_same_v<T, control::ListRequest>) {
@@ -846,7 +852,7 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
             } else if constexpr (std::is_same_v<T, control::ResultsRequest>) {
                 return results(id, r.session);
             } else if constexpr (std::is_same_v<T, control::CertificateRequest>) {
-                return certificate(id, r.session);
+                return certificate(id, r);
             } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {
                 return verify_chain(journal_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::SubscribeRequest>) {
@@ -1030,8 +1036,34 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
                     (limits.motorised_pointing ? "" : " (the table cannot point its own axis)"));
         }
     }
+    // A standard past its due date stops the session before it starts, unless the operator
+    // overrides it with a reason, which is journalled and printed on the certificate.
+    const std::string today = session::utc_date();
+    std::vector<report::OverrideRecord> overrides;
+    std::string overdue;
+    for (const auto& d : station::standards_due(parsed.standards, today)) {
+        overdue += (overdue.empty() ? "" : "; ") + station::describe_due(d);
+        if (r.override_reason) {
+            overrides.push_back({station::describe_due(d), *r.override_reason, r.operator_name});
+        }
+    }
+    if (!overdue.empty() && !r.override_reason) {
+        return control::encode_error(id, ErrorCode::invalid_state,
+                                     "station " + st->name + ": " + overdue +
+                                         ": a standard past its due date is refused (the "
+                                         "field override gives the reason to run it anyway)");
+    }
     journal::SessionRecord rec;
     rec.id = new_session_id(st->name);
+    rec.instrument_manufacturer = r.manufacturer;
+    rec.customer_name = r.customer;
+    rec.customer_address = r.customer_address;
+    rec.language = r.language;
+    rec.overrides = session::overrides_text(overrides);
+    if (config_.laboratory) {
+        rec.laboratory_file = config_.laboratory->file;
+        rec.laboratory_snapshot = config_.laboratory->text;
+    }
     rec.state = journal::SessionState::running;
     rec.station_file = st->file.string();
     rec.station_snapshot = parsed.text;  // exactly the text checked above
@@ -1055,6 +1087,10 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
                                     st->name + " for " + rec.instrument_model + " " +
                                     rec.instrument_serial + (r.unattended ? " (unattended)" : ""),
                                 0.0);
+    for (const auto& o : overrides) {
+        (void)journal_.append_event(rec.id, journal::EventKind::override,
+                                    o.what + ": overridden by " + o.by + ": " + o.reason, 0.0);
+    }
     // The plan just compiled and snapshotted is the one the session runs.
     Json reply{{"session", rec.id},
                {"state", "running"},
@@ -1253,22 +1289,117 @@ std::string Server::results(const Json& id, const std::string& session) {
     return control::encode_ok(id, body);
 }
 
-std::string Server::certificate(const Json& id, const std::string& session) {
+// The current issued certificate when there is one (frozen at issue), else the draft made when
+// the session finished: its PDF, or its DCC with format "xml".
+std::string Server::certificate(const Json& id, const control::CertificateRequest& r) {
+    const std::string& session = r.session;
     auto rec = journal_.session(session);
     if (!rec) {
         return control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
+    }
+    auto issued = journal_.current_issued(session);
+    if (!issued) {
+        return control::encode_error(id, ErrorCode::internal, issued.error().describe());
+    }
+    Json body{{"session", session}};
+    if (const auto& c = issued.value()) {
+        body["issued"] = true;
+        body["number"] = c->number;
+        body["signatory"] = c->signatory;
+        body["issued_at"] = c->issued_at;
+        if (r.xml) {
+            body["xml"] = c->xml;
+        } else {
+            body["pdf_base64"] = encode_base64(c->pdf);
+        }
+        return control::encode_ok(id, body);
+    }
+    body["issued"] = false;
+    const auto none = [&] {
+        return control::encode_error(id, ErrorCode::not_found,
+                                     "session " + session + " has no certificate (it is " +
+                                         std::string{journal::to_string(rec.value().state)} + ")");
+    };
+    if (r.xml) {
+        auto xml = journal_.certificate_xml(session);
+        if (!xml) {
+            return control::encode_error(id, ErrorCode::internal, xml.error().describe());
+        }
+        if (!xml.value() || xml.value()->empty()) {
+            return none();
+        }
+        body["xml"] = *xml.value();
+        return control::encode_ok(id, body);
     }
     auto pdf = journal_.certificate(session);
     if (!pdf) {
         return control::encode_error(id, ErrorCode::internal, pdf.error().describe());
     }
     if (!pdf.value()) {
-        return control::encode_error(id, ErrorCode::not_found,
-                                     "session " + session + " has no certificate (it is " +
-                                         std::string{journal::to_string(rec.value().state)} + ")");
+        return none();
     }
-    return control::encode_ok(id,
-                              {{"session", session}, {"pdf_base64", encode_base64(*pdf.value())}});
+    body["pdf_base64"] = encode_base64(*pdf.value());
+    return control::encode_ok(id, body);
+}
+
+std::optional<std::string> Server::issue(const std::shared_ptr<Client>& c, const Json& id,
+                                         const control::IssueRequest& r) {
+    if (issuing_) {
+        return control::encode_error(id, ErrorCode::busy,
+                                     "a certificate is being issued; each takes the next number, "
+                                     "so issue again in a moment");
+    }
+    auto planned = plan_issue(journal_, r, config_.laboratory, session::utc_date());
+    if (auto* refusal = std::get_if<IssueRefusal>(&planned)) {
+        return control::encode_error(id, refusal->code, refusal->message);
+    }
+    auto job = std::make_shared<IssueJob>(std::get<IssueJob>(std::move(planned)));
+    issuing_ = true;
+    c->busy = true;
+    asio::post(compile_pool_, [this, c, id, job] {
+        auto drawn = std::make_shared<Result<session::Outputs>>(
+            make_error(Errc::invalid_state, "the certificate was not drawn"));
+        try {
+            *drawn = render_issued(*job);
+        } catch (const std::exception& e) {
+            *drawn = make_error(Errc::invalid_state, std::string{"issue failed: "} + e.what());
+        }
+        asio::post(io_, [this, c, id, job, drawn] {
+            std::string reply;
+            if (!*drawn) {
+                reply =
+                    control::encode_error(id, ErrorCode::invalid_state, drawn->error().describe());
+            } else {
+                journal::IssuedCertificate cert = job->issued;
+                cert.pdf = drawn->value().certificate_pdf;
+                cert.xml = drawn->value().certificate_xml;
+                auto stored = journal_.store_issued(cert);
+                if (!stored) {
+                    reply = control::encode_error(id, ErrorCode::invalid_state,
+                                                  stored.error().describe());
+                } else {
+                    const auto& s = stored.value();
+                    spdlog::info(
+                        "session {}: certificate {} issued by {}{}", s.session_id, s.number,
+                        s.signatory,
+                        s.replaces.empty() ? "" : " (" + s.correction + " of " + s.replaces + ")");
+                    reply = control::encode_ok(id, {{"session", s.session_id},
+                                                    {"number", s.number},
+                                                    {"serial", s.serial},
+                                                    {"signatory", s.signatory},
+                                                    {"issued_at", s.issued_at},
+                                                    {"replaces", s.replaces},
+                                                    {"correction", s.correction}});
+                }
+            }
+            issuing_ = false;
+            c->busy = false;
+            send(c, std::move(reply));
+            process(c);
+            finish_if_done(c);
+        });
+    });
+    return std::nullopt;
 }
 
 }  // namespace gyrocal::daemon

@@ -438,6 +438,8 @@ CREATE TABLE chain_discarded (
     discarded_at TEXT NOT NULL,
     PRIMARY KEY (session_id, chain_seq)
 );
+-- The draft certificate's DCC (certificate.xml) beside its PDF.
+ALTER TABLE certificates ADD COLUMN xml TEXT NOT NULL DEFAULT '';
 )sql";
 static_assert(kSchemaVersion == 4, "add the migration to the new version");
 
@@ -1530,13 +1532,14 @@ Result<std::optional<std::string>> Journal::results(std::string_view session_id)
 }
 
 Result<void> Journal::store_certificate(std::string_view session_id,
-                                        const std::vector<std::uint8_t>& pdf) {
+                                        const std::vector<std::uint8_t>& pdf,
+                                        std::string_view xml) {
     return guard([&] {
         Transaction tx(db_.get(), path_, &file_);
         require_session(db_.get(), path_, session_id);
         Statement s(db_.get(), path_,
-                    "INSERT OR REPLACE INTO certificates (session_id, pdf) VALUES (?, ?)");
-        s.text(1, session_id).blob(2, pdf);
+                    "INSERT OR REPLACE INTO certificates (session_id, pdf, xml) VALUES (?, ?, ?)");
+        s.text(1, session_id).blob(2, pdf).text(3, xml);
         s.run();
         tx.commit();
     });
@@ -1551,6 +1554,17 @@ Result<std::optional<std::vector<std::uint8_t>>> Journal::certificate(
             return std::nullopt;
         }
         return s.column_blob(0);
+    });
+}
+
+Result<std::optional<std::string>> Journal::certificate_xml(std::string_view session_id) const {
+    return guard([&]() -> std::optional<std::string> {
+        Statement s(db_.get(), path_, "SELECT xml FROM certificates WHERE session_id = ?");
+        s.text(1, session_id);
+        if (!s.step()) {
+            return std::nullopt;
+        }
+        return s.column_text(0);
     });
 }
 

@@ -13,8 +13,8 @@ namespace gyrocal::control {
 namespace {
 
 constexpr std::array<std::string_view, kVerbs.size()> kVerbNames{
-    "start", "status", "pause",   "resume",      "abort",     "confirm",
-    "list",  "show",   "results", "certificate", "subscribe", "verify",
+    "start", "status",  "pause",       "resume",    "abort",  "confirm", "list",
+    "show",  "results", "certificate", "subscribe", "verify", "issue",
 };
 
 std::string known_verbs() {
@@ -216,6 +216,9 @@ class FieldReader {
 
     const std::optional<RequestError>& error() const { return error_; }
 
+    // A field's value the verb refuses (the first problem is the one reported).
+    void reject(std::string message) { fail(std::move(message)); }
+
   private:
     static std::string quoted_field(const char* name) { return "field " + in_quotes(name); }
 
@@ -251,8 +254,12 @@ class FieldReader {
 };
 
 // The fields a verb accepts besides "id" and "verb".
-constexpr std::array<const char*, 6> kStartFields{
-    "station", "procedure", "instrument_model", "instrument_serial", "operator", "unattended"};
+constexpr std::array<const char*, 11> kStartFields{
+    "station",      "procedure", "instrument_model", "instrument_serial", "operator", "unattended",
+    "manufacturer", "customer",  "customer_address", "language",          "override"};
+constexpr std::array<const char*, 2> kCertificateFields{"session", "format"};
+constexpr std::array<const char*, 6> kIssueFields{"session",  "signatory",  "operator",
+                                                  "replaces", "correction", "reason"};
 constexpr std::array<const char*, 1> kSessionFields{"session"};
 constexpr std::array<const char*, 2> kControlFields{"session", "operator"};
 constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "operator"};
@@ -268,10 +275,13 @@ std::span<const char* const> fields_of(Verb verb) {
         case Verb::status:
         case Verb::show:
         case Verb::results:
-        case Verb::certificate:
         case Verb::subscribe:
         case Verb::verify:
             return kSessionFields;
+        case Verb::certificate:
+            return kCertificateFields;
+        case Verb::issue:
+            return kIssueFields;
         case Verb::pause:
             return kPauseFields;
         case Verb::confirm:
@@ -318,6 +328,14 @@ Command read_command(Verb verb, FieldReader& in) {
             start.instrument_serial = in.required_string("instrument_serial");
             start.operator_name = in.required_string("operator");
             start.unattended = in.optional_bool("unattended");
+            start.manufacturer = in.optional_string("manufacturer").value_or("");
+            start.customer = in.optional_string("customer").value_or("");
+            start.customer_address = in.optional_string("customer_address").value_or("");
+            start.language = in.optional_string("language").value_or("zh-en");
+            if (start.language != "zh-en" && start.language != "zh" && start.language != "en") {
+                in.reject("field \"language\" must be \"zh-en\", \"zh\" or \"en\"");
+            }
+            start.override_reason = in.optional_string("override");
             return start;
         }
         case Verb::status:
@@ -354,12 +372,38 @@ Command read_command(Verb verb, FieldReader& in) {
             return ShowRequest{in.required_string("session")};
         case Verb::results:
             return ResultsRequest{in.required_string("session")};
-        case Verb::certificate:
-            return CertificateRequest{in.required_string("session")};
+        case Verb::certificate: {
+            CertificateRequest c{in.required_string("session")};
+            const auto format = in.optional_string("format").value_or("pdf");
+            if (format != "pdf" && format != "xml") {
+                in.reject("field \"format\" must be \"pdf\" or \"xml\"");
+            }
+            c.xml = format == "xml";
+            return c;
+        }
         case Verb::subscribe:
             return SubscribeRequest{in.optional_string("session")};
         case Verb::verify:
             return VerifyRequest{in.required_string("session")};
+        case Verb::issue: {
+            IssueRequest issue;
+            issue.session = in.required_string("session");
+            issue.signatory = in.required_string("signatory");
+            issue.operator_name = in.required_string("operator");
+            issue.replaces = in.optional_string("replaces");
+            issue.correction = in.optional_string("correction");
+            issue.reason = in.optional_string("reason");
+            if (issue.correction && *issue.correction != "amendment" &&
+                *issue.correction != "substitution") {
+                in.reject("field \"correction\" must be \"amendment\" or \"substitution\"");
+            }
+            if ((issue.replaces || issue.correction || issue.reason) &&
+                !(issue.replaces && issue.correction && issue.reason)) {
+                in.reject(
+                    "a correction names \"replaces\", \"correction\" and \"reason\" together");
+            }
+            return issue;
+        }
     }
     return ListRequest{};
 }
@@ -453,6 +497,18 @@ std::string encode_request(const Request& request) {
                 out["instrument_serial"] = command.instrument_serial;
                 out["operator"] = command.operator_name;
                 out["unattended"] = command.unattended;
+                for (const auto& [name, value] :
+                     {std::pair{"manufacturer", &command.manufacturer},
+                      std::pair{"customer", &command.customer},
+                      std::pair{"customer_address", &command.customer_address}}) {
+                    if (!value->empty()) {
+                        out[name] = *value;
+                    }
+                }
+                if (command.language != "zh-en") {
+                    out["language"] = command.language;
+                }
+                put_optional(out, "override", command.override_reason);
             } else if constexpr (std::is_same_v<T, StatusRequest> ||
                                  std::is_same_v<T, SubscribeRequest>) {
                 put_optional(out, "session", command.session);
@@ -470,6 +526,18 @@ std::string encode_request(const Request& request) {
                 out["operator"] = command.operator_name;
             } else if constexpr (std::is_same_v<T, ListRequest>) {
                 // no fields
+            } else if constexpr (std::is_same_v<T, CertificateRequest>) {
+                out["session"] = command.session;
+                if (command.xml) {
+                    out["format"] = "xml";
+                }
+            } else if constexpr (std::is_same_v<T, IssueRequest>) {
+                out["session"] = command.session;
+                out["signatory"] = command.signatory;
+                out["operator"] = command.operator_name;
+                put_optional(out, "replaces", command.replaces);
+                put_optional(out, "correction", command.correction);
+                put_optional(out, "reason", command.reason);
             } else {
                 out["session"] = command.session;
             }

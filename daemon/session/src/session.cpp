@@ -8,6 +8,7 @@
 #include "gyrocal/runner/runner.hpp"
 #include "gyrocal/session/device_stats.hpp"
 #include "gyrocal/session/outputs.hpp"
+#include "gyrocal/session/record_outputs.hpp"
 
 namespace gyrocal::session {
 
@@ -831,26 +832,19 @@ void Session::finish() {
         mark_broken("journal: " + (!stored ? stored.error() : flags.error()).describe());
         return;
     }
-    OutputsInput in;
-    in.plan = &config_.plan;
     // The journal's snapshots, as the session began: an edit of the files since changes
     // neither the Type B inputs nor the hashes the results record.
+    RecordContext in;
+    in.record = &config_.record;
+    in.plan = &config_.plan;
     in.station = &config_.snapshot;
-    in.procedure_text = config_.record.procedure_snapshot;
-    const auto& r = config_.record;
-    in.identity = {r.id, r.instrument_model, r.instrument_serial, r.operator_name,
-                   r.created_at.substr(0, 10)};
-    for (const auto& x : stored.value()) {
-        in.readings.push_back(x.reading);
-        if (x.temperature_c && x.humidity_pct) {
-            in.conditions.add(*x.temperature_c, *x.humidity_pct);
-        }
-    }
+    in.readings = std::move(stored).value();
     in.flags = flags.value();
     in.virtual_clock = clock_->is_virtual();
     in.station_time_s = station_now();
+    const std::size_t readings = in.readings.size();
     try {
-        auto out = make_outputs(in);
+        auto out = outputs_from_record(in);
         if (!out) {
             mark_broken("cannot make the outputs: " + out.error().describe());
             return;
@@ -859,7 +853,9 @@ void Session::finish() {
             mark_broken("cannot store the results: " + sr.error().describe());
             return;
         }
-        if (auto c = journal_->store_certificate(id(), out.value().certificate_pdf); !c) {
+        if (auto c = journal_->store_certificate(id(), out.value().certificate_pdf,
+                                                 out.value().certificate_xml);
+            !c) {
             mark_broken("cannot store the certificate: " + c.error().describe());
             return;
         }
@@ -886,7 +882,7 @@ void Session::finish() {
         return;
     }
     event(journal::EventKind::finish,
-          std::to_string(stored.value().size()) + " readings; results and certificate stored");
+          std::to_string(readings) + " readings; results and certificate stored");
     set_state(journal::SessionState::finished, "");
 }
 

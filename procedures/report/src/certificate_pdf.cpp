@@ -11,7 +11,9 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -1247,10 +1249,35 @@ void draw(cairo_surface_t* surface, const CertificateInput& in) {
     draw(surface, in, measure_pages(in));
 }
 
+// cairo keeps every font face it has used, and with them FreeType's faces over the font files:
+// Noto Sans CJK's two weights are 2 × 19 MB collections, whose pages, once the PDF's subset is
+// taken from them, stay in the daemon's resident memory for good (54 MB measured after one
+// certificate, against 18 MB in English). So each drawing holds this lock, the process's only
+// use of cairo, and lets cairo's caches go when it is done: a certificate costs a few
+// milliseconds of font loading more, and the daemon returns to its idle size.
+class DrawingLock {
+  public:
+    DrawingLock() : lock_(mutex()) {}
+    ~DrawingLock() { cairo_debug_reset_static_data(); }
+    DrawingLock(const DrawingLock&) = delete;
+    DrawingLock& operator=(const DrawingLock&) = delete;
+
+  private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    std::lock_guard<std::mutex> lock_;
+};
+
 }  // namespace
 
 int certificate_page_count(const CertificateInput& in) {
-    return in.result == nullptr ? 0 : measure_pages(in);
+    if (in.result == nullptr) {
+        return 0;
+    }
+    const DrawingLock drawing;
+    return measure_pages(in);
 }
 
 Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesystem::path& file) {
@@ -1274,6 +1301,7 @@ Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesy
         return io_error(file, what);
     };
 
+    std::optional<DrawingLock> drawing(std::in_place);
     cairo_surface_t* surface =
         cairo_pdf_surface_create_for_stream(write_to_sink, &sink, kPageW, kPageH);
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
@@ -1293,6 +1321,7 @@ Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesy
     cairo_surface_finish(surface);
     const cairo_status_t status = cairo_surface_status(surface);
     cairo_surface_destroy(surface);
+    drawing.reset();  // every cairo object is gone: its caches may go
     if (status != CAIRO_STATUS_SUCCESS) {
         return fail(sink.error != 0 ? std::strerror(sink.error)
                                     : std::string{cairo_status_to_string(status)});

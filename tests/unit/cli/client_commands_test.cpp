@@ -366,14 +366,23 @@ Json shown(const std::string& state) {
                 {"readings", 1}};
 }
 
-TEST(ClientCommands, ExportWritesTheThreeFiles) {
+TEST(ClientCommands, ExportWritesTheFourFiles) {
+    const std::string xml = "<?xml version=\"1.0\"?><dcc:digitalCalibrationCertificate/>\n";
     FakeDaemon daemon{{
         Exchange{"show", {test::ok(shown("finished"))}},
         Exchange{"results",
                  {test::ok({{"session", "s-1"},
                             {"results", {{"K", 1.5}, {"flags", Json::array()}}},
                             {"raw_csv", kRawCsv}})}},
-        Exchange{"certificate", {test::ok({{"session", "s-1"}, {"pdf_base64", kPdfBase64}})}},
+        Exchange{"certificate",
+                 {test::ok({{"session", "s-1"},
+                            {"issued", true},
+                            {"number", "GC-2026-0001"},
+                            {"pdf_base64", kPdfBase64}})}},
+        Exchange{
+            "certificate",
+            {test::ok(
+                {{"session", "s-1"}, {"issued", true}, {"number", "GC-2026-0001"}, {"xml", xml}})}},
     }};
     test::TempDir dir;
     const auto out = dir.path() / "export";
@@ -382,12 +391,14 @@ TEST(ClientCommands, ExportWritesTheThreeFiles) {
     EXPECT_EQ(slurp(out / "raw.csv"), kRawCsv);
     EXPECT_EQ(slurp(out / "results.json"), "{\n  \"K\": 1.5,\n  \"flags\": []\n}\n");
     EXPECT_EQ(slurp(out / "certificate.pdf"), kPdf);
-    // Nothing but the three files: no temporary left behind.
+    EXPECT_EQ(slurp(out / "certificate.xml"), xml);
+    EXPECT_THAT(o.out, HasSubstr("certificate GC-2026-0001"));
+    // Nothing but the four files: no temporary left behind.
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(out)) {
         ++files;
     }
-    EXPECT_EQ(files, 3U);
+    EXPECT_EQ(files, 4U);
     EXPECT_TRUE(daemon.problems().empty());
 }
 

@@ -40,7 +40,51 @@ TEST(DecodeRequest, Start) {
         R"({"id":1,"verb":"start","station":"sim","procedure":"clause7/full",)"
         R"("instrument_model":"GX-2","instrument_serial":"SN 0042","operator":"Li Wei",)"
         R"("unattended":true})");
-    EXPECT_EQ(start, (StartRequest{"sim", "clause7/full", "GX-2", "SN 0042", "Li Wei", true}));
+    EXPECT_EQ(start, (StartRequest{"sim", "clause7/full", "GX-2", "SN 0042", "Li Wei", true, "", "",
+                                   "", "zh-en", std::nullopt}));
+}
+
+TEST(DecodeRequest, StartTakesTheCertificatesFieldsAndAnOverride) {
+    const auto start = command_of<StartRequest>(
+        R"({"verb":"start","station":"s","procedure":"p","instrument_model":"m",)"
+        R"("instrument_serial":"n","operator":"o","manufacturer":"ACME","customer":"C Ltd",)"
+        R"("customer_address":"1 Road","language":"en","override":"booked"})");
+    EXPECT_EQ(start.manufacturer, "ACME");
+    EXPECT_EQ(start.customer, "C Ltd");
+    EXPECT_EQ(start.customer_address, "1 Road");
+    EXPECT_EQ(start.language, "en");
+    EXPECT_EQ(start.override_reason, std::optional<std::string>{"booked"});
+}
+
+TEST(DecodeRequest, StartRefusesAnUnknownLanguage) {
+    const auto d = decode_request(
+        R"({"id":3,"verb":"start","station":"s","procedure":"p","instrument_model":"m",)"
+        R"("instrument_serial":"n","operator":"o","language":"fr"})");
+    ASSERT_FALSE(d);
+    EXPECT_THAT(d.error().message, HasSubstr("\"language\""));
+}
+
+TEST(DecodeRequest, IssueAndItsCorrection) {
+    const auto issue = command_of<IssueRequest>(
+        R"({"verb":"issue","session":"s1","signatory":"Li Wei","operator":"Li Wei"})");
+    EXPECT_EQ(issue,
+              (IssueRequest{"s1", "Li Wei", "Li Wei", std::nullopt, std::nullopt, std::nullopt}));
+    const auto fix = command_of<IssueRequest>(
+        R"({"verb":"issue","session":"s1","signatory":"Li Wei","operator":"o",)"
+        R"("replaces":"GC-1","correction":"amendment","reason":"typo in the customer"})");
+    EXPECT_EQ(fix.replaces, std::optional<std::string>{"GC-1"});
+    EXPECT_EQ(fix.correction, std::optional<std::string>{"amendment"});
+}
+
+TEST(DecodeRequest, IssueRefusesAHalfCorrectionAndAnUnknownKind) {
+    auto d = decode_request(
+        R"({"verb":"issue","session":"s1","signatory":"L","operator":"o","replaces":"GC-1"})");
+    ASSERT_FALSE(d);
+    EXPECT_THAT(d.error().message, HasSubstr("together"));
+    d = decode_request(R"({"verb":"issue","session":"s1","signatory":"L","operator":"o",)"
+                       R"("replaces":"GC-1","correction":"edit","reason":"r"})");
+    ASSERT_FALSE(d);
+    EXPECT_THAT(d.error().message, HasSubstr("\"correction\""));
 }
 
 TEST(DecodeRequest, StartUnattendedDefaultsToFalse) {
@@ -105,7 +149,8 @@ TEST(DecodeRequest, VerbNamesRoundTrip) {
 
 TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
     const std::vector<Command> commands{
-        StartRequest{"sim", "p", "m", "n", "o", true},
+        StartRequest{"sim", "p", "m", "n", "o", true, "", "", "", "zh-en", std::nullopt},
+        StartRequest{"sim", "p", "m", "n", "o", false, "M", "C", "A", "zh", "why"},
         StatusRequest{"s"},
         StatusRequest{},
         PauseRequest{"s", true, "o"},
@@ -121,9 +166,12 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         ListRequest{},
         ShowRequest{"s"},
         ResultsRequest{"s"},
-        CertificateRequest{"s"},
+        CertificateRequest{"s", false},
+        CertificateRequest{"s", true},
         SubscribeRequest{},
         VerifyRequest{"s"},
+        IssueRequest{"s", "Li Wei", "o", std::nullopt, std::nullopt, std::nullopt},
+        IssueRequest{"s", "Li Wei", "o", "GC-1", "substitution", "wrong serial"},
     };
     int n = 0;
     for (const auto& command : commands) {
@@ -272,7 +320,7 @@ TEST(DecodeRequest, UnknownVerbListsTheKnownOnes) {
     EXPECT_EQ(error.code, ErrorCode::unknown_verb);
     EXPECT_EQ(error.message,
               "unknown verb 'calibrate-everything' (known: start, status, pause, resume, abort, "
-              "confirm, list, show, results, certificate, subscribe, verify)");
+              "confirm, list, show, results, certificate, subscribe, verify, issue)");
 }
 
 TEST(DecodeRequest, MissingFieldIsNamedWithItsType) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "gyrocal/session/suspenders.hpp"
+#include "gyrocal/station/laboratory.hpp"
 
 namespace gyrocal::daemon {
 
@@ -45,6 +46,9 @@ struct DaemonConfig {
     double watchdog_stall_s = 120.0;  // a session thread silent this long stops the watchdog pings
     std::size_t subscriber_queue_bytes = 1 << 20;  // a subscriber further behind is dropped
     ClientLimits clients;
+    // `laboratory: FILE`: who issues the certificates (README "Laboratory file"), read and
+    // parsed with the configuration; every session snapshots it at start.
+    std::optional<station::Laboratory> laboratory;
 };
 
 // Relative paths resolve against the file's folder. Throws InputError.

@@ -92,7 +92,10 @@ class Server {
     std::string list(const control::Json& id);
     std::string show(const control::Json& id, const std::string& session);
     std::string results(const control::Json& id, const std::string& session);
-    std::string certificate(const control::Json& id, const std::string& session);
+    std::string certificate(const control::Json& id, const control::CertificateRequest& r);
+    // The reply comes later: the documents are drawn on the compile worker.
+    std::optional<std::string> issue(const std::shared_ptr<Client>& c, const control::Json& id,
+                                     const control::IssueRequest& r);
     // The live session `id`, or an error reply in `reply`.
     session::Session* live(const control::Json& id, const std::string& session,
                            const std::string& by, std::string& reply);
@@ -120,6 +123,7 @@ class Server {
     std::chrono::milliseconds accept_backoff_{0};
     std::chrono::steady_clock::time_point last_accept_error_log_{};
     std::size_t max_clients_ = 64;
+    bool issuing_ = false;     // one certificate is issued at a time: each takes the next number
     std::size_t refused_ = 0;  // connections refused since the last log line about it
     std::chrono::steady_clock::time_point last_refusal_log_{};
     std::size_t total_queued_ = 0;  // unread reply bytes of every client

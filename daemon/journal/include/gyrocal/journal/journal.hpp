@@ -314,9 +314,11 @@ class Journal {
     // Results (JSON text) and certificate (PDF bytes); storing again replaces.
     Result<void> store_results(std::string_view session_id, std::string_view results_json);
     Result<std::optional<std::string>> results(std::string_view session_id) const;
+    // The draft's PDF and its DCC (certificate.xml; empty when none was made).
     Result<void> store_certificate(std::string_view session_id,
-                                   const std::vector<std::uint8_t>& pdf);
+                                   const std::vector<std::uint8_t>& pdf, std::string_view xml = {});
     Result<std::optional<std::vector<std::uint8_t>>> certificate(std::string_view session_id) const;
+    Result<std::optional<std::string>> certificate_xml(std::string_view session_id) const;
 
     // Issued certificates (17025 7.8.8). max(serial) + 1 over the journal, 1 for none.
     Result<std::int64_t> next_certificate_serial() const;

@@ -5,7 +5,10 @@
 // refused, so a misspelt field is an error and not silently ignored.
 //
 //   start        station, procedure, instrument_model, instrument_serial, operator: string;
-//                unattended: boolean (optional, false)
+//                unattended: boolean (optional, false); manufacturer, customer,
+//                customer_address: string (optional, for the certificate); language: "zh-en"
+//                (the default), "zh" or "en"; override: string (optional: the reason to run
+//                with a standard past its due date, journalled and printed)
 //   status       session: string (optional: every station's current session)
 //   pause        session: string; immediate: boolean (optional, false: at the next run boundary);
 //                operator: string
@@ -16,9 +19,11 @@
 //   list         —
 //   show         session: string
 //   results      session: string
-//   certificate  session: string
+//   certificate  session: string; format: "pdf" (the default) or "xml" (the DCC)
 //   subscribe    session: string (optional: every session's events)
 //   verify       session: string
+//   issue        session, signatory, operator: string; replaces, correction ("amendment" or
+//                "substitution"), reason: string (a correction names all three)
 //
 // A control verb's "operator" names who asks, and is required; the daemon refuses the request
 // (forbidden) when it is not the session's operator.
@@ -57,11 +62,13 @@ enum class Verb {
     certificate,
     subscribe,
     verify,
+    issue,
 };
 
-inline constexpr std::array<Verb, 12> kVerbs{
-    Verb::start, Verb::status, Verb::pause,   Verb::resume,      Verb::abort,     Verb::confirm,
-    Verb::list,  Verb::show,   Verb::results, Verb::certificate, Verb::subscribe, Verb::verify,
+inline constexpr std::array<Verb, 13> kVerbs{
+    Verb::start,     Verb::status, Verb::pause, Verb::resume,  Verb::abort,
+    Verb::confirm,   Verb::list,   Verb::show,  Verb::results, Verb::certificate,
+    Verb::subscribe, Verb::verify, Verb::issue,
 };
 
 std::string_view to_string(Verb verb);
@@ -74,6 +81,11 @@ struct StartRequest {
     std::string instrument_serial;
     std::string operator_name;  // "operator" on the wire
     bool unattended = false;
+    std::string manufacturer;  // optional fields: "" when absent
+    std::string customer;
+    std::string customer_address;
+    std::string language = "zh-en";
+    std::optional<std::string> override_reason;  // "override" on the wire
 
     bool operator==(const StartRequest&) const = default;
 };
@@ -116,6 +128,7 @@ struct ResultsRequest {
 };
 struct CertificateRequest {
     std::string session;
+    bool xml = false;  // "format": "xml": the DCC instead of the PDF
     bool operator==(const CertificateRequest&) const = default;
 };
 struct SubscribeRequest {
@@ -128,10 +141,22 @@ struct VerifyRequest {
     bool operator==(const VerifyRequest&) const = default;
 };
 
+// A finished session's certificate issued by a signatory of the laboratory (17025 7.8.8): the
+// next number, frozen. A correction names the number it replaces, how and why.
+struct IssueRequest {
+    std::string session;
+    std::string signatory;
+    std::string operator_name;  // who asks; "operator" on the wire
+    std::optional<std::string> replaces;
+    std::optional<std::string> correction;
+    std::optional<std::string> reason;
+    bool operator==(const IssueRequest&) const = default;
+};
+
 // Alternatives in the order of Verb.
 using Command = std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
                              ConfirmRequest, ListRequest, ShowRequest, ResultsRequest,
-                             CertificateRequest, SubscribeRequest, VerifyRequest>;
+                             CertificateRequest, SubscribeRequest, VerifyRequest, IssueRequest>;
 
 Verb verb_of(const Command& command);
 
