@@ -12,6 +12,7 @@ endif()
 
 option(GYROCAL_BUILD_TESTS "Build the unit, integration tests and benchmarks" ON)
 option(GYROCAL_WERROR "Treat compiler warnings as errors" OFF)
+option(GYROCAL_MANPAGES "Build and install the manual pages (needs scdoc)" ON)
 option(GYROCAL_FUZZ "Build the libFuzzer targets of tests/fuzz, and no tests (clang only)" OFF)
 set(GYROCAL_SANITIZE "" CACHE STRING
     "Sanitizers for every target and link: address,undefined or thread (empty: none)")
@@ -88,6 +89,9 @@ add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(daemon)
 add_subdirectory(systemd)
+if(GYROCAL_MANPAGES)
+    add_subdirectory(man)
+endif()
 
 if(GYROCAL_FUZZ)
     add_subdirectory(tests/fuzz)

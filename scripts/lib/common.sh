@@ -12,6 +12,7 @@ GYROCAL_PACKAGES=(
     libcairo2-dev fonts-dejavu-core poppler-utils python3
     libgtest-dev libgmock-dev
     mbpoll
+    scdoc man-db dpkg-dev lintian mmdebstrap
 )
 
 gyrocal_log() { printf '==> %s\n' "$*" >&2; }

@@ -1,0 +1,248 @@
+gyrocal-station(5)
+
+# NAME
+
+gyrocal-station - a gyrocal station file: the turntable, the gyro, their drivers and limits
+
+# SYNOPSIS
+
+_/etc/gyrocal/stations/NAME.yaml_, or any file given to *gyrocal run --station*
+
+# DESCRIPTION
+
+A station file is a YAML mapping describing one calibration station: the turntable (the
+standard), the gyro instrument under calibration, the trigger and the environment sensor,
+each with the *driver:* that talks to it, and the figures the analysis takes as Type B inputs.
+A file with a *sim:* section is a simulated station: its devices are simulated, on a virtual
+clock (*gyrocal-sim*(1)). *gyrocald*(8) offers every _\*.yaml_ in its *stations* folder,
+named by the file's stem.
+
+The file is read once (a missing file, a directory or anything but a regular file is an error,
+never an empty station; at most 1 MiB), parsed once and checked whole, with the checker behind
+*gyrocal run*, *gyrocal validate* and the daemon's *start* and *--check*: the analysis keys,
+the limits, and every device made through its plugin and let go unconnected, so a bad driver
+parameter is refused before anything starts. An unknown or duplicate key (anywhere, *driver:*
+and *sim:* included), a value that is not a number or is out of range, a section that is not a
+mapping, or a YAML syntax error is reported at _file:line:column_ with the key: every problem
+at once, in file order.
+
+An absent key keeps Appendix A's figure, and the results record for each input whether it
+came from the station or from Appendix A.
+
+# KEYS
+
+*station:*
+	*name* (shown on the certificate), *id*, *location*: text.
+
+*site:*
+	*name*: text. *latitude_deg*: in [-90, 90]; enables the Earth-rate correction of 7.1,
+	and is the simulator's latitude.
+
+*turntable:*
+	*mpe_arcsec*
+		The table's positioning MPE, in (0, 3600]; clause 6.1 asks for 0.1 arcsec.
+
+	*max_rate_deg_s*, *accel_deg_s2*, *pointing_time_s*
+		The table's limits, for *gyrocal validate* and the dry run (*sim.turntable.\**
+		wins when present); defaults 300, 120 and 20.
+
+	*motorised_pointing*
+		*true* when the table points its own axis; *false* (the default) makes a
+		*set_pointing* an operator prompt.
+
+	*positive_rotation*
+		*right-handed* or *left-handed*: the sense of a positive angle.
+
+	*initial_pointing*
+		*up*, *north*, *south*, *east* or *west*; default *up*.
+
+	*model*, *serial*, *certificate*
+		The standard's identity, for the certificate.
+
+	*driver*
+		The turntable's driver (see *DRIVERS*).
+
+*gyro:*
+	*tilt_deg*
+		The bound on the chuck's tilt, in [0, 90) (A.4.2).
+
+	*drift_deg_h*
+		The instrument's specified bias stability, in [0, 1000] (A.4.3).
+
+	*counts_earth_compensated*
+		*true* when the DAQ removes the Earth rate itself; 7.1 then does not.
+
+	*counts_per_deg*
+		The nominal scale factor, needed for a counter narrower than 32 bits.
+
+	*earth_rate_compensation*
+		Who sets the instrument's Earth-rate compensation: *operator* (a prompt stating
+		the rate along the axis), *automatic* (the instrument tracks it) or *none*
+		(flagged *earth_rate_uncompensated*).
+
+	*mpe_e_arcsec*, *max_cv_percent*, *max_cg_percent*, *max_kl_percent*, *max_bs_deg_h*, *max_r_arcsec*
+		Optional limits for a conformity statement: E within the MPE, the others at
+		most these.
+
+	*decision_rule*
+		*guarded-acceptance* or *simple-acceptance*.
+
+	*driver*
+		The gyro DAQ's driver.
+
+*trigger:*
+	*driver*: the trigger's driver. Without a *trigger:* the host makes one
+	(*host-trigger*).
+
+*environment:*
+	*driver*: the temperature and humidity sensor's driver.
+
+*procedure:*
+	*max_read_delay_s*: in (0, 86400]; Appendix A's 0.5 min by default.
+
+*sim:*
+	Only for a simulated station; every key optional, unknown keys are errors.
+
+	*seed*, *run_scoped*, *coupled_trigger*
+		The random seed; *run_scoped: true* makes each run's readings depend only on the
+		run (a resumed session reads what an uninterrupted one would);
+		*coupled_trigger* (default *true*) latches gyro and table on one trigger line.
+
+	*turntable*
+		*max_rate_deg_s*, *accel_deg_s2*, *estop_decel_deg_s2*,
+		*positioning_error_arcsec*, *rate_error*, *wobble_arcsec*,
+		*in_position_window_arcsec*, *pointing_time_s*, *motorised_pointing*,
+		*initial_pointing*.
+
+	*gyro*
+		*k_nominal*, *scale_factor_error_ppm*, *nonlinearity_arcsec*, *bias_deg_h*,
+		*bias_instability_deg_h*, *bias_correlation_s*, *arw_deg_rt_h*, *tilt_deg*,
+		*tilt_azimuth_deg*, *rate_error_ppm_per_100dps*, *counter_bits* (16 or 32),
+		*counter_start*, *interpolation*, *stream_rate_hz*, *compensation: {mode:
+		none|tracking|fixed, pointing, latitude_deg}*.
+
+	*environment*
+		*temperature_c*, *temperature_drift_c_h*, *temperature_swing_c*,
+		*temperature_swing_period_s*, *humidity_pct*, *humidity_drift_pct_h*.
+
+	*servers*
+		For *gyrocal-sim*(1): *bind* (loopback only), *modbus_tcp: {enabled, port}*,
+		*modbus_rtu: {enabled}*, *turntable_unit_id*, *line: {enabled}*, *can: {enabled,
+		carrier: socketpair|unix|socketcan, interface}*, *serial_gyro: {enabled}*,
+		*env_rtu: {enabled, unit_id}*, *turntable_map*, *env_map*, *gyro_can_layout*
+		(default _protocols/\*.yaml_ beside the file).
+
+	*faults*
+		Per link (*modbus_tcp*, *modbus_rtu*, *line*, *can*, *serial_gyro*, *env_rtu*):
+		*drop_replies*, *delay_ms*, *corrupt_replies*, *exception_replies*,
+		*garbage_replies*, *close_next*, *silent*, *lose_frames*, *error_frames*. And
+		*counter_before_wrap*, *estop_pressed*, and in station time
+		*temperature_excursion: {start_s, delta_c, ramp_s, hold_s}*,
+		*humidity_excursion: {start_s, delta_pct, ramp_s, hold_s}*, *link_loss: [{device,
+		start_s, duration_s}]*, *gyro_status: [{status: warmup|fault|lose_frame, start_s,
+		duration_s}]*.
+
+# DRIVERS
+
+A *driver:* mapping names its *type*; the other keys are the driver's parameters (defaults in
+parentheses). Paths are relative to the station file's folder. *gyrocal drivers* lists the
+types the installed plugins provide, with their parameters.
+
+*modbus-turntable* (turntable)
+	Modbus TCP or RTU through a YAML register map. *transport* tcp|rtu (tcp), *host*
+	(127.0.0.1), *port* (502), *device* (rtu, required), *baud* (19200), *parity* N|E|O (N),
+	*data_bits* (8), *stop_bits* (1), *unit_id* (1), *register_map* (required),
+	*response_timeout_ms* (500), *retries* (3), *reconnect_backoff_ms* (100),
+	*reconnect_backoff_max_ms* (5000), *poll_interval_ms* (20), *command_timeout_ms*
+	(1000), *latch* command|hardware|none (command when the map has the latch fields).
+
+*serial-turntable* (turntable)
+	The ASCII line protocol on a serial port. *device* (required), *baud* (115200),
+	*timeout_ms* (500), *retries* (2), *poll_interval_ms* (10), *reconnect_ms* (5000),
+	*max_rate_deg_s* (300), *accel_deg_s2* (0), *latch* command|hardware|none (command).
+
+*socketcan-gyro* (gyro)
+	CAN frames on a SocketCAN interface or the unix carrier of *gyrocal-sim*. *carrier*
+	socketcan|unix (socketcan), *interface* (can0), *path* (unix, required), *layout*
+	(the default layout), *timeout_ms* (500), *poll_interval_ms* (10).
+
+*serial-gyro* (gyro)
+	The framed serial protocol (A5 5A, CRC-16/CCITT). *device* (required), *baud* (115200),
+	*timeout_ms* (500), *retries* (2), *poll_interval_ms* (10), *reconnect_ms* (5000),
+	*counter_bits* 16|32 (32).
+
+*can-sync-trigger* (trigger)
+	A SYNC frame carrying the trigger id. *carrier*, *interface*, *path*, *layout* as
+	*socketcan-gyro*.
+
+*modem-trigger* (trigger)
+	A pulse on a serial port's modem line. *device* (required), *line* rts|dtr (rts),
+	*pulse_ms* (1), *active_low* (false).
+
+*host-trigger* (trigger)
+	A host timer: the DAQ's software trigger and the table's latch request at each trigger.
+	No parameters.
+
+*modbus-env* (environment)
+	A temperature and humidity sensor over Modbus RTU or TCP. The link keys of
+	*modbus-turntable*, *transport* (rtu), and a *register_map* with *temperature_c* and
+	*humidity_pct* (required).
+
+*sim-turntable*, *sim-gyro*, *sim-trigger*, *sim-environment*
+	The simulated devices, in-process, from the *sim:* section. *sim-gyro* takes
+	*poll_interval_ms* (5).
+
+*latch* says how the table's position is latched at a trigger: *command* (the host sends a
+latch request under the trigger's id: Modbus command 9, line *TRG*), *hardware* (the trigger
+line is wired to the controller's latch input) or *none* (the position is read right after
+each trigger; the reading is flagged *table_unlatched*).
+
+# EXAMPLES
+
+A station of real devices (the installed _/usr/share/gyrocal/config/lab-example.yaml_ is a
+documented one):
+
+```
+station: { name: bay 2 }
+site: { latitude_deg: 39.98 }
+turntable:
+  mpe_arcsec: 0.10
+  model: precision low-speed turntable
+  serial: T-0001
+  driver:
+    type: modbus-turntable
+    host: 192.0.2.10
+    register_map: protocols/turntable-modbus.yaml
+gyro:
+  tilt_deg: 0.1
+  drift_deg_h: 0.005
+  driver: { type: socketcan-gyro, interface: can0,
+            layout: protocols/gyro-can.yaml }
+trigger:
+  driver: { type: can-sync-trigger, interface: can0 }
+environment:
+  driver: { type: modbus-env, device: /dev/ttyUSB0, unit_id: 2,
+            register_map: protocols/env-modbus.yaml }
+procedure: { max_read_delay_s: 30 }
+```
+
+Check it:
+
+```
+gyrocal validate --station bay2.yaml \\
+    --procedure /usr/share/gyrocal/procedures/full.yaml
+```
+
+# FILES
+
+_/etc/gyrocal/stations/_
+	The daemon's stations: _sim.yaml_, the embedded simulated station, and _protocols/_
+	(_turntable-modbus.yaml_, _env-modbus.yaml_, _gyro-can.yaml_: register maps and the CAN
+	frame layout).
+
+_/usr/share/gyrocal/config/_
+	The same examples and _lab-example.yaml_.
+
+# SEE ALSO
+
+*gyrocal*(1), *gyrocal-sim*(1), *gyrocald*(8), *gyrocald.yaml*(5), *gyrocal-procedure*(5)

@@ -1,0 +1,249 @@
+gyrocal(1)
+
+# NAME
+
+gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
+
+# SYNOPSIS
+
+*gyrocal* *run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [_options_]
+
+*gyrocal* *validate* *--station* _FILE_ *--procedure* _FILE_ [*--json*] [*--plugins* _DIR_]
+
+*gyrocal* *analyze* _FILE_ [*--station* _FILE_] [*--json*] [_options_]
+
+*gyrocal* *drivers* [*--plugins* _DIR_]
+
+*gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
+
+*gyrocal* *help* | *--help* | *version* | *--version*
+
+# DESCRIPTION
+
+*gyrocal* calibrates ring-laser and fibre-optic gyro angle instruments on a precision
+low-speed turntable after clause 7 of the calibration specification (JJF "Calibration
+Specification for Optical Gyro Goniometers"). It computes the seven results of Appendix B:
+the scale factor K, its linearity Kl, the zero drift Bs, the angular position deviation E,
+the repeatability R, the rate consistency Cv and the pointing consistency Cg, and the
+measurement uncertainty of E after Appendix A.
+
+The offline commands (*run*, *validate*, *analyze*, *drivers*) work on files and devices
+directly. The daemon commands talk to *gyrocald*(8) over its Unix socket: each connects,
+checks the daemon's version banner (a daemon speaking another protocol major is refused),
+sends one request and prints the reply.
+
+Every file *gyrocal* writes is written atomically, through a temporary file and a rename, so a
+reader never sees half of one.
+
+# GLOBAL OPTIONS
+
+These come before the command and apply to the daemon commands.
+
+*--socket* _PATH_
+	The daemon's socket. Default: *$GYROCAL_SOCKET*, else _/run/gyrocald/gyrocald.sock_.
+	The socket belongs to group *gyrocal*: the user must be a member of it.
+
+*--timeout* _SECONDS_
+	How long to wait to connect and for each reply, in (0, 86400]; default 10. A daemon that
+	stops answering is an error, never a hang.
+
+*--json*
+	On the commands that take it: print the reply's body (or the results object) as JSON
+	instead of text.
+
+# OFFLINE COMMANDS
+
+*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*]
+	A whole calibration in-process. Checks the station file whole and compiles the
+	procedure against the station's limits (any error: exit 2, nothing opened, moved or
+	written), makes the station's devices from their driver plugins, runs every step and
+	analyses the readings. A station file with a *sim:* section runs on a virtual clock, any
+	other on the real clock. Progress goes to standard error; the Appendix B table (with
+	*--json*, the results object) to standard output.
+
+	It writes _DIR/raw.csv_ (every reading, as soon as the run ends, before any analysis),
+	_DIR/results.json_ (the analysis, its flags and the session record) and
+	_DIR/certificate.pdf_. Only the items of the procedure's *analysis: items* are analysed.
+	A prompt without a terminal stops the session; *--yes* answers every prompt (for
+	scripted runs on a simulated station). On a device fault the table is stopped. When the
+	run or the analysis fails, the reason is printed once, then "the N readings taken are in
+	DIR/raw.csv".
+
+*validate* *--station* _FILE_ *--procedure* _FILE_ [*--json*] [*--plugins* _DIR_]
+	A dry run. Checks the station file whole, compiles the procedure (and the files it
+	includes) against the station's turntable limits and prints the plan (one line per run
+	with its key, readings and station time), the estimated station time, every warning and
+	every error at _file:line:column_. With *--json*, one object with *valid*,
+	*estimated_duration_s*, *runs*, *readings*, *reused*, *errors* and *warnings*. It opens no
+	device and moves nothing. Exit 0 when valid, 2 on any error.
+
+*analyze* _FILE_ [*--station* _FILE_] [*--json*] [*--k* _N_] [*--welch*] [*--consistency* *from-reference*|*range*] [*--certificate* _FILE_ [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_]]
+	Re-analyses raw readings (the CSV *run* writes) without a station and prints the
+	Appendix B table, or with *--json* the results object.
+
+	*--station* _FILE_ gives the Type B inputs and the site latitude (without it Appendix
+	A's own figures are used and 7.1 is not corrected for the Earth's rotation). *--k* _N_
+	is the coverage factor for U (default 2); *--welch* takes k = t95(nu_eff) by
+	Welch-Satterthwaite instead (not with *--k*). *--consistency* picks the formula of Cv and
+	Cg (default *from-reference*). *--certificate* _FILE_ also writes the certificate PDF,
+	with the identity fields given (default *unknown*) and the session id (default
+	analyze-<data file stem>-<today>).
+
+	Exit 0 on success, 2 on bad input or usage (every problem as
+	_file:line:column: field: message_, nothing on standard output), 1 on an unexpected
+	failure.
+
+*drivers* [*--plugins* _DIR_]
+	Lists the plugin folder it loaded, then the device driver types the plugins provide
+	(turntable, gyro, trigger, environment), with their parameters.
+
+*--plugins* _DIR_
+	(*run*, *validate*, *drivers*) The folder of the driver plugins _gyrocal-\*.so_, in place
+	of the default (see *ENVIRONMENT*).
+
+# DAEMON COMMANDS
+
+*start* *--station* _NAME_ *--procedure* _PATH_ *--instrument-model* _M_ *--instrument-serial* _S_ *--operator* _O_ [*--unattended*] [*--json*]
+	Starts a session on the station _NAME_ (a station file's stem in the daemon's
+	*stations* folder) with a procedure relative to its *procedures* folder. Prints the
+	session id alone on the first line of standard output, and a summary (runs, readings,
+	estimated station time) on standard error. An *--unattended* session is refused if its
+	plan needs the operator.
+
+*status* [_SESSION_] [*--json*]
+	State, current step, run i/N, progress, ETA, readings committed and total, the active
+	suspenders, each device's state and counts, and a pending prompt with the *confirm*
+	command to type. Without _SESSION_, every live session.
+
+*watch* _SESSION_
+	A progress bar with percent and ETA on standard error until the session ends; prompts,
+	pauses, suspends, resumes and faults are printed as they come. Exit 0 when the session
+	finished, 1 when it was aborted or broke.
+
+*pause* _SESSION_ [*--immediate*]
+	Pauses at the next run boundary, or at once with *--immediate* (the interrupted run is
+	redone on resume).
+
+*resume* _SESSION_, *abort* _SESSION_
+	Resumes a paused session; aborts a session.
+
+*confirm* _SESSION_ [*--prompt* _ID_]
+	Answers the operator prompt (the pending one by default).
+
+	*pause*, *resume*, *abort* and *confirm* take *--operator* _O_, the session's operator,
+	and *--json*: the daemon refuses a request that names another operator (*forbidden*) or
+	none (*bad_request*).
+
+*list* [*--json*]
+	The stations (online or not, their current session) and the sessions in the journal.
+
+*show* _SESSION_ [*--json*]
+	A session's journal record (files and their SHA-256, instrument, operator, times), what
+	each device did over its committed runs, and its events.
+
+*results* _SESSION_ [*--json*]
+	The results object of a finished session (*--json*: the whole reply, with the raw
+	readings as CSV text).
+
+*certificate* _SESSION_ *--out* _FILE.pdf_
+	Saves the certificate of a finished session.
+
+*export* _SESSION_ *--out* _DIR_
+	Saves _DIR/raw.csv_, _DIR/results.json_ and _DIR/certificate.pdf_. A session that has
+	not finished gets _raw.csv_ only, and the command exits 1 naming its state.
+
+*subscribe* [_SESSION_]
+	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.
+
+*help*, *--help*
+	The usage text.
+
+*version*, *--version*
+	Prints "gyrocal VERSION".
+
+# EXIT STATUS
+
+*0*
+	Success.
+
+*1*
+	*run*: the run began and then failed (a device that cannot be connected or faults, a
+	prompt refused, the analysis of a listed item), or an output could not be written, or
+	_DIR_ could not be made. Daemon commands: the daemon refused the request (*busy*,
+	*not_found*, *invalid_state*, *forbidden*, *internal*), the exchange failed, *watch* saw
+	the session end aborted or broken, or *export* found it not finished.
+
+*2*
+	Bad usage or bad input: a station file or procedure with errors (at
+	_file:line:column_), found before anything is opened or moved; or the daemon answered
+	*bad_request*.
+
+*3*
+	The daemon cannot be reached: no socket, connection refused, permission denied, or it
+	speaks another protocol major.
+
+# ENVIRONMENT
+
+*GYROCAL_SOCKET*
+	The daemon's socket when *--socket* is not given.
+
+*GYROCAL_PLUGIN_DIR*
+	The driver plugin folder when *--plugins* is not given. Otherwise an installed
+	*gyrocal* looks in _lib/<multiarch>/gyrocal/plugins_ beside its prefix
+	(_/usr/lib/x86_64-linux-gnu/gyrocal/plugins_ for the Debian package).
+
+# FILES
+
+_/etc/gyrocal/stations/sim.yaml_
+	The embedded simulated station; _/etc/gyrocal/stations/protocols/_ holds the register
+	maps and the CAN frame layout station files name.
+
+_/usr/share/gyrocal/procedures/_
+	The clause 7 procedures: _k-scale-factor.yaml_, _zero-stability.yaml_,
+	_position-deviation.yaml_, _repeatability.yaml_, _rate-consistency.yaml_,
+	_pointing-consistency.yaml_ and the campaign _full.yaml_.
+
+_/usr/share/gyrocal/config/_
+	Example station files (_sim.yaml_, _lab-example.yaml_) and protocol files.
+
+_/usr/lib/x86_64-linux-gnu/gyrocal/plugins/gyrocal-\*.so_
+	The driver plugins.
+
+_/run/gyrocald/gyrocald.sock_
+	The daemon's socket.
+
+# EXAMPLES
+
+A short calibration on the simulated station, in virtual time:
+
+```
+gyrocal run --station /etc/gyrocal/stations/sim.yaml \\
+    --procedure /usr/share/gyrocal/procedures/k-scale-factor.yaml \\
+    --out /tmp/k --yes
+```
+
+Check a procedure against a station before running it:
+
+```
+gyrocal validate --station bay2.yaml --procedure full.yaml
+```
+
+Re-analyse a session's readings with Welch-Satterthwaite coverage:
+
+```
+gyrocal analyze /tmp/k/raw.csv --station sim.yaml --welch --json
+```
+
+Start a session on the daemon, follow it and save its files:
+
+```
+id=$(gyrocal start --station sim --procedure full.yaml \\
+       --instrument-model GX-2 --instrument-serial 'SN 0042' \\
+       --operator 'Li Wei')
+gyrocal watch "$id" && gyrocal export "$id" --out "cal/$id"
+```
+
+# SEE ALSO
+
+*gyrocald*(8), *gyrocal-sim*(1), *gyrocald.yaml*(5), *gyrocal-station*(5),
+*gyrocal-procedure*(5)

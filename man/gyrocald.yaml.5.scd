@@ -1,0 +1,193 @@
+gyrocald.yaml(5)
+
+# NAME
+
+gyrocald.yaml - the configuration of the gyrocal daemon
+
+# SYNOPSIS
+
+_/etc/gyrocal/gyrocald.yaml_
+
+# DESCRIPTION
+
+*gyrocald*(8) reads its configuration from the YAML file given with *--config*; the systemd
+unit passes _/etc/gyrocal/gyrocald.yaml_. The file is a mapping. It is read and checked whole
+before the daemon does anything else: every problem is reported at _file:line:column_ with its
+key, and the daemon exits 2. Unknown and duplicate keys are errors, as are values of the wrong
+type or out of range. Relative paths resolve against the file's folder.
+
+*gyrocald --config* _FILE_ *--check* checks the file and every station it names, and exits.
+
+# KEYS
+
+*socket:* _PATH_
+	Required. The control API's Unix socket, made mode 0660. The installed file:
+	_/run/gyrocald/gyrocald.sock_ (in the unit's *RuntimeDirectory=*, the only place under
+	_/run_ the daemon may write).
+
+*socket_group:* _GROUP_
+	The socket's group, when it should be another than the daemon's own (absent: the socket
+	keeps the daemon's group). Members of it may connect. The installed file: *gyrocal*. A
+	group that does not exist is a warning at start-up, and the socket keeps its group.
+
+*database:* _PATH_
+	Required. The SQLite journal of sessions, readings and checkpoints; _<database>.lock_
+	beside it admits one daemon per journal. The installed file:
+	_/var/lib/gyrocald/journal.sqlite_.
+
+*plugins:* _DIR_
+	The folder of the driver plugins (_gyrocal-\*.so_) that the stations' *driver: {type:
+	...}* entries name. Absent: *$GYROCAL_PLUGIN_DIR*, else the installed folder beside the
+	daemon's prefix, _/usr/lib/x86_64-linux-gnu/gyrocal/plugins_ for the Debian package.
+
+*stations:* _DIR_
+	Required. The station files (*gyrocal-station*(5)), one station per _\*.yaml_ file, named
+	by the file's stem. The installed file: _/etc/gyrocal/stations_, with the simulated
+	station _sim.yaml_ and the _protocols/_ files station files name.
+
+*procedures:* _DIR_
+	Required. The procedures a session may run (*gyrocal-procedure*(5)): *start* names a
+	procedure relative to this folder. The installed file: _/usr/share/gyrocal/procedures_.
+
+*log:*
+	A mapping:
+
+	*level:* *trace* | *debug* | *info* | *warn* | *error*
+		Default *info*.
+
+	*sink:* *journald* | *stderr* | *file*
+		*journald*: the systemd journal, with structured fields (*journalctl -u
+		gyrocald*); *stderr*: standard error (under systemd, the journal too, without the
+		fields); *file*: the file *file*, rotated. Default *stderr*; the installed file
+		sets *journald*.
+
+	*file:* _PATH_
+		For *sink: file*, where it is required. The installed file:
+		_/var/log/gyrocald/gyrocald.log_ (the unit's *LogsDirectory=*).
+
+	*max_size_mb:* _N_
+		For *sink: file*: the size at which the log is rotated, in [0.01, 100000];
+		default 10.
+
+	*max_files:* _N_
+		For *sink: file*: how many rotated files are kept, in [1, 1000]; default 5.
+
+*sim_speed:* _N_
+	The clock of a simulated station (one with a *sim:* section): 0 runs in virtual time as
+	fast as the host can, N > 0 at N station seconds per real second; in [0, 1e9], default 0.
+	The readings do not depend on the pace. Real stations ignore it.
+
+*suspenders:*
+	The clause 6.2 conditions. A session pauses by itself when the laboratory leaves these
+	bands or a device link is lost, and resumes once every condition has held again for
+	*settle_s*. Each band trips outside its limits and clears only its hysteresis inside them.
+	Every key is optional:
+
+	*temperature_low_c*, *temperature_high_c*
+		The temperature band, degrees Celsius in [-50, 100]; defaults 19 and 21.
+
+	*temperature_hysteresis_c*
+		In [0, 10], default 0.2: the band clears only inside [19.2, 20.8]. The band must
+		be wider than twice the hysteresis.
+
+	*max_drift_c_h*, *drift_hysteresis_c_h*
+		The largest change of the temperature over *drift_window_s*, in degrees Celsius
+		per hour, and its hysteresis, each in [0, 100]; defaults 1.0 and 0.2. The
+		hysteresis must be below the limit.
+
+	*drift_window_s*
+		The window the drift is measured over, in [1, 86400]; default 600.
+
+	*humidity_low_pct*, *humidity_high_pct*, *humidity_hysteresis_pct*
+		The relative humidity band in [0, 100] and its hysteresis in [0, 50]; defaults
+		30, 75 and 2.
+
+	*settle_s*
+		Station time every condition must hold before the session resumes, in [0,
+		86400]; default 300.
+
+	*poll_s*
+		Station time between two readings of the laboratory, in [0.1, 3600]; default 10.
+		While a link is lost the daemon reconnects the devices at this interval.
+
+*watchdog_stall_s:* _SECONDS_
+	A session thread silent this long (a hung driver) withholds the systemd watchdog ping,
+	so systemd restarts the daemon, which resumes the session. In [1, 86400]; default 120.
+
+*subscriber_queue_kib:* _KIB_
+	A subscriber of the event stream further behind than this is dropped, never waited for.
+	In [16, 1048576]; default 1024.
+
+*clients:*
+	What clients of the socket may hold. Every key is optional:
+
+	*max_connections*
+		In [1, 65536], default 64, and at most half the process's descriptor limit: a
+		client past it gets one *busy* line and is closed.
+
+	*idle_s*
+		A client that is not subscribed and sends nothing this long is closed. In [1,
+		604800]; default 600.
+
+	*partial_line_s*
+		A client that leaves a line unfinished this long is closed. In [0.1, 3600];
+		default 10.
+
+	*reply_queue_kib*
+		One client's unread replies; a client past it is closed. In [64, 1048576];
+		default 8192. At most *total_reply_kib*.
+
+	*total_reply_kib*
+		All clients' unread replies together; the client whose reply would pass it is
+		closed. In [64, 4194304]; default 32768.
+
+# EXAMPLES
+
+The configuration the Debian package installs, without its comments:
+
+```
+socket: /run/gyrocald/gyrocald.sock
+socket_group: gyrocal
+database: /var/lib/gyrocald/journal.sqlite
+plugins: /usr/lib/x86_64-linux-gnu/gyrocal/plugins
+stations: /etc/gyrocal/stations
+procedures: /usr/share/gyrocal/procedures
+log:
+  level: info
+  sink: journald
+  file: /var/log/gyrocald/gyrocald.log
+  max_size_mb: 10
+  max_files: 5
+sim_speed: 0
+suspenders:
+  temperature_low_c: 19
+  temperature_high_c: 21
+  settle_s: 300
+  poll_s: 10
+watchdog_stall_s: 120
+subscriber_queue_kib: 1024
+clients:
+  max_connections: 64
+  idle_s: 600
+```
+
+A daemon for development, in the foreground on a socket of one's own:
+
+```
+socket: run/gyrocald.sock
+database: state/journal.sqlite
+stations: stations
+procedures: /usr/share/gyrocal/procedures
+log: { level: debug, sink: stderr }
+sim_speed: 60
+```
+
+# FILES
+
+_/etc/gyrocal/gyrocald.yaml_
+	The installed configuration, a conffile of the Debian package: an edit is kept across
+	upgrades, and *apt purge gyrocal* removes it.
+
+# SEE ALSO
+
+*gyrocald*(8), *gyrocal*(1), *gyrocal-station*(5), *gyrocal-procedure*(5)
