@@ -102,3 +102,5 @@ endif()
 # config/gyrocald.yaml.in is a template; systemd/ installs what it generates to the sysconfdir.
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/config
         PATTERN "*.in" EXCLUDE)
+
+include(cmake/Packaging.cmake)

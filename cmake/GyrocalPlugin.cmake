@@ -12,5 +12,7 @@ function(gyrocal_add_plugin name)
         CXX_VISIBILITY_PRESET hidden
         VISIBILITY_INLINES_HIDDEN ON)
     target_link_libraries(${target} PRIVATE gyrocal::api ${ARG_LIBS} gyrocal_warnings)
-    install(TARGETS ${target} LIBRARY DESTINATION ${GYROCAL_PLUGIN_INSTALL_DIR})
+    # 0644: dlopen() needs no execute bit, and Debian's policy wants shared objects without it.
+    install(TARGETS ${target} LIBRARY DESTINATION ${GYROCAL_PLUGIN_INSTALL_DIR}
+            PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ)
 endfunction()
