@@ -11,7 +11,8 @@
 #   VERSION  the project's version, which gyrocal --version must print
 # Exit 77 (skipped) only when the Debian mirror cannot be reached, so no root can be made;
 # every other problem fails. Needs root (chroot, mount).
-# GYROCAL_TEST_CACHE (default /var/cache/gyrocal-test) keeps the tarball and apt's downloads.
+# GYROCAL_TEST_CACHE (default /var/cache/gyrocal-test) keeps the tarball and apt's downloads;
+# GYROCAL_TEST_MIRROR overrides the mirror read from /etc/apt.
 set -euo pipefail
 deb="$(realpath "$1")"
 version="$2"
@@ -34,16 +35,28 @@ if [ -z "$mirror" ]; then
     mirror="$(cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list 2>/dev/null |
         awk '$1 == "deb" && $3 == "bookworm" {print $2; exit}')"
 fi
-mirror="${mirror:-http://deb.debian.org/debian}"
+mirror="${GYROCAL_TEST_MIRROR:-${mirror:-http://deb.debian.org/debian}}"
 step "mirror $mirror"
 # A mirror that cannot be reached is the one reason to skip: neither mmdebstrap nor apt can
 # work then. Anything else is a failure.
-if ! python3 - "$mirror/dists/bookworm/Release" <<'PY'; then
-import sys, urllib.request
-urllib.request.urlopen(sys.argv[1], timeout=15).read(64)
+# An HTTP error is an answer: the mirror is there and something else is wrong, so it fails.
+reach=0
+/usr/bin/python3 - "$mirror/dists/bookworm/Release" <<'PY' || reach=$?
+import sys, urllib.error, urllib.request
+try:
+    urllib.request.urlopen(sys.argv[1], timeout=15).read(64)
+except urllib.error.HTTPError as e:
+    print(f"{sys.argv[1]}: {e}", file=sys.stderr)
+    sys.exit(2)
+except (urllib.error.URLError, OSError) as e:
+    print(f"{sys.argv[1]}: {getattr(e, 'reason', e)}", file=sys.stderr)
+    sys.exit(1)
 PY
-    skip "the Debian mirror $mirror cannot be reached: no clean root can be made"
-fi
+case "$reach" in
+    0) ;;
+    1) skip "the Debian mirror $mirror cannot be reached: no clean root can be made" ;;
+    *) fail "the Debian mirror $mirror answers, but not with bookworm's Release file" ;;
+esac
 
 mkdir -p "$cache/archives/partial"
 if [ ! -s "$tarball" ]; then
