@@ -23,7 +23,15 @@ skip() { echo "SKIP: $*" >&2; exit 77; }
 step() { printf '%5ss  %s\n' "$SECONDS" "$*"; }
 
 [ -f "$deb" ] || fail "no package at $1 (scripts/package makes it)"
-[ "$(id -u)" -eq 0 ] || fail "needs root: it makes a chroot"
+if [ "$(id -u)" -ne 0 ]; then
+    # scripts/test runs as root or as a user with sudo.
+    if command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+        exec sudo -n env GYROCAL_TEST_CACHE="$cache" \
+            ${GYROCAL_TEST_MIRROR:+GYROCAL_TEST_MIRROR="$GYROCAL_TEST_MIRROR"} \
+            "$0" "$deb" "$version"
+    fi
+    fail "needs root (or sudo without a password): it makes a chroot"
+fi
 command -v mmdebstrap >/dev/null || fail "mmdebstrap is not installed (apt-get install mmdebstrap)"
 
 # The mirror this machine's apt uses for bookworm (deb822 .sources or one-line .list).
