@@ -97,7 +97,9 @@ step "apt-get install ./$(basename "$deb")"
 in_root apt-get update -qq || fail "apt-get update in the root"
 in_root apt-get install -y -qq "/tmp/$(basename "$deb")" >"$root/tmp/install.log" 2>&1 ||
     { cat "$root/tmp/install.log" >&2; fail "apt-get install of the package"; }
-grep -i 'warning\|error' "$root/tmp/install.log" | grep -v '^W: Download is performed unsandboxed' >&2 || true
+# Shown, not failed on: apt's and the maintainer scripts' warnings, for the log.
+grep -i 'warning\|error' "$root/tmp/install.log" |
+    grep -v '^W: Download is performed unsandboxed' >&2 || true
 
 step "what the postinst made"
 in_root getent passwd gyrocal >/dev/null || fail "no user gyrocal"
