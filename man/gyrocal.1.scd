@@ -69,6 +69,10 @@ These come before the command and apply to the daemon commands.
 	run or the analysis fails, the reason is printed once, then "the N readings taken are in
 	DIR/raw.csv".
 
+	*--instrument-model*, *--instrument-serial* and *--operator* are the identity the
+	results and the certificate state; *--session-id* and *--date* the session's id and
+	date, as they are recorded there.
+
 *validate* *--station* _FILE_ *--procedure* _FILE_ [*--json*] [*--plugins* _DIR_]
 	A dry run. Checks the station file whole, compiles the procedure (and the files it
 	includes) against the station's turntable limits and prints the plan (one line per run
