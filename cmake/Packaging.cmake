@@ -95,6 +95,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/packaging/debian/copyright
               ${_gyrocal_control}/changelog.Debian.gz
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
+# lintian's overrides, each with its reason.
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/debian/lintian-overrides
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/lintian/overrides RENAME gyrocal)
+
 # cpack refuses a package for another prefix: the maintainer scripts and the unit name /usr
 # and /etc.
 set(CPACK_GYROCAL_SYSCONFDIR "${CMAKE_INSTALL_SYSCONFDIR}")

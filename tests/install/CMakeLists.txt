@@ -22,3 +22,14 @@ set_tests_properties(install.deb.clean_bookworm_root PROPERTIES
     RESOURCE_LOCK gyrocal_deb_build
     SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(1200 install.deb.clean_bookworm_root)
+
+# lintian on the package: no error and no warning (the overrides in
+# packaging/debian/lintian-overrides say why each is overridden).
+add_test(NAME install.deb.lintian
+         COMMAND sh -c "exec lintian --fail-on error,warning \"$(ls \"$0\"/gyrocal_*.deb)\""
+                 ${GYROCAL_DEB_BUILD})
+set_tests_properties(install.deb.lintian PROPERTIES
+    LABELS "slow;install"
+    FIXTURES_REQUIRED gyrocal_deb
+    RESOURCE_LOCK gyrocal_deb_build)
+gyrocal_test_timeout(300 install.deb.lintian)
