@@ -13,6 +13,7 @@ GYROCAL_PACKAGES=(
     libxml2-dev libxml2-utils
     libgtest-dev libgmock-dev
     mbpoll sqlite3
+    scdoc man-db dpkg-dev lintian mmdebstrap
 )
 
 gyrocal_log() { printf '==> %s\n' "$*" >&2; }
