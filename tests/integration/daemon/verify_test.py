@@ -1,7 +1,7 @@
 """`gyrocal verify` against a real daemon and journal (issue 12, ISO/IEC 17025 7.5): a session run
 to the end verifies intact, by the daemon and offline from the SQLite file (--journal); after a
 reading is changed behind the journal's back with sqlite3, both name that reading as altered and
-exit 1.
+exit 1; after a reading of another session is deleted, both name the gap at the row after it.
 
 The session's link count is worked out from the procedure, not read back: clause7/k-scale-factor
 is 6 runs of one reading each (see cli_flow_test.py), so at least 6 readings and 6 committed runs
@@ -82,6 +82,23 @@ def main():
         r = run([d.gyrocal(), "verify", "--journal", d.database, session], 60)
         check(r.returncode == 1 and r.stdout.startswith(expected),
               f"offline verify after the UPDATE: exit {r.returncode}, {r.stdout!r}{r.stderr}")
+        # A deleted row: a second session, one of its readings removed with sqlite3. The chain
+        # has a gap where it was, named at the row after it.
+        second = d.start_session(K_SCALE)
+        d.cli("watch", second, timeout=120)
+        db = sqlite3.connect(d.database)
+        try:
+            rowid, seq = db.execute("SELECT id, chain_seq FROM readings WHERE session_id = ? "
+                                    "AND reading_index = 3", (second,)).fetchone()
+        finally:
+            db.close()
+        sql(d.database, f"DELETE FROM readings WHERE id = {rowid}")
+        expected = f"(chain {seq + 1}): removed: chain {seq} before it is missing"
+        for r in (d.cli("verify", second, check=False),
+                  run([d.gyrocal(), "verify", "--journal", d.database, second], 60)):
+            check(r.returncode == 1 and expected in r.stdout,
+                  f"verify after the DELETE: exit {r.returncode}, {r.stdout!r}, expected "
+                  f"{expected!r}")
         r = d.cli("verify", "nobody", check=False)
         check(r.returncode == 1 and "nobody" in r.stderr, f"unknown session: {r.returncode}")
         print("verify: ok")

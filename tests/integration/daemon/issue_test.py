@@ -1,0 +1,150 @@
+"""Issue and sign-off through the daemon (issue 12; ISO/IEC 17025 7.8.2, 7.8.4, 7.8.8): a station
+whose turntable is past its due date is refused at `start` and runs with `--override`; the
+override is journalled as an event and printed on page 1; the finished session's certificate is a
+draft until a signatory of the laboratory file issues it; issuing gives the laboratory's next
+number (config/laboratory.yaml: GC-{year}-{serial:4}, so GC-<this year>-0001, worked out here
+from the format, not read back) on every page and freezes it; a second issue is refused; a
+correction names what it replaces and takes the next number; the DCC of each validates against
+the PTB schema offline (xmllint); the journal's chain stays intact.
+
+usage: issue_test.py BUILD_DIR SOURCE_DIR"""
+
+import datetime
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(__file__))
+from daemon_harness import Daemon  # noqa: E402
+
+K_SCALE = "clause7/k-scale-factor"
+REASON = "turntable recalibration booked for 2027-01-05; checked against the angle standard"
+
+
+def check(cond, what):
+    if not cond:
+        raise AssertionError(what)
+
+
+def pdf_text(path, first=1, last=0):
+    args = ["pdftotext", "-layout", "-f", str(first)]
+    if last:
+        args += ["-l", str(last)]
+    out = subprocess.run(args + [path, "-"], capture_output=True, text=True, check=True,
+                         timeout=60).stdout
+    return " ".join(out.split())  # a phrase matches wherever the page wraps it
+
+
+def pages(path):
+    info = subprocess.run(["pdfinfo", path], capture_output=True, text=True, check=True,
+                          timeout=60).stdout
+    return int(re.search(r"Pages:\s+(\d+)", info).group(1))
+
+
+def validate_dcc(source, path):
+    env = dict(os.environ, XML_CATALOG_FILES=os.path.join(source, "data", "dcc", "catalog.xml"))
+    r = subprocess.run(["xmllint", "--nonet", "--noout", "--schema",
+                        os.path.join(source, "data", "dcc", "dcc.xsd"), path],
+                       capture_output=True, text=True, env=env, timeout=120)
+    check(r.returncode == 0, f"{path} does not validate: {r.stdout}{r.stderr}")
+
+
+def main():
+    build, source = sys.argv[1], sys.argv[2]
+    lab = os.path.join(source, "config", "laboratory.yaml")
+    d = Daemon(build, source, speed=0, extra_config=f"laboratory: {lab}\n")
+    station = os.path.join(d.stations, "sim.yaml")
+    with open(station) as f:
+        text = f.read()
+    due = "  due: 2030-06-30\n  driver: { type: sim-turntable }"
+    check(due in text, "config/sim.yaml's turntable due date moved")
+    with open(station, "w") as f:
+        f.write(text.replace(due, "  due: 2026-01-31\n  driver: { type: sim-turntable }"))
+    out = tempfile.mkdtemp(prefix="issue-test-")
+    try:
+        d.start()
+        start = ["start", "--station", "sim", "--procedure", K_SCALE, "--instrument-model",
+                 "FOG-1", "--instrument-serial", "SN42", "--operator", "alice",
+                 "--manufacturer", "Example Gyro Works", "--customer", "ACME Instruments",
+                 "--customer-address", "2 Customer Street"]
+        r = d.cli(*start, check=False)
+        check(r.returncode == 1, f"start with a standard past due exited {r.returncode}")
+        check("was due 2026-01-31" in r.stderr and "serial SIM-T-0001" in r.stderr,
+              f"start's refusal does not name the standard and its date: {r.stderr}")
+
+        r = d.cli(*start, "--override", REASON)
+        session = r.stdout.splitlines()[0].strip()
+        d.cli("watch", session, timeout=120)
+        overrides = d.events(session, "override")
+        check(len(overrides) == 1 and REASON in overrides[0]["reason"],
+              f"override events: {overrides}")
+
+        # The draft.
+        d.cli("export", session, "--out", os.path.join(out, "draft"))
+        draft = os.path.join(out, "draft", "certificate.pdf")
+        check("DRAFT: not issued" in pdf_text(draft, 1, 1), "the draft does not say so")
+        validate_dcc(source, os.path.join(out, "draft", "certificate.xml"))
+
+        # Issue: a signatory of the laboratory only.
+        r = d.cli("issue", session, "--signatory", "Mallory", check=False)
+        check(r.returncode == 1 and "not a signatory" in r.stderr and "Li Wei" in r.stderr,
+              f"issue by a non-signatory: exit {r.returncode}, {r.stderr}")
+        year = datetime.datetime.now(datetime.timezone.utc).year
+        first = f"GC-{year}-0001"
+        r = d.cli("issue", session, "--signatory", "Li Wei")
+        check(r.stdout.strip() == first, f"issue printed {r.stdout!r}, expected {first}")
+        r = d.cli("issue", session, "--signatory", "Li Wei", check=False)
+        check(r.returncode == 1 and f"issued already, as {first}" in r.stderr,
+              f"a second issue: exit {r.returncode}, {r.stderr}")
+
+        d.cli("export", session, "--out", os.path.join(out, "issued"))
+        issued = os.path.join(out, "issued", "certificate.pdf")
+        page1 = pdf_text(issued, 1, 1)
+        for s in ["gyrocal demonstration laboratory", "ACME Instruments, 2 Customer Street",
+                  "Example Gyro Works", "SN42", first, "标度因数",
+                  "coverage probability approximately 95 %" if "U =" in page1 else "",
+                  "Override: turntable", REASON, "(alice)"]:
+            check(s in page1, f"page 1 lacks {s!r}: {page1[:3000]}")
+        check("DRAFT" not in page1, "the issued certificate still says DRAFT")
+        check("Li Wei, technical manager" in pdf_text(issued, 1, 2), "no signatory")
+        n = pages(issued)
+        for i in range(1, n + 1):
+            t = pdf_text(issued, i, i)
+            check(f"page {i} of {n}" in t and f"Certificate No. {first}" in t,
+                  f"page {i} lacks 'page {i} of {n}' or the number")
+        xml = os.path.join(out, "issued", "certificate.xml")
+        validate_dcc(source, xml)
+        with open(xml) as f:
+            check(f"<dcc:uniqueIdentifier>{first}</dcc:uniqueIdentifier>" in f.read(),
+                  "the DCC's unique identifier is not the number")
+
+        # A correction: the next number, naming the one it amends.
+        second = f"GC-{year}-0002"
+        r = d.cli("issue", session, "--signatory", "Anna Schmidt", "--replaces", first,
+                  "--correction", "amendment", "--reason", "the customer's address corrected")
+        check(r.stdout.strip() == second, f"the correction printed {r.stdout!r}")
+        r = d.cli("issue", session, "--signatory", "Li Wei", "--replaces", first,
+                  "--correction", "substitution", "--reason", "again", check=False)
+        check(r.returncode == 1 and "is not session" in r.stderr,
+              f"replacing a replaced certificate: exit {r.returncode}, {r.stderr}")
+        d.cli("certificate", session, "--out", os.path.join(out, "amended.pdf"))
+        amended = pdf_text(os.path.join(out, "amended.pdf"), 1, 1)
+        check(f"This certificate amends certificate {first}: the customer's address corrected"
+              in amended and second in amended, f"the amendment's page 1: {amended[:2000]}")
+        d.cli("certificate", session, "--xml", "--out", os.path.join(out, "amended.xml"))
+        validate_dcc(source, os.path.join(out, "amended.xml"))
+
+        issues = d.events(session, "issue")
+        check(len(issues) == 2 and first in issues[0]["reason"] and second in issues[1]["reason"]
+              and "amendment" in issues[1]["reason"], f"issue events: {issues}")
+        r = d.cli("verify", session)
+        check("intact" in r.stdout, f"verify: {r.stdout}")
+        print(f"issue: {first} then {second} (amendment), {n} pages, DCCs valid, chain intact")
+    finally:
+        d.close()
+
+
+if __name__ == "__main__":
+    main()
