@@ -37,6 +37,7 @@ gyrocal_add_fuzz_target(request LIBS gyrocal::control_protocol)
 gyrocal_add_fuzz_target(raw_csv LIBS gyrocal::analysis)
 gyrocal_add_fuzz_target(procedure LIBS gyrocal::engine)
 gyrocal_add_fuzz_target(station LIBS gyrocal::station)
+gyrocal_add_fuzz_target(laboratory LIBS gyrocal::station)
 # The wire-protocol codecs (drivers/api/src/protocol).
 gyrocal_add_fuzz_target(can_frame LIBS gyrocal::api)
 gyrocal_add_fuzz_target(gyro_can_layout LIBS gyrocal::api)

@@ -107,11 +107,14 @@ Laboratory parse_laboratory(std::string text, std::string file) {
     DiagnosticSink sink;
     YamlMapReader top(root, "", lab.file, sink);
     YamlMapReader l = top.child("laboratory");
-    if (!l.has("name")) {
+    const bool named = l.has("name");
+    lab.identity.name = read_text(l, "name", kLaboratoryTextMax);
+    if (!named) {
         sink.add(yaml_location(lab.file, root.Mark()), "laboratory.name",
                  "required: the laboratory that issues the certificates");
+    } else if (lab.identity.name.empty()) {
+        l.error("name", "required: the laboratory that issues the certificates");
     }
-    lab.identity.name = read_text(l, "name", kLaboratoryTextMax);
     lab.identity.address = read_text(l, "address", kLaboratoryTextMax);
     lab.identity.accreditation = read_text(l, "accreditation", kLaboratoryTextMax);
     lab.identity.traceability = read_text(l, "traceability", kTraceabilityMax);
@@ -141,10 +144,13 @@ Laboratory parse_laboratory(std::string text, std::string file) {
                 continue;  // the reader said it is not a mapping
             }
             report::Signatory sig;
-            if (!s.has("name")) {
-                sink.add(yaml_location(lab.file, list[i].Mark()), prefix + ".name", "required");
-            }
+            const bool has_name = s.has("name");
             sig.name = read_text(s, "name", kLaboratoryTextMax);
+            if (!has_name) {
+                sink.add(yaml_location(lab.file, list[i].Mark()), prefix + ".name", "required");
+            } else if (sig.name.empty()) {
+                s.error("name", "required");
+            }
             sig.function = read_text(s, "function", kLaboratoryTextMax);
             s.reject_unknown();
             if (!sig.name.empty() && lab.signatory(sig.name)) {

@@ -1,0 +1,2 @@
+laboratory: { name: L, certificate_number: "{serial:9}/{year}{year}" }
+signatories: []
