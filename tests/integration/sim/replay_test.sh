@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # Record and replay (README "Record and replay"): gyrocal run against gyrocal-sim --replay of
 # the committed capture tests/data/captures/k-short, on the real clock:
-#   1. the run succeeds and its results.json equals the committed one exactly, but for three
+#   1. the run succeeds and its results.json equals the committed one exactly, but for four
 #      fields that depend on this run and not on the wire: session.station.sha256 (the
-#      station file names this run's port and socket), session.station_time_s (the host's
-#      real clock) and session.software (the version that ran);
+#      station file names this run's port and socket), session.station_time_s and
+#      session.raw_csv_sha256 (the host's real clock: raw.csv's t_s) and session.software (the
+#      version that ran);
 #   2. the replayer played every record and exits 0 on SIGTERM;
 #   3. a capture with one request byte changed: the replayer names the capture file, line and
 #      column, closes the link, the run fails within its bound (no hang), and the replayer
 #      exits 3;
 #   4. a malformed capture is refused at file:line:column, exit 2;
 #   5. round trip: gyrocal-sim --record of a fresh run, replayed to a second run, gives that
-#      run's results.json again (the same three fields masked).
+#      run's results.json again (the same four fields masked).
 # Usage: replay_test.sh GYROCAL_SIM GYROCAL PLUGIN_DIR CAPTURE_DIR
 set -euo pipefail
 sim="$1"
@@ -59,7 +60,7 @@ echo "endpoints: $line"
 cat >"$work/compare.py" <<'PY'
 import json, sys
 masked = [("session", "station", "sha256"), ("session", "station_time_s"),
-          ("session", "software")]
+          ("session", "software"), ("session", "raw_csv_sha256")]
 def load(path):
     with open(path) as f:
         j = json.load(f)
@@ -85,7 +86,8 @@ if want != got:
                 print(f"{path}/{k}: present on one side only")
     walk(want, got, "")
     sys.exit(1)
-print("results.json: equal (session.station.sha256, station_time_s and software masked)")
+print("results.json: equal (session.station.sha256, station_time_s, software and "
+      "raw_csv_sha256 masked)")
 PY
 /usr/bin/python3 "$work/compare.py" "$captures/results.json" "$work/run/out/results.json" ||
     fail "results.json differs from the committed one"
