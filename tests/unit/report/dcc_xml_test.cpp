@@ -23,6 +23,7 @@
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/station/station.hpp"
+#include "pdf_tools.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::report {
@@ -36,30 +37,9 @@ const std::string kData = std::string{GYROCAL_TEST_DATA_DIR} + "/example-session
 const std::string kStation = std::string{GYROCAL_TEST_DATA_DIR} + "/example-station.yaml";
 const fs::path kSchemas = fs::path{GYROCAL_SOURCE_DIR} / "data" / "dcc";
 
-struct Outcome {
-    int status = -1;
-    std::string output;  // stdout and stderr
-};
-
-Outcome shell(const std::string& command) {
-    Outcome r;
-    std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-    if (p == nullptr) {
-        return r;
-    }
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) {
-        r.output.append(buf, n);
-    }
-    const int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-std::string quoted(const fs::path& p) {
-    return "'" + p.string() + "'";
-}
+using Outcome = test::ToolRun;
+using test::quoted;
+const auto shell = test::run_tool;
 
 std::string read_file(const fs::path& p) {
     std::string bytes(static_cast<std::size_t>(fs::file_size(p)), '\0');
