@@ -32,12 +32,16 @@ std::string slurp(const fs::path& p) {
 }
 
 // config/sim.yaml with the turntable's due date replaced.
-fs::path station_due(const fs::path& dir, const std::string& due) {
+// With `faults` at the top of its sim: section (the last section).
+fs::path station_due(const fs::path& dir, const std::string& due, const std::string& faults = "") {
     std::string text = slurp(kSource + "/config/sim.yaml");
     const std::string key = "  due: 2030-06-30\n  driver: { type: sim-turntable }";
     const auto at = text.find(key);
     EXPECT_NE(at, std::string::npos) << "config/sim.yaml's turntable due: line moved";
     text.replace(at, key.size(), "  due: " + due + "\n  driver: { type: sim-turntable }");
+    const auto sim = text.find("\nsim:\n");
+    EXPECT_NE(sim, std::string::npos);
+    text.insert(sim + 6, faults);
     const fs::path p = dir / "station.yaml";
     std::ofstream(p) << text;
     return p;
@@ -105,8 +109,13 @@ TEST(CertificateRun, AnOverrideRunsAndTheCertificateSaysSo) {
     const test::TempDir dir;
     const auto out = dir.path() / "out";
     const std::string reason = "recalibration booked for 2027-01-05; MPE checked on 2026-12-01";
+    // With flags too: the instrument in warm-up for its first 30 s (a K run's reading, each
+    // flagged gyro_warmup), so the DCC validated below carries an override and flags.
     const Outcome o =
-        run_on(station_due(dir.path(), "2026-01-31"), out, {"--override", reason});
+        run_on(station_due(dir.path(), "2026-01-31",
+                           "  faults:\n    gyro_status:\n      - { status: warmup, start_s: 0, "
+                           "duration_s: 30 }\n"),
+               out, {"--override", reason});
     ASSERT_EQ(o.code, 0) << o.err;
     EXPECT_THAT(o.err, HasSubstr("overridden"));
 
@@ -125,6 +134,8 @@ TEST(CertificateRun, AnOverrideRunsAndTheCertificateSaysSo) {
     EXPECT_EQ(results["session"]["overrides"][0]["reason"], reason);
     EXPECT_EQ(results["session"]["standards"][0]["due"], "2026-01-31");
     EXPECT_EQ(results["certificate"]["issued"], false);
+    ASSERT_FALSE(results["flags"].empty());
+    EXPECT_THAT(page1, HasSubstr("instrument still warming up"));
 
     // The DCC: valid against DCC 3.2.1 offline, and it carries the override and the customer
     // escaped.
@@ -132,6 +143,7 @@ TEST(CertificateRun, AnOverrideRunsAndTheCertificateSaysSo) {
     EXPECT_EQ(valid.status, 0) << valid.output;
     const std::string xml = slurp(out / "certificate.xml");
     EXPECT_THAT(xml, HasSubstr(reason));
+    EXPECT_THAT(xml, HasSubstr("gyro_warmup"));
     EXPECT_THAT(xml, HasSubstr("ACME &lt;Gyro&gt; &amp; Co"));
     EXPECT_THAT(xml, Not(HasSubstr("ACME <Gyro>")));
 }
@@ -140,8 +152,8 @@ TEST(CertificateRun, ALaboratoryFileWithAnUnknownKeyIsBadInputAtItsLine) {
     const test::TempDir dir;
     const fs::path lab = dir.path() / "lab.yaml";
     std::ofstream(lab) << "laboratory:\n  name: L\n  adress: typo\n";
-    const Outcome o = run_on(kSource + "/config/sim.yaml", dir.path() / "out",
-                             {"--laboratory", lab.string()});
+    const Outcome o =
+        run_on(kSource + "/config/sim.yaml", dir.path() / "out", {"--laboratory", lab.string()});
     EXPECT_EQ(o.code, 2);
     EXPECT_THAT(o.err, HasSubstr(lab.string() + ":3:3: laboratory.adress: unknown key"));
 }
