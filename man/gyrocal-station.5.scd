@@ -32,7 +32,8 @@ came from the station or from Appendix A.
 # KEYS
 
 *station:*
-	*name* (shown on the certificate), *id*, *location*: text.
+	*name* (shown on the certificate), *id*, *location* (the place of calibration the
+	certificate states): text.
 
 *site:*
 	*name*: text. *latitude_deg*: in [-90, 90]; enables the Earth-rate correction of 7.1,
@@ -56,8 +57,11 @@ came from the station or from Appendix A.
 	*initial_pointing*
 		*up*, *north*, *south*, *east* or *west*; default *up*.
 
-	*model*, *serial*, *certificate*
-		The standard's identity, for the certificate.
+	*manufacturer*, *model*, *serial*, *certificate*, *calibrated_by*, *due*
+		The standard's identity, for the certificate: its own calibration certificate's
+		number, the body that calibrated it, and the date (YYYY-MM-DD, a real day) its
+		calibration is due. *gyrocal run* and *start* refuse a standard past its due date,
+		naming it, unless an override reason is given (see STANDARDS).
 
 	*driver*
 		The turntable's driver (see *DRIVERS*).
@@ -92,10 +96,11 @@ came from the station or from Appendix A.
 
 *trigger:*
 	*driver*: the trigger's driver. Without a *trigger:* the host makes one
-	(*host-trigger*).
+	(*host-trigger*). The timer's identity as a standard: the keys of the turntable's.
 
 *environment:*
-	*driver*: the temperature and humidity sensor's driver.
+	*driver*: the temperature and humidity sensor's driver. Its identity as a standard:
+	the keys of the turntable's.
 
 *procedure:*
 	*max_read_delay_s*: in (0, 86400]; Appendix A's 0.5 min by default.
@@ -233,6 +238,43 @@ gyrocal validate --station bay2.yaml \\
     --procedure /usr/share/gyrocal/procedures/full.yaml
 ```
 
+# STANDARDS
+
+Each standard that states any of *manufacturer*, *model*, *serial*, *certificate*,
+*calibrated_by* or *due* (the turntable always) is listed on the certificate with them. One
+whose *due* date lies before the calibration's date (UTC; *gyrocal run --date* sets it) stops
+*gyrocal run* (exit 2) and *start* (*invalid_state*) before anything moves, with a line naming
+it and the date, unless *--override* _REASON_ (the API's *override*) is given: the reason is
+journalled with an *override* event and printed on page 1 of the certificate and in its DCC.
+A standard due on the calibration's date is still in date.
+
+# LABORATORY FILE
+
+The laboratory that issues the certificates, named by *gyrocald.yaml*(5)'s *laboratory:* or
+*gyrocal run --laboratory*: a YAML mapping, checked like a station file (every problem at
+_file:line:column_).
+
+*laboratory:*
+	*name* (required), *address*, *accreditation* (printed beside the name),
+	*traceability* (the traceability statement; absent: the station's default), each text
+	of at most 256 bytes (traceability 2,000) without control characters;
+	*certificate_number*: the numbering, text with *{year}* (of issue), *{serial}* (the
+	journal's n-th issued certificate, required) or *{serial:N}* (zero-padded to N digits,
+	1 to 9); default *{serial:6}*.
+
+*signatories:*
+	A list of at most 64 *{name, function}*, none named twice: those who may issue a
+	certificate with *gyrocal issue*.
+
+```
+laboratory:
+  name: gyrocal demonstration laboratory
+  address: 1 Example Road, Example City
+  certificate_number: "GC-{year}-{serial:4}"
+signatories:
+  - { name: Li Wei, function: technical manager }
+```
+
 # FILES
 
 _/etc/gyrocal/stations/_
@@ -241,7 +283,7 @@ _/etc/gyrocal/stations/_
 	frame layout).
 
 _/usr/share/gyrocal/config/_
-	The same examples and _lab-example.yaml_.
+	The same examples, _lab-example.yaml_ and _laboratory.yaml_ (a laboratory file).
 
 # SEE ALSO
 

@@ -53,7 +53,7 @@ These come before the command and apply to the daemon commands.
 
 # OFFLINE COMMANDS
 
-*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*]
+*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*] [*--laboratory* _FILE_] [*--customer* _C_] [*--customer-address* _A_] [*--manufacturer* _M_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_]
 	A whole calibration in-process. Checks the station file whole and compiles the
 	procedure against the station's limits (any error: exit 2, nothing opened, moved or
 	written), makes the station's devices from their driver plugins, runs every step and
@@ -62,8 +62,13 @@ These come before the command and apply to the daemon commands.
 	*--json*, the results object) to standard output.
 
 	It writes _DIR/raw.csv_ (every reading, as soon as the run ends, before any analysis),
-	_DIR/results.json_ (the analysis, its flags and the session record) and
-	_DIR/certificate.pdf_. Only the items of the procedure's *analysis: items* are analysed.
+	_DIR/results.json_ (the analysis, its flags and the session record),
+	_DIR/certificate.pdf_ and _DIR/certificate.xml_ (its Digital Calibration Certificate),
+	both drafts. *--laboratory* names the laboratory file, *--customer*,
+	*--customer-address* and *--manufacturer* what the certificate says of them, *--language*
+	its labels (Chinese and English by default). A standard of the station past its *due*
+	date is refused before anything moves, naming it and the date, unless *--override*
+	gives the reason, which the certificate states. Only the items of the procedure's *analysis: items* are analysed.
 	A prompt without a terminal stops the session; *--yes* answers every prompt (for
 	scripted runs on a simulated station). On a device fault the table is stopped. When the
 	run or the analysis fails, the reason is printed once, then "the N readings taken are in
@@ -107,12 +112,14 @@ These come before the command and apply to the daemon commands.
 
 # DAEMON COMMANDS
 
-*start* *--station* _NAME_ *--procedure* _PATH_ *--instrument-model* _M_ *--instrument-serial* _S_ *--operator* _O_ [*--unattended*] [*--json*]
+*start* *--station* _NAME_ *--procedure* _PATH_ *--instrument-model* _M_ *--instrument-serial* _S_ *--operator* _O_ [*--unattended*] [*--manufacturer* _M_] [*--customer* _C_] [*--customer-address* _A_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_] [*--json*]
 	Starts a session on the station _NAME_ (a station file's stem in the daemon's
 	*stations* folder) with a procedure relative to its *procedures* folder. Prints the
 	session id alone on the first line of standard output, and a summary (runs, readings,
 	estimated station time) on standard error. An *--unattended* session is refused if its
-	plan needs the operator.
+	plan needs the operator; a station with a standard past its *due* date is refused,
+	naming it, unless *--override* gives the reason, which is journalled and printed on the
+	certificate.
 
 *status* [_SESSION_] [*--json*]
 	State, current step, run i/N, progress, ETA, readings committed and total, the active
@@ -149,12 +156,26 @@ These come before the command and apply to the daemon commands.
 	The results object of a finished session (*--json*: the whole reply, with the raw
 	readings as CSV text).
 
-*certificate* _SESSION_ *--out* _FILE.pdf_
-	Saves the certificate of a finished session.
+*certificate* _SESSION_ *--out* _FILE_ [*--xml*]
+	Saves the certificate of a finished session: the issued one, else the draft; with
+	*--xml* its Digital Calibration Certificate (PTB DCC 3.2.1).
 
 *export* _SESSION_ *--out* _DIR_
-	Saves _DIR/raw.csv_, _DIR/results.json_ and _DIR/certificate.pdf_. A session that has
-	not finished gets _raw.csv_ only, and the command exits 1 naming its state.
+	Saves _DIR/raw.csv_, _DIR/results.json_, _DIR/certificate.pdf_ and
+	_DIR/certificate.xml_. A session that has not finished gets _raw.csv_ only, and the
+	command exits 1 naming its state.
+
+*issue* _SESSION_ *--signatory* _NAME_ [*--operator* _O_] [*--replaces* _NUMBER_ *--correction* _amendment_|_substitution_ *--reason* _WHY_]
+	Issues the finished session's certificate (ISO/IEC 17025 7.8.8): the signatory must be
+	listed in the laboratory file; the certificate takes the laboratory's next number, is
+	drawn again from the journal and frozen there, and the number is printed alone on
+	standard output. A second issue is refused; a correction is a new certificate that names
+	the current one it replaces, how and why.
+
+*verify* [*--journal* _PATH_] _SESSION_ [*--json*]
+	Recomputes the session's hash chain in the journal: exit 0 and "N rows, intact", or exit
+	1 naming the first row altered, removed or added. With *--journal*, from the SQLite file
+	itself, read-only, without the daemon.
 
 *subscribe* [_SESSION_]
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.
@@ -245,6 +266,13 @@ id=$(gyrocal start --station sim --procedure full.yaml \\
        --instrument-model GX-2 --instrument-serial 'SN 0042' \\
        --operator 'Li Wei')
 gyrocal watch "$id" && gyrocal export "$id" --out "cal/$id"
+```
+
+Issue its certificate, then check the journal's records:
+
+```
+number=$(gyrocal issue "$id" --signatory 'Li Wei')
+gyrocal export "$id" --out "cal/$number" && gyrocal verify "$id"
 ```
 
 # SEE ALSO

@@ -49,6 +49,13 @@ type or out of range. Relative paths resolve against the file's folder.
 	Required. The procedures a session may run (*gyrocal-procedure*(5)): *start* names a
 	procedure relative to this folder. The installed file: _/usr/share/gyrocal/procedures_.
 
+*laboratory:* _FILE_
+	The laboratory file (*gyrocal-station*(5), LABORATORY FILE): who issues the
+	certificates, their numbering and the signatories. Read and checked with the
+	configuration; each session snapshots its text at start. Without it a certificate stays
+	a draft that *gyrocal issue* refuses. The installed file leaves it commented out; an
+	example is _/usr/share/gyrocal/config/laboratory.yaml_.
+
 *log:*
 	A mapping:
 
