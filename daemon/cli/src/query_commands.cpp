@@ -116,6 +116,21 @@ int show_command(std::span<const std::string> args, const ClientOptions& options
     if (const auto broken = get(s, "broken_reason"); broken != "-" && !broken.empty()) {
         out << "broken      " << broken << "\n";
     }
+    if (const auto customer = get(s, "customer"); customer != "-" && !customer.empty()) {
+        out << "customer    " << customer << "\n";
+    }
+    for (const auto& o : s.value("overrides", Json::array())) {
+        out << "override    " << get(o, "what") << ": " << get(o, "reason") << " (" << get(o, "by")
+            << ")\n";
+    }
+    for (const auto& c : body.value("certificates", Json::array())) {
+        out << "certificate " << get(c, "number") << " issued " << get(c, "issued_at") << " by "
+            << get(c, "signatory");
+        if (const auto replaces = get(c, "replaces"); replaces != "-" && !replaces.empty()) {
+            out << ", " << get(c, "correction") << " of " << replaces << ": " << get(c, "reason");
+        }
+        out << "\n";
+    }
     const Json runs = body.value("runs", Json::object());
     out << "runs        " << get(runs, "committed") << "/" << get(runs, "total") << " committed, "
         << get(body, "readings") << " readings\n";

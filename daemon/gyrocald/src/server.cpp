@@ -1218,6 +1218,25 @@ std::string Server::show(const Json& id, const std::string& session) {
         total = it->second->status()["run"]["count"].get<std::size_t>();
     }
     auto readings = journal_.readings(session);
+    // The overrides given at start, and every certificate issued (17025 7.8.8: who, when, and
+    // what a correction replaces and why).
+    Json overrides = Json::array();
+    for (const auto& o : session::parse_overrides(x.overrides)) {
+        overrides.push_back({{"what", o.what}, {"reason", o.reason}, {"by", o.by}});
+    }
+    Json certificates = Json::array();
+    if (auto issued = journal_.issued(session)) {
+        for (const auto& c : issued.value()) {
+            certificates.push_back({{"number", c.number},
+                                    {"serial", c.serial},
+                                    {"signatory", c.signatory},
+                                    {"issued_by", c.issued_by},
+                                    {"issued_at", c.issued_at},
+                                    {"replaces", c.replaces},
+                                    {"correction", c.correction},
+                                    {"reason", c.reason}});
+        }
+    }
     // The devices over the committed runs: their totals, and the runs in which a device did
     // more than answer (an error, a retry, a timeout, a reconnect, a lost or damaged frame).
     Json devices = Json::array();
@@ -1252,7 +1271,14 @@ std::string Server::show(const Json& id, const std::string& session) {
                {"unattended", x.unattended},
                {"created_at", x.created_at},
                {"updated_at", x.updated_at},
-               {"broken_reason", x.broken_reason}}},
+               {"broken_reason", x.broken_reason},
+               {"manufacturer", x.instrument_manufacturer},
+               {"customer", x.customer_name},
+               {"customer_address", x.customer_address},
+               {"laboratory_file", x.laboratory_file},
+               {"language", x.language},
+               {"overrides", overrides}}},
+             {"certificates", certificates},
              {"events", events},
              {"runs", {{"committed", committed}, {"total", total ? Json(*total) : Json(nullptr)}}},
              {"readings", readings ? readings.value().size() : 0},

@@ -139,6 +139,10 @@ def main():
         issues = d.events(session, "issue")
         check(len(issues) == 2 and first in issues[0]["reason"] and second in issues[1]["reason"]
               and "amendment" in issues[1]["reason"], f"issue events: {issues}")
+        shown = d.cli("show", session).stdout
+        check(f"certificate {first} issued" in shown and f"amendment of {first}" in shown and
+              "customer    ACME Instruments" in shown and "override    turntable" in shown,
+              f"show: {shown[:1500]}")
         r = d.cli("verify", session)
         check("intact" in r.stdout, f"verify: {r.stdout}")
         print(f"issue: {first} then {second} (amendment), {n} pages, DCCs valid, chain intact")
