@@ -4,6 +4,7 @@
 # drivers speak.
 add_library(gyrocal_api
     src/base64.cpp
+    src/file_io.cpp
     src/clock.cpp
     src/device.cpp
     src/device_log.cpp

@@ -349,31 +349,11 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     cert.identity.raw_sha256 = sha256_hex(out.raw_csv);
     cert.result = &out.analysed;
     cert.raw = &analysed;
-    // Drawn into a private temporary file, read back, removed.
-    char name[] = "/tmp/gyrocal-certificate-XXXXXX";
-    const int fd = ::mkstemp(name);
-    if (fd < 0) {
-        return make_error(Errc::io, "cannot create a temporary file for the certificate");
+    auto pdf = report::render_certificate_pdf(cert);
+    if (!pdf) {
+        return pdf.error();
     }
-    ::close(fd);
-    const std::filesystem::path tmp = name;
-    auto written = report::write_certificate_pdf(cert, tmp);
-    if (written) {
-        // Our own file, just drawn: read back whole (no input, so none of an input's limits).
-        std::ifstream pdf(tmp, std::ios::binary);
-        std::ostringstream bytes;
-        if (pdf.is_open() && (bytes << pdf.rdbuf())) {
-            const std::string b = bytes.str();
-            out.certificate_pdf.assign(b.begin(), b.end());
-        } else {
-            written = make_error(Errc::io, tmp.string() + ": cannot read the certificate back");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    if (!written) {
-        return written.error();
-    }
+    out.certificate_pdf = std::move(pdf).value();
     try {
         out.certificate_xml = report::dcc_xml(cert, out.certificate_pdf);
     } catch (const report::DccError& e) {

@@ -15,32 +15,16 @@
 #include <utility>
 #include <vector>
 
+#include "gyrocal/api/file_io.hpp"
+
 namespace gyrocal {
 
 namespace {
 
-// "1048576 bytes (1 MiB)"
-std::string bytes_text(std::size_t n) {
-    std::string s = std::to_string(n) + " bytes";
-    if (n % (std::size_t{1} << 20) == 0) {
-        s += " (" + std::to_string(n >> 20) + " MiB)";
-    }
-    return s;
-}
-
 // Refuses a text longer than kMaxYamlFileBytes at the first byte beyond the limit, so the
 // message has a line and column like every other.
 [[noreturn]] void refuse_size(std::string_view text, const std::string& file, std::uintmax_t size) {
-    const std::string_view head = text.substr(0, kMaxYamlFileBytes);
-    const auto newlines = std::count(head.begin(), head.end(), '\n');
-    const std::size_t last = head.rfind('\n');
-    const std::size_t column =
-        last == std::string_view::npos ? head.size() : head.size() - last - 1;
-    throw InputError(
-        Diagnostic{{file, static_cast<int>(newlines) + 1, static_cast<int>(column) + 1},
-                   "",
-                   "the file is " + std::to_string(size) + " bytes, more than the limit of " +
-                       bytes_text(kMaxYamlFileBytes) + " for a YAML file"});
+    refuse_file_size(text, file, size, kMaxYamlFileBytes, "a YAML file");
 }
 
 class LimitExceeded : public std::runtime_error {
@@ -180,58 +164,7 @@ YAML::Node parse_yaml(std::string_view text, const std::string& file) {
 }
 
 std::string read_yaml_text(const std::string& path) {
-    const auto fail = [&path](const std::string& message) {
-        throw InputError(Diagnostic{{path, 0, 0}, "", message});
-    };
-    // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-    if (fd < 0) {
-        fail(std::string{"cannot open: "} + std::strerror(errno));
-    }
-    struct Closer {
-        int fd;
-        ~Closer() { ::close(fd); }
-    } closer{fd};
-    struct stat st {};
-    if (::fstat(fd, &st) != 0) {
-        fail(std::string{"cannot read: "} + std::strerror(errno));
-    }
-    if (!S_ISREG(st.st_mode)) {
-        const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
-                           : S_ISFIFO(st.st_mode) ? "a FIFO"
-                           : S_ISCHR(st.st_mode)  ? "a character device"
-                           : S_ISBLK(st.st_mode)  ? "a block device"
-                           : S_ISSOCK(st.st_mode) ? "a socket"
-                                                  : "a special file";
-        fail(std::string{"not a regular file ("} + kind + ")");
-    }
-    // One byte beyond the limit tells a file that is too long, whatever st_size said.
-    std::string text(
-        std::min<std::uintmax_t>(static_cast<std::uintmax_t>(st.st_size), kMaxYamlFileBytes) + 1,
-        '\0');
-    std::size_t got = 0;
-    while (got <= kMaxYamlFileBytes) {
-        if (got == text.size()) {
-            text.resize(std::min(text.size() * 2, kMaxYamlFileBytes + 1));
-        }
-        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n < 0) {
-            fail(std::string{"cannot read: "} + std::strerror(errno));
-        }
-        if (n == 0) {
-            break;
-        }
-        got += static_cast<std::size_t>(n);
-    }
-    text.resize(got);
-    if (got > kMaxYamlFileBytes) {
-        refuse_size(text, path,
-                    std::max<std::uintmax_t>(static_cast<std::uintmax_t>(st.st_size), got));
-    }
-    return text;
+    return read_text_file(path, kMaxYamlFileBytes, "a YAML file");
 }
 
 YAML::Node load_yaml_file(const std::string& path) {

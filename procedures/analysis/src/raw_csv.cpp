@@ -10,7 +10,7 @@
 #include <system_error>
 
 #include "gyrocal/analysis/raw_readings.hpp"
-
+#include "gyrocal/api/file_io.hpp"
 #include "gyrocal/api/sha256.hpp"
 
 namespace gyrocal::analysis {
@@ -355,17 +355,7 @@ RawDataSet parse_raw_csv(std::string_view text, std::string source_name) {
 }
 
 RawDataSet read_raw_csv(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw InputError(Diagnostic{
-            {path.string(), 0, 0}, "", std::string{"cannot open: "} + std::strerror(errno)});
-    }
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) {
-        throw InputError(Diagnostic{{path.string(), 0, 0}, "", "read error"});
-    }
-    return parse_raw_csv(buffer.str(), path.string());
+    return parse_raw_csv(read_text_file(path.string(), kMaxRawCsvBytes, "raw.csv"), path.string());
 }
 
 namespace {

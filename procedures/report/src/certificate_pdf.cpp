@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "format.hpp"
+#include "gyrocal/api/file_io.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/report/flag_text.hpp"
 #include "statements.hpp"
@@ -1185,26 +1186,11 @@ void draw_plot(Writer& w, const Plot& p, double top, double height) {
 
 // ---------------------------------------------------------------- output
 
-// cairo's stream sink: a FILE* whose first write error is kept.
-struct Sink {
-    std::FILE* file = nullptr;
-    int error = 0;
-};
-
-cairo_status_t write_to_sink(void* closure, const unsigned char* data, unsigned int length) {
-    auto* sink = static_cast<Sink*>(closure);
-    if (sink->error != 0) {
-        return CAIRO_STATUS_WRITE_ERROR;
-    }
-    if (std::fwrite(data, 1, length, sink->file) != length) {
-        sink->error = errno != 0 ? errno : EIO;
-        return CAIRO_STATUS_WRITE_ERROR;
-    }
+// cairo's stream sink: the PDF's bytes, in memory.
+cairo_status_t append_to(void* closure, const unsigned char* data, unsigned int length) {
+    auto* bytes = static_cast<std::vector<std::uint8_t>*>(closure);
+    bytes->insert(bytes->end(), data, data + length);
     return CAIRO_STATUS_SUCCESS;
-}
-
-Error io_error(const std::filesystem::path& file, const std::string& what) {
-    return make_error(Errc::io, "cannot write certificate " + file.string() + ": " + what);
 }
 
 // Draws the certificate with "page i of `pages`" in the footers; returns the pages drawn.
@@ -1280,30 +1266,14 @@ int certificate_page_count(const CertificateInput& in) {
     return measure_pages(in);
 }
 
-Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesystem::path& file) {
+Result<std::vector<std::uint8_t>> render_certificate_pdf(const CertificateInput& in) {
     if (in.result == nullptr) {
         return make_error(Errc::invalid_state, "certificate without analysis results");
     }
-    const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
-    const std::filesystem::path tmp = dir / ("." + file.filename().string() + ".tmp");
-
-    Sink sink;
-    sink.file = std::fopen(tmp.c_str(), "wb");
-    if (sink.file == nullptr) {
-        return io_error(file, std::strerror(errno));
-    }
-    const auto fail = [&](const std::string& what) -> Result<void> {
-        if (sink.file != nullptr) {
-            std::fclose(sink.file);
-        }
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        return io_error(file, what);
-    };
-
+    std::vector<std::uint8_t> bytes;
     std::optional<DrawingLock> drawing(std::in_place);
     cairo_surface_t* surface =
-        cairo_pdf_surface_create_for_stream(write_to_sink, &sink, kPageW, kPageH);
+        cairo_pdf_surface_create_for_stream(append_to, &bytes, kPageW, kPageH);
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
                                    "Calibration certificate — optical gyro goniometer");
     cairo_pdf_surface_set_metadata(
@@ -1323,23 +1293,20 @@ Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesy
     cairo_surface_destroy(surface);
     drawing.reset();  // every cairo object is gone: its caches may go
     if (status != CAIRO_STATUS_SUCCESS) {
-        return fail(sink.error != 0 ? std::strerror(sink.error)
-                                    : std::string{cairo_status_to_string(status)});
+        return make_error(Errc::io, std::string{"cannot draw the certificate: "} +
+                                        cairo_status_to_string(status));
     }
-    if (std::fflush(sink.file) != 0 || ::fsync(::fileno(sink.file)) != 0) {
-        return fail(std::strerror(errno));
+    return bytes;
+}
+
+Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesystem::path& file) {
+    auto pdf = render_certificate_pdf(in);
+    if (!pdf) {
+        return pdf.error();
     }
-    const int closed = std::fclose(sink.file);
-    sink.file = nullptr;
-    if (closed != 0) {
-        return fail(std::strerror(errno));
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) {
-        return fail(ec.message());
-    }
-    return {};
+    const auto& bytes = pdf.value();
+    return write_file_atomically(
+        file, std::string_view{reinterpret_cast<const char*>(bytes.data()), bytes.size()});
 }
 
 }  // namespace gyrocal::report

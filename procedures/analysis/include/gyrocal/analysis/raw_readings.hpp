@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstddef>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
@@ -91,7 +92,12 @@ struct RawDataSet {
 // or non-finite number, a missing cell the item needs, a K run with θ = 0.
 RawDataSet parse_raw_csv(std::string_view text, std::string source_name);
 
-// Reads and parses a file; an unreadable file is an InputError naming it.
+// The longest raw.csv read: the full clause 7 campaign's is 12 kB, so 64 MiB leaves room for
+// any campaign while bounding what a hostile file can make the reader hold.
+inline constexpr std::size_t kMaxRawCsvBytes = std::size_t{64} << 20;
+
+// Reads (read_text_file: a missing file, anything but a regular file, or one beyond
+// kMaxRawCsvBytes is an InputError naming it) and parses a file.
 RawDataSet read_raw_csv(const std::filesystem::path& path);
 
 // Writes readings in the same format (header first), numbers in shortest round-trip form; the

@@ -8,7 +8,9 @@
 // Layout: page 1 the inner page, page 2 the budget, then one page per three plots present
 // (E, R, Bs, Cv, Cg in that order; a plot whose data is absent is left out).
 
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "gyrocal/api/result.hpp"
 #include "gyrocal/report/certificate_data.hpp"
@@ -20,9 +22,13 @@ namespace gyrocal::report {
 // (needs raw Bs readings), Cv and Cg (need raw readings) when present. Measured by drawing.
 int certificate_page_count(const CertificateInput& in);
 
-// Writes the certificate to `file`, atomically: it is drawn into ".NAME.tmp" beside it, then
-// renamed over it, so a failure leaves neither a half-written certificate nor the temporary.
-// Errc::io naming the file when it cannot be written; Errc::invalid_state without a result.
+// The certificate's PDF, in memory. Errc::invalid_state without a result; Errc::io when cairo
+// fails. Any thread: the drawings of a process take turns (cairo's font caches are shared).
+Result<std::vector<std::uint8_t>> render_certificate_pdf(const CertificateInput& in);
+
+// render_certificate_pdf, then written atomically (write_file_atomically: ".NAME.tmp" beside it,
+// fsync, rename), so a failure leaves neither a half-written certificate nor the temporary.
+// Errc::io naming the file when it cannot be written.
 Result<void> write_certificate_pdf(const CertificateInput& in, const std::filesystem::path& file);
 
 }  // namespace gyrocal::report
