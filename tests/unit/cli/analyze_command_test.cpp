@@ -228,7 +228,7 @@ TEST(AnalyzeCommand, UnwritableCertificateFailsAndPrintsNothing) {
     const Outcome o =
         gyrocal({"analyze", kData, "--station", kStation, "--certificate", pdf.string()});
     EXPECT_EQ(o.code, kExitFailure);
-    EXPECT_THAT(o.err, HasSubstr("io: cannot write certificate"));
+    EXPECT_THAT(o.err, HasSubstr("io: cannot write " + pdf.string()));
     EXPECT_TRUE(o.out.empty());
     EXPECT_FALSE(std::filesystem::exists(pdf));
 }
