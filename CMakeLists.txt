@@ -32,6 +32,7 @@ find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line's parser (header-only)
 if(GYROCAL_BUILD_TESTS)
     find_package(GTest REQUIRED)
     include(GoogleTest)

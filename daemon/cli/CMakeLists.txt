@@ -5,6 +5,7 @@ add_library(gyrocal_cli
     src/cli.cpp
     src/client_connection.cpp
     src/client_support.cpp
+    src/completion.cpp
     src/control_commands.cpp
     src/drivers_command.cpp
     src/export_command.cpp
@@ -20,8 +21,19 @@ target_include_directories(gyrocal_cli PUBLIC
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
                             PRIVATE gyrocal::engine gyrocal::journal gyrocal::runner gyrocal::session
                                     gyrocal::station
-                                    spdlog::spdlog gyrocal_warnings)
+                                    spdlog::spdlog CLI11::CLI11 gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)
 target_link_libraries(gyrocal PRIVATE gyrocal::cli gyrocal_warnings)
 install(TARGETS gyrocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Bash completion, generated from the same CLI11 definitions the program parses with.
+set(GYROCAL_BASH_COMPLETION ${PROJECT_BINARY_DIR}/completion/gyrocal)
+add_custom_command(TARGET gyrocal POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/completion
+    COMMAND gyrocal completion bash > ${GYROCAL_BASH_COMPLETION}
+    BYPRODUCTS ${GYROCAL_BASH_COMPLETION}
+    COMMENT "Generating the bash completion for gyrocal"
+    VERBATIM)
+install(FILES ${GYROCAL_BASH_COMPLETION}
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)

@@ -7,7 +7,7 @@ GYROCAL_BUILD="${GYROCAL_BUILD:-$GYROCAL_ROOT/build}"
 # Debian package names, one per need (README "Dependencies" says why each is here).
 GYROCAL_PACKAGES=(
     cmake ninja-build g++ pkg-config
-    libboost-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
+    libboost-dev libcli11-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
     nlohmann-json3-dev libsqlite3-dev libssl-dev
     libcairo2-dev fonts-dejavu-core fonts-noto-cjk poppler-utils python3
     libxml2-dev libxml2-utils

@@ -1,4 +1,3 @@
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/analysis/station_inputs.hpp"
@@ -21,24 +21,6 @@
 namespace gyrocal::cli {
 
 namespace {
-
-struct AnalyzeArgs {
-    std::string data;
-    std::optional<std::string> station;
-    bool json = false;
-    analysis::AnalysisOptions options;
-    std::optional<std::string> certificate;  // --certificate FILE
-    std::string instrument_model = "unknown";
-    std::string instrument_serial = "unknown";
-    std::string operator_name = "unknown";
-    std::optional<std::string> session_id;
-};
-
-constexpr const char* kUsage =
-    "usage: gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch]"
-    " [--consistency from-reference|range]\n"
-    "                       [--certificate FILE [--instrument-model M] [--instrument-serial S]"
-    " [--operator NAME] [--session-id ID]]\n";
 
 // Today's date (UTC), ISO 8601.
 std::string today() {
@@ -88,96 +70,25 @@ report::CertificateInput certificate_input(const AnalyzeArgs& a,
     return in;
 }
 
-// Returns an error text, or nothing when the arguments are good.
-std::optional<std::string> parse_args(std::span<const std::string> args, AnalyzeArgs& out) {
-    std::optional<double> k;
-    bool welch = false;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        const auto value = [&]() -> std::optional<std::string> {
-            if (i + 1 >= args.size()) {
-                return std::nullopt;
-            }
-            return args[++i];
-        };
-        if (a == "--json") {
-            out.json = true;
-        } else if (a == "--welch") {
-            welch = true;
-        } else if (a == "--certificate" || a == "--instrument-model" ||
-                   a == "--instrument-serial" || a == "--operator" || a == "--session-id") {
-            const auto v = value();
-            if (!v || v->empty()) {
-                return a + " needs a value";
-            }
-            if (a == "--certificate") {
-                out.certificate = *v;
-            } else if (a == "--instrument-model") {
-                out.instrument_model = *v;
-            } else if (a == "--instrument-serial") {
-                out.instrument_serial = *v;
-            } else if (a == "--operator") {
-                out.operator_name = *v;
-            } else {
-                out.session_id = *v;
-            }
-        } else if (a == "--station") {
-            const auto v = value();
-            if (!v) {
-                return "--station needs a file";
-            }
-            out.station = *v;
-        } else if (a == "--k") {
-            const auto v = value();
-            if (!v) {
-                return "--k needs a number";
-            }
-            double parsed = 0.0;
-            const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), parsed);
-            if (ec != std::errc{} || ptr != v->data() + v->size() || !std::isfinite(parsed) ||
-                parsed <= 0.0 || parsed > 10.0) {
-                return "--k: expected a coverage factor in (0, 10], got '" + *v + "'";
-            }
-            k = parsed;
-        } else if (a == "--consistency") {
-            const auto v = value();
-            if (v == "from-reference") {
-                out.options.consistency = metrology::ConsistencyVariant::from_reference;
-            } else if (v == "range") {
-                out.options.consistency = metrology::ConsistencyVariant::range;
-            } else {
-                return "--consistency: expected from-reference or range";
-            }
-        } else if (!a.empty() && a.front() == '-') {
-            return "unknown option '" + a + "'";
-        } else if (out.data.empty()) {
-            out.data = a;
-        } else {
-            return "more than one data file given ('" + out.data + "', '" + a + "')";
-        }
+// The analysis the options ask for (--k, --welch, --consistency).
+analysis::AnalysisOptions analysis_options(const AnalyzeArgs& a) {
+    analysis::AnalysisOptions options;
+    if (a.welch) {
+        options.coverage = metrology::Coverage::welch(0.95);
+    } else if (a.k) {
+        options.coverage = metrology::Coverage::fixed(*a.k);
     }
-    if (out.data.empty()) {
-        return "no data file given";
+    if (a.consistency == "from-reference") {
+        options.consistency = metrology::ConsistencyVariant::from_reference;
+    } else if (a.consistency == "range") {
+        options.consistency = metrology::ConsistencyVariant::range;
     }
-    if (k && welch) {
-        return "--k and --welch exclude each other: a fixed k, or k = t95(ν_eff)";
-    }
-    if (welch) {
-        out.options.coverage = metrology::Coverage::welch(0.95);
-    } else if (k) {
-        out.options.coverage = metrology::Coverage::fixed(*k);
-    }
-    return std::nullopt;
+    return options;
 }
 
 }  // namespace
 
-int analyze_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-    AnalyzeArgs a;
-    if (const auto problem = parse_args(args, a)) {
-        err << "gyrocal analyze: " << *problem << "\n" << kUsage;
-        return kExitBadInput;
-    }
+int analyze_command(const AnalyzeArgs& a, std::ostream& out, std::ostream& err) {
     try {
         // The station's Type B inputs; no device is made, so no driver need be installed.
         std::optional<station::Station> st;
@@ -186,7 +97,7 @@ int analyze_command(std::span<const std::string> args, std::ostream& out, std::o
         }
         const analysis::RawDataSet data = analysis::read_raw_csv(a.data);
         const analysis::AnalysisResult result = analysis::analyze(
-            data, st ? st->inputs : analysis::default_station_inputs(), a.options);
+            data, st ? st->inputs : analysis::default_station_inputs(), analysis_options(a));
         // Render completely before writing, so a failure never leaves half an answer.
         std::ostringstream rendered;
         if (a.json) {

@@ -5,14 +5,13 @@
 
 #include <chrono>
 #include <iosfwd>
-#include <map>
 #include <optional>
-#include <set>
-#include <span>
 #include <string>
 #include <vector>
 
+#include "commands.hpp"
 #include "gyrocal/cli/client_connection.hpp"
+#include "gyrocal/control/request.hpp"
 #include "gyrocal/control/wire.hpp"
 
 namespace gyrocal::cli {
@@ -23,26 +22,6 @@ struct ClientOptions {
     std::chrono::milliseconds timeout{10000};  // connect and reply timeout (--timeout)
     bool err_is_tty = false;                   // standard error is a terminal: redraw with \r
 };
-
-// The verb's arguments: positionals, options with a value, flags.
-struct VerbArgs {
-    std::vector<std::string> positional;
-    std::map<std::string, std::string> values;
-    std::set<std::string> flags;
-
-    bool flag(const std::string& name) const { return flags.count(name) != 0; }
-    std::optional<std::string> value(const std::string& name) const;
-};
-
-// Reads `args` against the options the verb takes; a message on anything else, on a missing
-// value, or on more positionals than `max_positional`.
-std::optional<std::string> parse_verb_args(std::span<const std::string> args,
-                                           const std::set<std::string>& with_value,
-                                           const std::set<std::string>& flags,
-                                           std::size_t max_positional, VerbArgs& parsed);
-
-// Prints "gyrocal VERB: problem" and the verb's usage line; returns kExitBadInput.
-int usage_error(std::ostream& err, const std::string& verb, const std::string& problem);
 
 // The connection, or nullptr after printing why there is none to `err`.
 std::unique_ptr<ClientConnection> connect(const ClientOptions& options, std::ostream& err);
@@ -71,33 +50,75 @@ std::string run_of(const control::Json& index, const control::Json& count);
 // The states after which a session never changes again.
 bool is_final_state(const std::string& state);
 
-// The verbs. `args` excludes the verb's name.
-int start_command(std::span<const std::string> args, const ClientOptions& options,
-                  std::ostream& out, std::ostream& err);
-int status_command(std::span<const std::string> args, const ClientOptions& options,
-                   std::ostream& out, std::ostream& err);
-int issue_command(std::span<const std::string> args, const ClientOptions& options,
-                  std::ostream& out, std::ostream& err);
+// The verbs' parsed arguments (app.cpp declares their options).
+struct StartArgs {
+    control::StartRequest request;
+    bool json = false;
+};
+struct StatusArgs {
+    std::optional<std::string> session;  // every live session when absent
+    bool json = false;
+};
+struct IssueArgs {
+    std::string session;
+    std::string signatory;
+    std::optional<std::string> operator_name;  // the signatory when absent
+    std::optional<std::string> replaces;
+    std::optional<std::string> correction;  // amendment | substitution
+    std::optional<std::string> reason;
+    bool json = false;
+};
 // pause, resume, abort, confirm
-int control_command(const std::string& verb, std::span<const std::string> args,
-                    const ClientOptions& options, std::ostream& out, std::ostream& err);
-int list_command(std::span<const std::string> args, const ClientOptions& options, std::ostream& out,
-                 std::ostream& err);
-int show_command(std::span<const std::string> args, const ClientOptions& options, std::ostream& out,
-                 std::ostream& err);
-int results_command(std::span<const std::string> args, const ClientOptions& options,
+struct ControlArgs {
+    std::string session;
+    std::string operator_name;          // the session's operator: the daemon acts for no one else
+    bool immediate = false;             // pause only
+    std::optional<std::string> prompt;  // confirm only
+    bool json = false;
+};
+// show, results, list (no session)
+struct SessionArgs {
+    std::string session;
+    bool json = false;
+};
+// certificate, export
+struct ExportArgs {
+    std::string session;
+    std::string out;   // the file (certificate) or directory (export)
+    bool xml = false;  // certificate only: the DCC instead of the PDF
+};
+struct VerifyArgs {
+    std::string session;
+    std::optional<std::string> journal;  // read the SQLite file itself, no daemon
+    bool json = false;
+};
+
+// The verbs.
+int start_command(const StartArgs& a, const ClientOptions& options, std::ostream& out,
+                  std::ostream& err);
+int status_command(const StatusArgs& a, const ClientOptions& options, std::ostream& out,
+                   std::ostream& err);
+int issue_command(const IssueArgs& a, const ClientOptions& options, std::ostream& out,
+                  std::ostream& err);
+// pause, resume, abort, confirm
+int control_command(const std::string& verb, const ControlArgs& a, const ClientOptions& options,
                     std::ostream& out, std::ostream& err);
-int certificate_command(std::span<const std::string> args, const ClientOptions& options,
-                        std::ostream& out, std::ostream& err);
-int export_command(std::span<const std::string> args, const ClientOptions& options,
-                   std::ostream& out, std::ostream& err);
-int watch_command(std::span<const std::string> args, const ClientOptions& options,
-                  std::ostream& out, std::ostream& err);
-int subscribe_command(std::span<const std::string> args, const ClientOptions& options,
+int list_command(bool json, const ClientOptions& options, std::ostream& out, std::ostream& err);
+int show_command(const SessionArgs& a, const ClientOptions& options, std::ostream& out,
+                 std::ostream& err);
+int results_command(const SessionArgs& a, const ClientOptions& options, std::ostream& out,
+                    std::ostream& err);
+int certificate_command(const ExportArgs& a, const ClientOptions& options, std::ostream& out,
+                        std::ostream& err);
+int export_command(const ExportArgs& a, const ClientOptions& options, std::ostream& out,
+                   std::ostream& err);
+int watch_command(const std::string& session, const ClientOptions& options, std::ostream& out,
+                  std::ostream& err);
+int subscribe_command(const std::optional<std::string>& session, const ClientOptions& options,
                       std::ostream& out, std::ostream& err);
 // The session's journal chain, by the daemon or (--journal PATH) from the file itself.
-int verify_command(std::span<const std::string> args, const ClientOptions& options,
-                   std::ostream& out, std::ostream& err);
+int verify_command(const VerifyArgs& a, const ClientOptions& options, std::ostream& out,
+                   std::ostream& err);
 
 // The STATUS object (api.md) as the lines `gyrocal status` prints.
 void print_status(std::ostream& out, const control::Json& status);

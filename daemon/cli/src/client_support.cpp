@@ -1,5 +1,5 @@
-// What every client verb shares: argument parsing, connecting, one request and its exit code,
-// and the formatting of durations and values.
+// What every command shares, its usage errors; and what every client verb shares: connecting,
+// one request and its exit code, and the formatting of durations and values.
 
 #include <cmath>
 #include <cstdio>
@@ -13,68 +13,9 @@ namespace gyrocal::cli {
 
 using control::Json;
 
-namespace {
-
-const char* usage_of(const std::string& verb) {
-    static const std::map<std::string, const char*> kUsage{
-        {"start",
-         "gyrocal start --station NAME --procedure PATH --instrument-model M "
-         "--instrument-serial S --operator O [--unattended] [--manufacturer M] [--customer C] "
-         "[--customer-address A] [--language zh-en|zh|en] [--override REASON] [--json]"},
-        {"issue",
-         "gyrocal issue SESSION --signatory NAME [--operator O] [--replaces NUMBER "
-         "--correction amendment|substitution --reason WHY] [--json]"},
-        {"status", "gyrocal status [SESSION] [--json]"},
-        {"watch", "gyrocal watch SESSION"},
-        {"pause", "gyrocal pause SESSION [--immediate] [--operator O] [--json]"},
-        {"resume", "gyrocal resume SESSION [--operator O] [--json]"},
-        {"abort", "gyrocal abort SESSION [--operator O] [--json]"},
-        {"confirm", "gyrocal confirm SESSION [--prompt ID] [--operator O] [--json]"},
-        {"list", "gyrocal list [--json]"},
-        {"show", "gyrocal show SESSION [--json]"},
-        {"results", "gyrocal results SESSION [--json]"},
-        {"certificate", "gyrocal certificate SESSION --out FILE [--xml]"},
-        {"export", "gyrocal export SESSION --out DIR"},
-        {"subscribe", "gyrocal subscribe [SESSION]"},
-        {"verify", "gyrocal verify [--journal PATH] SESSION [--json]"},
-    };
-    const auto it = kUsage.find(verb);
-    return it == kUsage.end() ? "gyrocal help" : it->second;
-}
-
-}  // namespace
-
-std::optional<std::string> VerbArgs::value(const std::string& name) const {
-    const auto it = values.find(name);
-    return it == values.end() ? std::nullopt : std::optional<std::string>{it->second};
-}
-
-std::optional<std::string> parse_verb_args(std::span<const std::string> args,
-                                           const std::set<std::string>& with_value,
-                                           const std::set<std::string>& flags,
-                                           std::size_t max_positional, VerbArgs& parsed) {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& arg = args[i];
-        if (with_value.count(arg) != 0) {
-            if (i + 1 >= args.size() || args[i + 1].empty()) {
-                return arg + " needs a value";
-            }
-            parsed.values[arg] = args[++i];
-        } else if (flags.count(arg) != 0) {
-            parsed.flags.insert(arg);
-        } else if (arg.size() > 1 && arg.front() == '-') {
-            return "unknown option '" + arg + "'";
-        } else if (parsed.positional.size() < max_positional) {
-            parsed.positional.push_back(arg);
-        } else {
-            return "unexpected argument '" + arg + "'";
-        }
-    }
-    return std::nullopt;
-}
-
-int usage_error(std::ostream& err, const std::string& verb, const std::string& problem) {
-    err << "gyrocal " << verb << ": " << problem << "\nusage: " << usage_of(verb) << "\n";
+int usage_error(std::ostream& err, const std::string& command, const std::string& problem) {
+    const std::string name = command.empty() ? "gyrocal" : "gyrocal " + command;
+    err << name << ": " << problem << "\nsee '" << name << " --help'\n";
     return kExitBadInput;
 }
 

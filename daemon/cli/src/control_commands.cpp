@@ -96,39 +96,14 @@ void print_status(std::ostream& out, const Json& status) {
     }
 }
 
-int start_command(std::span<const std::string> args, const ClientOptions& options,
-                  std::ostream& out, std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(
-            args,
-            {"--station", "--procedure", "--instrument-model", "--instrument-serial", "--operator",
-             "--manufacturer", "--customer", "--customer-address", "--language", "--override"},
-            {"--unattended", "--json"}, 0, a)) {
-        return usage_error(err, "start", *problem);
-    }
-    for (const char* required :
-         {"--station", "--procedure", "--instrument-model", "--instrument-serial", "--operator"}) {
-        if (!a.value(required)) {
-            return usage_error(err, "start", std::string{required} + " is required");
-        }
-    }
-    control::StartRequest start;
-    start.station = *a.value("--station");
-    start.procedure = *a.value("--procedure");
-    start.instrument_model = *a.value("--instrument-model");
-    start.instrument_serial = *a.value("--instrument-serial");
-    start.operator_name = *a.value("--operator");
-    start.unattended = a.flag("--unattended");
-    start.manufacturer = a.value("--manufacturer").value_or("");
-    start.customer = a.value("--customer").value_or("");
-    start.customer_address = a.value("--customer-address").value_or("");
-    start.language = a.value("--language").value_or("zh-en");
-    start.override_reason = a.value("--override");
+int start_command(const StartArgs& a, const ClientOptions& options, std::ostream& out,
+                  std::ostream& err) {
+    const control::StartRequest& start = a.request;
     Json body;
     if (const int code = call(options, start, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }
@@ -145,33 +120,21 @@ int start_command(std::span<const std::string> args, const ClientOptions& option
 
 // `gyrocal issue SESSION --signatory NAME`: the certificate issued, numbered and frozen; a
 // correction names the number it replaces, how (amendment or substitution) and why.
-int issue_command(std::span<const std::string> args, const ClientOptions& options,
-                  std::ostream& out, std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(
-            args, {"--signatory", "--operator", "--replaces", "--correction", "--reason"},
-            {"--json"}, 1, a)) {
-        return usage_error(err, "issue", *problem);
-    }
-    if (a.positional.empty()) {
-        return usage_error(err, "issue", "SESSION is required");
-    }
-    if (!a.value("--signatory")) {
-        return usage_error(err, "issue", "--signatory NAME is required");
-    }
+int issue_command(const IssueArgs& a, const ClientOptions& options, std::ostream& out,
+                  std::ostream& err) {
     control::IssueRequest issue;
-    issue.session = a.positional.front();
-    issue.signatory = *a.value("--signatory");
+    issue.session = a.session;
+    issue.signatory = a.signatory;
     // Who asks is journalled with the issue; the signatory, unless someone else says so.
-    issue.operator_name = a.value("--operator").value_or(issue.signatory);
-    issue.replaces = a.value("--replaces");
-    issue.correction = a.value("--correction");
-    issue.reason = a.value("--reason");
+    issue.operator_name = a.operator_name.value_or(issue.signatory);
+    issue.replaces = a.replaces;
+    issue.correction = a.correction;
+    issue.reason = a.reason;
     Json body;
     if (const int code = call(options, issue, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }
@@ -188,21 +151,15 @@ int issue_command(std::span<const std::string> args, const ClientOptions& option
     return kExitOk;
 }
 
-int status_command(std::span<const std::string> args, const ClientOptions& options,
-                   std::ostream& out, std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(args, {}, {"--json"}, 1, a)) {
-        return usage_error(err, "status", *problem);
-    }
+int status_command(const StatusArgs& a, const ClientOptions& options, std::ostream& out,
+                   std::ostream& err) {
     control::StatusRequest status;
-    if (!a.positional.empty()) {
-        status.session = a.positional.front();
-    }
+    status.session = a.session;
     Json body;
     if (const int code = call(options, status, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }
@@ -224,45 +181,26 @@ int status_command(std::span<const std::string> args, const ClientOptions& optio
     return kExitOk;
 }
 
-int control_command(const std::string& verb, std::span<const std::string> args,
-                    const ClientOptions& options, std::ostream& out, std::ostream& err) {
-    std::set<std::string> with_value{"--operator"};
-    std::set<std::string> flags{"--json"};
-    if (verb == "pause") {
-        flags.insert("--immediate");
-    }
-    if (verb == "confirm") {
-        with_value.insert("--prompt");
-    }
-    VerbArgs a;
-    if (auto problem = parse_verb_args(args, with_value, flags, 1, a)) {
-        return usage_error(err, verb, *problem);
-    }
-    if (a.positional.empty()) {
-        return usage_error(err, verb, "SESSION is required");
-    }
-    const std::string& session = a.positional.front();
+int control_command(const std::string& verb, const ControlArgs& a, const ClientOptions& options,
+                    std::ostream& out, std::ostream& err) {
+    const std::string& session = a.session;
     // The daemon acts only for the session's own operator (README "Talking to the daemon").
-    const auto given_operator = a.value("--operator");
-    if (!given_operator) {
-        return usage_error(err, verb, "--operator NAME is required (the session's operator)");
-    }
-    const std::string operator_name = *given_operator;
+    const std::string& operator_name = a.operator_name;
     control::Command command;
     if (verb == "pause") {
-        command = control::PauseRequest{session, a.flag("--immediate"), operator_name};
+        command = control::PauseRequest{session, a.immediate, operator_name};
     } else if (verb == "resume") {
         command = control::ResumeRequest{session, operator_name};
     } else if (verb == "abort") {
         command = control::AbortRequest{session, operator_name};
     } else {
-        command = control::ConfirmRequest{session, a.value("--prompt"), operator_name};
+        command = control::ConfirmRequest{session, a.prompt, operator_name};
     }
     Json body;
     if (const int code = call(options, command, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }

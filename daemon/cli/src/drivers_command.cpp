@@ -4,22 +4,15 @@
 #include <ostream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/cli/cli.hpp"
 
 namespace gyrocal::cli {
 
-int drivers_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-    std::filesystem::path dir = drivers::PluginRegistry::default_directory();
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--plugins" && i + 1 < args.size()) {
-            dir = args[++i];
-        } else {
-            err << "gyrocal drivers: unexpected argument '" << args[i] << "'\n"
-                << "usage: gyrocal drivers [--plugins DIR]\n";
-            return kExitBadInput;
-        }
-    }
+int drivers_command(const DriversArgs& a, std::ostream& out, std::ostream& err) {
+    const std::filesystem::path dir = a.plugins ? std::filesystem::path{*a.plugins}
+                                                : drivers::PluginRegistry::default_directory();
     drivers::PluginRegistry registry;
     const auto errors = registry.load_directory(dir);
     for (const auto& e : errors) {

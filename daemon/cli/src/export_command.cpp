@@ -3,7 +3,6 @@
 
 #include <filesystem>
 #include <ostream>
-#include <set>
 
 #include "atomic_file.hpp"
 #include "client_commands.hpp"
@@ -15,25 +14,6 @@ namespace gyrocal::cli {
 using control::Json;
 
 namespace {
-
-std::optional<std::string> session_and_out(const std::string& verb,
-                                           std::span<const std::string> args, VerbArgs& a,
-                                           std::ostream& err, int& code,
-                                           const std::set<std::string>& flags = {}) {
-    if (auto problem = parse_verb_args(args, {"--out"}, flags, 1, a)) {
-        code = usage_error(err, verb, *problem);
-        return std::nullopt;
-    }
-    if (a.positional.empty()) {
-        code = usage_error(err, verb, "SESSION is required");
-        return std::nullopt;
-    }
-    if (!a.value("--out")) {
-        code = usage_error(err, verb, "--out is required");
-        return std::nullopt;
-    }
-    return a.positional.front();
-}
 
 // The certificate's bytes out of a certificate reply, or nothing after printing why.
 std::optional<std::string> pdf_of(const Json& body, std::ostream& err) {
@@ -71,17 +51,12 @@ std::string status_of(const Json& body) {
 
 }  // namespace
 
-int certificate_command(std::span<const std::string> args, const ClientOptions& options,
-                        std::ostream& out, std::ostream& err) {
-    VerbArgs a;
+int certificate_command(const ExportArgs& a, const ClientOptions& options, std::ostream& out,
+                        std::ostream& err) {
     int code = kExitOk;
-    const auto session = session_and_out("certificate", args, a, err, code, {"--xml"});
-    if (!session) {
-        return code;
-    }
-    const bool xml = a.flag("--xml");
+    const bool xml = a.xml;
     Json body;
-    if (code = call(options, control::CertificateRequest{*session, xml}, body, err);
+    if (code = call(options, control::CertificateRequest{a.session, xml}, body, err);
         code != kExitOk) {
         return code;
     }
@@ -89,7 +64,7 @@ int certificate_command(std::span<const std::string> args, const ClientOptions& 
     if (!bytes) {
         return kExitFailure;
     }
-    const std::filesystem::path file = *a.value("--out");
+    const std::filesystem::path file = a.out;
     if (!write_atomically(file, *bytes, err)) {
         return kExitFailure;
     }
@@ -98,14 +73,9 @@ int certificate_command(std::span<const std::string> args, const ClientOptions& 
     return kExitOk;
 }
 
-int export_command(std::span<const std::string> args, const ClientOptions& options,
-                   std::ostream& out, std::ostream& err) {
-    VerbArgs a;
+int export_command(const ExportArgs& a, const ClientOptions& options, std::ostream& out,
+                   std::ostream& err) {
     int code = kExitOk;
-    const auto session = session_and_out("export", args, a, err, code);
-    if (!session) {
-        return code;
-    }
     auto connection = connect(options, err);
     if (!connection) {
         return kExitUnreachable;
@@ -113,18 +83,19 @@ int export_command(std::span<const std::string> args, const ClientOptions& optio
     // The state decides what there is to save: a session that has not finished has readings
     // but neither results nor a certificate.
     Json shown;
-    if (code = exchange(*connection, control::ShowRequest{*session}, shown, err); code != kExitOk) {
+    if (code = exchange(*connection, control::ShowRequest{a.session}, shown, err);
+        code != kExitOk) {
         return code;
     }
     const std::string state =
         text_of(shown.value("session", Json::object()).value("state", Json{}));
     Json results;
-    if (code = exchange(*connection, control::ResultsRequest{*session}, results, err);
+    if (code = exchange(*connection, control::ResultsRequest{a.session}, results, err);
         code != kExitOk) {
         return code;
     }
 
-    const std::filesystem::path dir = *a.value("--out");
+    const std::filesystem::path dir = a.out;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) {
@@ -140,20 +111,20 @@ int export_command(std::span<const std::string> args, const ClientOptions& optio
         return kExitFailure;
     }
     if (state != "finished") {
-        err << "gyrocal: session " << *session << " is " << (is_final_state(state) ? "" : "still ")
+        err << "gyrocal: session " << a.session << " is " << (is_final_state(state) ? "" : "still ")
             << state << ", not finished: wrote " << (dir / "raw.csv").string() << " only\n";
         return kExitFailure;
     }
     const Json analysed = results.value("results", Json{});
     if (!analysed.is_object()) {
-        err << "gyrocal: session " << *session << " is finished but the daemon sent no results\n";
+        err << "gyrocal: session " << a.session << " is finished but the daemon sent no results\n";
         return kExitFailure;
     }
     if (!write_atomically(dir / "results.json", analysed.dump(2) + "\n", err)) {
         return kExitFailure;
     }
     Json certificate;
-    if (code = exchange(*connection, control::CertificateRequest{*session}, certificate, err);
+    if (code = exchange(*connection, control::CertificateRequest{a.session}, certificate, err);
         code != kExitOk) {
         return code;
     }
@@ -162,7 +133,7 @@ int export_command(std::span<const std::string> args, const ClientOptions& optio
         return kExitFailure;
     }
     Json dcc;
-    if (code = exchange(*connection, control::CertificateRequest{*session, true}, dcc, err);
+    if (code = exchange(*connection, control::CertificateRequest{a.session, true}, dcc, err);
         code != kExitOk) {
         return code;
     }

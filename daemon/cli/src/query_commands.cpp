@@ -22,34 +22,14 @@ std::string get(const Json& object, const char* name) {
     return it == object.end() ? std::string{"-"} : text_of(*it);
 }
 
-// SESSION and --json, the arguments of show and results.
-std::optional<std::string> session_and_json(const std::string& verb,
-                                            std::span<const std::string> args, VerbArgs& a,
-                                            std::ostream& err, int& code) {
-    if (auto problem = parse_verb_args(args, {}, {"--json"}, 1, a)) {
-        code = usage_error(err, verb, *problem);
-        return std::nullopt;
-    }
-    if (a.positional.empty()) {
-        code = usage_error(err, verb, "SESSION is required");
-        return std::nullopt;
-    }
-    return a.positional.front();
-}
-
 }  // namespace
 
-int list_command(std::span<const std::string> args, const ClientOptions& options, std::ostream& out,
-                 std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(args, {}, {"--json"}, 0, a)) {
-        return usage_error(err, "list", *problem);
-    }
+int list_command(bool json, const ClientOptions& options, std::ostream& out, std::ostream& err) {
     Json body;
     if (const int code = call(options, control::ListRequest{}, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }
@@ -82,19 +62,14 @@ int list_command(std::span<const std::string> args, const ClientOptions& options
     return kExitOk;
 }
 
-int show_command(std::span<const std::string> args, const ClientOptions& options, std::ostream& out,
+int show_command(const SessionArgs& a, const ClientOptions& options, std::ostream& out,
                  std::ostream& err) {
-    VerbArgs a;
     int code = kExitOk;
-    const auto session = session_and_json("show", args, a, err, code);
-    if (!session) {
-        return code;
-    }
     Json body;
-    if (code = call(options, control::ShowRequest{*session}, body, err); code != kExitOk) {
+    if (code = call(options, control::ShowRequest{a.session}, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }
@@ -138,26 +113,21 @@ int show_command(std::span<const std::string> args, const ClientOptions& options
     return kExitOk;
 }
 
-int results_command(std::span<const std::string> args, const ClientOptions& options,
-                    std::ostream& out, std::ostream& err) {
-    VerbArgs a;
+int results_command(const SessionArgs& a, const ClientOptions& options, std::ostream& out,
+                    std::ostream& err) {
     int code = kExitOk;
-    const auto session = session_and_json("results", args, a, err, code);
-    if (!session) {
-        return code;
-    }
     Json body;
-    if (code = call(options, control::ResultsRequest{*session}, body, err); code != kExitOk) {
+    if (code = call(options, control::ResultsRequest{a.session}, body, err); code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
         return kExitOk;
     }
     const Json results = body.value("results", Json{});
     if (results.is_null()) {
-        out << "session " << *session << " has no results yet (the session has not finished); "
-            << "`gyrocal export " << *session << " --out DIR` saves its raw readings\n";
+        out << "session " << a.session << " has no results yet (the session has not finished); "
+            << "`gyrocal export " << a.session << " --out DIR` saves its raw readings\n";
         return kExitOk;
     }
     out << results.dump(2) << "\n";

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "atomic_file.hpp"
+#include "commands.hpp"
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/api/station_devices.hpp"
@@ -35,75 +36,11 @@ namespace gyrocal::cli {
 
 namespace {
 
-struct RunArgs {
-    std::string station;
-    std::string procedure;
-    std::string out;
-    bool json = false;
-    bool yes = false;  // answer every operator prompt (scripted runs on a simulated station)
-    std::optional<std::string> plugins;
-    std::string instrument_model = "unknown";
-    std::string instrument_serial = "unknown";
-    std::string operator_name = "unknown";
-    std::string session_id;
-    std::string date;        // the certificate's, YYYY-MM-DD; today (UTC) by default
-    std::string laboratory;  // the laboratory file; empty: none
-    std::string customer;
-    std::string customer_address;
-    std::string manufacturer;
-    std::optional<std::string> override_reason;  // runs with a standard past its due date
-    std::string language = "zh-en";
-};
-
-std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& k = args[i];
-        const auto value = [&]() -> std::optional<std::string> {
-            return i + 1 < args.size() ? std::optional<std::string>{args[++i]} : std::nullopt;
-        };
-        std::string* target = k == "--station"             ? &a.station
-                              : k == "--procedure"         ? &a.procedure
-                              : k == "--out"               ? &a.out
-                              : k == "--instrument-model"  ? &a.instrument_model
-                              : k == "--instrument-serial" ? &a.instrument_serial
-                              : k == "--operator"          ? &a.operator_name
-                              : k == "--session-id"        ? &a.session_id
-                              : k == "--date"              ? &a.date
-                              : k == "--laboratory"        ? &a.laboratory
-                              : k == "--customer"          ? &a.customer
-                              : k == "--customer-address"  ? &a.customer_address
-                              : k == "--manufacturer"      ? &a.manufacturer
-                              : k == "--language"          ? &a.language
-                                                           : nullptr;
-        if (target != nullptr) {
-            const auto v = value();
-            if (!v) {
-                return k + " needs a value";
-            }
-            *target = *v;
-        } else if (k == "--plugins") {
-            a.plugins = value();
-            if (!a.plugins) {
-                return "--plugins needs a directory";
-            }
-        } else if (k == "--override") {
-            a.override_reason = value();
-            if (!a.override_reason || a.override_reason->empty()) {
-                return "--override needs a reason";
-            }
-        } else if (k == "--json") {
-            a.json = true;
-        } else if (k == "--yes") {
-            a.yes = true;
-        } else {
-            return "unexpected argument '" + k + "'";
-        }
-    }
-    if (a.station.empty() || a.procedure.empty() || a.out.empty()) {
-        return "--station, --procedure and --out are required";
-    }
+// What the parser does not check: the texts the certificate prints, and the date's form.
+std::optional<std::string> check(const RunArgs& a) {
     for (const auto& [name, text] :
-         {std::pair{"--customer", &a.customer}, std::pair{"--customer-address", &a.customer_address},
+         {std::pair{"--customer", &a.customer},
+          std::pair{"--customer-address", &a.customer_address},
           std::pair{"--manufacturer", &a.manufacturer}, std::pair{"--operator", &a.operator_name},
           std::pair{"--instrument-model", &a.instrument_model},
           std::pair{"--instrument-serial", &a.instrument_serial}}) {
@@ -112,9 +49,6 @@ std::optional<std::string> parse(std::span<const std::string> args, RunArgs& a) 
             })) {
             return std::string{name} + ": at most 256 bytes, without control characters";
         }
-    }
-    if (!report::parse_language(a.language)) {
-        return "--language " + a.language + ": expected zh-en, zh or en";
     }
     if (!a.date.empty() && !station::is_iso_date(a.date)) {
         return "--date " + a.date + ": expected a date YYYY-MM-DD";
@@ -259,16 +193,9 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
 
 }  // namespace
 
-int run_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-    RunArgs a;
-    if (const auto problem = parse(args, a)) {
-        err << "gyrocal run: " << *problem << "\n"
-            << "usage: gyrocal run --station FILE --procedure FILE --out DIR [--json]\n"
-               "       [--instrument-model M] [--instrument-serial S] [--operator NAME]\n"
-               "       [--session-id ID] [--date YYYY-MM-DD] [--plugins DIR] [--yes]\n"
-               "       [--laboratory FILE] [--customer NAME] [--customer-address A]\n"
-               "       [--manufacturer M] [--language zh-en|zh|en] [--override REASON]\n";
-        return kExitBadInput;
+int run_command(RunArgs a, std::ostream& out, std::ostream& err) {
+    if (const auto problem = check(a)) {
+        return usage_error(err, "run", *problem);
     }
     try {
         drivers::PluginRegistry registry;

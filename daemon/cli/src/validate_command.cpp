@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/engine/compiler.hpp"
@@ -66,32 +67,9 @@ nlohmann::json plan_json(const engine::Plan& plan, const engine::StationLimits& 
 
 }  // namespace
 
-int validate_command(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-    std::optional<std::string> station;
-    std::optional<std::string> procedure;
-    std::optional<std::string> plugins;
-    bool json = false;
-    const char* usage =
-        "usage: gyrocal validate --station FILE --procedure FILE [--json] [--plugins DIR]\n";
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--json") {
-            json = true;
-        } else if (args[i] == "--station" && i + 1 < args.size()) {
-            station = args[++i];
-        } else if (args[i] == "--procedure" && i + 1 < args.size()) {
-            procedure = args[++i];
-        } else if (args[i] == "--plugins" && i + 1 < args.size()) {
-            plugins = args[++i];
-        } else {
-            err << "gyrocal validate: unexpected argument '" << args[i] << "'\n" << usage;
-            return kExitBadInput;
-        }
-    }
-    if (!station || !procedure) {
-        err << "gyrocal validate: " << (station ? "--procedure" : "--station") << " is required\n"
-            << usage;
-        return kExitBadInput;
-    }
+int validate_command(const ValidateArgs& a, std::ostream& out, std::ostream& err) {
+    const std::optional<std::string>& plugins = a.plugins;
+    const std::string& station = a.station;
     drivers::PluginRegistry registry;
     for (const auto& e :
          registry.load_directory(plugins ? std::filesystem::path{*plugins}
@@ -100,21 +78,21 @@ int validate_command(std::span<const std::string> args, std::ostream& out, std::
     }
     engine::StationLimits limits;
     try {
-        limits = station::load_station(*station, &registry).limits;
+        limits = station::load_station(station, &registry).limits;
     } catch (const InputError& e) {
         for (const auto& d : e.diagnostics()) {
             err << "error: " << d.describe() << "\n";
         }
         return kExitBadInput;
     }
-    const engine::CompileResult result = engine::compile_procedure(*procedure, limits);
+    const engine::CompileResult result = engine::compile_procedure(a.procedure, limits);
     const double duration = engine::estimate_duration(result.plan, limits);
     std::ostringstream rendered;
-    if (json) {
+    if (a.json) {
         nlohmann::json j = plan_json(result.plan, limits);
         j["valid"] = result.ok();
         j["estimated_duration_s"] = duration;
-        j["station"] = {{"file", *station},
+        j["station"] = {{"file", station},
                         {"max_rate_deg_s", limits.max_rate_deg_s},
                         {"accel_deg_s2", limits.accel_deg_s2},
                         {"pointing_time_s", limits.pointing_time_s},

@@ -14,17 +14,10 @@ namespace gyrocal::cli {
 
 using control::Json;
 
-int verify_command(std::span<const std::string> args, const ClientOptions& options,
-                   std::ostream& out, std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(args, {"--journal"}, {"--json"}, 1, a)) {
-        return usage_error(err, "verify", *problem);
-    }
-    if (a.positional.empty()) {
-        return usage_error(err, "verify", "SESSION is required");
-    }
-    const std::string& session = a.positional.front();
-    if (const auto path = a.value("--journal")) {
+int verify_command(const VerifyArgs& a, const ClientOptions& options, std::ostream& out,
+                   std::ostream& err) {
+    const std::string& session = a.session;
+    if (const auto& path = a.journal) {
         auto journal = journal::Journal::open_read_only(*path);
         if (!journal) {
             err << "gyrocal verify: " << journal.error().describe() << "\n";
@@ -43,7 +36,7 @@ int verify_command(std::span<const std::string> args, const ClientOptions& optio
         code != kExitOk) {
         return code;
     }
-    if (a.flag("--json")) {
+    if (a.json) {
         out << body.dump(2) << "\n";
     } else {
         out << control::printable(body.value("message", std::string{})) << "\n";

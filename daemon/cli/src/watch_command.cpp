@@ -158,16 +158,8 @@ int report_ending(const std::string& session, const Ending& ending, Renderer& re
 
 }  // namespace
 
-int watch_command(std::span<const std::string> args, const ClientOptions& options,
-                  std::ostream& out, std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(args, {}, {}, 1, a)) {
-        return usage_error(err, "watch", *problem);
-    }
-    if (a.positional.empty()) {
-        return usage_error(err, "watch", "SESSION is required");
-    }
-    const std::string session = a.positional.front();
+int watch_command(const std::string& session, const ClientOptions& options, std::ostream& out,
+                  std::ostream& err) {
     Renderer renderer{session, options.err_is_tty, err};
     auto connection = connect(options, err);
     if (!connection) {
@@ -228,16 +220,10 @@ int watch_command(std::span<const std::string> args, const ClientOptions& option
     }
 }
 
-int subscribe_command(std::span<const std::string> args, const ClientOptions& options,
+int subscribe_command(const std::optional<std::string>& session, const ClientOptions& options,
                       std::ostream& out, std::ostream& err) {
-    VerbArgs a;
-    if (auto problem = parse_verb_args(args, {}, {}, 1, a)) {
-        return usage_error(err, "subscribe", *problem);
-    }
     control::SubscribeRequest subscribe;
-    if (!a.positional.empty()) {
-        subscribe.session = a.positional.front();
-    }
+    subscribe.session = session;
     auto connection = connect(options, err);
     if (!connection) {
         return kExitUnreachable;

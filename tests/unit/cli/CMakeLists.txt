@@ -1,6 +1,7 @@
 gyrocal_add_test(cli_test LABEL unit
     SOURCES
         analyze_command_test.cpp
+        cli11_test.cpp
         client_commands_test.cpp
         client_connection_test.cpp
         fake_daemon.cpp
@@ -28,3 +29,9 @@ add_test(NAME gyrocal.validate_full_campaign
                  --procedure ${PROJECT_SOURCE_DIR}/procedures/clause7/full.yaml --json)
 set_tests_properties(gyrocal.validate_full_campaign PROPERTIES LABELS unit
     PASS_REGULAR_EXPRESSION "\"valid\": true")
+
+# The bash completion the build generates from the same definitions (daemon/cli/CMakeLists.txt).
+add_test(NAME gyrocal.bash_completion
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh
+                 ${PROJECT_BINARY_DIR}/completion/gyrocal)
+set_tests_properties(gyrocal.bash_completion PROPERTIES LABELS unit)

@@ -191,18 +191,26 @@ TEST(AnalyzeCommand, BadStationFileFails) {
 }
 
 TEST(AnalyzeCommand, UsageErrors) {
-    EXPECT_EQ(gyrocal({"analyze"}).code, kExitBadInput);
-    EXPECT_THAT(gyrocal({"analyze"}).err, HasSubstr("no data file given"));
-    EXPECT_THAT(gyrocal({"analyze", kData, "--frobnicate"}).err,
-                HasSubstr("unknown option '--frobnicate'"));
-    EXPECT_THAT(gyrocal({"analyze", kData, "--k", "two"}).err, HasSubstr("--k: expected"));
-    EXPECT_THAT(gyrocal({"analyze", kData, "--k", "2", "--welch"}).err,
-                HasSubstr("exclude each other"));
-    EXPECT_THAT(gyrocal({"analyze", kData, "--station"}).err, HasSubstr("--station needs a file"));
-    EXPECT_THAT(gyrocal({"analyze", kData, "--consistency", "median"}).err,
-                HasSubstr("--consistency: expected"));
+    // Each is exit 2 with one line naming the problem and the hint to the command's help.
+    const auto usage = [](const std::vector<std::string>& args, const std::string& problem) {
+        const Outcome o = gyrocal(args);
+        EXPECT_EQ(o.code, kExitBadInput) << problem;
+        EXPECT_TRUE(o.out.empty()) << problem;
+        EXPECT_THAT(o.err, HasSubstr("gyrocal analyze: " + problem));
+        EXPECT_THAT(o.err, HasSubstr("see 'gyrocal analyze --help'"));
+    };
+    usage({"analyze"}, "FILE is required");
+    usage({"analyze", kData, "--frobnicate"},
+          "The following argument was not expected: --frobnicate");
+    usage({"analyze", kData, kData}, "The following argument was not expected: " + kData);
+    usage({"analyze", kData, "--k", "two"}, "--k: expected");
+    usage({"analyze", kData, "--k", "0"}, "--k: expected");
+    usage({"analyze", kData, "--k", "2", "--welch"}, "--welch excludes --k");
+    usage({"analyze", kData, "--station"}, "--station: 1 required FILE missing");
+    usage({"analyze", kData, "--consistency", "median"}, "--consistency: median not in");
     EXPECT_EQ(gyrocal({}).code, kExitBadInput);
     EXPECT_EQ(gyrocal({"bogus"}).code, kExitBadInput);
+    EXPECT_THAT(gyrocal({"bogus"}).err, HasSubstr("unknown command 'bogus'"));
     EXPECT_EQ(gyrocal({"--version"}).code, kExitOk);
 }
 
@@ -234,10 +242,14 @@ TEST(AnalyzeCommand, UnwritableCertificateFailsAndPrintsNothing) {
 }
 
 TEST(AnalyzeCommand, CertificateOptionsNeedValues) {
-    EXPECT_THAT(gyrocal({"analyze", kData, "--certificate"}).err,
-                HasSubstr("--certificate needs a value"));
-    EXPECT_THAT(gyrocal({"analyze", kData, "--operator"}).err,
-                HasSubstr("--operator needs a value"));
+    for (const std::string option : {"--certificate", "--operator"}) {
+        const Outcome missing = gyrocal({"analyze", kData, option});
+        EXPECT_EQ(missing.code, kExitBadInput) << option;
+        EXPECT_THAT(missing.err, HasSubstr("gyrocal analyze: " + option + ": 1 required"));
+        const Outcome empty = gyrocal({"analyze", kData, option, ""});
+        EXPECT_EQ(empty.code, kExitBadInput) << option;
+        EXPECT_THAT(empty.err, HasSubstr("gyrocal analyze: " + option + ": needs a value"));
+    }
 }
 
 TEST(DriversCommand, ListsTheTypesOfThePlugins) {

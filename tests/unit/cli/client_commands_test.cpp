@@ -226,7 +226,8 @@ TEST(ClientCommands, ControlVerbsWithoutOperatorAreUsageErrors) {
         FakeDaemon daemon{{}};
         const Outcome o = gyrocal(daemon, {verb, "s-1"});
         EXPECT_EQ(o.code, kExitBadInput) << verb;
-        EXPECT_THAT(o.err, HasSubstr("--operator NAME is required")) << verb;
+        EXPECT_THAT(o.err, HasSubstr("gyrocal " + std::string{verb} + ": --operator is required"))
+            << verb;
         EXPECT_TRUE(daemon.requests().empty()) << verb;
     }
 }

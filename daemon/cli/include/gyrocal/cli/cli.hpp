@@ -21,21 +21,7 @@ inline constexpr int kExitUnreachable = 3;
 std::string default_socket_path();
 
 // args excludes the program name: [--socket PATH] [--timeout SECONDS] <command> [...]. Output
-// goes to `out`, diagnostics to `err`.
+// (and `--help`) goes to `out`, diagnostics and usage errors to `err`.
 int run(std::span<const std::string> args, std::ostream& out, std::ostream& err);
-
-// `gyrocal analyze FILE [--station FILE] [--json] [--k N] [--welch] [--consistency V]`
-int analyze_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
-
-// `gyrocal run --station S --procedure P --out DIR [...]`: a calibration in-process. Exit 2
-// only before anything moved; once the run has begun every failure (a device, a prompt, the
-// analysis of a listed item) is exit 1, with DIR/raw.csv holding the readings taken.
-int run_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
-
-// `gyrocal drivers [--plugins DIR]`: exit 1 when a plugin in DIR failed to load.
-int drivers_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
-
-// `gyrocal validate --station S --procedure P [--json]`: a dry run; exit 2 on any error.
-int validate_command(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 }  // namespace gyrocal::cli
