@@ -27,5 +27,5 @@ set_source_files_properties(src/server.cpp src/issue.cpp src/main.cpp PROPERTIES
     COMPILE_OPTIONS "${_asio_false_positives}")
 
 add_executable(gyrocald src/main.cpp)
-target_link_libraries(gyrocald PRIVATE gyrocal::daemon spdlog::spdlog gyrocal_warnings)
+target_link_libraries(gyrocald PRIVATE gyrocal::daemon spdlog::spdlog CLI11::CLI11 gyrocal_warnings)
 install(TARGETS gyrocald RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

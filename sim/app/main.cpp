@@ -11,6 +11,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -44,17 +45,18 @@ namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitReplayDiverged = 3;
 
-void usage(std::ostream& out) {
-    out << "usage: gyrocal-sim --config FILE [--speed N | --realtime] [--decoupled] [--record "
-           "DIR]\n"
-           "       gyrocal-sim --replay DIR\n"
-           "  --speed N     station time runs N times faster than wall time (N > 0)\n"
-           "  --realtime    station time is wall time (the default)\n"
-           "  --decoupled   sim.coupled_trigger: false whatever the config says: the table\n"
-           "                latches only when told, the gyro only on its own trigger\n"
-           "  --record DIR  write every wire exchange to DIR/<link>.capture\n"
-           "  --replay DIR  serve the captures of DIR back on their endpoints\n";
-}
+// --speed N: N > 0.
+const CLI::Validator kPositive{[](std::string& value) {
+                                   double n = 0.0;
+                                   const auto [ptr, ec] = std::from_chars(
+                                       value.data(), value.data() + value.size(), n);
+                                   if (ec != std::errc{} || ptr != value.data() + value.size() ||
+                                       !(n > 0.0) || !std::isfinite(n)) {
+                                       return "expected a positive number, got '" + value + "'";
+                                   }
+                                   return std::string{};
+                               },
+                               "", "positive"};
 
 std::string utc_now() {
     const std::time_t t = std::time(nullptr);
@@ -183,45 +185,50 @@ int main(int argc, char** argv) {
     double speed = 1.0;
     bool decoupled = false;
     bool speed_given = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--config" && i + 1 < argc) {
-            config_path = argv[++i];
-        } else if (a == "--record" && i + 1 < argc) {
-            record_dir = argv[++i];
-        } else if (a == "--replay" && i + 1 < argc) {
-            replay_dir = argv[++i];
-        } else if (a == "--speed" && i + 1 < argc) {
-            const std::string v = argv[++i];
-            const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), speed);
-            if (ec != std::errc{} || ptr != v.data() + v.size() || !(speed > 0.0) ||
-                !std::isfinite(speed)) {
-                std::cerr << "gyrocal-sim: --speed: expected a positive number, got '" << v
-                          << "'\n";
-                return kExitBadInput;
-            }
-            speed_given = true;
-        } else if (a == "--realtime") {
-            speed = 1.0;
-        } else if (a == "--decoupled") {
-            decoupled = true;
-            speed_given = true;
-        } else if (a == "--help" || a == "-h") {
-            usage(std::cout);
-            return 0;
-        } else {
-            std::cerr << "gyrocal-sim: unexpected argument '" << a << "'\n";
-            usage(std::cerr);
-            return kExitBadInput;
-        }
+    CLI::App app{
+        "gyrocal-sim: the simulated station (turntable, gyro, environment) on its "
+        "endpoints",
+        "gyrocal-sim"};
+    app.footer(
+        "Either gyrocal-sim --config FILE [--speed N | --realtime] [--decoupled] "
+        "[--record DIR]\nor     gyrocal-sim --replay DIR\n");
+    const auto optional_text = [&app](const std::string& name, std::optional<std::string>& target,
+                                      const std::string& description) {
+        return app.add_option_function<std::string>(
+            name, [&target](const std::string& value) { target = value; }, description);
+    };
+    optional_text("--config", config_path, "the simulator's configuration")->type_name("FILE");
+    CLI::Option* speed_option =
+        app.add_option("--speed", speed, "station time runs N times faster than wall time")
+            ->type_name("N")
+            ->check(kPositive);
+    bool realtime = false;  // the default: nothing to do but exclude --speed
+    app.add_flag("--realtime", realtime, "station time is wall time (the default)")
+        ->excludes(speed_option);
+    app.add_flag("--decoupled", decoupled,
+                 "sim.coupled_trigger: false whatever the config says: the table latches only "
+                 "when told, the gyro only on its own trigger");
+    optional_text("--record", record_dir, "write every wire exchange to DIR/<link>.capture")
+        ->type_name("DIR");
+    optional_text("--replay", replay_dir, "serve the captures of DIR back on their endpoints")
+        ->type_name("DIR");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "gyrocal-sim: " << e.what() << "\nsee 'gyrocal-sim --help'\n";
+        return kExitBadInput;
     }
+    speed_given = speed_option->count() > 0 || decoupled;
     if (replay_dir && (config_path || record_dir || speed_given)) {
         std::cerr << "gyrocal-sim: --replay takes no --config, --record or --speed: the "
                      "captures say what was recorded and on which clock\n";
         return kExitBadInput;
     }
     if (!config_path && !replay_dir) {
-        usage(std::cerr);
+        std::cerr << app.help();
         return kExitBadInput;
     }
 

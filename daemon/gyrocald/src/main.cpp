@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -74,33 +75,30 @@ int check(const gyrocal::daemon::DaemonConfig& config, const std::string& config
     return kExitOk;
 }
 
-int usage(const char* why) {
-    std::cerr << "gyrocald: " << why << "\nusage: gyrocald --config FILE [--check]\n";
-    return kExitBadConfig;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
     std::string config_file;
     bool check_only = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--config" && i + 1 < argc) {
-            config_file = argv[++i];
-        } else if (a == "--check") {
-            check_only = true;
-        } else if (a == "--help" || a == "-h") {
-            std::cout << "usage: gyrocald --config FILE [--check]\n"
-                         "  --check  validate the configuration and every station file, and exit\n"
-                         "           (0 valid, 2 not)\n";
-            return kExitOk;
-        } else {
-            return usage(("unexpected argument '" + a + "'").c_str());
-        }
-    }
-    if (config_file.empty()) {
-        return usage("--config is required");
+    CLI::App app{"gyrocald: the station daemon", "gyrocald"};
+    app.add_option("--config", config_file, "the daemon's configuration (gyrocald.yaml)")
+        ->required()
+        ->type_name("FILE");
+    app.add_flag("--check", check_only,
+                 "validate the configuration and every station file, and exit (0 valid, 2 not)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << app.help();
+        return kExitOk;
+    } catch (const CLI::ParseError& e) {
+        // An unknown argument is the problem to name, even when --config is missing too.
+        const auto extras = app.remaining();
+        std::cerr << "gyrocald: "
+                  << (extras.empty() ? std::string{e.what()}
+                                     : "The following argument was not expected: " + extras.front())
+                  << "\nsee 'gyrocald --help'\n";
+        return kExitBadConfig;
     }
     gyrocal::daemon::DaemonConfig config;
     try {

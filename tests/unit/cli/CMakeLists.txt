@@ -35,3 +35,7 @@ add_test(NAME gyrocal.bash_completion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh
                  ${PROJECT_BINARY_DIR}/completion/gyrocal)
 set_tests_properties(gyrocal.bash_completion PROPERTIES LABELS unit)
+add_test(NAME gyrocal.program_options
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/program_options_test.sh
+                 $<TARGET_FILE:gyrocal> $<TARGET_FILE:gyrocald> $<TARGET_FILE:gyrocal-sim>)
+set_tests_properties(gyrocal.program_options PROPERTIES LABELS unit)
