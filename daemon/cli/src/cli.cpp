@@ -223,7 +223,9 @@ void Definitions::offline_commands() {
         kOffline, [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
             return analyze_command(analyze_, out, err);
         });
-    analyze->add_option("FILE", analyze_.data, "the raw readings (CSV)")->required();
+    analyze->add_option("FILE", analyze_.data, "the raw readings (CSV)")
+        ->required()
+        ->type_name("FILE");
     add_optional(*analyze, "--station", analyze_.station, "the station whose Type B inputs to use")
         ->type_name("FILE");
     add_json(*analyze, analyze_.json, "the results object as JSON");
@@ -231,11 +233,14 @@ void Definitions::offline_commands() {
         analyze->add_flag("--welch", analyze_.welch, "coverage factor k = t95(ν_eff)");
     analyze
         ->add_option_function<double>(
-            "--k", [this](const double& k) { analyze_.k = k; }, "a fixed coverage factor")
+            "--k", [this](const double& k) { analyze_.k = k; },
+            "a fixed coverage factor (default 2)")
         ->type_name("N")
         ->check(kCoverageFactor)
         ->excludes(welch);
-    analyze->add_option("--consistency", analyze_.consistency, "the consistency variant")
+    analyze
+        ->add_option("--consistency", analyze_.consistency,
+                     "Cv and Cg's formula (default from-reference)")
         ->check(CLI::IsMember({"from-reference", "range"}));
     add_optional(*analyze, "--certificate", analyze_.certificate, "also write the certificate PDF")
         ->type_name("FILE");

@@ -40,6 +40,9 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 touch "$dir/station.yaml"
 expect "$dir/station.yaml" gyrocal run --station "$dir/sta"
+expect "$dir/station.yaml" gyrocal analyze "$dir/sta"
+# A SESSION operand is not a file.
+expect "" gyrocal watch "$dir/sta"
 # No command named `completion`: it is hidden.
 expect "" gyrocal completio
 
