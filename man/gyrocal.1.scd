@@ -51,6 +51,12 @@ These come before the command and apply to the daemon commands.
 	On the commands that take it: print the reply's body (or the results object) as JSON
 	instead of text.
 
+*gyrocal* _COMMAND_ *--help* (or *gyrocal help* _COMMAND_) prints that command's options
+and exits 0. A usage error (an unknown option, a missing required one, a bad value) is one
+line naming it, "gyrocal _COMMAND_: ...", and a hint, on standard error, and exit 2. Bash
+completion of the commands, their options and file names is installed to
+_/usr/share/bash-completion/completions/gyrocal_, generated from the same definitions.
+
 # OFFLINE COMMANDS
 
 *run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*] [*--laboratory* _FILE_] [*--customer* _C_] [*--customer-address* _A_] [*--manufacturer* _M_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_]
