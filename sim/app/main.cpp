@@ -67,13 +67,6 @@ std::string utc_now() {
     return buf;
 }
 
-std::string file_sha256(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return gyrocal::sha256_hex(bytes.str());
-}
-
 void print_endpoints(const gyrocal::sim::SimEndpoints& e, nlohmann::ordered_json& line) {
     const auto put = [&](const char* key, const std::optional<std::string>& v) {
         line[key] = v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
@@ -258,7 +251,7 @@ int main(int argc, char** argv) {
         if (record_dir) {
             gyrocal::sim::RecordingProvenance p;
             p.config = *config_path;
-            p.config_sha256 = file_sha256(*config_path);
+            p.config_sha256 = config.sha256;
             std::ostringstream clock_name;
             clock_name << "scaled " << speed;
             p.clock = speed == 1.0 ? "real" : clock_name.str();

@@ -1,6 +1,7 @@
 #include "gyrocal/sim/sim_config.hpp"
 
 #include "gyrocal/api/protocol/gyro_status.hpp"
+#include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 
 namespace gyrocal::sim {
@@ -304,7 +305,11 @@ void schedule_faults(SimStation& station, const InitialFaults& faults) {
 
 SimConfig load_sim_config(const std::filesystem::path& path) {
     const std::string file = path.string();
-    return parse_sim_config(load_yaml_file(file), file, path.parent_path());
+    // Read once: the capture header records the hash of the very bytes parsed.
+    const std::string text = read_yaml_text(file);
+    SimConfig config = parse_sim_config(parse_yaml(text, file), file, path.parent_path());
+    config.sha256 = sha256_hex(text);
+    return config;
 }
 
 SimConfig parse_sim_config(const YAML::Node& root, const std::string& file,

@@ -89,6 +89,7 @@ void schedule_faults(SimStation& station, const InitialFaults& faults);
 
 struct SimConfig {
     std::string source;
+    std::string sha256;  // of the file's bytes as load_sim_config read them; empty otherwise
     SimParams params;
     ServerConfig servers;
     InitialFaults faults;
