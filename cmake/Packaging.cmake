@@ -41,9 +41,11 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Beyond the libraries: the postinst's adduser where systemd-sysusers is missing, and the
-# certificate's font (cairo finds it through fontconfig).
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fonts-dejavu-core")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd, mbpoll")
+# certificate's fonts (cairo finds them through fontconfig): DejaVu Sans for the Latin text,
+# Noto Sans CJK for the Chinese labels, without which they would print as empty boxes.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fonts-dejavu-core, fonts-noto-cjk")
+# libxml2-utils: xmllint, to validate certificate.xml against the installed DCC schemas.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd, mbpoll, libxml2-utils")
 
 # conffiles: every file the package puts in /etc, so an administrator's edit survives an
 # upgrade and purge removes them.

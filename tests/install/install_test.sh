@@ -136,10 +136,19 @@ in_root gyrocal run --station /etc/gyrocal/stations/sim.yaml \
     --procedure /usr/share/gyrocal/procedures/k-scale-factor.yaml --out /tmp/run --yes \
     >"$root/tmp/run.out" 2>"$root/tmp/run.err" ||
     { cat "$root/tmp/run.err" >&2; fail "gyrocal run: exit $?"; }
-for f in raw.csv results.json certificate.pdf; do
+for f in raw.csv results.json certificate.pdf certificate.xml; do
     [ -s "$root/tmp/run/$f" ] || fail "gyrocal run wrote no $f"
 done
 head -c 5 "$root/tmp/run/certificate.pdf" | grep -q '^%PDF-' || fail "certificate.pdf is no PDF"
+# The Chinese labels in the package's dependency fonts-noto-cjk, embedded: the font's name is in
+# the PDF's (uncompressed) font dictionaries.
+grep -aq 'NotoSansCJK' "$root/tmp/run/certificate.pdf" ||
+    fail "certificate.pdf embeds no Noto Sans CJK: the Chinese labels have no font"
+# The DCC against the schemas the package installed, offline.
+XML_CATALOG_FILES="$root/usr/share/gyrocal/dcc/catalog.xml" \
+    xmllint --nonet --noout --schema "$root/usr/share/gyrocal/dcc/dcc.xsd" \
+    "$root/tmp/run/certificate.xml" 2>"$root/tmp/xmllint.err" ||
+    { cat "$root/tmp/xmllint.err" >&2; fail "certificate.xml does not validate"; }
 grep -q 'scale factor K .* counts/°' "$root/tmp/run.out" ||
     fail "gyrocal run printed no scale factor K: $(cat "$root/tmp/run.out")"
 
