@@ -2,20 +2,15 @@
 
 #include <cairo-pdf.h>
 #include <cairo.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
