@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_outcome.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "temp_file.hpp"
 
@@ -22,21 +23,8 @@ using json = nlohmann::json;
 const std::string kData = std::string{GYROCAL_TEST_DATA_DIR} + "/example-session.csv";
 const std::string kStation = std::string{GYROCAL_TEST_DATA_DIR} + "/example-station.yaml";
 
-struct Outcome {
-    int code = -1;
-    std::string out;
-    std::string err;
-};
-
-Outcome gyrocal(std::vector<std::string> args) {
-    std::ostringstream out;
-    std::ostringstream err;
-    Outcome o;
-    o.code = run(args, out, err);
-    o.out = out.str();
-    o.err = err.str();
-    return o;
-}
+using test::gyrocal;
+using test::Outcome;
 
 json analyze_json(std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"analyze", kData, "--station", kStation, "--json"};

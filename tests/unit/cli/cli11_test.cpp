@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_outcome.hpp"
 #include "gyrocal/cli/cli.hpp"
 
 namespace gyrocal::cli {
@@ -19,21 +20,8 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-struct Outcome {
-    int code = -1;
-    std::string out;
-    std::string err;
-};
-
-Outcome gyrocal(std::vector<std::string> args) {
-    std::ostringstream out;
-    std::ostringstream err;
-    Outcome o;
-    o.code = run(args, out, err);
-    o.out = out.str();
-    o.err = err.str();
-    return o;
-}
+using test::gyrocal;
+using test::Outcome;
 
 // Every command, and one option each takes (from README "CLI" and the old usage text).
 struct CommandOption {

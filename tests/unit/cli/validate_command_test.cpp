@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_outcome.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "temp_file.hpp"
 
@@ -20,21 +21,8 @@ using json = nlohmann::json;
 const std::string kSim = std::string{GYROCAL_SOURCE_DIR} + "/config/sim.yaml";
 const std::string kProcedures = std::string{GYROCAL_SOURCE_DIR} + "/procedures/clause7/";
 
-struct Outcome {
-    int code = -1;
-    std::string out;
-    std::string err;
-};
-
-Outcome gyrocal(const std::vector<std::string>& args) {
-    std::ostringstream out;
-    std::ostringstream err;
-    Outcome o;
-    o.code = run(args, out, err);
-    o.out = out.str();
-    o.err = err.str();
-    return o;
-}
+using test::gyrocal;
+using test::Outcome;
 
 TEST(ValidateCommand, ShippedProcedureIsValid) {
     const Outcome o = gyrocal(
