@@ -11,54 +11,19 @@
 
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/journal/journal.hpp"
+#include "journal_fixtures.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::journal {
 namespace {
 
 using analysis::Item;
-
+using gyrocal::test::expect_ok;
+using gyrocal::test::k_reading;
+using gyrocal::test::open_ok;
+// A fixed creation time: the links' hashes below are worked out over it.
 SessionRecord make_session(const std::string& id) {
-    SessionRecord r;
-    r.id = id;
-    r.state = SessionState::running;
-    r.station_file = "stations/sim.yaml";
-    r.station_sha256 = std::string(64, 'a');
-    r.station_snapshot = "station: sim\n";
-    r.procedure_file = "procedures/full.yaml";
-    r.procedure_sha256 = std::string(64, 'b');
-    r.procedure_snapshot = "procedure: full\n";
-    r.instrument_model = "GG-100";
-    r.instrument_serial = "SN42";
-    r.operator_name = "ada";
-    r.unattended = true;
-    r.created_at = "2024-01-01T00:00:00Z";
-    return r;
-}
-
-JournalReading k_reading(const std::string& run_key, std::int64_t index) {
-    JournalReading r;
-    r.run_key = run_key;
-    r.reading_index = index;
-    r.trigger_id = static_cast<std::uint32_t>(100 + index);
-    r.station_time_s = 10.0 * static_cast<double>(index);
-    r.reading.item = Item::K;
-    r.reading.point_deg = 360.0;
-    r.reading.t_s = 1.5;
-    r.reading.gyro_counts = 1000 + index;
-    return r;
-}
-
-Journal open_ok(const std::filesystem::path& path) {
-    auto j = Journal::open(path);
-    if (!j) {
-        throw std::runtime_error(j.error().describe());
-    }
-    return std::move(j).value();
-}
-
-void expect_ok(const Result<void>& r) {
-    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().describe());
+    return gyrocal::test::make_session(id, SessionState::running, "2024-01-01T00:00:00Z");
 }
 
 // Runs `sql` on the file through a connection of its own.

@@ -12,45 +12,17 @@
 #include <string>
 #include <vector>
 
+#include "journal_fixtures.hpp"
 #include "temp_file.hpp"
 
 namespace gyrocal::journal {
 namespace {
 
 using analysis::Item;
-
-SessionRecord make_session(const std::string& id, SessionState state = SessionState::running,
-                           const std::string& created_at = "") {
-    SessionRecord r;
-    r.id = id;
-    r.state = state;
-    r.station_file = "stations/sim.yaml";
-    r.station_sha256 = std::string(64, 'a');
-    r.station_snapshot = "station: sim\n";
-    r.procedure_file = "procedures/full.yaml";
-    r.procedure_sha256 = std::string(64, 'b');
-    r.procedure_snapshot = "procedure: full\n";
-    r.instrument_model = "GG-100";
-    r.instrument_serial = "SN42";
-    r.operator_name = "ada";
-    r.unattended = true;
-    r.created_at = created_at;
-    return r;
-}
-
-// A K reading: counts and θ, distinct per index so a lost or duplicated one shows.
-JournalReading k_reading(const std::string& run_key, std::int64_t index) {
-    JournalReading r;
-    r.run_key = run_key;
-    r.reading_index = index;
-    r.trigger_id = static_cast<std::uint32_t>(100 + index);
-    r.station_time_s = 10.0 * static_cast<double>(index);
-    r.reading.item = Item::K;
-    r.reading.point_deg = 360.0;
-    r.reading.t_s = 1.5;
-    r.reading.gyro_counts = 1000 + index;
-    return r;
-}
+using gyrocal::test::expect_ok;
+using gyrocal::test::k_reading;
+using gyrocal::test::make_session;
+using gyrocal::test::open_ok;
 
 std::vector<std::int64_t> indices(const std::vector<JournalReading>& rs) {
     std::vector<std::int64_t> out;
@@ -58,18 +30,6 @@ std::vector<std::int64_t> indices(const std::vector<JournalReading>& rs) {
         out.push_back(r.reading_index);
     }
     return out;
-}
-
-Journal open_ok(const std::filesystem::path& path) {
-    auto j = Journal::open(path);
-    if (!j) {
-        throw std::runtime_error(j.error().describe());
-    }
-    return std::move(j).value();
-}
-
-void expect_ok(const Result<void>& r) {
-    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().describe());
 }
 
 TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
