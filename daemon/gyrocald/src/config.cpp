@@ -79,6 +79,55 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
         clients.error("reply_queue_kib", "one client's queue cannot exceed total_reply_kib");
     }
     clients.reject_unknown();
+    if (r.has("http")) {
+        YamlMapReader h = r.child("http");
+        http::HttpConfig hc;
+        hc.subscriber_queue_bytes = c.subscriber_queue_bytes;
+        if (const auto v = h.string("listen")) {
+            std::string why;
+            if (const auto a = http::parse_listen(*v, why)) {
+                hc.host = a->host;
+                hc.port = a->port;
+            } else {
+                h.error("listen", "'" + *v + "': " + why);
+            }
+        } else if (!h.has("listen")) {
+            h.error("listen", "http: needs listen: HOST:PORT (e.g. 127.0.0.1:8470)");
+        }
+        if (h.has("tls")) {
+            YamlMapReader t = h.child("tls");
+            http::TlsFiles files;
+            if (const auto v = t.string("cert")) {
+                files.cert = resolve(base, *v);
+            } else if (!t.has("cert")) {
+                t.error("cert", "tls: needs cert: FILE (PEM)");
+            }
+            if (const auto v = t.string("key")) {
+                files.key = resolve(base, *v);
+            } else if (!t.has("key")) {
+                t.error("key", "tls: needs key: FILE (PEM)");
+            }
+            t.reject_unknown();
+            hc.tls = files;
+        }
+        if (const auto v = h.integer("max_connections", 1, 4096)) {
+            hc.max_connections = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_connections_per_client", 1, 4096)) {
+            hc.max_connections_per_client = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_request_bytes", 1024, 16 << 20)) {
+            hc.max_request_bytes = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_header_fields", 8, 1000)) {
+            hc.max_header_fields = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.number("idle_s", 1.0, 86400.0)) {
+            hc.idle_s = *v;
+        }
+        h.reject_unknown();
+        c.http = hc;
+    }
     YamlMapReader log = r.child("log");
     if (const auto v = log.word("level", {"trace", "debug", "info", "warn", "error"})) {
         c.log.level = *v;

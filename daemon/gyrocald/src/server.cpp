@@ -622,10 +622,25 @@ void Server::on_event(const std::string& session, const std::string& kind,
             fields.contains("reason") && !fields["reason"].get<std::string>().empty() ? ": " : "",
             fields.contains("reason") ? fields["reason"].get<std::string>() : "");
     }
-    asio::post(io_, [this, session, line = std::move(line)] { broadcast(session, line); });
+    asio::post(io_,
+               [this, session, kind, line = std::move(line)] { broadcast(session, kind, line); });
 }
 
-void Server::broadcast(const std::string& session, const std::string& line) {
+void Server::broadcast(const std::string& session, const std::string& kind,
+                       const std::string& line) {
+    // The HTTP event streams: ids first, since a sink may end its own subscription.
+    std::vector<std::size_t> ids;
+    for (const auto& [lid, l] : listeners_) {
+        if (!l.filter || *l.filter == session) {
+            ids.push_back(lid);
+        }
+    }
+    for (const auto lid : ids) {
+        const auto it = listeners_.find(lid);
+        if (it != listeners_.end() && !it->second.sink(kind, line)) {
+            listeners_.erase(lid);
+        }
+    }
     std::vector<std::shared_ptr<Client>> slow;
     for (const auto& c : clients_) {
         if (!c->subscribed || (c->filter && *c->filter != session)) {
@@ -789,13 +804,29 @@ std::optional<std::string> Server::handle(const std::shared_ptr<Client>& c, std:
         return control::encode_error(decoded.error());
     }
     try {
+        // start and issue may answer later, off the loop: the client's further requests wait
+        // for that reply (c->busy), so its replies stay in order.
+        const auto later = [this, c](std::string reply) {
+            c->busy = false;
+            send(c, std::move(reply));
+            process(c);
+            finish_if_done(c);
+        };
+        std::optional<std::string> reply;
         if (const auto* r = std::get_if<control::StartRequest>(&decoded.request().command)) {
-            return start(c, decoded.request().id, *r);  // its reply may come later
+            c->busy = true;
+            reply = start(decoded.request().id, *r, later);
+        } else if (const auto* ir =
+                       std::get_if<control::IssueRequest>(&decoded.request().command)) {
+            c->busy = true;
+            reply = issue(decoded.request().id, *ir, later);
+        } else {
+            return dispatch(c.get(), decoded.request());
         }
-        if (const auto* r = std::get_if<control::IssueRequest>(&decoded.request().command)) {
-            return issue(c, decoded.request().id, *r);  // its reply comes later
+        if (reply) {
+            c->busy = false;  // answered at once
         }
-        return dispatch(c, decoded.request());
+        return reply;
     } catch (const std::exception& e) {
         spdlog::error("request failed: {}", e.what());
         return control::encode_error(decoded.request().id, ErrorCode::internal, e.what());
@@ -828,7 +859,48 @@ session::Session* Server::live(const Json& id, const std::string& session, const
     return it->second.get();
 }
 
-std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Request& request) {
+void Server::request(std::string_view line, const ReplyFn& done) {
+    const control::DecodedRequest decoded = control::decode_request(line);
+    if (!decoded) {
+        done(control::encode_error(decoded.error()));
+        return;
+    }
+    const auto& req = decoded.request();
+    std::optional<std::string> reply;
+    try {
+        if (const auto* r = std::get_if<control::StartRequest>(&req.command)) {
+            reply = start(req.id, *r, done);
+        } else if (const auto* ir = std::get_if<control::IssueRequest>(&req.command)) {
+            reply = issue(req.id, *ir, done);
+        } else {
+            reply = dispatch(nullptr, req);
+        }
+    } catch (const std::exception& e) {
+        spdlog::error("request failed: {}", e.what());
+        reply = control::encode_error(req.id, ErrorCode::internal, e.what());
+    }
+    if (reply) {
+        done(std::move(*reply));
+    }
+}
+
+std::size_t Server::subscribe(const std::optional<std::string>& session, EventSink sink,
+                              std::string& error) {
+    if (session && !journal_.session(*session)) {
+        error =
+            control::encode_error(Json{}, ErrorCode::not_found, "no session '" + *session + "'");
+        return 0;
+    }
+    const std::size_t id = next_listener_++;
+    listeners_.emplace(id, Listener{session, std::move(sink)});
+    return id;
+}
+
+void Server::unsubscribe(std::size_t id) {
+    listeners_.erase(id);
+}
+
+std::string Server::dispatch(Client* c, const control::Request& request) {
     const Json& id = request.id;
     const auto refused = [&](const session::Refusal& r) {
         return control::encode_error(id,
@@ -856,6 +928,10 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
             } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {
                 return verify_chain(journal_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::SubscribeRequest>) {
+                if (c == nullptr) {
+                    return control::encode_error(id, ErrorCode::bad_request,
+                                                 "subscribe is a stream: GET /api/v1/events");
+                }
                 if (r.session && !journal_.session(*r.session)) {
                     return control::encode_error(id, ErrorCode::not_found,
                                                  "no session '" + *r.session + "'");
@@ -906,8 +982,8 @@ struct Server::PreparedStart {
     std::string procedure_text;
 };
 
-std::optional<std::string> Server::start(const std::shared_ptr<Client>& c, const Json& id,
-                                         const control::StartRequest& r) {
+std::optional<std::string> Server::start(const Json& id, const control::StartRequest& r,
+                                         ReplyFn done) {
     const StationInfo* st = station(r.station);
     if (st == nullptr) {
         std::string names;
@@ -944,35 +1020,31 @@ std::optional<std::string> Server::start(const std::shared_ptr<Client>& c, const
             id, ErrorCode::not_found,
             "procedure: no file '" + r.procedure + "' in " + config_.procedures.string());
     }
-    // The checks that need the files: on the compile worker. The client's further requests
-    // wait for this reply (c->busy), so its replies stay in order.
-    c->busy = true;
+    // The checks that need the files: on the compile worker; the reply comes back to `done`.
     const std::string station_name = st->name;
     const std::filesystem::path station_file = st->file;
-    asio::post(compile_pool_, [this, c, id, r, station_name, station_file, file] {
-        auto job = std::make_shared<PreparedStart>();
-        try {
-            prepare_start(*job, id, r, station_name, station_file, file);
-        } catch (const std::exception& e) {
-            job->error = control::encode_error(id, ErrorCode::internal,
-                                               std::string{"start failed: "} + e.what());
-        } catch (...) {
-            job->error = control::encode_error(id, ErrorCode::internal, "start failed");
-        }
-        asio::post(io_, [this, c, id, r, file, job] {
-            std::string reply;
-            try {
-                reply = job->error ? *job->error : commit_start(id, r, file, *job);
-            } catch (const std::exception& e) {
-                reply = control::encode_error(id, ErrorCode::internal,
-                                              std::string{"start failed: "} + e.what());
-            }
-            c->busy = false;
-            send(c, std::move(reply));
-            process(c);
-            finish_if_done(c);
-        });
-    });
+    asio::post(compile_pool_,
+               [this, done = std::move(done), id, r, station_name, station_file, file] {
+                   auto job = std::make_shared<PreparedStart>();
+                   try {
+                       prepare_start(*job, id, r, station_name, station_file, file);
+                   } catch (const std::exception& e) {
+                       job->error = control::encode_error(id, ErrorCode::internal,
+                                                          std::string{"start failed: "} + e.what());
+                   } catch (...) {
+                       job->error = control::encode_error(id, ErrorCode::internal, "start failed");
+                   }
+                   asio::post(io_, [this, done, id, r, file, job] {
+                       std::string reply;
+                       try {
+                           reply = job->error ? *job->error : commit_start(id, r, file, *job);
+                       } catch (const std::exception& e) {
+                           reply = control::encode_error(id, ErrorCode::internal,
+                                                         std::string{"start failed: "} + e.what());
+                       }
+                       done(std::move(reply));
+                   });
+               });
     return std::nullopt;
 }
 
@@ -1146,7 +1218,8 @@ std::string Server::status(const Json& id, const control::StatusRequest& r) {
                {"suspenders", Json::array()},
                {"prompt", nullptr},
                {"pause_requested", false},
-               {"devices", Json::array()}};  // no devices outside a live session
+               {"devices", Json::array()},  // no devices outside a live session
+               {"environment", nullptr}};
         return control::encode_ok(id, {{"session", s}});
     }
     Json all = Json::array();
@@ -1368,8 +1441,8 @@ std::string Server::certificate(const Json& id, const control::CertificateReques
     return control::encode_ok(id, body);
 }
 
-std::optional<std::string> Server::issue(const std::shared_ptr<Client>& c, const Json& id,
-                                         const control::IssueRequest& r) {
+std::optional<std::string> Server::issue(const Json& id, const control::IssueRequest& r,
+                                         ReplyFn done) {
     if (issuing_) {
         return control::encode_error(id, ErrorCode::busy,
                                      "a certificate is being issued; each takes the next number, "
@@ -1381,8 +1454,7 @@ std::optional<std::string> Server::issue(const std::shared_ptr<Client>& c, const
     }
     auto job = std::make_shared<IssueJob>(std::get<IssueJob>(std::move(planned)));
     issuing_ = true;
-    c->busy = true;
-    asio::post(compile_pool_, [this, c, id, job] {
+    asio::post(compile_pool_, [this, done = std::move(done), id, job] {
         auto drawn = std::make_shared<Result<session::Outputs>>(
             make_error(Errc::invalid_state, "the certificate was not drawn"));
         try {
@@ -1390,7 +1462,7 @@ std::optional<std::string> Server::issue(const std::shared_ptr<Client>& c, const
         } catch (const std::exception& e) {
             *drawn = make_error(Errc::invalid_state, std::string{"issue failed: "} + e.what());
         }
-        asio::post(io_, [this, c, id, job, drawn] {
+        asio::post(io_, [this, done, id, job, drawn] {
             std::string reply;
             if (!*drawn) {
                 reply =
@@ -1419,10 +1491,7 @@ std::optional<std::string> Server::issue(const std::shared_ptr<Client>& c, const
                 }
             }
             issuing_ = false;
-            c->busy = false;
-            send(c, std::move(reply));
-            process(c);
-            finish_if_done(c);
+            done(std::move(reply));
         });
     });
     return std::nullopt;

@@ -195,6 +195,7 @@ Json Session::status() const {
     j["prompt"] = prompt_ ? Json{{"id", prompt_->id}, {"text", prompt_->text}} : Json(nullptr);
     j["pause_requested"] = pause_deferred_ || pause_immediate_;
     j["devices"] = device_status_;
+    j["environment"] = environment_;
     return j;
 }
 
@@ -413,6 +414,11 @@ void Session::poll_laboratory(bool force) {
     }
     const std::lock_guard lock(mutex_);
     suspended_by_ = suspenders_.active();
+    if (e) {
+        environment_ = {{"temperature_c", e.value().temperature_c},
+                        {"humidity_pct", e.value().humidity_pct},
+                        {"t_s", now}};
+    }
     if (!tripped.empty()) {
         suspend_ = true;
     }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "gyrocal/http/config.hpp"
 #include "gyrocal/session/suspenders.hpp"
 #include "gyrocal/station/laboratory.hpp"
 
@@ -49,6 +50,8 @@ struct DaemonConfig {
     // `laboratory: FILE`: who issues the certificates (README "Laboratory file"), read and
     // parsed with the configuration; every session snapshots it at start.
     std::optional<station::Laboratory> laboratory;
+    // `http:`: the web console (README "The web console"); no listener without it.
+    std::optional<http::HttpConfig> http;
 };
 
 // Relative paths resolve against the file's folder. Throws InputError.

@@ -12,6 +12,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -67,6 +68,17 @@ class Server {
 
     const std::vector<StationInfo>& stations() const { return stations_; }
 
+    // The HTTP front (daemon/http, README "The web console") uses the same verbs as the socket.
+    using ReplyFn = std::function<void(std::string)>;
+    // One control-API request line; its reply line to `done`, at once or later (start, issue).
+    void request(std::string_view line, const ReplyFn& done);
+    // Every event of `session` (or of all) to `sink` until it returns false or unsubscribe();
+    // 0, with the error reply in `error`, for an unknown session.
+    using EventSink = std::function<bool(std::string_view kind, std::string_view line)>;
+    std::size_t subscribe(const std::optional<std::string>& session, EventSink sink,
+                          std::string& error);
+    void unsubscribe(std::size_t id);
+
   private:
     struct Client;
     void accept();
@@ -79,10 +91,12 @@ class Server {
     void drop(const std::shared_ptr<Client>& c, const std::string& why);
     // The reply, or nothing when it comes later (start: compiled off the loop).
     std::optional<std::string> handle(const std::shared_ptr<Client>& c, std::string_view line);
-    std::string dispatch(const std::shared_ptr<Client>& c, const control::Request& request);
+    // `c` is null for a request from the HTTP front, which has no socket to subscribe.
+    std::string dispatch(Client* c, const control::Request& request);
     struct PreparedStart;
-    std::optional<std::string> start(const std::shared_ptr<Client>& c, const control::Json& id,
-                                     const control::StartRequest& r);
+    // The reply now, or nothing when it comes later to `done` (compiled off the loop).
+    std::optional<std::string> start(const control::Json& id, const control::StartRequest& r,
+                                     ReplyFn done);
     void prepare_start(PreparedStart& job, const control::Json& id, const control::StartRequest& r,
                        const std::string& station_name, const std::filesystem::path& station_file,
                        const std::filesystem::path& file);
@@ -94,13 +108,13 @@ class Server {
     std::string results(const control::Json& id, const std::string& session);
     std::string certificate(const control::Json& id, const control::CertificateRequest& r);
     // The reply comes later: the documents are drawn on the compile worker.
-    std::optional<std::string> issue(const std::shared_ptr<Client>& c, const control::Json& id,
-                                     const control::IssueRequest& r);
+    std::optional<std::string> issue(const control::Json& id, const control::IssueRequest& r,
+                                     ReplyFn done);
     // The live session `id`, or an error reply in `reply`.
     session::Session* live(const control::Json& id, const std::string& session,
                            const std::string& by, std::string& reply);
     void on_event(const std::string& session, const std::string& kind, const session::Json& fields);
-    void broadcast(const std::string& session, const std::string& line);
+    void broadcast(const std::string& session, const std::string& kind, const std::string& line);
     void tick();
     void check_journal();
     // A session that is not live, as the journal has it, corrected by unrecorded_.
@@ -128,6 +142,12 @@ class Server {
     std::chrono::steady_clock::time_point last_refusal_log_{};
     std::size_t total_queued_ = 0;  // unread reply bytes of every client
     std::set<std::shared_ptr<Client>> clients_;
+    struct Listener {
+        std::optional<std::string> filter;  // one session's events, or all
+        EventSink sink;
+    };
+    std::map<std::size_t, Listener> listeners_;  // the HTTP event streams, by subscription id
+    std::size_t next_listener_ = 1;
     std::vector<StationInfo> stations_;
     std::map<std::string, std::unique_ptr<session::Session>> sessions_;  // live, by id
     // Ended sessions whose final state the journal did not take yet, by id.

@@ -185,6 +185,8 @@ class Session {
     std::size_t committed_ = 0;
     std::deque<Json> last_readings_;
     std::vector<Tripped> suspended_by_;
+    Json
+        environment_;  // the laboratory's last reading: null, or {temperature_c, humidity_pct, t_s}
     std::chrono::steady_clock::time_point last_progress_event_{};
     std::atomic<std::int64_t> heartbeat_ns_{0};
     std::atomic<bool> done_{false};

@@ -1,0 +1,38 @@
+#pragma once
+// gyrocald.yaml `http:` (README "The web console"): where the console listens, its TLS files,
+// and what one client may hold. Off unless the key is given.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace gyrocal::http {
+
+struct TlsFiles {
+    std::filesystem::path cert;  // PEM certificate chain
+    std::filesystem::path key;   // PEM private key
+};
+
+struct HttpConfig {
+    std::string host = "127.0.0.1";  // an address, never a name: what is bound is what is said
+    std::uint16_t port = 8470;       // 0: any free port (the log says which)
+    std::optional<TlsFiles> tls;
+    std::size_t max_connections = 32;            // all clients together
+    std::size_t max_connections_per_client = 8;  // per remote address
+    std::size_t max_request_bytes = 64U << 10U;  // the header, and the body, each: past it 431/413
+    std::size_t max_header_fields = 64;          // past it 431
+    double idle_s = 30.0;  // a connection silent this long is closed (not SSE)
+    std::size_t subscriber_queue_bytes = 1U << 20U;  // an event stream further behind is dropped
+    double keepalive_s = 15.0;                       // an SSE comment line this often
+};
+
+// "127.0.0.1:8470", "[::1]:8470", "0.0.0.0:0": the host (brackets removed) and port, or the
+// reason it is not one.
+struct ListenAddress {
+    std::string host;
+    std::uint16_t port = 0;
+};
+std::optional<ListenAddress> parse_listen(std::string_view text, std::string& why);
+
+}  // namespace gyrocal::http

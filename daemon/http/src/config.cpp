@@ -1,0 +1,41 @@
+#include "gyrocal/http/config.hpp"
+
+#include <charconv>
+
+namespace gyrocal::http {
+
+std::optional<ListenAddress> parse_listen(std::string_view text, std::string& why) {
+    ListenAddress a;
+    std::string_view port;
+    if (!text.empty() && text.front() == '[') {
+        const std::size_t close = text.find(']');
+        if (close == std::string_view::npos || close + 1 >= text.size() || text[close + 1] != ':') {
+            why = "expected [IPv6]:PORT";
+            return std::nullopt;
+        }
+        a.host = std::string{text.substr(1, close - 1)};
+        port = text.substr(close + 2);
+    } else {
+        const std::size_t colon = text.rfind(':');
+        if (colon == std::string_view::npos || text.find(':') != colon) {
+            why = "expected HOST:PORT (an IPv6 address in brackets: [::1]:8470)";
+            return std::nullopt;
+        }
+        a.host = std::string{text.substr(0, colon)};
+        port = text.substr(colon + 1);
+    }
+    if (a.host.empty()) {
+        why = "the host is empty (0.0.0.0 listens on every IPv4 address)";
+        return std::nullopt;
+    }
+    unsigned value = 0;
+    const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
+    if (port.empty() || ec != std::errc{} || end != port.data() + port.size() || value > 65535) {
+        why = "the port must be a number from 0 to 65535";
+        return std::nullopt;
+    }
+    a.port = static_cast<std::uint16_t>(value);
+    return a;
+}
+
+}  // namespace gyrocal::http

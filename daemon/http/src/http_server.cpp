@@ -1,0 +1,707 @@
+#include "gyrocal/http/http_server.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
+#include <deque>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "gyrocal/api/base64.hpp"
+#include "gyrocal/http/routes.hpp"
+
+namespace gyrocal::http {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace bh = beast::http;
+using tcp = asio::ip::tcp;
+using Json = nlohmann::json;
+
+namespace {
+
+// A TLS handshake and a graceful TLS close each get this long.
+constexpr auto kHandshakeTime = std::chrono::seconds(10);
+// A response (or an event) not taken by the client this long closes the connection.
+constexpr auto kWriteTime = std::chrono::seconds(30);
+
+std::string error_body(std::string_view code, std::string_view message) {
+    return Json{{"ok", false}, {"error", {{"code", code}, {"message", message}}}}.dump(
+        -1, ' ', false, Json::error_handler_t::replace);
+}
+
+// The page carries its script and style inline and fetches only its own origin's API.
+constexpr const char* kDashboardPolicy =
+    "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
+    "img-src data:; connect-src 'self'; base-uri 'none'; form-action 'none'; "
+    "frame-ancestors 'none'";
+
+struct Response {
+    unsigned status = 200;
+    std::string content_type = "application/json";
+    std::string body;
+    bool close = false;      // close the connection once sent
+    bool challenge = false;  // 401: say how to authenticate
+};
+
+Response json_error(unsigned status, std::string_view code, std::string_view message,
+                    bool close = false) {
+    Response r{status, "application/json", error_body(code, message), close, status == 401};
+    return r;
+}
+
+}  // namespace
+
+// Every connection, whatever its stream, as the server holds it: to close them all on stop.
+struct ConnectionBase {
+    virtual ~ConnectionBase() = default;
+    virtual void close() = 0;
+};
+
+struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
+    Impl(asio::io_context& context, HttpConfig c, Backend& b)
+        : io(context), config(std::move(c)), backend(&b), acceptor(io), retry(io) {}
+
+    void accept();
+    void release(std::uint64_t id, const std::string& peer) {
+        connections.erase(id);
+        --open;
+        if (const auto it = per_client.find(peer); it != per_client.end() && --it->second == 0) {
+            per_client.erase(it);
+        }
+    }
+
+    asio::io_context& io;
+    HttpConfig config;
+    Backend* backend;  // null once stopped: a connection ending later asks nothing of it
+    tcp::acceptor acceptor;
+    asio::steady_timer retry;  // the back-off after a failed accept (out of descriptors)
+    std::optional<asio::ssl::context> tls;
+    std::uint16_t port = 0;
+    std::size_t open = 0;
+    std::map<std::string, std::size_t> per_client;  // open connections by remote address
+    std::map<std::uint64_t, std::weak_ptr<ConnectionBase>> connections;
+    std::uint64_t next_id = 1;
+    std::chrono::steady_clock::time_point last_refusal_log{};
+    std::size_t refused = 0;
+};
+
+namespace {
+
+// Beast's string_view, for spdlog and std::string.
+std::string_view view(beast::string_view s) {
+    return {s.data(), s.size()};
+}
+
+template <class Stream>
+auto& lowest(Stream& s) {
+    return beast::get_lowest_layer(s);
+}
+
+template <class Stream>
+class Connection : public ConnectionBase, public std::enable_shared_from_this<Connection<Stream>> {
+  public:
+    Connection(std::shared_ptr<HttpServer::Impl> server, Stream stream, std::uint64_t id,
+               std::string peer)
+        : server_(std::move(server)),
+          stream_(std::move(stream)),
+          id_(id),
+          peer_(std::move(peer)),
+          // The buffer holds one request's header; its body goes to the parser's own string.
+          buffer_(server_->config.max_request_bytes + 1024),
+          keepalive_(server_->io) {}
+
+    ~Connection() override {
+        unsubscribe();
+        server_->release(id_, peer_);
+    }
+
+    void start() {
+        if constexpr (std::is_same_v<Stream, beast::ssl_stream<beast::tcp_stream>>) {
+            lowest(stream_).expires_after(kHandshakeTime);
+            stream_.async_handshake(asio::ssl::stream_base::server,
+                                    [self = this->shared_from_this()](beast::error_code ec) {
+                                        if (ec) {
+                                            spdlog::debug("http {}: TLS handshake: {}", self->peer_,
+                                                          ec.message());
+                                            self->close();
+                                            return;
+                                        }
+                                        self->read_header();
+                                    });
+        } else {
+            read_header();
+        }
+    }
+
+    void close() override {
+        if (closed_) {
+            return;
+        }
+        closed_ = true;
+        unsubscribe();
+        keepalive_.cancel();
+        beast::error_code ignored;
+        lowest(stream_).socket().shutdown(tcp::socket::shutdown_both, ignored);
+        lowest(stream_).socket().close(ignored);
+    }
+
+  private:
+    void unsubscribe() {
+        if (subscription_ != 0 && server_->backend != nullptr) {
+            server_->backend->unsubscribe(subscription_);
+        }
+        subscription_ = 0;
+    }
+
+    void read_header() {
+        if (closed_) {
+            return;
+        }
+        parser_.emplace();
+        parser_->header_limit(static_cast<std::uint32_t>(server_->config.max_request_bytes));
+        parser_->body_limit(server_->config.max_request_bytes);
+        lowest(stream_).expires_after(
+            std::chrono::milliseconds(static_cast<long>(server_->config.idle_s * 1000)));
+        bh::async_read_header(stream_, buffer_, *parser_,
+                              [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+                                  self->on_header(ec);
+                              });
+    }
+
+    void on_header(beast::error_code ec) {
+        if (closed_) {
+            return;
+        }
+        if (ec == bh::error::end_of_stream || ec == beast::error::timeout ||
+            ec == asio::error::eof || ec == asio::error::connection_reset ||
+            ec == asio::error::operation_aborted) {
+            close();
+            return;
+        }
+        if (ec == bh::error::header_limit || ec == bh::error::buffer_overflow) {
+            respond(json_error(431, "oversized",
+                               "the request's header is over " +
+                                   std::to_string(server_->config.max_request_bytes) + " bytes",
+                               true));
+            return;
+        }
+        if (ec == bh::error::body_limit) {
+            respond(too_large());
+            return;
+        }
+        if (ec) {
+            respond(
+                json_error(400, "bad_request", "not an HTTP/1.1 request: " + ec.message(), true));
+            return;
+        }
+        auto& req = parser_->get();
+        const auto fields = static_cast<std::size_t>(std::distance(req.begin(), req.end()));
+        if (fields > server_->config.max_header_fields) {
+            respond(json_error(431, "oversized",
+                               "the request has " + std::to_string(fields) +
+                                   " header fields; at most " +
+                                   std::to_string(server_->config.max_header_fields),
+                               true));
+            return;
+        }
+        // What follows the header unread (a body we refuse) would be taken for the next
+        // request: a refusal before the body closes the connection.
+        const bool body_pending = !parser_->is_done();
+        auto routed = route(view(req.method_string()), view(req.target()));
+        if (const auto* e = std::get_if<RouteError>(&routed)) {
+            respond(json_error(e->status, e->status == 405 ? "method_not_allowed" : "not_found",
+                               e->message, body_pending));
+            return;
+        }
+        route_ = std::get<Route>(std::move(routed));
+        if (route_.need) {
+            const std::string_view a = view(req[bh::field::authorization]);
+            constexpr std::string_view kBearer = "Bearer ";
+            std::optional<Principal> who;
+            if (a.size() > kBearer.size() && a.substr(0, kBearer.size()) == kBearer &&
+                server_->backend != nullptr) {
+                who = server_->backend->authenticate(a.substr(kBearer.size()));
+            }
+            if (!who) {
+                spdlog::info("http {}: {} {}: {}", peer_, view(req.method_string()), route_.verb,
+                             a.empty() ? "no token" : "an unknown token");
+                respond(json_error(401, "unauthorized",
+                                   a.empty() ? "this route needs Authorization: Bearer TOKEN"
+                                             : "the token is not known (revoked, or mistyped)",
+                                   body_pending));
+                return;
+            }
+            if (static_cast<int>(who->scope) < static_cast<int>(*route_.need)) {
+                spdlog::info("http {}: token {} ({}) refused {} {}", peer_, who->name,
+                             to_string(who->scope), view(req.method_string()), view(req.target()));
+                respond(json_error(403, "forbidden",
+                                   "token " + who->name + " has scope " +
+                                       std::string{to_string(who->scope)} + "; " +
+                                       std::string{view(req.method_string())} + " " +
+                                       std::string{view(req.target())} + " needs " +
+                                       std::string{to_string(*route_.need)},
+                                   body_pending));
+                return;
+            }
+            principal_ = std::move(*who);
+        }
+        if (body_pending) {
+            if (req[bh::field::expect] == "100-continue") {
+                // curl waits for this before it sends a body over 1 KiB.
+                auto cont =
+                    std::make_shared<bh::response<bh::empty_body>>(bh::status::continue_, 11);
+                bh::async_write(
+                    stream_, *cont,
+                    [self = this->shared_from_this(), cont](beast::error_code e, std::size_t) {
+                        if (e) {
+                            self->close();
+                            return;
+                        }
+                        self->read_body();
+                    });
+                return;
+            }
+            read_body();
+            return;
+        }
+        handle();
+    }
+
+    void read_body() {
+        bh::async_read(stream_, buffer_, *parser_,
+                       [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+                           if (self->closed_) {
+                               return;
+                           }
+                           if (ec == bh::error::body_limit) {
+                               self->respond(self->too_large());
+                               return;
+                           }
+                           if (ec) {
+                               self->close();
+                               return;
+                           }
+                           self->handle();
+                       });
+    }
+
+    Response too_large() const {
+        return json_error(413, "oversized",
+                          "the request's body is over " +
+                              std::to_string(server_->config.max_request_bytes) + " bytes",
+                          true);
+    }
+
+    void handle() {
+        auto& req = parser_->get();
+        keep_alive_ = req.keep_alive();
+        switch (route_.shape) {
+            case Shape::healthz:
+                respond({200, "application/json", R"({"ok":true})"});
+                return;
+            case Shape::dashboard:
+                respond({200, "text/html; charset=utf-8", std::string{dashboard_html()}});
+                return;
+            case Shape::metrics:
+                respond({200, "text/plain; version=0.0.4; charset=utf-8",
+                         server_->backend != nullptr ? server_->backend->metrics() : ""});
+                return;
+            case Shape::events:
+                start_events();
+                return;
+            default:
+                break;
+        }
+        if (route_.post) {
+            const std::string_view type = view(req[bh::field::content_type]);
+            if (!req.body().empty() && type.substr(0, 16) != "application/json") {
+                respond(json_error(415, "bad_request",
+                                   "the body must be Content-Type: application/json"));
+                return;
+            }
+        }
+        std::string why;
+        auto line = request_line(route_, req.body(), principal_, why);
+        if (!line) {
+            respond(json_error(400, "bad_request", why));
+            return;
+        }
+        if (route_.post) {
+            spdlog::info("http {}: token {} (operator {}): {} {}", peer_, principal_.name,
+                         principal_.operator_name, view(req.method_string()), view(req.target()));
+        }
+        server_->backend->request(
+            std::move(*line),
+            [self = this->shared_from_this()](std::string reply) { self->on_reply(reply); });
+    }
+
+    void on_reply(const std::string& line) {
+        if (closed_) {
+            return;
+        }
+        Json reply = Json::parse(line, nullptr, false);
+        if (reply.is_discarded() || !reply.is_object()) {
+            respond(json_error(500, "internal", "the daemon's reply is not JSON"));
+            return;
+        }
+        reply.erase("id");
+        if (!reply.value("ok", false)) {
+            const std::string code = reply.contains("error") && reply["error"].is_object()
+                                         ? reply["error"].value("code", "internal")
+                                         : "internal";
+            respond({status_for(code), "application/json", dump(reply)});
+            return;
+        }
+        try {
+            switch (route_.shape) {
+                case Shape::stations:
+                case Shape::sessions: {
+                    const char* key = route_.shape == Shape::stations ? "stations" : "sessions";
+                    respond(
+                        {200, "application/json", dump(Json{{"ok", true}, {key, reply.at(key)}})});
+                    return;
+                }
+                case Shape::raw_csv:
+                    respond(
+                        {200, "text/csv; charset=utf-8", reply.at("raw_csv").get<std::string>()});
+                    return;
+                case Shape::pdf: {
+                    auto pdf = decode_base64(reply.at("pdf_base64").get<std::string>());
+                    if (!pdf) {
+                        respond(json_error(500, "internal", pdf.error().describe()));
+                        return;
+                    }
+                    respond({200, "application/pdf", std::move(pdf.value())});
+                    return;
+                }
+                case Shape::xml:
+                    respond({200, "application/xml; charset=utf-8",
+                             reply.at("xml").get<std::string>()});
+                    return;
+                default:
+                    respond({route_.success, "application/json", dump(reply)});
+                    return;
+            }
+        } catch (const Json::exception& e) {
+            respond(json_error(500, "internal",
+                               std::string{"the daemon's reply lacks a field: "} + e.what()));
+        }
+    }
+
+    static std::string dump(const Json& j) {
+        return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+
+    void respond(Response r) {
+        if (closed_) {
+            return;
+        }
+        auto res =
+            std::make_shared<bh::response<bh::string_body>>(static_cast<bh::status>(r.status), 11);
+        res->set(bh::field::server, "gyrocald");
+        res->set(bh::field::content_type, r.content_type);
+        res->set(bh::field::cache_control, "no-store");
+        res->set("X-Content-Type-Options", "nosniff");
+        res->set("Referrer-Policy", "no-referrer");
+        if (route_.shape == Shape::dashboard) {
+            res->set("Content-Security-Policy", kDashboardPolicy);
+        }
+        if (r.challenge) {
+            res->set(bh::field::www_authenticate, R"(Bearer realm="gyrocald")");
+        }
+        const bool close_after = r.close || !keep_alive_;
+        res->keep_alive(!close_after);
+        res->body() = std::move(r.body);
+        res->prepare_payload();
+        lowest(stream_).expires_after(kWriteTime);
+        bh::async_write(
+            stream_, *res,
+            [self = this->shared_from_this(), res, close_after](beast::error_code ec, std::size_t) {
+                if (ec || close_after) {
+                    self->close();
+                    return;
+                }
+                self->route_ = {};
+                self->principal_ = {};
+                self->read_header();
+            });
+    }
+
+    // ---- Server-Sent Events ----
+
+    void start_events() {
+        std::string error;
+        std::weak_ptr<Connection> weak = this->shared_from_this();
+        subscription_ = server_->backend->subscribe(
+            route_.session,
+            [weak](std::string_view kind, std::string_view line) {
+                const auto self = weak.lock();
+                return self && self->push_event(kind, line);
+            },
+            error);
+        if (subscription_ == 0) {
+            on_reply(error);
+            return;
+        }
+        // The stream is the rest of the connection: no length, closed by either side.
+        lowest(stream_).expires_never();
+        std::string head =
+            "HTTP/1.1 200 OK\r\nServer: gyrocald\r\nContent-Type: text/event-stream; "
+            "charset=utf-8\r\nCache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\n"
+            "Connection: close\r\n\r\n: subscribed\n\n";
+        queue(std::move(head));
+        watch_close();
+        keepalive();
+    }
+
+    bool push_event(std::string_view kind, std::string_view line) {
+        if (closed_) {
+            return false;
+        }
+        while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) {
+            line.remove_suffix(1);
+        }
+        std::string text;
+        text.reserve(line.size() + kind.size() + 16);
+        text.append("event: ").append(kind).append("\ndata: ").append(line).append("\n\n");
+        if (queued_ + text.size() > server_->config.subscriber_queue_bytes) {
+            spdlog::warn("http {}: an event stream fell {} bytes behind; closed", peer_, queued_);
+            close();
+            return false;
+        }
+        queue(std::move(text));
+        return true;
+    }
+
+    void queue(std::string text) {
+        queued_ += text.size();
+        out_.push_back(std::move(text));
+        write_next();
+    }
+
+    void write_next() {
+        if (writing_ || out_.empty() || closed_) {
+            return;
+        }
+        writing_ = true;
+        asio::async_write(stream_, asio::buffer(out_.front()),
+                          [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+                              self->writing_ = false;
+                              if (ec || self->closed_) {
+                                  self->close();
+                                  return;
+                              }
+                              self->queued_ -= self->out_.front().size();
+                              self->out_.pop_front();
+                              self->write_next();
+                          });
+    }
+
+    // A stream's client sends nothing more: anything it sends, or its close, ends the stream.
+    void watch_close() {
+        stream_.async_read_some(
+            asio::buffer(sink_),
+            [self = this->shared_from_this()](beast::error_code, std::size_t) { self->close(); });
+    }
+
+    void keepalive() {
+        keepalive_.expires_after(
+            std::chrono::milliseconds(static_cast<long>(server_->config.keepalive_s * 1000)));
+        keepalive_.async_wait(
+            [weak = std::weak_ptr<Connection>(this->shared_from_this())](beast::error_code ec) {
+                const auto self = weak.lock();
+                if (ec || !self || self->closed_) {
+                    return;
+                }
+                if (self->out_.empty()) {
+                    self->queue(": keep-alive\n\n");
+                }
+                self->keepalive();
+            });
+    }
+
+    std::shared_ptr<HttpServer::Impl> server_;
+    Stream stream_;
+    std::uint64_t id_;
+    std::string peer_;
+    beast::flat_buffer buffer_;
+    std::optional<bh::request_parser<bh::string_body>> parser_;
+    Route route_;
+    Principal principal_;
+    bool keep_alive_ = true;
+    bool closed_ = false;
+    // The event stream.
+    std::size_t subscription_ = 0;
+    std::deque<std::string> out_;
+    std::size_t queued_ = 0;
+    bool writing_ = false;
+    std::array<char, 256> sink_{};
+    asio::steady_timer keepalive_;
+};
+
+}  // namespace
+
+void HttpServer::Impl::accept() {
+    acceptor.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket s) {
+        if (self->backend == nullptr || ec == asio::error::operation_aborted) {
+            return;
+        }
+        if (ec) {
+            // Out of descriptors (EMFILE) and the like: the listener is fine; wait and go on.
+            spdlog::warn("http: accept: {}; retrying in 100 ms", ec.message());
+            self->retry.expires_after(std::chrono::milliseconds(100));
+            self->retry.async_wait([self](beast::error_code e) {
+                if (!e && self->backend != nullptr) {
+                    self->accept();
+                }
+            });
+            return;
+        }
+        beast::error_code peer_ec;
+        const auto remote = s.remote_endpoint(peer_ec);
+        const std::string peer = peer_ec ? "(unknown)" : remote.address().to_string();
+        const auto& c = self->config;
+        if (self->open >= c.max_connections ||
+            self->per_client[peer] >= c.max_connections_per_client) {
+            if (self->per_client[peer] == 0) {
+                self->per_client.erase(peer);
+            }
+            ++self->refused;
+            const auto now = std::chrono::steady_clock::now();
+            if (now - self->last_refusal_log > std::chrono::seconds(10)) {
+                spdlog::warn(
+                    "http: {} refused: {} connections open (at most {}, {} per client; "
+                    "{} refused since the last such line)",
+                    peer, self->open, c.max_connections, c.max_connections_per_client,
+                    self->refused);
+                self->last_refusal_log = now;
+                self->refused = 0;
+            }
+            // One line it may read, never waited for, then closed.
+            const std::string busy = error_body("busy", "too many connections; try again later");
+            const std::string text =
+                "HTTP/1.1 503 Service Unavailable\r\nContent-Type: "
+                "application/json\r\nConnection: close\r\nContent-Length: " +
+                std::to_string(busy.size()) + "\r\n\r\n" + busy;
+            beast::error_code ignored;
+            s.non_blocking(true, ignored);
+            s.write_some(asio::buffer(text), ignored);
+            s.close(ignored);
+        } else {
+            ++self->open;
+            ++self->per_client[peer];
+            const std::uint64_t id = self->next_id++;
+            std::shared_ptr<ConnectionBase> conn;
+            if (self->tls) {
+                auto tc = std::make_shared<Connection<beast::ssl_stream<beast::tcp_stream>>>(
+                    self,
+                    beast::ssl_stream<beast::tcp_stream>(beast::tcp_stream(std::move(s)),
+                                                         *self->tls),
+                    id, peer);
+                tc->start();
+                conn = tc;
+            } else {
+                auto pc = std::make_shared<Connection<beast::tcp_stream>>(
+                    self, beast::tcp_stream(std::move(s)), id, peer);
+                pc->start();
+                conn = pc;
+            }
+            self->connections.emplace(id, conn);
+        }
+        self->accept();
+    });
+}
+
+HttpServer::HttpServer(asio::io_context& io, HttpConfig config, Backend& backend)
+    : impl_(std::make_shared<Impl>(io, std::move(config), backend)) {}
+
+HttpServer::~HttpServer() {
+    stop();
+}
+
+Result<void> HttpServer::listen() {
+    auto& s = *impl_;
+    const std::string where = s.config.host + ":" + std::to_string(s.config.port);
+    if (s.config.tls) {
+        const auto& t = *s.config.tls;
+        try {
+            s.tls.emplace(asio::ssl::context::tls_server);
+            s.tls->set_options(asio::ssl::context::default_workarounds |
+                               asio::ssl::context::no_sslv2 | asio::ssl::context::no_sslv3 |
+                               asio::ssl::context::no_tlsv1 | asio::ssl::context::no_tlsv1_1 |
+                               asio::ssl::context::single_dh_use);
+        } catch (const boost::system::system_error& e) {
+            return make_error(Errc::io, std::string{"http.tls: "} + e.what());
+        }
+        boost::system::error_code ec;
+        s.tls->use_certificate_chain_file(t.cert.string(), ec);
+        if (ec) {
+            return make_error(Errc::io, "http.tls.cert: " + t.cert.string() + ": " + ec.message());
+        }
+        s.tls->use_private_key_file(t.key.string(), asio::ssl::context::pem, ec);
+        if (ec) {
+            return make_error(Errc::io, "http.tls.key: " + t.key.string() + ": " + ec.message());
+        }
+    }
+    boost::system::error_code ec;
+    const auto address = asio::ip::make_address(s.config.host, ec);
+    if (ec) {
+        return make_error(Errc::invalid_argument,
+                          "http.listen: " + s.config.host + " is not an IP address");
+    }
+    const tcp::endpoint endpoint{address, s.config.port};
+    s.acceptor.open(endpoint.protocol(), ec);
+    if (!ec) {
+        s.acceptor.set_option(asio::socket_base::reuse_address(true), ec);
+    }
+    if (!ec) {
+        s.acceptor.bind(endpoint, ec);
+    }
+    if (!ec) {
+        s.acceptor.listen(asio::socket_base::max_listen_connections, ec);
+    }
+    if (ec) {
+        return make_error(Errc::io, "http.listen " + where + ": " + ec.message());
+    }
+    s.port = s.acceptor.local_endpoint(ec).port();
+    spdlog::info("http: listening on {}{}:{} ({}; at most {} connections, {} per client)",
+                 s.tls ? "https://" : "http://",
+                 address.is_v6() ? "[" + s.config.host + "]" : s.config.host, s.port,
+                 s.tls ? "TLS" : "plain", s.config.max_connections,
+                 s.config.max_connections_per_client);
+    s.accept();
+    return {};
+}
+
+std::uint16_t HttpServer::port() const {
+    return impl_->port;
+}
+
+void HttpServer::stop() {
+    auto& s = *impl_;
+    if (s.backend == nullptr) {
+        return;
+    }
+    boost::system::error_code ignored;
+    s.acceptor.close(ignored);
+    s.retry.cancel();
+    // Collected first: closing one may end it, and it erases itself from the map.
+    std::vector<std::shared_ptr<ConnectionBase>> open;
+    for (const auto& [id, weak] : s.connections) {
+        if (auto c = weak.lock()) {
+            open.push_back(std::move(c));
+        }
+    }
+    for (const auto& c : open) {
+        c->close();
+    }
+    s.backend = nullptr;
+}
+
+}  // namespace gyrocal::http
