@@ -13,6 +13,7 @@ GYROCAL_PACKAGES=(
     libxml2-dev libxml2-utils
     libgtest-dev libgmock-dev
     mbpoll sqlite3
+    chromium chromium-driver python3-selenium
     scdoc man-db dpkg-dev lintian mmdebstrap
 )
 

@@ -261,6 +261,8 @@ def run_fake(build, source, outdir):
 
 
 # A session of tens of seconds at sim_speed SPEED: E runs, a Bs series, the prompt, E runs.
+# `gyrocal validate` plans it at 97 s of station time to the prompt and 174.5 s in all: at
+# SPEED 4, 24 s of real time before the prompt and 19 s after it.
 DASHBOARD_PROCEDURE = """\
 procedure: dashboard
 spec_clause: "7.4"
@@ -345,8 +347,8 @@ def run_daemon(build, source, outdir):
                 if time.time() > deadline:
                     raise AssertionError(f"no HTTP on {base}; log: {d.log_text()}")
                 time.sleep(0.1)
+        driver = browser()  # first: Chromium's start-up must not eat the time before the prompt
         session = d.start_session("test/dashboard")
-        driver = browser()
         # DASHBOARD_PROCEDURE: four E runs (one reading each), then one Bs run of 1 + 5
         # readings, before its prompt.
         exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6))

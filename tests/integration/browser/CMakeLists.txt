@@ -1,0 +1,16 @@
+# Issue 13: the dashboard page in headless Chromium through selenium (Debian's chromium,
+# chromium-driver and python3-selenium, which live in /usr/bin/python3's dist-packages). One
+# test against the stand-in fake_console.py (the README contract alone), one against
+# gyrocald's own HTTP front. Exit 77 is a skip with its reason: no browser, or no HTTP front.
+set(_browser_python /usr/bin/python3)
+set(_shots ${CMAKE_CURRENT_BINARY_DIR}/dashboard-screenshots)
+
+add_test(NAME browser.dashboard_fake
+         COMMAND ${_browser_python} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.py fake
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_shots}/fake)
+add_test(NAME browser.dashboard
+         COMMAND ${_browser_python} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.py daemon
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_shots}/daemon)
+set_tests_properties(browser.dashboard_fake browser.dashboard PROPERTIES
+                     LABELS "integration;browser" SKIP_RETURN_CODE 77)
+gyrocal_test_timeout(180 browser.dashboard_fake browser.dashboard)
