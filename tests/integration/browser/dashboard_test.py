@@ -204,6 +204,10 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None)
 
     # The control token, pasted in the page.
     field = driver.find_element(By.ID, "token-input")
+    # Folded away while a token works (selenium's is_displayed() says yes inside a closed
+    # <details>, so ask the element).
+    if not driver.execute_script("return document.getElementById('token-box').open"):
+        driver.find_element(By.ID, "token-toggle").click()
     field.send_keys(control)
     driver.find_element(By.ID, "token-use").click()
     wait(driver, 15, "the stream with the control token", lambda d: d.find_element(
