@@ -100,7 +100,8 @@ std::string read_text_file(const std::string& path, std::size_t limit, std::stri
     return text;
 }
 
-Result<void> write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+Result<void> write_file_atomically(const std::filesystem::path& path, std::string_view bytes,
+                                   std::optional<std::filesystem::perms> mode) {
     // Same directory as the target, so the rename cannot cross file systems.
     std::filesystem::path tmp = path;
     tmp.replace_filename("." + path.filename().string() + ".tmp");
@@ -110,10 +111,15 @@ Result<void> write_file_atomically(const std::filesystem::path& path, std::strin
         return make_error(Errc::io, "cannot write " + path.string() + ": " + why);
     };
     {
-        Fd f{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)};
+        const auto bits = mode ? static_cast<mode_t>(*mode) : mode_t{0644};
+        Fd f{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, bits)};
         if (f.fd < 0) {
             return make_error(Errc::io,
                               "cannot write " + path.string() + ": " + std::strerror(errno));
+        }
+        // O_CREAT's mode goes through the umask and leaves a stale temporary's as it was.
+        if (mode && ::fchmod(f.fd, bits) != 0) {
+            return fail(std::strerror(errno));
         }
         std::size_t done = 0;
         while (done < bytes.size()) {

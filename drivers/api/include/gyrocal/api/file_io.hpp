@@ -10,11 +10,14 @@
 // write_file_atomically: an output (raw.csv, results.json, the certificate) written through
 // ".NAME.tmp" beside it, flushed to the disk (fsync) and renamed over it, so that a reader, or
 // the next start after a power cut, sees the old file or the whole new one, never half; on a
-// failure the temporary is removed and the target untouched.
+// failure the temporary is removed and the target untouched. With `mode` the temporary, and
+// so the file, gets exactly those permissions (fchmod, whatever the umask or a stale
+// temporary's mode), before a byte is written: the tokens file is 0600 (README "Tokens").
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -31,6 +34,7 @@ std::string read_text_file(const std::string& path, std::size_t limit, std::stri
                                    std::uintmax_t size, std::size_t limit, std::string_view what);
 
 // Errc::io naming the file and the cause.
-Result<void> write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+Result<void> write_file_atomically(const std::filesystem::path& path, std::string_view bytes,
+                                   std::optional<std::filesystem::perms> mode = std::nullopt);
 
 }  // namespace gyrocal
