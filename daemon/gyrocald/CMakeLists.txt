@@ -5,13 +5,14 @@ add_library(gyrocal_daemon
     src/logging.cpp
     src/sd_notify.cpp
     src/issue.cpp
-    src/server.cpp)
+    src/server.cpp
+    src/token_verbs.cpp)
 add_library(gyrocal::daemon ALIAS gyrocal_daemon)
 target_include_directories(gyrocal_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_daemon
     PUBLIC gyrocal::session gyrocal::station gyrocal::control_protocol gyrocal::journal gyrocal::api
-           Boost::headers
+           gyrocal::tokens Boost::headers
     PRIVATE gyrocal::engine spdlog::spdlog yaml-cpp gyrocal_warnings)
 
 # GCC 12 at -O2 reports a null dereference inside Boost.Asio's scheduler (inlined into our

@@ -35,6 +35,7 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     };
     required_path("socket", c.socket);
     required_path("database", c.database);
+    c.tokens_file = c.database.parent_path() / "tokens.json";
     required_path("stations", c.stations);
     required_path("procedures", c.procedures);
     c.socket_group = r.string("socket_group");

@@ -1,10 +1,10 @@
 // gyrocald: the station daemon. `gyrocald --config FILE` (see config/gyrocald.yaml.in).
 //
 // Start-up order: the config (exit 2 on any error, before anything else happens; --check then
-// checks every station file and stops), the log,
-// the journal, the plugins, the stations (their drivers connected once), the unfinished
-// sessions resumed, the socket; then READY=1 to systemd. SIGTERM and SIGINT stop every
-// session's table, checkpoint it and exit 0.
+// checks every station file and the tokens file and stops), the log, the journal, the plugins,
+// the tokens file (exit 2 when it is bad), the stations (their drivers connected once), the
+// unfinished sessions resumed, the socket; then READY=1 to systemd. SIGTERM and SIGINT stop
+// every session's table, checkpoint it and exit 0.
 
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
@@ -19,6 +19,7 @@
 #include <csignal>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "gyrocal/api/diagnostic.hpp"
@@ -28,6 +29,7 @@
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/daemon/server.hpp"
 #include "gyrocal/station/station.hpp"
+#include "gyrocal/tokens/token_store.hpp"
 
 namespace {
 
@@ -69,6 +71,14 @@ int check(const gyrocal::daemon::DaemonConfig& config, const std::string& config
         }
     }
     if (!valid) {
+        return kExitBadConfig;
+    }
+    try {
+        (void)gyrocal::tokens::TokenStore::load(config.tokens_file);
+    } catch (const gyrocal::InputError& e) {
+        for (const auto& d : e.diagnostics()) {
+            std::cerr << "gyrocald: error: " << d.describe() << "\n";
+        }
         return kExitBadConfig;
     }
     std::cout << config_file << ": valid\n";
@@ -154,7 +164,18 @@ int main(int argc, char** argv) {
                  config.database.string(), plugin_dir.string());
 
     boost::asio::io_context io;
-    gyrocal::daemon::Server server(io, config, std::move(journal.value()), registry);
+    // The server reads the tokens file (README "Tokens"): a bad one is a bad configuration.
+    std::unique_ptr<gyrocal::daemon::Server> owned;
+    try {
+        owned = std::make_unique<gyrocal::daemon::Server>(io, config, std::move(journal.value()),
+                                                          registry);
+    } catch (const gyrocal::InputError& e) {
+        for (const auto& d : e.diagnostics()) {
+            spdlog::critical("tokens: {}", d.describe());
+        }
+        return kExitBadConfig;
+    }
+    gyrocal::daemon::Server& server = *owned;
     // Before any session thread starts: a SIGTERM from here on stops every table under control.
     boost::asio::signal_set signals(io, SIGTERM, SIGINT);
     server.probe_stations();

@@ -32,6 +32,7 @@
 #include "gyrocal/session/record_outputs.hpp"
 #include "gyrocal/station/station.hpp"
 #include "issue.hpp"
+#include "token_verbs.hpp"
 
 namespace gyrocal::daemon {
 
@@ -153,6 +154,7 @@ Server::Server(asio::io_context& io, DaemonConfig config, journal::Journal journ
                drivers::PluginRegistry& registry)
     : io_(io),
       config_(std::move(config)),
+      tokens_(tokens::TokenStore::load(config_.tokens_file)),
       journal_(std::move(journal)),
       registry_(registry),
       timer_(io),
@@ -855,6 +857,12 @@ std::string Server::dispatch(const std::shared_ptr<Client>& c, const control::Re
                 return certificate(id, r);
             } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {
                 return verify_chain(journal_, id, r.session);
+            } else if constexpr (std::is_same_v<T, control::TokenCreateRequest>) {
+                return token_create(tokens_, id, r, c->peer);
+            } else if constexpr (std::is_same_v<T, control::TokenListRequest>) {
+                return token_list(tokens_, id);
+            } else if constexpr (std::is_same_v<T, control::TokenRevokeRequest>) {
+                return token_revoke(tokens_, id, r, c->peer);
             } else if constexpr (std::is_same_v<T, control::SubscribeRequest>) {
                 if (r.session && !journal_.session(*r.session)) {
                     return control::encode_error(id, ErrorCode::not_found,

@@ -13,8 +13,9 @@ namespace gyrocal::control {
 namespace {
 
 constexpr std::array<std::string_view, kVerbs.size()> kVerbNames{
-    "start", "status",  "pause",       "resume",    "abort",  "confirm", "list",
-    "show",  "results", "certificate", "subscribe", "verify", "issue",
+    "start", "status",       "pause",      "resume",       "abort",     "confirm",
+    "list",  "show",         "results",    "certificate",  "subscribe", "verify",
+    "issue", "token_create", "token_list", "token_revoke",
 };
 
 std::string known_verbs() {
@@ -264,6 +265,8 @@ constexpr std::array<const char*, 1> kSessionFields{"session"};
 constexpr std::array<const char*, 2> kControlFields{"session", "operator"};
 constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "operator"};
 constexpr std::array<const char*, 3> kConfirmFields{"session", "prompt_id", "operator"};
+constexpr std::array<const char*, 3> kTokenCreateFields{"name", "scope", "operator"};
+constexpr std::array<const char*, 1> kTokenRevokeFields{"name"};
 
 std::span<const char* const> fields_of(Verb verb) {
     switch (verb) {
@@ -286,7 +289,12 @@ std::span<const char* const> fields_of(Verb verb) {
             return kPauseFields;
         case Verb::confirm:
             return kConfirmFields;
+        case Verb::token_create:
+            return kTokenCreateFields;
+        case Verb::token_revoke:
+            return kTokenRevokeFields;
         case Verb::list:
+        case Verb::token_list:
             return {};
     }
     return {};
@@ -404,6 +412,25 @@ Command read_command(Verb verb, FieldReader& in) {
             }
             return issue;
         }
+        case Verb::token_create: {
+            TokenCreateRequest create;
+            create.name = in.required_string("name");
+            if (create.name.size() > kMaxTokenNameBytes) {
+                in.reject("field \"name\" is " + std::to_string(create.name.size()) +
+                          " bytes, more than the limit of " + std::to_string(kMaxTokenNameBytes));
+            }
+            create.scope = in.required_string("scope");
+            if (!create.scope.empty() && create.scope != "view" && create.scope != "control" &&
+                create.scope != "admin") {
+                in.reject("field \"scope\" must be \"view\", \"control\" or \"admin\"");
+            }
+            create.operator_name = in.optional_string("operator");
+            return create;
+        }
+        case Verb::token_list:
+            return TokenListRequest{};
+        case Verb::token_revoke:
+            return TokenRevokeRequest{in.required_string("name")};
     }
     return ListRequest{};
 }
@@ -524,8 +551,15 @@ std::string encode_request(const Request& request) {
                                  std::is_same_v<T, AbortRequest>) {
                 out["session"] = command.session;
                 out["operator"] = command.operator_name;
-            } else if constexpr (std::is_same_v<T, ListRequest>) {
+            } else if constexpr (std::is_same_v<T, ListRequest> ||
+                                 std::is_same_v<T, TokenListRequest>) {
                 // no fields
+            } else if constexpr (std::is_same_v<T, TokenCreateRequest>) {
+                out["name"] = command.name;
+                out["scope"] = command.scope;
+                put_optional(out, "operator", command.operator_name);
+            } else if constexpr (std::is_same_v<T, TokenRevokeRequest>) {
+                out["name"] = command.name;
             } else if constexpr (std::is_same_v<T, CertificateRequest>) {
                 out["session"] = command.session;
                 if (command.xml) {

@@ -87,6 +87,39 @@ TEST(DecodeRequest, IssueRefusesAHalfCorrectionAndAnUnknownKind) {
     EXPECT_THAT(d.error().message, HasSubstr("\"correction\""));
 }
 
+TEST(DecodeRequest, TokenVerbs) {
+    EXPECT_EQ(
+        command_of<TokenCreateRequest>(R"({"verb":"token_create","name":"wall","scope":"view"})"),
+        (TokenCreateRequest{"wall", "view", std::nullopt}));
+    EXPECT_EQ(command_of<TokenCreateRequest>(
+                  R"({"verb":"token_create","name":"p","scope":"admin","operator":"Li Wei"})"),
+              (TokenCreateRequest{"p", "admin", "Li Wei"}));
+    EXPECT_EQ(verb_of(decode_ok(R"({"verb":"token_list"})").command), Verb::token_list);
+    EXPECT_EQ(command_of<TokenRevokeRequest>(R"({"verb":"token_revoke","name":"wall"})").name,
+              "wall");
+}
+
+TEST(DecodeRequest, TokenVerbsRefuseBadFields) {
+    auto e = decode_fails(R"({"verb":"token_create","name":"w","scope":"root"})");
+    EXPECT_EQ(e.code, ErrorCode::bad_request);
+    EXPECT_THAT(e.message, HasSubstr("\"scope\""));
+    e = decode_fails(R"({"verb":"token_create","name":"w"})");
+    EXPECT_THAT(e.message, HasSubstr("'scope' is missing"));
+    // 65 bytes: one past the README's 64.
+    e = decode_fails(R"({"verb":"token_create","scope":"view","name":")" + std::string(65, 'x') +
+                     "\"}");
+    EXPECT_THAT(e.message, HasSubstr("65 bytes, more than the limit of 64"));
+    EXPECT_TRUE(decode_request(R"({"verb":"token_create","scope":"view","name":")" +
+                               std::string(64, 'x') + "\"}"));
+    e = decode_fails(R"({"verb":"token_list","name":"w"})");
+    EXPECT_THAT(e.message,
+                HasSubstr("unknown field 'name' for verb 'token_list' (accepted: none)"));
+    e = decode_fails(R"({"verb":"token_revoke","name":"w","scope":"view"})");
+    EXPECT_THAT(e.message, HasSubstr("unknown field 'scope'"));
+    e = decode_fails(R"({"verb":"token_revoke","name":"a\u001b[2J"})");
+    EXPECT_THAT(e.message, HasSubstr("field 'name'"));
+}
+
 TEST(DecodeRequest, StartUnattendedDefaultsToFalse) {
     const auto start = command_of<StartRequest>(
         R"({"verb":"start","station":"s","procedure":"p","instrument_model":"m",)"
@@ -172,6 +205,10 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         VerifyRequest{"s"},
         IssueRequest{"s", "Li Wei", "o", std::nullopt, std::nullopt, std::nullopt},
         IssueRequest{"s", "Li Wei", "o", "GC-1", "substitution", "wrong serial"},
+        TokenCreateRequest{"wall", "view", std::nullopt},
+        TokenCreateRequest{"phone", "control", "Li Wei"},
+        TokenListRequest{},
+        TokenRevokeRequest{"wall"},
     };
     int n = 0;
     for (const auto& command : commands) {
@@ -320,7 +357,8 @@ TEST(DecodeRequest, UnknownVerbListsTheKnownOnes) {
     EXPECT_EQ(error.code, ErrorCode::unknown_verb);
     EXPECT_EQ(error.message,
               "unknown verb 'calibrate-everything' (known: start, status, pause, resume, abort, "
-              "confirm, list, show, results, certificate, subscribe, verify, issue)");
+              "confirm, list, show, results, certificate, subscribe, verify, issue, token_create, "
+              "token_list, token_revoke)");
 }
 
 TEST(DecodeRequest, MissingFieldIsNamedWithItsType) {

@@ -88,6 +88,7 @@ TEST(DaemonConfig, AFullFileReadsBackEveryKey) {
     ASSERT_TRUE(c.socket_group.has_value());
     EXPECT_EQ(*c.socket_group, "calibration");
     EXPECT_EQ(c.database, d / "state/journal.sqlite");
+    EXPECT_EQ(c.tokens_file, d / "state/tokens.json");  // README "Tokens": beside the journal
     ASSERT_TRUE(c.plugins.has_value());
     EXPECT_EQ(*c.plugins, "/opt/gyrocal/plugins");
     EXPECT_EQ(c.stations, d.parent_path() / "stations");
@@ -119,6 +120,7 @@ TEST(DaemonConfig, AMinimalFileKeepsTheDefaults) {
     const DaemonConfig c = load_daemon_config(dir.write("g.yaml", kMinimal));
     EXPECT_EQ(c.socket, "/run/g.sock");
     EXPECT_EQ(c.database, "/var/lib/g/journal.sqlite");
+    EXPECT_EQ(c.tokens_file, "/var/lib/g/tokens.json");
     EXPECT_EQ(c.stations, "/etc/g/stations");
     EXPECT_EQ(c.procedures, "/usr/share/g/procedures");
     EXPECT_FALSE(c.socket_group.has_value());

@@ -36,6 +36,9 @@ struct DaemonConfig {
     std::filesystem::path socket;
     std::optional<std::string> socket_group;
     std::filesystem::path database;
+    // The web console's tokens (README "Tokens"): their salted hashes. Default: beside the
+    // journal, `tokens.json` in the database's folder.
+    std::filesystem::path tokens_file;
     std::optional<std::filesystem::path> plugins;  // default: PluginRegistry::default_directory()
     std::filesystem::path stations;
     std::filesystem::path procedures;

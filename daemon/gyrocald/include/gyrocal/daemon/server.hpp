@@ -26,6 +26,7 @@
 #include "gyrocal/journal/journal.hpp"
 #include "gyrocal/session/session.hpp"
 #include "gyrocal/station/station.hpp"
+#include "gyrocal/tokens/token_store.hpp"
 
 namespace gyrocal::daemon {
 
@@ -66,6 +67,9 @@ class Server {
     void stop();
 
     const std::vector<StationInfo>& stations() const { return stations_; }
+    // The web console's tokens (README "Tokens"), loaded from config.tokens_file at
+    // construction (an InputError there is the constructor's). On the event loop only.
+    tokens::TokenStore& tokens() { return tokens_; }
 
   private:
     struct Client;
@@ -114,6 +118,7 @@ class Server {
 
     boost::asio::io_context& io_;
     DaemonConfig config_;
+    tokens::TokenStore tokens_;  // after config_, which names its file
     journal::Journal journal_;
     drivers::PluginRegistry& registry_;
     std::unique_ptr<boost::asio::local::stream_protocol::acceptor> acceptor_;

@@ -24,6 +24,10 @@
 //   verify       session: string
 //   issue        session, signatory, operator: string; replaces, correction ("amendment" or
 //                "substitution"), reason: string (a correction names all three)
+//   token_create name: string (at most kMaxTokenNameBytes); scope: "view", "control" or
+//                "admin"; operator: string (optional: the name) (README "Tokens")
+//   token_list   —
+//   token_revoke name: string
 //
 // A control verb's "operator" names who asks, and is required; the daemon refuses the request
 // (forbidden) when it is not the session's operator.
@@ -48,6 +52,9 @@ namespace gyrocal::control {
 // Objects and arrays a request may nest: a request is one flat object, so this is only a bound
 // on what a hostile line can make the parser and the DOM hold.
 inline constexpr std::size_t kMaxRequestDepth = 64;
+// A web console token's name (README "Tokens"): tokens::kMaxNameBytes, which the daemon checks
+// again.
+inline constexpr std::size_t kMaxTokenNameBytes = 64;
 
 enum class Verb {
     start,
@@ -63,12 +70,16 @@ enum class Verb {
     subscribe,
     verify,
     issue,
+    token_create,
+    token_list,
+    token_revoke,
 };
 
-inline constexpr std::array<Verb, 13> kVerbs{
-    Verb::start,     Verb::status, Verb::pause, Verb::resume,  Verb::abort,
-    Verb::confirm,   Verb::list,   Verb::show,  Verb::results, Verb::certificate,
-    Verb::subscribe, Verb::verify, Verb::issue,
+inline constexpr std::array<Verb, 16> kVerbs{
+    Verb::start,   Verb::status,       Verb::pause,      Verb::resume,
+    Verb::abort,   Verb::confirm,      Verb::list,       Verb::show,
+    Verb::results, Verb::certificate,  Verb::subscribe,  Verb::verify,
+    Verb::issue,   Verb::token_create, Verb::token_list, Verb::token_revoke,
 };
 
 std::string_view to_string(Verb verb);
@@ -153,10 +164,27 @@ struct IssueRequest {
     bool operator==(const IssueRequest&) const = default;
 };
 
+// A bearer token for the web console (README "Tokens"), shown once in the reply. The scope is
+// checked here to be one of the three; the name's rules are the token store's.
+struct TokenCreateRequest {
+    std::string name;
+    std::string scope;                         // "view", "control" or "admin"
+    std::optional<std::string> operator_name;  // "operator" on the wire; the name when absent
+    bool operator==(const TokenCreateRequest&) const = default;
+};
+struct TokenListRequest {
+    bool operator==(const TokenListRequest&) const = default;
+};
+struct TokenRevokeRequest {
+    std::string name;
+    bool operator==(const TokenRevokeRequest&) const = default;
+};
+
 // Alternatives in the order of Verb.
 using Command = std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
                              ConfirmRequest, ListRequest, ShowRequest, ResultsRequest,
-                             CertificateRequest, SubscribeRequest, VerifyRequest, IssueRequest>;
+                             CertificateRequest, SubscribeRequest, VerifyRequest, IssueRequest,
+                             TokenCreateRequest, TokenListRequest, TokenRevokeRequest>;
 
 Verb verb_of(const Command& command);
 

@@ -1,0 +1,21 @@
+#pragma once
+// The socket verbs behind `gyrocal token` (README "Tokens"): token_create, token_list and
+// token_revoke on the daemon's token store. Called by Server::dispatch on the event loop.
+// Apart from server.cpp so that the dispatch gains one line a verb.
+
+#include <string>
+
+#include "gyrocal/control/request.hpp"
+#include "gyrocal/tokens/token_store.hpp"
+
+namespace gyrocal::daemon {
+
+// `peer` is the client as the log names it ("uid 1000 (pid 4242)"). The token itself is in the
+// reply only, never in the log.
+std::string token_create(tokens::TokenStore& store, const control::Json& id,
+                         const control::TokenCreateRequest& r, const std::string& peer);
+std::string token_list(const tokens::TokenStore& store, const control::Json& id);
+std::string token_revoke(tokens::TokenStore& store, const control::Json& id,
+                         const control::TokenRevokeRequest& r, const std::string& peer);
+
+}  // namespace gyrocal::daemon
