@@ -186,6 +186,19 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *subscribe* [_SESSION_]
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.
 
+*token create* *--name* _NAME_ *--scope* _view_|_control_|_admin_ [*--operator* _O_]
+	Makes a bearer token for the web console (*gyrocald*(8), "Tokens" in the README) and
+	prints it alone on standard output, once: the daemon keeps only its salted SHA-256
+	hash. _view_ may read everything; _control_ also start, pause, resume, abort and
+	confirm, as the token's operator (default: its name); _admin_ also issue. A name is
+	printable UTF-8 of at most 64 bytes and unique; at most 256 tokens.
+
+*token list* [*--json*]
+	The tokens: name, scope, id, operator and creation time (never a hash).
+
+*token revoke* _NAME_
+	Revokes the token: it is refused from the next request on.
+
 *help*, *--help*
 	The usage text.
 

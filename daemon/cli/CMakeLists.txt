@@ -11,6 +11,7 @@ add_library(gyrocal_cli
     src/export_command.cpp
     src/query_commands.cpp
     src/run_command.cpp
+    src/token_commands.cpp
     src/validate_command.cpp
     src/verify_command.cpp
     src/watch_command.cpp)

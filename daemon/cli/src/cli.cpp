@@ -127,6 +127,10 @@ class Definitions {
     // group in the usage ("": hidden) and its action.
     CLI::App* command(const std::string& name, const std::string& summary,
                       const std::string& details, const char* group, Action action);
+    // A command under another (`token create`): its help and its action, no group of its own.
+    CLI::App* subcommand(CLI::App& parent, const std::string& name, const std::string& summary,
+                         Action action);
+    void token_commands();
     void offline_commands();
     void daemon_commands();
     void control_verb(const std::string& verb, const std::string& description);
@@ -153,6 +157,9 @@ class Definitions {
     std::optional<std::string> subscribe_;
     VerifyArgs verify_;
     IssueArgs issue_;
+    TokenArgs token_create_;
+    bool token_list_json_ = false;
+    std::string token_revoke_;
     std::optional<std::string> help_command_;
     std::string shell_;
 };
@@ -213,6 +220,55 @@ CLI::App* Definitions::command(const std::string& name, const std::string& summa
     sub->footer(details);  // not the program's footer, which it would inherit
     actions_.emplace(sub, std::move(action));
     return sub;
+}
+
+CLI::App* Definitions::subcommand(CLI::App& parent, const std::string& name,
+                                  const std::string& summary, Action action) {
+    CLI::App* sub = parent.add_subcommand(name, summary);
+    sub->footer("");
+    actions_.emplace(sub, std::move(action));
+    return sub;
+}
+
+// README "Tokens": the web console's bearer tokens, made by the daemon.
+void Definitions::token_commands() {
+    CLI::App* token =
+        app_.add_subcommand("token", "the web console's bearer tokens: create, list, revoke");
+    token->group(kDaemon);
+    token->footer(
+        "create prints the token alone on stdout, once: the daemon keeps only its salted\n"
+        "hash. A token's scope: view (every GET), control (also start, pause, resume,\n"
+        "abort, confirm, as its operator), admin (also issue).");
+    token->require_subcommand(1, 1);
+
+    CLI::App* create =
+        subcommand(*token, "create", "make a token and print it, once",
+                   [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {
+                       return token_create_command(token_create_, options, out, err);
+                   });
+    add_text(*create, "--name", token_create_.name, "the token's name (unique, at most 64 bytes)")
+        ->required()
+        ->type_name("NAME");
+    create->add_option("--scope", token_create_.scope, "what the token may do")
+        ->required()
+        ->check(CLI::IsMember({"view", "control", "admin"}));
+    add_optional(*create, "--operator", token_create_.operator_name,
+                 "the operator the token acts as (default its name)")
+        ->type_name("NAME");
+
+    CLI::App* list =
+        subcommand(*token, "list", "the tokens (never their hashes)",
+                   [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {
+                       return token_list_command(token_list_json_, options, out, err);
+                   });
+    add_json(*list, token_list_json_);
+
+    CLI::App* revoke =
+        subcommand(*token, "revoke", "revoke a token: refused from the next request on",
+                   [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {
+                       return token_revoke_command(token_revoke_, options, out, err);
+                   });
+    add_text(*revoke, "NAME", token_revoke_, "the token's name")->required();
 }
 
 void Definitions::offline_commands() {
@@ -461,6 +517,8 @@ void Definitions::daemon_commands() {
                  "read the SQLite journal itself (no daemon)")
         ->type_name("PATH");
     add_json(*verify, verify_.json);
+
+    token_commands();
 }
 
 void Definitions::control_verb(const std::string& verb, const std::string& description) {
@@ -489,7 +547,11 @@ const Action* Definitions::action() const {
     if (parsed.empty()) {
         return nullptr;
     }
-    const auto it = actions_.find(parsed.front());
+    const CLI::App* chosen = parsed.front();
+    while (!chosen->get_subcommands().empty()) {  // `token create`: the innermost
+        chosen = chosen->get_subcommands().front();
+    }
+    const auto it = actions_.find(chosen);
     return it == actions_.end() ? nullptr : &it->second;
 }
 
@@ -541,14 +603,21 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
             }
             return usage_error(err, "", e.what());
         }
+        // The innermost command parsed names the problem: `token create`.
+        CLI::App* chosen = parsed.front();
+        std::string name = chosen->get_name();
+        while (!chosen->get_subcommands().empty()) {
+            chosen = chosen->get_subcommands().front();
+            name += " " + chosen->get_name();
+        }
         // An unknown argument is the problem to name, even when a required option is missing
         // too (CLI11 checks requirements first).
-        const auto extras = parsed.front()->remaining();
+        const auto extras = chosen->remaining();
         if (!extras.empty() && dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) {
-            return usage_error(err, parsed.front()->get_name(),
+            return usage_error(err, name,
                                "The following argument was not expected: " + extras.front());
         }
-        return usage_error(err, parsed.front()->get_name(), e.what());
+        return usage_error(err, name, e.what());
     }
     if (definitions.version()) {
         out << "gyrocal " << control::current_version().release << "\n";  // project(VERSION)

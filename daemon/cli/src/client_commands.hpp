@@ -93,6 +93,13 @@ struct VerifyArgs {
     bool json = false;
 };
 
+// token create
+struct TokenArgs {
+    std::string name;
+    std::string scope;                         // view | control | admin
+    std::optional<std::string> operator_name;  // the name when absent (the daemon's default)
+};
+
 // The verbs.
 int start_command(const StartArgs& a, const ClientOptions& options, std::ostream& out,
                   std::ostream& err);
@@ -119,6 +126,14 @@ int subscribe_command(const std::optional<std::string>& session, const ClientOpt
 // The session's journal chain, by the daemon or (--journal PATH) from the file itself.
 int verify_command(const VerifyArgs& a, const ClientOptions& options, std::ostream& out,
                    std::ostream& err);
+
+// The web console's tokens (README "Tokens"): create prints the token alone on stdout.
+int token_create_command(const TokenArgs& a, const ClientOptions& options, std::ostream& out,
+                         std::ostream& err);
+int token_list_command(bool json, const ClientOptions& options, std::ostream& out,
+                       std::ostream& err);
+int token_revoke_command(const std::string& name, const ClientOptions& options, std::ostream& out,
+                         std::ostream& err);
 
 // The STATUS object (api.md) as the lines `gyrocal status` prints.
 void print_status(std::ostream& out, const control::Json& status);

@@ -125,8 +125,15 @@ std::string bash_completion(const CLI::App& app) {
         const OptionWords w = option_words(*sub);
         s << "        " << sub->get_name() << ")\n";
         option_case(s, w);
+        std::string inner;  // `token create|list|revoke`: completed right after the command
+        for (const CLI::App* command : sub->get_subcommands({})) {
+            append(inner, command->get_name());
+        }
         if (sub->get_name() == "help") {
             s << "            words=\"" << names << "\" ;;\n";
+        } else if (!inner.empty()) {
+            s << "            if [ \"$COMP_CWORD\" -eq $((i + 1)) ]; then words=\"" << inner
+              << "\"; else return; fi ;;\n";
         } else {
             s << "            if [[ \"$cur\" == -* ]]; then words=\"" << w.all << "\"; else "
               << (w.file_operand ? "_gyrocal_files -f; " : "") << "return; fi ;;\n";

@@ -21,8 +21,9 @@ gyrocal_daemon_test(lifecycle lifecycle_test.py)
 gyrocal_daemon_test(station station_test.py)
 gyrocal_daemon_test(verify verify_test.py)
 gyrocal_daemon_test(issue issue_test.py)
+gyrocal_daemon_test(tokens tokens_test.py)
 gyrocal_test_timeout(60 daemon.cli_flow daemon.bad_requests daemon.suspenders daemon.lifecycle
-                     daemon.station daemon.verify daemon.issue)
+                     daemon.station daemon.verify daemon.issue daemon.tokens)
 
 gyrocal_daemon_test(single_instance single_instance_test.py)
 

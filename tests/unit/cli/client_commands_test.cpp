@@ -440,5 +440,70 @@ TEST(ClientCommands, CertificateOfAnUnfinishedSessionIsNotFound) {
     EXPECT_FALSE(std::filesystem::exists(file));
 }
 
+// README "Tokens": the token alone on stdout, the warning that it is shown once on stderr.
+TEST(ClientCommands, TokenCreatePrintsTheTokenAloneAndSendsItsFields) {
+    const std::string token = "gct_0000abcd_" + std::string(43, 'A');
+    FakeDaemon daemon{{Exchange{"token_create",
+                                {test::ok({{"token", token},
+                                           {"name", "wall"},
+                                           {"scope", "control"},
+                                           {"operator", "Li Wei"},
+                                           {"created_at", "2026-01-05T10:00:00Z"}})}}}};
+    const Outcome o = gyrocal(daemon, {"token", "create", "--name", "wall", "--scope", "control",
+                                       "--operator", "Li Wei"});
+    EXPECT_EQ(o.code, kExitOk) << o.err;
+    EXPECT_EQ(o.out, token + "\n");
+    EXPECT_THAT(o.err, HasSubstr("shown once"));
+    EXPECT_THAT(o.err, Not(HasSubstr(token)));
+    ASSERT_EQ(daemon.requests().size(), 1U);
+    EXPECT_EQ(daemon.requests()[0], (Json{{"id", 1},
+                                          {"verb", "token_create"},
+                                          {"name", "wall"},
+                                          {"scope", "control"},
+                                          {"operator", "Li Wei"}}));
+}
+
+TEST(ClientCommands, TokenCreateUsageErrorsNameTheCommandAndSendNothing) {
+    FakeDaemon daemon{{}};
+    Outcome o = gyrocal(daemon, {"token", "create", "--name", "wall"});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_THAT(o.err, HasSubstr("gyrocal token create: --scope is required"));
+    o = gyrocal(daemon, {"token", "create", "--name", "wall", "--scope", "root"});
+    EXPECT_EQ(o.code, kExitBadInput);
+    o = gyrocal(daemon, {"token"});
+    EXPECT_EQ(o.code, kExitBadInput);
+    EXPECT_THAT(o.err, HasSubstr("gyrocal token:"));
+    EXPECT_EQ(daemon.connections(), 0);
+}
+
+TEST(ClientCommands, TokenListAndRevoke) {
+    FakeDaemon daemon{
+        {Exchange{
+             "token_list",
+             {test::ok({{"tokens", Json::array({Json{{"id", "1a2b3c4d"},
+                                                     {"name", "wall"},
+                                                     {"scope", "view"},
+                                                     {"operator", "wall"},
+                                                     {"created_at", "2026-01-05T10:00:00Z"}}})}})}},
+         Exchange{"token_list", {test::ok({{"tokens", Json::array()}})}},
+         Exchange{"token_revoke", {test::ok({{"name", "wall"}})}},
+         Exchange{"token_revoke", {test::error_reply("not_found", "no token named 'x'")}}}};
+    Outcome o = gyrocal(daemon, {"token", "list"});
+    EXPECT_EQ(o.code, kExitOk) << o.err;
+    EXPECT_THAT(o.out, HasSubstr("wall"));
+    EXPECT_THAT(o.out, HasSubstr("id 1a2b3c4d"));
+    EXPECT_THAT(o.out, HasSubstr("created 2026-01-05T10:00:00Z"));
+    o = gyrocal(daemon, {"token", "list"});
+    EXPECT_EQ(o.out, "no tokens\n");
+    o = gyrocal(daemon, {"token", "revoke", "wall"});
+    EXPECT_EQ(o.code, kExitOk) << o.err;
+    EXPECT_THAT(o.out, HasSubstr("'wall' revoked"));
+    o = gyrocal(daemon, {"token", "revoke", "x"});
+    EXPECT_EQ(o.code, kExitFailure);
+    EXPECT_THAT(o.err, HasSubstr("not_found"));
+    ASSERT_EQ(daemon.requests().size(), 4U);
+    EXPECT_EQ(daemon.requests()[2], (Json{{"id", 1}, {"verb", "token_revoke"}, {"name", "wall"}}));
+}
+
 }  // namespace
 }  // namespace gyrocal::cli

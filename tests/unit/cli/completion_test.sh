@@ -35,6 +35,10 @@ expect "--socket" gyrocal --so
 expect "--immediate" gyrocal pause s-1 --im
 expect "--journal --json" gyrocal verify s-1 --j
 expect "" gyrocal run --operator A
+# A command with commands under it (README "Tokens") completes their names, right after it.
+expect "create" gyrocal token cr
+expect "list" gyrocal --socket /tmp/s token l
+expect "" gyrocal token revoke l
 # A FILE option's value completes file names.
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
