@@ -111,6 +111,9 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
             t.reject_unknown();
             hc.tls = files;
         }
+        if (const auto v = h.string("tokens")) {
+            c.tokens_file = resolve(base, *v);
+        }
         if (const auto v = h.integer("max_connections", 1, 4096)) {
             hc.max_connections = static_cast<std::size_t>(*v);
         }

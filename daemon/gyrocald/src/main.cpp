@@ -24,12 +24,14 @@
 
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
+#include "gyrocal/http/http_server.hpp"
 #include "gyrocal/daemon/config.hpp"
 #include "gyrocal/daemon/logging.hpp"
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/daemon/server.hpp"
 #include "gyrocal/station/station.hpp"
 #include "gyrocal/tokens/token_store.hpp"
+#include "http_front.hpp"
 
 namespace {
 
@@ -185,12 +187,28 @@ int main(int argc, char** argv) {
         server.stop();
         return kExitFailure;
     }
+    // The web console (README "The web console"): a second front on the same sessions, only
+    // when configured. Declared after the server, so it goes first.
+    std::unique_ptr<gyrocal::daemon::HttpFront> front;
+    std::unique_ptr<gyrocal::http::HttpServer> web;
+    if (config.http) {
+        front = std::make_unique<gyrocal::daemon::HttpFront>(server);
+        web = std::make_unique<gyrocal::http::HttpServer>(io, *config.http, *front);
+        if (auto r = web->listen(); !r) {
+            spdlog::critical("{}", r.error().describe());
+            server.stop();
+            return kExitFailure;
+        }
+    }
     signals.async_wait([&](const boost::system::error_code& ec, int signo) {
         if (ec) {
             return;
         }
         spdlog::info("{}: stopping every table and checkpointing", strsignal(signo));
         gyrocal::daemon::sd_notify("STOPPING=1");
+        if (web) {
+            web->stop();
+        }
         server.stop();
         io.stop();
     });

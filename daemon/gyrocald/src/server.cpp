@@ -495,7 +495,7 @@ void Server::process(const std::shared_ptr<Client>& c) {
         } catch (...) {
             // handle() answers every std::exception itself; this is the last net, so that no
             // request, whatever it throws, ends the daemon.
-            spdlog::error("client {}: a request failed with an unknown exception", c->peer);
+            spdlog::error("client {}: a request failed with an unknown exception", c != nullptr ? c->peer : "the HTTP front");
             reply = control::encode_error(Json{}, ErrorCode::internal, "the request failed");
         }
         if (reply) {
@@ -930,11 +930,11 @@ std::string Server::dispatch(Client* c, const control::Request& request) {
             } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {
                 return verify_chain(journal_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::TokenCreateRequest>) {
-                return token_create(tokens_, id, r, c->peer);
+                return token_create(tokens_, id, r, c != nullptr ? c->peer : "the HTTP front");
             } else if constexpr (std::is_same_v<T, control::TokenListRequest>) {
                 return token_list(tokens_, id);
             } else if constexpr (std::is_same_v<T, control::TokenRevokeRequest>) {
-                return token_revoke(tokens_, id, r, c->peer);
+                return token_revoke(tokens_, id, r, c != nullptr ? c->peer : "the HTTP front");
             } else if constexpr (std::is_same_v<T, control::SubscribeRequest>) {
                 if (c == nullptr) {
                     return control::encode_error(id, ErrorCode::bad_request,

@@ -237,7 +237,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
                                    body_pending));
                 return;
             }
-            if (static_cast<int>(who->scope) < static_cast<int>(*route_.need)) {
+            if (!tokens::permits(who->scope, *route_.need)) {
                 spdlog::info("http {}: token {} ({}) refused {} {}", peer_, who->name,
                              to_string(who->scope), view(req.method_string()), view(req.target()));
                 respond(json_error(403, "forbidden",

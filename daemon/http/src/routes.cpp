@@ -48,18 +48,6 @@ int hex_value(char c) {
 
 }  // namespace
 
-std::string_view to_string(Scope s) {
-    switch (s) {
-        case Scope::view:
-            return "view";
-        case Scope::control:
-            return "control";
-        case Scope::admin:
-            return "admin";
-    }
-    return "view";
-}
-
 std::optional<std::string> percent_decode(std::string_view text) {
     std::string out;
     out.reserve(text.size());

@@ -10,11 +10,13 @@
 #include <string>
 #include <string_view>
 
+#include "gyrocal/tokens/token_store.hpp"
+
 namespace gyrocal::http {
 
 // A token's scope (README "Tokens"): each allows what the one before it does, and more.
-enum class Scope { view, control, admin };
-std::string_view to_string(Scope s);
+using tokens::Scope;
+using tokens::to_string;
 
 // Who a request's bearer token says is asking.
 struct Principal {
