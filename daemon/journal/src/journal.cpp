@@ -224,7 +224,10 @@ void check_same_file(const std::filesystem::path& path, const JournalFileId& id)
 }
 
 // BEGIN IMMEDIATE … COMMIT; rolled back unless committed. With `file`, checks first that the
-// journal's path still names the file it opened.
+// journal's path still names the file it opened. A committed transaction's time, from BEGIN
+// IMMEDIATE (so the wait for the write lock counts) to COMMIT's return (synchronous=FULL: the
+// WAL synced), goes to commit_latency_histogram(): what a runner waits for before it may move
+// on (README "Metrics": gyrocal_journal_commit_duration_seconds). A rolled-back one does not.
 class Transaction {
   public:
     Transaction(sqlite3* db, const std::filesystem::path& path, const JournalFileId* file = nullptr)
@@ -232,6 +235,7 @@ class Transaction {
         if (file != nullptr) {
             check_same_file(path, *file);
         }
+        begun_ = std::chrono::steady_clock::now();
         exec(db_, *path_, "BEGIN IMMEDIATE");
     }
     Transaction(const Transaction&) = delete;
@@ -244,12 +248,14 @@ class Transaction {
     void commit() {
         exec(db_, *path_, "COMMIT");
         active_ = false;
+        commit_latency_histogram().observe(std::chrono::steady_clock::now() - begun_);
     }
 
   private:
     sqlite3* db_;
     const std::filesystem::path* path_;
     bool active_ = true;
+    std::chrono::steady_clock::time_point begun_;
 };
 
 // Version 1 of the schema. The CHECKs mirror the enums of journal.hpp.
@@ -947,6 +953,10 @@ Journal::Journal(std::filesystem::path path, std::unique_ptr<sqlite3, Closer> db
 Journal::Journal(Journal&&) noexcept = default;
 Journal& Journal::operator=(Journal&&) noexcept = default;
 Journal::~Journal() = default;
+
+LatencyHistogram::Snapshot Journal::commit_latency() const {
+    return commit_latency_histogram().snapshot();
+}
 
 Result<Journal> Journal::open(const std::filesystem::path& path) {
     return guard([&]() -> Journal {

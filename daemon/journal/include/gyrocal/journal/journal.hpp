@@ -32,6 +32,7 @@
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/api/device.hpp"
 #include "gyrocal/api/result.hpp"
+#include "gyrocal/journal/latency_histogram.hpp"
 
 struct sqlite3;
 
@@ -255,6 +256,11 @@ class Journal {
     // this first and fails (Errc::io, with the reason) instead, and the daemon checks it every
     // few seconds.
     Result<void> check_file() const;
+
+    // Every write transaction committed in this process so far, by any Journal (each session
+    // opens its own connection): the process-wide commit_latency_histogram(), so one call on
+    // the daemon's journal covers the sessions' commits too. Any thread.
+    LatencyHistogram::Snapshot commit_latency() const;
 
     // PRAGMA values as the connection reports them (for checks and tests).
     Result<std::string> journal_mode() const;
