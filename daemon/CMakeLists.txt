@@ -1,4 +1,5 @@
 add_subdirectory(journal)
+add_subdirectory(metrics)
 add_subdirectory(protocol)
 add_subdirectory(session)
 add_subdirectory(gyrocald)

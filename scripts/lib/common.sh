@@ -12,7 +12,7 @@ GYROCAL_PACKAGES=(
     libcairo2-dev fonts-dejavu-core fonts-noto-cjk poppler-utils python3
     libxml2-dev libxml2-utils
     libgtest-dev libgmock-dev
-    mbpoll sqlite3
+    mbpoll sqlite3 prometheus
     scdoc man-db dpkg-dev lintian mmdebstrap
 )
 
