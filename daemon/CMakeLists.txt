@@ -1,5 +1,6 @@
 add_subdirectory(journal)
 add_subdirectory(protocol)
 add_subdirectory(session)
+add_subdirectory(alerts)
 add_subdirectory(gyrocald)
 add_subdirectory(cli)
