@@ -11,6 +11,7 @@ target_include_directories(gyrocal_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_daemon
     PUBLIC gyrocal::session gyrocal::station gyrocal::control_protocol gyrocal::journal gyrocal::api
+           gyrocal::alerts
            Boost::headers
     PRIVATE gyrocal::engine spdlog::spdlog yaml-cpp gyrocal_warnings)
 

@@ -129,6 +129,16 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
         s.error("humidity_high_pct", "the humidity band must be wider than twice its hysteresis");
     }
     s.reject_unknown();
+    r.skip("alerts");
+    if (r.has("alerts")) {
+        try {
+            c.alerts = alerts::parse_alerts(root["alerts"], name);
+        } catch (const InputError& e) {
+            for (const auto& d : e.diagnostics()) {
+                sink.add(d.where, d.field, d.message);
+            }
+        }
+    }
     r.reject_unknown();
     sink.throw_if_any();
     return c;

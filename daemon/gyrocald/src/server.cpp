@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 
+#include "gyrocal/alerts/alerts.hpp"
 #include "gyrocal/api/base64.hpp"
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/api/station_devices.hpp"
@@ -166,6 +167,9 @@ Server::Server(asio::io_context& io, DaemonConfig config, journal::Journal journ
         fd_share = std::max<std::size_t>(4, static_cast<std::size_t>(nofile.rlim_cur) / 2);
     }
     max_clients_ = std::min(config_.clients.max_connections, fd_share);
+    if (config_.alerts) {
+        alerts_ = std::make_unique<alerts::Alerts>(io_, *config_.alerts);
+    }
 }
 
 Server::~Server() {
@@ -622,7 +626,12 @@ void Server::on_event(const std::string& session, const std::string& kind,
             fields.contains("reason") && !fields["reason"].get<std::string>().empty() ? ": " : "",
             fields.contains("reason") ? fields["reason"].get<std::string>() : "");
     }
-    asio::post(io_, [this, session, line = std::move(line)] { broadcast(session, line); });
+    asio::post(io_, [this, session, kind, fields, line = std::move(line)] {
+        if (alerts_) {
+            alerts_->on_event(session, kind, fields);  // on the loop, as README "Alerts" says
+        }
+        broadcast(session, line);
+    });
 }
 
 void Server::broadcast(const std::string& session, const std::string& line) {
@@ -695,6 +704,9 @@ journal::SessionState Server::shown_state(const std::string& id, journal::Sessio
 void Server::tick() {
     sweep_clients();
     check_journal();
+    if (alerts_) {
+        alerts_->tick(std::chrono::steady_clock::now());  // prompt waiting, stall, summaries
+    }
     // Reap ended sessions, then tell systemd we live if every session's thread does.
     for (auto it = sessions_.begin(); it != sessions_.end();) {
         if (it->second->done()) {
@@ -778,6 +790,9 @@ void Server::stop() {
     sessions_.clear();
     for (const auto& c : std::vector<std::shared_ptr<Client>>(clients_.begin(), clients_.end())) {
         drop(c, "");
+    }
+    if (alerts_) {
+        alerts_->stop();
     }
 }
 

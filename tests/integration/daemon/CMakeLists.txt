@@ -32,3 +32,10 @@ foreach(check numbers names descriptors idle amplification abort_race journal_de
     gyrocal_daemon_test(hostile.${check} hostile_test.py ${check})
     gyrocal_test_timeout(120 daemon.hostile.${check})
 endforeach()
+
+# Issue 13: the alerts by webhook to a receiver on 127.0.0.1. `flapping` takes a real minute:
+# the rate limit's window is one.
+foreach(check three_losses flapping)
+    gyrocal_daemon_test(alerts.${check} alerts_test.py ${check})
+    gyrocal_test_timeout(150 daemon.alerts.${check})
+endforeach()

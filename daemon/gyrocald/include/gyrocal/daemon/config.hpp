@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "gyrocal/alerts/config.hpp"
 #include "gyrocal/session/suspenders.hpp"
 #include "gyrocal/station/laboratory.hpp"
 
@@ -49,6 +50,9 @@ struct DaemonConfig {
     // `laboratory: FILE`: who issues the certificates (README "Laboratory file"), read and
     // parsed with the configuration; every session snapshots it at start.
     std::optional<station::Laboratory> laboratory;
+    // `alerts:` (README "Alerts"): webhooks and commands for the unattended night; none when
+    // the key is absent.
+    std::optional<alerts::AlertsConfig> alerts;
 };
 
 // Relative paths resolve against the file's folder. Throws InputError.

@@ -27,6 +27,10 @@
 #include "gyrocal/session/session.hpp"
 #include "gyrocal/station/station.hpp"
 
+namespace gyrocal::alerts {
+class Alerts;
+}
+
 namespace gyrocal::daemon {
 
 struct StationInfo {
@@ -137,6 +141,7 @@ class Server {
     std::optional<std::chrono::microseconds> watchdog_;
     std::chrono::steady_clock::time_point last_ping_{};
     bool stopping_ = false;
+    std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is configured (README "Alerts")
 };
 
 }  // namespace gyrocal::daemon
