@@ -148,6 +148,36 @@ type or out of range. Relative paths resolve against the file's folder.
 		All clients' unread replies together; the client whose reply would pass it is
 		closed. In [64, 4194304]; default 32768.
 
+*alerts:*
+	Optional: alerts for the unattended night, by webhook or command; none without this
+	key. At least one webhook or command. Every key is optional:
+
+	*on*
+		The kinds that alert, a list of *suspended*, *resumed*, *fault*, *broken*,
+		*finished*, *prompt* and *stall*; default all seven.
+
+	*prompt_after_min*
+		A prompt unanswered this long alerts once (*prompt*). In [0.1, 10080]; default 10.
+
+	*stall_after_min*
+		A running session without a reading this long alerts once (*stall*). In [0.1,
+		10080]; default 15.
+
+	*per_minute*
+		Alerts of one session in any 60 s, summaries included. What is held back goes
+		out as one alert of kind *summary* counting it by kind. In [1, 60]; default 5.
+
+	*webhooks*
+		At most 16 of *{ url: http://HOST[:PORT][/PATH], timeout_s: 5 }*: an HTTP/1.1 POST
+		of the alert as JSON, bounded by *timeout_s* (in [0.1, 300]), retried at most
+		twice. *https://* is refused.
+
+	*commands*
+		At most 16 of *{ run: [PROGRAM, ARG...], timeout_s: 10 }*: PROGRAM an absolute
+		path, run without a shell, stdin _/dev/null_, the alert in GYROCAL_ALERT_KIND,
+		GYROCAL_ALERT_SESSION, GYROCAL_ALERT_REASON and GYROCAL_ALERT_JSON; killed after
+		*timeout_s* (in [0.1, 3600]); at most four at a time.
+
 # EXAMPLES
 
 The configuration the Debian package installs, without its comments:
