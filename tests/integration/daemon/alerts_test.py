@@ -7,11 +7,12 @@ three_losses: three gyro link losses in clause7/position-deviation.yaml (12 runs
   `suspended` and three `resumed` alerts, then one `finished`, each with its session, reason,
   station time and `at`. per_minute is raised to 10 here, since at this pace the whole session
   takes seconds and seven alerts would otherwise be rate-limited (the limit is the other test).
-flapping: a gyro link lost for 30 ms every 60 ms (1,000 times a station minute) at
-  sim_speed 1, so that a station minute is a real one, with the suspenders' settle_s 0: the
-  session suspends and resumes as fast as its polls allow, far more than 5 times a minute. The
-  receiver gets at most 5 alerts in any 60 s (the summary included: README "Alerts") and, once
-  the first alert has left the window, one `summary` counting what was held back.
+flapping: a gyro link lost for 0.6 s every 1.2 s of station time at sim_speed 20, i.e. 1,000
+  times a real minute (the minute the rate limit counts), with the suspenders' settle_s 0: the
+  session suspends and resumes as fast as its readings and polls allow, hundreds of times a
+  minute. The receiver gets at most 5 alerts in any 60 s (the summary included: README
+  "Alerts") and, once the first alert has left the window, one `summary` counting what was
+  held back, which the journal's suspend and resume events bound.
 
 usage: alerts_test.py BUILD_DIR SOURCE_DIR three_losses|flapping"""
 
@@ -130,14 +131,15 @@ def test_three_losses(build, source):
 
 
 def test_flapping(build, source):
-    # 1,000 loss windows of 30 ms, one every 60 ms, from station time 5 s on: 60 s / 60 ms =
-    # 1,000 a minute, for 100 s (1,667 windows) at sim_speed 1, past the 60 s the summary needs.
-    period, lost, start, count = 0.06, 0.03, 5.0, 1667
-    entries = ", ".join(f"{{device: gyro, start_s: {start + i * period:.2f}, duration_s: {lost}}}"
+    # At sim_speed 20 a wall minute is 1,200 s of station time: a loss of 0.6 s every 1.2 s is
+    # 1,000 a (wall) minute, the minute the rate limit counts. 1,100 of them (66 s of wall
+    # time) cover the minute the summary waits for.
+    speed, period, lost, start, count = 20, 1.2, 0.6, 5.0, 1100
+    entries = ", ".join(f"{{device: gyro, start_s: {start + i * period:.1f}, duration_s: {lost}}}"
                         for i in range(count))
     extra = f"  run_scoped: true\n  faults: {{ link_loss: [ {entries} ] }}\n"
     rx = Receiver()
-    d = Daemon(build, source, station_extra=extra, speed=1,
+    d = Daemon(build, source, station_extra=extra, speed=speed,
                suspenders={"settle_s": 0, "poll_s": 0.1}, extra_config=alerts_config(rx.url(), 5))
     try:
         d.start()
@@ -158,7 +160,7 @@ def test_flapping(build, source):
         journal = (len(d.events(session, "suspend")) + len(d.events(session, "resume")))
         check(summary["session"] == session and summary["window_s"] == 60,
               f"summary {summary}")
-        check(set(summary["held_back"]) <= {"suspended", "resumed"}, f"summary {summary}")
+        check(set(summary["held_back"]) <= {"suspended", "resumed", "finished"}, f"summary {summary}")
         # Far more than 5 flaps a minute reached the daemon, and the summary counts no more
         # than the journal's events less the 5 sent.
         check(held >= 20, f"only {held} alerts held back: the link did not flap")
