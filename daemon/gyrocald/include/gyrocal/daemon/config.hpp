@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "gyrocal/alerts/config.hpp"
 #include "gyrocal/http/config.hpp"
 #include "gyrocal/session/suspenders.hpp"
 #include "gyrocal/station/laboratory.hpp"
@@ -55,6 +56,9 @@ struct DaemonConfig {
     std::optional<station::Laboratory> laboratory;
     // `http:`: the web console (README "The web console"); no listener without it.
     std::optional<http::HttpConfig> http;
+    // `alerts:` (README "Alerts"): webhooks and commands for the unattended night; none when
+    // the key is absent.
+    std::optional<alerts::AlertsConfig> alerts;
 };
 
 // Relative paths resolve against the file's folder. Throws InputError.

@@ -29,6 +29,10 @@
 #include "gyrocal/station/station.hpp"
 #include "gyrocal/tokens/token_store.hpp"
 
+namespace gyrocal::alerts {
+class Alerts;
+}
+
 namespace gyrocal::daemon {
 
 struct StationInfo {
@@ -162,6 +166,7 @@ class Server {
     std::optional<std::chrono::microseconds> watchdog_;
     std::chrono::steady_clock::time_point last_ping_{};
     bool stopping_ = false;
+    std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is configured (README "Alerts")
 };
 
 }  // namespace gyrocal::daemon
