@@ -13,7 +13,7 @@ target_include_directories(gyrocal_daemon PUBLIC
 target_link_libraries(gyrocal_daemon
     PUBLIC gyrocal::session gyrocal::station gyrocal::control_protocol gyrocal::journal gyrocal::api
            gyrocal::http gyrocal::tokens gyrocal::alerts Boost::headers
-    PRIVATE gyrocal::engine spdlog::spdlog yaml-cpp gyrocal_warnings)
+    PRIVATE gyrocal::engine gyrocal::metrics spdlog::spdlog yaml-cpp gyrocal_warnings)
 
 # GCC 12 at -O2 reports a null dereference inside Boost.Asio's scheduler (inlined into our
 # files, so it is not silenced as a system header): a false positive in code we do not own.

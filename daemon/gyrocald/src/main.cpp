@@ -24,11 +24,11 @@
 
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/plugin_registry.hpp"
-#include "gyrocal/http/http_server.hpp"
 #include "gyrocal/daemon/config.hpp"
 #include "gyrocal/daemon/logging.hpp"
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/daemon/server.hpp"
+#include "gyrocal/http/http_server.hpp"
 #include "gyrocal/station/station.hpp"
 #include "gyrocal/tokens/token_store.hpp"
 #include "http_front.hpp"

@@ -28,6 +28,7 @@
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/metrics/metrics.hpp"
 #include "gyrocal/session/device_stats.hpp"
 #include "gyrocal/session/outputs.hpp"
 #include "gyrocal/session/record_outputs.hpp"
@@ -169,6 +170,8 @@ Server::Server(asio::io_context& io, DaemonConfig config, journal::Journal journ
         fd_share = std::max<std::size_t>(4, static_cast<std::size_t>(nofile.rlim_cur) / 2);
     }
     max_clients_ = std::min(config_.clients.max_connections, fd_share);
+    started_unix_s_ =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     if (config_.alerts) {
         alerts_ = std::make_unique<alerts::Alerts>(io_, *config_.alerts);
     }
@@ -499,7 +502,8 @@ void Server::process(const std::shared_ptr<Client>& c) {
         } catch (...) {
             // handle() answers every std::exception itself; this is the last net, so that no
             // request, whatever it throws, ends the daemon.
-            spdlog::error("client {}: a request failed with an unknown exception", c != nullptr ? c->peer : "the HTTP front");
+            spdlog::error("client {}: a request failed with an unknown exception",
+                          c != nullptr ? c->peer : "the HTTP front");
             reply = control::encode_error(Json{}, ErrorCode::internal, "the request failed");
         }
         if (reply) {
@@ -914,6 +918,20 @@ std::size_t Server::subscribe(const std::optional<std::string>& session, EventSi
 
 void Server::unsubscribe(std::size_t id) {
     listeners_.erase(id);
+}
+
+std::string Server::metrics() {
+    // The same bodies the socket's status and list give, so the page and the API agree.
+    const Json live = Json::parse(status(Json{}, control::StatusRequest{}));
+    const Json all = Json::parse(list(Json{}));
+    metrics::MetricsInput in;
+    in.version = control::current_version().release;
+    in.start_time_s = started_unix_s_;
+    in.live_sessions = live.value("sessions", Json::array());
+    in.sessions = all.value("sessions", Json::array());
+    in.stations = all.value("stations", Json::array());
+    in.commit_latency = journal_.commit_latency();
+    return metrics::render_metrics(in);
 }
 
 std::string Server::dispatch(Client* c, const control::Request& request) {

@@ -161,6 +161,9 @@ Result<void> Runner::run(StartAt from) {
     if (!devices_.turntable || !devices_.gyro) {
         return make_error(Errc::invalid_state, "the station needs a turntable and a gyro");
     }
+    // A runner after a pause, a fault or a suspension takes over the last one's devices, and
+    // that one's stop may still be braking the table.
+    const bool table_was_active = devices_.turntable->state() == drivers::DeviceState::active;
     for (drivers::Device* d : devices_.all()) {
         if (auto r = d->connect(); !r) {
             return make_error(r.error().code, d->name() + ": connect: " + r.error().message);
@@ -202,6 +205,11 @@ Result<void> Runner::run(StartAt from) {
         }
         if (from.station_time && clock_.is_virtual()) {
             static_cast<VirtualClock&>(clock_).advance_to(*from.station_time);
+        }
+    }
+    if (table_was_active) {
+        if (auto r = wait_at_rest(); !r) {
+            return r;
         }
     }
     start_ = clock_.now();
@@ -283,6 +291,32 @@ Result<void> Runner::execute(const engine::Op& op) {
             }
         },
         op.kind);
+}
+
+// An immediate pause stops the table with its deceleration, and an operator may resume before
+// it is still: a move commanded then is refused ("table is moving") and the session faults.
+// So a resumed runner first waits, on its own clock, for the table to stand still.
+Result<void> Runner::wait_at_rest() {
+    constexpr Seconds kBrakeBound{120.0};  // far beyond any table's deceleration from its top rate
+    const auto deadline = clock_.now() + std::chrono::duration_cast<Clock::duration>(kBrakeBound);
+    const auto poll = std::chrono::duration_cast<Clock::duration>(options_.status_poll);
+    while (true) {
+        const auto s = devices_.turntable->status();
+        if (!s) {
+            return make_error(s.error().code, "before resuming: " + s.error().message);
+        }
+        if (!s.value().moving) {
+            return {};
+        }
+        if (clock_.now() >= deadline) {
+            return make_error(Errc::timeout,
+                              "before resuming: the table did not stand still "
+                              "within 120 s of its stop");
+        }
+        if (auto w = wait_for(poll); !w) {
+            return w;
+        }
+    }
 }
 
 Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout,

@@ -40,3 +40,9 @@ foreach(check three_losses flapping)
     gyrocal_daemon_test(alerts.${check} alerts_test.py ${check})
     gyrocal_test_timeout(150 daemon.alerts.${check})
 endforeach()
+
+# Issue 13: the web console over HTTP and HTTPS against the socket's answers.
+foreach(mode plain tls)
+    gyrocal_daemon_test(http.${mode} http_test.py ${mode})
+    gyrocal_test_timeout(300 daemon.http.${mode})
+endforeach()

@@ -86,6 +86,9 @@ class Server {
     std::size_t subscribe(const std::optional<std::string>& session, EventSink sink,
                           std::string& error);
     void unsubscribe(std::size_t id);
+    // The Prometheus page (README "Metrics"): the live sessions' status, the journal's sessions
+    // and stations, and the commit latency.
+    std::string metrics();
 
   private:
     struct Client;
@@ -166,6 +169,7 @@ class Server {
     std::optional<std::chrono::microseconds> watchdog_;
     std::chrono::steady_clock::time_point last_ping_{};
     bool stopping_ = false;
+    double started_unix_s_ = 0.0;             // for the metrics' start time
     std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is configured (README "Alerts")
 };
 

@@ -137,6 +137,8 @@ class Runner {
                                         const engine::Op& op);
     // Waits until the table is in position: watching until `arrival` (the predicted end of
     // the motion), then polling, up to `timeout` after `arrival`.
+    // Until the table stands still (a resumed runner: the last one's stop may be braking it).
+    Result<void> wait_at_rest();
     Result<void> wait_in_position(Clock::time_point arrival, Seconds timeout, const engine::Op& op);
     Result<void> zero(const engine::Zero& z);
     Result<void> sample(const engine::Sample& s, const engine::Op& op);
