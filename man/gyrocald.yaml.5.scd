@@ -148,6 +148,39 @@ type or out of range. Relative paths resolve against the file's folder.
 		All clients' unread replies together; the client whose reply would pass it is
 		closed. In [64, 4194304]; default 32768.
 
+*http:*
+	Optional: the web console (REST API, event stream, dashboard, metrics); nothing
+	listens without this key. Every route but */healthz* and the page needs
+	*Authorization: Bearer* with a token of *gyrocal token create*.
+
+	*listen*
+		Required: *ADDRESS:PORT*, an IP address (*[::1]:8470* for IPv6); port 0 takes
+		any free one, which the log names.
+
+	*tls*
+		*{ cert: FILE, key: FILE }*, PEM: HTTPS (TLS 1.2 and up) instead of plain HTTP.
+
+	*tokens*
+		The tokens' salted hashes; default *tokens.json* beside the journal.
+
+	*allow*
+		The networks served, 1 to 64 of *ADDRESS/PREFIX*; default *[127.0.0.0/8,
+		::1/128]*. Any other client is closed unanswered.
+
+	*max_connections*, *max_connections_per_client*
+		In [1, 4096]; defaults 32 and 8. Past either, one 503 and the connection closed.
+
+	*max_request_bytes*
+		The header, and the body, each; in [1024, 16777216]; default 65536. Past it 431
+		(header) or 413 (body).
+
+	*max_header_fields*
+		In [8, 1000]; default 64. Past it 431.
+
+	*idle_s*
+		A connection silent this long is closed (not an event stream). In [1, 86400];
+		default 30.
+
 *alerts:*
 	Optional: alerts for the unattended night, by webhook or command; none without this
 	key. At least one webhook or command. Every key is optional:

@@ -35,6 +35,7 @@ gyrocal_add_fuzz_target(line_assembler LIBS gyrocal::control_protocol)
 gyrocal_add_fuzz_target(request LIBS gyrocal::control_protocol)
 # The web console's tokens file (daemon/tokens).
 gyrocal_add_fuzz_target(tokens_file LIBS gyrocal::tokens)
+gyrocal_add_fuzz_target(http_request LIBS gyrocal::http gyrocal::control_protocol)
 # Readings and station files (procedures/analysis, procedures/engine).
 gyrocal_add_fuzz_target(raw_csv LIBS gyrocal::analysis)
 gyrocal_add_fuzz_target(procedure LIBS gyrocal::engine)

@@ -111,6 +111,27 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
             t.reject_unknown();
             hc.tls = files;
         }
+        if (h.has("allow")) {
+            // A list of networks; each checked here so a typo is file:line:col, not a log line.
+            h.skip("allow");
+            const YAML::Node list = root["http"]["allow"];
+            if (!list.IsSequence() || list.size() == 0 || list.size() > 64) {
+                h.error("allow",
+                        "allow: a list of 1 to 64 networks, e.g. [127.0.0.0/8, 10.1.2.0/24]");
+            } else {
+                hc.allow.clear();
+                for (const auto& item : list) {
+                    std::string why;
+                    const std::string text = item.IsScalar() ? item.Scalar() : "";
+                    if (!item.IsScalar() || !http::valid_network(text, why)) {
+                        sink.add(yaml_location(name, item.Mark()), "http.allow",
+                                 "'" + text + "': " + (why.empty() ? "not a network" : why));
+                    } else {
+                        hc.allow.push_back(text);
+                    }
+                }
+            }
+        }
         if (const auto v = h.string("tokens")) {
             c.tokens_file = resolve(base, *v);
         }

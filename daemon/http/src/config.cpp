@@ -1,5 +1,7 @@
 #include "gyrocal/http/config.hpp"
 
+#include <boost/asio/ip/network_v4.hpp>
+#include <boost/asio/ip/network_v6.hpp>
 #include <charconv>
 
 namespace gyrocal::http {
@@ -36,6 +38,29 @@ std::optional<ListenAddress> parse_listen(std::string_view text, std::string& wh
     }
     a.port = static_cast<std::uint16_t>(value);
     return a;
+}
+
+bool valid_network(std::string_view text, std::string& why) {
+    const std::string s{text};
+    boost::system::error_code ec;
+    if (s.find(':') != std::string::npos) {
+        const auto n = boost::asio::ip::make_network_v6(s, ec);
+        if (!ec && n.network() != n.address()) {
+            why = "its host bits are not zero (the network is " + n.canonical().to_string() + ")";
+            return false;
+        }
+    } else {
+        const auto n = boost::asio::ip::make_network_v4(s, ec);
+        if (!ec && n.network() != n.address()) {
+            why = "its host bits are not zero (the network is " + n.canonical().to_string() + ")";
+            return false;
+        }
+    }
+    if (ec) {
+        why = "expected ADDRESS/PREFIX, e.g. 10.1.2.0/24 or fd00::/8";
+        return false;
+    }
+    return true;
 }
 
 }  // namespace gyrocal::http

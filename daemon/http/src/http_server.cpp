@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <boost/asio/ip/network_v4.hpp>
+#include <boost/asio/ip/network_v6.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/ssl.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -82,6 +84,23 @@ struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
     tcp::acceptor acceptor;
     asio::steady_timer retry;  // the back-off after a failed accept (out of descriptors)
     std::optional<asio::ssl::context> tls;
+    std::vector<asio::ip::network_v4> allow_v4;  // config.allow, parsed at listen()
+    std::vector<asio::ip::network_v6> allow_v6;
+    bool allowed(asio::ip::address a) const {
+        if (a.is_v6() && a.to_v6().is_v4_mapped()) {
+            a = asio::ip::make_address_v4(asio::ip::v4_mapped, a.to_v6());
+        }
+        if (a.is_v4()) {
+            const auto v4 = a.to_v4();
+            return std::any_of(allow_v4.begin(), allow_v4.end(), [&](const auto& n) {
+                return asio::ip::network_v4(v4, n.prefix_length()).canonical() == n;
+            });
+        }
+        const auto v6 = a.to_v6();
+        return std::any_of(allow_v6.begin(), allow_v6.end(), [&](const auto& n) {
+            return asio::ip::network_v6(v6, n.prefix_length()).canonical() == n;
+        });
+    }
     std::uint16_t port = 0;
     std::size_t open = 0;
     std::map<std::string, std::size_t> per_client;  // open connections by remote address
@@ -567,6 +586,23 @@ void HttpServer::Impl::accept() {
         const auto remote = s.remote_endpoint(peer_ec);
         const std::string peer = peer_ec ? "(unknown)" : remote.address().to_string();
         const auto& c = self->config;
+        if (peer_ec || !self->allowed(remote.address())) {
+            // Not a client of this console (http.allow): closed before a byte is read.
+            ++self->refused;
+            const auto now = std::chrono::steady_clock::now();
+            if (now - self->last_refusal_log > std::chrono::seconds(10)) {
+                spdlog::warn(
+                    "http: {} refused: not in http.allow ({} refused since the last "
+                    "such line)",
+                    peer, self->refused);
+                self->last_refusal_log = now;
+                self->refused = 0;
+            }
+            beast::error_code ignored;
+            s.close(ignored);
+            self->accept();
+            return;
+        }
         if (self->open >= c.max_connections ||
             self->per_client[peer] >= c.max_connections_per_client) {
             if (self->per_client[peer] == 0) {
@@ -650,6 +686,16 @@ Result<void> HttpServer::listen() {
         }
     }
     boost::system::error_code ec;
+    for (const auto& n : s.config.allow) {
+        if (n.find(':') != std::string::npos) {
+            s.allow_v6.push_back(asio::ip::make_network_v6(n, ec));
+        } else {
+            s.allow_v4.push_back(asio::ip::make_network_v4(n, ec));
+        }
+        if (ec) {
+            return make_error(Errc::invalid_argument, "http.allow: " + n + ": not a network");
+        }
+    }
     const auto address = asio::ip::make_address(s.config.host, ec);
     if (ec) {
         return make_error(Errc::invalid_argument,

@@ -274,3 +274,71 @@ TEST(DaemonConfig, AnUnreadableFileIsNamed) {
 
 }  // namespace
 }  // namespace gyrocal::daemon
+
+namespace gyrocal::daemon {
+namespace {
+
+// README "The web console": `http:` read whole, every key; off without it.
+TEST(DaemonConfig, TheConsoleIsOffUnlessConfigured) {
+    test::TempDir dir;
+    const auto c = load_daemon_config(dir.write("g.yaml", kMinimal));
+    EXPECT_FALSE(c.http);
+}
+
+TEST(DaemonConfig, TheHttpSectionReadsBackEveryKey) {
+    test::TempDir dir;
+    const auto c = load_daemon_config(dir.write(
+        "g.yaml", std::string{kMinimal} + "http:\n"
+                                          "  listen: '[::1]:9443'\n"
+                                          "  tls: { cert: tls/c.pem, key: /k.pem }\n"
+                                          "  tokens: state/tokens.json\n"
+                                          "  allow: [127.0.0.0/8, 10.1.2.0/24, 'fd00::/8']\n"
+                                          "  max_connections: 10\n"
+                                          "  max_connections_per_client: 2\n"
+                                          "  max_request_bytes: 4096\n"
+                                          "  max_header_fields: 20\n"
+                                          "  idle_s: 5\n"));
+    ASSERT_TRUE(c.http);
+    EXPECT_EQ(c.http->host, "::1");
+    EXPECT_EQ(c.http->port, 9443);
+    ASSERT_TRUE(c.http->tls);
+    EXPECT_EQ(c.http->tls->cert, dir.path() / "tls/c.pem");
+    EXPECT_EQ(c.http->tls->key, "/k.pem");
+    EXPECT_EQ(c.tokens_file, dir.path() / "state/tokens.json");
+    EXPECT_EQ(c.http->allow, (std::vector<std::string>{"127.0.0.0/8", "10.1.2.0/24", "fd00::/8"}));
+    EXPECT_EQ(c.http->max_connections, 10U);
+    EXPECT_EQ(c.http->max_connections_per_client, 2U);
+    EXPECT_EQ(c.http->max_request_bytes, 4096U);
+    EXPECT_EQ(c.http->max_header_fields, 20U);
+    EXPECT_DOUBLE_EQ(c.http->idle_s, 5.0);
+}
+
+TEST(DaemonConfig, HttpErrorsAreNamedWhereTheyAre) {
+    test::TempDir dir;
+    const auto file = dir.write("g.yaml", std::string{kMinimal} +
+                                              "http:\n"                             // line 5
+                                              "  listen: localhost\n"               // line 6
+                                              "  allow: [10.1.2.3/24, nonsense]\n"  // line 7
+                                              "  tls: { cert: c.pem }\n"            // line 8
+                                              "  max_header_fields: 2\n"            // line 9
+                                              "  colour: blue\n");                  // line 10
+    const auto ds = diagnostics_of(file);
+    EXPECT_THAT(the_diagnostic(ds, "http.listen").describe(),
+                HasSubstr(file.string() + ":6:11: http.listen: 'localhost': expected HOST:PORT"));
+    std::string all;
+    for (const auto& d : ds) {
+        all += d.describe() + "\n";
+    }
+    // 10.1.2.3/24 has host bits set (the network is 10.1.2.0/24); "nonsense" is no network.
+    // Columns: "  allow: [" is 10 characters, so the first item starts at 11, and
+    // "10.1.2.3/24, " is 13 more, so the second at 24.
+    EXPECT_THAT(all, HasSubstr(":7:11: http.allow: '10.1.2.3/24': its host bits are not zero"));
+    EXPECT_THAT(all, HasSubstr(":7:24: http.allow: 'nonsense': expected ADDRESS/PREFIX"));
+    EXPECT_THAT(the_diagnostic(ds, "http.tls.key").describe(), HasSubstr(":8:"));
+    EXPECT_THAT(the_diagnostic(ds, "http.max_header_fields").describe(), HasSubstr(":9:"));
+    EXPECT_EQ(the_diagnostic(ds, "http.colour").describe(),
+              file.string() + ":10:3: http.colour: unknown key");
+}
+
+}  // namespace
+}  // namespace gyrocal::daemon

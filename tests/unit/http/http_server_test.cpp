@@ -373,3 +373,23 @@ TEST(HttpServer, ABadTlsFileIsNamed) {
 
 }  // namespace
 }  // namespace gyrocal::http
+
+namespace gyrocal::http {
+namespace {
+
+TEST(HttpServer, AClientOutsideAllowIsClosedUnanswered) {
+    HttpConfig cfg;
+    cfg.allow = {"10.0.0.0/8", "fd00::/8"};  // 127.0.0.1 is in neither
+    Console c(cfg);
+    asio::io_context io;
+    tcp::socket s = connect(c.port, io);
+    asio::write(s, asio::buffer(std::string{"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"}));
+    std::array<char, 64> buf{};
+    beast::error_code ec;
+    const std::size_t n = s.read_some(asio::buffer(buf), ec);
+    EXPECT_EQ(n, 0U);
+    EXPECT_TRUE(ec == asio::error::eof || ec == asio::error::connection_reset) << ec.message();
+}
+
+}  // namespace
+}  // namespace gyrocal::http

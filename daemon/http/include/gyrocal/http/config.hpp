@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gyrocal::http {
 
@@ -18,6 +19,9 @@ struct HttpConfig {
     std::string host = "127.0.0.1";  // an address, never a name: what is bound is what is said
     std::uint16_t port = 8470;       // 0: any free port (the log says which)
     std::optional<TlsFiles> tls;
+    // The clients it serves, as networks ("127.0.0.0/8", "10.1.2.0/24", "::1/128"); any other
+    // connection is closed unanswered. Localhost unless the configuration asks for more.
+    std::vector<std::string> allow{"127.0.0.0/8", "::1/128"};
     std::size_t max_connections = 32;            // all clients together
     std::size_t max_connections_per_client = 8;  // per remote address
     std::size_t max_request_bytes = 64U << 10U;  // the header, and the body, each: past it 431/413
@@ -34,5 +38,9 @@ struct ListenAddress {
     std::uint16_t port = 0;
 };
 std::optional<ListenAddress> parse_listen(std::string_view text, std::string& why);
+
+// Whether `text` is a network ADDRESS/PREFIX (IPv4 or IPv6, the host bits zero); the reason if
+// not.
+bool valid_network(std::string_view text, std::string& why);
 
 }  // namespace gyrocal::http
