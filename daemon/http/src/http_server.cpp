@@ -108,6 +108,21 @@ struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
     std::uint64_t next_id = 1;
     std::chrono::steady_clock::time_point last_refusal_log{};
     std::size_t refused = 0;
+    // Requests without a valid token: logged at most every 10 s, so a scanner cannot fill the
+    // log, and an operator still sees that somebody is trying.
+    std::size_t unauthorized = 0;
+    std::chrono::steady_clock::time_point last_unauthorized_log{};
+    void note_unauthorized(const std::string& peer, bool no_token) {
+        ++unauthorized;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_unauthorized_log > std::chrono::seconds(10)) {
+            spdlog::warn("http: {} request(s) refused (401) since the last such line; the last "
+                         "from {} with {}",
+                         unauthorized, peer, no_token ? "no token" : "an unknown token");
+            last_unauthorized_log = now;
+            unauthorized = 0;
+        }
+    }
 };
 
 namespace {
@@ -220,6 +235,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
             return;
         }
         auto& req = parser_->get();
+        keep_alive_ = req.keep_alive();
         const auto fields = static_cast<std::size_t>(std::distance(req.begin(), req.end()));
         if (fields > server_->config.max_header_fields) {
             respond(json_error(431, "oversized",
@@ -248,8 +264,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
                 who = server_->backend->authenticate(a.substr(kBearer.size()));
             }
             if (!who) {
-                spdlog::info("http {}: {} {}: {}", peer_, view(req.method_string()), route_.verb,
-                             a.empty() ? "no token" : "an unknown token");
+                server_->note_unauthorized(peer_, a.empty());
                 respond(json_error(401, "unauthorized",
                                    a.empty() ? "this route needs Authorization: Bearer TOKEN"
                                              : "the token is not known (revoked, or mistyped)",
@@ -319,7 +334,6 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
 
     void handle() {
         auto& req = parser_->get();
-        keep_alive_ = req.keep_alive();
         switch (route_.shape) {
             case Shape::healthz:
                 respond({200, "application/json", R"({"ok":true})"});

@@ -154,7 +154,10 @@ def test_flapping(build, source):
         for i in range(len(times) - 5):
             check(times[i + 5] - times[i] >= 59.5,
                   f"6 alerts within {times[i + 5] - times[i]:.2f} s: {kinds[i:i + 6]}")
-        check(len(kinds) == 6 and kinds[5] == "summary", f"alerts: {kinds}")
+        # The summary is the sixth; once it is out the window has room again, so a seventh may
+        # already have arrived beside it (README "Alerts": a summary and per_minute - 1 a minute).
+        check(len(kinds) >= 6 and kinds[5] == "summary" and "summary" not in kinds[:5],
+              f"alerts: {kinds}")
         summary = got[5][3]
         held = sum(summary["held_back"].values())
         journal = (len(d.events(session, "suspend")) + len(d.events(session, "resume")))

@@ -207,14 +207,21 @@ def main():
             ("/api/v1/stations", {"verb": "list"}, "stations"),
             ("/api/v1/sessions", {"verb": "list"}, "sessions"),
         ]
+        # A session that has just finished may still be writing its last rows (the state is
+        # shown from memory first): each pair is asked again until the two agree, a few times.
         for path, request, key in routes:
-            status, body = web.json("GET", path, view)
-            expected = socket_reply(d, request)
-            if key:
-                expected = {"ok": True, key: expected[key]}
+            for attempt in range(10):
+                status, body = web.json("GET", path, view)
+                expected = socket_reply(d, request)
+                if key:
+                    expected = {"ok": True, key: expected[key]}
+                if status == 200 and body == expected:
+                    break
+                time.sleep(0.3)
+            differ = sorted(k for k in set(body) | set(expected) if body.get(k) != expected.get(k))
             check(status == 200 and body == expected,
-                  f"GET {path}: {status}\n http:   {json.dumps(body)[:600]}\n socket: "
-                  f"{json.dumps(expected)[:600]}")
+                  f"GET {path}: {status}; fields that differ: {differ}\n http:   "
+                  f"{json.dumps(body)[:600]}\n socket: {json.dumps(expected)[:600]}")
         status, headers, data = web.call("GET", f"/api/v1/sessions/{session}/raw.csv", view)
         raw_csv = socket_reply(d, {"verb": "results", "session": session})["raw_csv"]
         check(status == 200 and headers["Content-Type"].startswith("text/csv") and
