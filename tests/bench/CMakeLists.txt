@@ -48,3 +48,15 @@ configure_file(bench_real_clock.py ${CMAKE_CURRENT_BINARY_DIR}/bench_real_clock 
 add_custom_target(bench_real_clock ALL)
 add_dependencies(bench_real_clock gyrocal gyrocal-sim gyrocal_plugin_modbus gyrocal_plugin_can
                  gyrocal_plugin_serial gyrocal_plugin_trigger)
+
+# The web console (issue 13), the real daemon with `http: {listen: 127.0.0.1:0}` on the
+# simulated station: idle RSS with HTTP on, after start-up and after the dashboard page,
+# /metrics and the API's GETs (target <= 20 MB), and the delay from a reading's commit in the
+# journal (its host_time; cross-checked by polling the journal read-only) to its `reading`
+# event at an SSE client, with 1 and with 8 clients (target p99 <= 1 s). A Python program
+# generated like bench_daemon; the bench_console target builds what it starts.
+configure_file(bench_console.py ${CMAKE_CURRENT_BINARY_DIR}/bench_console @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                WORLD_READ WORLD_EXECUTE)
+add_custom_target(bench_console ALL)
+add_dependencies(bench_console gyrocald gyrocal gyrocal_plugin_sim)
