@@ -1194,14 +1194,24 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
     if (stored) {
         rec = stored.value();
     }
-    (void)journal_.append_event(rec.id, journal::EventKind::start,
-                                "operator " + rec.operator_name + ": " + r.procedure + " on " +
-                                    st->name + " for " + rec.instrument_model + " " +
-                                    rec.instrument_serial + (r.unattended ? " (unattended)" : ""),
-                                0.0);
+    // README "Control API": events carry the journal's kinds, so the start (and each
+    // override) goes to the subscribers as well as to the journal, before any of the
+    // session's own events (the same loop queue, posted before the session's thread starts).
+    std::vector<std::pair<std::string, Json>> journalled;  // kind, fields
+    const auto journal_event = [&](journal::EventKind kind, const std::string& reason) {
+        Json fields{{"reason", reason}, {"station_time_s", 0.0}};
+        if (auto e = journal_.append_event(rec.id, kind, reason, 0.0)) {
+            fields["seq"] = e.value().seq;
+        }
+        journalled.emplace_back(std::string{journal::to_string(kind)}, std::move(fields));
+    };
+    journal_event(journal::EventKind::start,
+                  "operator " + rec.operator_name + ": " + r.procedure + " on " + st->name +
+                      " for " + rec.instrument_model + " " + rec.instrument_serial +
+                      (r.unattended ? " (unattended)" : ""));
     for (const auto& o : overrides) {
-        (void)journal_.append_event(rec.id, journal::EventKind::override,
-                                    o.what + ": overridden by " + o.by + ": " + o.reason, 0.0);
+        journal_event(journal::EventKind::override,
+                      o.what + ": overridden by " + o.by + ": " + o.reason);
     }
     // The plan just compiled and snapshotted is the one the session runs.
     Json reply{{"session", rec.id},
@@ -1217,6 +1227,16 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
     }
     spdlog::info("session {}: started by {}: {} on {}", rec.id, rec.operator_name, r.procedure,
                  st->name);
+    for (const auto& [kind, fields] : journalled) {
+        // As on_event() does, but not logged again: the line above says it.
+        std::string line = control::encode_event(rec.id, kind, fields);
+        asio::post(io_, [this, session = rec.id, kind, fields, line = std::move(line)] {
+            if (alerts_) {
+                alerts_->on_event(session, kind, fields);
+            }
+            broadcast(session, kind, line);
+        });
+    }
     s->start();
     sessions_.emplace(rec.id, std::move(s));
     return control::encode_ok(id, reply);
