@@ -130,10 +130,13 @@ def screenshot(driver, width, path):
     print(f"screenshot {width} px: {path}")
 
 
-def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None):
+def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
+             live_step=None):
     """The whole check, on a session that runs, reaches a prompt and goes on after it.
     at_prompt: the (E, Bs) readings the procedure takes before its prompt, which the plots
-    must hold then, none missed nor doubled (a reconnection, raw.csv and the events overlap)."""
+    must hold then, none missed nor doubled (a reconnection, raw.csv and the events overlap).
+    live_step: the reason's start of the journal's `step` event of the run after the prompt,
+    which only the event stream can bring (show is read before it)."""
     api = Api(base, view)
     with urllib.request.urlopen(base + "/", timeout=10) as r:
         page = r.read()
@@ -223,6 +226,31 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None)
     check(s["state"] in ("running", "finished"), f"state after confirm: {s['state']}")
     wait(driver, 60, f"the progress past {p2} after the prompt", lambda d: progress(d) > p2)
     print(f"control token confirmed; progress went on past {p2} %")
+
+    # The journal's events come on the stream too (README "Control API": events carry the
+    # journal's kinds): the confirm, and the next run's step, logged once each.
+    def logged(kind, start=""):
+        return driver.execute_script(
+            "var kind = arguments[0], start = arguments[1];"
+            "return Array.from(document.querySelectorAll('#events li.k-' + kind))"
+            ".filter(function (li) { return li.querySelector('.r').textContent"
+            ".indexOf(start) === 0; }).length;", kind, start)
+    wait(driver, 15, "the confirm event in the log", lambda d: logged("confirm") >= 1)
+    check(logged("confirm") == 1, f"the confirm is logged {logged('confirm')} times")
+    if live_step:
+        wait(driver, 15, f"the step event {live_step!r} in the log",
+             lambda d: logged("step", live_step) >= 1)
+        check(logged("step", live_step) == 1, f"{live_step!r} logged more than once")
+        check(logged("start") == 1, f"the start is logged {logged('start')} times")
+    print("journal events logged live: confirm" + (f", {live_step}" if live_step else ""))
+
+    # The token travels only in Authorization: never in an address the page asked for, nor in
+    # its own address (README "Tokens", "The dashboard").
+    urls = driver.execute_script(
+        "return [location.href].concat(performance.getEntriesByType('resource')"
+        ".map(function (e) { return e.name; }))")
+    leaked = [u for u in urls if view in u or control in u]
+    check(not leaked, f"a token in an address: {leaked}")
 
     # Nothing but the page's own origin was asked for.
     names = driver.execute_script(
@@ -355,8 +383,13 @@ def run_daemon(build, source, outdir):
         session = d.start_session("test/dashboard")
         # DASHBOARD_PROCEDURE: four E runs (one reading each), then one Bs run of 1 + 5
         # readings, before its prompt.
-        exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6))
+        # The run after the prompt is the 6th of 9 (four E runs, one Bs run before it).
+        exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6),
+                 live_step="run 6/9 ")
         d.cli("abort", session, check=False)
+        log = d.log_text(tail=None)
+        check(tokens["view"] not in log and tokens["control"] not in log,
+              "a token is in the daemon's log")
     finally:
         if driver:
             driver.quit()
