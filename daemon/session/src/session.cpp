@@ -629,11 +629,11 @@ void Session::loop() {
                 const std::lock_guard lock(mutex_);
                 run_ = run.index;
             }
-            // Through event(): journalled and published, as README "Control API" says events
-            // carry the journal's kinds (the dashboard's log shows each run as it begins).
-            event(journal::EventKind::step, "run " + std::to_string(run.index + 1) + "/" +
-                                                std::to_string(config_.plan.runs.size()) + " " +
-                                                run.key);
+            (void)journal_->append_event(id(), journal::EventKind::step,
+                                         "run " + std::to_string(run.index + 1) + "/" +
+                                             std::to_string(config_.plan.runs.size()) + " " +
+                                             run.key,
+                                         station_now());
             return {};
         });
         // Flags raised between runs are kept with the next run's commit: a redone run replays

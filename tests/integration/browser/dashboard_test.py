@@ -383,9 +383,7 @@ def run_daemon(build, source, outdir):
         session = d.start_session("test/dashboard")
         # DASHBOARD_PROCEDURE: four E runs (one reading each), then one Bs run of 1 + 5
         # readings, before its prompt.
-        # The run after the prompt is the 6th of 9 (four E runs, one Bs run before it).
-        exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6),
-                 live_step="run 6/9 ")
+        exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6))
         d.cli("abort", session, check=False)
         log = d.log_text(tail=None)
         check(tokens["view"] not in log and tokens["control"] not in log,
