@@ -116,9 +116,10 @@ struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
         ++unauthorized;
         const auto now = std::chrono::steady_clock::now();
         if (now - last_unauthorized_log > std::chrono::seconds(10)) {
-            spdlog::warn("http: {} request(s) refused (401) since the last such line; the last "
-                         "from {} with {}",
-                         unauthorized, peer, no_token ? "no token" : "an unknown token");
+            spdlog::warn(
+                "http: {} request(s) refused (401) since the last such line; the last "
+                "from {} with {}",
+                unauthorized, peer, no_token ? "no token" : "an unknown token");
             last_unauthorized_log = now;
             unauthorized = 0;
         }

@@ -309,3 +309,32 @@ TEST_F(RunnerOnSim, AnUnconfirmedCompensationStopsAndNoneIsFlagged) {
 
 }  // namespace
 }  // namespace gyrocal::runner
+
+namespace gyrocal::runner {
+namespace {
+
+// An immediate pause stops the table with its deceleration; a resume (a new runner on the same,
+// still active devices) may come before it stands still. The runner waits for standstill
+// instead of commanding a move the controller refuses ("table is moving"), which faulted the
+// session: found by daemon.http.plain's pause and resume over HTTP.
+TEST_F(RunnerOnSim, AResumedRunWaitsForTheTableToStopBraking) {
+    const engine::Plan plan = compile(kTwoRuns);
+    {
+        Runner first(plan, limits_, devices_, clock_);
+        first.on_prompt([](const std::string&) { return true; });
+        ASSERT_TRUE(first.run().ok());  // the devices are active now, as after a pause
+    }
+    // Spinning at 60 °/s, then stopped: at 120 °/s² it brakes for 0.5 s of station time.
+    ASSERT_TRUE(devices_.turntable->spin(AngularRate::deg_per_s(60.0)).ok());
+    clock_.advance(std::chrono::seconds(2));
+    ASSERT_TRUE(devices_.turntable->stop().ok());
+    ASSERT_TRUE(devices_.turntable->status().value().moving);
+    Runner resumed(plan, limits_, devices_, clock_);
+    resumed.on_prompt([](const std::string&) { return true; });
+    const auto r = resumed.run();
+    EXPECT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(resumed.readings().size(), 2U);
+}
+
+}  // namespace
+}  // namespace gyrocal::runner
