@@ -48,7 +48,6 @@ import http.client
 import json
 import multiprocessing
 import os
-import re
 import selectors
 import socket
 import sqlite3
@@ -96,35 +95,10 @@ def verdict(ok):
     return "PASS" if ok else "FAIL"
 
 
-def status_kib(pid, key):
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith(key + ":"):
-                return int(line.split()[1])
-    raise RuntimeError(f"/proc/{pid}/status has no {key}")
-
-
 def rss_line(pid):
     return (f"VmRSS {status_kib(pid, 'VmRSS')} kB = RssAnon {status_kib(pid, 'RssAnon')} + "
             f"RssFile {status_kib(pid, 'RssFile')} + RssShmem {status_kib(pid, 'RssShmem')} kB; "
             f"{len(os.listdir(f'/proc/{pid}/task'))} threads")
-
-
-def alive(d, during):
-    code = d.proc.poll()
-    if code is not None:
-        how = f"signal {-code}" if code < 0 else f"exit {code}"
-        raise AssertionError(f"gyrocald ended ({how}) during {during}; log:\n{d.log_text()}")
-
-
-def bound_port(d):
-    deadline = time.time() + 10
-    while time.time() < deadline:
-        m = re.search(r"http: listening on http://127\.0\.0\.1:(\d+)", d.log_text(20000))
-        if m:
-            return int(m.group(1))
-        time.sleep(0.05)
-    raise AssertionError("the daemon did not say which port it bound; log: " + d.log_text())
 
 
 def get(port, path, token):
@@ -263,7 +237,7 @@ def latency_run(d, port, token, clients, readings, poll_s):
         poller.start()
         t0 = time.monotonic()
         while True:
-            alive(d, f"the session with {clients} client(s)")
+            d.check_alive(f"the session with {clients} client(s)")
             s = d.status(session)
             if s["state"] == "finished":
                 break
@@ -339,7 +313,8 @@ def main():
         ap.error("--readings must be at least 2 and --clients at least 1")
 
     sys.path.insert(0, os.path.join(args.source, "tests", "integration", "daemon"))
-    from daemon_harness import Daemon  # noqa: E402
+    global status_kib  # the helpers above use it too
+    from daemon_harness import Daemon, status_kib  # noqa: E402
 
     # max_connections_per_client: every client here is 127.0.0.1, and the default 8 would leave
     # no room for a GET beside 8 streams.
@@ -352,7 +327,7 @@ def main():
     try:
         d.start()
         pid = d.proc.pid
-        port = bound_port(d)
+        port = d.http_port()
         # As bench_daemon: let the stations' probe connections be torn down first.
         time.sleep(1.0)
         start_rss = status_kib(pid, "VmRSS") * 1024
@@ -386,7 +361,7 @@ def main():
             run = latency_run(d, port, token, clients, args.readings, args.poll_ms / 1000.0)
             failed |= not report(run, clients)
         time.sleep(1.5)
-        alive(d, "the end")
+        d.check_alive("the end")
         after = status_kib(pid, "VmRSS") * 1024
         print(f"RSS after both sessions: {after / MB:.2f} MB (their certificates page in cairo "
               f"and the fonts: not a verdict; bench_daemon measures growth)")
@@ -395,11 +370,7 @@ def main():
         print(f"gyrocald stopped on SIGTERM, exit {code}")
     finally:
         if args.keep:
-            if d.proc and d.proc.poll() is None:
-                d.proc.kill()
-                d.proc.wait(timeout=10)
-            d.log.close()
-            print(f"kept {d.dir} (config, journal, gyrocald.log)")
+            d.keep()
         else:
             d.close()
     return 1 if failed else 0

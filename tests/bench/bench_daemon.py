@@ -43,25 +43,8 @@ def verdict(ok):
     return "PASS" if ok else "FAIL"
 
 
-def status_kib(pid, key):
-    """A "Key:   1234 kB" line of /proc/PID/status, in KiB."""
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith(key + ":"):
-                return int(line.split()[1])
-    raise RuntimeError(f"/proc/{pid}/status has no {key}")
-
-
 def rss_bytes(pid):
     return status_kib(pid, "VmRSS") * 1024
-
-
-def alive(d, during):
-    """Raises, with the exit status and the log's tail, if gyrocald has gone."""
-    code = d.proc.poll()
-    if code is not None:
-        how = f"signal {-code}" if code < 0 else f"exit {code}"
-        raise AssertionError(f"gyrocald ended ({how}) during {during}; log:\n{d.log_text()}")
 
 
 def cpu_ticks(pid):
@@ -117,7 +100,7 @@ def campaign(d, n):
     confirmed = 0
     deadline = t0 + 900
     while True:
-        alive(d, f"campaign {n}")
+        d.check_alive(f"campaign {n}")
         peak = max(peak, rss_bytes(pid))
         samples += 1
         s = d.status(session)
@@ -136,7 +119,7 @@ def campaign(d, n):
     # The server reaps an ended session on its next tick (every 0.5 s): let it, then let the
     # session's thread go, before the "after" figure.
     time.sleep(1.5)
-    alive(d, f"the end of campaign {n}")
+    d.check_alive(f"the end of campaign {n}")
     after = rss_bytes(pid)
     readings = len(d.readings(session))
     print(f"campaign {n}: session {session}, {readings} readings, {confirmed} prompt(s) "
@@ -163,7 +146,8 @@ def main():
         ap.error("--campaigns must be at least 2")
 
     sys.path.insert(0, os.path.join(args.source, "tests", "integration", "daemon"))
-    from daemon_harness import Daemon  # noqa: E402
+    global status_kib  # the helpers above use it too
+    from daemon_harness import Daemon, status_kib  # noqa: E402
 
     d = Daemon(args.build, args.source, speed=0.0)
     failed = False
@@ -187,7 +171,7 @@ def main():
         hz = os.sysconf("SC_CLK_TCK")
         t0, c0, n0 = time.monotonic(), cpu_ticks(pid), run_ns(pid)
         time.sleep(args.idle_seconds)
-        alive(d, "the idle period")
+        d.check_alive("the idle period")
         t1, c1, n1 = time.monotonic(), cpu_ticks(pid), run_ns(pid)
         elapsed = t1 - t0
         pct = (c1 - c0) / hz / elapsed * 100.0
@@ -225,11 +209,7 @@ def main():
         print(f"gyrocald stopped on SIGTERM, exit {code}")
     finally:
         if args.keep:
-            if d.proc and d.proc.poll() is None:
-                d.proc.kill()
-                d.proc.wait(timeout=10)
-            d.log.close()
-            print(f"kept {d.dir} (config, journal, gyrocald.log)")
+            d.keep()
         else:
             d.close()
     return 1 if failed else 0

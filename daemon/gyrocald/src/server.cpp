@@ -624,14 +624,20 @@ void Server::sweep_clients() {
 
 void Server::on_event(const std::string& session, const std::string& kind,
                       const session::Json& fields) {
-    // On the session's thread: format here, hand over to the loop.
-    std::string line = control::encode_event(session, kind, fields);
+    // On the session's thread.
     if (kind != "progress" && kind != "reading") {
         spdlog::info(
             "session {}: {}{}{}", session, kind,
             fields.contains("reason") && !fields["reason"].get<std::string>().empty() ? ": " : "",
             fields.contains("reason") ? fields["reason"].get<std::string>() : "");
     }
+    post_event(session, kind, fields);
+}
+
+void Server::post_event(const std::string& session, const std::string& kind,
+                        const session::Json& fields) {
+    // Formatted by the caller's thread, handed over to the loop.
+    std::string line = control::encode_event(session, kind, fields);
     asio::post(io_, [this, session, kind, fields, line = std::move(line)] {
         if (alerts_) {
             alerts_->on_event(session, kind, fields);  // on the loop, as README "Alerts" says
@@ -1228,14 +1234,7 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
     spdlog::info("session {}: started by {}: {} on {}", rec.id, rec.operator_name, r.procedure,
                  st->name);
     for (const auto& [kind, fields] : journalled) {
-        // As on_event() does, but not logged again: the line above says it.
-        std::string line = control::encode_event(rec.id, kind, fields);
-        asio::post(io_, [this, session = rec.id, kind, fields, line = std::move(line)] {
-            if (alerts_) {
-                alerts_->on_event(session, kind, fields);
-            }
-            broadcast(session, kind, line);
-        });
+        post_event(rec.id, kind, fields);  // not logged again: the line above says it
     }
     s->start();
     sessions_.emplace(rec.id, std::move(s));

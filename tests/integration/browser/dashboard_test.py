@@ -9,14 +9,13 @@ readings arrive, Confirm refused with a view token (the server's message shown, 
 still pending by the API) and answered with a control token (the prompt gone, the session going
 on), the page under 300 kB, no request to another origin, one column without horizontal scroll
 at 360 px; it writes screenshots at 360 px and 1280 px to OUTDIR and prints their paths.
-Exit 77 (ctest: skipped) when the browser or the daemon's HTTP front is missing, with why.
+Exit 77 (ctest: skipped) when the browser is missing, with why (scripts/test installs it).
 
 Every wait is bounded (WebDriverWait, urllib timeouts)."""
 
 import json
 import os
 import shutil
-import socket
 import sys
 import time
 import urllib.error
@@ -337,37 +336,18 @@ analysis:
 SPEED = 4
 
 
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 def run_daemon(build, source, outdir):
     sys.path.insert(0, os.path.join(source, "tests", "integration", "daemon"))
     from daemon_harness import Daemon
-    port = free_port()
     d = Daemon(build, source, speed=SPEED,
                extra_procedures={"test/dashboard.yaml": DASHBOARD_PROCEDURE},
-               extra_config=f"http: {{listen: 127.0.0.1:{port}}}")
+               extra_config="http: {listen: '127.0.0.1:0'}")
     driver = None
     try:
-        try:
-            d.start()
-        except AssertionError as e:
-            if "http" in str(e):
-                print(f"SKIP: this gyrocald has no HTTP front yet: {str(e)[-600:]}")
-                sys.exit(SKIP)
-            raise
-        tokens = {}
-        for name, scope in (("viewer", "view"), ("alice", "control")):
-            r = d.cli("token", "create", "--name", name, "--scope", scope, check=False)
-            if r.returncode != 0:
-                print(f"SKIP: gyrocal token create is missing or failed: {r.stderr.strip()}")
-                sys.exit(SKIP)
-            tokens[scope] = r.stdout.strip()
+        d.start()
+        port = d.http_port()
+        tokens = {"view": d.create_token("viewer", "view"),
+                  "control": d.create_token("alice", "control")}
         base = f"http://127.0.0.1:{port}"
         deadline = time.time() + 10
         while True:

@@ -10,6 +10,7 @@ every wait."""
 
 import json
 import os
+import re
 import shutil
 import signal
 import socket
@@ -40,6 +41,15 @@ def check_no_sanitizer_report(what, text):
     if marker:
         sys.stderr.write(f"--- {what} ---\n{text}\n--- end of {what} ---\n")
         raise AssertionError(f"{what}: sanitizer report ({marker})")
+
+
+def status_kib(pid, key):
+    """A "Key:   1234 kB" line of /proc/PID/status, in KiB."""
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith(key + ":"):
+                return int(line.split()[1])
+    raise RuntimeError(f"/proc/{pid}/status has no {key}")
 
 
 def run(args, timeout):
@@ -216,11 +226,41 @@ class Daemon:
             return f.read()
 
     def rss_kib(self):
-        with open(f"/proc/{self.proc.pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
-        return 0
+        return status_kib(self.proc.pid, "VmRSS")
+
+    def check_alive(self, during):
+        """Raises, with the exit status and the log's tail, if gyrocald has gone."""
+        code = self.proc.poll()
+        if code is not None:
+            how = f"signal {-code}" if code < 0 else f"exit {code}"
+            raise AssertionError(f"gyrocald ended ({how}) during {during}; log:\n"
+                                 f"{self.log_text()}")
+
+    def http_port(self, seconds=10):
+        """The port the web console bound (`http: {listen: 127.0.0.1:0}`), from its log line."""
+        deadline = time.time() + scaled(seconds)
+        while time.time() < deadline:
+            m = re.search(r"http: listening on https?://127\.0\.0\.1:(\d+)", self.log_text(20000))
+            if m:
+                return int(m.group(1))
+            time.sleep(0.05)
+        raise AssertionError("the daemon did not say which port it bound; log: " +
+                             self.log_text())
+
+    def create_token(self, name, scope, operator=None):
+        """`gyrocal token create`: the token, which it prints alone on stdout."""
+        args = ["token", "create", "--name", name, "--scope", scope]
+        if operator:
+            args += ["--operator", operator]
+        return self.cli(*args).stdout.splitlines()[0].strip()
+
+    def keep(self):
+        """Instead of close(): stops the daemon and leaves its folder for a look."""
+        if self.proc and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait(timeout=10)
+        self.log.close()
+        print(f"kept {self.dir} (config, journal, gyrocald.log)")
 
     def reference_run(self, procedure, session, date, out):
         """The same procedure by `gyrocal run`, in-process, for the same seed and identity."""

@@ -67,23 +67,6 @@ class Console:
         return status, json.loads(data)
 
 
-def bound_port(d):
-    deadline = time.time() + scaled(10)
-    while time.time() < deadline:
-        m = re.search(r"http: listening on https?://127\.0\.0\.1:(\d+)", d.log_text(20000))
-        if m:
-            return int(m.group(1))
-        time.sleep(0.05)
-    raise AssertionError("the daemon did not say which port it bound; log: " + d.log_text())
-
-
-def token(d, name, scope, operator=None):
-    args = ["token", "create", "--name", name, "--scope", scope]
-    if operator:
-        args += ["--operator", operator]
-    return d.cli(*args).stdout.splitlines()[0].strip()
-
-
 def socket_reply(d, request):
     raw = d.raw()
     try:
@@ -124,9 +107,9 @@ def main():
     d = Daemon(build, source, speed=10.0, extra_config=http_config + "\n")
     try:
         d.start()
-        web = Console(bound_port(d), cert)
-        view = token(d, "wall", "view")
-        control = token(d, "bench", "control", "alice")
+        web = Console(d.http_port(), cert)
+        view = d.create_token("wall", "view")
+        control = d.create_token("bench", "control", "alice")
 
         # ---- no token, a wrong one, a view token on every POST ----
         status, body = web.json("GET", "/healthz")

@@ -125,6 +125,9 @@ class Server {
     session::Session* live(const control::Json& id, const std::string& session,
                            const std::string& by, std::string& reply);
     void on_event(const std::string& session, const std::string& kind, const session::Json& fields);
+    // An event to the alerts and every subscriber, on the loop, from any thread.
+    void post_event(const std::string& session, const std::string& kind,
+                    const session::Json& fields);
     void broadcast(const std::string& session, const std::string& kind, const std::string& line);
     void tick();
     void check_journal();
