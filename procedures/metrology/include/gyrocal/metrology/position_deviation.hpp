@@ -1,10 +1,12 @@
 #pragma once
 // 7.4 angular position deviation E and 7.5 repeatability R.
 
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "gyrocal/api/units.hpp"
+#include "gyrocal/metrology/item_uncertainty.hpp"
 
 namespace gyrocal::metrology {
 
@@ -50,6 +52,7 @@ struct RepeatabilityResult {
     // s_p = √(Σ(nᵢ − 1)·Rᵢ² / Σ(nᵢ − 1)), with ν = Σ(nᵢ − 1), shown beside max Rᵢ.
     Angle pooled;
     std::size_t pooled_dof = 0;
+    std::optional<ItemUncertainty> u_r;  // of R, in ″ (issue 23.4)
 };
 
 // Preconditions: at least one point, each with at least two repeats (std::invalid_argument).

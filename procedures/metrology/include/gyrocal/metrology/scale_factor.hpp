@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gyrocal/api/units.hpp"
+#include "gyrocal/metrology/item_uncertainty.hpp"
 #include "gyrocal/metrology/statistics.hpp"
 
 namespace gyrocal::metrology {
@@ -35,6 +36,7 @@ struct ScaleFactorResult {
         lsq;  // supplementary: least-squares line of C on θ (slope in counts/°)
     // Kl = (max Kᵢ − min Kᵢ) / K × 100 % (7.2); absent with fewer than two runs.
     std::optional<double> linearity_percent;
+    std::optional<ItemUncertainty> u_linearity;  // of Kl, in % (issue 23.4)
     bool earth_rate_corrected = false;
 };
 

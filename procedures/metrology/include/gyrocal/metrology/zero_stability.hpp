@@ -2,9 +2,11 @@
 // 7.3 zero stability (zero drift) Bs.
 
 #include <cstddef>
+#include <optional>
 #include <span>
 
 #include "gyrocal/api/units.hpp"
+#include "gyrocal/metrology/item_uncertainty.hpp"
 
 namespace gyrocal::metrology {
 
@@ -19,6 +21,7 @@ struct ZeroStabilityResult {
     AngularRate range_based;  // 3.3: (max M − min M) / T, reported beside it
     double span_h = 0.0;      // T: time from the first to the last reading, hours
     std::size_t readings = 0;
+    std::optional<ItemUncertainty> u_bs;  // of Bs, in °/h (issue 23.4)
 };
 
 // Preconditions: at least two readings, and T > 0; otherwise std::invalid_argument.
