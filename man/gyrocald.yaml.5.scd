@@ -168,7 +168,27 @@ type or out of range. Relative paths resolve against the file's folder.
 		::1/128]*. Any other client is closed unanswered.
 
 	*max_connections*, *max_connections_per_client*
-		In [1, 4096]; defaults 32 and 8. Past either, one 503 and the connection closed.
+		In [1, 4096]; defaults 32 and 8. Past the total, the connection that has waited
+		longest for a request's header is closed to make room; with none, a reserved slot
+		(below) or one 503 and the connection closed. Past the per-address share, the 503.
+
+	*max_connections_per_token*
+		Connections open at once that authenticated as one token; in [1, 4096]; default 16.
+		Past it, 503.
+
+	*max_streams*, *max_streams_per_client*, *max_streams_per_token*
+		Event streams (*/api/v1/events*) open at once: in all, per address, per token; each
+		in [1, 4096]; defaults 16, 4 and 4. Past the total 503, past a share 429. No client
+		and no token can take the console with streams it never reads.
+
+	*reserved_connections*
+		Slots beyond *max_connections* that serve only */healthz* and */metrics*, one
+		request each; in [0, 64]; default 2.
+
+	*header_s*
+		A request's header must be whole this long after its first byte (the first
+		request's, after the connection opened); in [0.1, 300]; default 5. A client
+		trickling a header costs this, not *idle_s*.
 
 	*max_request_bytes*
 		The header, and the body, each; in [1024, 16777216]; default 65536. Past it 431
@@ -178,8 +198,8 @@ type or out of range. Relative paths resolve against the file's folder.
 		In [8, 1000]; default 64. Past it 431.
 
 	*idle_s*
-		A connection silent this long is closed (not an event stream). In [1, 86400];
-		default 30.
+		A keep-alive connection silent this long between requests is closed (not an event
+		stream). In [1, 86400]; default 30.
 
 *alerts:*
 	Optional: alerts for the unattended night, by webhook or command; none without this

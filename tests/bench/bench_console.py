@@ -318,9 +318,12 @@ def main():
 
     # max_connections_per_client: every client here is 127.0.0.1, and the default 8 would leave
     # no room for a GET beside 8 streams.
+    # The streams' limits likewise: every stream here is one token's, from one address.
     http_config = ("http: { listen: '127.0.0.1:0', "
                    f"max_connections_per_client: {args.clients + 8}, "
-                   f"max_connections: {args.clients + 16} }}\n")
+                   f"max_connections: {args.clients + 16}, "
+                   f"max_streams: {args.clients + 1}, max_streams_per_client: {args.clients}, "
+                   f"max_streams_per_token: {args.clients} }}\n")
     d = Daemon(args.build, args.source, speed=args.speed, extra_config=http_config,
                extra_procedures={PROCEDURE + ".yaml": procedure_yaml(args.readings)})
     failed = False

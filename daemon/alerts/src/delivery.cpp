@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -255,6 +256,7 @@ struct CommandRunner::Impl : std::enable_shared_from_this<Impl> {
     struct Running {
         pid_t pid = 0;
         std::string program;
+        std::string slot;  // the alert's kind and the command: one of each runs at a time
         std::chrono::steady_clock::time_point deadline;
         bool killed = false;
     };
@@ -262,6 +264,21 @@ struct CommandRunner::Impl : std::enable_shared_from_this<Impl> {
         Command command;
         Alert alert;
     };
+    static std::string slot_of(const Pending& p) {
+        std::string key = p.alert.kind;
+        for (const auto& arg : p.command.run) {
+            key.append(1, '\0').append(arg);
+        }
+        return key;
+    }
+    std::size_t active() const {
+        return static_cast<std::size_t>(std::count_if(running.begin(), running.end(),
+                                                      [](const Running& r) { return !r.killed; }));
+    }
+    bool busy(const std::string& slot) const {
+        return std::any_of(running.begin(), running.end(),
+                           [&](const Running& r) { return !r.killed && r.slot == slot; });
+    }
     asio::steady_timer poll;
     bool polling = false;
     bool stopped = false;
@@ -284,10 +301,17 @@ struct CommandRunner::Impl : std::enable_shared_from_this<Impl> {
         schedule();
     }
 
+    // The oldest pending run of each free slot, in queue order, while slots are left.
     void start_more() {
-        while (!stopped && running.size() < kMaxRunning && !pending.empty()) {
-            spawn(pending.front());
-            pending.pop_front();
+        for (auto it = pending.begin();
+             !stopped && it != pending.end() && active() < kMaxRunning;) {
+            if (busy(slot_of(*it))) {
+                ++it;
+                continue;
+            }
+            const Pending p = std::move(*it);
+            it = pending.erase(it);
+            spawn(p);
         }
     }
 
@@ -343,7 +367,7 @@ struct CommandRunner::Impl : std::enable_shared_from_this<Impl> {
             ++finished;
             return;
         }
-        running.push_back({pid, p.command.run[0],
+        running.push_back({pid, p.command.run[0], slot_of(p),
                            std::chrono::steady_clock::now() + seconds(p.command.timeout_s), false});
     }
 
@@ -434,7 +458,7 @@ std::size_t CommandRunner::killed() const {
 }
 
 std::size_t CommandRunner::running() const {
-    return impl_->running.size();
+    return impl_->active();
 }
 
 }  // namespace gyrocal::alerts

@@ -1,5 +1,7 @@
 #include "gyrocal/daemon/config.hpp"
 
+#include <sys/un.h>
+
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 
@@ -34,6 +36,15 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
         }
     };
     required_path("socket", c.socket);
+    // bind() takes at most sun_path's bytes, its NUL included: a longer path would pass here
+    // and fail at start (issue 30 item 11).
+    if (constexpr std::size_t kSunPath = sizeof(sockaddr_un::sun_path);
+        c.socket.native().size() >= kSunPath) {
+        r.error("socket", "'" + c.socket.string() + "' is " +
+                              std::to_string(c.socket.native().size()) +
+                              " bytes long; a Unix socket's path has at most " +
+                              std::to_string(kSunPath - 1));
+    }
     required_path("database", c.database);
     c.tokens_file = c.database.parent_path() / "tokens.json";
     required_path("stations", c.stations);
@@ -140,6 +151,24 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
         }
         if (const auto v = h.integer("max_connections_per_client", 1, 4096)) {
             hc.max_connections_per_client = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_connections_per_token", 1, 4096)) {
+            hc.max_connections_per_token = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_streams", 1, 4096)) {
+            hc.max_streams = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_streams_per_client", 1, 4096)) {
+            hc.max_streams_per_client = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("max_streams_per_token", 1, 4096)) {
+            hc.max_streams_per_token = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.integer("reserved_connections", 0, 64)) {
+            hc.reserved_connections = static_cast<std::size_t>(*v);
+        }
+        if (const auto v = h.number("header_s", 0.1, 300.0)) {
+            hc.header_s = *v;
         }
         if (const auto v = h.integer("max_request_bytes", 1024, 16 << 20)) {
             hc.max_request_bytes = static_cast<std::size_t>(*v);

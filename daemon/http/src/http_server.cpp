@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <boost/asio/ip/network_v4.hpp>
 #include <boost/asio/ip/network_v6.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -10,6 +11,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/ssl.hpp>
+#include <cctype>
 #include <deque>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -59,10 +61,24 @@ Response json_error(unsigned status, std::string_view code, std::string_view mes
 
 }  // namespace
 
-// Every connection, whatever its stream, as the server holds it: to close them all on stop.
+// Every connection, whatever its stream, as the server holds it: to close them all on stop,
+// and to close the one that has waited longest for its request's header when the console is
+// full (a client mid-header costs nothing to drop; one mid-request does).
 struct ConnectionBase {
     virtual ~ConnectionBase() = default;
     virtual void close() = 0;
+    // Since when it has been waiting for a request's header; nullopt while it serves one.
+    [[nodiscard]] virtual std::optional<std::chrono::steady_clock::time_point> waiting_since()
+        const = 0;
+};
+
+// What one connection holds of the console's limits (issue 30 item 6): its address, the token
+// it authenticated as, whether it is an event stream, whether it sits in a reserved slot.
+struct Slot {
+    std::string peer;
+    std::string token;  // empty until it authenticates
+    bool stream = false;
+    bool reserved = false;
 };
 
 struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
@@ -70,13 +86,115 @@ struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
         : io(context), config(std::move(c)), backend(&b), acceptor(io), retry(io) {}
 
     void accept();
-    void release(std::uint64_t id, const std::string& peer) {
+    // Gives back what the connection held; a connection evicted earlier gave it back then.
+    void release(std::uint64_t id) {
         connections.erase(id);
-        --open;
-        if (const auto it = per_client.find(peer); it != per_client.end() && --it->second == 0) {
-            per_client.erase(it);
+        const auto it = slots.find(id);
+        if (it == slots.end()) {
+            return;
+        }
+        const Slot& slot = it->second;
+        if (slot.reserved) {
+            --reserved_open;
+        } else {
+            --open;
+        }
+        decrement(per_client, slot.peer);
+        if (!slot.token.empty()) {
+            decrement(per_token, slot.token);
+        }
+        if (slot.stream) {
+            --streams;
+            decrement(streams_per_client, slot.peer);
+            decrement(streams_per_token, slot.token);
+        }
+        slots.erase(it);
+    }
+    static void decrement(std::map<std::string, std::size_t>& counts, const std::string& key) {
+        if (const auto it = counts.find(key); it != counts.end() && --it->second == 0) {
+            counts.erase(it);
         }
     }
+    // Closes the general pool's connection that has waited longest for a header, if any, and
+    // gives its share back at once: the new client takes its place.
+    bool evict_one_waiting() {
+        std::optional<std::chrono::steady_clock::time_point> oldest;
+        std::uint64_t victim = 0;
+        for (const auto& [id, weak] : connections) {
+            const auto c = weak.lock();
+            const auto slot = slots.find(id);
+            if (!c || slot == slots.end() || slot->second.reserved) {
+                continue;
+            }
+            if (const auto since = c->waiting_since(); since && (!oldest || *since < *oldest)) {
+                oldest = since;
+                victim = id;
+            }
+        }
+        if (!oldest) {
+            return false;
+        }
+        const auto c = connections[victim].lock();
+        const std::string peer = slots[victim].peer;
+        release(victim);
+        connections.emplace(victim, c);  // still closed on stop until it ends
+        ++evicted;
+        spdlog::debug("http {}: closed while waiting for its header: the console is full", peer);
+        c->close();
+        return true;
+    }
+    // A token's share: false (and nothing counted) when it holds its limit already.
+    bool take_token(std::uint64_t id, const std::string& token) {
+        Slot& slot = slots.at(id);
+        if (slot.token == token) {
+            return true;
+        }
+        if (const auto it = per_token.find(token);
+            it != per_token.end() && it->second >= config.max_connections_per_token) {
+            return false;
+        }
+        ++per_token[token];
+        if (!slot.token.empty()) {
+            decrement(per_token, slot.token);
+        }
+        slot.token = token;
+        return true;
+    }
+    // An event stream's share, or why not (the status and message of the refusal).
+    std::optional<std::pair<unsigned, std::string>> take_stream(std::uint64_t id) {
+        Slot& slot = slots.at(id);
+        const auto count = [](const std::map<std::string, std::size_t>& m, const std::string& k) {
+            const auto it = m.find(k);
+            return it == m.end() ? std::size_t{0} : it->second;
+        };
+        if (streams >= config.max_streams) {
+            return std::pair{503u, "the console has " + std::to_string(streams) +
+                                       " event streams open, its limit; try again later"};
+        }
+        if (count(streams_per_client, slot.peer) >= config.max_streams_per_client) {
+            return std::pair{429u, "this address has " +
+                                       std::to_string(config.max_streams_per_client) +
+                                       " event streams open, its limit"};
+        }
+        if (count(streams_per_token, slot.token) >= config.max_streams_per_token) {
+            return std::pair{429u, "token " + slot.token + " has " +
+                                       std::to_string(config.max_streams_per_token) +
+                                       " event streams open, its limit"};
+        }
+        ++streams;
+        ++streams_per_client[slot.peer];
+        ++streams_per_token[slot.token];
+        slot.stream = true;
+        return std::nullopt;
+    }
+    [[nodiscard]] bool reserved(std::uint64_t id) const {
+        const auto it = slots.find(id);
+        return it != slots.end() && it->second.reserved;
+    }
+    // Writes a refusal, then half-closes and drains what the client still sends (at most a
+    // second) before closing: closing with its request unread would reset the connection and
+    // the client might never see the 503.
+    void refuse(tcp::socket s, std::string text);
 
     asio::io_context& io;
     HttpConfig config;
@@ -102,9 +220,17 @@ struct HttpServer::Impl : std::enable_shared_from_this<Impl> {
         });
     }
     std::uint16_t port = 0;
-    std::size_t open = 0;
+    std::size_t open = 0;                           // in the general pool
+    std::size_t reserved_open = 0;                  // in the slots kept for /healthz and /metrics
     std::map<std::string, std::size_t> per_client;  // open connections by remote address
+    std::map<std::string, std::size_t> per_token;   // by the token they authenticated as
+    std::size_t streams = 0;
+    std::map<std::string, std::size_t> streams_per_client;
+    std::map<std::string, std::size_t> streams_per_token;
+    std::map<std::uint64_t, Slot> slots;
     std::map<std::uint64_t, std::weak_ptr<ConnectionBase>> connections;
+    std::size_t evicted = 0;
+    std::size_t lingering = 0;  // refusals being drained
     std::uint64_t next_id = 1;
     std::chrono::steady_clock::time_point last_refusal_log{};
     std::size_t refused = 0;
@@ -149,16 +275,23 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
           peer_(std::move(peer)),
           // The buffer holds one request's header; its body goes to the parser's own string.
           buffer_(server_->config.max_request_bytes + 1024),
-          keepalive_(server_->io) {}
+          keepalive_(server_->io),
+          waiting_since_(std::chrono::steady_clock::now()) {}
 
     ~Connection() override {
         unsubscribe();
-        server_->release(id_, peer_);
+        server_->release(id_);
+    }
+
+    [[nodiscard]] std::optional<std::chrono::steady_clock::time_point> waiting_since()
+        const override {
+        return waiting_since_;
     }
 
     void start() {
         if constexpr (std::is_same_v<Stream, beast::ssl_stream<beast::tcp_stream>>) {
-            lowest(stream_).expires_after(kHandshakeTime);
+            lowest(stream_).expires_after(
+                std::min<std::chrono::steady_clock::duration>(kHandshakeTime, header_time()));
             stream_.async_handshake(asio::ssl::stream_base::server,
                                     [self = this->shared_from_this()](beast::error_code ec) {
                                         if (ec) {
@@ -194,6 +327,35 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
         subscription_ = 0;
     }
 
+    std::chrono::milliseconds header_time() const {
+        return std::chrono::milliseconds(static_cast<long>(server_->config.header_s * 1000));
+    }
+
+    // After a response: a keep-alive connection may be silent for idle_s before its next
+    // request's first byte; from that byte its header has header_s, as the first one has from
+    // the accept. A client trickling a header byte by byte costs header_s, not idle_s.
+    void next_request() {
+        if (closed_) {
+            return;
+        }
+        waiting_since_ = std::chrono::steady_clock::now();
+        if (buffer_.size() > 0) {
+            read_header();
+            return;
+        }
+        lowest(stream_).expires_after(
+            std::chrono::milliseconds(static_cast<long>(server_->config.idle_s * 1000)));
+        stream_.async_read_some(buffer_.prepare(1024), [self = this->shared_from_this()](
+                                                           beast::error_code ec, std::size_t n) {
+            if (ec || self->closed_) {
+                self->close();
+                return;
+            }
+            self->buffer_.commit(n);
+            self->read_header();
+        });
+    }
+
     void read_header() {
         if (closed_) {
             return;
@@ -201,8 +363,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
         parser_.emplace();
         parser_->header_limit(static_cast<std::uint32_t>(server_->config.max_request_bytes));
         parser_->body_limit(server_->config.max_request_bytes);
-        lowest(stream_).expires_after(
-            std::chrono::milliseconds(static_cast<long>(server_->config.idle_s * 1000)));
+        lowest(stream_).expires_after(header_time());
         bh::async_read_header(stream_, buffer_, *parser_,
                               [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
                                   self->on_header(ec);
@@ -213,6 +374,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
         if (closed_) {
             return;
         }
+        waiting_since_.reset();
         if (ec == bh::error::end_of_stream || ec == beast::error::timeout ||
             ec == asio::error::eof || ec == asio::error::connection_reset ||
             ec == asio::error::operation_aborted) {
@@ -246,6 +408,25 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
                                true));
             return;
         }
+        // Only chunked is a transfer coding this server reads; any other (or chunked beside a
+        // Content-Length) would frame the body differently here than in a proxy in front, and
+        // what one takes for the body the other takes for a second request (RFC 9112 6.1).
+        if (req.find(bh::field::transfer_encoding) != req.end()) {
+            std::string coding{view(req[bh::field::transfer_encoding])};
+            std::transform(coding.begin(), coding.end(), coding.begin(),
+                           [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+            const auto first = coding.find_first_not_of(" \t");
+            const auto last = coding.find_last_not_of(" \t");
+            coding = first == std::string::npos ? "" : coding.substr(first, last - first + 1);
+            if (coding != "chunked" || req.count(bh::field::transfer_encoding) != 1 ||
+                req.find(bh::field::content_length) != req.end()) {
+                respond(json_error(400, "bad_request",
+                                   "Transfer-Encoding: only chunked, alone and without "
+                                   "Content-Length, is accepted",
+                                   true));
+                return;
+            }
+        }
         // What follows the header unread (a body we refuse) would be taken for the next
         // request: a refusal before the body closes the connection.
         const bool body_pending = !parser_->is_done();
@@ -256,6 +437,14 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
             return;
         }
         route_ = std::get<Route>(std::move(routed));
+        if (server_->reserved(id_) && route_.shape != Shape::healthz &&
+            route_.shape != Shape::metrics) {
+            respond(json_error(503, "busy",
+                               "the console is full; only /healthz and /metrics are served "
+                               "now, try again later",
+                               true));
+            return;
+        }
         if (route_.need) {
             const std::string_view a = view(req[bh::field::authorization]);
             constexpr std::string_view kBearer = "Bearer ";
@@ -282,6 +471,14 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
                                        std::string{view(req.target())} + " needs " +
                                        std::string{to_string(*route_.need)},
                                    body_pending));
+                return;
+            }
+            if (!server_->take_token(id_, who->name)) {
+                respond(json_error(503, "busy",
+                                   "token " + who->name + " has " +
+                                       std::to_string(server_->config.max_connections_per_token) +
+                                       " connections open, its limit; try again later",
+                                   true));
                 return;
             }
             principal_ = std::move(*who);
@@ -449,7 +646,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
         if (r.challenge) {
             res->set(bh::field::www_authenticate, R"(Bearer realm="gyrocald")");
         }
-        const bool close_after = r.close || !keep_alive_;
+        const bool close_after = r.close || !keep_alive_ || server_->reserved(id_);
         res->keep_alive(!close_after);
         res->body() = std::move(r.body);
         res->prepare_payload();
@@ -463,13 +660,18 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
                 }
                 self->route_ = {};
                 self->principal_ = {};
-                self->read_header();
+                self->next_request();
             });
     }
 
     // ---- Server-Sent Events ----
 
     void start_events() {
+        if (const auto refusal = server_->take_stream(id_)) {
+            respond(json_error(refusal->first, refusal->first == 503 ? "busy" : "too_many",
+                               refusal->second, true));
+            return;
+        }
         std::string error;
         std::weak_ptr<Connection> weak = this->shared_from_this();
         subscription_ = server_->backend->subscribe(
@@ -577,6 +779,7 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
     bool writing_ = false;
     std::array<char, 256> sink_{};
     asio::steady_timer keepalive_;
+    std::optional<std::chrono::steady_clock::time_point> waiting_since_;
 };
 
 }  // namespace
@@ -618,8 +821,16 @@ void HttpServer::Impl::accept() {
             self->accept();
             return;
         }
-        if (self->open >= c.max_connections ||
-            self->per_client[peer] >= c.max_connections_per_client) {
+        // One address past its share is refused; past the total, the client waiting longest
+        // for its header makes room, else a reserved slot serves /healthz and /metrics, else
+        // the 503 (issue 30 item 6: no client, token or stream can take the console).
+        bool reserved = false;
+        bool refuse = self->per_client[peer] >= c.max_connections_per_client;
+        if (!refuse && self->open >= c.max_connections && !self->evict_one_waiting()) {
+            reserved = self->reserved_open < c.reserved_connections;
+            refuse = !reserved;
+        }
+        if (refuse) {
             if (self->per_client[peer] == 0) {
                 self->per_client.erase(peer);
             }
@@ -634,20 +845,20 @@ void HttpServer::Impl::accept() {
                 self->last_refusal_log = now;
                 self->refused = 0;
             }
-            // One line it may read, never waited for, then closed.
             const std::string busy = error_body("busy", "too many connections; try again later");
-            const std::string text =
-                "HTTP/1.1 503 Service Unavailable\r\nContent-Type: "
-                "application/json\r\nConnection: close\r\nContent-Length: " +
-                std::to_string(busy.size()) + "\r\n\r\n" + busy;
-            beast::error_code ignored;
-            s.non_blocking(true, ignored);
-            s.write_some(asio::buffer(text), ignored);
-            s.close(ignored);
+            self->refuse(std::move(s),
+                         "HTTP/1.1 503 Service Unavailable\r\nContent-Type: "
+                         "application/json\r\nConnection: close\r\nContent-Length: " +
+                             std::to_string(busy.size()) + "\r\n\r\n" + busy);
         } else {
-            ++self->open;
+            if (reserved) {
+                ++self->reserved_open;
+            } else {
+                ++self->open;
+            }
             ++self->per_client[peer];
             const std::uint64_t id = self->next_id++;
+            self->slots.emplace(id, Slot{peer, {}, false, reserved});
             std::shared_ptr<ConnectionBase> conn;
             if (self->tls) {
                 auto tc = std::make_shared<Connection<beast::ssl_stream<beast::tcp_stream>>>(
@@ -667,6 +878,76 @@ void HttpServer::Impl::accept() {
         }
         self->accept();
     });
+}
+
+namespace {
+
+// A refusal being written and drained: see Impl::refuse.
+struct Refusal : std::enable_shared_from_this<Refusal> {
+    Refusal(tcp::socket sock, std::string t, std::shared_ptr<HttpServer::Impl> s)
+        : socket(std::move(sock)), text(std::move(t)), server(std::move(s)), timer(server->io) {}
+
+    void start() {
+        timer.expires_after(std::chrono::seconds(1));
+        timer.async_wait([self = shared_from_this()](beast::error_code ec) {
+            if (!ec) {
+                self->finish();
+            }
+        });
+        asio::async_write(socket, asio::buffer(text),
+                          [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                              if (ec) {
+                                  self->finish();
+                                  return;
+                              }
+                              beast::error_code ignored;
+                              self->socket.shutdown(tcp::socket::shutdown_send, ignored);
+                              self->drain();
+                          });
+    }
+    void drain() {
+        socket.async_read_some(asio::buffer(sink),
+                               [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                                   if (ec) {
+                                       self->finish();
+                                       return;
+                                   }
+                                   self->drain();
+                               });
+    }
+    void finish() {
+        if (finished) {
+            return;
+        }
+        finished = true;
+        timer.cancel();
+        beast::error_code ignored;
+        socket.close(ignored);
+        --server->lingering;
+    }
+
+    tcp::socket socket;
+    std::string text;
+    std::shared_ptr<HttpServer::Impl> server;
+    asio::steady_timer timer;
+    std::array<char, 512> sink{};
+    bool finished = false;
+};
+
+}  // namespace
+
+void HttpServer::Impl::refuse(tcp::socket s, std::string text) {
+    // At most this many refusals are drained at once; past it, written and closed at once.
+    constexpr std::size_t kMaxLingering = 64;
+    if (lingering >= kMaxLingering) {
+        beast::error_code ignored;
+        s.non_blocking(true, ignored);
+        s.write_some(asio::buffer(text), ignored);
+        s.close(ignored);
+        return;
+    }
+    ++lingering;
+    std::make_shared<Refusal>(std::move(s), std::move(text), shared_from_this())->start();
 }
 
 HttpServer::HttpServer(asio::io_context& io, HttpConfig config, Backend& backend)

@@ -2,11 +2,13 @@
 
 #include <openssl/crypto.h>
 #include <openssl/rand.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <ctime>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -190,6 +192,11 @@ Json parse_json(std::string_view text, const std::string& file) {
             !what.empty() && what.front() == '[' && end != std::string::npos) {
             what.erase(0, end + 2);
         }
+        // nlohmann quotes what it last read ("; last read: '…'"): from this file, a salt or a
+        // hash, which no log may hold (issue 30 item 7). The line and column say where.
+        if (const auto quoted = what.find("; last read:"); quoted != std::string::npos) {
+            what.erase(quoted);
+        }
         throw InputError(Diagnostic{
             {file, static_cast<int>(line), static_cast<int>(column)}, "", "not JSON: " + what});
     } catch (const std::exception& e) {
@@ -225,6 +232,18 @@ TokenStore TokenStore::load(const std::filesystem::path& file) {
     }
     if (status.type() == std::filesystem::file_type::not_found) {
         return TokenStore{file};
+    }
+    // The hashes are the secret's stand-ins: a file others may read is refused, not trusted
+    // (issue 30 item 7), with the command that fixes it.
+    struct stat st {};
+    if (status.type() == std::filesystem::file_type::regular && ::stat(file.c_str(), &st) == 0 &&
+        (st.st_mode & 077U) != 0) {
+        char mode[8];
+        std::snprintf(mode, sizeof mode, "%04o", st.st_mode & 07777U);
+        throw InputError(Diagnostic{{file.string(), 0, 0},
+                                    "",
+                                    std::string{"is readable or writable by others (mode "} + mode +
+                                        "); run: chmod 600 " + file.string()});
     }
     return parse(read_text_file(file.string(), kMaxFileBytes, "the tokens file"), file);
 }

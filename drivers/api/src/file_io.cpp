@@ -112,7 +112,21 @@ Result<void> write_file_atomically(const std::filesystem::path& path, std::strin
     };
     {
         const auto bits = mode ? static_cast<mode_t>(*mode) : mode_t{0644};
-        Fd f{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, bits)};
+        // Created here and now, never opened: a planted symlink or file at the temporary's name
+        // (issue 30 item 7) is removed (unlink takes the link, not its target) and, if it comes
+        // back before the open, makes O_EXCL fail instead of being written through.
+        Fd f{-1};
+        for (int attempt = 0; attempt < 3 && f.fd < 0; ++attempt) {
+            if (::unlink(tmp.c_str()) != 0 && errno != ENOENT) {
+                return make_error(Errc::io, "cannot write " + path.string() + ": " +
+                                                tmp.filename().string() + ": " +
+                                                std::strerror(errno));
+            }
+            f.fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, bits);
+            if (f.fd < 0 && errno != EEXIST) {
+                break;
+            }
+        }
         if (f.fd < 0) {
             return make_error(Errc::io,
                               "cannot write " + path.string() + ": " + std::strerror(errno));

@@ -105,24 +105,56 @@ TEST(CommandRunner, KillsACommandAtItsTimeout) {
     EXPECT_LT(took, 2.0);
 }
 
-TEST(CommandRunner, RunsAtMostFourAtATime) {
+TEST(CommandRunner, RunsOneAtATimePerKindAndCommandAndAtMostEightInAll) {
     TempDir dir;
     const auto script = dir.script("nap.sh", "sleep 0.3\n");
     asio::io_context io;
     CommandRunner runner(io);
+    // Six alerts of one kind for one command: one after the other.
     for (int i = 0; i < 6; ++i) {
         runner.run(Command{{script.string()}, 5.0}, {"fault", "s", "r", "{}"});
     }
-    EXPECT_EQ(runner.running(), 4U);
+    EXPECT_EQ(runner.running(), 1U);
+    // Ten commands (another argument each) for one kind: eight at once, the cap.
+    for (int i = 0; i < 10; ++i) {
+        runner.run(Command{{script.string(), std::to_string(i)}, 5.0}, {"stall", "s", "r", "{}"});
+    }
+    EXPECT_EQ(runner.running(), kMaxRunning);
     std::size_t most = 0;
     ASSERT_TRUE(run_until(
         io,
         [&] {
             most = std::max(most, runner.running());
-            return runner.finished() == 6;
+            return runner.finished() == 16;
         },
+        std::chrono::seconds(20)));
+    EXPECT_EQ(most, kMaxRunning);
+}
+
+// Issue 30 item 8: four `resumed` commands that never exit hold one slot between them, and the
+// pager for `broken` runs at once, well within its own timeout.
+TEST(CommandRunner, FourHungCommandsDoNotDelayABrokenAlert) {
+    TempDir dir;
+    const auto hung = dir.script("hung.sh", "sleep 30\n");
+    const auto out = dir.path() / "paged.txt";
+    const auto pager = dir.script("pager.sh", "echo \"$GYROCAL_ALERT_KIND\" > \"$1\"\n");
+    asio::io_context io;
+    CommandRunner runner(io);
+    for (int i = 0; i < 4; ++i) {
+        runner.run(Command{{hung.string()}, 1.2}, {"resumed", "s", "link back", "{}"});
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    runner.run(Command{{pager.string(), out.string()}, 1.0}, {"broken", "s", "disk full", "{}"});
+    ASSERT_TRUE(run_until(
+        io, [&] { return std::filesystem::exists(out) && slurp(out) == "broken\n"; },
         std::chrono::seconds(10)));
-    EXPECT_EQ(most, 4U);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(took, 1.0);  // its own timeout; the hung ones' is 1.2 s each
+    // The hung ones are killed at their timeout, one after the other, each freeing its slot.
+    ASSERT_TRUE(run_until(
+        io, [&] { return runner.finished() == 5; }, std::chrono::seconds(20)));
+    EXPECT_EQ(runner.killed(), 4U);
 }
 
 TEST(CommandRunner, AProgramThatCannotRunIsALogLine) {

@@ -297,7 +297,13 @@ TEST(DaemonConfig, TheHttpSectionReadsBackEveryKey) {
                                           "  max_connections_per_client: 2\n"
                                           "  max_request_bytes: 4096\n"
                                           "  max_header_fields: 20\n"
-                                          "  idle_s: 5\n"));
+                                          "  idle_s: 5\n"
+                                          "  max_connections_per_token: 3\n"
+                                          "  max_streams: 6\n"
+                                          "  max_streams_per_client: 2\n"
+                                          "  max_streams_per_token: 1\n"
+                                          "  reserved_connections: 0\n"
+                                          "  header_s: 2.5\n"));
     ASSERT_TRUE(c.http);
     EXPECT_EQ(c.http->host, "::1");
     EXPECT_EQ(c.http->port, 9443);
@@ -311,6 +317,33 @@ TEST(DaemonConfig, TheHttpSectionReadsBackEveryKey) {
     EXPECT_EQ(c.http->max_request_bytes, 4096U);
     EXPECT_EQ(c.http->max_header_fields, 20U);
     EXPECT_DOUBLE_EQ(c.http->idle_s, 5.0);
+    EXPECT_EQ(c.http->max_connections_per_token, 3U);
+    EXPECT_EQ(c.http->max_streams, 6U);
+    EXPECT_EQ(c.http->max_streams_per_client, 2U);
+    EXPECT_EQ(c.http->max_streams_per_token, 1U);
+    EXPECT_EQ(c.http->reserved_connections, 0U);
+    EXPECT_DOUBLE_EQ(c.http->header_s, 2.5);
+}
+
+// Issue 30 item 11: a socket path bind() cannot take is named by --check, not found at start.
+TEST(DaemonConfig, ASocketPathLongerThanSunPathIsNamed) {
+    test::TempDir dir;
+    const auto with_socket = [](const std::string& path) {
+        std::string text = kMinimal;
+        const auto at = text.find("socket:");
+        text.replace(at, text.find('\n', at) - at, "socket: " + path);
+        return text;
+    };
+    const auto file = dir.write("g.yaml", with_socket("/" + std::string(150, 's')));
+    const auto ds = diagnostics_of(file);
+    ASSERT_EQ(ds.size(), 1U);
+    EXPECT_EQ(ds[0].field, "socket");
+    EXPECT_NE(ds[0].message.find("151 bytes long; a Unix socket's path has at most 107"),
+              std::string::npos)
+        << ds[0].describe();
+    // 107 bytes and the NUL: sun_path's 108, the longest that binds.
+    EXPECT_NO_THROW(
+        (void)load_daemon_config(dir.write("g2.yaml", with_socket("/" + std::string(106, 's')))));
 }
 
 TEST(DaemonConfig, HttpErrorsAreNamedWhereTheyAre) {

@@ -312,6 +312,7 @@ TEST(TokenStoreFile, CorruptFileErrorsNameFileAndField) {
 TEST(TokenStoreFile, LoadRefusesAnOversizedFileAndADirectory) {
     TempDir dir;
     const auto big = dir.write("tokens.json", std::string(kMaxFileBytes + 1, ' '));
+    ::chmod(big.c_str(), 0600);  // as the store writes it: a wider mode is refused before the size
     try {
         (void)TokenStore::load(big);
         FAIL() << "loaded";
@@ -331,6 +332,57 @@ TEST(TokenStoreFile, MoreThan256TokensInAFileIsRefused) {
     EXPECT_EQ(error_of(text),
               "/etc/gyrocal/tokens.json: tokens: holds 257 tokens, more than the "
               "limit of 256");
+}
+
+// Issue 30 item 7: the temporary is created, never opened: a symlink planted at its name is
+// not followed, its target unchanged.
+TEST(TokenStore, ASymlinkPlantedAtTheTemporaryIsNotFollowed) {
+    TempDir dir;
+    const auto victim = dir.write("victim", "precious\n");
+    std::filesystem::create_symlink(victim, dir.path() / ".tokens.json.tmp");
+    auto store = TokenStore::load(dir.path() / "tokens.json");
+    made(store, "a");
+    EXPECT_EQ(read_all(victim), "precious\n");
+    EXPECT_TRUE(std::filesystem::is_regular_file(
+        std::filesystem::symlink_status(dir.path() / "tokens.json")));
+    EXPECT_NE(read_all(dir.path() / "tokens.json").find("\"name\": \"a\""), std::string::npos);
+    EXPECT_FALSE(
+        std::filesystem::exists(std::filesystem::symlink_status(dir.path() / ".tokens.json.tmp")));
+}
+
+// A tokens file others may read is refused at load (the daemon's start), naming the chmod.
+TEST(TokenStore, AFileReadableByOthersIsRefusedWithTheFix) {
+    TempDir dir;
+    const auto file = dir.path() / "tokens.json";
+    {
+        auto store = TokenStore::load(file);
+        made(store, "a");
+    }
+    ::chmod(file.c_str(), 0644);
+    try {
+        (void)TokenStore::load(file);
+        FAIL() << "a 0644 tokens file was accepted";
+    } catch (const InputError& e) {
+        const std::string text = e.diagnostics().at(0).describe();
+        EXPECT_NE(text.find("mode 0644"), std::string::npos) << text;
+        EXPECT_NE(text.find("chmod 600 " + file.string()), std::string::npos) << text;
+    }
+    ::chmod(file.c_str(), 0600);
+    EXPECT_EQ(TokenStore::load(file).size(), 1U);
+}
+
+// A parse error names the line and column, never what the file holds there.
+TEST(TokenStore, AParseErrorQuotesNothingOfTheFile) {
+    const std::string secret = "5f2d48b9a7c4abbbe8bcfa935a97ed36";
+    try {
+        (void)TokenStore::parse("{\"version\": 1, \"tokens\": [{\"salt\": " + secret + "}]}",
+                                "t.json");
+        FAIL() << "not JSON was accepted";
+    } catch (const InputError& e) {
+        const std::string text = e.diagnostics().at(0).describe();
+        EXPECT_EQ(text.find(secret.substr(0, 8)), std::string::npos) << text;
+        EXPECT_NE(text.find("t.json:1:"), std::string::npos) << text;
+    }
 }
 
 }  // namespace

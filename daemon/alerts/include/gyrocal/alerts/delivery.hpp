@@ -18,7 +18,10 @@ namespace gyrocal::alerts {
 
 inline constexpr std::size_t kMaxQueued = 256;  // per webhook, and for the commands together
 inline constexpr int kMaxRetries = 2;           // a failed POST is tried at most 3 times
-inline constexpr std::size_t kMaxRunning = 4;   // commands running at a time
+// Commands running at a time, and at most one of them for each alert kind and command: four
+// hung `resumed` commands hold one slot, and the pager for `broken` starts at once (issue 30
+// item 8). A command killed at its timeout gives its slot back then, reaped or not.
+inline constexpr std::size_t kMaxRunning = 8;
 
 // One webhook target: a bounded queue, one POST in flight, each bounded by timeout_s and
 // retried at most twice (after 1 s, then 2 s); then the alert is dropped with a log line. A
@@ -43,8 +46,9 @@ class WebhookSender {
 
 // The commands: each run is posix_spawn of the argv (no shell), stdin /dev/null, stdout and
 // stderr the daemon's, in a process group of its own, with GYROCAL_ALERT_KIND, _SESSION,
-// _REASON and _JSON in its environment. At most four run at a time (the rest wait in a bounded
-// queue); one still running after timeout_s has its group killed. Reaped by a timer polling
+// _REASON and _JSON in its environment. At most kMaxRunning run at a time, one per alert kind
+// and command (the rest wait in a bounded queue, in order); one still running after timeout_s
+// has its group killed and its slot freed. Reaped by a timer polling
 // waitpid(WNOHANG), never blocking the loop.
 class CommandRunner {
   public:
@@ -62,7 +66,7 @@ class CommandRunner {
     // For tests: runs ended (any way), and how many of those were killed at their timeout.
     std::size_t finished() const;
     std::size_t killed() const;
-    std::size_t running() const;
+    std::size_t running() const;  // the slots in use: killed commands not yet reaped hold none
 
   private:
     struct Impl;

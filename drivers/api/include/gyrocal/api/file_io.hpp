@@ -7,11 +7,12 @@
 // the caller's limit is an InputError naming it; a file that is too long is refused at the
 // line and column where it crosses the limit. Never an empty text in place of an error.
 //
-// write_file_atomically: an output (raw.csv, results.json, the certificate) written through
-// ".NAME.tmp" beside it, flushed to the disk (fsync) and renamed over it, so that a reader, or
-// the next start after a power cut, sees the old file or the whole new one, never half; on a
-// failure the temporary is removed and the target untouched. With `mode` the temporary, and
-// so the file, gets exactly those permissions (fchmod, whatever the umask or a stale
+// write_file_atomically: an output (raw.csv, results.json, the certificate, the tokens, every
+// export) written through ".NAME.tmp" beside it, created with O_EXCL | O_NOFOLLOW (a link
+// planted at that name is never followed), flushed to the disk (fsync) and renamed over it, so that
+// a reader, or the next start after a power cut, sees the old file or the whole new one, never
+// half; on a failure the temporary is removed and the target untouched. With `mode` the temporary,
+// and so the file, gets exactly those permissions (fchmod, whatever the umask or a stale
 // temporary's mode), before a byte is written: the tokens file is 0600 (README "Tokens").
 
 #include <cstddef>
