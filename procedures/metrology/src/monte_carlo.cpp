@@ -193,6 +193,33 @@ IntervalIndices interval_indices(std::size_t m, double p) {
     return ix;
 }
 
+// The q-th smallest |y| (1-based) of ascending `sorted`: the values below zero, read from the
+// split towards the front, and those at or above it, read towards the back, are each
+// ascending in |y|; merging q steps of the two gives the answer without a copy of the trials.
+double centred_quantile(const std::vector<double>& sorted, std::size_t q) {
+    auto pos = static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), 0.0) -
+                                        sorted.begin());
+    std::size_t neg = pos;  // sorted[neg − 1] is the next negative value, nearest zero first
+    double last = 0.0;
+    for (std::size_t taken = 0; taken < q; ++taken) {
+        const bool take_neg = neg > 0 && (pos >= sorted.size() || -sorted[neg - 1] <= sorted[pos]);
+        last = take_neg ? -sorted[--neg] : sorted[pos++];
+    }
+    return last;
+}
+
+// The shortest [y_(i), y_(i+q)] of ascending `sorted` (JCGM 101 7.7.2, 0-based i from 0 to
+// n − q − 1, the first when tied).
+CoverageInterval shortest_of(const std::vector<double>& sorted, std::size_t q) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i + q < sorted.size(); ++i) {
+        if (sorted[i + q] - sorted[i] < sorted[best + q] - sorted[best]) {
+            best = i;
+        }
+    }
+    return {sorted[best], sorted[best + q]};
+}
+
 double average(const std::vector<double>& v) {
     double sum = 0.0;
     for (const double x : v) {
@@ -283,6 +310,10 @@ MonteCarloResult propagate_monte_carlo(const UncertaintyBudget& budget,
     std::vector<double> batch_sd;
     std::vector<double> batch_low;
     std::vector<double> batch_high;
+    std::vector<double> batch_centred;
+    std::vector<double> batch_short_low;
+    std::vector<double> batch_short_high;
+    std::vector<double> sorted_batch(m);
 
     MonteCarloResult out;
     out.probability = p;
@@ -302,8 +333,9 @@ MonteCarloResult propagate_monte_carlo(const UncertaintyBudget& budget,
         const auto first = trials.begin() + static_cast<std::ptrdiff_t>(begin);
         const auto last = trials.end();
 
-        // The batch's y, u(y) and symmetric endpoints (7.6, 7.7.2), before nth_element
-        // reorders it, so that the sums run in the order the trials were drawn.
+        // The batch's y, u(y), symmetric endpoints (7.6, 7.7.2), centred half-width and
+        // shortest interval, from a sorted copy, so that the sums run in the order the trials
+        // were drawn and the trials stay in that order.
         double sum = 0.0;
         for (auto it = first; it != last; ++it) {
             sum += *it;
@@ -315,12 +347,14 @@ MonteCarloResult propagate_monte_carlo(const UncertaintyBudget& budget,
         }
         batch_mean.push_back(mean_b);
         batch_sd.push_back(std::sqrt(ss / static_cast<double>(m - 1)));
-        const auto low_it = first + static_cast<std::ptrdiff_t>(batch_ix.r - 1);
-        std::nth_element(first, low_it, last);
-        batch_low.push_back(*low_it);
-        const auto high_it = first + static_cast<std::ptrdiff_t>(batch_ix.r + batch_ix.q - 1);
-        std::nth_element(low_it, high_it, last);
-        batch_high.push_back(*high_it);
+        std::copy(first, last, sorted_batch.begin());
+        std::sort(sorted_batch.begin(), sorted_batch.end());
+        batch_low.push_back(sorted_batch[batch_ix.r - 1]);
+        batch_high.push_back(sorted_batch[batch_ix.r + batch_ix.q - 1]);
+        batch_centred.push_back(centred_quantile(sorted_batch, batch_ix.q));
+        const CoverageInterval short_b = shortest_of(sorted_batch, batch_ix.q);
+        batch_short_low.push_back(short_b.low);
+        batch_short_high.push_back(short_b.high);
 
         if (h < 2) {
             continue;
@@ -338,17 +372,20 @@ MonteCarloResult propagate_monte_carlo(const UncertaintyBudget& budget,
         out.tolerance =
             options.tolerance_scale * numerical_tolerance(u_all, options.significant_digits);
         out.batches = h;
-        // 7.9.4 g): stop when 2s ≤ δ for each of y, u(y), y_low and y_high.
+        // 7.9.4 g): stop when 2s ≤ δ for each of y, u(y), y_low and y_high, and for the
+        // centred half-width that becomes U (issue 23.3).
         const double d = out.tolerance;
         if (2.0 * sd_of_average(batch_mean) <= d && 2.0 * sd_of_average(batch_sd) <= d &&
-            2.0 * sd_of_average(batch_low) <= d && 2.0 * sd_of_average(batch_high) <= d) {
+            2.0 * sd_of_average(batch_low) <= d && 2.0 * sd_of_average(batch_high) <= d &&
+            2.0 * sd_of_average(batch_centred) <= d) {
             out.converged = true;
+            out.shortest_converged = 2.0 * sd_of_average(batch_short_low) <= d &&
+                                     2.0 * sd_of_average(batch_short_high) <= d;
             break;
         }
     }
 
-    // 7.9.4 h): the results from all h·M trials, sorted (7.5); sums over the sorted values
-    // do not depend on how the standard library's nth_element left each batch.
+    // 7.9.4 h): the results from all h·M trials, sorted (7.5).
     std::sort(trials.begin(), trials.end());
     const std::size_t n = trials.size();
     out.trials = n;
@@ -365,14 +402,9 @@ MonteCarloResult propagate_monte_carlo(const UncertaintyBudget& budget,
 
     const IntervalIndices ix = interval_indices(n, p);
     out.symmetric = {trials[ix.r - 1], trials[ix.r + ix.q - 1]};
+    out.centred_half_width = centred_quantile(trials, ix.q);
     // 7.7.2: the shortest [y_(r), y_(r+q)] over r = 1 … M − q (the first when tied).
-    std::size_t best = 0;
-    for (std::size_t i = 1; i + ix.q < n; ++i) {
-        if (trials[i + ix.q] - trials[i] < trials[best + ix.q] - trials[best]) {
-            best = i;
-        }
-    }
-    out.shortest = {trials[best], trials[best + ix.q]};
+    out.shortest = shortest_of(trials, ix.q);
     return out;
 }
 

@@ -138,6 +138,8 @@ TEST(MonteCarlo, AppendixAIntervalIsWiderThanTheGums) {
     EXPECT_NEAR(mc.symmetric.low, -0.2973279, margin);
     EXPECT_NEAR(mc.symmetric.high, 0.2973279, margin);
     EXPECT_NEAR(mc.shortest.half_width(), 0.2973279, margin);
+    // The PDF is symmetric about 0, so P(|Δ| ≤ U) = 0.95 at the same 0.2973279″ (issue 23.3).
+    EXPECT_NEAR(mc.centred_half_width, 0.2973279, margin);
     // The shortest is the minimum over r, the symmetric r among them.
     EXPECT_LE(mc.shortest.length(), mc.symmetric.length());
     // 7.9.4 a): p = 0.95 → J = ⌈100/0.05⌉ = 2000 < 10⁴ → M = 10⁴.
@@ -180,6 +182,10 @@ TEST(MonteCarlo, SingleUniform) {
     EXPECT_LE(mc.shortest.length(), mc.symmetric.length());
     EXPECT_GE(mc.shortest.low, -1.0);
     EXPECT_LE(mc.shortest.high, 1.0);
+    // No fixed place: its endpoints wander between batches, so it is not a result (issue 23.3).
+    EXPECT_FALSE(mc.shortest_converged);
+    // P(|Δ| ≤ U) = U = 0.95 for U(−1, 1).
+    EXPECT_NEAR(mc.centred_half_width, 0.95, margin);
 }
 
 TEST(MonteCarlo, TwoEqualUniformsMakeATriangle) {
@@ -195,6 +201,8 @@ TEST(MonteCarlo, TwoEqualUniformsMakeATriangle) {
     EXPECT_NEAR(mc.symmetric.low, -1.5527864, margin);
     EXPECT_NEAR(mc.symmetric.high, 1.5527864, margin);
     EXPECT_NEAR(mc.shortest.half_width(), 1.5527864, margin);
+    // P(|Δ| > U) = 2·(2 − U)²/8 = 0.05 at the same U = 2 − √0.2.
+    EXPECT_NEAR(mc.centred_half_width, 1.5527864, margin);
 }
 
 // The other transforms, each against its closed form.
@@ -236,6 +244,7 @@ TEST(MonteCarlo, TypeAIsAScaledStudentT) {
     EXPECT_NEAR(mc.standard_uncertainty, 1.1338934, margin);
     EXPECT_NEAR(mc.symmetric.high, 2.2621572, margin);
     EXPECT_NEAR(mc.symmetric.low, -2.2621572, margin);
+    EXPECT_NEAR(mc.centred_half_width, 2.2621572, margin);
 }
 
 TEST(MonteCarlo, SensitivityScalesTheOutput) {
@@ -266,6 +275,7 @@ TEST(MonteCarlo, SameSeedSameResultOtherSeedSameWithinTolerance) {
     EXPECT_EQ(r1.symmetric.high, r2.symmetric.high);
     EXPECT_EQ(r1.shortest.low, r2.shortest.low);
     EXPECT_EQ(r1.shortest.high, r2.shortest.high);
+    EXPECT_EQ(r1.centred_half_width, r2.centred_half_width);
     EXPECT_EQ(r1.tolerance, r2.tolerance);
     EXPECT_EQ(r1.converged, r2.converged);
 

@@ -63,7 +63,18 @@ struct MonteCarloResult {
     double standard_uncertainty = 0.0;  // u(y): their standard deviation, M − 1 (7.6)
     double probability = 0.95;
     CoverageInterval symmetric;  // probabilistically symmetric: [y_(r), y_(r+q)] (7.7.2)
-    CoverageInterval shortest;   // shortest of all [y_(r), y_(r+q)] (7.7.2)
+    // The half-width of the interval centred on the estimate ŷ that holds the fraction p of
+    // the trials: the q-th smallest |Δ − ŷ|, ŷ = 0 the GUM estimate in the budget's
+    // zero-centred frame. It is what "value ± U" states (issue 23.3), and it is in the stopping
+    // rule, so it is the Monte Carlo's U: unlike max(−y_low, y_high) it does not pick the
+    // noisier of two endpoints, and both tails feed it.
+    double centred_half_width = 0.0;
+    // Shortest of all [y_(r), y_(r+q)] (7.7.2). Not in the stopping rule (for a flat-topped
+    // PDF it is not unique and wanders however many trials are run): its endpoints' batch
+    // averages are checked against the same 2s ≤ δ when the run stops, and only when both pass
+    // is `shortest_converged` true; otherwise the interval is no result and is not reported.
+    CoverageInterval shortest;
+    bool shortest_converged = false;
     std::uint64_t seed = 0;
     std::size_t trials = 0;      // M·h
     std::size_t batch_size = 0;  // M = max(⌈100/(1 − p)⌉, 10⁴) (7.9.4 a)
@@ -77,10 +88,11 @@ struct MonteCarloResult {
 double numerical_tolerance(double u, int significant_digits = 2);
 
 // The adaptive Monte Carlo procedure of JCGM 101 7.9.4 on Δ = Σ cᵢ·Xᵢ: batches of M trials
-// until twice the standard deviation of the average of the h batch values of each of y, u(y)
-// and the two endpoints of the probabilistically symmetric interval is at most the tolerance.
-// The shortest interval is not in the criterion: for a flat-topped PDF (a single uniform) it is
-// not unique and its endpoints wander however many trials are run. Throws
+// until twice the standard deviation of the average of the h batch values of each of y, u(y),
+// the two endpoints of the probabilistically symmetric interval and the centred half-width
+// is at most the tolerance. The shortest interval is not in the criterion: for a flat-topped
+// PDF (a single uniform) it is not unique and its endpoints wander however many trials are
+// run; `shortest_converged` says whether it met the criterion anyway. Throws
 // std::invalid_argument for an empty budget, zero combined uncertainty, a component with a
 // non-finite or negative half-width, a non-finite sensitivity, a Type A dof ≤ 2, p outside
 // (0, 1), n_dig < 1, tolerance_scale ≤ 0, or max_trials above the cap or below two batches.
