@@ -4,6 +4,7 @@ add_library(gyrocal_metrology
     src/conformity.cpp
     src/consistency.cpp
     src/earth_rate.cpp
+    src/item_uncertainty.cpp
     src/monte_carlo.cpp
     src/position_deviation.cpp
     src/rounding.cpp

@@ -153,4 +153,18 @@ ConformityStatement assess_conformity(const MeasuredValue& measured,
     return s;
 }
 
+double joint_probability_of_conformance(std::span<const double> values, double uc,
+                                        const ToleranceLimits& tolerance) {
+    if (values.empty()) {
+        throw std::invalid_argument("conformity: the joint probability needs at least one value");
+    }
+    double p = 1.0;
+    for (const double y : values) {
+        // The rule and U do not enter p_c; simple acceptance with U = u_c only fills the form.
+        p *= assess_conformity({y, uc, uc, 1.0}, tolerance, DecisionRule::simple_acceptance)
+                 .probability_of_conformance;
+    }
+    return p;
+}
+
 }  // namespace gyrocal::metrology

@@ -83,17 +83,30 @@ ConsistencyResult consistency(const ConsistencySet& reference,
     return result;
 }
 
-double consistency_uncertainty_percent(Angle repeatability, Angle earth_term, Angle reference) {
+double consistency_uncertainty_percent(Angle repeatability, Angle earth_term, Angle reference,
+                                       Angle drift_term) {
     const double r = repeatability.arcsec();
     const double e = earth_term.arcsec();
+    const double z = drift_term.arcsec();
     const double m = std::abs(reference.arcsec());
-    if (!(std::isfinite(r) && r >= 0.0) || !(std::isfinite(e) && e >= 0.0)) {
-        throw std::invalid_argument("Cv/Cg uncertainty: R and the Earth term must be >= 0");
+    if (!(std::isfinite(r) && r >= 0.0) || !(std::isfinite(e) && e >= 0.0) ||
+        !(std::isfinite(z) && z >= 0.0)) {
+        throw std::invalid_argument(
+            "Cv/Cg uncertainty: R, the Earth term and the drift term must be >= 0");
     }
     if (!(m > 0.0) || !std::isfinite(m)) {
         throw std::invalid_argument("Cv/Cg uncertainty: the reference reading must be non-zero");
     }
-    return std::sqrt(2.0 * r * r + e * e) / m * 100.0;
+    return std::sqrt(2.0 * r * r + e * e + z * z) / m * 100.0;
+}
+
+Angle consistency_drift_term(AngularRate drift_bound, double t_c_s, double t_ref_s) {
+    const double d = drift_bound.deg_s();
+    if (!(std::isfinite(d) && d >= 0.0) || !(std::isfinite(t_c_s) && t_c_s >= 0.0) ||
+        !(std::isfinite(t_ref_s) && t_ref_s >= 0.0)) {
+        throw std::invalid_argument("Cv/Cg drift term: D and the delays must be finite and >= 0");
+    }
+    return Angle::degrees(std::hypot(d * t_c_s, d * t_ref_s) / std::sqrt(3.0));
 }
 
 }  // namespace gyrocal::metrology

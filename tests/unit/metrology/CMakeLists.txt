@@ -12,4 +12,5 @@ gyrocal_add_test(metrology_test LABEL unit
         appendix_a_test.cpp
         monte_carlo_test.cpp
         conformity_test.cpp
+        item_uncertainty_test.cpp
     LIBS gyrocal::metrology)

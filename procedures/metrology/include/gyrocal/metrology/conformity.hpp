@@ -16,6 +16,7 @@
 // So y exactly at TU − U passes, and y exactly at TU + U is undecided.
 
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace gyrocal::metrology {
@@ -76,5 +77,15 @@ struct ConformityStatement {
 // (or NaN), no limit at all, a non-finite limit, or TL ≥ TU.
 ConformityStatement assess_conformity(const MeasuredValue& measured,
                                       const ToleranceLimits& tolerance, DecisionRule rule);
+
+// The probability that every one of several values conforms at once (issue 23.7: all the
+// points Eᵢ of 7.4 against ±MPE, not only the extreme one). Each value's PDF is N(yᵢ, u_c²)
+// with the one u_c of the item, and the values are taken as independent, so
+//   p = Πᵢ p_c,i,  p_c,i = Φ((TU − yᵢ)/u_c) − Φ((TL − yᵢ)/u_c)
+// (a point's repeatability, drift and stop positioning are its own; the tilt term, a function
+// of the angle, is the part this neglects). Throws std::invalid_argument for no values, and
+// as assess_conformity for a bad value, u_c or limit.
+double joint_probability_of_conformance(std::span<const double> values, double uc,
+                                        const ToleranceLimits& tolerance);
 
 }  // namespace gyrocal::metrology

@@ -50,10 +50,19 @@ ConsistencyResult consistency(const ConsistencySet& reference,
                               std::span<const ConsistencySet> others);
 
 // The standard uncertainty of a Cv or Cg at its worst point (issue 11.6), in %: the difference
-// M_c,i − M_ref,i of two single readings has u = √(2·R² + u_E²), R the single reading's
-// repeatability (7.5) and u_E the tilt-coupled Earth rate over the difference of the two
-// readings' delays, Ωe·cos φ·sin ψ·|t_c − t_ref|/√3 (0 without a latitude); divided by
-// |M_ref,i|. Preconditions: R, u_E ≥ 0 and finite, M_ref ≠ 0 (std::invalid_argument).
-double consistency_uncertainty_percent(Angle repeatability, Angle earth_term, Angle reference);
+// M_c,i − M_ref,i of two single readings has u = √(2·R² + u_E² + u_z²), R the single reading's
+// repeatability (7.5), u_E the tilt-coupled Earth rate over the difference of the two
+// readings' delays, Ωe·cos φ·sin ψ·|t_c − t_ref|/√3 (0 without a latitude), and u_z the zero
+// drift over each reading's own run (consistency_drift_term, issue 23.4); divided by
+// |M_ref,i|. Preconditions: R, u_E, u_z ≥ 0 and finite, M_ref ≠ 0 (std::invalid_argument).
+double consistency_uncertainty_percent(Angle repeatability, Angle earth_term, Angle reference,
+                                       Angle drift_term = Angle{});
+
+// The zero drift in the difference of two single readings (issue 23.4): each run is zeroed at
+// its start and read t seconds later, so each reading holds a drift within ±D·t, uniform, as
+// Appendix A's u(θz); the two runs' drifts are independent: u_z = √((D·t_c)² + (D·t_ref)²)/√3.
+// At 1 °/s a 360° run is read some 6 min after its zero, against 8 s at 60 °/s.
+// Preconditions: D ≥ 0, t_c, t_ref ≥ 0, all finite (std::invalid_argument).
+Angle consistency_drift_term(AngularRate drift_bound, double t_c_s, double t_ref_s);
 
 }  // namespace gyrocal::metrology
