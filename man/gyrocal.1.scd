@@ -92,17 +92,20 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	*estimated_duration_s*, *runs*, *readings*, *reused*, *errors* and *warnings*. It opens no
 	device and moves nothing. Exit 0 when valid, 2 on any error.
 
-*analyze* _FILE_ [*--station* _FILE_] [*--json*] [*--k* _N_] [*--welch*] [*--consistency* *from-reference*|*range*] [*--certificate* _FILE_ [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_]]
+*analyze* _FILE_ [*--station* _FILE_] [*--json*] [*--k* _N_] [*--welch*] [*--mc-seed* _N_] [*--consistency* *from-reference*|*range*] [*--certificate* _FILE_ [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_]]
 	Re-analyses raw readings (the CSV *run* writes) without a station and prints the
 	Appendix B table, or with *--json* the results object.
 
 	*--station* _FILE_ gives the Type B inputs and the site latitude (without it Appendix
 	A's own figures are used and 7.1 is not corrected for the Earth's rotation). *--k* _N_
 	is the coverage factor for U (default 2); *--welch* takes k = t95(nu_eff) by
-	Welch-Satterthwaite instead (not with *--k*). *--consistency* picks the formula of Cv and
-	Cg (default *from-reference*). *--certificate* _FILE_ also writes the certificate PDF,
-	with the identity fields given (default *unknown*) and the session id (default
-	analyze-<data file stem>-<today>).
+	Welch-Satterthwaite instead (not with *--k*), for E and for every other item that
+	reports a k. *--mc-seed* _N_ seeds the Monte Carlo that validates the GUM interval of E
+	(JCGM 101, run to delta/5 as its 8.2 advises; default a fixed seed); results.json
+	records the seed, and another seed gives the same reported U and verdict.
+	*--consistency* picks the formula of Cv and Cg (default *from-reference*).
+	*--certificate* _FILE_ also writes the certificate PDF, with the identity fields given
+	(default *unknown*) and the session id (default analyze-<data file stem>-<today>).
 
 	Exit 0 on success, 2 on bad input or usage (every problem as
 	_file:line:column: field: message_, nothing on standard output), 1 on an unexpected

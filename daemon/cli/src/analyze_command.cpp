@@ -70,13 +70,16 @@ report::CertificateInput certificate_input(const AnalyzeArgs& a,
     return in;
 }
 
-// The analysis the options ask for (--k, --welch, --consistency).
+// The analysis the options ask for (--k, --welch, --mc-seed, --consistency).
 analysis::AnalysisOptions analysis_options(const AnalyzeArgs& a) {
     analysis::AnalysisOptions options;
     if (a.welch) {
         options.coverage = metrology::Coverage::welch(0.95);
     } else if (a.k) {
         options.coverage = metrology::Coverage::fixed(*a.k);
+    }
+    if (a.mc_seed) {
+        options.mc_seed = *a.mc_seed;
     }
     if (a.consistency == "from-reference") {
         options.consistency = metrology::ConsistencyVariant::from_reference;

@@ -295,6 +295,11 @@ void Definitions::offline_commands() {
         ->check(kCoverageFactor)
         ->excludes(welch);
     analyze
+        ->add_option_function<std::uint64_t>(
+            "--mc-seed", [this](const std::uint64_t& seed) { analyze_.mc_seed = seed; },
+            "the Monte Carlo's seed (results.json records it; any seed gives the same U)")
+        ->type_name("N");
+    analyze
         ->add_option("--consistency", analyze_.consistency,
                      "Cv and Cg's formula (default from-reference)")
         ->check(CLI::IsMember({"from-reference", "range"}));

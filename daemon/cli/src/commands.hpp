@@ -3,6 +3,7 @@
 // command shares: each takes the values CLI11 parsed for it (app.cpp declares the options) and
 // does its work. Private to the cli library.
 
+#include <cstdint>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ struct AnalyzeArgs {
     bool json = false;
     std::optional<double> k;                 // a fixed coverage factor in (0, 10]
     bool welch = false;                      // k = t95(ν_eff)
+    std::optional<std::uint64_t> mc_seed;    // --mc-seed N: the Monte Carlo's seed
     std::string consistency;                 // from-reference | range; empty: the default
     std::optional<std::string> certificate;  // --certificate FILE
     std::string instrument_model = "unknown";

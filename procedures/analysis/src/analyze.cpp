@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "gyrocal/metrology/earth_rate.hpp"
+#include "gyrocal/metrology/item_uncertainty.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/metrology/statistics.hpp"
 
@@ -165,6 +166,16 @@ class Analyzer {
         ScaleFactorOutcome out;
         out.result = metrology::scale_factor(runs, earth);
         out.runs = runs.size();
+        if (out.result.linearity_percent && out.result.k != 0.0) {
+            // Issue 23.4: u(Kl) from each Kᵢ's resolution and the table's positioning.
+            std::vector<double> theta_deg;
+            for (const auto& run : runs) {
+                theta_deg.push_back(run.displacement.deg());
+            }
+            out.result.u_linearity =
+                metrology::linearity_uncertainty(out.result.k_i, out.result.u_k_i, theta_deg,
+                                                 result_.station.table_mpe_arcsec, opts_.coverage);
+        }
         if (earth) {
             out.earth_rate_deg_h = earth->deg_h();
         }
@@ -195,6 +206,16 @@ class Analyzer {
             return;
         }
         result_.bs = metrology::zero_stability(readings);
+        // Issue 23.4: the readings' resolution is one count, 1/K degrees, when 7.1 gave K;
+        // without it the model has the Bessel term alone (the sentence says so).
+        const double resolution_deg =
+            result_.k && result_.k->result.k != 0.0 ? 1.0 / std::abs(result_.k->result.k) : 0.0;
+        result_.bs->u_bs = metrology::zero_stability_uncertainty(
+            result_.bs->bs.deg_h(), result_.bs->span_h, result_.bs->readings, resolution_deg,
+            opts_.coverage);
+        if (resolution_deg == 0.0) {
+            result_.bs->u_bs->model += "; no K was measured, so the resolution term is left out";
+        }
         if (rows.size() != 15) {
             flag("bs_readings",
                  "7.3 asks for 15 readings 5 min apart; " + std::to_string(rows.size()) + " given");
@@ -360,6 +381,16 @@ class Analyzer {
             return;
         }
         result_.r = metrology::repeatability(points);
+        {
+            // Issue 23.4: u(R) from the worst point's own degrees of freedom.
+            const auto& rp = result_.r->points;
+            const auto worst = std::find_if(rp.begin(), rp.end(),
+                                            [&](const auto& p) { return p.r == result_.r->r; });
+            const std::size_t worst_repeats =
+                worst != rp.end() ? worst->repeats : result_.r->min_repeats;
+            result_.r->u_r = metrology::repeatability_uncertainty(result_.r->r.arcsec(),
+                                                                  worst_repeats, opts_.coverage);
+        }
         // Supplementary to 7.4 (SPEC Decision): E over the mean of the repeats at each point.
         double worst = 0.0;
         for (const auto& pr : points) {
@@ -471,17 +502,58 @@ class Analyzer {
         }
         const Angle earth = Angle::arcseconds(earth_term_arcsec(out, ref, others, key));
         out.earth_term_arcsec = earth.arcsec();
-        out.u_percent = metrology::consistency_uncertainty_percent(
-            result_.r->r, earth, Angle::degrees(*ref_row->second->gyro_deg));
-        out.k = item_coverage_k();
+        const Angle drift = drift_term(out, ref, others, key);
+        out.drift_term_arcsec = drift.arcsec();
+        const Angle m_ref = Angle::degrees(*ref_row->second->gyro_deg);
+        out.u_percent =
+            metrology::consistency_uncertainty_percent(result_.r->r, earth, m_ref, drift);
+        // Welch–Satterthwaite (JJF 1059.1 §4.5.3.3): √2·R carries R's ν; the Earth and drift
+        // bounds are Type B, ν = ∞.
+        const double u_r =
+            std::sqrt(2.0) * result_.r->r.arcsec() / std::abs(m_ref.arcsec()) * 100.0;
+        const double nu_r = static_cast<double>(result_.r->min_repeats - 1);
+        const double u4 = std::pow(*out.u_percent, 4);
+        out.nu_eff = u_r > 0.0 ? u4 / (std::pow(u_r, 4) / nu_r) : metrology::kInfiniteDof;
+        out.k = coverage_k(out.nu_eff);
         out.below_resolution = out.value() < out.k * *out.u_percent;
     }
 
-    // The coverage factor of the items other than E (Cv, Cg, Kl, Bs, R), whose uncertainty has
-    // no ν_eff: the fixed k in use, or 2 under Welch–Satterthwaite.
-    double item_coverage_k() const {
-        return opts_.coverage.method == metrology::Coverage::Method::fixed_k ? opts_.coverage.k
-                                                                             : 2.0;
+    // Issue 23.4: the zero drift over the two compared readings' runs, with the drift bound
+    // of Appendix A's u(θz) (the station's, or the session's range-based Bs if larger). A
+    // reading without its time is taken at 7.4's rotation bound, 2 s + θ/v.
+    Angle drift_term(const ConsistencyOutcome& out, const Sequence& ref,
+                     const std::vector<const Sequence*>& others, long long key) const {
+        double d_deg_h = result_.station.drift_deg_h;
+        if (result_.bs) {
+            d_deg_h = std::max(d_deg_h, result_.bs->range_based.deg_h());
+        }
+        const auto delay = [](const Sequence& seq, const RawReading& row) {
+            return row.t_s ? *row.t_s : 2.0 + std::abs(*row.point_deg) / seq.rate_deg_s;
+        };
+        const auto ref_row = ref.points.find(key);
+        for (std::size_t i = 0; i < others.size(); ++i) {
+            if (out.conditions[i] != out.result.worst_condition) {
+                continue;
+            }
+            const auto row = others[i]->points.find(key);
+            if (row == others[i]->points.end() || ref_row == ref.points.end()) {
+                return Angle{};
+            }
+            return metrology::consistency_drift_term(AngularRate::deg_per_h(d_deg_h),
+                                                     delay(*others[i], *row->second),
+                                                     delay(ref, *ref_row->second));
+        }
+        return Angle{};
+    }
+
+    // The coverage factor of an item with ν_eff (issue 23.7): the fixed k in use, or
+    // t95(⌊ν_eff⌋) under Welch–Satterthwaite, as metrology::expand does for E.
+    double coverage_k(double nu_eff) const {
+        if (opts_.coverage.method == metrology::Coverage::Method::fixed_k) {
+            return opts_.coverage.k;
+        }
+        const double nu = std::isfinite(nu_eff) ? std::max(std::floor(nu_eff), 1.0) : nu_eff;
+        return metrology::student_t_coverage_factor(opts_.coverage.probability, nu);
     }
 
     // Conformity (JJF 1059.1, ILAC-G8, CNAS-GL015) where the station gives a limit and the
@@ -500,59 +572,67 @@ class Analyzer {
                                   : u.expanded.uc;
             const metrology::MeasuredValue y{result_.e->result.signed_extreme.arcsec(), sd,
                                              u.u_reported, u.expanded.k};
-            result_.conformity.push_back(
-                {"E", "±" + number_text(*st.mpe_e_arcsec) + "″",
-                 metrology::assess_conformity(
-                     y, metrology::ToleranceLimits::symmetric_mpe(*st.mpe_e_arcsec), rule)});
-        }
-        const auto one_sided = [&](const char* item, const std::optional<ConsistencyOutcome>& c,
-                                   const std::optional<double>& max) {
-            if (!max || !c || !c->u_percent || !(*c->u_percent > 0.0)) {
-                return;
+            const auto limits = metrology::ToleranceLimits::symmetric_mpe(*st.mpe_e_arcsec);
+            AnalysisResult::Conformity c{"E",
+                                         "±" + number_text(*st.mpe_e_arcsec) + "″",
+                                         metrology::assess_conformity(y, limits, rule),
+                                         std::nullopt,
+                                         {}};
+            // Issue 23.7: every point at once, not only the extreme one.
+            std::vector<double> e_i;
+            for (const auto& p : result_.e->result.points) {
+                e_i.push_back(p.deviation.arcsec());
             }
-            const metrology::MeasuredValue y{c->value(), *c->u_percent, c->k * *c->u_percent, c->k};
-            metrology::ToleranceLimits limits;
-            limits.upper = *max;
-            result_.conformity.push_back({item, "≤ " + number_text(*max) + " %",
-                                          metrology::assess_conformity(y, limits, rule)});
-        };
-        one_sided("Cv", result_.cv, st.max_cv_percent);
-        one_sided("Cg", result_.cg, st.max_cg_percent);
-        // A maximum with the value's standard uncertainty u and the items' coverage factor.
-        const double k = item_coverage_k();
+            c.probability_all_points = metrology::joint_probability_of_conformance(e_i, sd, limits);
+            c.probability_all_points_method =
+                "the probability that every |E_i| <= MPE: the product over the " +
+                std::to_string(e_i.size()) +
+                " points of each one's probability of conformance, each E_i normal with u = " +
+                number_text(sd) + "″ and the points taken as independent";
+            result_.conformity.push_back(std::move(c));
+        }
+        // A maximum with the value's u and k; the guard band is U = k·u rounded up to two
+        // significant digits, as a reported U is (JJF 1059.1 §5.3.8; issue 23.7).
         const auto at_most = [&](const char* item, const std::string& unit, double value, double u,
-                                 const std::optional<double>& max) {
+                                 double k, const std::optional<double>& max) {
             if (!max || !(u > 0.0)) {
                 return;
             }
             metrology::ToleranceLimits limits;
             limits.upper = *max;
+            const double band = metrology::round_up_significant(k * u, 2);
             result_.conformity.push_back(
-                {item, "≤ " + number_text(*max) + " " + unit,
-                 metrology::assess_conformity({value, u, k * u, k}, limits, rule)});
+                {item,
+                 "≤ " + number_text(*max) + " " + unit,
+                 metrology::assess_conformity({value, u, band, k}, limits, rule),
+                 std::nullopt,
+                 {}});
         };
-        // Kl from the extreme Kᵢ, each with its count-resolution u(Kᵢ): u(Kl) = √(u(K_max)² +
-        // u(K_min)²)/K × 100 %.
-        if (result_.k && result_.k->result.linearity_percent && result_.k->result.k != 0.0) {
-            const auto& kr = result_.k->result;
-            const auto [lo, hi] = std::minmax_element(kr.k_i.begin(), kr.k_i.end());
-            const auto ui = [&](auto it) {
-                return kr.u_k_i[static_cast<std::size_t>(it - kr.k_i.begin())];
-            };
-            at_most("Kl", "%", *kr.linearity_percent,
-                    std::hypot(ui(lo), ui(hi)) / std::abs(kr.k) * 100.0, st.max_kl_percent);
+        const auto one_sided = [&](const char* item, const std::optional<ConsistencyOutcome>& c,
+                                   const std::optional<double>& max) {
+            if (c && c->u_percent) {
+                at_most(item, "%", c->value(), *c->u_percent, c->k, max);
+            }
+        };
+        one_sided("Cv", result_.cv, st.max_cv_percent);
+        one_sided("Cg", result_.cg, st.max_cg_percent);
+        // Kl, Bs and R with the uncertainty of their own model (item_uncertainty.hpp).
+        const auto item = [&](const char* name, const std::string& unit, double value,
+                              const std::optional<metrology::ItemUncertainty>& u,
+                              const std::optional<double>& max) {
+            if (u) {
+                at_most(name, unit, value, u->u, u->k, max);
+            }
+        };
+        if (result_.k && result_.k->result.linearity_percent) {
+            item("Kl", "%", *result_.k->result.linearity_percent, result_.k->result.u_linearity,
+                 st.max_kl_percent);
         }
-        // Bs and R are standard deviations of n readings: u(s) ≈ s/√(2(n − 1)) (GUM E.4.3,
-        // normal readings).
-        if (result_.bs && result_.bs->readings >= 2) {
-            const double n1 = static_cast<double>(result_.bs->readings - 1);
-            at_most("Bs", "°/h", result_.bs->bs.deg_h(),
-                    result_.bs->bs.deg_h() / std::sqrt(2.0 * n1), st.max_bs_deg_h);
+        if (result_.bs) {
+            item("Bs", "°/h", result_.bs->bs.deg_h(), result_.bs->u_bs, st.max_bs_deg_h);
         }
-        if (result_.r && result_.r->min_repeats >= 2) {
-            const double n1 = static_cast<double>(result_.r->min_repeats - 1);
-            at_most("R", "″", result_.r->r.arcsec(), result_.r->r.arcsec() / std::sqrt(2.0 * n1),
-                    st.max_r_arcsec);
+        if (result_.r) {
+            item("R", "″", result_.r->r.arcsec(), result_.r->u_r, st.max_r_arcsec);
         }
     }
 
@@ -573,7 +653,8 @@ class Analyzer {
         in.latitude_deg = result_.station.latitude_deg;
         in.repeatability_arcsec = result_.r->r.arcsec();
         in.repeats = result_.r->min_repeats;
-        result_.uncertainty = report_uncertainty(metrology::appendix_a_budget(in), opts_.coverage);
+        result_.uncertainty =
+            report_uncertainty(metrology::appendix_a_budget(in), opts_.coverage, opts_.mc_seed);
     }
 
     const RawDataSet& data_;
@@ -586,7 +667,7 @@ class Analyzer {
 }  // namespace
 
 UncertaintyOutcome report_uncertainty(metrology::UncertaintyBudget budget,
-                                      const metrology::Coverage& coverage) {
+                                      const metrology::Coverage& coverage, std::uint64_t seed) {
     UncertaintyOutcome out;
     out.budget = std::move(budget);
     out.expanded = metrology::expand(out.budget, coverage);
@@ -595,12 +676,14 @@ UncertaintyOutcome report_uncertainty(metrology::UncertaintyBudget budget,
     try {
         metrology::MonteCarloOptions mc;
         mc.probability = out.expanded.probability.value_or(0.95);
+        mc.seed = seed;
+        mc.tolerance_scale = kValidationToleranceScale;
         out.monte_carlo = metrology::propagate_monte_carlo(out.budget, mc);
         // The budget's errors are centred on zero: the GUM estimate is 0 in that frame.
         out.validation = metrology::validate_gum(0.0, out.expanded, *out.monte_carlo);
         if (!out.validation->validated) {
             out.u_from_monte_carlo = true;
-            u = std::max(-out.monte_carlo->symmetric.low, out.monte_carlo->symmetric.high);
+            u = out.monte_carlo->centred_half_width;
         }
     } catch (const std::invalid_argument& e) {
         out.monte_carlo.reset();

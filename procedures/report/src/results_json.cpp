@@ -68,13 +68,17 @@ json monte_carlo_json(const analysis::UncertaintyOutcome& u) {
         {"u_arcsec", m.standard_uncertainty},
         {"probability", m.probability},
         {"symmetric", interval_json(m.symmetric)},
-        {"shortest", interval_json(m.shortest)},
+        // Issue 23.3: the p-quantile of |y − ŷ|, U where the GUM does not validate; the
+        // shortest interval only when it met the stopping rule.
+        {"centred_half_width_arcsec", m.centred_half_width},
+        {"shortest", m.shortest_converged ? interval_json(m.shortest) : json(nullptr)},
         {"trials", m.trials},
         {"batch_size", m.batch_size},
         {"batches", m.batches},
         {"seed", m.seed},
         {"converged", m.converged},
         {"tolerance_arcsec", m.tolerance},
+        {"tolerance_scale", analysis::kValidationToleranceScale},
         {"validation",
          {{"compared", v.compared == metrology::IntervalKind::shortest ? "shortest" : "symmetric"},
           {"d_low_arcsec", v.d_low},

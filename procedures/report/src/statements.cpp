@@ -47,9 +47,13 @@ std::string monte_carlo_text(const analysis::UncertaintyOutcome& u) {
     const auto& v = *u.validation;
     char seed[32];
     std::snprintf(seed, sizeof seed, "%#llx", static_cast<unsigned long long>(m.seed));
+    // Issue 23.3: the shortest interval only when it met the stopping rule.
+    const std::string shortest = m.shortest_converged ? fmt("shortest [%.4f″, ", m.shortest.low) +
+                                                            fmt("%.4f″]; ", m.shortest.high)
+                                                      : std::string{};
     std::string s = fmt("Monte Carlo (JCGM 101): %.0f %% intervals ", m.probability * 100.0) +
                     fmt("symmetric [%.4f″, ", m.symmetric.low) + fmt("%.4f″], ", m.symmetric.high) +
-                    fmt("shortest [%.4f″, ", m.shortest.low) + fmt("%.4f″]; ", m.shortest.high) +
+                    fmt("centred ±%.4f″, ", m.centred_half_width) + shortest +
                     fmt("u(y) = %.4f″; ", m.standard_uncertainty) +
                     fmt("%.0f trials, seed ", static_cast<double>(m.trials)) + seed +
                     (m.converged ? "" : " (trial cap reached before the tolerance)") + ".\n";
@@ -60,7 +64,7 @@ std::string monte_carlo_text(const analysis::UncertaintyOutcome& u) {
     } else {
         s += fmt("GUM interval not validated: endpoints differ by %.4f″ and ", v.d_low) +
              fmt("%.4f″, beyond δ = ", v.d_high) + fmt("%.4f″ (JCGM 101 8); ", v.tolerance) +
-             "U is the Monte Carlo's symmetric interval.";
+             "U is the half-width of the Monte Carlo's interval centred on the value.";
     }
     return s;
 }

@@ -1,6 +1,7 @@
 gyrocal_add_test(analysis_test LABEL unit
     SOURCES
         analyze_test.cpp
+        monte_carlo_seed_test.cpp
         raw_csv_test.cpp
         station_inputs_test.cpp
     LIBS gyrocal::analysis)

@@ -265,11 +265,15 @@ TEST(Analyze, RateConsistencyBothVariants) {
 
 TEST(Analyze, RateConsistencyCarriesItsUncertainty) {
     // Issue 11.6: at the worst point (100 °/s, 60°) the two single readings each have
-    // u = R = 0.549909″: u(ΔM) = √2 × 0.549909 = 0.777690″, over |M₆₀| = 59.9997° = 215998.92″:
-    // u(Cv) = 3.60043e-4 %. Cv = 1.166672e-3 % exceeds k·u = 7.20086e-4 %: it is resolved.
+    // u = R = 0.549909″: √2 × 0.549909 = 0.777690″. Issue 23.4: each also drifts over its own
+    // run, read at 4.6 s and 5 s, by up to 0.005 °/h = 0.005″/s (the station's default bound):
+    // u_z = 0.005·√(4.6² + 5²)/√3 = 0.0196129″. u(ΔM) = √(0.777690² + 0.0196129²) = 0.777936″,
+    // over |M₆₀| = 59.9997° = 215998.92″: u(Cv) = 3.60157e-4 %. Cv = 1.166672e-3 % exceeds
+    // k·u = 7.20315e-4 %: it is resolved.
     const AnalysisResult r = analyze_text(kRefRows + kRateRows);
     ASSERT_TRUE(r.cv && r.cv->u_percent);
-    EXPECT_NEAR(*r.cv->u_percent, 3.60043e-4, 1e-9);
+    EXPECT_NEAR(*r.cv->u_percent, 3.60157e-4, 1e-9);
+    EXPECT_NEAR(r.cv->drift_term_arcsec, 0.0196129, 1e-7);
     EXPECT_DOUBLE_EQ(r.cv->earth_term_arcsec, 0.0);  // no latitude: no Earth term
     EXPECT_FALSE(r.cv->below_resolution);
     // With φ = 40° (and Appendix A's ψ = 0.1°) the readings' delays differ by 5 − 4.6 = 0.4 s:
@@ -283,15 +287,19 @@ TEST(Analyze, RateConsistencyCarriesItsUncertainty) {
 
 TEST(Analyze, ACvBelowItsUncertaintyIsBelowResolution) {
     // Every 100 °/s reading is 0.00001° (0.036″) above the 60 °/s one: Cv at 30° is
-    // 0.00001/30.0001 × 100 = 3.33332e-5 %, while u(Cv) there is √2 × 0.549909″ / 108000.36″
-    // × 100 = 7.2009e-4 %: far below k·u, so the result says "below resolution".
+    // 0.00001/30.0001 × 100 = 3.33332e-5 %, while u(Cv) there is √(2 × 0.549909² + u_z²)″ /
+    // 108000.36″ × 100 = 7.2027e-4 %, u_z = 0.005·√(4.3² + 4.5²)/√3 = 0.0179676″ the two runs'
+    // drift: far below k·u, so the result says "below resolution".
     const AnalysisResult r = analyze_text(kRefRows +
                                           "E,1,100,up,30,4.3,30,,30.00011\n"
                                           "E,1,100,up,60,4.6,60,,59.99971\n"
                                           "E,1,100,up,90,4.9,90,,90.00021\n");
     ASSERT_TRUE(r.cv && r.cv->u_percent);
     EXPECT_NEAR(r.cv->value(), 0.00001 / 30.0001 * 100.0, 1e-9);
-    EXPECT_NEAR(*r.cv->u_percent, std::sqrt(2.0) * 0.549909 / (30.0001 * 3600.0) * 100.0, 1e-9);
+    const double u_z = 0.005 * std::hypot(4.3, 4.5) / std::sqrt(3.0);
+    EXPECT_NEAR(*r.cv->u_percent,
+                std::sqrt(2.0 * 0.549909 * 0.549909 + u_z * u_z) / (30.0001 * 3600.0) * 100.0,
+                1e-9);
     EXPECT_TRUE(r.cv->below_resolution);
 }
 
@@ -343,15 +351,18 @@ TEST(Analyze, ConformityOfEAgainstTheInstrumentsMpe) {
     // Without a limit, no statement.
     EXPECT_TRUE(analyze_text(kRefRows).conformity.empty());
 
-    // R = 0.549909″ from three repeats: u(R) = R/√(2·2) = 0.274955″, U = 0.549909″ (k = 2).
-    // At most 1.2″: 0.549909 ≤ 1.2 − 0.549909 = 0.650091 → pass.
+    // R = 0.549909″ from three repeats: u(R) = R/√(2·2) = 0.274955″, k·u = 0.549909″ (k = 2),
+    // the guard band rounded up like a reported U (issue 23.7): 0.55″.
+    // At most 1.2″: 0.549909 ≤ 1.2 − 0.55 = 0.65 → pass.
     StationInputs rs;
     rs.max_r_arcsec = 1.2;
     const AnalysisResult rr = analyze_text(kRefRows, rs);
     ASSERT_EQ(rr.conformity.size(), 1U);
     EXPECT_EQ(rr.conformity[0].item, "R");
     EXPECT_EQ(rr.conformity[0].statement.verdict, metrology::Verdict::pass);
-    EXPECT_NEAR(rr.conformity[0].statement.guard_band, 0.549909, 1e-6);
+    EXPECT_DOUBLE_EQ(rr.conformity[0].statement.guard_band, 0.55);
+    ASSERT_TRUE(rr.r && rr.r->u_r);
+    EXPECT_NEAR(rr.r->u_r->u, 0.549909 / 2.0, 1e-6);
 }
 
 TEST(Analyze, ARateTheTableCannotMeetTheLiteralBoundAtIsFlaggedOnce) {

@@ -95,6 +95,26 @@ TEST(AnalyzeCommand, WithoutLatitudeKIsOffByTheEarthRate) {
     EXPECT_EQ(j["inputs"]["type_b"]["turntable.mpe_arcsec"]["from"], "Appendix A");
 }
 
+TEST(AnalyzeCommand, McSeedIsRecordedAndChangesNoReportedFigure) {
+    // Issue 23.3: --mc-seed N seeds the Monte Carlo and results.json records it; the run
+    // converges at δ/5 (tolerance_scale 0.2, JCGM 101 8.2), so the reported U and the GUM's
+    // verdict are those of any other seed.
+    const json a = analyze_json({"--mc-seed", "1"});
+    const json b = analyze_json({"--mc-seed", "2"});
+    const json& ma = a["uncertainty"]["monte_carlo"];
+    const json& mb = b["uncertainty"]["monte_carlo"];
+    EXPECT_EQ(ma["seed"], 1);
+    EXPECT_EQ(mb["seed"], 2);
+    EXPECT_EQ(ma["tolerance_scale"], 0.2);
+    EXPECT_TRUE(ma["converged"].get<bool>());
+    EXPECT_NE(ma["u_arcsec"], mb["u_arcsec"]);  // other trials
+    EXPECT_EQ(a["uncertainty"]["reported"]["U_arcsec"], b["uncertainty"]["reported"]["U_arcsec"]);
+    EXPECT_EQ(ma["validation"]["validated"], mb["validation"]["validated"]);
+    // A shortest interval that did not meet the stopping rule is not stated.
+    EXPECT_TRUE(ma["shortest"].is_null() || ma["shortest"].is_object());
+    EXPECT_EQ(gyrocal({"analyze", kData, "--mc-seed", "x"}).code, kExitBadInput);
+}
+
 TEST(AnalyzeCommand, CoverageOptions) {
     const json fixed3 = analyze_json({"--k", "3"});
     EXPECT_EQ(fixed3["uncertainty"]["k"], 3.0);

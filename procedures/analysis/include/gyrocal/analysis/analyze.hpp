@@ -6,6 +6,7 @@
 //   Cv from the first repeat at each rate, axis up, against 60 °/s;
 //   Cg from the first repeat at each pointing, at 60 °/s, against up.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct AnalysisOptions {
     // analyze` does. A session sets it false: its runner raised those flags itself, with what
     // it measured (the retry's cause, the skew), and they are passed on instead.
     bool reading_flags = true;
+    // The Monte Carlo's seed (`gyrocal analyze --mc-seed N`, recorded in results.json): the
+    // run converges at δ/5, so another seed gives the same reported U (issue 23.3).
+    std::uint64_t mc_seed = metrology::MonteCarloOptions{}.seed;
 };
 
 // A condition the metrologist should see: not an error, but the data strays from the
@@ -60,11 +64,15 @@ struct ConsistencyOutcome {
     std::string reference;                // "60 deg/s" / "up"
     std::vector<std::string> conditions;  // compared conditions, e.g. "1 deg/s", "north"
     double value() const { return result.value(variant); }
-    // u at the worst point (%, issue 11.6), when R is known; the Earth-rate part (″) in it;
-    // the coverage factor, and whether the value lies below k·u ("below resolution").
+    // u at the worst point (%, issue 11.6), when R is known; the Earth-rate part (″) and the
+    // zero drift over the two readings' runs (″, issue 23.4) in it; the coverage factor (t95
+    // of ν_eff under --welch, R's ν the only finite one), and whether the value lies below
+    // k·u ("below resolution").
     std::optional<double> u_percent;
     double earth_term_arcsec = 0.0;
+    double drift_term_arcsec = 0.0;
     double k = 2.0;
+    double nu_eff = metrology::kInfiniteDof;
     bool below_resolution = false;
 };
 
@@ -86,15 +94,22 @@ struct UncertaintyOutcome {
     std::optional<metrology::MonteCarloResult> monte_carlo;
     std::optional<metrology::GumValidation> validation;
     std::string monte_carlo_note;
-    // True when the GUM interval failed the validation and U is the Monte Carlo's
-    // probabilistically symmetric interval, max(−y_low, y_high) (JCGM 101 8.1.2).
+    // True when the GUM interval failed the validation and U is the Monte Carlo's: the
+    // half-width of the interval centred on the estimate that holds p of the converged
+    // distribution, the p-quantile of |y − ŷ| (JCGM 101 8.1.2; issue 23.3). The run that
+    // decides is tightened to δ/5 (JCGM 101 8.2), so the verdict and the rounded U do not
+    // depend on the seed.
     bool u_from_monte_carlo = false;
 };
 
-// The expanded uncertainty of a budget, its Monte Carlo validation and its reported figures,
-// as above.
+// JCGM 101 8.2: the Monte Carlo run that validates the GUM uses δ/5.
+inline constexpr double kValidationToleranceScale = 0.2;
+
+// The expanded uncertainty of a budget, its Monte Carlo validation (at δ/5, with `seed`) and
+// its reported figures, as above.
 UncertaintyOutcome report_uncertainty(metrology::UncertaintyBudget budget,
-                                      const metrology::Coverage& coverage);
+                                      const metrology::Coverage& coverage,
+                                      std::uint64_t seed = metrology::MonteCarloOptions{}.seed);
 
 struct AnalysisResult {
     std::string source;
@@ -115,6 +130,10 @@ struct AnalysisResult {
         std::string item;        // "E", "Cv", "Cg"
         std::string limit_text;  // "±1″", "≤ 0.01 %"
         metrology::ConformityStatement statement;
+        // E only (issue 23.7): the probability that every point's |Eᵢ| ≤ MPE together, the
+        // product of the points' p_c under independence (conformity.hpp), and that sentence.
+        std::optional<double> probability_all_points;
+        std::string probability_all_points_method;
     };
     std::vector<Conformity> conformity;
     std::vector<Flag> flags;
