@@ -46,8 +46,22 @@ json consistency_json(const analysis::ConsistencyOutcome& c) {
         {"u", c.u_percent ? json(*c.u_percent) : json(nullptr)},
         {"U", c.u_percent ? json(c.k * *c.u_percent) : json(nullptr)},
         {"k", c.k},
+        {"nu_eff", finite_or_null(c.nu_eff)},
         {"earth_term_arcsec", c.earth_term_arcsec},
+        {"drift_term_arcsec", c.drift_term_arcsec},
         {"below_resolution", c.below_resolution}};
+}
+
+// Issue 23.4: the uncertainty of Kl, Bs or R, in the item's unit, unrounded, with its model.
+json item_u_json(const std::optional<metrology::ItemUncertainty>& u) {
+    if (!u) {
+        return nullptr;
+    }
+    return {{"u", u->u},
+            {"k", u->k},
+            {"U", u->expanded},
+            {"nu_eff", finite_or_null(u->nu_eff)},
+            {"model", u->model}};
 }
 
 json interval_json(const metrology::CoverageInterval& i) {
@@ -125,13 +139,16 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
     json j = json::object();
     j["K"] = r.k ? k_json(*r.k) : json(nullptr);
     j["Kl"] = r.k && r.k->result.linearity_percent
-                  ? json{{"value", *r.k->result.linearity_percent}, {"unit", "%"}}
+                  ? json{{"value", *r.k->result.linearity_percent},
+                         {"unit", "%"},
+                         {"uncertainty", item_u_json(r.k->result.u_linearity)}}
                   : json(nullptr);
     j["Bs"] = r.bs ? json{{"value", r.bs->bs.deg_h()},
                           {"unit", "deg/h"},
                           {"range_based", r.bs->range_based.deg_h()},
                           {"readings", r.bs->readings},
-                          {"span_h", r.bs->span_h}}
+                          {"span_h", r.bs->span_h},
+                          {"uncertainty", item_u_json(r.bs->u_bs)}}
                    : json(nullptr);
     if (r.e) {
         json points = json::array();
@@ -160,7 +177,8 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
                   {"unit", "arcsec"},
                   {"points", points},
                   {"pooled", r.r->pooled.arcsec()},
-                  {"pooled_dof", r.r->pooled_dof}};
+                  {"pooled_dof", r.r->pooled_dof},
+                  {"uncertainty", item_u_json(r.r->u_r)}};
     } else {
         j["R"] = nullptr;
     }
@@ -185,7 +203,9 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
              {"acceptance",
               {{"lower", opt(s.acceptance_lower)}, {"upper", opt(s.acceptance_upper)}}},
              {"probability_of_conformance", s.probability_of_conformance},
-             {"false_acceptance", opt(s.false_acceptance)}});
+             {"false_acceptance", opt(s.false_acceptance)},
+             {"probability_all_points", opt(c.probability_all_points)},
+             {"probability_all_points_method", c.probability_all_points_method}});
     }
     j["conformity"] = conformity;
 

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -113,6 +114,29 @@ TEST(AnalyzeCommand, McSeedIsRecordedAndChangesNoReportedFigure) {
     // A shortest interval that did not meet the stopping rule is not stated.
     EXPECT_TRUE(ma["shortest"].is_null() || ma["shortest"].is_object());
     EXPECT_EQ(gyrocal({"analyze", kData, "--mc-seed", "x"}).code, kExitBadInput);
+}
+
+TEST(AnalyzeCommand, KlBsAndRCarryAnUncertaintyWithItsModel) {
+    // Issue 23.4: each with u, k, U = k·u and the model's sentence.
+    const json j = analyze_json();
+    for (const char* item : {"Kl", "Bs", "R"}) {
+        SCOPED_TRACE(item);
+        const json& u = j[item]["uncertainty"];
+        ASSERT_TRUE(u.is_object());
+        EXPECT_GT(u["u"].get<double>(), 0.0);
+        EXPECT_EQ(u["k"], 2.0);
+        EXPECT_DOUBLE_EQ(u["U"].get<double>(), 2.0 * u["u"].get<double>());
+        EXPECT_FALSE(u["model"].get<std::string>().empty());
+    }
+    // R from ten repeats: u(R) = R/√18 (GUM E.4.3), ν = 9.
+    EXPECT_NEAR(j["R"]["uncertainty"]["u"].get<double>(),
+                j["R"]["value"].get<double>() / std::sqrt(18.0), 1e-12);
+    EXPECT_EQ(j["R"]["uncertainty"]["nu_eff"], 9.0);
+    // --welch: k = t95(9) = 2.262157 for R, t95(∞) = 1.959964 for the Type B Kl.
+    const json w = analyze_json({"--welch"});
+    EXPECT_NEAR(w["R"]["uncertainty"]["k"].get<double>(), 2.262157, 1e-5);
+    EXPECT_NEAR(w["Kl"]["uncertainty"]["k"].get<double>(), 1.959964, 1e-5);
+    EXPECT_GT(w["Cv"]["k"].get<double>(), 1.959964);
 }
 
 TEST(AnalyzeCommand, CoverageOptions) {
