@@ -135,6 +135,36 @@ TEST(Analyze, ZeroStability) {
     EXPECT_NEAR(r.bs->span_h, 1.0 / 6.0, 1e-12);
     EXPECT_TRUE(has_flag(r, "bs_readings"));  // 3 readings where 7.3 asks for 15
     EXPECT_FALSE(r.k.has_value());
+    // Issue 23.4: u(Bs) = Bs/√(2·2) = 0.003 °/h (ν = 2); no K, so no resolution term.
+    ASSERT_TRUE(r.bs->u_bs.has_value());
+    EXPECT_NEAR(r.bs->u_bs->u, 0.003, 1e-12);
+    EXPECT_NEAR(r.bs->u_bs->nu_eff, 2.0, 1e-9);
+    EXPECT_NE(r.bs->u_bs->model.find("no K"), std::string::npos);
+}
+
+TEST(Analyze, KlAndBsCarryTheirUncertainty) {
+    // Issue 23.4, with kKRows (K₁ = 2770 at 60°, K₂ = 2769 at 120°, K₃ = 2771 at 180°, K = 2770,
+    // Kl = 200/2770 %) and the Bs readings above.
+    // u(Kᵢ)² = (0.408248/θᵢ)² + (Kᵢ·u_θ/θᵢ)², u_θ = 0.10″/3600/√3 = 1.6037507e-5° (the default
+    // MPE); ∂Kl/∂K_max = (100 − Kl/3)/K, ∂Kl/∂K_min = (−100 − Kl/3)/K, the third −Kl/(3K).
+    const AnalysisResult r = analyze_text(kKRows +
+                                          "Bs,,,,,0,,,0.001\n"
+                                          "Bs,,,,,300,,,0.003\n"
+                                          "Bs,,,,,600,,,0.002\n");
+    ASSERT_TRUE(r.k && r.k->result.u_linearity);
+    const double u_theta = 0.10 / 3600.0 / std::sqrt(3.0);
+    const auto u_k = [&](double k, double theta) {
+        return std::hypot(0.40824829 / theta, k * u_theta / theta);
+    };
+    const double kl = 200.0 / 2770.0;
+    const double u_kl = std::sqrt(std::pow((-100.0 - kl / 3.0) / 2770.0 * u_k(2769, 120), 2) +
+                                  std::pow((100.0 - kl / 3.0) / 2770.0 * u_k(2771, 180), 2) +
+                                  std::pow(-kl / 3.0 / 2770.0 * u_k(2770, 60), 2));
+    EXPECT_NEAR(r.k->result.u_linearity->u, u_kl, 1e-9);
+    EXPECT_NEAR(r.k->result.u_linearity->expanded, 2.0 * u_kl, 1e-9);
+    // Bs with K known: the resolution 1/2770° adds (1/2770)/√12/(1/6 h) = 6.25283e-4 °/h.
+    ASSERT_TRUE(r.bs && r.bs->u_bs);
+    EXPECT_NEAR(r.bs->u_bs->u, std::hypot(0.003, 6.0 / 2770.0 / std::sqrt(12.0)), 1e-12);
 }
 
 TEST(Analyze, ZeroStabilityNeedsTwoReadingsAtDifferentTimes) {
