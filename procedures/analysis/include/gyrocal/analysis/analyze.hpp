@@ -89,7 +89,8 @@ struct UncertaintyOutcome {
     std::vector<double> components_reported;
 
     // The Monte Carlo beside the budget (JCGM 101, JJF 1059.2), run for every analysis with a
-    // fixed seed, adaptive until δ of u_c's two significant digits (JCGM 101 7.9); absent, with
+    // stated seed (a fixed default, or --mc-seed), adaptive until δ/5 of u(y)'s two
+    // significant digits (JCGM 101 7.9, 8.2: the run that validates is tightened); absent, with
     // the reason in `monte_carlo_note`, when it cannot run (a Type A ν ≤ 2 has no variance).
     std::optional<metrology::MonteCarloResult> monte_carlo;
     std::optional<metrology::GumValidation> validation;
