@@ -9,6 +9,7 @@
 #include "gyrocal/api/protocol/sample_sequencer.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
+#include "gyrocal/runner/device_lifecycle.hpp"
 
 namespace gyrocal::runner {
 
@@ -164,16 +165,9 @@ Result<void> Runner::run(StartAt from) {
     // A runner after a pause, a fault or a suspension takes over the last one's devices, and
     // that one's stop may still be braking the table.
     const bool table_was_active = devices_.turntable->state() == drivers::DeviceState::active;
-    for (drivers::Device* d : devices_.all()) {
-        if (auto r = d->connect(); !r) {
-            return make_error(r.error().code, d->name() + ": connect: " + r.error().message);
-        }
-        if (d->state() == drivers::DeviceState::active) {
-            continue;  // a resumed runner on the devices of the last one
-        }
-        if (auto r = d->activate(); !r) {
-            return make_error(r.error().code, d->name() + ": activate: " + r.error().message);
-        }
+    // One lifecycle (device_lifecycle.hpp): a device the last runner left active is kept.
+    if (const auto failed = bring_up(devices_.all(), LifecyclePolicy{}, &clock_)) {
+        return failed->error();
     }
     if (from.run > plan_.runs.size() || (from.run > 0 && from.run == plan_.runs.size())) {
         return make_error(Errc::invalid_state, "no run " + std::to_string(from.run + 1) +

@@ -1,0 +1,4 @@
+# The runner library's pure parts: the one device lifecycle (issue 29 item 2).
+gyrocal_add_test(runner_lifecycle_test LABEL unit
+    SOURCES device_lifecycle_test.cpp
+    LIBS gyrocal::runner)
