@@ -1,10 +1,13 @@
 #include "gyrocal/session/session.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/runner/device_lifecycle.hpp"
 #include "gyrocal/runner/runner.hpp"
 #include "gyrocal/session/device_stats.hpp"
 #include "gyrocal/session/outputs.hpp"
@@ -16,11 +19,6 @@ namespace {
 
 constexpr std::size_t kLastReadings = 5;
 constexpr auto kProgressEvery = std::chrono::milliseconds(200);
-
-// A link error: the device did not answer, or its link failed. The drivers retried already.
-bool is_link_error(Errc code) {
-    return code == Errc::io || code == Errc::timeout || code == Errc::protocol;
-}
 
 // A journal that cannot write (a full disk, a lock held too long) is not a device link: the
 // session must pause with the reason, not wait for a link that never broke.
@@ -291,9 +289,7 @@ void Session::main() {
         mark_broken("the session could not go on: " +
                     (why.empty() ? std::string{"its thread ended"} : why));
     }
-    for (drivers::Device* d : devices_.all()) {
-        d->disconnect();
-    }
+    runner::let_go(devices_.all());
     done_ = true;
     publish("state", {{"state", journal::to_string(state())}, {"reason", "session thread ended"}});
 }
@@ -320,14 +316,7 @@ void Session::body() {
         committed_ = n.value().size();
     }
     if (config_.resumed) {
-        const auto keys = [&] {
-            std::vector<std::string> k;
-            for (const auto& r : config_.plan.runs) {
-                k.push_back(r.key);
-            }
-            return k;
-        }();
-        const auto first = journal_->first_unfinished_run_index(id(), keys);
+        const auto first = journal_->first_unfinished_run_index(id(), plan_run_keys());
         const std::size_t r = first && first.value() ? *first.value() : config_.plan.runs.size();
         event(journal::EventKind::resume,
               "the daemon restarted: resuming at run " + std::to_string(r + 1) + " of " +
@@ -515,19 +504,23 @@ bool Session::wait_paused() {
 }
 
 bool Session::reconnect_devices() {
-    for (drivers::Device* d : devices_.all()) {
-        if (d->state() == drivers::DeviceState::active) {
-            continue;
-        }
-        d->disconnect();
-        if (auto r = d->connect(); !r) {
-            return false;
-        }
-        if (auto r = d->activate(); !r) {
-            return false;
+    // The device lifecycle's restart (device_lifecycle.hpp): what is not active is disconnected
+    // and brought up again. One try per poll: wait_suspended() is the retry, every poll_s.
+    runner::LifecyclePolicy policy;
+    policy.restart = true;
+    const auto failed = runner::bring_up(devices_.all(), policy, clock_.get());
+    // The failure is kept and logged once per distinct error (the suspension's reason names
+    // the link that was lost; this says why it is not back yet).
+    const std::string why = failed ? failed->error().describe() : "";
+    if (why != reconnect_error_ && config_.device_log) {
+        if (failed) {
+            config_.device_log->warn("session {}: reconnect failed: {}", id(), why);
+        } else {
+            config_.device_log->info("session {}: devices reconnected", id());
         }
     }
-    return true;
+    reconnect_error_ = why;
+    return !failed;
 }
 
 bool Session::wait_suspended() {
@@ -560,11 +553,9 @@ bool Session::wait_suspended() {
     }
 }
 
+// ---- the loop and its handlers (one per event of the runner or of the session) ----
+
 void Session::loop() {
-    std::vector<std::string> keys;
-    for (const auto& r : config_.plan.runs) {
-        keys.push_back(r.key);
-    }
     while (true) {
         if (state() == journal::SessionState::paused) {
             (void)wait_paused();
@@ -573,16 +564,10 @@ void Session::loop() {
             break;
         }
         if (pending_stop() == Stop::abort) {
-            std::string by;
-            {
-                const std::lock_guard lock(mutex_);
-                by = abort_by_;
-            }
-            set_state(journal::SessionState::aborted, "aborted by " + by);
-            event(journal::EventKind::abort, "aborted by " + by);
+            on_abort();
             return;
         }
-        const auto first = journal_->first_unfinished_run_index(id(), keys);
+        const auto first = journal_->first_unfinished_run_index(id(), plan_run_keys());
         if (!first) {
             mark_broken("journal: " + first.error().describe());
             return;
@@ -592,239 +577,284 @@ void Session::loop() {
             return;
         }
         const std::size_t r = *first.value();
-        runner::StartAt from{r, std::nullopt};
-        if (r > 0) {
-            // The station time the previous run ended at (a virtual clock is moved there).
-            if (auto runs = journal_->committed_runs(id())) {
-                for (const auto& rec : runs.value()) {
-                    if (rec.run_key == config_.plan.runs[r - 1].key && rec.end_station_time_s) {
-                        from.station_time =
-                            Clock::time_point{} + std::chrono::duration_cast<Clock::duration>(
-                                                      Seconds{*rec.end_station_time_s});
-                    }
-                }
-            }
-        }
         runner::Runner runner(config_.plan, config_.snapshot.limits, devices_, *clock_);
         runner.on_interrupt_check([this] { return interrupt_check(); });
         runner.on_prompt([this](const std::string& text) { return prompt(text); });
-        runner.on_run_start([this](const engine::Run& run) -> Result<void> {
-            {
-                const std::lock_guard lock(mutex_);
-                if (pause_deferred_) {
-                    boundary_pause_ = true;  // the boundary: pause here
-                }
-            }
-            if (pending_stop() != Stop::none) {
-                return make_error(Errc::interrupted, "interrupted at a run boundary");
-            }
-            if (auto d = journal_->discard_uncommitted_run(id(), run.key); !d) {
-                return journal_fault(d.error());
-            }
-            if (auto b = journal_->begin_run(id(), run.key, static_cast<std::int64_t>(run.index));
-                !b) {
-                return journal_fault(b.error());
-            }
-            {
-                const std::lock_guard lock(mutex_);
-                run_ = run.index;
-            }
-            (void)journal_->append_event(id(), journal::EventKind::step,
-                                         "run " + std::to_string(run.index + 1) + "/" +
-                                             std::to_string(config_.plan.runs.size()) + " " +
-                                             run.key,
-                                         station_now());
-            return {};
+        runner.on_run_start([this](const engine::Run& run) { return on_run_start(run); });
+        runner.on_run_end([this](const engine::Run& run, std::span<const analysis::Flag> flags) {
+            return on_run_end(run, flags);
         });
+        runner.on_flag([this](const analysis::Flag& f) { on_flag(f); });
+        runner.on_reading([this](const runner::ReadingRecord& rec) { return on_reading(rec); });
+        runner.on_progress([this](const runner::Progress& p) { on_progress(p); });
         // Flags raised between runs are kept with the next run's commit: a redone run replays
         // the checks before it, and must not journal their findings twice.
         between_flags_.clear();
-        runner.on_run_end(
-            [this](const engine::Run& run, std::span<const analysis::Flag> flags) -> Result<void> {
-                std::vector<analysis::Flag> all = between_flags_;
-                all.insert(all.end(), flags.begin(), flags.end());
-                const auto stats = take_device_stats(run.key);
-                if (auto c = journal_->commit_run(id(), run.key, station_now(), all, stats); !c) {
-                    return journal_fault(c.error());
-                }
-                between_flags_.clear();
-                return {};
-            });
-        runner.on_flag([this](const analysis::Flag& f) { between_flags_.push_back(f); });
-        runner.on_reading([this](const runner::ReadingRecord& rec) -> Result<void> {
-            journal::JournalReading jr;
-            jr.run_key = config_.plan.runs[rec.run].key;
-            jr.reading_index = static_cast<std::int64_t>(rec.index);
-            jr.trigger_id = rec.trigger_id;
-            jr.station_time_s = rec.station_time_s;
-            jr.reading = rec.reading;
-            jr.temperature_c = rec.temperature_c;
-            jr.humidity_pct = rec.humidity_pct;
-            if (auto c = journal_->commit_reading(id(), jr); !c) {
-                return journal_fault(c.error());
-            }
-            const auto& x = rec.reading;
-            Json fields{{"index", rec.index},
-                        {"run_key", jr.run_key},
-                        {"item", analysis::to_string(x.item)},
-                        {"t_s", opt(x.t_s)},
-                        {"gyro_deg", opt(x.gyro_deg)},
-                        {"table_deg", opt(x.table_deg)}};
-            refresh_device_status();
-            {
-                const std::lock_guard lock(mutex_);
-                ++committed_;
-                last_readings_.push_back(fields);
-                if (last_readings_.size() > kLastReadings) {
-                    last_readings_.pop_front();
-                }
-            }
-            publish("reading", fields);
-            return {};
-        });
-        runner.on_progress([this](const runner::Progress& p) {
-            const auto now = std::chrono::steady_clock::now();
-            Json fields;
-            bool send = false;
-            {
-                const std::lock_guard lock(mutex_);
-                step_ = p.step;
-                percent_ = p.percent;
-                eta_s_ = p.eta_s;
-                elapsed_s_ = station_now();
-                if (now - last_progress_event_ >= kProgressEvery || p.op == p.ops) {
-                    last_progress_event_ = now;
-                    send = true;
-                    fields = {{"percent", p.percent},
-                              {"eta_s", p.eta_s},
-                              {"elapsed_s", elapsed_s_},
-                              {"run", run_ ? Json(*run_) : Json(nullptr)},
-                              {"runs", p.runs},
-                              {"readings", committed_},
-                              {"readings_total", p.readings_total},
-                              {"step", p.step}};
-                }
-            }
-            if (send) {
-                publish("progress", fields);
-            }
-        });
-
-        const auto result = runner.run(from);
+        const auto result = runner.run(start_at(r));
         if (result) {
             continue;  // every run committed: finish() on the next turn
         }
-        // The interrupted run is redone: its readings go now.
-        if (auto k = journal_->uncommitted_run_keys(id())) {
-            for (const auto& key : k.value()) {
-                (void)journal_->discard_uncommitted_run(id(), key);
-            }
-            forget_discarded(k.value());
+        if (!on_runner_stopped(r, result.error())) {
+            return;
         }
-        // The run to do next: the first unfinished one now, not `r`, where this runner
-        // started (it went on through the runs after it).
-        std::size_t next = r;
-        if (const auto f = journal_->first_unfinished_run_index(id(), keys); f && f.value()) {
-            next = *f.value();
-        }
-        const std::string at =
-            "run " + std::to_string(next + 1) + "/" + std::to_string(config_.plan.runs.size());
-        switch (pending_stop()) {
-            case Stop::shutdown:
-                event(journal::EventKind::pause,
-                      "checkpoint: the daemon is stopping; the table is stopped and the session "
-                      "resumes at its first unfinished run when the daemon starts again");
-                return;
-            case Stop::abort:
-                continue;  // recorded at the top of the loop
-            case Stop::fault: {
-                std::string why;
-                {
-                    const std::lock_guard lock(mutex_);
-                    why = fault_.value_or("");
-                    fault_.reset();
-                    pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
-                }
-                event(journal::EventKind::fault, why);
-                set_state(
-                    journal::SessionState::paused,
-                    "fault: " + why + " (clear the cause, then resume; " + at + " is redone)");
-                continue;
-            }
-            case Stop::pause: {
-                bool deferred = false;
-                {
-                    // An immediate pause wins over a deferred one asked for before it: the
-                    // run was cut, and the message must say so.
-                    const std::lock_guard lock(mutex_);
-                    deferred = boundary_pause_ && !pause_immediate_;
-                    pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
-                    resume_ = false;
-                }
-                const std::string why =
-                    deferred ? "paused by the operator at a run boundary"
-                             : "paused by the operator (immediate): the table is stopped and the "
-                               "interrupted run is redone";
-                event(journal::EventKind::pause, why);
-                set_state(journal::SessionState::paused, why);
-                continue;
-            }
-            case Stop::suspend:
-            case Stop::none:
-                break;
-        }
-        bool suspend = false;
-        {
-            const std::lock_guard lock(mutex_);
-            suspend = suspend_;
-            suspend_ = false;
-        }
-        if (!suspend && result.error().code != Errc::interrupted &&
-            is_link_error(result.error().code)) {
-            suspenders_.link_lost(station_now(), result.error().describe());
-            suspend = true;
-            const std::lock_guard lock(mutex_);
-            suspended_by_ = suspenders_.active();
-        }
-        if (suspend) {
-            std::string why;
-            for (const auto& t : suspenders_.active()) {
-                why += (why.empty() ? "" : "; ") + std::string{to_string(t.condition)} + ": " +
-                       t.reason;
-            }
-            why += " (" + at + " is redone)";
-            event(journal::EventKind::suspend, why);
-            set_state(journal::SessionState::suspended, why);
-            if (!wait_suspended()) {
-                continue;  // shutdown or abort: handled at the top
-            }
-            event(journal::EventKind::resume,
-                  "conditions held for " +
-                      std::to_string(static_cast<int>(config_.suspenders.settle_s)) +
-                      " s: resuming at " + at);
-            set_state(journal::SessionState::running, "");
-            {
-                const std::lock_guard lock(mutex_);
-                suspended_by_.clear();
-            }
-            continue;
-        }
-        // A fault, or a prompt nobody answered: the table is stopped (runner); the operator
-        // clears the cause and resumes.
-        // The error's own words; describe() would prefix its code ("fault: journal: …"), and the
-        // state's reason says "fault: " already.
-        const std::string why =
-            result.error().message.empty() ? result.error().describe() : result.error().message;
-        {
-            // The operator's resume after clearing the fault must not meet an old pause.
-            const std::lock_guard lock(mutex_);
-            pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
-        }
-        refresh_device_status();  // the faulted device's state and last error
-        event(journal::EventKind::fault, why);
-        set_state(journal::SessionState::paused,
-                  "fault: " + why + " (clear the cause, then resume)");
     }
+}
+
+std::vector<std::string> Session::plan_run_keys() const {
+    std::vector<std::string> keys;
+    for (const auto& r : config_.plan.runs) {
+        keys.push_back(r.key);
+    }
+    return keys;
+}
+
+runner::StartAt Session::start_at(std::size_t r) {
+    runner::StartAt from{r, std::nullopt};
+    if (r > 0) {
+        // The station time the previous run ended at (a virtual clock is moved there).
+        if (auto runs = journal_->committed_runs(id())) {
+            for (const auto& rec : runs.value()) {
+                if (rec.run_key == config_.plan.runs[r - 1].key && rec.end_station_time_s) {
+                    from.station_time =
+                        Clock::time_point{} + std::chrono::duration_cast<Clock::duration>(
+                                                  Seconds{*rec.end_station_time_s});
+                }
+            }
+        }
+    }
+    return from;
+}
+
+void Session::on_abort() {
+    std::string by;
+    {
+        const std::lock_guard lock(mutex_);
+        by = abort_by_;
+    }
+    set_state(journal::SessionState::aborted, "aborted by " + by);
+    event(journal::EventKind::abort, "aborted by " + by);
+}
+
+Result<void> Session::on_run_start(const engine::Run& run) {
+    {
+        const std::lock_guard lock(mutex_);
+        if (pause_deferred_) {
+            boundary_pause_ = true;  // the boundary: pause here
+        }
+    }
+    if (pending_stop() != Stop::none) {
+        return make_error(Errc::interrupted, "interrupted at a run boundary");
+    }
+    if (auto d = journal_->discard_uncommitted_run(id(), run.key); !d) {
+        return journal_fault(d.error());
+    }
+    if (auto b = journal_->begin_run(id(), run.key, static_cast<std::int64_t>(run.index)); !b) {
+        return journal_fault(b.error());
+    }
+    {
+        const std::lock_guard lock(mutex_);
+        run_ = run.index;
+    }
+    (void)journal_->append_event(id(), journal::EventKind::step,
+                                 "run " + std::to_string(run.index + 1) + "/" +
+                                     std::to_string(config_.plan.runs.size()) + " " + run.key,
+                                 station_now());
+    return {};
+}
+
+Result<void> Session::on_run_end(const engine::Run& run, std::span<const analysis::Flag> flags) {
+    std::vector<analysis::Flag> all = between_flags_;
+    all.insert(all.end(), flags.begin(), flags.end());
+    const auto stats = take_device_stats(run.key);
+    if (auto c = journal_->commit_run(id(), run.key, station_now(), all, stats); !c) {
+        return journal_fault(c.error());
+    }
+    between_flags_.clear();
+    return {};
+}
+
+void Session::on_flag(const analysis::Flag& flag) {
+    between_flags_.push_back(flag);
+}
+
+Result<void> Session::on_reading(const runner::ReadingRecord& rec) {
+    journal::JournalReading jr;
+    jr.run_key = config_.plan.runs[rec.run].key;
+    jr.reading_index = static_cast<std::int64_t>(rec.index);
+    jr.trigger_id = rec.trigger_id;
+    jr.station_time_s = rec.station_time_s;
+    jr.reading = rec.reading;
+    jr.temperature_c = rec.temperature_c;
+    jr.humidity_pct = rec.humidity_pct;
+    if (auto c = journal_->commit_reading(id(), jr); !c) {
+        return journal_fault(c.error());
+    }
+    const auto& x = rec.reading;
+    Json fields{
+        {"index", rec.index}, {"run_key", jr.run_key},       {"item", analysis::to_string(x.item)},
+        {"t_s", opt(x.t_s)},  {"gyro_deg", opt(x.gyro_deg)}, {"table_deg", opt(x.table_deg)}};
+    refresh_device_status();
+    {
+        const std::lock_guard lock(mutex_);
+        ++committed_;
+        last_readings_.push_back(fields);
+        if (last_readings_.size() > kLastReadings) {
+            last_readings_.pop_front();
+        }
+    }
+    publish("reading", fields);
+    return {};
+}
+
+void Session::on_progress(const runner::Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    Json fields;
+    bool send = false;
+    {
+        const std::lock_guard lock(mutex_);
+        step_ = p.step;
+        percent_ = p.percent;
+        eta_s_ = p.eta_s;
+        elapsed_s_ = station_now();
+        if (now - last_progress_event_ >= kProgressEvery || p.op == p.ops) {
+            last_progress_event_ = now;
+            send = true;
+            fields = {{"percent", p.percent},
+                      {"eta_s", p.eta_s},
+                      {"elapsed_s", elapsed_s_},
+                      {"run", run_ ? Json(*run_) : Json(nullptr)},
+                      {"runs", p.runs},
+                      {"readings", committed_},
+                      {"readings_total", p.readings_total},
+                      {"step", p.step}};
+        }
+    }
+    if (send) {
+        publish("progress", fields);
+    }
+}
+
+bool Session::on_runner_stopped(std::size_t from_run, const Error& error) {
+    // The interrupted run is redone: its readings go now.
+    if (auto k = journal_->uncommitted_run_keys(id())) {
+        for (const auto& key : k.value()) {
+            (void)journal_->discard_uncommitted_run(id(), key);
+        }
+        forget_discarded(k.value());
+    }
+    // The run to do next: the first unfinished one now, not `from_run`, where this runner
+    // started (it went on through the runs after it).
+    std::size_t next = from_run;
+    if (const auto f = journal_->first_unfinished_run_index(id(), plan_run_keys());
+        f && f.value()) {
+        next = *f.value();
+    }
+    const std::string at =
+        "run " + std::to_string(next + 1) + "/" + std::to_string(config_.plan.runs.size());
+    switch (pending_stop()) {
+        case Stop::shutdown:
+            on_shutdown_checkpoint();
+            return false;
+        case Stop::abort:
+            return true;  // recorded at the top of the loop
+        case Stop::fault:
+            on_journal_fault(at);
+            return true;
+        case Stop::pause:
+            on_operator_pause();
+            return true;
+        case Stop::suspend:
+        case Stop::none:
+            break;
+    }
+    bool suspend = false;
+    {
+        const std::lock_guard lock(mutex_);
+        suspend = suspend_;
+        suspend_ = false;
+    }
+    if (!suspend && error.code != Errc::interrupted && runner::is_link_error(error.code)) {
+        suspenders_.link_lost(station_now(), error.describe());
+        suspend = true;
+        const std::lock_guard lock(mutex_);
+        suspended_by_ = suspenders_.active();
+    }
+    if (suspend) {
+        on_suspension(at);
+    } else {
+        on_run_fault(error);
+    }
+    return true;
+}
+
+void Session::on_shutdown_checkpoint() {
+    event(journal::EventKind::pause,
+          "checkpoint: the daemon is stopping; the table is stopped and the session resumes at "
+          "its first unfinished run when the daemon starts again");
+}
+
+void Session::on_journal_fault(const std::string& at) {
+    std::string why;
+    {
+        const std::lock_guard lock(mutex_);
+        why = fault_.value_or("");
+        fault_.reset();
+        pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
+    }
+    event(journal::EventKind::fault, why);
+    set_state(journal::SessionState::paused,
+              "fault: " + why + " (clear the cause, then resume; " + at + " is redone)");
+}
+
+void Session::on_operator_pause() {
+    bool deferred = false;
+    {
+        // An immediate pause wins over a deferred one asked for before it: the run was cut,
+        // and the message must say so.
+        const std::lock_guard lock(mutex_);
+        deferred = boundary_pause_ && !pause_immediate_;
+        pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
+        resume_ = false;
+    }
+    const std::string why = deferred ? "paused by the operator at a run boundary"
+                                     : "paused by the operator (immediate): the table is stopped "
+                                       "and the interrupted run is redone";
+    event(journal::EventKind::pause, why);
+    set_state(journal::SessionState::paused, why);
+}
+
+void Session::on_suspension(const std::string& at) {
+    std::string why;
+    for (const auto& t : suspenders_.active()) {
+        why += (why.empty() ? "" : "; ") + std::string{to_string(t.condition)} + ": " + t.reason;
+    }
+    why += " (" + at + " is redone)";
+    event(journal::EventKind::suspend, why);
+    set_state(journal::SessionState::suspended, why);
+    if (!wait_suspended()) {
+        return;  // shutdown or abort: handled at the top of the loop
+    }
+    event(journal::EventKind::resume,
+          "conditions held for " + std::to_string(static_cast<int>(config_.suspenders.settle_s)) +
+              " s: resuming at " + at);
+    set_state(journal::SessionState::running, "");
+    const std::lock_guard lock(mutex_);
+    suspended_by_.clear();
+}
+
+void Session::on_run_fault(const Error& error) {
+    // A fault, or a prompt nobody answered: the table is stopped (runner); the operator clears
+    // the cause and resumes. The error's own words; describe() would prefix its code ("fault:
+    // journal: …"), and the state's reason says "fault: " already.
+    const std::string why = error.message.empty() ? error.describe() : error.message;
+    {
+        // The operator's resume after clearing the fault must not meet an old pause.
+        const std::lock_guard lock(mutex_);
+        pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
+    }
+    refresh_device_status();  // the faulted device's state and last error
+    event(journal::EventKind::fault, why);
+    set_state(journal::SessionState::paused, "fault: " + why + " (clear the cause, then resume)");
 }
 
 void Session::finish() {

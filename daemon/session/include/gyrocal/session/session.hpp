@@ -27,8 +27,10 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/api/station_devices.hpp"
@@ -36,6 +38,12 @@
 #include "gyrocal/journal/journal.hpp"
 #include "gyrocal/session/suspenders.hpp"
 #include "gyrocal/station/station.hpp"
+
+namespace gyrocal::runner {
+struct StartAt;
+struct ReadingRecord;
+struct Progress;
+}  // namespace gyrocal::runner
 
 namespace gyrocal::session {
 
@@ -115,12 +123,34 @@ class Session {
     void main();
     void body();
     bool load_devices();
+    // The run loop: one runner per stretch of runs, until the plan is done or the thread
+    // must end; each event of the runner, and each way a runner stops, has its handler.
     void loop();
+    std::vector<std::string> plan_run_keys() const;
+    // Where a runner starting at run `r` begins: the run, and the station time the run before
+    // it ended at.
+    runner::StartAt start_at(std::size_t r);
+    void on_abort();
+    // The runner's hooks (runner::Runner::on_*), on the session's thread.
+    Result<void> on_run_start(const engine::Run& run);
+    Result<void> on_run_end(const engine::Run& run, std::span<const analysis::Flag> flags);
+    void on_flag(const analysis::Flag& flag);
+    Result<void> on_reading(const runner::ReadingRecord& rec);
+    void on_progress(const runner::Progress& p);
+    // A runner started at `from_run` stopped with `error`: the interrupted run's readings go,
+    // and the stop is handled by what asked for it. False when the thread must end.
+    bool on_runner_stopped(std::size_t from_run, const Error& error);
+    void on_shutdown_checkpoint();
+    void on_journal_fault(const std::string& at);  // `at`: "run 3/12", the run redone
+    void on_operator_pause();
+    void on_suspension(const std::string& at);  // waits until the conditions hold again
+    void on_run_fault(const Error& error);
     void finish();
     // Waits while paused; returns false when the thread must end (abort or shutdown).
     bool wait_paused();
     // Waits until the suspenders have settled; false when the thread must end.
     bool wait_suspended();
+    // True when every device is up again; a failure is logged once per distinct error.
     bool reconnect_devices();
     // The devices' statistics: shown in status() (since the devices were made), and each run's
     // own returned for the journal (what they did since the last call).
@@ -153,6 +183,7 @@ class Session {
     std::optional<double> last_poll_s_;
     std::vector<analysis::Flag> between_flags_;     // raised since the last run ended
     std::vector<drivers::DeviceStats> stats_base_;  // each device's at the last run's end
+    std::string reconnect_error_;                   // the last reconnect's failure, described
 
     mutable std::mutex mutex_;
     std::condition_variable cv_;
