@@ -1,18 +1,30 @@
 # gyrocald, the station daemon: its config, log, control socket and sessions over a library
 # the tests link, and a thin main().
+# server.hpp says which file owns which part of the Server.
 add_library(gyrocal_daemon
     src/config.cpp
-    src/logging.cpp
-    src/sd_notify.cpp
+    src/control_verbs.cpp
+    src/event_fanout.cpp
     src/issue.cpp
+    src/issue_verb.cpp
+    src/logging.cpp
+    src/read_verbs.cpp
+    src/sd_notify.cpp
     src/server.cpp
-    src/token_verbs.cpp)
+    src/session_registry.cpp
+    src/start_policy.cpp
+    src/start_verb.cpp
+    src/station_probe.cpp
+    src/token_verbs.cpp
+    src/transport.cpp
+    src/watchdog.cpp)
 add_library(gyrocal::daemon ALIAS gyrocal_daemon)
 target_include_directories(gyrocal_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_daemon
     PUBLIC gyrocal::session gyrocal::station gyrocal::control_protocol gyrocal::journal gyrocal::api
-           gyrocal::http gyrocal::tokens gyrocal::alerts Boost::headers
+           gyrocal::runner gyrocal::report gyrocal::http gyrocal::tokens gyrocal::alerts
+           Boost::headers
     PRIVATE gyrocal::engine gyrocal::metrics spdlog::spdlog yaml-cpp gyrocal_warnings)
 
 # GCC 12 at -O2 reports a null dereference inside Boost.Asio's scheduler (inlined into our
@@ -24,7 +36,8 @@ set(_asio_false_positives -Wno-null-dereference)
 if(GYROCAL_SANITIZE STREQUAL "thread")
     list(APPEND _asio_false_positives -Wno-tsan)
 endif()
-set_source_files_properties(src/server.cpp src/issue.cpp src/main.cpp PROPERTIES
+set_source_files_properties(src/server.cpp src/transport.cpp src/event_fanout.cpp
+                            src/start_verb.cpp src/issue_verb.cpp src/issue.cpp src/main.cpp PROPERTIES
     COMPILE_OPTIONS "${_asio_false_positives}")
 
 add_executable(gyrocald src/main.cpp)

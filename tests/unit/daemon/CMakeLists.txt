@@ -9,3 +9,10 @@ gyrocal_add_test(daemon_logging_test LABEL unit
     SOURCES logging_test.cpp
     LIBS gyrocal::daemon spdlog::spdlog)
 target_include_directories(daemon_logging_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+# The start policy (issue 29): each rule of `start` without a socket, a journal or a device;
+# the watchdog's ping policy on times the test gives.
+gyrocal_add_test(daemon_policy_test LABEL unit
+    SOURCES start_policy_test.cpp watchdog_test.cpp
+    LIBS gyrocal::daemon)
+target_include_directories(daemon_policy_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -3,6 +3,13 @@
 // (daemon/protocol), the stations and the sessions (session::Session, one thread each), the
 // event stream to subscribers, and the watchdog.
 //
+// Its parts, a file each (issue 29): server.cpp the life of the daemon (construction, ready,
+// the tick, stop) and the dispatch of requests; transport.cpp the socket's clients and their
+// line framing; event_fanout.cpp the events to the alerts, the socket subscribers and the HTTP
+// streams; start_verb.cpp the start verb around the start policy (start_policy.hpp, a pure
+// function); issue.cpp the issue verb; read_verbs.cpp and control_verbs.cpp the verbs that
+// answer at once; station_probe.cpp, session_registry.cpp and watchdog.cpp their classes.
+//
 // One session per station at a time. Every request gets one reply; a bad one gets an error
 // reply and the connection stays open. A subscriber whose unsent events pass the queue limit
 // is dropped, never waited for.
@@ -24,6 +31,9 @@
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/control/request.hpp"
 #include "gyrocal/daemon/config.hpp"
+#include "gyrocal/daemon/session_registry.hpp"
+#include "gyrocal/daemon/station_probe.hpp"
+#include "gyrocal/daemon/watchdog.hpp"
 #include "gyrocal/journal/journal.hpp"
 #include "gyrocal/session/session.hpp"
 #include "gyrocal/station/station.hpp"
@@ -34,21 +44,6 @@ class Alerts;
 }
 
 namespace gyrocal::daemon {
-
-struct StationInfo {
-    std::string name;  // the file's stem
-    std::filesystem::path file;
-    bool online = false;
-    std::string reason;  // why not online
-    // The probe's outcome: the station checked whole, or every problem with it.
-    std::optional<station::Station> parsed;
-    std::vector<Diagnostic> errors;
-};
-
-// The station files of a `stations:` folder: its regular *.yaml files, sorted by name (a
-// station's name is its file's stem).
-std::vector<std::filesystem::path> list_station_files(const std::filesystem::path& dir,
-                                                      std::error_code& ec);
 
 class Server {
   public:
@@ -92,6 +87,7 @@ class Server {
 
   private:
     struct Client;
+    // ---- transport.cpp: the socket's clients ----
     void accept();
     void read(const std::shared_ptr<Client>& c);
     void process(const std::shared_ptr<Client>& c);
@@ -100,10 +96,13 @@ class Server {
     void send(const std::shared_ptr<Client>& c, std::string line, bool event = false);
     void write(const std::shared_ptr<Client>& c);
     void drop(const std::shared_ptr<Client>& c, const std::string& why);
+    void drop_all_clients();
+    // ---- server.cpp: requests ----
     // The reply, or nothing when it comes later (start: compiled off the loop).
     std::optional<std::string> handle(const std::shared_ptr<Client>& c, std::string_view line);
     // `c` is null for a request from the HTTP front, which has no socket to subscribe.
     std::string dispatch(Client* c, const control::Request& request);
+    // ---- start_verb.cpp: start, checked on the loop, compiled off it, committed on it ----
     struct PreparedStart;
     // The reply now, or nothing when it comes later to `done` (compiled off the loop).
     std::optional<std::string> start(const control::Json& id, const control::StartRequest& r,
@@ -113,27 +112,21 @@ class Server {
                        const std::filesystem::path& file);
     std::string commit_start(const control::Json& id, const control::StartRequest& r,
                              const std::filesystem::path& file, PreparedStart& job);
-    std::string status(const control::Json& id, const control::StatusRequest& r);
-    std::string list(const control::Json& id);
-    std::string show(const control::Json& id, const std::string& session);
-    std::string results(const control::Json& id, const std::string& session);
-    std::string certificate(const control::Json& id, const control::CertificateRequest& r);
-    // The reply comes later: the documents are drawn on the compile worker.
+    // ---- issue.cpp: the reply comes later, the documents are drawn on the compile worker ----
     std::optional<std::string> issue(const control::Json& id, const control::IssueRequest& r,
                                      ReplyFn done);
-    // The live session `id`, or an error reply in `reply`.
-    session::Session* live(const control::Json& id, const std::string& session,
-                           const std::string& by, std::string& reply);
+    // ---- event_fanout.cpp ----
+    // A socket client's `subscribe`: its events from now on (of one session, or all).
+    std::string subscribe_client(Client& c, const control::Json& id,
+                                 const control::SubscribeRequest& r);
     void on_event(const std::string& session, const std::string& kind, const session::Json& fields);
     // An event to the alerts and every subscriber, on the loop, from any thread.
     void post_event(const std::string& session, const std::string& kind,
                     const session::Json& fields);
     void broadcast(const std::string& session, const std::string& kind, const std::string& line);
+    // ---- server.cpp: the loop's tick, the stations and the sessions ----
     void tick();
     void check_journal();
-    // A session that is not live, as the journal has it, corrected by unrecorded_.
-    journal::SessionState shown_state(const std::string& id, journal::SessionState journalled,
-                                      std::string* reason = nullptr) const;
     const StationInfo* station(const std::string& name) const;
     std::unique_ptr<session::Session> make_session(journal::SessionRecord record,
                                                    const StationInfo& st, bool resumed,
@@ -164,13 +157,10 @@ class Server {
     std::map<std::size_t, Listener> listeners_;  // the HTTP event streams, by subscription id
     std::size_t next_listener_ = 1;
     std::vector<StationInfo> stations_;
-    std::map<std::string, std::unique_ptr<session::Session>> sessions_;  // live, by id
-    // Ended sessions whose final state the journal did not take yet, by id.
-    std::map<std::string, std::pair<journal::SessionState, std::string>> unrecorded_;
+    SessionRegistry sessions_;
     std::string journal_problem_;  // why the journal's file cannot be written, if it cannot
     std::chrono::steady_clock::time_point last_journal_check_{};
-    std::optional<std::chrono::microseconds> watchdog_;
-    std::chrono::steady_clock::time_point last_ping_{};
+    Watchdog watchdog_;
     bool stopping_ = false;
     double started_unix_s_ = 0.0;             // for the metrics' start time
     std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is configured (README "Alerts")

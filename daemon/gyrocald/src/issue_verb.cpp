@@ -1,0 +1,76 @@
+// The issue verb (README "Control API", `issue`; ISO/IEC 17025 7.8.8): checked on the loop
+// against the journal and the laboratory (plan_issue), drawn on the compile worker
+// (render_issued), stored on the loop. One at a time: each takes the next number.
+
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/post.hpp>
+
+#include "gyrocal/control/reply.hpp"
+#include "gyrocal/daemon/server.hpp"
+#include "gyrocal/session/outputs.hpp"
+#include "issue.hpp"
+
+namespace gyrocal::daemon {
+
+namespace asio = boost::asio;
+using control::ErrorCode;
+using control::Json;
+
+std::optional<std::string> Server::issue(const Json& id, const control::IssueRequest& r,
+                                         ReplyFn done) {
+    if (issuing_) {
+        return control::encode_error(id, ErrorCode::busy,
+                                     "a certificate is being issued; each takes the next number, "
+                                     "so issue again in a moment");
+    }
+    auto planned = plan_issue(journal_, r, config_.laboratory, session::utc_date());
+    if (auto* refusal = std::get_if<IssueRefusal>(&planned)) {
+        return control::encode_error(id, refusal->code, refusal->message);
+    }
+    auto job = std::make_shared<IssueJob>(std::get<IssueJob>(std::move(planned)));
+    issuing_ = true;
+    asio::post(compile_pool_, [this, done = std::move(done), id, job] {
+        auto drawn = std::make_shared<Result<session::Outputs>>(
+            make_error(Errc::invalid_state, "the certificate was not drawn"));
+        try {
+            *drawn = render_issued(*job);
+        } catch (const std::exception& e) {
+            *drawn = make_error(Errc::invalid_state, std::string{"issue failed: "} + e.what());
+        }
+        asio::post(io_, [this, done, id, job, drawn] {
+            std::string reply;
+            if (!*drawn) {
+                reply =
+                    control::encode_error(id, ErrorCode::invalid_state, drawn->error().describe());
+            } else {
+                journal::IssuedCertificate cert = job->issued;
+                cert.pdf = drawn->value().certificate_pdf;
+                cert.xml = drawn->value().certificate_xml;
+                auto stored = journal_.store_issued(cert);
+                if (!stored) {
+                    reply = control::encode_error(id, ErrorCode::invalid_state,
+                                                  stored.error().describe());
+                } else {
+                    const auto& s = stored.value();
+                    spdlog::info(
+                        "session {}: certificate {} issued by {}{}", s.session_id, s.number,
+                        s.signatory,
+                        s.replaces.empty() ? "" : " (" + s.correction + " of " + s.replaces + ")");
+                    reply = control::encode_ok(id, {{"session", s.session_id},
+                                                    {"number", s.number},
+                                                    {"serial", s.serial},
+                                                    {"signatory", s.signatory},
+                                                    {"issued_at", s.issued_at},
+                                                    {"replaces", s.replaces},
+                                                    {"correction", s.correction}});
+                }
+            }
+            issuing_ = false;
+            done(std::move(reply));
+        });
+    });
+    return std::nullopt;
+}
+
+}  // namespace gyrocal::daemon
