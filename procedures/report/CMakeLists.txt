@@ -4,6 +4,14 @@ add_library(gyrocal_report
     src/appendix_b_table.cpp
     src/certificate_data.cpp
     src/certificate_pdf.cpp
+    src/pdf_page_budget.cpp
+    src/pdf_page_results.cpp
+    src/pdf_plots.cpp
+    src/pdf_text_runs.cpp
+    src/pdf_writer.cpp
+    src/dcc_administrative.cpp
+    src/dcc_results.cpp
+    src/dcc_writer.cpp
     src/dcc_xml.cpp
     src/flag_text.cpp
     src/results_json.cpp

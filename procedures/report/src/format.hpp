@@ -32,4 +32,9 @@ inline std::string fixed(double v, int decimals) {
     return buf;
 }
 
+// A rate condition as the certificate writes it: "60 °/s".
+inline std::string condition_text(double rate_deg_s) {
+    return fmt("%g °/s", rate_deg_s);
+}
+
 }  // namespace gyrocal::report::detail
