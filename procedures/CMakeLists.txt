@@ -1,4 +1,5 @@
 add_subdirectory(metrology)
+add_subdirectory(results)
 add_subdirectory(analysis)
 add_subdirectory(report)
 add_subdirectory(engine)

@@ -1,6 +1,7 @@
 add_subdirectory(api)
 add_subdirectory(drivers)
 add_subdirectory(metrology)
+add_subdirectory(results)
 add_subdirectory(analysis)
 add_subdirectory(cli)
 add_subdirectory(report)

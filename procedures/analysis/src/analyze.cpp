@@ -101,6 +101,7 @@ class Analyzer {
             analyze_uncertainty();
         }
         assess_conformity();
+        build_results();
         return std::move(result_);
     }
 
@@ -554,6 +555,18 @@ class Analyzer {
             at_most("R", "″", result_.r->r.arcsec(), result_.r->r.arcsec() / std::sqrt(2.0 * n1),
                     st.max_r_arcsec);
         }
+    }
+
+    // The result value every output renders (issue 23.1): the seven items, then each
+    // supplementary item's formula over the same readings.
+    void build_results() {
+        std::vector<results::ItemResult> extra;
+        for (const auto& s : opts_.supplementary) {
+            const auto measured = s.formula ? s.formula(data_, result_) : std::nullopt;
+            extra.push_back(measured ? results::make_item(s.row, *measured)
+                                     : results::unmeasured_item(s.row));
+        }
+        result_.results = build_result_set(result_, extra);
     }
 
     // Appendix A, with Type A from this session's R, its largest read delay and its Bs.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/analysis/result_set.hpp"
 #include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/metrology/appendix_a.hpp"
 #include "gyrocal/metrology/conformity.hpp"
@@ -32,6 +33,9 @@ struct AnalysisOptions {
     // analyze` does. A session sets it false: its runner raised those flags itself, with what
     // it measured (the retry's cause, the skew), and they are passed on instead.
     bool reading_flags = true;
+    // Items outside the specification, each a catalogue row and its formula (issue 23.1): they
+    // appear in AnalysisResult::results, and so in every output, after the seven.
+    std::vector<SupplementaryItem> supplementary;
 };
 
 // A condition the metrologist should see: not an error, but the data strays from the
@@ -122,6 +126,8 @@ struct AnalysisResult {
     // Earth-rate compensation at each pointing (code earth_rate_compensation). Only a session
     // has them; `gyrocal analyze` of a raw.csv has none.
     std::vector<Flag> records;
+    // The result value every output renders (issue 23.1): built once, at the end of analyze().
+    results::ResultSet results;
 };
 
 // Throws InputError naming the rows (file:line:column) that make an item impossible: fewer
