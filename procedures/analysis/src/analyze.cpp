@@ -113,6 +113,10 @@ class Analyzer {
     void flag(std::string code, std::string message) {
         result_.flags.push_back({std::move(code), std::move(message)});
     }
+    // Which readings feed an item: the catalogue's row (SPEC Decision, issue 23.1).
+    static const results::Feed& feeds(results::ItemId id) {
+        return results::Catalogue::appendix_b().at(id).feeds;
+    }
 
     // 7.1 / 7.2
     void analyze_k(const std::vector<const RawReading*>& rows) {
@@ -177,7 +181,7 @@ class Analyzer {
 
     // 7.3
     void analyze_bs(const std::vector<const RawReading*>& rows) {
-        if (rows.size() < 2) {
+        if (rows.size() < feeds(results::ItemId::Bs).minimum) {
             error(*rows.front(), Column::item,
                   "7.3 needs at least two zero-stability readings; only this one is given");
             return;
@@ -291,8 +295,9 @@ class Analyzer {
             result_.e = std::move(out);
         }
 
-        // 7.5: R from every repeat at the reference conditions.
-        if (ref_repeats.size() > 1) {
+        // 7.5: R from every repeat at the reference conditions, when there are as many as
+        // the catalogue's row asks for.
+        if (ref_repeats.size() >= feeds(results::ItemId::R).minimum) {
             analyze_r(ref_repeats);
         }
         if (!rate_sets.empty()) {

@@ -15,18 +15,6 @@
 
 namespace gyrocal::analysis {
 
-std::string_view to_string(Item item) {
-    switch (item) {
-        case Item::K:
-            return "K";
-        case Item::Bs:
-            return "Bs";
-        case Item::E:
-            return "E";
-    }
-    return "?";
-}
-
 namespace {
 
 constexpr double kMaxAngleDeg = 1e6;

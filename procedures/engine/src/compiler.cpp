@@ -1268,28 +1268,26 @@ class Compiler {
         }
         const YAML::Node items = a["items"];
         if (!items.IsSequence()) {
-            error(f, items, "analysis.items", "expected a list of items: K, Kl, Bs, E, R, Cv, Cg");
+            error(f, items, "analysis.items",
+                  "expected a list of items: " + results::Catalogue::appendix_b().symbols());
             return;
         }
         if (!visit(f, items, "analysis.items", items.size())) {
             return;
         }
-        static const std::vector<std::pair<std::string, AnalysisItem>> kItems = {
-            {"K", AnalysisItem::K},  {"Kl", AnalysisItem::Kl}, {"Bs", AnalysisItem::Bs},
-            {"E", AnalysisItem::E},  {"R", AnalysisItem::R},   {"Cv", AnalysisItem::Cv},
-            {"Cg", AnalysisItem::Cg}};
+        // The catalogue's rows are the items a procedure may ask for (issue 23.1).
+        const auto& catalogue = results::Catalogue::appendix_b();
         for (const auto& n : items) {
-            const auto it = std::find_if(kItems.begin(), kItems.end(), [&](const auto& p) {
-                return n.IsScalar() && p.first == n.Scalar();
-            });
-            if (it == kItems.end()) {
+            const results::ItemDefinition* row =
+                n.IsScalar() ? catalogue.find(std::string_view{n.Scalar()}) : nullptr;
+            if (row == nullptr) {
                 error(f, n, "analysis.items",
                       "unknown item '" + (n.IsScalar() ? n.Scalar() : std::string{}) +
-                          "' (expected K, Kl, Bs, E, R, Cv, Cg)");
+                          "' (expected " + catalogue.symbols() + ")");
                 continue;
             }
             if (top) {
-                out_.plan.analysis.push_back(it->second);
+                out_.plan.analysis.push_back(row->id);
                 analysis_where_.push_back(where(f, n));
             }
         }
@@ -1324,51 +1322,33 @@ class Compiler {
             }
         }
         const bool ref = !ref_repeats.empty();
+        // How many of each selection the plan takes, as the catalogue's feeds count them.
+        const auto taken = [&](results::Selection selection) -> std::size_t {
+            switch (selection) {
+                case results::Selection::k_runs:
+                    return k_points.size();
+                case results::Selection::bs_readings:
+                    return bs;
+                case results::Selection::reference_first:
+                    return ref ? 1 : 0;
+                case results::Selection::reference_repeats:
+                    return ref_repeats.size();
+                case results::Selection::other_rates:
+                    return ref ? other_rates.size() : 0;
+                case results::Selection::other_pointings:
+                    return ref ? other_pointings.size() : 0;
+                case results::Selection::none:
+                    break;
+            }
+            return std::numeric_limits<std::size_t>::max();
+        };
+        const auto& catalogue = results::Catalogue::appendix_b();
         for (std::size_t i = 0; i < out_.plan.analysis.size(); ++i) {
             const AnalysisItem item = out_.plan.analysis[i];
+            const results::Feed& feed = catalogue.at(item).feeds;
             std::string missing;
-            switch (item) {
-                case AnalysisItem::K:
-                    if (k_points.empty()) {
-                        missing = "K readings (7.1)";
-                    }
-                    break;
-                case AnalysisItem::Kl:
-                    if (k_points.size() < 2) {
-                        missing = "K readings at two or more angles (7.2)";
-                    }
-                    break;
-                case AnalysisItem::Bs:
-                    if (bs < 2) {
-                        missing = "two or more Bs readings (7.3)";
-                    }
-                    break;
-                case AnalysisItem::E:
-                    if (!ref) {
-                        missing = "E readings at 60 deg/s pointing up (7.4)";
-                    }
-                    break;
-                case AnalysisItem::R:
-                    if (ref_repeats.size() < 2) {
-                        missing =
-                            "two or more repeats of the E readings at 60 deg/s pointing up "
-                            "(7.5)";
-                    }
-                    break;
-                case AnalysisItem::Cv:
-                    if (!ref || other_rates.empty()) {
-                        missing =
-                            "E readings pointing up at 60 deg/s (the reference) and at "
-                            "other rates (7.6)";
-                    }
-                    break;
-                case AnalysisItem::Cg:
-                    if (!ref || other_pointings.empty()) {
-                        missing =
-                            "E readings at 60 deg/s pointing up (the reference) and at "
-                            "other pointings (7.7)";
-                    }
-                    break;
+            if (taken(feed.selection) < feed.minimum) {
+                missing = std::string{feed.needs};
             }
             if (!missing.empty()) {
                 error(analysis_where_[i], "analysis.items",

@@ -4,38 +4,6 @@
 
 namespace gyrocal::engine {
 
-std::string_view to_string(Item item) {
-    switch (item) {
-        case Item::K:
-            return "K";
-        case Item::Bs:
-            return "Bs";
-        case Item::E:
-            return "E";
-    }
-    return "?";
-}
-
-std::string_view to_string(AnalysisItem item) {
-    switch (item) {
-        case AnalysisItem::K:
-            return "K";
-        case AnalysisItem::Kl:
-            return "Kl";
-        case AnalysisItem::Bs:
-            return "Bs";
-        case AnalysisItem::E:
-            return "E";
-        case AnalysisItem::R:
-            return "R";
-        case AnalysisItem::Cv:
-            return "Cv";
-        case AnalysisItem::Cg:
-            return "Cg";
-    }
-    return "?";
-}
-
 namespace {
 
 std::string bound(const std::optional<double>& max_time_s) {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gyrocal/results/result_set.hpp"
+
 namespace gyrocal::report {
 
 namespace {
@@ -115,19 +117,79 @@ json uncertainty_json(const analysis::UncertaintyOutcome& u) {
             {"monte_carlo", monte_carlo_json(u)}};
 }
 
+json optional_json(const std::optional<double>& v) {
+    return v ? json(*v) : json(nullptr);
+}
+
+// One item of the result value (issue 23.1/23.2): its catalogue row, its figures and its
+// statement in both languages, exactly as every other output prints it.
+json item_json(const results::ItemResult& item) {
+    const auto& row = item.definition;
+    json u = nullptr;
+    if (item.uncertainty) {
+        const auto& iu = *item.uncertainty;
+        const bool mc = iu.source == results::UncertaintySource::monte_carlo;
+        u = {{"u", iu.standard},
+             {"U", iu.expanded},
+             {"U_unrounded", iu.unrounded},
+             {"k", mc ? json(nullptr) : json(iu.k)},
+             {"probability", optional_json(iu.probability)},
+             {"nu_eff", optional_json(iu.nu_eff)},
+             {"from", mc ? "monte_carlo" : "gum"},
+             {"model", iu.model}};
+    }
+    json conformity = nullptr;
+    if (item.conformity) {
+        const auto& c = *item.conformity;
+        conformity = {{"limit", c.limit},
+                      {"rule", c.rule},
+                      {"verdict", c.verdict},
+                      {"within_limits", c.within_limits},
+                      {"guard_band", c.guard_band},
+                      {"probability_of_conformance", c.probability_of_conformance}};
+    }
+    return {{"id", std::string{row.id.symbol()}},
+            {"name_zh", std::string{row.name_zh}},
+            {"name_en", std::string{row.name_en}},
+            {"clause", std::string{row.clause}},
+            {"supplementary", row.supplementary},
+            {"unit", std::string{row.unit_ascii.empty() ? row.unit : row.unit_ascii}},
+            {"value", optional_json(item.value)},
+            {"resolution", item.value ? json(item.quantum) : json(nullptr)},
+            {"uncertainty", u},
+            {"U", item.uncertainty ? json(item.uncertainty->expanded) : json(nullptr)},
+            {"k", item.uncertainty && item.uncertainty->source == results::UncertaintySource::gum
+                      ? json(item.uncertainty->k)
+                      : json(nullptr)},
+            {"below_U", item.below_u},
+            {"conformity", conformity},
+            {"flags", item.flags},
+            {"statement_zh", results::statement(item, results::Language::zh)},
+            {"statement_en", results::statement(item, results::Language::en)}};
+}
+
+// The uncertainty of an item as the result value has it, for the per-item objects above the
+// item list (Kl, Bs, R: issue 23.4); null when not evaluated.
+json item_u(const analysis::AnalysisResult& r, results::ItemId id) {
+    const auto* item = r.results.find(id);
+    return item && item->uncertainty ? json(item->uncertainty->expanded) : json(nullptr);
+}
+
 }  // namespace
 
 nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
     json j = json::object();
     j["K"] = r.k ? k_json(*r.k) : json(nullptr);
-    j["Kl"] = r.k && r.k->result.linearity_percent
-                  ? json{{"value", *r.k->result.linearity_percent}, {"unit", "%"}}
-                  : json(nullptr);
+    j["Kl"] = r.k && r.k->result.linearity_percent ? json{{"value", *r.k->result.linearity_percent},
+                                                          {"unit", "%"},
+                                                          {"U", item_u(r, results::ItemId::Kl)}}
+                                                   : json(nullptr);
     j["Bs"] = r.bs ? json{{"value", r.bs->bs.deg_h()},
                           {"unit", "deg/h"},
                           {"range_based", r.bs->range_based.deg_h()},
                           {"readings", r.bs->readings},
-                          {"span_h", r.bs->span_h}}
+                          {"span_h", r.bs->span_h},
+                          {"U", item_u(r, results::ItemId::Bs)}}
                    : json(nullptr);
     if (r.e) {
         json points = json::array();
@@ -156,7 +218,8 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
                   {"unit", "arcsec"},
                   {"points", points},
                   {"pooled", r.r->pooled.arcsec()},
-                  {"pooled_dof", r.r->pooled_dof}};
+                  {"pooled_dof", r.r->pooled_dof},
+                  {"U", item_u(r, results::ItemId::R)}};
     } else {
         j["R"] = nullptr;
     }
@@ -184,6 +247,21 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
              {"false_acceptance", opt(s.false_acceptance)}});
     }
     j["conformity"] = conformity;
+
+    // The result value: every catalogue item, supplementary ones included, and the points.
+    json items = json::array();
+    for (const auto& item : r.results.items) {
+        items.push_back(item_json(item));
+    }
+    j["items"] = items;
+    json points = json::array();
+    for (const auto& p : r.results.points) {
+        points.push_back({{"point_deg", p.nominal_deg},
+                          {"E_arcsec", p.e_arcsec},
+                          {"R_arcsec", optional_json(p.r_arcsec)},
+                          {"repeats", p.repeats}});
+    }
+    j["points"] = points;
 
     json flags = json::array();
     for (const auto& f : r.flags) {

@@ -152,9 +152,10 @@ std::string name_text(const ItemDefinition& row, Language language) {
 }
 
 std::string below_u_remark(const ItemResult& item, Language language) {
-    if (!item.below_u) {
-        return {};
-    }
+    return item.below_u ? below_u_note(language) : std::string{};
+}
+
+std::string below_u_note(Language language) {
     return zh(language) ? "低于其扩展不确定度，与零无法区分"
                         : "below its expanded uncertainty: not distinguishable from zero";
 }

@@ -44,11 +44,15 @@ TEST(AppendixBTable, UAndTheResultFollowUsLastDigitNotUc) {
     analysis::DeviationOutcome e;
     e.result.e = Angle::arcseconds(0.1234);
     r.e = e;
+    r.results = analysis::build_result_set(r);
     std::ostringstream out;
     write_appendix_b_table(out, r);
     const std::string t = out.str();
-    // The GUM interval failed its validation, so U is the Monte Carlo's, with no k.
-    EXPECT_THAT(t, HasSubstr("U = 0.12″ (the Monte Carlo's 95 % interval"));
+    // The GUM interval failed its validation, so U is the Monte Carlo's, with its probability
+    // and no k, in E's statement and in the footer alike (issue 23.2).
+    EXPECT_THAT(t, HasSubstr("±0.12″ (U = 0.12″, p = 95 %, Monte Carlo)"));
+    EXPECT_THAT(t, HasSubstr("deviation: U = 0.12″, p = 95 %, Monte Carlo"));
+    EXPECT_THAT(t, HasSubstr("did not validate"));
     EXPECT_THAT(t, Not(HasSubstr("0.120″")));
     EXPECT_THAT(t, HasSubstr("±0.12″"));
     EXPECT_THAT(t, HasSubstr("u_c = 0.060″"));
@@ -76,6 +80,7 @@ TEST(AppendixBTable, AppendixAsOwnInputsWithTheMonteCarloBeside) {
     EXPECT_DOUBLE_EQ(u.quantum, 0.01);
     analysis::AnalysisResult r;
     r.uncertainty = u;
+    r.results = analysis::build_result_set(r);
     std::ostringstream out;
     write_appendix_b_table(out, r);
     EXPECT_THAT(out.str(), HasSubstr("Monte Carlo (JCGM 101)"));

@@ -15,8 +15,8 @@
 //                sequence the reading belongs to.
 
 #include <array>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
@@ -26,11 +26,13 @@
 
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
+#include "gyrocal/results/catalogue.hpp"
 
 namespace gyrocal::analysis {
 
-enum class Item { K, Bs, E };
-std::string_view to_string(Item item);
+// What a reading reads (the `item` column): the catalogue's one reading type.
+using Item = results::ReadingKind;
+using results::to_string;
 
 enum class Column {
     item,

@@ -24,17 +24,17 @@
 
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/pointing.hpp"
+#include "gyrocal/results/catalogue.hpp"
 
 namespace gyrocal::engine {
 
 // What a sample reads (README "Raw data CSV"): K (7.1 counts), Bs (7.3 gyro at rest),
-// E (7.4–7.7 gyro and table at a calibration point).
-enum class Item { K, Bs, E };
-std::string_view to_string(Item item);
+// E (7.4–7.7 gyro and table at a calibration point). The catalogue's one reading type.
+using Item = results::ReadingKind;
 
-// The Appendix B items an `analysis:` block may ask for.
-enum class AnalysisItem { K, Kl, Bs, E, R, Cv, Cg };
-std::string_view to_string(AnalysisItem item);
+// The Appendix B items an `analysis:` block may ask for: the catalogue's ids (issue 23.1).
+using AnalysisItem = results::ItemId;
+using results::to_string;
 
 // The station's capabilities the validator and the dry run need. Read from the station file
 // (read_station_limits, through the station model of procedures/station).

@@ -118,6 +118,8 @@ std::string name_text(const ItemDefinition& row, Language language);
 // For a value below its U: "低于其扩展不确定度，与零无法区分" / "below its expanded uncertainty:
 // not distinguishable from zero". Empty otherwise.
 std::string below_u_remark(const ItemResult& item, Language language);
+// The same remark for any item (a table's footnote).
+std::string below_u_note(Language language);
 
 // Fixed-point text of v with `decimals` digits; "-0.00" is written "0.00".
 std::string fixed_text(double v, int decimals);
