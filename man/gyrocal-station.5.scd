@@ -77,7 +77,15 @@ came from the station or from Appendix A.
 		*true* when the DAQ removes the Earth rate itself; 7.1 then does not.
 
 	*counts_per_deg*
-		The nominal scale factor, needed for a counter narrower than 32 bits.
+		The nominal scale factor, needed for a counter narrower than 32 bits. With it,
+		a measured K further from it than *counts_per_deg_tolerance_percent* is refused:
+		the analysis fails, naming the likely cause (a 16-bit counter read as a wider one,
+		whose counts agree with it once the lost wraps are added; the axis sign, when K
+		is its negative). Without it, a negative K is refused (the axis sign), and so is
+		a count beyond what the DAQ's declared *counter_bits* can count in one move.
+
+	*counts_per_deg_tolerance_percent*
+		How far K may stray from *counts_per_deg*, in (0, 100] percent (10).
 
 	*earth_rate_compensation*
 		Who sets the instrument's Earth-rate compensation: *operator* (a prompt stating

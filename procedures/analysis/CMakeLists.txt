@@ -2,6 +2,7 @@
 # clause 7 items.
 add_library(gyrocal_analysis
     src/analyze.cpp
+    src/plausibility.cpp
     src/raw_csv.cpp
     src/result_set.cpp
     src/station_inputs.cpp)

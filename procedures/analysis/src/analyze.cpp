@@ -10,6 +10,7 @@
 #include "gyrocal/metrology/earth_rate.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/metrology/statistics.hpp"
+#include "plausibility.hpp"
 
 namespace gyrocal::analysis {
 
@@ -170,6 +171,18 @@ class Analyzer {
         ScaleFactorOutcome out;
         out.result = metrology::scale_factor(runs, earth);
         out.runs = runs.size();
+        // Issue 23.6: a K the station's declarations make implausible is refused, naming the
+        // likely cause, rather than certified.
+        std::vector<detail::KRunFigures> figures;
+        for (const auto& run : runs) {
+            figures.push_back(
+                {run.counts,
+                 (run.displacement + (earth ? *earth * Seconds{run.elapsed_s} : Angle{})).deg()});
+        }
+        if (const auto why = detail::implausible_k(out.result.k, figures, result_.station)) {
+            error(*rows.front(), Column::gyro_counts, *why);
+            return;
+        }
         if (earth) {
             out.earth_rate_deg_h = earth->deg_h();
         }

@@ -65,6 +65,10 @@ StationInputs read_station_inputs(YamlMapReader& site, YamlMapReader& turntable,
     inputs.max_kl_percent = positive(gyro, "max_kl_percent", 100.0);
     inputs.max_bs_deg_h = positive(gyro, "max_bs_deg_h", 1000.0);
     inputs.max_r_arcsec = positive(gyro, "max_r_arcsec", 3600.0);
+    inputs.counts_per_deg = gyro.number("counts_per_deg", 1e-3, 1e12);
+    if (const auto v = positive(gyro, "counts_per_deg_tolerance_percent", 100.0)) {
+        inputs.counts_per_deg_tolerance_percent = *v;
+    }
     if (const auto rule = gyro.word("decision_rule", {"simple-acceptance", "guarded-acceptance"})) {
         inputs.guarded_acceptance = *rule == "guarded-acceptance";
     }

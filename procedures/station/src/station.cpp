@@ -1,6 +1,7 @@
 #include "gyrocal/station/station.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <memory>
 #include <set>
 #include <tuple>
@@ -156,6 +157,46 @@ drivers::StationDocument Station::document() const {
     return {file, config_dir, root};
 }
 
+namespace {
+
+// root[a][b][c] when every step is a mapping, read without changing the document (a non-const
+// operator[] inserts, and assigning a Node writes through it) and without yaml-cpp's throw on
+// a missing node's children; undefined otherwise.
+YAML::Node at_path(const YAML::Node& node, const char* const* key, const char* const* end) {
+    if (key == end) {
+        return node;
+    }
+    if (!node.IsMap() || !node[*key].IsDefined()) {
+        return YAML::Node{YAML::NodeType::Undefined};
+    }
+    return at_path(node[*key], key + 1, end);
+}
+
+// The gyro DAQ's counter width as the station declares it, for the plausibility of K (issue
+// 23.6): its driver's counter_bits, or the simulator's where the station is simulated (the
+// in-process DAQ takes sim.gyro's); unknown otherwise. Only read here: the driver's own reader
+// checks the key.
+std::optional<int> declared_counter_bits(const YAML::Node& root) {
+    static constexpr const char* kDriver[] = {"gyro", "driver", "counter_bits"};
+    static constexpr const char* kSim[] = {"sim", "gyro", "counter_bits"};
+    for (const YAML::Node& n : {at_path(root, std::begin(kDriver), std::end(kDriver)),
+                                at_path(root, std::begin(kSim), std::end(kSim))}) {
+        if (n.IsDefined() && n.IsScalar()) {
+            try {
+                const int bits = n.as<int>();
+                if (bits == 16 || bits == 32) {
+                    return bits;
+                }
+            } catch (const YAML::Exception&) {
+                // Not a number: the driver's reader names it.
+            }
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
 Station parse_station(std::string text, std::string file, const drivers::PluginRegistry* plugins) {
     Station s;
     s.sha256 = sha256_hex(text);
@@ -189,7 +230,8 @@ Station parse_station(std::string text, std::string file, const drivers::PluginR
                                                                   : C::none;
     }
     // The instrument's nominal scale factor, for following a narrow counter through a move.
-    s.limits.gyro_counts_per_deg = gyro.number("counts_per_deg", 1e-3, 1e12);
+    s.limits.gyro_counts_per_deg = s.inputs.counts_per_deg;
+    s.inputs.counter_bits = declared_counter_bits(root);
     s.limits.latitude_deg = s.inputs.latitude_deg;
     s.inputs.accel_deg_s2 = s.limits.accel_deg_s2;
     s.limits.max_read_delay_s = s.inputs.max_read_delay_s;

@@ -1,6 +1,8 @@
 gyrocal_add_test(analysis_test LABEL unit
     SOURCES
         analyze_test.cpp
+        plausibility_test.cpp
+        result_set_test.cpp
         raw_csv_test.cpp
         station_inputs_test.cpp
     LIBS gyrocal::analysis)

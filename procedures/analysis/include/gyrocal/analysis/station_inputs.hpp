@@ -8,7 +8,8 @@
 //   gyro:      { tilt_deg: 0.1, drift_deg_h: 0.005,
 //                mpe_e_arcsec: 1.0, max_cv_percent: 0.01, max_cg_percent: 0.01,
 //                max_kl_percent: 0.001, max_bs_deg_h: 0.01, max_r_arcsec: 0.5,
-//                decision_rule: guarded-acceptance, counts_earth_compensated: false }
+//                decision_rule: guarded-acceptance, counts_earth_compensated: false,
+//                counts_per_deg: 2768, counts_per_deg_tolerance_percent: 10 }
 //   procedure: { max_read_delay_s: 30 }
 
 #include <optional>
@@ -51,6 +52,14 @@ struct StationInputs {
     std::optional<double> max_kl_percent;
     std::optional<double> max_bs_deg_h;
     std::optional<double> max_r_arcsec;
+    // Plausibility of K (issue 23.6): the instrument's nominal scale factor (gyro.counts_per_deg)
+    // and how far a measured K may stray from it (gyro.counts_per_deg_tolerance_percent)
+    // before the result is refused; without a nominal, K's sign and, where the DAQ's counter
+    // width is known (counter_bits), its counts against the counter's range.
+    std::optional<double> counts_per_deg;
+    double counts_per_deg_tolerance_percent = 10.0;
+    std::optional<int> counter_bits;
+
     // "simple-acceptance" (ILAC-G8 4.2.1) or "guarded-acceptance" (w = U, 4.2.3); the default
     // is guarded acceptance, the rule that bounds the risk of a false acceptance.
     bool guarded_acceptance = true;
