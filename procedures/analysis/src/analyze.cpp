@@ -10,6 +10,7 @@
 #include "gyrocal/metrology/earth_rate.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/metrology/statistics.hpp"
+#include "plausibility.hpp"
 
 namespace gyrocal::analysis {
 
@@ -101,6 +102,7 @@ class Analyzer {
             analyze_uncertainty();
         }
         assess_conformity();
+        build_results();
         return std::move(result_);
     }
 
@@ -111,6 +113,10 @@ class Analyzer {
     }
     void flag(std::string code, std::string message) {
         result_.flags.push_back({std::move(code), std::move(message)});
+    }
+    // Which readings feed an item: the catalogue's row (SPEC Decision, issue 23.1).
+    static const results::Feed& feeds(results::ItemId id) {
+        return results::Catalogue::appendix_b().at(id).feeds;
     }
 
     // 7.1 / 7.2
@@ -165,6 +171,18 @@ class Analyzer {
         ScaleFactorOutcome out;
         out.result = metrology::scale_factor(runs, earth);
         out.runs = runs.size();
+        // Issue 23.6: a K the station's declarations make implausible is refused, naming the
+        // likely cause, rather than certified.
+        std::vector<detail::KRunFigures> figures;
+        for (const auto& run : runs) {
+            figures.push_back(
+                {run.counts,
+                 (run.displacement + (earth ? *earth * Seconds{run.elapsed_s} : Angle{})).deg()});
+        }
+        if (const auto why = detail::implausible_k(out.result.k, figures, result_.station)) {
+            error(*rows.front(), Column::gyro_counts, *why);
+            return;
+        }
         if (earth) {
             out.earth_rate_deg_h = earth->deg_h();
         }
@@ -176,7 +194,7 @@ class Analyzer {
 
     // 7.3
     void analyze_bs(const std::vector<const RawReading*>& rows) {
-        if (rows.size() < 2) {
+        if (rows.size() < feeds(results::ItemId::Bs).minimum) {
             error(*rows.front(), Column::item,
                   "7.3 needs at least two zero-stability readings; only this one is given");
             return;
@@ -290,8 +308,9 @@ class Analyzer {
             result_.e = std::move(out);
         }
 
-        // 7.5: R from every repeat at the reference conditions.
-        if (ref_repeats.size() > 1) {
+        // 7.5: R from every repeat at the reference conditions, when there are as many as
+        // the catalogue's row asks for.
+        if (ref_repeats.size() >= feeds(results::ItemId::R).minimum) {
             analyze_r(ref_repeats);
         }
         if (!rate_sets.empty()) {
@@ -554,6 +573,18 @@ class Analyzer {
             at_most("R", "″", result_.r->r.arcsec(), result_.r->r.arcsec() / std::sqrt(2.0 * n1),
                     st.max_r_arcsec);
         }
+    }
+
+    // The result value every output renders (issue 23.1): the seven items, then each
+    // supplementary item's formula over the same readings.
+    void build_results() {
+        std::vector<results::ItemResult> extra;
+        for (const auto& s : opts_.supplementary) {
+            const auto measured = s.formula ? s.formula(data_, result_) : std::nullopt;
+            extra.push_back(measured ? results::make_item(s.row, *measured)
+                                     : results::unmeasured_item(s.row));
+        }
+        result_.results = build_result_set(result_, extra);
     }
 
     // Appendix A, with Type A from this session's R, its largest read delay and its Bs.
