@@ -268,7 +268,18 @@ _file:line:column_).
 	of at most 256 bytes (traceability 2,000) without control characters;
 	*certificate_number*: the numbering, text with *{year}* (of issue), *{serial}* (the
 	journal's n-th issued certificate, required) or *{serial:N}* (zero-padded to N digits,
-	1 to 9); default *{serial:6}*.
+	1 to 9); default *{serial:6}*;
+	*recalibration_interval_months*: an interval (1 to 120) agreed with the laboratory's
+	customers (ISO/IEC 17025 7.8.4.3), which every certificate then states (*gyrocal run
+	--recalibration-months* gives one for a session); absent, no certificate recommends an
+	interval.
+
+*traceability:*
+	Each standard's own traceability chain, by its role in the station file: *turntable*,
+	*trigger*, *environment* (texts of at most 2,000 bytes). A role without one is stated as
+	traceable through its calibration certificate to the national standard of its quantity:
+	plane angle (JJG 2057) for the turntable, time and frequency for the trigger timer,
+	temperature and humidity for the environment sensor.
 
 *signatories:*
 	A list of at most 64 *{name, function}*, none named twice: those who may issue a

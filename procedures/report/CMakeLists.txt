@@ -7,6 +7,7 @@ add_library(gyrocal_report
     src/pdf_page_budget.cpp
     src/pdf_page_results.cpp
     src/pdf_plots.cpp
+    src/pdf_statements.cpp
     src/pdf_text_runs.cpp
     src/pdf_writer.cpp
     src/dcc_administrative.cpp

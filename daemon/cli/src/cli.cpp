@@ -352,6 +352,11 @@ void Definitions::offline_commands() {
     add_optional(*run, "--override", run_.override_reason,
                  "run with a standard past its due date, for this reason")
         ->type_name("REASON");
+    run->add_option("--recalibration-months", run_.recalibration_months,
+                    "a recalibration interval agreed with the customer (the certificate states "
+                    "it; none otherwise)")
+        ->check(CLI::Range(1, 120))
+        ->type_name("N");
 
     CLI::App* drivers = command(
         "drivers", "list the device driver types the plugins provide, with their parameters", "",

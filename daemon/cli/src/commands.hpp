@@ -49,6 +49,8 @@ struct RunArgs {
     std::string customer_address;
     std::string manufacturer;
     std::optional<std::string> override_reason;  // runs with a standard past its due date
+    // A recalibration interval agreed with this customer (ISO/IEC 17025 7.8.4.3).
+    std::optional<int> recalibration_months;
     std::string language = "zh-en";
 };
 int run_command(RunArgs a, std::ostream& out, std::ostream& err);

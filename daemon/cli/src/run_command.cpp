@@ -131,6 +131,7 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     in.certificate.customer = {a.customer, a.customer_address};
     in.certificate.instrument_manufacturer = a.manufacturer;
     in.certificate.overrides = overrides;
+    in.certificate.recalibration_interval_months = a.recalibration_months;
     in.readings = run.readings();
     in.flags = run.flags();
     in.conditions = run.conditions();

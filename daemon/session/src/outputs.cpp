@@ -36,6 +36,13 @@ void describe(const OutputsInput& in, report::CertificateInput& cert) {
     cert.language = c.language;
     cert.customer = c.customer;
     cert.overrides = c.overrides;
+    if (c.recalibration_interval_months) {
+        cert.recalibration =
+            report::RecalibrationAgreement{*c.recalibration_interval_months, "session"};
+    } else if (c.laboratory != nullptr && c.laboratory->identity.recalibration_interval_months) {
+        cert.recalibration = report::RecalibrationAgreement{
+            *c.laboratory->identity.recalibration_interval_months, "laboratory file"};
+    }
     cert.status = c.status;
     cert.identity.instrument_manufacturer = c.instrument_manufacturer;
     cert.identity.calibration_first =

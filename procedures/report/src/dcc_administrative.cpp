@@ -169,7 +169,9 @@ struct Statement {
     std::optional<bool> traceable;
     std::optional<bool> valid;
     std::string date;
+    std::string period;      // xs:duration, "P12M"; or empty
     std::string conformity;  // dcc:stringConformityStatementStatusType, or empty
+    std::vector<std::string> references;
 };
 
 void statement(Doc& d, const Statement& s) {
@@ -181,6 +183,9 @@ void statement(Doc& d, const Statement& s) {
     for (const auto& n : s.norms) {
         d.x.leaf("dcc:norm", "norm", n);
     }
+    for (const auto& r : s.references) {
+        d.x.leaf("dcc:reference", s.field, r);
+    }
     if (!s.declaration.empty()) {
         text(d, "dcc:declaration", s.field, s.declaration);
     }
@@ -189,6 +194,9 @@ void statement(Doc& d, const Statement& s) {
     }
     if (!s.date.empty()) {
         d.x.leaf("dcc:date", s.field, s.date);
+    }
+    if (!s.period.empty()) {
+        d.x.leaf("dcc:period", s.field, s.period);
     }
     if (!s.conformity.empty()) {
         d.x.leaf("dcc:conformity", s.field, s.conformity);
@@ -214,12 +222,26 @@ void statements(Doc& d) {
     const auto& st = in.status;
     std::vector<Statement> list;
 
+    // 17025 6.5, 7.8.4.1 c): each standard its own chain; the laboratory's statement beside.
     Statement trace{{"溯源性", "traceability"}, "laboratory.traceability"};
     trace.declaration = trimmed(in.laboratory.traceability).empty()
                             ? std::string{kDefaultTraceability}
                             : in.laboratory.traceability;
     trace.traceable = true;
     list.push_back(std::move(trace));
+    for (std::size_t i = 0; i < in.standards.size(); ++i) {
+        const auto& used = in.standards[i];
+        const auto chain = detail::standard_traceability(used, in.laboratory);
+        Statement s{{"测量标准的溯源性", "traceability of a standard"},
+                    "standards[" + std::to_string(i) + "].traceability"};
+        s.traceable = true;
+        if (!trimmed(used.certificate).empty()) {
+            s.references.push_back(trimmed(used.certificate));
+        }
+        s.declaration = or_not_stated(used.name) + " " + or_not_stated(used.serial) + ": " +
+                        (d.langs.en ? chain.en : chain.zh);
+        list.push_back(std::move(s));
+    }
 
     Statement spec{{"校准依据", "calibration specification"}, "specification"};
     if (d.langs.zh) {
@@ -269,6 +291,15 @@ void statements(Doc& d) {
         corr.declaration = "replaces " + trimmed(st.replaces) + " (" + st.correction +
                            "): " + or_not_stated(st.correction_reason);
         list.push_back(std::move(corr));
+    }
+
+    // 17025 7.8.4.3: a recalibration interval only where agreed with the customer.
+    if (in.recalibration) {
+        Statement recal{{"复校时间间隔", "recalibration interval"}, "recalibration"};
+        const auto text = detail::recalibration_text(in);
+        recal.declaration = d.langs.en ? text->en : text->zh;
+        recal.period = "P" + std::to_string(in.recalibration->months) + "M";
+        list.push_back(std::move(recal));
     }
 
     for (std::size_t i = 0; i < in.overrides.size(); ++i) {

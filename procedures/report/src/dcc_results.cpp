@@ -8,6 +8,8 @@
 
 #include "dcc_writer.hpp"
 #include "gyrocal/metrology/rounding.hpp"
+#include "gyrocal/report/flag_text.hpp"
+#include "gyrocal/results/result_set.hpp"
 #include "statements.hpp"
 
 namespace gyrocal::report::dcc {
@@ -32,33 +34,47 @@ void used_method(Doc& d, Label name, const std::string& description,
     d.x.close();
 }
 
+// A method's name from the catalogue's names (the ones the PDF and results.json print):
+// "标度因数线性度 Kl（7.2）" / "scale-factor linearity Kl (clause 7.2)".
+struct MethodName {
+    MethodName(results::ItemId id, const char* clause) {
+        const auto& row = results::Catalogue::appendix_b().at(id);
+        const std::string sym{row.id.symbol()};
+        zh = std::string{row.name_zh} + " " + sym + "（" + clause + "）";
+        en = std::string{row.name_en} + " " + sym + " (clause " + clause + ")";
+    }
+    Label label() const { return {zh.c_str(), en.c_str()}; }
+    std::string zh;
+    std::string en;
+};
+
 void used_methods(Doc& d) {
     const auto& r = *d.in.result;
     d.x.open("dcc:usedMethods");
     if (r.k) {
-        used_method(d, {"标度因数（7.1）", "scale factor K (clause 7.1)"},
+        used_method(d, MethodName{results::ItemId::K, "7.1"}.label(),
                     "K = mean of Ki = Ci / θi over " + std::to_string(r.k->runs) +
                         " runs, each from 0° with both readings zeroed" +
                         (r.k->result.earth_rate_corrected ? "; θi in inertial space (Earth rate "
                                                             "corrected)."
                                                           : "; the Earth rate not corrected."));
         if (r.k->result.linearity_percent) {
-            used_method(d, {"标度因数非线性度（7.2）", "scale-factor linearity Kl (clause 7.2)"},
+            used_method(d, MethodName{results::ItemId::Kl, "7.2"}.label(),
                         "Kl = (max Ki − min Ki) / K × 100 %.");
         }
     }
     if (r.bs) {
-        used_method(d, {"零位稳定性（7.3）", "zero drift Bs (clause 7.3)"},
+        used_method(d, MethodName{results::ItemId::Bs, "7.3"}.label(),
                     "Bs = s(M) / T: the Bessel standard deviation of the readings at rest over "
                     "T, the time from the first reading to the last.");
     }
     if (r.e) {
-        used_method(d, {"角位置偏差（7.4）", "angular position deviation E (clause 7.4)"},
+        used_method(d, MethodName{results::ItemId::E, "7.4"}.label(),
                     "E = ± max |Ei|, Ei = Mi − Si, from the first repeat at the reference rate "
                     "and pointing.");
     }
     if (r.r) {
-        used_method(d, {"角位置重复性（7.5）", "angular position repeatability R (clause 7.5)"},
+        used_method(d, MethodName{results::ItemId::R, "7.5"}.label(),
                     "R = max Ri, Ri the Bessel standard deviation of Ei,j over the repeats at "
                     "the reference rate and pointing.");
     }
@@ -70,12 +86,10 @@ void used_methods(Doc& d) {
                ", against " + c.reference + "; the first repeat of each condition.";
     };
     if (r.cv) {
-        used_method(d, {"速率一致性（7.6）", "rate consistency Cv (clause 7.6)"},
-                    consistency(*r.cv));
+        used_method(d, MethodName{results::ItemId::Cv, "7.6"}.label(), consistency(*r.cv));
     }
     if (r.cg) {
-        used_method(d, {"指向一致性（7.7）", "pointing consistency Cg (clause 7.7)"},
-                    consistency(*r.cg));
+        used_method(d, MethodName{results::ItemId::Cg, "7.7"}.label(), consistency(*r.cg));
     }
     if (r.uncertainty) {
         const auto& u = *r.uncertainty;
@@ -125,10 +139,11 @@ void measuring_equipments(Doc& d) {
         d.x.open("dcc:measuringEquipment");
         text(d, "dcc:name", f + ".name",
              trimmed(s.name).empty() ? or_not_stated(s.role) : trimmed(s.name));
-        std::string about = "role: " + or_not_stated(s.role) + "; calibrated by " +
-                            or_not_stated(s.calibrated_by) + ", certificate " +
-                            or_not_stated(s.certificate) + ", calibration due " +
-                            or_not_stated(s.due) + ".";
+        const auto chain = detail::standard_traceability(s, d.in.laboratory);
+        std::string about =
+            "role: " + or_not_stated(s.role) + "; calibrated by " + or_not_stated(s.calibrated_by) +
+            ", certificate " + or_not_stated(s.certificate) + ", calibration due " +
+            or_not_stated(s.due) + "; traceability: " + (d.langs.en ? chain.en : chain.zh) + ".";
         text(d, "dcc:description", f, about);
         if (!trimmed(s.manufacturer).empty()) {
             d.x.open("dcc:manufacturer");
@@ -188,39 +203,6 @@ void expanded_unc(Doc& d, std::string_view field, double u, double k, double p) 
     d.x.close();
 }
 
-// The coverage probability a fixed k stands for: JJF 1059.1 takes k = 2 for about 95 %.
-double coverage_probability(const analysis::AnalysisResult& r,
-                            const metrology::ExpandedUncertainty* e = nullptr) {
-    if (e != nullptr && e->probability) {
-        return *e->probability;
-    }
-    return r.options.coverage.probability;
-}
-
-// E's U: with its k, or, when the GUM interval failed its validation and U is the Monte
-// Carlo's probabilistically symmetric interval (which has no k), as that interval about E.
-void e_uncertainty(Doc& d, const analysis::AnalysisResult& r, double e_arcsec) {
-    if (!r.uncertainty) {
-        return;
-    }
-    const auto& u = *r.uncertainty;
-    if (u.u_from_monte_carlo && u.monte_carlo) {
-        d.x.open("si:coverageInterval");
-        d.x.leaf("si:standardUnc", "result.uncertainty",
-                 number("result.uncertainty", u.monte_carlo->standard_uncertainty));
-        d.x.leaf("si:intervalMin", "result.uncertainty",
-                 number("result.uncertainty", e_arcsec - u.u_reported));
-        d.x.leaf("si:intervalMax", "result.uncertainty",
-                 number("result.uncertainty", e_arcsec + u.u_reported));
-        d.x.leaf("si:coverageProbability", "result.uncertainty",
-                 probability("result.uncertainty", u.monte_carlo->probability));
-        d.x.close();
-        return;
-    }
-    expanded_unc(d, "result.uncertainty", u.u_reported, u.expanded.k,
-                 coverage_probability(r, &u.expanded));
-}
-
 // A dcc:quantity with one si:realListXMLList, one unit for each value.
 void real_list(Doc& d, Label name, std::string_view field, const std::vector<double>& values,
                const char* unit, const std::vector<double>& expanded = {}, double k = 0.0,
@@ -263,104 +245,124 @@ void result(Doc& d, Label name, Body body) {
     d.x.close();
 }
 
-void consistency_result(Doc& d, Label name, const char* symbol, const std::string& field,
-                        const analysis::ConsistencyOutcome& c) {
-    std::string about = "against " + c.reference;
-    if (c.below_resolution) {
-        about += "; below resolution: the value lies below its expanded uncertainty";
+// The D-SI unit of a catalogue unit as printed (dcc_xml.hpp); a count ratio is \one.
+const char* dsi_unit(std::string_view unit) {
+    if (unit == "counts/°") {
+        return kDsiScaleFactorUnit;
     }
-    result(d, name, [&] {
-        real_quantity_with(
-            d, name, field, symbol, c.value(), kDsiPercent,
-            [&] {
-                if (c.u_percent) {
-                    // As the PDF states it: U = k·u rounded up to two significant digits.
-                    expanded_unc(d, field, metrology::round_up_significant(c.k * *c.u_percent, 2),
-                                 c.k, coverage_probability(*d.in.result));
-                }
-            },
-            about);
-    });
+    if (unit == "%") {
+        return kDsiPercent;
+    }
+    if (unit == "°/h") {
+        return kDsiRateUnit;
+    }
+    if (unit == "″") {
+        return kDsiArcsecond;
+    }
+    if (unit == "°") {
+        return kDsiDegree;
+    }
+    return "\\one";
+}
+
+// What the value is, beside it: how it was formed (context; the figures are the value's).
+std::string item_description(const analysis::AnalysisResult& r, const results::ItemResult& item) {
+    std::string about = item.uncertainty ? item.uncertainty->model : std::string{};
+    const auto add = [&](const std::string& s) { about += (about.empty() ? "" : "; ") + s; };
+    const auto id = item.id();
+    if (id == results::ItemId::K && r.k) {
+        add("gyro counts per degree");
+    } else if (id == results::ItemId::Bs && r.bs) {
+        add(std::to_string(r.bs->readings) +
+            " readings over T = " + number("result.bs", r.bs->span_h) + " h");
+    } else if (id == results::ItemId::E && r.e) {
+        add("E = ± max |Ei|: the value is the magnitude; the Ei of largest magnitude is " +
+            number("result.e", r.e->result.signed_extreme.arcsec()) + " arcsecond");
+    } else if (id == results::ItemId::R && r.r) {
+        add("R = max Ri; at least " + std::to_string(r.r->min_repeats) + " repeats at each point");
+    } else if (id == results::ItemId::Cv && r.cv) {
+        add("against " + r.cv->reference);
+    } else if (id == results::ItemId::Cg && r.cg) {
+        add("against " + r.cg->reference);
+    }
+    if (item.below_u) {
+        add(results::below_u_remark(item, results::Language::en));
+    }
+    if (item.definition.supplementary) {
+        add("supplementary item, outside the specification");
+    }
+    return about;
+}
+
+// An item's U as its statement gives it (issue 23.2): U with k and p, or the Monte Carlo's
+// coverage interval about the value (JCGM 101 7.7), which has no k.
+void item_uncertainty(Doc& d, const results::ItemResult& item, const std::string& field) {
+    if (!item.uncertainty) {
+        return;
+    }
+    const auto& u = *item.uncertainty;
+    if (u.source == results::UncertaintySource::monte_carlo) {
+        d.x.open("si:coverageInterval");
+        d.x.leaf("si:standardUnc", field, number(field, u.standard));
+        d.x.leaf("si:intervalMin", field, number(field, *item.value - u.expanded));
+        d.x.leaf("si:intervalMax", field, number(field, *item.value + u.expanded));
+        d.x.leaf("si:coverageProbability", field, probability(field, u.probability.value_or(0.95)));
+        d.x.close();
+        return;
+    }
+    expanded_unc(d, field, u.expanded, u.k,
+                 u.probability.value_or(d.in.result->options.coverage.probability));
 }
 
 void results(Doc& d) {
     const auto& r = *d.in.result;
+    const results::ResultSet& set = r.results;
     d.x.open("dcc:results");
     bool any = false;
-    if (r.k) {
+    // Every item of the result value, supplementary ones included, with its catalogue names
+    // (the PDF's), its value and its U (issue 23.1/23.2).
+    for (const auto& item : set.items) {
+        if (!item.value) {
+            continue;  // not measured: left out
+        }
         any = true;
-        const Label k_name{"标度因数 K", "scale factor K"};
-        result(d, k_name, [&] {
-            real_quantity(d, k_name, "result.k", "K", r.k->result.k, kDsiScaleFactorUnit,
-                          "gyro counts per degree; u(K) from the count resolution = " +
-                              number("result.k", r.k->result.u_k) + " per degree");
+        const auto& row = item.definition;
+        const std::string sym{row.id.symbol()};
+        const std::string zh = std::string{row.name_zh} + " " + sym;
+        const std::string en = std::string{row.name_en} + " " + sym;
+        const Label name{zh.c_str(), en.c_str()};
+        const std::string field = "result." + sym;
+        result(d, name, [&] {
+            real_quantity_with(
+                d, name, field, sym.c_str(), *item.value, dsi_unit(row.unit),
+                [&] { item_uncertainty(d, item, field); }, item_description(r, item));
         });
-        if (r.k->result.linearity_percent) {
-            const Label kl{"标度因数非线性度 Kl", "scale-factor linearity Kl"};
-            result(d, kl, [&] {
-                real_quantity(d, kl, "result.kl", "Kl", *r.k->result.linearity_percent,
-                              kDsiPercent);
+        if (item.id() == results::ItemId::E && !set.points.empty()) {
+            const Label ei{"各校准点的角位置测量偏差 Ei",
+                           "angular position deviation Ei at each point"};
+            result(d, ei, [&] {
+                std::vector<double> points;
+                std::vector<double> deviations;
+                for (const auto& p : set.points) {
+                    points.push_back(p.nominal_deg);
+                    deviations.push_back(p.e_arcsec);
+                }
+                d.x.open("dcc:list");
+                real_list(d, {"校准点", "calibration point"}, "result.e.points", points,
+                          kDsiDegree);
+                if (item.uncertainty &&
+                    item.uncertainty->source == results::UncertaintySource::gum) {
+                    const auto& u = *item.uncertainty;
+                    real_list(d, {"角位置测量偏差 Ei", "Ei"}, "result.e.points", deviations,
+                              kDsiArcsecond, std::vector<double>(deviations.size(), u.expanded),
+                              u.k, u.probability.value_or(r.options.coverage.probability));
+                } else {
+                    real_list(d, {"角位置测量偏差 Ei", "Ei"}, "result.e.points", deviations,
+                              kDsiArcsecond);
+                }
+                d.x.close();
             });
         }
-    }
-    if (r.bs) {
-        any = true;
-        const Label bs{"零位稳定性 Bs", "zero drift Bs"};
-        result(d, bs, [&] {
-            real_quantity(d, bs, "result.bs", "Bs", r.bs->bs.deg_h(), kDsiRateUnit,
-                          std::to_string(r.bs->readings) +
-                              " readings over T = " + number("result.bs", r.bs->span_h) + " h");
-        });
-    }
-    if (r.e) {
-        any = true;
-        const Label e{"角位置偏差 E", "angular position deviation E"};
-        const double e_arcsec = r.e->result.e.arcsec();
-        result(d, e, [&] {
-            real_quantity_with(
-                d, e, "result.e", "E", e_arcsec, kDsiArcsecond,
-                [&] { e_uncertainty(d, r, e_arcsec); },
-                "E = ± max |Ei|: the value is the magnitude; the Ei of largest magnitude is " +
-                    number("result.e", r.e->result.signed_extreme.arcsec()) + " arcsecond");
-        });
-        const Label ei{"各校准点的角位置偏差 Ei", "angular position deviation Ei at each point"};
-        result(d, ei, [&] {
-            std::vector<double> points;
-            std::vector<double> deviations;
-            for (const auto& p : r.e->result.points) {
-                points.push_back(p.nominal.deg());
-                deviations.push_back(p.deviation.arcsec());
-            }
-            d.x.open("dcc:list");
-            real_list(d, {"校准点", "calibration point"}, "result.e.points", points, kDsiDegree);
-            if (r.uncertainty && !r.uncertainty->u_from_monte_carlo) {
-                const auto& u = *r.uncertainty;
-                real_list(d, {"角位置偏差 Ei", "Ei"}, "result.e.points", deviations, kDsiArcsecond,
-                          std::vector<double>(deviations.size(), u.u_reported), u.expanded.k,
-                          coverage_probability(r, &u.expanded));
-            } else {
-                real_list(d, {"角位置偏差 Ei", "Ei"}, "result.e.points", deviations, kDsiArcsecond);
-            }
-            d.x.close();
-        });
-    }
-    if (r.r) {
-        any = true;
-        const Label rr{"角位置重复性 R", "angular position repeatability R"};
-        result(d, rr, [&] {
-            real_quantity(d, rr, "result.r", "R", r.r->r.arcsec(), kDsiArcsecond,
-                          "R = max Ri; at least " + std::to_string(r.r->min_repeats) +
-                              " repeats at each point");
-        });
-    }
-    if (r.cv) {
-        any = true;
-        consistency_result(d, {"速率一致性 Cv", "rate consistency Cv"}, "Cv", "result.cv", *r.cv);
-    }
-    if (r.cg) {
-        any = true;
-        consistency_result(d, {"指向一致性 Cg", "pointing consistency Cg"}, "Cg", "result.cg",
-                           *r.cg);
     }
     if (r.uncertainty) {
         const auto& u = *r.uncertainty;
@@ -441,18 +443,33 @@ void measurement_meta_data(Doc& d) {
         return;
     }
     d.x.open("dcc:measurementMetaData");
-    const auto each = [&](const std::vector<analysis::Flag>& list, const std::string& kind,
-                          const std::string& what) {
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            const std::string f = "result." + kind + "[" + std::to_string(i) + "]";
-            d.x.open("dcc:metaData");
-            text(d, "dcc:name", f, what + " " + list[i].code);
-            text(d, "dcc:description", f, list[i].message);
-            d.x.close();
+    // In the PDF's words (flag_text.hpp): a deviation or a note the method causes, without the
+    // station's paths or raw.csv's lines (those stay in results.json).
+    const double limit = r.station.max_read_delay_s;
+    for (std::size_t i = 0; i < r.flags.size(); ++i) {
+        const std::string f = "result.flags[" + std::to_string(i) + "]";
+        const PlainFlag p = plain_flag(r.flags[i]);
+        const bool note = flag_kind(r.flags[i], d.in.raw, limit) == FlagKind::method_note;
+        std::string about = d.langs.en ? p.title_en : p.title_zh;
+        if (p.reading) {
+            about += "; reading " + std::to_string(*p.reading);
         }
-    };
-    each(r.flags, "flags", "flag");
-    each(r.records, "records", "record");
+        if (!p.where.empty()) {
+            about += " (" + p.where + ")";
+        }
+        d.x.open("dcc:metaData");
+        text(d, "dcc:name", f,
+             std::string{note ? "note of the method " : "deviation "} + r.flags[i].code);
+        text(d, "dcc:description", f, about + ": " + p.detail);
+        d.x.close();
+    }
+    for (std::size_t i = 0; i < r.records.size(); ++i) {
+        const std::string f = "result.records[" + std::to_string(i) + "]";
+        d.x.open("dcc:metaData");
+        text(d, "dcc:name", f, "record " + r.records[i].code);
+        text(d, "dcc:description", f, without_paths(r.records[i].message));
+        d.x.close();
+    }
     d.x.close();
 }
 

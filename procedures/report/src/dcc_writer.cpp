@@ -113,8 +113,7 @@ std::string or_not_stated(std::string_view s) {
     return t.empty() ? std::string{kNotStated} : t;
 }
 
-std::string number(std::string_view field, double v,
-                   std::chars_format format) {
+std::string number(std::string_view field, double v, std::chars_format format) {
     if (!std::isfinite(v)) {
         throw DccError(std::string{field}, "not a finite number");
     }

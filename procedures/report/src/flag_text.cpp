@@ -19,7 +19,9 @@ struct Title {
 constexpr Title kTitles[] = {
     {"read_delay", "读数延迟", "reading taken late"},
     {"rotation_time", "转动时间超限", "rotation took longer than its bound"},
-    {"rotation_bound", "转动时间超限", "rotation took longer than its bound"},
+    // No move took longer here: the table's acceleration rules 7.4's literal bound out.
+    {"rotation_bound", "该速率下转台无法满足 7.4 的转动时间限",
+     "7.4's rotation-time bound is beyond the table at this rate"},
     {"sample_retried", "采样丢失后重新触发", "sample lost and taken again"},
     {"frames_lost", "陀螺数据帧丢失", "gyro data frames lost"},
     {"gyro_warmup", "仪器处于预热状态", "instrument still warming up"},
@@ -108,6 +110,25 @@ std::string strip_paths(std::string s) {
     return s;
 }
 
+// "point 30° (line 144) was read …" → "point 30° was read …": raw.csv's line stays in
+// results.json.
+std::string without_csv_lines(std::string s) {
+    static constexpr std::string_view kOpen = " (line ";
+    std::size_t pos = 0;
+    while ((pos = s.find(kOpen, pos)) != std::string::npos) {
+        std::size_t end = pos + kOpen.size();
+        while (end < s.size() && std::isdigit(static_cast<unsigned char>(s[end])) != 0) {
+            ++end;
+        }
+        if (end < s.size() && s[end] == ')' && end > pos + kOpen.size()) {
+            s.erase(pos, end + 1 - pos);
+        } else {
+            pos = end;
+        }
+    }
+    return s;
+}
+
 const Title* find_title(const std::string& code) {
     for (const auto& t : kTitles) {
         if (code == t.code) {
@@ -132,15 +153,54 @@ PlainFlag plain_flag(const analysis::Flag& flag) {
     std::string rest = flag.message;
     if (auto loc = take_location(rest)) {
         const bool csv = loc->file.size() >= 4 && loc->file.substr(loc->file.size() - 4) == ".csv";
-        out.where = (csv ? "" : "procedure ") + loc->file + ", line " + std::to_string(loc->line);
+        if (!csv) {
+            out.where = "procedure " + loc->file + ", line " + std::to_string(loc->line);
+        }
         rest = loc->rest;
     }
     if (auto r = take_reading(rest)) {
         out.reading = r->first;
         rest = r->second;
     }
-    out.detail = strip_paths(rest);
+    out.detail = without_csv_lines(strip_paths(rest));
     return out;
+}
+
+std::string without_paths(std::string s) {
+    return strip_paths(std::move(s));
+}
+
+const analysis::RawReading* flag_reading(const analysis::Flag& flag,
+                                         const analysis::RawDataSet* raw) {
+    static constexpr std::string_view kOpen = "(line ";
+    const auto at = flag.message.find(kOpen);
+    if (raw == nullptr || at == std::string::npos) {
+        return nullptr;
+    }
+    const long line = std::strtol(flag.message.c_str() + at + kOpen.size(), nullptr, 10);
+    for (const auto& r : raw->readings) {
+        if (r.row.line == line) {
+            return &r;
+        }
+    }
+    return nullptr;
+}
+
+FlagKind flag_kind(const analysis::Flag& flag, const analysis::RawDataSet* raw,
+                   double max_read_delay_s) {
+    if (flag.code == "rotation_bound") {
+        return FlagKind::method_note;
+    }
+    if (flag.code == "read_delay") {
+        // Appendix A asks each point within 0.5 min of the start; at a rate whose full turn
+        // takes longer, 7.6's own rates make the far points late whatever the station does.
+        const analysis::RawReading* r = flag_reading(flag, raw);
+        if (r != nullptr && r->rate_deg_s && *r->rate_deg_s > 0.0 &&
+            360.0 / *r->rate_deg_s > max_read_delay_s) {
+            return FlagKind::method_note;
+        }
+    }
+    return FlagKind::deviation;
 }
 
 std::string flag_summary(const std::vector<analysis::Flag>& flags, bool chinese) {

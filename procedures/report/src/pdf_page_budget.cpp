@@ -32,18 +32,29 @@ void page_budget(Writer& w, const CertificateInput& in) {
                             std::string{metrology::to_string(c.distribution)},
                             fixed(u.components_reported[i], d) + "″"});
         }
-        w.table({62.0, kContentW - 62.0 - 36.0 - 72.0 - 62.0, 36.0, 72.0, 62.0},
+        // Each header word whole in its column, in both languages ("component" at 9 pt bold
+        // needs some 56 pt; "distribution" 66).
+        w.table({84.0, kContentW - 84.0 - 40.0 - 84.0 - 50.0, 40.0, 84.0, 50.0},
                 {w.L("分量", "component"), w.L("来源", "source"), w.L("类别", "type"),
                  w.L("分布", "distribution"), "u(xᵢ)"},
                 rows);
         w.y() += 2.0;
-        w.fields({{"Combined u_c", fixed(u.uc_reported, decimals_for(u.uc_quantum)) + "″ (" +
-                                       fmt("%.4f", u.expanded.uc) + "″ unrounded)"},
-                  {"Expanded U",
-                   "U = k·u_c = " + fmt("%.3g", u.expanded.k) + " × " + fmt("%.4f", u.expanded.uc) +
-                       "″ = " + fmt("%.4f", u.expanded.u_expanded) + "″, reported " +
-                       fixed(u.u_reported, d) + "″" +
-                       (u.u_from_monte_carlo ? " (the Monte Carlo's interval)" : "")}});
+        w.fields(
+            {{"Combined u_c", fixed(u.uc_reported, decimals_for(u.uc_quantum)) + "″ (" +
+                                  fmt("%.4f", u.expanded.uc) + "″ unrounded)"},
+             // A U taken from the Monte Carlo has no k (JCGM 101 7.7): the GUM's k·u_c
+             // is named as what failed its validation, not as U.
+             {"Expanded U",
+              u.u_from_monte_carlo
+                  ? "the GUM's k·u_c = " + fmt("%.3g", u.expanded.k) + " × " +
+                        fmt("%.4f", u.expanded.uc) + "″ = " + fmt("%.4f", u.expanded.u_expanded) +
+                        "″ did not validate; U = " + fixed(u.u_reported, d) +
+                        "″ is the Monte Carlo's " +
+                        fmt("%.0f %%", u.monte_carlo ? u.monte_carlo->probability * 100.0 : 95.0) +
+                        " interval"
+                  : "U = k·u_c = " + fmt("%.3g", u.expanded.k) + " × " +
+                        fmt("%.4f", u.expanded.uc) + "″ = " + fmt("%.4f", u.expanded.u_expanded) +
+                        "″, reported " + fixed(u.u_reported, d) + "″"}});
         w.y() += 2.0;
         std::string mc = monte_carlo_text(u);
         std::replace(mc.begin(), mc.end(), '\n', ' ');
@@ -68,7 +79,8 @@ void page_budget(Writer& w, const CertificateInput& in) {
     }
     w.table({170.0, 80.0, kContentW - 250.0}, {"input", "value", "from"}, inputs);
     if (!r.station.source.empty()) {
-        w.paragraph("station file: " + r.station.source, 8.0);
+        // The file's name: no output names a folder of the station's machine (issue 23.5).
+        w.paragraph("station file: " + without_paths(r.station.source), 8.0);
     }
 
     w.heading(w.L("偏离与标记", "Deviations and flags"));
@@ -82,16 +94,29 @@ void page_budget(Writer& w, const CertificateInput& in) {
                         "no flags: the data follow the specification's conditions"),
                     9.5);
     } else {
-        for (const auto& f : r.flags) {
-            const PlainFlag p = plain_flag(f);
-            std::string head = w.L(p.title_zh.c_str(), p.title_en);
-            if (p.reading) {
-                head += " — " + w.L("读数", "reading") + " " + std::to_string(*p.reading);
+        // The deviations first, then the notes the method itself causes (as on page 1).
+        const double limit = r.station.max_read_delay_s;
+        for (const FlagKind kind : {FlagKind::deviation, FlagKind::method_note}) {
+            bool first = true;
+            for (const auto& f : r.flags) {
+                if (flag_kind(f, in.raw, limit) != kind) {
+                    continue;
+                }
+                if (first && kind == FlagKind::method_note) {
+                    w.paragraph(w.L("方法本身引起的说明：", "Notes the method itself causes:"), 8.5,
+                                true);
+                }
+                first = false;
+                const PlainFlag p = plain_flag(f);
+                std::string head = w.L(p.title_zh.c_str(), p.title_en);
+                if (p.reading) {
+                    head += " — " + w.L("读数", "reading") + " " + std::to_string(*p.reading);
+                }
+                if (!p.where.empty()) {
+                    head += " (" + p.where + ")";
+                }
+                w.paragraph("• " + head + ": " + p.detail, 8.5, false, 0.0);
             }
-            if (!p.where.empty()) {
-                head += " (" + p.where + ")";
-            }
-            w.paragraph("• " + head + ": " + p.detail, 8.5, false, 0.0);
         }
     }
 
@@ -104,7 +129,7 @@ void page_budget(Writer& w, const CertificateInput& in) {
         }
         w.heading(w.L("记录", heading));
         for (const auto& f : r.records) {
-            w.paragraph(f.message, 9.0);
+            w.paragraph(without_paths(f.message), 9.0);
         }
     }
 
@@ -145,7 +170,11 @@ void page_budget(Writer& w, const CertificateInput& in) {
             // fmt's buffer is 64 bytes: the sentence is joined around the figure.
             ? "Coverage: k = t(ν_eff) for p = " + fmt("%.2f", r.options.coverage.probability) +
                   ", ν_eff by Welch–Satterthwaite."
-            : fmt("Coverage: a fixed coverage factor k = %g.", r.options.coverage.k));
+            : fmt("Coverage: a fixed coverage factor k = %g", r.options.coverage.k) +
+                  (r.uncertainty && r.uncertainty->u_from_monte_carlo
+                       ? std::string{" for the items with a GUM uncertainty; E's U is the Monte "
+                                     "Carlo's interval, which has no k."}
+                       : std::string{"."}));
     for (const auto& n : notes) {
         w.paragraph("• " + n, 9.0);
         w.y() += 2.0;

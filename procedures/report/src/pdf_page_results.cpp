@@ -6,6 +6,7 @@
 #include "format.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/report/flag_text.hpp"
+#include "gyrocal/results/result_set.hpp"
 #include "pdf_pages.hpp"
 #include "statements.hpp"
 
@@ -15,12 +16,7 @@ namespace {
 
 using detail::condition_text;
 using detail::conformity_text;
-using detail::consistency_text;
-using detail::decimals_for;
-using detail::fixed;
 using detail::fmt;
-using detail::kNotMeasured;
-using detail::u_statement;
 
 std::string range_text(const std::optional<double>& lo, const std::optional<double>& hi,
                        const char* unit) {
@@ -74,44 +70,45 @@ std::string join(const std::vector<std::string>& parts, const char* sep) {
     return out;
 }
 
-// 17025 7.8.4.1 c): how the results are traceable. The laboratory's own statement when it
-// gives one.
-std::string traceability_text(const Writer& w, const CertificateInput& in) {
-    if (!in.laboratory.traceability.empty()) {
-        return in.laboratory.traceability;
+// How an item was formed, beside its statement: the readings, the least squares, the worst
+// condition. Context only: the value and U are the result value's.
+std::string remarks(const analysis::AnalysisResult& r, results::ItemId id) {
+    if (id == results::ItemId::K && r.k) {
+        std::string note = r.k->result.lsq
+                               ? fmt("least squares %.7g counts/°", r.k->result.lsq->slope)
+                               : std::string{};
+        note += r.k->result.earth_rate_corrected
+                    ? (r.k->earth_rate_deg_h
+                           ? fmt("; Earth rate %.4g °/h corrected", *r.k->earth_rate_deg_h)
+                           : std::string{"; Earth rate corrected"})
+                    : std::string{"; Earth rate not corrected"};
+        return note;
     }
-    return w.L(
-        "本次校准所用测量标准（转台、计时器、环境传感器）经上表所列证书溯源至国家计量基准"
-        "（JJG 2057 平面角计量器具检定系统）。",
-        "The results are traceable to the national standards of plane angle (JJG 2057) "
-        "through the calibration certificates of the standards listed above.");
-}
-
-// The deviations from the method, summarised where a reader of page 1 sees them: the overrides,
-// and the flags by kind (each one, with its reading, is on the budget page).
-std::vector<std::string> deviations(const Writer& w, const CertificateInput& in) {
-    std::vector<std::string> out;
-    for (const auto& o : in.overrides) {
-        out.push_back(w.L("规则被覆盖：", "Override: ") + o.what +
-                      (w.english() ? "; reason: " : "；原因：") + o.reason +
-                      (o.by.empty() ? "" : " (" + o.by + ")"));
+    if (id == results::ItemId::Kl && r.k) {
+        return std::to_string(r.k->runs) + " runs";
     }
-    const auto& flags = in.result->flags;
-    if (!flags.empty()) {
-        std::string text;
-        if (w.chinese()) {
-            text = "测量中标记 " + std::to_string(flags.size()) + " 项（" +
-                   flag_summary(flags, true) + "），逐项见“偏离与标记”。";
-        }
-        if (w.english()) {
-            text += (text.empty() ? "" : " ") + std::to_string(flags.size()) + " flag" +
-                    (flags.size() == 1 ? "" : "s") + " raised while measuring (" +
-                    flag_summary(flags, false) +
-                    "), each listed with its reading under \"Deviations and flags\".";
-        }
-        out.push_back(text);
+    if (id == results::ItemId::Bs && r.bs) {
+        return std::to_string(r.bs->readings) + " readings over " + fmt("%.3g", r.bs->span_h) +
+               " h";
     }
-    return out;
+    if (id == results::ItemId::E && r.e) {
+        return "repeat " + std::to_string(r.e->repeat) + " at " +
+               condition_text(r.options.reference_rate_deg_s) + ", axis " +
+               std::string{to_string(r.options.reference_pointing)};
+    }
+    if (id == results::ItemId::R && r.r) {
+        return "max Rᵢ over " + std::to_string(r.r->points.size()) + " points, " +
+               std::to_string(r.r->min_repeats) + " or more repeats";
+    }
+    if (id == results::ItemId::Cv && r.cv) {
+        return "largest at " + condition_label(r.cv->result.worst_condition) + ", " +
+               fmt("%g°", r.cv->result.worst_point.deg());
+    }
+    if (id == results::ItemId::Cg && r.cg) {
+        return "largest at " + r.cg->result.worst_condition + ", " +
+               fmt("%g°", r.cg->result.worst_point.deg());
+    }
+    return {};
 }
 
 }  // namespace
@@ -173,74 +170,56 @@ void page_results(Writer& w, const CertificateInput& in) {
         kKeyWidth);
 
     w.heading(w.L("校准结果（附录 B）", "Calibration results (Appendix B)"));
-    const int d = r.uncertainty ? decimals_for(r.uncertainty->quantum) : 2;
+    // Every item from the result value (issue 23.1/23.2): its catalogue names and the one
+    // statement every output prints; the remarks say how it was formed.
+    const results::ResultSet& set = r.results;
+    const int d = set.point_decimals;
     std::vector<std::vector<std::string>> rows;
-    if (r.k) {
-        std::string note = r.k->result.lsq
-                               ? fmt("least squares %.7g counts/°", r.k->result.lsq->slope)
-                               : std::string{};
-        note += r.k->result.earth_rate_corrected
-                    ? (r.k->earth_rate_deg_h
-                           ? fmt("; Earth rate %.4g °/h corrected", *r.k->earth_rate_deg_h)
-                           : std::string{"; Earth rate corrected"})
-                    : std::string{"; Earth rate not corrected"};
-        note += fmt("; u(K) = %.2g counts/°", metrology::round_up_significant(r.k->result.u_k, 2));
-        rows.push_back(
-            {"1", w.L("标度因数 K", "scale factor K"), fmt("%.7g counts/°", r.k->result.k), note});
-    } else {
-        rows.push_back({"1", w.L("标度因数 K", "scale factor K"), w.L("未测", kNotMeasured), ""});
+    int n = 0;
+    for (const auto& item : set.items) {
+        const auto& row = item.definition;
+        const std::string sym{row.id.symbol()};
+        std::string remark = item.value ? remarks(r, item.id()) : std::string{};
+        if (item.below_u) {
+            const std::string below =
+                w.L(results::below_u_remark(item, results::Language::zh).c_str(),
+                    results::below_u_remark(item, results::Language::en));
+            remark = remark.empty() ? below : below + "; " + remark;
+        }
+        if (row.supplementary) {
+            remark = w.L("补充项目（规范之外）", "supplementary item (outside the specification)") +
+                     (remark.empty() ? "" : "; " + remark);
+        }
+        // The statement leads its cell, whole on the cell's first line (the column holds some
+        // 60 characters); the remarks follow it.
+        const std::string statement =
+            results::statement(item, w.english() ? results::Language::en : results::Language::zh);
+        rows.push_back({std::to_string(++n),
+                        w.L((std::string{row.name_zh} + " " + sym).c_str(),
+                            std::string{row.name_en} + " " + sym),
+                        remark.empty() ? statement : statement + "; " + remark});
     }
-    if (r.k && r.k->result.linearity_percent) {
-        rows.push_back({"2", w.L("标度因数线性度 Kl", "scale-factor linearity Kl"),
-                        fmt("%.3g %%", *r.k->result.linearity_percent),
-                        std::to_string(r.k->runs) + " runs"});
-    } else {
-        rows.push_back({"2", w.L("标度因数线性度 Kl", "scale-factor linearity Kl"),
-                        w.L("未测", kNotMeasured), ""});
-    }
-    if (r.bs) {
-        rows.push_back({"3", w.L("零位漂移 Bs", "zero drift Bs"), fmt("%.3g °/h", r.bs->bs.deg_h()),
-                        fmt("range-based %.3g °/h; ", r.bs->range_based.deg_h()) +
-                            std::to_string(r.bs->readings) + " readings"});
-    } else {
-        rows.push_back({"3", w.L("零位漂移 Bs", "zero drift Bs"), w.L("未测", kNotMeasured), ""});
-    }
-    rows.push_back({"4", w.L("角位置测量偏差 E", "angular position deviation E"),
-                    r.e ? "±" + fixed(r.e->result.e.arcsec(), d) + "″" : w.L("未测", kNotMeasured),
-                    r.e ? "repeat " + std::to_string(r.e->repeat) + " at " +
-                              condition_text(r.options.reference_rate_deg_s) + ", axis " +
-                              std::string{to_string(r.options.reference_pointing)}
-                        : ""});
-    rows.push_back({"5", w.L("角位置测量重复性 R", "angular position repeatability R"),
-                    r.r ? fixed(r.r->r.arcsec(), d) + "″" : w.L("未测", kNotMeasured),
-                    r.r ? "max Rᵢ over " + std::to_string(r.r->points.size()) + " points" +
-                              fmt("; pooled %.2g″", r.r->pooled.arcsec()) +
-                              fmt(" (ν = %.0f)", static_cast<double>(r.r->pooled_dof))
-                        : ""});
-    rows.push_back({"6", w.L("速率一致性 Cv", "rate consistency Cv"),
-                    r.cv ? consistency_text(*r.cv) : w.L("未测", kNotMeasured),
-                    r.cv ? "worst at " + condition_label(r.cv->result.worst_condition) + ", " +
-                               fmt("%g°", r.cv->result.worst_point.deg())
-                         : ""});
-    rows.push_back({"7", w.L("指向一致性 Cg", "pointing consistency Cg"),
-                    r.cg ? consistency_text(*r.cg) : w.L("未测", kNotMeasured),
-                    r.cg ? "worst at " + r.cg->result.worst_condition + ", " +
-                               fmt("%g°", r.cg->result.worst_point.deg())
-                         : ""});
-    w.table({18.0, 170.0, 120.0, kContentW - 308.0},
-            {"#", w.L("校准项目", "item"), w.L("校准结果", "result"), w.L("说明", "remarks")}, rows,
-            9.5);
+    w.table({18.0, 170.0, kContentW - 188.0},
+            {"#", w.L("校准项目", "item"), w.L("校准结果（说明）", "result (remarks)")}, rows, 9.5);
+    points_table(w, in, d);
 
     w.y() += 4.0;
-    // Appendix B's footer, with the coverage probability 17025 7.8.4.1 a) and JJF 1059.1 ask
-    // beside k: k = 2 is taken for about 95 %.
-    const std::string coverage =
-        w.L("包含概率约为 95 %", "coverage probability approximately 95 %");
-    if (r.uncertainty) {
-        w.paragraph(w.L("角位置测量偏差的测量不确定度：",
-                        "Measurement uncertainty of the angular position deviation: ") +
-                        u_statement(*r.uncertainty) + ", " + coverage,
-                    10.0, true);
+    // Appendix B's footer in the words of E's statement (issue 23.2): "U = 0.30″, k = 2" with
+    // the coverage probability 17025 7.8.4.1 a) asks for (JJF 1059.1 takes k = 2 for about
+    // 95 %); a U that is the Monte Carlo's interval has its probability and no k.
+    const results::ItemResult* e_item = set.find(results::ItemId::E);
+    if (e_item != nullptr && e_item->uncertainty) {
+        const bool mc = e_item->uncertainty->source == results::UncertaintySource::monte_carlo;
+        const std::string u = results::uncertainty_text(
+            *e_item, w.english() ? results::Language::en : results::Language::zh);
+        w.paragraph(
+            w.L("角位置测量偏差的测量不确定度：",
+                "Measurement uncertainty of the angular position deviation: ") +
+                u +
+                (mc || e_item->uncertainty->probability
+                     ? std::string{}
+                     : ", " + w.L("包含概率约为 95 %", "coverage probability approximately 95 %")),
+            10.0, true);
     } else {
         w.paragraph(w.L("角位置测量偏差的测量不确定度：未评定（需 7.5 的重复测量）",
                         "Measurement uncertainty of the angular position deviation: not evaluated "
@@ -257,34 +236,25 @@ void page_results(Writer& w, const CertificateInput& in) {
         }
     }
 
-    w.heading(w.L("偏离", "Deviations from the method"));
-    const auto devs = deviations(w, in);
-    if (devs.empty()) {
-        w.paragraph(
-            w.L("无：校准按第 7 章和附录 A 进行，无偏离。",
-                "none: the calibration followed clause 7 and Appendix A without deviation."),
-            9.0);
-    }
-    for (const auto& line : devs) {
-        w.paragraph("• " + line, 9.0);
-    }
+    deviations_and_notes(w, in);
 
     w.heading(w.L("校准", "Calibration"));
-    w.fields({{w.L("校准地点", "Place"), or_unknown(id.place)},
-              {w.L("测量站", "Station"), or_unknown(id.station_name)},
-              {w.L("校准员", "Operator"), or_unknown(id.operator_name)},
-              {w.L("速率", "Rates used"), rates_text(in)},
-              {w.L("指向", "Pointings used"),
-               in.pointings.empty() ? std::string{"not recorded"} : join(in.pointings, ", ")},
-              {w.L("会话", "Session"), or_unknown(id.session_id)},
-              {w.L("程序", "Procedure"),
-               or_unknown(id.procedure) + " (" + or_unknown(id.procedure_hash) + ")"},
-              {w.L("原始数据", "Raw data"),
-               (r.source.empty() ? std::string{"—"} : r.source) + ", " + std::to_string(r.rows) +
-                   (w.english() ? " readings, sha256:" : " 个读数，sha256:") +
-                   or_unknown(id.raw_sha256)},
-              {w.L("软件", "Software"), or_unknown(id.software)}},
-             kKeyWidth);
+    w.fields(
+        {{w.L("校准地点", "Place"), or_unknown(id.place)},
+         {w.L("测量站", "Station"), or_unknown(id.station_name)},
+         {w.L("校准员", "Operator"), or_unknown(id.operator_name)},
+         {w.L("速率", "Rates used"), rates_text(in)},
+         {w.L("指向", "Pointings used"),
+          in.pointings.empty() ? std::string{"not recorded"} : join(in.pointings, ", ")},
+         {w.L("会话", "Session"), or_unknown(id.session_id)},
+         {w.L("程序", "Procedure"),
+          or_unknown(id.procedure) + " (" + or_unknown(id.procedure_hash) + ")"},
+         {w.L("原始数据", "Raw data"),
+          (r.source.empty() ? std::string{"—"} : without_paths(r.source)) + ", " +
+              std::to_string(r.rows) + (w.english() ? " readings, sha256:" : " 个读数，sha256:") +
+              or_unknown(id.raw_sha256)},
+         {w.L("软件", "Software"), or_unknown(id.software)}},
+        kKeyWidth);
 
     w.heading(w.L("校准环境条件", "Conditions during the calibration"));
     w.fields({{w.L("温度", "Temperature"),
@@ -310,7 +280,8 @@ void page_results(Writer& w, const CertificateInput& in) {
                  w.L("证书", "certificate, by"), w.L("有效期至", "due")},
                 standards, 8.5);
     }
-    w.paragraph(traceability_text(w, in), 8.5);
+    w.paragraph(w.L("溯源性（各测量标准）", "Traceability, standard by standard"), 8.5, true);
+    traceability(w, in);
 
     w.heading(w.L("签发", "Authorisation"));
     if (in.status.issued) {
@@ -324,12 +295,14 @@ void page_results(Writer& w, const CertificateInput& in) {
         w.paragraph(w.L("尚未签发（草稿）。", "Not issued (draft)."), 9.0);
     }
     w.y() += 4.0;
-    w.paragraph(
-        w.L("校准结果仅对被校仪器在所述时间和条件下有效。建议复校时间间隔不超过 12 个月（第 9 "
-            "章）。",
-            "The results relate only to the instrument calibrated, at the time and under the "
-            "conditions stated. Recommended recalibration interval: at most 12 months (clause 9)."),
-        8.0);
+    w.paragraph(w.L("校准结果仅对被校仪器在所述时间和条件下有效。",
+                    "The results relate only to the instrument calibrated, at the time and under "
+                    "the conditions stated."),
+                8.0);
+    // 17025 7.8.4.3: an interval only where it was agreed with the customer.
+    if (const auto recal = detail::recalibration_text(in)) {
+        w.paragraph(w.L(recal->zh.c_str(), recal->en), 8.0);
+    }
 }
 
 }  // namespace gyrocal::report::pdf

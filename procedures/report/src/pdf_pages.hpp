@@ -11,4 +11,11 @@ namespace gyrocal::report::pdf {
 void page_results(Writer& w, const CertificateInput& in);
 void page_budget(Writer& w, const CertificateInput& in);
 
+// Page 1's statements (pdf_statements.cpp): the deviations from the method, then the notes
+// the method itself causes (flag_kind); the table of the Eᵢ with their Rᵢ at `decimals`; and
+// each standard's traceability chain, then the laboratory's own statement.
+void deviations_and_notes(Writer& w, const CertificateInput& in);
+void points_table(Writer& w, const CertificateInput& in, int decimals);
+void traceability(Writer& w, const CertificateInput& in);
+
 }  // namespace gyrocal::report::pdf

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "format.hpp"
+#include "gyrocal/results/result_set.hpp"
 
 namespace gyrocal::report::pdf {
 
@@ -88,22 +89,28 @@ std::vector<Series> relative_changes(const analysis::RawDataSet& raw, Pick pick,
 std::vector<Plot> make_plots(const CertificateInput& in) {
     const analysis::AnalysisResult& r = *in.result;
     std::vector<Plot> plots;
-    if (r.e) {
+    // E and R from the result value's point table, their headlines its statements (issue
+    // 23.2): the same figures, U and k (or the Monte Carlo's p) as page 1.
+    const results::ResultSet& set = r.results;
+    const auto statement = [&](results::ItemId id) {
+        const results::ItemResult* item = set.find(id);
+        return item == nullptr ? std::string{} : results::statement(*item, results::Language::en);
+    };
+    const results::ItemResult* e_item = set.find(results::ItemId::E);
+    if (e_item != nullptr && e_item->value && !set.points.empty()) {
         Plot p;
         Series s;
         s.label = "Eᵢ";
-        const bool bars = r.uncertainty.has_value();
-        for (const auto& pt : r.e->result.points) {
-            s.x.push_back(pt.nominal.deg());
-            s.y.push_back(pt.deviation.arcsec());
+        const bool bars = e_item->uncertainty.has_value();
+        for (const auto& pt : set.points) {
+            s.x.push_back(pt.nominal_deg);
+            s.y.push_back(pt.e_arcsec);
             if (bars) {
-                s.err.push_back(r.uncertainty->u_reported);
+                s.err.push_back(e_item->uncertainty->expanded);
             }
         }
         p.title = "Angular position deviation Eᵢ = Mᵢ − Sᵢ (7.4)";
-        p.note = bars ? "error bars ±U = ±" +
-                            fixed(r.uncertainty->u_reported, decimals_for(r.uncertainty->quantum)) +
-                            "″ (k = " + fmt("%.3g", r.uncertainty->expanded.k) + ")"
+        p.note = bars ? "E = " + statement(results::ItemId::E) + "; error bars ±U"
                       : "U not evaluated (needs the 7.5 repeats): no error bars";
         p.x_label = "calibration point / °";
         p.angle_axis = true;
@@ -111,17 +118,20 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
         p.series.push_back(std::move(s));
         plots.push_back(std::move(p));
     }
-    if (r.r) {
+    const results::ItemResult* r_item = set.find(results::ItemId::R);
+    if (r_item != nullptr && r_item->value && r.r) {
         Plot p;
         Series s;
         s.label = "Rᵢ";
-        for (const auto& pt : r.r->points) {
-            s.x.push_back(pt.nominal.deg());
-            s.y.push_back(pt.r.arcsec());
+        for (const auto& pt : set.points) {
+            if (pt.r_arcsec) {
+                s.x.push_back(pt.nominal_deg);
+                s.y.push_back(*pt.r_arcsec);
+            }
         }
         p.title = "Repeatability Rᵢ per calibration point (7.5)";
         p.note = "Bessel standard deviation of Eᵢ,ⱼ over " + std::to_string(r.r->min_repeats) +
-                 " or more repeats; R = max Rᵢ";
+                 " or more repeats; R = max Rᵢ = " + statement(results::ItemId::R);
         p.x_label = "calibration point / °";
         p.angle_axis = true;
         p.y_label = "Rᵢ / ″";
@@ -151,8 +161,8 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
         if (!s.x.empty()) {
             Plot p;
             p.title = "Zero drift: gyro readings Mᵤ at rest (7.3)";
-            p.note = "Bs = s(M) / T = " + fmt("%.3g", r.bs->bs.deg_h()) +
-                     " °/h over T = " + fmt("%.3g", r.bs->span_h) + " h, " +
+            p.note = "Bs = s(M) / T = " + statement(results::ItemId::Bs) +
+                     " over T = " + fmt("%.3g", r.bs->span_h) + " h, " +
                      std::to_string(r.bs->readings) + " readings";
             p.x_label = "t from the first reading / min";
             p.y_label = "Mᵤ / ″";
@@ -171,8 +181,8 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
             Plot p;
             p.title = "Rate consistency: change against " + condition_text(ref_rate) + " (7.6)";
             p.note = "|Mᵥ,ᵢ − M₆₀,ᵢ| / |M₆₀,ᵢ| per point and rate, axis " +
-                     std::string{to_string(ref_pointing)} + "; Cv = " + fmt("%.3g", r.cv->value()) +
-                     " %";
+                     std::string{to_string(ref_pointing)} +
+                     "; Cv = " + statement(results::ItemId::Cv);
             p.x_label = "calibration point / °";
             p.angle_axis = true;
             p.y_label = "relative change / %";
@@ -194,7 +204,7 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
             p.title = "Pointing consistency: change against axis " +
                       std::string{to_string(ref_pointing)} + " (7.7)";
             p.note = "|M_g,ᵢ − M_up,ᵢ| / |M_up,ᵢ| per point and pointing, at " +
-                     condition_text(ref_rate) + "; Cg = " + fmt("%.3g", r.cg->value()) + " %";
+                     condition_text(ref_rate) + "; Cg = " + statement(results::ItemId::Cg);
             p.x_label = "calibration point / °";
             p.angle_axis = true;
             p.y_label = "relative change / %";

@@ -1,9 +1,11 @@
 #include "statements.hpp"
 
 #include <cstdio>
+#include <optional>
 
 #include "format.hpp"
 #include "gyrocal/metrology/rounding.hpp"
+#include "gyrocal/report/certificate_data.hpp"
 
 namespace gyrocal::report::detail {
 
@@ -63,6 +65,49 @@ std::string monte_carlo_text(const analysis::UncertaintyOutcome& u) {
              "U is the Monte Carlo's symmetric interval.";
     }
     return s;
+}
+
+Bilingual standard_traceability(const StandardUsed& standard, const LaboratoryIdentity& lab) {
+    const std::string& own = standard.role == "turntable"     ? lab.traceability_turntable
+                             : standard.role == "trigger"     ? lab.traceability_trigger
+                             : standard.role == "environment" ? lab.traceability_environment
+                                                              : std::string{};
+    if (!own.empty()) {
+        return {own, own};
+    }
+    const std::string cert =
+        standard.certificate.empty() ? std::string{} : " " + standard.certificate;
+    if (standard.role == "turntable") {
+        return {"平面角：经校准证书" + cert +
+                    "溯源至国家平面角计量基准（JJG 2057 平面角计量器具检定系统表）",
+                "plane angle: through its calibration certificate" + cert +
+                    " to the national standard of plane angle (JJG 2057)"};
+    }
+    if (standard.role == "trigger") {
+        return {"时间间隔：经校准证书" + cert + "溯源至国家时间频率计量基准",
+                "time interval: through its calibration certificate" + cert +
+                    " to the national standard of time and frequency"};
+    }
+    if (standard.role == "environment") {
+        return {"温度和相对湿度：经校准证书" + cert + "溯源至国家温度和湿度计量基准",
+                "temperature and relative humidity: through its calibration certificate" + cert +
+                    " to the national standards of temperature and of humidity"};
+    }
+    return {"经校准证书" + cert + "溯源", "through its calibration certificate" + cert};
+}
+
+std::optional<Bilingual> recalibration_text(const CertificateInput& in) {
+    if (!in.recalibration) {
+        return std::nullopt;
+    }
+    const std::string n = std::to_string(in.recalibration->months);
+    const bool session = in.recalibration->agreed_in == "session";
+    return Bilingual{"复校时间间隔（与委托方约定" +
+                         std::string{session ? "，见本次会话" : "，见实验室文件"} + "）：" + n +
+                         " 个月。",
+                     "Recalibration interval, as agreed with the customer (recorded in the " +
+                         (session ? std::string{"session"} : std::string{"laboratory file"}) +
+                         "): " + n + " months."};
 }
 
 std::string conformity_text(const analysis::AnalysisResult::Conformity& c) {

@@ -3,9 +3,17 @@
 // the Monte Carlo beside the budget, a consistency result against its uncertainty, and the
 // budget's note on positioning.
 
+#include <optional>
 #include <string>
 
 #include "gyrocal/analysis/analyze.hpp"
+
+namespace gyrocal::report {
+// certificate_data.hpp; declared only, so that a file naming results::Language sees no other.
+struct StandardUsed;
+struct LaboratoryIdentity;
+struct CertificateInput;
+}  // namespace gyrocal::report
 
 namespace gyrocal::report::detail {
 
@@ -30,5 +38,22 @@ std::string monte_carlo_text(const analysis::UncertaintyOutcome& u);
 // "E ±1″: pass (guarded acceptance, w = U = 0.30″); probability of false acceptance 4.3e-04",
 // one line per statement (issue 11, conformity).
 std::string conformity_text(const analysis::AnalysisResult::Conformity& c);
+
+// A text in both of the certificate's languages.
+struct Bilingual {
+    std::string zh;
+    std::string en;
+};
+
+// 17025 6.5 and 7.8.4.1 c): how one standard is traceable, each by its own chain. The
+// laboratory file's chain for the standard's role when it gives one; else the national
+// standard of the quantity the standard realises: plane angle (JJG 2057) for the turntable
+// only, time interval for the trigger timer, temperature and humidity for the environment
+// sensor (clause 6).
+Bilingual standard_traceability(const StandardUsed& standard, const LaboratoryIdentity& lab);
+
+// The recalibration interval agreed with the customer (17025 7.8.4.3; clause 9 leaves the
+// interval to the user), or nothing when none was agreed.
+std::optional<Bilingual> recalibration_text(const CertificateInput& in);
 
 }  // namespace gyrocal::report::detail

@@ -126,7 +126,22 @@ Laboratory parse_laboratory(std::string text, std::string file) {
             lab.number_format = f;
         }
     }
+    if (l.has("recalibration_interval_months")) {
+        // 17025 7.8.4.3: stated only where agreed with the customer; up to ten years.
+        if (const auto m = l.integer("recalibration_interval_months", 1, 120)) {
+            lab.identity.recalibration_interval_months = static_cast<int>(*m);
+        }
+    }
     l.reject_unknown();
+
+    // Each standard's own chain (17025 6.5, 7.8.4.1 c), by the station file's roles.
+    if (top.has("traceability")) {
+        YamlMapReader t = top.child("traceability");
+        lab.identity.traceability_turntable = read_text(t, "turntable", kTraceabilityMax);
+        lab.identity.traceability_trigger = read_text(t, "trigger", kTraceabilityMax);
+        lab.identity.traceability_environment = read_text(t, "environment", kTraceabilityMax);
+        t.reject_unknown();
+    }
 
     const YAML::Node list = root["signatories"];
     if (list.IsDefined() && !list.IsSequence()) {

@@ -10,6 +10,6 @@ target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/suppo
 # The DCC, validated by xmllint against the schemas in data/dcc and read back with libxml2's
 # XPath.
 gyrocal_add_test(report_dcc_test LABEL unit
-    SOURCES dcc_xml_test.cpp
+    SOURCES dcc_xml_test.cpp certificate_statements_test.cpp one_result_test.cpp
     LIBS gyrocal::report gyrocal::station PkgConfig::LIBXML2)
 target_include_directories(report_dcc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -102,7 +102,9 @@ CertificateInput input(const analysis::AnalysisResult& result) {
     in.identity.date = "2026-12-21";
     in.identity.calibration_first = "2026-12-20";
     in.identity.calibration_last = "2026-12-21";
-    in.laboratory = {"Example Metrology Laboratory", "1 Example Road, Beijing", "CNAS L0000", ""};
+    in.laboratory.name = "Example Metrology Laboratory";
+    in.laboratory.address = "1 Example Road, Beijing";
+    in.laboratory.accreditation = "CNAS L0000";
     in.customer = {"ACME Instruments", "2 Customer Street"};
     in.status.issued = true;
     in.status.number = "GC-2026-0007";
@@ -188,10 +190,12 @@ TEST(CertificateLayout, PageOneSummarisesTheDeviationsAndNamesTheIssuer) {
           "2026-12-20 – 2026-12-21", "JJF XXX-XXX", "coverage probability approximately 95 %"}) {
         EXPECT_THAT(page1, HasSubstr(s)) << s;
     }
-    // The override and the flags by kind: the example's 17 (16 late readings and one rotation
-    // bound) and the 40 added, 20 of each kind.
+    // The override and the deviations by kind: the 40 flags added, 20 of each kind. The
+    // example's own 17 (16 late readings at 7.6's slow rates and one rotation bound) are the
+    // method's, stated apart (issue 23.5).
     EXPECT_THAT(page1, HasSubstr("Override: turntable LT-300 serial T-0042 was due 2026-12-01"));
-    EXPECT_THAT(page1, HasSubstr("57 flags raised while measuring"));
+    EXPECT_THAT(page1, Not(HasSubstr("reading taken late")));
+    EXPECT_THAT(test::pdf_text(pdf, 1, 2), HasSubstr("Notes the method itself causes"));
     EXPECT_THAT(page1, HasSubstr("gyro data frames lost × 20"));
     EXPECT_THAT(page1, HasSubstr("sample lost and taken again × 20"));
     EXPECT_THAT(page1, HasSubstr("标度因数"));

@@ -173,9 +173,11 @@ TEST(CertificatePdf, FullCampaignHasFivePagesWithTheItemsAndU) {
     EXPECT_THAT(text, HasSubstr("page 3 of 6"));
     EXPECT_THAT(text, HasSubstr("page 6 of 6"));
     // Nothing is drawn below the footer: the flags continue on page 4, after its header.
-    const auto page4 = text.rfind("page 3 of 6");  // the footer ends page 3
-    ASSERT_NE(page4, std::string::npos);
-    EXPECT_NE(text.find("reading taken late", page4), std::string::npos);
+    // The flags are listed one by one under their heading, the method's notes apart.
+    const auto flags = text.find("Deviations and flags");
+    ASSERT_NE(flags, std::string::npos);
+    EXPECT_NE(text.find("Notes the method itself causes:", flags), std::string::npos);
+    EXPECT_NE(text.find("reading taken late", flags), std::string::npos);
     EXPECT_THAT(text, HasSubstr("Monte Carlo (JCGM 101)"));
 
     expect_renders(pdf, 6, dir.path());
@@ -214,13 +216,13 @@ TEST(CertificatePdf, AbsentItemsSayNotMeasuredAndNoPlotPageIsMade) {
     in.raw = &raw;
     const fs::path pdf = dir.path() / "c.pdf";
     ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
-    // The results page runs on to a second, then the budget page: no plot page.
-    EXPECT_EQ(pdf_pages(pdf), 3);
+    // The results page, then the budget page: no plot page.
+    EXPECT_EQ(pdf_pages(pdf), 2);
     const std::string text = pdf_text(pdf);
     EXPECT_THAT(text, HasSubstr("not measured"));
     EXPECT_THAT(text, HasSubstr("not evaluated"));
     EXPECT_THAT(text, HasSubstr("not recorded"));  // no conditions given
-    expect_renders(pdf, 3, dir.path());
+    expect_renders(pdf, 2, dir.path());
 }
 
 TEST(CertificatePdf, MissingDirectoryIsAnIoErrorAndLeavesNothing) {

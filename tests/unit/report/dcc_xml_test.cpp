@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "dcc_support.hpp"
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
@@ -35,7 +36,6 @@ using ::testing::Not;
 
 const std::string kData = std::string{GYROCAL_TEST_DATA_DIR} + "/example-session.csv";
 const std::string kStation = std::string{GYROCAL_TEST_DATA_DIR} + "/example-station.yaml";
-const fs::path kSchemas = fs::path{GYROCAL_SOURCE_DIR} / "data" / "dcc";
 
 using Outcome = test::ToolRun;
 using test::quoted;
@@ -48,84 +48,11 @@ std::string read_file(const fs::path& p) {
     return bytes;
 }
 
-// xmllint is a test dependency (libxml2-utils): missing, the test fails and says so.
-#define REQUIRE_XMLLINT()                                                            \
-    ASSERT_EQ(shell("command -v xmllint").status, 0)                                 \
-        << "xmllint not found: install libxml2-utils (it is in GYROCAL_PACKAGES of " \
-           "scripts/lib/common.sh)"
+using test::XPathDoc;
 
-// Validates `xml` against data/dcc/dcc.xsd, offline: the catalog maps dcc.xsd's imports of
-// SI_Format.xsd and xmldsig-core-schema.xsd to the files beside it, and --nonet makes a
-// missing mapping an error rather than a download.
 Outcome validate(const std::string& xml, const fs::path& dir) {
-    const fs::path file = dir / "certificate.xml";
-    std::ofstream(file, std::ios::binary) << xml;
-    return shell("XML_CATALOG_FILES=" + quoted(kSchemas / "catalog.xml") +
-                 " xmllint --nonet --noout --schema " + quoted(kSchemas / "dcc.xsd") + " " +
-                 quoted(file));
+    return test::validate_dcc(xml, dir);
 }
-
-const xmlChar* xc(const char* s) {
-    return reinterpret_cast<const xmlChar*>(s);
-}
-
-// A parsed document and XPath over it, with the prefixes dcc: and si:.
-class XPathDoc {
-  public:
-    explicit XPathDoc(const std::string& xml)
-        : doc_(xmlReadMemory(xml.data(), static_cast<int>(xml.size()), "certificate.xml", nullptr,
-                             XML_PARSE_NONET)) {
-        if (doc_ != nullptr) {
-            ctx_ = xmlXPathNewContext(doc_);
-            xmlXPathRegisterNs(ctx_, xc("dcc"), xc("https://ptb.de/dcc"));
-            xmlXPathRegisterNs(ctx_, xc("si"), xc("https://ptb.de/si"));
-        }
-    }
-    XPathDoc(const XPathDoc&) = delete;
-    XPathDoc& operator=(const XPathDoc&) = delete;
-    ~XPathDoc() {
-        if (ctx_ != nullptr) {
-            xmlXPathFreeContext(ctx_);
-        }
-        if (doc_ != nullptr) {
-            xmlFreeDoc(doc_);
-        }
-    }
-    bool ok() const { return ctx_ != nullptr; }
-
-    // The text of every node `xpath` selects.
-    std::vector<std::string> all(const std::string& xpath) const {
-        std::vector<std::string> out;
-        xmlXPathObjectPtr obj = xmlXPathEvalExpression(xc(xpath.c_str()), ctx_);
-        if (obj == nullptr) {
-            ADD_FAILURE() << "bad XPath " << xpath;
-            return out;
-        }
-        if (obj->nodesetval != nullptr) {
-            for (int i = 0; i < obj->nodesetval->nodeNr; ++i) {
-                xmlChar* s = xmlNodeGetContent(obj->nodesetval->nodeTab[i]);
-                out.emplace_back(s != nullptr ? reinterpret_cast<const char*>(s) : "");
-                xmlFree(s);
-            }
-        }
-        xmlXPathFreeObject(obj);
-        return out;
-    }
-    // The text of the one node `xpath` selects ("" and a failure unless exactly one).
-    std::string one(const std::string& xpath) const {
-        const auto v = all(xpath);
-        if (v.size() != 1) {
-            ADD_FAILURE() << xpath << " selects " << v.size() << " nodes, not one";
-            return {};
-        }
-        return v.front();
-    }
-    std::size_t count(const std::string& xpath) const { return all(xpath).size(); }
-
-  private:
-    xmlDocPtr doc_ = nullptr;
-    xmlXPathContextPtr ctx_ = nullptr;
-};
 
 // The quantity of the result whose English name is `en`.
 std::string quantity(const std::string& en) {
@@ -166,8 +93,9 @@ const Example& example() {
 CertificateInput draft_input() {
     CertificateInput in;
     in.language = Language::zh_en;
-    in.laboratory = {"Example Metrology Lab", "12 Test Road, Beijing", "CNAS L0000 (ISO/IEC 17025)",
-                     ""};
+    in.laboratory.name = "Example Metrology Lab";
+    in.laboratory.address = "12 Test Road, Beijing";
+    in.laboratory.accreditation = "CNAS L0000 (ISO/IEC 17025)";
     in.customer = {"Gyro Works Co.", "3 Factory Street, Xi'an"};
     in.identity.session_id = "S-2024-0117";
     in.identity.instrument_manufacturer = "RLG Instruments";
@@ -395,8 +323,10 @@ TEST(DccXml, IssuedCorrectionWithOverrideFlagsAndConformityValidates) {
     EXPECT_EQ(doc.one("//dcc:respPerson[dcc:role='operator']/dcc:person/dcc:name/dcc:content"),
               "A. Operator");
     EXPECT_EQ(doc.count("//dcc:statement/dcc:conformity"), r.conformity.size());
+    // Each flag, a deviation or a note the method causes (issue 23.5).
     EXPECT_EQ(doc.count("//dcc:measurementMetaData/dcc:metaData[starts-with(dcc:name/"
-                        "dcc:content, 'flag ')]"),
+                        "dcc:content, 'deviation ') or starts-with(dcc:name/dcc:content, "
+                        "'note of the method ')]"),
               r.flags.size());
     EXPECT_EQ(doc.one("//dcc:document/dcc:dataBase64"), "JVBERgD/gAo=");  // RFC 4648 by hand
 }
@@ -410,6 +340,15 @@ TEST(DccXml, AUFromTheMonteCarloIsACoverageInterval) {
     ASSERT_TRUE(result.uncertainty && result.uncertainty->monte_carlo);
     result.uncertainty->u_from_monte_carlo = true;
     result.uncertainty->u_reported = 0.25;
+    // The result value every output renders says the same (issue 23.1).
+    for (auto& item : result.results.items) {
+        if (item.id() == results::ItemId::E) {
+            item.uncertainty->source = results::UncertaintySource::monte_carlo;
+            item.uncertainty->expanded = 0.25;
+            item.uncertainty->probability = 0.95;
+            item.uncertainty->standard = result.uncertainty->monte_carlo->standard_uncertainty;
+        }
+    }
     CertificateInput in = draft_input();
     in.result = &result;
 
@@ -454,11 +393,17 @@ TEST(DccXml, AnItemNotMeasuredIsLeftOut) {
     ASSERT_EQ(v.status, 0) << v.output;
     const XPathDoc doc(xml);
     EXPECT_EQ(doc.all("//dcc:results/dcc:result/dcc:name/dcc:content"),
-              (std::vector<std::string>{"标度因数 K", "标度因数非线性度 Kl"}));
+              (std::vector<std::string>{"标度因数 K", "标度因数线性度 Kl"}));  // clause 5's terms
     // K = mean of Cᵢ/θᵢ = (166000/60 + 332010/120) / 2 = (2766.6667 + 2766.75) / 2.
     EXPECT_NEAR(std::stod(doc.one("//si:real[si:label='K']/si:value")),
                 (166000.0 / 60.0 + 332010.0 / 120.0) / 2.0, 1e-9);
-    EXPECT_EQ(doc.count("//si:expandedUnc"), 0U);
+    // Each item with the uncertainty the result value gives it (K: its count resolution).
+    std::size_t with_u = 0;
+    for (const auto& item : result.results.items) {
+        with_u += item.value && item.uncertainty ? 1U : 0U;
+    }
+    EXPECT_EQ(doc.count("//si:expandedUnc"), with_u);
+    EXPECT_EQ(doc.count("//si:real[si:label='K']/si:expandedUnc"), 1U);
     EXPECT_EQ(doc.count("//dcc:influenceConditions"), 0U);  // none recorded
     EXPECT_EQ(doc.count("//dcc:measuringEquipments"), 0U);
     EXPECT_EQ(doc.count("//dcc:document"), 0U);  // no PDF given

@@ -38,6 +38,9 @@ struct CertificateContext {
     report::CustomerIdentity customer;
     std::string instrument_manufacturer;
     std::vector<report::OverrideRecord> overrides;
+    // A recalibration interval this session agreed with the customer; absent: the laboratory
+    // file's, if any (17025 7.8.4.3: none is stated unless agreed).
+    std::optional<int> recalibration_interval_months;
     report::CertificateStatus status;  // a draft unless issued
     std::string calibration_first;     // YYYY-MM-DD; empty: the identity's date
     std::string calibration_last;

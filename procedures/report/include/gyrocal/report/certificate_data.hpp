@@ -33,6 +33,15 @@ struct LaboratoryIdentity {
     std::string address;
     std::string accreditation;  // e.g. "CNAS L0000 (ISO/IEC 17025)"; empty: not accredited
     std::string traceability;   // the traceability statement; empty: the station's default
+    // Each standard's own traceability chain, by its role in the station file (turntable,
+    // trigger, environment); a role without one gets the chain of its quantity
+    // (report::standard_traceability): plane angle for the turntable alone (JJG 2057).
+    std::string traceability_turntable;
+    std::string traceability_trigger;
+    std::string traceability_environment;
+    // A recalibration interval agreed with the customers (ISO/IEC 17025 7.8.4.3; clause 9
+    // leaves it to the user); absent: the certificate recommends none.
+    std::optional<int> recalibration_interval_months;
 };
 
 struct CustomerIdentity {
@@ -99,6 +108,13 @@ struct CertificateConditions {
     std::optional<double> humidity_max_pct;
 };
 
+// A recalibration interval the certificate states: only one agreed with the customer
+// (ISO/IEC 17025 7.8.4.3), with where the agreement is recorded.
+struct RecalibrationAgreement {
+    int months = 12;
+    std::string agreed_in;  // "laboratory file" or "session"
+};
+
 struct CertificateInput {
     Language language = Language::zh_en;
     CertificateStatus status;
@@ -108,6 +124,7 @@ struct CertificateInput {
     CertificateConditions conditions;
     std::vector<StandardUsed> standards;
     std::vector<OverrideRecord> overrides;
+    std::optional<RecalibrationAgreement> recalibration;  // absent: no interval is stated
     std::vector<double> rates_deg_s;     // the rates the readings were taken at, ascending
     std::vector<std::string> pointings;  // the pointings, in the order first used
     const analysis::AnalysisResult* result = nullptr;  // required

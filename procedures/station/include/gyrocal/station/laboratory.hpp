@@ -9,6 +9,11 @@
 //     accreditation: CNAS L0000
 //     traceability: …                          the statement; absent: the station's default
 //     certificate_number: "GC-{year}-{serial:4}"
+//     recalibration_interval_months: 12        agreed with the customers; absent: none stated
+//   traceability:                              each standard's chain, by its station role
+//     turntable: …                             absent: its quantity's national standard
+//     trigger: …
+//     environment: …
 //   signatories:                               who may issue a certificate
 //     - { name: Li Wei, function: technical manager }
 //
