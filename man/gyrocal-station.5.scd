@@ -270,8 +270,8 @@ _file:line:column_).
 	journal's n-th issued certificate, required) or *{serial:N}* (zero-padded to N digits,
 	1 to 9); default *{serial:6}*;
 	*recalibration_interval_months*: an interval (1 to 120) agreed with the laboratory's
-	customers (ISO/IEC 17025 7.8.4.3), which every certificate then states (*gyrocal run
-	--recalibration-months* gives one for a session); absent, no certificate recommends an
+	customers (ISO/IEC 17025 7.8.4.3), which every certificate then states (for one
+	session: *gyrocal run --recalibration-months*); absent, no certificate recommends an
 	interval.
 
 *traceability:*

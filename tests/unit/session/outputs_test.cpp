@@ -18,6 +18,7 @@ namespace {
 
 using test::lines_of;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 const std::string kData = GYROCAL_TEST_DATA_DIR;
@@ -81,6 +82,21 @@ std::string creation_date(const std::vector<std::uint8_t>& pdf) {
     }
     std::string value = text.substr(at + key.size(), text.find(')', at) - at - key.size());
     return value.rfind("D:", 0) == 0 ? value.substr(2) : value;
+}
+
+// ISO/IEC 17025 7.8.4.3: a recalibration interval only where it was agreed; the session's
+// agreement before the laboratory file's (the DCC's statement carries it as an xs:duration).
+TEST(SessionOutputs, TheRecalibrationIntervalIsTheAgreedOne) {
+    Fixture f;
+    EXPECT_THAT(make(f.in).certificate_xml, Not(HasSubstr("<dcc:period>")));
+    const station::Laboratory lab = station::parse_laboratory(
+        "laboratory: { name: L, recalibration_interval_months: 18 }\n", "lab.yaml");
+    f.in.certificate.laboratory = &lab;
+    EXPECT_THAT(make(f.in).certificate_xml, HasSubstr("<dcc:period>P18M</dcc:period>"));
+    f.in.certificate.recalibration_interval_months = 6;
+    const std::string xml = make(f.in).certificate_xml;
+    EXPECT_THAT(xml, HasSubstr("<dcc:period>P6M</dcc:period>"));
+    EXPECT_THAT(xml, HasSubstr("recorded in the session): 6 months."));
 }
 
 TEST(SessionOutputs, ThePdfCreationDateIsTheCertificatesDate) {
