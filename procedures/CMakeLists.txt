@@ -9,3 +9,4 @@ add_subdirectory(station)
 install(DIRECTORY clause7/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/procedures
         FILES_MATCHING PATTERN "*.yaml")
 add_subdirectory(runner)
+add_subdirectory(outputs)

@@ -12,10 +12,10 @@
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/analysis/station_inputs.hpp"
 #include "gyrocal/cli/cli.hpp"
+#include "gyrocal/outputs/outputs.hpp"
 #include "gyrocal/report/appendix_b_table.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
-#include "gyrocal/session/outputs.hpp"
 #include "gyrocal/station/station.hpp"
 
 namespace gyrocal::cli {
@@ -59,10 +59,10 @@ report::CertificateInput certificate_input(const AnalyzeArgs& a,
     in.identity.procedure_hash = "none (no procedure file was run)";
     in.identity.calibration_first = date;
     in.identity.calibration_last = date;
-    in.identity.software = session::software_version();
+    in.identity.software = outputs::software_version();
     in.identity.raw_sha256 = data.sha256;
     if (st) {
-        in.standards = session::standards_used(*st);
+        in.standards = outputs::standards_used(*st);
         in.identity.place = st->location;
     }
     in.result = &result;

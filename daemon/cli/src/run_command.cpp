@@ -24,11 +24,11 @@
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/outputs/outputs.hpp"
 #include "gyrocal/report/appendix_b_table.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
-#include "gyrocal/session/outputs.hpp"
 #include "gyrocal/station/laboratory.hpp"
 #include "gyrocal/station/station.hpp"
 
@@ -120,12 +120,12 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
         err << "\n";
     }
 
-    session::OutputsInput in;
+    outputs::OutputsInput in;
     in.plan = &plan;
     in.station = &st;
     in.procedure_text = procedure_text;
     in.identity = {a.session_id, a.instrument_model, a.instrument_serial, a.operator_name,
-                   a.date.empty() ? session::utc_date() : a.date};
+                   a.date.empty() ? outputs::utc_date() : a.date};
     in.certificate.language = *report::parse_language(a.language);
     in.certificate.laboratory = lab ? &*lab : nullptr;
     in.certificate.customer = {a.customer, a.customer_address};
@@ -143,7 +143,7 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     std::filesystem::remove(dir / "results.json", ec);
     std::filesystem::remove(dir / "certificate.pdf", ec);
     std::filesystem::remove(dir / "certificate.xml", ec);
-    if (!write_atomically(raw, session::raw_csv(a.session_id, plan, in.readings), err)) {
+    if (!write_atomically(raw, outputs::raw_csv(a.session_id, plan, in.readings), err)) {
         if (failed) {
             err << *failed << "\n";
         }
@@ -156,9 +156,9 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
         return kExitFailure;
     }
     // The same outputs, byte for byte, as the daemon makes from its journal.
-    std::optional<session::Outputs> made;
+    std::optional<outputs::Outputs> made;
     try {
-        auto o = session::make_outputs(in);
+        auto o = outputs::make_outputs(in);
         if (o) {
             made = std::move(o).value();
         } else {
@@ -173,7 +173,7 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
         err << "the analysis failed: " << kept << "; no results.json or certificate.pdf\n";
         return kExitFailure;
     }
-    const session::Outputs& o = *made;
+    const outputs::Outputs& o = *made;
     const std::string pdf(o.certificate_pdf.begin(), o.certificate_pdf.end());
     if (!write_atomically(dir / "results.json", o.results_json, err) ||
         !write_atomically(dir / "certificate.pdf", pdf, err) ||
@@ -220,7 +220,7 @@ int run_command(RunArgs a, std::ostream& out, std::ostream& err) {
         }
         // A standard past its due date stops the calibration before anything moves, unless
         // the operator overrides it with a reason, which the certificate then states.
-        const std::string today = a.date.empty() ? session::utc_date() : a.date;
+        const std::string today = a.date.empty() ? outputs::utc_date() : a.date;
         std::vector<report::OverrideRecord> overrides;
         const auto due = station::standards_due(st.standards, today);
         for (const auto& d : due) {
@@ -239,7 +239,7 @@ int run_command(RunArgs a, std::ostream& out, std::ostream& err) {
             return kExitBadInput;
         }
         // What the results record is what was compiled, not what the files say hours later.
-        const std::string procedure_text = session::procedure_text(compiled.plan);
+        const std::string procedure_text = outputs::procedure_text(compiled.plan);
         // A simulated station runs in virtual time: hours of dwell in seconds.
         std::unique_ptr<Clock> clock;
         if (st.simulated) {

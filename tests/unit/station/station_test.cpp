@@ -93,6 +93,31 @@ TEST(Station, OneValueWithEveryConsumersPart) {
     EXPECT_EQ(s.inputs.source, kFile);
 }
 
+TEST(Station, TheScaleFactorAndTheCounterWidthReachTheAnalysis) {
+    // Issue 23.6: gyro.counts_per_deg and its tolerance are the analysis's (and the runner's)
+    // nominal; the counter width is the gyro driver's counter_bits, else the simulator's.
+    const Station s = parse_station(
+        station_with(11,
+                     "  counts_per_deg: 2768\n  counts_per_deg_tolerance_percent: 5\n"
+                     "  driver: { type: sim-gyro }\n"
+                     "  # the DAQ's width below, as sim.gyro states it"),
+        kFile, nullptr);
+    ASSERT_TRUE(s.inputs.counts_per_deg && s.limits.gyro_counts_per_deg);
+    EXPECT_EQ(*s.inputs.counts_per_deg, 2768.0);
+    EXPECT_EQ(*s.limits.gyro_counts_per_deg, 2768.0);
+    EXPECT_EQ(s.inputs.counts_per_deg_tolerance_percent, 5.0);
+    EXPECT_FALSE(s.inputs.counter_bits);  // neither the driver nor sim.gyro says
+    const Station sim16 =
+        parse_station(station_with() + "  gyro: { counter_bits: 16 }\n", kFile, nullptr);
+    EXPECT_EQ(sim16.inputs.counter_bits, 16);
+    // A driver that declares its width wins: the case of a 16-bit DAQ declared as 32-bit.
+    const Station declared = parse_station(
+        station_with(11, "  driver: { type: sim-gyro, counter_bits: 32 }") +
+            "  gyro: { counter_bits: 16 }\n",
+        kFile, nullptr);
+    EXPECT_EQ(declared.inputs.counter_bits, 32);
+}
+
 TEST(Station, TheHashIsTheTextsSha256) {
     // The smallest station, "{}" (two bytes, 0x7b 0x7d); its SHA-256 by coreutils,
     // `printf '{}' | sha256sum`.

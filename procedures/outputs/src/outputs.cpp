@@ -1,4 +1,4 @@
-#include "gyrocal/session/outputs.hpp"
+#include "gyrocal/outputs/outputs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,7 @@
 #include "gyrocal/report/dcc_xml.hpp"
 #include "gyrocal/report/results_json.hpp"
 
-namespace gyrocal::session {
+namespace gyrocal::outputs {
 
 namespace {
 
@@ -102,20 +102,16 @@ std::optional<analysis::Flag> rotation_bounds(const engine::Plan& plan) {
     return analysis::Flag{"rotation_time_bound", text};
 }
 
-bool listed(const engine::Plan& plan, engine::AnalysisItem item) {
-    return std::find(plan.analysis.begin(), plan.analysis.end(), item) != plan.analysis.end();
-}
-
-// The readings the items the procedure lists are formed from (README "Which readings feed
-// which item"): K and Kl from the K runs; Bs from its readings; E from the first repeat at the
-// reference rate and pointing, R from every repeat there, Cv and Cg from the other rates and
-// pointings against it. A reading no listed item needs is left out, so an item the procedure
-// does not analyse can neither fail the analysis nor show in its results. A procedure that
-// lists no item has every reading analysed, as `gyrocal analyze` does.
+// The readings the items the procedure lists are formed from, by each catalogue row's feeds
+// (SPEC Decision "Which readings feed which item", issue 23.1): K and Kl from the K runs; Bs
+// from its readings; E from the first repeat at the reference rate and pointing, R from every
+// repeat there, Cv and Cg from the other rates and pointings against that first repeat. A
+// reading no listed item needs is left out, so an item the procedure does not analyse can
+// neither fail the analysis nor show in its results. A procedure that lists no item has every
+// reading analysed, as `gyrocal analyze` does.
 std::vector<analysis::RawReading> readings_to_analyse(const engine::Plan& plan,
                                                       const std::vector<analysis::RawReading>& all,
                                                       const analysis::AnalysisOptions& options) {
-    using engine::AnalysisItem;
     if (plan.analysis.empty()) {
         return all;
     }
@@ -127,36 +123,42 @@ std::vector<analysis::RawReading> readings_to_analyse(const engine::Plan& plan,
     const auto reference_pointing = [&](const analysis::RawReading& r) {
         return r.pointing == options.reference_pointing;
     };
-    const bool want_e = listed(plan, AnalysisItem::E);
-    const bool want_r = listed(plan, AnalysisItem::R);
-    const bool want_cv = listed(plan, AnalysisItem::Cv);
-    const bool want_cg = listed(plan, AnalysisItem::Cg);
     std::optional<int> first_repeat;  // at the reference conditions
     for (const auto& x : all) {
         if (x.item == analysis::Item::E && reference_rate(x) && reference_pointing(x) && x.repeat) {
             first_repeat = std::min(first_repeat.value_or(*x.repeat), *x.repeat);
         }
     }
+    // Whether a feed selects reading x.
+    const auto selects = [&](const results::Feed& feed, const analysis::RawReading& x) {
+        if (x.item != feed.reading) {
+            return false;
+        }
+        const bool ref = reference_rate(x) && reference_pointing(x);
+        const bool ref_first = ref && x.repeat == first_repeat;
+        switch (feed.selection) {
+            case results::Selection::k_runs:
+            case results::Selection::bs_readings:
+                return true;
+            case results::Selection::reference_first:
+                return ref_first;
+            case results::Selection::reference_repeats:
+                return ref;
+            case results::Selection::other_rates:
+                return ref_first || (!reference_rate(x) && reference_pointing(x));
+            case results::Selection::other_pointings:
+                return ref_first || (reference_rate(x) && !reference_pointing(x));
+            case results::Selection::none:
+                return true;
+        }
+        return false;
+    };
+    const auto& catalogue = results::Catalogue::appendix_b();
     std::vector<analysis::RawReading> out;
     for (const auto& x : all) {
-        bool keep = false;
-        switch (x.item) {
-            case analysis::Item::K:
-                keep = listed(plan, AnalysisItem::K) || listed(plan, AnalysisItem::Kl);
-                break;
-            case analysis::Item::Bs:
-                keep = listed(plan, AnalysisItem::Bs);
-                break;
-            case analysis::Item::E:
-                if (reference_rate(x) && reference_pointing(x)) {
-                    keep = want_r || ((want_e || want_cv || want_cg) && x.repeat == first_repeat);
-                } else if (reference_rate(x)) {
-                    keep = want_cg;
-                } else if (reference_pointing(x)) {
-                    keep = want_cv;
-                }
-                break;
-        }
+        const bool keep = std::any_of(
+            plan.analysis.begin(), plan.analysis.end(),
+            [&](engine::AnalysisItem item) { return selects(catalogue.at(item).feeds, x); });
         if (keep) {
             out.push_back(x);
         }
@@ -359,4 +361,4 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     return out;
 }
 
-}  // namespace gyrocal::session
+}  // namespace gyrocal::outputs

@@ -1,20 +1,22 @@
-#include "gyrocal/session/outputs.hpp"
+#include "gyrocal/outputs/outputs.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/api/sha256.hpp"
-#include "gyrocal/session/session.hpp"
 #include "text_lines.hpp"
 
-namespace gyrocal::session {
+namespace gyrocal::outputs {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 using test::lines_of;
 using ::testing::HasSubstr;
@@ -283,4 +285,4 @@ TEST(SessionOutputs, AnItemTheProcedureDoesNotListCannotFailTheAnalysis) {
 }
 
 }  // namespace
-}  // namespace gyrocal::session
+}  // namespace gyrocal::outputs
