@@ -47,7 +47,9 @@ results::ItemResult e_item(const results::ItemDefinition& row, const AnalysisRes
                                  std::nullopt, std::string{row.uncertainty_model}});
     results::ItemUncertainty& iu = *item.uncertainty;
     iu.expanded = u.u_reported;
-    if (std::isfinite(u.expanded.nu_eff)) {
+    // ν_eff is stated where it chose k (Welch–Satterthwaite gives a probability), not beside a
+    // fixed k.
+    if (u.expanded.probability && std::isfinite(u.expanded.nu_eff)) {
         iu.nu_eff = u.expanded.nu_eff;
     }
     if (u.u_from_monte_carlo && u.monte_carlo) {
