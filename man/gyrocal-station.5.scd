@@ -77,7 +77,15 @@ came from the station or from Appendix A.
 		*true* when the DAQ removes the Earth rate itself; 7.1 then does not.
 
 	*counts_per_deg*
-		The nominal scale factor, needed for a counter narrower than 32 bits.
+		The nominal scale factor, needed for a counter narrower than 32 bits. With it,
+		a measured K further from it than *counts_per_deg_tolerance_percent* is refused:
+		the analysis fails, naming the likely cause (a 16-bit counter read as a wider one,
+		whose counts agree with it once the lost wraps are added; the axis sign, when K
+		is its negative). Without it, a negative K is refused (the axis sign), and so is
+		a count beyond what the DAQ's declared *counter_bits* can count in one move.
+
+	*counts_per_deg_tolerance_percent*
+		How far K may stray from *counts_per_deg*, in (0, 100] percent (10).
 
 	*earth_rate_compensation*
 		Who sets the instrument's Earth-rate compensation: *operator* (a prompt stating
@@ -260,7 +268,18 @@ _file:line:column_).
 	of at most 256 bytes (traceability 2,000) without control characters;
 	*certificate_number*: the numbering, text with *{year}* (of issue), *{serial}* (the
 	journal's n-th issued certificate, required) or *{serial:N}* (zero-padded to N digits,
-	1 to 9); default *{serial:6}*.
+	1 to 9); default *{serial:6}*;
+	*recalibration_interval_months*: an interval (1 to 120) agreed with the laboratory's
+	customers (ISO/IEC 17025 7.8.4.3), which every certificate then states (for one
+	session: *gyrocal run --recalibration-months*); absent, no certificate recommends an
+	interval.
+
+*traceability:*
+	Each standard's own traceability chain, by its role in the station file: *turntable*,
+	*trigger*, *environment* (texts of at most 2,000 bytes). A role without one is stated as
+	traceable through its calibration certificate to the national standard of its quantity:
+	plane angle (JJG 2057) for the turntable, time and frequency for the trigger timer,
+	temperature and humidity for the environment sensor.
 
 *signatories:*
 	A list of at most 64 *{name, function}*, none named twice: those who may issue a

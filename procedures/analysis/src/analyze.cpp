@@ -11,6 +11,7 @@
 #include "gyrocal/metrology/item_uncertainty.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/metrology/statistics.hpp"
+#include "plausibility.hpp"
 
 namespace gyrocal::analysis {
 
@@ -102,6 +103,7 @@ class Analyzer {
             analyze_uncertainty();
         }
         assess_conformity();
+        build_results();
         return std::move(result_);
     }
 
@@ -112,6 +114,10 @@ class Analyzer {
     }
     void flag(std::string code, std::string message) {
         result_.flags.push_back({std::move(code), std::move(message)});
+    }
+    // Which readings feed an item: the catalogue's row (SPEC Decision, issue 23.1).
+    static const results::Feed& feeds(results::ItemId id) {
+        return results::Catalogue::appendix_b().at(id).feeds;
     }
 
     // 7.1 / 7.2
@@ -166,6 +172,18 @@ class Analyzer {
         ScaleFactorOutcome out;
         out.result = metrology::scale_factor(runs, earth);
         out.runs = runs.size();
+        // Issue 23.6: a K the station's declarations make implausible is refused, naming the
+        // likely cause, rather than certified.
+        std::vector<detail::KRunFigures> figures;
+        for (const auto& run : runs) {
+            figures.push_back(
+                {run.counts,
+                 (run.displacement + (earth ? *earth * Seconds{run.elapsed_s} : Angle{})).deg()});
+        }
+        if (const auto why = detail::implausible_k(out.result.k, figures, result_.station)) {
+            error(*rows.front(), Column::gyro_counts, *why);
+            return;
+        }
         if (out.result.linearity_percent && out.result.k != 0.0) {
             // Issue 23.4: u(Kl) from each Kᵢ's resolution and the table's positioning.
             std::vector<double> theta_deg;
@@ -187,7 +205,7 @@ class Analyzer {
 
     // 7.3
     void analyze_bs(const std::vector<const RawReading*>& rows) {
-        if (rows.size() < 2) {
+        if (rows.size() < feeds(results::ItemId::Bs).minimum) {
             error(*rows.front(), Column::item,
                   "7.3 needs at least two zero-stability readings; only this one is given");
             return;
@@ -311,8 +329,9 @@ class Analyzer {
             result_.e = std::move(out);
         }
 
-        // 7.5: R from every repeat at the reference conditions.
-        if (ref_repeats.size() > 1) {
+        // 7.5: R from every repeat at the reference conditions, when there are as many as
+        // the catalogue's row asks for.
+        if (ref_repeats.size() >= feeds(results::ItemId::R).minimum) {
             analyze_r(ref_repeats);
         }
         if (!rate_sets.empty()) {
@@ -634,6 +653,18 @@ class Analyzer {
         if (result_.r) {
             item("R", "″", result_.r->r.arcsec(), result_.r->u_r, st.max_r_arcsec);
         }
+    }
+
+    // The result value every output renders (issue 23.1): the seven items, then each
+    // supplementary item's formula over the same readings.
+    void build_results() {
+        std::vector<results::ItemResult> extra;
+        for (const auto& s : opts_.supplementary) {
+            const auto measured = s.formula ? s.formula(data_, result_) : std::nullopt;
+            extra.push_back(measured ? results::make_item(s.row, *measured)
+                                     : results::unmeasured_item(s.row));
+        }
+        result_.results = build_result_set(result_, extra);
     }
 
     // Appendix A, with Type A from this session's R, its largest read delay and its Bs.
