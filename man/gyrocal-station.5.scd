@@ -111,7 +111,11 @@ came from the station or from Appendix A.
 	*seed*, *run_scoped*, *coupled_trigger*
 		The random seed; *run_scoped: true* makes each run's readings depend only on the
 		run (a resumed session reads what an uninterrupted one would);
-		*coupled_trigger* (default *true*) latches gyro and table on one trigger line.
+		*coupled_trigger* (default *true*) latches gyro and table on one trigger line;
+		*false* decouples them, as separate real controllers are: the table latches only
+		when told (Modbus command 9, line *TRG*) and the gyro only on its own trigger, so a
+		station wired wrongly fails or is flagged as it would on hardware, and the
+		in-process *sim-turntable* then defaults to *latch: command*.
 
 	*turntable*
 		*max_rate_deg_s*, *accel_deg_s2*, *estop_decel_deg_s2*,
