@@ -1,4 +1,4 @@
-# The laboratory that issues the certificates (README "Laboratory file"; gyrocal-station(5)).
+# The laboratory that issues the certificates (docs/certificate.md "Laboratory file"; gyrocal-station(5)).
 # gyrocald.yaml names it (laboratory: PATH); `gyrocal run --laboratory PATH` takes it too.
 laboratory:
   name: gyrocal demonstration laboratory

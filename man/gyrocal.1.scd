@@ -187,7 +187,7 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.
 
 *token create* *--name* _NAME_ *--scope* _view_|_control_|_admin_ [*--operator* _O_]
-	Makes a bearer token for the web console (*gyrocald*(8), "Tokens" in the README) and
+	Makes a bearer token for the web console (*gyrocald*(8), "Tokens" in docs/console.md) and
 	prints it alone on standard output, once: the daemon keeps only its salted SHA-256
 	hash. _view_ may read everything; _control_ also start, pause, resume, abort and
 	confirm, as the token's operator (default: its name); _admin_ also issue. A name is

@@ -9,7 +9,7 @@
 # nothing. A lone write of a new cmd_seq repeats the block's last command.
 # Served: function 03 inside 0..112 (gaps read 0), 06 and 16 to the rw registers only (else
 # exception 02); other functions answer 01. TCP answers any unit id; RTU its own only, unit 0
-# a broadcast (writes executed, unanswered). README "Protocols" answers the rest.
+# a broadcast (writes executed, unanswered). docs/protocols.md "Protocols" answers the rest.
 name: gyrocal-sim turntable
 registers:
   - { name: status, address: 0, type: uint16, access: ro,

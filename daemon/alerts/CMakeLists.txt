@@ -1,4 +1,4 @@
-# The daemon's alerts (README "Alerts"): the `alerts:` section's parser, the rate limit, and the
+# The daemon's alerts (docs/console.md "Alerts"): the `alerts:` section's parser, the rate limit, and the
 # delivery by webhook (Boost.Beast, kept in delivery.cpp) and command, on the daemon's loop.
 add_library(gyrocal_alerts
     src/config.cpp

@@ -1,4 +1,4 @@
-# The operator console's HTTP front (README "The web console"): routes, the Beast server (plain
+# The operator console's HTTP front (docs/console.md "The web console"): routes, the Beast server (plain
 # and TLS) and the dashboard page, over a Backend the daemon implements.
 set(_dashboard_cpp ${CMAKE_CURRENT_BINARY_DIR}/dashboard_asset.cpp)
 add_custom_command(

@@ -1,4 +1,4 @@
-# The daemon's Prometheus metrics (README "Metrics"): a writer of the text exposition format
+# The daemon's Prometheus metrics (docs/console.md "Metrics"): a writer of the text exposition format
 # and the page made from the daemon's status, list and the journal's commit histogram.
 add_library(gyrocal_metrics src/exposition.cpp src/metrics.cpp)
 add_library(gyrocal::metrics ALIAS gyrocal_metrics)

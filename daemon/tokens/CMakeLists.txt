@@ -1,4 +1,4 @@
-# The web console's bearer tokens (README "Tokens"): their file of salted hashes, making,
+# The web console's bearer tokens (docs/console.md "Tokens"): their file of salted hashes, making,
 # revoking and checking one. No sockets and no HTTP: gyrocald's Server owns the store, the
 # socket verbs and the HTTP front call it.
 add_library(gyrocal_tokens src/token_store.cpp)

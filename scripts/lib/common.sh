@@ -4,7 +4,7 @@
 GYROCAL_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 GYROCAL_BUILD="${GYROCAL_BUILD:-$GYROCAL_ROOT/build}"
 
-# Debian package names, one per need (README "Dependencies" says why each is here).
+# Debian package names, one per need (docs/development.md "Dependencies" says why each is here).
 GYROCAL_PACKAGES=(
     cmake ninja-build g++ pkg-config
     libboost-dev libcli11-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev

@@ -6,7 +6,7 @@
 // Starts every server the config enables (or, with --replay, one replayer per capture in
 // DIR), prints one JSON line naming the endpoints, serves until SIGINT or SIGTERM, then exits
 // 0. A bad config or capture is reported at file:line:column, exit 2. A replay the host
-// diverged from, or did not finish, exits 3 (README "Record and replay").
+// diverged from, or did not finish, exits 3 (docs/simulator.md "Record and replay").
 
 #include <signal.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-# Record and replay (README "Record and replay"): the capture format and its parser (the trust
+# Record and replay (docs/simulator.md "Record and replay"): the capture format and its parser (the trust
 # boundary of --replay, fuzzed by tests/fuzz/capture.cpp), the recording tap that stands in
 # front of a protocol server, and the replayer that serves a capture back. No server, no
 # physics: gyrocal-sim puts the taps in front of sim/servers.

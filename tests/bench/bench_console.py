@@ -2,7 +2,7 @@
 """The web console's figures (issue 13): the real daemon (build/daemon/gyrocald/gyrocald) with
 `http: {listen: 127.0.0.1:0}` on a temporary config with the embedded simulated station, as the
 daemon's integration tests start it (tests/integration/daemon/daemon_harness.py), and its event
-stream read over plain HTTP on 127.0.0.1 (README "The web console: HTTP, tokens, metrics and
+stream read over plain HTTP on 127.0.0.1 (docs/console.md "The web console: HTTP, tokens, metrics and
 alerts").
 
 Figures, measured in one run:
@@ -34,7 +34,7 @@ not write. Both ignore nothing: every reading event of the session on every clie
 The session is a Bs series written for this bench (zero-stability's shape without its hour of
 warm-up: --readings readings, 2 s of station time apart) at --speed x real time (default 5, so
 a reading every 0.4 s of wall time, 2.5 a second, "a real-time-ish pace"); the readings do not
-depend on the pace (README "Sessions").
+depend on the pace (docs/daemon.md "Sessions").
 
 Generated into the build tree as tests/bench/bench_console (run it from there; the build and
 source folders are filled in). Not a ctest test: a figure on a loaded machine is not a verdict.

@@ -1,6 +1,6 @@
 # Fuzz targets: <name>.cpp defines LLVMFuzzerTestOneInput and corpus/<name>/ holds its seed
 # inputs; <name>.dict and <name>.options, where there are any, are the dictionary and the
-# libFuzzer flags scripts/fuzz gives it (README "Development").
+# libFuzzer flags scripts/fuzz gives it (docs/fuzzing.md "Fuzzing").
 #
 # In a fuzz build (GYROCAL_FUZZ, clang) each becomes fuzz/fuzz_<name>, linked with libFuzzer,
 # for scripts/fuzz. In every other build each is linked with replay_main.cpp instead and runs

@@ -1,6 +1,6 @@
-// Fuzz target: one HTTP request as the console reads it (README "The web console"): Beast's
-// parser with the console's limits (4 KiB of header and of body here), then the route table,
-// then the control-API line built from the route, the body and a principal. Neither routing
+// Fuzz target: one HTTP request as the console reads it (docs/console.md "The web console"):
+// Beast's parser with the console's limits (4 KiB of header and of body here), then the route
+// table, then the control-API line built from the route, the body and a principal. Neither routing
 // nor building a line may throw; a line that is built must decode as a control request of the
 // route's verb, carrying the token's operator on a POST and never an operator from the body.
 

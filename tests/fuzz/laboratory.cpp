@@ -1,8 +1,8 @@
 // Fuzz target: the laboratory model, station::parse_laboratory, on one laboratory file's text
-// (README "Laboratory file"): the schema, the bounded texts, the signatories, the certificate
-// number's format; then, for a file it accepts, the numbers that format makes (every one must
-// hold its serial) and the signatory look-up. InputError is its documented error channel and is
-// caught; anything else is a finding.
+// (docs/certificate.md "Laboratory file"): the schema, the bounded texts, the signatories, the
+// certificate number's format; then, for a file it accepts, the numbers that format makes (every
+// one must hold its serial) and the signatory look-up. InputError is its documented error channel
+// and is caught; anything else is a finding.
 
 #include "gyrocal/station/laboratory.hpp"
 

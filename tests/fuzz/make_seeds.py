@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the binary seed inputs of tests/fuzz/corpus/ from the README's protocol sections and
+"""Writes the binary seed inputs of tests/fuzz/corpus/ from docs/protocols.md's sections and
 the unit tests' byte vectors, so each seed says what it holds. Run from anywhere; it rewrites
 only the files it names. The text seeds (requests, YAML, CSV) are plain files next to them."""
 
@@ -27,7 +27,7 @@ write("line_assembler/limit-8.bin", b"\x07" + b"12345678\n12345678\r\n123456789\
 write("line_assembler/oversized-then-ok.bin", b"\x03" + b"123456789more and moretail\nnext\n")
 
 
-# ---- can_frame: 16-byte struct can_frame records (README "Gyro DAQ on CAN")
+# ---- can_frame: 16-byte struct can_frame records (docs/protocols.md "Gyro DAQ on CAN")
 def can(can_id, data, length=None):
     data = bytes(data)
     n = len(data) if length is None else length
@@ -55,7 +55,7 @@ write("can_frame/eff-rtr-badlen.bin",
 write("can_frame/short-tail.bin", can(0x701, [0x80]) + b"\x81\x01\x00\x00\x08")
 
 
-# ---- serial_gyro: A5 5A type len payload crc16 (README "Gyro DAQ on serial")
+# ---- serial_gyro: A5 5A type len payload crc16 (docs/protocols.md "Gyro DAQ on serial")
 def frame(frame_type, payload=b""):
     body = bytes([frame_type, len(payload)]) + bytes(payload)
     return b"\xA5\x5A" + body + struct.pack("<H", binascii.crc_hqx(body, 0xFFFF))
@@ -82,7 +82,7 @@ write("serial_gyro/garbage-badcrc-resync.bin",
 
 
 # ---- line_protocol: byte 0 picks the line limit (bit 7 set: 256; else 1 + its low 4 bits);
-# then lines <payload>*XX\r\n (README "Turntable line protocol")
+# then lines <payload>*XX\r\n (docs/protocols.md "Turntable line protocol")
 def line(payload):
     checksum = 0
     for c in payload.encode():

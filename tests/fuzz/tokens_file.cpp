@@ -1,6 +1,6 @@
-// Fuzz target: the web console's tokens file, tokens::TokenStore::parse (README "Tokens"): the
-// JSON, its bounds (1 MiB, 256 tokens, 8 levels), unknown and duplicate keys, each field's form.
-// For a file it accepts: the records keep their invariants (unique ids and names, 8 hex digit
+// Fuzz target: the web console's tokens file, tokens::TokenStore::parse (docs/console.md "Tokens"):
+// the JSON, its bounds (1 MiB, 256 tokens, 8 levels), unknown and duplicate keys, each field's
+// form. For a file it accepts: the records keep their invariants (unique ids and names, 8 hex digit
 // ids, known scopes) and a token of the right form but the wrong secret never authenticates.
 // The input's first 56 bytes are also tried as a token. InputError is the documented error
 // channel and is caught; anything else is a finding.

@@ -1,4 +1,4 @@
-# The Debian package in a clean Debian 12 root (README "Install"). Slow: the package is built
+# The Debian package in a clean Debian 12 root (docs/install.md "Install"). Slow: the package is built
 # in its own folder (scripts/package, build-deb/ beside build/), and the root is unpacked and
 # the package and its dependencies installed with apt. Labelled `install` so it can be left
 # out (`ctest -LE install`) or run alone (`ctest -L install`).

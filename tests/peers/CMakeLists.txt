@@ -1,6 +1,7 @@
 # The real drivers (modbus-turntable, serial-turntable, socketcan-gyro on the unix carrier,
 # serial-gyro, host-trigger) through `gyrocal run` against an independent device peer written
-# from the README's protocol contract alone (peer_station.py, Python stdlib). One test a case;
+# from the README's protocol contract alone, now docs/protocols.md (peer_station.py, Python
+# stdlib). One test a case;
 # each starts its own peer, runs a three-reading K procedure on the real clock and bounds every
 # wait. `peer_test.py BUILD SOURCE all` runs them all by hand.
 set(GYROCAL_PEER_CASES

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """An independent device peer for gyrocal, written from the README's documented contract only
-(sections "Protocols" and "Trigger contract", config/protocols/*.yaml).
+(its sections "Protocols" and "Trigger contract", now docs/protocols.md and docs/devices.md;
+config/protocols/*.yaml).
 
 One process hosts a minimal device per documented protocol, all sharing one physics model:
 
@@ -11,7 +12,7 @@ One process hosts a minimal device per documented protocol, all sharing one phys
   * the same gyro DAQ as CAN frames (struct can_frame, 16 bytes a datagram) on an
     AF_UNIX SOCK_SEQPACKET socket path (the peer listens, a driver connects).
 
-Where the README answers a protocol question (the status word, result codes, addresses and
+Where the documentation answers a protocol question (the status word, result codes, addresses and
 functions, STA's pointing by name, acknowledgements) the peer follows it as of the merge of
 main with the serial reconnect (415e8f8).
 

@@ -9,7 +9,7 @@ serial-gyro; host-trigger), runs `gyrocal run` on a small K procedure (three run
 moves, three readings) and checks the exit status, results.json and raw.csv. Every wait is
 bounded; the wall time of each run is printed.
 
-Exit codes used (README "gyrocal run"): 0 success, 2 a procedure or station error (nothing
+Exit codes used (docs/operating.md "gyrocal run"): 0 success, 2 a procedure or station error (nothing
 opened), 1 a device fault ("On a device fault the table is stopped, the readings taken so far
 are written to raw.csv, and the exit status is 1").
 

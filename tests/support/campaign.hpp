@@ -11,9 +11,9 @@
 //               SYNC; the table's PositionLatch reads back over Modbus the latch that the SYNC
 //               set in the simulator). No environment sensor: the simulator serves it on Modbus
 //               RTU over a pty only, and conditions feed no result.
-// and, for the trigger contract (README "Trigger contract"), each of them with the simulator
-// decoupled (sim.coupled_trigger: false: the table latches only when told, the gyro only on
-// its own trigger, as separate controllers do) and a host-trigger wired by wire_triggers:
+// and, for the trigger contract (docs/devices.md "Trigger contract"), each of them with the
+// simulator decoupled (sim.coupled_trigger: false: the table latches only when told, the gyro only
+// on its own trigger, as separate controllers do) and a host-trigger wired by wire_triggers:
 //
 //   in_process_decoupled  the sim-* devices, host-trigger: the gyro's software trigger, then
 //                         the table's latch command;

@@ -22,7 +22,7 @@ std::string utc_now() {
     return std::string(buf, n) + "." + fmt::format("{:03d}", ms.count() % 1000) + "Z";
 }
 
-// The journal's event kinds that alert, by the alert's name (README "Alerts").
+// The journal's event kinds that alert, by the alert's name (docs/console.md "Alerts").
 std::optional<std::string> alert_kind(const std::string& event) {
     if (event == "suspend") {
         return "suspended";

@@ -141,7 +141,7 @@ void read_commands(const YAML::Node& node, const std::string& file, DiagnosticSi
                     c.run.push_back(a.Scalar());
                 }
             }
-            // No shell and no PATH search (README "Alerts"): what runs is what is written.
+            // No shell and no PATH search (docs/console.md "Alerts"): what runs is what is written.
             if (ok && c.run[0].front() != '/') {
                 sink.add(yaml_location(file, args[0].Mark()), prefix + ".run",
                          "the program must be an absolute path (it runs without a shell or "

@@ -230,7 +230,7 @@ CLI::App* Definitions::subcommand(CLI::App& parent, const std::string& name,
     return sub;
 }
 
-// README "Tokens": the web console's bearer tokens, made by the daemon.
+// docs/console.md "Tokens": the web console's bearer tokens, made by the daemon.
 void Definitions::token_commands() {
     CLI::App* token =
         app_.add_subcommand("token", "the web console's bearer tokens: create, list, revoke");
@@ -535,7 +535,8 @@ void Definitions::control_verb(const std::string& verb, const std::string& descr
     if (verb == "confirm") {
         add_optional(*sub, "--prompt", a.prompt, "the prompt's id")->type_name("ID");
     }
-    // The daemon acts only for the session's own operator (README "Talking to the daemon").
+    // The daemon acts only for the session's own operator (docs/operating.md "Talking to the
+    // daemon").
     add_text(*sub, "--operator", a.operator_name, "the session's operator")
         ->required()
         ->type_name("NAME");

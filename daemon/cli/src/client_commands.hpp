@@ -127,7 +127,7 @@ int subscribe_command(const std::optional<std::string>& session, const ClientOpt
 int verify_command(const VerifyArgs& a, const ClientOptions& options, std::ostream& out,
                    std::ostream& err);
 
-// The web console's tokens (README "Tokens"): create prints the token alone on stdout.
+// The web console's tokens (docs/console.md "Tokens"): create prints the token alone on stdout.
 int token_create_command(const TokenArgs& a, const ClientOptions& options, std::ostream& out,
                          std::ostream& err);
 int token_list_command(bool json, const ClientOptions& options, std::ostream& out,

@@ -75,8 +75,8 @@ void print_status(std::ostream& out, const Json& status) {
     } else {
         out << "suspended  no\n";
     }
-    // Each device's state and what it did since the daemon made it (README "Talking to the
-    // daemon"): the first place to look when a run faults at 3 a.m.
+    // Each device's state and what it did since the daemon made it (docs/operating.md "Talking to
+    // the daemon"): the first place to look when a run faults at 3 a.m.
     const Json& devices = field(status, "devices");
     if (devices.is_array()) {
         bool first = true;
@@ -184,7 +184,8 @@ int status_command(const StatusArgs& a, const ClientOptions& options, std::ostre
 int control_command(const std::string& verb, const ControlArgs& a, const ClientOptions& options,
                     std::ostream& out, std::ostream& err) {
     const std::string& session = a.session;
-    // The daemon acts only for the session's own operator (README "Talking to the daemon").
+    // The daemon acts only for the session's own operator (docs/operating.md "Talking to the
+    // daemon").
     const std::string& operator_name = a.operator_name;
     control::Command command;
     if (verb == "pause") {

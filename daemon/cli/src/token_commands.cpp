@@ -1,5 +1,6 @@
 // `gyrocal token create | list | revoke`: the web console's bearer tokens, made and revoked by
-// the daemon over its socket (README "Tokens"): membership of group `gyrocal` is what lets one.
+// the daemon over its socket (docs/console.md "Tokens"): membership of group `gyrocal` is what lets
+// one.
 
 #include <iomanip>
 #include <ostream>

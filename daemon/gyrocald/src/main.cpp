@@ -166,7 +166,8 @@ int main(int argc, char** argv) {
                  config.database.string(), plugin_dir.string());
 
     boost::asio::io_context io;
-    // The server reads the tokens file (README "Tokens"): a bad one is a bad configuration.
+    // The server reads the tokens file (docs/console.md "Tokens"): a bad one is a bad
+    // configuration.
     std::unique_ptr<gyrocal::daemon::Server> owned;
     try {
         owned = std::make_unique<gyrocal::daemon::Server>(io, config, std::move(journal.value()),
@@ -187,8 +188,8 @@ int main(int argc, char** argv) {
         server.stop();
         return kExitFailure;
     }
-    // The web console (README "The web console"): a second front on the same sessions, only
-    // when configured. Declared after the server, so it goes first.
+    // The web console (docs/console.md "The web console"): a second front on the same sessions,
+    // only when configured. Declared after the server, so it goes first.
     std::unique_ptr<gyrocal::daemon::HttpFront> front;
     std::unique_ptr<gyrocal::http::HttpServer> web;
     if (config.http) {

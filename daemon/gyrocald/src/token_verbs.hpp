@@ -1,5 +1,5 @@
 #pragma once
-// The socket verbs behind `gyrocal token` (README "Tokens"): token_create, token_list and
+// The socket verbs behind `gyrocal token` (docs/console.md "Tokens"): token_create, token_list and
 // token_revoke on the daemon's token store. Called by Server::dispatch on the event loop.
 // Apart from server.cpp so that the dispatch gains one line a verb.
 

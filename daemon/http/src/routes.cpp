@@ -10,7 +10,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-// The control API's own limit on a request's nesting (README "Control API").
+// The control API's own limit on a request's nesting (docs/control-api.md "Control API").
 inline constexpr int kMaxDepth = 64;
 
 std::vector<std::string_view> split_path(std::string_view path) {
@@ -25,7 +25,7 @@ std::vector<std::string_view> split_path(std::string_view path) {
 }
 
 RouteError not_found(std::string_view path) {
-    return {404, "no route " + std::string{path} + " (README \"Routes\")"};
+    return {404, "no route " + std::string{path} + " (docs/console.md \"Routes\")"};
 }
 
 RouteError wrong_method(std::string_view method, std::string_view path, std::string_view allowed) {

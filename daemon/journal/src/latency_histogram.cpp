@@ -27,9 +27,9 @@ LatencyHistogram::Snapshot LatencyHistogram::snapshot() const noexcept {
 
 LatencyHistogram& commit_latency_histogram() noexcept {
     // One for the process, not one per Journal: every session opens its own connection to the
-    // daemon's one journal file (one daemon per journal, README "The daemon"), and a connection
-    // closes with its session, so only a process-wide histogram covers every commit since the
-    // daemon started, as a Prometheus histogram must (its counts never go down).
+    // daemon's one journal file (one daemon per journal, docs/daemon.md "The daemon: `gyrocald`"),
+    // and a connection closes with its session, so only a process-wide histogram covers every
+    // commit since the daemon started, as a Prometheus histogram must (its counts never go down).
     static LatencyHistogram histogram;
     return histogram;
 }

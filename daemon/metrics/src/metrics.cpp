@@ -22,7 +22,8 @@ constexpr std::array kStates{SessionState::created,   SessionState::running,  Se
                              SessionState::suspended, SessionState::finished, SessionState::aborted,
                              SessionState::broken};
 
-// DEVSTATS' counts (README "Control API"), each a counter family, in the order shown there.
+// DEVSTATS' counts (docs/control-api.md "Control API"), each a counter family, in the order shown
+// there.
 struct DeviceCounter {
     const char* field;
     const char* name;

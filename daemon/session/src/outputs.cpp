@@ -106,8 +106,8 @@ bool listed(const engine::Plan& plan, engine::AnalysisItem item) {
     return std::find(plan.analysis.begin(), plan.analysis.end(), item) != plan.analysis.end();
 }
 
-// The readings the items the procedure lists are formed from (README "Which readings feed
-// which item"): K and Kl from the K runs; Bs from its readings; E from the first repeat at the
+// The readings the items the procedure lists are formed from (docs/metrology.md "Which readings
+// feed which item"): K and Kl from the K runs; Bs from its readings; E from the first repeat at the
 // reference rate and pointing, R from every repeat there, Cv and Cg from the other rates and
 // pointings against it. A reading no listed item needs is left out, so an item the procedure
 // does not analyse can neither fail the analysis nor show in its results. A procedure that
@@ -260,7 +260,8 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     out.analysed.rows = data.readings.size();  // raw.csv's, the readings left out included
     for (const auto& f : unique_flags(in.flags)) {
         // The analysis raises every late reading from raw.csv's t_s itself, on the runner's
-        // convention (README "Read delay"), so `gyrocal analyze raw.csv` gives these flags too.
+        // convention (docs/metrology.md "Read delay"), so `gyrocal analyze raw.csv` gives these
+        // flags too.
         if (f.code == "earth_rate_compensation") {
             out.analysed.records.push_back(f);
         } else if (f.code != "read_delay") {

@@ -77,7 +77,7 @@ std::optional<std::string> random_bytes(std::size_t n) {
     return out;
 }
 
-// SHA-256(salt || token) (README "Tokens"), 32 bytes.
+// SHA-256(salt || token) (docs/console.md "Tokens"), 32 bytes.
 std::string token_hash(std::string_view salt, std::string_view token) {
     Sha256 h;
     h.update(salt);

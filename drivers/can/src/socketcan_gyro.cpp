@@ -303,7 +303,7 @@ Result<void> SocketCanGyro::command(protocol::GyroCommand command, std::uint16_t
     update_stats([latency_ms](DeviceStats& s) { s.record_latency(latency_ms); });
     if (*result != 0) {
         update_stats([](DeviceStats& s) { ++s.errors; });
-        // README "Protocols": 1 unknown command, 2 bad argument.
+        // docs/protocols.md "Protocols": 1 unknown command, 2 bad argument.
         const Errc code = *result == 1   ? Errc::not_supported
                           : *result == 2 ? Errc::invalid_argument
                                          : Errc::protocol;

@@ -20,7 +20,7 @@ constexpr int kMaxWriteRegisters = 123;  // function 16 writes at most 123
 constexpr std::array<const char*, 6> kBlockFields = {
     "cmd_target_deg", "cmd_rate_deg_s", "cmd_pointing", "cmd_code", "cmd_seq", "cmd_trigger_id"};
 
-// command_result → the error it means (README "Protocols").
+// command_result → the error it means (docs/protocols.md "Protocols").
 Result<void> command_outcome(const std::string& who, const char* what, int result) {
     const std::string prefix = who + ": " + what + " refused by the controller: ";
     switch (result) {

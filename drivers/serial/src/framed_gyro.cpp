@@ -14,7 +14,7 @@ std::chrono::milliseconds left_until(SteadyClock::time_point deadline) {
     return std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SteadyClock::now());
 }
 
-// An ack's result (README "Protocols"): 1 unknown type, 2 bad argument.
+// An ack's result (docs/protocols.md "Protocols"): 1 unknown type, 2 bad argument.
 Errc ack_errc(std::uint8_t result) {
     return result == 1   ? Errc::not_supported
            : result == 2 ? Errc::invalid_argument
@@ -91,7 +91,8 @@ void FramedGyro::do_disconnect() {
 // back-off (issue 16.4). The DAQ and its counter run on, so the unwrapper and the zero's
 // baseline stay; what was in flight is gone, so the sequence restarts and the next sample says
 // kLostAtReconnect samples were lost (an unknown number: a narrow counter followed through a
-// move is then refused, README "Trigger contract"), and a stream that ran is started again.
+// move is then refused, docs/devices.md "Trigger contract"), and a stream that ran is started
+// again.
 Result<void> FramedGyro::reconnect(const std::string& cause) {
     if (auto r = link_.reopen(std::chrono::milliseconds(params_.link.reconnect_ms), cause); !r) {
         return failed(make_error(Errc::io, name() + ": " + r.error().message));

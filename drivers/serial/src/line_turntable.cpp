@@ -51,8 +51,8 @@ Error malformed(std::string_view reply) {
     return make_error(Errc::protocol, "malformed reply '" + std::string{reply} + "'");
 }
 
-// "ERR <code> <text>" → its Errc (README: 1 invalid state, 2 fault, 3 not supported, 4 unknown
-// command, 5 bad request).
+// "ERR <code> <text>" → its Errc (docs/protocols.md: 1 invalid state, 2 fault, 3 not supported, 4
+// unknown command, 5 bad request).
 Error err_reply(const std::string& request, std::string_view reply) {
     const auto w = words(reply);
     // Assigned in an if, not by a ternary with std::nullopt: GCC 12 at -O1 (the sanitizer

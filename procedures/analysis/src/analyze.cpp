@@ -81,7 +81,8 @@ class Analyzer {
             (r.item == Item::K ? k_rows : r.item == Item::Bs ? bs_rows : e_rows).push_back(&r);
             if (result_.options.reading_flags) {
                 for (const auto& code : r.flags) {
-                    // README "Raw data CSV": what the station saw while it took the reading.
+                    // docs/metrology.md "Raw data CSV": what the station saw while it took the
+                    // reading.
                     flag(code, r.row.describe() + ": the station flagged this " +
                                    std::string{to_string(r.item)} + " reading " + code);
                 }
@@ -261,7 +262,8 @@ class Analyzer {
             return;
         }
         // Appendix A's read delay, for every E reading in file order, on one convention with
-        // the runner (README "Read delay"): t_s is the mean of the reading's latch times.
+        // the runner (docs/metrology.md "Read delay"): t_s is the mean of the reading's latch
+        // times.
         for (const auto* r : rows) {
             check_read_delay(*r);
         }

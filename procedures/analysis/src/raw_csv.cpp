@@ -112,7 +112,7 @@ class RowParser {
     std::optional<double> bounded(const Cell& cell, Column c, double limit) {
         const auto v = number(cell, c);
         if (v && std::abs(*v) > limit) {
-            // The limits are powers of ten, written as the README writes them: "1e6".
+            // The limits are powers of ten, written as docs/metrology.md writes them: "1e6".
             error(cell, c,
                   "value " + std::string{cell.text} + " beyond ±1e" +
                       std::to_string(std::lround(std::log10(limit))));
@@ -148,7 +148,7 @@ class RowParser {
     int line_;
 };
 
-// Which cells each item needs (README "Raw data CSV").
+// Which cells each item needs (docs/metrology.md "Raw data CSV").
 std::vector<Column> required_columns(Item item) {
     switch (item) {
         case Item::K:

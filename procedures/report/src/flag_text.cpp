@@ -15,7 +15,8 @@ struct Title {
     const char* en;
 };
 
-// Every code the runner and the analysis raise (README "Flags"); an unknown one keeps its code.
+// Every code the runner and the analysis raise (docs/metrology.md "The formulas"); an unknown one
+// keeps its code.
 constexpr Title kTitles[] = {
     {"read_delay", "读数延迟", "reading taken late"},
     {"rotation_time", "转动时间超限", "rotation took longer than its bound"},

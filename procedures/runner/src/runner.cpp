@@ -498,7 +498,7 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
         }
         const std::uint32_t id = event.value().id;
         // Unlatched, the table is read at the trigger instant, before the gyro's sample is
-        // waited for; the reading carries the measured skew (README "Trigger contract").
+        // waited for; the reading carries the measured skew (docs/devices.md "Trigger contract").
         std::optional<drivers::TablePosition> table;
         if (mode == drivers::LatchMode::none || latch == nullptr) {
             auto p = devices_.turntable->position();

@@ -300,7 +300,7 @@ Result<void> TurntableModel::spin(double t, double rate_deg_s) {
 }
 
 Result<void> TurntableModel::stop(double t) {
-    // Accepted under the local panel too: the host can always stop the table (README).
+    // Accepted under the local panel too: the host can always stop the table (docs/protocols.md).
     if (t < motion_end()) {
         plan_ramp(t, 0.0, params_.accel_deg_s2);
         move_t1_ = std::min(move_t1_, t);

@@ -36,8 +36,8 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
     return buf;
 }
 
-// README "Protocols": 1 invalid state, 2 fault, 3 not supported, 5 bad request (4, unknown
-// command, is decided before the station is asked).
+// docs/protocols.md "Protocols": 1 invalid state, 2 fault, 3 not supported, 5 bad request (4,
+// unknown command, is decided before the station is asked).
 std::string result_text(const Result<void>& r, const std::string& ok) {
     if (r.ok()) {
         return "OK " + ok;
@@ -171,7 +171,7 @@ void LineTurntableServer::received(std::span<const std::uint8_t> bytes) {
         const auto payload = protocol::parse_line(line);
         if (!payload) {
             // A bad checksum or a line that is no `<payload>*XX`: discarded unanswered, so a
-            // reply always answers a request received whole (README "Protocols").
+            // reply always answers a request received whole (docs/protocols.md "Protocols").
             continue;
         }
         const std::string framed = protocol::frame_line(answer(payload.value()));

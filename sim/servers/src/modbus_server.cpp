@@ -34,7 +34,7 @@ std::runtime_error modbus_failure(const std::string& what) {
     return std::runtime_error(what + ": " + modbus_strerror(errno));
 }
 
-// An integer register holds its raw value modulo 2^bits, as a counter does (README
+// An integer register holds its raw value modulo 2^bits, as a counter does (docs/protocols.md
 // "Protocols": position_mdeg past ±2147483.647° goes on from the other end).
 double wrapped(const protocol::RegisterField& f, double value) {
     int bits = 0;
@@ -73,8 +73,8 @@ double wrapped(const protocol::RegisterField& f, double value) {
     return r * f.scale;
 }
 
-// A refusal's command_result (README "Protocols"): 1 invalid state, 2 fault, 3 not supported,
-// 5 bad parameter (4, unknown command, is decided before the station is asked).
+// A refusal's command_result (docs/protocols.md "Protocols"): 1 invalid state, 2 fault, 3 not
+// supported, 5 bad parameter (4, unknown command, is decided before the station is asked).
 std::int16_t command_result(const Result<void>& r) {
     if (r.ok()) {
         return 0;

@@ -22,8 +22,8 @@ void SerialGyroServer::send(const protocol::SerialFrame& frame) {
 void SerialGyroServer::received(std::span<const std::uint8_t> bytes) {
     using protocol::SerialType;
     for (const auto& frame : framer_.push(bytes)) {
-        // README "Protocols": every frame is acknowledged, 0 ok, 1 unknown type, 2 bad argument
-        // (a payload length wrong for the type, rate 0); a refused frame changes nothing.
+        // docs/protocols.md "Protocols": every frame is acknowledged, 0 ok, 1 unknown type, 2 bad
+        // argument (a payload length wrong for the type, rate 0); a refused frame changes nothing.
         std::uint8_t result = 0;
         switch (static_cast<SerialType>(frame.type)) {
             case SerialType::zero:
@@ -63,7 +63,7 @@ void SerialGyroServer::received(std::span<const std::uint8_t> bytes) {
                 break;
         }
         send(protocol::encode_ack({frame.type, result}));
-        tick();  // the ack first, then at once a trigger's latched sample (README)
+        tick();  // the ack first, then at once a trigger's latched sample (docs/protocols.md)
     }
 }
 

@@ -1,6 +1,6 @@
 # Issue 13: the dashboard page in headless Chromium through selenium (Debian's chromium,
 # chromium-driver and python3-selenium, which live in /usr/bin/python3's dist-packages). One
-# test against the stand-in fake_console.py (the README contract alone), one against
+# test against the stand-in fake_console.py (the contract of docs/console.md alone), one against
 # gyrocald's own HTTP front. Exit 77 is a skip with its reason: no browser (scripts/test installs it).
 set(_browser_python /usr/bin/python3)
 set(_shots ${CMAKE_CURRENT_BINARY_DIR}/dashboard-screenshots)

@@ -1,9 +1,9 @@
 """The dashboard page in a real browser (headless Chromium through selenium), issue 13.
 
-    dashboard_test.py fake   BUILD SOURCE OUTDIR   against fake_console.py (README contract only)
+    dashboard_test.py fake   BUILD SOURCE OUTDIR   against fake_console.py (docs/console.md contract only)
     dashboard_test.py daemon BUILD SOURCE OUTDIR   against gyrocald's own HTTP front
 
-It checks what README "The dashboard" promises: the token taken from #token=… and cleared from
+It checks what docs/console.md "The dashboard" promises: the token taken from #token=… and cleared from
 the address, the progress advancing (aria-valuenow rises between two looks), points plotted as
 readings arrive, Confirm refused with a view token (the server's message shown, the prompt
 still pending by the API) and answered with a control token (the prompt gone, the session going
@@ -24,7 +24,7 @@ import urllib.request
 HERE = os.path.dirname(os.path.abspath(__file__))
 SKIP = 77
 CHROMEDRIVER = "/usr/bin/chromedriver"
-PAGE_LIMIT_BYTES = 300 * 1000  # README "The dashboard": under 300 kB
+PAGE_LIMIT_BYTES = 300 * 1000  # docs/console.md "The dashboard": under 300 kB
 
 try:
     from selenium import webdriver
@@ -226,7 +226,7 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
     wait(driver, 60, f"the progress past {p2} after the prompt", lambda d: progress(d) > p2)
     print(f"control token confirmed; progress went on past {p2} %")
 
-    # The journal's events come on the stream too (README "Control API": events carry the
+    # The journal's events come on the stream too (docs/control-api.md "Control API": events carry the
     # journal's kinds): the confirm, and the next run's step, logged once each.
     def logged(kind, start=""):
         return driver.execute_script(
@@ -244,7 +244,7 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
     print("journal events logged live: confirm" + (f", {live_step}" if live_step else ""))
 
     # The token travels only in Authorization: never in an address the page asked for, nor in
-    # its own address (README "Tokens", "The dashboard").
+    # its own address (docs/console.md "Tokens", "The dashboard").
     urls = driver.execute_script(
         "return [location.href].concat(performance.getEntriesByType('resource')"
         ".map(function (e) { return e.name; }))")

@@ -1,5 +1,6 @@
-"""A stand-in for gyrocald's web console, written from the README alone ("The web console:
-HTTP, tokens, metrics and alerts", "Control API", "Raw data CSV"), to develop the dashboard
+"""A stand-in for gyrocald's web console, written from the documentation alone (docs/console.md
+"The web console: HTTP, tokens, metrics and alerts", docs/control-api.md "Control API",
+docs/metrology.md "Raw data CSV"), to develop the dashboard
 page and test it without the daemon.
 
 It serves the page at GET /, checks Bearer tokens and scopes (401 without a known token, with
@@ -155,7 +156,7 @@ class Script:
             return 200, None
 
     def csv(self):
-        # The header's columns in another order than write_raw_csv's: the README allows any.
+        # The header's columns in another order than write_raw_csv's: docs/metrology.md "Raw data CSV" allows any.
         lines = [f"# gyrocal raw readings: session {SESSION}",
                  "gyro_deg,item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts"]
         with self.lock:
@@ -294,7 +295,7 @@ class Handler(BaseHTTPRequestHandler):
         return self.send(200, {"ok": True, "session": SESSION, "state": "running"})
 
     def events(self):
-        """README "Events": `event: KIND`, `data: LINE`, a blank line; `: keep-alive` comments."""
+        """docs/console.md "Events": `event: KIND`, `data: LINE`, a blank line; `: keep-alive` comments."""
         script = self.server.script
         q = queue.Queue()
         with script.lock:

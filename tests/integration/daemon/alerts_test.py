@@ -1,4 +1,4 @@
-"""Alerts end to end (issue 13; README "Alerts"): gyrocald with an `alerts:` webhook to a local
+"""Alerts end to end (issue 13; docs/console.md "Alerts"): gyrocald with an `alerts:` webhook to a local
 HTTP receiver (http.server on 127.0.0.1, port 0, in a thread), the sim station's scheduled link
 losses as the events.
 
@@ -10,7 +10,7 @@ three_losses: three gyro link losses in clause7/position-deviation.yaml (12 runs
 flapping: a gyro link lost for 0.6 s every 1.2 s of station time at sim_speed 20, i.e. 1,000
   times a real minute (the minute the rate limit counts), with the suspenders' settle_s 0: the
   session suspends and resumes as fast as its readings and polls allow, hundreds of times a
-  minute. The receiver gets at most 5 alerts in any 60 s (the summary included: README
+  minute. The receiver gets at most 5 alerts in any 60 s (the summary included: docs/console.md
   "Alerts") and, once the first alert has left the window, one `summary` counting what was
   held back, which the journal's suspend and resume events bound.
 
@@ -155,7 +155,7 @@ def test_flapping(build, source):
             check(times[i + 5] - times[i] >= 59.5,
                   f"6 alerts within {times[i + 5] - times[i]:.2f} s: {kinds[i:i + 6]}")
         # The summary is the sixth; once it is out the window has room again, so a seventh may
-        # already have arrived beside it (README "Alerts": a summary and per_minute - 1 a minute).
+        # already have arrived beside it (docs/console.md "Alerts": a summary and per_minute - 1 a minute).
         check(len(kinds) >= 6 and kinds[5] == "summary" and "summary" not in kinds[:5],
               f"alerts: {kinds}")
         summary = got[5][3]

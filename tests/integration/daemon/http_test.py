@@ -1,4 +1,4 @@
-"""The web console over HTTP and HTTPS on 127.0.0.1 against a real gyrocald (README "The web
+"""The web console over HTTP and HTTPS on 127.0.0.1 against a real gyrocald (docs/console.md "The web
 console"): each REST route's body is the socket's reply to the same verb for the same session,
 without its id (the socket's answer is asked for here over the Unix socket, not computed by the
 daemon twice); a view token gets 403 on every POST; no token or a wrong one 401; a body over

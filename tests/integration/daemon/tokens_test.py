@@ -1,4 +1,4 @@
-"""The web console's tokens through the CLI and a real daemon (README "Tokens"): `gyrocal token
+"""The web console's tokens through the CLI and a real daemon (docs/console.md "Tokens"): `gyrocal token
 create` prints the token alone on stdout, `token list` shows it (never a hash), the tokens file
 beside the journal is mode 0600 and holds SHA-256(salt || token), computed here with hashlib,
 and not the token; the token survives a restart; `token revoke` empties the list; a corrupt

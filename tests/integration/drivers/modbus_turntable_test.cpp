@@ -124,7 +124,7 @@ TEST_P(ModbusTurntableTest, SpinThenStop) {
     EXPECT_EQ(sim_.station.table().rate_deg_s, 0.0);
 }
 
-// README "Protocols": command_result 1 (here: the local panel) → invalid_state, so the
+// docs/protocols.md "Protocols": command_result 1 (here: the local panel) → invalid_state, so the
 // driver need not read the remote bit first; 5 (bad request) → invalid_argument. A pointing
 // code outside 0…4 is sent as it is, so the controller's own check answers.
 TEST_P(ModbusTurntableTest, CommandResultsMapToErrc) {

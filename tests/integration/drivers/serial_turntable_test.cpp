@@ -324,7 +324,7 @@ TEST(SerialTurntableRefusals, ErrRepliesMapToErrc) {
     sim::LineTurntableServer server{station, faults};
     server.start();
     // A driver configured for a faster table than the sim's 300 °/s, so the controller itself
-    // refuses: "ERR 5 rate 400 deg/s outside (0, 300]" → invalid_argument (README: 5 bad
+    // refuses: "ERR 5 rate 400 deg/s outside (0, 300]" → invalid_argument (docs/protocols.md: 5 bad
     // request).
     TurntableParams p = table_params(server.endpoint());
     p.max_rate_deg_s = 1000.0;

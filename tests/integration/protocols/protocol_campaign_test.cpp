@@ -15,7 +15,7 @@
 //   3. The one difference is the CAN wire's quantisation of the DAQ's angle: nano-degrees,
 //      rounded, so each gyro_deg agrees to q = 0.5e-9 deg (plus 1e-12 deg for the
 //      arithmetic), and an average of such readings too. Propagated through the formulas
-//      (README "The formulas"), the results agree within:
+//      (docs/metrology.md "The formulas"), the results agree within:
 //        K, Ki, Kl      exactly, up to the floating-point noise of t_s (≤ 1e-9 counts/deg):
 //                       they come from counts, angles and times only;
 //        E, every Eᵢ    3600·q = 1.8e-6″ (Eᵢ = Mᵢ − Sᵢ);
@@ -199,11 +199,11 @@ TEST_F(ProtocolCampaign, TheRunnerRaisesTheSameFlags) {
     EXPECT_EQ(p, s);
 }
 
-// The trigger contract (README "Trigger contract", issue 10): with the simulator decoupled, a
-// host-trigger reaches the gyro by its software trigger and the table by its latch command, on
-// the in-process devices and over the protocols (a CAN SYNC, then Modbus command 9). Both are
-// sent at the trigger's instant of station time, so each reading is the coupled one: the same
-// station time, the same counts and the same latched angle, and no reading is flagged
+// The trigger contract (docs/devices.md "Trigger contract", issue 10): with the simulator
+// decoupled, a host-trigger reaches the gyro by its software trigger and the table by its latch
+// command, on the in-process devices and over the protocols (a CAN SYNC, then Modbus command 9).
+// Both are sent at the trigger's instant of station time, so each reading is the coupled one: the
+// same station time, the same counts and the same latched angle, and no reading is flagged
 // table_unlatched or sample_retried (a latch that never came would be read and flagged).
 TEST_F(ProtocolCampaign, AHostTriggerOnADecoupledSimulatorTakesTheCoupledReadings) {
     for (const auto& [decoupled, coupled] : {std::pair{protocols_decoupled_, protocols_},

@@ -155,8 +155,8 @@ TEST_F(CanGyro, BusOffErrorFrame) {
     EXPECT_NE(err->can_id & CAN_ERR_BUSOFF, 0U);
 }
 
-// README "Protocols": reply [1] 0 ok, 1 unknown command, 2 bad argument; the stream rate is
-// u16 little-endian: 0x64 0x00 is 100 Hz (big-endian it would be 25600 Hz).
+// docs/protocols.md "Protocols": reply [1] 0 ok, 1 unknown command, 2 bad argument; the stream rate
+// is u16 little-endian: 0x64 0x00 is 100 Hz (big-endian it would be 25600 Hz).
 TEST_F(CanGyro, CommandResultsAndTheStreamRateIsLittleEndian) {
     // Sends a command and returns its reply's [0] and [1] (or -1, -1 when none came).
     const auto reply_to = [&](std::initializer_list<std::uint8_t> data) {

@@ -64,7 +64,7 @@ TEST_F(LineServer, MovesAndReportsPosition) {
 TEST_F(LineServer, RefusalsAreErrorLines) {
     EXPECT_EQ(ask("FLY"), framed("ERR 4 unknown command 'FLY'"));
     EXPECT_EQ(ask("MOV ninety 60"), framed("ERR 5 expected two numbers"));
-    // README: 5 for a parameter no state makes acceptable, as Modbus command_result 5.
+    // docs/protocols.md: 5 for a parameter no state makes acceptable, as Modbus command_result 5.
     EXPECT_EQ(ask("MOV 90 400"), framed("ERR 5 rate 400 deg/s outside (0, 300]"));
     EXPECT_EQ(ask("MOV 90 -60"), framed("ERR 5 rate -60 deg/s outside (0, 300]"));
     EXPECT_EQ(ask("MOV nan 60"), framed("ERR 5 expected two numbers"));
@@ -78,8 +78,8 @@ TEST_F(LineServer, RefusalsAreErrorLines) {
     EXPECT_EQ(ask("MOV 10 60"), framed("ERR 1 table is moving"));
 }
 
-// README: a line whose checksum does not match is discarded, neither acted on nor answered;
-// the next good request is answered as usual.
+// docs/protocols.md: a line whose checksum does not match is discarded, neither acted on nor
+// answered; the next good request is answered as usual.
 TEST_F(LineServer, BadChecksumIsDiscardedUnanswered) {
     tty_.write_all(std::string{"MOV 90 60*00\r\n"});  // the right checksum is 0x5B
     EXPECT_EQ(tty_.read_line(300), "");

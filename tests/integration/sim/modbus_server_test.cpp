@@ -267,9 +267,9 @@ TEST_F(ModbusTcp, ShortOfPositionIsSeenInStatusAndPosition) {
     EXPECT_NEAR((90.0 - float64_be(regs + 2)) * 3600.0, 5.0, 1e-6);
 }
 
-// README "Protocols", status bits after a stop, a spin, a zero, and move_by's base. Motion at
-// 120 °/s² (quiet params: no positioning or rate error). Status values: 1 ready, 2 moving,
-// 4 in position, 32 remote.
+// docs/protocols.md "Protocols", status bits after a stop, a spin, a zero, and move_by's base.
+// Motion at 120 °/s² (quiet params: no positioning or rate error). Status values: 1 ready, 2
+// moving, 4 in position, 32 remote.
 TEST_F(ModbusTcp, StatusAfterAStopASpinAndAZeroAndMoveByItsBase) {
     ASSERT_EQ(command(1, 90.0, 60.0, 1), 0);  // move_to 90 at 60
     clock_.sleep_for(1s);  // ramp 0.5 s (15°) + 0.5 s at 60 °/s (30°): at 45°, 60 °/s

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Record and replay (README "Record and replay"): gyrocal run against gyrocal-sim --replay of
+# Record and replay (docs/simulator.md "Record and replay"): gyrocal run against gyrocal-sim --replay of
 # the committed capture tests/data/captures/k-short, on the real clock:
 #   1. the run succeeds and its results.json equals the committed one exactly, but for four
 #      fields that depend on this run and not on the wire: session.station.sha256 (the

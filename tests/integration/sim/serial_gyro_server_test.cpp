@@ -162,8 +162,8 @@ TEST_F(SerialGyro, CorruptCrcAndGarbage) {
     EXPECT_TRUE(std::equal(good.begin(), good.end() - 1, tail.begin()));  // only the CRC
 }
 
-// README "Protocols": every frame is acknowledged, 0 ok, 1 unknown type, 2 bad argument (a
-// payload length wrong for the type, rate 0).
+// docs/protocols.md "Protocols": every frame is acknowledged, 0 ok, 1 unknown type, 2 bad argument
+// (a payload length wrong for the type, rate 0).
 TEST_F(SerialGyro, AckResultCodes) {
     const std::pair<Bytes, Bytes> cases[] = {
         {frame(0x42, {}), frame(0x20, {0x42, 0x01})},            // no such type

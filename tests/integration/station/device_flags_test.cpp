@@ -89,8 +89,8 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
     EXPECT_EQ(warmup, 1);
     EXPECT_EQ(lost, 12);
 
-    // raw.csv keeps each reading's flags (README "Raw data CSV"): the first reading was taken
-    // in warm-up and after lost frames, every other one after lost frames only; `gyrocal
+    // raw.csv keeps each reading's flags (docs/metrology.md "Raw data CSV"): the first reading was
+    // taken in warm-up and after lost frames, every other one after lost frames only; `gyrocal
     // analyze` of it raises the same flags, one a reading.
     const std::string csv = slurp(out / "raw.csv");
     EXPECT_THAT(csv, HasSubstr(",gyro_deg,flags\n"));

@@ -1,6 +1,6 @@
-// The trigger contract (README "Trigger contract") on the in-process simulated station, made
-// from config/sim.yaml by the plugins with the station file's trigger and latch changed and the
-// simulator's coupling between the devices switched off (sim.coupled_trigger: false), so that
+// The trigger contract (docs/devices.md "Trigger contract") on the in-process simulated station,
+// made from config/sim.yaml by the plugins with the station file's trigger and latch changed and
+// the simulator's coupling between the devices switched off (sim.coupled_trigger: false), so that
 // the table latches only when told and the gyro only on its own trigger, as separate
 // controllers do. Issue 10 items 1, 2 and 4; issue 16 items 2 and 3.
 
@@ -261,8 +261,8 @@ TEST_F(CounterWidth, ASixteenBitCounterIsFollowedThroughEveryMove) {
         const double theta = 60.0 * static_cast<double>(i + 1);
         EXPECT_EQ(*narrow.readings[i].gyro_counts, *wide.readings[i].gyro_counts) << theta;
         // And each Kᵢ = Cᵢ/θᵢ is the sim's 2768 · (1 + 0.4 ppm) within its quantisation and
-        // the stated errors, once θᵢ is taken in inertial space (README "The formulas"): the
-        // axis up at 40°, Ω = 7.292115e-5 rad/s · sin 40° = 2.6858e-3 °/s over the reading's
+        // the stated errors, once θᵢ is taken in inertial space (docs/metrology.md "The formulas"):
+        // the axis up at 40°, Ω = 7.292115e-5 rad/s · sin 40° = 2.6858e-3 °/s over the reading's
         // t_s (4–10 s, 30 to 75 counts). Bound: ±1 count of the zero and the reading, the 0.5″
         // nonlinearity (2768 · 0.5/3600 = 0.38 count), 0.1 count for bias and noise, over θ.
         const double omega_deg_s = 7.292115e-5 * 180.0 / M_PI * std::sin(40.0 * M_PI / 180.0);

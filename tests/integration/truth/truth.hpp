@@ -176,9 +176,9 @@ inline void note(const std::string& what, double derived, double measured, doubl
                 derived, measured, tolerance);
 }
 
-// ---- The turntable's trapezoidal move (sim/physics turntable_model.cpp, README "Physics"):
-// from rest to rest over θ at cruise rate v with acceleration a; a move shorter than v²/a is
-// triangular, peaking at √(aθ).
+// ---- The turntable's trapezoidal move (sim/physics turntable_model.cpp, docs/simulator.md
+// "Physics"): from rest to rest over θ at cruise rate v with acceleration a; a move shorter than
+// v²/a is triangular, peaking at √(aθ).
 
 inline double move_time_s(double theta, double v, double a) {
     return theta >= v * v / a ? theta / v + v / a : 2.0 * std::sqrt(theta / a);

@@ -1,5 +1,5 @@
-// gyrocald.yaml's `alerts:` section (README "Alerts"): the values read, the defaults, and every
-// error at file:line:column.
+// gyrocald.yaml's `alerts:` section (docs/console.md "Alerts"): the values read, the defaults, and
+// every error at file:line:column.
 #include "gyrocal/alerts/config.hpp"
 
 #include <gmock/gmock.h>

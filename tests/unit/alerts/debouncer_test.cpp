@@ -1,4 +1,4 @@
-// The alerts' rate limit in virtual time (README "Alerts"): at most per_minute alerts of a
+// The alerts' rate limit in virtual time (docs/console.md "Alerts"): at most per_minute alerts of a
 // session in any 60 s, summaries included, and what is held back counted in one summary.
 #include "gyrocal/alerts/debouncer.hpp"
 

@@ -1,5 +1,5 @@
-// Delivery of alerts (README "Alerts"): commands run without a shell with the alert in their
-// environment, killed at their timeout, at most four at a time; webhooks POSTed to a receiver
+// Delivery of alerts (docs/console.md "Alerts"): commands run without a shell with the alert in
+// their environment, killed at their timeout, at most four at a time; webhooks POSTed to a receiver
 // on 127.0.0.1, retried at most twice.
 #include "gyrocal/alerts/delivery.hpp"
 

@@ -183,8 +183,8 @@ TEST(RawCsv, WriteThenReadGivesTheSameReadings) {
     }
 }
 
-// The optional flags column (README "Raw data CSV"): what the station flagged each reading
-// with, codes joined by ';', read back as written; anything else is refused at its cell.
+// The optional flags column (docs/metrology.md "Raw data CSV"): what the station flagged each
+// reading with, codes joined by ';', read back as written; anything else is refused at its cell.
 TEST(RawCsv, TheFlagsColumnCarriesTheStationsReadingFlags) {
     const std::string header =
         "item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg,flags\n";

@@ -23,7 +23,8 @@ using ::testing::StartsWith;
 using test::gyrocal;
 using test::Outcome;
 
-// Every command, and one option each takes (from README "CLI" and the old usage text).
+// Every command, and one option each takes (from docs/operating.md "The command line" and the old
+// usage text).
 struct CommandOption {
     const char* command;
     const char* option;

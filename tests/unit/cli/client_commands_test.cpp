@@ -440,7 +440,7 @@ TEST(ClientCommands, CertificateOfAnUnfinishedSessionIsNotFound) {
     EXPECT_FALSE(std::filesystem::exists(file));
 }
 
-// README "Tokens": the token alone on stdout, the warning that it is shown once on stderr.
+// docs/console.md "Tokens": the token alone on stdout, the warning that it is shown once on stderr.
 TEST(ClientCommands, TokenCreatePrintsTheTokenAloneAndSendsItsFields) {
     const std::string token = "gct_0000abcd_" + std::string(43, 'A');
     FakeDaemon daemon{{Exchange{"token_create",

@@ -35,7 +35,7 @@ expect "--socket" gyrocal --so
 expect "--immediate" gyrocal pause s-1 --im
 expect "--journal --json" gyrocal verify s-1 --j
 expect "" gyrocal run --operator A
-# A command with commands under it (README "Tokens") completes their names, right after it.
+# A command with commands under it (docs/console.md "Tokens") completes their names, right after it.
 expect "create" gyrocal token cr
 expect "list" gyrocal --socket /tmp/s token l
 expect "" gyrocal token revoke l

@@ -105,7 +105,7 @@ TEST(DecodeRequest, TokenVerbsRefuseBadFields) {
     EXPECT_THAT(e.message, HasSubstr("\"scope\""));
     e = decode_fails(R"({"verb":"token_create","name":"w"})");
     EXPECT_THAT(e.message, HasSubstr("'scope' is missing"));
-    // 65 bytes: one past the README's 64.
+    // 65 bytes: one past the 64 of docs/control-api.md.
     e = decode_fails(R"({"verb":"token_create","scope":"view","name":")" + std::string(65, 'x') +
                      "\"}");
     EXPECT_THAT(e.message, HasSubstr("65 bytes, more than the limit of 64"));

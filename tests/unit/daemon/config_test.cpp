@@ -88,7 +88,8 @@ TEST(DaemonConfig, AFullFileReadsBackEveryKey) {
     ASSERT_TRUE(c.socket_group.has_value());
     EXPECT_EQ(*c.socket_group, "calibration");
     EXPECT_EQ(c.database, d / "state/journal.sqlite");
-    EXPECT_EQ(c.tokens_file, d / "state/tokens.json");  // README "Tokens": beside the journal
+    EXPECT_EQ(c.tokens_file,
+              d / "state/tokens.json");  // docs/console.md "Tokens": beside the journal
     ASSERT_TRUE(c.plugins.has_value());
     EXPECT_EQ(*c.plugins, "/opt/gyrocal/plugins");
     EXPECT_EQ(c.stations, d.parent_path() / "stations");
@@ -278,7 +279,7 @@ TEST(DaemonConfig, AnUnreadableFileIsNamed) {
 namespace gyrocal::daemon {
 namespace {
 
-// README "The web console": `http:` read whole, every key; off without it.
+// docs/console.md "The web console": `http:` read whole, every key; off without it.
 TEST(DaemonConfig, TheConsoleIsOffUnlessConfigured) {
     test::TempDir dir;
     const auto c = load_daemon_config(dir.write("g.yaml", kMinimal));

@@ -1,4 +1,4 @@
-# The console's routes and its HTTP server over a fake backend (README "The web console").
+# The console's routes and its HTTP server over a fake backend (docs/console.md "The web console").
 gyrocal_add_test(http_routes_test LABEL unit
     SOURCES routes_test.cpp
     LIBS gyrocal::http nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 // The console's HTTP server over a fake backend, on 127.0.0.1: tokens and scopes, the limits,
-// the event stream and TLS (README "The web console"). The daemon's own routes are tested
+// the event stream and TLS (docs/console.md "The web console"). The daemon's own routes are tested
 // end to end in tests/integration/daemon/http_test.py.
 #include "gyrocal/http/http_server.hpp"
 

@@ -1,4 +1,4 @@
-// The console's route table (README "Routes"), its request lines and its statuses.
+// The console's route table (docs/console.md "Routes"), its request lines and its statuses.
 #include "gyrocal/http/routes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
-// The journal's commit histogram (README "Metrics": gyrocal_journal_commit_duration_seconds):
-// its buckets, and that every committed write transaction, of any Journal, is counted once.
+// The journal's commit histogram (docs/console.md "Metrics":
+// gyrocal_journal_commit_duration_seconds): its buckets, and that every committed write
+// transaction, of any Journal, is counted once.
 
 #include "gyrocal/journal/latency_histogram.hpp"
 

@@ -1,4 +1,4 @@
-# The dependency rule of README "Layout": drivers/api <- drivers/*, sim/*, procedures/* <-
+# The dependency rule of docs/layout.md "Layout": drivers/api <- drivers/*, sim/*, procedures/* <-
 # daemon/*, so nothing in drivers/ knows sim/; and the in-process sim plugin links the physics
 # and the sim: section's parser, not the protocol servers and libmodbus.
 #

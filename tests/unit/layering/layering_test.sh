@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The dependency rule of README "Layout", one check a mode (tests/unit/layering/CMakeLists.txt
+# The dependency rule of docs/layout.md "Layout", one check a mode (tests/unit/layering/CMakeLists.txt
 # says where LINKS comes from):
 #   includes SOURCE_DIR       no file under drivers/ names a header of sim/ (gyrocal/sim/...)
 #   targets SOURCE_DIR LINKS  no CMakeLists.txt under drivers/ names a sim target, and no

@@ -1,5 +1,6 @@
-// The /metrics page (README "Metrics"): a small input's page to the byte (every figure worked
-// out by hand beside it), promtool's check of a rich one, and any JSON taken without a throw.
+// The /metrics page (docs/console.md "Metrics"): a small input's page to the byte (every figure
+// worked out by hand beside it), promtool's check of a rich one, and any JSON taken without a
+// throw.
 
 #include "gyrocal/metrics/metrics.hpp"
 

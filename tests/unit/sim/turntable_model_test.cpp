@@ -78,7 +78,8 @@ TEST(TurntableModel, ZeroMakesThePositionReadZero) {
 
 TEST(TurntableModel, RefusesMotionWhileMovingOrBeyondItsRate) {
     TurntableModel table(exact_table(), 1);
-    // README "Protocols": a parameter no state makes acceptable is invalid_argument (result 5).
+    // docs/protocols.md "Protocols": a parameter no state makes acceptable is invalid_argument
+    // (result 5).
     EXPECT_EQ(table.move_to(0.0, 30.0, 301.0).error().code, Errc::invalid_argument);
     EXPECT_EQ(table.move_to(0.0, 30.0, 0.0).error().code, Errc::invalid_argument);
     EXPECT_EQ(table.move_by(0.0, std::nan(""), 60.0).error().code, Errc::invalid_argument);
@@ -170,7 +171,7 @@ TEST(TurntableModel, RepointingTakesItsTimeAndNeedsAMotorisedAxis) {
     TurntableModel table(p, 1);
     ASSERT_TRUE(table.set_pointing(0.0, Pointing::north).ok());
     EXPECT_TRUE(table.status(10.0).pointing_busy);
-    // README: neither ready nor in position while re-pointing; both again once it ends.
+    // docs/protocols.md: neither ready nor in position while re-pointing; both again once it ends.
     EXPECT_FALSE(table.status(10.0).ready);
     EXPECT_FALSE(table.status(10.0).in_position);
     EXPECT_TRUE(table.status(20.0).ready);

@@ -1,4 +1,4 @@
-# The web console's tokens file and checks (README "Tokens").
+# The web console's tokens file and checks (docs/console.md "Tokens").
 gyrocal_add_test(tokens_test LABEL unit
     SOURCES token_store_test.cpp
     LIBS gyrocal::tokens)

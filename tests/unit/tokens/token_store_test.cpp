@@ -1,5 +1,5 @@
-// The token store (README "Tokens"): a token authenticates, nothing else does, and the file
-// holds only salted hashes, mode 0600.
+// The token store (docs/console.md "Tokens"): a token authenticates, nothing else does, and the
+// file holds only salted hashes, mode 0600.
 
 #include "gyrocal/tokens/token_store.hpp"
 
@@ -65,7 +65,7 @@ TEST(Scope, NamesAndOrder) {
     EXPECT_EQ(to_string(Scope::control), "control");
     EXPECT_EQ(parse_scope("admin"), Scope::admin);
     EXPECT_EQ(parse_scope("Admin"), std::nullopt);
-    // The table of README "Tokens": each scope includes the ones above it.
+    // The table of docs/console.md "Tokens": each scope includes the ones above it.
     EXPECT_TRUE(permits(Scope::view, Scope::view));
     EXPECT_FALSE(permits(Scope::view, Scope::control));
     EXPECT_TRUE(permits(Scope::control, Scope::view));

@@ -1,4 +1,4 @@
-# The short campaign of the committed capture (README "Record and replay"): 7.1's K and Kl on
+# The short campaign of the committed capture (docs/simulator.md "Record and replay"): 7.1's K and Kl on
 # three stops instead of six, with short settles and rests, so that one recording on the real
 # clock takes about ten seconds. Each run: back to 0°, zero both, 0 → stop at 60 °/s, settle,
 # one reading of five triggers (0.5 s), rest.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Records this folder's capture afresh: gyrocal-sim --record on sim.yaml, the k-short campaign
 # run against it on the real clock, then the captures and the run's results.json copied here
-# (README "Record and replay"). Usage: record.sh BUILD_DIR
+# (docs/simulator.md "Record and replay"). Usage: record.sh BUILD_DIR
 set -euo pipefail
 build="$(cd "$1" && pwd)"
 here="$(cd "$(dirname "$0")" && pwd)"

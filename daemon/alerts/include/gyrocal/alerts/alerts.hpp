@@ -1,6 +1,6 @@
 #pragma once
-// The daemon's alerts for the unattended night (issue 13; README "Alerts"). Fed every event
-// the daemon broadcasts, it turns the configured ones into alerts (suspended, resumed, fault,
+// The daemon's alerts for the unattended night (issue 13; docs/console.md "Alerts"). Fed every
+// event the daemon broadcasts, it turns the configured ones into alerts (suspended, resumed, fault,
 // broken, finished), raises two of its own from the clock (a prompt waiting longer than
 // prompt_after_min, no reading for stall_after_min in a running session), rate-limits them per
 // session (Debouncer) and hands each to every webhook and command.

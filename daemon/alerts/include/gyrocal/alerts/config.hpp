@@ -1,8 +1,8 @@
 #pragma once
-// gyrocald.yaml's `alerts:` section (README "Alerts"): which events alert, the thresholds of
-// the two alerts the daemon raises itself (a prompt waiting, a stall), the rate limit, and
-// where an alert goes (webhooks, commands). Parsed once with the rest of the configuration;
-// every error is an InputError at file:line:column.
+// gyrocald.yaml's `alerts:` section (docs/console.md "Alerts"): which events alert, the thresholds
+// of the two alerts the daemon raises itself (a prompt waiting, a stall), the rate limit, and where
+// an alert goes (webhooks, commands). Parsed once with the rest of the configuration; every error
+// is an InputError at file:line:column.
 
 #include <cstddef>
 #include <set>
@@ -15,7 +15,7 @@ class Node;
 
 namespace gyrocal::alerts {
 
-// The kinds an `on:` list may name, in the README's order.
+// The kinds an `on:` list may name, in the order of docs/console.md "Alerts".
 inline const std::vector<std::string> kAlertKinds = {"suspended", "resumed", "fault", "broken",
                                                      "finished",  "prompt",  "stall"};
 inline constexpr std::size_t kMaxWebhooks = 16;
@@ -24,7 +24,8 @@ inline constexpr std::size_t kMaxUrlBytes = 2048;
 inline constexpr std::size_t kMaxArgs = 64;
 inline constexpr std::size_t kMaxArgBytes = 4096;
 
-// One webhook: an HTTP/1.1 POST of the alert's JSON to `url` (http:// only: README "Alerts").
+// One webhook: an HTTP/1.1 POST of the alert's JSON to `url` (http:// only: docs/console.md
+// "Alerts").
 struct Webhook {
     std::string url;         // as written
     std::string host;        // a name, an IPv4 address, or an IPv6 address without its brackets

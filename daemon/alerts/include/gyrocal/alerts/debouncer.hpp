@@ -1,5 +1,5 @@
 #pragma once
-// The alerts' rate limit (README "Alerts"): per session at most `per_window` alerts in any
+// The alerts' rate limit (docs/console.md "Alerts"): per session at most `per_window` alerts in any
 // sliding window (60 s), summaries included, so a flapping link cannot flood a phone. What is
 // held back is counted by kind and goes out as one summary as soon as the window has room again
 // (before any newer alert, and at most one summary per window), so nothing is silently lost. Pure:

@@ -1,7 +1,7 @@
 #pragma once
-// Where an alert goes (README "Alerts"): a webhook (an HTTP/1.1 POST of its JSON) or a command
-// (run without a shell, the alert in its environment). Both run on the daemon's event loop and
-// never block it; neither throws: a failure is a log line. Boost.Beast stays in the .cpp.
+// Where an alert goes (docs/console.md "Alerts"): a webhook (an HTTP/1.1 POST of its JSON) or a
+// command (run without a shell, the alert in its environment). Both run on the daemon's event loop
+// and never block it; neither throws: a failure is a log line. Boost.Beast stays in the .cpp.
 //
 // Lifecycle: made with the loop, send()/run() any number of times, stop() once (then further
 // calls are ignored). Every method is called on the loop's thread.

@@ -7,10 +7,10 @@
 
 namespace gyrocal::cli {
 
-// Exit codes (README "CLI"): 0 success; 1 an unexpected failure, or the daemon refused a
-// request; 2 bad input or usage (a malformed file, an invalid option, a bad_request reply),
-// with nothing written to standard output; 3 the daemon cannot be reached (or speaks another
-// protocol major).
+// Exit codes (docs/operating.md "The command line"): 0 success; 1 an unexpected failure, or the
+// daemon refused a request; 2 bad input or usage (a malformed file, an invalid option, a
+// bad_request reply), with nothing written to standard output; 3 the daemon cannot be reached (or
+// speaks another protocol major).
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;

@@ -38,7 +38,7 @@ struct DaemonConfig {
     std::filesystem::path socket;
     std::optional<std::string> socket_group;
     std::filesystem::path database;
-    // The web console's tokens (README "Tokens"): their salted hashes. Default: beside the
+    // The web console's tokens (docs/console.md "Tokens"): their salted hashes. Default: beside the
     // journal, `tokens.json` in the database's folder.
     std::filesystem::path tokens_file;
     std::optional<std::filesystem::path> plugins;  // default: PluginRegistry::default_directory()
@@ -51,13 +51,13 @@ struct DaemonConfig {
     double watchdog_stall_s = 120.0;  // a session thread silent this long stops the watchdog pings
     std::size_t subscriber_queue_bytes = 1 << 20;  // a subscriber further behind is dropped
     ClientLimits clients;
-    // `laboratory: FILE`: who issues the certificates (README "Laboratory file"), read and
-    // parsed with the configuration; every session snapshots it at start.
+    // `laboratory: FILE`: who issues the certificates (docs/certificate.md "Laboratory file"), read
+    // and parsed with the configuration; every session snapshots it at start.
     std::optional<station::Laboratory> laboratory;
-    // `http:`: the web console (README "The web console"); no listener without it.
+    // `http:`: the web console (docs/console.md "The web console"); no listener without it.
     std::optional<http::HttpConfig> http;
-    // `alerts:` (README "Alerts"): webhooks and commands for the unattended night; none when
-    // the key is absent.
+    // `alerts:` (docs/console.md "Alerts"): webhooks and commands for the unattended night; none
+    // when the key is absent.
     std::optional<alerts::AlertsConfig> alerts;
 };
 

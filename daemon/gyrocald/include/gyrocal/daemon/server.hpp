@@ -72,11 +72,12 @@ class Server {
     void stop();
 
     const std::vector<StationInfo>& stations() const { return stations_; }
-    // The web console's tokens (README "Tokens"), loaded from config.tokens_file at
+    // The web console's tokens (docs/console.md "Tokens"), loaded from config.tokens_file at
     // construction (an InputError there is the constructor's). On the event loop only.
     tokens::TokenStore& tokens() { return tokens_; }
 
-    // The HTTP front (daemon/http, README "The web console") uses the same verbs as the socket.
+    // The HTTP front (daemon/http, docs/console.md "The web console") uses the same verbs as the
+    // socket.
     using ReplyFn = std::function<void(std::string)>;
     // One control-API request line; its reply line to `done`, at once or later (start, issue).
     void request(std::string_view line, const ReplyFn& done);
@@ -86,8 +87,8 @@ class Server {
     std::size_t subscribe(const std::optional<std::string>& session, EventSink sink,
                           std::string& error);
     void unsubscribe(std::size_t id);
-    // The Prometheus page (README "Metrics"): the live sessions' status, the journal's sessions
-    // and stations, and the commit latency.
+    // The Prometheus page (docs/console.md "Metrics"): the live sessions' status, the journal's
+    // sessions and stations, and the commit latency.
     std::string metrics();
 
   private:
@@ -172,8 +173,9 @@ class Server {
     std::optional<std::chrono::microseconds> watchdog_;
     std::chrono::steady_clock::time_point last_ping_{};
     bool stopping_ = false;
-    double started_unix_s_ = 0.0;             // for the metrics' start time
-    std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is configured (README "Alerts")
+    double started_unix_s_ = 0.0;  // for the metrics' start time
+    std::unique_ptr<alerts::Alerts>
+        alerts_;  // when `alerts:` is configured (docs/console.md "Alerts")
 };
 
 }  // namespace gyrocal::daemon

@@ -1,8 +1,8 @@
 #pragma once
-// What the HTTP front needs of the daemon (README "The web console"): the tokens, the control
-// API's verbs as the socket has them, the event stream, and the metrics. The daemon implements
-// it over its session registry; the tests over a fake. Every call is made on the io_context's
-// thread, and every callback is called on it.
+// What the HTTP front needs of the daemon (docs/console.md "The web console"): the tokens, the
+// control API's verbs as the socket has them, the event stream, and the metrics. The daemon
+// implements it over its session registry; the tests over a fake. Every call is made on the
+// io_context's thread, and every callback is called on it.
 
 #include <cstddef>
 #include <functional>
@@ -14,7 +14,7 @@
 
 namespace gyrocal::http {
 
-// A token's scope (README "Tokens"): each allows what the one before it does, and more.
+// A token's scope (docs/console.md "Tokens"): each allows what the one before it does, and more.
 using tokens::Scope;
 using tokens::to_string;
 
@@ -41,7 +41,7 @@ class Backend {
         std::function<bool(std::string_view kind, std::string_view line)> sink,
         std::string& error) = 0;
     virtual void unsubscribe(std::size_t id) = 0;
-    // The Prometheus text exposition (README "Metrics").
+    // The Prometheus text exposition (docs/console.md "Metrics").
     virtual std::string metrics() = 0;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// gyrocald.yaml `http:` (README "The web console"): where the console listens, its TLS files,
-// and what one client may hold. Off unless the key is given.
+// gyrocald.yaml `http:` (docs/console.md "The web console"): where the console listens, its TLS
+// files, and what one client may hold. Off unless the key is given.
 
 #include <cstdint>
 #include <filesystem>

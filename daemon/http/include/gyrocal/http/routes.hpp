@@ -1,7 +1,7 @@
 #pragma once
-// The console's routes (README "Routes"): a request's method and target mapped to the control
-// verb behind it, the scope it needs and how its reply is shaped. Pure, so the table is tested
-// and fuzzed apart from any socket.
+// The console's routes (docs/console.md "Routes"): a request's method and target mapped to the
+// control verb behind it, the scope it needs and how its reply is shaped. Pure, so the table is
+// tested and fuzzed apart from any socket.
 
 #include <optional>
 #include <string>

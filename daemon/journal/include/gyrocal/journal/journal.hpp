@@ -171,7 +171,7 @@ struct IssuedCertificate {
     std::string xml;  // the DCC; may be empty
 };
 
-// What Journal::verify found on a session's hash chain (README "The journal's chain"). Each
+// What Journal::verify found on a session's hash chain (docs/daemon.md "The journal's chain"). Each
 // observation row (events, readings, committed runs, flags, device_stats, issued_certificates)
 // is one link: chain_seq 1, 2, 3… per session and chain_hash = SHA-256 hex of the previous
 // link's hash and the row's canonical bytes (chain_bytes); link 0 is the session's identity.

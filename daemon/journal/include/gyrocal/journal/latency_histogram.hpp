@@ -1,5 +1,5 @@
 #pragma once
-// A fixed-bucket latency histogram, lock-free (README "Metrics":
+// A fixed-bucket latency histogram, lock-free (docs/console.md "Metrics":
 // gyrocal_journal_commit_duration_seconds). Any thread may observe(): the sessions' threads
 // commit their readings and events, the event loop its own writes; any thread may take a
 // snapshot() (the daemon's loop, for /metrics) while others observe.

@@ -1,7 +1,7 @@
 #pragma once
 // A writer of Prometheus' text exposition format 0.0.4 (prometheus.io/docs/instrumenting/
 // exposition_formats/, "Text format details"): each family once, its `# HELP` and `# TYPE`
-// lines first, then its samples. It holds the project's naming rules (README "Metrics"):
+// lines first, then its samples. It holds the project's naming rules (docs/console.md "Metrics"):
 // every name starts `gyrocal_` and is lowercase snake case, a counter's name ends `_total`
 // and no other's does, a histogram's samples are `_bucket{le}` (cumulative, up to `+Inf`),
 // `_sum` and `_count`.

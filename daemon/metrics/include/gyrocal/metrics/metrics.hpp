@@ -1,6 +1,6 @@
 #pragma once
-// The daemon's /metrics page (README "Metrics"; issue 13), made from values the daemon already
-// has: the bodies of its `status` and `list` replies and the journal's commit histogram. A
+// The daemon's /metrics page (docs/console.md "Metrics"; issue 13), made from values the daemon
+// already has: the bodies of its `status` and `list` replies and the journal's commit histogram. A
 // pure function of its input, so a test renders any state without a daemon.
 //
 // Any JSON is taken: a field missing or of another type leaves out the samples it would make

@@ -25,7 +25,7 @@
 //   issue        session, signatory, operator: string; replaces, correction ("amendment" or
 //                "substitution"), reason: string (a correction names all three)
 //   token_create name: string (at most kMaxTokenNameBytes); scope: "view", "control" or
-//                "admin"; operator: string (optional: the name) (README "Tokens")
+//                "admin"; operator: string (optional: the name) (docs/console.md "Tokens")
 //   token_list   —
 //   token_revoke name: string
 //
@@ -52,8 +52,8 @@ namespace gyrocal::control {
 // Objects and arrays a request may nest: a request is one flat object, so this is only a bound
 // on what a hostile line can make the parser and the DOM hold.
 inline constexpr std::size_t kMaxRequestDepth = 64;
-// A web console token's name (README "Tokens"): tokens::kMaxNameBytes, which the daemon checks
-// again.
+// A web console token's name (docs/console.md "Tokens"): tokens::kMaxNameBytes, which the daemon
+// checks again.
 inline constexpr std::size_t kMaxTokenNameBytes = 64;
 
 enum class Verb {
@@ -164,8 +164,8 @@ struct IssueRequest {
     bool operator==(const IssueRequest&) const = default;
 };
 
-// A bearer token for the web console (README "Tokens"), shown once in the reply. The scope is
-// checked here to be one of the three; the name's rules are the token store's.
+// A bearer token for the web console (docs/console.md "Tokens"), shown once in the reply. The scope
+// is checked here to be one of the three; the name's rules are the token store's.
 struct TokenCreateRequest {
     std::string name;
     std::string scope;                         // "view", "control" or "admin"

@@ -1,7 +1,7 @@
 #pragma once
-// The web console's bearer tokens (README "The web console" > "Tokens"): a token has a name,
-// a scope and the operator it acts as; the daemon keeps, in the tokens file, only their salted
-// SHA-256 hashes.
+// The web console's bearer tokens (docs/console.md "The web console" > "Tokens"): a token has a
+// name, a scope and the operator it acts as; the daemon keeps, in the tokens file, only their
+// salted SHA-256 hashes.
 //
 // A token is "gct_" + 8 lowercase hex digits (its id) + "_" + 43 base64url characters (32
 // bytes from RAND_bytes), 56 characters in all. It is shown once, by create(); the store keeps
@@ -42,8 +42,9 @@ inline constexpr std::size_t kMaxOperatorBytes = 256;  // as the control API's n
 inline constexpr std::size_t kMaxDepth = 8;            // the format needs 3
 inline constexpr std::size_t kTokenChars = 56;         // 4 + 8 + 1 + 43
 
-// What a token may do (README "Tokens"): view every GET; control also start, pause, resume,
-// abort and confirm as its operator; admin also issue. Each scope includes the ones before it.
+// What a token may do (docs/console.md "Tokens"): view every GET; control also start, pause,
+// resume, abort and confirm as its operator; admin also issue. Each scope includes the ones before
+// it.
 enum class Scope { view, control, admin };
 
 std::string_view to_string(Scope scope);

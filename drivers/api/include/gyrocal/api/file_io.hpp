@@ -12,7 +12,7 @@
 // the next start after a power cut, sees the old file or the whole new one, never half; on a
 // failure the temporary is removed and the target untouched. With `mode` the temporary, and
 // so the file, gets exactly those permissions (fchmod, whatever the umask or a stale
-// temporary's mode), before a byte is written: the tokens file is 0600 (README "Tokens").
+// temporary's mode), before a byte is written: the tokens file is 0600 (docs/console.md "Tokens").
 
 #include <cstddef>
 #include <cstdint>

@@ -62,8 +62,8 @@ struct StationDocument {
 StationDevices load_station_devices(const StationDocument& station, const PluginRegistry& registry,
                                     Clock& clock, std::shared_ptr<spdlog::logger> log = nullptr);
 
-// The trigger contract (README "Trigger contract"): makes every trigger reach what it must.
-// A station without a trigger gets a HostTrigger named "trigger" (the DAQ's own software
+// The trigger contract (docs/devices.md "Trigger contract"): makes every trigger reach what it
+// must. A station without a trigger gets a HostTrigger named "trigger" (the DAQ's own software
 // trigger is then the trigger). Attached to the trigger, in this order: the DAQ's software
 // trigger when the medium does not reach the DAQ (a host timer), then the table's latch
 // request when its latch is `command`. A `hardware` latch is wired outside the host; `none`

@@ -1,6 +1,6 @@
 #pragma once
-// The trigger (DESIGN "Devices", README "Trigger contract"): fires one trigger or a train at a
-// period; each has an id (1…65535, then 1 again: the CAN and serial links carry 16 bits) and a
+// The trigger (DESIGN "Devices", docs/devices.md "Trigger contract"): fires one trigger or a train
+// at a period; each has an id (1…65535, then 1 again: the CAN and serial links carry 16 bits) and a
 // timestamp, and reaches the DAQ over its medium (a serial modem-line pulse, a CAN SYNC frame)
 // or, for a host timer, through the DAQ's software trigger. Whatever the medium, a fire then
 // calls every attached target in order: the devices the medium does not reach (the DAQ under

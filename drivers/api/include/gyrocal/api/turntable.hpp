@@ -47,7 +47,7 @@ class AxisPointer {
     virtual Result<void> set_pointing(Pointing pointing) = 0;
 };
 
-// How the table's position is latched at a trigger (README "Trigger contract"), the driver
+// How the table's position is latched at a trigger (docs/devices.md "Trigger contract"), the driver
 // section's `latch:`:
 //   command   the host asks for it: at each trigger the station sends the controller a latch
 //             request under the trigger's id (Modbus command 9, line protocol TRG);

@@ -18,10 +18,10 @@
 
 namespace gyrocal {
 
-// Limits on any YAML the project reads (issue 14; README "`gyrocal validate` and procedure
-// files"), so that a hostile or broken file is refused at file:line:column, quickly and in
-// little memory, instead of overflowing the stack or exhausting memory. The largest shipped
-// file (config/protocols/turntable-modbus.yaml) has 3.2 KB and 268 nodes; the deepest
+// Limits on any YAML the project reads (issue 14; docs/procedures.md "`gyrocal validate` and
+// procedure files"), so that a hostile or broken file is refused at file:line:column, quickly and
+// in little memory, instead of overflowing the stack or exhausting memory. The largest shipped file
+// (config/protocols/turntable-modbus.yaml) has 3.2 KB and 268 nodes; the deepest
 // (procedures/clause7/zero-stability.yaml) nests 9 levels.
 //
 // Bytes of one file or text, 300 times the largest. Read no further: 50 MB of steps are

@@ -1,6 +1,6 @@
 #pragma once
 // Raw readings of a calibration session, one row per reading, in the format `gyrocal analyze`
-// reads and `gyrocal run` writes (README "Raw data CSV"):
+// reads and `gyrocal run` writes (docs/metrology.md "Raw data CSV"):
 //
 //   item,repeat,rate_deg_s,pointing,point_deg,t_s,table_deg,gyro_counts,gyro_deg[,flags]
 //
@@ -15,8 +15,8 @@
 //                sequence the reading belongs to.
 
 #include <array>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
@@ -48,7 +48,7 @@ inline constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
     "item", "repeat",    "rate_deg_s",  "pointing", "point_deg",
     "t_s",  "table_deg", "gyro_counts", "gyro_deg"};
 
-// The flags a station raises for one reading (README "Trigger contract"), the only words a
+// The flags a station raises for one reading (docs/devices.md "Trigger contract"), the only words a
 // raw.csv `flags` cell may hold.
 inline constexpr std::array<std::string_view, 5> kReadingFlagCodes = {
     "sample_retried", "frames_lost", "gyro_warmup", "table_unlatched", "table_not_in_position"};

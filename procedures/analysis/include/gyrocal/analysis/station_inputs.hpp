@@ -1,7 +1,7 @@
 #pragma once
 // The station parameters that enter the analysis: the Type B inputs of the Appendix A budget
 // and the site latitude for the Earth-rate correction of 7.1. They live in the station config
-// (YAML), under the keys documented in the README:
+// (YAML), under the keys documented in gyrocal-station(5):
 //
 //   site:      { latitude_deg: 39.9 }
 //   turntable: { mpe_arcsec: 0.10, positive_rotation: right-handed }

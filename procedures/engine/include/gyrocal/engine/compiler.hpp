@@ -6,8 +6,9 @@
 // procedure never takes, a spec bound the station cannot meet), and each limit of limits.hpp
 // and of the YAML reader at the place it is passed (a refused budget ends the compile).
 //
-// The language (README "Procedure files"): a file is a mapping with `procedure`, `spec_clause`,
-// `title`, `requires`, `parameters`, `steps` and `analysis`; each step is a one-key mapping:
+// The language (docs/procedures.md "`gyrocal validate` and procedure files"): a file is a mapping
+// with `procedure`, `spec_clause`, `title`, `requires`, `parameters`, `steps` and `analysis`; each
+// step is a one-key mapping:
 //   move_to {angle, rate, max_time?}   move_by {angle, rate, max_time?}
 //   zero: [turntable, gyro]            settle: <time>            dwell: <time>
 //   sample {item: K|Bs|E, point?, average?, max_delay?}

@@ -1,7 +1,7 @@
 #pragma once
-// The procedure engine's limits (issue 14; README "`gyrocal validate` and procedure files"):
-// a hostile or careless procedure is refused at file:line:column with the limit stated, before
-// it can overflow the stack or spend the machine's memory and time. The limits on any YAML
+// The procedure engine's limits (issue 14; docs/procedures.md "`gyrocal validate` and procedure
+// files"): a hostile or careless procedure is refused at file:line:column with the limit stated,
+// before it can overflow the stack or spend the machine's memory and time. The limits on any YAML
 // the project reads (file size, nesting, alias expansion) are in gyrocal/api/yaml_reader.hpp.
 //
 // Each has a wide margin over the real clause 7 campaign, procedures/clause7/full.yaml: 7

@@ -27,7 +27,7 @@
 
 namespace gyrocal::engine {
 
-// What a sample reads (README "Raw data CSV"): K (7.1 counts), Bs (7.3 gyro at rest),
+// What a sample reads (docs/metrology.md "Raw data CSV"): K (7.1 counts), Bs (7.3 gyro at rest),
 // E (7.4–7.7 gyro and table at a calibration point).
 enum class Item { K, Bs, E };
 std::string_view to_string(Item item);

@@ -14,7 +14,8 @@ struct ItemUncertainty {
     double k = 2.0;  // coverage factor (2, or t_95(ν_eff) where Welch–Satterthwaite is asked)
     double expanded = 0.0;  // U = k·u, unrounded (reported rounded up to two digits)
     double nu_eff = std::numeric_limits<double>::infinity();
-    // One sentence a customer reads: what the uncertainty covers (README and the certificate).
+    // One sentence a customer reads: what the uncertainty covers (docs/metrology.md and the
+    // certificate).
     std::string model;
 };
 

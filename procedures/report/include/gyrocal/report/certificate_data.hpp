@@ -27,7 +27,8 @@ struct Signatory {
     std::string function;  // e.g. "technical manager"
 };
 
-// The laboratory that issues the certificate (the laboratory file, README "Laboratory file").
+// The laboratory that issues the certificate (the laboratory file, docs/certificate.md "Laboratory
+// file").
 struct LaboratoryIdentity {
     std::string name;
     std::string address;

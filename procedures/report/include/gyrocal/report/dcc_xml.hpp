@@ -3,7 +3,8 @@
 // (https://ptb.de/dcc/v3.2.1/), with its quantities in D-SI 2.1.0 (https://ptb.de/si/v2.1.0/).
 // It states what the PDF states (certificate_pdf.hpp), from the same CertificateInput, and
 // carries the PDF itself, base64, as its dcc:document. data/dcc/ holds the schemas it is
-// valid against (installed to share/gyrocal/dcc; README "Digital Calibration Certificate").
+// valid against (installed to share/gyrocal/dcc; docs/certificate.md "Digital Calibration
+// Certificate").
 //
 // A pure function: no I/O, no clock; the same input gives the same bytes. Any thread.
 

@@ -1,6 +1,6 @@
 #pragma once
-// The laboratory model: the laboratory file (README "Laboratory file") read once and parsed
-// once into one value, for the certificate's issuer (17025 7.8.2.1 b), its numbering and its
+// The laboratory model: the laboratory file (docs/certificate.md "Laboratory file") read once and
+// parsed once into one value, for the certificate's issuer (17025 7.8.2.1 b), its numbering and its
 // signatories (7.8.2.1 o). A session snapshots the text at start, as it does the station's.
 //
 //   laboratory:

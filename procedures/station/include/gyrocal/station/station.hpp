@@ -6,7 +6,7 @@
 // `validate` and `analyze`, and the daemon's probe, `start`, `--check` and sessions. A
 // session builds its value from the journal's snapshot of the text, never from the file.
 //
-// The schema (README "Station file"), each key read by one owner:
+// The schema (docs/station.md "Station file"), each key read by one owner:
 //   station:     { name, id, location }                        this model
 //   site:        { latitude_deg (analysis), name }
 //   turntable:   { mpe_arcsec (analysis), max_rate_deg_s, accel_deg_s2, pointing_time_s,

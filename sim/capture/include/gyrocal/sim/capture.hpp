@@ -1,7 +1,7 @@
 #pragma once
 // A capture: every wire exchange of one simulated device, as text a person can read and diff
-// (README "Record and replay"), after gpsd's test/daemon/*.log. A provenance header, then one
-// line a read from the wire:
+// (docs/simulator.md "Record and replay"), after gpsd's test/daemon/*.log. A provenance header,
+// then one line a read from the wire:
 //
 //   # gyrocal capture 1
 //   # device: turntable

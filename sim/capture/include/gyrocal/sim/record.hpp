@@ -1,6 +1,6 @@
 #pragma once
-// Recording (`gyrocal-sim --record DIR`, README "Record and replay"): every protocol server
-// runs as it always does, on a private endpoint, and a WireTap stands on the endpoint the
+// Recording (`gyrocal-sim --record DIR`, docs/simulator.md "Record and replay"): every protocol
+// server runs as it always does, on a private endpoint, and a WireTap stands on the endpoint the
 // configuration names. The tap forwards every byte both ways unchanged and writes each read
 // to the device's capture (gyrocal/sim/capture.hpp). The servers' protocol logic and fault
 // injection are untouched: what the tap sees is what went over the wire.

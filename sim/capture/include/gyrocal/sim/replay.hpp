@@ -1,6 +1,6 @@
 #pragma once
-// Replay (`gyrocal-sim --replay DIR`, README "Record and replay"): one capture served back on
-// the endpoint it was recorded on, after gpsd's gpsfake. The capture is one ordered script
+// Replay (`gyrocal-sim --replay DIR`, docs/simulator.md "Record and replay"): one capture served
+// back on the endpoint it was recorded on, after gpsd's gpsfake. The capture is one ordered script
 // for the whole link (every connection of it, as a CAN bus is one medium):
 //
 //   `+ N`       waits for the Nth connection to be accepted;

@@ -22,7 +22,7 @@
 
 namespace gyrocal::sim {
 
-// The status bits as README "Protocols" defines them.
+// The status bits as docs/protocols.md "Protocols" defines them.
 struct TurntableStatus {
     bool ready = true;  // accepts a motion command now: remote, no fault, at rest, not re-pointing
     bool moving = false;  // the axis turns (a move, a spin, braking) or a stalled move is pending

@@ -1,6 +1,6 @@
 #pragma once
-// The turntable over its ASCII line protocol on a pty (README "Protocols"): one checksummed
-// request line, one checksummed reply line (protocol/line_protocol.hpp frames them).
+// The turntable over its ASCII line protocol on a pty (docs/protocols.md "Protocols"): one
+// checksummed request line, one checksummed reply line (protocol/line_protocol.hpp frames them).
 //
 //   IDN?                  → IDN gyrocal-sim turntable
 //   POS?                  → POS <position_deg> <rate_deg_s> <status_hex> <time_s>

@@ -1,8 +1,8 @@
 #pragma once
-// `can-sync-trigger`: a TriggerTimer whose trigger is a SYNC frame on the CAN bus (README "Gyro
-// DAQ on CAN": sync_id, trigger id u16 LE), on its own carrier connection. Every device on the
-// bus that listens to SYNC latches at once: the gyro DAQ its sample, the table (where it
-// listens) its position. The wire carries the low 16 bits of the trigger id.
+// `can-sync-trigger`: a TriggerTimer whose trigger is a SYNC frame on the CAN bus
+// (docs/protocols.md "Gyro DAQ on CAN": sync_id, trigger id u16 LE), on its own carrier connection.
+// Every device on the bus that listens to SYNC latches at once: the gyro DAQ its sample, the table
+// (where it listens) its position. The wire carries the low 16 bits of the trigger id.
 //
 // Lifecycle (Device): connect() opens the carrier; disconnect() closes it. A failed send is a
 // lost link: the device goes to `fault` and connect() opens a fresh carrier. Ids come from

@@ -1,5 +1,5 @@
 #pragma once
-// `socketcan-gyro`: the gyro DAQ on a CAN bus (README "Gyro DAQ on CAN",
+// `socketcan-gyro`: the gyro DAQ on a CAN bus (docs/protocols.md "Gyro DAQ on CAN",
 // protocol/gyro_can.hpp), over a CanCarrier: SocketCAN on a station, the socket carriers of
 // gyrocal-sim in tests.
 //

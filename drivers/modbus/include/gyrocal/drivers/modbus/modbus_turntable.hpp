@@ -1,7 +1,7 @@
 #pragma once
 // `modbus-turntable`: a turntable controller over Modbus TCP or RTU whose holding registers are
-// laid out by a register map (config/protocols/turntable-modbus.yaml and README "Protocols"),
-// addressed by field name only, so a vendor's controller is a new YAML file.
+// laid out by a register map (config/protocols/turntable-modbus.yaml and docs/protocols.md
+// "Protocols"), addressed by field name only, so a vendor's controller is a new YAML file.
 //
 // Reads: status (bit 0 ready, 1 moving, 2 in position, 3 fault, 4 e-stop, 5 remote, 6
 // re-pointing) and fault_code, position_deg, pointing, the latch fields, the limits. Commands:
@@ -35,7 +35,7 @@ struct TurntableConfig {
     std::optional<LatchMode> latch;
 };
 
-// Command codes of cmd_code (README "Protocols").
+// Command codes of cmd_code (docs/protocols.md "Protocols").
 enum class TableCommand : std::uint16_t {
     move_to = 1,
     move_by = 2,

@@ -1,5 +1,5 @@
 #pragma once
-// `serial-turntable`: a turntable controller speaking the ASCII line protocol (README
+// `serial-turntable`: a turntable controller speaking the ASCII line protocol (docs/protocols.md
 // "Protocols", protocol/line_protocol.hpp) over a serial port.
 //
 // Every request is one checksummed line and waits at most `timeout_ms` (real time: the serial
