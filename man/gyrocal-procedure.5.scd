@@ -47,8 +47,9 @@ time.
 
 *analysis*
 	*items*: the items a session analyses, among *K*, *Kl*, *Bs*, *E*, *R*, *Cv*, *Cg* (without
-	it every reading is analysed); *consistency*: *from-reference* or *range*, the formula of
-	Cv and Cg.
+	it every reading is analysed).
+
+	*consistency*: *from-reference* or *range*, the formula of Cv and Cg.
 
 # STEPS
 
@@ -92,9 +93,14 @@ Each step is a mapping with one key.
 	degC/h*, *humidity: 30 % .. 75 %*.
 
 *earth_rate_compensation: {}*
-	Clause 7: the instrument's Earth-rate compensation for the pointing in effect, by the
-	station's *gyro.earth_rate_compensation*; skipped when the last one was for the same
-	pointing.
+	Clause 7: the instrument's Earth-rate compensation for the pointing in effect, between
+	runs, by the station's *gyro.earth_rate_compensation*: the operator sets it (*operator*:
+	a prompt stating the Earth rate along the axis at the site), the instrument tracks it
+	itself (*automatic*, recorded), or there is none (*none*, flagged
+	*earth_rate_uncompensated*). Skipped when the last one was for the same pointing.
+	Recorded in the results' *records* and on the certificate's page 2;
+	_zero-stability.yaml_ has it before 7.3 and _position-deviation.yaml_ after each
+	re-pointing.
 
 # VALUES AND EXPRESSIONS
 

@@ -36,8 +36,10 @@ came from the station or from Appendix A.
 	certificate states): text.
 
 *site:*
-	*name*: text. *latitude_deg*: in [-90, 90]; enables the Earth-rate correction of 7.1,
-	and is the simulator's latitude.
+	*name*: text.
+
+	*latitude_deg*: in [-90, 90]; enables the Earth-rate correction of 7.1, and is the
+	simulator's latitude.
 
 *turntable:*
 	*mpe_arcsec*
@@ -96,11 +98,16 @@ came from the station or from Appendix A.
 
 *trigger:*
 	*driver*: the trigger's driver. Without a *trigger:* the host makes one
-	(*host-trigger*). The timer's identity as a standard: the keys of the turntable's.
+	(*host-trigger*).
+
+	*manufacturer*, *model*, *serial*, *certificate*, *calibrated_by*, *due*
+		The timer's identity as a standard, as the turntable's.
 
 *environment:*
-	*driver*: the temperature and humidity sensor's driver. Its identity as a standard:
-	the keys of the turntable's.
+	*driver*: the temperature and humidity sensor's driver.
+
+	*manufacturer*, *model*, *serial*, *certificate*, *calibrated_by*, *due*
+		The sensor's identity as a standard, as the turntable's.
 
 *procedure:*
 	*max_read_delay_s*: in (0, 86400]; Appendix A's 0.5 min by default.
@@ -135,17 +142,22 @@ came from the station or from Appendix A.
 		*temperature_swing_period_s*, *humidity_pct*, *humidity_drift_pct_h*.
 
 	*servers*
-		For *gyrocal-sim*(1): *bind* (loopback only), *modbus_tcp: {enabled, port}*,
-		*modbus_rtu: {enabled}*, *turntable_unit_id*, *line: {enabled}*, *can: {enabled,
-		carrier: socketpair|unix|socketcan, interface}*, *serial_gyro: {enabled}*,
-		*env_rtu: {enabled, unit_id}*, *turntable_map*, *env_map*, *gyro_can_layout*
-		(default _protocols/\*.yaml_ beside the file).
+		For *gyrocal-sim*(1):
+
+		*bind* (loopback only), *turntable_unit_id*, *turntable_map*, *env_map*,
+		*gyro_can_layout* (the three maps default to _protocols/\*.yaml_ beside the file),
+		*modbus_tcp: {enabled, port}*, *modbus_rtu: {enabled}*, *line: {enabled}*,
+		*can: {enabled, carrier, interface}*, *serial_gyro: {enabled}*,
+		*env_rtu: {enabled, unit_id}*; *carrier* is socketpair, unix or socketcan.
 
 	*faults*
-		Per link (*modbus_tcp*, *modbus_rtu*, *line*, *can*, *serial_gyro*, *env_rtu*):
-		*drop_replies*, *delay_ms*, *corrupt_replies*, *exception_replies*,
-		*garbage_replies*, *close_next*, *silent*, *lose_frames*, *error_frames*. And
-		*counter_before_wrap*, *estop_pressed*, and in station time
+		Faults present from the start, and faults in station time:
+
+		*modbus_tcp*, *modbus_rtu*, *line*, *can*, *serial_gyro*, *env_rtu* (per link)
+			*drop_replies*, *delay_ms*, *corrupt_replies*, *exception_replies*,
+			*garbage_replies*, *close_next*, *silent*, *lose_frames*, *error_frames*.
+
+		*counter_before_wrap*, *estop_pressed*,
 		*temperature_excursion: {start_s, delta_c, ramp_s, hold_s}*,
 		*humidity_excursion: {start_s, delta_pct, ramp_s, hold_s}*, *link_loss: [{device,
 		start_s, duration_s}]*, *gyro_status: [{status: warmup|fault|lose_frame, start_s,
@@ -260,11 +272,13 @@ _file:line:column_).
 
 *laboratory:*
 	*name* (required), *address*, *accreditation* (printed beside the name),
-	*traceability* (the traceability statement; absent: the station's default), each text
-	of at most 256 bytes (traceability 2,000) without control characters;
-	*certificate_number*: the numbering, text with *{year}* (of issue), *{serial}* (the
-	journal's n-th issued certificate, required) or *{serial:N}* (zero-padded to N digits,
-	1 to 9); default *{serial:6}*.
+	*traceability* (the traceability statement; absent: the station's default)
+		Each text of at most 256 bytes (traceability 2,000) without control characters.
+
+	*certificate_number*
+		The numbering, text with *{year}* (of issue), *{serial}* (the journal's n-th issued
+		certificate, required) or *{serial:N}* (zero-padded to N digits, 1 to 9); default
+		*{serial:6}*.
 
 *signatories:*
 	A list of at most 64 *{name, function}*, none named twice: those who may issue a

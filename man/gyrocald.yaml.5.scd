@@ -63,7 +63,7 @@ type or out of range. Relative paths resolve against the file's folder.
 		Default *info*.
 
 	*sink:* *journald* | *stderr* | *file*
-		*journald*: the systemd journal, with structured fields (*journalctl -u
+		With *journald* the systemd journal, with structured fields (*journalctl -u
 		gyrocald*); *stderr*: standard error (under systemd, the journal too, without the
 		fields); *file*: the file *file*, rotated. Default *stderr*; the installed file
 		sets *journald*.

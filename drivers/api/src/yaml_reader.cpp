@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "gyrocal/api/file_io.hpp"
+#include "gyrocal/api/key_census.hpp"
 
 namespace gyrocal {
 
@@ -301,7 +302,28 @@ void YamlMapReader::skip(std::string_view key) {
     known_.emplace(key);
 }
 
+namespace {
+KeyCensus& key_census() {
+    static KeyCensus census;
+    return census;
+}
+}  // namespace
+
+void set_key_census(KeyCensus census) {
+    key_census() = std::move(census);
+}
+
+void report_key_census(const std::string& mapping, const std::vector<std::string>& keys) {
+    if (key_census()) {
+        key_census()(mapping, keys);
+    }
+}
+
 void YamlMapReader::reject_unknown() {
+    // Before the mapping is looked at: an absent section's reader knows its keys all the same.
+    if (key_census()) {
+        key_census()(prefix_, std::vector<std::string>(known_.begin(), known_.end()));
+    }
     if (!valid_ || !map_.IsMap()) {
         return;
     }

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "gyrocal/api/key_census.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/engine/expression.hpp"
@@ -155,6 +156,7 @@ class Compiler {
     // Checks a step's mapping: unknown and duplicate keys. False when it is not a mapping.
     bool check_map(const FileInfo& f, const YAML::Node& node, const std::string& field,
                    const std::vector<std::string>& allowed) {
+        report_key_census(field, allowed);  // the manual's keys are these (tests/unit/docs)
         if (!node.IsMap()) {
             error(f, node, field, "expected a mapping with keys: " + join(allowed));
             return false;
@@ -434,6 +436,7 @@ class Compiler {
                       "one step per list item: found " + std::to_string(item.size()) +
                           " keys (start each step with '- ')");
             }
+            report_key_census(at, kStepNames);  // a step's name is its one key
             for (const auto& kv : item) {
                 const std::string name = kv.first.Scalar();
                 if (std::find(kStepNames.begin(), kStepNames.end(), name) == kStepNames.end()) {
