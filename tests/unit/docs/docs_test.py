@@ -126,7 +126,8 @@ def citations_resolve(root):
                       r'((?:[^"\\\n]|\n' + lead + r')+?)\\?"')
     problems, count, old = [], 0, []
     for rel in files:
-        if rel.startswith(("tests/fuzz/corpus/", "docs/", "data/dcc/")) or \
+        # (This test and docs/index.md describe the form, with FILE and Section as placeholders.)
+        if rel.startswith(("tests/fuzz/corpus/", "docs/", "data/dcc/", "tests/unit/docs/")) or \
                 rel.endswith("README.md"):
             continue
         path = os.path.join(root, rel)
