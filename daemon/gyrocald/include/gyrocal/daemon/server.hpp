@@ -173,9 +173,8 @@ class Server {
     std::optional<std::chrono::microseconds> watchdog_;
     std::chrono::steady_clock::time_point last_ping_{};
     bool stopping_ = false;
-    double started_unix_s_ = 0.0;  // for the metrics' start time
-    std::unique_ptr<alerts::Alerts>
-        alerts_;  // when `alerts:` is configured (docs/console.md "Alerts")
+    double started_unix_s_ = 0.0;             // for the metrics' start time
+    std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is set (docs/console.md "Alerts")
 };
 
 }  // namespace gyrocal::daemon
