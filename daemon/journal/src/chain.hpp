@@ -1,0 +1,69 @@
+#pragma once
+// The session's hash chain (issue 12, ISO/IEC 17025 7.5; README "The journal's chain"), private
+// to daemon/journal: which tables are chained and how their rows are encoded, link 0 (the
+// session's identity), linking a row as it is written, and recomputing the whole chain
+// (Journal::verify). Called inside the transaction (or read snapshot) of the Journal member that
+// uses them, on that Journal's thread.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gyrocal/journal/journal.hpp"
+#include "sqlite.hpp"
+
+namespace gyrocal::journal::detail {
+
+// A chained table: every column but chain_hash, in the order they are encoded, and how a row is
+// named in a report.
+struct ChainTable {
+    const char* name;
+    const char* columns;
+    const char* key;  // an SQL expression
+};
+inline constexpr std::array<ChainTable, 6> kChainTables{{
+    {"events", "id, session_id, seq, kind, reason, station_time_s, wall_time, chain_seq",
+     "CAST(id AS TEXT)"},
+    {"readings",
+     "id, session_id, run_key, reading_index, trigger_id, station_time_s, host_time, item, "
+     "repeat, rate_deg_s, pointing, point_deg, t_s, table_deg, gyro_counts, gyro_deg, "
+     "temperature_c, humidity_pct, flags, chain_seq",
+     "CAST(id AS TEXT)"},
+    {"runs",
+     "session_id, run_key, run_index, state, started_at, committed_at, end_station_time_s, "
+     "chain_seq",
+     "'''' || run_key || ''''"},
+    {"flags", "id, session_id, run_key, code, message, chain_seq", "CAST(id AS TEXT)"},
+    {"device_stats",
+     "id, session_id, run_key, role, device, requests, errors, timeouts, retries, reconnects, "
+     "frames_lost, frames_duplicate, frames_late, garbage, bad_checksums, last_error, chain_seq",
+     "CAST(id AS TEXT)"},
+    {"issued_certificates",
+     "serial, number, session_id, signatory, signatory_function, issued_by, issued_at, "
+     "replaces, correction, reason, pdf, xml, chain_seq",
+     "CAST(serial AS TEXT)"},
+}};
+enum ChainTableIndex : std::size_t { kEvents, kReadings, kRuns, kFlags, kDeviceStats, kIssued };
+
+// Link 0: chain_link(64 zeros, the session's identity); nullopt for an unknown session.
+std::optional<std::string> session_genesis(sqlite3* db, const std::filesystem::path& path,
+                                           std::string_view id);
+
+// Sets the session's genesis and makes it the head (chain 0).
+void start_chain(sqlite3* db, const std::filesystem::path& path, std::string_view id);
+
+// Makes the row `rowid` of `table` the session's next link and moves the head to it; inside
+// the transaction that wrote the row.
+void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,
+              std::int64_t rowid, std::string_view session_id);
+
+// Recomputes the session's chain inside one read snapshot (Journal::verify).
+ChainReport verify_chain(sqlite3* db, const std::filesystem::path& path,
+                         std::string_view session_id);
+
+}  // namespace gyrocal::journal::detail

@@ -1,0 +1,298 @@
+#include "schema.hpp"
+
+#include <algorithm>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "chain.hpp"
+#include "sqlite.hpp"
+
+namespace gyrocal::journal::detail {
+
+namespace {
+
+// Version 1 of the schema. The CHECKs mirror the enums of journal.hpp.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE sessions (
+    id                 TEXT PRIMARY KEY NOT NULL,
+    state              TEXT NOT NULL CHECK (state IN ('created', 'running', 'paused',
+                           'suspended', 'finished', 'aborted', 'broken')),
+    station_file       TEXT NOT NULL,
+    station_sha256     TEXT NOT NULL,
+    station_snapshot   TEXT NOT NULL,
+    procedure_file     TEXT NOT NULL,
+    procedure_sha256   TEXT NOT NULL,
+    procedure_snapshot TEXT NOT NULL,
+    instrument_model   TEXT NOT NULL,
+    instrument_serial  TEXT NOT NULL,
+    operator           TEXT NOT NULL,
+    unattended         INTEGER NOT NULL CHECK (unattended IN (0, 1)),
+    created_at         TEXT NOT NULL,
+    updated_at         TEXT NOT NULL,
+    state_reason       TEXT NOT NULL DEFAULT '',
+    broken_reason      TEXT
+);
+CREATE TABLE events (
+    id             INTEGER PRIMARY KEY,
+    session_id     TEXT NOT NULL REFERENCES sessions (id),
+    seq            INTEGER NOT NULL CHECK (seq >= 1),
+    kind           TEXT NOT NULL CHECK (kind IN ('start', 'step', 'pause', 'suspend', 'resume',
+                       'fault', 'prompt', 'confirm', 'abort', 'finish', 'broken')),
+    reason         TEXT NOT NULL DEFAULT '',
+    station_time_s REAL,
+    wall_time      TEXT NOT NULL,
+    UNIQUE (session_id, seq)
+);
+CREATE TABLE runs (
+    session_id   TEXT NOT NULL REFERENCES sessions (id),
+    run_key      TEXT NOT NULL,
+    run_index    INTEGER NOT NULL CHECK (run_index >= 0),
+    state        TEXT NOT NULL CHECK (state IN ('started', 'committed')),
+    started_at   TEXT NOT NULL,
+    committed_at TEXT,
+    PRIMARY KEY (session_id, run_key)
+);
+CREATE TABLE readings (
+    id             INTEGER PRIMARY KEY,
+    session_id     TEXT NOT NULL,
+    run_key        TEXT NOT NULL,
+    reading_index  INTEGER NOT NULL CHECK (reading_index >= 0),
+    trigger_id     INTEGER NOT NULL CHECK (trigger_id >= 0),
+    station_time_s REAL,
+    host_time      TEXT NOT NULL,
+    item           TEXT NOT NULL CHECK (item IN ('K', 'Bs', 'E')),
+    repeat         INTEGER,
+    rate_deg_s     REAL,
+    pointing       TEXT CHECK (pointing IN ('up', 'north', 'south', 'east', 'west')),
+    point_deg      REAL,
+    t_s            REAL,
+    table_deg      REAL,
+    gyro_counts    INTEGER,  -- the mean of the latched counts; SQLite keeps a fraction as REAL
+    gyro_deg       REAL,
+    UNIQUE (session_id, reading_index),
+    FOREIGN KEY (session_id, run_key) REFERENCES runs (session_id, run_key)
+);
+CREATE INDEX readings_by_run ON readings (session_id, run_key);
+CREATE TABLE results (
+    session_id   TEXT PRIMARY KEY NOT NULL REFERENCES sessions (id),
+    results_json TEXT NOT NULL
+);
+CREATE TABLE certificates (
+    session_id TEXT PRIMARY KEY NOT NULL REFERENCES sessions (id),
+    pdf        BLOB NOT NULL
+);
+PRAGMA user_version = 1;
+)sql";
+// Version 2: what a resumed session needs to make the same certificate as an uninterrupted
+// one: the station time each run ended at (a virtual clock is moved back there), the
+// laboratory with each reading (the certificate's conditions), and the flags raised, kept
+// with their run (a discarded run's never appear).
+constexpr const char* kMigrationV2 = R"sql(
+ALTER TABLE runs ADD COLUMN end_station_time_s REAL;
+ALTER TABLE readings ADD COLUMN temperature_c REAL;
+ALTER TABLE readings ADD COLUMN humidity_pct REAL;
+CREATE TABLE flags (
+    id         INTEGER PRIMARY KEY,
+    session_id TEXT NOT NULL REFERENCES sessions (id),
+    run_key    TEXT,
+    code       TEXT NOT NULL,
+    message    TEXT NOT NULL
+);
+PRAGMA user_version = 2;
+)sql";
+// Version 3: each committed run's device statistics (issue 10), one row per device, and each
+// reading's flags (raw.csv's flags column).
+constexpr const char* kMigrationV3 = R"sql(
+CREATE TABLE device_stats (
+    id               INTEGER PRIMARY KEY,
+    session_id       TEXT NOT NULL REFERENCES sessions (id),
+    run_key          TEXT NOT NULL,
+    role             TEXT NOT NULL,
+    device           TEXT NOT NULL,
+    requests         INTEGER NOT NULL,
+    errors           INTEGER NOT NULL,
+    timeouts         INTEGER NOT NULL,
+    retries          INTEGER NOT NULL,
+    reconnects       INTEGER NOT NULL,
+    frames_lost      INTEGER NOT NULL,
+    frames_duplicate INTEGER NOT NULL,
+    frames_late      INTEGER NOT NULL,
+    garbage          INTEGER NOT NULL,
+    bad_checksums    INTEGER NOT NULL,
+    last_error       TEXT NOT NULL
+);
+CREATE INDEX device_stats_by_session ON device_stats (session_id, id);
+ALTER TABLE readings ADD COLUMN flags TEXT;  -- the reading's flag codes joined by ';'
+PRAGMA user_version = 3;
+)sql";
+// Version 4 (issue 12, ISO/IEC 17025 7.5 and 7.8.8): a hash chain per session over every row
+// that records an observation or an event (chain_seq, chain_hash; the session keeps its first
+// link, chain_genesis, and its head), the certificates issued, the session's customer,
+// laboratory, overrides and language, and the event kinds override, issue and reanalyse (the
+// events table is rebuilt: SQLite cannot change a CHECK). Journal::open then links the old rows,
+// in the order they were written, and sets user_version 4.
+constexpr const char* kMigrationV4 = R"sql(
+ALTER TABLE sessions ADD COLUMN instrument_manufacturer TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN customer_name TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN customer_address TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN laboratory_file TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN laboratory_snapshot TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN overrides TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN language TEXT NOT NULL DEFAULT 'zh-en';
+ALTER TABLE sessions ADD COLUMN chain_genesis TEXT NOT NULL DEFAULT '';
+ALTER TABLE sessions ADD COLUMN chain_head_seq INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN chain_head_hash TEXT NOT NULL DEFAULT '';
+CREATE TABLE events_v4 (
+    id             INTEGER PRIMARY KEY,
+    session_id     TEXT NOT NULL REFERENCES sessions (id),
+    seq            INTEGER NOT NULL CHECK (seq >= 1),
+    kind           TEXT NOT NULL CHECK (kind IN ('start', 'step', 'pause', 'suspend', 'resume',
+                       'fault', 'prompt', 'confirm', 'abort', 'finish', 'broken', 'override',
+                       'issue', 'reanalyse')),
+    reason         TEXT NOT NULL DEFAULT '',
+    station_time_s REAL,
+    wall_time      TEXT NOT NULL,
+    chain_seq      INTEGER,
+    chain_hash     TEXT,
+    UNIQUE (session_id, seq)
+);
+INSERT INTO events_v4 (id, session_id, seq, kind, reason, station_time_s, wall_time)
+    SELECT id, session_id, seq, kind, reason, station_time_s, wall_time FROM events;
+DROP TABLE events;
+ALTER TABLE events_v4 RENAME TO events;
+ALTER TABLE readings ADD COLUMN chain_seq INTEGER;
+ALTER TABLE readings ADD COLUMN chain_hash TEXT;
+ALTER TABLE runs ADD COLUMN chain_seq INTEGER;  -- set when the run is committed
+ALTER TABLE runs ADD COLUMN chain_hash TEXT;
+ALTER TABLE flags ADD COLUMN chain_seq INTEGER;
+ALTER TABLE flags ADD COLUMN chain_hash TEXT;
+ALTER TABLE device_stats ADD COLUMN chain_seq INTEGER;
+ALTER TABLE device_stats ADD COLUMN chain_hash TEXT;
+CREATE INDEX flags_by_session ON flags (session_id, id);
+CREATE TABLE issued_certificates (
+    serial             INTEGER PRIMARY KEY CHECK (serial >= 1),
+    number             TEXT NOT NULL UNIQUE,
+    session_id         TEXT NOT NULL REFERENCES sessions (id),
+    signatory          TEXT NOT NULL,
+    signatory_function TEXT NOT NULL,
+    issued_by          TEXT NOT NULL,
+    issued_at          TEXT NOT NULL,
+    replaces           TEXT NOT NULL DEFAULT '',
+    correction         TEXT NOT NULL CHECK (correction IN ('', 'amendment', 'substitution')),
+    reason             TEXT NOT NULL DEFAULT '',
+    pdf                BLOB NOT NULL,
+    xml                TEXT NOT NULL DEFAULT '',
+    chain_seq          INTEGER,
+    chain_hash         TEXT
+);
+CREATE INDEX issued_by_session ON issued_certificates (session_id, serial);
+-- The links of the readings a discarded run took with it (discard_uncommitted_run): their place
+-- in the chain and their hash, so the chain still verifies without them.
+CREATE TABLE chain_discarded (
+    session_id   TEXT NOT NULL REFERENCES sessions (id),
+    chain_seq    INTEGER NOT NULL,
+    table_name   TEXT NOT NULL,
+    row_id       INTEGER NOT NULL,
+    chain_hash   TEXT NOT NULL,
+    discarded_at TEXT NOT NULL,
+    PRIMARY KEY (session_id, chain_seq)
+);
+-- The draft certificate's DCC (certificate.xml) beside its PDF.
+ALTER TABLE certificates ADD COLUMN xml TEXT NOT NULL DEFAULT '';
+)sql";
+static_assert(kSchemaVersion == 4, "add the migration to the new version");
+
+// The migration to 4 links every session's old rows in the order they were written: by time
+// (events' wall_time, readings' host_time, runs' committed_at; a run's flags and device
+// statistics with its commit, a flag raised between runs after the flag stored before it and
+// that flag's run's rows), ties in the order readings, events, runs, flags, device_stats, flags
+// between runs, then by id.
+void chain_old_rows(sqlite3* db, const std::filesystem::path& path) {
+    std::vector<std::pair<std::string, std::string>> sessions;  // id, created_at
+    {
+        Statement s(db, path, "SELECT id, created_at FROM sessions ORDER BY created_at, id");
+        while (s.step()) {
+            sessions.emplace_back(s.column_text(0), s.column_text(1));
+        }
+    }
+    struct Row {
+        std::string time;
+        int rank = 0;
+        std::int64_t rowid = 0;
+        ChainTableIndex table = kEvents;
+    };
+    for (const auto& [id, created_at] : sessions) {
+        start_chain(db, path, id);
+        std::vector<Row> rows;
+        const auto collect = [&](const char* sql, int rank, ChainTableIndex table) {
+            Statement s(db, path, sql);
+            s.text(1, id);
+            while (s.step()) {
+                rows.push_back({s.column_text(0), rank, s.column_integer(1), table});
+            }
+        };
+        collect("SELECT host_time, id FROM readings WHERE session_id = ?", 0, kReadings);
+        collect("SELECT wall_time, id FROM events WHERE session_id = ?", 1, kEvents);
+        collect(
+            "SELECT committed_at, rowid FROM runs WHERE session_id = ? AND state = "
+            "'committed'",
+            2, kRuns);
+        collect(
+            "SELECT COALESCE(r.committed_at, ''), d.id FROM device_stats d LEFT JOIN runs r "
+            "ON r.session_id = d.session_id AND r.run_key = d.run_key WHERE d.session_id = ?",
+            4, kDeviceStats);
+        {
+            Statement s(db, path,
+                        "SELECT f.run_key IS NULL, COALESCE(r.committed_at, ''), f.id FROM flags "
+                        "f LEFT JOIN runs r ON r.session_id = f.session_id AND r.run_key = "
+                        "f.run_key WHERE f.session_id = ? ORDER BY f.id");
+            s.text(1, id);
+            std::string last = created_at;
+            while (s.step()) {
+                const bool between_runs = s.column_integer(0) != 0;
+                if (!between_runs) {
+                    last = s.column_text(1);
+                }
+                // A flag between runs was appended after the commit, and its devices' rows,
+                // of the flag before it.
+                rows.push_back({last, between_runs ? 5 : 3, s.column_integer(2), kFlags});
+            }
+        }
+        std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+            return std::tie(a.time, a.rank, a.rowid) < std::tie(b.time, b.rank, b.rowid);
+        });
+        for (const auto& r : rows) {
+            link_row(db, path, r.table, r.rowid, id);
+        }
+    }
+}
+
+}  // namespace
+
+void create_or_migrate(sqlite3* db, const std::filesystem::path& path) {
+    // In one transaction; another process may have done it since the version was read.
+    Transaction tx(db, path);
+    int current = user_version(db, path);
+    if (current == 0) {
+        exec(db, path, kSchemaV1);
+        current = 1;
+    }
+    if (current == 1) {
+        exec(db, path, kMigrationV2);
+        current = 2;
+    }
+    if (current == 2) {
+        exec(db, path, kMigrationV3);
+        current = 3;
+    }
+    if (current == 3) {
+        exec(db, path, kMigrationV4);
+        chain_old_rows(db, path);
+        exec(db, path, "PRAGMA user_version = 4");
+    }
+    tx.commit();
+}
+
+}  // namespace gyrocal::journal::detail
