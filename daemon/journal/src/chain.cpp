@@ -1,6 +1,6 @@
 #include "chain.hpp"
 
-#include <algorithm>
+#include <charconv>
 #include <utility>
 
 #include "gyrocal/api/sha256.hpp"
@@ -47,8 +47,20 @@ std::string_view to_string(ChainReport::Problem problem) {
 
 std::string ChainReport::describe() const {
     if (!first_bad) {
-        return "journal chain of session " + session_id + ": " + std::to_string(rows) +
-               " rows, intact";
+        std::string line = "journal chain of session " + session_id + ": " + std::to_string(rows) +
+                           " rows, intact";
+        // Issue 30 item 1: a removal is always named, a discard by the journal too.
+        constexpr std::size_t kListed = 5;
+        for (std::size_t i = 0; i < discards.size() && i < kListed; ++i) {
+            const auto& d = discards[i];
+            line += (i == 0 ? "; " + std::to_string(discards.size()) + " discarded: " : ", ") +
+                    d.table + " row " + std::to_string(d.rowid) + " (chain " +
+                    std::to_string(d.chain_seq) + (d.content_kept ? ")" : ", content not kept)");
+        }
+        if (discards.size() > kListed) {
+            line += ", …";
+        }
+        return line;
     }
     const auto& b = *first_bad;
     std::string where =
@@ -72,6 +84,8 @@ constexpr const char* kIdentityColumns =
     "laboratory_snapshot, overrides, language";
 
 const std::string kZeroHash(64, '0');
+
+}  // namespace
 
 std::vector<std::string> split_columns(std::string_view list) {
     std::vector<std::string> out;
@@ -97,17 +111,6 @@ std::string row_bytes(std::string_view table, const std::vector<std::string>& na
     }
     return chain_bytes(table, columns);
 }
-// One link as stored: a row of a chained table, or the tombstone of a discarded reading.
-struct StoredLink {
-    std::int64_t seq = 0;
-    std::string table;
-    std::int64_t rowid = 0;
-    std::string key;
-    std::optional<std::string> hash;   // null when the row has no hash
-    std::optional<std::string> bytes;  // nullopt for a tombstone
-};
-
-}  // namespace
 
 std::optional<std::string> session_genesis(sqlite3* db, const std::filesystem::path& path,
                                            std::string_view id) {
@@ -177,159 +180,87 @@ void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex ta
     s.run();
 }
 
-ChainReport verify_chain(sqlite3* db, const std::filesystem::path& path,
-                         std::string_view session_id) {
-    const ReadSnapshot snapshot(db, path);
-    ChainReport report;
-    report.session_id = std::string{session_id};
-    const std::string session_key = "'" + std::string{session_id} + "'";
-    std::string genesis;
-    std::int64_t head_seq = 0;
-    std::string head_hash;
+void tombstone_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,
+                   std::int64_t rowid, std::string_view session_id, std::string_view reason) {
+    const ChainTable& t = kChainTables[table];
+    std::int64_t seq = 0;
+    std::string hash;
+    std::string bytes;
     {
         Statement s(db, path,
-                    "SELECT chain_genesis, chain_head_seq, chain_head_hash FROM sessions "
-                    "WHERE id = ?");
-        s.text(1, session_id);
-        if (!s.step()) {
-            fail(Errc::invalid_state,
-                 prefix(path) + "no session '" + std::string{session_id} + "'");
+                    std::string{"SELECT chain_seq, chain_hash, "} + t.columns + " FROM " + t.name +
+                        " WHERE rowid = ?");
+        s.integer(1, rowid);
+        if (!s.step() || s.is_null(0) || s.is_null(1)) {
+            fail(Errc::invalid_state, prefix(path) + t.name + " row " + std::to_string(rowid) +
+                                          " is no link of the chain; it has no place to keep");
         }
-        genesis = s.column_text(0);
-        head_seq = s.column_integer(1);
-        head_hash = s.column_text(2);
+        seq = s.column_integer(0);
+        hash = s.column_text(1);
+        bytes = row_bytes(t.name, split_columns(t.columns), s, 2);
     }
-    const auto bad = [&](std::string table, std::int64_t rowid, std::string key,
-                         std::optional<std::int64_t> seq, ChainReport::Problem problem,
-                         std::string detail, std::int64_t missing = 0) {
-        report.first_bad = ChainReport::BadRow{std::move(table), rowid,   std::move(key),   seq,
-                                               problem,          missing, std::move(detail)};
-        return report;
-    };
-    if (session_genesis(db, path, session_id) != genesis) {
-        return bad("sessions", 0, session_key, 0, ChainReport::Problem::altered,
-                   "its identity (files, snapshots, instrument, customer, laboratory) no "
-                   "longer matches the start of its chain");
-    }
-
-    std::vector<StoredLink> links;
-    std::optional<StoredLink> unlinked;
-    for (const auto& t : kChainTables) {
-        const auto names = split_columns(t.columns);
-        Statement s(db, path,
-                    std::string{"SELECT rowid, "} + t.key + ", chain_seq, chain_hash, " +
-                        (std::string_view{t.name} == "runs" ? "state = 'committed'" : "1") + ", " +
-                        t.columns + " FROM " + t.name + " WHERE session_id = ?");
-        s.text(1, session_id);
-        while (s.step()) {
-            StoredLink l;
-            l.table = t.name;
-            l.rowid = s.column_integer(0);
-            l.key = s.column_text(1);
-            if (!s.is_null(3)) {
-                l.hash = s.column_text(3);
-            }
-            l.bytes = row_bytes(t.name, names, s, 5);
-            if (s.is_null(2)) {
-                // A run is linked when it is committed; a started one has no link yet.
-                if (s.column_integer(4) != 0 && !unlinked) {
-                    unlinked = std::move(l);
-                }
-                continue;
-            }
-            l.seq = s.column_integer(2);
-            links.push_back(std::move(l));
-        }
-    }
-    {
-        Statement s(db, path,
-                    "SELECT chain_seq, table_name, row_id, chain_hash FROM chain_discarded "
-                    "WHERE session_id = ?");
-        s.text(1, session_id);
-        while (s.step()) {
-            StoredLink l;
-            l.seq = s.column_integer(0);
-            l.table = s.column_text(1);
-            l.rowid = s.column_integer(2);
-            l.key = std::to_string(l.rowid);
-            l.hash = s.column_text(3);
-            links.push_back(std::move(l));
-        }
-    }
-    std::stable_sort(links.begin(), links.end(),
-                     [](const StoredLink& a, const StoredLink& b) { return a.seq < b.seq; });
-
-    std::string previous = genesis;
-    std::int64_t expected = 1;
-    const auto matches = [&](const StoredLink& l) {
-        return l.hash && (!l.bytes || chain_link(previous, *l.bytes) == *l.hash);
-    };
-    for (std::size_t i = 0; i < links.size();) {
-        const StoredLink& l = links[i];
-        if (l.seq < expected) {
-            return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::added,
-                       l.seq < 1 ? "chain " + std::to_string(l.seq) + " is no link number"
-                                 : "a second row with chain " + std::to_string(l.seq));
-        }
-        if (l.seq > expected) {
-            const std::int64_t last_missing = l.seq - 1;
-            return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::removed,
-                       (last_missing == expected
-                            ? "chain " + std::to_string(expected) + " before it is missing"
-                            : "chains " + std::to_string(expected) + " to " +
-                                  std::to_string(last_missing) + " before it are missing"),
-                       expected);
-        }
-        if (l.seq > head_seq) {
-            return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::added,
-                       "chain " + std::to_string(l.seq) + " is beyond the session's head (chain " +
-                           std::to_string(head_seq) + ")");
-        }
-        // Rows sharing this seq: the one that links is kept, any other was added.
-        std::size_t end = i + 1;
-        while (end < links.size() && links[end].seq == l.seq) {
-            ++end;
-        }
-        std::size_t good = end;
-        for (std::size_t k = i; k < end && good == end; ++k) {
-            if (matches(links[k])) {
-                good = k;
-            }
-        }
-        if (good == end) {
-            return bad(l.table, l.rowid, l.key, l.seq, ChainReport::Problem::altered,
-                       l.hash ? "its content no longer matches its hash" : "it has no hash");
-        }
-        if (end - i > 1) {
-            const StoredLink& other = links[good == i ? i + 1 : i];
-            return bad(other.table, other.rowid, other.key, other.seq, ChainReport::Problem::added,
-                       "a second row with chain " + std::to_string(other.seq));
-        }
-        if (!links[good].bytes) {
-            ++report.discarded;
-        }
-        previous = *links[good].hash;
-        ++expected;
-        ++report.rows;
-        i = end;
-    }
-    if (unlinked) {
-        return bad(unlinked->table, unlinked->rowid, unlinked->key, std::nullopt,
-                   ChainReport::Problem::added, "it has no link in the chain");
-    }
-    const std::int64_t last = expected - 1;
-    if (last != head_seq || previous != head_hash) {
-        return bad("sessions", 0, session_key, head_seq, ChainReport::Problem::head_mismatch,
-                   last < head_seq
-                       ? "the session's head is chain " + std::to_string(head_seq) +
-                             " but its rows end at chain " + std::to_string(last) +
-                             " (the rows after it were removed)"
-                       : "the session's head hash is not chain " + std::to_string(last) + "'s",
-                   head_seq);
-    }
-    return report;
+    Statement s(db, path,
+                "INSERT INTO chain_discarded (session_id, table_name, row_id, discarded_seq, "
+                "discarded_hash, discarded_bytes, reason, discarded_at) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    s.text(1, session_id)
+        .text(2, t.name)
+        .integer(3, rowid)
+        .integer(4, seq)
+        .text(5, hash)
+        .blob(6, std::vector<std::uint8_t>(bytes.begin(), bytes.end()))
+        .text(7, reason)
+        .text(8, utc_now());
+    s.run();
+    link_row(db, path, kTombstones, sqlite3_last_insert_rowid(db), session_id);
 }
 
+std::optional<DecodedRow> decode_chain_bytes(std::string_view bytes) {
+    // One field: a tag, the length in decimal, ':' and that many bytes.
+    const auto field = [&bytes](ChainValue& out) {
+        if (bytes.empty() ||
+            std::string_view{"TIRBN"}.find(bytes.front()) == std::string_view::npos) {
+            return false;
+        }
+        out.tag = bytes.front();
+        bytes.remove_prefix(1);
+        const auto colon = bytes.find(':');
+        std::size_t length = 0;
+        if (colon == std::string_view::npos || colon == 0 ||
+            std::from_chars(bytes.data(), bytes.data() + colon, length).ptr !=
+                bytes.data() + colon ||
+            bytes.size() - colon - 1 < length) {
+            return false;
+        }
+        out.bytes = std::string{bytes.substr(colon + 1, length)};
+        bytes.remove_prefix(colon + 1 + length);
+        return true;
+    };
+    DecodedRow row;
+    ChainValue table;
+    if (!field(table) || table.tag != 'T') {
+        return std::nullopt;
+    }
+    row.table = std::move(table.bytes);
+    while (!bytes.empty()) {
+        ChainValue name;
+        ChainValue value;
+        if (!field(name) || name.tag != 'T' || !field(value)) {
+            return std::nullopt;
+        }
+        row.columns.emplace_back(std::move(name.bytes), std::move(value));
+    }
+    return row;
+}
+
+const ChainValue* DecodedRow::column(std::string_view name) const {
+    for (const auto& [n, v] : columns) {
+        if (n == name) {
+            return &v;
+        }
+    }
+    return nullptr;
+}
 }  // namespace detail
 
 }  // namespace gyrocal::journal

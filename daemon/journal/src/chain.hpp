@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gyrocal/journal/journal.hpp"
@@ -26,7 +27,7 @@ struct ChainTable {
     const char* columns;
     const char* key;  // an SQL expression
 };
-inline constexpr std::array<ChainTable, 6> kChainTables{{
+inline constexpr std::array<ChainTable, 7> kChainTables{{
     {"events", "id, session_id, seq, kind, reason, station_time_s, wall_time, chain_seq",
      "CAST(id AS TEXT)"},
     {"readings",
@@ -47,8 +48,38 @@ inline constexpr std::array<ChainTable, 6> kChainTables{{
      "serial, number, session_id, signatory, signatory_function, issued_by, issued_at, "
      "replaces, correction, reason, pdf, xml, chain_seq",
      "CAST(serial AS TEXT)"},
+    // Schema 5 (issue 30 item 1): a discarded row's tombstone is a link of its own, made when
+    // the row is discarded; its bytes hold the row's place (discarded_seq), its link
+    // (discarded_hash), its canonical bytes (NULL when discarded under schema 4) and why.
+    {"chain_discarded",
+     "id, session_id, table_name, row_id, discarded_seq, discarded_hash, discarded_bytes, "
+     "reason, discarded_at, chain_seq",
+     "CAST(id AS TEXT)"},
 }};
-enum ChainTableIndex : std::size_t { kEvents, kReadings, kRuns, kFlags, kDeviceStats, kIssued };
+enum ChainTableIndex : std::size_t {
+    kEvents,
+    kReadings,
+    kRuns,
+    kFlags,
+    kDeviceStats,
+    kIssued,
+    kTombstones,
+};
+
+// The names of a list of columns ("id, session_id, …").
+std::vector<std::string> split_columns(std::string_view list);
+// chain_bytes of the columns `names` of a statement's row, read from column `first` on.
+std::string row_bytes(std::string_view table, const std::vector<std::string>& names,
+                      const Statement& s, int first);
+
+// chain_bytes read back: the table and each column's name and value; nullopt for bytes that
+// are not a well-formed encoding.
+struct DecodedRow {
+    std::string table;
+    std::vector<std::pair<std::string, ChainValue>> columns;
+    const ChainValue* column(std::string_view name) const;  // nullptr when absent
+};
+std::optional<DecodedRow> decode_chain_bytes(std::string_view bytes);
 
 // Link 0: chain_link(64 zeros, the session's identity); nullopt for an unknown session.
 std::optional<std::string> session_genesis(sqlite3* db, const std::filesystem::path& path,
@@ -61,6 +92,13 @@ void start_chain(sqlite3* db, const std::filesystem::path& path, std::string_vie
 // the transaction that wrote the row.
 void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,
               std::int64_t rowid, std::string_view session_id);
+
+// Discards the linked row `rowid` of `table` (a reading of a run never committed) without
+// cutting the chain: the row keeps its place as a tombstone (chain_discarded) that holds its
+// seq, its hash and its canonical bytes, and the tombstone is linked at the head, its hash over
+// all that and `reason`. The caller deletes the row afterwards, in the same transaction.
+void tombstone_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,
+                   std::int64_t rowid, std::string_view session_id, std::string_view reason);
 
 // Recomputes the session's chain inside one read snapshot (Journal::verify).
 ChainReport verify_chain(sqlite3* db, const std::filesystem::path& path,

@@ -331,7 +331,8 @@ Result<void> Journal::commit_run(std::string_view session_id, std::string_view r
 }
 
 Result<std::size_t> Journal::discard_uncommitted_run(std::string_view session_id,
-                                                     std::string_view run_key) {
+                                                     std::string_view run_key,
+                                                     std::string_view reason) {
     return guard([&]() -> std::size_t {
         Transaction tx(db_.get(), path_, &file_);
         const auto state = run_state(db_.get(), path_, session_id, run_key);
@@ -344,14 +345,23 @@ Result<std::size_t> Journal::discard_uncommitted_run(std::string_view session_id
         }
         std::size_t deleted = 0;
         {
-            // The readings' links stay in the chain as tombstones (their seq and hash).
+            // Issue 30 item 1: each linked reading keeps its place as a tombstone, itself a
+            // link whose hash covers the reading and why it went.
+            std::vector<std::int64_t> linked;
             Statement s(db_.get(), path_,
-                        "INSERT INTO chain_discarded (session_id, chain_seq, table_name, row_id, "
-                        "chain_hash, discarded_at) SELECT session_id, chain_seq, 'readings', id, "
-                        "chain_hash, ? FROM readings WHERE session_id = ? AND run_key = ? AND "
-                        "chain_seq IS NOT NULL");
-            s.text(1, utc_now()).text(2, session_id).text(3, run_key);
-            s.run();
+                        "SELECT id FROM readings WHERE session_id = ? AND run_key = ? AND "
+                        "chain_seq IS NOT NULL ORDER BY chain_seq");
+            s.text(1, session_id).text(2, run_key);
+            while (s.step()) {
+                linked.push_back(s.column_integer(0));
+            }
+            const std::string why =
+                reason.empty() ? describe_run(session_id, run_key) +
+                                     " was interrupted before its commit; it is redone whole"
+                               : std::string{reason};
+            for (const auto id : linked) {
+                tombstone_row(db_.get(), path_, kReadings, id, session_id, why);
+            }
         }
         {
             Statement s(db_.get(), path_,

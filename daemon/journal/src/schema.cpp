@@ -202,7 +202,39 @@ CREATE TABLE chain_discarded (
 -- The draft certificate's DCC (certificate.xml) beside its PDF.
 ALTER TABLE certificates ADD COLUMN xml TEXT NOT NULL DEFAULT '';
 )sql";
-static_assert(kSchemaVersion == 4, "add the migration to the new version");
+// Version 5 (issue 30 item 1): a discarded row keeps its place in the chain as a tombstone
+// that is a link of its own. Schema 4's chain_discarded held only the place's seq and hash (in
+// its chain_seq and chain_hash), so deleting any row and writing those two there left the chain
+// "intact". The table is rebuilt: discarded_seq and discarded_hash are the place, discarded_bytes
+// the row's canonical bytes (NULL for the rows schema 4 discarded: they were not kept), reason
+// why, and chain_seq, chain_hash the tombstone's own link. Journal::open then links each older
+// tombstone at the head of its session's chain, in the order of the places.
+constexpr const char* kMigrationV5 = R"sql(
+CREATE TABLE chain_discarded_v5 (
+    id              INTEGER PRIMARY KEY,
+    session_id      TEXT NOT NULL REFERENCES sessions (id),
+    table_name      TEXT NOT NULL,
+    row_id          INTEGER NOT NULL,
+    discarded_seq   INTEGER NOT NULL,
+    discarded_hash  TEXT NOT NULL,
+    discarded_bytes BLOB,
+    reason          TEXT NOT NULL,
+    discarded_at    TEXT NOT NULL,
+    chain_seq       INTEGER,
+    chain_hash      TEXT,
+    UNIQUE (session_id, discarded_seq)
+);
+INSERT INTO chain_discarded_v5 (session_id, table_name, row_id, discarded_seq, discarded_hash,
+                                reason, discarded_at)
+    SELECT session_id, table_name, row_id, chain_seq, chain_hash,
+           'discarded under schema 4 (its run was not committed); its content was not kept',
+           discarded_at
+    FROM chain_discarded ORDER BY session_id, chain_seq;
+DROP TABLE chain_discarded;
+ALTER TABLE chain_discarded_v5 RENAME TO chain_discarded;
+CREATE INDEX chain_discarded_by_session ON chain_discarded (session_id, id);
+)sql";
+static_assert(kSchemaVersion == 5, "add the migration to the new version");
 
 // The migration to 4 links every session's old rows in the order they were written: by time
 // (events' wall_time, readings' host_time, runs' committed_at; a run's flags and device
@@ -269,6 +301,23 @@ void chain_old_rows(sqlite3* db, const std::filesystem::path& path) {
     }
 }
 
+// The migration to 5 links the tombstones schema 4 left, each at the head of its session's
+// chain, in the order of the places they hold.
+void link_old_tombstones(sqlite3* db, const std::filesystem::path& path) {
+    std::vector<std::pair<std::int64_t, std::string>> tombstones;  // id, session_id
+    {
+        Statement s(db, path,
+                    "SELECT id, session_id FROM chain_discarded ORDER BY session_id, "
+                    "discarded_seq");
+        while (s.step()) {
+            tombstones.emplace_back(s.column_integer(0), s.column_text(1));
+        }
+    }
+    for (const auto& [id, session] : tombstones) {
+        link_row(db, path, kTombstones, id, session);
+    }
+}
+
 }  // namespace
 
 void create_or_migrate(sqlite3* db, const std::filesystem::path& path) {
@@ -291,6 +340,12 @@ void create_or_migrate(sqlite3* db, const std::filesystem::path& path) {
         exec(db, path, kMigrationV4);
         chain_old_rows(db, path);
         exec(db, path, "PRAGMA user_version = 4");
+        current = 4;
+    }
+    if (current == 4) {
+        exec(db, path, kMigrationV5);
+        link_old_tombstones(db, path);
+        exec(db, path, "PRAGMA user_version = 5");
     }
     tx.commit();
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "chain_fixtures.hpp"
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/journal/journal.hpp"
 #include "journal_fixtures.hpp"
@@ -21,86 +22,7 @@ using analysis::Item;
 using gyrocal::test::expect_ok;
 using gyrocal::test::k_reading;
 using gyrocal::test::open_ok;
-// A fixed creation time: the links' hashes below are worked out over it.
-SessionRecord make_session(const std::string& id) {
-    return gyrocal::test::make_session(id, SessionState::running, "2024-01-01T00:00:00Z");
-}
-
-// Runs `sql` on the file through a connection of its own.
-void tamper(const std::filesystem::path& path, const std::string& sql) {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    char* message = nullptr;
-    const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
-    const std::string text = message != nullptr ? message : "";
-    sqlite3_free(message);
-    sqlite3_close(db);
-    ASSERT_EQ(rc, SQLITE_OK) << sql << ": " << text;
-}
-
-std::string query_text(const std::filesystem::path& path, const std::string& sql) {
-    sqlite3* db = nullptr;
-    EXPECT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-    sqlite3_stmt* s = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
-    std::string out;
-    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0) != nullptr) {
-        out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-    }
-    sqlite3_finalize(s);
-    sqlite3_close(db);
-    return out;
-}
-
-// A finished session with every kind of chained row. Its links, in the order written:
-//  1 start event; 2-4 readings 0..2 of r0; 5 run r0's commit; 6 its flag; 7-8 its two devices'
-//  statistics; 9 a flag between runs; 10-11 readings 3..4 of r1; 12 run r1's commit; 13 finish
-//  event; 14 the issued certificate; 15 its issue event. 15 links.
-constexpr std::int64_t kLinks = 15;
-
-void full_session(Journal& j, const std::string& id = "s1") {
-    expect_ok(j.create_session(make_session(id)));
-    ASSERT_TRUE(j.append_event(id, EventKind::start, "", 0.0).ok());
-    expect_ok(j.begin_run(id, "r0", 0));
-    for (int i = 0; i < 3; ++i) {
-        expect_ok(j.commit_reading(id, k_reading("r0", i)));
-    }
-    drivers::DeviceStats table;
-    table.requests = 12;
-    table.retries = 1;
-    drivers::DeviceStats gyro;
-    gyro.requests = 4;
-    gyro.frames_lost = 2;
-    const std::vector<RunDeviceStats> stats{{"r0", "turntable", "table", table},
-                                            {"r0", "gyro", "gyro", gyro}};
-    const std::vector<analysis::Flag> flags{{"environment", "21.6 °C"}};
-    expect_ok(j.commit_run(id, "r0", 30.0, flags, stats));
-    expect_ok(j.append_flag(id, {"pause", "paused between runs"}));
-    expect_ok(j.begin_run(id, "r1", 1));
-    for (int i = 3; i < 5; ++i) {
-        expect_ok(j.commit_reading(id, k_reading("r1", i)));
-    }
-    expect_ok(j.commit_run(id, "r1", 60.0));
-    ASSERT_TRUE(j.append_event(id, EventKind::finish, "all runs committed", 60.0).ok());
-    expect_ok(j.set_state(id, SessionState::finished, "all runs committed"));
-    IssuedCertificate c;
-    c.serial = j.next_certificate_serial().value();
-    c.number = "GC-" + std::to_string(c.serial);
-    c.session_id = id;
-    c.signatory = "Grace Hopper";
-    c.signatory_function = "technical manager";
-    c.issued_by = "ada";
-    c.pdf = {'%', 'P', 'D', 'F'};
-    ASSERT_TRUE(j.store_issued(c).ok());
-}
-
-ChainReport verify_ok(const Journal& j, const std::string& id) {
-    auto r = j.verify(id);
-    if (!r) {
-        throw std::runtime_error(r.error().describe());
-    }
-    return std::move(r).value();
-}
+using namespace chain_test;
 
 // --- the encoding, against hand-written bytes and sha256sum ------------------------------------
 
@@ -289,12 +211,13 @@ TEST(JournalChain, ADiscardedRunKeepsTheChainIntact) {
     expect_ok(j.commit_reading("s1", k_reading("r0", 0)));                       // 1
     ASSERT_TRUE(j.append_event("s1", EventKind::fault, "turntable lost").ok());  // 2
     expect_ok(j.commit_reading("s1", k_reading("r0", 1)));                       // 3
-    ASSERT_EQ(j.discard_uncommitted_run("s1", "r0").value(), 2U);                // 1, 3 gone
-    ASSERT_TRUE(j.append_event("s1", EventKind::resume, "redo run r0").ok());    // 4
-    expect_ok(j.begin_run("s1", "r0", 0));                                       // no link
+    // 1 and 3 keep their places; their tombstones are links 4 and 5 (issue 30 item 1).
+    ASSERT_EQ(j.discard_uncommitted_run("s1", "r0").value(), 2U);
+    ASSERT_TRUE(j.append_event("s1", EventKind::resume, "redo run r0").ok());  // 6
+    expect_ok(j.begin_run("s1", "r0", 0));                                     // no link
     const auto r = verify_ok(j, "s1");
     EXPECT_TRUE(r.ok()) << r.describe();
-    EXPECT_EQ(r.rows, 4);
+    EXPECT_EQ(r.rows, 6);
     EXPECT_EQ(r.discarded, 2);
 }
 
@@ -313,8 +236,8 @@ TEST(JournalChain, AReadOnlyOpenVerifiesAndWritesNothing) {
 }
 
 // A journal of schema 3, built from release 0.1's schema (tests/data/journal-v1.sql) and the
-// migrations to 2 and 3 as they were written, with rows of every kind: opening it migrates to 4
-// and links the old rows in the order written.
+// migrations to 2 and 3 as they were written, with rows of every kind: opening it migrates to 4,
+// which links the old rows in the order written, and on to 5.
 TEST(JournalChain, MigratingASchemaThreeJournalYieldsAnIntactChain) {
     test::TempDir dir;
     const auto path = dir.path() / "journal.db";
@@ -359,7 +282,7 @@ INSERT INTO events (session_id, seq, kind, reason, wall_time)
 )sql";
     tamper(path, v1 + to_v3);
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 4);
+    EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
     const auto s = j.session("old").value();
     EXPECT_EQ(s.language, "zh-en");
     EXPECT_EQ(s.customer_name, "");

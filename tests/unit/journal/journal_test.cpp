@@ -38,7 +38,7 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     auto j = open_ok(path);
     EXPECT_TRUE(std::filesystem::exists(path));
     EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
-    EXPECT_EQ(j.schema_version().value(), 4);
+    EXPECT_EQ(j.schema_version().value(), 5);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);  // FULL
 
@@ -62,8 +62,8 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
 }
 
 // A journal of release 0.1 (schema 1, tests/data/journal-v1.sql) with a session, a committed
-// run and a reading: opening it migrates to 4 (through 2 and 3) in place, keeps the data (the new
-// columns are null for old rows), and the new features work on it.
+// run and a reading: opening it migrates to 5 (through 2, 3 and 4) in place, keeps the data (the
+// new columns are null for old rows), and the new features work on it.
 TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
     test::TempDir dir;
     const auto path = dir.path() / "journal.db";
@@ -92,7 +92,7 @@ TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
         sqlite3_close(db);
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 4);
+    EXPECT_EQ(j.schema_version().value(), 5);
     const auto readings = j.readings("old");
     ASSERT_TRUE(readings.ok()) << readings.error().describe();
     ASSERT_EQ(readings.value().size(), 1U);
@@ -167,7 +167,7 @@ TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
         expect_ok(j.create_session(make_session("s1")));
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 4);
+    EXPECT_EQ(j.schema_version().value(), 5);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);
     const auto s = j.session("s1");
@@ -192,7 +192,7 @@ TEST(JournalOpen, RefusesASchemaNewerThanThisProgram) {
     EXPECT_EQ(j.error().code, Errc::not_supported);
     const std::string m = j.error().message;
     EXPECT_NE(m.find(path.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("schema version 99 is newer than this program's (4)"), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version 99 is newer than this program's (5)"), std::string::npos) << m;
 }
 
 TEST(JournalOpen, ACorruptFileIsAnErrorNamingIt) {

@@ -41,8 +41,8 @@ namespace gyrocal::journal {
 // PRAGMA user_version of the schema this program writes.
 // 1: release 0.1; 2 adds run end times, flags, conditions; 3 adds each run's device statistics;
 // 4 adds the hash chain per session, the issued certificates and the session's customer,
-// laboratory, overrides and language.
-inline constexpr int kSchemaVersion = 4;
+// laboratory, overrides and language; 5 makes a discarded row's tombstone a link of the chain.
+inline constexpr int kSchemaVersion = 5;
 
 enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
 std::string_view to_string(SessionState state);
@@ -175,6 +175,11 @@ struct IssuedCertificate {
 // observation row (events, readings, committed runs, flags, device_stats, issued_certificates)
 // is one link: chain_seq 1, 2, 3… per session and chain_hash = SHA-256 hex of the previous
 // link's hash and the row's canonical bytes (chain_bytes); link 0 is the session's identity.
+// A row discarded on resume (the readings of a run never committed) keeps its place: its
+// tombstone in chain_discarded holds its seq, hash and canonical bytes, and is itself a link,
+// made when the row was discarded, whose hash covers all that and the reason (issue 30 item 1).
+// So a row deleted behind the journal's back, with or without a tombstone made up for it, is
+// named (removed, its table and seq), and every discard of an intact chain is listed.
 struct ChainReport {
     enum class Problem {
         altered,        // the row's content no longer matches its hash
@@ -191,14 +196,26 @@ struct ChainReport {
         std::int64_t missing_seq = 0;  // removed: the first seq missing; head_mismatch: the head's
         std::string detail;            // what is wrong, in words
     };
+    // A row discarded by the journal, accepted by its tombstone.
+    struct Discard {
+        std::string table;  // "readings"
+        std::int64_t rowid = 0;
+        std::int64_t chain_seq = 0;      // the place it keeps in the chain
+        std::int64_t tombstone_seq = 0;  // its tombstone's own link
+        std::string reason;
+        bool content_kept = true;  // false when discarded under schema 4 (its bytes were not kept)
+    };
     std::string session_id;
-    std::int64_t rows = 0;       // links verified (not counting link 0)
-    std::int64_t discarded = 0;  // links of discarded runs' readings, accepted by their tombstone
+    std::int64_t rows = 0;          // links verified (not counting link 0), tombstones included
+    std::int64_t discarded = 0;     // places of discarded rows, accepted by their tombstone
+    std::vector<Discard> discards;  // those rows, by chain_seq
     std::optional<BadRow> first_bad;
 
     bool ok() const { return !first_bad.has_value(); }
-    // One line for an operator: "journal chain of session S: N rows, intact", or
-    // "readings row 143 (chain 151): altered: its content no longer matches its hash".
+    // One line for an operator: "journal chain of session S: N rows, intact", with
+    // "; 2 discarded: readings row 4 (chain 3), readings row 5 (chain 5)" when rows were
+    // discarded, or "readings row 143 (chain 151): altered: its content no longer matches its
+    // hash".
     std::string describe() const;
 };
 std::string_view to_string(ChainReport::Problem problem);
@@ -303,9 +320,12 @@ class Journal {
     // Every stored flag, in the order raised.
     Result<std::vector<analysis::Flag>> flags(std::string_view session_id) const;
     // Deletes a started-but-not-committed run and its readings in one transaction; returns the
-    // number of readings deleted. Refuses a committed run; an unknown run deletes nothing.
+    // number of readings deleted. Each reading keeps its place in the chain as a tombstone, a
+    // link whose hash covers the reading and `reason` (empty: the run was interrupted before its
+    // commit and is redone whole). Refuses a committed run; an unknown run deletes nothing.
     Result<std::size_t> discard_uncommitted_run(std::string_view session_id,
-                                                std::string_view run_key);
+                                                std::string_view run_key,
+                                                std::string_view reason = {});
     Result<std::vector<RunRecord>> runs(std::string_view session_id) const;  // by run_index
     Result<std::vector<RunRecord>> committed_runs(std::string_view session_id) const;
     Result<std::set<std::string>> committed_run_keys(std::string_view session_id) const;
