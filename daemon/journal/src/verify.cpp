@@ -147,8 +147,12 @@ void Verifier::collect() {
             }
             l.bytes = row_bytes(t.name, names, s, 5);
             if (is_tombstone) {
+                const auto found = by_id.find(l.rowid);
+                if (found == by_id.end()) {
+                    continue;  // not in the snapshot's first read: cannot happen in one snapshot
+                }
                 l.kind = StoredLink::Kind::tombstone;
-                l.tombstone = by_id.at(l.rowid);
+                l.tombstone = found->second;
             }
             if (s.is_null(2)) {
                 // A run is linked when it is committed; a started one has no link yet.
