@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal::http {
 
 namespace {
@@ -33,19 +35,6 @@ RouteError wrong_method(std::string_view method, std::string_view path, std::str
             std::string{path} + " takes " + std::string{allowed} + ", not " + std::string{method}};
 }
 
-int hex_value(char c) {
-    if (c >= '0' && c <= '9') {
-        return c - '0';
-    }
-    if (c >= 'a' && c <= 'f') {
-        return c - 'a' + 10;
-    }
-    if (c >= 'A' && c <= 'F') {
-        return c - 'A' + 10;
-    }
-    return -1;
-}
-
 }  // namespace
 
 std::optional<std::string> percent_decode(std::string_view text) {
@@ -59,12 +48,12 @@ std::optional<std::string> percent_decode(std::string_view text) {
         if (i + 2 >= text.size()) {
             return std::nullopt;  // '%' with fewer than two digits after it
         }
-        const int hi = hex_value(text[i + 1]);
-        const int lo = hex_value(text[i + 2]);
-        if (hi < 0 || lo < 0 || (hi == 0 && lo == 0)) {
+        const auto hi = hex_digit_value(text[i + 1]);
+        const auto lo = hex_digit_value(text[i + 2]);
+        if (!hi || !lo || (*hi == 0 && *lo == 0)) {
             return std::nullopt;  // a bad escape, or a NUL no name may hold
         }
-        out += static_cast<char>(hi * 16 + lo);
+        out += static_cast<char>(*hi * 16 + *lo);
         i += 2;
     }
     return out;

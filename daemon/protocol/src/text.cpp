@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal::control {
 
 namespace {
@@ -52,10 +54,8 @@ bool refused(char32_t c) {
            (c >= 0x202A && c <= 0x202E) || (c >= 0x2066 && c <= 0x2069);
 }
 
-std::string hex_byte(std::uint8_t b) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "\\x%02X", b);
-    return buf;
+std::string escaped_byte(std::uint8_t b) {
+    return "\\x" + hex_byte(b, HexCase::upper);
 }
 
 }  // namespace
@@ -87,7 +87,7 @@ std::string printable(std::string_view text) {
     for (std::size_t i = 0; i < text.size();) {
         const Decoded d = decode_utf8(text, i);
         if (d.length == 0) {
-            out += hex_byte(static_cast<std::uint8_t>(text[i]));
+            out += escaped_byte(static_cast<std::uint8_t>(text[i]));
             ++i;
             continue;
         }
@@ -102,7 +102,7 @@ std::string printable(std::string_view text) {
         } else if (d.code == 0x1B) {
             out += "\\e";
         } else if (d.code < 0x80) {
-            out += hex_byte(static_cast<std::uint8_t>(d.code));
+            out += escaped_byte(static_cast<std::uint8_t>(d.code));
         } else {
             char buf[16];
             std::snprintf(buf, sizeof buf, "\\u{%04X}", static_cast<unsigned>(d.code));

@@ -14,6 +14,7 @@
 #include "gyrocal/api/base64.hpp"
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/file_io.hpp"
+#include "gyrocal/api/hex.hpp"
 #include "gyrocal/api/sha256.hpp"
 #include "gyrocal/control/text.hpp"
 
@@ -33,40 +34,17 @@ constexpr int kFormatVersion = 1;
 
 constexpr std::array<std::string_view, 3> kScopeNames{"view", "control", "admin"};
 
-bool is_lower_hex(char c) {
-    return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-}
-
 bool is_base64url(char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
            c == '_';
 }
 
-std::string to_hex(std::string_view bytes) {
-    static constexpr char kDigits[] = "0123456789abcdef";
-    std::string text;
-    text.reserve(bytes.size() * 2);
-    for (const char ch : bytes) {
-        const auto b = static_cast<unsigned char>(ch);
-        text += kDigits[b >> 4U];
-        text += kDigits[b & 0x0FU];
-    }
-    return text;
-}
-
-// `text` as bytes when it is exactly 2 * bytes lowercase hex digits.
+// `text` as bytes when it is exactly 2 * bytes lowercase hex digits, the form the store writes.
 std::optional<std::string> from_hex(std::string_view text, std::size_t bytes) {
     if (text.size() != 2 * bytes || !std::all_of(text.begin(), text.end(), is_lower_hex)) {
         return std::nullopt;
     }
-    const auto nibble = [](char c) {
-        return static_cast<unsigned>(c <= '9' ? c - '0' : c - 'a' + 10);
-    };
-    std::string out(bytes, '\0');
-    for (std::size_t i = 0; i < bytes; ++i) {
-        out[i] = static_cast<char>((nibble(text[2 * i]) << 4U) | nibble(text[2 * i + 1]));
-    }
-    return out;
+    return gyrocal::from_hex(text);
 }
 
 std::optional<std::string> random_bytes(std::size_t n) {

@@ -4,20 +4,11 @@
 
 #include <stdexcept>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal {
 
 namespace {
-
-std::string to_hex(const std::array<std::uint8_t, 32>& d) {
-    static constexpr char kDigits[] = "0123456789abcdef";
-    std::string out;
-    out.reserve(2 * d.size());
-    for (const std::uint8_t b : d) {
-        out += kDigits[b >> 4U];
-        out += kDigits[b & 0x0FU];
-    }
-    return out;
-}
 
 // libcrypto fails only on allocation or a broken provider set-up: nothing a caller can handle.
 void check(int ok, const char* what) {

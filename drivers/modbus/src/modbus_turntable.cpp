@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal::drivers::modbus {
 
 namespace {
@@ -40,11 +42,6 @@ Result<void> command_outcome(const std::string& who, const char* what, int resul
             return make_error(Errc::protocol,
                               prefix + "unexpected command_result " + std::to_string(result));
     }
-}
-
-std::string hex2(unsigned v) {
-    static constexpr char kDigits[] = "0123456789ABCDEF";
-    return {kDigits[(v >> 4) & 0xFU], kDigits[v & 0xFU]};
 }
 
 Clock::duration millis(int ms) {
@@ -317,7 +314,8 @@ Result<void> ModbusTurntable::fault_in_status(unsigned bits, const char* operati
     }
     return make_error(Errc::fault, name() + ": " + operation + ": the table reports " +
                                        (estop ? "an e-stop" : "a fault") + " (status 0x" +
-                                       hex2(bits) + ")");
+                                       hex_byte(static_cast<std::uint8_t>(bits), HexCase::upper) +
+                                       ")");
 }
 
 Result<TablePosition> ModbusTurntable::do_position() {

@@ -5,6 +5,7 @@ gyrocal_add_test(api_test LABEL unit
         clock_test.cpp
         device_log_test.cpp
         diagnostic_test.cpp
+        hex_test.cpp
         result_test.cpp
         sha256_test.cpp
         units_test.cpp

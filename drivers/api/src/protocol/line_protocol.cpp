@@ -2,27 +2,15 @@
 
 #include <optional>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal::protocol {
 
 namespace {
 
-constexpr char kHexDigits[] = "0123456789ABCDEF";
-
+// The checksum's two digits are upper case on the wire; either case is read.
 std::string hex2(std::uint8_t v) {
-    return {kHexDigits[v >> 4U], kHexDigits[v & 0x0FU]};
-}
-
-std::optional<std::uint8_t> hex_digit(char c) {
-    if (c >= '0' && c <= '9') {
-        return static_cast<std::uint8_t>(c - '0');
-    }
-    if (c >= 'A' && c <= 'F') {
-        return static_cast<std::uint8_t>(c - 'A' + 10);
-    }
-    if (c >= 'a' && c <= 'f') {
-        return static_cast<std::uint8_t>(c - 'a' + 10);
-    }
-    return std::nullopt;
+    return hex_byte(v, HexCase::upper);
 }
 
 bool printable(char c) {
@@ -61,8 +49,8 @@ Result<std::string> parse_line(std::string_view line) {
     }
     const std::string_view payload = line.substr(0, star);
     const std::string_view sum_text = line.substr(star + 1);
-    const auto hi = sum_text.size() == 2 ? hex_digit(sum_text[0]) : std::nullopt;
-    const auto lo = sum_text.size() == 2 ? hex_digit(sum_text[1]) : std::nullopt;
+    const auto hi = sum_text.size() == 2 ? hex_digit_value(sum_text[0]) : std::nullopt;
+    const auto lo = sum_text.size() == 2 ? hex_digit_value(sum_text[1]) : std::nullopt;
     if (!hi || !lo) {
         return make_error(Errc::protocol, "checksum after '*' must be two hex digits, got " +
                                               std::to_string(sum_text.size()) + " byte(s)");

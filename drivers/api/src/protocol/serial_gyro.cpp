@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal::protocol {
 
 std::uint16_t crc16_ccitt(std::span<const std::uint8_t> bytes) {
@@ -56,8 +58,7 @@ std::uint64_t get_le(const std::vector<std::uint8_t>& in, std::size_t offset, st
 }
 
 std::string type_text(std::uint8_t type) {
-    constexpr char kHex[] = "0123456789ABCDEF";
-    return std::string{"0x"} + kHex[type >> 4U] + kHex[type & 0x0FU];
+    return "0x" + hex_byte(type, HexCase::upper);
 }
 
 Error shape_error(const SerialFrame& frame, SerialType expected, std::size_t payload) {
