@@ -1,3 +1,4 @@
+add_subdirectory(links)
 add_subdirectory(physics)
 add_subdirectory(config)
 add_subdirectory(devices)

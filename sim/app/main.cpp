@@ -68,15 +68,12 @@ std::string utc_now() {
 }
 
 void print_endpoints(const gyrocal::sim::SimEndpoints& e, nlohmann::ordered_json& line) {
-    const auto put = [&](const char* key, const std::optional<std::string>& v) {
-        line[key] = v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
-    };
-    put("modbus_tcp", e.modbus_tcp);
-    put("modbus_rtu", e.modbus_rtu);
-    put("line", e.line);
-    put("serial_gyro", e.serial_gyro);
-    put("env_rtu", e.env_rtu);
-    put("can", e.can);
+    // One key per link of the table (sim/links), in its order.
+    for (const gyrocal::sim::LinkInfo& link : gyrocal::sim::kLinks) {
+        const std::optional<std::string>& v = e[link.link];
+        line[std::string{link.name}] =
+            v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+    }
 }
 
 sigset_t block_stop_signals() {
@@ -137,11 +134,15 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& runtim
         }
         servers.push_back(
             std::make_unique<gyrocal::sim::ReplayServer>(std::move(c), runtime_dir, report));
-        (link == "modbus_tcp" ? e.modbus_tcp : e.can) = servers.back()->endpoint();
+        // read_capture has checked that the link is one of the table's.
+        if (auto* endpoint = e.find(link)) {
+            *endpoint = servers.back()->endpoint();
+        }
     }
     nlohmann::ordered_json line;
     print_endpoints(e, line);
-    line["can_carrier"] = e.can ? nlohmann::ordered_json("unix") : nlohmann::ordered_json(nullptr);
+    line["can_carrier"] = e[gyrocal::sim::Link::can] ? nlohmann::ordered_json("unix")
+                                                     : nlohmann::ordered_json(nullptr);
     line["replay"] = dir.string();
     line["pid"] = ::getpid();
     for (const auto& s : servers) {

@@ -38,31 +38,36 @@ RecordingServers::RecordingServers(const SimConfig& config, Clock& clock,
         h.clock = provenance.clock;
         return h;
     };
-    if (endpoints_.modbus_tcp) {
-        auto writer = std::make_unique<CaptureWriter>(
-            dir, header("modbus_tcp", "tcp " + s.bind + ":" + std::to_string(s.modbus_tcp_port)));
-        captures_.push_back(writer->path());
-        auto tap = WireTap::tcp(s.bind, s.modbus_tcp_port, "127.0.0.1",
-                                port_of(*endpoints_.modbus_tcp), std::move(writer), clock);
-        endpoints_.modbus_tcp = tap->endpoint();
-        taps_.push_back(std::move(tap));
-    }
-    if (endpoints_.can && s.can_carrier == "unix") {
-        auto writer = std::make_unique<CaptureWriter>(dir, header("can", "unix"));
-        captures_.push_back(writer->path());
-        auto tap = WireTap::unix_socket((runtime_dir / "can0.sock").string(), *endpoints_.can,
-                                        std::move(writer), clock);
-        endpoints_.can = tap->endpoint();
-        taps_.push_back(std::move(tap));
-    } else if (endpoints_.can) {
-        not_recorded_.push_back("can (carrier " + s.can_carrier + "; only unix is recorded)");
-    }
-    for (const auto& [name, endpoint] :
-         {std::pair{"modbus_rtu", endpoints_.modbus_rtu}, std::pair{"line", endpoints_.line},
-          std::pair{"serial_gyro", endpoints_.serial_gyro},
-          std::pair{"env_rtu", endpoints_.env_rtu}}) {
-        if (endpoint) {
-            not_recorded_.push_back(std::string{name} + " (a pty)");
+    // A tap stands in front of the table's recordable links: a TCP server, and the CAN
+    // server on a unix socket; a pty has one end, so nothing can stand between.
+    for (const LinkInfo& link : kLinks) {
+        std::optional<std::string>& endpoint = endpoints_[link.link];
+        const std::string name{link.name};
+        if (!endpoint) {
+            continue;
+        }
+        std::unique_ptr<WireTap> tap;
+        if (link.recordable && link.endpoint == EndpointKind::tcp) {
+            auto writer = std::make_unique<CaptureWriter>(
+                dir, header(name, "tcp " + s.bind + ":" + std::to_string(s.modbus_tcp_port)));
+            captures_.push_back(writer->path());
+            tap = WireTap::tcp(s.bind, s.modbus_tcp_port, "127.0.0.1", port_of(*endpoint),
+                               std::move(writer), clock);
+        } else if (link.recordable && link.endpoint == EndpointKind::can &&
+                   s.can_carrier == "unix") {
+            auto writer = std::make_unique<CaptureWriter>(dir, header(name, "unix"));
+            captures_.push_back(writer->path());
+            tap = WireTap::unix_socket((runtime_dir / "can0.sock").string(), *endpoint,
+                                       std::move(writer), clock);
+        } else if (link.endpoint == EndpointKind::can) {
+            not_recorded_.push_back(name + " (carrier " + s.can_carrier +
+                                    "; only unix is recorded)");
+        } else {
+            not_recorded_.push_back(name + " (a pty)");
+        }
+        if (tap) {
+            endpoint = tap->endpoint();
+            taps_.push_back(std::move(tap));
         }
     }
     for (const auto& t : taps_) {

@@ -12,4 +12,4 @@ target_include_directories(gyrocal_sim_capture PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: record.hpp takes a gyrocal::Clock.
 target_link_libraries(gyrocal_sim_capture PUBLIC gyrocal::api
-                                          PRIVATE Threads::Threads gyrocal_warnings)
+                                          PRIVATE gyrocal::sim_links Threads::Threads gyrocal_warnings)

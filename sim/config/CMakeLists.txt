@@ -7,6 +7,6 @@ add_library(gyrocal::sim_config ALIAS gyrocal_sim_config)
 target_include_directories(gyrocal_sim_config PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: sim_config.hpp hands out SimParams and takes a SimStation and YAML nodes.
-target_link_libraries(gyrocal_sim_config PUBLIC gyrocal::api gyrocal::sim_physics
+target_link_libraries(gyrocal_sim_config PUBLIC gyrocal::api gyrocal::sim_physics gyrocal::sim_links
                                          PRIVATE gyrocal_warnings)
 set_target_properties(gyrocal_sim_config PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -113,22 +113,19 @@ inline std::unique_ptr<ProtocolStation> make_protocol_station(const sim::SimConf
                                                               Clock& clock) {
     sim::SimConfig config = base;
     config.servers.bind = "127.0.0.1";
-    config.servers.modbus_tcp = true;
     config.servers.modbus_tcp_port = 0;
-    config.servers.can = true;
     config.servers.can_carrier = "socketpair";
     // Only the two links the station uses: no idle server threads on the shared cores.
-    config.servers.modbus_rtu = false;
-    config.servers.line = false;
-    config.servers.serial_gyro = false;
-    config.servers.env_rtu = false;
+    config.servers.enabled = sim::per_link(false);
+    config.servers.enabled[sim::Link::modbus_tcp] = true;
+    config.servers.enabled[sim::Link::can] = true;
 
     auto s = std::make_unique<ProtocolStation>();
     s->servers =
         std::make_unique<sim::SimServers>(config, clock, std::filesystem::temp_directory_path());
     s->can_fd = s->servers->take_can_client_fd();
 
-    const std::string endpoint = s->servers->endpoints().modbus_tcp.value();
+    const std::string endpoint = s->servers->endpoints()[sim::Link::modbus_tcp].value();
     drivers::modbus::TurntableConfig table;
     table.link.transport = drivers::modbus::Transport::tcp;
     table.link.host = endpoint.substr(0, endpoint.rfind(':'));

@@ -10,6 +10,8 @@
 #include <system_error>
 
 #include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/api/hex.hpp"
+#include "gyrocal/sim/links.hpp"
 
 namespace gyrocal::sim {
 
@@ -20,43 +22,12 @@ constexpr std::array<std::string_view, 9> kHeaderKeys = {"device",        "proto
                                                          "endpoint",      "date",     "config",
                                                          "config_sha256", "gyrocal",  "clock"};
 
-struct Link {
-    std::string_view name;
-    std::string_view device;
-    std::string_view protocol;
-};
-constexpr std::array<Link, 6> kLinks = {{
-    {"modbus_tcp", "turntable", "modbus-tcp"},
-    {"modbus_rtu", "turntable", "modbus-rtu"},
-    {"line", "turntable", "line"},
-    {"serial_gyro", "gyro", "serial-gyro"},
-    {"can", "gyro", "can"},
-    {"env_rtu", "environment", "modbus-rtu"},
-}};
-
 bool is_digit(char c) {
     return c >= '0' && c <= '9';
 }
 
 bool all_of(std::string_view s, bool (*pred)(char)) {
     return std::all_of(s.begin(), s.end(), pred);
-}
-
-bool is_lower_hex(char c) {
-    return is_digit(c) || (c >= 'a' && c <= 'f');
-}
-
-int hex_value(char c) {
-    if (is_digit(c)) {
-        return c - '0';
-    }
-    if (c >= 'a' && c <= 'f') {
-        return c - 'a' + 10;
-    }
-    if (c >= 'A' && c <= 'F') {
-        return c - 'A' + 10;
-    }
-    return -1;
 }
 
 std::optional<long long> whole_number(std::string_view s, long long max) {
@@ -200,10 +171,8 @@ class Parser {
         for (std::size_t i = 0; i < line.size(); ++i) {
             const auto b = static_cast<unsigned char>(line[i]);
             if (b < 0x20 || b > 0x7E) {
-                char hex[8];
-                std::snprintf(hex, sizeof hex, "0x%02x", b);
                 error(number, static_cast<int>(i) + 1, "",
-                      std::string{"a control or non-ASCII byte ("} + hex +
+                      "a control or non-ASCII byte (0x" + hex_byte(b) +
                           "): a capture is printable ASCII, lines end with \\n");
                 return false;
             }
@@ -269,23 +238,21 @@ class Parser {
                 error(seen_[key], value_column_[key], key, message);
             }
         };
-        std::string device;
-        std::string protocol;
-        if (!capture_link(h.link, &device, &protocol)) {
-            bad("link", "'" + h.link +
-                            "' is not a link (modbus_tcp, modbus_rtu, line, serial_gyro, can, "
-                            "env_rtu)");
+        const LinkInfo* row = find_link(h.link);
+        if (row == nullptr) {
+            bad("link", "'" + h.link + "' is not a link (" + link_names() + ")");
         } else {
-            if (h.device != device) {
-                bad("device", "'" + h.device + "': link " + h.link + " is the " + device);
+            if (h.device != row->device) {
+                bad("device",
+                    "'" + h.device + "': link " + h.link + " is the " + std::string{row->device});
             }
-            if (h.protocol != protocol) {
-                bad("protocol", "'" + h.protocol + "': link " + h.link + " speaks " + protocol);
+            if (h.protocol != row->protocol) {
+                bad("protocol", "'" + h.protocol + "': link " + h.link + " speaks " +
+                                    std::string{row->protocol});
             }
-            if (!endpoint_fits(h.link, h.endpoint)) {
-                bad("endpoint", "'" + h.endpoint + "' does not fit link " + h.link +
-                                    " (tcp HOST:PORT for modbus_tcp, unix or socketpair for "
-                                    "can, pty for the others)");
+            if (!endpoint_fits(row->endpoint, h.endpoint)) {
+                bad("endpoint", "'" + h.endpoint + "' does not fit link " + h.link + " (expected " +
+                                    std::string{expected_endpoint(row->endpoint)} + ")");
             } else {
                 endpoint_known_ = true;
             }
@@ -301,21 +268,38 @@ class Parser {
         }
     }
 
-    static bool endpoint_fits(std::string_view link, std::string_view endpoint) {
-        if (link == "modbus_tcp") {
-            if (!endpoint.starts_with("tcp ")) {
-                return false;
+    static std::string_view expected_endpoint(EndpointKind kind) {
+        switch (kind) {
+            case EndpointKind::tcp:
+                return "tcp HOST:PORT";
+            case EndpointKind::can:
+                return "unix or socketpair";
+            case EndpointKind::pty:
+                return "pty";
+        }
+        return "";
+    }
+
+    // The header's endpoint, by the link's kind (sim/links): "tcp HOST:PORT", "unix" or
+    // "socketpair" for a CAN carrier, "pty".
+    static bool endpoint_fits(EndpointKind kind, std::string_view endpoint) {
+        switch (kind) {
+            case EndpointKind::tcp: {
+                if (!endpoint.starts_with("tcp ")) {
+                    return false;
+                }
+                const std::string_view address = endpoint.substr(4);
+                const std::size_t colon = address.rfind(':');
+                return colon != std::string_view::npos && colon > 0 &&
+                       address.substr(0, colon).find(' ') == std::string_view::npos &&
+                       whole_number(address.substr(colon + 1), 65535).has_value();
             }
-            const std::string_view address = endpoint.substr(4);
-            const std::size_t colon = address.rfind(':');
-            return colon != std::string_view::npos && colon > 0 &&
-                   address.substr(0, colon).find(' ') == std::string_view::npos &&
-                   whole_number(address.substr(colon + 1), 65535).has_value();
+            case EndpointKind::can:
+                return endpoint == "unix" || endpoint == "socketpair";
+            case EndpointKind::pty:
+                return endpoint == "pty";
         }
-        if (link == "can") {
-            return endpoint == "unix" || endpoint == "socketpair";
-        }
-        return endpoint == "pty";
+        return false;
     }
 
     // "> 12.345678 1 0a0b", "+ 12.345678 2", "- 12.345678 2 host"
@@ -411,14 +395,14 @@ class Parser {
         }
         out.reserve(digits.size() / 2);
         for (std::size_t i = 0; i < digits.size(); i += 2) {
-            const int hi = hex_value(digits[i]);
-            const int lo = hex_value(digits[i + 1]);
-            if (hi < 0 || lo < 0) {
-                error(number, column + static_cast<int>(i + (hi < 0 ? 0 : 1)), "bytes",
+            const auto hi = hex_digit_value(digits[i]);
+            const auto lo = hex_digit_value(digits[i + 1]);
+            if (!hi || !lo) {
+                error(number, column + static_cast<int>(i + (hi ? 1 : 0)), "bytes",
                       "not a hex digit");
                 return false;
             }
-            out.push_back(static_cast<std::uint8_t>(hi * 16 + lo));
+            out.push_back(static_cast<std::uint8_t>(*hi * 16 + *lo));
         }
         return true;
     }
@@ -491,14 +475,13 @@ std::string seconds_text(std::int64_t t_ns) {
 }  // namespace
 
 bool capture_link(std::string_view link, std::string* device, std::string* protocol) {
-    for (const Link& l : kLinks) {
-        if (l.name == link) {
-            *device = l.device;
-            *protocol = l.protocol;
-            return true;
-        }
+    const LinkInfo* l = find_link(link);
+    if (l == nullptr) {
+        return false;
     }
-    return false;
+    *device = l->device;
+    *protocol = l->protocol;
+    return true;
 }
 
 Capture parse_capture(std::string_view text, const std::string& file) {
@@ -533,14 +516,7 @@ Capture read_capture(const std::filesystem::path& path) {
 }
 
 std::string capture_hex(const std::uint8_t* bytes, std::size_t size) {
-    static constexpr char kDigits[] = "0123456789abcdef";
-    std::string out;
-    out.reserve(2 * size);
-    for (std::size_t i = 0; i < size; ++i) {
-        out.push_back(kDigits[bytes[i] >> 4U]);
-        out.push_back(kDigits[bytes[i] & 0x0FU]);
-    }
-    return out;
+    return to_hex(std::span<const std::uint8_t>{bytes, size});
 }
 
 std::string format_capture_header(const CaptureHeader& h) {

@@ -10,6 +10,7 @@
 #include <charconv>
 #include <stdexcept>
 
+#include "gyrocal/sim/links.hpp"
 #include "sockets.hpp"
 
 namespace gyrocal::sim {
@@ -52,7 +53,13 @@ ReplayServer::ReplayServer(Capture capture, const std::filesystem::path& runtime
     : capture_(std::move(capture)), report_(std::move(report)) {
     const CaptureHeader& h = capture_.header;
     speed_ = clock_speed(h.clock);
-    if (h.link == "modbus_tcp") {
+    // The parser has checked that the link is the table's (sim/links) and that the endpoint
+    // fits its kind.
+    const LinkInfo* row = find_link(h.link);
+    if (row == nullptr) {
+        throw std::runtime_error(capture_.file + ": link " + h.link + ": not a link");
+    }
+    if (row->endpoint == EndpointKind::tcp) {
         // The parser has checked the shape: "tcp HOST:PORT".
         const std::string address = h.endpoint.substr(4);
         const std::size_t colon = address.rfind(':');
@@ -67,14 +74,14 @@ ReplayServer::ReplayServer(Capture capture, const std::filesystem::path& runtime
         int bound = 0;
         listen_fd_ = detail::listen_tcp(host, port, &bound);
         endpoint_ = host + ":" + std::to_string(bound);
-    } else if (h.link == "can" && h.endpoint == "unix") {
+    } else if (row->endpoint == EndpointKind::can && h.endpoint == "unix") {
         seqpacket_ = true;
         endpoint_ = (runtime_dir / "can0.sock").string();
         listen_fd_ = detail::listen_unix(endpoint_);
         unlink_path_ = endpoint_;
     } else {
         throw std::runtime_error(capture_.file + ": link " + h.link + " on " + h.endpoint +
-                                 ": replay serves modbus_tcp (tcp) and can (unix) only");
+                                 ": replay serves a tcp endpoint and a can carrier on unix only");
     }
     stop_fd_ = detail::make_stop_fd();
 }

@@ -93,44 +93,32 @@ void read_servers(YamlMapReader r, ServerConfig& s, const std::filesystem::path&
     if (s.bind != "127.0.0.1" && s.bind != "localhost") {
         r.error("bind", "the simulator serves loopback only (127.0.0.1 or localhost)");
     }
-    {
-        YamlMapReader m = r.child("modbus_tcp");
-        s.modbus_tcp = enabled(m);
-        if (const auto port = m.integer("port", 0, 65535)) {
-            s.modbus_tcp_port = static_cast<int>(*port);
-        }
-        m.reject_unknown();
-    }
-    {
-        YamlMapReader m = r.child("modbus_rtu");
-        s.modbus_rtu = enabled(m);
-        m.reject_unknown();
-    }
     if (const auto id = r.integer("turntable_unit_id", 1, 247)) {
         s.turntable_unit_id = static_cast<int>(*id);
     }
-    {
-        YamlMapReader m = r.child("line");
-        s.line = enabled(m);
-        m.reject_unknown();
-    }
-    {
-        YamlMapReader m = r.child("can");
-        s.can = enabled(m);
-        set(m.word("carrier", {"socketpair", "unix", "socketcan"}), s.can_carrier);
-        set(m.string("interface"), s.can_interface);
-        m.reject_unknown();
-    }
-    {
-        YamlMapReader m = r.child("serial_gyro");
-        s.serial_gyro = enabled(m);
-        m.reject_unknown();
-    }
-    {
-        YamlMapReader m = r.child("env_rtu");
-        s.env_rtu = enabled(m);
-        if (const auto id = m.integer("unit_id", 1, 247)) {
-            s.env_unit_id = static_cast<int>(*id);
+    // One child per link of the table (sim/links), each with `enabled` and its own keys.
+    for (const LinkInfo& link : kLinks) {
+        YamlMapReader m = r.child(link.name);
+        s.enabled[link.link] = enabled(m);
+        switch (link.link) {
+            case Link::modbus_tcp:
+                if (const auto port = m.integer("port", 0, 65535)) {
+                    s.modbus_tcp_port = static_cast<int>(*port);
+                }
+                break;
+            case Link::can:
+                set(m.word("carrier", {"socketpair", "unix", "socketcan"}), s.can_carrier);
+                set(m.string("interface"), s.can_interface);
+                break;
+            case Link::env_rtu:
+                if (const auto id = m.integer("unit_id", 1, 247)) {
+                    s.env_unit_id = static_cast<int>(*id);
+                }
+                break;
+            case Link::modbus_rtu:
+            case Link::line:
+            case Link::serial_gyro:
+                break;
         }
         m.reject_unknown();
     }
@@ -248,12 +236,12 @@ void read_faults(YamlMapReader r, const YAML::Node& node, DiagnosticSink& sink, 
             out = static_cast<int>(*v);
         }
     };
-    for (const char* link : {"modbus_tcp", "modbus_rtu", "line", "can", "serial_gyro", "env_rtu"}) {
-        if (!r.has(link)) {
-            r.skip(link);
+    for (const LinkInfo& link : kLinks) {
+        if (!r.has(link.name)) {
+            r.skip(link.name);
             continue;
         }
-        YamlMapReader l = r.child(link);
+        YamlMapReader l = r.child(link.name);
         LinkFaultSettings s;
         count(l, "drop_replies", s.drop_replies);
         if (const auto v = l.integer("delay_ms", 0, 60000)) {
@@ -267,7 +255,7 @@ void read_faults(YamlMapReader r, const YAML::Node& node, DiagnosticSink& sink, 
         count(l, "lose_frames", s.lose_frames);
         count(l, "error_frames", s.error_frames);
         l.reject_unknown();
-        f.links[link] = s;
+        f.links[link.link] = s;
     }
     if (const auto v = r.integer("counter_before_wrap", 0, 4294967295LL)) {
         f.counter_before_wrap = static_cast<std::uint32_t>(*v);

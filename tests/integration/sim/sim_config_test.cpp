@@ -65,16 +65,49 @@ TEST(SimConfig, InitialFaultsPerLinkAndPhysical) {
                              "    temperature_excursion: { delta_c: 1.5, ramp_s: 10, hold_s: 60 }\n"
                              "    estop_pressed: true\n");
     const SimConfig c = load_sim_config(p);
-    EXPECT_EQ(c.faults.links.at("modbus_tcp").drop_replies, 2);
-    EXPECT_EQ(c.faults.links.at("modbus_tcp").delay_ms, 40);
-    EXPECT_EQ(c.faults.links.at("can").lose_frames, 5);
-    EXPECT_EQ(c.faults.links.at("can").error_frames, 1);
+    EXPECT_EQ(c.faults.links[Link::modbus_tcp]->drop_replies, 2);
+    EXPECT_EQ(c.faults.links[Link::modbus_tcp]->delay_ms, 40);
+    EXPECT_EQ(c.faults.links[Link::can]->lose_frames, 5);
+    EXPECT_EQ(c.faults.links[Link::can]->error_frames, 1);
     EXPECT_EQ(c.faults.counter_before_wrap, 100U);
     ASSERT_TRUE(c.faults.temperature_excursion.has_value());
     EXPECT_EQ(c.faults.temperature_excursion->delta, 1.5);
     EXPECT_TRUE(c.faults.estop_pressed);
     EXPECT_THAT(error_of(dir.write("t.yaml", "sim:\n  faults:\n    line: { drops: 1 }\n")),
                 HasSubstr(":3:13: sim.faults.line.drops: unknown key"));
+}
+
+// Every link of the table (sim/links) is a key of sim.servers and of sim.faults, and only
+// those: the names are spelled here as the station file's documentation has them.
+TEST(SimConfig, EveryLinkIsAServerAndAFaultKey) {
+    gyrocal::test::TempDir dir;
+    const auto p = dir.write("s.yaml",
+                             "sim:\n"
+                             "  servers:\n"
+                             "    modbus_tcp: { enabled: false }\n"
+                             "    modbus_rtu: { enabled: false }\n"
+                             "    line: { enabled: false }\n"
+                             "    serial_gyro: { enabled: true }\n"
+                             "    env_rtu: { enabled: false }\n"
+                             "    can: { enabled: false }\n"
+                             "  faults:\n"
+                             "    modbus_tcp: { drop_replies: 1 }\n"
+                             "    modbus_rtu: { drop_replies: 2 }\n"
+                             "    line: { drop_replies: 3 }\n"
+                             "    serial_gyro: { drop_replies: 4 }\n"
+                             "    env_rtu: { drop_replies: 5 }\n"
+                             "    can: { drop_replies: 6 }\n");
+    const SimConfig c = load_sim_config(p);
+    int expected_drops = 0;
+    for (const Link link : {Link::modbus_tcp, Link::modbus_rtu, Link::line, Link::serial_gyro,
+                            Link::env_rtu, Link::can}) {
+        ++expected_drops;
+        EXPECT_EQ(c.servers.enabled[link], link == Link::serial_gyro) << link_name(link);
+        ASSERT_TRUE(c.faults.links[link].has_value()) << link_name(link);
+        EXPECT_EQ(c.faults.links[link]->drop_replies, expected_drops) << link_name(link);
+    }
+    EXPECT_THAT(error_of(dir.write("t.yaml", "sim:\n  servers:\n    usb: { enabled: true }\n")),
+                HasSubstr(":3:5: sim.servers.usb: unknown key"));
 }
 
 TEST(SimConfig, RunScopedIsOffUnlessAsked) {

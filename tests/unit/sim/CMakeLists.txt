@@ -16,3 +16,9 @@ gyrocal_add_test(sim_devices_test LABEL unit
 gyrocal_add_test(sim_capture_test LABEL unit
     SOURCES capture_test.cpp
     LIBS gyrocal::sim_capture)
+
+# The simulator's link table (sim/links), against the shipped station file and the committed
+# captures.
+gyrocal_add_test(sim_links_test LABEL unit
+    SOURCES links_test.cpp
+    LIBS gyrocal::sim_links gyrocal::api)

@@ -23,27 +23,23 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "gyrocal/sim/links.hpp"
 #include "gyrocal/sim/sim_station.hpp"
 
 namespace gyrocal::sim {
 
 struct ServerConfig {
     std::string bind = "127.0.0.1";  // Modbus TCP binds here only
-    bool modbus_tcp = true;
+    // sim.servers.<link>.enabled, per link of sim/links (every link is on by default).
+    PerLink<bool> enabled = per_link(true);
     int modbus_tcp_port = 0;  // 0: an ephemeral port, printed in the endpoints line
-    bool modbus_rtu = true;
     int turntable_unit_id = 1;
-    bool line = true;  // the turntable's ASCII line protocol on a pty
-    bool can = true;
     std::string can_carrier = "socketpair";  // socketpair | unix | socketcan
     std::string can_interface = "vcan0";     // for socketcan
-    bool serial_gyro = true;                 // the DAQ's framed serial protocol on a pty
-    bool env_rtu = true;                     // the environment sensor, Modbus RTU on a pty
     int env_unit_id = 2;
     // Protocol description files (absolute, resolved against the config's folder).
     std::filesystem::path turntable_map;
@@ -52,8 +48,7 @@ struct ServerConfig {
 };
 
 // Faults present from the start (`sim.faults`), for runs that must meet them without a test
-// reaching into the process: per link (modbus_tcp, modbus_rtu, line, can, serial_gyro,
-// env_rtu) the LinkFaults counters, plus physical ones.
+// reaching into the process: per link (sim/links) the LinkFaults counters, plus physical ones.
 struct LinkFaultSettings {
     int drop_replies = 0;
     int delay_ms = 0;
@@ -74,8 +69,8 @@ struct ExcursionSettings {
 };
 
 struct InitialFaults {
-    std::map<std::string, LinkFaultSettings> links;
-    std::uint32_t counter_before_wrap = 0;                   // 0: no wrap injected
+    PerLink<std::optional<LinkFaultSettings>> links;  // a link without sim.faults.<link>: none
+    std::uint32_t counter_before_wrap = 0;            // 0: no wrap injected
     std::optional<ExcursionSettings> temperature_excursion;  // delta in °C
     std::optional<ExcursionSettings> humidity_excursion;     // delta in %RH
     bool estop_pressed = false;

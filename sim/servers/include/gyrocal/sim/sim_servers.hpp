@@ -8,37 +8,22 @@
 #include <string>
 
 #include "gyrocal/sim/faults.hpp"
+#include "gyrocal/sim/links.hpp"
 #include "gyrocal/sim/sim_config.hpp"
 #include "gyrocal/sim/sim_station.hpp"
 
 namespace gyrocal::sim {
 
-class ModbusServer;
-class LineTurntableServer;
-class SerialGyroServer;
-class CanGyroServer;
+class ServerThread;
 class TurntableRegisters;
 class EnvironmentRegisters;
 
-// Link faults of each server, settable at run time.
-struct SimLinks {
-    LinkFaults modbus_tcp;
-    LinkFaults modbus_rtu;
-    LinkFaults line;
-    LinkFaults can;
-    LinkFaults serial_gyro;
-    LinkFaults env_rtu;
-    LinkFaults* find(const std::string& name);  // "modbus_tcp", …; nullptr if unknown
-};
+// Link faults of each server (sim/links), settable at run time; find("modbus_tcp") by name.
+using SimLinks = PerLink<LinkFaults>;
 
-struct SimEndpoints {
-    std::optional<std::string> modbus_tcp;   // "127.0.0.1:PORT"
-    std::optional<std::string> modbus_rtu;   // pty path
-    std::optional<std::string> line;         // pty path
-    std::optional<std::string> serial_gyro;  // pty path
-    std::optional<std::string> env_rtu;      // pty path
-    std::optional<std::string> can;          // unix socket path, "socketpair" or "socketcan:IF"
-};
+// Each running server's endpoint, in the form of its link's EndpointKind: tcp "127.0.0.1:PORT",
+// pty its path, can a unix socket's path, "socketpair" or "socketcan:IF". Empty: not running.
+using SimEndpoints = PerLink<std::optional<std::string>>;
 
 class SimServers {
   public:
@@ -64,12 +49,7 @@ class SimServers {
     std::unique_ptr<TurntableRegisters> turntable_tcp_regs_;
     std::unique_ptr<TurntableRegisters> turntable_rtu_regs_;
     std::unique_ptr<EnvironmentRegisters> env_regs_;
-    std::unique_ptr<ModbusServer> modbus_tcp_;
-    std::unique_ptr<ModbusServer> modbus_rtu_;
-    std::unique_ptr<ModbusServer> env_rtu_;
-    std::unique_ptr<LineTurntableServer> line_;
-    std::unique_ptr<SerialGyroServer> serial_gyro_;
-    std::unique_ptr<CanGyroServer> can_;
+    PerLink<std::unique_ptr<ServerThread>> servers_;  // per link of sim/links, or empty
     int can_client_fd_ = -1;
 };
 
