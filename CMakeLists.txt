@@ -61,6 +61,8 @@ if(GYROCAL_SANITIZE)
     add_link_options(-fsanitize=${GYROCAL_SANITIZE})
 endif()
 
+include(cmake/Hardening.cmake)
+
 # Warnings are an INTERFACE target linked PRIVATE, so they never leak to consumers.
 add_library(gyrocal_warnings INTERFACE)
 target_compile_options(gyrocal_warnings INTERFACE
