@@ -1,9 +1,12 @@
 # The Debian package: `cpack -G DEB` in a build folder configured with
-# -DCMAKE_INSTALL_PREFIX=/usr -DCMAKE_INSTALL_SYSCONFDIR=/etc (scripts/package does it) makes
-# gyrocal_<version>-<revision>_<arch>.deb: the programs, the plugins in the multiarch plugin
-# folder (GNUInstallDirs' libdir for prefix /usr), the unit, sysusers.d and tmpfiles.d, the
-# configuration as conffiles, the procedures, the manual pages, the copyright and the
-# changelog. Dependencies come from dpkg-shlibdeps. The maintainer scripts are
+# -DCMAKE_INSTALL_PREFIX=/usr (scripts/lib/common.sh configures build/ so, and the sysconfdir
+# keeps its default relative `etc`, which is /etc for that prefix) makes
+# gyrocal_<version>-<revision>_<arch>.deb from the objects that build already has: the
+# programs, the plugins in the multiarch plugin folder (GNUInstallDirs' libdir for prefix
+# /usr), the unit, sysusers.d and tmpfiles.d, the configuration as conffiles, the procedures,
+# the manual pages, the copyright and the changelog. The same build runs the tests, so the
+# package holds the binaries they ran, built with Debian's hardening flags
+# (cmake/Hardening.cmake). Dependencies come from dpkg-shlibdeps. The maintainer scripts are
 # packaging/debian/{postinst,prerm,postrm}. Tests, benchmarks and fuzz targets have no
 # install() rule, so they are never in it.
 
@@ -48,12 +51,10 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fonts-dejavu-core, fonts-noto-cjk")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd, mbpoll, libxml2-utils")
 
 # conffiles: every file the package puts in /etc, so an administrator's edit survives an
-# upgrade and purge removes them.
-if(IS_ABSOLUTE "${CMAKE_INSTALL_SYSCONFDIR}")
-    set(_gyrocal_etc "${CMAKE_INSTALL_SYSCONFDIR}/gyrocal")
-else()
-    set(_gyrocal_etc "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_SYSCONFDIR}/gyrocal")
-endif()
+# upgrade and purge removes them. The sysconfdir by the rule systemd/ installs with.
+include(${PROJECT_SOURCE_DIR}/systemd/GyrocalInstalledFiles.cmake)
+gyrocal_full_sysconfdir(_gyrocal_etc "${CMAKE_INSTALL_SYSCONFDIR}")
+set(_gyrocal_etc "${_gyrocal_etc}/gyrocal")
 file(GLOB _gyrocal_protocols RELATIVE ${PROJECT_SOURCE_DIR}/config/protocols
      CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/protocols/*.yaml)
 list(SORT _gyrocal_protocols)
@@ -103,12 +104,12 @@ install(FILES ${PROJECT_SOURCE_DIR}/packaging/debian/lintian-overrides
 
 # cpack refuses a package for another prefix: the maintainer scripts and the unit name /usr
 # and /etc.
-set(CPACK_GYROCAL_SYSCONFDIR "${CMAKE_INSTALL_SYSCONFDIR}")
+set(CPACK_GYROCAL_SYSCONFDIR "${_gyrocal_etc}")
 set(CPACK_PROJECT_CONFIG_FILE ${PROJECT_SOURCE_DIR}/cmake/PackagingCheck.cmake)
 
 include(CPack)
 
-# `cmake --build build-deb --target package-deb`: the .deb of this build folder.
+# `cmake --build build --target package-deb`: the .deb of this build folder.
 add_custom_target(package-deb
     COMMAND ${CMAKE_CPACK_COMMAND} -G DEB --config ${PROJECT_BINARY_DIR}/CPackConfig.cmake
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}

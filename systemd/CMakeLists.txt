@@ -1,20 +1,14 @@
 # gyrocald under systemd: the unit, its system user (sysusers.d), its directories (tmpfiles.d),
 # the daemon's default configuration and the stations it finds at start. The daemon binary is
 # installed by daemon/gyrocald (to CMAKE_INSTALL_SBINDIR, where the unit's ExecStart= looks).
-# Directories are GNUInstallDirs' and relative to the prefix unless given absolute; for a
-# package with prefix /usr pass -DCMAKE_INSTALL_SYSCONFDIR=/etc (debhelper does).
+# Directories are GNUInstallDirs' and relative to the prefix unless given absolute; a relative
+# sysconfdir is /etc for the prefixes / and /usr, at install time (GyrocalInstalledFiles.cmake).
 set(GYROCAL_SYSTEMD_UNITDIR lib/systemd/system CACHE STRING
     "Where gyrocald.service is installed (relative to the prefix, or absolute)")
 set(GYROCAL_SYSUSERSDIR lib/sysusers.d CACHE STRING
     "Where the sysusers.d entry for user gyrocal is installed")
 set(GYROCAL_TMPFILESDIR lib/tmpfiles.d CACHE STRING
     "Where the tmpfiles.d entry for gyrocald's directories is installed")
-
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr" AND NOT IS_ABSOLUTE "${CMAKE_INSTALL_SYSCONFDIR}")
-    message(WARNING "CMAKE_INSTALL_PREFIX is /usr but CMAKE_INSTALL_SYSCONFDIR is relative: "
-                    "gyrocald's configuration and stations would go to /usr/etc/gyrocal. "
-                    "Pass -DCMAKE_INSTALL_SYSCONFDIR=/etc.")
-endif()
 
 include(GyrocalInstalledFiles.cmake)
 set(_gyrocal_dirs "${CMAKE_INSTALL_SBINDIR}" "${CMAKE_INSTALL_SYSCONFDIR}"
@@ -35,21 +29,23 @@ install(CODE "
         \"${CMAKE_INSTALL_SBINDIR}\" \"${CMAKE_INSTALL_SYSCONFDIR}\" \"${CMAKE_INSTALL_DATADIR}\"
         \"${GYROCAL_PLUGIN_INSTALL_DIR}\")
     gyrocal_full_dir(_gyrocal_unitdir \"${GYROCAL_SYSTEMD_UNITDIR}\")
-    gyrocal_full_dir(_gyrocal_confdir \"${CMAKE_INSTALL_SYSCONFDIR}/gyrocal\")
+    gyrocal_full_sysconfdir(_gyrocal_confdir \"${CMAKE_INSTALL_SYSCONFDIR}\")
+    set(_gyrocal_confdir \"\${_gyrocal_confdir}/gyrocal\")
     file(INSTALL DESTINATION \"\${_gyrocal_unitdir}\" TYPE FILE
          FILES \"\${_gyrocal_out}/gyrocald.service\")
     file(INSTALL DESTINATION \"\${_gyrocal_confdir}\" TYPE FILE
          FILES \"\${_gyrocal_out}/gyrocald.yaml\")
     file(REMOVE_RECURSE \"\${_gyrocal_out}\")
+    # The stations gyrocald offers: the embedded simulated station, with the protocol files
+    # beside it, because station files name them as protocols/*.yaml relative to their own
+    # folder (and the simulator defaults to protocols/ there). A laboratory adds its own
+    # station files here.
+    file(INSTALL DESTINATION \"\${_gyrocal_confdir}/stations\" TYPE FILE
+         FILES \"${PROJECT_SOURCE_DIR}/config/sim.yaml\")
+    file(INSTALL DESTINATION \"\${_gyrocal_confdir}/stations\" TYPE DIRECTORY
+         FILES \"${PROJECT_SOURCE_DIR}/config/protocols\")
 ")
 
 install(FILES sysusers.d/gyrocal.conf DESTINATION ${GYROCAL_SYSUSERSDIR})
 install(FILES tmpfiles.d/gyrocal.conf DESTINATION ${GYROCAL_TMPFILESDIR})
 
-# The stations gyrocald offers: the embedded simulated station, with the protocol files beside
-# it, because station files name them as protocols/*.yaml relative to their own folder (and the
-# simulator defaults to protocols/ there). A laboratory adds its own station files here.
-install(FILES ${PROJECT_SOURCE_DIR}/config/sim.yaml
-        DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/gyrocal/stations)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/protocols
-        DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/gyrocal/stations)
