@@ -24,5 +24,9 @@ add_test(NAME gyrocal_sim.replay_committed_capture
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh $<TARGET_FILE:gyrocal-sim>
                  $<TARGET_FILE:gyrocal> ${GYROCAL_PLUGIN_BUILD_DIR}
                  ${PROJECT_SOURCE_DIR}/tests/data/captures/k-short)
-set_tests_properties(gyrocal_sim.replay_committed_capture PROPERTIES LABELS integration)
+# A minute of real time (the capture replays at the pace it was recorded): `slow`, and COST so
+# that ctest -j starts it early on a fresh clone, which has no timings of an earlier run.
+set_tests_properties(gyrocal_sim.replay_committed_capture PROPERTIES
+    LABELS "integration;slow"
+    COST 500)
 gyrocal_test_timeout(180 gyrocal_sim.replay_committed_capture)
