@@ -116,7 +116,7 @@ replies) is bounded by *clients* in *gyrocald.yaml*(5).
 # THE JOURNAL
 
 The journal (*database*, default _/var/lib/gyrocald/journal.sqlite_) is a SQLite database in
-WAL mode with *synchronous=FULL*, schema version 3 (an older one is migrated in place, a newer
+WAL mode with *synchronous=FULL*, schema version 5 (an older one is migrated in place, a newer
 one is refused). It holds the sessions with their snapshots and hashes, every event with its
 reason and station time, the runs with each device's statistics, every reading with its run,
 trigger id, timestamps and the laboratory's conditions, and the results and certificates.
