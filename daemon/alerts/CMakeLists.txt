@@ -10,7 +10,7 @@ target_include_directories(gyrocal_alerts PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_alerts
     PUBLIC Boost::headers nlohmann_json::nlohmann_json
-    PRIVATE gyrocal::api spdlog::spdlog yaml-cpp Threads::Threads gyrocal_warnings)
+    PRIVATE gyrocal::base spdlog::spdlog yaml-cpp Threads::Threads gyrocal_warnings)
 # Boost.Asio's scheduler inlined here: the false positive daemon/gyrocald names.
 set_source_files_properties(src/delivery.cpp src/alerts.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-null-dereference")

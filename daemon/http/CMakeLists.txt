@@ -19,7 +19,7 @@ add_library(gyrocal::http ALIAS gyrocal_http)
 target_include_directories(gyrocal_http PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gyrocal_http
-    PUBLIC gyrocal::api gyrocal::tokens Boost::headers
+    PUBLIC gyrocal::base gyrocal::tokens Boost::headers
     PRIVATE nlohmann_json::nlohmann_json OpenSSL::SSL OpenSSL::Crypto spdlog::spdlog
             gyrocal_warnings)
 # Asio's scheduler, inlined here, trips GCC 12's null-dereference false positive (as in

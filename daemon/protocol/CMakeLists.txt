@@ -5,13 +5,12 @@ add_library(gyrocal_control_protocol
     src/line_assembler.cpp
     src/reply.cpp
     src/request.cpp
-    src/text.cpp
     src/wire.cpp)
 add_library(gyrocal::control_protocol ALIAS gyrocal_control_protocol)
 target_include_directories(gyrocal_control_protocol PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: the headers hand out JSON values (request ids, reply bodies) and Results.
 target_link_libraries(gyrocal_control_protocol
-    PUBLIC gyrocal::api nlohmann_json::nlohmann_json PRIVATE gyrocal_warnings)
+    PUBLIC gyrocal::base nlohmann_json::nlohmann_json PRIVATE gyrocal_warnings)
 target_compile_definitions(gyrocal_control_protocol PRIVATE
     GYROCAL_RELEASE="${PROJECT_VERSION}")

@@ -6,8 +6,9 @@ add_library(gyrocal::tokens ALIAS gyrocal_tokens)
 target_include_directories(gyrocal_tokens PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: the header hands out Results and throws InputError. PRIVATE: libcrypto (RAND_bytes,
-# CRYPTO_memcmp), the JSON of the file and the control API's text check stay in the source.
+# CRYPTO_memcmp) and the JSON of the file stay in the source. The text check is the base's
+# (api/text.hpp), so the store does not link the control protocol.
 target_link_libraries(gyrocal_tokens
-    PUBLIC gyrocal::api
-    PRIVATE gyrocal::control_protocol nlohmann_json::nlohmann_json OpenSSL::Crypto
+    PUBLIC gyrocal::base
+    PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto
             gyrocal_warnings)

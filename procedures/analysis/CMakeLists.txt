@@ -9,5 +9,5 @@ target_include_directories(gyrocal_analysis PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_analysis
-    PUBLIC gyrocal::metrology gyrocal::api
+    PUBLIC gyrocal::metrology gyrocal::base
     PRIVATE gyrocal_warnings)

@@ -11,5 +11,5 @@ target_include_directories(gyrocal_engine PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_engine
-    PUBLIC gyrocal::api
+    PUBLIC gyrocal::base
     PRIVATE yaml-cpp gyrocal_warnings)

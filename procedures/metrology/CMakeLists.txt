@@ -17,4 +17,4 @@ add_library(gyrocal::metrology ALIAS gyrocal_metrology)
 target_include_directories(gyrocal_metrology PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gyrocal_metrology PUBLIC gyrocal::api PRIVATE gyrocal_warnings)
+target_link_libraries(gyrocal_metrology PUBLIC gyrocal::base PRIVATE gyrocal_warnings)

@@ -15,7 +15,7 @@
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/file_io.hpp"
 #include "gyrocal/api/sha256.hpp"
-#include "gyrocal/control/text.hpp"
+#include "gyrocal/api/text.hpp"
 
 namespace gyrocal::tokens {
 
@@ -137,7 +137,7 @@ std::optional<std::string> name_problem(std::string_view text, std::size_t max_b
     if (text.empty()) {
         return std::string{"must not be empty"};
     }
-    return control::text_problem(text, max_bytes);
+    return gyrocal::text_problem(text, max_bytes);
 }
 
 // Refuses nesting past kMaxDepth and duplicate keys while nlohmann parses (it would keep the
@@ -166,7 +166,7 @@ Json parse_json(std::string_view text, const std::string& file) {
             case Json::parse_event_t::key:
                 if (!open.back().insert(parsed.get<std::string>()).second) {
                     throw ShapeProblem{"duplicate key '" +
-                                       control::printable(parsed.get<std::string>()) + "'"};
+                                       gyrocal::printable(parsed.get<std::string>()) + "'"};
                 }
                 break;
             case Json::parse_event_t::value:
@@ -246,7 +246,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
     }
     for (const auto& [key, value] : root.items()) {
         if (key != "version" && key != "tokens") {
-            problem(control::printable(key), "unknown key (accepted: version, tokens)");
+            problem(gyrocal::printable(key), "unknown key (accepted: version, tokens)");
         }
     }
     const auto version = root.find("version");
@@ -278,7 +278,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
         for (const auto& [key, value] : t.items()) {
             if (key != "id" && key != "name" && key != "scope" && key != "operator" &&
                 key != "created_at" && key != "salt" && key != "sha256") {
-                problem(at + "." + control::printable(key),
+                problem(at + "." + gyrocal::printable(key),
                         "unknown key (accepted: id, name, scope, operator, created_at, salt, "
                         "sha256)");
             }
@@ -307,7 +307,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
         if (const auto v = text_of("id")) {
             check("id", v->size() == kIdChars && std::all_of(v->begin(), v->end(), is_lower_hex),
                   "must be 8 lowercase hex digits");
-            check("id", ids.insert(*v).second, "another token has id " + control::printable(*v));
+            check("id", ids.insert(*v).second, "another token has id " + gyrocal::printable(*v));
             e.record.id = *v;
         } else {
             good = false;
@@ -316,7 +316,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
             const auto why = name_problem(*v, kMaxNameBytes);
             check("name", !why, why.value_or(""));
             check("name", names.insert(*v).second,
-                  "another token is named '" + control::printable(*v) + "'");
+                  "another token is named '" + gyrocal::printable(*v) + "'");
             e.record.name = *v;
         } else {
             good = false;
@@ -392,7 +392,7 @@ Result<std::pair<TokenRecord, std::string>> TokenStore::create(std::string name,
         return make_error(Errc::invalid_argument, "operator " + *why);
     }
     if (find(name)) {
-        return make_error(Errc::invalid_state, "a token named '" + control::printable(name) +
+        return make_error(Errc::invalid_state, "a token named '" + gyrocal::printable(name) +
                                                    "' exists (revoke it first)");
     }
     if (entries_.size() >= kMaxTokens) {
@@ -438,7 +438,7 @@ Result<void> TokenStore::revoke(const std::string& name) {
                                  [&name](const Entry& e) { return e.record.name == name; });
     if (it == next.end()) {
         return make_error(Errc::invalid_argument,
-                          "no token named '" + control::printable(name) + "'");
+                          "no token named '" + gyrocal::printable(name) + "'");
     }
     next.erase(it);
     if (auto written = save(next); !written) {

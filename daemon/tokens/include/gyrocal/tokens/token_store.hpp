@@ -17,7 +17,7 @@
 //                "salt": "<32 lowercase hex>", "sha256": "<64 lowercase hex>"}, ...]}
 //
 // At most kMaxFileBytes and kMaxTokens; ids and names unique; a name printable UTF-8 of 1 to
-// kMaxNameBytes bytes, an operator of 1 to kMaxOperatorBytes (control/text.hpp's check);
+// kMaxNameBytes bytes, an operator of 1 to kMaxOperatorBytes (api/text.hpp's check);
 // unknown and duplicate keys refused; nesting at most kMaxDepth levels.
 //
 // Thread: not synchronised. gyrocald's Server owns one and calls it on its event loop only;

@@ -1,9 +1,9 @@
-#include "gyrocal/control/text.hpp"
+#include "gyrocal/api/text.hpp"
 
 #include <cstdint>
 #include <cstdio>
 
-namespace gyrocal::control {
+namespace gyrocal {
 
 namespace {
 
@@ -113,4 +113,4 @@ std::string printable(std::string_view text) {
     return out;
 }
 
-}  // namespace gyrocal::control
+}  // namespace gyrocal
