@@ -19,8 +19,25 @@ add_library(gyrocal_api
     src/protocol/yaml_support.cpp)
 add_library(gyrocal::api ALIAS gyrocal_api)
 
+# The ABI's stamp: the hash of the headers a plugin and its host share (the interfaces here
+# and the base headers they include; not protocol/, whose codecs each side compiles in).
+include(${PROJECT_SOURCE_DIR}/cmake/GyrocalAbiStamp.cmake)
+file(GLOB abi_roots RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/gyrocal/api/*.hpp)
+gyrocal_abi_stamp(GYROCAL_ABI_STAMP
+    ROOTS ${abi_roots}
+    INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/drivers/base/include
+    FILES abi_files)
+set(GYROCAL_ABI_STAMP ${GYROCAL_ABI_STAMP} PARENT_SCOPE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${abi_files}
+             ${CMAKE_CURRENT_SOURCE_DIR}/include/gyrocal/api/abi_stamp.hpp.in)
+set(abi_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+gyrocal_write_abi_stamp(${GYROCAL_ABI_STAMP} ${abi_dir})
+message(STATUS "plugin ABI stamp ${GYROCAL_ABI_STAMP}")
+
 target_include_directories(gyrocal_api PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${abi_dir}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # PUBLIC: the base's types are in every interface, plugin.hpp and device_log.hpp hand out
 # spdlog loggers, and the registry's dlopen() is libdl's.

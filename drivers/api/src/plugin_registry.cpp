@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <string_view>
 #include <system_error>
 
 namespace gyrocal::drivers {
@@ -38,6 +39,15 @@ Result<void> PluginRegistry::load(const std::filesystem::path& library) {
     if (plugin->abi_version != kPluginAbiVersion) {
         return close_with("plugin ABI version " + std::to_string(plugin->abi_version) +
                           ", this program needs " + std::to_string(kPluginAbiVersion) +
+                          " (rebuild the plugin against this gyrocal)");
+    }
+    // The stamp is compared before any factory is read: with other headers, even the factory
+    // table's meaning may differ.
+    const std::string_view stamp = plugin->abi_stamp != nullptr ? plugin->abi_stamp : "";
+    if (stamp != kPluginAbiStamp) {
+        return close_with("plugin built against other interface headers: its ABI stamp is " +
+                          (stamp.empty() ? std::string{"missing"} : std::string{stamp}) +
+                          ", this program's is " + kPluginAbiStamp +
                           " (rebuild the plugin against this gyrocal)");
     }
     const std::string plugin_name = plugin->name != nullptr ? plugin->name : "?";

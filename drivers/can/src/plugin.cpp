@@ -90,8 +90,8 @@ const gyrocal_factory_v1 kFactories[] = {
      &create_sync_trigger},
 };
 
-const gyrocal_plugin_v1 kPlugin{kPluginAbiVersion, "gyrocal-can", std::size(kFactories),
-                                kFactories};
+const gyrocal_plugin_v1 kPlugin{kPluginAbiVersion, kPluginAbiStamp, "gyrocal-can",
+                                std::size(kFactories), kFactories};
 
 }  // namespace
 }  // namespace gyrocal::drivers

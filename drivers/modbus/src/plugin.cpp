@@ -47,7 +47,7 @@ const gyrocal_factory_v1 kFactories[] = {
      modbus::kEnvironmentParameters, &create_environment},
 };
 
-const gyrocal_plugin_v1 kPlugin = {kPluginAbiVersion, "gyrocal-modbus",
+const gyrocal_plugin_v1 kPlugin = {kPluginAbiVersion, kPluginAbiStamp, "gyrocal-modbus",
                                    sizeof kFactories / sizeof kFactories[0], kFactories};
 
 }  // namespace

@@ -69,7 +69,7 @@ const gyrocal_factory_v1 kFactories[] = {
      &create_modem_trigger},
 };
 
-const gyrocal_plugin_v1 kPlugin{kPluginAbiVersion, "gyrocal-serial",
+const gyrocal_plugin_v1 kPlugin{kPluginAbiVersion, kPluginAbiStamp, "gyrocal-serial",
                                 sizeof kFactories / sizeof kFactories[0], kFactories};
 
 }  // namespace

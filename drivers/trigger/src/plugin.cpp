@@ -34,8 +34,8 @@ const gyrocal_factory_v1 kFactories[] = {
      "(none: the station attaches its targets)", &create_host_trigger},
 };
 
-const gyrocal_plugin_v1 kPlugin{kPluginAbiVersion, "gyrocal-trigger", std::size(kFactories),
-                                kFactories};
+const gyrocal_plugin_v1 kPlugin{kPluginAbiVersion, kPluginAbiStamp, "gyrocal-trigger",
+                                std::size(kFactories), kFactories};
 
 }  // namespace
 }  // namespace gyrocal::drivers

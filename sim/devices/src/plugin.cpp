@@ -18,6 +18,7 @@ using drivers::Device;
 using drivers::DeviceKind;
 using drivers::FactoryArgs;
 using drivers::guarded_create;
+using drivers::kPluginAbiStamp;
 using drivers::kPluginAbiVersion;
 
 constexpr const char* kSharedStation = "sim.station";
@@ -107,7 +108,8 @@ constexpr gyrocal_factory_v1 kFactories[] = {
      "the simulated laboratory's temperature and humidity", "(none)", &create_environment},
 };
 
-constexpr gyrocal_plugin_v1 kPlugin = {kPluginAbiVersion, "sim", std::size(kFactories), kFactories};
+constexpr gyrocal_plugin_v1 kPlugin = {kPluginAbiVersion, kPluginAbiStamp, "sim",
+                                       std::size(kFactories), kFactories};
 
 }  // namespace
 }  // namespace gyrocal::sim::devices

@@ -29,6 +29,7 @@ gyrocal_add_test(plugin_registry_test LABEL unit
     LIBS gyrocal::api)
 target_include_directories(plugin_registry_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(plugin_registry_test PRIVATE
-    GYROCAL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins")
+    GYROCAL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
+    GYROCAL_OTHER_ABI_STAMP="${GYROCAL_OTHER_ABI_STAMP}")
 add_dependencies(plugin_registry_test test_plugin_good test_plugin_wrong_abi test_plugin_no_entry
-                 test_plugin_duplicate)
+                 test_plugin_duplicate test_plugin_other_headers)

@@ -35,8 +35,30 @@ TEST(PluginRegistry, RefusesAWrongAbiVersion) {
     PluginRegistry registry;
     const auto r = registry.load(kFakes / "wrong_abi" / "gyrocal-fake.so");
     ASSERT_FALSE(r.ok());
-    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 4"));
+    EXPECT_THAT(r.error().message, HasSubstr("plugin ABI version 99, this program needs 5"));
     EXPECT_TRUE(registry.factories().empty());  // nothing half-loaded
+}
+
+// other_headers is the fake plugin compiled against a copy of the interface headers in which
+// DeviceStats has one member more (tests/unit/api/plugins/CMakeLists.txt), so its stamp is the
+// copy's (GYROCAL_OTHER_ABI_STAMP, computed by CMake over the copy) and not this program's.
+TEST(PluginRegistry, RefusesAPluginBuiltAgainstOtherInterfaceHeaders) {
+    const std::string mine = kPluginAbiStamp;
+    const std::string other = GYROCAL_OTHER_ABI_STAMP;
+    ASSERT_EQ(mine.size(), 64U);  // a SHA-256 in hex
+    ASSERT_EQ(other.size(), 64U);
+    ASSERT_NE(mine, other);
+    PluginRegistry registry;
+    const auto r = registry.load(kFakes / "other_headers" / "gyrocal-fake.so");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::protocol);
+    EXPECT_THAT(r.error().message,
+                HasSubstr("other_headers/gyrocal-fake.so: plugin built against other interface "
+                          "headers: its ABI stamp is " +
+                          other + ", this program's is " + mine));
+    EXPECT_TRUE(registry.factories().empty());  // refused before any factory is read
+    // The same source against this program's headers loads: the headers made the difference.
+    EXPECT_TRUE(registry.load(kFakes / "good" / "gyrocal-fake.so").ok());
 }
 
 TEST(PluginRegistry, RefusesALibraryWithoutTheEntryPoint) {

@@ -73,7 +73,8 @@ constexpr gyrocal_factory_v1 kFactories[] = {
      "a factory that fails without saying why", "(none)", &create_silent_failure},
 };
 
-constexpr gyrocal_plugin_v1 kPlugin = {FAKE_ABI, "fake", std::size(kFactories), kFactories};
+constexpr gyrocal_plugin_v1 kPlugin = {FAKE_ABI, kPluginAbiStamp, "fake", std::size(kFactories),
+                                       kFactories};
 
 }  // namespace
 

@@ -3,8 +3,9 @@
 //
 //   extern "C" const gyrocal_plugin_v1* gyrocal_plugin_entry(void);
 //
-// which returns its ABI version and its factories by type name ("modbus-turntable", …). The
-// host (PluginRegistry) checks the version before touching anything else. Factories receive
+// which returns its ABI version, its ABI stamp and its factories by type name
+// ("modbus-turntable", …). The host (PluginRegistry) checks the version and the stamp before
+// touching anything else. Factories receive
 // their parameters as a YAML node with the file they came from, so a plugin reports its own
 // parameter errors at file:line:column. Devices are C++ objects shared across the boundary
 // (host and plugins are built together, against this header, with one compiler); no exception
@@ -22,6 +23,7 @@
 #include <string>
 #include <string_view>
 
+#include "gyrocal/api/abi_stamp.hpp"
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/device.hpp"
 #include "gyrocal/api/device_log.hpp"
@@ -33,7 +35,14 @@ namespace gyrocal::drivers {
 // 3: HostContext carries the host's log and its rate limit (two members more, so its layout
 //    changed) and lends each device a named logger: a plugin no longer writes to stderr.
 // 4: DeviceStats carries the device's last error (a std::string member: its layout changed).
-inline constexpr std::uint32_t kPluginAbiVersion = 4;
+// 5: gyrocal_plugin_v1 carries the ABI stamp. From here on the version changes only with the
+//    layout of gyrocal_plugin_v1's first two members, which the host reads before the stamp.
+inline constexpr std::uint32_t kPluginAbiVersion = 5;
+// The SHA-256 of the interface headers (these and the base headers they include), the
+// toolchain and yaml-cpp's and spdlog's versions, computed at build time
+// (cmake/GyrocalAbiStamp.cmake): a plugin and its host agree on it only when built against
+// the same headers, so no one has to remember to bump anything (issue 29 item 4).
+inline constexpr const char* kPluginAbiStamp = GYROCAL_ABI_STAMP;
 
 // What the host lends every device of a station.
 struct HostContext {
@@ -82,6 +91,7 @@ struct gyrocal_factory_v1 {
 
 struct gyrocal_plugin_v1 {
     std::uint32_t abi_version;  // kPluginAbiVersion
+    const char* abi_stamp;      // kPluginAbiStamp, as the plugin was compiled
     const char* name;           // the plugin's name, for messages
     std::size_t factory_count;
     const gyrocal_factory_v1* factories;

@@ -32,7 +32,8 @@ class PluginRegistry {
     ~PluginRegistry();
 
     // Loads one plugin. Nothing of a plugin that fails is kept: a file that cannot be opened,
-    // lacks the entry point, has another ABI version, or repeats a known type.
+    // lacks the entry point, has another ABI version or ABI stamp (built against other
+    // interface headers), or repeats a known type.
     Result<void> load(const std::filesystem::path& library);
     // Loads every gyrocal-*.so in `dir`; returns the failures (each names its file), having
     // loaded the rest. A missing directory is one failure.
