@@ -13,5 +13,5 @@ target_include_directories(gyrocal_report PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_report
-    PUBLIC gyrocal::analysis nlohmann_json::nlohmann_json
+    PUBLIC gyrocal::analysis gyrocal::station nlohmann_json::nlohmann_json
     PRIVATE PkgConfig::CAIRO gyrocal_warnings)

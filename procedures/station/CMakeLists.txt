@@ -6,6 +6,8 @@ target_include_directories(gyrocal_station PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # PUBLIC: station.hpp holds the engine's limits, the analysis inputs and the api's document.
+# Not the report: the laboratory's identity and signatories are the station's
+# (laboratory_identity.hpp), and the report takes them from here.
 target_link_libraries(gyrocal_station
-    PUBLIC gyrocal::engine gyrocal::analysis gyrocal::api gyrocal::report
+    PUBLIC gyrocal::engine gyrocal::analysis gyrocal::api
     PRIVATE gyrocal_warnings)

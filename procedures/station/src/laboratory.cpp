@@ -62,7 +62,7 @@ std::string check_format(const std::string& f) {
 
 }  // namespace
 
-std::optional<report::Signatory> Laboratory::signatory(const std::string& name) const {
+std::optional<Signatory> Laboratory::signatory(const std::string& name) const {
     for (const auto& s : signatories) {
         if (s.name == name) {
             return s;
@@ -143,7 +143,7 @@ Laboratory parse_laboratory(std::string text, std::string file) {
             if (!s.valid()) {
                 continue;  // the reader said it is not a mapping
             }
-            report::Signatory sig;
+            Signatory sig;
             const bool has_name = s.has("name");
             sig.name = read_text(s, "name", kLaboratoryTextMax);
             if (!has_name) {

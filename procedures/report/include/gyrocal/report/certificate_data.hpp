@@ -13,6 +13,7 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/station/laboratory_identity.hpp"
 
 namespace gyrocal::report {
 
@@ -22,18 +23,9 @@ enum class Language { zh_en, zh, en };
 const char* to_string(Language language);  // "zh-en", "zh", "en"
 std::optional<Language> parse_language(const std::string& text);
 
-struct Signatory {
-    std::string name;
-    std::string function;  // e.g. "technical manager"
-};
-
-// The laboratory that issues the certificate (the laboratory file, README "Laboratory file").
-struct LaboratoryIdentity {
-    std::string name;
-    std::string address;
-    std::string accreditation;  // e.g. "CNAS L0000 (ISO/IEC 17025)"; empty: not accredited
-    std::string traceability;   // the traceability statement; empty: the station's default
-};
+// The laboratory that issues the certificate and its signatories: the laboratory model's.
+using station::LaboratoryIdentity;
+using station::Signatory;
 
 struct CustomerIdentity {
     std::string name;

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "gyrocal/report/certificate_data.hpp"
+#include "gyrocal/station/laboratory_identity.hpp"
 
 namespace gyrocal::station {
 
@@ -32,12 +32,12 @@ struct Laboratory {
     std::string file;
     std::string text;    // exactly the bytes parsed: what a session snapshots
     std::string sha256;  // of `text`
-    report::LaboratoryIdentity identity;
+    LaboratoryIdentity identity;
     std::string number_format = "{serial:6}";
-    std::vector<report::Signatory> signatories;
+    std::vector<Signatory> signatories;
 
     // The signatory of that name; nullopt when the laboratory lists none so named.
-    std::optional<report::Signatory> signatory(const std::string& name) const;
+    std::optional<Signatory> signatory(const std::string& name) const;
     // The certificate number for the n-th issued certificate in `year`.
     std::string certificate_number(std::int64_t serial, int year) const;
 };

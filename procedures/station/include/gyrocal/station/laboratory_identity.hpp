@@ -1,0 +1,24 @@
+#pragma once
+// Who issues a certificate and who may sign it, as the laboratory file states them (README
+// "Laboratory file"; 17025 7.8.2.1 b and o). The laboratory model (laboratory.hpp) parses them;
+// the certificate (report/certificate_data.hpp) prints them. They live here, with the model,
+// so that the station does not depend on the report library (issue 29 item 3).
+
+#include <string>
+
+namespace gyrocal::station {
+
+struct Signatory {
+    std::string name;
+    std::string function;  // e.g. "technical manager"
+};
+
+// The laboratory that issues the certificate.
+struct LaboratoryIdentity {
+    std::string name;
+    std::string address;
+    std::string accreditation;  // e.g. "CNAS L0000 (ISO/IEC 17025)"; empty: not accredited
+    std::string traceability;   // the traceability statement; empty: the station's default
+};
+
+}  // namespace gyrocal::station
