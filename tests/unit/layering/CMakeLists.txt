@@ -64,17 +64,36 @@ endforeach()
 gyrocal_link_closure(gyrocal_plugin_sim closure)
 list(JOIN closure " " closure)
 string(APPEND links_text "plugin gyrocal_plugin_sim ${closure}\n")
+# The libraries that link the base alone (issue 29 item 3: metrology uses units and pointing,
+# and inherits neither the device ABI nor spdlog nor libdl).
+foreach(target gyrocal_metrology gyrocal_analysis gyrocal_engine gyrocal_control_protocol
+               gyrocal_tokens)
+    gyrocal_link_closure(${target} closure)
+    list(JOIN closure " " closure)
+    string(APPEND links_text "base ${target} ${closure}\n")
+endforeach()
 set(links_file ${CMAKE_CURRENT_BINARY_DIR}/links.txt)
 file(WRITE ${links_file} "${links_text}")
 
+# The include graph of every library folder against the table of allowed edges, and the test
+# of that test: a copy with one wrong include added must fail, naming the file, the include and
+# the rule.
+set(table ${CMAKE_CURRENT_SOURCE_DIR}/allowed_edges.txt)
+add_test(NAME layering.includes_follow_the_table
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_edges.sh ${PROJECT_SOURCE_DIR} ${table})
+add_test(NAME layering.checker_fails_on_a_wrong_include
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_edges_test.sh ${PROJECT_SOURCE_DIR} ${table})
+
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh)
-add_test(NAME layering.drivers_include_nothing_from_sim
-         COMMAND ${script} includes ${PROJECT_SOURCE_DIR})
 add_test(NAME layering.drivers_link_no_sim_target
          COMMAND ${script} targets ${PROJECT_SOURCE_DIR} ${links_file})
+add_test(NAME layering.base_users_link_no_device_abi
+         COMMAND ${script} base ${links_file})
 add_test(NAME layering.sim_plugin_links_no_libmodbus
          COMMAND ${script} plugin ${links_file} $<TARGET_FILE:gyrocal_plugin_sim>)
-set_tests_properties(layering.drivers_include_nothing_from_sim
+set_tests_properties(layering.includes_follow_the_table
+                     layering.checker_fails_on_a_wrong_include
                      layering.drivers_link_no_sim_target
+                     layering.base_users_link_no_device_abi
                      layering.sim_plugin_links_no_libmodbus
                      PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The dependency rule of README "Layout", one check a mode (tests/unit/layering/CMakeLists.txt
-# says where LINKS comes from):
-#   includes SOURCE_DIR       no file under drivers/ names a header of sim/ (gyrocal/sim/...)
+# The dependency rule of README "Layout" as the link lines see it, one check a mode
+# (tests/unit/layering/CMakeLists.txt says where LINKS comes from). The includes are
+# check_edges.sh's, against the table allowed_edges.txt.
 #   targets SOURCE_DIR LINKS  no CMakeLists.txt under drivers/ names a sim target, and no
 #                             target of drivers/ links one, directly or through another
+#   base LINKS                metrology, the analysis, the engine, the control protocol and the
+#                             token store link drivers/base, not the device ABI, spdlog or libdl
 #   plugin LINKS PLUGIN_SO    the in-process sim plugin links neither the protocol servers nor
 #                             libmodbus, and the built .so has no DT_NEEDED on libmodbus
 # Exit 0: holds; 1: broken, with every offender listed; 77: cannot check here (skipped).
@@ -27,13 +29,6 @@ refuse() {
 sim_target='gyrocal(::|_)sim_[a-z_]+|gyrocal_plugin_sim'
 
 case "${1:-}" in
-includes)
-    drivers="$2/drivers"
-    [ -d "$drivers" ] || fail "no folder $drivers"
-    refuse "drivers/ includes from sim/ (the dependency points the other way)" \
-        grep -rnI --fixed-strings 'gyrocal/sim/' "$drivers"
-    echo "no file under $drivers names gyrocal/sim/"
-    ;;
 targets)
     drivers="$2/drivers"
     links="$3"
@@ -44,6 +39,17 @@ targets)
     [ "$n" -gt 0 ] || fail "$links lists no target of drivers/"
     refuse "a target of drivers/ links a sim target" grep -E "^drivers .* ($sim_target)( |$)" "$links"
     echo "$n targets of drivers/ link no sim target"
+    ;;
+base)
+    links="$2"
+    [ -f "$links" ] || fail "no link list $links"
+    n="$(grep -c '^base ' "$links" || true)"
+    [ "$n" -gt 0 ] || fail "$links lists no library of the base alone"
+    refuse "a library meant to link the base alone does not link gyrocal_base (the list looks wrong)" \
+        grep -vE '^base [a-z_]+ (.* )?gyrocal_base( |$)' <(grep '^base ' "$links")
+    refuse "a library meant to link the base alone links the device ABI, spdlog or libdl" \
+        grep -E "^base .* (gyrocal_api|spdlog::spdlog[a-z_]*|dl)( |$)" "$links"
+    echo "$n libraries link the base and not the device ABI"
     ;;
 plugin)
     links="$2"
@@ -69,7 +75,7 @@ plugin)
     echo "$so links and needs no libmodbus"
     ;;
 *)
-    echo "usage: $0 includes SOURCE_DIR | targets SOURCE_DIR LINKS | plugin LINKS PLUGIN_SO" >&2
+    echo "usage: $0 targets SOURCE_DIR LINKS | base LINKS | plugin LINKS PLUGIN_SO" >&2
     exit 2
     ;;
 esac
