@@ -192,7 +192,7 @@ void SocketCanGyro::handle_sample(const protocol::GyroSampleWire& wire, Clock::t
     s.counts = unwrapper_.unwrap(wire.counter);  // absolute until the baseline is applied
     s.angle = Angle::degrees(static_cast<double>(wire.angle_ndeg) / 1e9);
     s.t = t;
-    s.status = wire.status;
+    s.status = protocol::decode_gyro_status(wire.status);  // the bits stop here
     s.lost_before = protocol::add_lost(lost_carry_, seq.lost_before);
     lost_carry_ = 0;
     const bool latched = (wire.status & protocol::kStatusLatched) != 0;

@@ -166,7 +166,7 @@ void FramedGyro::accept_sample(const protocol::SerialGyroSample& wire) {
     s.t = clock_.now();
     s.lost_before = protocol::add_lost(lost_carry_, seq.lost_before);
     lost_carry_ = 0;
-    s.status = wire.status;
+    s.status = protocol::decode_gyro_status(wire.status);  // the bits stop here
     if ((wire.status & protocol::kStatusLatched) != 0) {
         s.trigger = wire.trigger_id;
         if (wire.trigger_id == kBaselineTrigger) {

@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <numeric>
 
-#include "gyrocal/api/protocol/gyro_status.hpp"
-#include "gyrocal/api/protocol/sample_sequencer.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
 
@@ -41,12 +39,6 @@ Error located(const engine::Op& op, const Error& e) {
 std::string num(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
-
-std::string hex2(unsigned v) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "%02X", v & 0xFFU);
     return buf;
 }
 
@@ -524,15 +516,15 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
             return located(op, g.error());
         }
         const drivers::GyroSample& sample = g.value();
-        if ((sample.status & protocol::kStatusFault) != 0) {
+        // The driver decoded its wire's status (GyroSample::status): no DAQ's bits here.
+        if (sample.status.fault) {
             return located(op, make_error(Errc::fault, devices_.gyro->name() +
-                                                           ": the instrument reports a fault "
-                                                           "(status 0x" +
-                                                           hex2(sample.status) + ") at trigger " +
+                                                           ": the instrument reports a fault at "
+                                                           "trigger " +
                                                            std::to_string(id)));
         }
-        notes.warmup = notes.warmup || (sample.status & protocol::kStatusWarmup) != 0;
-        if (sample.lost_before >= protocol::kLostUnknown) {
+        notes.warmup = notes.warmup || sample.status.warmup;
+        if (sample.lost_unknown()) {
             notes.lost_unknown = true;  // the link was reopened: how many is not known
         } else {
             notes.frames_lost += sample.lost_before;
@@ -588,7 +580,7 @@ std::vector<std::string> Runner::flag_reading(const engine::Sample& s, const eng
     }
     if (notes.warmup) {
         codes.emplace_back("gyro_warmup");
-        flag("gyro_warmup", reading + "the instrument reported warm-up (status bit 0x04)");
+        flag("gyro_warmup", reading + "the instrument reported warm-up");
     }
     if (notes.unlatched > 0) {
         std::string why = devices_.turntable->latch_mode() == drivers::LatchMode::none

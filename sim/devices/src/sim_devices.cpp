@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "gyrocal/api/protocol/gyro_status.hpp"
+
 namespace gyrocal::sim::devices {
 
 namespace {
@@ -246,7 +248,7 @@ std::optional<GyroSample> SimGyroDaq::convert(const gyrocal::sim::GyroSample& s)
     if (s.latched) {
         g.trigger = s.trigger_id;
     }
-    g.status = static_cast<std::uint8_t>((s.latched ? 0x01 : 0x02) | s.status);
+    g.status = protocol::decode_gyro_status(s.status);  // the instrument's own bits
     return g;
 }
 

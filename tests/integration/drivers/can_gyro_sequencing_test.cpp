@@ -53,10 +53,10 @@ class CanGyroSequencing : public ::testing::Test {
         ASSERT_TRUE(gyro_->activate().ok());
     }
     // Queues frames A and B of a streamed sample with this wire sequence number.
-    void queue_sample(std::uint8_t sequence) {
+    void queue_sample(std::uint8_t sequence, std::uint8_t status = protocol::kStatusStreaming) {
         protocol::GyroSampleWire w;
         w.sequence = sequence;
-        w.status = protocol::kStatusStreaming;
+        w.status = status;
         const auto frames = protocol::encode_sample(protocol::GyroCanLayout{}, w);
         ASSERT_TRUE(frames.ok());
         inbox_->push_back(frames.value().first);
@@ -111,6 +111,24 @@ TEST_F(CanGyroSequencing, AStreamQueueOverflowIsLostSamplesNotAnError) {
     EXPECT_EQ(st.frames_lost, 2U);
     EXPECT_EQ(st.errors, 0U);
     EXPECT_EQ(gyro_->state(), DeviceState::active);
+}
+
+// The driver decodes the wire's status byte into GyroSample::status: 0x04 is warm-up and 0x80 a
+// fault (README "Protocols", gyro CAN frame A byte 5), whatever the frame's kind bits.
+TEST_F(CanGyroSequencing, DecodesTheWiresStatusIntoTheTypedStatus) {
+    queue_sample(1, 0x02);                // streaming only
+    queue_sample(2, 0x02 | 0x04);         // warm-up
+    queue_sample(3, 0x02 | 0x80);         // fault
+    queue_sample(4, 0x02 | 0x04 | 0x80);  // both
+    const auto taken = gyro_->take_samples();
+    ASSERT_TRUE(taken.ok());
+    const auto& s = taken.value();
+    ASSERT_EQ(s.size(), 4U);
+    EXPECT_EQ(s[0].status, (GyroStatus{.fault = false, .warmup = false}));
+    EXPECT_EQ(s[1].status, (GyroStatus{.fault = false, .warmup = true}));
+    EXPECT_EQ(s[2].status, (GyroStatus{.fault = true, .warmup = false}));
+    EXPECT_EQ(s[3].status, (GyroStatus{.fault = true, .warmup = true}));
+    EXPECT_FALSE(s[0].trigger.has_value());  // streamed: the kind bit routes, it is no status
 }
 
 }  // namespace

@@ -157,5 +157,21 @@ TEST_F(SerialGyroSequencing, ALossBeforeTheZerosBaselineSampleIsToldOnTheNextSam
     EXPECT_EQ(gyro_.stats().frames_lost, 2U);
 }
 
+// The driver decodes the wire's status byte into GyroSample::status: 0x04 is warm-up and 0x80 a
+// fault (README "Protocols", serial sample frame byte 6), whatever the frame's kind bits.
+TEST_F(SerialGyroSequencing, DecodesTheWiresStatusIntoTheTypedStatus) {
+    daq_.send_sample(1, 0x02);
+    daq_.send_sample(2, 0x02 | 0x04);
+    daq_.send_sample(3, 0x02 | 0x80);
+    daq_.send_sample(4, 0x02 | 0x04 | 0x80);
+    const auto s = gather(4);
+    ASSERT_EQ(s.size(), 4U);
+    EXPECT_EQ(s[0].status, (GyroStatus{.fault = false, .warmup = false}));
+    EXPECT_EQ(s[1].status, (GyroStatus{.fault = false, .warmup = true}));
+    EXPECT_EQ(s[2].status, (GyroStatus{.fault = true, .warmup = false}));
+    EXPECT_EQ(s[3].status, (GyroStatus{.fault = true, .warmup = true}));
+    EXPECT_FALSE(s[0].trigger.has_value());  // streamed: the kind bit routes, it is no status
+}
+
 }  // namespace
 }  // namespace gyrocal::drivers::serial

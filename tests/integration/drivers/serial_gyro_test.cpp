@@ -96,7 +96,7 @@ TEST_F(SerialGyro, LatchedSampleAtThirtyDegrees) {
     EXPECT_NEAR(s.value().angle.deg(), 30.0, 1e-9);
     ASSERT_TRUE(s.value().trigger.has_value());
     EXPECT_EQ(*s.value().trigger, 7U);
-    EXPECT_EQ(s.value().status, 0x01);  // latched
+    EXPECT_EQ(s.value().status, GyroStatus{});  // the sim's instrument: warm, no fault
     // The same against the sim's truth: ⌊K_true · sensed⌋.
     const sim::Truth truth = station_.truth();
     EXPECT_NEAR(truth.sensed_deg, 30.0, 1e-9);
@@ -154,7 +154,7 @@ TEST_F(SerialGyro, StreamsSamplesWithSequenceNumbersAndTrueCounts) {
     ASSERT_EQ(samples.size(), 200U);
     for (std::size_t i = 0; i < samples.size(); ++i) {
         const GyroSample& s = samples[i];
-        EXPECT_EQ(s.status, 0x02);  // streamed
+        EXPECT_EQ(s.status, GyroStatus{});  // streamed, warm, no fault
         EXPECT_EQ(s.lost_before, 0U);
         EXPECT_FALSE(s.trigger.has_value());
         if (i > 0) {

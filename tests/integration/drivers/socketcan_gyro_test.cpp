@@ -86,7 +86,7 @@ TEST_F(CanGyroDriver, ZeroThenTriggeredSampleAt30Degrees) {
     EXPECT_NEAR(s.angle.deg(), 30.0, 1e-9);
     ASSERT_TRUE(s.trigger.has_value());
     EXPECT_EQ(*s.trigger, 5U);
-    EXPECT_NE(s.status & protocol::kStatusLatched, 0);
+    EXPECT_EQ(s.status, GyroStatus{});  // the sim's instrument is warm and without fault
     // The sim's truth: the sensed angle since the DAQ's zero is the table's 30°.
     const sim::Truth truth = station_->truth();
     EXPECT_NEAR(truth.sensed_deg, 30.0, 1e-9);
@@ -121,7 +121,7 @@ TEST_F(CanGyroDriver, StreamedSamplesFollowTheMove) {
         EXPECT_EQ(samples[i].sequence, samples[i - 1].sequence + 1);
         EXPECT_EQ(samples[i].lost_before, 0U);
         EXPECT_FALSE(samples[i].trigger.has_value());
-        EXPECT_NE(samples[i].status & protocol::kStatusStreaming, 0);
+        EXPECT_EQ(samples[i].status, GyroStatus{});
     }
     for (const auto& s : samples) {
         // counts = ⌊Kθ⌋ and angle·K = ⌊64Kθ⌋/64 ∈ (Kθ − 1/64, Kθ], so angle·K − counts ∈

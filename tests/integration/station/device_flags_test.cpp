@@ -80,7 +80,7 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
         const std::string m = f["message"];
         if (c == "gyro_warmup") {
             ++warmup;
-            EXPECT_THAT(m, HasSubstr("warm-up (status bit 0x04)"));
+            EXPECT_THAT(m, HasSubstr("the instrument reported warm-up"));
         } else if (c == "frames_lost") {
             ++lost;
             EXPECT_THAT(m, HasSubstr(": 10 gyro frame(s) lost"));

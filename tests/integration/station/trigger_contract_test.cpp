@@ -183,7 +183,7 @@ TEST_F(TriggerContract, AGyroFaultBitMidRunIsADeviceFaultAndItsReadingIsNotCommi
     const auto r = runner.run();
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, Errc::fault);
-    EXPECT_THAT(r.error().message, HasSubstr("gyro: the instrument reports a fault (status 0x81)"));
+    EXPECT_THAT(r.error().message, HasSubstr("gyro: the instrument reports a fault at trigger"));
     // 0x81: latched (0x01) and fault (0x80). Only run 1's reading reached the journal.
     EXPECT_EQ(committed_runs, std::vector<std::size_t>{0});
     EXPECT_FALSE(sim().table().status.moving);

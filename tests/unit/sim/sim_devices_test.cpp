@@ -73,6 +73,32 @@ TEST(SimDevicesLinkLoss, GyroFailsDuringTheWindowAndRecoversAfterAReconnect) {
     EXPECT_GE(gyro.stats().errors, 2U);
 }
 
+// The sim gyro hands on the instrument's status as the typed status: warm-up (0x04) from 10 s
+// for 5 s, a fault (0x80) from 20 s for 5 s, as sim.faults.gyro_status schedules them; before,
+// between and after, neither. Latched samples carry no kind bit as a status.
+TEST(SimDevicesGyroStatus, TheInstrumentsBitsBecomeTheTypedStatus) {
+    VirtualClock clock;
+    auto station = std::make_shared<SimStation>(gyrocal::sim::test::quiet_params(), clock);
+    station->add_gyro_status(GyroStatusWindow{0x04, 10.0, 5.0, false});
+    station->add_gyro_status(GyroStatusWindow{0x80, 20.0, 5.0, false});
+    SimGyroDaq gyro("gyro", station, Seconds{0.005});
+    ASSERT_TRUE(gyro.connect().ok());
+    ASSERT_TRUE(gyro.activate().ok());
+    ASSERT_TRUE(gyro.zero().ok());
+    const auto status_at = [&](int t_s, std::uint32_t trigger) {
+        clock.advance_to(Clock::time_point{std::chrono::seconds{t_s}});
+        EXPECT_TRUE(gyro.software_trigger(trigger).ok());
+        const auto s = gyro.read_latched(trigger, Seconds{0.1});
+        EXPECT_TRUE(s.ok());
+        return s ? s.value().status : drivers::GyroStatus{.fault = true, .warmup = true};
+    };
+    EXPECT_EQ(status_at(5, 1), (drivers::GyroStatus{.fault = false, .warmup = false}));
+    EXPECT_EQ(status_at(12, 2), (drivers::GyroStatus{.fault = false, .warmup = true}));
+    EXPECT_EQ(status_at(17, 3), (drivers::GyroStatus{.fault = false, .warmup = false}));
+    EXPECT_EQ(status_at(22, 4), (drivers::GyroStatus{.fault = true, .warmup = false}));
+    EXPECT_EQ(status_at(30, 5), (drivers::GyroStatus{.fault = false, .warmup = false}));
+}
+
 TEST(SimDevicesLinkLoss, EveryKindOfDeviceHonoursItsOwnWindow) {
     VirtualClock clock;
     auto station = std::make_shared<SimStation>(gyrocal::sim::test::quiet_params(), clock);

@@ -16,6 +16,20 @@
 
 namespace gyrocal::drivers {
 
+// What the instrument says of itself with a sample, decoded by its driver from its wire (each
+// protocol has its own encoding; protocol/gyro_status.hpp is the CAN and serial DAQs'), so that
+// the runner, and whatever else reads samples, knows no DAQ's bits (issue 29 item 3).
+struct GyroStatus {
+    bool fault = false;   // the instrument reports a fault: the sample is no reading
+    bool warmup = false;  // the instrument is not yet stable: a reading taken now is flagged
+    bool operator==(const GyroStatus&) const = default;
+};
+
+// The lost_before of the first sample after a link was reopened (a hang-up): samples were lost
+// meanwhile, how many is unknown. Large enough that a narrow counter followed through a move
+// is refused (the gap could hold any number of wraps); the runner says "an unknown number".
+inline constexpr std::uint32_t kLostUnknown = 0xFFFF;
+
 struct GyroSample {
     std::uint64_t sequence = 0;            // unwrapped, per stream
     std::int64_t counts = 0;               // since the last zero(), unwrapped
@@ -23,7 +37,10 @@ struct GyroSample {
     Clock::time_point t;                   // host receive time
     std::optional<std::uint32_t> trigger;  // set for a latched sample
     std::uint32_t lost_before = 0;         // samples missing just before this one
-    std::uint8_t status = 0;               // the DAQ's status bits (protocol/gyro_status.hpp)
+    GyroStatus status;                     // as the instrument reported it with this sample
+
+    // Samples were lost just before this one, and how many is not known (kLostUnknown).
+    bool lost_unknown() const { return lost_before >= kLostUnknown; }
 };
 
 class GyroDaq : public Device {

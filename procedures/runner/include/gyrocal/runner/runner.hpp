@@ -151,7 +151,8 @@ class Runner {
         int retried = 0;  // latched samples lost and retried
         std::string retry_reason;
         std::uint64_t frames_lost = 0;
-        bool lost_unknown = false;  // a sample came after a reopened link (kLostUnknown)
+        bool lost_unknown =
+            false;  // a sample came after a reopened link (GyroSample::lost_unknown)
         bool warmup = false;
         int unlatched = 0;  // triggers at which the table was read, not latched
         double max_skew_s = 0.0;

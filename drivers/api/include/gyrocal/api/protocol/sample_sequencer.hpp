@@ -43,6 +43,8 @@
 #include <utility>
 #include <vector>
 
+#include "gyrocal/api/gyro_daq.hpp"
+
 namespace gyrocal::drivers {
 struct DeviceStats;
 }
@@ -96,10 +98,8 @@ inline std::uint32_t add_lost(std::uint32_t a, std::uint64_t b) {
     return static_cast<std::uint32_t>(std::min<std::uint64_t>(kMax, std::uint64_t{a} + b));
 }
 
-// The lost_before of the first sample after a link was reopened (a hang-up): samples were lost
-// meanwhile, how many is unknown. Large enough that a narrow counter followed through a move
-// is refused (the gap could hold any number of wraps); the runner says "an unknown number".
-inline constexpr std::uint32_t kLostUnknown = 0xFFFF;
+// The lost_before of the first sample after a link was reopened (gyro_daq.hpp says why).
+inline constexpr std::uint32_t kLostUnknown = drivers::kLostUnknown;
 
 // Streamed samples a driver keeps for take_samples(): about 5.5 minutes at 200 Hz, a few MB.
 inline constexpr std::size_t kStreamQueueCapacity = 65536;
