@@ -9,9 +9,10 @@ add_library(gyrocal_session
 add_library(gyrocal::session ALIAS gyrocal_session)
 target_include_directories(gyrocal_session PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# PUBLIC report: outputs.hpp names the certificate's data (it used to come through the station).
 target_link_libraries(gyrocal_session
     PUBLIC gyrocal::runner gyrocal::journal gyrocal::station gyrocal::engine gyrocal::analysis
-           gyrocal::api nlohmann_json::nlohmann_json
-    PRIVATE gyrocal::report yaml-cpp Threads::Threads gyrocal_warnings)
+           gyrocal::api gyrocal::report nlohmann_json::nlohmann_json
+    PRIVATE yaml-cpp Threads::Threads gyrocal_warnings)
 # One version, project(VERSION): what the outputs record as their software.
 target_compile_definitions(gyrocal_session PRIVATE GYROCAL_RELEASE="${PROJECT_VERSION}")
