@@ -8,7 +8,8 @@ add_library(gyrocal_session
 add_library(gyrocal::session ALIAS gyrocal_session)
 target_include_directories(gyrocal_session PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# PUBLIC report: outputs.hpp names the certificate's data (it used to come through the station).
 target_link_libraries(gyrocal_session
     PUBLIC gyrocal::outputs gyrocal::runner gyrocal::journal gyrocal::station gyrocal::engine
-           gyrocal::analysis gyrocal::api nlohmann_json::nlohmann_json
-    PRIVATE gyrocal::report yaml-cpp Threads::Threads gyrocal_warnings)
+           gyrocal::analysis gyrocal::api gyrocal::report nlohmann_json::nlohmann_json
+    PRIVATE yaml-cpp Threads::Threads gyrocal_warnings)

@@ -9,5 +9,5 @@ target_include_directories(gyrocal_results PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_results
-    PUBLIC gyrocal::api
+    PUBLIC gyrocal::base
     PRIVATE gyrocal::metrology gyrocal_warnings)

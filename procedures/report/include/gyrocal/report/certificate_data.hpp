@@ -13,6 +13,7 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/station/laboratory_identity.hpp"
 
 namespace gyrocal::report {
 
@@ -22,28 +23,9 @@ enum class Language { zh_en, zh, en };
 const char* to_string(Language language);  // "zh-en", "zh", "en"
 std::optional<Language> parse_language(const std::string& text);
 
-struct Signatory {
-    std::string name;
-    std::string function;  // e.g. "technical manager"
-};
-
-// The laboratory that issues the certificate (the laboratory file, docs/certificate.md "Laboratory
-// file").
-struct LaboratoryIdentity {
-    std::string name;
-    std::string address;
-    std::string accreditation;  // e.g. "CNAS L0000 (ISO/IEC 17025)"; empty: not accredited
-    std::string traceability;   // the traceability statement; empty: the station's default
-    // Each standard's own traceability chain, by its role in the station file (turntable,
-    // trigger, environment); a role without one gets the chain of its quantity
-    // (report::standard_traceability): plane angle for the turntable alone (JJG 2057).
-    std::string traceability_turntable;
-    std::string traceability_trigger;
-    std::string traceability_environment;
-    // A recalibration interval agreed with the customers (ISO/IEC 17025 7.8.4.3; clause 9
-    // leaves it to the user); absent: the certificate recommends none.
-    std::optional<int> recalibration_interval_months;
-};
+// The laboratory that issues the certificate and its signatories: the laboratory model's.
+using station::LaboratoryIdentity;
+using station::Signatory;
 
 struct CustomerIdentity {
     std::string name;
