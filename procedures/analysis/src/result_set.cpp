@@ -56,7 +56,8 @@ results::ItemResult e_item(const results::ItemDefinition& row, const AnalysisRes
         iu.source = results::UncertaintySource::monte_carlo;
         iu.standard = u.monte_carlo->standard_uncertainty;
         iu.probability = u.monte_carlo->probability;
-        iu.unrounded = std::max(-u.monte_carlo->symmetric.low, u.monte_carlo->symmetric.high);
+        // The half-width of the centred interval that holds p (issue 23.3), as U's source.
+        iu.unrounded = u.monte_carlo->centred_half_width;
     } else {
         iu.unrounded = u.expanded.u_expanded;
     }
@@ -87,8 +88,10 @@ std::optional<results::ItemResult> clause5_item(const results::ItemDefinition& r
         return results::make_item(row, with_item_uncertainty(a.r->r.arcsec(), a.r->u_r));
     }
     const auto consistency = [&](const ConsistencyOutcome& c) {
-        return results::make_item(row,
-                                  {c.value(), c.u_percent, c.k, std::nullopt, std::nullopt, {}});
+        // Under --welch k is t95(ν_eff), stated beside it.
+        const std::optional<double> nu =
+            std::isfinite(c.nu_eff) ? std::optional<double>{c.nu_eff} : std::nullopt;
+        return results::make_item(row, {c.value(), c.u_percent, c.k, std::nullopt, nu, {}});
     };
     if (id == ItemId::Cv && a.cv) {
         return consistency(*a.cv);
