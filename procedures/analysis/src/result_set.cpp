@@ -21,12 +21,18 @@ double item_k(const AnalysisResult& a) {
 
 // An item whose uncertainty is metrology's ItemUncertainty (Kl, Bs, R; issue 23.4): carried
 // when set, else the value alone ("U not evaluated").
-Measured with_item_uncertainty(double value, const std::optional<metrology::ItemUncertainty>& u) {
+// ν_eff is stated only where it chose k (--welch), not beside a fixed k.
+bool welch(const AnalysisResult& a) {
+    return a.options.coverage.method != metrology::Coverage::Method::fixed_k;
+}
+
+Measured with_item_uncertainty(double value, const std::optional<metrology::ItemUncertainty>& u,
+                               bool state_nu) {
     Measured m{value, std::nullopt, 2.0, std::nullopt, std::nullopt, {}};
     if (u) {
         m.u = u->u;
         m.k = u->k;
-        if (std::isfinite(u->nu_eff)) {
+        if (state_nu && std::isfinite(u->nu_eff)) {
             m.nu_eff = u->nu_eff;
         }
         m.model = u->model;
@@ -75,22 +81,23 @@ std::optional<results::ItemResult> clause5_item(const results::ItemDefinition& r
             row, {a.k->result.k, a.k->result.u_k, item_k(a), std::nullopt, std::nullopt, {}});
     }
     if (id == ItemId::Kl && a.k && a.k->result.linearity_percent) {
-        return results::make_item(
-            row, with_item_uncertainty(*a.k->result.linearity_percent, a.k->result.u_linearity));
+        return results::make_item(row, with_item_uncertainty(*a.k->result.linearity_percent,
+                                                             a.k->result.u_linearity, welch(a)));
     }
     if (id == ItemId::Bs && a.bs) {
-        return results::make_item(row, with_item_uncertainty(a.bs->bs.deg_h(), a.bs->u_bs));
+        return results::make_item(row,
+                                  with_item_uncertainty(a.bs->bs.deg_h(), a.bs->u_bs, welch(a)));
     }
     if (id == ItemId::E && a.e) {
         return e_item(row, a);
     }
     if (id == ItemId::R && a.r) {
-        return results::make_item(row, with_item_uncertainty(a.r->r.arcsec(), a.r->u_r));
+        return results::make_item(row, with_item_uncertainty(a.r->r.arcsec(), a.r->u_r, welch(a)));
     }
     const auto consistency = [&](const ConsistencyOutcome& c) {
         // Under --welch k is t95(ν_eff), stated beside it.
         const std::optional<double> nu =
-            std::isfinite(c.nu_eff) ? std::optional<double>{c.nu_eff} : std::nullopt;
+            welch(a) && std::isfinite(c.nu_eff) ? std::optional<double>{c.nu_eff} : std::nullopt;
         return results::make_item(row, {c.value(), c.u_percent, c.k, std::nullopt, nu, {}});
     };
     if (id == ItemId::Cv && a.cv) {
