@@ -201,16 +201,16 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
     j["Kl"] = r.k && r.k->result.linearity_percent
                   ? json{{"value", *r.k->result.linearity_percent},
                          {"unit", "%"},
-                         {"U", item_u(r, results::ItemId::Kl)},
-                         {"uncertainty", item_u_json(r.k->result.u_linearity)}}
+                         {"uncertainty", item_u_json(r.k->result.u_linearity)},
+                         {"U", item_u(r, results::ItemId::Kl)}}
                   : json(nullptr);
     j["Bs"] = r.bs ? json{{"value", r.bs->bs.deg_h()},
                           {"unit", "deg/h"},
                           {"range_based", r.bs->range_based.deg_h()},
                           {"readings", r.bs->readings},
                           {"span_h", r.bs->span_h},
-                          {"U", item_u(r, results::ItemId::Bs)},
-                          {"uncertainty", item_u_json(r.bs->u_bs)}}
+                          {"uncertainty", item_u_json(r.bs->u_bs)},
+                          {"U", item_u(r, results::ItemId::Bs)}}
                    : json(nullptr);
     if (r.e) {
         json points = json::array();
@@ -240,8 +240,8 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
                   {"points", points},
                   {"pooled", r.r->pooled.arcsec()},
                   {"pooled_dof", r.r->pooled_dof},
-                  {"U", item_u(r, results::ItemId::R)},
-                  {"uncertainty", item_u_json(r.r->u_r)}};
+                  {"uncertainty", item_u_json(r.r->u_r)},
+                  {"U", item_u(r, results::ItemId::R)}};
     } else {
         j["R"] = nullptr;
     }

@@ -34,12 +34,12 @@ struct AnalysisOptions {
     // analyze` does. A session sets it false: its runner raised those flags itself, with what
     // it measured (the retry's cause, the skew), and they are passed on instead.
     bool reading_flags = true;
-    // The Monte Carlo's seed (`gyrocal analyze --mc-seed N`, recorded in results.json): the
-    // run converges at δ/5, so another seed gives the same reported U (issue 23.3).
-    std::uint64_t mc_seed = metrology::MonteCarloOptions{}.seed;
     // Items outside the specification, each a catalogue row and its formula (issue 23.1): they
     // appear in AnalysisResult::results, and so in every output, after the seven.
     std::vector<SupplementaryItem> supplementary;
+    // The Monte Carlo's seed (`gyrocal analyze --mc-seed N`, recorded in results.json): the
+    // run converges at δ/5, so another seed gives the same reported U (issue 23.3).
+    std::uint64_t mc_seed = metrology::MonteCarloOptions{}.seed;
 };
 
 // A condition the metrologist should see: not an error, but the data strays from the
