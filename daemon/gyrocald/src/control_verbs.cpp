@@ -1,4 +1,4 @@
-// The commands to a live session: pause, resume, abort, confirm (README "Control API"). Each is
+// The commands to a live session: pause, resume, abort, confirm (docs/control-api.md "Control API"). Each is
 // its operator's; a session that is not live answers with its journalled state.
 
 #include "gyrocal/control/reply.hpp"

@@ -1,4 +1,4 @@
-// The event fan-out (README "Control API", events): a session's events, from its thread, to
+// The event fan-out (docs/control-api.md "Control API", events): a session's events, from its thread, to
 // the alerts, the socket's subscribers and the HTTP event streams, on the loop. A subscriber
 // further behind than subscriber_queue_bytes is dropped, never waited for.
 
@@ -60,7 +60,7 @@ void Server::post_event(const std::string& session, const std::string& kind,
     std::string line = control::encode_event(session, kind, fields);
     asio::post(io_, [this, session, kind, fields, line = std::move(line)] {
         if (alerts_) {
-            alerts_->on_event(session, kind, fields);  // on the loop, as README "Alerts" says
+            alerts_->on_event(session, kind, fields);  // on the loop, as docs/console.md "Alerts" says
         }
         broadcast(session, kind, line);
     });

@@ -1,4 +1,4 @@
-// The read verbs (README "Control API"): status, list, show, results, certificate, verify, over
+// The read verbs (docs/control-api.md "Control API"): status, list, show, results, certificate, verify, over
 // the journal and the live sessions; they change nothing.
 
 #include <sstream>

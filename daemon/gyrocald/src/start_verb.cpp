@@ -1,4 +1,4 @@
-// The start verb (README "Control API"): checked on the loop (the station, its one session,
+// The start verb (docs/control-api.md "Control API"): checked on the loop (the station, its one session,
 // the procedure's path), the station read and the procedure compiled on the compile worker,
 // then back on the loop the start policy (start_policy.hpp), the journal's record and events,
 // and the session's thread.
@@ -173,7 +173,7 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
     if (stored) {
         rec = stored.value();
     }
-    // README "Control API": events carry the journal's kinds, so the start (and each
+    // docs/control-api.md "Control API": events carry the journal's kinds, so the start (and each
     // override) goes to the subscribers as well as to the journal, before any of the
     // session's own events (the same loop queue, posted before the session's thread starts).
     std::vector<std::pair<std::string, Json>> journalled;  // kind, fields

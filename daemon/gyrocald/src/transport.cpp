@@ -1,4 +1,4 @@
-// The control socket's transport (README "Control API"): binding the socket, accepting
+// The control socket's transport (docs/control-api.md "Control API"): binding the socket, accepting
 // clients (at most max_clients_, with a back-off when descriptors run out), their line framing
 // (control::LineAssembler), the replies' queue with its back-pressure and caps, and the
 // closing of idle and half-line clients. On the event loop only.
@@ -296,7 +296,7 @@ void Server::drop(const std::shared_ptr<Client>& c, const std::string& why) {
 }
 
 void Server::sweep_clients() {
-    // Idle and half-line clients hold a descriptor each: close them (README "Control API").
+    // Idle and half-line clients hold a descriptor each: close them (docs/control-api.md "Control API").
     const auto now = std::chrono::steady_clock::now();
     const auto idle = std::chrono::duration<double>(config_.clients.idle_s);
     const auto partial = std::chrono::duration<double>(config_.clients.partial_line_s);

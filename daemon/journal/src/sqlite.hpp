@@ -124,7 +124,7 @@ JournalFileId file_id(const std::filesystem::path& path);
 // journal's path still names the file it opened. A committed transaction's time, from BEGIN
 // IMMEDIATE (so the wait for the write lock counts) to COMMIT's return (synchronous=FULL: the
 // WAL synced), goes to commit_latency_histogram(): what a runner waits for before it may move
-// on (README "Metrics": gyrocal_journal_commit_duration_seconds). A rolled-back one does not.
+// on (docs/console.md "Metrics": gyrocal_journal_commit_duration_seconds). A rolled-back one does not.
 class Transaction {
   public:
     Transaction(sqlite3* db, const std::filesystem::path& path,

@@ -1,4 +1,4 @@
-// Journal::verify: the session's hash chain recomputed from the rows as stored (README "The
+// Journal::verify: the session's hash chain recomputed from the rows as stored (docs/daemon.md "The
 // journal's chain"), inside one read snapshot. Every link is walked in seq order from link 0
 // (the session's identity) to the head; the first that does not follow from the one before it
 // is reported. A discarded row's place is held by its tombstone (chain_discarded): the place is

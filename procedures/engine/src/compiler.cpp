@@ -656,7 +656,7 @@ class Compiler {
             if (const auto d = quantity(f, scope, body["max_delay"], field + ".max_delay", kTime);
                 d && step_time(f, body["max_delay"], field + ".max_delay", d->value, "max_delay")) {
                 s.max_delay_s = d->value;
-                // One bound for the runner's flags and the analysis's (README "Read delay").
+                // One bound for the runner's flags and the analysis's (docs/metrology.md "Read delay").
                 if (limits_.max_read_delay_s &&
                     std::abs(d->value - *limits_.max_read_delay_s) > kEpsilon &&
                     warned_delay_.insert(d->value).second) {
@@ -700,7 +700,7 @@ class Compiler {
                 s.labels.repeat = repeat_label();
             }
         }
-        // One convention with the runner and the analysis (README "Read delay"): a reading's
+        // One convention with the runner and the analysis (docs/metrology.md "Read delay"): a reading's
         // time is the mean of its latch times, estimated here as the window's middle (half a
         // trigger spacing later than the runner's mean, never earlier).
         const double reading_s = since_zero_s_ + s.average_s / 2.0;

@@ -114,7 +114,7 @@ TEST_F(CanGyroSequencing, AStreamQueueOverflowIsLostSamplesNotAnError) {
 }
 
 // The driver decodes the wire's status byte into GyroSample::status: 0x04 is warm-up and 0x80 a
-// fault (README "Protocols", gyro CAN frame A byte 5), whatever the frame's kind bits.
+// fault (docs/protocols.md "Protocols", gyro CAN frame A byte 5), whatever the frame's kind bits.
 TEST_F(CanGyroSequencing, DecodesTheWiresStatusIntoTheTypedStatus) {
     queue_sample(1, 0x02);                // streaming only
     queue_sample(2, 0x02 | 0x04);         // warm-up

@@ -2,7 +2,7 @@
 // chain, its tombstone a link of its own whose hash covers what was discarded and why, so a row
 // deleted behind the journal's back is always named by verify, whatever tombstone a forger makes
 // up for it. The canonical bytes and the hashes a forger (or this test) computes are worked out
-// here from README "The journal's chain", through SQLite directly, not by the journal's code.
+// here from docs/daemon.md "The journal's chain", through SQLite directly, not by the journal's code.
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>

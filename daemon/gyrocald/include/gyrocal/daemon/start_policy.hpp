@@ -1,5 +1,5 @@
 #pragma once
-// The start policy (README "Control API", `start`; issue 29): whether a start request may run
+// The start policy (docs/control-api.md "Control API", `start`; issue 29): whether a start request may run
 // on a station, and what the journal records of it. A pure function of the request, the
 // station as checked and compiled, the laboratory and the date: no socket, no journal, no
 // session, so each rule is unit-tested by itself (tests/unit/daemon/start_policy_test.cpp).

@@ -1,5 +1,5 @@
 #pragma once
-// The daemon's station probe (README "Stations"): at start-up every station file of the
+// The daemon's station probe (docs/station.md "Station file"): at start-up every station file of the
 // `stations:` folder is checked whole and its drivers connected once through the one device
 // lifecycle (runner::bring_up), then let go: a session connects its own. On the event loop,
 // before the socket listens.

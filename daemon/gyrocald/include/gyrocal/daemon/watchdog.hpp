@@ -1,5 +1,5 @@
 #pragma once
-// The systemd watchdog's policy (README "Running under systemd"): the daemon pings only while
+// The systemd watchdog's policy (docs/systemd.md "The unit"): the daemon pings only while
 // every live session's thread shows a sign of life within the stall limit, at most every half
 // interval, and its tick runs four times per interval (twice a second when that is shorter).
 // Pure: the caller gives the time and the heartbeats, and sends WATCHDOG=1 when told to. On

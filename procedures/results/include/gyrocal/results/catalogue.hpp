@@ -21,7 +21,7 @@
 
 namespace gyrocal::results {
 
-// What one reading reads (README "Raw data CSV", raw.csv's `item` column): K (7.1 counts),
+// What one reading reads (docs/metrology.md "Raw data CSV", raw.csv's `item` column): K (7.1 counts),
 // Bs (7.3 gyro at rest), E (7.4–7.7 gyro and table at a calibration point). The one reading
 // type of the project: engine::Item and analysis::Item are aliases of it.
 enum class ReadingKind { K, Bs, E };

@@ -34,7 +34,7 @@ struct LinkInfo {
     std::string_view protocol;  // the capture's protocol
     EndpointKind endpoint;
     ServerKind server;
-    bool recordable;  // gyrocal-sim --record can stand a tap in front of it (README "Record
+    bool recordable;  // gyrocal-sim --record can stand a tap in front of it (docs/simulator.md "Record
                       // and replay": TCP and the unix CAN carrier; a pty has one end)
 };
 
