@@ -115,7 +115,16 @@ type or out of range. Relative paths resolve against the file's folder.
 
 	*poll_s*
 		Station time between two readings of the laboratory, in [0.1, 3600]; default 10.
-		While a link is lost the daemon reconnects the devices at this interval.
+
+	*link_settle_s*
+		A lost device link is its own cause: the session resumes once the link is back and
+		its device answers (a successful reconnect and a status read) and has held for this
+		many seconds of station time, in [0, 3600]; default 2. The laboratory's *settle_s*
+		does not apply to a link, and a session never resumes while a link is down.
+
+	*link_poll_s*
+		Station time between two reconnect tries while a link is lost, in [0.1, 60];
+		default 1.
 
 *watchdog_stall_s:* _SECONDS_
 	A session thread silent this long (a hung driver) withholds the systemd watchdog ping,

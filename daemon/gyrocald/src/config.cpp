@@ -220,6 +220,8 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     num("humidity_hysteresis_pct", l.humidity_hysteresis_pct, 0.0, 50.0);
     num("settle_s", l.settle_s, 0.0, 86400.0);
     num("poll_s", l.poll_s, 0.1, 3600.0);
+    num("link_settle_s", l.link_settle_s, 0.0, 3600.0);
+    num("link_poll_s", l.link_poll_s, 0.1, 60.0);
     if (l.temperature_low_c + 2 * l.temperature_hysteresis_c >= l.temperature_high_c) {
         s.error("temperature_high_c",
                 "the temperature band must be wider than twice its hysteresis");

@@ -47,7 +47,7 @@ void Suspenders::clear(Condition c, double t_s) {
     const auto before = active_.size();
     std::erase_if(active_, [&](const Tripped& t) { return t.condition == c; });
     if (active_.size() != before) {
-        last_clear_s_ = t_s;
+        (c == Condition::link ? last_link_clear_s_ : last_clear_s_) = t_s;
     }
 }
 
@@ -119,7 +119,11 @@ bool Suspenders::settled(double t_s) const {
     if (!active_.empty()) {
         return false;
     }
-    return !last_clear_s_ || t_s - *last_clear_s_ >= limits_.settle_s;
+    // Each cause keeps its own settle (issue 24.2): a cable's blip costs link_settle_s, not
+    // the laboratory's settle_s.
+    const bool lab = !last_clear_s_ || t_s - *last_clear_s_ >= limits_.settle_s;
+    const bool link = !last_link_clear_s_ || t_s - *last_link_clear_s_ >= limits_.link_settle_s;
+    return lab && link;
 }
 
 }  // namespace gyrocal::session

@@ -179,13 +179,53 @@ TEST(SuspendersObserve, ReturnsOnlyConditionsThatNewlyTripped) {
 TEST(SuspendersSettle, SettledOnlyAfterSettleTimeWithNothingActive) {
     Suspenders s;
     EXPECT_TRUE(s.settled(0.0));  // nothing has ever failed
-    s.link_lost(100.0, "gyro: lost");
+    s.observe(100.0, 21.5, kGoodRh);
     EXPECT_FALSE(s.settled(100.0));
     EXPECT_FALSE(s.settled(10000.0));  // active: never settled, however long
-    s.link_restored(400.0);
+    s.observe(400.0, kGoodT, kGoodRh);
     EXPECT_FALSE(s.settled(400.0));
     EXPECT_FALSE(s.settled(699.0));
     EXPECT_TRUE(s.settled(700.0));  // 400 + 300
+}
+
+// Issue 24.2: a link is its own cause, with its own short settle (default 2 s), never the
+// laboratory's 300 s, and never settled while the link is down.
+TEST(SuspendersSettle, ALinkSettlesOnItsOwnShortTime) {
+    Suspenders s;
+    s.link_lost(100.0, "turntable: link lost");
+    EXPECT_TRUE(s.link_down());
+    EXPECT_FALSE(s.settled(10000.0));  // down: never settled
+    s.link_restored(110.0);
+    EXPECT_FALSE(s.link_down());
+    EXPECT_FALSE(s.settled(111.9));
+    EXPECT_TRUE(s.settled(112.0));  // 110 + 2
+}
+
+TEST(SuspendersSettle, TheLinkSettleIsConfigurable) {
+    SuspenderLimits l;
+    l.link_settle_s = 5.0;
+    Suspenders s(l);
+    s.link_lost(0.0, "gyro: link lost");
+    s.link_restored(10.0);
+    EXPECT_FALSE(s.settled(14.9));
+    EXPECT_TRUE(s.settled(15.0));
+}
+
+TEST(SuspendersSettle, EachCauseKeepsItsOwnSettleWhenBothFailed) {
+    Suspenders s;
+    s.observe(0.0, 21.5, kGoodRh);  // temperature out
+    s.link_lost(10.0, "environment: link lost");
+    s.observe(100.0, kGoodT, kGoodRh);  // temperature clears at 100
+    s.link_restored(350.0);             // the link at 350
+    EXPECT_FALSE(s.settled(351.0));     // 350 + 2 not yet
+    EXPECT_TRUE(s.settled(400.0));      // 100 + 300 and 350 + 2 both passed
+    Suspenders t;
+    t.observe(0.0, 21.5, kGoodRh);
+    t.link_lost(10.0, "environment: link lost");
+    t.link_restored(20.0);
+    t.observe(100.0, kGoodT, kGoodRh);
+    EXPECT_FALSE(t.settled(399.0));  // the laboratory's 300 s still runs
+    EXPECT_TRUE(t.settled(400.0));
 }
 
 TEST(SuspendersSettle, TheSettleTimeCountsFromTheLastConditionToClear) {

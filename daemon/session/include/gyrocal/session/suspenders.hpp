@@ -25,8 +25,13 @@ struct SuspenderLimits {
     double humidity_low_pct = 30.0;
     double humidity_high_pct = 75.0;
     double humidity_hysteresis_pct = 2.0;
-    double settle_s = 300.0;  // every condition must have held this long before resuming
+    double settle_s = 300.0;  // every laboratory condition must have held this long to resume
     double poll_s = 10.0;     // between two readings of the laboratory (station time)
+    // A device link is its own cause (issue 24.2): the session resumes this long after the
+    // link is back and its device answers (a reconnect and a status read), not after the
+    // laboratory's settle_s, and tries to reconnect every link_poll_s meanwhile.
+    double link_settle_s = 2.0;
+    double link_poll_s = 1.0;
 };
 
 enum class Condition { temperature, drift, humidity, link };
@@ -54,8 +59,11 @@ class Suspenders {
     // The conditions failing now.
     const std::vector<Tripped>& active() const { return active_; }
     bool any_active() const { return !active_.empty(); }
-    // True once nothing has failed for settle_s up to t_s.
+    // True once nothing fails at t_s and each condition that cleared has held for its own
+    // settle time since: settle_s for the laboratory's, link_settle_s for a link.
     bool settled(double t_s) const;
+    // True when a link is among the failing conditions.
+    bool link_down() const { return is_active(Condition::link); }
     // Forgets the drift history (a new session, or a gap in the readings).
     void reset_history() { history_.clear(); }
 
@@ -67,7 +75,8 @@ class Suspenders {
 
     SuspenderLimits limits_;
     std::vector<Tripped> active_;
-    std::optional<double> last_clear_s_;  // when the last active condition cleared
+    std::optional<double> last_clear_s_;       // when a laboratory condition last cleared
+    std::optional<double> last_link_clear_s_;  // when a link last came back
     struct Sample {
         double t_s;
         double temperature_c;
