@@ -53,6 +53,23 @@ std::string hex2(unsigned v) {
 
 }  // namespace
 
+bool is_warm_up(const engine::Plan& plan, std::size_t op_index) {
+    if (op_index >= plan.ops.size() ||
+        !std::holds_alternative<engine::Dwell>(plan.ops[op_index].kind)) {
+        return false;
+    }
+    const std::size_t run = plan.ops[op_index].run;
+    if (run == engine::kNoRun) {
+        return false;
+    }
+    for (std::size_t i = plan.runs[run].first_op; i < op_index; ++i) {
+        if (std::holds_alternative<engine::Zero>(plan.ops[i].kind)) {
+            return false;  // after the run's zero: a dwell between readings
+        }
+    }
+    return true;
+}
+
 void Conditions::add(double temperature_c, double humidity_pct) {
     temperature_min_c = std::min(temperature_min_c.value_or(temperature_c), temperature_c);
     temperature_max_c = std::max(temperature_max_c.value_or(temperature_c), temperature_c);
@@ -111,6 +128,9 @@ Result<void> Runner::wait_for(Clock::duration d) {
         const auto step = std::min(d, slice);
         clock_.sleep_for(step);
         d -= step;
+        if (waiting_op_) {
+            report_progress(*waiting_op_, seconds_between(waiting_since_, clock_.now()), false);
+        }
         if (following_) {
             auto taken = devices_.gyro->take_samples();
             if (!taken) {
@@ -175,7 +195,7 @@ Result<void> Runner::run(StartAt from) {
                                                    std::to_string(plan_.runs.size()));
     }
     durations_ = engine::op_durations_s(plan_, limits_);
-    const double total = std::accumulate(durations_.begin(), durations_.end(), 0.0);
+    total_s_ = std::accumulate(durations_.begin(), durations_.end(), 0.0);
     std::size_t first_op = 0;
     if (from.run > 0) {
         // Resume: the axis as run r − 1 left it, the laboratory's clock where it was, then
@@ -208,9 +228,9 @@ Result<void> Runner::run(StartAt from) {
     }
     start_ = clock_.now();
     run_zero_ = start_;
-    double done = std::accumulate(durations_.begin(),
-                                  durations_.begin() + static_cast<std::ptrdiff_t>(first_op), 0.0);
-    std::size_t taken = 0;
+    done_s_ = std::accumulate(durations_.begin(),
+                              durations_.begin() + static_cast<std::ptrdiff_t>(first_op), 0.0);
+    taken_ = 0;
     for (std::size_t i = first_op; i < plan_.ops.size(); ++i) {
         const engine::Op& op = plan_.ops[i];
         const bool starts_run = op.run != engine::kNoRun && plan_.runs[op.run].first_op == i;
@@ -220,7 +240,19 @@ Result<void> Runner::run(StartAt from) {
             r = begin_run(plan_.runs[op.run]);
         }
         if (r) {
-            r = execute(op);
+            if (std::holds_alternative<engine::Dwell>(op.kind) ||
+                std::holds_alternative<engine::Settle>(op.kind)) {
+                waiting_op_ = i;
+                waiting_since_ = clock_.now();
+            }
+            report_progress(i, 0.0, false);  // the step shown is the op under way
+            if (is_warm_up(plan_, i) && warm_up_ &&
+                !warm_up_(op, std::get<engine::Dwell>(op.kind).duration_s)) {
+                r = Result<void>{};  // skipped: the instrument stayed warm (issue 24.1)
+            } else {
+                r = execute(op);
+            }
+            waiting_op_.reset();
         }
         if (r && ends_run) {
             r = end_run(plan_.runs[op.run]);
@@ -231,25 +263,45 @@ Result<void> Runner::run(StartAt from) {
             return r;
         }
         if (std::holds_alternative<engine::Sample>(op.kind)) {
-            ++taken;
+            ++taken_;
         }
-        done += durations_[i];
-        if (progress_) {
-            Progress p;
-            p.op = i + 1;
-            p.ops = plan_.ops.size();
-            p.run = op.run;
-            p.runs = plan_.runs.size();
-            p.readings = taken;
-            p.readings_total = plan_.readings;
-            p.elapsed_s = now_s();
-            p.eta_s = std::max(0.0, total - done);
-            p.percent = total > 0.0 ? 100.0 * done / total : 100.0;
-            p.step = engine::describe(op);
-            progress_(p);
-        }
+        done_s_ += durations_[i];
+        report_progress(i, 0.0, true);
     }
     return {};
+}
+
+void Runner::report_progress(std::size_t i, double into_s, bool done) {
+    if (!progress_) {
+        return;
+    }
+    const engine::Op& op = plan_.ops[i];
+    // Within an op, never beyond its estimate: a move running long does not run the percent
+    // past the next op's start.
+    const double into = done ? 0.0 : std::clamp(into_s, 0.0, durations_[i]);
+    Progress p;
+    p.op = done ? i + 1 : i;
+    p.ops = plan_.ops.size();
+    p.run = op.run;
+    p.runs = plan_.runs.size();
+    p.readings = taken_;
+    p.readings_total = plan_.readings;
+    p.elapsed_s = now_s();
+    p.eta_s = std::max(0.0, total_s_ - done_s_ - into);
+    p.percent = total_s_ > 0.0 ? 100.0 * (done_s_ + into) / total_s_ : 100.0;
+    p.step = engine::describe(op);
+    if (!done && waiting_op_ == i) {
+        // "warm-up dwell 3600 s, 42 min left" (issue 24.3).
+        const double left = std::max(0.0, durations_[i] - into);
+        char buf[48];
+        if (left >= 120.0) {
+            std::snprintf(buf, sizeof buf, ", %.0f min left", std::floor(left / 60.0));
+        } else {
+            std::snprintf(buf, sizeof buf, ", %.0f s left", std::ceil(left));
+        }
+        p.step = (is_warm_up(plan_, i) ? "warm-up " : "") + p.step + buf;
+    }
+    progress_(p);
 }
 
 Result<void> Runner::execute(const engine::Op& op) {

@@ -89,6 +89,10 @@ struct Conditions {
     void add(double temperature_c, double humidity_pct);
 };
 
+// A warm-up (clause 7: the gyro completes its warm-up before any calibration; 7.3's hour) is
+// a dwell of a run before the run's first zero: the instrument at rest, nothing measured yet.
+bool is_warm_up(const engine::Plan& plan, std::size_t op_index);
+
 class Runner {
   public:
     using ProgressFn = std::function<void(const Progress&)>;
@@ -105,6 +109,10 @@ class Runner {
     using FlagFn = std::function<void(const analysis::Flag&)>;
     // Asked between wait slices and ops: true stops the table and returns Errc::interrupted.
     using InterruptFn = std::function<bool()>;
+    // Asked before a warm-up dwell (is_warm_up): true to wait it, false to skip it (a redone
+    // run whose instrument stayed powered and warm, issue 24.1). Without it every warm-up is
+    // waited.
+    using WarmUpFn = std::function<bool(const engine::Op& op, double duration_s)>;
 
     Runner(const engine::Plan& plan, const engine::StationLimits& limits,
            drivers::StationDevices& devices, Clock& clock, RunnerOptions options = {});
@@ -116,6 +124,7 @@ class Runner {
     void on_run_end(RunEndFn f) { run_end_ = std::move(f); }
     void on_flag(FlagFn f) { flag_ = std::move(f); }
     void on_interrupt_check(InterruptFn f) { interrupt_ = std::move(f); }
+    void on_warm_up(WarmUpFn f) { warm_up_ = std::move(f); }
 
     // Connects and activates the devices, then runs the ops from `from`. An error (or an
     // interrupt) stops the table and returns; the readings taken so far stay available.
@@ -180,6 +189,10 @@ class Runner {
     // Reads the laboratory's conditions into conditions_; nullopt without a sensor.
     std::optional<std::pair<double, double>> note_environment();
     double now_s() const;
+    // Progress at op i, `into_s` of station time into it (done: the op has ended). Reported
+    // before each op and every wait slice of a dwell or settle too, so the step, the percent
+    // and the ETA advance on the station clock through an hour's warm-up (issue 24.3).
+    void report_progress(std::size_t i, double into_s, bool done);
 
     const engine::Plan& plan_;
     engine::StationLimits limits_;
@@ -193,6 +206,14 @@ class Runner {
     RunEndFn run_end_;
     FlagFn flag_;
     InterruptFn interrupt_;
+    WarmUpFn warm_up_;
+    // For report_progress: the plan's estimated total, the ops' estimate before the current
+    // one, the readings taken, and the op a wait slice belongs to (none outside a dwell).
+    double total_s_ = 0.0;
+    double done_s_ = 0.0;
+    std::size_t taken_ = 0;
+    std::optional<std::size_t> waiting_op_;
+    Clock::time_point waiting_since_;
     std::size_t current_run_ = engine::kNoRun;
     std::size_t run_flags_begin_ = 0;  // flags_ index where the current run's flags start
 
