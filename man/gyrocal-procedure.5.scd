@@ -85,7 +85,8 @@ Each step is a mapping with one key.
 	Point the axis; an operator prompt when the table is not motorised.
 
 *prompt:* _TEXT_
-	Wait for the operator's confirmation.
+	Wait for the operator's confirmation. While it waits the session's state is *waiting*
+	(in *status*, *list*, the HTTP API, the metrics and the console).
 
 *check_environment: {temperature, temperature_drift, humidity}*
 	The clause 6.2 conditions, e.g. *temperature: "20 ± 1 degC"*, *temperature_drift: 1
@@ -95,6 +96,24 @@ Each step is a mapping with one key.
 	Clause 7: the instrument's Earth-rate compensation for the pointing in effect, by the
 	station's *gyro.earth_rate_compensation*; skipped when the last one was for the same
 	pointing.
+
+# REDOING A RUN
+
+A run interrupted (a suspension, a pause, a fault, a restart of the daemon) is redone whole,
+and with it the steps between the previous run and it; but only what the measurement needs
+is repeated:
+
+- A *prompt:* whose text the operator already confirmed in the session is not asked again
+  unless a fault since says its premise broke: the gyro reported a power-up or warm-up (its
+  status bit 0x04), or the table faulted or was e-stopped (its zero may be lost). Each prompt
+  not asked is journalled as a *confirm* event whose reason begins "skipped:" (the live
+  event stream sends it as *prompt_skipped*), with the prompt's text and why.
+- A warm-up (a *dwell:* of a run before the run's first *zero:*, such as 7.3's hour) is
+  repeated only when the instrument lost power (the gyro reported a warm-up). A warm-up not
+  repeated is journalled as a *step* event "warm-up skipped: ...".
+
+A restart of the daemon is not a loss of the instrument's power: what the journal records as
+confirmed, and a warm-up it records as completed, still hold.
 
 # VALUES AND EXPRESSIONS
 

@@ -5,6 +5,8 @@ add_library(gyrocal_session
     src/outputs.cpp
     src/record_outputs.cpp
     src/session.cpp
+    src/premises.cpp
+    src/suspension.cpp
     src/suspenders.cpp)
 add_library(gyrocal::session ALIAS gyrocal_session)
 target_include_directories(gyrocal_session PUBLIC

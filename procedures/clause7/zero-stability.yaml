@@ -1,8 +1,9 @@
 # SPEC 7.3, zero stability Bs: the gyro at rest on the table, sensitive axis vertical (axis
 # up). Warm up 1 h, then 15 readings Mᵤ, 5 min apart (SPEC 7.3 Decision: T = 70 min from the
 # first to the last reading); Bs = s(M) / T (Bessel), the range-based figure beside it.
-# The whole series is one run: a series interrupted is restarted, warm-up included, since
-# the drift after a disturbance is not the drift at rest.
+# The whole series is one run: a series interrupted is restarted from its zero, since the
+# drift after a disturbance is not the drift at rest; the warm-up is repeated only when the
+# instrument lost power (gyrocal-procedure(5), REDOING A RUN).
 procedure: zero-stability
 spec_clause: "7.3"
 title: Zero stability (zero drift) Bs

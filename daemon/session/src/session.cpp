@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
@@ -79,6 +80,13 @@ std::string Session::reason() const {
 bool Session::state_recorded() const {
     const std::lock_guard lock(mutex_);
     return state_recorded_;
+}
+
+std::string Session::shown_state() const {
+    const std::lock_guard lock(mutex_);
+    return prompt_ && state_ == journal::SessionState::running
+               ? std::string{"waiting"}
+               : std::string{journal::to_string(state_)};
 }
 
 journal::SessionState Session::state() const {
@@ -168,7 +176,12 @@ Json Session::status() const {
     j["id"] = r.id;
     j["station"] = config_.station;
     j["procedure"] = r.procedure_file;
-    j["state"] = journal::to_string(state_);
+    // Issue 24.3: a running session whose runner waits for the operator is `waiting`, its own
+    // state in status, list, the API and the metrics (never journalled: the journal keeps
+    // `running`, and a restart asks the prompt again).
+    j["state"] = prompt_ && state_ == journal::SessionState::running
+                     ? std::string{"waiting"}
+                     : std::string{journal::to_string(state_)};
     j["reason"] = reason_;
     j["operator"] = r.operator_name;
     j["instrument"] = {{"model", r.instrument_model}, {"serial", r.instrument_serial}};
@@ -185,10 +198,15 @@ Json Session::status() const {
     for (const auto& x : last_readings_) {
         j["last_readings"].push_back(x);
     }
+    // One field agrees with the state: suspended is true exactly when the state is.
+    j["suspended"] = state_ == journal::SessionState::suspended;
     j["suspenders"] = Json::array();
-    for (const auto& t : suspended_by_) {
-        j["suspenders"].push_back(
-            {{"condition", to_string(t.condition)}, {"reason", t.reason}, {"since_s", t.since_s}});
+    for (const auto& x : suspended_by_) {
+        const auto& t = x.tripped;
+        j["suspenders"].push_back({{"condition", to_string(t.condition)},
+                                   {"reason", t.reason + (x.cleared ? " (cleared, settling)" : "")},
+                                   {"since_s", t.since_s},
+                                   {"cleared", x.cleared}});
     }
     j["prompt"] = prompt_ ? Json{{"id", prompt_->id}, {"text", prompt_->text}} : Json(nullptr);
     j["pause_requested"] = pause_deferred_ || pause_immediate_;
@@ -315,6 +333,7 @@ void Session::body() {
         const std::lock_guard lock(mutex_);
         committed_ = n.value().size();
     }
+    recall_premises();
     if (config_.resumed) {
         const auto first = journal_->first_unfinished_run_index(id(), plan_run_keys());
         const std::size_t r = first && first.value() ? *first.value() : config_.plan.runs.size();
@@ -396,13 +415,16 @@ void Session::poll_laboratory(bool force) {
     const auto e = devices_.environment->read();
     std::vector<Tripped> tripped;
     if (!e) {
+        const bool was_down = suspenders_.link_down();
         suspenders_.link_lost(now, devices_.environment->name() + ": " + e.error().describe());
-        tripped.push_back(suspenders_.active().back());
+        if (!was_down) {
+            tripped.push_back(suspenders_.active().back());
+        }
     } else {
         tripped = suspenders_.observe(now, e.value().temperature_c, e.value().humidity_pct);
     }
+    show_suspenders();
     const std::lock_guard lock(mutex_);
-    suspended_by_ = suspenders_.active();
     if (e) {
         environment_ = {{"temperature_c", e.value().temperature_c},
                         {"humidity_pct", e.value().humidity_pct},
@@ -426,36 +448,6 @@ void Session::forget_discarded(const std::vector<std::string>& run_keys) {
         return std::find(run_keys.begin(), run_keys.end(), r["run_key"].get<std::string>()) !=
                run_keys.end();
     });
-}
-
-bool Session::prompt(const std::string& text) {
-    std::string pid;
-    {
-        const std::lock_guard lock(mutex_);
-        pid = "p" + std::to_string(++prompts_);
-        prompt_ = PendingPrompt{pid, text};
-        confirmed_ = false;
-    }
-    event(journal::EventKind::prompt, pid + ": " + text);
-    publish("prompt", {{"prompt_id", pid}, {"text", text}});
-    // An immediate pause and the suspenders hold while the operator is awaited too: the prompt
-    // is withdrawn, and asked again when its run is redone.
-    std::unique_lock lock(mutex_);
-    while (!confirmed_ && !abort_ && !shutdown_ && !pause_immediate_ && !suspend_) {
-        cv_.wait_for(lock, std::chrono::seconds(1));
-        lock.unlock();
-        beat();
-        poll_laboratory(false);
-        lock.lock();
-    }
-    const bool ok = confirmed_;
-    prompt_.reset();
-    confirmed_ = false;
-    lock.unlock();
-    if (ok) {
-        event(journal::EventKind::confirm, pid + ": " + text);
-    }
-    return ok;
 }
 
 bool Session::nap(double s) {
@@ -503,56 +495,6 @@ bool Session::wait_paused() {
     return resumed;
 }
 
-bool Session::reconnect_devices() {
-    // The device lifecycle's restart (device_lifecycle.hpp): what is not active is disconnected
-    // and brought up again. One try per poll: wait_suspended() is the retry, every poll_s.
-    runner::LifecyclePolicy policy;
-    policy.restart = true;
-    const auto failed = runner::bring_up(devices_.all(), policy, clock_.get());
-    // The failure is kept and logged once per distinct error (the suspension's reason names
-    // the link that was lost; this says why it is not back yet).
-    const std::string why = failed ? failed->error().describe() : "";
-    if (why != reconnect_error_ && config_.device_log) {
-        if (failed) {
-            config_.device_log->warn("session {}: reconnect failed: {}", id(), why);
-        } else {
-            config_.device_log->info("session {}: devices reconnected", id());
-        }
-    }
-    reconnect_error_ = why;
-    return !failed;
-}
-
-bool Session::wait_suspended() {
-    const double poll = config_.suspenders.poll_s;
-    refresh_device_status();  // status shows the lost device and its last error meanwhile
-    while (true) {
-        if (!nap(poll)) {
-            return false;
-        }
-        const double now = station_now();
-        bool link_ok = true;
-        if (std::any_of(suspenders_.active().begin(), suspenders_.active().end(),
-                        [](const Tripped& t) { return t.condition == Condition::link; })) {
-            link_ok = reconnect_devices();
-            refresh_device_status();
-            if (link_ok) {
-                suspenders_.link_restored(now);
-            }
-        }
-        if (link_ok) {
-            poll_laboratory(true);
-        }
-        {
-            const std::lock_guard lock(mutex_);
-            suspended_by_ = suspenders_.active();
-        }
-        if (suspenders_.settled(now)) {
-            return true;
-        }
-    }
-}
-
 // ---- the loop and its handlers (one per event of the runner or of the session) ----
 
 void Session::loop() {
@@ -580,6 +522,8 @@ void Session::loop() {
         runner::Runner runner(config_.plan, config_.snapshot.limits, devices_, *clock_);
         runner.on_interrupt_check([this] { return interrupt_check(); });
         runner.on_prompt([this](const std::string& text) { return prompt(text); });
+        runner.on_warm_up(
+            [this](const engine::Op& op, double duration_s) { return warm_up(op, duration_s); });
         runner.on_run_start([this](const engine::Run& run) { return on_run_start(run); });
         runner.on_run_end([this](const engine::Run& run, std::span<const analysis::Flag> flags) {
             return on_run_end(run, flags);
@@ -674,6 +618,9 @@ Result<void> Session::on_run_end(const engine::Run& run, std::span<const analysi
 }
 
 void Session::on_flag(const analysis::Flag& flag) {
+    if (flag.code == "gyro_warmup") {
+        premise_broken(true, "the gyro reported a warm-up (it was powered up again)");
+    }
     between_flags_.push_back(flag);
 }
 
@@ -688,6 +635,10 @@ Result<void> Session::on_reading(const runner::ReadingRecord& rec) {
     jr.humidity_pct = rec.humidity_pct;
     if (auto c = journal_->commit_reading(id(), jr); !c) {
         return journal_fault(c.error());
+    }
+    if (std::find(rec.reading.flags.begin(), rec.reading.flags.end(), "gyro_warmup") !=
+        rec.reading.flags.end()) {
+        premise_broken(true, "the gyro reported a warm-up (it was powered up again)");
     }
     const auto& x = rec.reading;
     Json fields{
@@ -707,6 +658,7 @@ Result<void> Session::on_reading(const runner::ReadingRecord& rec) {
 }
 
 void Session::on_progress(const runner::Progress& p) {
+    note_warm_up_progress(p.op);
     const auto now = std::chrono::steady_clock::now();
     Json fields;
     bool send = false;
@@ -776,8 +728,19 @@ bool Session::on_runner_stopped(std::size_t from_run, const Error& error) {
     if (!suspend && error.code != Errc::interrupted && runner::is_link_error(error.code)) {
         suspenders_.link_lost(station_now(), error.describe());
         suspend = true;
-        const std::lock_guard lock(mutex_);
-        suspended_by_ = suspenders_.active();
+        show_suspenders();
+    }
+    if (suspend && !suspenders_.any_active()) {
+        // Asked for by a condition that has cleared since (a drift seen while the last
+        // suspension settled): nothing fails, so no suspension and never one without a
+        // reason (issue 24.2); the interrupted run is redone at once.
+        if (config_.device_log) {
+            config_.device_log->info(
+                "session {}: a suspension asked for with nothing failing "
+                "is dropped; {} is redone",
+                id(), at);
+        }
+        return true;
     }
     if (suspend) {
         on_suspension(at);
@@ -834,12 +797,33 @@ void Session::on_suspension(const std::string& at) {
     if (!wait_suspended()) {
         return;  // shutdown or abort: handled at the top of the loop
     }
-    event(journal::EventKind::resume,
-          "conditions held for " + std::to_string(static_cast<int>(config_.suspenders.settle_s)) +
-              " s: resuming at " + at);
+    const bool by_link = std::any_of(suspended_by_.begin(), suspended_by_.end(), [](const auto& x) {
+        return x.tripped.condition == Condition::link;
+    });
+    const bool by_lab = std::any_of(suspended_by_.begin(), suspended_by_.end(), [](const auto& x) {
+        return x.tripped.condition != Condition::link;
+    });
+    std::string held;
+    if (by_lab) {
+        held = "conditions held for " +
+               std::to_string(static_cast<int>(config_.suspenders.settle_s)) + " s";
+    }
+    if (by_link) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%sthe link is back and its devices answer (held %g s)",
+                      held.empty() ? "" : "; ", config_.suspenders.link_settle_s);
+        held += buf;
+    }
+    {
+        // A request to suspend raised while this one settled (a drift seen on the way) is
+        // this suspension's: left set, it suspended again 20 ms after the resume with an
+        // empty reason (issue 24.2).
+        const std::lock_guard lock(mutex_);
+        suspend_ = false;
+        suspended_by_.clear();
+    }
+    event(journal::EventKind::resume, held + ": resuming at " + at);
     set_state(journal::SessionState::running, "");
-    const std::lock_guard lock(mutex_);
-    suspended_by_.clear();
 }
 
 void Session::on_run_fault(const Error& error) {
@@ -853,6 +837,14 @@ void Session::on_run_fault(const Error& error) {
         pause_deferred_ = pause_immediate_ = boundary_pause_ = false;
     }
     refresh_device_status();  // the faulted device's state and last error
+    if (devices_.turntable) {
+        // A table that faulted or was e-stopped may have lost its zero: what the operator
+        // confirmed about the mount is asked again (24.1). The instrument kept its power.
+        if (const auto st = devices_.turntable->status();
+            st && (st.value().fault || st.value().estop)) {
+            premise_broken(false, "the table faulted or was e-stopped: its zero may be lost");
+        }
+    }
     event(journal::EventKind::fault, why);
     set_state(journal::SessionState::paused, "fault: " + why + " (clear the cause, then resume)");
 }

@@ -108,7 +108,10 @@ class Session {
     void join();
 
     journal::SessionState state() const;
-    std::string reason() const;                 // why it is in its state
+    std::string reason() const;  // why it is in its state
+    // The state as status() shows it: state(), or `waiting` while a prompt waits for the
+    // operator in a running session (never journalled; issue 24.3).
+    std::string shown_state() const;
     bool done() const { return done_.load(); }  // the thread has ended
     // The journal holds the state() the session is in (false after a write that failed, e.g.
     // on a full disk or a deleted journal: the daemon then records it when it can).
@@ -152,6 +155,8 @@ class Session {
     bool wait_suspended();
     // True when every device is up again; a failure is logged once per distinct error.
     bool reconnect_devices();
+    // After a reconnect: every device link answers a status read (issue 24.2).
+    bool devices_answer();
     // The devices' statistics: shown in status() (since the devices were made), and each run's
     // own returned for the journal (what they did since the last call).
     std::vector<journal::RunDeviceStats> take_device_stats(const std::string& run_key);
@@ -160,6 +165,19 @@ class Session {
     Stop pending_stop() const;
     bool interrupt_check();
     bool prompt(const std::string& text);
+    // The runner's warm-up hook (runner::is_warm_up): false to skip a warm-up the instrument
+    // already did in this session and has not lost since (issue 24.1).
+    bool warm_up(const engine::Op& op, double duration_s);
+    // What the session knew before a restart: the prompts confirmed, the warm-up done.
+    void recall_premises();
+    // From on_progress: the op after the warm-up has begun, so the warm-up is done.
+    void note_warm_up_progress(std::size_t op);
+    // A fault broke what a confirmed prompt or the warm-up stood for: power (both are redone)
+    // or the table's zero (the prompts are asked again).
+    void premise_broken(bool power, const std::string& why);
+    // status()'s suspenders: every condition of this suspension, those that cleared and are
+    // settling marked so, so a suspended session never shows "suspended no".
+    void show_suspenders();
     // After the readings of these (uncommitted) runs were discarded: the status forgets them.
     void forget_discarded(const std::vector<std::string>& run_keys);
     void set_state(journal::SessionState s, const std::string& reason);
@@ -207,6 +225,11 @@ class Session {
     std::optional<PendingPrompt> prompt_;
     bool confirmed_ = false;
     int prompts_ = 0;
+    // Issue 24.1: a redone run repeats only what the measurement needs.
+    std::vector<std::string> confirmed_prompts_;  // texts confirmed, premises intact
+    bool warmed_up_ = false;                      // a warm-up completed, power kept since
+    std::optional<std::size_t> warm_up_op_;       // the warm-up dwell under way
+    std::string premise_why_;                     // why the premises were last dropped
     // Status.
     std::string step_;
     std::optional<std::size_t> run_;
@@ -215,7 +238,11 @@ class Session {
     double elapsed_s_ = 0.0;
     std::size_t committed_ = 0;
     std::deque<Json> last_readings_;
-    std::vector<Tripped> suspended_by_;
+    struct ShownSuspender {
+        Tripped tripped;
+        bool cleared = false;  // holds again, settling
+    };
+    std::vector<ShownSuspender> suspended_by_;
     Json
         environment_;  // the laboratory's last reading: null, or {temperature_c, humidity_pct, t_s}
     std::chrono::steady_clock::time_point last_progress_event_{};
