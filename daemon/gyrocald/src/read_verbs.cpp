@@ -84,8 +84,14 @@ std::string list_verb(const journal::Journal& journal, const SessionRegistry& se
         return control::encode_error(id, ErrorCode::internal, all.error().describe());
     }
     for (const auto& s : all.value()) {
+        // A live session's own state, as `status` shows it: `waiting` at a prompt (issue
+        // 24.3), which the journal does not keep.
+        const session::Session* live = sessions.find(s.id);
+        const std::string state =
+            live != nullptr ? live->shown_state()
+                            : std::string{journal::to_string(sessions.shown_state(s.id, s.state))};
         journalled.push_back({{"id", s.id},
-                              {"state", journal::to_string(sessions.shown_state(s.id, s.state))},
+                              {"state", state},
                               {"station", std::filesystem::path(s.station_file).stem().string()},
                               {"procedure", s.procedure_file},
                               {"instrument_model", s.instrument_model},

@@ -195,6 +195,10 @@ void build_families(ExpositionWriter& w, const MetricsInput& in) {
             l.emplace_back("state", std::string{journal::to_string(state)});
             w.sample(l, journal::to_string(state) == *current ? 1 : 0);
         }
+        // A live state the journal does not keep (issue 24.3): at a prompt, for the operator.
+        Labels l = *labels;
+        l.emplace_back("state", "waiting");
+        w.sample(l, *current == "waiting" ? 1 : 0);
     }
     w.family("gyrocal_session_info", MetricType::gauge,
              "Always 1; a live session's procedure, operator and instrument in its labels.");
