@@ -28,6 +28,7 @@ POLL_S = 5.0
 # drift limit is raised out of the way (its own logic is unit-tested).
 SUSPENDERS = {"settle_s": SETTLE_S, "poll_s": POLL_S, "max_drift_c_h": 50.0}
 SPEED = 200
+LINK_SETTLE_S = 2.0  # the default link_settle_s
 FAULT_AT_S = 200.0  # during run 3 or 4 (70 s runs)
 # A poll can be up to poll_s late, plus one interrupt slice of the runner (1 s), plus the
 # moment the table takes to stop before the event is written: 10 s of station time at most.
@@ -174,13 +175,15 @@ def test_link_loss(build, source):
         check(len(sus) == 1 and len(res) == 1, f"suspend {sus} resume {res}")
         check(sus[0]["reason"].startswith("link: ") and "link lost" in sus[0]["reason"],
               f"suspend reason {sus[0]['reason']}")
-        check(back_at + SETTLE_S <= res[0]["station_time_s"] <= back_at + SETTLE_S + SLACK_S,
+        # A link is its own cause (issue 24.2): back and answering, then its own settle
+        # (link_settle_s, default 2 s), not the laboratory's settle_s.
+        check(back_at + LINK_SETTLE_S <= res[0]["station_time_s"] <= back_at + LINK_SETTLE_S + 2.0,
               f"resumed at {res[0]['station_time_s']} s, expected "
-              f"{back_at + SETTLE_S:.0f}..{back_at + SETTLE_S + SLACK_S:.0f}")
+              f"{back_at + LINK_SETTLE_S:.0f}..{back_at + LINK_SETTLE_S + 2.0:.0f}")
         k = redone_run(d, session, sus[0]["reason"])
         print(f"link loss: suspended at {sus[0]['station_time_s']:.1f} s, resumed at "
-              f"{res[0]['station_time_s']:.1f} s (link back {back_at:.0f} s + settle "
-              f"{SETTLE_S:.0f} s), run {k} redone, {READINGS} readings once")
+              f"{res[0]['station_time_s']:.1f} s (link back {back_at:.0f} s + link settle "
+              f"{LINK_SETTLE_S:.0f} s), run {k} redone, {READINGS} readings once")
     finally:
         d.close()
 
