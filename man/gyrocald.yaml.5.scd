@@ -119,12 +119,13 @@ type or out of range. Relative paths resolve against the file's folder.
 	*link_settle_s*
 		A lost device link is its own cause: the session resumes once the link is back and
 		its device answers (a successful reconnect and a status read) and has held for this
-		many seconds of station time, in [0, 3600]; default 2. The laboratory's *settle_s*
+		many seconds of station time, in [0, 3600]; default 1 (with *link_poll_s* 0.5, a resume
+		within 2 s of the link's return). The laboratory's *settle_s*
 		does not apply to a link, and a session never resumes while a link is down.
 
 	*link_poll_s*
 		Station time between two reconnect tries while a link is lost, in [0.1, 60];
-		default 1.
+		default 0.5.
 
 *watchdog_stall_s:* _SECONDS_
 	A session thread silent this long (a hung driver) withholds the systemd watchdog ping,

@@ -121,8 +121,12 @@ bool Suspenders::settled(double t_s) const {
     }
     // Each cause keeps its own settle (issue 24.2): a cable's blip costs link_settle_s, not
     // the laboratory's settle_s.
-    const bool lab = !last_clear_s_ || t_s - *last_clear_s_ >= limits_.settle_s;
-    const bool link = !last_link_clear_s_ || t_s - *last_link_clear_s_ >= limits_.link_settle_s;
+    // A microsecond's tolerance: station time summed from sleep slices must not miss a settle
+    // by a rounding error and cost another poll.
+    constexpr double kEps = 1e-6;
+    const bool lab = !last_clear_s_ || t_s - *last_clear_s_ >= limits_.settle_s - kEps;
+    const bool link =
+        !last_link_clear_s_ || t_s - *last_link_clear_s_ >= limits_.link_settle_s - kEps;
     return lab && link;
 }
 

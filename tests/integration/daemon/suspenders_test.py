@@ -28,7 +28,7 @@ POLL_S = 5.0
 # drift limit is raised out of the way (its own logic is unit-tested).
 SUSPENDERS = {"settle_s": SETTLE_S, "poll_s": POLL_S, "max_drift_c_h": 50.0}
 SPEED = 200
-LINK_SETTLE_S = 2.0  # the default link_settle_s
+LINK_SETTLE_S = 1.0  # the default link_settle_s
 FAULT_AT_S = 200.0  # during run 3 or 4 (70 s runs)
 # A poll can be up to poll_s late, plus one interrupt slice of the runner (1 s), plus the
 # moment the table takes to stop before the event is written: 10 s of station time at most.
@@ -176,7 +176,7 @@ def test_link_loss(build, source):
         check(sus[0]["reason"].startswith("link: ") and "link lost" in sus[0]["reason"],
               f"suspend reason {sus[0]['reason']}")
         # A link is its own cause (issue 24.2): back and answering, then its own settle
-        # (link_settle_s, default 2 s), not the laboratory's settle_s.
+        # (link_settle_s, default 1 s), not the laboratory's settle_s.
         check(back_at + LINK_SETTLE_S <= res[0]["station_time_s"] <= back_at + LINK_SETTLE_S + 2.0,
               f"resumed at {res[0]['station_time_s']} s, expected "
               f"{back_at + LINK_SETTLE_S:.0f}..{back_at + LINK_SETTLE_S + 2.0:.0f}")

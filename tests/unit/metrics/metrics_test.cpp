@@ -87,6 +87,7 @@ gyrocal_session_state{session="s1",station="sim",state="suspended"} 0
 gyrocal_session_state{session="s1",station="sim",state="finished"} 0
 gyrocal_session_state{session="s1",station="sim",state="aborted"} 0
 gyrocal_session_state{session="s1",station="sim",state="broken"} 0
+gyrocal_session_state{session="s1",station="sim",state="waiting"} 0
 # HELP gyrocal_session_info Always 1; a live session's procedure, operator and instrument in its labels.
 # TYPE gyrocal_session_info gauge
 gyrocal_session_info{session="s1",station="sim",procedure="clause7/k.yaml",operator="Li Wei",instrument_model="GX-2",instrument_serial="SN 0042"} 1
@@ -291,6 +292,20 @@ TEST(RenderMetrics, PromtoolSeesABrokenPage) {
         promtool_check("# HELP gyrocal_x x\n# TYPE gyrocal_x counter\ngyrocal_x 1\n");
     EXPECT_NE(lint.status, 0);
     EXPECT_NE(lint.output.find("_total"), std::string::npos) << lint.output;
+}
+
+// Issue 24.3: a session at a prompt is `waiting` (a live state the journal does not keep), and
+// the gauge says so rather than `running`.
+TEST(RenderMetrics, ASessionAtAPromptIsWaitingInTheStateGauge) {
+    MetricsInput in = small_input();
+    in.live_sessions[0]["state"] = "waiting";
+    const std::string page = render_metrics(in);
+    EXPECT_NE(
+        page.find("gyrocal_session_state{session=\"s1\",station=\"sim\",state=\"waiting\"} 1\n"),
+        std::string::npos);
+    EXPECT_NE(
+        page.find("gyrocal_session_state{session=\"s1\",station=\"sim\",state=\"running\"} 0\n"),
+        std::string::npos);
 }
 
 TEST(RenderMetrics, TakesAnyJsonWithoutThrowing) {

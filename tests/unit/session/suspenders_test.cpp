@@ -188,7 +188,7 @@ TEST(SuspendersSettle, SettledOnlyAfterSettleTimeWithNothingActive) {
     EXPECT_TRUE(s.settled(700.0));  // 400 + 300
 }
 
-// Issue 24.2: a link is its own cause, with its own short settle (default 2 s), never the
+// Issue 24.2: a link is its own cause, with its own short settle (default 1 s), never the
 // laboratory's 300 s, and never settled while the link is down.
 TEST(SuspendersSettle, ALinkSettlesOnItsOwnShortTime) {
     Suspenders s;
@@ -197,8 +197,8 @@ TEST(SuspendersSettle, ALinkSettlesOnItsOwnShortTime) {
     EXPECT_FALSE(s.settled(10000.0));  // down: never settled
     s.link_restored(110.0);
     EXPECT_FALSE(s.link_down());
-    EXPECT_FALSE(s.settled(111.9));
-    EXPECT_TRUE(s.settled(112.0));  // 110 + 2
+    EXPECT_FALSE(s.settled(110.9));
+    EXPECT_TRUE(s.settled(111.0));  // 110 + 1
 }
 
 TEST(SuspendersSettle, TheLinkSettleIsConfigurable) {
@@ -217,8 +217,8 @@ TEST(SuspendersSettle, EachCauseKeepsItsOwnSettleWhenBothFailed) {
     s.link_lost(10.0, "environment: link lost");
     s.observe(100.0, kGoodT, kGoodRh);  // temperature clears at 100
     s.link_restored(350.0);             // the link at 350
-    EXPECT_FALSE(s.settled(351.0));     // 350 + 2 not yet
-    EXPECT_TRUE(s.settled(400.0));      // 100 + 300 and 350 + 2 both passed
+    EXPECT_FALSE(s.settled(350.5));     // 350 + 1 not yet
+    EXPECT_TRUE(s.settled(400.0));      // 100 + 300 and 350 + 1 both passed
     Suspenders t;
     t.observe(0.0, 21.5, kGoodRh);
     t.link_lost(10.0, "environment: link lost");

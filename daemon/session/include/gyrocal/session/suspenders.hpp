@@ -30,8 +30,10 @@ struct SuspenderLimits {
     // A device link is its own cause (issue 24.2): the session resumes this long after the
     // link is back and its device answers (a reconnect and a status read), not after the
     // laboratory's settle_s, and tries to reconnect every link_poll_s meanwhile.
-    double link_settle_s = 2.0;
-    double link_poll_s = 1.0;
+    // The defaults resume within 2 s of the link's return: a reconnect try every 0.5 s, then
+    // 1 s held.
+    double link_settle_s = 1.0;
+    double link_poll_s = 0.5;
 };
 
 enum class Condition { temperature, drift, humidity, link };
