@@ -131,7 +131,9 @@ def test_excursion(build, source):
 
 
 def test_link(build, source):
-    down_at, duration = 200.0, 10.0
+    # Run 1 ends its 60 s rest at about 65 s (a 30 deg stop, a 2 s settle, a 1 s reading); the
+    # table is asked nothing during a rest, so the outage spans run 2's start, where it is.
+    down_at, duration = 60.0, 10.0
     back_at = down_at + duration
     extra = ("  run_scoped: true\n"
              f"  faults: {{ link_loss: [ {{ device: turntable, start_s: {down_at}, "
