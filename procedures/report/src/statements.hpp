@@ -8,10 +8,14 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 
+namespace gyrocal::station {
+struct LaboratoryIdentity;  // laboratory_identity.hpp; report::LaboratoryIdentity names it
+}  // namespace gyrocal::station
+
 namespace gyrocal::report {
 // certificate_data.hpp; declared only, so that a file naming results::Language sees no other.
 struct StandardUsed;
-struct LaboratoryIdentity;
+using LaboratoryIdentity = station::LaboratoryIdentity;
 struct CertificateInput;
 }  // namespace gyrocal::report
 
