@@ -14,6 +14,7 @@ add_library(gyrocal_http
     src/config.cpp
     src/routes.cpp
     src/http_server.cpp
+    src/listener.cpp
     ${_dashboard_cpp})
 add_library(gyrocal::http ALIAS gyrocal_http)
 target_include_directories(gyrocal_http PUBLIC
@@ -24,4 +25,5 @@ target_link_libraries(gyrocal_http
             gyrocal_warnings)
 # Asio's scheduler, inlined here, trips GCC 12's null-dereference false positive (as in
 # daemon/gyrocald).
-set_source_files_properties(src/http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+set_source_files_properties(src/http_server.cpp src/listener.cpp PROPERTIES
+                            COMPILE_OPTIONS -Wno-null-dereference)

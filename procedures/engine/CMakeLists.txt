@@ -2,6 +2,7 @@
 # operations, validated against the station's limits, with a dry-run time estimate.
 add_library(gyrocal_engine
     src/compiler.cpp
+    src/compiler_steps.cpp
     src/estimate.cpp
     src/expression.cpp
     src/plan.cpp
