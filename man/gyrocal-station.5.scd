@@ -290,8 +290,9 @@ _file:line:column_).
 
 	*recalibration_interval_months*
 		An interval (1 to 120) agreed with the laboratory's customers (ISO/IEC 17025
-		7.8.4.3), which every certificate then states (for one session: *gyrocal run
-		--recalibration-months*); absent, no certificate recommends an interval.
+		7.8.4.3), which every certificate then states (for one session: the option
+		*gyrocal run --recalibration-months*); absent, no certificate recommends an
+		interval.
 
 *traceability:*
 	Each standard's own traceability chain, by its role in the station file (texts of at

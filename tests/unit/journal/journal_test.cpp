@@ -728,7 +728,10 @@ TEST(JournalFile, AnImmutableJournalIsRefusedAtOpen) {
         GTEST_SKIP() << "chattr +i is not possible here (not root, or no attribute support)";
     }
     const auto j = Journal::open(path);
-    (void)std::system(("chattr -i '" + path.string() + "'").c_str());
+    // Its status is of no use here, and glibc's warn_unused_result ignores a (void) cast.
+    if (std::system(("chattr -i '" + path.string() + "'").c_str()) != 0) {
+        ADD_FAILURE() << "chattr -i failed: the test's file stays immutable";
+    }
     ASSERT_FALSE(j.ok());
     EXPECT_NE(j.error().message.find("is read-only"), std::string::npos) << j.error().message;
 }

@@ -129,8 +129,10 @@ TEST(OneResult, EveryItemHasTheSameNameValueAndUInAllFourOutputs) {
         const std::string real = "//dcc:results/dcc:result[dcc:name/dcc:content[@lang='zh']='" +
                                  zh + " " + id + "']/dcc:data/dcc:quantity/si:real";
         EXPECT_EQ(std::stod(x.one(real + "/si:value")), value);
-        // An item without an uncertainty says so in every output (issue 23.4 asks one of
-        // each; the models are the metrology's) and carries none in the DCC.
+        // Issue 23.4: every item of the campaign carries its U, Kl, Bs and R included (their
+        // models are the metrology's, item_uncertainty.hpp).
+        EXPECT_FALSE(item["U"].is_null()) << id;
+        // An item without an uncertainty says so in every output and carries none in the DCC.
         if (item["U"].is_null()) {
             EXPECT_THAT(statement, HasSubstr("U not evaluated"));
             EXPECT_EQ(x.count(real + "/si:expandedUnc"), 0U);
