@@ -99,8 +99,12 @@ struct Override {
 
 class Compiler {
   public:
-    Compiler(const StationLimits& limits, CompileResult& out)
-        : limits_(limits), out_(out), pointing_(limits.initial_pointing), dry_run_(limits) {}
+    Compiler(const StationLimits& limits, CompileResult& out, const SourceReader* read)
+        : limits_(limits),
+          out_(out),
+          read_(read),
+          pointing_(limits.initial_pointing),
+          dry_run_(limits) {}
 
     void compile_top(const std::filesystem::path& file) {
         out_.plan.source = file.string();
@@ -1065,6 +1069,28 @@ class Compiler {
 
     // --- files ---------------------------------------------------------------------------
 
+    // A file's text: read once (a file included again compiles the text read the first time,
+    // so the plan and the sources agree), from read_ when given, else from the disk.
+    std::string source_text(const std::string& path) {
+        for (const auto& [p, text] : out_.sources) {
+            if (p == path) {
+                return text;
+            }
+        }
+        std::string text;
+        if (read_ != nullptr) {
+            auto found = (*read_)(path);
+            if (!found) {
+                throw InputError(Diagnostic{{path, 0, 0}, "", "cannot open: not in the snapshot"});
+            }
+            text = std::move(*found);
+        } else {
+            text = read_yaml_text(path);
+        }
+        out_.sources.emplace_back(path, text);
+        return text;
+    }
+
     void compile_file(const std::filesystem::path& path, std::map<std::string, Override>& overrides,
                       bool top, const SourceLocation& included_at) {
         if (exhausted_) {
@@ -1074,7 +1100,7 @@ class Compiler {
         f.path = path.string();
         std::string text;
         try {
-            text = read_yaml_text(f.path);
+            text = source_text(f.path);
         } catch (const InputError& e) {
             for (const auto& d : e.diagnostics()) {
                 if (d.where.line > 0) {
@@ -1398,6 +1424,7 @@ class Compiler {
 
     const StationLimits& limits_;
     CompileResult& out_;
+    const SourceReader* read_;  // null: the disk
     std::set<std::string> seen_;
     std::vector<std::string> stack_;
     std::map<std::string, std::vector<std::string>> lines_;
@@ -1426,7 +1453,15 @@ class Compiler {
 
 CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits) {
     CompileResult out;
-    Compiler compiler(limits, out);
+    Compiler compiler(limits, out, nullptr);
+    compiler.compile_top(file);
+    return out;
+}
+
+CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits,
+                                const SourceReader& read) {
+    CompileResult out;
+    Compiler compiler(limits, out, &read);
     compiler.compile_top(file);
     return out;
 }

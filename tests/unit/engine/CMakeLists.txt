@@ -3,6 +3,7 @@ gyrocal_add_test(engine_test LABEL unit
         expression_test.cpp
         limits_test.cpp
         procedures_test.cpp
+        sources_test.cpp
         validation_test.cpp
     LIBS gyrocal::engine gyrocal::station)
 target_include_directories(engine_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -22,7 +22,10 @@
 // variables.
 
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gyrocal/api/diagnostic.hpp"
@@ -35,10 +38,24 @@ struct CompileResult {
     Plan plan;
     std::vector<Diagnostic> errors;    // the plan must not be run when there are any
     std::vector<Diagnostic> warnings;  // e.g. a reading predicted beyond its max_delay
+    // Every file the compile read, once each in the order first read (path as in plan.files,
+    // text as read): what was compiled, so a journal can snapshot exactly that (issue 30 item
+    // 10) rather than read the files a second time. A file included twice is read once.
+    std::vector<std::pair<std::string, std::string>> sources;
     bool ok() const { return errors.empty(); }
 };
 
 CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits);
+
+// Where the compiler reads a file's text: the path as the compiler names it (the top file as
+// given, an include as its includer's folder / the include's name); nullopt when there is no
+// such file (reported "cannot open", as a missing file is).
+using SourceReader = std::function<std::optional<std::string>(const std::string& path)>;
+
+// The same compile reading every file through `read` and never from the disk: a session's
+// procedure compiled again from its journal snapshot (issue 30 item 10).
+CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits,
+                                const SourceReader& read);
 
 // Reads the station's limits from its parsed turntable: and sim.turntable: sections (the
 // station model, procedures/station, hands them in): sim.turntable.{max_rate_deg_s,
