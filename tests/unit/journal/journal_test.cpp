@@ -58,7 +58,44 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     sqlite3_close(db);
     EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "chain_discarded", "device_stats",
                                                 "events", "flags", "issued_certificates",
-                                                "readings", "results", "runs", "sessions"}));
+                                                "journal_identity", "procedure_files", "readings",
+                                                "results", "runs", "sessions"}));
+}
+
+// Issue 30 item 10: the procedure's files as the compile read them, in order, with their
+// hashes, beside the session's row; none for a session created without them.
+TEST(JournalProcedureFiles, StoredWithTheSessionInOrder) {
+    test::TempDir dir;
+    auto j = open_ok(dir.path() / "journal.db");
+    SessionRecord r = make_session("s1");
+    r.procedure_files = {{"top.yaml", std::string(64, 'c'), "procedure: top\n"},
+                         {"parts/k.yaml", std::string(64, 'd'), "procedure: k\n"}};
+    expect_ok(j.create_session(r));
+    expect_ok(j.create_session(make_session("s2")));
+    const auto files = j.procedure_files("s1");
+    ASSERT_TRUE(files.ok());
+    ASSERT_EQ(files.value().size(), 2u);
+    EXPECT_EQ(files.value()[0].name, "top.yaml");
+    EXPECT_EQ(files.value()[0].sha256, std::string(64, 'c'));
+    EXPECT_EQ(files.value()[0].text, "procedure: top\n");
+    EXPECT_EQ(files.value()[1].name, "parts/k.yaml");
+    EXPECT_EQ(files.value()[1].text, "procedure: k\n");
+    EXPECT_TRUE(j.procedure_files("s2").value().empty());
+    EXPECT_FALSE(j.verify("s1").value().first_bad.has_value());  // the chain as before
+}
+
+// Issue 30 item 9: a UUID drawn once, the same on every later open, another for another file.
+TEST(JournalIdentity, DrawnOnceAndKept) {
+    test::TempDir dir;
+    std::string first;
+    {
+        auto j = open_ok(dir.path() / "a.db");
+        first = j.identity().value();
+    }
+    ASSERT_EQ(first.size(), 36u);
+    EXPECT_EQ(first[14], '4');  // version 4
+    EXPECT_EQ(open_ok(dir.path() / "a.db").identity().value(), first);
+    EXPECT_NE(open_ok(dir.path() / "b.db").identity().value(), first);
 }
 
 // A journal of release 0.1 (schema 1, tests/data/journal-v1.sql) with a session, a committed

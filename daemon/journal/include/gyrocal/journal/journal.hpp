@@ -72,6 +72,17 @@ std::optional<EventKind> parse_event_kind(std::string_view text);
 enum class RunState { started, committed };
 std::string_view to_string(RunState state);
 
+// One file the procedure's compile read at start, as read (issue 30 item 10): `name` is its
+// path relative to the top file's folder (the top file's own name first), so the procedure
+// compiles again from the journal alone wherever the procedures folder is, or after its files
+// changed or went. Their texts, concatenated in the plan's order, are the chained
+// procedure_snapshot; a compile from them is checked against procedure_sha256.
+struct ProcedureFile {
+    std::string name;
+    std::string sha256;
+    std::string text;
+};
+
 struct SessionRecord {
     std::string id;
     SessionState state = SessionState::created;
@@ -96,6 +107,9 @@ struct SessionRecord {
     std::string updated_at;
     std::string state_reason;   // why the session entered its current state; may be empty
     std::string broken_reason;  // set when the state is broken
+    // Written by create_session beside the row (table procedure_files); session() leaves it
+    // empty, procedure_files() reads it. Empty for a session started before it was kept.
+    std::vector<ProcedureFile> procedure_files;
 };
 
 struct Event {
@@ -266,10 +280,17 @@ class Journal {
     Result<std::string> journal_mode() const;
     Result<int> synchronous() const;  // 2 = FULL
     Result<int> schema_version() const;
+    // The journal's identity (issue 30 item 9): a random UUID drawn when the file is first
+    // opened for writing and kept in it, so the daemon can tell a journal it kept from a new
+    // empty one at the same path.
+    Result<std::string> identity() const;
 
     // Sessions.
     Result<void> create_session(const SessionRecord& record);
     Result<SessionRecord> session(std::string_view id) const;
+    // The files of its procedure as create_session stored them, top file first; empty when
+    // none were (a session started before issue 30, or a journal without the table).
+    Result<std::vector<ProcedureFile>> procedure_files(std::string_view id) const;
     Result<std::vector<SessionSummary>> list_sessions() const;
     // Sessions left running, paused or suspended: those a restarted daemon must resume.
     Result<std::vector<SessionRecord>> unfinished_sessions() const;
