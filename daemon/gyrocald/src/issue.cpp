@@ -1,9 +1,8 @@
 #include "issue.hpp"
 
-#include "gyrocal/api/sha256.hpp"
-#include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/session/record_outputs.hpp"
 #include "gyrocal/session/session.hpp"
+#include "recorded_procedure.hpp"
 
 namespace gyrocal::daemon {
 
@@ -81,6 +80,11 @@ std::variant<IssueJob, IssueRefusal> plan_issue(
     if (!readings || !flags || !runs || !serial) {
         return refuse(ErrorCode::internal, "journal: cannot read the session's records");
     }
+    auto files = journal.procedure_files(r.session);
+    if (!files) {
+        return refuse(ErrorCode::internal, files.error().describe());
+    }
+    job.procedure_files = std::move(files).value();
     job.readings = std::move(readings).value();
     job.flags = std::move(flags).value();
     for (const auto& run : runs.value()) {
@@ -111,20 +115,13 @@ Result<session::Outputs> render_issued(const IssueJob& job) {
     const journal::SessionRecord& r = job.record;
     try {
         const station::Station st = session::snapshot_station(r, nullptr);
-        engine::CompileResult compiled = engine::compile_procedure(r.procedure_file, st.limits);
-        if (!compiled.ok()) {
-            return make_error(Errc::invalid_state, "procedure " + r.procedure_file + ": " +
-                                                       compiled.errors.front().describe());
-        }
-        if (sha256_hex(session::procedure_text(compiled.plan)) != r.procedure_sha256) {
-            return make_error(Errc::invalid_state,
-                              "the procedure files of " + r.procedure_file +
-                                  " changed since the session ran: restore them to issue its "
-                                  "certificate (the certificate records their SHA-256)");
+        auto plan = compile_recorded(r, job.procedure_files, st.limits);
+        if (!plan) {
+            return plan.error();
         }
         session::RecordContext in;
         in.record = &r;
-        in.plan = &compiled.plan;
+        in.plan = &plan.value();
         in.station = &st;
         in.readings = job.readings;
         in.flags = job.flags;

@@ -16,6 +16,7 @@ namespace gyrocal::daemon {
 
 struct IssueJob {
     journal::SessionRecord record;  // its laboratory snapshot: the one the certificate names
+    std::vector<journal::ProcedureFile> procedure_files;  // what the plan is compiled from
     std::vector<journal::JournalReading> readings;
     std::vector<analysis::Flag> flags;
     double station_time_s = 0.0;
@@ -36,9 +37,9 @@ std::variant<IssueJob, IssueRefusal> plan_issue(
     const journal::Journal& journal, const control::IssueRequest& r,
     const std::optional<station::Laboratory>& daemon_lab, const std::string& today);
 
-// On the compile worker: the plan compiled again from the procedure files (refused when they
-// changed since the session: the hash the certificate records would not be theirs), the
-// station from the record's snapshot, and the documents drawn as issued.
+// On the compile worker: the plan compiled again from the journal's copy of the procedure
+// files (compile_recorded, issue 30 item 10), the station from the record's snapshot, and the
+// documents drawn as issued.
 Result<session::Outputs> render_issued(const IssueJob& job);
 
 }  // namespace gyrocal::daemon

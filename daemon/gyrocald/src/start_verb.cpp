@@ -14,6 +14,7 @@
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/session/outputs.hpp"
+#include "recorded_procedure.hpp"
 
 namespace gyrocal::daemon {
 
@@ -137,12 +138,8 @@ void Server::prepare_start(PreparedStart& job, const Json& id, const control::St
             id, ErrorCode::bad_request, "procedure " + r.procedure + " does not compile: " + text);
         return;
     }
-    try {
-        job.procedure_text = session::procedure_text(job.compiled.plan);
-    } catch (const InputError& e) {
-        job.error = control::encode_error(id, ErrorCode::bad_request,
-                                          "procedure " + r.procedure + ": " + e.summary());
-    }
+    // Exactly the texts compiled, not the files read again (issue 30 item 10).
+    job.procedure_text = compiled_text(job.compiled);
 }
 
 // Back on the loop: the station may have been taken meanwhile; then the policy, the journal and
@@ -166,6 +163,7 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
     StartPlan& plan = std::get<StartPlan>(planned);
     journal::SessionRecord rec = std::move(plan.record);
     rec.id = new_session_id(st->name);
+    rec.procedure_files = recorded_files(compiled, file);
     if (auto created = journal_.create_session(rec); !created) {
         return control::encode_error(id, ErrorCode::internal, created.error().describe());
     }
