@@ -154,6 +154,16 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	and *--json*: the daemon refuses a request that names another operator (*forbidden*) or
 	none (*bad_request*).
 
+*reanalyse* _SESSION_ *--operator* _O_ [*--json*]
+	Makes a broken or finished session's results and draft certificate again from its
+	journal record alone: the station, laboratory and procedure as the journal snapshotted
+	them at start (every file the procedure's compile read, includes too, never the
+	procedures folder) and its committed readings and flags. A session broken while its
+	results were stored (a full disk) is finished by it once there is space. It is refused
+	for a live session, and for one whose readings are incomplete, naming how many readings
+	and which runs are missing (resume such a session instead). The journal records a
+	*reanalyse* event naming _O_. An issued certificate is not changed: issue a correction.
+
 *list* [*--json*]
 	The stations (online or not, their current session) and the sessions in the journal.
 
@@ -177,8 +187,9 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *issue* _SESSION_ *--signatory* _NAME_ [*--operator* _O_] [*--replaces* _NUMBER_ *--correction* _amendment_|_substitution_ *--reason* _WHY_]
 	Issues the finished session's certificate (ISO/IEC 17025 7.8.8): the signatory must be
 	listed in the laboratory file; the certificate takes the laboratory's next number, is
-	drawn again from the journal and frozen there, and the number is printed alone on
-	standard output. A second issue is refused; a correction is a new certificate that names
+	drawn again from the journal (the procedure compiled from the journal's copy of its
+	files, so a procedure since edited or removed does not stop it) and frozen there, and
+	the number is printed alone on standard output. A second issue is refused; a correction is a new certificate that names
 	the current one it replaces, how and why.
 
 *verify* [*--journal* _PATH_] _SESSION_ [*--json*]
@@ -192,8 +203,8 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *token create* *--name* _NAME_ *--scope* _view_|_control_|_admin_ [*--operator* _O_]
 	Makes a bearer token for the web console (*gyrocald*(8), "Tokens" in the README) and
 	prints it alone on standard output, once: the daemon keeps only its salted SHA-256
-	hash. _view_ may read everything; _control_ also start, pause, resume, abort and
-	confirm, as the token's operator (default: its name); _admin_ also issue. A name is
+	hash. _view_ may read everything; _control_ also start, pause, resume, abort,
+	confirm and reanalyse, as the token's operator (default: its name); _admin_ also issue. A name is
 	printable UTF-8 of at most 64 bytes and unique; at most 256 tokens.
 
 *token list* [*--json*]

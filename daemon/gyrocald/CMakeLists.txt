@@ -9,6 +9,8 @@ add_library(gyrocal_daemon
     src/issue_verb.cpp
     src/logging.cpp
     src/read_verbs.cpp
+    src/reanalyse_verb.cpp
+    src/recorded_procedure.cpp
     src/sd_notify.cpp
     src/server.cpp
     src/session_registry.cpp
@@ -37,7 +39,7 @@ if(GYROCAL_SANITIZE STREQUAL "thread")
     list(APPEND _asio_false_positives -Wno-tsan)
 endif()
 set_source_files_properties(src/server.cpp src/transport.cpp src/event_fanout.cpp
-                            src/start_verb.cpp src/issue_verb.cpp src/issue.cpp src/main.cpp PROPERTIES
+                            src/start_verb.cpp src/issue_verb.cpp src/issue.cpp src/reanalyse_verb.cpp src/main.cpp PROPERTIES
     COMPILE_OPTIONS "${_asio_false_positives}")
 
 add_executable(gyrocald src/main.cpp)

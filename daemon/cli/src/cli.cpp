@@ -148,7 +148,7 @@ class Definitions {
     StartArgs start_;
     StatusArgs status_;
     std::string watch_;
-    std::map<std::string, ControlArgs> control_;  // pause, resume, abort, confirm
+    std::map<std::string, ControlArgs> control_;  // pause, resume, abort, confirm, reanalyse
     bool list_json_ = false;
     SessionArgs show_;
     SessionArgs results_;
@@ -434,6 +434,9 @@ void Definitions::daemon_commands() {
     control_verb("resume", "resume a paused session at its first unfinished run");
     control_verb("abort", "stop the table and end the session aborted");
     control_verb("confirm", "answer the session's pending operator prompt");
+    control_verb("reanalyse",
+                 "make a broken or finished session's results and draft certificate again from "
+                 "its journal record");
 
     CLI::App* list =
         command("list", "stations and sessions", "", kDaemon,

@@ -68,7 +68,7 @@ struct IssueArgs {
     std::optional<std::string> reason;
     bool json = false;
 };
-// pause, resume, abort, confirm
+// pause, resume, abort, confirm, reanalyse
 struct ControlArgs {
     std::string session;
     std::string operator_name;          // the session's operator: the daemon acts for no one else
@@ -107,7 +107,7 @@ int status_command(const StatusArgs& a, const ClientOptions& options, std::ostre
                    std::ostream& err);
 int issue_command(const IssueArgs& a, const ClientOptions& options, std::ostream& out,
                   std::ostream& err);
-// pause, resume, abort, confirm
+// pause, resume, abort, confirm, reanalyse
 int control_command(const std::string& verb, const ControlArgs& a, const ClientOptions& options,
                     std::ostream& out, std::ostream& err);
 int list_command(bool json, const ClientOptions& options, std::ostream& out, std::ostream& err);

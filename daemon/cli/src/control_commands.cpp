@@ -1,4 +1,4 @@
-// `gyrocal start`, `status`, and the control verbs pause, resume, abort and confirm.
+// `gyrocal start`, `status`, and the control verbs pause, resume, abort, confirm and reanalyse.
 
 #include <cstdio>
 #include <ostream>
@@ -193,6 +193,8 @@ int control_command(const std::string& verb, const ControlArgs& a, const ClientO
         command = control::ResumeRequest{session, operator_name};
     } else if (verb == "abort") {
         command = control::AbortRequest{session, operator_name};
+    } else if (verb == "reanalyse") {
+        command = control::ReanalyseRequest{session, operator_name};
     } else {
         command = control::ConfirmRequest{session, a.prompt, operator_name};
     }
@@ -216,6 +218,9 @@ int control_command(const std::string& verb, const ControlArgs& a, const ClientO
         out << "resume requested: the session goes on at its first unfinished run";
     } else if (verb == "abort") {
         out << "abort requested: the table stops and the session ends aborted";
+    } else if (verb == "reanalyse") {
+        out << "reanalysed from the journal: " << field(body, "readings").dump()
+            << " readings; results and draft certificate stored";
     } else {
         out << "confirmed: the session goes on";
     }

@@ -266,6 +266,10 @@ std::optional<std::string> Server::handle(const std::shared_ptr<Client>& c, std:
                        std::get_if<control::IssueRequest>(&decoded.request().command)) {
             c->busy = true;
             reply = issue(decoded.request().id, *ir, later);
+        } else if (const auto* rr =
+                       std::get_if<control::ReanalyseRequest>(&decoded.request().command)) {
+            c->busy = true;
+            reply = reanalyse(decoded.request().id, *rr, later);
         } else {
             return dispatch(c.get(), decoded.request());
         }
@@ -292,6 +296,8 @@ void Server::request(std::string_view line, const ReplyFn& done) {
             reply = start(req.id, *r, done);
         } else if (const auto* ir = std::get_if<control::IssueRequest>(&req.command)) {
             reply = issue(req.id, *ir, done);
+        } else if (const auto* rr = std::get_if<control::ReanalyseRequest>(&req.command)) {
+            reply = reanalyse(req.id, *rr, done);
         } else {
             reply = dispatch(nullptr, req);
         }
@@ -326,7 +332,8 @@ std::string Server::dispatch(Client* c, const control::Request& request) {
         [&](const auto& r) -> std::string {
             using T = std::decay_t<decltype(r)>;
             if constexpr (std::is_same_v<T, control::StartRequest> ||
-                          std::is_same_v<T, control::IssueRequest>) {
+                          std::is_same_v<T, control::IssueRequest> ||
+                          std::is_same_v<T, control::ReanalyseRequest>) {
                 return control::encode_error(id, ErrorCode::internal, "handled apart");
             } else if constexpr (std::is_same_v<T, control::StatusRequest>) {
                 return status_verb(journal_, sessions_, id, r);

@@ -159,8 +159,9 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
             return get_only({g.shape, Scope::view, std::string{g.verb}, session, false, 200});
         }
     }
-    static constexpr std::array<std::string_view, 4> kControls{"pause", "resume", "abort",
-                                                               "confirm"};
+    // reanalyse (issue 30 item 4): recomputes from the journal, a control-scope action.
+    static constexpr std::array<std::string_view, 5> kControls{"pause", "resume", "abort",
+                                                               "confirm", "reanalyse"};
     for (const auto v : kControls) {
         if (what == v) {
             if (!post) {

@@ -15,7 +15,7 @@ namespace {
 constexpr std::array<std::string_view, kVerbs.size()> kVerbNames{
     "start", "status",       "pause",      "resume",       "abort",     "confirm",
     "list",  "show",         "results",    "certificate",  "subscribe", "verify",
-    "issue", "token_create", "token_list", "token_revoke",
+    "issue", "token_create", "token_list", "token_revoke", "reanalyse",
 };
 
 std::string known_verbs() {
@@ -274,6 +274,7 @@ std::span<const char* const> fields_of(Verb verb) {
             return kStartFields;
         case Verb::resume:
         case Verb::abort:
+        case Verb::reanalyse:
             return kControlFields;
         case Verb::status:
         case Verb::show:
@@ -431,6 +432,12 @@ Command read_command(Verb verb, FieldReader& in) {
             return TokenListRequest{};
         case Verb::token_revoke:
             return TokenRevokeRequest{in.required_string("name")};
+        case Verb::reanalyse: {
+            ReanalyseRequest reanalyse;
+            reanalyse.session = in.required_string("session");
+            reanalyse.operator_name = in.required_string("operator");
+            return reanalyse;
+        }
     }
     return ListRequest{};
 }
@@ -548,7 +555,8 @@ std::string encode_request(const Request& request) {
                 put_optional(out, "prompt_id", command.prompt_id);
                 out["operator"] = command.operator_name;
             } else if constexpr (std::is_same_v<T, ResumeRequest> ||
-                                 std::is_same_v<T, AbortRequest>) {
+                                 std::is_same_v<T, AbortRequest> ||
+                                 std::is_same_v<T, ReanalyseRequest>) {
                 out["session"] = command.session;
                 out["operator"] = command.operator_name;
             } else if constexpr (std::is_same_v<T, ListRequest> ||

@@ -647,6 +647,10 @@ Result<void> Session::on_run_start(const engine::Run& run) {
     }
     if (auto d = journal_->discard_uncommitted_run(id(), run.key); !d) {
         return journal_fault(d.error());
+    } else if (d.value() > 0) {
+        // Issue 30 item 11: a run cut by a journal fault (a full disk) and redone now must not
+        // count its discarded readings twice (status said committed 250 of 249).
+        forget_discarded({run.key});
     }
     if (auto b = journal_->begin_run(id(), run.key, static_cast<std::int64_t>(run.index)); !b) {
         return journal_fault(b.error());

@@ -209,6 +209,7 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         TokenCreateRequest{"phone", "control", "Li Wei"},
         TokenListRequest{},
         TokenRevokeRequest{"wall"},
+        ReanalyseRequest{"s", "Li Wei"},
     };
     int n = 0;
     for (const auto& command : commands) {
@@ -358,7 +359,7 @@ TEST(DecodeRequest, UnknownVerbListsTheKnownOnes) {
     EXPECT_EQ(error.message,
               "unknown verb 'calibrate-everything' (known: start, status, pause, resume, abort, "
               "confirm, list, show, results, certificate, subscribe, verify, issue, token_create, "
-              "token_list, token_revoke)");
+              "token_list, token_revoke, reanalyse)");
 }
 
 TEST(DecodeRequest, MissingFieldIsNamedWithItsType) {

@@ -115,6 +115,9 @@ class Server {
     // ---- issue.cpp: the reply comes later, the documents are drawn on the compile worker ----
     std::optional<std::string> issue(const control::Json& id, const control::IssueRequest& r,
                                      ReplyFn done);
+    // ---- reanalyse_verb.cpp: the same, for a session's results and draft (issue 30 item 4) ----
+    std::optional<std::string> reanalyse(const control::Json& id,
+                                         const control::ReanalyseRequest& r, ReplyFn done);
     // ---- event_fanout.cpp ----
     // A socket client's `subscribe`: its events from now on (of one session, or all).
     std::string subscribe_client(Client& c, const control::Json& id,
@@ -145,8 +148,9 @@ class Server {
     std::chrono::milliseconds accept_backoff_{0};
     std::chrono::steady_clock::time_point last_accept_error_log_{};
     std::size_t max_clients_ = 64;
-    bool issuing_ = false;     // one certificate is issued at a time: each takes the next number
-    std::size_t refused_ = 0;  // connections refused since the last log line about it
+    bool issuing_ = false;      // one certificate is issued at a time: each takes the next number
+    bool reanalysing_ = false;  // one reanalyse at a time, on the one compile worker
+    std::size_t refused_ = 0;   // connections refused since the last log line about it
     std::chrono::steady_clock::time_point last_refusal_log_{};
     std::size_t total_queued_ = 0;  // unread reply bytes of every client
     std::set<std::shared_ptr<Client>> clients_;

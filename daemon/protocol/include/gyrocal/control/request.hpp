@@ -28,6 +28,8 @@
 //                "admin"; operator: string (optional: the name) (README "Tokens")
 //   token_list   —
 //   token_revoke name: string
+//   reanalyse    session, operator: string (issue 30 item 4: the results and the draft
+//                certificate made again from the journal's record)
 //
 // A control verb's "operator" names who asks, and is required; the daemon refuses the request
 // (forbidden) when it is not the session's operator.
@@ -73,13 +75,14 @@ enum class Verb {
     token_create,
     token_list,
     token_revoke,
+    reanalyse,
 };
 
-inline constexpr std::array<Verb, 16> kVerbs{
-    Verb::start,   Verb::status,       Verb::pause,      Verb::resume,
-    Verb::abort,   Verb::confirm,      Verb::list,       Verb::show,
-    Verb::results, Verb::certificate,  Verb::subscribe,  Verb::verify,
-    Verb::issue,   Verb::token_create, Verb::token_list, Verb::token_revoke,
+inline constexpr std::array<Verb, 17> kVerbs{
+    Verb::start,        Verb::status,    Verb::pause, Verb::resume,       Verb::abort,
+    Verb::confirm,      Verb::list,      Verb::show,  Verb::results,      Verb::certificate,
+    Verb::subscribe,    Verb::verify,    Verb::issue, Verb::token_create, Verb::token_list,
+    Verb::token_revoke, Verb::reanalyse,
 };
 
 std::string_view to_string(Verb verb);
@@ -180,11 +183,21 @@ struct TokenRevokeRequest {
     bool operator==(const TokenRevokeRequest&) const = default;
 };
 
+// A session's results and draft certificate recomputed from its journal record alone (issue 30
+// item 4): one broken while its results were stored is finished by it. `operator` names who
+// asks, for the journal's reanalyse event.
+struct ReanalyseRequest {
+    std::string session;
+    std::string operator_name;  // "operator" on the wire
+    bool operator==(const ReanalyseRequest&) const = default;
+};
+
 // Alternatives in the order of Verb.
-using Command = std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
-                             ConfirmRequest, ListRequest, ShowRequest, ResultsRequest,
-                             CertificateRequest, SubscribeRequest, VerifyRequest, IssueRequest,
-                             TokenCreateRequest, TokenListRequest, TokenRevokeRequest>;
+using Command =
+    std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
+                 ConfirmRequest, ListRequest, ShowRequest, ResultsRequest, CertificateRequest,
+                 SubscribeRequest, VerifyRequest, IssueRequest, TokenCreateRequest,
+                 TokenListRequest, TokenRevokeRequest, ReanalyseRequest>;
 
 Verb verb_of(const Command& command);
 
