@@ -6,7 +6,7 @@ gyrocald - the gyrocal calibration station daemon
 
 # SYNOPSIS
 
-*gyrocald* *--config* _FILE_ [*--check*]
+*gyrocald* *--config* _FILE_ [*--check*] [*--new-journal*]
 
 *gyrocald* *--help*
 
@@ -36,6 +36,15 @@ its own); the unfinished sessions are resumed; the socket is bound (mode 0660); 
 	the checker behind *start* (each read once and checked whole, its devices made through
 	the plugins and let go unconnected), prints each error at _file:line:column_ and exits:
 	0 when all are valid, 2 when any has an error. Creates nothing and connects nothing.
+
+*--new-journal*
+	Starts on a new, empty journal (or another journal put at its path) where this station
+	kept another. The journal carries an identity, a random UUID drawn when the file is
+	made, and the daemon keeps it beside the journal in _DATABASE.id_. Without this flag a
+	start where that file names a journal is refused (exit 1) when the journal is missing
+	(nothing is created: restore it from the backup) or is another journal (the file was
+	replaced), so a deleted journal never comes back empty with its sessions gone without a
+	word. With it, the journal found (or made) is recorded as the station's from then on.
 
 *--help*, *-h*
 	Prints the usage and exits 0.
@@ -133,8 +142,9 @@ By default the daemon logs to the systemd journal (*log.sink: journald*): read i
 	Stopped by SIGTERM or SIGINT, or *--check* found everything valid.
 
 *1*
-	A start-up failure: the journal is locked by another daemon or can only be read, the
-	socket cannot be bound.
+	A start-up failure: the journal is locked by another daemon or can only be read, is
+	missing or replaced where the station kept another (see *--new-journal*), the socket
+	cannot be bound.
 
 *2*
 	Bad usage, an invalid configuration, or (*--check*) a station file with errors.
@@ -148,7 +158,7 @@ _/etc/gyrocal/stations/\*.yaml_
 	The stations the daemon offers, one per file, named by the file's stem.
 
 _/var/lib/gyrocald/journal.sqlite_
-	The journal; _journal.sqlite.lock_ beside it.
+	The journal; _journal.sqlite.lock_ and _journal.sqlite.id_ (its identity) beside it.
 
 _/run/gyrocald/gyrocald.sock_
 	The control socket.

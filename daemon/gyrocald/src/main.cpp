@@ -18,6 +18,8 @@
 #include <boost/asio/signal_set.hpp>
 #include <csignal>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -87,17 +89,97 @@ int check(const gyrocal::daemon::DaemonConfig& config, const std::string& config
     return kExitOk;
 }
 
+// Issue 30 item 9, a journal that does not vanish: the journal's identity (Journal::identity)
+// is kept beside it in `<database>.id`. Where one was kept, a missing journal (which opening
+// would create empty) or another journal at its path stops the start, unless `--new-journal`
+// says a new one is meant; the sessions and readings are never lost without a word.
+std::filesystem::path identity_file(const gyrocal::daemon::DaemonConfig& config) {
+    return config.database.string() + ".id";
+}
+
+std::string kept_identity(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    std::string uuid;
+    in >> uuid;
+    return uuid;
+}
+
+// Before the journal is opened: a kept identity and no journal file.
+bool journal_vanished(const gyrocal::daemon::DaemonConfig& config, const std::string& kept) {
+    if (kept.empty() || std::filesystem::exists(config.database)) {
+        return false;
+    }
+    spdlog::critical(
+        "journal: {} is missing, but this station kept journal {} there (its identity is in {}): "
+        "its sessions and readings would be gone. Restore the file (from the backup), or start "
+        "gyrocald with --new-journal to begin a new, empty journal",
+        config.database.string(), kept, identity_file(config).string());
+    return true;
+}
+
+// After: another journal is refused, a first one or a new one asked for is recorded.
+bool identity_accepted(const gyrocal::daemon::DaemonConfig& config,
+                       const gyrocal::journal::Journal& journal, const std::string& kept,
+                       bool new_journal) {
+    const auto id = journal.identity();
+    if (!id || id.value().empty()) {
+        spdlog::critical("journal: {}: no identity: {}", config.database.string(),
+                         id ? std::string{"none stored"} : id.error().describe());
+        return false;
+    }
+    if (id.value() == kept) {
+        return true;
+    }
+    if (!kept.empty() && !new_journal) {
+        spdlog::critical(
+            "journal: {} is journal {}, not {}, the one this station kept (its identity is in "
+            "{}): the file was replaced. Restore the station's journal, or start gyrocald with "
+            "--new-journal to go on with this one",
+            config.database.string(), id.value(), kept, identity_file(config).string());
+        return false;
+    }
+    const auto file = identity_file(config);
+    const auto tmp = file.string() + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::trunc);
+        out << id.value() << "\n";
+        out.flush();
+        if (!out) {
+            spdlog::critical("journal: cannot write its identity to {}", tmp);
+            return false;
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, file, ec);
+    if (ec) {
+        spdlog::critical("journal: cannot write its identity to {}: {}", file.string(),
+                         ec.message());
+        return false;
+    }
+    if (kept.empty()) {
+        spdlog::info("journal: {} is journal {} (recorded in {})", config.database.string(),
+                     id.value(), file.string());
+    } else {
+        spdlog::warn("journal: --new-journal: {} is journal {} now, in place of {}",
+                     config.database.string(), id.value(), kept);
+    }
+    return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::string config_file;
     bool check_only = false;
+    bool new_journal = false;
     CLI::App app{"gyrocald: the station daemon", "gyrocald"};
     app.add_option("--config", config_file, "the daemon's configuration (gyrocald.yaml)")
         ->required()
         ->type_name("FILE");
     app.add_flag("--check", check_only,
                  "validate the configuration and every station file, and exit (0 valid, 2 not)");
+    app.add_flag("--new-journal", new_journal,
+                 "start on a new, empty journal where this station kept another (issue 30 item 9)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {
@@ -151,9 +233,16 @@ int main(int argc, char** argv) {
         return kExitFailure;
     }
 
+    const std::string kept = kept_identity(identity_file(config));
+    if (!new_journal && journal_vanished(config, kept)) {
+        return kExitFailure;
+    }
     auto journal = gyrocal::journal::Journal::open(config.database);
     if (!journal) {
         spdlog::critical("journal: {}", journal.error().describe());
+        return kExitFailure;
+    }
+    if (!identity_accepted(config, journal.value(), kept, new_journal)) {
         return kExitFailure;
     }
     gyrocal::drivers::PluginRegistry registry;
