@@ -34,6 +34,12 @@ foreach(check numbers names descriptors idle amplification abort_race journal_de
     gyrocal_test_timeout(120 daemon.hostile.${check})
 endforeach()
 
+# Issue 30 items 4, 9, 10, 11: the record is enough to issue and to reanalyse a session.
+foreach(check snapshot incomplete disk_full identity)
+    gyrocal_daemon_test(records.${check} records_test.py ${check})
+    gyrocal_test_timeout(180 daemon.records.${check})
+endforeach()
+
 # Issue 13: the alerts by webhook to a receiver on 127.0.0.1. `flapping` takes a real minute:
 # the rate limit's window is one.
 foreach(check three_losses flapping)

@@ -115,15 +115,16 @@ class Daemon:
     def gyrocal(self):
         return os.path.join(self.build, "daemon", "cli", "gyrocal")
 
-    def start(self, nofile=None):
-        """nofile: the daemon's RLIMIT_NOFILE (soft and hard), as systemd's LimitNOFILE= sets."""
+    def start(self, nofile=None, args=()):
+        """nofile: the daemon's RLIMIT_NOFILE (soft and hard), as systemd's LimitNOFILE= sets;
+        args: more arguments for gyrocald (e.g. --new-journal)."""
         preexec = None
         if nofile is not None:
             import resource
 
             def preexec():
                 resource.setrlimit(resource.RLIMIT_NOFILE, (nofile, nofile))
-        self.proc = subprocess.Popen([self.gyrocald(), "--config", self.config],
+        self.proc = subprocess.Popen([self.gyrocald(), "--config", self.config, *args],
                                      stdout=self.log, stderr=self.log, preexec_fn=preexec)
         deadline = time.time() + scaled(20)
         while time.time() < deadline:
