@@ -167,14 +167,7 @@ std::optional<std::string> Server::reanalyse(const Json& id, const control::Rean
                                      " readings analysed again from the journal; results and "
                                      "certificate stored";
             if (stored) {
-                auto e =
-                    journal_.append_event(s, journal::EventKind::reanalyse, what, std::nullopt);
-                if (!e) {
-                    stored = make_error(e.error().code, e.error().message);
-                }
-            }
-            if (stored && job->record.state != journal::SessionState::finished) {
-                stored = journal_.set_state(s, journal::SessionState::finished, "reanalysed");
+                stored = journal_.mark_reanalysed(s, what);
             }
             if (!stored) {
                 done(

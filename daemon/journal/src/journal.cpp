@@ -1294,6 +1294,28 @@ Result<void> Journal::mark_broken(std::string_view id, std::string_view reason) 
     });
 }
 
+Result<void> Journal::mark_reanalysed(std::string_view id, std::string_view reason) {
+    return guard([&] {
+        Transaction tx(db_.get(), path_, &file_);
+        const auto current = session_state(db_.get(), path_, id);
+        if (!current || (*current != SessionState::broken && *current != SessionState::finished)) {
+            fail(Errc::invalid_state,
+                 prefix(path_) + "session '" + std::string{id} + "' is " +
+                     (current ? std::string{to_string(*current)} : std::string{"not there"}) +
+                     ": only a broken or finished session is reanalysed");
+        }
+        // The one way out of broken (issue 30 item 4): its results made from the record. The
+        // broken reason stays, the reanalyse event says what made it finished.
+        Statement s(db_.get(), path_,
+                    "UPDATE sessions SET state = 'finished', state_reason = ?, updated_at = ? "
+                    "WHERE id = ?");
+        s.text(1, "reanalysed").text(2, utc_now()).text(3, id);
+        s.run();
+        insert_event(db_.get(), path_, id, EventKind::reanalyse, reason, std::nullopt);
+        tx.commit();
+    });
+}
+
 Result<Event> Journal::append_event(std::string_view session_id, EventKind kind,
                                     std::string_view reason, std::optional<double> station_time_s) {
     return guard([&] {

@@ -215,14 +215,26 @@ def test_incomplete(build, source):
         d.close()
 
 
+def truncate_wal(d):
+    # The WAL reuses its own pages after a checkpoint, so a write that fits in them needs no
+    # new space: emptied first, the results' write must grow it on the full disk.
+    db = sqlite3.connect(d.database, timeout=10)
+    try:
+        db.execute("PRAGMA wal_checkpoint(TRUNCATE)").fetchone()
+    finally:
+        db.close()
+
+
 def fill(path):
-    with open(path, "wb") as f:
-        try:
-            while True:
-                f.write(b"\0" * 65536)
-                f.flush()
-        except OSError as e:
-            check(e.errno == errno.ENOSPC, f"filling the disk: {e}")
+    # Unbuffered: a buffered file would raise ENOSPC again on close, flushing what did not fit.
+    # Smaller and smaller writes, to the last byte free.
+    with open(path, "wb", buffering=0) as f:
+        for size in (65536, 4096, 1):
+            try:
+                while True:
+                    f.write(b"\0" * size)
+            except OSError as e:
+                check(e.errno == errno.ENOSPC, f"filling the disk: {e}")
 
 
 def on_tmpfs(d):
@@ -255,8 +267,12 @@ def test_disk_full(build, source):
         # Broken at its results: every reading kept, nothing analysed.
         session = d.start_session("test/prompt-last")
         d.wait_for(session, lambda s: s["prompt"] is not None, "the last prompt", 60)
+        truncate_wal(d)
         fill(filler)
         d.cli("confirm", session)
+        s = d.wait_for(session, lambda s: s["state"] != "running", "the session's end", 30)
+        check(s["state"] == "broken", f"the session ended {s['state']} on a full disk")
+        time.sleep(1.5)  # the daemon reaps the ended thread
         deadline = time.time() + 30
         r = d.cli("reanalyse", session, "--operator", "alice", check=False)
         check(r.returncode != 0, "reanalysed while the disk is full")
@@ -285,6 +301,7 @@ def test_disk_full(build, source):
         # space again it resumes, and the count never passes the total.
         session = d.start_session("test/prompt-middle")
         d.wait_for(session, lambda s: s["prompt"] is not None, "the middle prompt", 60)
+        truncate_wal(d)
         fill(filler)
         d.cli("confirm", session, check=False)
         s = d.wait_for(session, lambda s: s["state"] in ("paused", "broken"), "the fault", 60)

@@ -298,6 +298,10 @@ class Journal {
     Result<void> set_state(std::string_view id, SessionState state, std::string_view reason);
     // State broken with its reason, and a `broken` event, in one transaction.
     Result<void> mark_broken(std::string_view id, std::string_view reason);
+    // A broken or finished session whose results and draft were made again from its record
+    // (the reanalyse verb, issue 30 item 4): finished, with a reanalyse event, in one
+    // transaction. Refused for any other state.
+    Result<void> mark_reanalysed(std::string_view id, std::string_view reason);
 
     // Events: seq and id are assigned; returns the event as stored.
     Result<Event> append_event(std::string_view session_id, EventKind kind, std::string_view reason,
