@@ -389,13 +389,15 @@ def test_disk_full(build, source):
         d.start()
         session = d.start_session("test/prompt-last")
         d.wait_for(session, lambda s: s["prompt"] is not None, "the last prompt", 60)
-        with open(filler, "wb") as f:  # the disk fills while the session waits
-            try:
-                while True:
-                    f.write(b"\0" * 65536)
-                    f.flush()
-            except OSError as e:
-                check(e.errno == errno.ENOSPC, f"filling the disk: {e}")
+        # The disk fills while the session waits, to the last byte; unbuffered, so closing
+        # the file does not raise ENOSPC again flushing what did not fit.
+        with open(filler, "wb", buffering=0) as f:
+            for size in (65536, 4096, 1):
+                try:
+                    while True:
+                        f.write(b"\0" * size)
+                except OSError as e:
+                    check(e.errno == errno.ENOSPC, f"filling the disk: {e}")
         d.cli("confirm", session)
         # Its end cannot be recorded; every reply says broken, never "running".
         s = d.wait_for(session, lambda s: s["state"] != "running", "the session's end", 30)
