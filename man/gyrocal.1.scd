@@ -203,9 +203,9 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *token create* *--name* _NAME_ *--scope* _view_|_control_|_admin_ [*--operator* _O_]
 	Makes a bearer token for the web console (*gyrocald*(8), "Tokens" in the README) and
 	prints it alone on standard output, once: the daemon keeps only its salted SHA-256
-	hash. _view_ may read everything; _control_ also start, pause, resume, abort,
-	confirm and reanalyse, as the token's operator (default: its name); _admin_ also issue. A name is
-	printable UTF-8 of at most 64 bytes and unique; at most 256 tokens.
+	hash. _view_ may read everything; _control_ also start, pause, resume, abort, confirm
+	and reanalyse, as the token's operator (default: its name); _admin_ also issue. A name
+	is printable UTF-8 of at most 64 bytes and unique; at most 256 tokens.
 
 *token list* [*--json*]
 	The tokens: name, scope, id, operator and creation time (never a hash).
