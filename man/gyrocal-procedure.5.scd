@@ -47,8 +47,9 @@ time.
 
 *analysis*
 	*items*: the items a session analyses, among *K*, *Kl*, *Bs*, *E*, *R*, *Cv*, *Cg* (without
-	it every reading is analysed); *consistency*: *from-reference* or *range*, the formula of
-	Cv and Cg.
+	it every reading is analysed).
+
+	*consistency*: *from-reference* or *range*, the formula of Cv and Cg.
 
 # STEPS
 
@@ -85,16 +86,40 @@ Each step is a mapping with one key.
 	Point the axis; an operator prompt when the table is not motorised.
 
 *prompt:* _TEXT_
-	Wait for the operator's confirmation.
+	Wait for the operator's confirmation. While it waits the session's state is *waiting*
+	(in *status*, *list*, the HTTP API, the metrics and the console).
 
 *check_environment: {temperature, temperature_drift, humidity}*
 	The clause 6.2 conditions, e.g. *temperature: "20 ± 1 degC"*, *temperature_drift: 1
 	degC/h*, *humidity: 30 % .. 75 %*.
 
 *earth_rate_compensation: {}*
-	Clause 7: the instrument's Earth-rate compensation for the pointing in effect, by the
-	station's *gyro.earth_rate_compensation*; skipped when the last one was for the same
-	pointing.
+	Clause 7: the instrument's Earth-rate compensation for the pointing in effect, between
+	runs, by the station's *gyro.earth_rate_compensation*: the operator sets it (*operator*:
+	a prompt stating the Earth rate along the axis at the site), the instrument tracks it
+	itself (*automatic*, recorded), or there is none (*none*, flagged
+	*earth_rate_uncompensated*). Skipped when the last one was for the same pointing.
+	Recorded in the results' *records* and on the certificate's page 2;
+	_zero-stability.yaml_ has it before 7.3 and _position-deviation.yaml_ after each
+	re-pointing.
+
+# REDOING A RUN
+
+A run interrupted (a suspension, a pause, a fault, a restart of the daemon) is redone whole,
+and with it the steps between the previous run and it; but only what the measurement needs
+is repeated:
+
+- A *prompt:* whose text the operator already confirmed in the session is not asked again
+  unless a fault since says its premise broke: the gyro reported a power-up or warm-up (its
+  status bit 0x04), or the table faulted or was e-stopped (its zero may be lost). Each prompt
+  not asked is journalled as a *confirm* event whose reason begins "skipped:" (the live
+  event stream sends it as *prompt_skipped*), with the prompt's text and why.
+- A warm-up (a *dwell:* of a run before the run's first *zero:*, such as 7.3's hour) is
+  repeated only when the instrument lost power (the gyro reported a warm-up). A warm-up not
+  repeated is journalled as a *step* event "warm-up skipped: ...".
+
+A restart of the daemon is not a loss of the instrument's power: what the journal records as
+confirmed, and a warm-up it records as completed, still hold.
 
 # VALUES AND EXPRESSIONS
 

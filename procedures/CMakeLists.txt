@@ -1,4 +1,5 @@
 add_subdirectory(metrology)
+add_subdirectory(results)
 add_subdirectory(analysis)
 add_subdirectory(report)
 add_subdirectory(engine)
@@ -8,3 +9,4 @@ add_subdirectory(station)
 install(DIRECTORY clause7/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrocal/procedures
         FILES_MATCHING PATTERN "*.yaml")
 add_subdirectory(runner)
+add_subdirectory(outputs)

@@ -230,7 +230,7 @@ CLI::App* Definitions::subcommand(CLI::App& parent, const std::string& name,
     return sub;
 }
 
-// README "Tokens": the web console's bearer tokens, made by the daemon.
+// docs/console.md "Tokens": the web console's bearer tokens, made by the daemon.
 void Definitions::token_commands() {
     CLI::App* token =
         app_.add_subcommand("token", "the web console's bearer tokens: create, list, revoke");
@@ -357,6 +357,11 @@ void Definitions::offline_commands() {
     add_optional(*run, "--override", run_.override_reason,
                  "run with a standard past its due date, for this reason")
         ->type_name("REASON");
+    run->add_option("--recalibration-months", run_.recalibration_months,
+                    "a recalibration interval agreed with the customer (the certificate states "
+                    "it; none otherwise)")
+        ->check(CLI::Range(1, 120))
+        ->type_name("N");
 
     CLI::App* drivers = command(
         "drivers", "list the device driver types the plugins provide, with their parameters", "",
@@ -543,7 +548,8 @@ void Definitions::control_verb(const std::string& verb, const std::string& descr
     if (verb == "confirm") {
         add_optional(*sub, "--prompt", a.prompt, "the prompt's id")->type_name("ID");
     }
-    // The daemon acts only for the session's own operator (README "Talking to the daemon").
+    // The daemon acts only for the session's own operator (docs/operating.md "Talking to the
+    // daemon").
     add_text(*sub, "--operator", a.operator_name, "the session's operator")
         ->required()
         ->type_name("NAME");

@@ -16,8 +16,9 @@
 #include "gyrocal/api/base64.hpp"
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/file_io.hpp"
+#include "gyrocal/api/hex.hpp"
 #include "gyrocal/api/sha256.hpp"
-#include "gyrocal/control/text.hpp"
+#include "gyrocal/api/text.hpp"
 
 namespace gyrocal::tokens {
 
@@ -35,40 +36,17 @@ constexpr int kFormatVersion = 1;
 
 constexpr std::array<std::string_view, 3> kScopeNames{"view", "control", "admin"};
 
-bool is_lower_hex(char c) {
-    return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-}
-
 bool is_base64url(char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
            c == '_';
 }
 
-std::string to_hex(std::string_view bytes) {
-    static constexpr char kDigits[] = "0123456789abcdef";
-    std::string text;
-    text.reserve(bytes.size() * 2);
-    for (const char ch : bytes) {
-        const auto b = static_cast<unsigned char>(ch);
-        text += kDigits[b >> 4U];
-        text += kDigits[b & 0x0FU];
-    }
-    return text;
-}
-
-// `text` as bytes when it is exactly 2 * bytes lowercase hex digits.
+// `text` as bytes when it is exactly 2 * bytes lowercase hex digits, the form the store writes.
 std::optional<std::string> from_hex(std::string_view text, std::size_t bytes) {
     if (text.size() != 2 * bytes || !std::all_of(text.begin(), text.end(), is_lower_hex)) {
         return std::nullopt;
     }
-    const auto nibble = [](char c) {
-        return static_cast<unsigned>(c <= '9' ? c - '0' : c - 'a' + 10);
-    };
-    std::string out(bytes, '\0');
-    for (std::size_t i = 0; i < bytes; ++i) {
-        out[i] = static_cast<char>((nibble(text[2 * i]) << 4U) | nibble(text[2 * i + 1]));
-    }
-    return out;
+    return gyrocal::from_hex(text);
 }
 
 std::optional<std::string> random_bytes(std::size_t n) {
@@ -79,7 +57,7 @@ std::optional<std::string> random_bytes(std::size_t n) {
     return out;
 }
 
-// SHA-256(salt || token) (README "Tokens"), 32 bytes.
+// SHA-256(salt || token) (docs/console.md "Tokens"), 32 bytes.
 std::string token_hash(std::string_view salt, std::string_view token) {
     Sha256 h;
     h.update(salt);
@@ -139,7 +117,7 @@ std::optional<std::string> name_problem(std::string_view text, std::size_t max_b
     if (text.empty()) {
         return std::string{"must not be empty"};
     }
-    return control::text_problem(text, max_bytes);
+    return gyrocal::text_problem(text, max_bytes);
 }
 
 // Refuses nesting past kMaxDepth and duplicate keys while nlohmann parses (it would keep the
@@ -168,7 +146,7 @@ Json parse_json(std::string_view text, const std::string& file) {
             case Json::parse_event_t::key:
                 if (!open.back().insert(parsed.get<std::string>()).second) {
                     throw ShapeProblem{"duplicate key '" +
-                                       control::printable(parsed.get<std::string>()) + "'"};
+                                       gyrocal::printable(parsed.get<std::string>()) + "'"};
                 }
                 break;
             case Json::parse_event_t::value:
@@ -265,7 +243,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
     }
     for (const auto& [key, value] : root.items()) {
         if (key != "version" && key != "tokens") {
-            problem(control::printable(key), "unknown key (accepted: version, tokens)");
+            problem(gyrocal::printable(key), "unknown key (accepted: version, tokens)");
         }
     }
     const auto version = root.find("version");
@@ -297,7 +275,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
         for (const auto& [key, value] : t.items()) {
             if (key != "id" && key != "name" && key != "scope" && key != "operator" &&
                 key != "created_at" && key != "salt" && key != "sha256") {
-                problem(at + "." + control::printable(key),
+                problem(at + "." + gyrocal::printable(key),
                         "unknown key (accepted: id, name, scope, operator, created_at, salt, "
                         "sha256)");
             }
@@ -326,7 +304,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
         if (const auto v = text_of("id")) {
             check("id", v->size() == kIdChars && std::all_of(v->begin(), v->end(), is_lower_hex),
                   "must be 8 lowercase hex digits");
-            check("id", ids.insert(*v).second, "another token has id " + control::printable(*v));
+            check("id", ids.insert(*v).second, "another token has id " + gyrocal::printable(*v));
             e.record.id = *v;
         } else {
             good = false;
@@ -335,7 +313,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
             const auto why = name_problem(*v, kMaxNameBytes);
             check("name", !why, why.value_or(""));
             check("name", names.insert(*v).second,
-                  "another token is named '" + control::printable(*v) + "'");
+                  "another token is named '" + gyrocal::printable(*v) + "'");
             e.record.name = *v;
         } else {
             good = false;
@@ -411,7 +389,7 @@ Result<std::pair<TokenRecord, std::string>> TokenStore::create(std::string name,
         return make_error(Errc::invalid_argument, "operator " + *why);
     }
     if (find(name)) {
-        return make_error(Errc::invalid_state, "a token named '" + control::printable(name) +
+        return make_error(Errc::invalid_state, "a token named '" + gyrocal::printable(name) +
                                                    "' exists (revoke it first)");
     }
     if (entries_.size() >= kMaxTokens) {
@@ -457,7 +435,7 @@ Result<void> TokenStore::revoke(const std::string& name) {
                                  [&name](const Entry& e) { return e.record.name == name; });
     if (it == next.end()) {
         return make_error(Errc::invalid_argument,
-                          "no token named '" + control::printable(name) + "'");
+                          "no token named '" + gyrocal::printable(name) + "'");
     }
     next.erase(it);
     if (auto written = save(next); !written) {

@@ -192,7 +192,7 @@ void SocketCanGyro::handle_sample(const protocol::GyroSampleWire& wire, Clock::t
     s.counts = unwrapper_.unwrap(wire.counter);  // absolute until the baseline is applied
     s.angle = Angle::degrees(static_cast<double>(wire.angle_ndeg) / 1e9);
     s.t = t;
-    s.status = wire.status;
+    s.status = protocol::decode_gyro_status(wire.status);  // the bits stop here
     s.lost_before = protocol::add_lost(lost_carry_, seq.lost_before);
     lost_carry_ = 0;
     const bool latched = (wire.status & protocol::kStatusLatched) != 0;
@@ -303,7 +303,7 @@ Result<void> SocketCanGyro::command(protocol::GyroCommand command, std::uint16_t
     update_stats([latency_ms](DeviceStats& s) { s.record_latency(latency_ms); });
     if (*result != 0) {
         update_stats([](DeviceStats& s) { ++s.errors; });
-        // README "Protocols": 1 unknown command, 2 bad argument.
+        // docs/protocols.md "Protocols": 1 unknown command, 2 bad argument.
         const Errc code = *result == 1   ? Errc::not_supported
                           : *result == 2 ? Errc::invalid_argument
                                          : Errc::protocol;

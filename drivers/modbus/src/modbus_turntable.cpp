@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gyrocal/api/hex.hpp"
+
 namespace gyrocal::drivers::modbus {
 
 namespace {
@@ -20,7 +22,7 @@ constexpr int kMaxWriteRegisters = 123;  // function 16 writes at most 123
 constexpr std::array<const char*, 6> kBlockFields = {
     "cmd_target_deg", "cmd_rate_deg_s", "cmd_pointing", "cmd_code", "cmd_seq", "cmd_trigger_id"};
 
-// command_result → the error it means (README "Protocols").
+// command_result → the error it means (docs/protocols.md "Protocols").
 Result<void> command_outcome(const std::string& who, const char* what, int result) {
     const std::string prefix = who + ": " + what + " refused by the controller: ";
     switch (result) {
@@ -40,11 +42,6 @@ Result<void> command_outcome(const std::string& who, const char* what, int resul
             return make_error(Errc::protocol,
                               prefix + "unexpected command_result " + std::to_string(result));
     }
-}
-
-std::string hex2(unsigned v) {
-    static constexpr char kDigits[] = "0123456789ABCDEF";
-    return {kDigits[(v >> 4) & 0xFU], kDigits[v & 0xFU]};
 }
 
 Clock::duration millis(int ms) {
@@ -317,7 +314,8 @@ Result<void> ModbusTurntable::fault_in_status(unsigned bits, const char* operati
     }
     return make_error(Errc::fault, name() + ": " + operation + ": the table reports " +
                                        (estop ? "an e-stop" : "a fault") + " (status 0x" +
-                                       hex2(bits) + ")");
+                                       hex_byte(static_cast<std::uint8_t>(bits), HexCase::upper) +
+                                       ")");
 }
 
 Result<TablePosition> ModbusTurntable::do_position() {

@@ -80,7 +80,7 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
         const std::string m = f["message"];
         if (c == "gyro_warmup") {
             ++warmup;
-            EXPECT_THAT(m, HasSubstr("warm-up (status bit 0x04)"));
+            EXPECT_THAT(m, HasSubstr("the instrument reported warm-up"));
         } else if (c == "frames_lost") {
             ++lost;
             EXPECT_THAT(m, HasSubstr(": 10 gyro frame(s) lost"));
@@ -89,8 +89,8 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
     EXPECT_EQ(warmup, 1);
     EXPECT_EQ(lost, 12);
 
-    // raw.csv keeps each reading's flags (README "Raw data CSV"): the first reading was taken
-    // in warm-up and after lost frames, every other one after lost frames only; `gyrocal
+    // raw.csv keeps each reading's flags (docs/metrology.md "Raw data CSV"): the first reading was
+    // taken in warm-up and after lost frames, every other one after lost frames only; `gyrocal
     // analyze` of it raises the same flags, one a reading.
     const std::string csv = slurp(out / "raw.csv");
     EXPECT_THAT(csv, HasSubstr(",gyro_deg,flags\n"));

@@ -13,6 +13,7 @@
 
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
+#include "gyrocal/station/laboratory_identity.hpp"
 
 namespace gyrocal::report {
 
@@ -22,18 +23,9 @@ enum class Language { zh_en, zh, en };
 const char* to_string(Language language);  // "zh-en", "zh", "en"
 std::optional<Language> parse_language(const std::string& text);
 
-struct Signatory {
-    std::string name;
-    std::string function;  // e.g. "technical manager"
-};
-
-// The laboratory that issues the certificate (the laboratory file, README "Laboratory file").
-struct LaboratoryIdentity {
-    std::string name;
-    std::string address;
-    std::string accreditation;  // e.g. "CNAS L0000 (ISO/IEC 17025)"; empty: not accredited
-    std::string traceability;   // the traceability statement; empty: the station's default
-};
+// The laboratory that issues the certificate and its signatories: the laboratory model's.
+using station::LaboratoryIdentity;
+using station::Signatory;
 
 struct CustomerIdentity {
     std::string name;
@@ -99,6 +91,13 @@ struct CertificateConditions {
     std::optional<double> humidity_max_pct;
 };
 
+// A recalibration interval the certificate states: only one agreed with the customer
+// (ISO/IEC 17025 7.8.4.3), with where the agreement is recorded.
+struct RecalibrationAgreement {
+    int months = 12;
+    std::string agreed_in;  // "laboratory file" or "session"
+};
+
 struct CertificateInput {
     Language language = Language::zh_en;
     CertificateStatus status;
@@ -108,6 +107,7 @@ struct CertificateInput {
     CertificateConditions conditions;
     std::vector<StandardUsed> standards;
     std::vector<OverrideRecord> overrides;
+    std::optional<RecalibrationAgreement> recalibration;  // absent: no interval is stated
     std::vector<double> rates_deg_s;     // the rates the readings were taken at, ascending
     std::vector<std::string> pointings;  // the pointings, in the order first used
     const analysis::AnalysisResult* result = nullptr;  // required

@@ -1,6 +1,6 @@
 #pragma once
-// The laboratory model: the laboratory file (README "Laboratory file") read once and parsed
-// once into one value, for the certificate's issuer (17025 7.8.2.1 b), its numbering and its
+// The laboratory model: the laboratory file (docs/certificate.md "Laboratory file") read once and
+// parsed once into one value, for the certificate's issuer (17025 7.8.2.1 b), its numbering and its
 // signatories (7.8.2.1 o). A session snapshots the text at start, as it does the station's.
 //
 //   laboratory:
@@ -9,6 +9,11 @@
 //     accreditation: CNAS L0000
 //     traceability: …                          the statement; absent: the station's default
 //     certificate_number: "GC-{year}-{serial:4}"
+//     recalibration_interval_months: 12        agreed with the customers; absent: none stated
+//   traceability:                              each standard's chain, by its station role
+//     turntable: …                             absent: its quantity's national standard
+//     trigger: …
+//     environment: …
 //   signatories:                               who may issue a certificate
 //     - { name: Li Wei, function: technical manager }
 //
@@ -24,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "gyrocal/report/certificate_data.hpp"
+#include "gyrocal/station/laboratory_identity.hpp"
 
 namespace gyrocal::station {
 
@@ -32,12 +37,12 @@ struct Laboratory {
     std::string file;
     std::string text;    // exactly the bytes parsed: what a session snapshots
     std::string sha256;  // of `text`
-    report::LaboratoryIdentity identity;
+    LaboratoryIdentity identity;
     std::string number_format = "{serial:6}";
-    std::vector<report::Signatory> signatories;
+    std::vector<Signatory> signatories;
 
     // The signatory of that name; nullopt when the laboratory lists none so named.
-    std::optional<report::Signatory> signatory(const std::string& name) const;
+    std::optional<Signatory> signatory(const std::string& name) const;
     // The certificate number for the n-th issued certificate in `year`.
     std::string certificate_number(std::int64_t serial, int year) const;
 };
