@@ -765,7 +765,9 @@ TEST(JournalFile, AnImmutableJournalIsRefusedAtOpen) {
         GTEST_SKIP() << "chattr +i is not possible here (not root, or no attribute support)";
     }
     const auto j = Journal::open(path);
-    (void)std::system(("chattr -i '" + path.string() + "'").c_str());
+    // GCC's warn_unused_result is not silenced by a (void) cast; the result does not matter.
+    if (std::system(("chattr -i '" + path.string() + "'").c_str()) != 0) {
+    }
     ASSERT_FALSE(j.ok());
     EXPECT_NE(j.error().message.find("is read-only"), std::string::npos) << j.error().message;
 }
