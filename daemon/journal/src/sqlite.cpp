@@ -144,12 +144,14 @@ void check_same_file(const std::filesystem::path& path, const JournalFileId& id)
     if (::stat(path.c_str(), &st) != 0) {
         const int e = errno;
         fail(Errc::io,
-             prefix(path) + (e == ENOENT
-                                 ? std::string{"the file was deleted while the daemon had it "
-                                               "open; nothing more is written to it (what "
-                                               "is written to an unlinked file is lost): "
-                                               "restore it or restart gyrocald"}
-                                 : std::string{"cannot stat: "} + std::strerror(e)));
+             prefix(path) +
+                 (e == ENOENT
+                      ? std::string{"the file was deleted while the daemon had it "
+                                    "open; nothing more is written to it (what "
+                                    "is written to an unlinked file is lost): "
+                                    "restore it, then restart gyrocald (which refuses a new empty "
+                                    "journal unless told --new-journal)"}
+                      : std::string{"cannot stat: "} + std::strerror(e)));
     }
     if (static_cast<std::uint64_t>(st.st_dev) != id.dev ||
         static_cast<std::uint64_t>(st.st_ino) != id.ino) {

@@ -233,6 +233,26 @@ void Compiler::include(const FileInfo& f, const Scope& scope, const YAML::Node& 
     }
 }
 
+std::string Compiler::source_text(const std::string& path) {
+    for (const auto& [p, text] : out_.sources) {
+        if (p == path) {
+            return text;
+        }
+    }
+    std::string text;
+    if (read_ != nullptr) {
+        auto found = (*read_)(path);
+        if (!found) {
+            throw InputError(Diagnostic{{path, 0, 0}, "", "cannot open: not in the snapshot"});
+        }
+        text = std::move(*found);
+    } else {
+        text = read_yaml_text(path);
+    }
+    out_.sources.emplace_back(path, text);
+    return text;
+}
+
 void Compiler::compile_file(const std::filesystem::path& path,
                             std::map<std::string, Override>& overrides, bool top,
                             const SourceLocation& included_at) {
@@ -243,7 +263,7 @@ void Compiler::compile_file(const std::filesystem::path& path,
     f.path = path.string();
     std::string text;
     try {
-        text = read_yaml_text(f.path);
+        text = source_text(f.path);
     } catch (const InputError& e) {
         for (const auto& d : e.diagnostics()) {
             if (d.where.line > 0) {
@@ -422,7 +442,15 @@ using detail::kPointingWords;
 
 CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits) {
     CompileResult out;
-    Compiler compiler(limits, out);
+    Compiler compiler(limits, out, nullptr);
+    compiler.compile_top(file);
+    return out;
+}
+
+CompileResult compile_procedure(const std::filesystem::path& file, const StationLimits& limits,
+                                const SourceReader& read) {
+    CompileResult out;
+    Compiler compiler(limits, out, &read);
     compiler.compile_top(file);
     return out;
 }

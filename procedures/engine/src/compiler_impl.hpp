@@ -102,8 +102,12 @@ struct Override {
 
 class Compiler {
   public:
-    Compiler(const StationLimits& limits, CompileResult& out)
-        : limits_(limits), out_(out), pointing_(limits.initial_pointing), dry_run_(limits) {}
+    Compiler(const StationLimits& limits, CompileResult& out, const SourceReader* read)
+        : limits_(limits),
+          out_(out),
+          read_(read),
+          pointing_(limits.initial_pointing),
+          dry_run_(limits) {}
 
     void compile_top(const std::filesystem::path& file) {
         out_.plan.source = file.string();
@@ -577,6 +581,9 @@ class Compiler {
 
     // --- files ---------------------------------------------------------------------------
 
+    // A file's text: read once (a file included again compiles the text read the first time,
+    // so the plan and the sources agree), from read_ when given, else from the disk.
+    std::string source_text(const std::string& path);
     void compile_file(const std::filesystem::path& path, std::map<std::string, Override>& overrides,
                       bool top, const SourceLocation& included_at);
 
@@ -716,6 +723,7 @@ class Compiler {
 
     const StationLimits& limits_;
     CompileResult& out_;
+    const SourceReader* read_;  // null: the disk
     std::set<std::string> seen_;
     std::vector<std::string> stack_;
     std::map<std::string, std::vector<std::string>> lines_;
