@@ -102,9 +102,15 @@ def main():
         d.cli("export", session, "--out", os.path.join(out, "issued"))
         issued = os.path.join(out, "issued", "certificate.pdf")
         page1 = pdf_text(issued, 1, 1)
+        # Appendix B's footer: a U with k = 2 states its coverage probability; a U that is the
+        # Monte Carlo's interval states "p = 95 %, Monte Carlo" and no k (issue 23.2).
+        footer = page1[page1.find("Measurement uncertainty of the angular position deviation"):]
+        footer = " ".join(footer.split())[:300]
+        check(("k = 2" in footer and "coverage probability approximately 95 %" in footer)
+              or ("Monte Carlo" in footer and "p = 95 %" in footer and "k =" not in footer),
+              f"the footer's U: {footer!r}")
         for s in ["gyrocal demonstration laboratory", "ACME Instruments, 2 Customer Street",
                   "Example Gyro Works", "SN42", first, "标度因数",
-                  "coverage probability approximately 95 %" if "U =" in page1 else "",
                   "Override: turntable", REASON, "(alice)"]:
             check(s in page1, f"page 1 lacks {s!r}: {page1[:3000]}")
         check("DRAFT" not in page1, "the issued certificate still says DRAFT")
