@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
+#include "gyrocal/api/diagnostic.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     try {
