@@ -73,6 +73,7 @@ def load(path):
     return j
 want, got = load(sys.argv[1]), load(sys.argv[2])
 if want != got:
+    import difflib; print("\n".join(difflib.unified_diff(json.dumps(want, indent=1, sort_keys=True).splitlines(), json.dumps(got, indent=1, sort_keys=True).splitlines(), lineterm="", n=1))[:3000])
     def walk(a, b, path):
         if type(a) != type(b) or not isinstance(a, (dict, list)):
             if a != b:

@@ -124,10 +124,13 @@ TEST(DeviceFlags, WarmUpAndLostFramesAreFlaggedInTheResultsAndOnTheCertificate) 
     EXPECT_THAT(text, HasSubstr("陀螺数据帧丢失 gyro data frames lost — 读数 reading 12 "
                                 "(procedure position-deviation.yaml, line"));
     EXPECT_THAT(text, HasSubstr("10 gyro frame(s) lost in the DAQ's sequence"));
-    // Page 1 counts them by kind.
-    EXPECT_THAT(test::pdf_text(out / "certificate.pdf", 1, 1),
-                HasSubstr("13 flags raised while measuring (gyro data frames lost × 12, "
-                          "instrument still warming up × 1)"));
+    // Page 1 lists them by kind with their readings, as deviations from the method (issue
+    // 23.5: plain words, no raw.csv lines).
+    const std::string page1 = test::pdf_text(out / "certificate.pdf", 1, 1);
+    EXPECT_THAT(page1, HasSubstr("Deviations from the method"));
+    EXPECT_THAT(page1, HasSubstr("gyro data frames lost × 12 (读数 readings 1, 2, 3, 4, 5, 6, 7, "
+                                 "8, 9, 10, 11, 12)"));
+    EXPECT_THAT(page1, HasSubstr("instrument still warming up × 1 (读数 readings 1)"));
 }
 
 }  // namespace

@@ -181,6 +181,14 @@ int main(int argc, char** argv) {
         run([&] { sim::load_sim_config(dir / "station.yaml"); });
     } else if (g_kind == "laboratory") {
         run([&] { station::load_laboratory(source / "config/laboratory.yaml"); });
+        // The keys the example leaves out: an interval agreed with the customers, and each
+        // standard's own chain (the example states neither).
+        write(dir / "laboratory.yaml",
+              "laboratory:\n  name: n\n  certificate_number: \"N-{serial}\"\n"
+              "  traceability: t\n  recalibration_interval_months: 12\n"
+              "traceability: { turntable: a, trigger: b, environment: c }\n"
+              "signatories: [ { name: s, function: f } ]\n");
+        run([&] { station::load_laboratory(dir / "laboratory.yaml"); });
     } else if (g_kind == "procedure") {
         write(dir / "included.yaml",
               "procedure: inc\nspec_clause: \"7.4\"\nsteps: [ { settle: 1 s } ]\n");

@@ -196,8 +196,10 @@ TEST(CertificateLayout, PageOneSummarisesTheDeviationsAndNamesTheIssuer) {
     EXPECT_THAT(page1, HasSubstr("Override: turntable LT-300 serial T-0042 was due 2026-12-01"));
     EXPECT_THAT(page1, Not(HasSubstr("reading taken late")));
     EXPECT_THAT(test::pdf_text(pdf, 1, 2), HasSubstr("Notes the method itself causes"));
-    EXPECT_THAT(page1, HasSubstr("gyro data frames lost × 20"));
-    EXPECT_THAT(page1, HasSubstr("sample lost and taken again × 20"));
+    // Page 1 now holds the table of the 12 Eᵢ and Rᵢ too, so the list may go on to page 2.
+    const std::string pages12 = test::pdf_text(pdf, 1, 2);
+    EXPECT_THAT(pages12, HasSubstr("gyro data frames lost × 20"));
+    EXPECT_THAT(pages12, HasSubstr("sample lost and taken again × 20"));
     EXPECT_THAT(page1, HasSubstr("标度因数"));
     // The signatory is on the certificate (page 1 or 2, as page 1 fills).
     EXPECT_THAT(test::pdf_text(pdf, 1, 2), HasSubstr("Li Wei, technical manager"));
@@ -266,8 +268,11 @@ TEST(PlainFlag, KeepsAMessageWithoutALocationAndCutsOtherPaths) {
     EXPECT_FALSE(p.reading.has_value());
     EXPECT_EQ(p.detail, "7.1 asks for six runs; 4 given");
     const PlainFlag q = plain_flag({"x", "raw.csv:144: see /var/lib/gyrocal/run/raw.csv, row 3"});
-    EXPECT_EQ(q.where, "raw.csv, line 144");
-    EXPECT_EQ(q.detail, "see raw.csv, row 3");
+    // Issue 23.5: no raw.csv line numbers and no path of the station's machine on the
+    // certificate (results.json keeps the lines).
+    EXPECT_EQ(q.where.find("144"), std::string::npos) << q.where;
+    EXPECT_EQ(q.detail.find("/var/lib"), std::string::npos) << q.detail;
+    EXPECT_NE(q.detail.find("raw.csv"), std::string::npos) << q.detail;
     EXPECT_EQ(q.title_en, "x");  // an unknown code keeps its name
 }
 
