@@ -114,11 +114,12 @@ def test_three_losses(build, source):
             s, r = sus[i], res[i]
             check(s["session"] == session and r["session"] == session, f"sessions {s} {r}")
             check("link lost" in s["reason"], f"suspended reason {s['reason']}")
-            # Suspended within the loss; resumed once the link is back (t + 80) and has held
-            # for settle_s (5 s), at the first poll (1 s) from then, plus a runner slice (1 s)
-            # and the table's stop: within 10 s.
+            # Suspended within the loss; resumed once the link is back (t + 80), its devices
+            # answer and it has held for the link's own settle (link_settle_s, 1 s: issue 24.2,
+            # not the laboratory's settle_s), plus a runner slice (1 s) and the table's stop:
+            # within 10 s.
             check(t <= s["station_time_s"] < t + lost_s, f"suspended at {s['station_time_s']}")
-            back = t + lost_s + settle_s
+            back = t + lost_s + 1.0
             check(back <= r["station_time_s"] < back + 10, f"resumed at {r['station_time_s']}")
             check(s["at"].endswith("Z") and len(s["at"]) == 24, f"at {s['at']}")
         # The journal agrees: as many suspend and resume events as alerts.

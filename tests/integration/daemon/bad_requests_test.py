@@ -153,12 +153,12 @@ def test_session_errors(d):
     for verb in ("abort", "pause", "resume", "confirm"):
         error_of(other.request({"verb": verb, "session": session, "operator": "bob"}),
                  "forbidden", "alice", "bob")
-    check(d.status(session)["state"] == "running", "a forbidden abort touched the session")
+    check(d.status(session)["state"] == "waiting", "a forbidden abort touched the session")  # at its prompt
     # A control verb without its operator is refused whoever asks (issue 14.10).
     for verb in ("abort", "pause", "resume", "confirm"):
         error_of(other.request({"verb": verb, "session": session}), "bad_request",
                  "'operator' is missing")
-    check(d.status(session)["state"] == "running", "an abort without operator touched it")
+    check(d.status(session)["state"] == "waiting", "an abort without operator touched it")
     # Resume of a running session.
     error_of(other.request({"verb": "resume", "session": session, "operator": "alice"}),
              "invalid_state", "not paused")

@@ -106,8 +106,10 @@ def main():
         # Monte Carlo's interval states "p = 95 %, Monte Carlo" and no k (issue 23.2).
         footer = page1[page1.find("Measurement uncertainty of the angular position deviation"):]
         footer = " ".join(footer.split())[:300]
+        # (This campaign has no 7.5 repeats, so its E has no U and says so.)
         check(("k = 2" in footer and "coverage probability approximately 95 %" in footer)
-              or ("Monte Carlo" in footer and "p = 95 %" in footer and "k =" not in footer),
+              or ("Monte Carlo" in footer and "p = 95 %" in footer and "k =" not in footer)
+              or "not evaluated (needs the 7.5 repeats)" in footer,
               f"the footer's U: {footer!r}")
         for s in ["gyrocal demonstration laboratory", "ACME Instruments, 2 Customer Street",
                   "Example Gyro Works", "SN42", first, "标度因数",
