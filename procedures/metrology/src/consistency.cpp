@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace gyrocal::metrology {
@@ -39,6 +40,7 @@ ConsistencyResult consistency(const ConsistencySet& reference,
     ConsistencyResult result;
     result.worst_condition = reference.condition;
     result.worst_point = reference.readings.front().nominal;
+    std::vector<std::vector<ConsistencyChange>> per_condition(others.size());
     for (const auto& ref : reference.readings) {
         // The range variant spans every condition at this point, the reference included.
         double lo = ref.gyro.deg();
@@ -57,6 +59,8 @@ ConsistencyResult consistency(const ConsistencySet& reference,
             const double denom = std::abs(ref.gyro.deg());
             // 7.6/7.7 (Decision): |M_c,i − M_ref,i| / |M_ref,i| × 100 %
             const double change = std::abs(r->gyro.deg() - ref.gyro.deg()) / denom * 100.0;
+            per_condition[static_cast<std::size_t>(&set - others.data())].push_back(
+                {set.condition, ref.nominal, change});
             if (change > result.from_reference_percent) {
                 result.from_reference_percent = change;
                 result.worst_condition = set.condition;
@@ -79,6 +83,10 @@ ConsistencyResult consistency(const ConsistencySet& reference,
                                             reference.condition + "' has none there");
             }
         }
+    }
+    for (auto& changes : per_condition) {
+        result.changes.insert(result.changes.end(), std::make_move_iterator(changes.begin()),
+                              std::make_move_iterator(changes.end()));
     }
     return result;
 }

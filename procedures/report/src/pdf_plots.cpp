@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <utility>
 
@@ -19,63 +18,22 @@ using detail::decimals_for;
 using detail::fixed;
 using detail::fmt;
 
-// The first repeat (the smallest repeat number) at one condition, by point: what analyze()
-// compares for Cv and Cg (SPEC "Which readings feed which item").
-using PointMap = std::map<long long, const analysis::RawReading*>;
-long long point_key(double deg) {
-    return std::llround(deg * 1e6);
-}
-
-struct ConditionData {
-    int repeat = std::numeric_limits<int>::max();
-    PointMap points;
-};
-
-// Relative change |M_c,i − M_ref,i| / |M_ref,i| × 100 % per point, one series per condition
-// other than the reference, over the conditions `pick` accepts.
-template <class Pick, class Label>
-std::vector<Series> relative_changes(const analysis::RawDataSet& raw, Pick pick, Label label,
-                                     const std::string& reference_label) {
-    std::map<std::string, ConditionData> by_condition;
-    std::vector<std::string> order;
-    for (const auto& r : raw.readings) {
-        if (r.item != analysis::Item::E || !r.rate_deg_s || !r.pointing || !r.point_deg ||
-            !r.gyro_deg || !r.repeat || !pick(r)) {
-            continue;
-        }
-        const std::string c = label(r);
-        auto [it, inserted] = by_condition.try_emplace(c);
-        if (inserted) {
-            order.push_back(c);
-        }
-        ConditionData& d = it->second;
-        if (*r.repeat < d.repeat) {
-            d.repeat = *r.repeat;
-            d.points.clear();
-        }
-        if (*r.repeat == d.repeat) {
-            d.points.emplace(point_key(*r.point_deg), &r);
-        }
-    }
+// The relative changes the analysis compared for Cv or Cg, one series per compared condition in
+// the analysis's order (issue 23.1: the plot draws the result's own figures, on its grid).
+std::vector<Series> relative_changes(const analysis::ConsistencyOutcome& outcome) {
     std::vector<Series> out;
-    const auto ref = by_condition.find(reference_label);
-    if (ref == by_condition.end()) {
-        return out;
-    }
-    for (const auto& c : order) {
-        if (c == reference_label) {
-            continue;
-        }
+    for (const auto& condition : outcome.conditions) {
         Series s;
-        s.label = c;
-        for (const auto& [key, reading] : by_condition[c].points) {
-            const auto m = ref->second.points.find(key);
-            if (m == ref->second.points.end() || *m->second->gyro_deg == 0.0) {
-                continue;
+        s.label = condition;
+        // The analysis names rates "1 deg/s"; the certificate writes the degree sign.
+        if (const auto at = s.label.find(" deg/s"); at != std::string::npos) {
+            s.label.replace(at, 6, " °/s");
+        }
+        for (const auto& change : outcome.result.changes) {
+            if (change.condition == condition) {
+                s.x.push_back(change.nominal.deg());
+                s.y.push_back(change.percent);
             }
-            const double m_ref = *m->second->gyro_deg;
-            s.x.push_back(*reading->point_deg);
-            s.y.push_back(std::fabs(*reading->gyro_deg - m_ref) / std::fabs(m_ref) * 100.0);
         }
         if (!s.x.empty()) {
             out.push_back(std::move(s));
@@ -172,11 +130,8 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
     }
     const auto ref_rate = r.options.reference_rate_deg_s;
     const auto ref_pointing = r.options.reference_pointing;
-    if (r.cv && in.raw != nullptr) {
-        auto series = relative_changes(
-            *in.raw, [&](const analysis::RawReading& rd) { return *rd.pointing == ref_pointing; },
-            [](const analysis::RawReading& rd) { return condition_text(*rd.rate_deg_s); },
-            condition_text(ref_rate));
+    if (r.cv) {
+        auto series = relative_changes(*r.cv);
         if (!series.empty()) {
             Plot p;
             p.title = "Rate consistency: change against " + condition_text(ref_rate) + " (7.6)";
@@ -190,15 +145,8 @@ std::vector<Plot> make_plots(const CertificateInput& in) {
             plots.push_back(std::move(p));
         }
     }
-    if (r.cg && in.raw != nullptr) {
-        const auto ref_key = std::llround(ref_rate * 1e6);
-        auto series = relative_changes(
-            *in.raw,
-            [&](const analysis::RawReading& rd) {
-                return std::llround(*rd.rate_deg_s * 1e6) == ref_key;
-            },
-            [](const analysis::RawReading& rd) { return std::string{to_string(*rd.pointing)}; },
-            std::string{to_string(ref_pointing)});
+    if (r.cg) {
+        auto series = relative_changes(*r.cg);
         if (!series.empty()) {
             Plot p;
             p.title = "Pointing consistency: change against axis " +

@@ -58,6 +58,27 @@ TEST(Consistency, FromReferenceIsLargestRelativeChange) {
     EXPECT_NEAR(result.value(ConsistencyVariant::from_reference), 0.03, kTol);
 }
 
+TEST(Consistency, EveryComparedChangeIsKeptForThePlot) {
+    // Issue 23.1: the certificate's Cv/Cg plot draws these, so they are the table above worked
+    // by hand, by condition in the order given and by point: 0.02, 0.01, 0.01 % at 1 deg/s and
+    // 0.01, 0.03, 0.02 % at 300 deg/s.
+    const auto others = other_rates();
+    const auto result = consistency(reference_60(), others);
+    const struct {
+        const char* condition;
+        double point_deg;
+        double percent;
+    } expected[] = {{"1 deg/s", 90.0, 0.02},    {"1 deg/s", 180.0, 0.01},
+                    {"1 deg/s", 360.0, 0.01},   {"300 deg/s", 90.0, 0.01},
+                    {"300 deg/s", 180.0, 0.03}, {"300 deg/s", 360.0, 0.02}};
+    ASSERT_EQ(result.changes.size(), std::size(expected));
+    for (std::size_t i = 0; i < std::size(expected); ++i) {
+        EXPECT_EQ(result.changes[i].condition, expected[i].condition) << i;
+        EXPECT_NEAR(result.changes[i].nominal.deg(), expected[i].point_deg, 1e-12) << i;
+        EXPECT_NEAR(result.changes[i].percent, expected[i].percent, kTol) << i;
+    }
+}
+
 TEST(Consistency, RangeAcrossConditionsOverReference) {
     // 7.6 alternative: max_i (max_v M_v,i − min_v M_v,i) / |M_60,i| × 100 %, reference included:
     //   90°:  max 90.018, min 89.991   → 0.027/90  = 0.0003 → 0.03 %

@@ -4,8 +4,11 @@ gyrocal_add_test(report_test LABEL unit
         appendix_b_table_test.cpp
         certificate_layout_test.cpp
         certificate_pdf_test.cpp
-    LIBS gyrocal::report gyrocal::station)
-target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+        plot_data_test.cpp
+    LIBS gyrocal::report gyrocal::station PkgConfig::CAIRO)
+# plot_data_test reads the plots' series before they are drawn (procedures/report/src).
+target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                                               ${PROJECT_SOURCE_DIR}/procedures/report/src)
 
 # The DCC, validated by xmllint against the schemas in data/dcc and read back with libxml2's
 # XPath.

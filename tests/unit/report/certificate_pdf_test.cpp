@@ -188,14 +188,16 @@ TEST(CertificatePdf, WithoutRawReadingsOnlyThePlotsOfTheResultRemain) {
     const test::TempDir dir;
     const fs::path pdf = dir.path() / "c.pdf";
     CertificateInput in = example_input();
-    in.raw = nullptr;  // E and R come from the result; Bs, Cv and Cg need the readings
+    in.raw = nullptr;  // E, R, Cv and Cg come from the result; Bs's readings need the raw data
     ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
-    // Pages 1–4 as in the full campaign, one page of plots.
-    EXPECT_EQ(pdf_pages(pdf), 5);
+    // Pages 1–4 as in the full campaign, then E, R, Cv on one page and Cg on the next.
+    EXPECT_EQ(pdf_pages(pdf), 6);
     const std::string text = pdf_text(pdf);
     EXPECT_THAT(text, HasSubstr("Repeatability Rᵢ per calibration point"));
+    EXPECT_THAT(text, HasSubstr("Rate consistency"));
+    EXPECT_THAT(text, HasSubstr("Pointing consistency"));
     EXPECT_THAT(text, Not(HasSubstr("Zero drift: gyro readings")));
-    expect_renders(pdf, 5, dir.path());
+    expect_renders(pdf, 6, dir.path());
 }
 
 TEST(CertificatePdf, AbsentItemsSayNotMeasuredAndNoPlotPageIsMade) {

@@ -31,12 +31,23 @@ struct ConsistencySet {
     std::vector<ConsistencyReading> readings;
 };
 
+// One compared reading: |M_c,i − M_ref,i| / |M_ref,i| × 100 % at point i under condition c.
+struct ConsistencyChange {
+    std::string condition;
+    Angle nominal;
+    double percent = 0.0;
+};
+
 struct ConsistencyResult {
     double from_reference_percent = 0.0;
     double range_percent = 0.0;
     // Where the from-reference maximum occurs.
     std::string worst_condition;
     Angle worst_point;
+    // Every compared reading, by condition in the order given and by the reference's points:
+    // what the maximum is taken over, so a plot of the changes draws the analysis's own figures
+    // (issue 23.1) and never forms them again from the readings.
+    std::vector<ConsistencyChange> changes;
 
     double value(ConsistencyVariant variant) const {
         return variant == ConsistencyVariant::range ? range_percent : from_reference_percent;
