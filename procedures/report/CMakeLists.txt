@@ -15,6 +15,7 @@ add_library(gyrocal_report
     src/dcc_writer.cpp
     src/dcc_xml.cpp
     src/flag_text.cpp
+    src/glyph_coverage.cpp
     src/results_json.cpp
     src/statements.cpp)
 add_library(gyrocal::report ALIAS gyrocal_report)
@@ -23,4 +24,4 @@ target_include_directories(gyrocal_report PUBLIC
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_report
     PUBLIC gyrocal::analysis gyrocal::station nlohmann_json::nlohmann_json
-    PRIVATE PkgConfig::CAIRO gyrocal_warnings)
+    PRIVATE PkgConfig::CAIRO PkgConfig::FONTCONFIG gyrocal_warnings)

@@ -115,6 +115,11 @@ int start_command(const StartArgs& a, const ClientOptions& options, std::ostream
         << text_of(field(body, "readings")) << " readings, estimated "
         << format_hms(field(body, "estimate_s")) << " of station time\n"
         << "follow it with: gyrocal watch " << id << "\n";
+    if (const Json& warnings = field(body, "warnings"); warnings.is_array()) {
+        for (const auto& w : warnings) {
+            err << "warning: " << text_of(w) << "\n";
+        }
+    }
     return kExitOk;
 }
 

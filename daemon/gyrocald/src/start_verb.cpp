@@ -1,7 +1,7 @@
-// The start verb (docs/control-api.md "Control API"): checked on the loop (the station, its one session,
-// the procedure's path), the station read and the procedure compiled on the compile worker,
-// then back on the loop the start policy (start_policy.hpp), the journal's record and events,
-// and the session's thread.
+// The start verb (docs/control-api.md "Control API"): checked on the loop (the station, its one
+// session, the procedure's path), the station read and the procedure compiled on the compile
+// worker, then back on the loop the start policy (start_policy.hpp), the journal's record and
+// events, and the session's thread.
 
 #include <spdlog/spdlog.h>
 
@@ -13,6 +13,7 @@
 #include "gyrocal/daemon/start_policy.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/report/glyph_coverage.hpp"
 #include "gyrocal/session/outputs.hpp"
 #include "recorded_procedure.hpp"
 
@@ -144,6 +145,32 @@ void Server::prepare_start(PreparedStart& job, const Json& id, const control::St
 
 // Back on the loop: the station may have been taken meanwhile; then the policy, the journal and
 // the session.
+namespace {
+
+// Names the certificate's fonts cannot draw (issue 30.5): said in the start's reply and the log,
+// so the operator can correct a name before the customer finds a box on the certificate.
+Json name_warnings(const control::StartRequest& r) {
+    Json out = Json::array();
+    const std::pair<const char*, const std::string*> names[] = {
+        {"operator", &r.operator_name},
+        {"instrument_model", &r.instrument_model},
+        {"instrument_serial", &r.instrument_serial},
+        {"manufacturer", &r.manufacturer},
+        {"customer", &r.customer},
+        {"customer_address", &r.customer_address}};
+    for (const auto& [field, text] : names) {
+        const auto codes = report::undrawable_characters(*text);
+        if (!codes.empty()) {
+            out.push_back(std::string{"field '"} + field + "': " + report::code_point_list(codes) +
+                          " in none of the certificate's fonts; the PDF will print a box there "
+                          "(the DCC keeps the name exactly)");
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
 std::string Server::commit_start(const Json& id, const control::StartRequest& r,
                                  const std::filesystem::path& file, PreparedStart& job) {
     const StationInfo* st = station(r.station);
@@ -188,6 +215,12 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
                {"runs", compiled.plan.runs.size()},
                {"readings", compiled.plan.readings},
                {"estimate_s", engine::estimate_duration(compiled.plan, job.parsed.limits)}};
+    if (Json warnings = name_warnings(r); !warnings.empty()) {
+        for (const auto& w : warnings) {
+            spdlog::warn("session {}: {}", rec.id, w.get<std::string>());
+        }
+        reply["warnings"] = std::move(warnings);
+    }
     std::string why;
     auto s = make_session(rec, *st, false, std::move(compiled.plan), why);
     if (!s) {

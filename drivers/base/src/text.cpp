@@ -49,9 +49,18 @@ Decoded decode_utf8(std::string_view text, std::size_t i) {
     return {code, length};
 }
 
-bool refused(char32_t c) {
+bool is_control(char32_t c) {
     return c < 0x20 || c == 0x7F || (c >= 0x80 && c <= 0x9F) || c == 0x2028 || c == 0x2029 ||
            (c >= 0x202A && c <= 0x202E) || (c >= 0x2066 && c <= 0x2069);
+}
+
+// Unicode 15 §23.7: 32 in the Arabic Presentation Forms-A block and two at each plane's end.
+bool is_noncharacter(char32_t c) {
+    return (c >= 0xFDD0 && c <= 0xFDEF) || (c & 0xFFFEU) == 0xFFFEU;
+}
+
+bool refused(char32_t c) {
+    return is_control(c) || is_noncharacter(c);
 }
 
 std::string escaped_byte(std::uint8_t b) {
@@ -60,25 +69,61 @@ std::string escaped_byte(std::uint8_t b) {
 
 }  // namespace
 
+std::optional<TextFault> first_text_fault(std::string_view text, bool allow_line_breaks) {
+    for (std::size_t i = 0; i < text.size();) {
+        const Decoded d = decode_utf8(text, i);
+        if (d.length == 0) {
+            return TextFault{TextFault::Kind::invalid_utf8, i, static_cast<std::uint8_t>(text[i])};
+        }
+        const bool line_break = d.code == '\t' || d.code == '\n' || d.code == '\r';
+        if (is_noncharacter(d.code)) {
+            return TextFault{TextFault::Kind::noncharacter, i, d.code};
+        }
+        if (is_control(d.code) && !(allow_line_breaks && line_break)) {
+            return TextFault{TextFault::Kind::control, i, d.code};
+        }
+        i += d.length;
+    }
+    return std::nullopt;
+}
+
 std::optional<std::string> text_problem(std::string_view text, std::size_t max_bytes) {
     if (text.size() > max_bytes) {
         return "is " + std::to_string(text.size()) + " bytes long, more than the limit of " +
                std::to_string(max_bytes);
     }
+    const auto fault = first_text_fault(text);
+    if (!fault) {
+        return std::nullopt;
+    }
+    const std::string at = " at byte " + std::to_string(fault->byte);
+    char code[16];
+    std::snprintf(code, sizeof code, "U+%04X", static_cast<unsigned>(fault->code));
+    switch (fault->kind) {
+        case TextFault::Kind::invalid_utf8:
+            return "is not valid UTF-8 (byte " + std::to_string(fault->byte) + ")";
+        case TextFault::Kind::noncharacter:
+            return std::string{"contains the noncharacter "} + code + at +
+                   " (a code point Unicode reserves as never a character)";
+        case TextFault::Kind::control:
+            break;
+    }
+    return std::string{"contains the control character "} + code + at +
+           " (names are printable text)";
+}
+
+std::vector<char32_t> code_points(std::string_view text) {
+    std::vector<char32_t> out;
     for (std::size_t i = 0; i < text.size();) {
         const Decoded d = decode_utf8(text, i);
         if (d.length == 0) {
-            return "is not valid UTF-8 (byte " + std::to_string(i) + ")";
+            ++i;
+            continue;
         }
-        if (refused(d.code)) {
-            char buf[16];
-            std::snprintf(buf, sizeof buf, "U+%04X", static_cast<unsigned>(d.code));
-            return std::string{"contains the control character "} + buf + " at byte " +
-                   std::to_string(i) + " (names are printable text)";
-        }
+        out.push_back(d.code);
         i += d.length;
     }
-    return std::nullopt;
+    return out;
 }
 
 std::string printable(std::string_view text) {

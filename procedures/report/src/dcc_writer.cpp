@@ -4,64 +4,36 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gyrocal/api/text.hpp"
+
 namespace gyrocal::report::dcc {
 
 namespace {
 
-[[noreturn]] void refuse(std::string_view field, std::size_t at, const char* what, unsigned value) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, what, value);
-    throw DccError(std::string{field}, "byte " + std::to_string(at) + ": " + buf);
-}
-
-// Refuses what XML 1.0 cannot carry (its Char production) and control characters: the
-// decoding is strict (no overlong forms, no surrogates, nothing past U+10FFFF).
+// Refuses what XML 1.0 cannot carry (its Char production), control characters and the
+// noncharacters, by the rule every name met at the door (api/text.hpp, issue 30.5): a name
+// accepted at `start` is one the DCC can write. Free text keeps its line breaks.
 void check_text(std::string_view field, std::string_view s) {
-    for (std::size_t i = 0; i < s.size();) {
-        const auto b0 = static_cast<unsigned char>(s[i]);
-        std::size_t n = 1;
-        char32_t cp = b0;
-        if (b0 >= 0x80) {
-            if ((b0 & 0xE0U) == 0xC0U) {
-                n = 2;
-                cp = b0 & 0x1FU;
-            } else if ((b0 & 0xF0U) == 0xE0U) {
-                n = 3;
-                cp = b0 & 0x0FU;
-            } else if ((b0 & 0xF8U) == 0xF0U) {
-                n = 4;
-                cp = b0 & 0x07U;
-            } else {
-                refuse(field, i, "not UTF-8 (0x%02X cannot begin a character)", b0);
-            }
-            if (i + n > s.size()) {
-                refuse(field, i, "not UTF-8 (0x%02X begins a character the text cuts off)", b0);
-            }
-            for (std::size_t k = 1; k < n; ++k) {
-                const auto b = static_cast<unsigned char>(s[i + k]);
-                if ((b & 0xC0U) != 0x80U) {
-                    refuse(field, i + k, "not UTF-8 (0x%02X where a continuation byte belongs)", b);
-                }
-                cp = (cp << 6U) | (b & 0x3FU);
-            }
-            const char32_t least = n == 2 ? 0x80 : n == 3 ? 0x800 : 0x10000;
-            if (cp < least || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
-                refuse(field, i,
-                       "not UTF-8 (0x%02X begins an overlong form, a surrogate or a code point "
-                       "beyond U+10FFFF)",
-                       b0);
-            }
-        }
-        if ((cp < 0x20 && cp != 0x09 && cp != 0x0A && cp != 0x0D) || (cp >= 0x7F && cp <= 0x9F)) {
-            refuse(field, i, "a control character (U+%04X), which the DCC does not carry",
-                   static_cast<unsigned>(cp));
-        }
-        if (cp == 0xFFFE || cp == 0xFFFF) {
-            refuse(field, i, "U+%04X, which is not a character XML can carry",
-                   static_cast<unsigned>(cp));
-        }
-        i += n;
+    const auto fault = first_text_fault(s, /*allow_line_breaks=*/true);
+    if (!fault) {
+        return;
     }
+    char buf[112];
+    const auto code = static_cast<unsigned>(fault->code);
+    switch (fault->kind) {
+        case TextFault::Kind::invalid_utf8:
+            std::snprintf(buf, sizeof buf,
+                          "not UTF-8 (0x%02X: a malformed, overlong or surrogate sequence)", code);
+            break;
+        case TextFault::Kind::noncharacter:
+            std::snprintf(buf, sizeof buf, "U+%04X, a noncharacter, which XML cannot carry", code);
+            break;
+        case TextFault::Kind::control:
+            std::snprintf(buf, sizeof buf,
+                          "a control character (U+%04X), which the DCC does not carry", code);
+            break;
+    }
+    throw DccError(std::string{field}, "byte " + std::to_string(fault->byte) + ": " + buf);
 }
 
 }  // namespace

@@ -117,6 +117,15 @@ def test_malformed(d):
 
 def test_session_errors(d):
     c = d.raw()
+    # Issue 30.5: a noncharacter in any name is refused at the door, naming the field and the
+    # code point, before a session exists (it broke the session when its certificate was drawn).
+    for field, text, code in (("operator", "Li\ufffe", "U+FFFE"),
+                              ("customer", "ACME\uffff", "U+FFFF"),
+                              ("instrument_serial", "SN\ufdd0", "U+FDD0")):
+        error_of(c.request(start_req("clause7/k-scale-factor", **{field: text})), "bad_request",
+                 f"field '{field}'", f"noncharacter {code}")
+    before = c.request({"verb": "list"})
+    check(not before.get("sessions"), f"a refused start left a session: {before}")
     error_of(c.request(start_req("clause7/no-such-procedure")), "not_found",
              "no-such-procedure")
     error_of(c.request(start_req("../etc/passwd")), "bad_request", "inside the procedures")

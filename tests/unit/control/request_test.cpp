@@ -487,5 +487,45 @@ TEST(HostileRequest, NamesWithControlCharactersOrNulAreRefused) {
                 HasSubstr("field 'session' contains the control character U+0009"));
 }
 
+// Issue 30.5: a noncharacter in any name was accepted at start and broke the session when its
+// certificate was drawn. Each name field is refused, naming the field and the code point.
+TEST(HostileRequest, NoncharactersInAnyNameAreRefusedAtStart) {
+    const std::string base =
+        R"("verb":"start","station":"s","procedure":"p","instrument_model":"m",)"
+        R"("instrument_serial":"n","operator":"o")";
+    const struct {
+        const char* field;
+        const char* json_text;  // as a client sends it
+        const char* code;
+    } cases[] = {
+        {"operator", R"(Li\uFFFE)", "U+FFFE"},
+        {"customer", R"(ACME\uFFFF)", "U+FFFF"},
+        {"instrument_serial", R"(SN\uFDD0)", "U+FDD0"},
+        {"instrument_model", R"(RLG\uFDEF)", "U+FDEF"},
+        {"manufacturer", R"(X\uD83F\uDFFE)", "U+1FFFE"},  // a plane-1 noncharacter
+        {"customer_address", R"(Road \uFFFE 1)", "U+FFFE"},
+    };
+    for (const auto& c : cases) {
+        std::string body = "{" + base;
+        // A field already in `base` is replaced, the others added.
+        const std::string key = std::string{"\""} + c.field + "\":\"";
+        if (const auto at = body.find(key); at != std::string::npos) {
+            const auto end = body.find('"', at + key.size());
+            body.replace(at + key.size(), end - at - key.size(), c.json_text);
+        } else {
+            body += "," + key + c.json_text + "\"";
+        }
+        body += "}";
+        const auto e = decode_fails(body);
+        EXPECT_THAT(e.message, HasSubstr(std::string{"field '"} + c.field +
+                                         "' contains the "
+                                         "noncharacter " +
+                                         c.code))
+            << body;
+    }
+    // An unpaired surrogate is no character at all.
+    EXPECT_FALSE(decode_request("{" + base + R"(,"customer":"A\uD800B"})").ok());
+}
+
 }  // namespace
 }  // namespace gyrocal::control

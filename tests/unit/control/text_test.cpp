@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 namespace gyrocal::control {
 namespace {
 
@@ -45,6 +47,30 @@ TEST(TextProblem, NamesWhatIsWrongAndWhere) {
     EXPECT_EQ(text_problem("\xff", 256), "is not valid UTF-8 (byte 0)");
     EXPECT_EQ(text_problem("ok\xe2\x81\xa6", 256),  // U+2066 LEFT-TO-RIGHT ISOLATE
               "contains the control character U+2066 at byte 2 (names are printable text)");
+}
+
+// Issue 30.5: the noncharacters (Unicode 15 §23.7) are refused by the one rule, which the DCC
+// applies too; free text may keep its line breaks there.
+TEST(TextProblem, NoncharactersAreRefusedNamingTheCodePoint) {
+    const std::string reserved = " (a code point Unicode reserves as never a character)";
+    EXPECT_EQ(text_problem("a\xef\xbf\xbe", 256),
+              "contains the noncharacter U+FFFE at byte 1" + reserved);
+    EXPECT_EQ(text_problem("\xef\xb7\x90", 256),
+              "contains the noncharacter U+FDD0 at byte 0" + reserved);
+    EXPECT_EQ(text_problem("\xef\xb7\xaf", 256),
+              "contains the noncharacter U+FDEF at byte 0" + reserved);
+    EXPECT_EQ(text_problem("\xf4\x8f\xbf\xbf", 256),  // U+10FFFF, plane 16's last
+              "contains the noncharacter U+10FFFF at byte 0" + reserved);
+    // Their neighbours are characters.
+    EXPECT_EQ(text_problem("\xef\xb7\x8f\xef\xb7\xb0\xef\xbf\xbd", 256), std::nullopt);
+    const auto fault = first_text_fault("Road 1\nCity", /*allow_line_breaks=*/true);
+    EXPECT_EQ(fault, std::nullopt);
+    const auto nonchar = first_text_fault("Road\n\xef\xbf\xbf", true);
+    ASSERT_TRUE(nonchar.has_value());
+    EXPECT_EQ(nonchar->kind, TextFault::Kind::noncharacter);
+    EXPECT_EQ(nonchar->byte, 5U);
+    EXPECT_EQ(nonchar->code, 0xFFFFU);
+    EXPECT_EQ(code_points("a\xe4\xb8\xad\xff"), (std::vector<char32_t>{'a', 0x4E2D}));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ gyrocal_add_test(report_test LABEL unit
         appendix_b_table_test.cpp
         certificate_layout_test.cpp
         certificate_pdf_test.cpp
+        glyph_coverage_test.cpp
         plot_data_test.cpp
     LIBS gyrocal::report gyrocal::station PkgConfig::CAIRO)
 # plot_data_test reads the plots' series before they are drawn (procedures/report/src).

@@ -439,12 +439,15 @@ TEST(DccXml, InvalidUtf8AndControlCharactersAreRefused) {
         {"Gyro\x01Works", "byte 4: a control character (U+0001)"},
         {"Gyro\x1b[31mWorks", "byte 4: a control character (U+001B)"},
         {"Gyro\xc2\x85Works", "byte 4: a control character (U+0085)"},
-        {"Gyro\xffWorks", "byte 4: not UTF-8 (0xFF cannot begin"},
-        {"Gyro\xe5\x8c", "byte 4: not UTF-8 (0xE5 begins a character the text cuts off)"},
-        {"Gyro\xe5(Works", "byte 5: not UTF-8 (0x28 where a continuation byte belongs)"},
-        {"Gyro\xc0\xafWorks", "byte 4: not UTF-8 (0xC0 begins an overlong form"},
-        {"Gyro\xed\xa0\x80Works", "byte 4: not UTF-8 (0xED begins an overlong form, a surrogate"},
-        {"Gyro\xef\xbf\xbe", "byte 4: U+FFFE, which is not a character XML can carry"},
+        {"Gyro\xffWorks", "byte 4: not UTF-8 (0xFF: a malformed"},
+        {"Gyro\xe5\x8c", "byte 4: not UTF-8 (0xE5: a malformed"},
+        {"Gyro\xe5(Works", "byte 4: not UTF-8 (0xE5: a malformed"},
+        {"Gyro\xc0\xafWorks", "byte 4: not UTF-8 (0xC0: a malformed, overlong"},
+        {"Gyro\xed\xa0\x80Works", "byte 4: not UTF-8 (0xED: a malformed, overlong or surrogate"},
+        // The noncharacters (Unicode 15 §23.7): U+FFFE, U+FDD0 and a plane's last, U+1FFFF.
+        {"Gyro\xef\xbf\xbe", "byte 4: U+FFFE, a noncharacter, which XML cannot carry"},
+        {"Gyro\xef\xb7\x90", "byte 4: U+FDD0, a noncharacter"},
+        {"Gyro\xf0\x9f\xbf\xbf", "byte 4: U+1FFFF, a noncharacter"},
     };
     for (const auto& c : cases) {
         CertificateInput in = draft_input();

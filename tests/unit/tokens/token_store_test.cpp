@@ -3,6 +3,7 @@
 
 #include "gyrocal/tokens/token_store.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -19,6 +20,7 @@ namespace gyrocal::tokens {
 namespace {
 
 using test::TempDir;
+using ::testing::HasSubstr;
 
 std::string read_all(const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -236,6 +238,20 @@ TEST(TokenStore, BadNamesAreRefused) {
     }
     EXPECT_TRUE(store.create(std::string(64, 'x'), Scope::view, "").ok());  // 64 bytes: the limit
     EXPECT_TRUE(store.create("王", Scope::view, "").ok());
+}
+
+// Issue 30.5: a token's operator with a noncharacter signed every session it started with a
+// name the certificate could not carry; the door now applies the certificate's rule.
+TEST(TokenStore, NoncharactersInANameOrAnOperatorAreRefused) {
+    TempDir dir;
+    auto store = TokenStore::load(dir.path() / "tokens.json");
+    const auto by_name = store.create("wall\xef\xbf\xbe", Scope::view, "op");  // U+FFFE
+    ASSERT_FALSE(by_name.ok());
+    EXPECT_THAT(by_name.error().message, HasSubstr("U+FFFE"));
+    const auto by_operator = store.create("wall", Scope::control, "Li\xef\xb7\x90");  // U+FDD0
+    ASSERT_FALSE(by_operator.ok());
+    EXPECT_EQ(by_operator.error().code, Errc::invalid_argument);
+    EXPECT_THAT(by_operator.error().message, HasSubstr("U+FDD0"));
 }
 
 TEST(TokenStore, The257thTokenIsRefused) {
