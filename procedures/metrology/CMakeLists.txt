@@ -1,5 +1,8 @@
 # Clause 7 formulas and the Appendix A uncertainty budget: pure functions, no I/O.
 add_library(gyrocal_metrology
+    src/allan.cpp
+    src/allan_chi2.cpp
+    src/allan_csv.cpp
     src/appendix_a.cpp
     src/conformity.cpp
     src/consistency.cpp

@@ -60,3 +60,8 @@ configure_file(bench_console.py ${CMAKE_CURRENT_BINARY_DIR}/bench_console @ONLY
                                 WORLD_READ WORLD_EXECUTE)
 add_custom_target(bench_console ALL)
 add_dependencies(bench_console gyrocald gyrocal gyrocal_plugin_sim)
+
+# The Allan-deviation analysis (issue 27) of a synthetic 10⁷-sample static record: time and
+# time / target (target <= 1: 10⁷ samples in 2 s), and the coefficients it recovers.
+add_executable(bench_allan bench_allan.cpp)
+target_link_libraries(bench_allan PRIVATE gyrocal::metrology gyrocal_warnings)

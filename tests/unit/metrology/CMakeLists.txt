@@ -13,4 +13,6 @@ gyrocal_add_test(metrology_test LABEL unit
         monte_carlo_test.cpp
         conformity_test.cpp
         item_uncertainty_test.cpp
+        allan_test.cpp
+        allan_csv_test.cpp
     LIBS gyrocal::metrology)
