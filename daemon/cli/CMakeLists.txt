@@ -1,5 +1,6 @@
 # The gyrocal command line: a thin main() over a library the tests link.
 add_library(gyrocal_cli
+    src/allan_command.cpp
     src/analyze_command.cpp
     src/atomic_file.cpp
     src/cli.cpp

@@ -1,6 +1,7 @@
 # Renders analysis results: machine-readable JSON, the Appendix B table for people, and the
 # certificate PDF (cairo).
 add_library(gyrocal_report
+    src/allan_json.cpp
     src/appendix_b_table.cpp
     src/certificate_data.cpp
     src/certificate_pdf.cpp

@@ -142,6 +142,7 @@ class Definitions {
     bool version_ = false;
 
     AnalyzeArgs analyze_;
+    AllanArgs allan_;
     RunArgs run_;
     DriversArgs drivers_;
     ValidateArgs validate_;
@@ -316,6 +317,31 @@ void Definitions::offline_commands() {
         ->capture_default_str();
     add_optional(*analyze, "--session-id", analyze_.session_id, "the certificate's session id")
         ->type_name("ID");
+
+    CLI::App* allan = command(
+        "allan", "the Allan deviation and noise terms of a static record (static.csv)",
+        "Supplementary, outside the specification (IEEE Std 952 Annex C, IEEE Std 647): the\n"
+        "overlapping Allan deviation at octave τ with its 68 % interval, and the noise terms by\n"
+        "the slope method (Q, N, B, K, R; 'not resolved' where the record lacks the slope).\n"
+        "K, counts per degree, comes from --counts-per-deg or the station's gyro.counts_per_deg.",
+        kOffline, [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
+            return allan_command(allan_, out, err);
+        });
+    allan->add_option("FILE", allan_.data, "the static record (t_s,gyro_counts)")
+        ->required()
+        ->type_name("FILE");
+    CLI::Option* allan_k =
+        allan
+            ->add_option_function<double>(
+                "--counts-per-deg", [this](const double& k) { allan_.counts_per_deg = k; },
+                "the gyro's counts per degree")
+            ->check(CLI::PositiveNumber)
+            ->type_name("K");
+    add_optional(*allan, "--station", allan_.station,
+                 "the station whose gyro.counts_per_deg to use")
+        ->type_name("FILE")
+        ->excludes(allan_k);
+    add_json(*allan, allan_.json, "the analysis as JSON");
 
     CLI::App* run = command(
         "run", "run a calibration in-process, without the daemon",

@@ -31,6 +31,16 @@ struct AnalyzeArgs {
 };
 int analyze_command(const AnalyzeArgs& a, std::ostream& out, std::ostream& err);
 
+// `gyrocal allan FILE.csv [--counts-per-deg K | --station S] [--json]` (issue 27.3): the
+// Allan deviation of a static record (static.csv); exit 2 on bad input, at FILE:LINE:COL.
+struct AllanArgs {
+    std::string data;
+    std::optional<double> counts_per_deg;  // K, counts/°
+    std::optional<std::string> station;    // or the station's gyro.counts_per_deg
+    bool json = false;
+};
+int allan_command(const AllanArgs& a, std::ostream& out, std::ostream& err);
+
 // `gyrocal run --station S --procedure P --out DIR [...]`: a calibration in-process. Exit 2
 // only before anything moved; once the run has begun every failure (a device, a prompt, the
 // analysis of a listed item) is exit 1, with DIR/raw.csv holding the readings taken.

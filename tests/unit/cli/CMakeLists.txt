@@ -1,5 +1,6 @@
 gyrocal_add_test(cli_test LABEL unit
     SOURCES
+        allan_command_test.cpp
         analyze_command_test.cpp
         cli11_test.cpp
         client_commands_test.cpp

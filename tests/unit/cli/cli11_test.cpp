@@ -30,13 +30,17 @@ struct CommandOption {
     const char* option;
 };
 const std::vector<CommandOption> kCommands{
-    {"analyze", "--consistency"}, {"run", "--procedure"},    {"drivers", "--plugins"},
-    {"validate", "--station"},    {"start", "--unattended"}, {"status", "--json"},
-    {"watch", "SESSION"},         {"pause", "--immediate"},  {"resume", "--operator"},
-    {"abort", "--operator"},      {"confirm", "--prompt"},   {"list", "--json"},
-    {"show", "--json"},           {"results", "--json"},     {"certificate", "--xml"},
-    {"export", "--out"},          {"subscribe", "SESSION"},  {"verify", "--journal"},
-    {"issue", "--signatory"},     {"help", "COMMAND"},       {"version", "--help"},
+    {"analyze", "--consistency"}, {"allan", "--counts-per-deg"},
+    {"run", "--procedure"},       {"drivers", "--plugins"},
+    {"validate", "--station"},    {"start", "--unattended"},
+    {"status", "--json"},         {"watch", "SESSION"},
+    {"pause", "--immediate"},     {"resume", "--operator"},
+    {"abort", "--operator"},      {"confirm", "--prompt"},
+    {"list", "--json"},           {"show", "--json"},
+    {"results", "--json"},        {"certificate", "--xml"},
+    {"export", "--out"},          {"subscribe", "SESSION"},
+    {"verify", "--journal"},      {"issue", "--signatory"},
+    {"help", "COMMAND"},          {"version", "--help"},
 };
 
 TEST(Cli11, EveryCommandHasHelp) {
