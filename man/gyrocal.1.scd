@@ -12,6 +12,8 @@ gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
 
 *gyrocal* *analyze* _FILE_ [*--station* _FILE_] [*--json*] [_options_]
 
+*gyrocal* *allan* _FILE_ [*--counts-per-deg* _K_ | *--station* _FILE_] [*--json*]
+
 *gyrocal* *drivers* [*--plugins* _DIR_]
 
 *gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
@@ -27,7 +29,7 @@ the scale factor K, its linearity Kl, the zero drift Bs, the angular position de
 the repeatability R, the rate consistency Cv and the pointing consistency Cg, and the
 measurement uncertainty of E after Appendix A.
 
-The offline commands (*run*, *validate*, *analyze*, *drivers*) work on files and devices
+The offline commands (*run*, *validate*, *analyze*, *allan*, *drivers*) work on files and devices
 directly. The daemon commands talk to *gyrocald*(8) over its Unix socket: each connects,
 checks the daemon's version banner (a daemon speaking another protocol major is refused),
 sends one request and prints the reply.
@@ -113,6 +115,27 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	Exit 0 on success, 2 on bad input or usage (every problem as
 	_file:line:column: field: message_, nothing on standard output), 1 on an unexpected
 	failure.
+
+*allan* _FILE_ [*--counts-per-deg* _K_ | *--station* _FILE_] [*--json*]
+	The Allan deviation of a static record (_static.csv_: the header *t_s,gyro_counts*, then
+	one row per sample at a constant interval, the counts cumulative). Supplementary, outside
+	the specification (IEEE Std 952 Annex C, IEEE Std 647). Prints, for tau = m tau0 with
+	m = 1, 2, 4, ... while N - 2m >= 1, the overlapping Allan deviation in deg/h, its 68 %
+	interval (chi-square bounds from Howe's equivalent degrees of freedom for the noise that
+	dominates at that tau) and the number of terms; then the noise terms by the slope method:
+	quantization Q, angle random walk N, bias instability B, rate random walk K and rate ramp
+	R, each with the standard uncertainty of its fit, or *not resolved* where the record
+	lacks that slope. *--json* prints the same as one object (*tau_s*, *adev_deg_h*,
+	*ci68_low_deg_h*, *ci68_high_deg_h*, *n_terms*, *noise*, *noise_u*; null where not
+	resolved).
+
+	The counts per degree come from *--counts-per-deg* _K_ or from the station file's
+	*gyro.counts_per_deg*; one of them is required. A record holds at most 50,000,000
+	samples.
+
+	Exit 0 on success, 2 on bad input or usage (a bad header, a cell that is not a finite
+	number, a gap in t, an interval that is not constant, fewer than 3 samples, each as
+	_file:line:column: field: message_, nothing on standard output).
 
 *drivers* [*--plugins* _DIR_]
 	Lists the plugin folder it loaded, then the device driver types the plugins provide

@@ -5,6 +5,7 @@ add_library(gyrocal_report
     src/appendix_b_table.cpp
     src/certificate_data.cpp
     src/certificate_pdf.cpp
+    src/pdf_page_allan.cpp
     src/pdf_page_budget.cpp
     src/pdf_page_results.cpp
     src/pdf_plots.cpp

@@ -2,6 +2,7 @@
 # data and text, no I/O. Depends on the base units and, privately, on the one rounding rule
 # (metrology's JJF 1059.1 §5.3.8), which it does not copy.
 add_library(gyrocal_results
+    src/allan_items.cpp
     src/catalogue.cpp
     src/result_set.cpp)
 add_library(gyrocal::results ALIAS gyrocal_results)

@@ -38,6 +38,8 @@ gyrocal_add_fuzz_target(tokens_file LIBS gyrocal::tokens)
 gyrocal_add_fuzz_target(http_request LIBS gyrocal::http gyrocal::control_protocol)
 # Readings and station files (procedures/analysis, procedures/engine).
 gyrocal_add_fuzz_target(raw_csv LIBS gyrocal::analysis)
+# The static record of the Allan deviation (procedures/metrology, issue 27).
+gyrocal_add_fuzz_target(static_csv LIBS gyrocal::metrology)
 gyrocal_add_fuzz_target(procedure LIBS gyrocal::engine)
 gyrocal_add_fuzz_target(station LIBS gyrocal::station)
 gyrocal_add_fuzz_target(laboratory LIBS gyrocal::station)

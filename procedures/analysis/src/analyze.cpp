@@ -1,6 +1,7 @@
 #include "gyrocal/analysis/analyze.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,6 +12,7 @@
 #include "gyrocal/metrology/item_uncertainty.hpp"
 #include "gyrocal/metrology/rounding.hpp"
 #include "gyrocal/metrology/statistics.hpp"
+#include "gyrocal/results/allan_items.hpp"
 #include "plausibility.hpp"
 
 namespace gyrocal::analysis {
@@ -661,12 +663,49 @@ class Analyzer {
     // supplementary item's formula over the same readings.
     void build_results() {
         std::vector<results::ItemResult> extra;
+        if (opts_.static_record) {
+            allan_items(extra);
+        }
         for (const auto& s : opts_.supplementary) {
             const auto measured = s.formula ? s.formula(data_, result_) : std::nullopt;
             extra.push_back(measured ? results::make_item(s.row, *measured)
                                      : results::unmeasured_item(s.row));
         }
         result_.results = build_result_set(result_, extra);
+    }
+
+    // Issue 27: the static record's Allan deviation and its five noise terms, each a
+    // supplementary item with the slope-method fit's u and k = 2; a term the record does not
+    // resolve is an item not measured.
+    void allan_items(std::vector<results::ItemResult>& extra) {
+        try {
+            result_.allan = metrology::allan_analysis(*opts_.static_record);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(Diagnostic{{}, "static_record", e.what()});
+        }
+        const auto& n = result_.allan->noise;
+        const std::array<const std::optional<metrology::NoiseCoefficient>*, 5> terms = {
+            &n.quantization_arcsec, &n.arw_deg_sqrt_h, &n.bias_instability_deg_h,
+            &n.rrw_deg_h_sqrt_h, &n.rate_ramp_deg_h2};
+        const auto& rows = results::allan_rows();
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            const auto& c = *terms[i];
+            if (!c) {
+                extra.push_back(results::unmeasured_item(rows[i]));
+                continue;
+            }
+            results::Measured m;
+            m.value = c->value;
+            m.u = c->u;
+            m.k = 2.0;
+            char model[160];
+            std::snprintf(model, sizeof model,
+                          "%s; the line fitted over τ = %g to %g s (%zu points)",
+                          std::string{rows[i].uncertainty_model}.c_str(), c->tau_first_s,
+                          c->tau_last_s, c->points);
+            m.model = model;
+            extra.push_back(results::make_item(rows[i], m));
+        }
     }
 
     // Appendix A, with Type A from this session's R, its largest read delay and its Bs.

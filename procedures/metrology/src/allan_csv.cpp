@@ -20,6 +20,10 @@ constexpr std::size_t kMaxDiagnostics = 50;
 constexpr double kIntervalTolerance = 1e-3;
 // Beyond this the cumulative counts leave the range a double holds every whole count in (2⁵³).
 constexpr double kMaxCounts = 9e15;
+// 31 years: a time beyond it is not a static record's (and would overflow the gap's count).
+constexpr double kMaxTimeS = 1e9;
+// 1 ns: no DAQ samples faster, and τ² of a smaller interval underflows the variance's divisor.
+constexpr double kMinIntervalS = 1e-9;
 
 std::string_view trim(std::string_view s) {
     const auto first = s.find_first_not_of(" \t\r");
@@ -111,11 +115,18 @@ StaticRecord parse_static_csv(std::string_view text, const std::string& file,
             add(line_no, 1, "", "expected 2 cells (t_s,gyro_counts)");
             continue;
         }
-        const auto t = parse_number(cells->first);
+        // t as a value and a flag, not an optional: GCC 12 at -O2 takes the optional's reads
+        // below for uninitialised ones.
+        const auto t_parsed = parse_number(cells->first);
+        const bool t_ok = t_parsed && std::abs(*t_parsed) <= kMaxTimeS;
+        const double t_now = t_ok ? *t_parsed : 0.0;
         const auto c = parse_number(cells->second);
-        if (!t) {
+        if (!t_parsed) {
             add(line_no, cells->first.column, "t_s",
                 "expected a finite number, got '" + std::string{cells->first.text} + "'");
+        } else if (!t_ok) {
+            add(line_no, cells->first.column, "t_s",
+                "value " + std::string{cells->first.text} + " beyond ±1e9");
         }
         if (!c) {
             add(line_no, cells->second.column, "gyro_counts",
@@ -124,19 +135,23 @@ StaticRecord parse_static_csv(std::string_view text, const std::string& file,
             add(line_no, cells->second.column, "gyro_counts",
                 "value " + std::string{cells->second.text} + " beyond ±9e15");
         }
-        if (t && rows > 0) {
-            const double dt = *t - t_prev;
+        if (t_ok && rows > 0) {
+            const double dt = t_now - t_prev;
             if (rows == 1) {
                 if (!(dt > 0.0)) {
                     add(line_no, cells->first.column, "t_s",
                         "t does not increase (" + std::string{cells->first.text} + ")");
+                } else if (dt < kMinIntervalS) {
+                    add(line_no, cells->first.column, "t_s",
+                        "an interval below 1 ns (" + std::string{cells->first.text} + ")");
                 }
                 interval = dt;
             } else if (interval > 0.0 && std::abs(dt - interval) > kIntervalTolerance * interval) {
                 // A whole number of intervals is a gap (samples lost); anything else is a
                 // different interval.
                 const double whole = std::round(dt / interval);
-                if (whole >= 2.0 && std::abs(dt - whole * interval) <= kIntervalTolerance * dt) {
+                if (whole >= 2.0 && whole <= 1e15 &&
+                    std::abs(dt - whole * interval) <= kIntervalTolerance * dt) {
                     add(line_no, cells->first.column, "t_s",
                         "a gap in t: " + std::to_string(dt) + " s after the previous sample, " +
                             std::to_string(static_cast<long long>(whole) - 1) +
@@ -148,11 +163,11 @@ StaticRecord parse_static_csv(std::string_view text, const std::string& file,
                 }
             }
         }
-        if (t) {
+        if (t_ok) {
             if (rows == 0) {
-                t_first = *t;
+                t_first = t_now;
             }
-            t_prev = *t;
+            t_prev = t_now;
         }
         record.counts.push_back(c.value_or(0.0));
         ++rows;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gyrocal/api/file_io.hpp"
+#include "pdf_page_allan.hpp"
 #include "pdf_pages.hpp"
 #include "pdf_plots.hpp"
 #include "pdf_writer.hpp"
@@ -59,6 +60,13 @@ int draw(cairo_surface_t* surface, const CertificateInput& in, int pages) {
         if (on_page == kPlotsPerPage - 1 || i + 1 == plots.size()) {
             w.end_page();
         }
+    }
+    // Issue 27: the supplementary Allan-deviation page, after the plots, only with a record.
+    if (in.result->allan) {
+        w.begin_page(drawn + 1);
+        pdf::page_allan(w, in);
+        w.end_page();
+        drawn = w.page();
     }
     cairo_destroy(cr);
     return drawn;

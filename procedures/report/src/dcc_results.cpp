@@ -262,6 +262,16 @@ const char* dsi_unit(std::string_view unit) {
     if (unit == "°") {
         return kDsiDegree;
     }
+    // The Allan-deviation noise terms (issue 27): D-SI writes a root as a fractional power.
+    if (unit == "°/√h") {
+        return "\\degree\\hour\\tothe{-0.5}";
+    }
+    if (unit == "°/h/√h") {
+        return "\\degree\\hour\\tothe{-1.5}";
+    }
+    if (unit == "°/h²") {
+        return "\\degree\\hour\\tothe{-2}";
+    }
     return "\\one";
 }
 

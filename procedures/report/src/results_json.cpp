@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gyrocal/report/allan_json.hpp"
 #include "gyrocal/results/result_set.hpp"
 
 namespace gyrocal::report {
@@ -286,6 +287,9 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
                           {"repeats", p.repeats}});
     }
     j["points"] = points;
+    // Supplementary (issue 27): the Allan deviation of the static record, in `gyrocal allan
+    // --json`'s shape; null without a static record.
+    j["allan"] = r.allan ? json(allan_json(*r.allan)) : json(nullptr);
 
     json flags = json::array();
     for (const auto& f : r.flags) {

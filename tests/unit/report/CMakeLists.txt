@@ -11,5 +11,6 @@ target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/suppo
 # XPath.
 gyrocal_add_test(report_dcc_test LABEL unit
     SOURCES dcc_xml_test.cpp certificate_statements_test.cpp one_result_test.cpp
+            allan_outputs_test.cpp
     LIBS gyrocal::report gyrocal::station PkgConfig::LIBXML2)
 target_include_directories(report_dcc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -7,6 +7,7 @@
 //   Cg from the first repeat at each pointing, at 60 °/s, against up.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/analysis/result_set.hpp"
 #include "gyrocal/analysis/station_inputs.hpp"
+#include "gyrocal/metrology/allan.hpp"
 #include "gyrocal/metrology/appendix_a.hpp"
 #include "gyrocal/metrology/conformity.hpp"
 #include "gyrocal/metrology/consistency.hpp"
@@ -37,6 +39,11 @@ struct AnalysisOptions {
     // Items outside the specification, each a catalogue row and its formula (issue 23.1): they
     // appear in AnalysisResult::results, and so in every output, after the seven.
     std::vector<SupplementaryItem> supplementary;
+    // The static record (issue 27), when the session took one: its Allan deviation is
+    // analysed into AnalysisResult::allan and its five noise terms become supplementary items
+    // (results::allan_rows()), before `supplementary`. Shared: the record is large (2 h at
+    // 100 Hz is 720,000 counts) and the result keeps a copy of these options.
+    std::shared_ptr<const metrology::StaticRecord> static_record;
     // The Monte Carlo's seed (`gyrocal analyze --mc-seed N`, recorded in results.json): the
     // run converges at δ/5, so another seed gives the same reported U (issue 23.3).
     std::uint64_t mc_seed = metrology::MonteCarloOptions{}.seed;
@@ -129,6 +136,8 @@ struct AnalysisResult {
     std::optional<ConsistencyOutcome> cv;              // 7.6
     std::optional<ConsistencyOutcome> cg;              // 7.7
     std::optional<UncertaintyOutcome> uncertainty;     // Appendix A, needs R
+    // Supplementary (issue 27): the Allan deviation of options.static_record, when given.
+    std::optional<metrology::AllanAnalysis> allan;
     // Conformity statements, for each item whose limit the station gives and whose
     // uncertainty is known (E against ±MPE with U; Cv, Cg against their maximum with theirs).
     struct Conformity {
