@@ -50,6 +50,14 @@ TEST(StaticCsv, RefusesEachBadInputAtItsLineAndColumn) {
               "s.csv:3:1: expected 2 cells (t_s,gyro_counts)");
     EXPECT_EQ(refusal("t_s,gyro_counts\n0,1\n\n2,3\n"), "s.csv:3:1: empty row");
     EXPECT_EQ(refusal(""), "s.csv:1:1: header: empty file: expected the header 't_s,gyro_counts'");
+    // The bounds: a time beyond 31 years, counts beyond 2⁵³'s whole counts, an interval a DAQ
+    // cannot sample at (and whose τ² underflows).
+    EXPECT_EQ(refusal("t_s,gyro_counts\n0,1\n1,2\n2e9,3\n"),
+              "s.csv:4:1: t_s: value 2e9 beyond ±1e9");
+    EXPECT_EQ(refusal("t_s,gyro_counts\n0,1\n1,1e16\n2,3\n"),
+              "s.csv:3:3: gyro_counts: value 1e16 beyond ±9e15");
+    EXPECT_EQ(refusal("t_s,gyro_counts\n0,1\n1e-12,2\n2e-12,3\n"),
+              "s.csv:3:1: t_s: an interval below 1 ns (1e-12)");
 }
 
 }  // namespace

@@ -89,9 +89,11 @@ double allan_edf(AllanNoise noise, std::size_t n_samples, std::size_t m);
 double chi_square_quantile(double p, double nu);
 
 // static.csv (issue 27): a header `t_s,gyro_counts`, then one row per sample with a constant
-// interval. Refuses, with every problem at FILE:LINE:COL (gyrocal::InputError): a bad header,
-// a cell that is not a finite number, a non-constant interval or a gap in t, fewer than 3
-// samples, more than kMaxStaticRows rows.
+// interval (each within 0.1 % of the first), the counts cumulative. Refuses, with every problem
+// at FILE:LINE:COL (gyrocal::InputError): a bad header, a cell that is not a finite number, a
+// non-constant interval or a gap in t (a whole number of intervals), t not increasing, an
+// interval below 1 ns, |t| beyond 1e9 s or |counts| beyond 9e15, an empty row, fewer than 3
+// samples, more than kMaxStaticRows rows. τ₀ is the mean interval.
 inline constexpr std::size_t kMaxStaticRows = 50'000'000;  // 5.8 days at 100 Hz, 400 MB of counts
 StaticRecord parse_static_csv(std::string_view text, const std::string& file,
                               double counts_per_deg);
