@@ -288,8 +288,11 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
     }
     j["points"] = points;
     // Supplementary (issue 27): the Allan deviation of the static record, in `gyrocal allan
-    // --json`'s shape; null without a static record.
-    j["allan"] = r.allan ? json(allan_json(*r.allan)) : json(nullptr);
+    // --json`'s shape. Absent without one, so a session without a static record keeps its
+    // results.json byte for byte (tests/data/captures/k-short/results.json).
+    if (r.allan) {
+        j["allan"] = allan_json(*r.allan);
+    }
 
     json flags = json::array();
     for (const auto& f : r.flags) {

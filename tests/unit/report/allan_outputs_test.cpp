@@ -88,7 +88,7 @@ TEST(AllanOutputs, ResultsJsonHasTheCurveAndTheFiveSupplementaryItems) {
     const auto& a = analysed();
     ASSERT_TRUE(a.with.allan);
     const auto j = results_json(a.with);
-    EXPECT_TRUE(results_json(a.without).at("allan").is_null());
+    EXPECT_FALSE(results_json(a.without).contains("allan"));
     const auto& allan = j.at("allan");
     // m = 1 … 2¹⁶: 2·2¹⁶ = 131072 ≤ N − 1 < 2·2¹⁷.
     EXPECT_EQ(allan.at("tau_s").size(), 17U);
