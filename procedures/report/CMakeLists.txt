@@ -1,9 +1,11 @@
 # Renders analysis results: machine-readable JSON, the Appendix B table for people, and the
 # certificate PDF (cairo).
 add_library(gyrocal_report
+    src/allan_json.cpp
     src/appendix_b_table.cpp
     src/certificate_data.cpp
     src/certificate_pdf.cpp
+    src/pdf_page_allan.cpp
     src/pdf_page_budget.cpp
     src/pdf_page_results.cpp
     src/pdf_plots.cpp
