@@ -16,6 +16,8 @@ gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
 
 *gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
 
+*gyrocal* *preflight* _STATION_ _PROCEDURE_ [*--local*] [*--plugins* _DIR_] [*--out* _DIR_] [*--json*]
+
 *gyrocal* *help* | *--help* | *version* | *--version*
 
 # DESCRIPTION
@@ -131,7 +133,22 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	estimated station time) on standard error. An *--unattended* session is refused if its
 	plan needs the operator; a station with a standard past its *due* date is refused,
 	naming it, unless *--override* gives the reason, which is journalled and printed on the
-	certificate.
+	certificate. The checks of *preflight* are made too (gyrocald.yaml(5)
+	*preflight_before_start*): a failure refuses the start, listing them, unless
+	*--override* is given, which is journalled with the checks it overrode.
+
+*preflight* _STATION_ _PROCEDURE_ [*--local*] [*--plugins* _DIR_] [*--out* _DIR_] [*--json*]
+	The checks before a night, one line each, *ok*, *FAIL* or *n/a* and the reason: the
+	planned end; every standard in date until it; free disk for the journal, the raw data
+	and the documents (4 KiB a reading, 4 MiB a document, 3 documents, twice, plus 64 MiB);
+	the clock synchronised (*timedatectl*, else *adjtimex*); every device answering without
+	a fault; the environment within clause 6.2's limits now, and over the 4 h soak from the
+	environment history gyrocald keeps. Asks gyrocald when it answers (_STATION_ its name,
+	_PROCEDURE_ as *start* takes it); else, or with *--local*, checks here with _STATION_
+	and _PROCEDURE_ as files, *--plugins* as for *run* and *--out* the folder whose disk is
+	checked (default .), and the soak fails: the history is the daemon's. Exit 0 only when
+	no check failed, 1 otherwise. *start* makes the same checks and refuses on a failure
+	unless *--override* gives the reason, journalled with the checks it overrode.
 
 *status* [_SESSION_] [*--json*]
 	State, current step, run i/N, progress, ETA, readings committed and total, the active
@@ -247,6 +264,10 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 
 *GYROCAL_SOCKET*
 	The daemon's socket when *--socket* is not given.
+
+*GYROCAL_TIME_SYNC_FILE*
+	For *preflight* (and gyrocald's): a file holding what *timedatectl show -p
+	NTPSynchronized* prints, read instead of asking the system (a test's time source).
 
 *GYROCAL_PLUGIN_DIR*
 	The driver plugin folder when *--plugins* is not given. Otherwise an installed

@@ -131,6 +131,18 @@ type or out of range. Relative paths resolve against the file's folder.
 	A session thread silent this long (a hung driver) withholds the systemd watchdog ping,
 	so systemd restarts the daemon, which resumes the session. In [1, 86400]; default 120.
 
+*preflight_before_start:* _BOOL_
+	Whether *start* makes the checks of *gyrocal preflight* first (the standards until the
+	planned end, the disk, the clock, the devices, the environment now and its 4 h soak) and
+	refuses on a failure unless the request gives an *override* reason, which is journalled
+	with the checks it overrode. Default true.
+
+*environment_sample_s:* _SECONDS_
+	How often gyrocald samples each station's environment sensor (between sessions by
+	connecting it, during a session from the session's own readings) into the station's
+	environment history, environment/_STATION_.history beside the journal, kept 24 h and
+	read by the soak check. In [1, 3600]; default 60.
+
 *subscriber_queue_kib:* _KIB_
 	A subscriber of the event stream further behind than this is dropped, never waited for.
 	In [16, 1048576]; default 1024.

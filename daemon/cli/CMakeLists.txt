@@ -9,6 +9,7 @@ add_library(gyrocal_cli
     src/control_commands.cpp
     src/drivers_command.cpp
     src/export_command.cpp
+    src/preflight_command.cpp
     src/query_commands.cpp
     src/run_command.cpp
     src/token_commands.cpp
@@ -20,7 +21,7 @@ target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: client_connection.hpp hands out the control protocol's types.
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
-                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::outputs gyrocal::runner gyrocal::session
+                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::preflight gyrocal::outputs gyrocal::runner gyrocal::session
                                     gyrocal::station
                                     spdlog::spdlog CLI11::CLI11 gyrocal_warnings)
 

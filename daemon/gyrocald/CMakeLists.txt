@@ -8,6 +8,7 @@ add_library(gyrocal_daemon
     src/issue.cpp
     src/issue_verb.cpp
     src/logging.cpp
+    src/preflight_verb.cpp
     src/read_verbs.cpp
     src/reanalyse_verb.cpp
     src/recorded_procedure.cpp
@@ -26,6 +27,7 @@ target_include_directories(gyrocal_daemon PUBLIC
 target_link_libraries(gyrocal_daemon
     PUBLIC gyrocal::session gyrocal::station gyrocal::control_protocol gyrocal::journal gyrocal::api
            gyrocal::runner gyrocal::report gyrocal::http gyrocal::tokens gyrocal::alerts
+           gyrocal::preflight
            Boost::headers
     PRIVATE gyrocal::engine gyrocal::metrics spdlog::spdlog yaml-cpp gyrocal_warnings)
 
@@ -39,7 +41,7 @@ if(GYROCAL_SANITIZE STREQUAL "thread")
     list(APPEND _asio_false_positives -Wno-tsan)
 endif()
 set_source_files_properties(src/server.cpp src/transport.cpp src/event_fanout.cpp
-                            src/start_verb.cpp src/issue_verb.cpp src/issue.cpp src/reanalyse_verb.cpp src/main.cpp PROPERTIES
+                            src/start_verb.cpp src/issue_verb.cpp src/issue.cpp src/reanalyse_verb.cpp src/preflight_verb.cpp src/main.cpp PROPERTIES
     COMPILE_OPTIONS "${_asio_false_positives}")
 
 add_executable(gyrocald src/main.cpp)

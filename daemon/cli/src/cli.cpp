@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "completion.hpp"
 #include "gyrocal/control/banner.hpp"
+#include "preflight_command.hpp"
 
 namespace gyrocal::cli {
 
@@ -145,6 +146,7 @@ class Definitions {
     RunArgs run_;
     DriversArgs drivers_;
     ValidateArgs validate_;
+    PreflightArgs preflight_;
     StartArgs start_;
     StatusArgs status_;
     std::string watch_;
@@ -389,6 +391,31 @@ void Definitions::offline_commands() {
 }
 
 void Definitions::daemon_commands() {
+    // Issue 24 item 5 (docs/operating.md "Before a night"): the daemon's if it answers.
+    CLI::App* preflight = command(
+        "preflight", "check a station can finish a procedure tonight: one line per check",
+        "Standards in date until the planned end, free disk, the clock synchronised, every\n"
+        "device answering, the environment now and over clause 6.2's 4 h soak. Asks gyrocald\n"
+        "when it answers (its environment history); else checks here. Exit 0 only when all pass.",
+        kDaemon, [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {
+            return preflight_command(preflight_, options, out, err);
+        });
+    preflight->add_option("STATION", preflight_.station, "the station's name (or file, --local)")
+        ->required();
+    preflight
+        ->add_option("PROCEDURE", preflight_.procedure,
+                     "the procedure, as start takes it (or a file, --local)")
+        ->required();
+    preflight->add_flag("--local", preflight_.local, "check here, without asking gyrocald");
+    add_optional(*preflight, "--plugins", preflight_.plugins,
+                 "the driver plugins' directory (--local)")
+        ->type_name("DIR");
+    preflight
+        ->add_option("--out", preflight_.out,
+                     "the folder whose disk is checked (--local; default .)")
+        ->type_name("DIR");
+    add_json(*preflight, preflight_.json, "the checks as JSON");
+
     CLI::App* start = command(
         "start", "start a session; prints its id alone on the first line of stdout", "", kDaemon,
         [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {

@@ -68,6 +68,12 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     if (const auto v = r.number("watchdog_stall_s", 1.0, 86400.0)) {
         c.watchdog_stall_s = *v;
     }
+    if (const auto v = r.boolean("preflight_before_start")) {
+        c.preflight_before_start = *v;
+    }
+    if (const auto v = r.number("environment_sample_s", 1.0, 3600.0)) {
+        c.environment_sample_s = *v;
+    }
     if (const auto v = r.integer("subscriber_queue_kib", 16, 1 << 20)) {
         c.subscriber_queue_bytes = static_cast<std::size_t>(*v) * 1024U;
     }

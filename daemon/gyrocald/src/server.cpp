@@ -183,6 +183,9 @@ void Server::tick() {
     }
     // Reap ended sessions, then tell systemd we live if every session's thread does.
     sessions_.reap(journal_, stopping_);
+    if (!stopping_) {
+        sample_environment();  // issue 24 item 5: the soak's history
+    }
     const auto now = std::chrono::steady_clock::now();
     if (watchdog_.ping_due(now, sessions_.heartbeats())) {
         sd_notify("WATCHDOG=1");
@@ -270,6 +273,10 @@ std::optional<std::string> Server::handle(const std::shared_ptr<Client>& c, std:
                        std::get_if<control::ReanalyseRequest>(&decoded.request().command)) {
             c->busy = true;
             reply = reanalyse(decoded.request().id, *rr, later);
+        } else if (const auto* pr =
+                       std::get_if<control::PreflightRequest>(&decoded.request().command)) {
+            c->busy = true;
+            reply = preflight(decoded.request().id, *pr, later);
         } else {
             return dispatch(c.get(), decoded.request());
         }
@@ -298,6 +305,8 @@ void Server::request(std::string_view line, const ReplyFn& done) {
             reply = issue(req.id, *ir, done);
         } else if (const auto* rr = std::get_if<control::ReanalyseRequest>(&req.command)) {
             reply = reanalyse(req.id, *rr, done);
+        } else if (const auto* pr = std::get_if<control::PreflightRequest>(&req.command)) {
+            reply = preflight(req.id, *pr, done);
         } else {
             reply = dispatch(nullptr, req);
         }
@@ -333,7 +342,8 @@ std::string Server::dispatch(Client* c, const control::Request& request) {
             using T = std::decay_t<decltype(r)>;
             if constexpr (std::is_same_v<T, control::StartRequest> ||
                           std::is_same_v<T, control::IssueRequest> ||
-                          std::is_same_v<T, control::ReanalyseRequest>) {
+                          std::is_same_v<T, control::ReanalyseRequest> ||
+                          std::is_same_v<T, control::PreflightRequest>) {
                 return control::encode_error(id, ErrorCode::internal, "handled apart");
             } else if constexpr (std::is_same_v<T, control::StatusRequest>) {
                 return status_verb(journal_, sessions_, id, r);

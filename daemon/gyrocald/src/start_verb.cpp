@@ -1,7 +1,7 @@
-// The start verb (docs/control-api.md "Control API"): checked on the loop (the station, its one session,
-// the procedure's path), the station read and the procedure compiled on the compile worker,
-// then back on the loop the start policy (start_policy.hpp), the journal's record and events,
-// and the session's thread.
+// The start verb (docs/control-api.md "Control API"): checked on the loop (the station, its one
+// session, the procedure's path), the station read and the procedure compiled on the compile
+// worker, then back on the loop the start policy (start_policy.hpp), the journal's record and
+// events, and the session's thread.
 
 #include <spdlog/spdlog.h>
 
@@ -13,6 +13,7 @@
 #include "gyrocal/daemon/start_policy.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/preflight/preflight.hpp"
 #include "gyrocal/session/outputs.hpp"
 #include "recorded_procedure.hpp"
 
@@ -62,6 +63,10 @@ struct Server::PreparedStart {
     station::Station parsed;
     engine::CompileResult compiled;
     std::string procedure_text;
+    // Issue 24 item 5: the station's environment history as the loop copied it, and the
+    // preflight's checks when preflight_before_start.
+    std::vector<preflight::EnvironmentSample> history;
+    std::optional<preflight::Report> preflight;
 };
 
 std::optional<std::string> Server::start(const Json& id, const control::StartRequest& r,
@@ -88,28 +93,33 @@ std::optional<std::string> Server::start(const Json& id, const control::StartReq
     // The checks that need the files: on the compile worker; the reply comes back to `done`.
     const std::string station_name = st->name;
     const std::filesystem::path station_file = st->file;
-    asio::post(compile_pool_,
-               [this, done = std::move(done), id, r, station_name, station_file, file] {
-                   auto job = std::make_shared<PreparedStart>();
-                   try {
-                       prepare_start(*job, id, r, station_name, station_file, file);
-                   } catch (const std::exception& e) {
-                       job->error = control::encode_error(id, ErrorCode::internal,
-                                                          std::string{"start failed: "} + e.what());
-                   } catch (...) {
-                       job->error = control::encode_error(id, ErrorCode::internal, "start failed");
-                   }
-                   asio::post(io_, [this, done, id, r, file, job] {
-                       std::string reply;
-                       try {
-                           reply = job->error ? *job->error : commit_start(id, r, file, *job);
-                       } catch (const std::exception& e) {
-                           reply = control::encode_error(id, ErrorCode::internal,
-                                                         std::string{"start failed: "} + e.what());
-                       }
-                       done(std::move(reply));
-                   });
-               });
+    std::vector<preflight::EnvironmentSample> samples;
+    if (config_.preflight_before_start) {
+        samples = history(station_name).recent(preflight::unix_now());
+    }
+    asio::post(compile_pool_, [this, done = std::move(done), id, r, station_name, station_file,
+                               file, samples = std::move(samples)] {
+        auto job = std::make_shared<PreparedStart>();
+        job->history = samples;
+        try {
+            prepare_start(*job, id, r, station_name, station_file, file);
+        } catch (const std::exception& e) {
+            job->error = control::encode_error(id, ErrorCode::internal,
+                                               std::string{"start failed: "} + e.what());
+        } catch (...) {
+            job->error = control::encode_error(id, ErrorCode::internal, "start failed");
+        }
+        asio::post(io_, [this, done, id, r, file, job] {
+            std::string reply;
+            try {
+                reply = job->error ? *job->error : commit_start(id, r, file, *job);
+            } catch (const std::exception& e) {
+                reply = control::encode_error(id, ErrorCode::internal,
+                                              std::string{"start failed: "} + e.what());
+            }
+            done(std::move(reply));
+        });
+    });
     return std::nullopt;
 }
 
@@ -140,6 +150,10 @@ void Server::prepare_start(PreparedStart& job, const Json& id, const control::St
     }
     // Exactly the texts compiled, not the files read again (issue 30 item 10).
     job.procedure_text = compiled_text(job.compiled);
+    // Issue 24 item 5: the night's checks, here on the worker (they bring the devices up).
+    if (config_.preflight_before_start) {
+        job.preflight = run_checks(job.parsed, station_name, job.compiled.plan, job.history);
+    }
 }
 
 // Back on the loop: the station may have been taken meanwhile; then the policy, the journal and
@@ -161,6 +175,19 @@ std::string Server::commit_start(const Json& id, const control::StartRequest& r,
         return control::encode_error(id, refused->code, refused->message);
     }
     StartPlan& plan = std::get<StartPlan>(planned);
+    // Issue 24 item 5: a failed preflight refuses the start with its list, unless the request
+    // gives the reason to run anyway: then one override event names every check it overrode.
+    if (job.preflight && !job.preflight->passed()) {
+        if (!r.override_reason) {
+            return control::encode_error(
+                id, ErrorCode::invalid_state,
+                "station " + st->name + ": preflight failed: " + job.preflight->failures() +
+                    " (the field override gives the reason to run anyway)");
+        }
+        plan.events.emplace_back(journal::EventKind::override,
+                                 "preflight: " + job.preflight->failures() + ": overridden by " +
+                                     r.operator_name + ": " + *r.override_reason);
+    }
     journal::SessionRecord rec = std::move(plan.record);
     rec.id = new_session_id(st->name);
     rec.procedure_files = recorded_files(compiled, file);

@@ -15,7 +15,7 @@ namespace {
 constexpr std::array<std::string_view, kVerbs.size()> kVerbNames{
     "start", "status",       "pause",      "resume",       "abort",     "confirm",
     "list",  "show",         "results",    "certificate",  "subscribe", "verify",
-    "issue", "token_create", "token_list", "token_revoke", "reanalyse",
+    "issue", "token_create", "token_list", "token_revoke", "reanalyse", "preflight",
 };
 
 std::string known_verbs() {
@@ -267,6 +267,7 @@ constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "opera
 constexpr std::array<const char*, 3> kConfirmFields{"session", "prompt_id", "operator"};
 constexpr std::array<const char*, 3> kTokenCreateFields{"name", "scope", "operator"};
 constexpr std::array<const char*, 1> kTokenRevokeFields{"name"};
+constexpr std::array<const char*, 2> kPreflightFields{"station", "procedure"};
 
 std::span<const char* const> fields_of(Verb verb) {
     switch (verb) {
@@ -294,6 +295,8 @@ std::span<const char* const> fields_of(Verb verb) {
             return kTokenCreateFields;
         case Verb::token_revoke:
             return kTokenRevokeFields;
+        case Verb::preflight:
+            return kPreflightFields;
         case Verb::list:
         case Verb::token_list:
             return {};
@@ -438,6 +441,12 @@ Command read_command(Verb verb, FieldReader& in) {
             reanalyse.operator_name = in.required_string("operator");
             return reanalyse;
         }
+        case Verb::preflight: {
+            PreflightRequest preflight;
+            preflight.station = in.required_string("station");
+            preflight.procedure = in.required_string("procedure");
+            return preflight;
+        }
     }
     return ListRequest{};
 }
@@ -568,6 +577,9 @@ std::string encode_request(const Request& request) {
                 put_optional(out, "operator", command.operator_name);
             } else if constexpr (std::is_same_v<T, TokenRevokeRequest>) {
                 out["name"] = command.name;
+            } else if constexpr (std::is_same_v<T, PreflightRequest>) {
+                out["station"] = command.station;
+                out["procedure"] = command.procedure;
             } else if constexpr (std::is_same_v<T, CertificateRequest>) {
                 out["session"] = command.session;
                 if (command.xml) {

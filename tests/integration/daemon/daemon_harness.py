@@ -62,9 +62,13 @@ def run(args, timeout):
 
 class Daemon:
     def __init__(self, build, source, station_extra="", speed=0.0, suspenders=None,
-                 extra_procedures=None, extra_config=""):
+                 extra_procedures=None, extra_config="", preflight=False):
         """extra_procedures: {relative path: YAML text} added to a temporary copy of the
-        repository's procedures/, which the daemon's `procedures:` then points at."""
+        repository's procedures/, which the daemon's `procedures:` then points at.
+        preflight: whether `start` makes the preflight's checks (preflight_before_start, true
+        in production); off by default here, because a test cannot synchronise the machine's
+        clock nor wait 4 h for a soak (preflight_test.py turns it on, with a time-source double
+        and a seeded history)."""
         self.build = os.path.abspath(build)
         self.source = os.path.abspath(source)
         build, source = self.build, self.source
@@ -99,6 +103,7 @@ class Daemon:
             f"procedures: {self.procedures}",
             "log: { level: info, sink: stderr }",
             f"sim_speed: {speed}",
+            f"preflight_before_start: {'true' if preflight else 'false'}",
         ]
         if suspenders:
             lines.append("suspenders: " + json.dumps(suspenders))
@@ -107,6 +112,7 @@ class Daemon:
         with open(self.config, "w") as f:
             f.write("\n".join(lines) + "\n")
         self.proc = None
+        self.mounts = []  # tmpfs mounted by journal_on_tmpfs(), unmounted by close()
         self.log = open(os.path.join(self.dir, "gyrocald.log"), "ab")
 
     def gyrocald(self):
@@ -273,6 +279,24 @@ class Daemon:
         if r.returncode != 0:
             raise AssertionError("gyrocal run failed: " + r.stderr)
 
+    def journal_on_tmpfs(self, size="8m"):
+        """Moves the journal (and so the history and the documents beside it) onto a small
+        tmpfs of its own, for the disk-full tests; the mount point, or None when a tmpfs cannot
+        be mounted here (the caller skips, saying so). Call before start(); close() unmounts."""
+        mount = os.path.join(self.dir, "journal-fs")
+        os.makedirs(mount, exist_ok=True)
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", mount],
+                          capture_output=True).returncode != 0:
+            return None
+        self.mounts.append(mount)
+        self.database = os.path.join(mount, "journal.sqlite")
+        with open(self.config) as f:
+            text = f.read()
+        with open(self.config, "w") as f:
+            f.write("\n".join(f"database: {self.database}" if line.startswith("database:")
+                              else line for line in text.splitlines()) + "\n")
+        return mount
+
     def close(self):
         """Stops the daemon, then fails on a sanitizer report in its log. Called from a
         `finally:`, so an exception on its way out means the test failed: the log is printed."""
@@ -302,6 +326,8 @@ class Daemon:
                 raise AssertionError(f"gyrocald did not exit within {scaled(60):.0f} s of "
                                      "SIGTERM; its log is above")
         finally:
+            for mount in self.mounts:
+                subprocess.run(["umount", "-l", mount], capture_output=True)
             shutil.rmtree(self.dir, ignore_errors=True)
 
 

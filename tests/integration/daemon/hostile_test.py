@@ -371,21 +371,13 @@ analysis:
 
 def test_disk_full(build, source):
     d = Daemon(build, source, extra_procedures={"test/prompt-last.yaml": PROMPT_LAST})
-    mount = os.path.join(d.dir, "journal-fs")
-    os.makedirs(mount)
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8m", "tmpfs", mount],
-                      capture_output=True).returncode != 0:
+    mount = d.journal_on_tmpfs()  # daemon_harness.py: shared with records_test.py
+    if mount is None:
         print("disk full: SKIP (cannot mount a tmpfs here)")
         d.close()
         return
     filler = os.path.join(mount, "filler")
     try:
-        d.database = os.path.join(mount, "journal.sqlite")
-        with open(d.config) as f:
-            config = f.read()
-        with open(d.config, "w") as f:
-            f.write("\n".join(f"database: {d.database}" if line.startswith("database:")
-                              else line for line in config.splitlines()) + "\n")
         d.start()
         session = d.start_session("test/prompt-last")
         d.wait_for(session, lambda s: s["prompt"] is not None, "the last prompt", 60)

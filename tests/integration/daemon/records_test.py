@@ -238,17 +238,7 @@ def fill(path):
 
 
 def on_tmpfs(d):
-    mount = os.path.join(d.dir, "journal-fs")
-    os.makedirs(mount)
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8m", "tmpfs", mount],
-                      capture_output=True).returncode != 0:
-        return None
-    d.database = os.path.join(mount, "journal.sqlite")
-    text = read(d.config, "r")
-    with open(d.config, "w") as f:
-        f.write("\n".join(f"database: {d.database}" if line.startswith("database:")
-                          else line for line in text.splitlines()) + "\n")
-    return mount
+    return d.journal_on_tmpfs()  # daemon_harness.py: shared with hostile_test.py
 
 
 def test_disk_full(build, source):

@@ -210,6 +210,7 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         TokenListRequest{},
         TokenRevokeRequest{"wall"},
         ReanalyseRequest{"s", "Li Wei"},
+        PreflightRequest{"sim", "clause7/full"},
     };
     int n = 0;
     for (const auto& command : commands) {

@@ -87,6 +87,8 @@ log: { level: info, sink: file, file: gyrocald.log, max_size_mb: 10, max_files: 
 sim_speed: 0
 suspenders: { settle_s: 300 }
 watchdog_stall_s: 120
+preflight_before_start: true
+environment_sample_s: 60
 subscriber_queue_kib: 1024
 clients: { max_connections: 64 }
 http:

@@ -48,7 +48,14 @@ struct DaemonConfig {
     double sim_speed =
         0.0;  // simulated stations' pace: station s per real s; 0 as fast as possible
     session::SuspenderLimits suspenders;
-    double watchdog_stall_s = 120.0;  // a session thread silent this long stops the watchdog pings
+    double watchdog_stall_s = 120.0;
+    // Issue 24 item 5 (docs/operating.md "Before a night"): `start` makes the preflight's
+    // checks and refuses on a failure unless the request gives an override reason.
+    bool preflight_before_start = true;
+    // The environment history's period: one sample of each station's sensor this often,
+    // kept 24 h in the journal's folder (environment/STATION.history).
+    double environment_sample_s =
+        60.0;  // a session thread silent this long stops the watchdog pings
     std::size_t subscriber_queue_bytes = 1 << 20;  // a subscriber further behind is dropped
     ClientLimits clients;
     // `laboratory: FILE`: who issues the certificates (docs/certificate.md "Laboratory file"), read

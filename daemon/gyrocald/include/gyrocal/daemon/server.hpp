@@ -35,6 +35,8 @@
 #include "gyrocal/daemon/station_probe.hpp"
 #include "gyrocal/daemon/watchdog.hpp"
 #include "gyrocal/journal/journal.hpp"
+#include "gyrocal/preflight/checks.hpp"
+#include "gyrocal/preflight/history.hpp"
 #include "gyrocal/session/session.hpp"
 #include "gyrocal/station/station.hpp"
 #include "gyrocal/tokens/token_store.hpp"
@@ -119,6 +121,17 @@ class Server {
     // ---- reanalyse_verb.cpp: the same, for a session's results and draft (issue 30 item 4) ----
     std::optional<std::string> reanalyse(const control::Json& id,
                                          const control::ReanalyseRequest& r, ReplyFn done);
+    // ---- preflight_verb.cpp: the checks before a night, and the environment history ----
+    std::optional<std::string> preflight(const control::Json& id,
+                                         const control::PreflightRequest& r, ReplyFn done);
+    // On the compile worker: the checks of `plan` on `parsed`, with the history given.
+    preflight::Report run_checks(const station::Station& parsed, const std::string& station,
+                                 const engine::Plan& plan,
+                                 const std::vector<preflight::EnvironmentSample>& history);
+    // From tick(): a sample of each station's sensor every environment_sample_s.
+    void sample_environment();
+    preflight::EnvironmentHistory& history(const std::string& station);
+    std::filesystem::path history_file(const std::string& station) const;
     // ---- event_fanout.cpp ----
     // A socket client's `subscribe`: its events from now on (of one session, or all).
     std::string subscribe_client(Client& c, const control::Json& id,
@@ -167,8 +180,13 @@ class Server {
     std::chrono::steady_clock::time_point last_journal_check_{};
     Watchdog watchdog_;
     bool stopping_ = false;
-    double started_unix_s_ = 0.0;             // for the metrics' start time
-    std::unique_ptr<alerts::Alerts> alerts_;  // when `alerts:` is set (docs/console.md "Alerts")
+    double started_unix_s_ = 0.0;  // for the metrics' start time
+    std::unique_ptr<alerts::Alerts> alerts_;
+    // The stations' environment histories (preflight_verb.cpp), loaded on first use.
+    std::map<std::string, std::unique_ptr<preflight::EnvironmentHistory>> histories_;
+    std::chrono::steady_clock::time_point last_environment_sample_{};
+    std::size_t sampling_ = 0;  // sensor reads posted to the compile worker, not yet back  // when
+                                // `alerts:` is set (docs/console.md "Alerts")
 };
 
 }  // namespace gyrocal::daemon

@@ -30,6 +30,8 @@
 //   token_revoke name: string
 //   reanalyse    session, operator: string (issue 30 item 4: the results and the draft
 //                certificate made again from the journal's record)
+//   preflight    station, procedure: string (issue 24 item 5: the checks before a night, with
+//                the environment history the daemon keeps; docs/operating.md "Before a night")
 //
 // A control verb's "operator" names who asks, and is required; the daemon refuses the request
 // (forbidden) when it is not the session's operator.
@@ -76,13 +78,14 @@ enum class Verb {
     token_list,
     token_revoke,
     reanalyse,
+    preflight,
 };
 
-inline constexpr std::array<Verb, 17> kVerbs{
-    Verb::start,        Verb::status,    Verb::pause, Verb::resume,       Verb::abort,
-    Verb::confirm,      Verb::list,      Verb::show,  Verb::results,      Verb::certificate,
-    Verb::subscribe,    Verb::verify,    Verb::issue, Verb::token_create, Verb::token_list,
-    Verb::token_revoke, Verb::reanalyse,
+inline constexpr std::array<Verb, 18> kVerbs{
+    Verb::start,        Verb::status,    Verb::pause,     Verb::resume,       Verb::abort,
+    Verb::confirm,      Verb::list,      Verb::show,      Verb::results,      Verb::certificate,
+    Verb::subscribe,    Verb::verify,    Verb::issue,     Verb::token_create, Verb::token_list,
+    Verb::token_revoke, Verb::reanalyse, Verb::preflight,
 };
 
 std::string_view to_string(Verb verb);
@@ -192,12 +195,20 @@ struct ReanalyseRequest {
     bool operator==(const ReanalyseRequest&) const = default;
 };
 
+// The checks `start` makes, asked ahead (issue 24 item 5): the station's name and the
+// procedure as `start` takes them.
+struct PreflightRequest {
+    std::string station;
+    std::string procedure;
+    bool operator==(const PreflightRequest&) const = default;
+};
+
 // Alternatives in the order of Verb.
 using Command =
     std::variant<StartRequest, StatusRequest, PauseRequest, ResumeRequest, AbortRequest,
                  ConfirmRequest, ListRequest, ShowRequest, ResultsRequest, CertificateRequest,
                  SubscribeRequest, VerifyRequest, IssueRequest, TokenCreateRequest,
-                 TokenListRequest, TokenRevokeRequest, ReanalyseRequest>;
+                 TokenListRequest, TokenRevokeRequest, ReanalyseRequest, PreflightRequest>;
 
 Verb verb_of(const Command& command);
 
