@@ -360,7 +360,7 @@ TEST(DecodeRequest, UnknownVerbListsTheKnownOnes) {
     EXPECT_EQ(error.message,
               "unknown verb 'calibrate-everything' (known: start, status, pause, resume, abort, "
               "confirm, list, show, results, certificate, subscribe, verify, issue, token_create, "
-              "token_list, token_revoke, reanalyse)");
+              "token_list, token_revoke, reanalyse, preflight)");
 }
 
 TEST(DecodeRequest, MissingFieldIsNamedWithItsType) {
