@@ -797,6 +797,13 @@ void Session::on_suspension(const std::string& at) {
     }
     why += " (" + at + " is redone)";
     event(journal::EventKind::suspend, why);
+    // A declared deviation of the session (issue 24 item 6, found by the night rehearsal): the
+    // results and the certificate state each suspension, what held it and the run redone,
+    // not only the journal's events. Journalled now, so a restart keeps it.
+    char when[32];
+    std::snprintf(when, sizeof when, "%.0f", station_now());
+    (void)journal_->append_flag(
+        id(), analysis::Flag{"suspended", "at station time " + std::string{when} + " s: " + why});
     set_state(journal::SessionState::suspended, why);
     if (!wait_suspended()) {
         return;  // shutdown or abort: handled at the top of the loop

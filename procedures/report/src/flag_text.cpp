@@ -35,6 +35,8 @@ constexpr Title kTitles[] = {
     {"bs_readings", "零位漂移读数", "zero-drift readings"},
     {"r_repeats", "重复测量次数不足", "fewer repeats than 7.5 asks"},
     {"station_flag", "测量站标记", "flagged by the station"},
+    // The session suspended (a laboratory condition, a lost link) and redid the run.
+    {"suspended", "测量中断，该组测量重做", "suspended; the run was redone"},
 };
 
 // "/a/b/clause7/e.yaml:29:11: rest" → {"e.yaml", 29, "rest"}; nullopt when it does not start
