@@ -160,6 +160,11 @@ _/etc/gyrocal/stations/\*.yaml_
 _/var/lib/gyrocald/journal.sqlite_
 	The journal; _journal.sqlite.lock_ and _journal.sqlite.id_ (its identity) beside it.
 
+_/var/lib/gyrocald/environment/STATION.history_
+	Each station's environment history, one "UNIX_S TEMPERATURE_C HUMIDITY_PCT" line every
+	*environment_sample_s*, kept 24 h and reloaded on a restart; not in the journal's chain.
+	The soak check of *gyrocal preflight* and *start* reads it (clause 6.2's 4 h).
+
 _/run/gyrocald/gyrocald.sock_
 	The control socket.
 

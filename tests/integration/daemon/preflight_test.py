@@ -110,8 +110,19 @@ def main():
         session = d.start_session("clause7/full")
         overrides = d.events(session, "override")
         check(not overrides, f"override events {overrides}")
+        # gyrocald keeps the history while the session runs (environment_sample_s: 1 here):
+        # from the session's own readings, once it has read the laboratory past the prompt.
+        d.cli("confirm", session)
+        began = time.time()
+        d.wait_for(session, lambda s: s["environment"] is not None, "a laboratory reading", 30)
+        time.sleep(3.0)
+        check(d.status(session)["state"] in ("running", "suspended"), "the session ended early")
+        with open(os.path.join(os.path.dirname(d.database), "environment", "sim.history")) as f:
+            during = [l for l in f if float(l.split()[0]) > began]
+        check(len(during) >= 2, f"history lines while the session ran: {during}")
         d.cli("abort", session)
-    case(build, source, "good", lambda d: seed_history(d), good)
+    case(build, source, "good", lambda d: seed_history(d), good, speed=20,
+         extra_config="environment_sample_s: 1\n")
 
     # ---- an overdue standard: the turntable due before the planned end (today) ----
     def overdue(d):
