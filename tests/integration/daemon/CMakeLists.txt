@@ -22,6 +22,10 @@ foreach(check excursion link)
     gyrocal_daemon_test(night.${check} night_test.py ${check})
     gyrocal_test_timeout(300 daemon.night.${check})
 endforeach()
+# Issue 24 item 6: the night rehearsal, the full campaign with three cables pulled, an
+# excursion and a kill -9, against an undisturbed run (two campaigns at 1500x).
+gyrocal_daemon_test(night.rehearsal rehearsal_test.py)
+gyrocal_test_timeout(300 daemon.night.rehearsal)
 # Issue 24 item 5: gyrocal preflight, each failure in its line, a pass after the soak.
 gyrocal_daemon_test(preflight preflight_test.py)
 gyrocal_test_timeout(180 daemon.preflight)
