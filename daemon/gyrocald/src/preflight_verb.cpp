@@ -29,8 +29,7 @@ namespace {
 
 constexpr double kHistoryKeepS = 24.0 * 3600.0;
 
-}  // namespace
-
+// The reply's body: `passed` and the checks, in the order made.
 Json preflight_json(const preflight::Report& report) {
     Json checks = Json::array();
     for (const auto& l : report.lines) {
@@ -39,6 +38,8 @@ Json preflight_json(const preflight::Report& report) {
     }
     return Json{{"passed", report.passed()}, {"checks", std::move(checks)}};
 }
+
+}  // namespace
 
 std::filesystem::path Server::history_file(const std::string& station) const {
     return config_.database.parent_path() / "environment" / (station + ".history");
