@@ -37,6 +37,7 @@ const std::vector<CommandOption> kCommands{
     {"show", "--json"},           {"results", "--json"},     {"certificate", "--xml"},
     {"export", "--out"},          {"subscribe", "SESSION"},  {"verify", "--journal"},
     {"issue", "--signatory"},     {"help", "COMMAND"},       {"version", "--help"},
+    {"preflight", "--local"},
 };
 
 TEST(Cli11, EveryCommandHasHelp) {
