@@ -41,6 +41,7 @@ const std::vector<CommandOption> kCommands{
     {"export", "--out"},          {"subscribe", "SESSION"},
     {"verify", "--journal"},      {"issue", "--signatory"},
     {"help", "COMMAND"},          {"version", "--help"},
+    {"preflight", "--local"},
 };
 
 TEST(Cli11, EveryCommandHasHelp) {
