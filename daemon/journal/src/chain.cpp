@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "gyrocal/api/sha256.hpp"
+#include "signing.hpp"
 
 namespace gyrocal::journal {
 
@@ -41,6 +42,8 @@ std::string_view to_string(ChainReport::Problem problem) {
             return "added";
         case ChainReport::Problem::head_mismatch:
             return "head mismatch";
+        case ChainReport::Problem::signature:
+            return "signature fails";
     }
     return "?";
 }
@@ -60,14 +63,28 @@ std::string ChainReport::describe() const {
         if (discards.size() > kListed) {
             line += ", …";
         }
-        return line;
+        // Issue 30 item 2: which key was trusted, and where the signatures begin; a chain
+        // without them is never called signed.
+        if (!signed_from) {
+            return line + "; unsigned (no head is signed)";
+        }
+        line += *signed_from > 0 ? "; unsigned before chain " + std::to_string(*signed_from) +
+                                       ", signed from it on"
+                                 : std::string{"; signed"};
+        line += " (" + std::to_string(signed_heads) + " heads) by ";
+        for (std::size_t i = 0; i < signing_keys.size(); ++i) {
+            line += (i == 0 ? "" : ", ") + grouped_fingerprint(signing_keys[i]);
+        }
+        return line + (trusted_given ? ", the key given" : ", as recorded in the journal");
     }
     const auto& b = *first_bad;
-    std::string where =
-        b.chain_seq ? (b.table == "sessions" && b.problem == Problem::head_mismatch ? "chain head "
-                                                                                    : "chain ") +
-                          std::to_string(*b.chain_seq)
-                    : std::string{"no chain"};
+    std::string where = b.chain_seq
+                            ? ((b.table == "sessions" && b.problem == Problem::head_mismatch) ||
+                                       b.problem == Problem::signature
+                                   ? "chain head "
+                                   : "chain ") +
+                                  std::to_string(*b.chain_seq)
+                            : std::string{"no chain"};
     return b.table + " row " + b.key + " (" + where + "): " + std::string{to_string(b.problem)} +
            ": " + b.detail;
 }
@@ -133,6 +150,7 @@ void start_chain(sqlite3* db, const std::filesystem::path& path, std::string_vie
                 "WHERE id = ?");
     s.text(1, *genesis).text(2, *genesis).text(3, id);
     s.run();
+    note_head_moved(db, id);
 }
 
 void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,
@@ -178,6 +196,7 @@ void link_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex ta
                 "UPDATE sessions SET chain_head_seq = ?, chain_head_hash = ? WHERE id = ?");
     s.integer(1, seq).text(2, hash).text(3, session_id);
     s.run();
+    note_head_moved(db, session_id);
 }
 
 void tombstone_row(sqlite3* db, const std::filesystem::path& path, ChainTableIndex table,

@@ -1,6 +1,6 @@
 #pragma once
-// The session's hash chain (issue 12, ISO/IEC 17025 7.5; docs/daemon.md "The journal's chain"), private
-// to daemon/journal: which tables are chained and how their rows are encoded, link 0 (the
+// The session's hash chain (issue 12, ISO/IEC 17025 7.5; docs/daemon.md "The journal's chain"),
+// private to daemon/journal: which tables are chained and how their rows are encoded, link 0 (the
 // session's identity), linking a row as it is written, and recomputing the whole chain
 // (Journal::verify). Called inside the transaction (or read snapshot) of the Journal member that
 // uses them, on that Journal's thread.
@@ -101,7 +101,9 @@ void tombstone_row(sqlite3* db, const std::filesystem::path& path, ChainTableInd
                    std::int64_t rowid, std::string_view session_id, std::string_view reason);
 
 // Recomputes the session's chain inside one read snapshot (Journal::verify).
+// Each signed head is checked as its seq is reached (signing.hpp check_head), with `trusted`
+// when given.
 ChainReport verify_chain(sqlite3* db, const std::filesystem::path& path,
-                         std::string_view session_id);
+                         std::string_view session_id, const std::optional<PublicKey>& trusted);
 
 }  // namespace gyrocal::journal::detail

@@ -551,8 +551,9 @@ Result<IssuedCertificate> Journal::store_issued(const IssuedCertificate& c) {
     });
 }
 
-Result<ChainReport> Journal::verify(std::string_view session_id) const {
-    return guard([&] { return verify_chain(db_.get(), path_, session_id); });
+Result<ChainReport> Journal::verify(std::string_view session_id,
+                                    const std::optional<PublicKey>& trusted) const {
+    return guard([&] { return verify_chain(db_.get(), path_, session_id, trusted); });
 }
 
 }  // namespace gyrocal::journal

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "chain.hpp"
+#include "signing.hpp"
 #include "sqlite.hpp"
 
 namespace gyrocal::journal::detail {
@@ -234,7 +235,29 @@ DROP TABLE chain_discarded;
 ALTER TABLE chain_discarded_v5 RENAME TO chain_discarded;
 CREATE INDEX chain_discarded_by_session ON chain_discarded (session_id, id);
 )sql";
-static_assert(kSchemaVersion == 5, "add the migration to the new version");
+// Version 6 (issue 30 item 2): every chain head the journal commits is signed with the
+// station's Ed25519 key (kept outside the journal); the signature is stored beside the head it
+// signs, and the public key once, so verify needs the journal alone and names the key each head
+// was signed with (a laboratory that rotates its key keeps verifying older heads). Journal::open
+// then signs each session's head as it stands, when a key is installed: the links before it were
+// committed unsigned, and verify says so.
+constexpr const char* kMigrationV6 = R"sql(
+CREATE TABLE station_keys (
+    fingerprint TEXT PRIMARY KEY NOT NULL,  -- SHA-256 hex of the raw public key
+    public_key  BLOB NOT NULL,              -- the raw Ed25519 public key, 32 bytes
+    recorded_at TEXT NOT NULL
+);
+CREATE TABLE chain_heads (
+    session_id      TEXT NOT NULL REFERENCES sessions (id),
+    head_seq        INTEGER NOT NULL,
+    head_hash       TEXT NOT NULL,
+    key_fingerprint TEXT NOT NULL,
+    signature       BLOB NOT NULL,  -- Ed25519 over head_message(session_id, head_seq, head_hash)
+    signed_at       TEXT NOT NULL,
+    PRIMARY KEY (session_id, head_seq)
+);
+)sql";
+static_assert(kSchemaVersion >= 6, "add the migration to the new version");
 
 // The migration to 4 links every session's old rows in the order they were written: by time
 // (events' wall_time, readings' host_time, runs' committed_at; a run's flags and device
@@ -318,6 +341,15 @@ void link_old_tombstones(sqlite3* db, const std::filesystem::path& path) {
     }
 }
 
+// The migration to 6 signs each session's head as it stands (at the commit of the migration,
+// when a station key is installed).
+void sign_every_head(sqlite3* db, const std::filesystem::path& path) {
+    Statement s(db, path, "SELECT id FROM sessions");
+    while (s.step()) {
+        note_head_moved(db, s.column_text(0));
+    }
+}
+
 }  // namespace
 
 void create_or_migrate(sqlite3* db, const std::filesystem::path& path) {
@@ -346,6 +378,13 @@ void create_or_migrate(sqlite3* db, const std::filesystem::path& path) {
         exec(db, path, kMigrationV5);
         link_old_tombstones(db, path);
         exec(db, path, "PRAGMA user_version = 5");
+        current = 5;
+    }
+    if (current == 5) {
+        exec(db, path, kMigrationV6);
+        sign_every_head(db, path);
+        exec(db, path, "PRAGMA user_version = 6");
+        current = 6;
     }
     tx.commit();
 }

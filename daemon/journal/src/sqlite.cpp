@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "gyrocal/journal/latency_histogram.hpp"
+#include "signing.hpp"
 
 namespace gyrocal::journal::detail {
 
@@ -188,10 +189,14 @@ Transaction::Transaction(sqlite3* db, const std::filesystem::path& path, const J
 Transaction::~Transaction() {
     if (active_) {
         sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        forget_moved_heads(db_);
     }
 }
 
 void Transaction::commit() {
+    // Issue 30 item 2: every head this transaction moved is signed inside it, so no head is
+    // ever committed without its signature (one Ed25519 signature per moved head).
+    sign_moved_heads(db_, *path_);
     exec(db_, *path_, "COMMIT");
     active_ = false;
     commit_latency_histogram().observe(std::chrono::steady_clock::now() - begun_);

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "chain.hpp"
+#include "signing.hpp"
 
 namespace gyrocal::journal::detail {
 
@@ -44,9 +45,11 @@ struct StoredLink {
 
 class Verifier {
   public:
-    Verifier(sqlite3* db, const std::filesystem::path& path, std::string_view session_id)
-        : db_(db), path_(path), session_(session_id) {
+    Verifier(sqlite3* db, const std::filesystem::path& path, std::string_view session_id,
+             const std::optional<PublicKey>& trusted)
+        : db_(db), path_(path), session_(session_id), trusted_(trusted) {
         report_.session_id = session_;
+        report_.trusted_given = trusted.has_value();
     }
 
     ChainReport run();
@@ -87,11 +90,15 @@ class Verifier {
 
     void collect();
     std::optional<ChainReport> walk();
+    std::optional<ChainReport> check_signed_head(std::int64_t seq, const std::string& hash);
+    std::optional<ChainReport> check_last_head();
     std::optional<ChainReport> check_discard(const Tombstone& t);
 
     sqlite3* db_;
     const std::filesystem::path& path_;
     std::string session_;
+    std::optional<PublicKey> trusted_;
+    std::map<std::int64_t, SignedHead> heads_;
     ChainReport report_;
     std::string genesis_;
     std::int64_t head_seq_ = 0;
@@ -188,6 +195,9 @@ void Verifier::collect() {
 std::optional<ChainReport> Verifier::walk() {
     std::string previous = genesis_;
     std::int64_t expected = 1;
+    if (auto r = check_signed_head(0, previous)) {
+        return r;
+    }
     const auto matches = [&](const StoredLink& l) {
         // A place whose content was not kept (schema 4) is taken at its stored hash.
         return l.hash && (!l.bytes || chain_link(previous, *l.bytes) == *l.hash);
@@ -235,12 +245,64 @@ std::optional<ChainReport> Verifier::walk() {
                             "a second row with chain " + std::to_string(other.seq));
         }
         previous = *links_[good].hash;
+        if (auto r = check_signed_head(l.seq, previous)) {
+            return r;
+        }
         ++expected;
         ++report_.rows;
         i = end;
     }
     last_seq_ = expected - 1;
     last_hash_ = previous;
+    return std::nullopt;
+}
+
+// Issue 30 item 2: the head signed at `seq`, if any, checked against the chain's own hash
+// there. A forger who rewrites a row and recomputes every hash without the key is named at the
+// first signed head at or after the row: its signature holds the hash the chain had.
+std::optional<ChainReport> Verifier::check_signed_head(std::int64_t seq, const std::string& hash) {
+    const auto found = heads_.find(seq);
+    if (found == heads_.end()) {
+        return std::nullopt;
+    }
+    const SignedHead& h = found->second;
+    if (const std::string why = check_head(session_, h, hash, trusted_); !why.empty()) {
+        return bad("chain_heads", seq, "'" + session_ + "'", seq, ChainReport::Problem::signature,
+                   why);
+    }
+    if (!report_.signed_from) {
+        report_.signed_from = seq;
+    }
+    ++report_.signed_heads;
+    if (std::find(report_.signing_keys.begin(), report_.signing_keys.end(), h.fingerprint) ==
+        report_.signing_keys.end()) {
+        report_.signing_keys.push_back(h.fingerprint);
+    }
+    return std::nullopt;
+}
+
+// Once any head is signed, every later one is: the session's head must be signed too, and no
+// signed head may lie beyond it (links removed from the end, or heads made up).
+std::optional<ChainReport> Verifier::check_last_head() {
+    if (heads_.empty()) {
+        return std::nullopt;
+    }
+    const SignedHead& last = heads_.rbegin()->second;
+    if (last.seq > head_seq_) {
+        return bad("chain_heads", last.seq, "'" + session_ + "'", last.seq,
+                   ChainReport::Problem::signature,
+                   "a head signed at chain " + std::to_string(last.seq) +
+                       " lies beyond the session's head (chain " + std::to_string(head_seq_) +
+                       "): the links after it were removed");
+    }
+    if (last.seq < head_seq_) {
+        return bad("chain_heads", head_seq_, "'" + session_ + "'", head_seq_,
+                   ChainReport::Problem::signature,
+                   "the session's head is not signed; the last signed head is chain " +
+                       std::to_string(last.seq) +
+                       ", so the links after it were added without "
+                       "the station key");
+    }
     return std::nullopt;
 }
 
@@ -310,6 +372,7 @@ ChainReport Verifier::run() {
                    "its identity (files, snapshots, instrument, customer, laboratory) no "
                    "longer matches the start of its chain");
     }
+    heads_ = signed_heads(db_, path_, session_);
     collect();
     if (auto r = walk()) {
         return *r;
@@ -346,15 +409,18 @@ ChainReport Verifier::run() {
                        : "the session's head hash is not chain " + std::to_string(last_seq_) + "'s",
                    head_seq_);
     }
+    if (auto r = check_last_head()) {
+        return *r;
+    }
     return report_;
 }
 
 }  // namespace
 
 ChainReport verify_chain(sqlite3* db, const std::filesystem::path& path,
-                         std::string_view session_id) {
+                         std::string_view session_id, const std::optional<PublicKey>& trusted) {
     const ReadSnapshot snapshot(db, path);
-    return Verifier(db, path, session_id).run();
+    return Verifier(db, path, session_id, trusted).run();
 }
 
 }  // namespace gyrocal::journal::detail

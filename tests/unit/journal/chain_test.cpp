@@ -103,7 +103,8 @@ TEST(JournalChain, IsIntactAfterASessionWithEveryKindOfRow) {
     const auto r = verify_ok(j, "s1");
     EXPECT_TRUE(r.ok()) << r.describe();
     EXPECT_EQ(r.rows, kLinks);
-    EXPECT_EQ(r.describe(), "journal chain of session s1: 15 rows, intact");
+    EXPECT_EQ(r.describe(),
+              "journal chain of session s1: 15 rows, intact; unsigned (no head is signed)");
     EXPECT_TRUE(verify_ok(j, "s2").ok());
     EXPECT_FALSE(j.verify("nobody").ok());
 }

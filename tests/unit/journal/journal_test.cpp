@@ -38,7 +38,7 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     auto j = open_ok(path);
     EXPECT_TRUE(std::filesystem::exists(path));
     EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 6);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);  // FULL
 
@@ -129,7 +129,7 @@ TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
         sqlite3_close(db);
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 6);
     const auto readings = j.readings("old");
     ASSERT_TRUE(readings.ok()) << readings.error().describe();
     ASSERT_EQ(readings.value().size(), 1U);
@@ -204,7 +204,7 @@ TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
         expect_ok(j.create_session(make_session("s1")));
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 6);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);
     const auto s = j.session("s1");

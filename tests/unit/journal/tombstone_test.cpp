@@ -2,7 +2,8 @@
 // chain, its tombstone a link of its own whose hash covers what was discarded and why, so a row
 // deleted behind the journal's back is always named by verify, whatever tombstone a forger makes
 // up for it. The canonical bytes and the hashes a forger (or this test) computes are worked out
-// here from docs/daemon.md "The journal's chain", through SQLite directly, not by the journal's code.
+// here from docs/daemon.md "The journal's chain", through SQLite directly, not by the journal's
+// code.
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -253,7 +254,7 @@ TEST(JournalTombstone, ADiscardedReadingKeepsItsPlaceAndItsTombstoneIsALink) {
     EXPECT_TRUE(r.discards[0].content_kept);
     EXPECT_EQ(r.describe(),
               "journal chain of session s1: 8 rows, intact; 2 discarded: readings row 1 (chain "
-              "1), readings row 2 (chain 3)");
+              "1), readings row 2 (chain 3); unsigned (no head is signed)");
 
     // Editing what the tombstone keeps, or its reason, is found.
     tamper(path, "UPDATE chain_discarded SET reason = 'operator request' WHERE id = 2");
@@ -322,7 +323,7 @@ TEST(JournalTombstone, AJournalOfSchemaFourOpensAndVerifiesWithItsDiscardsNamed)
     EXPECT_NE(ro.error().message.find("schema version 4 is older"), std::string::npos);
 
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 6);
     const auto r = verify_ok(j, "v4");
     ASSERT_TRUE(r.ok()) << r.describe();
     EXPECT_EQ(r.rows, 15);
@@ -332,9 +333,11 @@ TEST(JournalTombstone, AJournalOfSchemaFourOpensAndVerifiesWithItsDiscardsNamed)
     EXPECT_EQ(r.discards[1].chain_seq, 3);
     EXPECT_EQ(r.discards[1].tombstone_seq, 15);
     EXPECT_FALSE(r.discards[0].content_kept);
-    EXPECT_EQ(r.describe(),
-              "journal chain of session v4: 15 rows, intact; 2 discarded: readings row 1 (chain "
-              "2, content not kept), readings row 2 (chain 3, content not kept)");
+    EXPECT_EQ(
+        r.describe(),
+        "journal chain of session v4: 15 rows, intact; 2 discarded: readings row 1 (chain "
+        "2, content not kept), readings row 2 (chain 3, content not kept); unsigned (no head is "
+        "signed)");
     EXPECT_EQ(query_text(path, "SELECT chain_head_seq FROM sessions WHERE id = 'v4'"), "15");
     EXPECT_EQ(j.readings("v4").value().size(), 3U);  // r0's two redone, r1's one
     // The migrated journal takes new rows on its chain, and an old tombstone cannot be edited.

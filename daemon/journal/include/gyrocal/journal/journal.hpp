@@ -33,6 +33,7 @@
 #include "gyrocal/api/device.hpp"
 #include "gyrocal/api/result.hpp"
 #include "gyrocal/journal/latency_histogram.hpp"
+#include "gyrocal/journal/station_key.hpp"
 
 struct sqlite3;
 
@@ -41,8 +42,9 @@ namespace gyrocal::journal {
 // PRAGMA user_version of the schema this program writes.
 // 1: release 0.1; 2 adds run end times, flags, conditions; 3 adds each run's device statistics;
 // 4 adds the hash chain per session, the issued certificates and the session's customer,
-// laboratory, overrides and language; 5 makes a discarded row's tombstone a link of the chain.
-inline constexpr int kSchemaVersion = 5;
+// laboratory, overrides and language; 5 makes a discarded row's tombstone a link of the chain;
+// 6 signs every chain head with the station's key (chain_heads, station_keys).
+inline constexpr int kSchemaVersion = 6;
 
 enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
 std::string_view to_string(SessionState state);
@@ -200,6 +202,7 @@ struct ChainReport {
         removed,        // a gap: chain `missing_seq` is not there before this row
         added,          // a row without a valid link, a duplicate seq, or a seq beyond the head
         head_mismatch,  // the session's head names a link the rows do not end with
+        signature,      // a signed head whose signature fails, or that is not the chain's head
     };
     struct BadRow {
         std::string table;       // "readings", …; "sessions" for link 0 and the head
@@ -224,6 +227,14 @@ struct ChainReport {
     std::int64_t discarded = 0;     // places of discarded rows, accepted by their tombstone
     std::vector<Discard> discards;  // those rows, by chain_seq
     std::optional<BadRow> first_bad;
+    // Signed heads (schema 6, issue 30 item 2): how many were checked, the first one's seq
+    // (nullopt: no head is signed, the chain is intact but unsigned), the keys that signed them
+    // (fingerprints, in the order first used) and which key was trusted: the one given out of
+    // band (trusted_given) or each head's as the journal records it.
+    std::int64_t signed_heads = 0;
+    std::optional<std::int64_t> signed_from;
+    std::vector<std::string> signing_keys;
+    bool trusted_given = false;
 
     bool ok() const { return !first_bad.has_value(); }
     // One line for an operator: "journal chain of session S: N rows, intact", with
@@ -385,7 +396,10 @@ class Journal {
     Result<std::optional<IssuedCertificate>> current_issued(std::string_view session_id) const;
 
     // Recomputes the session's hash chain; Errc::invalid_state for an unknown session.
-    Result<ChainReport> verify(std::string_view session_id) const;
+    // With `trusted` (gyrocal verify --public-key), every signed head must be that key's: a head
+    // the journal records as another key's is named; without it, each head's recorded key.
+    Result<ChainReport> verify(std::string_view session_id,
+                               const std::optional<PublicKey>& trusted = std::nullopt) const;
 
   private:
     struct Closer {
