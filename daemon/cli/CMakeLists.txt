@@ -8,6 +8,7 @@ add_library(gyrocal_cli
     src/completion.cpp
     src/control_commands.cpp
     src/drivers_command.cpp
+    src/key_command.cpp
     src/export_command.cpp
     src/query_commands.cpp
     src/run_command.cpp

@@ -131,6 +131,7 @@ class Definitions {
     CLI::App* subcommand(CLI::App& parent, const std::string& name, const std::string& summary,
                          Action action);
     void token_commands();
+    void key_commands();
     void offline_commands();
     void daemon_commands();
     void control_verb(const std::string& verb, const std::string& description);
@@ -160,6 +161,8 @@ class Definitions {
     TokenArgs token_create_;
     bool token_list_json_ = false;
     std::string token_revoke_;
+    KeyArgs key_create_;
+    KeyArgs key_show_;
     std::optional<std::string> help_command_;
     std::string shell_;
 };
@@ -529,9 +532,37 @@ void Definitions::daemon_commands() {
     add_optional(*verify, "--journal", verify_.journal,
                  "read the SQLite journal itself (no daemon)")
         ->type_name("PATH");
+    add_optional(*verify, "--public-key", verify_.public_key,
+                 "check every signed head with this station public key (PEM; with --journal)")
+        ->type_name("FILE");
     add_json(*verify, verify_.json);
 
     token_commands();
+    key_commands();
+}
+
+// The station key (docs/certificate.md "The records' integrity"), here, no daemon.
+void Definitions::key_commands() {
+    CLI::App* key =
+        app_.add_subcommand("key", "the station key that signs the journal: create, show");
+    key->group(kOffline);
+    key->footer(
+        "create makes an Ed25519 key pair: the private key (mode 0600, never overwritten)\n"
+        "and FILE.pub beside it. show prints the fingerprint every certificate carries.");
+    key->require_subcommand(1, 1);
+    CLI::App* create =
+        subcommand(*key, "create", "make the station key pair",
+                   [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
+                       return key_create_command(key_create_, out, err);
+                   });
+    add_text(*create, "--out", key_create_.file,
+             "the private key's file (default /var/lib/gyrocald/station-key.pem)");
+    CLI::App* show = subcommand(*key, "show", "print the station key's fingerprint",
+                                [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
+                                    return key_show_command(key_show_, out, err);
+                                });
+    add_text(*show, "KEY", key_show_.file,
+             "the key (or its .pub; default /var/lib/gyrocald/station-key.pem)");
 }
 
 void Definitions::control_verb(const std::string& verb, const std::string& description) {

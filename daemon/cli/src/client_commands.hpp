@@ -90,8 +90,18 @@ struct ExportArgs {
 struct VerifyArgs {
     std::string session;
     std::optional<std::string> journal;  // read the SQLite file itself, no daemon
+    // The station's public key given out of band (issue 30 item 2): every signed head must be
+    // its; needs --journal.
+    std::optional<std::string> public_key;
     bool json = false;
 };
+
+// key create, key show (issue 30 item 2)
+struct KeyArgs {
+    std::string file = "/var/lib/gyrocald/station-key.pem";  // the private key; `.pub` beside it
+};
+int key_create_command(const KeyArgs& a, std::ostream& out, std::ostream& err);
+int key_show_command(const KeyArgs& a, std::ostream& out, std::ostream& err);
 
 // token create
 struct TokenArgs {

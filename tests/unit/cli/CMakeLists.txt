@@ -5,8 +5,9 @@ gyrocal_add_test(cli_test LABEL unit
         client_commands_test.cpp
         client_connection_test.cpp
         fake_daemon.cpp
+        key_command_test.cpp
         validate_command_test.cpp
-    LIBS gyrocal::cli nlohmann_json::nlohmann_json)
+    LIBS gyrocal::cli gyrocal::journal nlohmann_json::nlohmann_json OpenSSL::Crypto SQLite::SQLite3)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(cli_test PRIVATE GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
 add_dependencies(cli_test gyrocal_plugin_sim gyrocal_plugin_serial)

@@ -37,6 +37,7 @@ expect "--journal --json" gyrocal verify s-1 --j
 expect "" gyrocal run --operator A
 # A command with commands under it (docs/console.md "Tokens") completes their names, right after it.
 expect "create" gyrocal token cr
+expect "create" gyrocal key cr
 expect "list" gyrocal --socket /tmp/s token l
 expect "" gyrocal token revoke l
 # A FILE option's value completes file names.
