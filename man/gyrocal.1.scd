@@ -14,6 +14,8 @@ gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
 
 *gyrocal* *drivers* [*--plugins* _DIR_]
 
+*gyrocal* *key* *create* [*--out* _FILE_] | *show* [_FILE_]
+
 *gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
 
 *gyrocal* *help* | *--help* | *version* | *--version*
@@ -122,6 +124,18 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	(*run*, *validate*, *drivers*) The folder of the driver plugins _gyrocal-\*.so_, in place
 	of the default (see *ENVIRONMENT*).
 
+*key create* [*--out* _FILE_]
+	Makes the station's Ed25519 key pair, which signs every chain head of the journal
+	(*gyrocald.yaml*(5), *station_key*): the private key in _FILE_ (default
+	_/var/lib/gyrocald/station-key.pem_), mode 0600, and its public key in _FILE.pub_.
+	Never overwrites a key: an existing _FILE_ or _FILE.pub_ is an error. Prints the
+	fingerprint.
+
+*key show* [_FILE_]
+	Prints the key's fingerprint, *SHA256:* and the SHA-256 of the raw public key in eight
+	groups of eight hex digits: what each certificate and DCC carries. Reads _FILE.pub_
+	when it is there (no access to the private key needed), else _FILE_.
+
 # DAEMON COMMANDS
 
 *start* *--station* _NAME_ *--procedure* _PATH_ *--instrument-model* _M_ *--instrument-serial* _S_ *--operator* _O_ [*--unattended*] [*--manufacturer* _M_] [*--customer* _C_] [*--customer-address* _A_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_] [*--json*]
@@ -195,10 +209,15 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	the number is printed alone on standard output. A second issue is refused; a correction is a new certificate that names
 	the current one it replaces, how and why.
 
-*verify* [*--journal* _PATH_] _SESSION_ [*--json*]
+*verify* [*--journal* _PATH_ [*--public-key* _FILE_]] _SESSION_ [*--json*]
 	Recomputes the session's hash chain in the journal: exit 0 and "N rows, intact", or exit
 	1 naming the first row altered, removed or added. With *--journal*, from the SQLite file
-	itself, read-only, without the daemon.
+	itself, read-only, without the daemon. Every signed chain head is checked: the line says
+	"signed" and by which key (as recorded in the journal, or the key given), "unsigned
+	before chain N" for heads committed before the journal's schema 6, or exit 1 naming the
+	first head whose signature fails. *--public-key* checks them with the station's public
+	key (PEM, _station-key.pem.pub_) given out of band: a journal whose recorded key differs
+	is named.
 
 *subscribe* [_SESSION_]
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.

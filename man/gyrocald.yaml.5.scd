@@ -35,6 +35,15 @@ type or out of range. Relative paths resolve against the file's folder.
 	beside it admits one daemon per journal. The installed file:
 	_/var/lib/gyrocald/journal.sqlite_.
 
+*station_key:* _FILE_
+	The station's Ed25519 key (PEM), which signs every chain head the journal commits, so
+	*gyrocal verify* names a record rewritten without it. Default: _station-key.pem_ beside
+	the journal; the package's postinst makes it, or *gyrocal key create*, and the daemon
+	makes one at start where there is none. Readable by gyrocald alone: a file of any mode
+	but 0600 (or 0400) stops the start, naming *chmod 600*. Its public half, _FILE.pub_, and
+	*gyrocal key show* give the fingerprint each certificate and DCC carries. Keep every old
+	_.pub_ when the key is rotated: the journal records which key signed each head.
+
 *plugins:* _DIR_
 	The folder of the driver plugins (_gyrocal-\*.so_) that the stations' *driver: {type:
 	...}* entries name. Absent: *$GYROCAL_PLUGIN_DIR*, else the installed folder beside the

@@ -16,6 +16,7 @@ add_library(gyrocal_daemon
     src/session_registry.cpp
     src/start_policy.cpp
     src/start_verb.cpp
+    src/station_key_start.cpp
     src/station_probe.cpp
     src/token_verbs.cpp
     src/transport.cpp

@@ -62,6 +62,11 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     if (const auto p = r.string("plugins")) {
         c.plugins = resolve(base, *p);
     }
+    // Issue 30 item 2: the key that signs every chain head, outside the journal.
+    c.station_key = c.database.parent_path() / "station-key.pem";
+    if (const auto p = r.string("station_key")) {
+        c.station_key = resolve(base, *p);
+    }
     if (const auto v = r.number("sim_speed", 0.0, 1e9)) {
         c.sim_speed = *v;
     }

@@ -1,7 +1,8 @@
 // gyrocald: the station daemon. `gyrocald --config FILE` (see config/gyrocald.yaml.in).
 //
 // Start-up order: the config (exit 2 on any error, before anything else happens; --check then
-// checks every station file and the tokens file and stops), the log, the journal, the plugins,
+// checks every station file, the tokens file and the station key and stops), the log, the station
+// key (exit 2 when it is refused; made when absent), the journal, the plugins,
 // the tokens file (exit 2 when it is bad), the stations (their drivers connected once), the
 // unfinished sessions resumed, the socket; then READY=1 to systemd. SIGTERM and SIGINT stop
 // every session's table, checkpoint it and exit 0.
@@ -31,9 +32,11 @@
 #include "gyrocal/daemon/sd_notify.hpp"
 #include "gyrocal/daemon/server.hpp"
 #include "gyrocal/http/http_server.hpp"
+#include "gyrocal/journal/station_key.hpp"
 #include "gyrocal/station/station.hpp"
 #include "gyrocal/tokens/token_store.hpp"
 #include "http_front.hpp"
+#include "station_key_start.hpp"
 
 namespace {
 
@@ -84,6 +87,13 @@ int check(const gyrocal::daemon::DaemonConfig& config, const std::string& config
             std::cerr << "gyrocald: error: " << d.describe() << "\n";
         }
         return kExitBadConfig;
+    }
+    // The station key, when there is one (a missing one is made at start).
+    if (std::filesystem::exists(config.station_key, ec)) {
+        if (auto key = gyrocal::journal::StationKey::load(config.station_key); !key) {
+            std::cerr << "gyrocald: error: station key: " << key.error().message << "\n";
+            return kExitBadConfig;
+        }
     }
     std::cout << config_file << ": valid\n";
     return kExitOk;
@@ -236,6 +246,9 @@ int main(int argc, char** argv) {
     const std::string kept = kept_identity(identity_file(config));
     if (!new_journal && journal_vanished(config, kept)) {
         return kExitFailure;
+    }
+    if (!gyrocal::daemon::install_station_key(config)) {
+        return kExitBadConfig;
     }
     auto journal = gyrocal::journal::Journal::open(config.database);
     if (!journal) {

@@ -128,9 +128,20 @@ def main():
         r = d.cli("verify", session, check=False)
         check(r.returncode == 0, f"verify of an untouched session exited {r.returncode}: "
               f"{r.stdout}{r.stderr}")
-        m = re.fullmatch(rf"journal chain of session {re.escape(session)}: (\d+) rows, intact\n",
-                         r.stdout)
+        # Issue 30 item 2: signed, by the key the daemon made beside the journal at its start.
+        m = re.fullmatch(rf"journal chain of session {re.escape(session)}: (\d+) rows, intact; "
+                         r"signed \(\d+ heads\) by SHA256:([0-9a-f]{8} ){7}[0-9a-f]{8}, as "
+                         r"recorded in the journal\n", r.stdout)
         check(m is not None, f"verify printed {r.stdout!r}")
+        key = os.path.join(d.dir, "station-key.pem")
+        shown = run([d.gyrocal(), "key", "show", key], 60)
+        check(shown.returncode == 0 and shown.stdout.strip() in r.stdout,
+              f"key show: {shown.stdout!r}{shown.stderr} not in {r.stdout!r}")
+        check(oct(os.stat(key).st_mode & 0o777) == "0o600", "the key is not 0600")
+        r = run([d.gyrocal(), "verify", "--journal", d.database, session, "--public-key",
+                 key + ".pub"], 60)
+        check(r.returncode == 0 and r.stdout.endswith(", the key given\n"),
+              f"verify --public-key: exit {r.returncode}, {r.stdout!r}{r.stderr}")
         check(int(m.group(1)) >= READINGS + RUNS, f"only {m.group(1)} links")
         r = run([d.gyrocal(), "verify", "--journal", d.database, session], 60)
         check(r.returncode == 0 and r.stdout == m.group(0),
@@ -182,6 +193,12 @@ def main():
                   f"{expected!r}")
         r = d.cli("verify", "nobody", check=False)
         check(r.returncode == 1 and "nobody" in r.stderr, f"unknown session: {r.returncode}")
+        # A key others may read stops the start, naming the chmod (issue 30 item 2).
+        d.term()
+        os.chmod(key, 0o644)
+        r = run([d.gyrocald(), "--config", d.config], 60)
+        check(r.returncode == 2 and f"run: chmod 600 {key}" in r.stderr,
+              f"gyrocald with a 0644 key: exit {r.returncode}, {r.stderr!r}")
         print("verify: ok")
     finally:
         d.close()

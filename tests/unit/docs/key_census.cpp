@@ -81,6 +81,7 @@ constexpr const char* kDaemonConfig = R"(socket: run/gyrocald.sock
 socket_group: gyrocal
 database: state/journal.sqlite
 plugins: plugins
+station_key: state/station-key.pem
 stations: stations
 procedures: procedures
 log: { level: info, sink: file, file: gyrocald.log, max_size_mb: 10, max_files: 5 }

@@ -41,6 +41,11 @@ struct DaemonConfig {
     // The web console's tokens (docs/console.md "Tokens"): their salted hashes. Default: beside the
     // journal, `tokens.json` in the database's folder.
     std::filesystem::path tokens_file;
+    // The station's Ed25519 key (issue 30 item 2; docs/certificate.md "The records'
+    // integrity"), which signs every chain head: a PEM file of mode 0600. Default: beside the
+    // journal, `station-key.pem` in the database's folder; made there at the first start when
+    // absent (the package's postinst makes it at install).
+    std::filesystem::path station_key;
     std::optional<std::filesystem::path> plugins;  // default: PluginRegistry::default_directory()
     std::filesystem::path stations;
     std::filesystem::path procedures;
