@@ -77,6 +77,10 @@ Result<Outputs> outputs_from_record(const RecordContext& c) {
     cc.status = c.status;
     cc.calibration_first = first;
     cc.calibration_last = last;
+    // Issue 30 item 2: the key that signs this process's chain heads, the session's included.
+    if (const auto key = journal::station_key()) {
+        cc.station_key_fingerprint = key->fingerprint();
+    }
     return make_outputs(in);
 }
 

@@ -354,6 +354,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
     describe(in, cert);
     conditions_used(data.readings, cert);
     cert.identity.raw_sha256 = sha256_hex(out.raw_csv);
+    cert.identity.station_key_fingerprint = in.certificate.station_key_fingerprint;
     cert.result = &out.analysed;
     cert.raw = &analysed;
     auto pdf = report::render_certificate_pdf(cert);

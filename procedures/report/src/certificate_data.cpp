@@ -27,4 +27,12 @@ std::optional<Language> parse_language(const std::string& text) {
     return std::nullopt;
 }
 
+std::string grouped_key_fingerprint(std::string_view hex) {
+    std::string out = "SHA256:";
+    for (std::size_t i = 0; i < hex.size(); i += 8) {
+        out += (i == 0 ? "" : " ") + std::string{hex.substr(i, 8)};
+    }
+    return out;
+}
+
 }  // namespace gyrocal::report

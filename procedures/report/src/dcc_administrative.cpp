@@ -74,6 +74,13 @@ void core_data(Doc& d) {
         identification(d, "calibrationLaboratory", "identity.raw_sha256", id.raw_sha256,
                        "SHA-256 of the raw readings (raw.csv)");
     }
+    // Issue 30 item 2: the station key whose signatures cover the record the results come from
+    // (the journal's chain heads): an identification the laboratory issues for this document.
+    if (!trimmed(id.station_key_fingerprint).empty()) {
+        identification(d, "calibrationLaboratory", "identity.station_key_fingerprint",
+                       grouped_key_fingerprint(id.station_key_fingerprint),
+                       "Record signed with station key (SHA-256 of its Ed25519 public key)");
+    }
     d.x.close();
     d.x.leaf("dcc:beginPerformanceDate", "identity.calibration_first",
              date("identity.calibration_first", id.calibration_first));

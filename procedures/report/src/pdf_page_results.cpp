@@ -168,6 +168,14 @@ void page_results(Writer& w, const CertificateInput& in) {
          {w.L("签发日期", "Issued on"),
           in.status.issued ? or_unknown(in.status.issue_date) : w.L("未签发", "not issued")}},
         kKeyWidth);
+    // Issue 30 item 2, on page 1: the key whose signatures make an alteration of the record
+    // evident; gyrocal verify --public-key checks the journal against it.
+    if (!id.station_key_fingerprint.empty()) {
+        w.fields({{w.L("记录签名", "Record"),
+                   w.L("记录以测量站密钥签名", "Record signed with station key") + " " +
+                       grouped_key_fingerprint(id.station_key_fingerprint)}},
+                 kKeyWidth);
+    }
 
     w.heading(w.L("校准结果（附录 B）", "Calibration results (Appendix B)"));
     // Every item from the result value (issue 23.1/23.2): its catalogue names and the one

@@ -183,6 +183,29 @@ TEST(CertificatePdf, FullCampaignHasFivePagesWithTheItemsAndU) {
     expect_renders(pdf, 6, dir.path());
 }
 
+// Issue 30 item 2: the station key's fingerprint from the input, in zh and en, with page 1's
+// identity fields on page 1; none without one.
+TEST(CertificatePdf, CarriesTheStationKeysFingerprintInBothLanguages) {
+    REQUIRE_POPPLER();
+    const test::TempDir dir;
+    const fs::path pdf = dir.path() / "certificate.pdf";
+    CertificateInput in = example_input();
+    in.identity.station_key_fingerprint = std::string(56, '0') + "deadbeef";
+    ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
+    const std::string text = pdf_text(pdf);
+    // On page 1: before the text of page 2's header.
+    const auto page2 = text.find("page 2 of");
+    EXPECT_LT(text.find("Record signed with station key"), page2);
+    EXPECT_THAT(text, HasSubstr("SHA256:00000000 00000000"));
+    EXPECT_THAT(text, HasSubstr("deadbeef"));
+    in.language = Language::zh_en;
+    ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
+    EXPECT_THAT(pdf_text(pdf), HasSubstr("记录以测量站密钥签名 Record signed with station key"));
+    in.identity.station_key_fingerprint.clear();
+    ASSERT_TRUE(write_certificate_pdf(in, pdf).ok());
+    EXPECT_THAT(pdf_text(pdf), Not(HasSubstr("Record signed with station key")));
+}
+
 TEST(CertificatePdf, WithoutRawReadingsOnlyThePlotsOfTheResultRemain) {
     REQUIRE_POPPLER();
     const test::TempDir dir;

@@ -487,5 +487,33 @@ TEST(DccXml, BadDatesAnIssuedCertificateWithoutNumberAndNoResultAreRefused) {
     EXPECT_THROW((void)dcc_xml(in, {}), DccError);
 }
 
+// Issue 30 item 2: the station key's fingerprint, from the certificate's input, is an
+// identification of the core data, grouped as `gyrocal key show` prints it, and the document
+// still validates; without one, nothing is said of a key.
+TEST(DccXml, TheStationKeysFingerprintIsAnIdentificationAndStillValidates) {
+    REQUIRE_XMLLINT();
+    const test::TempDir dir;
+    CertificateInput in = issued_input();
+    in.identity.station_key_fingerprint =
+        "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef";
+    const std::string xml = dcc_xml(in, pdf_of(in, dir.path()));
+    const Outcome v = validate(xml, dir.path());
+    ASSERT_EQ(v.status, 0) << v.output;
+    const XPathDoc doc(xml);
+    ASSERT_TRUE(doc.ok());
+    // Written out by hand: eight groups of eight digits after "SHA256:".
+    const std::string grouped =
+        "SHA256:01234567 89abcdef 01234567 89abcdef 01234567 89abcdef 01234567 89abcdef";
+    EXPECT_EQ(doc.one("//dcc:coreData/dcc:identifications/dcc:identification[dcc:value='" +
+                      grouped + "']/dcc:issuer"),
+              "calibrationLaboratory");
+    EXPECT_EQ(doc.count("//dcc:coreData//dcc:identification[starts-with(dcc:name/dcc:content, "
+                        "'Record signed with station key')]"),
+              1U);
+    in.identity.station_key_fingerprint.clear();
+    const XPathDoc without(dcc_xml(in, {}));
+    EXPECT_EQ(without.count("//dcc:identification[starts-with(dcc:value, 'SHA256:')]"), 0U);
+}
+
 }  // namespace
 }  // namespace gyrocal::report

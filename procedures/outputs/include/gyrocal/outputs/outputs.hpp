@@ -47,6 +47,9 @@ struct CertificateContext {
     report::CertificateStatus status;  // a draft unless issued
     std::string calibration_first;     // YYYY-MM-DD; empty: the identity's date
     std::string calibration_last;
+    // The station key's fingerprint (journal::StationKey::fingerprint), printed on the
+    // certificate and in the DCC; empty: none (issue 30 item 2).
+    std::string station_key_fingerprint;
 };
 
 struct OutputsInput {

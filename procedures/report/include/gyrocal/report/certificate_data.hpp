@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gyrocal/analysis/analyze.hpp"
@@ -81,6 +82,10 @@ struct CertificateIdentity {
     std::string procedure_hash;  // "sha256:…" of the procedure files as compiled
     std::string raw_sha256;      // of raw.csv's bytes, 64 hex digits
     std::string software;        // "gyrocal 0.3.0"
+    // The station key that signs the journal's record of the session (issue 30 item 2): SHA-256
+    // of its raw Ed25519 public key, 64 hex digits; empty: the record is not signed, and the
+    // certificate says nothing of a key.
+    std::string station_key_fingerprint;
 };
 
 // Environment during the session; an absent bound is printed as "not recorded".
@@ -97,6 +102,11 @@ struct RecalibrationAgreement {
     int months = 12;
     std::string agreed_in;  // "laboratory file" or "session"
 };
+
+// "SHA256:1a2b3c4d 5e6f…", a station key's fingerprint in eight groups of eight hex digits, as
+// `gyrocal key show` prints it (journal::grouped_fingerprint; the report does not depend on
+// the journal).
+std::string grouped_key_fingerprint(std::string_view hex);
 
 struct CertificateInput {
     Language language = Language::zh_en;
