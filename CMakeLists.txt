@@ -27,6 +27,8 @@ find_package(yaml-cpp 0.7 REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1.6)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
+# The issued DCC's XML signature (issue 30 item 3); Debian 12's libxmlsec1 1.2.37.
+pkg_check_modules(XMLSEC REQUIRED IMPORTED_TARGET xmlsec1-openssl>=1.2.30)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64

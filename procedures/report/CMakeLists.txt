@@ -1,5 +1,5 @@
 # Renders analysis results: machine-readable JSON, the Appendix B table for people, and the
-# certificate PDF (cairo).
+# certificate PDF (cairo), the DCC and its XML signature (libxmlsec1).
 add_library(gyrocal_report
     src/appendix_b_table.cpp
     src/certificate_data.cpp
@@ -12,6 +12,7 @@ add_library(gyrocal_report
     src/pdf_writer.cpp
     src/dcc_administrative.cpp
     src/dcc_results.cpp
+    src/dcc_signature.cpp
     src/dcc_writer.cpp
     src/dcc_xml.cpp
     src/flag_text.cpp
@@ -23,4 +24,4 @@ target_include_directories(gyrocal_report PUBLIC
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gyrocal_report
     PUBLIC gyrocal::analysis gyrocal::station nlohmann_json::nlohmann_json
-    PRIVATE PkgConfig::CAIRO gyrocal_warnings)
+    PRIVATE PkgConfig::CAIRO PkgConfig::XMLSEC OpenSSL::Crypto gyrocal_warnings)

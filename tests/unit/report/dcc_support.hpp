@@ -51,6 +51,7 @@ class XPathDoc {
             ctx_ = xmlXPathNewContext(doc_);
             xmlXPathRegisterNs(ctx_, xc("dcc"), xc("https://ptb.de/dcc"));
             xmlXPathRegisterNs(ctx_, xc("si"), xc("https://ptb.de/si"));
+            xmlXPathRegisterNs(ctx_, xc("ds"), xc("http://www.w3.org/2000/09/xmldsig#"));
         }
     }
     XPathDoc(const XPathDoc&) = delete;

@@ -23,6 +23,7 @@
 #include "gyrocal/analysis/analyze.hpp"
 #include "gyrocal/analysis/raw_readings.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
+#include "gyrocal/report/dcc_signature.hpp"
 #include "gyrocal/station/station.hpp"
 #include "pdf_tools.hpp"
 #include "temp_file.hpp"
@@ -513,6 +514,73 @@ TEST(DccXml, TheStationKeysFingerprintIsAnIdentificationAndStillValidates) {
     in.identity.station_key_fingerprint.clear();
     const XPathDoc without(dcc_xml(in, {}));
     EXPECT_EQ(without.count("//dcc:identification[starts-with(dcc:value, 'SHA256:')]"), 0U);
+}
+
+// Issue 30 item 3: the issued DCC signed with the laboratory's key (enveloped XMLDSig through
+// libxmlsec1) verifies with the xmlsec1 tool and with verify_dcc, both refuse it after one digit
+// of a si:value is changed, and it still validates against the DCC schema.
+TEST(DccSignature, TheIssuedDccVerifiesWithXmlsec1AndIsRefusedAfterAOneByteChange) {
+    REQUIRE_XMLLINT();
+    ASSERT_EQ(test::run_tool("command -v xmlsec1").status, 0) << "xmlsec1 not found";
+    const test::TempDir dir;
+    const fs::path key = dir.path() / "dcc-key.pem";
+    const fs::path cert = dir.path() / "dcc-key.crt";
+    ASSERT_TRUE(create_dcc_key(key, cert, "Example Calibration Laboratory DCC").ok());
+    EXPECT_FALSE(create_dcc_key(key, cert, "again").ok());  // never overwritten
+    const CertificateInput in = issued_input();
+    const auto signed_xml = sign_dcc(dcc_xml(in, pdf_of(in, dir.path())), key, cert);
+    ASSERT_TRUE(signed_xml.ok()) << signed_xml.error().describe();
+    const std::string& xml = signed_xml.value();
+
+    const Outcome v = validate(xml, dir.path());
+    ASSERT_EQ(v.status, 0) << v.output;
+    const XPathDoc doc(xml);
+    ASSERT_TRUE(doc.ok());
+    // Where dcc.xsd puts it: the root's last child, after dcc:document.
+    EXPECT_EQ(doc.count("/dcc:digitalCalibrationCertificate/*[last()][self::ds:Signature]"), 1U);
+    EXPECT_EQ(doc.one("//ds:SignatureMethod/@Algorithm"),
+              "http://www.w3.org/2001/04/xmldsig-more#rsa-sha256");
+    EXPECT_EQ(doc.one("//ds:CanonicalizationMethod/@Algorithm"),
+              "http://www.w3.org/2001/10/xml-exc-c14n#");
+    EXPECT_EQ(doc.all("//ds:Reference[@URI='']/ds:Transforms/ds:Transform/@Algorithm"),
+              (std::vector<std::string>{"http://www.w3.org/2000/09/xmldsig#enveloped-signature",
+                                        "http://www.w3.org/2001/10/xml-exc-c14n#"}));
+    EXPECT_EQ(doc.count("//ds:KeyInfo/ds:X509Data/ds:X509Certificate"), 1U);
+
+    const fs::path file = dir.path() / "signed.xml";
+    std::ofstream(file, std::ios::binary) << xml;
+    const auto tool = [&](const fs::path& f) {
+        return test::run_tool("xmlsec1 --verify --trusted-pem " + quoted(cert) + " " + quoted(f));
+    };
+    const Outcome ok = tool(file);
+    EXPECT_EQ(ok.status, 0) << ok.output;
+    const auto by_us = verify_dcc(xml, cert);
+    ASSERT_TRUE(by_us.ok()) << by_us.error().describe();
+    EXPECT_EQ(by_us.value().subject, "/CN=Example Calibration Laboratory DCC");
+    EXPECT_TRUE(by_us.value().trusted_given);
+    const auto embedded = verify_dcc(xml, std::nullopt);
+    ASSERT_TRUE(embedded.ok()) << embedded.error().describe();
+    EXPECT_FALSE(embedded.value().trusted_given);
+
+    // One byte: the first digit of the first si:value, changed to another digit.
+    std::string changed = xml;
+    const auto at = changed.find("<si:value>");
+    ASSERT_NE(at, std::string::npos);
+    auto digit = changed.find_first_of("0123456789", at + 10);
+    ASSERT_NE(digit, std::string::npos);
+    changed[digit] = changed[digit] == '9' ? '8' : static_cast<char>(changed[digit] + 1);
+    const fs::path bad = dir.path() / "changed.xml";
+    std::ofstream(bad, std::ios::binary) << changed;
+    EXPECT_NE(tool(bad).status, 0);
+    const auto refused = verify_dcc(changed, cert);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_THAT(refused.error().message, HasSubstr("signature fails"));
+    EXPECT_FALSE(verify_dcc(changed, std::nullopt).ok());
+    // A certificate that is not the signer's is not trusted.
+    const fs::path other_key = dir.path() / "other.pem";
+    const fs::path other = dir.path() / "other.crt";
+    ASSERT_TRUE(create_dcc_key(other_key, other, "Someone Else").ok());
+    EXPECT_FALSE(verify_dcc(xml, other).ok());
 }
 
 }  // namespace
