@@ -47,8 +47,9 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # certificate's fonts (cairo finds them through fontconfig): DejaVu Sans for the Latin text,
 # Noto Sans CJK for the Chinese labels, without which they would print as empty boxes.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, fonts-dejavu-core, fonts-noto-cjk")
-# libxml2-utils: xmllint, to validate certificate.xml against the installed DCC schemas.
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd, mbpoll, libxml2-utils")
+# libxml2-utils: xmllint, to validate certificate.xml against the installed DCC schemas; xmlsec1:
+# to check its XML signature with the tool (gyrocal verify --dcc needs only the library).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd, mbpoll, libxml2-utils, xmlsec1")
 
 # conffiles: every file the package puts in /etc, so an administrator's edit survives an
 # upgrade and purge removes them. The sysconfdir by the rule systemd/ installs with.

@@ -14,7 +14,7 @@ gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
 
 *gyrocal* *drivers* [*--plugins* _DIR_]
 
-*gyrocal* *key* *create* [*--out* _FILE_] | *show* [_FILE_]
+*gyrocal* *key* *create* [*--out* _FILE_] [*--dcc*] | *show* [_FILE_]
 
 *gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
 
@@ -124,12 +124,14 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	(*run*, *validate*, *drivers*) The folder of the driver plugins _gyrocal-\*.so_, in place
 	of the default (see *ENVIRONMENT*).
 
-*key create* [*--out* _FILE_]
+*key create* [*--out* _FILE_] [*--dcc* [*--name* _CN_]]
 	Makes the station's Ed25519 key pair, which signs every chain head of the journal
 	(*gyrocald.yaml*(5), *station_key*): the private key in _FILE_ (default
 	_/var/lib/gyrocald/station-key.pem_), mode 0600, and its public key in _FILE.pub_.
 	Never overwrites a key: an existing _FILE_ or _FILE.pub_ is an error. Prints the
-	fingerprint.
+	fingerprint. With *--dcc*, the laboratory's key for the issued DCC's XML signature
+	instead (*dcc_key*): RSA 3072 in _FILE_ (default _/var/lib/gyrocald/dcc-key.pem_) and
+	its self-signed X.509 certificate, subject *CN=*_CN_, in _FILE.crt_.
 
 *key show* [_FILE_]
 	Prints the key's fingerprint, *SHA256:* and the SHA-256 of the raw public key in eight
@@ -218,6 +220,13 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	first head whose signature fails. *--public-key* checks them with the station's public
 	key (PEM, _station-key.pem.pub_) given out of band: a journal whose recorded key differs
 	is named.
+
+*verify* *--dcc* _FILE_ [*--cert* _PEM_]
+	Verifies the XML signature of an issued DCC (_certificate.xml_) through libxmlsec1 and
+	prints its signer (the certificate's subject): exit 0, or exit 1 saying why (no
+	signature, or a byte changed since it was signed). With *--cert*, only the laboratory's
+	certificate given is trusted; without, the certificate the DCC carries, and the line
+	says so. The same check: *xmlsec1 --verify --trusted-pem* _PEM_ _FILE_.
 
 *subscribe* [_SESSION_]
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.

@@ -44,6 +44,12 @@ type or out of range. Relative paths resolve against the file's folder.
 	*gyrocal key show* give the fingerprint each certificate and DCC carries. Keep every old
 	_.pub_ when the key is rotated: the journal records which key signed each head.
 
+*dcc_key:* _FILE_
+	The laboratory's RSA key (PEM) that signs each issued DCC (_certificate.xml_) with an
+	enveloped XML signature, its X.509 certificate beside it as _FILE.crt_ (*gyrocal key
+	create --dcc*). Default: _dcc-key.pem_ beside the journal. Only issued DCCs are signed;
+	without the key an issued DCC is unsigned and the log says so.
+
 *plugins:* _DIR_
 	The folder of the driver plugins (_gyrocal-\*.so_) that the stations' *driver: {type:
 	...}* entries name. Absent: *$GYROCAL_PLUGIN_DIR*, else the installed folder beside the

@@ -10,7 +10,7 @@ GYROCAL_PACKAGES=(
     libboost-dev libcli11-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
     nlohmann-json3-dev libsqlite3-dev libssl-dev
     libcairo2-dev fonts-dejavu-core fonts-noto-cjk poppler-utils python3
-    libxml2-dev libxml2-utils
+    libxml2-dev libxml2-utils libxmlsec1-dev xmlsec1
     libgtest-dev libgmock-dev
     mbpoll sqlite3 prometheus
     chromium chromium-driver python3-selenium

@@ -524,11 +524,19 @@ void Definitions::daemon_commands() {
     CLI::App* verify = command(
         "verify", "recompute the session's hash chain in the journal",
         "Exit 0 when the chain is intact, 1 with the first altered, removed or added row.\n"
-        "--journal PATH reads the SQLite file itself (no daemon needed).",
+        "--journal PATH reads the SQLite file itself (no daemon needed).\n"
+        "--dcc FILE verifies a DCC's XML signature instead (no session, no daemon).",
         kDaemon, [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {
             return verify_command(verify_, options, out, err);
         });
-    add_session(*verify, verify_.session);
+    verify->add_option("SESSION", verify_.session, "the session's id (not with --dcc)")
+        ->type_name("ID");
+    add_optional(*verify, "--dcc", verify_.dcc,
+                 "verify this DCC's XML signature instead (certificate.xml; no daemon)")
+        ->type_name("FILE");
+    add_optional(*verify, "--cert", verify_.cert,
+                 "with --dcc: trust only this laboratory certificate (PEM)")
+        ->type_name("PEM");
     add_optional(*verify, "--journal", verify_.journal,
                  "read the SQLite journal itself (no daemon)")
         ->type_name("PATH");
@@ -556,7 +564,13 @@ void Definitions::key_commands() {
                        return key_create_command(key_create_, out, err);
                    });
     add_text(*create, "--out", key_create_.file,
-             "the private key's file (default /var/lib/gyrocald/station-key.pem)");
+             "the private key's file (default /var/lib/gyrocald/station-key.pem, with --dcc "
+             "/var/lib/gyrocald/dcc-key.pem)");
+    create->add_flag("--dcc", key_create_.dcc,
+                     "the laboratory's DCC key instead: RSA, with a self-signed certificate "
+                     "FILE.crt");
+    add_text(*create, "--name", key_create_.name, "with --dcc: the certificate's common name")
+        ->type_name("NAME");
     CLI::App* show = subcommand(*key, "show", "print the station key's fingerprint",
                                 [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
                                     return key_show_command(key_show_, out, err);

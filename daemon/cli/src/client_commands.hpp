@@ -93,13 +93,22 @@ struct VerifyArgs {
     // The station's public key given out of band (issue 30 item 2): every signed head must be
     // its; needs --journal.
     std::optional<std::string> public_key;
+    // --dcc FILE [--cert PEM] (issue 30 item 3): a DCC's XML signature, here; no session.
+    std::optional<std::string> dcc;
+    std::optional<std::string> cert;
     bool json = false;
 };
+// gyrocal verify --dcc: the DCC's enveloped signature verified through libxmlsec1.
+int verify_dcc_command(const VerifyArgs& a, std::ostream& out, std::ostream& err);
 
 // key create, key show (issue 30 item 2)
 struct KeyArgs {
-    std::string file = "/var/lib/gyrocald/station-key.pem";  // the private key; `.pub` beside it
+    std::string file;  // the private key; empty: the default for its kind
+    bool dcc = false;  // the laboratory's DCC key (RSA, with a self-signed X.509 certificate)
+    std::string name = "gyrocal laboratory DCC signing key";  // --dcc: the certificate's CN
 };
+inline constexpr const char* kDefaultStationKey = "/var/lib/gyrocald/station-key.pem";
+inline constexpr const char* kDefaultDccKey = "/var/lib/gyrocald/dcc-key.pem";
 int key_create_command(const KeyArgs& a, std::ostream& out, std::ostream& err);
 int key_show_command(const KeyArgs& a, std::ostream& out, std::ostream& err);
 

@@ -18,7 +18,14 @@ using control::Json;
 
 int verify_command(const VerifyArgs& a, const ClientOptions& options, std::ostream& out,
                    std::ostream& err) {
+    if (a.dcc) {
+        return verify_dcc_command(a, out, err);
+    }
     const std::string& session = a.session;
+    if (session.empty()) {
+        err << "gyrocal verify: a SESSION is needed (or --dcc FILE)\n";
+        return kExitBadInput;
+    }
     std::optional<journal::PublicKey> trusted;
     if (a.public_key) {
         if (!a.journal) {

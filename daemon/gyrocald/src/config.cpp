@@ -67,6 +67,11 @@ DaemonConfig load_daemon_config(const std::filesystem::path& file) {
     if (const auto p = r.string("station_key")) {
         c.station_key = resolve(base, *p);
     }
+    // Issue 30 item 3: the laboratory's key that signs each issued DCC.
+    c.dcc_key = c.database.parent_path() / "dcc-key.pem";
+    if (const auto p = r.string("dcc_key")) {
+        c.dcc_key = resolve(base, *p);
+    }
     if (const auto v = r.number("sim_speed", 0.0, 1e9)) {
         c.sim_speed = *v;
     }

@@ -1,5 +1,5 @@
-// The issue verb (docs/control-api.md "Control API", `issue`; ISO/IEC 17025 7.8.8): checked on the loop
-// against the journal and the laboratory (plan_issue), drawn on the compile worker
+// The issue verb (docs/control-api.md "Control API", `issue`; ISO/IEC 17025 7.8.8): checked on the
+// loop against the journal and the laboratory (plan_issue), drawn on the compile worker
 // (render_issued), stored on the loop. One at a time: each takes the next number.
 
 #include <spdlog/spdlog.h>
@@ -8,6 +8,7 @@
 
 #include "gyrocal/control/reply.hpp"
 #include "gyrocal/daemon/server.hpp"
+#include "gyrocal/report/dcc_signature.hpp"
 #include "gyrocal/session/outputs.hpp"
 #include "issue.hpp"
 
@@ -16,6 +17,31 @@ namespace gyrocal::daemon {
 namespace asio = boost::asio;
 using control::ErrorCode;
 using control::Json;
+
+namespace {
+
+// Issue 30 item 3: only an issued DCC is signed (a draft says draft), with the laboratory's key
+// when it is there; a signature that cannot be made is no reason to refuse the issue (the PDF
+// and the journal's signed record stand), so it is logged and the DCC is issued unsigned.
+void sign_dcc_with(std::string& xml, const std::filesystem::path& key) {
+    std::error_code ec;
+    if (!std::filesystem::exists(key, ec)) {
+        spdlog::warn(
+            "issue: no DCC key at {} (gyrocal key create --dcc --out {}): the DCC is "
+            "issued unsigned",
+            key.string(), key.string());
+        return;
+    }
+    auto signed_xml = report::sign_dcc(xml, key, key.string() + ".crt");
+    if (!signed_xml) {
+        spdlog::error("issue: the DCC could not be signed, issued unsigned: {}",
+                      signed_xml.error().message);
+        return;
+    }
+    xml = std::move(signed_xml).value();
+}
+
+}  // namespace
 
 std::optional<std::string> Server::issue(const Json& id, const control::IssueRequest& r,
                                          ReplyFn done) {
@@ -37,6 +63,9 @@ std::optional<std::string> Server::issue(const Json& id, const control::IssueReq
             *drawn = render_issued(*job);
         } catch (const std::exception& e) {
             *drawn = make_error(Errc::invalid_state, std::string{"issue failed: "} + e.what());
+        }
+        if (*drawn) {
+            sign_dcc_with(drawn->value().certificate_xml, config_.dcc_key);
         }
         asio::post(io_, [this, done, id, job, drawn] {
             std::string reply;

@@ -42,6 +42,9 @@ bool xmlsec_ready(std::string& why) {
         } else if (xmlSecCryptoAppInit(nullptr) < 0 || xmlSecCryptoInit() < 0) {
             failure = "libxmlsec1's OpenSSL layer failed to initialise";
         }
+        // Its errors are the results' messages: none on the standard streams (the daemon logs
+        // through its own logger).
+        xmlSecErrorsDefaultCallbackEnableOutput(0);
     });
     why = failure;
     return failure.empty();

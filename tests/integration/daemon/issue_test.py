@@ -17,7 +17,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import Daemon  # noqa: E402
+from daemon_harness import Daemon, run  # noqa: E402
 
 K_SCALE = "clause7/k-scale-factor"
 REASON = "turntable recalibration booked for 2027-01-05; checked against the angle standard"
@@ -64,6 +64,11 @@ def main():
         f.write(text.replace(due, "  due: 2026-01-31\n  driver: { type: sim-turntable }"))
     out = tempfile.mkdtemp(prefix="issue-test-")
     try:
+        # Issue 30 item 3: the laboratory's DCC key, at its default place beside the journal.
+        dcc_key = os.path.join(d.dir, "dcc-key.pem")
+        r = run([d.gyrocal(), "key", "create", "--dcc", "--out", dcc_key, "--name", "Issue Lab"],
+                120)
+        check(r.returncode == 0, f"key create --dcc: {r.stdout}{r.stderr}")
         d.start()
         start = ["start", "--station", "sim", "--procedure", K_SCALE, "--instrument-model",
                  "FOG-1", "--instrument-serial", "SN42", "--operator", "alice",
@@ -125,8 +130,30 @@ def main():
         xml = os.path.join(out, "issued", "certificate.xml")
         validate_dcc(source, xml)
         with open(xml) as f:
-            check(f"<dcc:uniqueIdentifier>{first}</dcc:uniqueIdentifier>" in f.read(),
-                  "the DCC's unique identifier is not the number")
+            text = f.read()
+        check(f"<dcc:uniqueIdentifier>{first}</dcc:uniqueIdentifier>" in text,
+              "the DCC's unique identifier is not the number")
+        # Signed, and so refused after a digit of a si:value is changed, by both tools.
+        draft_xml = os.path.join(out, "draft", "certificate.xml")
+        with open(draft_xml) as f:
+            check("ds:Signature" not in f.read(), "the draft's DCC is signed")
+        tools = [lambda f: run(["xmlsec1", "--verify", "--trusted-pem", dcc_key + ".crt", f], 60),
+                 lambda f: run([d.gyrocal(), "verify", "--dcc", f, "--cert", dcc_key + ".crt"],
+                               60)]
+        for tool in tools:
+            r = tool(xml)
+            check(r.returncode == 0, f"the issued DCC does not verify: {r.stdout}{r.stderr}")
+        check("signed by /CN=Issue Lab" in tools[1](xml).stdout, "verify --dcc names no signer")
+        at = text.index("<si:value>") + len("<si:value>")
+        while not text[at].isdigit():
+            at += 1
+        changed = os.path.join(out, "changed.xml")
+        with open(changed, "w") as f:
+            f.write(text[:at] + ("8" if text[at] == "9" else chr(ord(text[at]) + 1)) +
+                    text[at + 1:])
+        for tool in tools:
+            r = tool(changed)
+            check(r.returncode != 0, f"a changed DCC verifies: {r.stdout}{r.stderr}")
 
         # A correction: the next number, naming the one it amends.
         second = f"GC-{year}-0002"

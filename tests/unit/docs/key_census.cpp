@@ -82,6 +82,7 @@ socket_group: gyrocal
 database: state/journal.sqlite
 plugins: plugins
 station_key: state/station-key.pem
+dcc_key: state/dcc-key.pem
 stations: stations
 procedures: procedures
 log: { level: info, sink: file, file: gyrocald.log, max_size_mb: 10, max_files: 5 }

@@ -46,6 +46,11 @@ struct DaemonConfig {
     // journal, `station-key.pem` in the database's folder; made there at the first start when
     // absent (the package's postinst makes it at install).
     std::filesystem::path station_key;
+    // The laboratory's key for the issued DCC's XML signature (issue 30 item 3; docs/
+    // certificate.md "The signed DCC"): an RSA PEM key with its X.509 certificate beside it as
+    // `<key>.crt` (gyrocal key create --dcc). Default: `dcc-key.pem` beside the journal; an
+    // issued DCC is signed when the key is there, issued unsigned (with a warning) when not.
+    std::filesystem::path dcc_key;
     std::optional<std::filesystem::path> plugins;  // default: PluginRegistry::default_directory()
     std::filesystem::path stations;
     std::filesystem::path procedures;
