@@ -54,6 +54,10 @@ struct RunArgs {
     // A recalibration interval agreed with this customer (ISO/IEC 17025 7.8.4.3).
     std::optional<int> recalibration_months;
     std::string language = "zh-en";
+    // The station key (its .pub, or the key) whose fingerprint the certificate states, as the
+    // daemon's do (issue 30 item 2); `gyrocal run` keeps no journal to sign.
+    std::optional<std::string> station_key;
+    std::string station_key_fingerprint;  // filled in from station_key
 };
 int run_command(RunArgs a, std::ostream& out, std::ostream& err);
 

@@ -24,6 +24,7 @@
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/journal/station_key.hpp"
 #include "gyrocal/outputs/outputs.hpp"
 #include "gyrocal/report/appendix_b_table.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
@@ -132,6 +133,7 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     in.certificate.instrument_manufacturer = a.manufacturer;
     in.certificate.overrides = overrides;
     in.certificate.recalibration_interval_months = a.recalibration_months;
+    in.certificate.station_key_fingerprint = a.station_key_fingerprint;
     in.readings = run.readings();
     in.flags = run.flags();
     in.conditions = run.conditions();
@@ -197,6 +199,13 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
 int run_command(RunArgs a, std::ostream& out, std::ostream& err) {
     if (const auto problem = check(a)) {
         return usage_error(err, "run", *problem);
+    }
+    if (a.station_key) {
+        const auto key = journal::load_public_key(*a.station_key);
+        if (!key) {
+            return usage_error(err, "run", key.error().message);
+        }
+        a.station_key_fingerprint = journal::key_fingerprint(key.value());
     }
     try {
         drivers::PluginRegistry registry;

@@ -289,7 +289,9 @@ def test_disk_full(build, source):
                  "--procedure", os.path.join(d.procedures, "test", "prompt-last.yaml"),
                  "--out", ref, "--session-id", session, "--date", created,
                  "--instrument-model", "FOG-1", "--instrument-serial", "SN42",
-                 "--operator", "alice", "--plugins", os.path.join(build, "plugins"), "--yes"], 300)
+                 "--operator", "alice", "--plugins", os.path.join(build, "plugins"), "--yes",
+                 "--station-key",
+                 os.path.join(os.path.dirname(d.database), "station-key.pem.pub")], 300)
         check(r.returncode == 0, f"gyrocal run failed: {r.stderr}")
         for name in ("raw.csv", "certificate.pdf"):
             a, b = read(os.path.join(out, name)), read(os.path.join(ref, name))
