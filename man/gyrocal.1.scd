@@ -61,7 +61,7 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 
 # OFFLINE COMMANDS
 
-*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*] [*--laboratory* _FILE_] [*--customer* _C_] [*--customer-address* _A_] [*--manufacturer* _M_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_] [*--recalibration-months* _N_] [*--station-key* _FILE_]
+*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*] [*--laboratory* _FILE_] [*--customer* _C_] [*--customer-address* _A_] [*--manufacturer* _M_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_] [*--recalibration-months* _N_] [*--record-key* _FILE_]
 	A whole calibration in-process. Checks the station file whole and compiles the
 	procedure against the station's limits (any error: exit 2, nothing opened, moved or
 	written), makes the station's devices from their driver plugins, runs every step and
@@ -80,7 +80,7 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	is a recalibration interval agreed with the customer: the certificate states it (ISO/IEC
 	17025 7.8.4.3); without it, and without the laboratory file's
 	*recalibration_interval_months*, the certificate recommends no interval. Only the items of the procedure's *analysis: items* are analysed.
-	*--station-key* _FILE_ (a station key's _.pub_) puts its fingerprint on the certificate
+	*--record-key* _FILE_ (a station key's _.pub_) puts its fingerprint on the certificate
 	and in the DCC, as the daemon's carry theirs; *run* keeps no journal to sign.
 	A prompt without a terminal stops the session; *--yes* answers every prompt (for
 	scripted runs on a simulated station). On a device fault the table is stopped. When the

@@ -354,7 +354,7 @@ void Definitions::offline_commands() {
     run->add_option("--customer", run_.customer, "the customer's name");
     run->add_option("--customer-address", run_.customer_address, "the customer's address");
     run->add_option("--manufacturer", run_.manufacturer, "the instrument's manufacturer");
-    add_optional(*run, "--station-key", run_.station_key,
+    add_optional(*run, "--record-key", run_.station_key,
                  "the station key (.pub) whose fingerprint the certificate states")
         ->type_name("FILE");
     run->add_option("--language", run_.language, "the certificate's language")

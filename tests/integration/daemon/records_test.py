@@ -290,7 +290,7 @@ def test_disk_full(build, source):
                  "--out", ref, "--session-id", session, "--date", created,
                  "--instrument-model", "FOG-1", "--instrument-serial", "SN42",
                  "--operator", "alice", "--plugins", os.path.join(build, "plugins"), "--yes",
-                 "--station-key",
+                 "--record-key",
                  os.path.join(os.path.dirname(d.database), "station-key.pem.pub")], 300)
         check(r.returncode == 0, f"gyrocal run failed: {r.stderr}")
         for name in ("raw.csv", "certificate.pdf"):

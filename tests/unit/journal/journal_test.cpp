@@ -56,10 +56,11 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     }
     sqlite3_finalize(s);
     sqlite3_close(db);
-    EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "chain_discarded", "device_stats",
-                                                "events", "flags", "issued_certificates",
-                                                "journal_identity", "procedure_files", "readings",
-                                                "results", "runs", "sessions"}));
+    EXPECT_EQ(tables,
+              (std::vector<std::string>{"certificates", "chain_discarded", "chain_heads",
+                                        "device_stats", "events", "flags", "issued_certificates",
+                                        "journal_identity", "procedure_files", "readings",
+                                        "results", "runs", "sessions", "station_keys"}));
 }
 
 // Issue 30 item 10: the procedure's files as the compile read them, in order, with their
@@ -229,7 +230,7 @@ TEST(JournalOpen, RefusesASchemaNewerThanThisProgram) {
     EXPECT_EQ(j.error().code, Errc::not_supported);
     const std::string m = j.error().message;
     EXPECT_NE(m.find(path.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("schema version 99 is newer than this program's (5)"), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version 99 is newer than this program's (6)"), std::string::npos) << m;
 }
 
 TEST(JournalOpen, ACorruptFileIsAnErrorNamingIt) {
