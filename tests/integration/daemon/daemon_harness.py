@@ -269,7 +269,10 @@ class Daemon:
                  "--procedure", os.path.join(self.source, "procedures", procedure), "--out", out,
                  "--session-id", session, "--date", date, "--instrument-model", "FOG-1",
                  "--instrument-serial", "SN42", "--operator", "alice",
-                 "--plugins", os.path.join(self.build, "plugins"), "--yes"], 300)
+                 "--plugins", os.path.join(self.build, "plugins"), "--yes",
+                 # The daemon's certificates carry its station key's fingerprint (issue 30).
+                 "--record-key",
+                 os.path.join(os.path.dirname(self.database), "station-key.pem.pub")], 300)
         if r.returncode != 0:
             raise AssertionError("gyrocal run failed: " + r.stderr)
 
