@@ -29,6 +29,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 # The certificate's fonts' coverage, warned at start (issue 30.5).
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
+# The issued DCC's XML signature (issue 30 item 3); Debian 12's libxmlsec1 1.2.37.
+pkg_check_modules(XMLSEC REQUIRED IMPORTED_TARGET xmlsec1-openssl>=1.2.30)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64

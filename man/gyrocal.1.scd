@@ -16,6 +16,8 @@ gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
 
 *gyrocal* *drivers* [*--plugins* _DIR_]
 
+*gyrocal* *key* *create* [*--out* _FILE_] [*--dcc*] | *show* [_FILE_]
+
 *gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
 
 *gyrocal* *preflight* _STATION_ _PROCEDURE_ [*--local*] [*--plugins* _DIR_] [*--out* _DIR_] [*--json*]
@@ -63,7 +65,7 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 
 # OFFLINE COMMANDS
 
-*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*] [*--laboratory* _FILE_] [*--customer* _C_] [*--customer-address* _A_] [*--manufacturer* _M_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_] [*--recalibration-months* _N_]
+*run* *--station* _FILE_ *--procedure* _FILE_ *--out* _DIR_ [*--json*] [*--instrument-model* _M_] [*--instrument-serial* _S_] [*--operator* _NAME_] [*--session-id* _ID_] [*--date* _YYYY-MM-DD_] [*--plugins* _DIR_] [*--yes*] [*--laboratory* _FILE_] [*--customer* _C_] [*--customer-address* _A_] [*--manufacturer* _M_] [*--language* _zh-en_|_zh_|_en_] [*--override* _REASON_] [*--recalibration-months* _N_] [*--record-key* _FILE_]
 	A whole calibration in-process. Checks the station file whole and compiles the
 	procedure against the station's limits (any error: exit 2, nothing opened, moved or
 	written), makes the station's devices from their driver plugins, runs every step and
@@ -82,6 +84,8 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	is a recalibration interval agreed with the customer: the certificate states it (ISO/IEC
 	17025 7.8.4.3); without it, and without the laboratory file's
 	*recalibration_interval_months*, the certificate recommends no interval. Only the items of the procedure's *analysis: items* are analysed.
+	*--record-key* _FILE_ (a station key's _.pub_) puts its fingerprint on the certificate
+	and in the DCC, as the daemon's carry theirs; *run* keeps no journal to sign.
 	A prompt without a terminal stops the session; *--yes* answers every prompt (for
 	scripted runs on a simulated station). On a device fault the table is stopped. When the
 	run or the analysis fails, the reason is printed once, then "the N readings taken are in
@@ -146,6 +150,20 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *--plugins* _DIR_
 	(*run*, *validate*, *drivers*) The folder of the driver plugins _gyrocal-\*.so_, in place
 	of the default (see *ENVIRONMENT*).
+
+*key create* [*--out* _FILE_] [*--dcc* [*--name* _CN_]]
+	Makes the station's Ed25519 key pair, which signs every chain head of the journal
+	(*gyrocald.yaml*(5), *station_key*): the private key in _FILE_ (default
+	_/var/lib/gyrocald/station-key.pem_), mode 0600, and its public key in _FILE.pub_.
+	Never overwrites a key: an existing _FILE_ or _FILE.pub_ is an error. Prints the
+	fingerprint. With *--dcc*, the laboratory's key for the issued DCC's XML signature
+	instead (*dcc_key*): RSA 3072 in _FILE_ (default _/var/lib/gyrocald/dcc-key.pem_) and
+	its self-signed X.509 certificate, subject *CN=*_CN_, in _FILE.crt_.
+
+*key show* [_FILE_]
+	Prints the key's fingerprint, *SHA256:* and the SHA-256 of the raw public key in eight
+	groups of eight hex digits: what each certificate and DCC carries. Reads _FILE.pub_
+	when it is there (no access to the private key needed), else _FILE_.
 
 # DAEMON COMMANDS
 
@@ -235,10 +253,22 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	the number is printed alone on standard output. A second issue is refused; a correction is a new certificate that names
 	the current one it replaces, how and why.
 
-*verify* [*--journal* _PATH_] _SESSION_ [*--json*]
+*verify* [*--journal* _PATH_ [*--public-key* _FILE_]] _SESSION_ [*--json*]
 	Recomputes the session's hash chain in the journal: exit 0 and "N rows, intact", or exit
 	1 naming the first row altered, removed or added. With *--journal*, from the SQLite file
-	itself, read-only, without the daemon.
+	itself, read-only, without the daemon. Every signed chain head is checked: the line says
+	"signed" and by which key (as recorded in the journal, or the key given), "unsigned
+	before chain N" for heads committed before the journal's schema 6, or exit 1 naming the
+	first head whose signature fails. *--public-key* checks them with the station's public
+	key (PEM, _station-key.pem.pub_) given out of band: a journal whose recorded key differs
+	is named.
+
+*verify* *--dcc* _FILE_ [*--cert* _PEM_]
+	Verifies the XML signature of an issued DCC (_certificate.xml_) through libxmlsec1 and
+	prints its signer (the certificate's subject): exit 0, or exit 1 saying why (no
+	signature, or a byte changed since it was signed). With *--cert*, only the laboratory's
+	certificate given is trusted; without, the certificate the DCC carries, and the line
+	says so. The same check: *xmlsec1 --verify --trusted-pem* _PEM_ _FILE_.
 
 *subscribe* [_SESSION_]
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.

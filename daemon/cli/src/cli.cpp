@@ -132,6 +132,7 @@ class Definitions {
     CLI::App* subcommand(CLI::App& parent, const std::string& name, const std::string& summary,
                          Action action);
     void token_commands();
+    void key_commands();
     void offline_commands();
     void daemon_commands();
     void control_verb(const std::string& verb, const std::string& description);
@@ -163,6 +164,8 @@ class Definitions {
     TokenArgs token_create_;
     bool token_list_json_ = false;
     std::string token_revoke_;
+    KeyArgs key_create_;
+    KeyArgs key_show_;
     std::optional<std::string> help_command_;
     std::string shell_;
 };
@@ -379,6 +382,9 @@ void Definitions::offline_commands() {
     run->add_option("--customer", run_.customer, "the customer's name");
     run->add_option("--customer-address", run_.customer_address, "the customer's address");
     run->add_option("--manufacturer", run_.manufacturer, "the instrument's manufacturer");
+    add_optional(*run, "--record-key", run_.station_key,
+                 "the station key (.pub) whose fingerprint the certificate states")
+        ->type_name("FILE");
     run->add_option("--language", run_.language, "the certificate's language")
         ->check(CLI::IsMember(kLanguages))
         ->capture_default_str();
@@ -574,17 +580,59 @@ void Definitions::daemon_commands() {
     CLI::App* verify = command(
         "verify", "recompute the session's hash chain in the journal",
         "Exit 0 when the chain is intact, 1 with the first altered, removed or added row.\n"
-        "--journal PATH reads the SQLite file itself (no daemon needed).",
+        "--journal PATH reads the SQLite file itself (no daemon needed).\n"
+        "--dcc FILE verifies a DCC's XML signature instead (no session, no daemon).",
         kDaemon, [this](const ClientOptions& options, std::ostream& out, std::ostream& err) {
             return verify_command(verify_, options, out, err);
         });
-    add_session(*verify, verify_.session);
+    verify->add_option("SESSION", verify_.session, "the session's id (not with --dcc)")
+        ->type_name("ID");
+    add_optional(*verify, "--dcc", verify_.dcc,
+                 "verify this DCC's XML signature instead (certificate.xml; no daemon)")
+        ->type_name("FILE");
+    add_optional(*verify, "--cert", verify_.cert,
+                 "with --dcc: trust only this laboratory certificate (PEM)")
+        ->type_name("PEM");
     add_optional(*verify, "--journal", verify_.journal,
                  "read the SQLite journal itself (no daemon)")
         ->type_name("PATH");
+    add_optional(*verify, "--public-key", verify_.public_key,
+                 "check every signed head with this station public key (PEM; with --journal)")
+        ->type_name("FILE");
     add_json(*verify, verify_.json);
 
     token_commands();
+    key_commands();
+}
+
+// The station key (docs/certificate.md "The records' integrity"), here, no daemon.
+void Definitions::key_commands() {
+    CLI::App* key =
+        app_.add_subcommand("key", "the station key that signs the journal: create, show");
+    key->group(kOffline);
+    key->footer(
+        "create makes an Ed25519 key pair: the private key (mode 0600, never overwritten)\n"
+        "and FILE.pub beside it. show prints the fingerprint every certificate carries.");
+    key->require_subcommand(1, 1);
+    CLI::App* create =
+        subcommand(*key, "create", "make the station key pair",
+                   [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
+                       return key_create_command(key_create_, out, err);
+                   });
+    add_text(*create, "--out", key_create_.file,
+             "the private key's file (default /var/lib/gyrocald/station-key.pem, with --dcc "
+             "/var/lib/gyrocald/dcc-key.pem)");
+    create->add_flag("--dcc", key_create_.dcc,
+                     "the laboratory's DCC key instead: RSA, with a self-signed certificate "
+                     "FILE.crt");
+    add_text(*create, "--name", key_create_.name, "with --dcc: the certificate's common name")
+        ->type_name("NAME");
+    CLI::App* show = subcommand(*key, "show", "print the station key's fingerprint",
+                                [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
+                                    return key_show_command(key_show_, out, err);
+                                });
+    add_text(*show, "KEY", key_show_.file,
+             "the key (or its .pub; default /var/lib/gyrocald/station-key.pem)");
 }
 
 void Definitions::control_verb(const std::string& verb, const std::string& description) {

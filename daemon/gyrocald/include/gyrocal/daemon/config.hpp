@@ -41,6 +41,16 @@ struct DaemonConfig {
     // The web console's tokens (docs/console.md "Tokens"): their salted hashes. Default: beside the
     // journal, `tokens.json` in the database's folder.
     std::filesystem::path tokens_file;
+    // The station's Ed25519 key (issue 30 item 2; docs/certificate.md "The records'
+    // integrity"), which signs every chain head: a PEM file of mode 0600. Default: beside the
+    // journal, `station-key.pem` in the database's folder; made there at the first start when
+    // absent (the package's postinst makes it at install).
+    std::filesystem::path station_key;
+    // The laboratory's key for the issued DCC's XML signature (issue 30 item 3; docs/
+    // certificate.md "The signed DCC"): an RSA PEM key with its X.509 certificate beside it as
+    // `<key>.crt` (gyrocal key create --dcc). Default: `dcc-key.pem` beside the journal; an
+    // issued DCC is signed when the key is there, issued unsigned (with a warning) when not.
+    std::filesystem::path dcc_key;
     std::optional<std::filesystem::path> plugins;  // default: PluginRegistry::default_directory()
     std::filesystem::path stations;
     std::filesystem::path procedures;
