@@ -71,6 +71,14 @@ Each step is a mapping with one key.
 	per 0.1 s). *max_delay* bounds the time from the run's zero to the reading (Appendix A):
 	a warning when predicted late, a flag when late.
 
+*static_record: {duration, rate_hz}*
+	The gyro's counts streamed at rest at *rate_hz* (a whole rate, the DAQ's stream) for
+	*duration*, inside a run after its zero, for the Allan-deviation analysis (issue 27; a
+	supplementary item, outside the specification). Journalled in chained chunks of 1000
+	samples as they come, so a crash loses at most the last chunk. A resumed record is a new
+	segment that records what is left of *duration*; *static.csv* (*t_s,gyro_counts*) holds
+	the longest segment, since a constant interval cannot span the gap.
+
 *run: [...]*
 	The checkpoint unit: every reading belongs to one run, and a resumed session redoes an
 	interrupted run whole.

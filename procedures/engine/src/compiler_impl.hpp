@@ -36,7 +36,8 @@ inline const std::vector<std::string> kStepNames = {"move_to",
                                                     "set_pointing",
                                                     "prompt",
                                                     "check_environment",
-                                                    "earth_rate_compensation"};
+                                                    "earth_rate_compensation",
+                                                    "static_record"};
 
 inline const std::vector<std::string> kPointingWords = {"up", "north", "south", "east", "west"};
 
@@ -494,6 +495,8 @@ class Compiler {
 
     void sample(const FileInfo& f, const Scope& scope, SourceLocation loc, const YAML::Node& body,
                 const std::string& field);
+    void static_record(const FileInfo& f, const Scope& scope, SourceLocation loc,
+                       const YAML::Node& body, const std::string& field);
 
     int repeat_label() const { return repeat_stack_.empty() ? 1 : repeat_stack_.back(); }
 

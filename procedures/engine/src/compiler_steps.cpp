@@ -25,6 +25,8 @@ void Compiler::step(const FileInfo& f, const Scope& scope, const std::string& na
         }
     } else if (name == "sample") {
         sample(f, scope, loc, body, field);
+    } else if (name == "static_record") {
+        static_record(f, scope, loc, body, field);
     } else if (name == "repeat" || name == "for_each") {
         loop(f, scope, name == "repeat", key, body, field);
     } else if (name == "run") {
@@ -249,6 +251,48 @@ void Compiler::sample(const FileInfo& f, const Scope& scope, SourceLocation loc,
         }
     }
     push(s, std::move(loc), field);
+}
+
+// Issue 27 item 1: `static_record: { duration: 2 h, rate_hz: 100 }`, the gyro's stream at rest.
+void Compiler::static_record(const FileInfo& f, const Scope& scope, SourceLocation loc,
+                             const YAML::Node& body, const std::string& field) {
+    if (!check_map(f, body, field, {"duration", "rate_hz"})) {
+        return;
+    }
+    std::optional<double> duration;
+    std::optional<double> rate_hz;
+    if (require(f, body, field, "duration")) {
+        if (const auto d = quantity(f, scope, body["duration"], field + ".duration", kTime)) {
+            if (!(d->value > 0.0)) {
+                error(f, body["duration"], field + ".duration", "a static record needs a duration > 0");
+            } else if (step_time(f, body["duration"], field + ".duration", d->value,
+                                 "static_record")) {
+                duration = d->value;
+            }
+        }
+    }
+    if (require(f, body, field, "rate_hz")) {
+        const YAML::Node& n = body["rate_hz"];
+        double v = 0.0;
+        // A whole rate: the serial DAQ streams at 1 to 65535 Hz, the sim's ticks are n / rate.
+        if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !(v >= 1.0) ||
+            v > 10000.0 || v != std::floor(v)) {
+            error(f, n, field + ".rate_hz", "expected a whole rate in Hz from 1 to 10000");
+        } else {
+            rate_hz = v;
+        }
+    }
+    if (!in_run_) {
+        error(loc, field,
+              "a static_record must be inside a run (its run is the checkpoint; its chunks are "
+              "journalled as they come)");
+        return;
+    }
+    if (!duration || !rate_hz) {
+        return;
+    }
+    since_zero_s_ += *duration;
+    push(StaticRecord{*duration, *rate_hz, out_.plan.static_records++}, std::move(loc), field);
 }
 
 void Compiler::run(const FileInfo& f, const Scope& scope, SourceLocation loc,

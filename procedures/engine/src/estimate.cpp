@@ -39,6 +39,8 @@ double DryRun::advance(const Op& op) {
         t = d->duration_s;
     } else if (const auto* r = std::get_if<Sample>(&op.kind)) {
         t = r->average_s;
+    } else if (const auto* rec = std::get_if<StaticRecord>(&op.kind)) {
+        t = rec->duration_s;
     } else if (const auto* p = std::get_if<SetPointing>(&op.kind)) {
         if (p->pointing != pointing_) {
             t = limits.pointing_time_s;

@@ -55,6 +55,10 @@ struct Describe {
         return "earth_rate_compensation for pointing " + std::string{to_string(c.pointing)} +
                (c.operator_set ? " (operator)" : "");
     }
+    std::string operator()(const StaticRecord& r) const {
+        return "static_record " + format_number(r.duration_s) + " s at " +
+               format_number(r.rate_hz) + " Hz";
+    }
     std::string operator()(const CheckEnvironment& c) const {
         std::string out = "check_environment";
         if (c.temperature_c) {

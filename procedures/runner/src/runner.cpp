@@ -318,6 +318,8 @@ Result<void> Runner::execute(const engine::Op& op) {
                 return set_pointing(k, op);
             } else if constexpr (std::is_same_v<T, engine::EarthRateCompensation>) {
                 return compensate_earth_rate(k, op);
+            } else if constexpr (std::is_same_v<T, engine::StaticRecord>) {
+                return static_record(k, op);
             } else if constexpr (std::is_same_v<T, engine::Prompt>) {
                 if (!prompt_ || !prompt_(k.text)) {
                     return make_error(Errc::invalid_state,

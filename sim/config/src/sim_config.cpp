@@ -70,6 +70,19 @@ void read_gyro(YamlMapReader r, GyroParams& g) {
     set(pointing_word(c, "pointing"), g.compensation.pointing);
     set(c.number("latitude_deg", -90.0, 90.0), g.compensation.latitude_deg);
     c.reject_unknown();
+    // Issue 27 item 5: the Allan-deviation terms, so a test can check the analysis recovers
+    // what it was given. They replace the legacy ARW and Gauss–Markov bias (params.hpp).
+    if (r.has("noise")) {
+        YamlMapReader n = r.child("noise");
+        g.noise.given = true;
+        set(n.number("arw_deg_sqrt_h", 0.0, 100.0), g.noise.arw_deg_sqrt_h);
+        set(n.number("bias_instability_deg_h", 0.0, 1e4), g.noise.bias_instability_deg_h);
+        set(n.number("rrw_deg_h_sqrt_h", 0.0, 1e4), g.noise.rrw_deg_h_sqrt_h);
+        set(n.number("quantization_counts", 0.0, 1e6), g.noise.quantization_counts);
+        n.reject_unknown();
+        g.arw_deg_rt_h = g.noise.arw_deg_sqrt_h;
+        g.bias_instability_deg_h = 0.0;
+    }
     r.reject_unknown();
 }
 

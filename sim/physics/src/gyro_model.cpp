@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 namespace gyrocal::sim {
 
@@ -13,6 +14,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kEarthRateDegH = 7.292115e-5 / kDeg * 3600.0;  // Ωe = 15.041 °/h
 constexpr double kNoiseStepS = 0.01;
 constexpr double kMaxSubstepDeg = 1.0;
+
+// The flicker terms' correlation times, 0.25 s · 4^j (0.25 s to 18 h), and their common σ: a
+// sum of Lorentzians 4σ²T/(1 + (2πfT)²) spaced by ln 4 in ln T is σ²/(f·ln 4), so
+// σ² = B²·ln 4/(2π) gives IEEE 952's flicker PSD B²/(2πf), whose Allan floor is 0.664·B.
+double flicker_tau_s(std::size_t j) {
+    return 0.25 * std::pow(4.0, static_cast<double>(j));
+}
+double flicker_sigma_deg_s(const GyroNoise& n) {
+    return n.bias_instability_deg_h / 3600.0 * std::sqrt(std::log(4.0) / (2.0 * std::numbers::pi));
+}
 
 struct Vec3 {
     double e = 0.0;
@@ -55,32 +66,68 @@ GyroModel::GyroModel(const GyroParams& gyro, const SiteParams& site, std::uint64
       site_(site),
       rng_(seed),
       k_true_(gyro.k_nominal * (1.0 + gyro.scale_factor_error_ppm * 1e-6)) {
-    // The Gauss–Markov bias starts in its steady state, so there is no artificial transient.
+    // The Gauss–Markov bias and the flicker terms start in their steady state, so there is no
+    // artificial transient; the rate random walk starts at 0.
     const double sigma = params_.bias_instability_deg_h / 3600.0;
-    b_k_ = sigma * rng_.normal(Stream::bias, 0);
-    b_next_ = b_k_;
+    gm_next_ = sigma * rng_.normal(Stream::bias, 0);
+    for (std::size_t j = 0; j < kFlickerTerms; ++j) {
+        flicker_next_[j] = flicker_sigma_deg_s(params_.noise) * rng_.normal(Stream::flicker, j);
+    }
+    b_next_ = gm_next_ + std::accumulate(flicker_next_.begin(), flicker_next_.end(), 0.0);
+    b_k_ = b_next_;
     arw_next_ = 0.0;
     advance_noise(0.0);
     // Draw the first step ahead.
-    const double phi = std::exp(-kNoiseStepS / params_.bias_correlation_s);
-    b_next_ = phi * b_k_ + sigma * std::sqrt(1.0 - phi * phi) * rng_.normal(Stream::bias, 1);
+    draw_rate_noise(1);
     arw_next_ =
         params_.arw_deg_rt_h * std::sqrt(kNoiseStepS / 3600.0) * rng_.normal(Stream::arw, 1);
 }
 
-void GyroModel::advance_noise(double t) {
+void GyroModel::draw_rate_noise(std::uint64_t k) {
     const double sigma = params_.bias_instability_deg_h / 3600.0;
     const double phi = std::exp(-kNoiseStepS / params_.bias_correlation_s);
-    const double drive = sigma * std::sqrt(1.0 - phi * phi);
+    gm_next_ = phi * gm_next_ + sigma * std::sqrt(1.0 - phi * phi) * rng_.normal(Stream::bias, k);
+    double sum = gm_next_;
+    const GyroNoise& n = params_.noise;
+    if (n.bias_instability_deg_h > 0.0) {
+        const double s = flicker_sigma_deg_s(n);
+        for (std::size_t j = 0; j < kFlickerTerms; ++j) {
+            const double pj = std::exp(-kNoiseStepS / flicker_tau_s(j));
+            flicker_next_[j] = pj * flicker_next_[j] + s * std::sqrt(1.0 - pj * pj) *
+                                                           rng_.normal(Stream::flicker,
+                                                                       k * kFlickerTerms + j);
+            sum += flicker_next_[j];
+        }
+    }
+    if (n.rrw_deg_h_sqrt_h > 0.0) {
+        // K °/h/√h is a rate step of K/3600 °/s per √h, K/(3600·60) °/s per √s.
+        rrw_next_ += n.rrw_deg_h_sqrt_h / (3600.0 * 60.0) * std::sqrt(kNoiseStepS) *
+                     rng_.normal(Stream::rrw, k);
+        sum += rrw_next_;
+    }
+    b_next_ = sum;
+}
+
+void GyroModel::advance_noise(double t) {
     const double arw_step = params_.arw_deg_rt_h * std::sqrt(kNoiseStepS / 3600.0);
     while (static_cast<double>(k_ + 1) * kNoiseStepS <= t) {
         b_int_k_ += 0.5 * (b_k_ + b_next_) * kNoiseStepS;
         b_k_ = b_next_;
         arw_k_ = arw_next_;
         ++k_;
-        b_next_ = phi * b_k_ + drive * rng_.normal(Stream::bias, k_ + 1);
+        draw_rate_noise(k_ + 1);
         arw_next_ = arw_k_ + arw_step * rng_.normal(Stream::arw, k_ + 1);
     }
+}
+
+double GyroModel::quantization_deg(double t) const {
+    const double q = params_.noise.quantization_counts;
+    if (!(q > 0.0)) {
+        return 0.0;
+    }
+    // Per grid point, not interpolated: white in angle at the 10 ms grid's samples.
+    const auto k = static_cast<std::uint64_t>(std::llround(std::max(0.0, t) / kNoiseStepS));
+    return q * (rng_.uniform(Stream::quantization, k) - 0.5) / k_true_;
 }
 
 double GyroModel::noise_angle(double t) const {
@@ -219,7 +266,7 @@ void GyroModel::zero() {
 GyroReading GyroModel::reading() const {
     GyroReading r;
     r.t = t_;
-    const double sensed = sensed_total_deg();
+    const double sensed = sensed_total_deg() + quantization_deg(t_);
     const auto n = static_cast<double>(params_.interpolation);
     const auto fine = static_cast<std::int64_t>(std::floor(k_true_ * n * sensed));
     r.counts_total = static_cast<std::int64_t>(std::floor(k_true_ * sensed));

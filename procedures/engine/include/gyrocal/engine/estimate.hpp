@@ -31,7 +31,7 @@ class DryRun {
 
 // Station seconds of each op, in plan order: moves by the trapezoid from the position the
 // previous ops left (0° at start; a turntable zero resets it), settles and dwells by their
-// length, samples by their averaging time, a pointing change by limits.pointing_time_s
+// length, samples by their averaging time, a static record by its duration, a pointing change by limits.pointing_time_s
 // (0 when the axis already points there), prompts and checks 0.
 std::vector<double> op_durations_s(const Plan& plan, const StationLimits& limits);
 double estimate_duration(const Plan& plan, const StationLimits& limits);

@@ -131,8 +131,20 @@ struct CheckEnvironment {
     std::optional<Band> humidity_pct;
 };
 
+// Issue 27 item 1: the gyro's counts streamed at `rate_hz` for `duration_s` at rest, for the
+// Allan-deviation analysis (IEEE Std 952 Annex C; a supplementary item, outside the
+// specification). Inside a run, after its zero; the runner hands it over in chunks of
+// kStaticChunkSamples, each committed to the journal's chain before the next is taken, so a
+// crash loses at most one chunk. A resumed record is a new segment (runner.hpp).
+struct StaticRecord {
+    double duration_s = 0.0;
+    double rate_hz = 0.0;
+    std::size_t record = 0;  // index of the record in the plan, 0-based
+};
+inline constexpr std::size_t kStaticChunkSamples = 1000;
+
 using OpKind = std::variant<MoveTo, MoveBy, Zero, Settle, Dwell, Sample, SetPointing, Prompt,
-                            CheckEnvironment, EarthRateCompensation>;
+                            CheckEnvironment, EarthRateCompensation, StaticRecord>;
 
 inline constexpr std::size_t kNoRun = std::numeric_limits<std::size_t>::max();
 
@@ -174,6 +186,7 @@ struct Plan {
     std::vector<AnalysisItem> analysis;
     std::string consistency = "from-reference";  // SPEC 7.6 Decision: or "range"
     std::size_t readings = 0;
+    std::size_t static_records = 0;  // StaticRecord ops
 };
 
 // One line describing an op: "move_to 90 deg at 60 deg/s (max 3.5 s)".

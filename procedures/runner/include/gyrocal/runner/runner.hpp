@@ -69,6 +69,33 @@ struct ReadingRecord {
     std::optional<double> humidity_pct;
 };
 
+// A chunk of a static record (engine::StaticRecord, issue 27 item 1) as the runner hands it
+// over: up to kStaticChunkSamples consecutive stream samples at a constant interval.
+//
+// Segments: a record's samples are gap-free within a segment. A resumed record (the daemon
+// restarted, the session was paused, or its run was redone) and a record whose stream lost
+// samples start a new segment, numbered on from the journal's: the time between two
+// segments is unknown (the DAQ may have restarted, nothing was counted), so no constant
+// interval spans it, and joining them would put a step into the angle that the Allan
+// deviation reads as rate random walk. A resumed record records what is left of its duration;
+// static.csv and the analysis take the longest segment.
+struct StaticChunk {
+    std::size_t run = 0;
+    std::size_t record = 0;     // engine::StaticRecord::record
+    std::int64_t segment = 0;   // 0, 1, … per record
+    std::int64_t chunk = 0;     // 0, 1, … within the segment
+    std::int64_t first_sample = 0;  // the segment's index of counts[0]
+    double rate_hz = 0.0;
+    double t0_s = 0.0;  // station time of counts[0] (the samples are 1/rate_hz apart)
+    std::vector<std::int64_t> counts;  // cumulative gyro counts since the run's zero
+};
+// What the journal holds of a record already: the segment to number the next one and the
+// seconds of samples committed (over every segment).
+struct StaticResume {
+    std::int64_t next_segment = 0;
+    double recorded_s = 0.0;
+};
+
 struct Progress {
     std::size_t op = 0;
     std::size_t ops = 0;
@@ -113,6 +140,11 @@ class Runner {
     // run whose instrument stayed powered and warm, issue 24.1). Without it every warm-up is
     // waited.
     using WarmUpFn = std::function<bool(const engine::Op& op, double duration_s)>;
+    // A static record's chunk, committed (to the journal's chain) before the runner takes the
+    // next; an error stops the runner. And where a record stands before it starts (none: from
+    // segment 0, the whole duration).
+    using StaticChunkFn = std::function<Result<void>(const StaticChunk&)>;
+    using StaticResumeFn = std::function<StaticResume(std::size_t run, std::size_t record)>;
 
     Runner(const engine::Plan& plan, const engine::StationLimits& limits,
            drivers::StationDevices& devices, Clock& clock, RunnerOptions options = {});
@@ -125,6 +157,8 @@ class Runner {
     void on_flag(FlagFn f) { flag_ = std::move(f); }
     void on_interrupt_check(InterruptFn f) { interrupt_ = std::move(f); }
     void on_warm_up(WarmUpFn f) { warm_up_ = std::move(f); }
+    void on_static_chunk(StaticChunkFn f) { static_chunk_ = std::move(f); }
+    void on_static_resume(StaticResumeFn f) { static_resume_ = std::move(f); }
 
     // Connects and activates the devices, then runs the ops from `from`. An error (or an
     // interrupt) stops the table and returns; the readings taken so far stay available.
@@ -155,6 +189,8 @@ class Runner {
     Result<void> check_environment(const engine::CheckEnvironment& c, const engine::Op& op);
     Result<void> compensate_earth_rate(const engine::EarthRateCompensation& c,
                                        const engine::Op& op);
+    // runner_static.cpp: the stream at rest, chunk by chunk (issue 27 item 1).
+    Result<void> static_record(const engine::StaticRecord& r, const engine::Op& op);
     // What one reading's triggers noticed, for its flags.
     struct ReadingNotes {
         int retried = 0;  // latched samples lost and retried
@@ -208,6 +244,8 @@ class Runner {
     FlagFn flag_;
     InterruptFn interrupt_;
     WarmUpFn warm_up_;
+    StaticChunkFn static_chunk_;
+    StaticResumeFn static_resume_;
     // For report_progress: the plan's estimated total, the ops' estimate before the current
     // one, the readings taken, and the op a wait slice belongs to (none outside a dwell).
     double total_s_ = 0.0;

@@ -16,9 +16,15 @@
 // free-running from power-on and wraps at 2^bits; its angle output is relative to its last
 // zero, resolved to 1/interpolation of a count, less its own Earth-rate compensation.
 //
+// sim.gyro.noise (issue 27 item 5) adds, on the same grid: the bias instability B as flicker
+// noise, a sum of Gauss–Markov terms with correlation times a factor 4 apart (Σ of Lorentzians
+// ≈ the 1/f PSD B²/(2πf) of IEEE Std 952 C.2 between them); the rate random walk K; and a
+// white angle error uniform over quantization_counts counts, drawn per grid point (Q = q/√12).
+//
 // Noise (GM bias, ARW) lives on a fixed 10 ms grid, drawn from counter-based random streams,
 // so a reading at time t is the same however the model was queried before.
 
+#include <array>
 #include <cstdint>
 
 #include "gyrocal/api/pointing.hpp"
@@ -83,6 +89,15 @@ class GyroModel {
     double b_int_k_ = 0.0;
     double arw_k_ = 0.0;
     double b_next_ = 0.0;  // at k_ + 1, drawn ahead for interpolation
+    // The parts of b at k_ + 1 (b_next_ is their sum): the legacy GM, sim.gyro.noise's flicker
+    // terms and its rate random walk, each °/s.
+    static constexpr std::size_t kFlickerTerms = 10;
+    double gm_next_ = 0.0;
+    std::array<double, kFlickerTerms> flicker_next_{};
+    double rrw_next_ = 0.0;
+    // Draws the parts at grid index k from those at k − 1 and sums them into b_next_.
+    void draw_rate_noise(std::uint64_t k);
+    double quantization_deg(double t) const;
     double arw_next_ = 0.0;
 
     // At the last zero.

@@ -32,6 +32,18 @@ struct EarthCompensation {
     double latitude_deg = 40.0;        // what the instrument believes
 };
 
+// The noise terms of IEEE Std 952 Annex C / IEEE Std 647 (sim.gyro.noise, issue 27 item 5), each
+// read back by the Allan-deviation slope method: N on the −1/2 line, B from the flat floor
+// (0.664·B), K on the +1/2 line, Q on the −1 line. When `given`, they are the gyro's whole
+// random noise: arw_deg_rt_h takes N and the Gauss–Markov bias is off.
+struct GyroNoise {
+    bool given = false;
+    double arw_deg_sqrt_h = 0.0;          // N: white rate noise, angle random walk
+    double bias_instability_deg_h = 0.0;  // B: flicker (1/f) rate noise
+    double rrw_deg_h_sqrt_h = 0.0;        // K: rate random walk
+    double quantization_counts = 0.0;     // a white angle error uniform over this many counts
+};
+
 struct GyroParams {
     double k_nominal = 2768.0;            // the instrument's configured scale factor, counts/°
     double scale_factor_error_ppm = 0.4;  // K_true = k_nominal·(1 + this·10⁻⁶)
@@ -49,6 +61,7 @@ struct GyroParams {
     int interpolation = 64;           // fringe interpolator: angle output resolves 1/N count
     double stream_rate_hz = 200.0;    // streamed sample rate
     EarthCompensation compensation;
+    GyroNoise noise;
 };
 
 struct SiteParams {

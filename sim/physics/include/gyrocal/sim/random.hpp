@@ -32,6 +32,9 @@ enum class Stream : std::uint64_t {
     arw = 2,          // angle random walk
     positioning = 3,  // turntable positioning error per move
     rate = 4,         // turntable rate error per move
+    flicker = 5,      // the bias instability's Gauss–Markov terms (sim.gyro.noise)
+    rrw = 6,          // rate random walk
+    quantization = 7, // white angle error of the counts
 };
 
 class CounterRng {
