@@ -143,7 +143,15 @@ came from the station or from Appendix A.
 		*bias_instability_deg_h*, *bias_correlation_s*, *arw_deg_rt_h*, *tilt_deg*,
 		*tilt_azimuth_deg*, *rate_error_ppm_per_100dps*, *counter_bits* (16 or 32),
 		*counter_start*, *interpolation*, *stream_rate_hz*, *compensation: {mode:
-		none|tracking|fixed, pointing, latitude_deg}*.
+		none|tracking|fixed, pointing, latitude_deg}*, *noise: {arw_deg_sqrt_h,
+		bias_instability_deg_h, rrw_deg_h_sqrt_h, quantization_counts}*.
+
+		*noise* (issue 27) gives the terms the Allan deviation reads (IEEE Std 952 Annex C),
+		deterministic from *seed*, and replaces *arw_deg_rt_h* and the Gauss–Markov bias:
+		*arw_deg_sqrt_h* white rate noise N; *bias_instability_deg_h* flicker rate noise B
+		(ten Gauss–Markov terms 4× apart in correlation time, 0.25 s to 18 h, whose Allan
+		floor is 0.664·B); *rrw_deg_h_sqrt_h* rate random walk K; *quantization_counts* a
+		white angle error uniform over that many counts (Q = q/√12 counts).
 
 	*environment*
 		*temperature_c*, *temperature_drift_c_h*, *temperature_swing_c*,

@@ -4,6 +4,7 @@ add_library(gyrocal_session
     src/device_stats.cpp
     src/record_outputs.cpp
     src/session.cpp
+    src/static_record.cpp
     src/premises.cpp
     src/suspension.cpp
     src/suspenders.cpp)

@@ -110,6 +110,15 @@ int export_command(const ExportArgs& a, const ClientOptions& options, std::ostre
     if (!write_atomically(dir / "raw.csv", raw_csv.get<std::string>(), err)) {
         return kExitFailure;
     }
+    // A static record's samples (issue 27 item 1) are raw data too: written whatever the state.
+    std::filesystem::remove(dir / "static.csv", ec);
+    if (const Json s = results.value("static_csv", Json{}); s.is_string()) {
+        if (!write_atomically(dir / "static.csv", s.get<std::string>(), err)) {
+            return kExitFailure;
+        }
+        out << "wrote " << (dir / "static.csv").string() << " (the static record's longest of "
+            << results.value("static_segments", 1) << " segment(s))\n";
+    }
     if (state != "finished") {
         err << "gyrocal: session " << a.session << " is " << (is_final_state(state) ? "" : "still ")
             << state << ", not finished: wrote " << (dir / "raw.csv").string() << " only\n";

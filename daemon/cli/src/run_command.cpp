@@ -24,6 +24,7 @@
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/engine/estimate.hpp"
+#include "gyrocal/journal/journal.hpp"
 #include "gyrocal/outputs/outputs.hpp"
 #include "gyrocal/report/appendix_b_table.hpp"
 #include "gyrocal/report/certificate_pdf.hpp"
@@ -108,6 +109,13 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
         std::getline(std::cin, answer);
         return answer == "y" || answer == "Y" || answer == "yes";
     });
+    // Issue 27 item 1: a static record's chunks, kept for DIR/static.csv (no journal here).
+    std::vector<journal::StaticChunkRecord> chunks;
+    run.on_static_chunk([&](const runner::StaticChunk& c) -> Result<void> {
+        chunks.push_back({plan.runs[c.run].key, static_cast<std::int64_t>(c.record), c.segment,
+                          c.chunk, c.first_sample, c.rate_hz, c.t0_s, c.counts, {}});
+        return {};
+    });
     std::optional<std::string> failed;  // the run's error line
     try {
         if (auto r = run.run(); !r) {
@@ -144,6 +152,14 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     std::filesystem::remove(dir / "results.json", ec);
     std::filesystem::remove(dir / "certificate.pdf", ec);
     std::filesystem::remove(dir / "certificate.xml", ec);
+    std::filesystem::remove(dir / "static.csv", ec);
+    if (!chunks.empty()) {
+        const auto segments = journal::join_static_chunks(chunks);
+        const auto longest = segments ? journal::longest_segment(segments.value()) : std::nullopt;
+        if (longest && !write_atomically(dir / "static.csv", journal::static_csv(*longest), err)) {
+            return kExitFailure;
+        }
+    }
     if (!write_atomically(raw, outputs::raw_csv(a.session_id, plan, in.readings), err)) {
         if (failed) {
             err << *failed << "\n";

@@ -227,6 +227,22 @@ std::string results_verb(const journal::Journal& journal, const Json& id,
     Json body{{"session", session}};
     body["results"] = parsed;
     body["raw_csv"] = csv.str();
+    // Issue 27 item 1: a session with a static record has its longest segment as static.csv
+    // (t_s,gyro_counts at a constant interval), for `gyrocal export`.
+    auto chunks = journal.static_chunks(session);
+    if (!chunks) {
+        return control::encode_error(id, ErrorCode::internal, chunks.error().describe());
+    }
+    if (!chunks.value().empty()) {
+        auto segments = journal::join_static_chunks(chunks.value());
+        if (!segments) {
+            return control::encode_error(id, ErrorCode::internal, segments.error().describe());
+        }
+        if (const auto longest = journal::longest_segment(segments.value())) {
+            body["static_csv"] = journal::static_csv(*longest);
+            body["static_segments"] = segments.value().size();
+        }
+    }
     return control::encode_ok(id, body);
 }
 

@@ -27,7 +27,7 @@ struct ChainTable {
     const char* columns;
     const char* key;  // an SQL expression
 };
-inline constexpr std::array<ChainTable, 7> kChainTables{{
+inline constexpr std::array<ChainTable, 8> kChainTables{{
     {"events", "id, session_id, seq, kind, reason, station_time_s, wall_time, chain_seq",
      "CAST(id AS TEXT)"},
     {"readings",
@@ -55,6 +55,11 @@ inline constexpr std::array<ChainTable, 7> kChainTables{{
      "id, session_id, table_name, row_id, discarded_seq, discarded_hash, discarded_bytes, "
      "reason, discarded_at, chain_seq",
      "CAST(id AS TEXT)"},
+    // Schema 7 (issue 27 item 1): a static record's chunk, its samples in the blob.
+    {"static_chunks",
+     "id, session_id, run_key, record, segment, chunk, first_sample, samples, rate_hz, t0_s, "
+     "counts, host_time, chain_seq",
+     "CAST(id AS TEXT)"},
 }};
 enum ChainTableIndex : std::size_t {
     kEvents,
@@ -64,6 +69,7 @@ enum ChainTableIndex : std::size_t {
     kDeviceStats,
     kIssued,
     kTombstones,
+    kStaticChunks,
 };
 
 // The names of a list of columns ("id, session_id, …").

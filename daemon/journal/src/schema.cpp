@@ -234,7 +234,32 @@ DROP TABLE chain_discarded;
 ALTER TABLE chain_discarded_v5 RENAME TO chain_discarded;
 CREATE INDEX chain_discarded_by_session ON chain_discarded (session_id, id);
 )sql";
-static_assert(kSchemaVersion == 5, "add the migration to the new version");
+// Version 7 (issue 27 item 1): the static records' chunks, chained. Written as its own block after
+// 6 (`signing`'s); `counts` is the chunk's samples as little-endian int64, the cumulative gyro
+// counts since the run's zero, `samples` of them 1/rate_hz apart from t0_s. No foreign key to
+// runs: a run redone after a crash is discarded and begun again, and the chunks it committed
+// stay (a resumed record is a new segment, runner.hpp StaticChunk).
+constexpr const char* kMigrationV7 = R"sql(
+CREATE TABLE static_chunks (
+    id           INTEGER PRIMARY KEY,
+    session_id   TEXT NOT NULL REFERENCES sessions (id),
+    run_key      TEXT NOT NULL,
+    record       INTEGER NOT NULL CHECK (record >= 0),
+    segment      INTEGER NOT NULL CHECK (segment >= 0),
+    chunk        INTEGER NOT NULL CHECK (chunk >= 0),
+    first_sample INTEGER NOT NULL CHECK (first_sample >= 0),
+    samples      INTEGER NOT NULL CHECK (samples >= 1),
+    rate_hz      REAL NOT NULL CHECK (rate_hz > 0),
+    t0_s         REAL,
+    counts       BLOB NOT NULL,
+    host_time    TEXT NOT NULL,
+    chain_seq    INTEGER,
+    chain_hash   TEXT,
+    UNIQUE (session_id, record, segment, chunk)
+);
+PRAGMA user_version = 7;
+)sql";
+static_assert(kSchemaVersion == 7, "add the migration to the new version");
 
 // The migration to 4 links every session's old rows in the order they were written: by time
 // (events' wall_time, readings' host_time, runs' committed_at; a run's flags and device
@@ -346,6 +371,12 @@ void create_or_migrate(sqlite3* db, const std::filesystem::path& path) {
         exec(db, path, kMigrationV5);
         link_old_tombstones(db, path);
         exec(db, path, "PRAGMA user_version = 5");
+        current = 5;
+    }
+    // 5 as well while 6 (`signing`) is not merged: then its block takes 5 to 6 before this one.
+    if (current == 5 || current == 6) {
+        exec(db, path, kMigrationV7);
+        current = 7;
     }
     tx.commit();
 }

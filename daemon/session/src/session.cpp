@@ -530,6 +530,9 @@ void Session::loop() {
         });
         runner.on_flag([this](const analysis::Flag& f) { on_flag(f); });
         runner.on_reading([this](const runner::ReadingRecord& rec) { return on_reading(rec); });
+        runner.on_static_chunk([this](const runner::StaticChunk& c) { return on_static_chunk(c); });
+        runner.on_static_resume(
+            [this](std::size_t run, std::size_t record) { return on_static_resume(run, record); });
         runner.on_progress([this](const runner::Progress& p) { on_progress(p); });
         // Flags raised between runs are kept with the next run's commit: a redone run replays
         // the checks before it, and must not journal their findings twice.

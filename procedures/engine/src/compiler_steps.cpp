@@ -272,14 +272,15 @@ void Compiler::static_record(const FileInfo& f, const Scope& scope, SourceLocati
         }
     }
     if (require(f, body, field, "rate_hz")) {
-        const YAML::Node& n = body["rate_hz"];
-        double v = 0.0;
-        // A whole rate: the serial DAQ streams at 1 to 65535 Hz, the sim's ticks are n / rate.
-        if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !(v >= 1.0) ||
-            v > 10000.0 || v != std::floor(v)) {
-            error(f, n, field + ".rate_hz", "expected a whole rate in Hz from 1 to 10000");
-        } else {
-            rate_hz = v;
+        // A number (a parameter or an expression of them); a whole rate: the serial DAQ
+        // streams at 1 to 65535 Hz, the sim's ticks are n / rate.
+        if (const auto v = quantity(f, scope, body["rate_hz"], field + ".rate_hz", kNumber)) {
+            if (!(v->value >= 1.0) || v->value > 10000.0 || v->value != std::floor(v->value)) {
+                error(f, body["rate_hz"], field + ".rate_hz",
+                      "expected a whole rate in Hz from 1 to 10000");
+            } else {
+                rate_hz = v->value;
+            }
         }
     }
     if (!in_run_) {

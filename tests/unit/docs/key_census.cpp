@@ -109,7 +109,10 @@ environment: { driver: { type: sim-environment } }
 procedure: { max_read_delay_s: 30 }
 sim:
   seed: 1
-  gyro: { compensation: { mode: none } }
+  gyro:
+    compensation: { mode: none }
+    noise: { arw_deg_sqrt_h: 0.001, bias_instability_deg_h: 0.001, rrw_deg_h_sqrt_h: 0.001,
+             quantization_counts: 1 }
   servers:
     modbus_tcp: { enabled: true }
     modbus_rtu: { enabled: true }
@@ -148,6 +151,7 @@ steps:
   - dwell: 1 s
   - sample: { item: E, point: 10 deg, average: 1 s, max_delay: 30 s }
   - run: [ { settle: 1 s } ]
+  - run: [ { static_record: { duration: 1 s, rate_hz: 10 } } ]
   - repeat: { count: 2, var: i, run: [ { settle: 1 s } ] }
   - for_each: { var: a, values: [10 deg], steps: [ { settle: 1 s } ] }
   - include: { file: included.yaml, parameters: { x: 1 } }

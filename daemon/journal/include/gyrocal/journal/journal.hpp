@@ -41,8 +41,9 @@ namespace gyrocal::journal {
 // PRAGMA user_version of the schema this program writes.
 // 1: release 0.1; 2 adds run end times, flags, conditions; 3 adds each run's device statistics;
 // 4 adds the hash chain per session, the issued certificates and the session's customer,
-// laboratory, overrides and language; 5 makes a discarded row's tombstone a link of the chain.
-inline constexpr int kSchemaVersion = 5;
+// laboratory, overrides and language; 5 makes a discarded row's tombstone a link of the chain;
+// 7 adds the static records' chained chunks (issue 27).
+inline constexpr int kSchemaVersion = 7;
 
 enum class SessionState { created, running, paused, suspended, finished, aborted, broken };
 std::string_view to_string(SessionState state);
@@ -154,6 +155,37 @@ struct JournalReading {
     std::optional<double> temperature_c;  // the laboratory with the reading (clause 6.2)
     std::optional<double> humidity_pct;
 };
+
+// A chunk of a static record as journalled (issue 27 item 1; runner::StaticChunk): one row of
+// static_chunks, a link of the session's chain, durable when commit_static_chunk returns.
+struct StaticChunkRecord {
+    std::string run_key;
+    std::int64_t record = 0;
+    std::int64_t segment = 0;
+    std::int64_t chunk = 0;
+    std::int64_t first_sample = 0;
+    double rate_hz = 0.0;
+    std::optional<double> t0_s;
+    std::vector<std::int64_t> counts;
+    std::string host_time;  // UTC, ISO 8601; filled in by commit_static_chunk when empty
+};
+
+// One gap-free segment of a static record, its chunks joined: t_s = i / rate_hz.
+struct StaticSegment {
+    std::int64_t record = 0;
+    std::int64_t segment = 0;
+    double rate_hz = 0.0;
+    std::optional<double> t0_s;
+    std::vector<std::int64_t> counts;
+};
+// The segments of `chunks` (as static_chunks returns them), joined where each chunk starts at
+// the sample the one before ended (a chunk that does not is refused: Errc::invalid_state).
+Result<std::vector<StaticSegment>> join_static_chunks(const std::vector<StaticChunkRecord>& chunks);
+// The longest segment of record `record` (the first of equal ones); nullopt when it has none.
+std::optional<StaticSegment> longest_segment(const std::vector<StaticSegment>& segments,
+                                             std::int64_t record = 0);
+// static.csv: `t_s,gyro_counts`, one line a sample, t_s = i / rate_hz from the segment's start.
+std::string static_csv(const StaticSegment& segment);
 
 struct SessionSummary {
     std::string id;
@@ -361,6 +393,12 @@ class Journal {
 
     // Readings, by reading_index.
     Result<std::vector<JournalReading>> readings(std::string_view session_id) const;
+
+    // Static records (issue 27): a chunk, chained, in one transaction; refuses a session that
+    // is not running, a run not begun, and a (record, segment, chunk) the session holds. The
+    // chunks, by record, segment and chunk.
+    Result<void> commit_static_chunk(std::string_view session_id, const StaticChunkRecord& chunk);
+    Result<std::vector<StaticChunkRecord>> static_chunks(std::string_view session_id) const;
 
     // Results (JSON text) and certificate (PDF bytes); storing again replaces.
     Result<void> store_results(std::string_view session_id, std::string_view results_json);

@@ -43,6 +43,8 @@ namespace gyrocal::runner {
 struct StartAt;
 struct ReadingRecord;
 struct Progress;
+struct StaticChunk;
+struct StaticResume;
 }  // namespace gyrocal::runner
 
 namespace gyrocal::session {
@@ -139,6 +141,10 @@ class Session {
     Result<void> on_run_end(const engine::Run& run, std::span<const analysis::Flag> flags);
     void on_flag(const analysis::Flag& flag);
     Result<void> on_reading(const runner::ReadingRecord& rec);
+    // static_record.cpp (issue 27 item 1): a static record's chunk committed to the chain, and
+    // where a record stands in the journal when its run (re)starts.
+    Result<void> on_static_chunk(const runner::StaticChunk& chunk);
+    runner::StaticResume on_static_resume(std::size_t run, std::size_t record);
     void on_progress(const runner::Progress& p);
     // A runner started at `from_run` stopped with `error`: the interrupted run's readings go,
     // and the stop is handled by what asked for it. False when the thread must end.
