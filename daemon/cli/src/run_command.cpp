@@ -112,8 +112,15 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     // Issue 27 item 1: a static record's chunks, kept for DIR/static.csv (no journal here).
     std::vector<journal::StaticChunkRecord> chunks;
     run.on_static_chunk([&](const runner::StaticChunk& c) -> Result<void> {
-        chunks.push_back({plan.runs[c.run].key, static_cast<std::int64_t>(c.record), c.segment,
-                          c.chunk, c.first_sample, c.rate_hz, c.t0_s, c.counts, {}});
+        chunks.push_back({plan.runs[c.run].key,
+                          static_cast<std::int64_t>(c.record),
+                          c.segment,
+                          c.chunk,
+                          c.first_sample,
+                          c.rate_hz,
+                          c.t0_s,
+                          c.counts,
+                          {}});
         return {};
     });
     std::optional<std::string> failed;  // the run's error line

@@ -1,6 +1,6 @@
 #pragma once
-// The session's hash chain (issue 12, ISO/IEC 17025 7.5; docs/daemon.md "The journal's chain"), private
-// to daemon/journal: which tables are chained and how their rows are encoded, link 0 (the
+// The session's hash chain (issue 12, ISO/IEC 17025 7.5; docs/daemon.md "The journal's chain"),
+// private to daemon/journal: which tables are chained and how their rows are encoded, link 0 (the
 // session's identity), linking a row as it is written, and recomputing the whole chain
 // (Journal::verify). Called inside the transaction (or read snapshot) of the Journal member that
 // uses them, on that Journal's thread.

@@ -44,8 +44,7 @@ std::vector<std::int64_t> decode_counts(const std::vector<std::uint8_t>& bytes) 
 
 }  // namespace
 
-Result<void> Journal::commit_static_chunk(std::string_view session_id,
-                                          const StaticChunkRecord& c) {
+Result<void> Journal::commit_static_chunk(std::string_view session_id, const StaticChunkRecord& c) {
     return guard([&] {
         Transaction tx(db_.get(), path_, &file_);
         const auto state = run_state(db_.get(), path_, session_id, c.run_key);
@@ -76,8 +75,7 @@ Result<void> Journal::commit_static_chunk(std::string_view session_id,
             .blob(10, encode_counts(c.counts))
             .text(11, c.host_time.empty() ? utc_now() : c.host_time);
         s.run();  // UNIQUE (session_id, record, segment, chunk): a chunk is never stored twice
-        link_row(db_.get(), path_, kStaticChunks, sqlite3_last_insert_rowid(db_.get()),
-                 session_id);
+        link_row(db_.get(), path_, kStaticChunks, sqlite3_last_insert_rowid(db_.get()), session_id);
         tx.commit();
     });
 }
@@ -107,11 +105,12 @@ Result<std::vector<StaticChunkRecord>> Journal::static_chunks(std::string_view s
     });
 }
 
-Result<std::vector<StaticSegment>> join_static_chunks(const std::vector<StaticChunkRecord>& chunks) {
+Result<std::vector<StaticSegment>> join_static_chunks(
+    const std::vector<StaticChunkRecord>& chunks) {
     std::vector<StaticSegment> out;
     for (const auto& c : chunks) {
-        const bool same = !out.empty() && out.back().record == c.record &&
-                          out.back().segment == c.segment;
+        const bool same =
+            !out.empty() && out.back().record == c.record && out.back().segment == c.segment;
         if (!same) {
             if (c.first_sample != 0) {
                 return make_error(Errc::invalid_state,
@@ -126,10 +125,9 @@ Result<std::vector<StaticSegment>> join_static_chunks(const std::vector<StaticCh
             c.rate_hz != s.rate_hz) {
             return make_error(Errc::invalid_state,
                               "static record " + std::to_string(c.record) + " segment " +
-                                  std::to_string(c.segment) + ": chunk " +
-                                  std::to_string(c.chunk) + " starts at sample " +
-                                  std::to_string(c.first_sample) + ", the segment holds " +
-                                  std::to_string(s.counts.size()));
+                                  std::to_string(c.segment) + ": chunk " + std::to_string(c.chunk) +
+                                  " starts at sample " + std::to_string(c.first_sample) +
+                                  ", the segment holds " + std::to_string(s.counts.size()));
         }
         s.counts.insert(s.counts.end(), c.counts.begin(), c.counts.end());
     }

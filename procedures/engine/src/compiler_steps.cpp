@@ -264,7 +264,8 @@ void Compiler::static_record(const FileInfo& f, const Scope& scope, SourceLocati
     if (require(f, body, field, "duration")) {
         if (const auto d = quantity(f, scope, body["duration"], field + ".duration", kTime)) {
             if (!(d->value > 0.0)) {
-                error(f, body["duration"], field + ".duration", "a static record needs a duration > 0");
+                error(f, body["duration"], field + ".duration",
+                      "a static record needs a duration > 0");
             } else if (step_time(f, body["duration"], field + ".duration", d->value,
                                  "static_record")) {
                 duration = d->value;

@@ -23,8 +23,7 @@ std::string where(const engine::Op& op) {
 }  // namespace
 
 Result<void> Runner::static_record(const engine::StaticRecord& r, const engine::Op& op) {
-    const StaticResume resume =
-        static_resume_ ? static_resume_(op.run, r.record) : StaticResume{};
+    const StaticResume resume = static_resume_ ? static_resume_(op.run, r.record) : StaticResume{};
     const double interval = 1.0 / r.rate_hz;
     const auto total = static_cast<std::int64_t>(
         std::llround(std::max(0.0, r.duration_s - resume.recorded_s) * r.rate_hz));
@@ -102,8 +101,9 @@ Result<void> Runner::static_record(const engine::StaticRecord& r, const engine::
             }
             if (s.status.warmup && !warned_warmup) {
                 warned_warmup = true;
-                flag("gyro_warmup", where(op) + "the instrument reported warm-up during the "
-                                                "static record");
+                flag("gyro_warmup", where(op) +
+                                        "the instrument reported warm-up during the "
+                                        "static record");
             }
             if (chunk.counts.empty()) {
                 chunk.t0_s = seconds_between(Clock::time_point{}, s.t);

@@ -93,9 +93,9 @@ void GyroModel::draw_rate_noise(std::uint64_t k) {
         const double s = flicker_sigma_deg_s(n);
         for (std::size_t j = 0; j < kFlickerTerms; ++j) {
             const double pj = std::exp(-kNoiseStepS / flicker_tau_s(j));
-            flicker_next_[j] = pj * flicker_next_[j] + s * std::sqrt(1.0 - pj * pj) *
-                                                           rng_.normal(Stream::flicker,
-                                                                       k * kFlickerTerms + j);
+            flicker_next_[j] =
+                pj * flicker_next_[j] +
+                s * std::sqrt(1.0 - pj * pj) * rng_.normal(Stream::flicker, k * kFlickerTerms + j);
             sum += flicker_next_[j];
         }
     }

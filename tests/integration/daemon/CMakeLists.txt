@@ -32,6 +32,10 @@ gyrocal_test_timeout(60 daemon.cli_flow daemon.bad_requests daemon.suspenders da
 
 gyrocal_daemon_test(single_instance single_instance_test.py)
 
+# Issue 27 items 1 and 5: allan.yaml's 2 h static record in virtual time, killed mid-record.
+gyrocal_daemon_test(allan_static_record allan_test.py)
+gyrocal_test_timeout(300 daemon.allan_static_record)
+
 # Issue 14: a hostile or careless client, one check per test.
 foreach(check numbers names descriptors idle amplification abort_race journal_deleted
               journal_read_only disk_full compile_off_loop)

@@ -81,9 +81,9 @@ struct ReadingRecord {
 // static.csv and the analysis take the longest segment.
 struct StaticChunk {
     std::size_t run = 0;
-    std::size_t record = 0;     // engine::StaticRecord::record
-    std::int64_t segment = 0;   // 0, 1, … per record
-    std::int64_t chunk = 0;     // 0, 1, … within the segment
+    std::size_t record = 0;         // engine::StaticRecord::record
+    std::int64_t segment = 0;       // 0, 1, … per record
+    std::int64_t chunk = 0;         // 0, 1, … within the segment
     std::int64_t first_sample = 0;  // the segment's index of counts[0]
     double rate_hz = 0.0;
     double t0_s = 0.0;  // station time of counts[0] (the samples are 1/rate_hz apart)

@@ -28,13 +28,13 @@ constexpr std::uint64_t fnv1a64(std::string_view text) {
 
 // Streams of independent draws.
 enum class Stream : std::uint64_t {
-    bias = 1,         // Gauss–Markov bias driving noise
-    arw = 2,          // angle random walk
-    positioning = 3,  // turntable positioning error per move
-    rate = 4,         // turntable rate error per move
-    flicker = 5,      // the bias instability's Gauss–Markov terms (sim.gyro.noise)
-    rrw = 6,          // rate random walk
-    quantization = 7, // white angle error of the counts
+    bias = 1,          // Gauss–Markov bias driving noise
+    arw = 2,           // angle random walk
+    positioning = 3,   // turntable positioning error per move
+    rate = 4,          // turntable rate error per move
+    flicker = 5,       // the bias instability's Gauss–Markov terms (sim.gyro.noise)
+    rrw = 6,           // rate random walk
+    quantization = 7,  // white angle error of the counts
 };
 
 class CounterRng {

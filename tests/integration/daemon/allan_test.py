@@ -1,0 +1,160 @@
+"""Issue 27 items 1 and 5: a simulated station with sim.gyro.noise runs
+procedures/supplementary/allan.yaml (7.3's warm-up of 1 h, then 2 h of the gyro's counts at
+100 Hz, 720 000 samples) through gyrocald in virtual time, is killed with SIGKILL mid-record
+and restarted, and finishes.
+
+What it checks:
+- the kill loses at most the chunk being filled: the record resumes as a new segment (its
+  first_sample 0, its chunk numbers from 0) that records what is left of the 2 h, so the
+  segments hold 720 000 samples together, and the segment cut by the kill holds only whole
+  chunks of 1000 (nothing but committed chunks survives it);
+- every segment joins gap-free (each chunk starts where the one before ended);
+- the journal's chain, static chunks included, verifies (`gyrocal verify`);
+- `gyrocal export` writes static.csv: the longest segment, a constant interval of 0.01 s from
+  t_s = 0, no duplicate rows, cumulative counts whose mean rate is the Earth rate along the
+  vertical at the station's latitude (Ωe·sin 40° = 9.668 °/h at K = 2768 counts/°), computed
+  here, not read from the program.
+
+usage: allan_test.py BUILD_DIR SOURCE_DIR"""
+
+import math
+import os
+import sqlite3
+import struct
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+from daemon_harness import Daemon  # noqa: E402
+
+NOISE = ("    noise: { arw_deg_sqrt_h: 0.005, bias_instability_deg_h: 0.002, "
+         "rrw_deg_h_sqrt_h: 0.02, quantization_counts: 2 }\n")
+RATE_HZ = 100
+SAMPLES = 2 * 3600 * RATE_HZ
+CHUNK = 1000
+
+
+def chunks(d, session):
+    db = sqlite3.connect(d.database)
+    try:
+        return db.execute("SELECT segment, chunk, first_sample, samples, rate_hz, counts "
+                          "FROM static_chunks WHERE session_id = ? "
+                          "ORDER BY record, segment, chunk", (session,)).fetchall()
+    finally:
+        db.close()
+
+
+def count_chunks(d, session):
+    try:
+        db = sqlite3.connect(d.database, timeout=5)
+        try:
+            return db.execute("SELECT count(*) FROM static_chunks WHERE session_id = ?",
+                              (session,)).fetchone()[0]
+        finally:
+            db.close()
+    except sqlite3.OperationalError:
+        return 0  # the table is made when the daemon first opens the journal
+
+
+def main():
+    build, source = sys.argv[1], sys.argv[2]
+    started = time.time()
+    d = Daemon(build, source, speed=0)
+    # The noise under the sim's gyro: keys of its own gyro: block, after its compensation.
+    path = os.path.join(d.stations, "sim.yaml")
+    with open(path) as f:
+        text = f.read()
+    anchor = "    compensation: { mode: tracking, latitude_deg: 40.0 }\n"
+    if anchor not in text:
+        raise AssertionError("config/sim.yaml's gyro block changed: update the test's anchor")
+    with open(path, "w") as f:
+        f.write(text.replace(anchor, anchor + NOISE, 1))
+    try:
+        d.start()
+        session = d.start_session("supplementary/allan")
+        # Mid-record: a third of the 720 chunks committed.
+        deadline = time.time() + 120
+        while count_chunks(d, session) < 240:
+            s = d.status(session)
+            if s["prompt"]:
+                d.cli("confirm", session, "--operator", "alice")
+            if s["state"] in ("finished", "aborted", "broken"):
+                raise AssertionError(f"session {s['state']} before the kill: {s['reason']}")
+            if time.time() > deadline:
+                raise AssertionError(f"the record did not get going: {s}")
+            time.sleep(0.01)
+        d.kill9()
+        before = chunks(d, session)
+        print(f"killed with {len(before)} chunks committed")
+        d.start()
+        while True:
+            s = d.status(session)
+            if s["state"] == "finished":
+                break
+            if s["state"] in ("aborted", "broken"):
+                raise AssertionError(f"session ended {s['state']}: {s['reason']}")
+            if s["prompt"]:
+                d.cli("confirm", session, "--operator", "alice")
+            if time.time() - started > 240:
+                raise AssertionError(f"not finished: {s}")
+            time.sleep(0.1)
+
+        rows = chunks(d, session)
+        if rows[:len(before)] != before:
+            raise AssertionError("the chunks committed before the kill changed")
+        segments = {}
+        for segment, chunk, first, n, rate, blob in rows:
+            counts = list(struct.unpack(f"<{n}q", blob))
+            seg = segments.setdefault(segment, [])
+            if chunk != len(seg) // CHUNK or first != len(seg) or rate != RATE_HZ:
+                raise AssertionError(f"segment {segment} chunk {chunk} starts at {first}, "
+                                     f"not where the one before ended ({len(seg)})")
+            seg.extend(counts)
+        sizes = {k: len(v) for k, v in segments.items()}
+        print(f"segments {sizes}")
+        if sorted(sizes) != [0, 1]:
+            raise AssertionError(f"one kill should leave two segments: {sizes}")
+        if sizes[0] % CHUNK != 0:
+            raise AssertionError(f"the cut segment holds {sizes[0]} samples, not whole chunks")
+        if sum(sizes.values()) != SAMPLES:
+            raise AssertionError(f"{sum(sizes.values())} samples over the segments, "
+                                 f"not {SAMPLES}")
+
+        d.cli("verify", session)
+
+        out = tempfile.mkdtemp(prefix="allan-export-")
+        d.cli("export", session, "--out", out)
+        with open(os.path.join(out, "static.csv")) as f:
+            lines = f.read().splitlines()
+        if lines[0] != "t_s,gyro_counts":
+            raise AssertionError(f"static.csv header {lines[0]!r}")
+        data = [line.split(",") for line in lines[1:]]
+        longest = max(segments.values(), key=len)
+        if len(data) != len(longest):
+            raise AssertionError(f"static.csv has {len(data)} rows, the longest segment "
+                                 f"{len(longest)}")
+        t = [float(a) for a, _ in data]
+        c = [int(b) for _, b in data]
+        if len(set(t)) != len(t) or len(set(lines[1:])) != len(lines) - 1:
+            raise AssertionError("static.csv has duplicate rows")
+        for i, ti in enumerate(t):
+            if abs(ti - i / RATE_HZ) > 1e-9:
+                raise AssertionError(f"static.csv row {i + 2}: t_s {ti}, not {i / RATE_HZ}")
+        if c != longest:
+            raise AssertionError("static.csv's counts are not the longest segment's")
+        # Ωe·sin(40°) along the vertical axis, in counts/s at the sim's K.
+        earth = 7.292115e-5 * 180 / math.pi * 3600 * math.sin(math.radians(40))
+        expected = earth / 3600 * 2768
+        rate = (c[-1] - c[0]) / (t[-1] - t[0])
+        # The noise over the segment (ARW, flicker, RRW: at most ~0.05 °/h) is < 1 % of it.
+        if abs(rate - expected) > 0.01 * expected:
+            raise AssertionError(f"mean rate {rate} counts/s, the Earth's {expected}")
+        print(f"static.csv: {len(data)} rows at 0.01 s, mean rate {rate:.4f} counts/s "
+              f"(Earth {expected:.4f}); {time.time() - started:.1f} s wall")
+    finally:
+        d.close()
+
+
+if __name__ == "__main__":
+    main()
