@@ -10,13 +10,15 @@ What it checks:
   chunks of 1000 (nothing but committed chunks survives it);
 - every segment joins gap-free (each chunk starts where the one before ended);
 - the journal's chain, static chunks included, verifies (`gyrocal verify`);
-- `gyrocal export` writes static.csv: the longest segment, a constant interval of 0.01 s from
-  t_s = 0, no duplicate rows, cumulative counts whose mean rate is the Earth rate along the
-  vertical at the station's latitude (Ωe·sin 40° = 9.668 °/h at K = 2768 counts/°), computed
-  here, not read from the program.
+- `gyrocal allan static.csv --json` (the `allan` branch's analysis) reports Q and N within twice
+  their stated uncertainty of what the sim was given: Q = q/√12 counts (and the counter's own
+  1-count readout, √(q² + 1)/√12 in all), N as given; a term it does not resolve (K here: its
+  slope rules need more of the +1/2 line than 4800 s give) is reported, not checked;: the longest segment, a constant interval of 0.01 s from
+  t_s = 0, no duplicate rows, the counts those of the journal's chunks (decoded here);
 
 usage: allan_test.py BUILD_DIR SOURCE_DIR"""
 
+import json
 import math
 import os
 import sqlite3
@@ -28,8 +30,13 @@ import time
 sys.path.insert(0, os.path.dirname(__file__))
 from daemon_harness import Daemon  # noqa: E402
 
-NOISE = ("    noise: { arw_deg_sqrt_h: 0.005, bias_instability_deg_h: 0.002, "
-         "rrw_deg_h_sqrt_h: 0.02, quantization_counts: 2 }\n")
+# Terms the slope method can tell apart in a 4800 s segment: quantization up to ~0.1 s, ARW to
+# ~300 s, RRW beyond. N = 1 °/√h stands well above the pseudo-ARW of the integer counter's
+# steps at the Earth rate (δ·√(steps/s) = 0.059 °/√h, found with smaller N), and no flicker (B =
+# 0), whose floor would hide between them.
+ARW, RRW, Q_COUNTS = 1.0, 20.0, 50.0
+NOISE = (f"    noise: {{ arw_deg_sqrt_h: {ARW}, bias_instability_deg_h: 0, "
+         f"rrw_deg_h_sqrt_h: {RRW}, quantization_counts: {Q_COUNTS} }}\n")
 RATE_HZ = 100
 SAMPLES = 2 * 3600 * RATE_HZ
 CHUNK = 1000
@@ -143,15 +150,26 @@ def main():
                 raise AssertionError(f"static.csv row {i + 2}: t_s {ti}, not {i / RATE_HZ}")
         if c != longest:
             raise AssertionError("static.csv's counts are not the longest segment's")
-        # Ωe·sin(40°) along the vertical axis, in counts/s at the sim's K.
-        earth = 7.292115e-5 * 180 / math.pi * 3600 * math.sin(math.radians(40))
-        expected = earth / 3600 * 2768
-        rate = (c[-1] - c[0]) / (t[-1] - t[0])
-        # The noise over the segment (ARW, flicker, RRW: at most ~0.05 °/h) is < 1 % of it.
-        if abs(rate - expected) > 0.01 * expected:
-            raise AssertionError(f"mean rate {rate} counts/s, the Earth's {expected}")
-        print(f"static.csv: {len(data)} rows at 0.01 s, mean rate {rate:.4f} counts/s "
-              f"(Earth {expected:.4f}); {time.time() - started:.1f} s wall")
+        print(f"static.csv: {len(data)} rows at 0.01 s, the longest segment's counts")
+
+        r = d.cli("allan", os.path.join(out, "static.csv"), "--counts-per-deg", "2768", "--json")
+        a = json.loads(r.stdout)
+        noise, u = a["noise"], a["noise_u"]
+        truth = {"quantization_arcsec": math.sqrt(Q_COUNTS ** 2 + 1) / math.sqrt(12) / 2768 * 3600,
+                 "arw_deg_sqrt_h": ARW, "bias_instability_deg_h": 0.0, "rrw_deg_h_sqrt_h": RRW}
+        for key in ("quantization_arcsec", "arw_deg_sqrt_h"):
+            if noise[key] is None:
+                raise AssertionError(f"{key} not resolved: {a}")
+        for key, value in truth.items():
+            if noise[key] is None:
+                print(f"{key}: given {value}, not resolved")
+                continue
+            off = abs(noise[key] - value)
+            print(f"{key}: {noise[key]:.5g} (u = {u[key]:.2g}), given {value:.5g}: "
+                  f"{off / u[key]:.2f} u")
+            if off > 2 * u[key]:
+                raise AssertionError(f"{key} {noise[key]} ± {u[key]} is not {value}")
+        print(f"{time.time() - started:.1f} s wall")
     finally:
         d.close()
 
