@@ -15,14 +15,16 @@ constexpr double kEarthRateDegH = 7.292115e-5 / kDeg * 3600.0;  // Ωe = 15.041 
 constexpr double kNoiseStepS = 0.01;
 constexpr double kMaxSubstepDeg = 1.0;
 
-// The flicker terms' correlation times, 0.25 s · 4^j (0.25 s to 18 h), and their common σ: a
-// sum of Lorentzians 4σ²T/(1 + (2πfT)²) spaced by ln 4 in ln T is σ²/(f·ln 4), so
-// σ² = B²·ln 4/(2π) gives IEEE 952's flicker PSD B²/(2πf), whose Allan floor is 0.664·B.
+// The flicker terms' correlation times, 0.25 s · 4^j (0.25 s to 18 h), and their common σ. A
+// sum of one-sided Lorentzians 4σ²T/(1 + (2πfT)²) spaced by ln 4 in ln T is σ²/(f·ln 4); IEEE Std
+// 952 C.2's S_Ω(f) = B²/(2πf) is on the scale where white rate noise N² gives σ²(τ) = N²/τ, half
+// the one-sided PSD, so σ² = B²·ln 4/π. Its Allan floor, worked out from each term's closed form
+// σ²T²/τ²·(2τ/T − 3 + 4e^(−τ/T) − e^(−2τ/T)), is 0.663·B from τ = 10 s to 3000 s (0.664·B, IEEE).
 double flicker_tau_s(std::size_t j) {
     return 0.25 * std::pow(4.0, static_cast<double>(j));
 }
 double flicker_sigma_deg_s(const GyroNoise& n) {
-    return n.bias_instability_deg_h / 3600.0 * std::sqrt(std::log(4.0) / (2.0 * std::numbers::pi));
+    return n.bias_instability_deg_h / 3600.0 * std::sqrt(std::log(4.0) / std::numbers::pi);
 }
 
 struct Vec3 {
@@ -72,6 +74,9 @@ GyroModel::GyroModel(const GyroParams& gyro, const SiteParams& site, std::uint64
     gm_next_ = sigma * rng_.normal(Stream::bias, 0);
     for (std::size_t j = 0; j < kFlickerTerms; ++j) {
         flicker_next_[j] = flicker_sigma_deg_s(params_.noise) * rng_.normal(Stream::flicker, j);
+        flicker_phi_[j] = std::exp(-kNoiseStepS / flicker_tau_s(j));
+        flicker_drive_[j] =
+            flicker_sigma_deg_s(params_.noise) * std::sqrt(1.0 - flicker_phi_[j] * flicker_phi_[j]);
     }
     b_next_ = gm_next_ + std::accumulate(flicker_next_.begin(), flicker_next_.end(), 0.0);
     b_k_ = b_next_;
@@ -90,12 +95,10 @@ void GyroModel::draw_rate_noise(std::uint64_t k) {
     double sum = gm_next_;
     const GyroNoise& n = params_.noise;
     if (n.bias_instability_deg_h > 0.0) {
-        const double s = flicker_sigma_deg_s(n);
         for (std::size_t j = 0; j < kFlickerTerms; ++j) {
-            const double pj = std::exp(-kNoiseStepS / flicker_tau_s(j));
             flicker_next_[j] =
-                pj * flicker_next_[j] +
-                s * std::sqrt(1.0 - pj * pj) * rng_.normal(Stream::flicker, k * kFlickerTerms + j);
+                flicker_phi_[j] * flicker_next_[j] +
+                flicker_drive_[j] * rng_.normal(Stream::flicker, k * kFlickerTerms + j);
             sum += flicker_next_[j];
         }
     }

@@ -2,6 +2,7 @@ gyrocal_add_test(sim_physics_test LABEL unit
     SOURCES
         environment_model_test.cpp
         gyro_model_test.cpp
+        gyro_noise_test.cpp
         run_scoped_test.cpp
         sim_station_test.cpp
         turntable_model_test.cpp

@@ -18,7 +18,7 @@
 //
 // sim.gyro.noise (issue 27 item 5) adds, on the same grid: the bias instability B as flicker
 // noise, a sum of Gauss–Markov terms with correlation times a factor 4 apart (Σ of Lorentzians
-// ≈ the 1/f PSD B²/(2πf) of IEEE Std 952 C.2 between them); the rate random walk K; and a
+// ≈ the 1/f PSD B²/(2πf) of IEEE Std 952 C.2 between them, gyro_model.cpp); the rate random walk K; and a
 // white angle error uniform over quantization_counts counts, drawn per grid point (Q = q/√12).
 //
 // Noise (GM bias, ARW) lives on a fixed 10 ms grid, drawn from counter-based random streams,
@@ -94,6 +94,8 @@ class GyroModel {
     static constexpr std::size_t kFlickerTerms = 10;
     double gm_next_ = 0.0;
     std::array<double, kFlickerTerms> flicker_next_{};
+    std::array<double, kFlickerTerms> flicker_phi_{};    // e^(−dt/τⱼ), drawn once
+    std::array<double, kFlickerTerms> flicker_drive_{};  // σ·√(1 − φⱼ²)
     double rrw_next_ = 0.0;
     // Draws the parts at grid index k from those at k − 1 and sums them into b_next_.
     void draw_rate_noise(std::uint64_t k);
