@@ -70,7 +70,8 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 	It writes _DIR/raw.csv_ (every reading, as soon as the run ends, before any analysis),
 	_DIR/results.json_ (the analysis, its flags and the session record),
 	_DIR/certificate.pdf_ and _DIR/certificate.xml_ (its Digital Calibration Certificate),
-	both drafts. *--laboratory* names the laboratory file, *--customer*,
+	both drafts; a procedure with a *static_record* step also _DIR/static.csv_
+	(*t_s,gyro_counts*, its longest segment). *--laboratory* names the laboratory file, *--customer*,
 	*--customer-address* and *--manufacturer* what the certificate says of them, *--language*
 	its labels (Chinese and English by default). A standard of the station past its *due*
 	date is refused before anything moves, naming it and the date, unless *--override*
@@ -184,8 +185,9 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 
 *export* _SESSION_ *--out* _DIR_
 	Saves _DIR/raw.csv_, _DIR/results.json_, _DIR/certificate.pdf_ and
-	_DIR/certificate.xml_. A session that has not finished gets _raw.csv_ only, and the
-	command exits 1 naming its state.
+	_DIR/certificate.xml_, and _DIR/static.csv_ when the session has a static record (its
+	longest segment, whatever the session's state). A session that has not finished gets
+	_raw.csv_ (and _static.csv_) only, and the command exits 1 naming its state.
 
 *issue* _SESSION_ *--signatory* _NAME_ [*--operator* _O_] [*--replaces* _NUMBER_ *--correction* _amendment_|_substitution_ *--reason* _WHY_]
 	Issues the finished session's certificate (ISO/IEC 17025 7.8.8): the signatory must be
