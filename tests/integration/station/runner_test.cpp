@@ -6,6 +6,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "gyrocal/api/plugin_registry.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/sim/sim_station.hpp"
@@ -334,6 +337,81 @@ TEST_F(RunnerOnSim, AResumedRunWaitsForTheTableToStopBraking) {
     const auto r = resumed.run();
     EXPECT_TRUE(r.ok()) << r.error().describe();
     EXPECT_EQ(resumed.readings().size(), 2U);
+}
+
+}  // namespace
+}  // namespace gyrocal::runner
+
+namespace gyrocal::runner {
+namespace {
+
+// Issue 27 item 1: a static record of 25 s at 100 Hz, after its run's zero.
+constexpr const char* kStatic = R"(procedure: static
+spec_clause: supplementary
+steps:
+  - run:
+      - zero: [turntable, gyro]
+      - static_record: { duration: 25 s, rate_hz: 100 }
+)";
+
+TEST_F(RunnerOnSim, AStaticRecordIsHandedOverInChunksOfAThousandGapFree) {
+    const engine::Plan plan = compile(kStatic);
+    Runner r(plan, limits_, devices_, clock_);
+    std::vector<StaticChunk> chunks;
+    r.on_static_chunk([&](const StaticChunk& c) -> Result<void> {
+        chunks.push_back(c);
+        return {};
+    });
+    const double t0 = seconds_between(Clock::time_point{}, clock_.now());
+    ASSERT_TRUE(r.run().ok());
+    // 2500 samples: two whole chunks and the last 500.
+    ASSERT_EQ(chunks.size(), 3U);
+    const std::vector<std::size_t> sizes{chunks[0].counts.size(), chunks[1].counts.size(),
+                                         chunks[2].counts.size()};
+    EXPECT_EQ(sizes, (std::vector<std::size_t>{1000, 1000, 500}));
+    for (std::size_t i = 0; i < chunks.size(); ++i) {
+        EXPECT_EQ(chunks[i].segment, 0);
+        EXPECT_EQ(chunks[i].chunk, static_cast<std::int64_t>(i));
+        EXPECT_EQ(chunks[i].first_sample, static_cast<std::int64_t>(1000 * i));
+        EXPECT_DOUBLE_EQ(chunks[i].rate_hz, 100.0);
+    }
+    // The samples are 10 ms apart: the second chunk starts 10 s after the first.
+    EXPECT_NEAR(chunks[1].t0_s - chunks[0].t0_s, 10.0, 1e-6);
+    EXPECT_GE(chunks[0].t0_s, t0);
+    // At rest the counts grow at the Earth rate along the vertical, compensated or not in the
+    // angle output but not in the counts: Ωe·sin 40° · 2768 counts/° = 7.434 counts/s, so
+    // 25 s hold 186 counts, give or take the noise and the counter's steps.
+    const double earth =
+        7.292115e-5 * 180.0 / std::numbers::pi * 3600.0 * std::sin(40.0 * std::numbers::pi / 180.0);
+    EXPECT_NEAR(static_cast<double>(chunks[2].counts.back()), earth / 3600.0 * 2768.0 * 25.0, 3.0);
+}
+
+TEST_F(RunnerOnSim, AResumedStaticRecordIsANewSegmentForWhatIsLeft) {
+    const engine::Plan plan = compile(kStatic);
+    Runner r(plan, limits_, devices_, clock_);
+    std::vector<StaticChunk> chunks;
+    r.on_static_chunk([&](const StaticChunk& c) -> Result<void> {
+        chunks.push_back(c);
+        return {};
+    });
+    // The journal holds two segments, 20 s of samples: segment 2 records the last 5 s.
+    r.on_static_resume([](std::size_t, std::size_t) { return StaticResume{2, 20.0}; });
+    ASSERT_TRUE(r.run().ok());
+    ASSERT_EQ(chunks.size(), 1U);
+    EXPECT_EQ(chunks[0].segment, 2);
+    EXPECT_EQ(chunks[0].chunk, 0);
+    EXPECT_EQ(chunks[0].first_sample, 0);
+    EXPECT_EQ(chunks[0].counts.size(), 500U);
+}
+
+TEST_F(RunnerOnSim, AStaticChunkTheJournalRefusesStopsTheRunner) {
+    const engine::Plan plan = compile(kStatic);
+    Runner r(plan, limits_, devices_, clock_);
+    r.on_static_chunk(
+        [](const StaticChunk&) -> Result<void> { return make_error(Errc::io, "disk full"); });
+    const auto result = r.run();
+    ASSERT_FALSE(result.ok());
+    EXPECT_THAT(result.error().message, HasSubstr("disk full"));
 }
 
 }  // namespace

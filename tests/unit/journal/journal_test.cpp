@@ -38,7 +38,7 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     auto j = open_ok(path);
     EXPECT_TRUE(std::filesystem::exists(path));
     EXPECT_EQ(j.schema_version().value(), kSchemaVersion);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 7);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);  // FULL
 
@@ -59,7 +59,7 @@ TEST(JournalOpen, CreatesTheSchemaOnFirstOpenInWalWithFullSync) {
     EXPECT_EQ(tables, (std::vector<std::string>{"certificates", "chain_discarded", "device_stats",
                                                 "events", "flags", "issued_certificates",
                                                 "journal_identity", "procedure_files", "readings",
-                                                "results", "runs", "sessions"}));
+                                                "results", "runs", "sessions", "static_chunks"}));
 }
 
 // Issue 30 item 10: the procedure's files as the compile read them, in order, with their
@@ -129,7 +129,7 @@ TEST(JournalOpen, MigratesAVersionOneJournalKeepingItsData) {
         sqlite3_close(db);
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 7);
     const auto readings = j.readings("old");
     ASSERT_TRUE(readings.ok()) << readings.error().describe();
     ASSERT_EQ(readings.value().size(), 1U);
@@ -204,7 +204,7 @@ TEST(JournalOpen, ReopeningKeepsTheSchemaAndTheData) {
         expect_ok(j.create_session(make_session("s1")));
     }
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 7);
     EXPECT_EQ(j.journal_mode().value(), "wal");
     EXPECT_EQ(j.synchronous().value(), 2);
     const auto s = j.session("s1");
@@ -229,7 +229,7 @@ TEST(JournalOpen, RefusesASchemaNewerThanThisProgram) {
     EXPECT_EQ(j.error().code, Errc::not_supported);
     const std::string m = j.error().message;
     EXPECT_NE(m.find(path.string()), std::string::npos) << m;
-    EXPECT_NE(m.find("schema version 99 is newer than this program's (5)"), std::string::npos) << m;
+    EXPECT_NE(m.find("schema version 99 is newer than this program's (7)"), std::string::npos) << m;
 }
 
 TEST(JournalOpen, ACorruptFileIsAnErrorNamingIt) {

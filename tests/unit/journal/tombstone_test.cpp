@@ -322,7 +322,7 @@ TEST(JournalTombstone, AJournalOfSchemaFourOpensAndVerifiesWithItsDiscardsNamed)
     EXPECT_NE(ro.error().message.find("schema version 4 is older"), std::string::npos);
 
     auto j = open_ok(path);
-    EXPECT_EQ(j.schema_version().value(), 5);
+    EXPECT_EQ(j.schema_version().value(), 7);
     const auto r = verify_ok(j, "v4");
     ASSERT_TRUE(r.ok()) << r.describe();
     EXPECT_EQ(r.rows, 15);
