@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gyrocal/report/allan_json.hpp"
 #include "gyrocal/results/result_set.hpp"
 
 namespace gyrocal::report {
@@ -286,6 +287,12 @@ nlohmann::ordered_json results_json(const analysis::AnalysisResult& r) {
                           {"repeats", p.repeats}});
     }
     j["points"] = points;
+    // Supplementary (issue 27): the Allan deviation of the static record, in `gyrocal allan
+    // --json`'s shape. Absent without one, so a session without a static record keeps its
+    // results.json byte for byte (tests/data/captures/k-short/results.json).
+    if (r.allan) {
+        j["allan"] = allan_json(*r.allan);
+    }
 
     json flags = json::array();
     for (const auto& f : r.flags) {
