@@ -25,6 +25,8 @@ void Compiler::step(const FileInfo& f, const Scope& scope, const std::string& na
         }
     } else if (name == "sample") {
         sample(f, scope, loc, body, field);
+    } else if (name == "static_record") {
+        static_record(f, scope, loc, body, field);
     } else if (name == "repeat" || name == "for_each") {
         loop(f, scope, name == "repeat", key, body, field);
     } else if (name == "run") {
@@ -249,6 +251,50 @@ void Compiler::sample(const FileInfo& f, const Scope& scope, SourceLocation loc,
         }
     }
     push(s, std::move(loc), field);
+}
+
+// Issue 27 item 1: `static_record: { duration: 2 h, rate_hz: 100 }`, the gyro's stream at rest.
+void Compiler::static_record(const FileInfo& f, const Scope& scope, SourceLocation loc,
+                             const YAML::Node& body, const std::string& field) {
+    if (!check_map(f, body, field, {"duration", "rate_hz"})) {
+        return;
+    }
+    std::optional<double> duration;
+    std::optional<double> rate_hz;
+    if (require(f, body, field, "duration")) {
+        if (const auto d = quantity(f, scope, body["duration"], field + ".duration", kTime)) {
+            if (!(d->value > 0.0)) {
+                error(f, body["duration"], field + ".duration",
+                      "a static record needs a duration > 0");
+            } else if (step_time(f, body["duration"], field + ".duration", d->value,
+                                 "static_record")) {
+                duration = d->value;
+            }
+        }
+    }
+    if (require(f, body, field, "rate_hz")) {
+        // A number (a parameter or an expression of them); a whole rate: the serial DAQ
+        // streams at 1 to 65535 Hz, the sim's ticks are n / rate.
+        if (const auto v = quantity(f, scope, body["rate_hz"], field + ".rate_hz", kNumber)) {
+            if (!(v->value >= 1.0) || v->value > 10000.0 || v->value != std::floor(v->value)) {
+                error(f, body["rate_hz"], field + ".rate_hz",
+                      "expected a whole rate in Hz from 1 to 10000");
+            } else {
+                rate_hz = v->value;
+            }
+        }
+    }
+    if (!in_run_) {
+        error(loc, field,
+              "a static_record must be inside a run (its run is the checkpoint; its chunks are "
+              "journalled as they come)");
+        return;
+    }
+    if (!duration || !rate_hz) {
+        return;
+    }
+    since_zero_s_ += *duration;
+    push(StaticRecord{*duration, *rate_hz, out_.plan.static_records++}, std::move(loc), field);
 }
 
 void Compiler::run(const FileInfo& f, const Scope& scope, SourceLocation loc,
