@@ -22,7 +22,10 @@ counter_start + round(K_true * angle_deg), wrapped to 16 or 32 bits. The DAQ's a
 counts / k_nominal since its last zero, in nano-degrees.
 
 It prints one JSON line with its endpoints on standard output, then serves until SIGTERM or
-SIGINT (exit 0). Stdlib only.
+SIGINT (exit 0). The pty endpoints ("line", "serial_gyro", listed in "stable_symlinks") are
+symlinks to the current /dev/pts/N: a hang-up closes that pty and the link is re-pointed
+atomically to a new one when the device comes back, so a driver reopens the same path. Stdlib
+only.
 """
 
 import argparse
@@ -479,9 +482,11 @@ class ModbusTable:
 
 
 class PtyLink:
-    """A pty whose slave is exposed at a symlink. hangup=(T, D): T seconds after the first byte
-    received, close the pty; D seconds later open a new one and re-point the symlink to it
-    atomically."""
+    """A pty whose slave is exposed at a symlink: the link's stable path, which a driver opens
+    again after a hang-up (the pty's own /dev/pts/N changes). hangup=(T, D): T seconds after the
+    first byte received, close the pty; D seconds later open a new one and re-point the symlink
+    to it atomically. hangup_after_handler(D) does the same at once, from the reader thread (the
+    handler of a request asks for it: --line-hangup-on)."""
 
     def __init__(self, name, link_path, hangup=None):
         self.name = name
@@ -491,8 +496,25 @@ class PtyLink:
         self.slave = None
         self.first_rx = None
         self.hung_up = False
+        self.pending_hangup = None  # seconds away, set by a handler on the reader thread
+        self.hangups = 0
         self.wlock = threading.Lock()
         self.open_new()
+
+    def hangup_after_handler(self, down_s):
+        """Called by on_bytes (the reader thread): once it returns, the pty is closed (the
+        driver's slave sees end of file and HUP) and comes back after down_s at the same
+        symlink; bytes received after the request that asked for it are lost with the line."""
+        self.pending_hangup = down_s
+
+    def _hang_up(self, down_s, on_bytes):
+        self.hangups += 1
+        log("%s: hang-up (closing the pty for %.1f s)" % (self.name, down_s))
+        self.close()
+        time.sleep(down_s)
+        self.open_new()
+        log("%s: back" % self.name)
+        on_bytes(None)  # reset the parser
 
     def open_new(self):
         master, slave = os.openpty()
@@ -541,12 +563,7 @@ class PtyLink:
                 T, D = self.hangup
                 if now() - self.first_rx >= T:
                     self.hung_up = True
-                    log("%s: hang-up (closing the pty for %.1f s)" % (self.name, D))
-                    self.close()
-                    time.sleep(D)
-                    self.open_new()
-                    log("%s: back" % self.name)
-                    on_bytes(None)  # reset the parser
+                    self._hang_up(D, on_bytes)
                     continue
             fd = self.master
             try:
@@ -568,6 +585,9 @@ class PtyLink:
                 if self.first_rx is None:
                     self.first_rx = now()
                 on_bytes(data)
+                if self.pending_hangup is not None:
+                    down_s, self.pending_hangup = self.pending_hangup, None
+                    self._hang_up(down_s, on_bytes)
 
 
 # --------------------------------------------------------------------------------------------
@@ -591,6 +611,10 @@ class LineTable:
         self.pos_queries = 0
         self.pos_faulted = False
         self.buf = b""
+        # --line-hangup-on CMD[:N]: the Nth request CMD (the first by default) is executed and
+        # then the line hangs up before the reply goes out, as a USB adapter pulled just then.
+        self.hangup_on = parse_hangup_on(args.line_hangup_on)
+        self.hangup_seen = 0
         self.pty = PtyLink("line", link_path, parse_hangup(args.line_hangup))
         threading.Thread(target=self.pty.run, args=(self.on_bytes,), daemon=True).start()
 
@@ -616,6 +640,14 @@ class LineTable:
             reply = self.handle(payload)
             if self.args.trace:
                 log("line rx %r -> %r" % (payload, reply))
+            if self.hangup_on and payload.split()[:1] == [self.hangup_on[0]]:
+                self.hangup_seen += 1
+                if self.hangup_seen == self.hangup_on[1]:
+                    log("line: %r executed (its reply would be %r); hanging up before the "
+                        "reply" % (payload, reply))
+                    self.buf = b""
+                    self.pty.hangup_after_handler(self.args.line_hangup_down_s)
+                    return
             if reply is not None:
                 self.pty.write(("%s*%s\r\n" % (reply, line_checksum(reply))).encode("ascii"))
 
@@ -1016,6 +1048,14 @@ def parse_hangup(text):
     return float(t), float(d)
 
 
+def parse_hangup_on(text):
+    """CMD or CMD:N (N >= 1) -> (CMD, N); None without the option."""
+    if not text:
+        return None
+    cmd, _, n = text.partition(":")
+    return cmd.upper(), int(n) if n else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--dir", required=True, help="folder for the pty symlinks and CAN socket")
@@ -1047,6 +1087,12 @@ def main():
                          "command (9) on")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
+    ap.add_argument("--line-hangup-on", metavar="CMD[:N]",
+                    help="line table: execute the Nth request CMD (1st by default; TRG, MVR, "
+                         "...), then hang up before its reply; back at the same symlink after "
+                         "--line-hangup-down-s")
+    ap.add_argument("--line-hangup-down-s", type=float, default=1.0, metavar="S",
+                    help="how long the --line-hangup-on hang-up lasts (1 s)")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",
                     help="close the serial gyro pty T s after its first byte, reopen after D s")
     ap.add_argument("--can-blocking", action="store_true",
@@ -1071,7 +1117,10 @@ def main():
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     print(json.dumps({"modbus_tcp": "127.0.0.1:%d" % mb.port, "modbus_port": mb.port,
                       "line": line.pty.link, "serial_gyro": sg.pty.link, "can": can.path,
-                      "pid": os.getpid()}), flush=True)
+                      "pid": os.getpid(),
+                      # "line" and "serial_gyro" are symlinks, stable across hang-ups: each
+                      # hang-up closes the pty and re-points the link to a new one.
+                      "stable_symlinks": ["line", "serial_gyro"]}), flush=True)
     while not stop.wait(0.2):
         pass
     log("stopping: modbus reads %d, line POS? %d, latched samples %d, CAN frames lost to a "
