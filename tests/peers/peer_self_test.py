@@ -189,7 +189,95 @@ def line_hangup_mvr():
     return hangup_case("MVR", "MVR 10 10", after)
 
 
+# --------------------------------------------------------------------------------------------
+# Modbus TCP client
+
+
+class ModbusClient:
+    def __init__(self, port):
+        self.sock = socket.create_connection(("127.0.0.1", port), timeout=5.0)
+        self.tid = 0
+
+    def close(self):
+        self.sock.close()
+
+    def send(self, pdu):
+        self.tid = (self.tid + 1) & 0xFFFF
+        self.sock.sendall(struct.pack(">HHHB", self.tid, 0, len(pdu) + 1, 1) + pdu)
+        return self.tid
+
+    def recv(self):
+        def exact(n):
+            buf = b""
+            while len(buf) < n:
+                chunk = self.sock.recv(n - len(buf))
+                check(chunk, "Modbus connection closed")
+                buf += chunk
+            return buf
+
+        tid, _, length, _ = struct.unpack(">HHHB", exact(7))
+        return tid, exact(length - 1)
+
+    def call(self, pdu):
+        tid = self.send(pdu)
+        rtid, reply = self.recv()
+        check(rtid == tid, "transaction id %d answered %d" % (tid, rtid))
+        check(not reply[0] & 0x80, "exception %r" % reply)
+        return reply
+
+    def read(self, addr, count):
+        reply = self.call(struct.pack(">BHH", 3, addr, count))
+        return list(struct.unpack(">%dH" % count, reply[2:]))
+
+    def write_block(self, addr, words):
+        self.call(struct.pack(">BHHB", 16, addr, len(words), 2 * len(words))
+                  + struct.pack(">%dH" % len(words), *words))
+
+
+def f64(words):
+    return struct.unpack(">d", struct.pack(">4H", *words))[0]
+
+
+def f64_words(x):
+    return list(struct.unpack(">4H", struct.pack(">d", x)))
+
+
+def modbus_latency():
+    lat = 0.150
+    with Peer(["--modbus-latency-ms", "150"]) as peer:
+        c = ModbusClient(peer.info["modbus_port"])
+        t0 = time.monotonic()
+        for _ in range(4):
+            c.read(0, 37)
+        one = (time.monotonic() - t0) / 4
+        check(lat <= one <= lat + 0.05, "a read took %.3f s, not 0.150 s" % one)
+        # One at a time: two connections asking at once get their replies 150 ms apart.
+        d = ModbusClient(peer.info["modbus_port"])
+        t0 = time.monotonic()
+        c.send(struct.pack(">BHH", 3, 0, 1))
+        d.send(struct.pack(">BHH", 3, 0, 1))
+        c.recv()
+        d.recv()
+        both = time.monotonic() - t0
+        check(2 * lat <= both <= 2 * lat + 0.08, "two requests at once took %.3f s" % both)
+        # The controller acts halfway: a latch (command 9) written and at once a read of
+        # 0..36; the read is executed one round trip after the latch, so time_s (27..30)
+        # - latch_time_s (23..26) = 0.150 s plus the client's turn-around.
+        ack = c.read(16, 1)[0]
+        seq = (ack % 65535) + 1
+        c.write_block(100, f64_words(0.0) + f64_words(0.0) + [0, 9, seq, 0, 42])
+        regs = c.read(0, 37)
+        check(regs[16] == seq and regs[15] == 0, "latch not acknowledged: %r" % regs[15:19])
+        check((regs[17] << 16 | regs[18]) == 42, "latch trigger id %r" % regs[17:19])
+        gap = f64(regs[27:31]) - f64(regs[23:27])
+        check(lat <= gap <= lat + 0.03, "latch to read %.3f s, not 0.150 s" % gap)
+        c.close()
+        d.close()
+        return "a read %.3f s, two at once %.3f s, latch to read %.3f s" % (one, both, gap)
+
+
 CASES = {
+    "modbus_latency": modbus_latency,
     "line_hangup_trg": line_hangup_trg,
     "line_hangup_mvr": line_hangup_mvr,
 }

@@ -315,6 +315,7 @@ class ModbusTable:
         self.table = table
         self.args = args
         self.lock = threading.Lock()
+        self.gateway = threading.Lock()  # --modbus-latency-ms: one request at a time
         self.cmd = [0] * 13  # registers 100..112
         self.last_seq = 0
         self.result = 0
@@ -423,6 +424,19 @@ class ModbusTable:
                 hdr = self.recv_exact(conn, 7)
                 tid, proto, length, unit = struct.unpack(">HHHB", hdr)
                 pdu = self.recv_exact(conn, length - 1)
+                lat_s = self.args.modbus_latency_ms / 1000.0
+                if lat_s > 0:
+                    # --modbus-latency-ms: a serial controller behind a TCP gateway. The
+                    # gateway serves one request at a time (whatever the connection); the
+                    # controller acts on it halfway through the round trip (the request's
+                    # way down the serial line), the reply arrives after the whole of it.
+                    with self.gateway:
+                        time.sleep(lat_s / 2)
+                        reply = self.handle(pdu)
+                        time.sleep(lat_s / 2)
+                        conn.sendall(struct.pack(">HHHB", tid, proto, len(reply) + 1, unit)
+                                     + reply)
+                    continue
                 reply = self.handle(pdu)
                 conn.sendall(struct.pack(">HHHB", tid, proto, len(reply) + 1, unit) + reply)
         except (EOFError, OSError):
@@ -1085,6 +1099,10 @@ def main():
     ap.add_argument("--modbus-latch-fault", type=int, default=0, metavar="N",
                     help="Modbus table: status (register 0) carries 0x18 from the Nth latch "
                          "command (9) on")
+    ap.add_argument("--modbus-latency-ms", type=float, default=0.0, metavar="N",
+                    help="Modbus TCP: answer every request N ms after it arrives, one at a "
+                         "time over all connections (a serial table behind a gateway); the "
+                         "table acts on it after N/2 ms")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--line-hangup-on", metavar="CMD[:N]",
