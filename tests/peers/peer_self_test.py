@@ -276,7 +276,118 @@ def modbus_latency():
         return "a read %.3f s, two at once %.3f s, latch to read %.3f s" % (one, both, gap)
 
 
+# --------------------------------------------------------------------------------------------
+# CAN client on the unix carrier
+
+
+def can_frame(can_id, data):
+    return struct.pack("<IB3x", can_id, len(data)) + bytes(data).ljust(8, b"\0")
+
+
+def can_decode(fr):
+    can_id, dlc = struct.unpack("<IB", fr[:5])
+    return can_id, fr[8:8 + dlc]
+
+
+class CanClient:
+    def __init__(self, path):
+        self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+        self.sock.connect(path)
+
+    def close(self):
+        self.sock.close()
+
+    def send(self, can_id, data):
+        self.sock.send(can_frame(can_id, data))
+
+    def frames(self, duration):
+        """Every frame received within duration seconds: [(id, data)]."""
+        out = []
+        end = time.monotonic() + duration
+        while True:
+            left = end - time.monotonic()
+            if left <= 0:
+                return out
+            r, _, _ = select.select([self.sock], [], [], left)
+            if r:
+                out.append(can_decode(self.sock.recv(64)))
+
+    def pending(self):
+        """What waits in the receive queue now, read without blocking."""
+        out = []
+        while True:
+            try:
+                out.append(can_decode(self.sock.recv(64, socket.MSG_DONTWAIT)))
+            except BlockingIOError:
+                return out
+
+
+def samples_a(frames):
+    """(counter, seq, status, trigger) of every sample A frame (0x181)."""
+    return [struct.unpack("<IBBH", d) for i, d in frames if i == 0x181]
+
+
+def can_stream_unasked():
+    hz = 1000
+    with Peer(["--can-stream-hz", str(hz)]) as peer:
+        c = CanClient(peer.info["can"])
+        t0 = time.monotonic()
+        got = c.frames(1.0)
+        span = time.monotonic() - t0
+        a = samples_a(got)
+        check(all(st == 0x02 and trig == 0 for _, _, st, trig in a), "not all streamed")
+        # Read at once, nothing lost: 1000 Hz within 10 % (the peer is on a shared machine),
+        # every sequence number in order (mod 256), B frames as many as A frames.
+        rate = len(a) / span
+        check(0.9 * hz <= rate <= 1.1 * hz, "streamed at %.0f Hz, not 1000" % rate)
+        steps = {(a[i + 1][1] - a[i][1]) % 256 for i in range(len(a) - 1)}
+        check(steps == {1}, "sequence steps %r while read at once" % steps)
+        check(sum(1 for i, _ in got if i == 0x281) in (len(a), len(a) + 1), "A/B mismatch")
+        # The bounded queue: 1 s unread, then what waits is the queue's capacity, and the
+        # sequence jumps where the DAQ dropped what found it full.
+        time.sleep(1.0)
+        queued = c.pending()
+        qa = samples_a(queued)
+        check(0 < len(queued) < 0.5 * 2 * hz, "%d frames queued after 1 s unread" % len(queued))
+        fresh = samples_a(c.frames(0.05))
+        check(fresh, "the stream stopped when the queue was full")
+        lost = (fresh[0][1] - qa[-1][1]) % 256
+        check(lost > 1, "no gap after the full queue (sequence step %d)" % lost)
+        # The documented stream stop (0x601 [3]) is answered [3, 0] and nothing streamed
+        # follows the reply; a SYNC then latches one sample under its id, A and B alike.
+        c.send(0x601, [3])
+        before = []
+        end = time.monotonic() + 2.0
+        while time.monotonic() < end:
+            fr = c.frames(0.05)
+            if (0x581, bytes([3, 0])) in fr:
+                before += fr[:fr.index((0x581, bytes([3, 0])))]
+                after = fr[fr.index((0x581, bytes([3, 0]))) + 1:]
+                break
+            before += fr
+        else:
+            raise Failure("stream stop unanswered")
+        after += c.frames(0.5)
+        check(not samples_a(after), "%d streamed samples after the stop's reply"
+              % len(samples_a(after)))
+        c.send(0x080, struct.pack("<H", 9))
+        lat = c.frames(0.3)
+        la = samples_a(lat)
+        b = [d for i, d in lat if i == 0x281]
+        check(len(la) == 1 and la[0][2] == 0x01 and la[0][3] == 9, "SYNC answered %r" % la)
+        check(len(b) == 1 and b[0][7] == la[0][1], "B frame %r for A %r" % (b, la))
+        c.close()
+        # A reconnect finds the DAQ as it was left: stopped.
+        c = CanClient(peer.info["can"])
+        check(not samples_a(c.frames(0.5)), "streaming again after a reconnect")
+        c.close()
+        check("receiver queue full" in peer.log(), "the peer logged no lost frames")
+        return ("%.0f Hz read at once; after 1 s unread %d frames queued (the bound), then a "
+                "sequence jump of %d (mod 256)" % (rate, len(queued), lost))
+
+
 CASES = {
+    "can_stream_unasked": can_stream_unasked,
     "modbus_latency": modbus_latency,
     "line_hangup_trg": line_hangup_trg,
     "line_hangup_mvr": line_hangup_mvr,

@@ -749,6 +749,10 @@ class LineTable:
 
 
 class Streamer:
+    """Streamed samples at a rate, on a thread of its own. A sample is emitted under the
+    condition's lock, so once stop() returns no streamed sample follows: a DAQ answers a
+    stream stop after its last streamed frame."""
+
     def __init__(self, gyro, emit):
         self.gyro = gyro
         self.emit = emit
@@ -774,16 +778,16 @@ class Streamer:
                     nxt = None
                     self.cv.wait()
                 period = 1.0 / self.rate
-            t = time.monotonic()
-            if nxt is None:
-                nxt = t
-            if t < nxt:
-                time.sleep(min(nxt - t, 0.05))
-                continue
-            nxt += period
-            if nxt < t - 1.0:
-                nxt = t
-            self.emit(self.gyro.make_sample(0, latched=False))
+                t = time.monotonic()
+                if nxt is None:
+                    nxt = t
+                if t < nxt:
+                    self.cv.wait(min(nxt - t, 0.05))
+                    continue
+                nxt += period
+                if nxt < t - 1.0:
+                    nxt = t
+                self.emit(self.gyro.make_sample(0, latched=False))
 
 
 # --------------------------------------------------------------------------------------------
@@ -916,6 +920,10 @@ class CanGyro:
         self.path = path
         self.clients = []
         self.overflows = 0
+        self.sent = 0
+        # --can-stream-hz: the DAQ streams from its power-on until a stream stop, as many do;
+        # the stream starts when the first driver connects (before, the bus has no receiver).
+        self.unasked_hz = args.can_stream_hz
         self.clock = threading.Lock()
         try:
             os.unlink(path)
@@ -939,6 +947,7 @@ class CanGyro:
                         c.send(fr)
                     else:
                         c.send(fr, socket.MSG_DONTWAIT)
+                    self.sent += 1
                 except BlockingIOError:
                     self.overflows += 1
                     if self.overflows in (1, 10, 100, 1000) or self.overflows % 10000 == 0:
@@ -995,6 +1004,11 @@ class CanGyro:
                 self.clients.append(conn)
             log("can: client connected (send buffer %d bytes)"
                 % conn.getsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF))
+            if self.unasked_hz:
+                log("can: streaming %d Hz unasked, as after power-on, until a stream stop"
+                    % self.unasked_hz)
+                self.streamer.start(self.unasked_hz)
+                self.unasked_hz = 0
             threading.Thread(target=self.serve, args=(conn,), daemon=True).start()
 
     def serve(self, conn):
@@ -1113,6 +1127,10 @@ def main():
                     help="how long the --line-hangup-on hang-up lasts (1 s)")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",
                     help="close the serial gyro pty T s after its first byte, reopen after D s")
+    ap.add_argument("--can-stream-hz", type=int, default=0, metavar="N",
+                    help="CAN: stream samples unasked at N Hz from the first connection on "
+                         "(as a DAQ does after power-on) until a stream stop (command 3); "
+                         "frames that find the receiver's queue full are lost")
     ap.add_argument("--can-blocking", action="store_true",
                     help="CAN: block on a full receiver queue instead of losing the frame")
     ap.add_argument("--can-sndbuf", type=int, default=0, metavar="BYTES",
@@ -1141,8 +1159,9 @@ def main():
                       "stable_symlinks": ["line", "serial_gyro"]}), flush=True)
     while not stop.wait(0.2):
         pass
-    log("stopping: modbus reads %d, line POS? %d, latched samples %d, CAN frames lost to a "
-        "full receiver queue %d" % (mb.reads, line.pos_queries, gyro.latched, can.overflows))
+    log("stopping: modbus reads %d, line POS? %d, latched samples %d, CAN frames sent %d, "
+        "lost to a full receiver queue %d" % (mb.reads, line.pos_queries, gyro.latched,
+                                               can.sent, can.overflows))
     return 0
 
 
