@@ -342,7 +342,7 @@ def can_stream_unasked():
         check(0.9 * hz <= rate <= 1.1 * hz, "streamed at %.0f Hz, not 1000" % rate)
         steps = {(a[i + 1][1] - a[i][1]) % 256 for i in range(len(a) - 1)}
         check(steps == {1}, "sequence steps %r while read at once" % steps)
-        check(sum(1 for i, _ in got if i == 0x281) in (len(a), len(a) + 1), "A/B mismatch")
+        check(sum(1 for i, _ in got if i == 0x281) in (len(a) - 1, len(a)), "A/B mismatch")
         # The bounded queue: 1 s unread, then what waits is the queue's capacity, and the
         # sequence jumps where the DAQ dropped what found it full.
         time.sleep(1.0)
@@ -386,7 +386,53 @@ def can_stream_unasked():
                 "sequence jump of %d (mod 256)" % (rate, len(queued), lost))
 
 
+def in_position_bounce():
+    with Peer(["--in-position-bounce"]) as peer:
+        c = LineClient(peer.info["line"])
+        check(c.ask("ZER") == "OK ZER", "ZER refused")
+        check(c.ask("MOV 10 10") == "OK MOV", "MOV refused")
+        # Poll POS? as fast as the line answers through the move's end (1.083 s, see
+        # line_hangup_mvr) and 0.6 s beyond.
+        trace = []
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 1.8:
+            pos = c.ask("POS?").split()
+            trace.append((time.monotonic() - t0, float(pos[1]), int(pos[3], 16)))
+        ended = [x for x in trace if not x[2] & 0x02]
+        check(ended and all(not x[2] & 0x02 for x in ended), "moving again after the end")
+        # Phases of the in-position bit after the profile's end: set, cleared, set for good.
+        phases = []
+        for t, p, st in ended:
+            bit = bool(st & 0x04)
+            if not phases or phases[-1][0] != bit:
+                phases.append([bit, t, t, set()])
+            phases[-1][2] = t
+            phases[-1][3].add(round((p - 10.0) * 3600, 3))  # POS? has 9 decimals
+        check([ph[0] for ph in phases] == [True, False, True],
+              "in-position phases %r" % [(ph[0], round(ph[1], 3)) for ph in phases])
+        t_in, t_out, t_set = phases[0][1], phases[1][1], phases[2][1]
+        # Polled every few ms: each edge is seen within one poll (at most ~10 ms late).
+        check(0.030 <= t_out - t_in <= 0.070, "in position for %.3f s, not 0.050" % (
+            t_out - t_in))
+        check(0.280 <= t_set - t_out <= 0.320, "out of position for %.3f s, not 0.300" % (
+            t_set - t_out))
+        # The angle: 1 arcsec past the target through the bounce, on it once settled.
+        check(phases[0][3] == {1.0} and phases[1][3] == {1.0},
+              "angle during the bounce (arcsec past the target) %r, %r"
+              % (phases[0][3], phases[1][3]))
+        check(phases[2][3] == {0.0}, "angle once settled %r" % phases[2][3])
+        # The Modbus view is the same table: in position, on the target.
+        m = ModbusClient(peer.info["modbus_port"])
+        regs = m.read(0, 37)
+        check(regs[0] & 0x04 and f64(regs[2:6]) == 10.0, "Modbus after settling: %r" % regs[:6])
+        m.close()
+        c.close()
+        return "in position %.3f s, out %.3f s (%d polls), 1 arcsec past until settled" % (
+            t_out - t_in, t_set - t_out, len(trace))
+
+
 CASES = {
+    "in_position_bounce": in_position_bounce,
     "can_stream_unasked": can_stream_unasked,
     "modbus_latency": modbus_latency,
     "line_hangup_trg": line_hangup_trg,
@@ -401,10 +447,10 @@ def main(argv):
         t0 = time.monotonic()
         try:
             what = CASES[name]()
-            print("ok   %-24s %5.1f s  %s" % (name, time.monotonic() - t0, what))
+            print("ok   %-24s %5.1f s  %s" % (name, time.monotonic() - t0, what), flush=True)
         except Failure as e:
             failed += 1
-            print("FAIL %-24s %5.1f s  %s" % (name, time.monotonic() - t0, e))
+            print("FAIL %-24s %5.1f s  %s" % (name, time.monotonic() - t0, e), flush=True)
     return 1 if failed else 0
 
 

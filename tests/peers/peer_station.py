@@ -61,7 +61,16 @@ class Table:
     """A single-axis table with a trapezoidal profile. Angles in degrees, physical (never
     zeroed); the reported position is physical - zero_offset."""
 
-    def __init__(self, max_rate, accel):
+    # --in-position-bounce: a servo settling after its profile ended. For BOUNCE_IN_S the
+    # table is within the in-position window (the flag set) but BOUNCE_DEG past the target,
+    # then out of the window (the flag cleared) until BOUNCE_SETTLED_S, when it rests on the
+    # target for good. The gyro senses the same angle.
+    BOUNCE_IN_S = 0.050
+    BOUNCE_SETTLED_S = 0.350
+    BOUNCE_DEG = 1.0 / 3600  # 1 arcsec past the target, in the direction of the move
+
+    def __init__(self, max_rate, accel, bounce=False):
+        self.bounce = bounce
         self.lock = threading.RLock()
         self.max_rate = max_rate
         self.accel = accel
@@ -77,6 +86,31 @@ class Table:
         self.forced_status_bits = 0  # fault injection
 
     # -- profile --------------------------------------------------------------------------
+    def _profile(self, seg):
+        """(distance, sign, ramp time, cruise time, peak rate, total time) of a move."""
+        _, t0, p0, p1, v = seg
+        d = abs(p1 - p0)
+        s = 1.0 if p1 >= p0 else -1.0
+        a = self.accel
+        if d >= v * v / a:
+            ta = v / a
+            tc = (d - v * v / a) / v
+            vp = v
+        else:
+            vp = math.sqrt(d * a)
+            ta = vp / a
+            tc = 0.0
+        return d, s, ta, tc, vp, 2 * ta + tc
+
+    def _settling(self, t):
+        """With --in-position-bounce, seconds since the last move's profile ended while the
+        table still settles (0 <= x < BOUNCE_SETTLED_S), else None."""
+        if not self.bounce or self.seg[0] != "move":
+            return None
+        d, _, _, _, _, tt = self._profile(self.seg)
+        x = t - self.seg[1] - tt
+        return x if d > 0.0 and 0.0 <= x < self.BOUNCE_SETTLED_S else None
+
     def _state(self, t):
         """(physical angle, velocity, moving) at time t."""
         kind = self.seg[0]
@@ -84,22 +118,14 @@ class Table:
             return self.seg[2], 0.0, False
         if kind == "move":
             _, t0, p0, p1, v = self.seg
-            d = abs(p1 - p0)
-            s = 1.0 if p1 >= p0 else -1.0
+            d, s, ta, tc, vp, tt = self._profile(self.seg)
             a = self.accel
             if d == 0.0:
                 return p1, 0.0, False
-            if d >= v * v / a:
-                ta = v / a
-                tc = (d - v * v / a) / v
-                vp = v
-            else:
-                vp = math.sqrt(d * a)
-                ta = vp / a
-                tc = 0.0
-            tt = 2 * ta + tc
             dt = t - t0
             if dt >= tt:
+                if self._settling(t) is not None:
+                    return p1 + s * self.BOUNCE_DEG, 0.0, False
                 return p1, 0.0, False
             if dt < ta:
                 x, vel = 0.5 * a * dt * dt, a * dt
@@ -144,7 +170,9 @@ class Table:
             if moving:
                 st |= 0x02
             elif self.arrived_ok:
-                st |= 0x04
+                x = self._settling(t)
+                if x is None or x < self.BOUNCE_IN_S:
+                    st |= 0x04
             return st | self.forced_status_bits
 
     def faulted(self):
@@ -174,6 +202,11 @@ class Table:
             self.target = target
             self.arrived_ok = True
             self.seg = ("move", t, p, target + self.zero_offset, rate)
+            if self.bounce and p != self.seg[3]:
+                tt = self._profile(self.seg)[5]
+                log("table: move to %.6f deg: the profile ends at %.3f, in position until "
+                    "%.3f, out until %.3f (1 arcsec past the target), then settled"
+                    % (target, t + tt, t + tt + self.BOUNCE_IN_S, t + tt + self.BOUNCE_SETTLED_S))
             return 0
 
     def move_by(self, delta, rate):
@@ -1117,6 +1150,10 @@ def main():
                     help="Modbus TCP: answer every request N ms after it arrives, one at a "
                          "time over all connections (a serial table behind a gateway); the "
                          "table acts on it after N/2 ms")
+    ap.add_argument("--in-position-bounce", action="store_true",
+                    help="after every move the in-position flag is set for 50 ms, cleared, "
+                         "and set for good 300 ms later; the angle is 1 arcsec past the "
+                         "target until then (moving stays 0: the profile has ended)")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--line-hangup-on", metavar="CMD[:N]",
@@ -1141,7 +1178,7 @@ def main():
     args = ap.parse_args()
 
     os.makedirs(args.dir, exist_ok=True)
-    table = Table(args.max_rate, args.accel)
+    table = Table(args.max_rate, args.accel, args.in_position_bounce)
     gyro = Gyro(table, args)
     mb = ModbusTable(table, args)
     line = LineTable(table, args, os.path.join(args.dir, "line"))
