@@ -229,6 +229,18 @@ class ModbusClient:
         reply = self.call(struct.pack(">BHH", 3, addr, count))
         return list(struct.unpack(">%dH" % count, reply[2:]))
 
+    def exception(self, pdu):
+        """The exception code a request is answered with (None: accepted)."""
+        self.send(pdu)
+        _, reply = self.recv()
+        return reply[1] if reply[0] & 0x80 else None
+
+    def rw23(self, raddr, rcount, waddr, words):
+        reply = self.call(struct.pack(">BHHHHB", 23, raddr, rcount, waddr, len(words),
+                                      2 * len(words)) + struct.pack(">%dH" % len(words), *words))
+        check(reply[0] == 23 and reply[1] == 2 * rcount, "function 23 reply %r" % reply[:2])
+        return list(struct.unpack(">%dH" % rcount, reply[2:]))
+
     def write_block(self, addr, words):
         self.call(struct.pack(">BHHB", 16, addr, len(words), 2 * len(words))
                   + struct.pack(">%dH" % len(words), *words))
@@ -431,7 +443,106 @@ def in_position_bounce():
             t_out - t_in, t_set - t_out, len(trace))
 
 
+def block(code, seq, target=0.0, rate=0.0, pointing=0, trigger=0):
+    """Registers 100..112: the whole command block."""
+    return (f64_words(target) + f64_words(rate)
+            + [pointing, code, seq, trigger >> 16, trigger & 0xFFFF])
+
+
+def modbus_fc23():
+    with Peer([]) as peer:
+        c = ModbusClient(peer.info["modbus_port"])
+        seq = c.read(16, 1)[0] % 65535 + 1
+        # A latch in one round trip: the reply is the state after the command.
+        r = c.rw23(0, 31, 100, block(9, seq, trigger=70001))
+        check(r[16] == seq and r[15] == 0, "ack %d result %d, not %d, 0" % (r[16], r[15], seq))
+        check((r[17] << 16 | r[18]) == 70001, "latch id %r, not 70001" % r[17:19])
+        check(f64(r[19:23]) == f64(r[2:6]) == 0.0, "latched %g at position %g"
+              % (f64(r[19:23]), f64(r[2:6])))
+        dt = f64(r[27:31]) - f64(r[23:27])
+        check(0.0 <= dt < 0.001, "time_s - latch_time_s = %g s, not the same instant" % dt)
+        check(r[0] & 0x04, "status %04X: not in position at rest" % r[0])
+        # A retry of the same request executes nothing: the latch keeps its time.
+        time.sleep(0.05)
+        again = c.rw23(0, 31, 100, block(9, seq, trigger=70001))
+        check(again[23:27] == r[23:27], "a retry latched again")
+        check(f64(again[27:31]) - f64(r[27:31]) >= 0.05, "time_s did not move on")
+        # A move in one round trip: accepted, target_deg set, moving at once.
+        seq = seq % 65535 + 1
+        r = c.rw23(0, 31, 100, block(1, seq, target=5.0, rate=10.0))
+        check(r[16] == seq and r[15] == 0 and f64(r[10:14]) == 5.0,
+              "move: ack %d result %d target %g" % (r[16], r[15], f64(r[10:14])))
+        check(r[0] & 0x02 and not r[0] & 0x04, "status %04X right after a move" % r[0])
+        # Refusals, each writing nothing: a write outside 100..112 (02), a read past 112
+        # (02), a read of 126 (03), a byte count that is not 2 x the write quantity (03).
+        before = c.read(100, 13)
+        w = struct.pack(">13H", *block(9, seq % 65535 + 1, trigger=5))
+        head = ">BHHHHB"
+        cases = [(struct.pack(head, 23, 0, 31, 99, 14, 28) + b"\0\0" + w, 2),
+                 (struct.pack(head, 23, 100, 14, 100, 13, 26) + w, 2),
+                 (struct.pack(head, 23, 0, 126, 100, 13, 26) + w, 3),
+                 (struct.pack(head, 23, 0, 31, 100, 13, 24) + w, 3)]
+        for pdu, code in cases:
+            got = c.exception(pdu)
+            check(got == code, "exception %r, not %d, for %r" % (got, code, pdu[:10].hex()))
+        check(c.read(100, 13) == before and c.read(16, 1)[0] == seq,
+              "a refused function 23 wrote something")
+        c.close()
+    with Peer(["--modbus-no-fc23"]) as peer:
+        c = ModbusClient(peer.info["modbus_port"])
+        check(c.exception(struct.pack(">BHHHHB", 23, 0, 31, 100, 13, 26)
+                          + struct.pack(">13H", *block(9, 1, trigger=1))) == 1,
+              "--modbus-no-fc23 accepted function 23")
+        check(c.read(16, 1) == [0], "--modbus-no-fc23 executed the block")
+        c.close()
+    with Peer(["--modbus-latency-ms", "150"]) as peer:
+        c = ModbusClient(peer.info["modbus_port"])
+        t0 = time.monotonic()
+        for i in range(4):
+            c.rw23(0, 31, 100, block(9, i + 1, trigger=i + 1))
+        per = (time.monotonic() - t0) / 4
+        check(0.150 <= per <= 0.200, "a latch behind the gateway took %.3f s" % per)
+        c.close()
+    return "latch and move in one round trip, 4 refusals, exception 01 without it, " \
+           "%.3f s a latch at 150 ms" % per
+
+
+def modbus_fc23_bounce():
+    """A latch during the bounce shows bit 2 as it is then; after the settle, on target."""
+    with Peer(["--in-position-bounce"]) as peer:
+        c = ModbusClient(peer.info["modbus_port"])
+        seq = 1
+        c.rw23(0, 31, 100, block(1, seq, target=2.0, rate=10.0))
+        # 2 deg at 10 deg/s, 120 deg/s^2: 2/10 + 10/120 = 0.283 s; the bounce then ends at
+        # 0.633 s. Latch every ~10 ms from 0.2 s to 0.9 s.
+        t0 = time.monotonic()
+        seen = []
+        while time.monotonic() - t0 < 0.9:
+            seq += 1
+            r = c.rw23(0, 31, 100, block(9, seq, trigger=seq))
+            if not r[0] & 0x02:
+                seen.append((bool(r[0] & 0x04), round((f64(r[19:23]) - 2.0) * 3600, 6)))
+            time.sleep(0.01)
+        runs = []
+        for bit, off in seen:
+            if not runs or runs[-1][0] != bit:
+                runs.append((bit, set()))
+            runs[-1][1].add(off)
+        # The first 50 ms (bit 2 at 1, still 1 arcsec off) may fall between two latches on
+        # a loaded machine; the 300 ms out of position and the settled rest may not.
+        if runs and runs[0][0] and len(runs) == 3:
+            check(runs[0][1] == {1.0}, "latched offsets in the first 50 ms %r" % runs)
+            runs = runs[1:]
+        check([b for b, _ in runs] == [False, True], "bit 2 runs %r" % runs)
+        check(runs[0][1] == {1.0} and runs[1][1] == {0.0}, "latched offsets %r" % runs)
+        c.close()
+        return "%d latches after the profile: bit 2 1, 0, 1; 1 arcsec off until settled" % (
+            len(seen))
+
+
 CASES = {
+    "modbus_fc23": modbus_fc23,
+    "modbus_fc23_bounce": modbus_fc23_bounce,
     "in_position_bounce": in_position_bounce,
     "can_stream_unasked": can_stream_unasked,
     "modbus_latency": modbus_latency,

@@ -359,6 +359,7 @@ class ModbusTable:
         self.sock.listen(8)
         self.port = self.sock.getsockname()[1]
         self.reads = 0
+        self.requests = {}  # function code -> requests received
         self.latches = 0
         self.latch_faulted = False
         threading.Thread(target=self.accept_loop, daemon=True).start()
@@ -479,6 +480,7 @@ class ModbusTable:
 
     def handle(self, pdu):
         fc = pdu[0]
+        self.requests[fc] = self.requests.get(fc, 0) + 1
 
         def exc(code):
             return bytes([fc | 0x80, code])
@@ -507,6 +509,30 @@ class ModbusTable:
                 if addr == 110:
                     self.execute()
                 return pdu
+            if fc == 23 and not self.args.modbus_no_fc23:
+                # docs/protocols.md "One round trip": read/write multiple registers. The
+                # write acts exactly as a function 16 of the same registers, then the read
+                # shows the state after it (command_ack, command_result, the latch, status and
+                # position of one instant). Quantities and byte count are checked first (03),
+                # then both ranges (02); a refused request writes nothing and reads nothing.
+                if len(pdu) < 10:
+                    return exc(3)
+                raddr, rcount, waddr, wcount, nbytes = struct.unpack(">HHHHB", pdu[1:10])
+                if (not 1 <= rcount <= 125 or not 1 <= wcount <= 121 or nbytes != 2 * wcount
+                        or len(pdu) != 10 + nbytes):
+                    return exc(3)
+                if raddr + rcount > self.NREG or waddr < 100 or waddr + wcount > 113:
+                    return exc(2)
+                vals = struct.unpack(">%dH" % wcount, pdu[10:10 + nbytes])
+                for i, v in enumerate(vals):
+                    self.cmd[waddr - 100 + i] = v
+                if waddr <= 110 < waddr + wcount:
+                    self.execute()
+                regs = self.registers()[raddr:raddr + rcount]
+                if self.args.trace:
+                    log("modbus 23: wrote %d..%d, read %d..%d"
+                        % (waddr, waddr + wcount - 1, raddr, raddr + rcount - 1))
+                return bytes([fc, 2 * rcount]) + struct.pack(">%dH" % rcount, *regs)
             if fc == 16:
                 if len(pdu) < 6:
                     return exc(3)
@@ -1154,6 +1180,8 @@ def main():
                     help="after every move the in-position flag is set for 50 ms, cleared, "
                          "and set for good 300 ms later; the angle is 1 arcsec past the "
                          "target until then (moving stays 0: the profile has ended)")
+    ap.add_argument("--modbus-no-fc23", action="store_true",
+                    help="Modbus: a controller without function 23 (answers exception 01)")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
     ap.add_argument("--line-hangup-on", metavar="CMD[:N]",
@@ -1196,6 +1224,8 @@ def main():
                       "stable_symlinks": ["line", "serial_gyro"]}), flush=True)
     while not stop.wait(0.2):
         pass
+    log("modbus requests by function: %s" % " ".join(
+        "%02d:%d" % kv for kv in sorted(mb.requests.items())))
     log("stopping: modbus reads %d, line POS? %d, latched samples %d, CAN frames sent %d, "
         "lost to a full receiver queue %d" % (mb.reads, line.pos_queries, gyro.latched,
                                                can.sent, can.overflows))
