@@ -138,13 +138,15 @@ def reopen(path, timeout):
     raise Failure("%s did not come back within %.1f s" % (path, timeout))
 
 
-def hangup_case(cmd, request, after):
-    with Peer(["--line-hangup-on", cmd]) as peer:
+def hangup_case(cmd, request, after, before=None, options=()):
+    with Peer(["--line-hangup-on", cmd] + list(options)) as peer:
         check("line" in peer.info["stable_symlinks"], "line not announced as a stable symlink")
         path = peer.info["line"]
         c = LineClient(path)
         check(c.ask("IDN?").startswith("IDN "), "IDN? unanswered")
         check(c.ask("ZER") == "OK ZER", "ZER refused")
+        if before:
+            before(c)
         c.send(request)
         t_sent = time.monotonic()
         try:
@@ -176,8 +178,65 @@ def line_hangup_trg():
     return hangup_case("TRG", "TRG 7", after)
 
 
-def line_hangup_mvr():
+def tgt(c):
+    reply = c.ask("TGT?").split()
+    check(reply[0] == "TGT" and len(reply) == 2, "TGT? answered %r" % reply)
+    return float(reply[1])
+
+
+def line_hangup_trg_lost():
+    def before(c):
+        check(c.ask("TRG 3") == "OK TRG 3", "TRG 3 refused")
+
     def after(c):
+        # Lost with the line: the last latch is still trigger 3's.
+        lat = c.ask("LAT?").split()
+        check(lat[:2] == ["LAT", "3"], "LAT? after a lost TRG 7: %r" % lat)
+
+    return hangup_case("TRG:2", "TRG 7", after, before, ["--line-hangup-lost"])
+
+
+def line_hangup_mvr_lost():
+    def after(c):
+        time.sleep(1.0)
+        check(tgt(c) == 0.0, "target moved by a lost MVR")
+        pos = c.ask("POS?").split()
+        check(float(pos[1]) == 0.0, "the table moved on a lost MVR: %r" % pos)
+
+    return hangup_case("MVR", "MVR 10 10", after, None, ["--line-hangup-lost"])
+
+
+def line_tgt():
+    with Peer([]) as peer:
+        c = LineClient(peer.info["line"])
+        check(tgt(c) == 0.0, "TGT? at power-on not 0")
+        check(c.ask("MOV 12.5 100") == "OK MOV", "MOV refused")
+        check(tgt(c) == 12.5, "TGT? after MOV 12.5")
+        check(c.ask("MOV 1 1000").startswith("ERR 5"), "MOV above the rate limit accepted")
+        check(tgt(c) == 12.5, "a refused MOV changed the target")
+        # Wait for the move's end before MVR: 12.5 deg at 120 deg/s^2 never reaches 100 deg/s
+        # (that takes 100^2/120 = 83 deg), a triangle of 2 sqrt(12.5/120) = 0.645 s.
+        while int(c.ask("POS?").split()[3], 16) & 0x02:
+            time.sleep(0.05)
+        check(c.ask("MVR -2.5 100") == "OK MVR", "MVR refused")
+        check(tgt(c) == 10.0, "TGT? after MVR -2.5 from 12.5")
+        while int(c.ask("POS?").split()[3], 16) & 0x02:
+            time.sleep(0.05)
+        check(c.ask("ZER") == "OK ZER" and tgt(c) == 0.0, "TGT? after a zero not 0")
+        c.close()
+    with Peer(["--line-no-tgt"]) as peer:
+        c = LineClient(peer.info["line"])
+        check(c.ask("TGT?").startswith("ERR 4"), "--line-no-tgt answered TGT?")
+        c.close()
+    return "0 at power-on, the accepted MOV's and MVR's target, 0 after ZER; ERR 4 without it"
+
+
+def line_hangup_mvr():
+    def before(c):
+        check(tgt(c) == 0.0, "TGT? before the MVR not 0")
+
+    def after(c):
+        check(tgt(c) == 10.0, "TGT? after the MVR's hang-up not 10")
         # The move started before the hang-up; over 2 s later it has ended (10 deg at 10 deg/s
         # and 120 deg/s^2: 2 x 10/120 s of ramps + (10 - 10^2/120)/10 s of cruise = 1.083 s)
         # and the table rests at +10 deg.
@@ -186,7 +245,7 @@ def line_hangup_mvr():
         check(abs(float(pos[1]) - 10.0) < 1e-9, "POS? after MVR's hang-up: %r" % pos)
         check(int(pos[3], 16) & 0x04, "not in position after the move: %r" % pos)
 
-    return hangup_case("MVR", "MVR 10 10", after)
+    return hangup_case("MVR", "MVR 10 10", after, before)
 
 
 # --------------------------------------------------------------------------------------------
@@ -546,7 +605,10 @@ CASES = {
     "in_position_bounce": in_position_bounce,
     "can_stream_unasked": can_stream_unasked,
     "modbus_latency": modbus_latency,
+    "line_tgt": line_tgt,
     "line_hangup_trg": line_hangup_trg,
+    "line_hangup_trg_lost": line_hangup_trg_lost,
+    "line_hangup_mvr_lost": line_hangup_mvr_lost,
     "line_hangup_mvr": line_hangup_mvr,
 }
 

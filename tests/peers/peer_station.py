@@ -710,17 +710,24 @@ class LineTable:
             payload, cs = text.rsplit("*", 1)
             if cs.upper() != line_checksum(payload):
                 continue  # bad checksum: discarded
+            hang_up = False
+            if self.hangup_on and payload.split()[:1] == [self.hangup_on[0]]:
+                self.hangup_seen += 1
+                hang_up = self.hangup_seen == self.hangup_on[1]
+            if hang_up and self.args.line_hangup_lost:
+                log("line: %r lost with the line (not executed); hanging up" % payload)
+                self.buf = b""
+                self.pty.hangup_after_handler(self.args.line_hangup_down_s)
+                return
             reply = self.handle(payload)
             if self.args.trace:
                 log("line rx %r -> %r" % (payload, reply))
-            if self.hangup_on and payload.split()[:1] == [self.hangup_on[0]]:
-                self.hangup_seen += 1
-                if self.hangup_seen == self.hangup_on[1]:
-                    log("line: %r executed (its reply would be %r); hanging up before the "
-                        "reply" % (payload, reply))
-                    self.buf = b""
-                    self.pty.hangup_after_handler(self.args.line_hangup_down_s)
-                    return
+            if hang_up:
+                log("line: %r executed (its reply would be %r); hanging up before the "
+                    "reply" % (payload, reply))
+                self.buf = b""
+                self.pty.hangup_after_handler(self.args.line_hangup_down_s)
+                return
             if reply is not None:
                 self.pty.write(("%s*%s\r\n" % (reply, line_checksum(reply))).encode("ascii"))
 
@@ -734,8 +741,10 @@ class LineTable:
         def num(i):
             return float(a[i])
 
-        nargs = {"IDN?": 0, "POS?": 0, "STA?": 0, "LAT?": 0, "STP": 0, "EST": 0, "CLR": 0,
-                 "ZER": 0, "MOV": 2, "MVR": 2, "SPN": 1, "PNT": 1, "TRG": 1}
+        nargs = {"IDN?": 0, "POS?": 0, "STA?": 0, "LAT?": 0, "TGT?": 0, "STP": 0, "EST": 0,
+                 "CLR": 0, "ZER": 0, "MOV": 2, "MVR": 2, "SPN": 1, "PNT": 1, "TRG": 1}
+        if self.args.line_no_tgt:
+            del nargs["TGT?"]  # an older controller: ERR 4, as for any unknown request
         if cmd not in nargs:
             return "ERR 4 unknown command"
         if len(a) != nargs[cmd]:
@@ -793,6 +802,10 @@ class LineTable:
                     tid = int(a[0])
                     tb.do_latch(tid)
                     return "OK TRG %d" % tid
+                if cmd == "TGT?":
+                    # target_deg, the target of the last accepted move: 0 after a zero and
+                    # at power-on (docs/protocols.md, the line protocol's table).
+                    return "TGT %.9f" % tb.target
                 if cmd == "LAT?":
                     if tb.latch is None:
                         return "ERR 1 no latch yet"
@@ -1188,6 +1201,11 @@ def main():
                     help="line table: execute the Nth request CMD (1st by default; TRG, MVR, "
                          "...), then hang up before its reply; back at the same symlink after "
                          "--line-hangup-down-s")
+    ap.add_argument("--line-hangup-lost", action="store_true",
+                    help="with --line-hangup-on: the request is lost with the line (not "
+                         "executed) instead of executed and unanswered")
+    ap.add_argument("--line-no-tgt", action="store_true",
+                    help="line table: an older controller without TGT? (answers ERR 4)")
     ap.add_argument("--line-hangup-down-s", type=float, default=1.0, metavar="S",
                     help="how long the --line-hangup-on hang-up lasts (1 s)")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",
