@@ -599,7 +599,34 @@ def modbus_fc23_bounce():
             len(seen))
 
 
+def can_stream_options():
+    # Restarted at every connect: a second connection streams again, unasked.
+    with Peer(["--can-stream-hz", "200", "--can-stream-every-connect"]) as peer:
+        for _ in range(2):
+            c = CanClient(peer.info["can"])
+            n = len(samples_a(c.frames(0.5)))
+            check(80 <= n <= 120, "%d streamed samples in 0.5 s at 200 Hz" % n)
+            c.send(0x601, [3])
+            check((0x581, bytes([3, 0])) in c.frames(0.3), "stream stop unanswered")
+            check(not samples_a(c.frames(0.3)), "streaming after the stop")
+            c.close()
+            time.sleep(0.1)
+    # A stop that stops the stream unanswered; the status command is still answered.
+    with Peer(["--can-stream-hz", "200", "--can-stop-unanswered"]) as peer:
+        c = CanClient(peer.info["can"])
+        c.frames(0.2)
+        c.send(0x601, [3])
+        got = c.frames(0.3)
+        check(not any(i == 0x581 for i, _ in got), "the stop was answered")
+        check(not samples_a(c.frames(0.3)), "streaming after the unanswered stop")
+        c.send(0x601, [4])
+        check((0x581, bytes([4, 0])) in c.frames(0.3), "status unanswered")
+        c.close()
+    return "a stream at every connect, stopped each time; a stop unanswered, status answered"
+
+
 CASES = {
+    "can_stream_options": can_stream_options,
     "modbus_fc23": modbus_fc23,
     "modbus_fc23_bounce": modbus_fc23_bounce,
     "in_position_bounce": in_position_bounce,

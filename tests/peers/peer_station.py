@@ -1080,7 +1080,11 @@ class CanGyro:
                 log("can: streaming %d Hz unasked, as after power-on, until a stream stop"
                     % self.unasked_hz)
                 self.streamer.start(self.unasked_hz)
-                self.unasked_hz = 0
+                # The DAQ's state outlives the host's socket: a reconnect finds it as it was
+                # left, unless it is powered through the host's adapter and so restarts with
+                # every connect (--can-stream-every-connect).
+                if not self.args.can_stream_every_connect:
+                    self.unasked_hz = 0
             threading.Thread(target=self.serve, args=(conn,), daemon=True).start()
 
     def serve(self, conn):
@@ -1131,7 +1135,12 @@ class CanGyro:
                 self.streamer.start(rate)
                 self.broadcast(can_frame(self.REPLY, [2, 0]))
             elif c == 3:
+                # docs/protocols.md "Stream stop at connect": answered whether or not the
+                # DAQ streams, after its last streamed frame (Streamer.stop returns then).
                 self.streamer.stop()
+                if self.args.can_stop_unanswered:
+                    log("can: stream stop (stopped, not answered)")
+                    return
                 log("can: stream stop")
                 self.broadcast(can_frame(self.REPLY, [3, 0]))
             elif c == 4:  # answered 0: the status bits come on the heartbeat
@@ -1214,6 +1223,12 @@ def main():
                     help="CAN: stream samples unasked at N Hz from the first connection on "
                          "(as a DAQ does after power-on) until a stream stop (command 3); "
                          "frames that find the receiver's queue full are lost")
+    ap.add_argument("--can-stream-every-connect", action="store_true",
+                    help="with --can-stream-hz: the DAQ restarts its stream at every connect "
+                         "(powered through the host's adapter), not only at the first")
+    ap.add_argument("--can-stop-unanswered", action="store_true",
+                    help="CAN: a stream stop (command 3) stops the stream but is not answered "
+                         "(an older DAQ firmware); status (4) is still answered")
     ap.add_argument("--can-blocking", action="store_true",
                     help="CAN: block on a full receiver queue instead of losing the frame")
     ap.add_argument("--can-sndbuf", type=int, default=0, metavar="BYTES",
