@@ -422,8 +422,11 @@ def can_stream_unasked():
         check(0 < len(queued) < 0.5 * 2 * hz, "%d frames queued after 1 s unread" % len(queued))
         fresh = samples_a(c.frames(0.05))
         check(fresh, "the stream stopped when the queue was full")
-        lost = (fresh[0][1] - qa[-1][1]) % 256
-        check(lost > 1, "no gap after the full queue (sequence step %d)" % lost)
+        # The gap lies where the queue was full: between the queued frames and the fresh
+        # ones, or inside the queued ones when the DAQ refilled it while they were read.
+        seqs = [x[1] for x in qa + fresh]
+        lost = max((seqs[i + 1] - seqs[i]) % 256 for i in range(len(seqs) - 1))
+        check(lost > 1, "no gap after the full queue (largest sequence step %d)" % lost)
         # The documented stream stop (0x601 [3]) is answered [3, 0] and nothing streamed
         # follows the reply; a SYNC then latches one sample under its id, A and B alike.
         c.send(0x601, [3])
@@ -453,8 +456,8 @@ def can_stream_unasked():
         check(not samples_a(c.frames(0.5)), "streaming again after a reconnect")
         c.close()
         check("receiver queue full" in peer.log(), "the peer logged no lost frames")
-        return ("%.0f Hz read at once; after 1 s unread %d frames queued (the bound), then a "
-                "sequence jump of %d (mod 256)" % (rate, len(queued), lost))
+        return ("%.0f Hz read at once; after 1 s unread %d frames queued (about the bound), "
+                "a sequence jump of %d (mod 256)" % (rate, len(queued), lost))
 
 
 def in_position_bounce():
