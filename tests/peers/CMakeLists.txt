@@ -21,3 +21,10 @@ foreach(case ${GYROCAL_PEER_CASES})
     # A case takes 3-25 s of wall time; its own gyrocal run is killed at 90 s (scaled).
     gyrocal_test_timeout(120 peers.${case})
 endforeach()
+
+# The peer's own fault modes (issue 24), each checked by a client of the self-test's own (a pty
+# reader, a CAN socket, a Modbus TCP client), not gyrocal's drivers: about 30 s of wall time.
+add_test(NAME peers.self_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_self_test.py)
+set_tests_properties(peers.self_test PROPERTIES LABELS integration)
+gyrocal_test_timeout(120 peers.self_test)

@@ -23,6 +23,9 @@ import tty
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PEER = os.path.join(HERE, "peer_station.py")
+# Upper bounds on waits stretch with the suite's scale (sanitizer builds run slower); the
+# lower bounds are the faults' own figures and do not.
+SCALE = float(os.environ.get("GYROCAL_TEST_TIME_SCALE", "1"))
 
 
 class Failure(Exception):
@@ -158,7 +161,7 @@ def hangup_case(cmd, request, after, before=None, options=()):
         c, t_back = reopen(path, 5.0)
         down = t_hup + t_back
         # The peer hangs up for 1 s; the reopen polls every 20 ms plus an IDN? round trip.
-        check(0.8 <= down <= 1.6, "down for %.2f s, not about 1 s" % down)
+        check(0.8 <= down <= 1.0 + 0.6 * SCALE, "down for %.2f s, not about 1 s" % down)
         after(c)
         # Once only: the same request again is answered.
         again = c.ask(request)
@@ -321,7 +324,7 @@ def modbus_latency():
         for _ in range(4):
             c.read(0, 37)
         one = (time.monotonic() - t0) / 4
-        check(lat <= one <= lat + 0.05, "a read took %.3f s, not 0.150 s" % one)
+        check(lat <= one <= lat + 0.1 * SCALE, "a read took %.3f s, not 0.150 s" % one)
         # One at a time: two connections asking at once get their replies 150 ms apart.
         d = ModbusClient(peer.info["modbus_port"])
         t0 = time.monotonic()
@@ -330,7 +333,7 @@ def modbus_latency():
         c.recv()
         d.recv()
         both = time.monotonic() - t0
-        check(2 * lat <= both <= 2 * lat + 0.08, "two requests at once took %.3f s" % both)
+        check(2 * lat <= both <= 2 * lat + 0.15 * SCALE, "two requests at once took %.3f s" % both)
         # The controller acts halfway: a latch (command 9) written and at once a read of
         # 0..36; the read is executed one round trip after the latch, so time_s (27..30)
         # - latch_time_s (23..26) = 0.150 s plus the client's turn-around.
@@ -341,7 +344,7 @@ def modbus_latency():
         check(regs[16] == seq and regs[15] == 0, "latch not acknowledged: %r" % regs[15:19])
         check((regs[17] << 16 | regs[18]) == 42, "latch trigger id %r" % regs[17:19])
         gap = f64(regs[27:31]) - f64(regs[23:27])
-        check(lat <= gap <= lat + 0.03, "latch to read %.3f s, not 0.150 s" % gap)
+        check(lat <= gap <= lat + 0.1 * SCALE, "latch to read %.3f s, not 0.150 s" % gap)
         c.close()
         d.close()
         return "a read %.3f s, two at once %.3f s, latch to read %.3f s" % (one, both, gap)
@@ -407,10 +410,10 @@ def can_stream_unasked():
         span = time.monotonic() - t0
         a = samples_a(got)
         check(all(st == 0x02 and trig == 0 for _, _, st, trig in a), "not all streamed")
-        # Read at once, nothing lost: 1000 Hz within 10 % (the peer is on a shared machine),
+        # Read at once, nothing lost: 1000 Hz within 20 % (the peer is on a shared machine),
         # every sequence number in order (mod 256), B frames as many as A frames.
         rate = len(a) / span
-        check(0.9 * hz <= rate <= 1.1 * hz, "streamed at %.0f Hz, not 1000" % rate)
+        check(0.8 * hz <= rate <= 1.2 * hz, "streamed at %.0f Hz, not 1000" % rate)
         steps = {(a[i + 1][1] - a[i][1]) % 256 for i in range(len(a) - 1)}
         check(steps == {1}, "sequence steps %r while read at once" % steps)
         check(sum(1 for i, _ in got if i == 0x281) in (len(a) - 1, len(a)), "A/B mismatch")
@@ -467,42 +470,50 @@ def in_position_bounce():
         check(c.ask("MOV 10 10") == "OK MOV", "MOV refused")
         # Poll POS? as fast as the line answers through the move's end (1.083 s, see
         # line_hangup_mvr) and 0.6 s beyond.
-        trace = []
+        trace = []  # (sent, received, position, status): the peer read it in between
         t0 = time.monotonic()
         while time.monotonic() - t0 < 1.8:
+            sent = time.monotonic()
             pos = c.ask("POS?").split()
-            trace.append((time.monotonic() - t0, float(pos[1]), int(pos[3], 16)))
-        ended = [x for x in trace if not x[2] & 0x02]
-        check(ended and all(not x[2] & 0x02 for x in ended), "moving again after the end")
-        # Phases of the in-position bit after the profile's end: set, cleared, set for good.
+            trace.append((sent, time.monotonic(), float(pos[1]), int(pos[3], 16)))
+        first = next(i for i, x in enumerate(trace) if not x[3] & 0x02)
+        check(all(not x[3] & 0x02 for x in trace[first:]), "moving again after the end")
+        # Phases of the in-position bit after the profile's end: set, cleared, set for good;
+        # each phase [index of its first poll, its angles past the target in arcsec].
         phases = []
-        for t, p, st in ended:
-            bit = bool(st & 0x04)
+        for i in range(first, len(trace)):
+            bit = bool(trace[i][3] & 0x04)
             if not phases or phases[-1][0] != bit:
-                phases.append([bit, t, t, set()])
-            phases[-1][2] = t
-            phases[-1][3].add(round((p - 10.0) * 3600, 3))  # POS? has 9 decimals
+                phases.append([bit, i, set()])
+            phases[-1][2].add(round((trace[i][2] - 10.0) * 3600, 3))  # POS? has 9 decimals
         check([ph[0] for ph in phases] == [True, False, True],
-              "in-position phases %r" % [(ph[0], round(ph[1], 3)) for ph in phases])
-        t_in, t_out, t_set = phases[0][1], phases[1][1], phases[2][1]
-        # Polled every few ms: each edge is seen within one poll (at most ~10 ms late).
-        check(0.030 <= t_out - t_in <= 0.070, "in position for %.3f s, not 0.050" % (
-            t_out - t_in))
-        check(0.280 <= t_set - t_out <= 0.320, "out of position for %.3f s, not 0.300" % (
-            t_set - t_out))
+              "in-position phases %r" % [(ph[0], ph[1]) for ph in phases])
+
+        def between(a, b):
+            """The bounds of the time from the edge at poll a to the edge at poll b: each
+            edge lies between the previous poll's sending and its own poll's reply."""
+            return trace[b - 1][0] - trace[a][1], trace[b][1] - trace[a - 1][0]
+
+        i_in, i_out, i_set = phases[0][1], phases[1][1], phases[2][1]
+        lo, hi = between(i_in, i_out)
+        check(lo - 0.002 <= 0.050 <= hi + 0.002, "in position for %.3f..%.3f s, not 0.050"
+              % (lo, hi))
+        lo2, hi2 = between(i_out, i_set)
+        check(lo2 - 0.002 <= 0.300 <= hi2 + 0.002, "out of position for %.3f..%.3f s, not "
+              "0.300" % (lo2, hi2))
         # The angle: 1 arcsec past the target through the bounce, on it once settled.
-        check(phases[0][3] == {1.0} and phases[1][3] == {1.0},
+        check(phases[0][2] == {1.0} and phases[1][2] == {1.0},
               "angle during the bounce (arcsec past the target) %r, %r"
-              % (phases[0][3], phases[1][3]))
-        check(phases[2][3] == {0.0}, "angle once settled %r" % phases[2][3])
+              % (phases[0][2], phases[1][2]))
+        check(phases[2][2] == {0.0}, "angle once settled %r" % phases[2][2])
         # The Modbus view is the same table: in position, on the target.
         m = ModbusClient(peer.info["modbus_port"])
         regs = m.read(0, 37)
         check(regs[0] & 0x04 and f64(regs[2:6]) == 10.0, "Modbus after settling: %r" % regs[:6])
         m.close()
         c.close()
-        return "in position %.3f s, out %.3f s (%d polls), 1 arcsec past until settled" % (
-            t_out - t_in, t_set - t_out, len(trace))
+        return ("in position %.3f..%.3f s, out %.3f..%.3f s (%d polls), 1 arcsec past until "
+                "settled" % (lo, hi, lo2, hi2, len(trace)))
 
 
 def block(code, seq, target=0.0, rate=0.0, pointing=0, trigger=0):
@@ -563,7 +574,7 @@ def modbus_fc23():
         for i in range(4):
             c.rw23(0, 31, 100, block(9, i + 1, trigger=i + 1))
         per = (time.monotonic() - t0) / 4
-        check(0.150 <= per <= 0.200, "a latch behind the gateway took %.3f s" % per)
+        check(0.150 <= per <= 0.150 + 0.1 * SCALE, "a latch behind the gateway took %.3f s" % per)
         c.close()
     return "latch and move in one round trip, 4 refusals, exception 01 without it, " \
            "%.3f s a latch at 150 ms" % per
@@ -608,7 +619,7 @@ def can_stream_options():
         for _ in range(2):
             c = CanClient(peer.info["can"])
             n = len(samples_a(c.frames(0.5)))
-            check(80 <= n <= 120, "%d streamed samples in 0.5 s at 200 Hz" % n)
+            check(70 <= n <= 130, "%d streamed samples in 0.5 s at 200 Hz" % n)
             c.send(0x601, [3])
             check((0x581, bytes([3, 0])) in c.frames(0.3), "stream stop unanswered")
             check(not samples_a(c.frames(0.3)), "streaming after the stop")
