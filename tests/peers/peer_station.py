@@ -109,7 +109,9 @@ def main():
     ap.add_argument("--can-stream-hz", type=int, default=0, metavar="N",
                     help="CAN: stream samples unasked at N Hz from the first connection on "
                          "(as a DAQ does after power-on) until a stream stop (command 3); "
-                         "frames that find the receiver's queue full are lost")
+                         "frames that find the receiver's queue full are lost (the queue is "
+                         "the client socket's send buffer: 278 frames at the default 212992 "
+                         "bytes on this kernel; --can-sndbuf sets it)")
     ap.add_argument("--can-stream-every-connect", action="store_true",
                     help="with --can-stream-hz: the DAQ restarts its stream at every connect "
                          "(powered through the host's adapter), not only at the first")
