@@ -23,7 +23,7 @@ foreach(case ${GYROCAL_PEER_CASES})
 endforeach()
 
 # The peer's own fault modes (issue 24), each checked by a client of the self-test's own (a pty
-# reader, a CAN socket, a Modbus TCP client), not gyrocal's drivers: about 30 s of wall time.
+# reader, a CAN socket, a Modbus TCP client), not gyrocal's drivers: about 35 s of wall time.
 add_test(NAME peers.self_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_self_test.py)
 set_tests_properties(peers.self_test PROPERTIES LABELS integration)

@@ -191,16 +191,49 @@ class CanGyro:
         # the stream starts when the first driver connects (before, the bus has no receiver).
         self.unasked_hz = args.can_stream_hz
         self.clock = threading.Lock()
+        self.listen()
+        self.streamer = Streamer(gyro, self.send_sample)
+        # --can-outage T:D: T s after the first connect the link dies for D s (an adapter
+        # pulled): every client is closed and a connect is refused; the DAQ runs on
+        # meanwhile (a stream goes on, its frames reach no one), then listens again.
+        self.outage = parse_hangup(args.can_outage)
+        self.first_connect = threading.Event()
+        if self.outage:
+            threading.Thread(target=self.outage_loop, daemon=True).start()
+        threading.Thread(target=self.accept_loop, daemon=True).start()
+        threading.Thread(target=self.heartbeat, daemon=True).start()
+
+    def listen(self):
         try:
-            os.unlink(path)
+            os.unlink(self.path)
         except FileNotFoundError:
             pass
         self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_SEQPACKET)
-        self.sock.bind(path)
+        self.sock.bind(self.path)
         self.sock.listen(8)
-        self.streamer = Streamer(gyro, self.send_sample)
+
+    def outage_loop(self):
+        t, d = self.outage
+        self.first_connect.wait()
+        time.sleep(t)
+        log("can: link down for %.1f s" % d)
+        try:
+            self.sock.shutdown(socket.SHUT_RDWR)  # wakes the accept
+        except OSError:
+            pass
+        self.sock.close()
+        with self.clock:
+            clients, self.clients = self.clients, []
+        for c in clients:
+            try:
+                c.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
+        time.sleep(d)
+        # Logged before it listens: a connect can succeed the instant it does.
+        log("can: link back")
+        self.listen()
         threading.Thread(target=self.accept_loop, daemon=True).start()
-        threading.Thread(target=self.heartbeat, daemon=True).start()
 
     def broadcast(self, fr):
         # A CAN controller never waits for a receiver: a frame that finds the receiver's
@@ -259,11 +292,13 @@ class CanGyro:
         self.broadcast(b)
 
     def accept_loop(self):
+        sock = self.sock
         while True:
             try:
-                conn, _ = self.sock.accept()
+                conn, _ = sock.accept()
             except OSError:
                 return
+            self.first_connect.set()
             if self.args.can_sndbuf:
                 conn.setsockopt(socket.SOL_SOCKET, 32, self.args.can_sndbuf)  # SO_SNDBUFFORCE
             with self.clock:

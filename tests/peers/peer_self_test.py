@@ -367,6 +367,7 @@ class CanClient:
     def __init__(self, path):
         self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_SEQPACKET)
         self.sock.connect(path)
+        self.eof = False
 
     def close(self):
         self.sock.close()
@@ -375,7 +376,8 @@ class CanClient:
         self.sock.send(can_frame(can_id, data))
 
     def frames(self, duration):
-        """Every frame received within duration seconds: [(id, data)]."""
+        """Every frame received within duration seconds: [(id, data)]; at the end of the
+        connection, those before it (and eof is set)."""
         out = []
         end = time.monotonic() + duration
         while True:
@@ -384,7 +386,11 @@ class CanClient:
                 return out
             r, _, _ = select.select([self.sock], [], [], left)
             if r:
-                out.append(can_decode(self.sock.recv(64)))
+                fr = self.sock.recv(64)
+                if not fr:
+                    self.eof = True
+                    return out
+                out.append(can_decode(fr))
 
     def pending(self):
         """What waits in the receive queue now, read without blocking."""
@@ -639,7 +645,92 @@ def can_stream_options():
     return "a stream at every connect, stopped each time; a stop unanswered, status answered"
 
 
+def log_time(peer, text):
+    """The monotonic time (this process's clock) of the peer's first log line with text."""
+    for ln in peer.log().splitlines():
+        if text in ln:
+            return peer.info["t0_monotonic"] + float(ln.split()[1].rstrip(":"))
+    raise Failure("the peer's log lacks %r" % text)
+
+
+def modbus_outage():
+    # refuse: 1 s after the first request every connection closes and connects are refused
+    # for 2 s; then the same port answers again.
+    with Peer(["--modbus-outage", "1:2"]) as peer:
+        port = peer.info["modbus_port"]
+        c = ModbusClient(port)
+        c.read(0, 1)
+        time.sleep(1.2)
+        try:
+            c.read(0, 1)
+            raise Failure("the connection survived the outage")
+        except (Failure, OSError):
+            pass
+        c.close()
+        end = time.monotonic() + 5.0
+        while True:
+            try:
+                c = ModbusClient(port)
+                c.read(0, 1)
+                break
+            except OSError:
+                check(time.monotonic() < end, "the Modbus link did not come back in 5 s")
+                time.sleep(0.02)
+        back = time.monotonic()
+        down, up = log_time(peer, "modbus: link down"), log_time(peer, "modbus: link back")
+        check(1.9 <= up - down <= 2.0 + 0.2 * SCALE, "refused for %.2f s" % (up - down))
+        check(0.0 <= back - up <= 0.1 * SCALE, "answered %.3f s after the link's return"
+              % (back - up))
+        c.close()
+        refuse = up - down
+    # silent: a request sent during the outage is answered (and acted on) once it is back.
+    with Peer(["--modbus-outage", "0.5:2:silent"]) as peer:
+        c = ModbusClient(peer.info["modbus_port"])
+        c.read(0, 1)
+        time.sleep(0.7)
+        t0 = time.monotonic()
+        c.write_block(100, block(9, 1, trigger=4242))
+        late = time.monotonic() - t0
+        up = log_time(peer, "modbus: link back")
+        check(late >= 1.5 and time.monotonic() >= up, "answered after %.2f s" % late)
+        regs = c.read(0, 31)
+        check(regs[16] == 1 and (regs[17] << 16 | regs[18]) == 4242, "the late latch: %r"
+              % regs[15:19])
+        c.close()
+    return "refused for %.2f s, answered at once after; a silent outage held a request %.2f s" \
+        % (refuse, late)
+
+
+def can_outage():
+    with Peer(["--can-outage", "0.5:1.5", "--can-stream-hz", "100"]) as peer:
+        c = CanClient(peer.info["can"])
+        check(samples_a(c.frames(0.3)), "no stream before the outage")
+        c.frames(1.0)
+        check(c.eof, "the connection survived the outage")
+        c.close()
+        refused = 0
+        end = time.monotonic() + 5.0
+        while True:
+            try:
+                c = CanClient(peer.info["can"])
+                break
+            except OSError:
+                check(time.monotonic() < end, "the CAN link did not come back in 5 s")
+                refused += 1
+                time.sleep(0.02)
+        up = log_time(peer, "can: link back")
+        check(time.monotonic() - up <= 0.1 * SCALE, "connected late after the return")
+        check(refused > 10, "connects refused %d times only" % refused)
+        # The DAQ ran on: the stream goes on after the reconnect (it was never stopped).
+        check(samples_a(c.frames(0.3)), "no stream after the outage")
+        c.close()
+        down = log_time(peer, "can: link down")
+        return "down %.2f s, %d connects refused, streaming on" % (up - down, refused)
+
+
 CASES = {
+    "modbus_outage": modbus_outage,
+    "can_outage": can_outage,
     "can_stream_options": can_stream_options,
     "modbus_fc23": modbus_fc23,
     "modbus_fc23_bounce": modbus_fc23_bounce,
@@ -662,9 +753,10 @@ def main(argv):
         try:
             what = CASES[name]()
             print("ok   %-24s %5.1f s  %s" % (name, time.monotonic() - t0, what), flush=True)
-        except Failure as e:
+        except Exception as e:  # a Failure, or a client's error: the case failed, say why
             failed += 1
-            print("FAIL %-24s %5.1f s  %s" % (name, time.monotonic() - t0, e), flush=True)
+            why = str(e) if isinstance(e, Failure) else "%s: %s" % (type(e).__name__, e)
+            print("FAIL %-24s %5.1f s  %s" % (name, time.monotonic() - t0, why), flush=True)
     return 1 if failed else 0
 
 

@@ -30,7 +30,8 @@ its own): --line-hangup-on CMD[:N] (a hang-up after the request was executed, or
 --line-hangup-lost), --line-no-tgt, --can-stream-hz N (a DAQ streaming unasked from power-on,
 losing frames on a full receiver queue), --can-stream-every-connect, --can-stop-unanswered,
 --modbus-latency-ms N (a serial table behind a TCP gateway), --modbus-no-fc23,
---in-position-bounce (the in-position flag set 50 ms, cleared, set for good 300 ms later).
+--in-position-bounce (the in-position flag set 50 ms, cleared, set for good 300 ms later),
+--modbus-outage T:D[:refuse|silent] and --can-outage T:D (a link dead for D s).
 
 It prints one JSON line with its endpoints on standard output, then serves until SIGTERM or
 SIGINT (exit 0). The pty endpoints ("line", "serial_gyro", listed in "stable_symlinks") are
@@ -45,8 +46,9 @@ import os
 import signal
 import sys
 import threading
+import time
 
-from peer_common import log
+from peer_common import T0, log
 from peer_gyro import CanGyro, SerialGyro
 from peer_physics import Gyro, Table
 from peer_turntable import LineTable, ModbusTable
@@ -89,6 +91,10 @@ def main():
                     help="after every move the in-position flag is set for 50 ms, cleared, "
                          "and set for good 300 ms later; the angle is 1 arcsec past the "
                          "target until then (moving stays 0: the profile has ended)")
+    ap.add_argument("--modbus-outage", metavar="T:D[:KIND]",
+                    help="Modbus TCP: the link dies T s after the first request, for D s; "
+                         "KIND refuse (default: connections closed, connects refused) or "
+                         "silent (a pulled cable: requests answered only once it is back)")
     ap.add_argument("--modbus-no-fc23", action="store_true",
                     help="Modbus: a controller without function 23 (answers exception 01)")
     ap.add_argument("--line-hangup", metavar="T:D",
@@ -118,6 +124,9 @@ def main():
     ap.add_argument("--can-stop-unanswered", action="store_true",
                     help="CAN: a stream stop (command 3) stops the stream but is not answered "
                          "(an older DAQ firmware); status (4) is still answered")
+    ap.add_argument("--can-outage", metavar="T:D",
+                    help="CAN: T s after the first connect every client is closed and "
+                         "connects are refused for D s (the adapter pulled)")
     ap.add_argument("--can-blocking", action="store_true",
                     help="CAN: block on a full receiver queue instead of losing the frame")
     ap.add_argument("--can-sndbuf", type=int, default=0, metavar="BYTES",
@@ -143,7 +152,11 @@ def main():
                       "pid": os.getpid(),
                       # "line" and "serial_gyro" are symlinks, stable across hang-ups: each
                       # hang-up closes the pty and re-points the link to a new one.
-                      "stable_symlinks": ["line", "serial_gyro"]}), flush=True)
+                      "stable_symlinks": ["line", "serial_gyro"],
+                      # The log's times are seconds since t0_monotonic (CLOCK_MONOTONIC, one
+                      # clock for every process here) or, on the wall clock, since t0_unix.
+                      "t0_monotonic": T0, "t0_unix": time.time() - (time.monotonic() - T0)}),
+          flush=True)
     while not stop.wait(0.2):
         pass
     log("modbus requests by function: %s" % " ".join(

@@ -42,11 +42,17 @@ class ModbusTable:
         self.last_seq = 0
         self.result = 0
         self.ack = 0
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        self.sock.bind(("127.0.0.1", args.modbus_port))
-        self.sock.listen(8)
-        self.port = self.sock.getsockname()[1]
+        self.port = args.modbus_port
+        self.listen()
+        # --modbus-outage T:D[:KIND]: the link dies T s after the first request, for D s.
+        self.outage = parse_outage(args.modbus_outage)
+        self.first_rx = threading.Event()
+        self.link_up = threading.Event()  # cleared while a silent outage lasts
+        self.link_up.set()
+        self.conns = set()
+        self.conns_lock = threading.Lock()
+        if self.outage:
+            threading.Thread(target=self.outage_loop, daemon=True).start()
         self.reads = 0
         self.requests = {}  # function code -> requests received
         self.latches = 0
@@ -123,13 +129,57 @@ class ModbusTable:
         self.result = res
         self.ack = seq
 
+    def listen(self):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.sock.bind(("127.0.0.1", self.port))
+        self.sock.listen(8)
+        self.port = self.sock.getsockname()[1]
+
     def accept_loop(self):
+        sock = self.sock
         while True:
             try:
-                conn, _ = self.sock.accept()
+                conn, _ = sock.accept()
             except OSError:
                 return
+            with self.conns_lock:
+                self.conns.add(conn)
             threading.Thread(target=self.serve, args=(conn,), daemon=True).start()
+
+    def outage_loop(self):
+        """--modbus-outage: "refuse", a gateway switched off: every connection is closed and
+        a connect is refused until the link is back (the same port). "silent", a cable
+        pulled: nothing is answered, and a request sent meanwhile is acted on and answered
+        only when the link is back (TCP delivers it late), the connections left open."""
+        t, d, kind = self.outage
+        self.first_rx.wait()
+        time.sleep(t)
+        log("modbus: link down (%s) for %.1f s" % (kind, d))
+        if kind == "silent":
+            self.link_up.clear()
+            time.sleep(d)
+            log("modbus: link back")
+            self.link_up.set()  # after the log line: a late reply never precedes it
+            return
+        try:
+            self.sock.shutdown(socket.SHUT_RDWR)  # wakes the accept
+        except OSError:
+            pass
+        self.sock.close()
+        with self.conns_lock:
+            conns, self.conns = list(self.conns), set()
+        for c in conns:
+            try:
+                c.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
+            c.close()
+        time.sleep(d)
+        # Logged before it listens: a connect can succeed the instant it does.
+        log("modbus: link back")
+        self.listen()
+        threading.Thread(target=self.accept_loop, daemon=True).start()
 
     @staticmethod
     def recv_exact(conn, n):
@@ -147,6 +197,8 @@ class ModbusTable:
                 hdr = self.recv_exact(conn, 7)
                 tid, proto, length, unit = struct.unpack(">HHHB", hdr)
                 pdu = self.recv_exact(conn, length - 1)
+                self.first_rx.set()
+                self.link_up.wait()  # a silent outage: held on the wire until it is back
                 lat_s = self.args.modbus_latency_ms / 1000.0
                 if lat_s > 0:
                     # --modbus-latency-ms: a serial controller behind a TCP gateway. The
@@ -165,6 +217,8 @@ class ModbusTable:
         except (EOFError, OSError):
             pass
         finally:
+            with self.conns_lock:
+                self.conns.discard(conn)
             conn.close()
 
     def handle(self, pdu):
@@ -390,6 +444,17 @@ class LineTable:
                 return "ERR 4 unknown command"
         except (IndexError, ValueError):
             return "ERR 5 bad request"
+
+
+def parse_outage(text):
+    """T:D or T:D:KIND (refuse, the default, or silent) -> (T, D, KIND); None without it."""
+    if not text:
+        return None
+    parts = text.split(":")
+    kind = parts[2] if len(parts) > 2 else "refuse"
+    if kind not in ("refuse", "silent"):
+        raise ValueError("outage kind %r: refuse or silent" % kind)
+    return float(parts[0]), float(parts[1]), kind
 
 
 def parse_hangup_on(text):
