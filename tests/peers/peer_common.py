@@ -92,6 +92,21 @@ class PtyLink:
                         pass
             self.master = self.slave = None
 
+    def write_nowait(self, data):
+        """Write what the pty takes now and drop the rest, as a UART overruns a host that
+        does not read (a frame may be cut short: the host resynchronises). Returns the
+        number of bytes dropped."""
+        with self.wlock:
+            if self.master is None:
+                return len(data)
+            try:
+                n = os.write(self.master, data)
+            except BlockingIOError:
+                n = 0
+            except OSError:
+                return len(data)
+            return len(data) - n
+
     def write(self, data):
         with self.wlock:
             if self.master is None:

@@ -86,7 +86,14 @@ class SerialGyro:
         self.latched_frames = 0
         self.pty = PtyLink("serial_gyro", link_path, parse_hangup(args.serial_gyro_hangup))
         self.streamer = Streamer(gyro, self.send_sample)
+        self.overrun_frames = 0
         threading.Thread(target=self.pty.run, args=(self.on_bytes,), daemon=True).start()
+        if args.serial_stream_hz:
+            # --serial-stream-hz: streaming from power-on, unasked, into a line nobody may
+            # read yet: what the pty cannot take is lost (an overrun), never waited for.
+            log("serial_gyro: streaming %d Hz unasked, as after power-on, until a stream stop"
+                % args.serial_stream_hz)
+            self.streamer.start(args.serial_stream_hz)
 
     def send_sample(self, s):
         payload = struct.pack("<IHBHq", s["counter"], s["seq"] & 0xFFFF, s["status"],
@@ -102,6 +109,13 @@ class SerialGyro:
                 log("serial_gyro: corrupting the CRC of latched sample #%d (trigger %d)"
                     % (n, s["trigger"]))
                 fr = fr[:-2] + bytes([fr[-2] ^ 0xFF, fr[-1]])
+        elif self.args.serial_stream_hz:
+            if self.pty.write_nowait(fr):
+                self.overrun_frames += 1
+                if self.overrun_frames in (1, 10, 100, 1000) or self.overrun_frames % 10000 == 0:
+                    log("serial_gyro: line full, %d streamed frames cut or lost so far"
+                        % self.overrun_frames)
+            return
         self.pty.write(fr)
 
     def ack(self, ftype, result=0):
@@ -109,8 +123,12 @@ class SerialGyro:
 
     def on_bytes(self, data):
         if data is None:
+            # A hang-up: this DAQ is powered through the adapter (the peer's model since the
+            # serial reconnect), so it comes back as after power-on.
             self.buf = b""
             self.streamer.stop()
+            if self.args.serial_stream_hz:
+                self.streamer.start(self.args.serial_stream_hz)
             return
         self.buf += data
         while True:

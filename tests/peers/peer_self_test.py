@@ -728,7 +728,111 @@ def can_outage():
         return "down %.2f s, %d connects refused, streaming on" % (up - down, refused)
 
 
+# --------------------------------------------------------------------------------------------
+# Serial DAQ client
+
+
+def crc16(data):
+    crc = 0xFFFF
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) if crc & 0x8000 else (crc << 1)
+            crc &= 0xFFFF
+    return crc
+
+
+def serial_frame(ftype, payload):
+    body = bytes([ftype, len(payload)]) + payload
+    return b"\xA5\x5A" + body + struct.pack("<H", crc16(body))
+
+
+class SerialClient:
+    """Frames A5 5A type len payload crc16 (docs/protocols.md "Gyro DAQ on serial"), with a
+    resynchronisation past garbage and cut frames, counted in skipped."""
+
+    def __init__(self, path):
+        self.fd = os.open(path, os.O_RDWR | os.O_NOCTTY)
+        tty.setraw(self.fd)
+        self.buf = b""
+        self.skipped = 0
+
+    def close(self):
+        os.close(self.fd)
+
+    def send(self, ftype, payload=b""):
+        os.write(self.fd, serial_frame(ftype, payload))
+
+    def frames(self, duration):
+        """[(type, payload)] of every good frame within duration seconds."""
+        out = []
+        end = time.monotonic() + duration
+        while True:
+            left = end - time.monotonic()
+            if left <= 0:
+                return out
+            r, _, _ = select.select([self.fd], [], [], left)
+            if r:
+                self.buf += os.read(self.fd, 65536)
+            while True:
+                i = self.buf.find(b"\xA5\x5A")
+                if i < 0 or len(self.buf) < i + 6:
+                    break
+                ln = self.buf[i + 3]
+                if len(self.buf) < i + 6 + ln:
+                    break
+                body = self.buf[i + 2:i + 4 + ln]
+                if struct.unpack("<H", self.buf[i + 4 + ln:i + 6 + ln])[0] != crc16(body):
+                    self.skipped += i + 2
+                    self.buf = self.buf[i + 2:]
+                    continue
+                self.skipped += i
+                self.buf = self.buf[i + 6 + ln:]
+                out.append((body[0], body[2:]))
+
+
+def serial_samples(frames):
+    """(counter, seq, status, trigger, angle_nd) of every sample frame."""
+    return [struct.unpack("<IHBHq", p) for t, p in frames if t == 0x01]
+
+
+def serial_stream_unasked():
+    hz = 1000
+    with Peer(["--serial-stream-hz", str(hz)]) as peer:
+        # Nobody reads for 1.5 s: the pty takes about 20 kB (0.9 s of 23-byte frames at
+        # 1000 Hz), the rest overruns.
+        time.sleep(1.5)
+        c = SerialClient(peer.info["serial_gyro"])
+        got = serial_samples(c.frames(1.0))
+        check(got and all(x[2] == 0x02 and x[3] == 0 for x in got), "not all streamed")
+        seqs = [x[1] for x in got]
+        gaps = [(seqs[i + 1] - seqs[i]) % 65536 for i in range(len(seqs) - 1)]
+        check(max(gaps) > 100, "no overrun gap after 1.5 s unread (largest step %d)"
+              % max(gaps))
+        check("serial_gyro: line full" in peer.log(), "the peer logged no overrun")
+        # The stop (0x13) is acknowledged; nothing streamed follows the ack.
+        c.send(0x13)
+        fr = []
+        end = time.monotonic() + 2.0
+        while (0x20, bytes([0x13, 0])) not in fr:
+            check(time.monotonic() < end, "stream stop unacknowledged")
+            fr += c.frames(0.05)
+        after = fr[fr.index((0x20, bytes([0x13, 0]))) + 1:] + c.frames(0.5)
+        check(not serial_samples(after), "%d streamed samples after the stop's ack"
+              % len(serial_samples(after)))
+        # A trigger: its ack, then the latched sample under its id.
+        c.send(0x11, struct.pack("<H", 21))
+        fr = c.frames(0.3)
+        check(fr[:1] == [(0x20, bytes([0x11, 0]))], "trigger answered %r" % fr[:1])
+        lat = serial_samples(fr)
+        check(len(lat) == 1 and lat[0][2] == 0x01 and lat[0][3] == 21, "latched %r" % lat)
+        c.close()
+        return "an overrun gap of %d samples after 1.5 s unread; stopped by 0x13" % (
+            max(gaps) - 1)
+
+
 CASES = {
+    "serial_stream_unasked": serial_stream_unasked,
     "modbus_outage": modbus_outage,
     "can_outage": can_outage,
     "can_stream_options": can_stream_options,

@@ -112,6 +112,10 @@ def main():
                     help="how long the --line-hangup-on hang-up lasts (1 s)")
     ap.add_argument("--serial-gyro-hangup", metavar="T:D",
                     help="close the serial gyro pty T s after its first byte, reopen after D s")
+    ap.add_argument("--serial-stream-hz", type=int, default=0, metavar="N",
+                    help="serial gyro: stream samples unasked at N Hz from the peer's start "
+                         "(a DAQ after power-on) until a stream stop (0x13); what the pty "
+                         "cannot take is lost, a frame possibly cut short")
     ap.add_argument("--can-stream-hz", type=int, default=0, metavar="N",
                     help="CAN: stream samples unasked at N Hz from the first connection on "
                          "(as a DAQ does after power-on) until a stream stop (command 3); "
