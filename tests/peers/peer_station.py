@@ -29,6 +29,7 @@ Faults of real links, by option (issue 24; each checked by peer_self_test.py wit
 its own): --line-hangup-on CMD[:N] (a hang-up after the request was executed, or lost with
 --line-hangup-lost), --line-no-tgt, --can-stream-hz N (a DAQ streaming unasked from power-on,
 losing frames on a full receiver queue), --can-stream-every-connect, --can-stop-unanswered,
+--serial-stream-hz N (the serial DAQ's unasked stream, overrunning an unread line),
 --modbus-latency-ms N (a serial table behind a TCP gateway), --modbus-no-fc23,
 --in-position-bounce (the in-position flag set 50 ms, cleared, set for good 300 ms later),
 --modbus-outage T:D[:refuse|silent] and --can-outage T:D (a link dead for D s).
