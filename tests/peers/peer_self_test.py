@@ -209,6 +209,34 @@ def line_hangup_mvr_lost():
     return hangup_case("MVR", "MVR 10 10", after, None, ["--line-hangup-lost"])
 
 
+def expect_hangup(c, request):
+    c.send(request)
+    try:
+        reply = c.read_line(2.0)
+        raise Failure("%r answered %r, no hang-up" % (request, reply))
+    except EOFError:
+        c.close()
+
+
+def line_hangup_twice():
+    """--line-hangup-on given twice: each hangs up once, at its own request."""
+    with Peer(["--line-hangup-on", "TRG:2", "--line-hangup-on", "MVR"]) as peer:
+        path = peer.info["line"]
+        c = LineClient(path)
+        check(c.ask("TRG 1") == "OK TRG 1", "the first TRG not answered")
+        expect_hangup(c, "TRG 2")
+        c, _ = reopen(path, 5.0)
+        check(c.ask("LAT?").split()[:2] == ["LAT", "2"], "TRG 2 not latched")
+        expect_hangup(c, "MVR 1 10")
+        c, _ = reopen(path, 5.0)
+        check(tgt(c) == 1.0, "the MVR not accepted")
+        check(c.ask("TRG 3") == "OK TRG 3", "TRG 3 not answered")
+        c.close()
+        n = peer.log().count("line: hang-up")
+        check(n == 2, "%d hang-ups in the log, not 2" % n)
+        return "TRG 2 and the first MVR each hung up once; TRG 1 and TRG 3 answered"
+
+
 def line_tgt():
     with Peer([]) as peer:
         c = LineClient(peer.info["line"])
@@ -842,6 +870,7 @@ CASES = {
     "can_stream_unasked": can_stream_unasked,
     "modbus_latency": modbus_latency,
     "line_tgt": line_tgt,
+    "line_hangup_twice": line_hangup_twice,
     "line_hangup_trg": line_hangup_trg,
     "line_hangup_trg_lost": line_hangup_trg_lost,
     "line_hangup_mvr_lost": line_hangup_mvr_lost,

@@ -100,10 +100,10 @@ def main():
                     help="Modbus: a controller without function 23 (answers exception 01)")
     ap.add_argument("--line-hangup", metavar="T:D",
                     help="close the line pty T s after its first byte, reopen after D s")
-    ap.add_argument("--line-hangup-on", metavar="CMD[:N]",
+    ap.add_argument("--line-hangup-on", metavar="CMD[:N]", action="append",
                     help="line table: execute the Nth request CMD (1st by default; TRG, MVR, "
                          "...), then hang up before its reply; back at the same symlink after "
-                         "--line-hangup-down-s")
+                         "--line-hangup-down-s; may be given more than once")
     ap.add_argument("--line-hangup-lost", action="store_true",
                     help="with --line-hangup-on: the request is lost with the line (not "
                          "executed) instead of executed and unanswered")

@@ -316,8 +316,9 @@ class LineTable:
         self.buf = b""
         # --line-hangup-on CMD[:N]: the Nth request CMD (the first by default) is executed and
         # then the line hangs up before the reply goes out, as a USB adapter pulled just then.
-        self.hangup_on = parse_hangup_on(args.line_hangup_on)
-        self.hangup_seen = 0
+        # The option may be given more than once (TRG:3 and MVR): each hangs up once.
+        self.hangup_on = {parse_hangup_on(text) for text in args.line_hangup_on or ()}
+        self.hangup_seen = {}  # request word -> how many received
         self.pty = PtyLink("line", link_path, parse_hangup(args.line_hangup))
         threading.Thread(target=self.pty.run, args=(self.on_bytes,), daemon=True).start()
 
@@ -341,9 +342,10 @@ class LineTable:
             if cs.upper() != line_checksum(payload):
                 continue  # bad checksum: discarded
             hang_up = False
-            if self.hangup_on and payload.split()[:1] == [self.hangup_on[0]]:
-                self.hangup_seen += 1
-                hang_up = self.hangup_seen == self.hangup_on[1]
+            word = payload.split()[0].upper() if payload.split() else ""
+            if self.hangup_on:
+                self.hangup_seen[word] = self.hangup_seen.get(word, 0) + 1
+                hang_up = (word, self.hangup_seen[word]) in self.hangup_on
             if hang_up and self.args.line_hangup_lost:
                 log("line: %r lost with the line (not executed); hanging up" % payload)
                 self.buf = b""
