@@ -34,9 +34,9 @@ def parse_hangup(text):
 class PtyLink:
     """A pty whose slave is exposed at a symlink: the link's stable path, which a driver opens
     again after a hang-up (the pty's own /dev/pts/N changes). hangup=(T, D): T seconds after the
-    first byte received, close the pty; D seconds later open a new one and re-point the symlink
-    to it atomically. hangup_after_handler(D) does the same at once, from the reader thread (the
-    handler of a request asks for it: --line-hangup-on)."""
+    first byte received, close the pty and remove the symlink; D seconds later open a new one
+    and point the symlink to it. hangup_after_handler(D) does the same at once, from the reader
+    thread (the handler of a request asks for it: --line-hangup-on)."""
 
     def __init__(self, name, link_path, hangup=None):
         self.name = name
@@ -60,6 +60,12 @@ class PtyLink:
     def _hang_up(self, down_s, on_bytes):
         self.hangups += 1
         log("%s: hang-up (closing the pty for %.1f s)" % (self.name, down_s))
+        # The path goes with the device, as /dev/ttyUSB0 does when its adapter is pulled: a
+        # stale link could meet a new pty that took the old /dev/pts/N before it is raw.
+        try:
+            os.unlink(self.link)
+        except FileNotFoundError:
+            pass
         self.close()
         time.sleep(down_s)
         self.open_new()

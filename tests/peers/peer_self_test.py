@@ -25,6 +25,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PEER = os.path.join(HERE, "peer_station.py")
 # Upper bounds on waits stretch with the suite's scale (sanitizer builds run slower); the
 # lower bounds are the faults' own figures and do not.
+TRACE = ["--trace"] if os.environ.get("PEER_TRACE") else []
 SCALE = float(os.environ.get("GYROCAL_TEST_TIME_SCALE", "1"))
 
 
@@ -220,7 +221,7 @@ def expect_hangup(c, request):
 
 def line_hangup_twice():
     """--line-hangup-on given twice: each hangs up once, at its own request."""
-    with Peer(["--line-hangup-on", "TRG:2", "--line-hangup-on", "MVR"]) as peer:
+    with Peer(["--line-hangup-on", "TRG:2", "--line-hangup-on", "MVR"] + TRACE) as peer:
         path = peer.info["line"]
         c = LineClient(path)
         check(c.ask("TRG 1") == "OK TRG 1", "the first TRG not answered")

@@ -36,8 +36,9 @@ losing frames on a full receiver queue), --can-stream-every-connect, --can-stop-
 
 It prints one JSON line with its endpoints on standard output, then serves until SIGTERM or
 SIGINT (exit 0). The pty endpoints ("line", "serial_gyro", listed in "stable_symlinks") are
-symlinks to the current /dev/pts/N: a hang-up closes that pty and the link is re-pointed
-atomically to a new one when the device comes back, so a driver reopens the same path. Stdlib
+symlinks to the current /dev/pts/N: a hang-up closes that pty and removes the link (as a pulled
+adapter's device node goes), and the link is made again to a new pty, already raw, when the
+device comes back, so a driver reopens the same path. Stdlib
 only.
 """
 
@@ -156,7 +157,7 @@ def main():
                       "line": line.pty.link, "serial_gyro": sg.pty.link, "can": can.path,
                       "pid": os.getpid(),
                       # "line" and "serial_gyro" are symlinks, stable across hang-ups: each
-                      # hang-up closes the pty and re-points the link to a new one.
+                      # hang-up closes the pty and removes the link until a new pty is ready.
                       "stable_symlinks": ["line", "serial_gyro"],
                       # The log's times are seconds since t0_monotonic (CLOCK_MONOTONIC, one
                       # clock for every process here) or, on the wall clock, since t0_unix.
