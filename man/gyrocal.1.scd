@@ -203,11 +203,13 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *subscribe* [_SESSION_]
 	Prints the event lines (JSON, one per line) of a session, or of all, until interrupted.
 
-*token create* *--name* _NAME_ *--scope* _view_|_control_|_admin_ [*--operator* _O_]
+*token create* *--name* _NAME_ *--scope* _view_|_control_|_admin_|_issue_ [*--operator* _O_]
 	Makes a bearer token for the web console (*gyrocald*(8), "Tokens" in docs/console.md) and
 	prints it alone on standard output, once: the daemon keeps only its salted SHA-256
 	hash. _view_ may read everything; _control_ also start, pause, resume, abort, confirm
-	and reanalyse, as the token's operator (default: its name); _admin_ also issue. A name
+	and reanalyse, as the token's operator (default: its name); _admin_ as _control_;
+	_issue_ may read everything and issue, signing as its operator, who must be a
+	signatory of the laboratory file (checked when the token is made). A name
 	is printable UTF-8 of at most 64 bytes and unique; at most 256 tokens.
 
 *token list* [*--json*]

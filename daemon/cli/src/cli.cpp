@@ -238,7 +238,8 @@ void Definitions::token_commands() {
     token->footer(
         "create prints the token alone on stdout, once: the daemon keeps only its salted\n"
         "hash. A token's scope: view (every GET), control (also start, pause, resume,\n"
-        "abort, confirm, as its operator), admin (also issue).");
+        "abort, confirm, as its operator), admin (as control), issue (every GET and\n"
+        "issue, as its operator: a signatory of the laboratory file).");
     token->require_subcommand(1, 1);
 
     CLI::App* create =
@@ -251,7 +252,7 @@ void Definitions::token_commands() {
         ->type_name("NAME");
     create->add_option("--scope", token_create_.scope, "what the token may do")
         ->required()
-        ->check(CLI::IsMember({"view", "control", "admin"}));
+        ->check(CLI::IsMember({"view", "control", "admin", "issue"}));
     add_optional(*create, "--operator", token_create_.operator_name,
                  "the operator the token acts as (default its name)")
         ->type_name("NAME");

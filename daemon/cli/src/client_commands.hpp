@@ -96,7 +96,7 @@ struct VerifyArgs {
 // token create
 struct TokenArgs {
     std::string name;
-    std::string scope;                         // view | control | admin
+    std::string scope;                         // view | control | admin | issue
     std::optional<std::string> operator_name;  // the name when absent (the daemon's default)
 };
 

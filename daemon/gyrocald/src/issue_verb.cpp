@@ -28,6 +28,19 @@ std::optional<std::string> Server::issue(const Json& id, const control::IssueReq
     if (auto* refusal = std::get_if<IssueRefusal>(&planned)) {
         return control::encode_error(id, refusal->code, refusal->message);
     }
+    if (r.dry_run) {
+        // What the console shows before the signatory confirms (issue 25). Issues are one at a
+        // time and each takes the next serial, so the number holds unless another issue lands
+        // first; the real reply names the number taken.
+        const auto& c = std::get<IssueJob>(planned).issued;
+        return control::encode_ok(id, {{"session", c.session_id},
+                                       {"number", c.number},
+                                       {"serial", c.serial},
+                                       {"signatory", c.signatory},
+                                       {"replaces", c.replaces},
+                                       {"correction", c.correction},
+                                       {"dry_run", true}});
+    }
     auto job = std::make_shared<IssueJob>(std::get<IssueJob>(std::move(planned)));
     issuing_ = true;
     asio::post(compile_pool_, [this, done = std::move(done), id, job] {

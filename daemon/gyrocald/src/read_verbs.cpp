@@ -62,8 +62,31 @@ std::string status_verb(const journal::Journal& journal, const SessionRegistry& 
     return control::encode_ok(id, {{"sessions", all}});
 }
 
+namespace {
+
+Json summary_json(const journal::SessionSummary& s, const SessionRegistry& sessions) {
+    // A live session's own state, as `status` shows it: `waiting` at a prompt (issue 24.3),
+    // which the journal does not keep.
+    const session::Session* live = sessions.find(s.id);
+    const std::string state =
+        live != nullptr ? live->shown_state()
+                        : std::string{journal::to_string(sessions.shown_state(s.id, s.state))};
+    return {{"id", s.id},
+            {"state", state},
+            {"station", std::filesystem::path(s.station_file).stem().string()},
+            {"procedure", s.procedure_file},
+            {"instrument_model", s.instrument_model},
+            {"instrument_serial", s.instrument_serial},
+            {"operator", s.operator_name},
+            {"created_at", s.created_at},
+            {"updated_at", s.updated_at}};
+}
+
+}  // namespace
+
 std::string list_verb(const journal::Journal& journal, const SessionRegistry& sessions,
-                      const std::vector<StationInfo>& stations, const Json& id) {
+                      const std::vector<StationInfo>& stations, const Json& id,
+                      const control::ListRequest& r) {
     Json shown = Json::array();
     for (const auto& st : stations) {
         std::optional<std::string> current;
@@ -79,26 +102,32 @@ std::string list_verb(const journal::Journal& journal, const SessionRegistry& se
                          {"session", current ? Json(*current) : Json(nullptr)}});
     }
     Json journalled = Json::array();
+    if (r.query()) {
+        // The past sessions (issue 25 item 4): one page, newest first, filtered in the journal.
+        journal::SessionQuery q{r.state, r.station, r.instrument_serial, r.customer, r.date};
+        q.offset = static_cast<std::size_t>(r.offset.value_or(0));
+        q.limit = static_cast<std::size_t>(r.limit.value_or(50));
+        auto page = journal.find_sessions(q);
+        if (!page) {
+            return control::encode_error(id, ErrorCode::internal, page.error().describe());
+        }
+        for (const auto& s : page.value().sessions) {
+            Json j = summary_json(s, sessions);
+            j["customer"] = s.customer_name;
+            journalled.push_back(std::move(j));
+        }
+        return control::encode_ok(id, {{"stations", shown},
+                                       {"sessions", journalled},
+                                       {"total", page.value().total},
+                                       {"offset", q.offset},
+                                       {"limit", q.limit}});
+    }
     auto all = journal.list_sessions();
     if (!all) {
         return control::encode_error(id, ErrorCode::internal, all.error().describe());
     }
     for (const auto& s : all.value()) {
-        // A live session's own state, as `status` shows it: `waiting` at a prompt (issue
-        // 24.3), which the journal does not keep.
-        const session::Session* live = sessions.find(s.id);
-        const std::string state =
-            live != nullptr ? live->shown_state()
-                            : std::string{journal::to_string(sessions.shown_state(s.id, s.state))};
-        journalled.push_back({{"id", s.id},
-                              {"state", state},
-                              {"station", std::filesystem::path(s.station_file).stem().string()},
-                              {"procedure", s.procedure_file},
-                              {"instrument_model", s.instrument_model},
-                              {"instrument_serial", s.instrument_serial},
-                              {"operator", s.operator_name},
-                              {"created_at", s.created_at},
-                              {"updated_at", s.updated_at}});
+        journalled.push_back(summary_json(s, sessions));
     }
     return control::encode_ok(id, {{"stations", shown}, {"sessions", journalled}});
 }

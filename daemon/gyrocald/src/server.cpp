@@ -314,7 +314,7 @@ std::string Server::metrics() {
     // The same bodies the socket's status and list give, so the page and the API agree.
     const Json live =
         Json::parse(status_verb(journal_, sessions_, Json{}, control::StatusRequest{}));
-    const Json all = Json::parse(list_verb(journal_, sessions_, stations_, Json{}));
+    const Json all = Json::parse(list_verb(journal_, sessions_, stations_, Json{}, control::ListRequest{}));
     metrics::MetricsInput in;
     in.version = control::current_version().release;
     in.start_time_s = started_unix_s_;
@@ -338,7 +338,7 @@ std::string Server::dispatch(Client* c, const control::Request& request) {
             } else if constexpr (std::is_same_v<T, control::StatusRequest>) {
                 return status_verb(journal_, sessions_, id, r);
             } else if constexpr (std::is_same_v<T, control::ListRequest>) {
-                return list_verb(journal_, sessions_, stations_, id);
+                return list_verb(journal_, sessions_, stations_, id, r);
             } else if constexpr (std::is_same_v<T, control::ShowRequest>) {
                 return show_verb(journal_, sessions_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::ResultsRequest>) {
@@ -348,7 +348,7 @@ std::string Server::dispatch(Client* c, const control::Request& request) {
             } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {
                 return verify_verb(journal_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::TokenCreateRequest>) {
-                return token_create(tokens_, id, r, by);
+                return token_create(tokens_, id, r, by, config_.laboratory);
             } else if constexpr (std::is_same_v<T, control::TokenListRequest>) {
                 return token_list(tokens_, id);
             } else if constexpr (std::is_same_v<T, control::TokenRevokeRequest>) {

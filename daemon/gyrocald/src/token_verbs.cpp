@@ -34,12 +34,42 @@ Json record_json(const tokens::TokenRecord& t) {
 
 }  // namespace
 
+// Why `operator_name` may not hold an `issue` token, in plain words, or nothing when it may.
+std::optional<std::string> not_a_signatory(const std::string& operator_name,
+                                           const std::optional<station::Laboratory>& lab) {
+    if (!lab) {
+        return "an issue token is for one of the laboratory's signatories, and this daemon has "
+               "no laboratory file (gyrocald.yaml `laboratory:`)";
+    }
+    if (lab->signatory(operator_name)) {
+        return std::nullopt;
+    }
+    std::string names;
+    for (const auto& s : lab->signatories) {
+        names += (names.empty() ? "" : ", ") + s.name;
+    }
+    return "an issue token is for one of the laboratory's signatories, and '" +
+           control::printable(operator_name) + "' is not one in " + lab->file +
+           " (signatories: " + (names.empty() ? "none" : names) +
+           "); give --operator the signatory's name as written there";
+}
+
 std::string token_create(tokens::TokenStore& store, const Json& id,
-                         const control::TokenCreateRequest& r, const std::string& peer) {
+                         const control::TokenCreateRequest& r, const std::string& peer,
+                         const std::optional<station::Laboratory>& lab) {
     const auto scope = tokens::parse_scope(r.scope);
     if (!scope) {  // the decoder refuses any other scope already
-        return control::encode_error(id, ErrorCode::bad_request,
-                                     "field \"scope\" must be \"view\", \"control\" or \"admin\"");
+        return control::encode_error(
+            id, ErrorCode::bad_request,
+            "field \"scope\" must be \"view\", \"control\", \"admin\" or \"issue\"");
+    }
+    if (*scope == tokens::Scope::issue) {
+        // The operator is the name when none is given, as the store has it.
+        if (auto why = not_a_signatory(r.operator_name.value_or(r.name), lab)) {
+            spdlog::warn("issue token '{}' not created for {}: {}", control::printable(r.name),
+                         peer, *why);
+            return control::encode_error(id, ErrorCode::forbidden, *why);
+        }
     }
     auto made = store.create(r.name, *scope, r.operator_name.value_or(""));
     if (!made) {

@@ -20,9 +20,11 @@ namespace gyrocal::daemon {
 // One session (live: its status; else what the journal knows), or every live one.
 std::string status_verb(const journal::Journal& journal, const SessionRegistry& sessions,
                         const control::Json& id, const control::StatusRequest& r);
-// The stations with their probe's outcome and current session, and every journalled session.
+// The stations with their probe's outcome and current session, and every journalled session;
+// with a query (r.query()), one page of the sessions it matches and their `total`.
 std::string list_verb(const journal::Journal& journal, const SessionRegistry& sessions,
-                      const std::vector<StationInfo>& stations, const control::Json& id);
+                      const std::vector<StationInfo>& stations, const control::Json& id,
+                      const control::ListRequest& r);
 // One session's record, events, overrides, certificates and devices.
 std::string show_verb(const journal::Journal& journal, const SessionRegistry& sessions,
                       const control::Json& id, const std::string& session);

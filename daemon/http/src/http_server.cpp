@@ -340,6 +340,14 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
             case Shape::events:
                 start_events();
                 return;
+            case Shape::whoami:
+                // What the page may offer this token (issue 25): never the token itself.
+                respond({200, "application/json",
+                         dump(Json{{"ok", true},
+                                   {"name", principal_.name},
+                                   {"scope", std::string{to_string(principal_.scope)}},
+                                   {"operator", principal_.operator_name}})});
+                return;
             default:
                 break;
         }
@@ -388,8 +396,15 @@ class Connection : public ConnectionBase, public std::enable_shared_from_this<Co
                 case Shape::stations:
                 case Shape::sessions: {
                     const char* key = route_.shape == Shape::stations ? "stations" : "sessions";
-                    respond(
-                        {200, "application/json", dump(Json{{"ok", true}, {key, reply.at(key)}})});
+                    Json out{{"ok", true}, {key, reply.at(key)}};
+                    if (route_.shape == Shape::sessions) {
+                        for (const char* page : {"total", "offset", "limit"}) {
+                            if (reply.contains(page)) {
+                                out[page] = reply[page];  // the past sessions' page (issue 25)
+                            }
+                        }
+                    }
+                    respond({200, "application/json", dump(out)});
                     return;
                 }
                 case Shape::raw_csv:

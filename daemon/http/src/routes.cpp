@@ -1,5 +1,6 @@
 #include "gyrocal/http/routes.hpp"
 
+#include <algorithm>
 #include <array>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -28,6 +29,60 @@ std::vector<std::string_view> split_path(std::string_view path) {
 
 RouteError not_found(std::string_view path) {
     return {404, "no route " + std::string{path} + " (docs/console.md \"Routes\")"};
+}
+
+// The past sessions' query keys (docs/console.md "Routes") and the list verb's field each is.
+struct ListParam {
+    std::string_view key;
+    std::string_view field;
+};
+constexpr std::array<ListParam, 7> kListParams{{{"state", "state"},
+                                                {"station", "station"},
+                                                {"serial", "instrument_serial"},
+                                                {"customer", "customer"},
+                                                {"date", "date"},
+                                                {"offset", "offset"},
+                                                {"limit", "limit"}}};
+
+// `a=1&b=x%20y` as the list verb's fields; an error for an unknown key, a key twice or a bad
+// escape. '+' is a space, as a form sends it.
+std::variant<std::vector<std::pair<std::string, std::string>>, RouteError> list_params(
+    std::string_view query) {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::size_t i = 0;
+    while (i <= query.size()) {
+        const std::size_t j = std::min(query.find('&', i), query.size());
+        const std::string_view pair = query.substr(i, j - i);
+        i = j + 1;
+        if (pair.empty()) {
+            continue;
+        }
+        const std::size_t eq = pair.find('=');
+        const std::string_view key = pair.substr(0, eq);
+        std::string raw{eq == std::string_view::npos ? "" : pair.substr(eq + 1)};
+        std::replace(raw.begin(), raw.end(), '+', ' ');
+        const auto* p = std::find_if(kListParams.begin(), kListParams.end(),
+                                     [&](const ListParam& x) { return x.key == key; });
+        if (p == kListParams.end()) {
+            return RouteError{400, "sessions takes state, station, serial, customer, date, "
+                                   "offset and limit, not '" +
+                                       std::string{key.substr(0, 64)} + "'"};
+        }
+        auto value = percent_decode(raw);
+        if (!value) {
+            return RouteError{400, "a bad percent escape in " + std::string{key}};
+        }
+        if (value->empty()) {
+            continue;  // an empty filter field is no filter
+        }
+        for (const auto& [f, v] : out) {
+            if (f == p->field) {
+                return RouteError{400, std::string{key} + " is given twice"};
+            }
+        }
+        out.emplace_back(std::string{p->field}, std::move(*value));
+    }
+    return out;
 }
 
 RouteError wrong_method(std::string_view method, std::string_view path, std::string_view allowed) {
@@ -72,19 +127,19 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
         if (!get) {
             return wrong_method(method, path, "GET");
         }
-        if (!query.empty() && r.shape != Shape::events) {
+        if (!query.empty() && r.shape != Shape::events && r.shape != Shape::sessions) {
             return RouteError{400, std::string{path} + " takes no query"};
         }
         return r;
     };
     if (path == "/" || path == "/index.html") {
-        return get_only({Shape::dashboard, std::nullopt, "", std::nullopt, false, 200});
+        return get_only({Shape::dashboard, std::nullopt, "", std::nullopt, false, 200, {}});
     }
     if (path == "/healthz") {
-        return get_only({Shape::healthz, std::nullopt, "", std::nullopt, false, 200});
+        return get_only({Shape::healthz, std::nullopt, "", std::nullopt, false, 200, {}});
     }
     if (path == "/metrics") {
-        return get_only({Shape::metrics, Scope::view, "", std::nullopt, false, 200});
+        return get_only({Shape::metrics, Scope::view, "", std::nullopt, false, 200, {}});
     }
     constexpr std::string_view kApi = "/api/v1/";
     if (path.substr(0, kApi.size()) != kApi) {
@@ -94,13 +149,13 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
     if (parts.size() == 1) {
         const std::string_view what = parts[0];
         if (what == "status") {
-            return get_only({Shape::json, Scope::view, "status", std::nullopt, false, 200});
+            return get_only({Shape::json, Scope::view, "status", std::nullopt, false, 200, {}});
         }
         if (what == "stations") {
-            return get_only({Shape::stations, Scope::view, "list", std::nullopt, false, 200});
+            return get_only({Shape::stations, Scope::view, "list", std::nullopt, false, 200, {}});
         }
         if (what == "events") {
-            Route r{Shape::events, Scope::view, "subscribe", std::nullopt, false, 200};
+            Route r{Shape::events, Scope::view, "subscribe", std::nullopt, false, 200, {}};
             if (!query.empty()) {
                 constexpr std::string_view kSession = "session=";
                 if (query.substr(0, kSession.size()) != kSession ||
@@ -116,9 +171,18 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
         }
         if (what == "sessions") {
             if (post) {
-                return Route{Shape::json, Scope::control, "start", std::nullopt, true, 201};
+                return Route{Shape::json, Scope::control, "start", std::nullopt, true, 201, {}};
             }
-            return get_only({Shape::sessions, Scope::view, "list", std::nullopt, false, 200});
+            Route r{Shape::sessions, Scope::view, "list", std::nullopt, false, 200, {}};
+            auto params = list_params(query);
+            if (auto* e = std::get_if<RouteError>(&params)) {
+                return get ? *e : wrong_method(method, path, "GET");
+            }
+            r.params = std::get<0>(std::move(params));
+            return get_only(std::move(r));
+        }
+        if (what == "whoami") {
+            return get_only({Shape::whoami, Scope::view, "", std::nullopt, false, 200, {}});
         }
         return not_found(path);
     }
@@ -130,7 +194,7 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
         return RouteError{400, "a bad percent escape in the session id"};
     }
     if (parts.size() == 2) {
-        return get_only({Shape::json, Scope::view, "show", session, false, 200});
+        return get_only({Shape::json, Scope::view, "show", session, false, 200, {}});
     }
     const std::string_view what = parts[2];
     struct Get {
@@ -145,7 +209,7 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
                                                {"certificate.xml", Shape::xml, "certificate"}}};
     for (const auto& g : kGets) {
         if (what == g.name) {
-            return get_only({g.shape, Scope::view, std::string{g.verb}, session, false, 200});
+            return get_only({g.shape, Scope::view, std::string{g.verb}, session, false, 200, {}});
         }
     }
     // reanalyse (issue 30 item 4): recomputes from the journal, a control-scope action.
@@ -156,14 +220,15 @@ std::variant<Route, RouteError> route(std::string_view method, std::string_view 
             if (!post) {
                 return wrong_method(method, path, "POST");
             }
-            return Route{Shape::json, Scope::control, std::string{v}, session, true, 200};
+            return Route{Shape::json, Scope::control, std::string{v}, session, true, 200, {}};
         }
     }
     if (what == "issue") {
         if (!post) {
             return wrong_method(method, path, "POST");
         }
-        return Route{Shape::json, Scope::admin, "issue", session, true, 200};
+        // Issue 25: a signatory's token alone (docs/console.md "Tokens").
+        return Route{Shape::json, Scope::issue, "issue", session, true, 200, {}};
     }
     return not_found(path);
 }
@@ -205,6 +270,11 @@ std::optional<std::string> request_line(const Route& route, std::string_view bod
                 return std::nullopt;
             }
         }
+        if (route.verb == "issue" && request.contains("signatory")) {
+            why = "the body cannot give 'signatory': it is the token's (an issue token is held "
+                  "by the signatory it names)";
+            return std::nullopt;
+        }
     } else if (!body.empty()) {
         why = "a GET takes no body";
         return std::nullopt;
@@ -214,11 +284,29 @@ std::optional<std::string> request_line(const Route& route, std::string_view bod
     if (route.session && route.verb != "subscribe") {
         request["session"] = *route.session;
     }
+    for (const auto& [field, value] : route.params) {
+        if (field == "offset" || field == "limit") {
+            // A number on the wire; the verb checks its range.
+            const bool digits = !value.empty() && value.size() <= 15 &&
+                                std::all_of(value.begin(), value.end(),
+                                            [](char c) { return c >= '0' && c <= '9'; });
+            if (!digits) {
+                why = field + " must be a whole number";
+                return std::nullopt;
+            }
+            request[field] = std::stoull(value);
+        } else {
+            request[field] = value;
+        }
+    }
     if (route.shape == Shape::xml) {
         request["format"] = "xml";
     }
     if (route.post) {
         request["operator"] = who.operator_name;
+    }
+    if (route.verb == "issue") {
+        request["signatory"] = who.operator_name;  // checked a signatory when the token was made
     }
     try {
         return request.dump() + "\n";

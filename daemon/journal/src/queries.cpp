@@ -384,6 +384,50 @@ Result<std::vector<SessionSummary>> Journal::list_sessions() const {
     });
 }
 
+Result<SessionPage> Journal::find_sessions(const SessionQuery& query) const {
+    return guard([&] {
+        // instr() rather than LIKE, so a serial's '%' or '_' is a character, not a wildcard.
+        Statement s(db_.get(), path_,
+                    "SELECT id, state, procedure_file, instrument_model, instrument_serial, "
+                    "operator, created_at, updated_at, station_file, customer_name FROM sessions "
+                    "WHERE (?1 IS NULL OR state = ?1) "
+                    "AND (?2 IS NULL OR instr(lower(instrument_serial), lower(?2)) > 0) "
+                    "AND (?3 IS NULL OR instr(lower(customer_name), lower(?3)) > 0) "
+                    "AND (?4 IS NULL OR substr(created_at, 1, 10) = ?4) "
+                    "ORDER BY created_at DESC, id DESC");
+        s.opt_text(1, query.state)
+            .opt_text(2, query.instrument_serial)
+            .opt_text(3, query.customer)
+            .opt_text(4, query.date);
+        SessionPage page;
+        while (s.step()) {
+            // The station is the file's stem, which SQL cannot take apart portably.
+            const std::string station_file = s.column_text(8);
+            if (query.station &&
+                std::filesystem::path(station_file).stem().string() != *query.station) {
+                continue;
+            }
+            const std::size_t n = page.total++;
+            if (n < query.offset || n >= query.offset + query.limit) {
+                continue;
+            }
+            SessionSummary m;
+            m.id = s.column_text(0);
+            m.state = parse_session_state(s.column_text(1)).value_or(SessionState::broken);
+            m.procedure_file = s.column_text(2);
+            m.instrument_model = s.column_text(3);
+            m.instrument_serial = s.column_text(4);
+            m.operator_name = s.column_text(5);
+            m.created_at = s.column_text(6);
+            m.updated_at = s.column_text(7);
+            m.station_file = station_file;
+            m.customer_name = s.column_text(9);
+            page.sessions.push_back(std::move(m));
+        }
+        return page;
+    });
+}
+
 Result<std::vector<SessionRecord>> Journal::unfinished_sessions() const {
     return guard([&] {
         Statement s(db_.get(), path_,

@@ -177,6 +177,19 @@ std::optional<std::string> parse_request_json(std::string_view line, Json& out) 
     return std::nullopt;
 }
 
+// YYYY-MM-DD, digits where digits go (the calendar is the query's: no such day matches none).
+bool is_iso_date(std::string_view t) {
+    if (t.size() != 10 || t[4] != '-' || t[7] != '-') {
+        return false;
+    }
+    for (std::size_t i : {0U, 1U, 2U, 3U, 5U, 6U, 8U, 9U}) {
+        if (t[i] < '0' || t[i] > '9') {
+            return false;
+        }
+    }
+    return true;
+}
+
 RequestError bad_request(std::string message, const Json& id) {
     return RequestError{ErrorCode::bad_request, std::move(message), id};
 }
@@ -213,6 +226,22 @@ class FieldReader {
             return false;
         }
         return it->get<bool>();
+    }
+
+    // A whole number in [lo, hi], or nothing when absent.
+    std::optional<std::uint64_t> optional_count(const char* name, std::uint64_t lo,
+                                                std::uint64_t hi) {
+        const auto it = object_.find(name);
+        if (it == object_.end()) {
+            return std::nullopt;
+        }
+        if (!it->is_number_unsigned() || it->get<std::uint64_t>() < lo ||
+            it->get<std::uint64_t>() > hi) {
+            fail(quoted_field(name) + " must be a whole number from " + std::to_string(lo) +
+                 " to " + std::to_string(hi));
+            return std::nullopt;
+        }
+        return it->get<std::uint64_t>();
     }
 
     const std::optional<RequestError>& error() const { return error_; }
@@ -259,14 +288,17 @@ constexpr std::array<const char*, 11> kStartFields{
     "station",      "procedure", "instrument_model", "instrument_serial", "operator", "unattended",
     "manufacturer", "customer",  "customer_address", "language",          "override"};
 constexpr std::array<const char*, 2> kCertificateFields{"session", "format"};
-constexpr std::array<const char*, 6> kIssueFields{"session",  "signatory",  "operator",
-                                                  "replaces", "correction", "reason"};
+constexpr std::array<const char*, 7> kIssueFields{"session",    "signatory", "operator", "replaces",
+                                                  "correction", "reason",    "dry_run"};
 constexpr std::array<const char*, 1> kSessionFields{"session"};
 constexpr std::array<const char*, 2> kControlFields{"session", "operator"};
 constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "operator"};
 constexpr std::array<const char*, 3> kConfirmFields{"session", "prompt_id", "operator"};
 constexpr std::array<const char*, 3> kTokenCreateFields{"name", "scope", "operator"};
 constexpr std::array<const char*, 1> kTokenRevokeFields{"name"};
+constexpr std::array<const char*, 7> kListFields{"state",    "station", "instrument_serial",
+                                                 "customer", "date",    "offset",
+                                                 "limit"};
 
 std::span<const char* const> fields_of(Verb verb) {
     switch (verb) {
@@ -295,6 +327,7 @@ std::span<const char* const> fields_of(Verb verb) {
         case Verb::token_revoke:
             return kTokenRevokeFields;
         case Verb::list:
+            return kListFields;
         case Verb::token_list:
             return {};
     }
@@ -375,8 +408,20 @@ Command read_command(Verb verb, FieldReader& in) {
             confirm.operator_name = in.required_string("operator");
             return confirm;
         }
-        case Verb::list:
-            return ListRequest{};
+        case Verb::list: {
+            ListRequest list;
+            list.state = in.optional_string("state");
+            list.station = in.optional_string("station");
+            list.instrument_serial = in.optional_string("instrument_serial");
+            list.customer = in.optional_string("customer");
+            list.date = in.optional_string("date");
+            if (list.date && !is_iso_date(*list.date)) {
+                in.reject("field \"date\" must be a date, YYYY-MM-DD");
+            }
+            list.offset = in.optional_count("offset", 0, std::uint64_t{1} << 40U);
+            list.limit = in.optional_count("limit", 1, kMaxListLimit);
+            return list;
+        }
         case Verb::show:
             return ShowRequest{in.required_string("session")};
         case Verb::results:
@@ -402,6 +447,7 @@ Command read_command(Verb verb, FieldReader& in) {
             issue.replaces = in.optional_string("replaces");
             issue.correction = in.optional_string("correction");
             issue.reason = in.optional_string("reason");
+            issue.dry_run = in.optional_bool("dry_run");
             if (issue.correction && *issue.correction != "amendment" &&
                 *issue.correction != "substitution") {
                 in.reject("field \"correction\" must be \"amendment\" or \"substitution\"");
@@ -422,8 +468,9 @@ Command read_command(Verb verb, FieldReader& in) {
             }
             create.scope = in.required_string("scope");
             if (!create.scope.empty() && create.scope != "view" && create.scope != "control" &&
-                create.scope != "admin") {
-                in.reject("field \"scope\" must be \"view\", \"control\" or \"admin\"");
+                create.scope != "admin" && create.scope != "issue") {
+                in.reject(
+                    "field \"scope\" must be \"view\", \"control\", \"admin\" or \"issue\"");
             }
             create.operator_name = in.optional_string("operator");
             return create;
@@ -559,8 +606,19 @@ std::string encode_request(const Request& request) {
                                  std::is_same_v<T, ReanalyseRequest>) {
                 out["session"] = command.session;
                 out["operator"] = command.operator_name;
-            } else if constexpr (std::is_same_v<T, ListRequest> ||
-                                 std::is_same_v<T, TokenListRequest>) {
+            } else if constexpr (std::is_same_v<T, ListRequest>) {
+                put_optional(out, "state", command.state);
+                put_optional(out, "station", command.station);
+                put_optional(out, "instrument_serial", command.instrument_serial);
+                put_optional(out, "customer", command.customer);
+                put_optional(out, "date", command.date);
+                if (command.offset) {
+                    out["offset"] = *command.offset;
+                }
+                if (command.limit) {
+                    out["limit"] = *command.limit;
+                }
+            } else if constexpr (std::is_same_v<T, TokenListRequest>) {
                 // no fields
             } else if constexpr (std::is_same_v<T, TokenCreateRequest>) {
                 out["name"] = command.name;
@@ -580,6 +638,9 @@ std::string encode_request(const Request& request) {
                 put_optional(out, "replaces", command.replaces);
                 put_optional(out, "correction", command.correction);
                 put_optional(out, "reason", command.reason);
+                if (command.dry_run) {
+                    out["dry_run"] = true;
+                }
             } else {
                 out["session"] = command.session;
             }

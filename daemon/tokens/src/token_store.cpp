@@ -34,7 +34,7 @@ constexpr std::size_t kSaltBytes = 16;
 constexpr std::size_t kHashBytes = 32;
 constexpr int kFormatVersion = 1;
 
-constexpr std::array<std::string_view, 3> kScopeNames{"view", "control", "admin"};
+constexpr std::array<std::string_view, 4> kScopeNames{"view", "control", "admin", "issue"};
 
 bool is_base64url(char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
@@ -199,7 +199,19 @@ std::optional<Scope> parse_scope(std::string_view text) {
 }
 
 bool permits(Scope have, Scope need) {
-    return static_cast<int>(have) >= static_cast<int>(need);
+    // Not a ladder since issue 25: `issue` is a signatory's (view and issue only), and issuing
+    // is no longer admin's, so a certificate is signed only by a token a signatory holds.
+    switch (need) {
+        case Scope::view:
+            return true;
+        case Scope::control:
+            return have == Scope::control || have == Scope::admin;
+        case Scope::admin:
+            return have == Scope::admin;
+        case Scope::issue:
+            return have == Scope::issue;
+    }
+    return false;
 }
 
 TokenStore TokenStore::load(const std::filesystem::path& file) {
@@ -320,7 +332,7 @@ TokenStore TokenStore::parse(std::string_view text, const std::filesystem::path&
         }
         if (const auto v = text_of("scope")) {
             const auto scope = parse_scope(*v);
-            check("scope", scope.has_value(), "must be view, control or admin");
+            check("scope", scope.has_value(), "must be view, control, admin or issue");
             e.record.scope = scope.value_or(Scope::view);
         } else {
             good = false;

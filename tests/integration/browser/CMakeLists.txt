@@ -3,6 +3,9 @@
 # test against the stand-in fake_console.py (the contract of docs/console.md alone), one against
 # gyrocald's own HTTP front. Exit 77 is a skip with its reason: no browser (scripts/test installs it).
 set(_browser_python /usr/bin/python3)
+# The past sessions the daemon test finds one of (issue 25), made by the journal's own API.
+add_executable(gyrocal_seed_journal seed_journal.cpp)
+target_link_libraries(gyrocal_seed_journal PRIVATE gyrocal::journal)
 set(_shots ${CMAKE_CURRENT_BINARY_DIR}/dashboard-screenshots)
 
 add_test(NAME browser.dashboard_fake
@@ -13,4 +16,5 @@ add_test(NAME browser.dashboard
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${_shots}/daemon)
 set_tests_properties(browser.dashboard_fake browser.dashboard PROPERTIES
                      LABELS "integration;browser" SKIP_RETURN_CODE 77)
-gyrocal_test_timeout(180 browser.dashboard_fake browser.dashboard)
+gyrocal_test_timeout(180 browser.dashboard_fake)
+gyrocal_test_timeout(300 browser.dashboard)

@@ -7,7 +7,7 @@ It checks what docs/console.md "The dashboard" promises: the token taken from #t
 the address, the progress advancing (aria-valuenow rises between two looks), points plotted as
 readings arrive, Confirm refused with a view token (the server's message shown, the prompt
 still pending by the API) and answered with a control token (the prompt gone, the session going
-on), the page under 300 kB, no request to another origin, one column without horizontal scroll
+on), the page under 150 kB, no request to another origin, one column without horizontal scroll
 at 360 px; it writes screenshots at 360 px and 1280 px to OUTDIR and prints their paths.
 Exit 77 (ctest: skipped) when the browser is missing, with why (scripts/test installs it).
 
@@ -16,6 +16,7 @@ Every wait is bounded (WebDriverWait, urllib timeouts)."""
 import json
 import os
 import shutil
+import subprocess
 import sys
 import time
 import urllib.error
@@ -24,7 +25,7 @@ import urllib.request
 HERE = os.path.dirname(os.path.abspath(__file__))
 SKIP = 77
 CHROMEDRIVER = "/usr/bin/chromedriver"
-PAGE_LIMIT_BYTES = 300 * 1000  # docs/console.md "The dashboard": under 300 kB
+PAGE_LIMIT_BYTES = 150 * 1000  # docs/console.md "The dashboard": under 150 kB (issue 25)
 
 try:
     from selenium import webdriver
@@ -140,7 +141,7 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
     with urllib.request.urlopen(base + "/", timeout=10) as r:
         page = r.read()
     print(f"page: {len(page)} bytes")
-    check(len(page) <= PAGE_LIMIT_BYTES, f"the page is {len(page)} bytes, over 300 kB")
+    check(len(page) <= PAGE_LIMIT_BYTES, f"the page is {len(page)} bytes, over 150 kB")
 
     driver.get(f"{base}/#token={view}")
     wait(driver, 15, "the event stream", lambda d: d.find_element(By.ID, "conn")
@@ -292,8 +293,8 @@ def run_fake(build, source, outdir):
 
 
 # A session of tens of seconds at sim_speed SPEED: E runs, a Bs series, the prompt, E runs.
-# `gyrocal validate` plans it at 97 s of station time to the prompt and 174.5 s in all: at
-# SPEED 4, 24 s of real time before the prompt and 19 s after it.
+# `gyrocal validate` plans it at 97 s of station time to the prompt; at SPEED 4, 24 s of real
+# time before the prompt and about 35 s after it (seven E runs: room to pause and resume).
 DASHBOARD_PROCEDURE = """\
 procedure: dashboard
 spec_clause: "7.4"
@@ -322,7 +323,7 @@ steps:
   - prompt: "Check the instrument's display, then confirm"
   - for_each:
       var: stop
-      values: [150 deg, 180 deg, 210 deg, 240 deg]
+      values: [150 deg, 180 deg, 210 deg, 240 deg, 270 deg, 300 deg, 330 deg]
       run:
         - move_to: { angle: 0 deg, rate: 60 deg/s }
         - zero: [turntable, gyro]
@@ -334,20 +335,34 @@ analysis:
   items: [Bs]
 """
 SPEED = 4
+SEEDED = 200  # past sessions in the journal (issue 25: one found by its serial among 200)
 
 
 def run_daemon(build, source, outdir):
     sys.path.insert(0, os.path.join(source, "tests", "integration", "daemon"))
+    sys.path.insert(0, HERE)
     from daemon_harness import Daemon
+    import day_flow
+    lab = os.path.join(source, "config", "laboratory.yaml")  # signatories Li Wei, Anna Schmidt
     d = Daemon(build, source, speed=SPEED,
                extra_procedures={"test/dashboard.yaml": DASHBOARD_PROCEDURE},
-               extra_config="http: {listen: '127.0.0.1:0'}")
+               extra_config=f"http: {{listen: '127.0.0.1:0'}}\nlaboratory: {lab}\n")
     driver = None
     try:
+        # 200 past sessions, by the journal's own API (seed_journal.cpp), before the daemon opens it.
+        seed = os.path.join(build, "tests", "integration", "browser", "gyrocal_seed_journal")
+        subprocess.run([seed, d.database, str(SEEDED)], check=True, timeout=60)
         d.start()
         port = d.http_port()
         tokens = {"view": d.create_token("viewer", "view"),
-                  "control": d.create_token("alice", "control")}
+                  "control": d.create_token("alice", "control"),
+                  "issue": d.create_token("li", "issue", "Li Wei")}
+        # Only a signatory of the laboratory file may hold an issue token, and the refusal says so.
+        r = d.cli("token", "create", "--name", "m", "--scope", "issue", "--operator", "Mallory",
+                  check=False)
+        check(r.returncode != 0 and "not one in" in r.stderr and "Li Wei" in r.stderr,
+              f"an issue token for a non-signatory: exit {r.returncode}, {r.stderr!r}")
+        print(f"issue token for Mallory refused: {r.stderr.strip()!r}")
         base = f"http://127.0.0.1:{port}"
         deadline = time.time() + 10
         while True:
@@ -364,7 +379,8 @@ def run_daemon(build, source, outdir):
         # DASHBOARD_PROCEDURE: four E runs (one reading each), then one Bs run of 1 + 5
         # readings, before its prompt.
         exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6))
-        d.cli("abort", session, check=False)
+        day_flow.day(driver, Api(base, tokens["view"]), base, session, tokens, outdir,
+                     screenshot, SEEDED)
         log = d.log_text(tail=None)
         check(tokens["view"] not in log and tokens["control"] not in log,
               "a token is in the daemon's log")

@@ -224,6 +224,30 @@ def main():
         status, body = web.json("POST", f"/api/v1/sessions/{session}/abort", control, {})
         check(status == 409 and body["error"]["code"] == "invalid_state", f"abort: {body}")
 
+        # ---- issue 25: what a token may do, the past sessions' query, the issue scope ----
+        status, body = web.json("GET", "/api/v1/whoami", control)
+        check(status == 200 and body == {"ok": True, "name": "bench", "scope": "control",
+                                         "operator": "alice"}, f"whoami: {status} {body}")
+        status, body = web.json("GET", "/api/v1/sessions?serial=sn4&state=finished&limit=5", view)
+        expected = socket_reply(d, {"verb": "list", "instrument_serial": "sn4",
+                                    "state": "finished", "limit": 5})
+        check(status == 200 and body["total"] == 1 and body["limit"] == 5 and
+              [s["id"] for s in body["sessions"]] == [session] and
+              body["sessions"] == expected["sessions"], f"sessions?serial: {status} {body}")
+        status, body = web.json("GET", "/api/v1/sessions?serial=SN43", view)
+        check(status == 200 and body["total"] == 0 and body["sessions"] == [], f"SN43: {body}")
+        status, body = web.json("GET", "/api/v1/sessions?owner=x", view)
+        check(status == 400, f"an unknown filter: {status} {body}")
+        # No laboratory file here: nobody is a signatory, and the refusal says why.
+        r = d.cli("token", "create", "--name", "li", "--scope", "issue", "--operator", "Li Wei",
+                  check=False)
+        check(r.returncode != 0 and "no laboratory file" in r.stderr,
+              f"an issue token without a laboratory: {r.returncode} {r.stderr}")
+        admin = d.create_token("office", "admin", "alice")
+        status, body = web.json("POST", f"/api/v1/sessions/{session}/issue", admin, {})
+        check(status == 403 and "needs issue" in body["error"]["message"],
+              f"admin issue: {status} {body}")
+
         # The daemon is up on both fronts, and its log holds no token.
         check(d.proc.poll() is None, "gyrocald is still running")
         d.cli("list")

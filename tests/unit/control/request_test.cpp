@@ -68,7 +68,7 @@ TEST(DecodeRequest, IssueAndItsCorrection) {
     const auto issue = command_of<IssueRequest>(
         R"({"verb":"issue","session":"s1","signatory":"Li Wei","operator":"Li Wei"})");
     EXPECT_EQ(issue,
-              (IssueRequest{"s1", "Li Wei", "Li Wei", std::nullopt, std::nullopt, std::nullopt}));
+              (IssueRequest{"s1", "Li Wei", "Li Wei", std::nullopt, std::nullopt, std::nullopt, false}));
     const auto fix = command_of<IssueRequest>(
         R"({"verb":"issue","session":"s1","signatory":"Li Wei","operator":"o",)"
         R"("replaces":"GC-1","correction":"amendment","reason":"typo in the customer"})");
@@ -169,6 +169,23 @@ TEST(DecodeRequest, ListAndSubscribe) {
               std::optional<std::string>{"s"});
 }
 
+TEST(DecodeRequest, ListTakesThePastSessionsQuery) {
+    // Issue 25 item 4: any filter or paging field makes it a query.
+    const auto all = command_of<ListRequest>(R"({"verb":"list"})");
+    EXPECT_FALSE(all.query());
+    const auto q = command_of<ListRequest>(
+        R"({"verb":"list","instrument_serial":"SN-7","date":"2026-01-05","offset":0,"limit":25})");
+    EXPECT_TRUE(q.query());
+    EXPECT_EQ(q.instrument_serial, std::optional<std::string>{"SN-7"});
+    EXPECT_EQ(q.limit, std::optional<std::uint64_t>{25});
+    EXPECT_EQ(q.offset, std::optional<std::uint64_t>{0});
+    EXPECT_THAT(decode_fails(R"({"verb":"list","limit":0})").message, HasSubstr("'limit'"));
+    EXPECT_THAT(decode_fails(R"({"verb":"list","limit":501})").message, HasSubstr("500"));
+    EXPECT_THAT(decode_fails(R"({"verb":"list","limit":"5"})").message, HasSubstr("whole"));
+    EXPECT_THAT(decode_fails(R"({"verb":"list","date":"5 Jan"})").message, HasSubstr("YYYY"));
+    EXPECT_THAT(decode_fails(R"({"verb":"list","owner":"x"})").message, HasSubstr("owner"));
+}
+
 TEST(DecodeRequest, WhitespaceAroundTheObjectIsFine) {
     EXPECT_EQ(verb_of(decode_ok("  { \"verb\" : \"list\" }  ").command), Verb::list);
 }
@@ -197,16 +214,19 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         ConfirmRequest{"s", "p2", "Li Wei"},
         ConfirmRequest{"s", std::nullopt, "Li Wei"},
         ListRequest{},
+        ListRequest{"finished", "bench", "SN-7", "Acme", "2026-01-05", 50, 25},
         ShowRequest{"s"},
         ResultsRequest{"s"},
         CertificateRequest{"s", false},
         CertificateRequest{"s", true},
         SubscribeRequest{},
         VerifyRequest{"s"},
-        IssueRequest{"s", "Li Wei", "o", std::nullopt, std::nullopt, std::nullopt},
-        IssueRequest{"s", "Li Wei", "o", "GC-1", "substitution", "wrong serial"},
+        IssueRequest{"s", "Li Wei", "o", std::nullopt, std::nullopt, std::nullopt, false},
+        IssueRequest{"s", "Li Wei", "o", "GC-1", "substitution", "wrong serial", false},
+        IssueRequest{"s", "Li Wei", "o", std::nullopt, std::nullopt, std::nullopt, true},
         TokenCreateRequest{"wall", "view", std::nullopt},
         TokenCreateRequest{"phone", "control", "Li Wei"},
+        TokenCreateRequest{"desk", "issue", "Li Wei"},
         TokenListRequest{},
         TokenRevokeRequest{"wall"},
         ReanalyseRequest{"s", "Li Wei"},
@@ -407,8 +427,11 @@ TEST(DecodeRequest, UnknownFieldsAreRefused) {
     EXPECT_EQ(error.message,
               "unknown field 'sesion' for verb 'pause' (accepted: session, immediate, operator)");
     EXPECT_EQ(error.id, Json(3));
+    EXPECT_EQ(decode_fails(R"({"verb":"token_list","session":"s"})").message,
+              "unknown field 'session' for verb 'token_list' (accepted: none)");
     EXPECT_EQ(decode_fails(R"({"verb":"list","session":"s"})").message,
-              "unknown field 'session' for verb 'list' (accepted: none)");
+              "unknown field 'session' for verb 'list' (accepted: state, station, "
+              "instrument_serial, customer, date, offset, limit)");
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ class FakeBackend : public Backend {
         if (token == "C") {
             return Principal{"bench", Scope::control, "Li Wei"};
         }
+        if (token == "I") {  // a signatory's (issue 25)
+            return Principal{"zhao", Scope::issue, "Zhao Min"};
+        }
         if (token.substr(0, 2) == "V-") {  // a view token of its own name, V-1, V-2, …
             return Principal{std::string{token}, Scope::view, "wall"};
         }

@@ -71,9 +71,31 @@ TEST(HttpServer, AViewTokenReadsButEveryPostIsForbidden) {
         EXPECT_EQ(res.result_int(), 403) << target;
         EXPECT_EQ(code_of(res), "forbidden");
     }
-    // A control token may not issue either: that is admin's.
+    // A control token may not issue either: that is a signatory's issue token's (issue 25).
     EXPECT_EQ(call(c.port, "POST", "/api/v1/sessions/S1/issue", "C", "{}").result_int(), 403);
     EXPECT_EQ(c.backend.lines.size(), 1U);  // the status only
+}
+
+TEST(HttpServer, OnlyTheSignatorysTokenIssuesAndThePageLearnsWhatItMayOffer) {
+    Console c;
+    // Issue 25: the issue token issues as its signatory, and may neither control nor start.
+    auto res = call(c.port, "POST", "/api/v1/sessions/S1/issue", "I", "{}");
+    EXPECT_EQ(res.result_int(), 200);
+    ASSERT_EQ(c.backend.lines.size(), 1U);
+    EXPECT_EQ(Json::parse(c.backend.lines[0]), (Json{{"id", 1},
+                                                     {"verb", "issue"},
+                                                     {"session", "S1"},
+                                                     {"operator", "Zhao Min"},
+                                                     {"signatory", "Zhao Min"}}));
+    EXPECT_EQ(call(c.port, "POST", "/api/v1/sessions/S1/pause", "I", "{}").result_int(), 403);
+    res = call(c.port, "GET", "/api/v1/whoami", "I");
+    EXPECT_EQ(res.result_int(), 200);
+    EXPECT_EQ(Json::parse(res.body()), (Json{{"ok", true},
+                                             {"name", "zhao"},
+                                             {"scope", "issue"},
+                                             {"operator", "Zhao Min"}}));
+    EXPECT_EQ(Json::parse(call(c.port, "GET", "/api/v1/whoami", "V").body())["scope"], "view");
+    EXPECT_EQ(c.backend.lines.size(), 1U);  // whoami asks the daemon nothing
 }
 
 TEST(HttpServer, AControlRequestActsAsTheTokensOperator) {

@@ -49,7 +49,7 @@ TEST(HttpRoutes, EachReadRouteIsItsVerbWithAViewToken) {
     EXPECT_EQ(ok("GET", "/api/v1/sessions/S1/results").session, "S1");
 }
 
-TEST(HttpRoutes, ControlRoutesArePostsNeedingControlAndIssueNeedsAdmin) {
+TEST(HttpRoutes, ControlRoutesArePostsNeedingControlAndIssueNeedsASignatorysToken) {
     for (const char* v : {"pause", "resume", "abort", "confirm"}) {
         const Route r = ok("POST", std::string{"/api/v1/sessions/S%2D1/"} + v);
         EXPECT_EQ(r.verb, v);
@@ -60,7 +60,7 @@ TEST(HttpRoutes, ControlRoutesArePostsNeedingControlAndIssueNeedsAdmin) {
     const Route start = ok("POST", "/api/v1/sessions");
     EXPECT_EQ(start.verb, "start");
     EXPECT_EQ(start.success, 201U);
-    EXPECT_EQ(ok("POST", "/api/v1/sessions/S1/issue").need, Scope::admin);
+    EXPECT_EQ(ok("POST", "/api/v1/sessions/S1/issue").need, Scope::issue);
 }
 
 TEST(HttpRoutes, TheOpenRoutesNeedNoToken) {
@@ -123,6 +123,61 @@ TEST(HttpRoutes, ABodyCannotSpeakForTheTokenOrThePath) {
     EXPECT_TRUE(request_line(pause, at_limit, p, why)) << why;
     // A byte that is no UTF-8 in the path's session id.
     EXPECT_FALSE(request_line(ok("GET", "/api/v1/sessions/%FF"), "", p, why));
+}
+
+TEST(HttpRoutes, AnIssueSignsAsTheTokensSignatory) {
+    // Issue 25: the issue token's operator is the signatory (checked one when it was made), so
+    // the body names neither.
+    const Principal zhao{"zhao", Scope::issue, "Zhao Min"};
+    const Route issue = ok("POST", "/api/v1/sessions/S1/issue");
+    std::string why;
+    const auto line = request_line(
+        issue, R"({"replaces":"GC-2026-0001","correction":"amendment","reason":"typo"})", zhao,
+        why);
+    ASSERT_TRUE(line) << why;
+    EXPECT_EQ(Json::parse(*line), (Json{{"id", 1},
+                                        {"verb", "issue"},
+                                        {"session", "S1"},
+                                        {"replaces", "GC-2026-0001"},
+                                        {"correction", "amendment"},
+                                        {"reason", "typo"},
+                                        {"operator", "Zhao Min"},
+                                        {"signatory", "Zhao Min"}}));
+    EXPECT_FALSE(request_line(issue, R"({"signatory":"Li Wei"})", zhao, why));
+    EXPECT_NE(why.find("signatory"), std::string::npos);
+}
+
+TEST(HttpRoutes, PastSessionsTakeFiltersAndAPage) {
+    const Route r = ok("GET", "/api/v1/sessions?serial=SN%2D7&state=finished&customer=Acme+Ltd"
+                              "&offset=50&limit=25&date=&station=bench");
+    EXPECT_EQ(r.verb, "list");
+    EXPECT_EQ(r.shape, Shape::sessions);
+    // The empty date is no filter; the keys become the list verb's fields.
+    using P = std::pair<std::string, std::string>;
+    EXPECT_EQ(r.params, (std::vector<P>{{"instrument_serial", "SN-7"},
+                                        {"state", "finished"},
+                                        {"customer", "Acme Ltd"},
+                                        {"offset", "50"},
+                                        {"limit", "25"},
+                                        {"station", "bench"}}));
+    const Principal p{"t", Scope::view, "v"};
+    std::string why;
+    const Json j = Json::parse(*request_line(r, "", p, why));
+    EXPECT_EQ(j, (Json{{"id", 1},
+                       {"verb", "list"},
+                       {"instrument_serial", "SN-7"},
+                       {"state", "finished"},
+                       {"customer", "Acme Ltd"},
+                       {"offset", 50},
+                       {"limit", 25},
+                       {"station", "bench"}}));
+    EXPECT_FALSE(request_line(ok("GET", "/api/v1/sessions?limit=ten"), "", p, why));
+    EXPECT_EQ(refused("GET", "/api/v1/sessions?owner=x"), 400U);
+    EXPECT_EQ(refused("GET", "/api/v1/sessions?serial=a&serial=b"), 400U);
+    EXPECT_EQ(refused("GET", "/api/v1/sessions?serial=%zz"), 400U);
+    EXPECT_TRUE(ok("GET", "/api/v1/sessions").params.empty());
+    EXPECT_EQ(ok("GET", "/api/v1/whoami").shape, Shape::whoami);
+    EXPECT_EQ(ok("GET", "/api/v1/whoami").need, Scope::view);
 }
 
 TEST(HttpRoutes, ErrorCodesMapToStatuses) {

@@ -71,6 +71,16 @@ TEST(Scope, NamesAndOrder) {
     EXPECT_TRUE(permits(Scope::control, Scope::view));
     EXPECT_FALSE(permits(Scope::control, Scope::admin));
     EXPECT_TRUE(permits(Scope::admin, Scope::control));
+    // Issue 25: issuing is the signatory's `issue` token's alone, and that token reads but
+    // neither controls nor administers.
+    EXPECT_EQ(parse_scope("issue"), Scope::issue);
+    EXPECT_EQ(to_string(Scope::issue), "issue");
+    EXPECT_TRUE(permits(Scope::issue, Scope::issue));
+    EXPECT_TRUE(permits(Scope::issue, Scope::view));
+    EXPECT_FALSE(permits(Scope::issue, Scope::control));
+    EXPECT_FALSE(permits(Scope::admin, Scope::issue));
+    EXPECT_FALSE(permits(Scope::control, Scope::issue));
+    EXPECT_FALSE(permits(Scope::view, Scope::issue));
 }
 
 TEST(TokenStore, AbsentFileIsEmpty) {
@@ -290,7 +300,7 @@ TEST(TokenStoreFile, CorruptFileErrorsNameFileAndField) {
     std::string bad_scope = with("");
     bad_scope.replace(bad_scope.find("\"view\""), 6, "\"root\"");
     EXPECT_EQ(error_of(bad_scope),
-              "/etc/gyrocal/tokens.json: tokens[0].scope: must be view, control or admin");
+              "/etc/gyrocal/tokens.json: tokens[0].scope: must be view, control, admin or issue");
     EXPECT_EQ(error_of(R"({"version": 2, "tokens": []})"),
               "/etc/gyrocal/tokens.json: version: must be 1, got 2");
     EXPECT_EQ(error_of(R"({"version": 1})"),

@@ -6,7 +6,9 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "gyrocal/http/backend.hpp"
 
@@ -23,6 +25,7 @@ enum class Shape {
     xml,        // `certificate` {format: xml}: its xml
     events,     // Server-Sent Events
     metrics,    // Prometheus text
+    whoami,     // the token's name, scope and operator: what the page may offer (issue 25)
 };
 
 struct Route {
@@ -32,6 +35,9 @@ struct Route {
     std::optional<std::string> session;  // from the path, or the events' ?session=
     bool post = false;                   // its body (a JSON object) gives the verb's fields
     unsigned success = 200;              // 201 for start
+    // GET /api/v1/sessions?…: the past sessions' filters and paging as the list verb's fields
+    // (issue 25 item 4), decoded; numbers (offset, limit) are sent as numbers.
+    std::vector<std::pair<std::string, std::string>> params;
 };
 
 struct RouteError {

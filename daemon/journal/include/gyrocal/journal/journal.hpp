@@ -165,6 +165,26 @@ struct SessionSummary {
     std::string created_at;
     std::string updated_at;
     std::string station_file;
+    std::string customer_name;  // filled by find_sessions (the past sessions' filter shows it)
+};
+
+// The past sessions' query (issue 25 item 4): every filter given must hold; text filters match
+// anywhere in the field, ignoring ASCII case; `date` is the UTC creation date, YYYY-MM-DD;
+// `station` the station file's stem, as `list` names it.
+struct SessionQuery {
+    std::optional<std::string> state;  // the journal's state word
+    std::optional<std::string> station;
+    std::optional<std::string> instrument_serial;
+    std::optional<std::string> customer;
+    std::optional<std::string> date;
+    std::size_t offset = 0;
+    std::size_t limit = 50;
+};
+
+// One page of a SessionQuery, newest first, and how many sessions match in all.
+struct SessionPage {
+    std::vector<SessionSummary> sessions;
+    std::size_t total = 0;
 };
 
 // A certificate as issued (ISO/IEC 17025 7.8.8): the laboratory's number, who signed it and who
@@ -309,6 +329,8 @@ class Journal {
     // none were (a session started before issue 30, or a journal without the table).
     Result<std::vector<ProcedureFile>> procedure_files(std::string_view id) const;
     Result<std::vector<SessionSummary>> list_sessions() const;
+    // The sessions `query` matches, newest first, one page of them (issue 25 item 4).
+    Result<SessionPage> find_sessions(const SessionQuery& query) const;
     // Sessions left running, paused or suspended: those a restarted daemon must resume.
     Result<std::vector<SessionRecord>> unfinished_sessions() const;
     // Refuses to leave a final state (finished, aborted, broken).

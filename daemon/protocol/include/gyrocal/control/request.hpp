@@ -16,14 +16,16 @@
 //   abort        session: string; operator: string
 //   confirm      session: string; prompt_id: string (optional: the pending prompt);
 //                operator: string
-//   list         —
+//   list         state, station, instrument_serial, customer, date (YYYY-MM-DD): string;
+//                offset, limit: number (all optional; any of them: one page, issue 25)
 //   show         session: string
 //   results      session: string
 //   certificate  session: string; format: "pdf" (the default) or "xml" (the DCC)
 //   subscribe    session: string (optional: every session's events)
 //   verify       session: string
 //   issue        session, signatory, operator: string; replaces, correction ("amendment" or
-//                "substitution"), reason: string (a correction names all three)
+//                "substitution"), reason: string (a correction names all three); dry_run:
+//                boolean (the number it would take, nothing issued)
 //   token_create name: string (at most kMaxTokenNameBytes); scope: "view", "control" or
 //                "admin"; operator: string (optional: the name) (docs/console.md "Tokens")
 //   token_list   —
@@ -42,6 +44,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -129,9 +132,20 @@ struct ConfirmRequest {
     std::string operator_name;  // "operator" on the wire
     bool operator==(const ConfirmRequest&) const = default;
 };
+// `list` with any of these is the past sessions' query (issue 25 item 4): its `sessions` are
+// one page, newest first, with `total`, `offset` and `limit`; without, every session.
 struct ListRequest {
+    std::optional<std::string> state;
+    std::optional<std::string> station;
+    std::optional<std::string> instrument_serial;
+    std::optional<std::string> customer;
+    std::optional<std::string> date;  // YYYY-MM-DD, UTC
+    std::optional<std::uint64_t> offset;
+    std::optional<std::uint64_t> limit;  // 1 to kMaxListLimit
+    bool query() const { return state || station || instrument_serial || customer || date || offset || limit; }
     bool operator==(const ListRequest&) const = default;
 };
+inline constexpr std::uint64_t kMaxListLimit = 500;
 struct ShowRequest {
     std::string session;
     bool operator==(const ShowRequest&) const = default;
@@ -164,6 +178,9 @@ struct IssueRequest {
     std::optional<std::string> replaces;
     std::optional<std::string> correction;
     std::optional<std::string> reason;
+    // Checks everything and answers the number it would take, issuing nothing (issue 25: the
+    // console shows the number before the signatory confirms).
+    bool dry_run = false;
     bool operator==(const IssueRequest&) const = default;
 };
 
@@ -171,7 +188,7 @@ struct IssueRequest {
 // is checked here to be one of the three; the name's rules are the token store's.
 struct TokenCreateRequest {
     std::string name;
-    std::string scope;                         // "view", "control" or "admin"
+    std::string scope;                         // "view", "control", "admin" or "issue"
     std::optional<std::string> operator_name;  // "operator" on the wire; the name when absent
     bool operator==(const TokenCreateRequest&) const = default;
 };

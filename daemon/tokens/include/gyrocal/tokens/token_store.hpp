@@ -43,12 +43,13 @@ inline constexpr std::size_t kMaxDepth = 8;            // the format needs 3
 inline constexpr std::size_t kTokenChars = 56;         // 4 + 8 + 1 + 43
 
 // What a token may do (docs/console.md "Tokens"): view every GET; control also start, pause,
-// resume, abort and confirm as its operator; admin also issue. Each scope includes the ones before
-// it.
-enum class Scope { view, control, admin };
+// resume, abort and confirm as its operator; admin as control (issuing moved to `issue`, issue
+// 25); issue every GET and POST issue, as its operator, who must be a signatory of the
+// laboratory file (checked by the daemon when the token is made: the store knows no laboratory).
+enum class Scope { view, control, admin, issue };
 
 std::string_view to_string(Scope scope);
-// "view", "control" or "admin"; nothing for any other text.
+// "view", "control", "admin" or "issue"; nothing for any other text.
 std::optional<Scope> parse_scope(std::string_view text);
 // Whether a token of scope `have` may do what needs `need`.
 bool permits(Scope have, Scope need);
