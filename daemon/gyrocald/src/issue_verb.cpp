@@ -1,5 +1,5 @@
-// The issue verb (docs/control-api.md "Control API", `issue`; ISO/IEC 17025 7.8.8): checked on the loop
-// against the journal and the laboratory (plan_issue), drawn on the compile worker
+// The issue verb (docs/control-api.md "Control API", `issue`; ISO/IEC 17025 7.8.8): checked on the
+// loop against the journal and the laboratory (plan_issue), drawn on the compile worker
 // (render_issued), stored on the loop. One at a time: each takes the next number.
 
 #include <spdlog/spdlog.h>

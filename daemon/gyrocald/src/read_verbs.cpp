@@ -1,5 +1,5 @@
-// The read verbs (docs/control-api.md "Control API"): status, list, show, results, certificate, verify, over
-// the journal and the live sessions; they change nothing.
+// The read verbs (docs/control-api.md "Control API"): status, list, show, results, certificate,
+// verify, over the journal and the live sessions; they change nothing.
 
 #include <sstream>
 

@@ -314,7 +314,8 @@ std::string Server::metrics() {
     // The same bodies the socket's status and list give, so the page and the API agree.
     const Json live =
         Json::parse(status_verb(journal_, sessions_, Json{}, control::StatusRequest{}));
-    const Json all = Json::parse(list_verb(journal_, sessions_, stations_, Json{}, control::ListRequest{}));
+    const Json all =
+        Json::parse(list_verb(journal_, sessions_, stations_, Json{}, control::ListRequest{}));
     metrics::MetricsInput in;
     in.version = control::current_version().release;
     in.start_time_s = started_unix_s_;

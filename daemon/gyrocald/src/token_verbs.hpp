@@ -3,9 +3,8 @@
 // token_revoke on the daemon's token store. Called by Server::dispatch on the event loop.
 // Apart from server.cpp so that the dispatch gains one line a verb.
 
-#include <string>
-
 #include <optional>
+#include <string>
 
 #include "gyrocal/control/request.hpp"
 #include "gyrocal/station/laboratory.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-// The control API's verbs that answer at once (docs/control-api.md "Control API"), as functions of what
-// they read: the read verbs over the journal and the live sessions (read_verbs.cpp), and the
+// The control API's verbs that answer at once (docs/control-api.md "Control API"), as functions of
+// what they read: the read verbs over the journal and the live sessions (read_verbs.cpp), and the
 // commands to a live session, its operator's (control_verbs.cpp). Called by Server::dispatch on
 // the event loop; the replies are whole lines (control/reply.hpp). `start` and `issue`, which
 // answer later from the compile worker, are start_verb.cpp's and issue.cpp's.

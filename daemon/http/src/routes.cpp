@@ -64,9 +64,10 @@ std::variant<std::vector<std::pair<std::string, std::string>>, RouteError> list_
         const auto* p = std::find_if(kListParams.begin(), kListParams.end(),
                                      [&](const ListParam& x) { return x.key == key; });
         if (p == kListParams.end()) {
-            return RouteError{400, "sessions takes state, station, serial, customer, date, "
-                                   "offset and limit, not '" +
-                                       std::string{key.substr(0, 64)} + "'"};
+            return RouteError{400,
+                              "sessions takes state, station, serial, customer, date, "
+                              "offset and limit, not '" +
+                                  std::string{key.substr(0, 64)} + "'"};
         }
         auto value = percent_decode(raw);
         if (!value) {
@@ -271,8 +272,9 @@ std::optional<std::string> request_line(const Route& route, std::string_view bod
             }
         }
         if (route.verb == "issue" && request.contains("signatory")) {
-            why = "the body cannot give 'signatory': it is the token's (an issue token is held "
-                  "by the signatory it names)";
+            why =
+                "the body cannot give 'signatory': it is the token's (an issue token is held "
+                "by the signatory it names)";
             return std::nullopt;
         }
     } else if (!body.empty()) {

@@ -296,9 +296,8 @@ constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "opera
 constexpr std::array<const char*, 3> kConfirmFields{"session", "prompt_id", "operator"};
 constexpr std::array<const char*, 3> kTokenCreateFields{"name", "scope", "operator"};
 constexpr std::array<const char*, 1> kTokenRevokeFields{"name"};
-constexpr std::array<const char*, 7> kListFields{"state",    "station", "instrument_serial",
-                                                 "customer", "date",    "offset",
-                                                 "limit"};
+constexpr std::array<const char*, 7> kListFields{
+    "state", "station", "instrument_serial", "customer", "date", "offset", "limit"};
 
 std::span<const char* const> fields_of(Verb verb) {
     switch (verb) {
@@ -469,8 +468,7 @@ Command read_command(Verb verb, FieldReader& in) {
             create.scope = in.required_string("scope");
             if (!create.scope.empty() && create.scope != "view" && create.scope != "control" &&
                 create.scope != "admin" && create.scope != "issue") {
-                in.reject(
-                    "field \"scope\" must be \"view\", \"control\", \"admin\" or \"issue\"");
+                in.reject("field \"scope\" must be \"view\", \"control\", \"admin\" or \"issue\"");
             }
             create.operator_name = in.optional_string("operator");
             return create;

@@ -33,11 +33,13 @@ def active_id(driver):
     return driver.execute_script("var a = document.activeElement; return a ? a.id : ''")
 
 
-def tab_to(driver, element_id, limit=120):
+def tab_to(driver, element_id, limit=200):
     """Tab (forwards) until `element_id` has the focus, as a keyboard user would, and check its
     focus ring is drawn (WCAG 2.4.7). Starts from the page's top so the order is the page's."""
+    # Focusing the body moves the sequential focus starting point to the page's top.
     driver.execute_script("document.activeElement && document.activeElement.blur();"
-                          "window.scrollTo(0, 0);")
+                          "document.body.tabIndex = -1; document.body.focus();"
+                          "document.body.removeAttribute('tabindex'); window.scrollTo(0, 0);")
     seen = []
     for _ in range(limit):
         ActionChains(driver).send_keys(Keys.TAB).perform()
@@ -68,19 +70,24 @@ def shots(driver, outdir, name, screenshot):
         screenshot(driver, width, os.path.join(outdir, f"day-{name}-{width}.png"))
 
 
-def in_view_at_360(driver, element_id):
-    """Whether the element is inside the viewport of a 360 × 740 phone."""
-    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
-        "width": 360, "height": 740, "deviceScaleFactor": 1, "mobile": True})
-    try:
+def phone(driver, on):
+    """A 360 × 740 phone, or the window back."""
+    if on:
+        driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
+            "width": 360, "height": 740, "deviceScaleFactor": 1, "mobile": True})
         time.sleep(0.3)
-        driver.execute_script("document.getElementById(arguments[0]).scrollIntoView("
-                              "{block: 'nearest'})", element_id)
-        return driver.execute_script(
-            "var r = document.getElementById(arguments[0]).getBoundingClientRect();"
-            "return r.height > 0 && r.top >= 0 && r.bottom <= window.innerHeight;", element_id)
-    finally:
+    else:
         driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
+
+
+def in_view(driver, element_id):
+    """The element's box and the viewport's height: in view when inside it (the page scrolled
+    it there itself: nothing here scrolls)."""
+    r = driver.execute_script(
+        "var r = document.getElementById(arguments[0]).getBoundingClientRect();"
+        "var h = window.visualViewport ? window.visualViewport.height : window.innerHeight;"
+        "return [r.top, r.bottom, h];", element_id)
+    return r[1] > r[0] and r[0] >= 0 and r[1] <= r[2] + 1, r
 
 
 def use_token(driver, token):
@@ -181,12 +188,20 @@ def day(driver, api, base, session, tokens, outdir, screenshot, seeded):
     print(f"issued as {issued}, the number shown before confirming")
 
     # Issue again without an amendment: refused in plain words, in view on a phone.
-    driver.execute_script("document.getElementById('issue').hidden = false")  # as an old page would
-    press(driver, "issue")
-    out = driver.find_element(By.ID, "issue-result")
-    wait(driver, 15, "the refusal", lambda d: out.get_attribute("data-outcome") == "refused")
-    check(in_view_at_360(driver, "issue-result"), "the refusal is not in view at 360 px")
-    print(f"second issue refused: {out.text!r}")
+    # On a phone: the page brings the refusal into view itself.
+    phone(driver, True)
+    try:
+        driver.execute_script("document.getElementById('issue').hidden = false")  # an old page's
+        press(driver, "issue")
+        out = driver.find_element(By.ID, "issue-result")
+        wait(driver, 15, "the refusal", lambda d: out.get_attribute("data-outcome") == "refused")
+        time.sleep(0.3)
+        seen, box = in_view(driver, "issue-result")
+        check(seen, f"the refusal is not in view at 360 px: top, bottom, viewport {box}")
+        driver.save_screenshot(os.path.join(outdir, "day-refused-360.png"))
+    finally:
+        phone(driver, False)
+    print(f"second issue refused, in view at 360 px {box}: {out.text!r}")
 
     # The amendment: replaces the first, with its reason.
     driver.execute_script("document.getElementById('issue').hidden = true")

@@ -67,8 +67,8 @@ TEST(DecodeRequest, StartRefusesAnUnknownLanguage) {
 TEST(DecodeRequest, IssueAndItsCorrection) {
     const auto issue = command_of<IssueRequest>(
         R"({"verb":"issue","session":"s1","signatory":"Li Wei","operator":"Li Wei"})");
-    EXPECT_EQ(issue,
-              (IssueRequest{"s1", "Li Wei", "Li Wei", std::nullopt, std::nullopt, std::nullopt, false}));
+    EXPECT_EQ(issue, (IssueRequest{"s1", "Li Wei", "Li Wei", std::nullopt, std::nullopt,
+                                   std::nullopt, false}));
     const auto fix = command_of<IssueRequest>(
         R"({"verb":"issue","session":"s1","signatory":"Li Wei","operator":"o",)"
         R"("replaces":"GC-1","correction":"amendment","reason":"typo in the customer"})");

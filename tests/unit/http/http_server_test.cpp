@@ -90,10 +90,8 @@ TEST(HttpServer, OnlyTheSignatorysTokenIssuesAndThePageLearnsWhatItMayOffer) {
     EXPECT_EQ(call(c.port, "POST", "/api/v1/sessions/S1/pause", "I", "{}").result_int(), 403);
     res = call(c.port, "GET", "/api/v1/whoami", "I");
     EXPECT_EQ(res.result_int(), 200);
-    EXPECT_EQ(Json::parse(res.body()), (Json{{"ok", true},
-                                             {"name", "zhao"},
-                                             {"scope", "issue"},
-                                             {"operator", "Zhao Min"}}));
+    EXPECT_EQ(Json::parse(res.body()),
+              (Json{{"ok", true}, {"name", "zhao"}, {"scope", "issue"}, {"operator", "Zhao Min"}}));
     EXPECT_EQ(Json::parse(call(c.port, "GET", "/api/v1/whoami", "V").body())["scope"], "view");
     EXPECT_EQ(c.backend.lines.size(), 1U);  // whoami asks the daemon nothing
 }

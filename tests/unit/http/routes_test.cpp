@@ -148,8 +148,9 @@ TEST(HttpRoutes, AnIssueSignsAsTheTokensSignatory) {
 }
 
 TEST(HttpRoutes, PastSessionsTakeFiltersAndAPage) {
-    const Route r = ok("GET", "/api/v1/sessions?serial=SN%2D7&state=finished&customer=Acme+Ltd"
-                              "&offset=50&limit=25&date=&station=bench");
+    const Route r = ok("GET",
+                       "/api/v1/sessions?serial=SN%2D7&state=finished&customer=Acme+Ltd"
+                       "&offset=50&limit=25&date=&station=bench");
     EXPECT_EQ(r.verb, "list");
     EXPECT_EQ(r.shape, Shape::sessions);
     // The empty date is no filter; the keys become the list verb's fields.

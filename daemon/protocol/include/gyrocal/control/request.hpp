@@ -142,7 +142,9 @@ struct ListRequest {
     std::optional<std::string> date;  // YYYY-MM-DD, UTC
     std::optional<std::uint64_t> offset;
     std::optional<std::uint64_t> limit;  // 1 to kMaxListLimit
-    bool query() const { return state || station || instrument_serial || customer || date || offset || limit; }
+    bool query() const {
+        return state || station || instrument_serial || customer || date || offset || limit;
+    }
     bool operator==(const ListRequest&) const = default;
 };
 inline constexpr std::uint64_t kMaxListLimit = 500;
