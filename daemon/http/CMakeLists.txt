@@ -1,13 +1,25 @@
 # The operator console's HTTP front (docs/console.md "The web console"): routes, the Beast server (plain
 # and TLS) and the dashboard page, over a Backend the daemon implements.
 set(_dashboard_cpp ${CMAKE_CURRENT_BINARY_DIR}/dashboard_asset.cpp)
+# The page as served (one file: its style and script parts inlined), also what the browser
+# test's fake console serves.
+set(_dashboard_page ${CMAKE_CURRENT_BINARY_DIR}/dashboard.html)
+set(_dashboard_parts ${CMAKE_CURRENT_SOURCE_DIR}/assets/dashboard.html
+    ${CMAKE_CURRENT_SOURCE_DIR}/assets/dashboard.css
+    ${CMAKE_CURRENT_SOURCE_DIR}/assets/dashboard-lang.js
+    ${CMAKE_CURRENT_SOURCE_DIR}/assets/dashboard-day.js)
+add_custom_command(
+    OUTPUT ${_dashboard_page}
+    COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/assets -DOUTPUT=${_dashboard_page}
+            -P ${PROJECT_SOURCE_DIR}/cmake/AssembleDashboard.cmake
+    DEPENDS ${_dashboard_parts} ${PROJECT_SOURCE_DIR}/cmake/AssembleDashboard.cmake
+    COMMENT "Assembling the dashboard page")
 add_custom_command(
     OUTPUT ${_dashboard_cpp}
-    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/assets/dashboard.html
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${_dashboard_page}
             -DOUTPUT=${_dashboard_cpp} -DNAMESPACE=gyrocal::http -DFUNCTION=dashboard_html
             -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assets/dashboard.html
-            ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+    DEPENDS ${_dashboard_page} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
     COMMENT "Embedding the dashboard page")
 
 add_library(gyrocal_http

@@ -270,7 +270,8 @@ def fake_station_shown(driver):
 def run_fake(build, source, outdir):
     sys.path.insert(0, HERE)
     import fake_console
-    page = os.path.join(source, "daemon", "http", "assets", "dashboard.html")
+    # The page as served: assembled from its parts by the build (cmake/AssembleDashboard.cmake).
+    page = os.path.join(build, "daemon", "http", "dashboard.html")
     fake = fake_console.FakeConsole(page, tick=0.5)
     driver = None
     try:

@@ -17,7 +17,7 @@ Progress is readings done / 24 (the prompt holds it). The laboratory temperature
 one with a name that is HTML, are in the lists: the page must show them as text.
 
 Run alone to look at the page by hand:
-    python3 fake_console.py daemon/http/assets/dashboard.html [--port 8470]
+    python3 fake_console.py build/daemon/http/dashboard.html [--port 8470]   (the page as built)
 """
 
 import argparse
