@@ -115,7 +115,7 @@ int key_show_command(const KeyArgs& a, std::ostream& out, std::ostream& err);
 // token create
 struct TokenArgs {
     std::string name;
-    std::string scope;                         // view | control | admin
+    std::string scope;                         // view | control | admin | issue
     std::optional<std::string> operator_name;  // the name when absent (the daemon's default)
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// The control API's verbs that answer at once (docs/control-api.md "Control API"), as functions of what
-// they read: the read verbs over the journal and the live sessions (read_verbs.cpp), and the
+// The control API's verbs that answer at once (docs/control-api.md "Control API"), as functions of
+// what they read: the read verbs over the journal and the live sessions (read_verbs.cpp), and the
 // commands to a live session, its operator's (control_verbs.cpp). Called by Server::dispatch on
 // the event loop; the replies are whole lines (control/reply.hpp). `start` and `issue`, which
 // answer later from the compile worker, are start_verb.cpp's and issue.cpp's.
@@ -20,9 +20,11 @@ namespace gyrocal::daemon {
 // One session (live: its status; else what the journal knows), or every live one.
 std::string status_verb(const journal::Journal& journal, const SessionRegistry& sessions,
                         const control::Json& id, const control::StatusRequest& r);
-// The stations with their probe's outcome and current session, and every journalled session.
+// The stations with their probe's outcome and current session, and every journalled session;
+// with a query (r.query()), one page of the sessions it matches and their `total`.
 std::string list_verb(const journal::Journal& journal, const SessionRegistry& sessions,
-                      const std::vector<StationInfo>& stations, const control::Json& id);
+                      const std::vector<StationInfo>& stations, const control::Json& id,
+                      const control::ListRequest& r);
 // One session's record, events, overrides, certificates and devices.
 std::string show_verb(const journal::Journal& journal, const SessionRegistry& sessions,
                       const control::Json& id, const std::string& session);
