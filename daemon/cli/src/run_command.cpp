@@ -31,6 +31,7 @@
 #include "gyrocal/report/certificate_pdf.hpp"
 #include "gyrocal/report/results_json.hpp"
 #include "gyrocal/runner/runner.hpp"
+#include "gyrocal/session/record_outputs.hpp"
 #include "gyrocal/station/laboratory.hpp"
 #include "gyrocal/station/station.hpp"
 
@@ -151,6 +152,7 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     in.certificate.station_key_fingerprint = a.station_key_fingerprint;
     in.readings = run.readings();
     in.flags = run.flags();
+    in.static_record = session::static_record_of(chunks, &st);
     in.conditions = run.conditions();
     in.virtual_clock = clock.is_virtual();
     in.station_time_s = seconds_between(Clock::time_point{}, clock.now());

@@ -86,6 +86,11 @@ std::variant<IssueJob, IssueRefusal> plan_issue(
     }
     job.procedure_files = std::move(files).value();
     job.readings = std::move(readings).value();
+    if (auto chunks = journal.static_chunks(r.session)) {
+        job.static_chunks = std::move(chunks).value();
+    } else {
+        return refuse(ErrorCode::internal, chunks.error().describe());
+    }
     job.flags = std::move(flags).value();
     for (const auto& run : runs.value()) {
         job.station_time_s = std::max(job.station_time_s, run.end_station_time_s.value_or(0.0));
@@ -124,6 +129,7 @@ Result<session::Outputs> render_issued(const IssueJob& job) {
         in.plan = &plan.value();
         in.station = &st;
         in.readings = job.readings;
+        in.static_chunks = job.static_chunks;
         in.flags = job.flags;
         in.status = job.status;
         in.virtual_clock = st.simulated;

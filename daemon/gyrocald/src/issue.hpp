@@ -18,6 +18,7 @@ struct IssueJob {
     journal::SessionRecord record;  // its laboratory snapshot: the one the certificate names
     std::vector<journal::ProcedureFile> procedure_files;  // what the plan is compiled from
     std::vector<journal::JournalReading> readings;
+    std::vector<journal::StaticChunkRecord> static_chunks;  // issue 27
     std::vector<analysis::Flag> flags;
     double station_time_s = 0.0;
     journal::IssuedCertificate issued;  // serial, number, who, what it replaces

@@ -27,6 +27,7 @@ struct ReanalyseJob {
     journal::SessionRecord record;
     std::vector<journal::ProcedureFile> files;
     std::vector<journal::JournalReading> readings;
+    std::vector<journal::StaticChunkRecord> static_chunks;  // issue 27
     std::vector<analysis::Flag> flags;
     std::set<std::string> committed;
     double station_time_s = 0.0;
@@ -88,6 +89,7 @@ void analyse(ReanalyseJob& job) {
         in.plan = &p;
         in.station = &st;
         in.readings = std::move(used);
+        in.static_chunks = job.static_chunks;
         in.flags = job.flags;
         in.virtual_clock = st.simulated;
         in.station_time_s = job.station_time_s;
@@ -139,6 +141,11 @@ std::optional<std::string> Server::reanalyse(const Json& id, const control::Rean
     }
     job->files = std::move(files).value();
     job->readings = std::move(readings).value();
+    if (auto chunks = journal_.static_chunks(r.session)) {
+        job->static_chunks = std::move(chunks).value();
+    } else {
+        return control::encode_error(id, ErrorCode::internal, chunks.error().describe());
+    }
     job->flags = std::move(flags).value();
     for (const auto& run : runs.value()) {
         job->committed.insert(run.run_key);

@@ -1,6 +1,7 @@
 #include "gyrocal/session/record_outputs.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 namespace gyrocal::session {
@@ -42,6 +43,26 @@ std::vector<report::OverrideRecord> parse_overrides(const std::string& text) {
     return out;
 }
 
+std::shared_ptr<const metrology::StaticRecord> static_record_of(
+    const std::vector<journal::StaticChunkRecord>& chunks, const station::Station* station) {
+    if (chunks.empty() || station == nullptr || !station->inputs.counts_per_deg) {
+        return nullptr;
+    }
+    const auto segments = journal::join_static_chunks(chunks);
+    if (!segments) {
+        return nullptr;
+    }
+    const auto longest = journal::longest_segment(segments.value());
+    if (!longest || longest->counts.size() < 3 || !(longest->rate_hz > 0.0)) {
+        return nullptr;
+    }
+    auto record = std::make_shared<metrology::StaticRecord>();
+    record->tau0_s = 1.0 / longest->rate_hz;
+    record->counts.assign(longest->counts.begin(), longest->counts.end());
+    record->counts_per_deg = *station->inputs.counts_per_deg;
+    return record;
+}
+
 Result<Outputs> outputs_from_record(const RecordContext& c) {
     const journal::SessionRecord& r = *c.record;
     OutputsInput in;
@@ -65,6 +86,7 @@ Result<Outputs> outputs_from_record(const RecordContext& c) {
         }
     }
     in.flags = c.flags;
+    in.static_record = static_record_of(c.static_chunks, c.station);
     in.virtual_clock = c.virtual_clock;
     in.station_time_s = c.station_time_s;
     const auto lab = laboratory_of(r);

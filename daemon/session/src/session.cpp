@@ -882,6 +882,9 @@ void Session::finish() {
     in.station = &config_.snapshot;
     in.readings = std::move(stored).value();
     in.flags = flags.value();
+    if (auto chunks = journal_->static_chunks(id())) {
+        in.static_chunks = std::move(chunks).value();
+    }
     in.virtual_clock = clock_->is_virtual();
     in.station_time_s = station_now();
     const std::size_t readings = in.readings.size();

@@ -262,6 +262,7 @@ Result<Outputs> make_outputs(const OutputsInput& in) {
                               ? metrology::ConsistencyVariant::range
                               : metrology::ConsistencyVariant::from_reference;
     options.reading_flags = false;  // the runner's own, with what it measured, follow below
+    options.static_record = in.static_record;
     analysis::RawDataSet analysed;
     analysed.source = data.source;
     analysed.readings = readings_to_analyse(plan, data.readings, options);

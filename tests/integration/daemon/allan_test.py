@@ -37,6 +37,8 @@ from daemon_harness import Daemon  # noqa: E402
 ARW, RRW, Q_COUNTS = 1.0, 20.0, 50.0
 NOISE = (f"    noise: {{ arw_deg_sqrt_h: {ARW}, bias_instability_deg_h: 0, "
          f"rrw_deg_h_sqrt_h: {RRW}, quantization_counts: {Q_COUNTS} }}\n")
+# The instrument's nominal K, which the session's Allan analysis takes (gyro.counts_per_deg).
+K_NOMINAL = "  counts_per_deg: 2768\n"
 RATE_HZ = 100
 SAMPLES = 2 * 3600 * RATE_HZ
 CHUNK = 1000
@@ -76,7 +78,10 @@ def main():
     if anchor not in text:
         raise AssertionError("config/sim.yaml's gyro block changed: update the test's anchor")
     with open(path, "w") as f:
-        f.write(text.replace(anchor, anchor + NOISE, 1))
+        text = text.replace(anchor, anchor + NOISE, 1)
+        if "\ngyro:\n" not in text:
+            raise AssertionError("config/sim.yaml has no top-level gyro: block")
+        f.write(text.replace("\ngyro:\n", "\ngyro:\n" + K_NOMINAL, 1))
     try:
         d.start()
         session = d.start_session("supplementary/allan")
@@ -169,6 +174,20 @@ def main():
                   f"{off / u[key]:.2f} u")
             if off > 2 * u[key]:
                 raise AssertionError(f"{key} {noise[key]} ± {u[key]} is not {value}")
+        # The session's own results state the same analysis of the same record: its results.json
+        # carries the `allan` object gyrocal allan printed, and the certificate its page.
+        res = d.json("results", session)
+        doc = res.get("results", res)
+        if isinstance(doc, str):
+            doc = json.loads(doc)
+        allan = doc.get("allan")
+        if allan is None:
+            raise AssertionError(f"the session's results have no allan object: {sorted(doc)}")
+        for key in ("quantization_arcsec", "arw_deg_sqrt_h"):
+            if abs(allan["noise"][key] - noise[key]) > 1e-9 * abs(noise[key]):
+                raise AssertionError(f"results.json {key} {allan['noise'][key]} is not "
+                                     f"gyrocal allan's {noise[key]}")
+        print("results.json: the allan object equals gyrocal allan's on static.csv")
         print(f"{time.time() - started:.1f} s wall")
     finally:
         d.close()

@@ -61,6 +61,8 @@ struct OutputsInput {
     CertificateContext certificate;
     std::vector<analysis::RawReading> readings;  // in plan order
     std::vector<analysis::Flag> flags;           // raised while measuring; repeats are dropped
+    // A static record to analyse for the Allan deviation (issue 27), or null.
+    decltype(analysis::AnalysisOptions::static_record) static_record;
     runner::Conditions conditions;
     bool virtual_clock = false;
     double station_time_s = 0.0;
