@@ -7,6 +7,7 @@ import struct
 import threading
 import time
 
+import peer_common
 from peer_common import PtyLink, log, parse_hangup
 
 
@@ -50,10 +51,15 @@ class Streamer:
                 if t < nxt:
                     self.cv.wait(min(nxt - t, 0.05))
                     continue
+                # The DAQ samples on its own clock, at the tick, even when this thread is
+                # late to send it (a loaded host): a late burst carries the counter as it was
+                # at each tick, not the same late value, as a real DAQ's queued frames do.
+                tick = nxt
                 nxt += period
                 if nxt < t - 1.0:
                     nxt = t
-                self.emit(self.gyro.make_sample(0, latched=False))
+                    tick = t
+                self.emit(self.gyro.make_sample(0, latched=False, at=tick - peer_common.T0))
 
 
 # --------------------------------------------------------------------------------------------

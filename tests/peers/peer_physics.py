@@ -249,10 +249,12 @@ class Gyro:
         with self.lock:
             self.zero_counts = self.raw_counts(now())
 
-    def make_sample(self, trig_id, latched):
-        """A dict describing one sample; the next sequence number is taken."""
+    def make_sample(self, trig_id, latched, at=None):
+        """A dict describing one sample; the next sequence number is taken. `at` is the
+        moment the DAQ sampled (now() when None): a streamed sample is taken on the DAQ's own
+        clock, whenever it is sent."""
         with self.lock:
-            t = now()
+            t = now() if at is None else at
             raw = self.raw_counts(t)
             self.seq += 1
             status = 0x01 if latched else 0x02

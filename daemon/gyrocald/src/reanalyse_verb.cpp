@@ -1,4 +1,4 @@
-// The reanalyse verb (issue 30 item 4; README "Control API", `reanalyse`): a session's results
+// The reanalyse verb (issue 30 item 4; docs/control-api.md "Control API", `reanalyse`): a session's results
 // and draft certificate made again from its journal record alone, the procedure compiled from
 // the journal's copy of its files (issue 30 item 10), never from the procedures folder. A
 // session broken while its results were stored (a full disk) is finished by it once there is

@@ -37,6 +37,10 @@ constexpr Title kTitles[] = {
     {"station_flag", "测量站标记", "flagged by the station"},
     // The session suspended (a laboratory condition, a lost link) and redid the run.
     {"suspended", "测量中断，该组测量重做", "suspended; the run was redone"},
+    // The reading window ran longer than planned (a slow link's round trips, retried samples).
+    {"reading_window", "读数时间窗超出计划", "reading window longer than planned"},
+    // A device link hung up during a reading or a move and was reopened (issue 24.4).
+    {"link_reopened", "设备连接中断后已重新连接", "device link hung up and was reopened"},
 };
 
 // "/a/b/clause7/e.yaml:29:11: rest" → {"e.yaml", 29, "rest"}; nullopt when it does not start

@@ -398,7 +398,9 @@ TEST_F(JournalSigning, MigratingASchema5JournalSignsEachSessionsHeadAsItStands) 
         full_session(j);
     }
     // Back to schema 5, as a journal written before signing was.
-    tamper(path_, "DROP TABLE chain_heads; DROP TABLE station_keys; PRAGMA user_version = 5");
+    tamper(path_,
+           "DROP TABLE chain_heads; DROP TABLE station_keys; DROP TABLE static_chunks; "
+           "PRAGMA user_version = 5");
     set_station_key(key_);
     auto j = open_ok(path_);
     EXPECT_EQ(j.schema_version().value(), kSchemaVersion);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The include graph of the libraries against the table of allowed edges (README "Layout":
+# The include graph of the libraries against the table of allowed edges (docs/layout.md "Layout":
 # drivers/api <- drivers, sim, procedures <- daemon; issue 29 item 3).
 #
 #   check_edges.sh SOURCE_DIR TABLE   every `#include "gyrocal/..."` in a library folder names a
