@@ -49,6 +49,13 @@ came from the station or from Appendix A.
 		The table's limits, for *gyrocal validate* and the dry run (*sim.turntable.\**
 		wins when present); defaults 300, 120 and 20.
 
+	*in_position_hold_ms*
+		How long the table's in-position flag must hold, in every status read, before a
+		reading is taken, in [0, 10000] ms; default 200. A read showing the table out of
+		position starts the hold again, so a flag that bounces after a move (in position
+		for 50 ms, out, settled 300 ms later) gives no reading in the bounce. A settle step
+		of at least the hold spends its last part on the check.
+
 	*motorised_pointing*
 		*true* when the table points its own axis; *false* (the default) makes a
 		*set_pointing* an operator prompt.

@@ -8,8 +8,18 @@
 # cmd_seq before it is answered; one that leaves cmd_seq = command_ack (a retry) executes
 # nothing. A lone write of a new cmd_seq repeats the block's last command.
 # Served: function 03 inside 0..112 (gaps read 0), 06 and 16 to the rw registers only (else
-# exception 02); other functions answer 01. TCP answers any unit id; RTU its own only, unit 0
-# a broadcast (writes executed, unanswered). docs/protocols.md "Protocols" answers the rest.
+# exception 02), 23 as below; other functions answer 01.
+# One round trip (docs/protocols.md "One round trip"): function 23 (read/write multiple
+# registers) writes the command block 100..112 and then reads 0..30 in one request; the write
+# acts exactly as function 16's, before the read, so the reply carries command_ack = cmd_seq,
+# command_result and, for a latch (cmd_code 9), latch_trigger_id = cmd_trigger_id with its
+# latch_position_deg and latch_time_s, and status and position_deg of the same instant. A
+# controller without it answers exception 01 and the driver falls back to 16 then 03 of 0..30.
+# status bit 2 (in position) is 0 whenever the table is outside its in-position window, a
+# bounce after a move included; the host reads only after it has held 1 for the station's
+# turntable.in_position_hold_ms (default 200 ms).
+# TCP answers any unit id; RTU its own only, unit 0 a broadcast (writes executed,
+# unanswered). docs/protocols.md "Protocols" answers the rest.
 name: gyrocal-sim turntable
 registers:
   - { name: status, address: 0, type: uint16, access: ro,
