@@ -171,6 +171,7 @@ Result<void> ModbusLink::transact(const char* op, int address, int count, Reques
         const auto t0 = std::chrono::steady_clock::now();
         const int rc = request(ctx_);
         const int err = errno;
+        last_errno_ = rc == count ? 0 : err;
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
@@ -242,6 +243,27 @@ Result<void> ModbusLink::write(int address, std::span<const std::uint16_t> words
     return transact("write", address, count, [&](modbus_t* ctx) {
         return modbus_write_registers(ctx, address, count, words.data());
     });
+}
+
+Result<void> ModbusLink::write_read(int write_address, std::span<const std::uint16_t> words,
+                                    int read_address, std::span<std::uint16_t> out) {
+    const int write_count = static_cast<int>(words.size());
+    const int count = static_cast<int>(out.size());
+    auto r = transact("write/read", write_address, write_count, [&](modbus_t* ctx) {
+        const int rc = modbus_write_and_read_registers(
+            ctx, write_address, write_count, words.data(), read_address, count, out.data());
+        // transact counts success as its `count` (the words written); a short read is
+        // malformed data, as any reply of the wrong size.
+        if (rc < 0) {
+            return rc;
+        }
+        return rc == count ? write_count : write_count + 1;
+    });
+    if (!r && last_errno_ == EMBXILFUN) {
+        // Exception 01: the controller has no function 23 (docs/protocols.md "One round trip").
+        return make_error(Errc::not_supported, r.error().message);
+    }
+    return r;
 }
 
 }  // namespace gyrocal::drivers::modbus

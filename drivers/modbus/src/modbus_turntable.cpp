@@ -1,5 +1,7 @@
 #include "gyrocal/drivers/modbus/modbus_turntable.hpp"
 
+#include <spdlog/logger.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -21,6 +23,11 @@ constexpr int kMaxWriteRegisters = 123;  // function 16 writes at most 123
 // The fields of the command block, in no particular order; absent ones are skipped.
 constexpr std::array<const char*, 6> kBlockFields = {
     "cmd_target_deg", "cmd_rate_deg_s", "cmd_pointing", "cmd_code", "cmd_seq", "cmd_trigger_id"};
+
+// The state fields read with a command or a latch (docs/protocols.md "One round trip").
+constexpr std::array<const char*, 9> kStateFields = {
+    "status",           "fault_code",         "position_deg", "command_result", "command_ack",
+    "latch_trigger_id", "latch_position_deg", "latch_time_s", "time_s"};
 
 // command_result → the error it means (docs/protocols.md "Protocols").
 Result<void> command_outcome(const std::string& who, const char* what, int result) {
@@ -57,7 +64,8 @@ ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock
       clock_(clock),
       link_(
           config_.link, clock, this->name(),
-          [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }, std::move(log)) {
+          [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }, log),
+      log_(std::move(log)) {
     for (const char* required : kRequiredFields) {
         if (field(required) == nullptr) {
             throw std::invalid_argument("register map '" + config_.map.name + "' has no field '" +
@@ -79,6 +87,20 @@ ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock
     }
     block_address_ = lo;
     block_count_ = hi - lo;
+
+    // The state block: every state field the map has, read in one request (0–30 in ours).
+    lo = 0x10000;
+    hi = 0;
+    for (const char* state_field : kStateFields) {
+        if (const RegisterField* f = field(state_field)) {
+            lo = std::min(lo, f->address);
+            hi = std::max(hi, f->end_address());
+        }
+    }
+    if (hi - lo <= kMaxReadRegisters) {
+        snapshot_address_ = lo;
+        snapshot_count_ = hi - lo;
+    }
 
     const bool readable =
         field("latch_trigger_id") != nullptr && field("latch_position_deg") != nullptr;
@@ -181,30 +203,115 @@ Result<void> ModbusTurntable::command(const char* what, const Command& c) {
     }
     // One write: the controller sees the whole block or none of it. Retries resend this same
     // block, same cmd_seq, so a command whose reply was lost is not executed twice.
-    if (auto r = link_.write(block_address_, block); !r) {
-        return r;
-    }
-
-    const std::array<const RegisterField*, 2> ack_fields = {field("command_result"),
-                                                            field("command_ack")};
-    const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
-    for (;;) {
-        std::array<double, 2> v{};
-        if (auto r = read_fields(ack_fields, v); !r) {
+    latch_.reset();
+    std::optional<Snapshot> snap;
+    if (write_read_ && snapshot_count_ > 0) {
+        // Function 23: the write and then the state block, one round trip; the controller
+        // acts before it reads, so the reply carries the outcome (and a latch's position).
+        Snapshot got{std::vector<std::uint16_t>(static_cast<std::size_t>(snapshot_count_)), {}};
+        auto r = link_.write_read(block_address_, block, snapshot_address_, got.words);
+        if (r) {
+            got.t = clock_.now();
+            snap = std::move(got);
+        } else if (r.error().code == Errc::not_supported) {
+            // Exception 01: nothing was written. Fall back for good, and say so once.
+            write_read_ = false;
+            if (log_) {
+                log_->warn(
+                    "{}: the controller refused function 23 (read/write multiple): two round "
+                    "trips a command and a latch from now on (docs/protocols.md \"One round "
+                    "trip\")",
+                    name());
+            }
+        } else {
             return r;
         }
-        if (static_cast<std::uint16_t>(v[1]) == seq) {
-            return command_outcome(name(), what, static_cast<int>(v[0]));
+    }
+    if (!snap) {
+        if (auto r = link_.write(block_address_, block); !r) {
+            return r;
+        }
+    }
+
+    const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
+    for (;;) {
+        double ack = 0.0;
+        double result = 0.0;
+        if (snap) {
+            ack = snapshot_field(*snap, "command_ack");
+            result = snapshot_field(*snap, "command_result");
+        } else if (snapshot_count_ > 0) {
+            auto got = read_snapshot();
+            if (!got) {
+                return got.error();
+            }
+            snap = std::move(got.value());
+            ack = snapshot_field(*snap, "command_ack");
+            result = snapshot_field(*snap, "command_result");
+        } else {
+            const std::array<const RegisterField*, 2> ack_fields = {field("command_result"),
+                                                                    field("command_ack")};
+            std::array<double, 2> v{};
+            if (auto r = read_fields(ack_fields, v); !r) {
+                return r;
+            }
+            result = v[0];
+            ack = v[1];
+        }
+        if (static_cast<std::uint16_t>(ack) == seq) {
+            if (c.code == TableCommand::latch && snap) {
+                if (auto p = snapshot_latch(*snap, c.trigger)) {
+                    latch_ = Latch{c.trigger, *p};
+                }
+            }
+            return command_outcome(name(), what, static_cast<int>(result));
         }
         if (clock_.now() >= deadline) {
             return make_error(Errc::timeout,
                               name() + ": " + what + ": command_ack is " +
-                                  std::to_string(static_cast<int>(v[1])) + ", not cmd_seq " +
+                                  std::to_string(static_cast<int>(ack)) + ", not cmd_seq " +
                                   std::to_string(seq) + ", after " +
                                   std::to_string(config_.command_timeout_ms) + " ms");
         }
         clock_.sleep_for(millis(config_.poll_interval_ms));
+        snap.reset();  // a controller that acts after its reply: read the state again
     }
+}
+
+Result<ModbusTurntable::Snapshot> ModbusTurntable::read_snapshot() {
+    Snapshot s{std::vector<std::uint16_t>(static_cast<std::size_t>(snapshot_count_)), {}};
+    if (auto r = link_.read(snapshot_address_, s.words); !r) {
+        return r.error();
+    }
+    s.t = clock_.now();
+    return s;
+}
+
+double ModbusTurntable::snapshot_field(const Snapshot& s, const char* key) const {
+    const RegisterField* f = field(key);
+    if (f == nullptr) {
+        return 0.0;
+    }
+    const auto offset = static_cast<std::size_t>(f->address - snapshot_address_);
+    return protocol::decode_field(
+        *f, std::span(s.words).subspan(offset, protocol::word_count(f->type)));
+}
+
+std::optional<TablePosition> ModbusTurntable::snapshot_latch(const Snapshot& s,
+                                                             std::uint32_t trigger) const {
+    if (field("latch_trigger_id") == nullptr || field("latch_position_deg") == nullptr ||
+        static_cast<std::uint32_t>(snapshot_field(s, "latch_trigger_id")) != trigger) {
+        return std::nullopt;
+    }
+    Clock::time_point t = s.t;
+    if (field("latch_time_s") != nullptr && field("time_s") != nullptr) {
+        // The controller's clock is not ours: take only the age of the latch from it.
+        t -= std::chrono::duration_cast<Clock::duration>(
+            Seconds{snapshot_field(s, "time_s") - snapshot_field(s, "latch_time_s")});
+    }
+    const auto bits = static_cast<unsigned>(snapshot_field(s, "status"));
+    return TablePosition{Angle::degrees(snapshot_field(s, "latch_position_deg")), t, trigger,
+                         ((bits >> 2) & 1U) != 0};
 }
 
 // ---------------------------------------------------------------- lifecycle
@@ -374,41 +481,65 @@ Result<TablePosition> ModbusTurntable::latched_position(std::uint32_t trigger) {
     if (position_latch() == nullptr) {
         return make_error(Errc::not_supported, name() + ": the register map has no latch fields");
     }
-    const RegisterField* latch_time = field("latch_time_s");
-    const RegisterField* time = field("time_s");
-    const bool timed = latch_time != nullptr && time != nullptr;
-    // The status rides along: a fault or an e-stop in any reply is a device fault at once
-    // (issue 16.3), not a latched position.
-    std::vector<const RegisterField*> fields = {field("latch_trigger_id"),
-                                                field("latch_position_deg"), field("status")};
-    if (timed) {
-        fields.push_back(latch_time);
-        fields.push_back(time);
+    const auto fault_check = [this](unsigned bits) {
+        // The status rides along: a fault or an e-stop in any reply is a device fault at once
+        // (issue 16.3), not a latched position.
+        return fault_in_status(bits, "latched_position");
+    };
+    if (latch_ && latch_->trigger == trigger) {
+        // Its request's function-23 reply carried it: no further round trip (issue 24.4).
+        TablePosition p = latch_->position;
+        latch_.reset();
+        return p;
     }
     const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
     for (;;) {
-        std::array<double, 5> v{};
-        if (auto r = read_fields(fields, std::span(v).first(fields.size())); !r) {
-            return r.error();
-        }
-        if (auto f = fault_in_status(static_cast<unsigned>(v[2]), "latched_position"); !f) {
-            return f.error();
-        }
-        const auto now = clock_.now();
-        if (static_cast<std::uint32_t>(v[0]) == trigger) {
-            Clock::time_point t = now;
-            if (timed) {
-                // The controller's clock is not ours: take only the age of the latch from it.
-                t -= std::chrono::duration_cast<Clock::duration>(Seconds{v[4] - v[3]});
+        std::uint32_t latched = 0;
+        if (snapshot_count_ > 0) {
+            auto snap = read_snapshot();
+            if (!snap) {
+                return snap.error();
             }
-            return TablePosition{Angle::degrees(v[1]), t, trigger};
+            if (auto f = fault_check(static_cast<unsigned>(snapshot_field(snap.value(), "status")));
+                !f) {
+                return f.error();
+            }
+            if (auto p = snapshot_latch(snap.value(), trigger)) {
+                return *p;
+            }
+            latched = static_cast<std::uint32_t>(snapshot_field(snap.value(), "latch_trigger_id"));
+        } else {
+            const RegisterField* latch_time = field("latch_time_s");
+            const RegisterField* time = field("time_s");
+            const bool timed = latch_time != nullptr && time != nullptr;
+            std::vector<const RegisterField*> fields = {
+                field("latch_trigger_id"), field("latch_position_deg"), field("status")};
+            if (timed) {
+                fields.push_back(latch_time);
+                fields.push_back(time);
+            }
+            std::array<double, 5> v{};
+            if (auto r = read_fields(fields, std::span(v).first(fields.size())); !r) {
+                return r.error();
+            }
+            const auto bits = static_cast<unsigned>(v[2]);
+            if (auto f = fault_check(bits); !f) {
+                return f.error();
+            }
+            latched = static_cast<std::uint32_t>(v[0]);
+            if (latched == trigger) {
+                Clock::time_point t = clock_.now();
+                if (timed) {
+                    t -= std::chrono::duration_cast<Clock::duration>(Seconds{v[4] - v[3]});
+                }
+                return TablePosition{Angle::degrees(v[1]), t, trigger, ((bits >> 2) & 1U) != 0};
+            }
         }
-        if (now >= deadline) {
-            return make_error(
-                Errc::timeout,
-                name() + ": no latch for trigger " + std::to_string(trigger) + " after " +
-                    std::to_string(config_.command_timeout_ms) +
-                    " ms (latched: " + std::to_string(static_cast<std::uint32_t>(v[0])) + ")");
+        if (clock_.now() >= deadline) {
+            return make_error(Errc::timeout, name() + ": no latch for trigger " +
+                                                 std::to_string(trigger) + " after " +
+                                                 std::to_string(config_.command_timeout_ms) +
+                                                 " ms (latched: " + std::to_string(latched) + ")");
         }
         clock_.sleep_for(millis(config_.poll_interval_ms));
     }

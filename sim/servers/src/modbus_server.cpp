@@ -25,6 +25,9 @@ namespace {
 constexpr int kReadHolding = 0x03;
 constexpr int kWriteSingle = 0x06;
 constexpr int kWriteMultiple = 0x10;
+// Read/write multiple (docs/protocols.md "One round trip"): after the function code, read
+// address, read count, write address, write count, byte count, then the words to write.
+constexpr int kWriteRead = 0x17;
 
 std::uint16_t be16(const std::uint8_t* p) {
     return static_cast<std::uint16_t>((p[0] << 8U) | p[1]);
@@ -354,6 +357,9 @@ bool ModbusServer::writes_read_only(const std::uint8_t* query) const {
     } else if (function == kWriteMultiple) {
         address = be16(query + h + 1);
         count = be16(query + h + 3);
+    } else if (function == kWriteRead) {
+        address = be16(query + h + 5);
+        count = be16(query + h + 7);
     } else {
         return false;
     }
@@ -383,10 +389,23 @@ void ModbusServer::apply_write(const std::uint8_t* query) {
         }
         return;
     }
+    if (function == kWriteRead) {
+        const int at = be16(query + h + 5);
+        const int n = be16(query + h + 7);
+        for (int i = 0; i < n && at + i < mapping_->nb_registers; ++i) {
+            mapping_->tab_registers[at + i] = be16(query + h + 10 + 2 * i);
+        }
+        return;
+    }
     const int count = be16(query + h + 3);
     for (int i = 0; i < count && address + i < mapping_->nb_registers; ++i) {
         mapping_->tab_registers[address + i] = be16(query + h + 6 + 2 * i);
     }
+}
+
+int ModbusServer::write_address(const std::uint8_t* query) const {
+    const int h = modbus_get_header_length(ctx_);
+    return be16(query + h + (query[h] == kWriteRead ? 5 : 1));
 }
 
 // Answers with a reply whose integrity check fails: a wrong CRC on RTU, a wrong transaction
@@ -395,7 +414,7 @@ bool ModbusServer::reply_faulted(int fd, const std::uint8_t* query, int /*length
     const int h = modbus_get_header_length(ctx_);
     const int function = query[h];
     std::vector<std::uint8_t> pdu{static_cast<std::uint8_t>(function)};
-    if (function == kReadHolding) {
+    if (function == kReadHolding || function == kWriteRead) {
         const int address = be16(query + h + 1);
         const int count = std::min<int>(be16(query + h + 3), 125);
         pdu.push_back(static_cast<std::uint8_t>(2 * count));
@@ -468,9 +487,10 @@ void ModbusServer::serve(int fd) {
     // RTU unit 0 is a broadcast: a write is executed and nothing is answered, a read is
     // ignored (Modbus over serial line, 2.1). libmodbus has filtered out other units.
     const bool broadcast = rtu_ && query[0] == MODBUS_BROADCAST_ADDRESS;
-    const bool write = function == kWriteSingle || function == kWriteMultiple;
+    const bool write_read = function == kWriteRead && !faults_.no_write_read.load();
+    const bool write = function == kWriteSingle || function == kWriteMultiple || write_read;
     if (function != kReadHolding && !write) {
-        // Coils, inputs, input registers, mask and read/write functions: none is served.
+        // Coils, inputs, input registers, mask: none is served (nor 23 with no_write_read).
         if (!broadcast) {
             modbus_reply_exception(ctx_, query.data(), MODBUS_EXCEPTION_ILLEGAL_FUNCTION);
         }
@@ -496,7 +516,7 @@ void ModbusServer::serve(int fd) {
     }
     if (broadcast) {
         apply_write(query.data());
-        device_.written(regs, be16(query.data() + h + 1), 0);
+        device_.written(regs, write_address(query.data()), 0);
         return;
     }
     if (LinkFaults::take(faults_.corrupt_replies)) {
@@ -504,7 +524,10 @@ void ModbusServer::serve(int fd) {
         // client sees a CRC (RTU) or transaction (TCP) error and retries.
         if (write) {
             apply_write(query.data());
-            device_.written(regs, be16(query.data() + h + 1), 0);
+            device_.written(regs, write_address(query.data()), 0);
+        }
+        if (write_read) {
+            device_.refresh(regs);
         }
         reply_faulted(fd, query.data(), length);
         return;
@@ -513,7 +536,11 @@ void ModbusServer::serve(int fd) {
         // Act before acknowledging, as a controller does: once the client has the reply, the
         // command has taken effect (it may advance virtual time the very next moment).
         apply_write(query.data());
-        device_.written(regs, be16(query.data() + h + 1), 0);
+        device_.written(regs, write_address(query.data()), 0);
+    }
+    if (write_read) {
+        // 23 reads after its write: the reply shows the command's outcome (its latch).
+        device_.refresh(regs);
     }
     modbus_reply(ctx_, query.data(), length, mapping_);
 }

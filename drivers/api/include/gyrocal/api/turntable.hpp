@@ -32,6 +32,9 @@ struct TablePosition {
     Angle angle;
     Clock::time_point t;                   // host time the reading was taken
     std::optional<std::uint32_t> trigger;  // set for a position latched at a trigger
+    // The in-position bit read with a latch, where the controller's reply carries it (the
+    // Modbus state block): false means the latch was taken out of position.
+    std::optional<bool> in_position = std::nullopt;
 };
 
 struct TableLimits {

@@ -87,6 +87,8 @@ class ModbusServer final : public ServerThread {
     bool reply_faulted(int fd, const std::uint8_t* query, int length);
     bool writes_read_only(const std::uint8_t* query) const;
     void apply_write(const std::uint8_t* query);
+    // The first register a write (06, 16 or 23) writes.
+    int write_address(const std::uint8_t* query) const;
     void close_client(int fd);
 
     ModbusDevice& device_;

@@ -79,6 +79,11 @@ class ModbusLink {
     Result<void> read(int address, std::span<std::uint16_t> out);
     // Writes `words` to consecutive holding registers from `address` in one request.
     Result<void> write(int address, std::span<const std::uint16_t> words);
+    // Function 23 in one request: writes `words` from `write_address`, then reads `out.size()`
+    // registers from `read_address` (docs/protocols.md "One round trip"). Errc::not_supported
+    // when the controller answers exception 01 (it has no function 23).
+    Result<void> write_read(int write_address, std::span<const std::uint16_t> words,
+                            int read_address, std::span<std::uint16_t> out);
 
     const LinkConfig& config() const { return config_; }
     Clock& clock() { return clock_; }
@@ -107,6 +112,7 @@ class ModbusLink {
     std::shared_ptr<spdlog::logger> log_;
     _modbus* ctx_ = nullptr;
     bool ever_opened_ = false;
+    int last_errno_ = 0;     // errno of the last request that failed (0 after a success)
     int link_failures_ = 0;  // consecutive timeouts, broken connections and failed opens
     Clock::time_point next_open_at_{};
 };

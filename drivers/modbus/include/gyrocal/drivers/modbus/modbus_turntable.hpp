@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/protocol/register_map.hpp"
@@ -72,7 +73,9 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
     // AxisPointer: command 8. Needs an active device.
     Result<void> set_pointing(Pointing pointing) override;
     // PositionLatch: the latch registers once latch_trigger_id equals `trigger` (polled up to
-    // command_timeout_ms). t is host time: now − (time_s − latch_time_s) on the controller.
+    // command_timeout_ms), or at once from the reply of its request_latch's function 23. t is
+    // host time: now − (time_s − latch_time_s) on the controller; in_position is the status
+    // read with it.
     Result<TablePosition> latched_position(std::uint32_t trigger) override;
     // Command 9 with cmd_trigger_id: the controller latches its position now under `trigger`.
     Result<void> request_latch(std::uint32_t trigger) override;
@@ -101,8 +104,25 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
         std::uint16_t pointing = 0;
         std::uint32_t trigger = 0;
     };
-    // Writes the command block with a fresh cmd_seq and waits for its acknowledgement.
+    // The state block (status … time_s: docs/protocols.md "One round trip") as one read.
+    struct Snapshot {
+        std::vector<std::uint16_t> words;  // from snapshot_address_
+        Clock::time_point t;               // host time of the reply
+    };
+    // The latch a function-23 reply carried, for latched_position().
+    struct Latch {
+        std::uint32_t trigger = 0;
+        TablePosition position;
+    };
+    // Writes the command block with a fresh cmd_seq and waits for its acknowledgement: one
+    // function 23 where the controller has it (the reply carries the outcome and, for a
+    // latch, the latched position), else a function 16 and one read of the state block.
     Result<void> command(const char* what, const Command& c);
+    Result<Snapshot> read_snapshot();
+    // A field of the state block (it must be one).
+    double snapshot_field(const Snapshot& s, const char* name) const;
+    // The latch a snapshot shows, dated on the host clock; nullopt unless it is `trigger`'s.
+    std::optional<TablePosition> snapshot_latch(const Snapshot& s, std::uint32_t trigger) const;
     // Reads the fields (all non-null) in one request when they span at most 125 registers.
     Result<void> read_fields(std::span<const protocol::RegisterField* const> fields,
                              std::span<double> values);
@@ -118,6 +138,13 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
     int block_address_ = 0;
     int block_count_ = 0;
     std::uint16_t next_seq_ = 1;
+    // The state block [snapshot_address_, + snapshot_count_): 0 when the map's state fields
+    // do not fit one read of 125 registers (then no function 23 either).
+    int snapshot_address_ = 0;
+    int snapshot_count_ = 0;
+    bool write_read_ = true;  // false once the controller refused function 23 (exception 01)
+    std::optional<Latch> latch_;
+    std::shared_ptr<spdlog::logger> log_;
 };
 
 }  // namespace gyrocal::drivers::modbus
