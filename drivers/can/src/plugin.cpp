@@ -45,7 +45,7 @@ Device* create_gyro(const FactoryArgs* args, DiagnosticSink* sink) {
         auto factory = make_carrier_factory(
             carrier, {l.sample_id, l.angle_id, l.reply_id, l.heartbeat_id}, true);
         return std::make_unique<SocketCanGyro>(a.instance, *a.host->clock, options,
-                                               std::move(factory))
+                                               std::move(factory), a.host->logger(a.instance))
             .release();
     });
 }

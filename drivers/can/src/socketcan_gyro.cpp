@@ -1,6 +1,7 @@
 #include "gyrocal/drivers/can/socketcan_gyro.hpp"
 
 #include <linux/can/error.h>
+#include <spdlog/logger.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,18 +27,87 @@ std::string ms_text(Seconds s) {
 }  // namespace
 
 SocketCanGyro::SocketCanGyro(std::string name, Clock& clock, CanGyroOptions options,
-                             CarrierFactory carrier)
+                             CarrierFactory carrier, std::shared_ptr<spdlog::logger> log)
     : GyroDaq(std::move(name)),
       clock_(clock),
       options_(options),
       factory_(std::move(carrier)),
       sequencer_(std::numeric_limits<decltype(protocol::GyroSampleWire::sequence)>::digits),
-      unwrapper_(options.layout.counter_bits) {
+      unwrapper_(options.layout.counter_bits),
+      log_(std::move(log)) {
     set_counter_bits(options.layout.counter_bits);
 }
 
 SocketCanGyro::~SocketCanGyro() {
     disconnect();
+    stop_receiver();
+}
+
+std::uint64_t SocketCanGyro::error_frames() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return error_frames_;
+}
+
+std::optional<std::uint8_t> SocketCanGyro::last_heartbeat() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return heartbeat_;
+}
+
+void SocketCanGyro::start_receiver() {
+    stopping_ = false;
+    receiver_ = std::thread([this] { receive_loop(); });
+}
+
+void SocketCanGyro::stop_receiver() {
+    stopping_ = true;
+    if (receiver_.joinable()) {
+        receiver_.join();
+    }
+}
+
+// The receive thread (docs/protocols.md "Gyro DAQ on CAN": continuous draining). Its waits are
+// real time: the socket's queue fills in real time whatever the station clock does. Each time
+// it finds the carrier empty it says so (idle_generation_), which a caller on a virtual clock
+// waits for before it steps the clock: what the bus holds is decoded first, as a call that
+// read the socket itself would have.
+void SocketCanGyro::receive_loop() {
+    constexpr std::chrono::milliseconds kWait{2};
+    while (!stopping_) {
+        const std::uint64_t generation = sync_request_.load();
+        auto r = carrier_->receive(std::chrono::milliseconds{0});
+        if (r && !r.value()) {
+            {
+                const std::lock_guard<std::mutex> lock(mutex_);
+                idle_generation_ = std::max(idle_generation_, generation);
+            }
+            received_.notify_all();
+            r = carrier_->receive(kWait);
+            if (r && !r.value()) {
+                continue;
+            }
+        }
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (!r) {
+            if (r.error().code == Errc::protocol) {
+                update_stats([](DeviceStats& st) { ++st.garbage; });
+                continue;
+            }
+            update_stats([](DeviceStats& st) { ++st.errors; });
+            receive_error_ = Error{r.error().code, name() + ": " + r.error().message};
+            received_.notify_all();
+            return;
+        }
+        const ReceivedFrame& received = *r.value();
+        auto h = handle(received, clock_.now(),
+                        received.kernel_time ? realtime_now() : std::chrono::nanoseconds{});
+        ++frames_decoded_;
+        if (!h) {
+            receive_error_ = h.error();
+            received_.notify_all();
+            return;
+        }
+        received_.notify_all();
+    }
 }
 
 void SocketCanGyro::reset_link_state() {
@@ -51,6 +121,7 @@ void SocketCanGyro::reset_link_state() {
 }
 
 Result<void> SocketCanGyro::do_connect() {
+    stop_receiver();
     carrier_.reset();
     auto carrier = factory_();
     if (!carrier) {
@@ -59,12 +130,38 @@ Result<void> SocketCanGyro::do_connect() {
     }
     carrier_ = std::move(carrier).value();
     reset_link_state();
+    receive_error_.reset();
     if (connected_before_) {
         update_stats([](DeviceStats& s) { ++s.reconnects; });
+    }
+    start_receiver();
+    // Stop a stream the DAQ runs unasked (many do after power-on) before anything else, as
+    // the serial gyro does (docs/protocols.md "Gyro DAQ on CAN": stream stop at connect);
+    // samples streamed meanwhile are decoded (the counter follows them) and dropped.
+    auto stopped = command(protocol::GyroCommand::stream_stop);
+    {
+        // What the DAQ streamed unasked before its reply was decoded (the counter followed
+        // it); nobody asked for those samples.
+        const std::lock_guard<std::mutex> lock(mutex_);
+        (void)stream_.take();
+    }
+    if (auto r = stopped; !r) {
+        if (r.error().code != Errc::timeout) {
+            stop_receiver();
+            carrier_.reset();
+            return r;
+        }
+        if (log_) {
+            log_->warn(
+                "{}: no reply to stream stop at connect ({}); going on: the status "
+                "request decides whether the DAQ is there",
+                name(), r.error().message);
+        }
     }
     // A reply proves the DAQ is on the bus; the counter and its baseline carry over a
     // reconnect (they are the DAQ's, not the link's).
     if (auto r = command(protocol::GyroCommand::status); !r) {
+        stop_receiver();
         carrier_.reset();
         return r;
     }
@@ -82,6 +179,7 @@ void SocketCanGyro::do_deactivate() {
 }
 
 void SocketCanGyro::do_disconnect() {
+    stop_receiver();
     carrier_.reset();
     streaming_ = false;
 }
@@ -97,29 +195,25 @@ Result<void> SocketCanGyro::send(const protocol::CanFrame& frame) {
     return {};
 }
 
-Result<void> SocketCanGyro::ingest(std::chrono::milliseconds wait) {
+Result<void> SocketCanGyro::ingest(std::unique_lock<std::mutex>& lock,
+                                   std::chrono::milliseconds wait) {
     if (!carrier_) {
         return make_error(Errc::io, name() + ": no carrier (not connected)");
     }
-    for (std::size_t i = 0; i < kMaxFramesPerIngest; ++i) {
-        auto r = carrier_->receive(i == 0 ? wait : std::chrono::milliseconds{0});
-        if (!r) {
-            if (r.error().code == Errc::protocol) {
-                update_stats([](DeviceStats& s) { ++s.garbage; });
-                continue;
-            }
-            update_stats([](DeviceStats& s) { ++s.errors; });
-            return fail(Error{r.error().code, name() + ": " + r.error().message});
-        }
-        if (!r.value()) {
-            return {};
-        }
-        const ReceivedFrame& received = *r.value();
-        if (auto h = handle(received, clock_.now(),
-                            received.kernel_time ? realtime_now() : std::chrono::nanoseconds{});
-            !h) {
-            return h;
-        }
+    if (clock_.is_virtual() && !receive_error_) {
+        // Catch up with what the bus holds now before the station clock moves (bounded in
+        // real time: a receive thread that is gone answers with its error).
+        const std::uint64_t want = ++sync_request_;
+        received_.wait_for(lock, std::chrono::seconds{2},
+                           [&] { return idle_generation_ >= want || receive_error_.has_value(); });
+    }
+    if (!receive_error_ && wait.count() > 0) {
+        const std::uint64_t seen = frames_decoded_;
+        received_.wait_for(lock, wait,
+                           [&] { return frames_decoded_ != seen || receive_error_.has_value(); });
+    }
+    if (receive_error_) {
+        return fail(*receive_error_);
     }
     return {};
 }
@@ -131,8 +225,9 @@ Result<void> SocketCanGyro::handle(const ReceivedFrame& received, Clock::time_po
         ++error_frames_;
         update_stats([](DeviceStats& s) { ++s.errors; });
         if ((f.id & CAN_ERR_BUSOFF) != 0) {
-            return fail(make_error(Errc::fault, name() + ": the CAN controller is bus-off (" +
-                                                    carrier_->describe() + ")"));
+            // The caller's next call faults the device (ingest): this is the receive thread.
+            return make_error(Errc::fault, name() + ": the CAN controller is bus-off (" +
+                                               carrier_->describe() + ")");
         }
         return {};
     }
@@ -246,6 +341,7 @@ void SocketCanGyro::deliver(GyroSample sample) {
 template <class Done>
 Result<void> SocketCanGyro::wait_for(Done&& done, Seconds timeout, const std::string& what) {
     const auto deadline = clock_.now() + std::chrono::duration_cast<Clock::duration>(timeout);
+    std::unique_lock<std::mutex> lock(mutex_);
     if (done()) {
         return {};
     }
@@ -254,7 +350,7 @@ Result<void> SocketCanGyro::wait_for(Done&& done, Seconds timeout, const std::st
     // SYNC would latch the sample (and the table) late. A real DAQ answers in milliseconds.
     const auto grace_end = std::chrono::steady_clock::now() + kAnswerGrace;
     while (std::chrono::steady_clock::now() < grace_end) {
-        if (auto r = ingest(kReceiveWait); !r) {
+        if (auto r = ingest(lock, kReceiveWait); !r) {
             return r;
         }
         if (done()) {
@@ -262,7 +358,7 @@ Result<void> SocketCanGyro::wait_for(Done&& done, Seconds timeout, const std::st
         }
     }
     for (;;) {
-        if (auto r = ingest(kReceiveWait); !r) {
+        if (auto r = ingest(lock, kReceiveWait); !r) {
             return r;
         }
         if (done()) {
@@ -272,12 +368,17 @@ Result<void> SocketCanGyro::wait_for(Done&& done, Seconds timeout, const std::st
             update_stats([](DeviceStats& s) { ++s.timeouts; });
             return make_error(Errc::timeout, name() + ": " + what + " within " + ms_text(timeout));
         }
+        lock.unlock();
         clock_.sleep_for(std::chrono::duration_cast<Clock::duration>(options_.poll_interval));
+        lock.lock();
     }
 }
 
 Result<void> SocketCanGyro::command(protocol::GyroCommand command, std::uint16_t arg) {
-    std::erase_if(replies_, [command](const auto& r) { return r.first == command; });
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        std::erase_if(replies_, [command](const auto& r) { return r.first == command; });
+    }
     const auto sent_at = clock_.now();
     update_stats([](DeviceStats& s) { ++s.requests; });
     if (auto r = send(protocol::encode_command(options_.layout, command, arg)); !r) {
@@ -320,8 +421,11 @@ Result<void> SocketCanGyro::do_zero() {
     }
     // The angle output restarted at 0; the counter did not: take its baseline from a sample
     // latched right now (see the class comment).
-    baseline_pending_ = true;
-    held_.clear();
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        baseline_pending_ = true;
+        held_.clear();
+    }
     update_stats([](DeviceStats& s) { ++s.requests; });
     auto r = send(protocol::encode_sync(options_.layout, kBaselineTrigger));
     if (r) {
@@ -329,6 +433,7 @@ Result<void> SocketCanGyro::do_zero() {
                      "no baseline sample after the zero");
     }
     if (!r) {
+        const std::lock_guard<std::mutex> lock(mutex_);
         baseline_pending_ = false;
         release_held();
     }
@@ -360,10 +465,12 @@ Result<GyroSample> SocketCanGyro::do_read_latched(std::uint32_t trigger, Seconds
 
 Result<void> SocketCanGyro::do_start_stream(double rate_hz) {
     const auto rate = static_cast<std::uint16_t>(std::clamp(std::lround(rate_hz), 1L, 65535L));
+    // Before the command: the first samples may come before its reply.
+    streaming_ = true;
     if (auto r = command(protocol::GyroCommand::stream_start, rate); !r) {
+        streaming_ = false;
         return r;
     }
-    streaming_ = true;
     return {};
 }
 
@@ -373,7 +480,8 @@ Result<void> SocketCanGyro::do_stop_stream() {
 }
 
 Result<std::vector<GyroSample>> SocketCanGyro::do_take_samples() {
-    if (auto r = ingest(std::chrono::milliseconds{0}); !r) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (auto r = ingest(lock, std::chrono::milliseconds{0}); !r) {
         return r.error();
     }
     return stream_.take();

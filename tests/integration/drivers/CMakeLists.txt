@@ -6,6 +6,7 @@ gyrocal_add_test(serial_drivers_test LABEL integration
         serial_gyro_sequencing_test.cpp
         serial_gyro_test.cpp
         serial_plugin_test.cpp
+        serial_turntable_hangup_test.cpp
         serial_turntable_test.cpp
     LIBS gyrocal::drivers_serial gyrocal::sim_servers)
 target_include_directories(serial_drivers_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/sim)
@@ -14,7 +15,8 @@ target_compile_definitions(serial_drivers_test PRIVATE
 add_dependencies(serial_drivers_test gyrocal_plugin_serial)
 
 gyrocal_add_test(drivers_can_test LABEL integration
-    SOURCES socketcan_gyro_test.cpp can_gyro_sequencing_test.cpp can_plugin_test.cpp
+    SOURCES socketcan_gyro_test.cpp can_gyro_sequencing_test.cpp can_gyro_stream_test.cpp
+            can_plugin_test.cpp
     LIBS gyrocal::drivers_can gyrocal::sim_servers)
 gyrocal_add_test(drivers_trigger_test LABEL integration
     SOURCES host_trigger_test.cpp
@@ -33,6 +35,7 @@ gyrocal_add_test(modbus_drivers_test LABEL integration
     SOURCES
         modbus_env_test.cpp
         modbus_plugin_test.cpp
+        modbus_round_trip_test.cpp
         modbus_turntable_test.cpp
     LIBS gyrocal::drivers_modbus gyrocal::sim_servers Threads::Threads)
 target_include_directories(modbus_drivers_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/sim)

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <deque>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "gyrocal/api/protocol/gyro_status.hpp"
 #include "gyrocal/api/protocol/sample_sequencer.hpp"
@@ -15,10 +18,20 @@
 namespace gyrocal::drivers {
 namespace {
 
+// The frames the carrier hands out; the driver's receive thread takes them while the test
+// queues more, so under a lock.
+struct Inbox {
+    void push_back(const protocol::CanFrame& f) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        frames.push_back(f);
+    }
+    std::mutex mutex;
+    std::deque<protocol::CanFrame> frames;
+};
+
 class ScriptedCarrier final : public CanCarrier {
   public:
-    explicit ScriptedCarrier(std::shared_ptr<std::deque<protocol::CanFrame>> inbox)
-        : inbox_(std::move(inbox)) {}
+    explicit ScriptedCarrier(std::shared_ptr<Inbox> inbox) : inbox_(std::move(inbox)) {}
 
     Result<void> send(const protocol::CanFrame& frame) override {
         if (const auto command = protocol::decode_command(layout_, frame)) {
@@ -26,19 +39,23 @@ class ScriptedCarrier final : public CanCarrier {
         }
         return {};
     }
-    Result<std::optional<ReceivedFrame>> receive(std::chrono::milliseconds /*wait*/) override {
-        if (inbox_->empty()) {
-            return std::optional<ReceivedFrame>{};
+    Result<std::optional<ReceivedFrame>> receive(std::chrono::milliseconds wait) override {
+        {
+            const std::lock_guard<std::mutex> lock(inbox_->mutex);
+            if (!inbox_->frames.empty()) {
+                ReceivedFrame r{inbox_->frames.front(), std::nullopt};
+                inbox_->frames.pop_front();
+                return std::optional<ReceivedFrame>{r};
+            }
         }
-        ReceivedFrame r{inbox_->front(), std::nullopt};
-        inbox_->pop_front();
-        return std::optional<ReceivedFrame>{r};
+        std::this_thread::sleep_for(std::min(wait, std::chrono::milliseconds{1}));
+        return std::optional<ReceivedFrame>{};
     }
     const std::string& describe() const override { return description_; }
 
   private:
     protocol::GyroCanLayout layout_;
-    std::shared_ptr<std::deque<protocol::CanFrame>> inbox_;
+    std::shared_ptr<Inbox> inbox_;
     std::string description_ = "scripted";
 };
 
@@ -64,8 +81,7 @@ class CanGyroSequencing : public ::testing::Test {
     }
 
     VirtualClock clock_;
-    std::shared_ptr<std::deque<protocol::CanFrame>> inbox_ =
-        std::make_shared<std::deque<protocol::CanFrame>>();
+    std::shared_ptr<Inbox> inbox_ = std::make_shared<Inbox>();
     std::unique_ptr<SocketCanGyro> gyro_;
 };
 

@@ -17,6 +17,14 @@ struct LinkFaults {
     std::atomic<bool> silent{false};        // stop answering altogether (until cleared)
     std::atomic<int> lose_frames{0};   // CAN/serial: drop the next N samples (CAN: both frames)
     std::atomic<int> error_frames{0};  // CAN: send N bus-off error frames
+    // Modbus: refuse function 23 (read/write multiple) with exception 01, as a controller
+    // without it does (docs/protocols.md "One round trip"): the driver's fallback.
+    std::atomic<bool> no_write_read{false};
+    // Line protocol: hang up instead of the next N replies to a command (a request that is no
+    // query: MVR, TRG, …), which the controller has executed: a hang-up a host must resolve.
+    std::atomic<int> close_after_command{0};
+    // Line protocol: damage the checksum of the next N replies to a command (not a query).
+    std::atomic<int> corrupt_command_replies{0};
 
     // Takes one from a counter if it is positive: true when this reply is to be faulted.
     static bool take(std::atomic<int>& counter) {
@@ -38,6 +46,9 @@ struct LinkFaults {
         silent = false;
         lose_frames = 0;
         error_frames = 0;
+        no_write_read = false;
+        close_after_command = 0;
+        corrupt_command_replies = 0;
     }
 };
 

@@ -8,12 +8,18 @@
 // the carrier. A bus-off error frame or a lost link moves it to `fault`; connect() from there
 // opens a fresh carrier (counted in stats.reconnects).
 //
-// Threading: one thread (the session's runner) calls it. There is no receive thread: every
-// call first ingests what the carrier has queued, so a caller streaming samples must call
-// take_samples() often enough for the socket's queue (a stream that overruns it shows up as
-// lost samples, counted). Waits are polls on the station Clock: a short real-time wait on the
-// carrier (kReceiveWait), then clock.sleep_for(poll_interval), so the driver runs in virtual
-// time against the simulator.
+// Threading: one thread (the session's runner) calls it; a receive thread of its own, from
+// connect to disconnect, drains the carrier continuously and decodes every frame under
+// mutex_ (docs/protocols.md "Gyro DAQ on CAN": continuous draining), so a DAQ streaming at
+// 1000 Hz cannot fill the socket's queue whatever the caller does: streamed samples wait in
+// the stream buffer (its overflow rule), latched samples and replies in their own queues.
+// Waits are polls on the station Clock: a short real-time wait for the receive thread
+// (kReceiveWait), then clock.sleep_for(poll_interval), so the driver runs in virtual time
+// against the simulator.
+//
+// Connect: stream stop (command 3) before anything else, as the serial gyro does (many DAQs
+// stream after power-on, unasked); a DAQ that does not answer it is still connected if it
+// answers the status request, and the driver says so in its device log.
 //
 // Samples. Frames A (counter, sequence, status, trigger id) and B (angle, sequence) are paired
 // by their sequence number; an A without its B (or a B without its A) is counted in
@@ -43,12 +49,18 @@
 // Error frames (CAN_ERR_FLAG) are counted in stats.errors; bus-off (CAN_ERR_BUSOFF) is a
 // fault: the call that saw it returns Errc::fault and the device is in `fault`.
 
+#include <spdlog/fwd.h>
+
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gyrocal/api/clock.hpp"
@@ -80,14 +92,16 @@ class SocketCanGyro final : public GyroDaq {
     // The SYNC trigger id of the zero's baseline sample.
     static constexpr std::uint16_t kBaselineTrigger = 0;
 
-    SocketCanGyro(std::string name, Clock& clock, CanGyroOptions options, CarrierFactory carrier);
+    // `log`: the host's logger for this device (HostContext::logger); null: nowhere.
+    SocketCanGyro(std::string name, Clock& clock, CanGyroOptions options, CarrierFactory carrier,
+                  std::shared_ptr<spdlog::logger> log = nullptr);
     ~SocketCanGyro() override;
 
     const CanGyroOptions& options() const { return options_; }
     // Error frames seen since construction (also in stats.errors).
-    std::uint64_t error_frames() const { return error_frames_; }
+    std::uint64_t error_frames() const;
     // The status bits of the last heartbeat, if one came.
-    std::optional<std::uint8_t> last_heartbeat() const { return heartbeat_; }
+    std::optional<std::uint8_t> last_heartbeat() const;
 
   protected:
     Result<void> do_connect() override;
@@ -107,8 +121,13 @@ class SocketCanGyro final : public GyroDaq {
     };
 
     Result<void> send(const protocol::CanFrame& frame);
-    // Reads what the carrier has, waiting up to `wait` of real time for the first frame.
-    Result<void> ingest(std::chrono::milliseconds wait);
+    // Waits up to `wait` of real time for the receive thread to decode a frame; the error
+    // that stopped it (a lost link, bus-off), if any. Caller holds `lock` on mutex_.
+    Result<void> ingest(std::unique_lock<std::mutex>& lock, std::chrono::milliseconds wait);
+    // The receive thread: drains the carrier until stopping_ or a link error.
+    void receive_loop();
+    void start_receiver();
+    void stop_receiver();
     Result<void> handle(const ReceivedFrame& received, Clock::time_point now,
                         std::chrono::nanoseconds realtime_now);
     void handle_sample(const protocol::GyroSampleWire& wire, Clock::time_point t);
@@ -126,7 +145,7 @@ class SocketCanGyro final : public GyroDaq {
     CarrierFactory factory_;
     std::unique_ptr<CanCarrier> carrier_;
     bool connected_before_ = false;
-    bool streaming_ = false;
+    std::atomic<bool> streaming_{false};  // read by the receive thread
 
     std::optional<PendingA> pending_a_;
     protocol::SampleSequencer sequencer_;  // the 8-bit wire sequence numbers
@@ -141,6 +160,19 @@ class SocketCanGyro final : public GyroDaq {
     std::vector<std::pair<protocol::GyroCommand, std::uint8_t>> replies_;
     std::optional<std::uint8_t> heartbeat_;
     std::uint64_t error_frames_ = 0;
+
+    std::shared_ptr<spdlog::logger> log_;
+    // Guards every decoded state above (the receive thread writes it, the caller reads it).
+    mutable std::mutex mutex_;
+    std::condition_variable received_;  // a frame was decoded, or the thread stopped
+    std::uint64_t frames_decoded_ = 0;
+    // A caller's request to catch up (sync_request_) and the last one the receive thread met
+    // with an empty carrier (idle_generation_, under mutex_).
+    std::atomic<std::uint64_t> sync_request_{0};
+    std::uint64_t idle_generation_ = 0;
+    std::optional<Error> receive_error_;
+    std::atomic<bool> stopping_{false};
+    std::thread receiver_;
 };
 
 }  // namespace gyrocal::drivers
