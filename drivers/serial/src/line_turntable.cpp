@@ -1,5 +1,7 @@
 #include "gyrocal/drivers/serial/line_turntable.hpp"
 
+#include <spdlog/logger.h>
+
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -104,8 +106,9 @@ bool checksum_shaped(std::string_view line) {
 
 }  // namespace
 
-LineTurntable::LineTurntable(std::string name, TurntableParams params, Clock& clock)
-    : Turntable(std::move(name)), params_(std::move(params)), clock_(clock) {
+LineTurntable::LineTurntable(std::string name, TurntableParams params, Clock& clock,
+                             std::shared_ptr<spdlog::logger> log)
+    : Turntable(std::move(name)), params_(std::move(params)), clock_(clock), log_(std::move(log)) {
     set_limits(TableLimits{AngularRate::deg_per_s(params_.max_rate_deg_s), params_.accel_deg_s2});
     set_latch_mode(params_.latch);
 }
@@ -169,6 +172,7 @@ Result<std::string> LineTurntable::transact(const std::string& request, std::str
         }
     }
     update_stats([](DeviceStats& s) { ++s.requests; });
+    hung_up_after_send_ = false;
     const std::string framed = protocol::frame_line(request);
     const auto timeout = std::chrono::milliseconds(params_.link.timeout_ms);
     Error last{Errc::timeout, {}};
@@ -215,6 +219,7 @@ Result<std::string> LineTurntable::transact(const std::string& request, std::str
                 // Errc::protocol: the reply was lost, the link is back (not a lost device).
                 last = make_error(Errc::protocol, name() + ": " + link_.device() + " " + cause +
                                                       " during '" + request + "'; reopened");
+                hung_up_after_send_ = true;
                 damaged = true;
                 break;
             }
@@ -291,9 +296,71 @@ Result<void> LineTurntable::do_move_to(Angle target, AngularRate rate) {
                    "MOV", Retry::safe);
 }
 
+void LineTurntable::note(const std::string& line) {
+    if (log_) {
+        log_->warn("{}", line);
+    }
+}
+
+Result<std::optional<double>> LineTurntable::target() {
+    if (!tgt_supported_) {
+        return std::optional<double>{};
+    }
+    auto r = transact("TGT?", "TGT", Retry::safe);
+    if (!r) {
+        if (r.error().code == Errc::not_supported) {
+            tgt_supported_ = false;
+            note(name() + ": the controller has no TGT? (" + r.error().message +
+                 "): a hang-up during MVR cannot be resolved and fails the move");
+            return std::optional<double>{};
+        }
+        return r.error();
+    }
+    const auto w = words(r.value());  // TGT <target_deg>
+    const auto deg = w.size() == 2 ? to_double(w[1]) : std::nullopt;
+    if (!deg) {
+        update_stats([](DeviceStats& s) { ++s.errors; });
+        return malformed(r.value());
+    }
+    return std::optional<double>{*deg};
+}
+
 Result<void> LineTurntable::do_move_by(Angle delta, AngularRate rate) {
-    return command("MVR " + number_text(delta.deg(), 9) + " " + number_text(rate.deg_s(), 6), "MVR",
-                   Retry::unsafe);
+    const std::string request =
+        "MVR " + number_text(delta.deg(), 9) + " " + number_text(rate.deg_s(), 6);
+    // The target before, so that a hang-up before the reply can be told apart (issue 24.4).
+    auto before = target();
+    if (!before) {
+        return before.error();
+    }
+    for (int attempt = 0;; ++attempt) {
+        auto r = command(request, "MVR", Retry::unsafe);
+        if (r || !hung_up_after_send_) {
+            return r;
+        }
+        if (!before.value()) {
+            return make_error(
+                Errc::protocol,
+                r.error().message + "; the controller has no TGT? to tell whether it moved");
+        }
+        auto after = target();
+        if (!after) {
+            return after.error();
+        }
+        if (after.value() && *after.value() != *before.value()) {
+            note(name() + ": hung up during '" + request + "'; reopened, TGT? says " +
+                 number_text(*after.value(), 9) + " (was " + number_text(*before.value(), 9) +
+                 "): the move was accepted, not sent again");
+            return {};
+        }
+        if (attempt >= 1) {
+            return make_error(Errc::protocol, r.error().message +
+                                                  "; the target is unchanged after a second "
+                                                  "hang-up: the move was not accepted");
+        }
+        note(name() + ": hung up during '" + request + "'; reopened, TGT? is unchanged (" +
+             number_text(*before.value(), 9) + "): the move was not accepted, sent again");
+    }
 }
 
 Result<void> LineTurntable::do_spin(AngularRate rate) {
@@ -422,7 +489,31 @@ Result<void> LineTurntable::request_latch(std::uint32_t id) {
                                                    std::string{to_string(latch_mode())} +
                                                    ", not command: the host does not request it");
     }
-    auto r = transact("TRG " + std::to_string(id), "OK", Retry::unsafe);
+    const std::string request = "TRG " + std::to_string(id);
+    auto r = transact(request, "OK", Retry::unsafe);
+    for (int attempt = 0; !r && hung_up_after_send_; ++attempt) {
+        // The link hung up between the TRG and its reply: LAT? tells whether it latched
+        // (docs/protocols.md "A hang-up on a request that must not be repeated blindly").
+        auto lat = transact("LAT?", "LAT", Retry::safe);
+        if (!lat && lat.error().code != Errc::invalid_state) {
+            return lat.error();  // ERR 1: nothing latched yet, so not this TRG either
+        }
+        const auto w = lat ? words(lat.value()) : std::vector<std::string>{};
+        const auto latched = w.size() == 4 ? to_integer<std::uint32_t>(w[1]) : std::nullopt;
+        if (latched && *latched == id) {
+            note(name() + ": hung up during '" + request + "'; reopened, LAT? shows latch " +
+                 std::to_string(id) + ": the TRG was executed, not sent again");
+            return {};
+        }
+        if (attempt >= 1) {
+            return make_error(Errc::timeout, r.error().message + "; no latch " +
+                                                 std::to_string(id) + " after a second hang-up");
+        }
+        note(name() + ": hung up during '" + request + "'; reopened, LAT? shows " +
+             (latched ? "latch " + std::to_string(*latched) : std::string{"no latch"}) +
+             ": the TRG was not executed, sent again");
+        r = transact(request, "OK", Retry::unsafe);
+    }
     if (!r) {
         return r.error();
     }

@@ -32,7 +32,9 @@ Device* create_turntable(const FactoryArgs* args, DiagnosticSink* sink) {
         if (!params || clock == nullptr) {
             return nullptr;
         }
-        return std::make_unique<LineTurntable>(a.instance, *params, *clock).release();
+        return std::make_unique<LineTurntable>(a.instance, *params, *clock,
+                                               a.host->logger(a.instance))
+            .release();
     });
 }
 

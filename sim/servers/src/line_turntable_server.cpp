@@ -62,8 +62,8 @@ std::string result_text(const Result<void>& r, const std::string& ok) {
 // The number of arguments each request takes; absent: not a request of this table.
 std::optional<std::size_t> arity(const std::string& cmd) {
     static const std::map<std::string, std::size_t, std::less<>> kArity = {
-        {"IDN?", 0}, {"POS?", 0}, {"STA?", 0}, {"LAT?", 0}, {"MOV", 2}, {"MVR", 2}, {"SPN", 1},
-        {"STP", 0},  {"EST", 0},  {"CLR", 0},  {"ZER", 0},  {"PNT", 1}, {"TRG", 1}};
+        {"IDN?", 0}, {"POS?", 0}, {"STA?", 0}, {"LAT?", 0}, {"TGT?", 0}, {"MOV", 2}, {"MVR", 2},
+        {"SPN", 1},  {"STP", 0},  {"EST", 0},  {"CLR", 0},  {"ZER", 0},  {"PNT", 1}, {"TRG", 1}};
     const auto it = kArity.find(cmd);
     if (it == kArity.end()) {
         return std::nullopt;
@@ -118,6 +118,11 @@ std::string LineTurntableServer::answer(const std::string& request) {
         }
         return "LAT " + std::to_string(latch->trigger_id) +
                fmt(" %.9f %.6f", latch->position_deg, latch->t);
+    }
+    if (cmd == "TGT?") {
+        // target_deg (docs/protocols.md: how a host tells whether an MVR cut off by a
+        // hang-up was accepted).
+        return fmt("TGT %.9f", station_.table().target_deg);
     }
     if (cmd == "MOV" || cmd == "MVR") {
         const auto a = number(w[1]);
@@ -175,6 +180,17 @@ void LineTurntableServer::received(std::span<const std::uint8_t> bytes) {
             continue;
         }
         const std::string framed = protocol::frame_line(answer(payload.value()));
+        const bool query = payload.value().find('?') != std::string::npos;
+        if (!query && LinkFaults::take(faults().close_after_command)) {
+            hang_up();  // executed, never answered
+            continue;
+        }
+        if (!query && LinkFaults::take(faults().corrupt_command_replies)) {
+            std::string damaged = framed;  // executed, its reply damaged on the wire
+            corrupt(damaged);
+            write_all({reinterpret_cast<const std::uint8_t*>(damaged.data()), damaged.size()});
+            continue;
+        }
         reply({reinterpret_cast<const std::uint8_t*>(framed.data()), framed.size()});
     }
 }

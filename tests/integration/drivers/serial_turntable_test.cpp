@@ -170,7 +170,7 @@ TEST_F(SerialTurntable, BadChecksumsAreCountedAndRetried) {
 }
 
 TEST_F(SerialTurntable, ARelativeMoveIsNeverSentTwice) {
-    faults_.corrupt_replies = 1;
+    faults_.corrupt_command_replies = 1;  // the MVR's reply, not its TGT?'s
     auto r = table_.move_by(Angle::degrees(10.0), AngularRate::deg_per_s(10.0));
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, Errc::protocol);

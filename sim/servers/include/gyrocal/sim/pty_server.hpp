@@ -37,6 +37,8 @@ class PtyServer : public ServerThread {
     bool write_all(std::span<const std::uint8_t> bytes);
     LinkFaults& faults() { return faults_; }
     bool is_open() const { return pty_ && pty_->open(); }
+    // Closes the pty under the driver, as a pulled USB adapter does.
+    void hang_up() { pty_->hang_up(); }
 
   private:
     bool serve_once() override;

@@ -10,8 +10,13 @@
 // TRG, a latch): their damaged reply is an error, since the controller may have acted on them.
 // End of file on the port (the controller hung up, a USB adapter unplugged) reopens the same
 // path with a bounded back-off (reconnect_ms, counted in DeviceStats::reconnects) and asks a
-// safe request again; MVR and TRG are not resent (their error says the port hung up and was
-// reopened). A device that does not come back in time is Errc::io and DeviceState::fault. ERR
+// safe request again. MVR and TRG are not resent blindly: after a hang-up between the request
+// and its reply the driver reads the controller's state back (docs/protocols.md "A hang-up on
+// a request that must not be repeated blindly"): LAT? for TRG (its id is the last latch's),
+// TGT? before and after MVR (a changed target means the move was accepted), then takes the
+// request as done or sends it again, and writes what it found to its device log; a controller
+// without TGT? (ERR 4) fails such an MVR with the reason, once said in the device log. A
+// device that does not come back in time is Errc::io and DeviceState::fault. ERR
 // replies map to Errc: 1 invalid_state, 2 fault, 3 not_supported, anything else protocol.
 //
 // An e-stop is the table's state, not the link's: status() reports it (fault, estop) and the
@@ -22,7 +27,11 @@
 // Lifecycle and threading as Device: unconfigured → connected (port open, controller answered
 // IDN?) → active. One thread calls it.
 
+#include <spdlog/fwd.h>
+
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -36,7 +45,9 @@ namespace gyrocal::drivers::serial {
 
 class LineTurntable final : public Turntable, public AxisPointer, public PositionLatch {
   public:
-    LineTurntable(std::string name, TurntableParams params, Clock& clock);
+    // `log`: the host's logger for this device (HostContext::logger); null: nowhere.
+    LineTurntable(std::string name, TurntableParams params, Clock& clock,
+                  std::shared_ptr<spdlog::logger> log = nullptr);
     ~LineTurntable() override;
 
     AxisPointer* axis_pointer() override { return this; }
@@ -81,12 +92,22 @@ class LineTurntable final : public Turntable, public AxisPointer, public Positio
     // Counts a line that was not the reply: bad checksum or garbage.
     void discard(const std::string& line);
     Error failed(Error error);
+    // TGT? → the controller's target; nullopt (and tgt_supported_ false, said once) when it
+    // answers ERR 4, an error for anything else.
+    Result<std::optional<double>> target();
+    // A line for the device log (nowhere without a logger).
+    void note(const std::string& line);
 
     TurntableParams params_;
     Clock& clock_;
     SerialLink link_;
     protocol::LineFramer framer_;
     bool partial_pending_ = false;  // the framer holds the start of a line
+    // Set by transact() when the link hung up after the request went out and before its reply:
+    // the controller may have acted on it.
+    bool hung_up_after_send_ = false;
+    bool tgt_supported_ = true;
+    std::shared_ptr<spdlog::logger> log_;
 };
 
 }  // namespace gyrocal::drivers::serial

@@ -1,0 +1,119 @@
+// serial-turntable's hang-up on a request that must not be repeated blindly (issue 24.4,
+// docs/protocols.md "A hang-up on a request that must not be repeated blindly"): the
+// simulator's controller executes a TRG or an MVR and hangs up instead of answering; the pty
+// comes back at the same path 300 ms later (a symlink re-pointed, as udev does), the same
+// controller behind it. The driver reads the state back (LAT?, TGT?) and neither fails nor
+// repeats the request. Quiet params: the encoder reads the target exactly.
+
+#include <gtest/gtest.h>
+#include <spdlog/logger.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "gyrocal/drivers/serial/line_turntable.hpp"
+#include "gyrocal/sim/line_turntable_server.hpp"
+#include "quiet_params.hpp"
+
+namespace gyrocal::drivers::serial {
+namespace {
+
+using namespace std::chrono_literals;
+
+class LineHangUp : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        first_->start();
+        std::filesystem::create_directories(dir_);
+        std::filesystem::remove(link_);
+        std::filesystem::create_symlink(first_->endpoint(), link_);
+        TurntableParams p;
+        p.link.device = link_.string();
+        p.link.timeout_ms = 200;
+        p.link.retries = 2;
+        p.link.poll_interval_ms = 10;
+        p.latch = LatchMode::command;
+        log_ = std::make_shared<spdlog::logger>("test", sink_);
+        table_ = std::make_unique<LineTurntable>("turntable", p, clock_, log_);
+        ASSERT_TRUE(table_->connect().ok());
+        ASSERT_TRUE(table_->activate().ok());
+    }
+    void TearDown() override {
+        if (replug_.joinable()) {
+            replug_.join();
+        }
+        table_->disconnect();
+        first_->stop();
+        second_.stop();
+        std::filesystem::remove_all(dir_);
+    }
+    // The next command is executed and not answered; the pty is back 300 ms later.
+    void hang_up_at_next_command() {
+        first_faults_.close_after_command = 1;
+        replug_ = std::thread([this] {
+            std::this_thread::sleep_for(300ms);
+            second_.start();
+            const auto tmp = dir_ / "ttyUSB0.new";
+            std::filesystem::remove(tmp);
+            std::filesystem::create_symlink(second_.endpoint(), tmp);
+            std::filesystem::rename(tmp, link_);
+        });
+    }
+    bool logged(const std::string& text) const {
+        for (const auto& line : sink_->last_formatted()) {
+            if (line.find(text) != std::string::npos) {
+                return true;
+            }
+        }
+        return false;
+    }
+
+    VirtualClock clock_;
+    sim::SimStation station_{sim::test::quiet_params(), clock_};
+    sim::LinkFaults first_faults_;
+    sim::LinkFaults second_faults_;
+    std::unique_ptr<sim::LineTurntableServer> first_ =
+        std::make_unique<sim::LineTurntableServer>(station_, first_faults_);
+    sim::LineTurntableServer second_{station_, second_faults_};
+    std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
+                                 ("gyrocal-line-hangup-" + std::to_string(::getpid()));
+    std::filesystem::path link_ = dir_ / "ttyUSB0";
+    std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_ =
+        std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+    std::shared_ptr<spdlog::logger> log_;
+    std::unique_ptr<LineTurntable> table_;
+    std::thread replug_;
+};
+
+TEST_F(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
+    ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
+    clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
+    hang_up_at_next_command();
+    auto r = table_->request_latch(7);
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(table_->stats().reconnects, 1U);
+    EXPECT_EQ(table_->state(), DeviceState::active);
+    EXPECT_TRUE(logged("LAT? shows latch 7: the TRG was executed, not sent again"));
+    auto p = table_->latched_position(7);
+    ASSERT_TRUE(p.ok()) << p.error().describe();
+    EXPECT_NEAR(p.value().angle.deg(), 30.0, 1e-9);
+    EXPECT_EQ(station_.table_latch()->trigger_id, 7U);
+}
+
+TEST_F(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
+    hang_up_at_next_command();
+    auto r = table_->move_by(Angle::degrees(10.0), AngularRate::deg_per_s(60.0));
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_TRUE(logged("the move was accepted, not sent again"));
+    clock_.sleep_for(2s);
+    // Once: 10°, not 20°.
+    EXPECT_EQ(station_.truth().moves, 1U);
+    EXPECT_NEAR(station_.table().position_deg, 10.0, 1e-9);
+    EXPECT_NEAR(station_.table().target_deg, 10.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace gyrocal::drivers::serial
