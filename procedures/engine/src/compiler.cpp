@@ -1,5 +1,7 @@
 // The procedure compiler: its files, includes, loops and parameters (the steps are
 // compiler_steps.cpp, the class compiler_impl.hpp).
+#include <cmath>
+
 #include "compiler_impl.hpp"
 
 namespace gyrocal::engine {
@@ -469,6 +471,9 @@ StationLimits read_station_limits(YamlMapReader& table, YamlMapReader& sim_table
     }
     if (const auto v = number("pointing_time_s", 0.0, 86400.0)) {
         limits.pointing_time_s = *v;
+    }
+    if (const auto v = table.number("in_position_hold_ms", 0.0, 10000.0)) {
+        limits.in_position_hold_ms = static_cast<int>(std::lround(*v));
     }
     if (auto v = sim_table.boolean("motorised_pointing");
         v || (v = table.boolean("motorised_pointing"))) {

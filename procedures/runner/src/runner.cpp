@@ -140,6 +140,7 @@ Result<void> Runner::wait_until(Clock::time_point t) {
 }
 
 Result<void> Runner::begin_run(const engine::Run& run) {
+    resting_deg_.reset();
     current_run_ = run.index;
     run_flags_begin_ = flags_.size();
     if (run_start_) {
@@ -156,6 +157,7 @@ Result<void> Runner::begin_run(const engine::Run& run) {
 }
 
 Result<void> Runner::end_run(const engine::Run& run) {
+    resting_deg_.reset();
     const std::span<const analysis::Flag> flags{flags_.data() + run_flags_begin_,
                                                 flags_.size() - run_flags_begin_};
     current_run_ = engine::kNoRun;
@@ -311,7 +313,8 @@ Result<void> Runner::execute(const engine::Op& op) {
                 return {};
             } else if constexpr (std::is_same_v<T, engine::Settle> ||
                                  std::is_same_v<T, engine::Dwell>) {
-                return wait_for(to_duration(k.duration_s));
+                // A wait after a move spends its tail on the in-position hold (issue 24.4).
+                return settle(k.duration_s, op);
             } else if constexpr (std::is_same_v<T, engine::Sample>) {
                 return sample(k, op);
             } else if constexpr (std::is_same_v<T, engine::SetPointing>) {
@@ -456,12 +459,22 @@ Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg
 
 Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
                           bool relative, const engine::Op& op) {
-    const auto before = devices_.turntable->position();
-    if (!before) {
-        return located(op, before.error());
+    held_ = false;  // a move can bounce at its end: the next reading waits for the hold
+    held_since_.reset();
+    const std::optional<double> resting = resting_deg_;
+    resting_deg_.reset();
+    double from_deg = 0.0;
+    if (!relative && resting) {
+        from_deg = *resting;
+    } else if (!relative) {
+        const auto before = devices_.turntable->position();
+        if (!before) {
+            return located(op, before.error());
+        }
+        from_deg = before.value().angle.deg();
     }
-    const double distance =
-        relative ? std::abs(target_deg) : std::abs(target_deg - before.value().angle.deg());
+    const std::uint64_t reopened_before = link_reopenings();
+    const double distance = relative ? std::abs(target_deg) : std::abs(target_deg - from_deg);
     const double predicted = engine::move_time_s(distance, rate_deg_s, limits_.accel_deg_s2);
     const auto t0 = clock_.now();
     const auto target = Angle::degrees(target_deg);
@@ -494,6 +507,18 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     if (!w) {
         return w;
     }
+    // The first in-position read: the hold's chain starts there (in_position.cpp).
+    held_since_ = clock_.now();
+    last_hold_read_ = clock_.now();
+    if (!relative) {
+        resting_deg_ = target_deg;  // in position: within its window of the target
+    }
+    if (const auto reopened = link_reopenings() - reopened_before; reopened > 0) {
+        flag("link_reopened", at(op) + "a device link hung up and was reopened " +
+                                  std::to_string(reopened) +
+                                  " time(s) during the move; the driver read the table's target "
+                                  "back before it went on (its device log says what it found)");
+    }
     // The rotation time of clause 7.1/7.4: from the command to the stop (as the station saw
     // it, to within one status poll).
     const double rotation = seconds_between(t0, clock_.now());
@@ -507,8 +532,13 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
 Result<void> Runner::zero(const engine::Zero& z) {
     // "Zero both": the two at one instant of station time (no wait in between).
     if (z.turntable) {
+        const bool known = resting_deg_.has_value();
+        resting_deg_.reset();
         if (auto r = devices_.turntable->zero(); !r) {
             return r;
+        }
+        if (known) {
+            resting_deg_ = 0.0;  // a table at a known rest reads 0 there after its zero
         }
     }
     if (z.gyro) {
@@ -592,12 +622,29 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
                 notes.unlatched_reason = p.error().message;
             }
         }
+        if (table->in_position && !*table->in_position) {
+            // The latch's own status read shows the table out of position (a bounce): that
+            // trigger is taken again once the flag has held (issue 24.4).
+            if (attempt < options_.latch_retries) {
+                ++notes.retried;
+                ++notes.out_of_position;
+                notes.retry_reason = "the table's status at the latch of trigger " +
+                                     std::to_string(id) + " showed it out of position";
+                held_ = false;
+                held_since_.reset();
+                if (auto h = hold_in_position(op); !h) {
+                    return h.error();
+                }
+                continue;
+            }
+            notes.not_in_position = true;
+        }
         if (!table->trigger) {
             ++notes.unlatched;
             notes.max_skew_s =
                 std::max(notes.max_skew_s, std::abs(seconds_between(event.value().t, table->t)));
         }
-        return Latched{sample, table->angle.deg(), id};
+        return Latched{sample, table->angle.deg(), id, table->in_position};
     }
 }
 
@@ -661,23 +708,35 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     // one later, so the window is the n spacings the dry run counts, not n × (spacing +
     // latch). A latch that overran its slot (a lost sample retried after latch_timeout) moves
     // the rest of the window on: the next trigger comes one spacing after it, never at once.
+    if (!held_) {
+        if (auto h = hold_in_position(op); !h) {
+            return h;
+        }
+    }
+    const std::uint64_t reopened_before = link_reopenings();
     const auto step = to_duration(spacing);
     auto slot = clock_.now();
+    const auto window_start = slot;  // the window is timed from its first trigger
+    double max_latch_s = 0.0;
+    std::optional<bool> last_in_position;
     for (std::size_t k = 0; k < n; ++k) {
         if (k > 0) {
             if (auto w = wait_until(slot); !w) {
                 return w;
             }
         }
+        const auto latch_start = clock_.now();
         auto latched = latch_one(op, notes);
         if (!latched) {
             return latched.error();
         }
+        max_latch_s = std::max(max_latch_s, seconds_between(latch_start, clock_.now()));
         slot += step;
         if (const auto now = clock_.now(); now > slot) {
             slot = now + step;
         }
         const Latched& l = latched.value();
+        last_in_position = l.in_position;
         if (k == 0) {
             first_trigger = l.trigger;
         }
@@ -687,8 +746,11 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
         t_sum += seconds_between(run_zero_, l.gyro.t);
     }
     // The table's state over the window: a fault or an e-stop makes the reading no reading
-    // (issue 16.3); one status read a reading.
-    if (const auto st = devices_.turntable->status()) {
+    // (issue 16.3); one status read a reading, unless the last latch's own reply carried the
+    // status (Modbus function 23: fault bits checked, in position): a round trip saved.
+    if (last_in_position && *last_in_position) {
+        // in position at the window's last trigger, no fault or e-stop
+    } else if (const auto st = devices_.turntable->status()) {
         if (st.value().fault || st.value().estop) {
             return make_error(
                 Errc::fault,
@@ -698,7 +760,8 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
                          : "a fault (code " + std::to_string(st.value().fault_code) + ")") +
                     " after reading " + std::to_string(s.reading + 1));
         }
-        notes.not_in_position = !st.value().in_position;
+        notes.not_in_position = notes.not_in_position || !st.value().in_position;
+        held_ = held_ && st.value().in_position;
     } else {
         return located(op, st.error());
     }
@@ -710,6 +773,8 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     if (auto w = wait_until(slot); !w) {
         return w;
     }
+    flag_window(s, op, seconds_between(window_start, clock_.now()), max_latch_s, notes.retried,
+                link_reopenings() - reopened_before);
     const double nd = static_cast<double>(n);
     analysis::RawReading r;
     r.item = item_of(s.labels.item);
@@ -751,6 +816,9 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
 }
 
 Result<void> Runner::set_pointing(const engine::SetPointing& p, const engine::Op& op) {
+    resting_deg_.reset();
+    held_ = false;
+    held_since_.reset();
     const auto current = devices_.turntable->pointing();
     if (current && current.value() == p.pointing) {
         return {};

@@ -43,7 +43,10 @@ struct StationLimits {
     double accel_deg_s2 = 120.0;
     bool motorised_pointing = false;  // false: set_pointing becomes an operator prompt
     double pointing_time_s = 20.0;    // time to change the axis pointing (either way)
-    double max_angle_deg = 360.0;     // |move_to target| and |move_by step|: clause 6.1 range
+    // turntable.in_position_hold_ms: how long the in-position flag must hold, in every status
+    // read, before a reading (docs/protocols.md "In position"; issue 24.4).
+    int in_position_hold_ms = 200;
+    double max_angle_deg = 360.0;  // |move_to target| and |move_by step|: clause 6.1 range
     Pointing initial_pointing = Pointing::up;
     // How the instrument's own Earth-rate compensation (clause 7, "完成预热和地速补偿") is set
     // (station key gyro.earth_rate_compensation): by the operator at each

@@ -149,6 +149,19 @@ class Runner {
     // Until the table stands still (a resumed runner: the last one's stop may be braking it).
     Result<void> wait_at_rest();
     Result<void> wait_in_position(Clock::time_point arrival, Seconds timeout, const engine::Op& op);
+    // Until the in-position flag has held for limits_.in_position_hold_ms in every status
+    // read, reads at most a quarter of the hold apart (in_position.cpp; issue 24.4).
+    Result<void> hold_in_position(const engine::Op& op);
+    // A settle step: its last in_position_hold_ms spent on hold_in_position after a move.
+    Result<void> settle(double duration_s, const engine::Op& op);
+    // One status read of the hold's chain: true when in position (a fault is an error).
+    Result<bool> hold_read(const engine::Op& op);
+    // The turntable's and the gyro's link reopenings so far (DeviceStats::reconnects).
+    std::uint64_t link_reopenings() const;
+    // Flags a reading whose window ran long for the link, and one during which a link was
+    // reopened (a hang-up the driver resolved: its device log says how).
+    void flag_window(const engine::Sample& s, const engine::Op& op, double window_s,
+                     double max_latch_s, int retried, std::uint64_t reopened);
     Result<void> zero(const engine::Zero& z);
     Result<void> sample(const engine::Sample& s, const engine::Op& op);
     Result<void> set_pointing(const engine::SetPointing& p, const engine::Op& op);
@@ -167,11 +180,13 @@ class Runner {
         double max_skew_s = 0.0;
         std::string unlatched_reason;
         bool not_in_position = false;
+        int out_of_position = 0;  // latches whose status showed the table out of position
     };
     struct Latched {
         drivers::GyroSample gyro;
         double table_deg = 0.0;
         std::uint32_t trigger = 0;
+        std::optional<bool> in_position;  // the table's bit 2 read with its latch, if it was
     };
     // One trigger of a reading: the gyro's latched sample and the table's position, retrying
     // a lost sample; a fault bit in either is Errc::fault.
@@ -227,6 +242,16 @@ class Runner {
     // independent peer).
     bool following_ = false;
     std::vector<drivers::GyroSample> followed_;
+    // The in-position hold (issue 24.4): held_ once the flag has held since the last move or
+    // re-pointing; held_since_ the first read of an unbroken chain of in-position reads, the
+    // last of which returned at last_hold_read_.
+    bool held_ = false;
+    // Where the table rests when the runner knows it (the target of its last move, 0 after a
+    // zero), so a move_to need not read the position first: a round trip saved on a slow
+    // link. Forgotten at a run's edges (the simulator may restart its table there).
+    std::optional<double> resting_deg_;
+    std::optional<Clock::time_point> held_since_;
+    Clock::time_point last_hold_read_{};
     std::vector<double> durations_;
     std::vector<analysis::RawReading> readings_;
     std::vector<analysis::Flag> flags_;
