@@ -261,7 +261,8 @@ Result<void> ModbusTurntable::command(const char* what, const Command& c) {
         if (static_cast<std::uint16_t>(ack) == seq) {
             if (c.code == TableCommand::latch && snap) {
                 if (auto p = snapshot_latch(*snap, c.trigger)) {
-                    latch_ = Latch{c.trigger, *p};
+                    latch_ = Latch{c.trigger, *p,
+                                   static_cast<unsigned>(snapshot_field(*snap, "status"))};
                 }
             }
             return command_outcome(name(), what, static_cast<int>(result));
@@ -488,9 +489,12 @@ Result<TablePosition> ModbusTurntable::latched_position(std::uint32_t trigger) {
     };
     if (latch_ && latch_->trigger == trigger) {
         // Its request's function-23 reply carried it: no further round trip (issue 24.4).
-        TablePosition p = latch_->position;
+        const Latch latch = *latch_;
         latch_.reset();
-        return p;
+        if (auto f = fault_check(latch.status); !f) {
+            return f.error();
+        }
+        return latch.position;
     }
     const auto deadline = clock_.now() + millis(config_.command_timeout_ms);
     for (;;) {

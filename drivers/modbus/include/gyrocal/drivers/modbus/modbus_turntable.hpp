@@ -113,6 +113,7 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
     struct Latch {
         std::uint32_t trigger = 0;
         TablePosition position;
+        unsigned status = 0;  // the status word read with it
     };
     // Writes the command block with a fresh cmd_seq and waits for its acknowledgement: one
     // function 23 where the controller has it (the reply carries the outcome and, for a
