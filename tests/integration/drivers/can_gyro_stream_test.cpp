@@ -46,12 +46,12 @@ class CanGyroStream : public ::testing::Test {
             server_->stop();
         }
     }
-    // Station time in 10 ms steps, each given 1 ms of real time for the simulator's server to
-    // send what the step produced: nobody calls the driver meanwhile.
+    // Station time in 10 ms steps at the pace of real time, as a DAQ streams (a socket's
+    // queue holds about 280 frames, 140 ms at 1000 Hz): nobody calls the driver meanwhile.
     void advance(std::chrono::milliseconds d) {
         for (auto t = 0ms; t < d; t += 10ms) {
             clock_.sleep_for(10ms);
-            std::this_thread::sleep_for(1ms);
+            std::this_thread::sleep_for(10ms);
         }
     }
     GyroSample latched(std::uint32_t trigger) {
@@ -92,7 +92,7 @@ TEST_F(CanGyroStream, AThousandHertzStreamIsDrainedWhileNobodyAsks) {
     start(0.0);
     ASSERT_TRUE(gyro_->zero().ok());
     ASSERT_TRUE(gyro_->start_stream(1000.0).ok());
-    // 3 s of station time: 3000 samples, 6000 frames, far more than a socket queue holds
+    // 3 s of station time: 3000 samples, 6000 frames, twenty times what a socket queue holds
     // unread; the driver's own thread reads them as they come.
     advance(3000ms);
     auto streamed = gyro_->take_samples();
