@@ -66,6 +66,12 @@ analysis:
 """
 
 
+# The same without the settle steps: a reading right after its move, as a procedure with no
+# settle step takes it (issue 24.4: the in-position flag must hold before it).
+PROCEDURE_NO_SETTLE = "\n".join(
+    ln for ln in PROCEDURE.splitlines() if "settle:" not in ln) + "\n"
+
+
 class Failure(Exception):
     pass
 
@@ -192,7 +198,9 @@ def k_bound(angles):
 
 def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 90), rate=60,
              expect_rc=0, expect_flags=(), check_k=True, fault_reading_absent_from=None,
-             peer_log_forbids=(), peer_log_requires=()):
+             peer_log_forbids=(), peer_log_requires=(), procedure=PROCEDURE, extra=None):
+    """`extra(ctx)`, with ctx a dict (rows, results, wall, station, procedure, stderr, peer
+    log), checks more and returns text for the summary."""
     """One `gyrocal run` against a fresh peer. Returns a summary line."""
     workdir = tempfile.mkdtemp(prefix="gyrocal-peer-%s-" % name)
     peer = Peer(workdir, list(peer_opts) + ["--counter-bits", str(counter_bits)])
@@ -203,7 +211,7 @@ def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 9
             f.write(station_yaml(workdir, peer, table, gyro, counter_bits))
         proc_path = os.path.join(workdir, "k.yaml")
         with open(proc_path, "w") as f:
-            f.write(PROCEDURE.format(rate=rate,
+            f.write(procedure.format(rate=rate,
                                      angles=", ".join("%g deg" % a for a in angles)))
         out = os.path.join(workdir, "out")
         cmd = [GYROCAL, "run", "--station", station, "--procedure", proc_path, "--out", out,
@@ -245,6 +253,10 @@ def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 9
                 summary += ", K = %.5f (K_true %.4f, |dK| %.5f <= %.5f)" % (
                     K, K_TRUE, abs(K - K_TRUE), bound)
             summary += ", flags %s" % sorted(set(codes))
+            if extra is not None:
+                summary += extra({"rows": rows, "results": results, "wall": wall,
+                                  "station": station, "procedure": proc_path,
+                                  "stderr": p.stderr, "peer_log": peer.log(), "diag": diag})
         else:
             # A device fault: the readings written must be whole, good readings; the faulted
             # one is not among them.
@@ -421,6 +433,128 @@ def hangup_line_turntable():
 def hangup_serial_gyro():
     return run_case("hangup_serial_gyro", "modbus", "serial", ["--serial-gyro-hangup", "3:2"],
                     peer_log_requires=("serial_gyro: back",))
+
+
+# Issue 24.4: the drivers against what real links do, each fault one the peer makes from
+# docs/protocols.md alone.
+
+def estimate_s(station, procedure):
+    """The dry run's station time: `gyrocal validate --json`'s estimated_duration_s."""
+    p = subprocess.run([GYROCAL, "validate", "--station", station, "--procedure", procedure,
+                        "--plugins", os.path.join(BUILD, "plugins"), "--json"],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+    check(p.returncode == 0, "gyrocal validate: exit %d: %s%s" % (p.returncode, p.stdout,
+                                                                  p.stderr))
+    return float(json.loads(p.stdout)["estimated_duration_s"])
+
+
+@case
+def hangup_line_trg():
+    # The peer executes the first TRG, hangs up before its reply and is back 1 s later: the
+    # driver asks LAT? and takes the latch; the run finishes, flagged link_reopened.
+    return run_case("hangup_line_trg", "line", "can", ["--line-hangup-on", "TRG"],
+                    expect_flags=("link_reopened",))
+
+
+@case
+def hangup_line_trg_lost():
+    # The same TRG lost with the line (never executed): LAT? shows an older latch, so the
+    # driver sends it again.
+    return run_case("hangup_line_trg_lost", "line", "can",
+                    ["--line-hangup-on", "TRG", "--line-hangup-lost"],
+                    expect_flags=("link_reopened",))
+
+
+def _k_within(tolerance):
+    def extra(ctx):
+        K = ctx["results"]["K"]["value"]
+        check(abs(K - K_TRUE) <= tolerance, "K = %.6f, off K_true by %.6f, beyond %.3f%s"
+              % (K, K - K_TRUE, tolerance, ctx["diag"]))
+        return ", |dK| %.5f <= %.2f counts/deg" % (abs(K - K_TRUE), tolerance)
+    return extra
+
+
+@case
+def can_stream_1000():
+    # A DAQ streaming 1000 Hz unasked from its first connect until a stream stop: the driver
+    # stops it at connect and drains its socket on its own thread. K within 0.01 counts/deg of
+    # the truth (the hand bound for 120, 240, 360 deg is 0.0051).
+    return run_case("can_stream_1000", "modbus", "can", ["--can-stream-hz", "1000"],
+                    angles=(120, 240, 360), extra=_k_within(0.01))
+
+
+@case
+def can_stream_1000_every_connect():
+    # The stream restarts at every connect (a DAQ powered through the host's adapter).
+    return run_case("can_stream_1000_every_connect", "line", "can",
+                    ["--can-stream-hz", "1000", "--can-stream-every-connect"],
+                    angles=(120, 240, 360), extra=_k_within(0.01))
+
+
+def _within_plan(bound):
+    def extra(ctx):
+        plan = estimate_s(ctx["station"], ctx["procedure"])
+        station_s = ctx["results"]["session"]["station_time_s"]
+        ratio = station_s / plan
+        check(ratio <= bound, "the runner took %.3f s for a plan of %.3f s: %.3f x, beyond "
+              "%.2f x%s" % (station_s, plan, ratio, bound, ctx["diag"]))
+        return (", plan %.2f s, runner %.2f s (%.3f x <= %.2f x), wall %.2f s (%.3f x)"
+                % (plan, station_s, ratio, bound, ctx["wall"], ctx["wall"] / plan))
+    return extra
+
+
+# A serial table behind a gateway: every Modbus request answered 150 ms after it arrives, one
+# at a time. One round trip a latch (function 23: it was three) and a command; but ten latches
+# of 150 ms cannot fit a 1 s window (1.5 s, flagged reading_window), and a zero and a move of
+# no distance cost a round trip the plan does not count: about 0.8 s a run of this procedure.
+# Issue 24's target of 1.10 x is not met here; the bounds below are what the drivers reach
+# (measured 1.28 x with 0.5 s settles, 1.16 x with 2 s settles), with room for a loaded machine.
+@case
+def modbus_latency_150():
+    return run_case("modbus_latency_150", "modbus", "can", ["--modbus-latency-ms", "150"],
+                    expect_flags=("reading_window",), extra=_within_plan(1.35))
+
+
+@case
+def modbus_latency_150_settle_2s():
+    # The same with the real-clock procedure's 2 s settles (tests/data/real-clock/short.yaml).
+    return run_case("modbus_latency_150_settle_2s", "modbus", "can",
+                    ["--modbus-latency-ms", "150"], expect_flags=("reading_window",),
+                    procedure=PROCEDURE.replace("settle: 0.5 s", "settle: 2 s"),
+                    extra=_within_plan(1.22))
+
+
+@case
+def modbus_latency_150_no_fc23():
+    # The same gateway before a controller without function 23: two round trips a latch; it
+    # finishes with the right values, flagged, and slower.
+    return run_case("modbus_latency_150_no_fc23", "modbus", "can",
+                    ["--modbus-latency-ms", "150", "--modbus-no-fc23"],
+                    expect_flags=("reading_window",))
+
+
+def _no_reading_in_bounce(ctx):
+    # The bouncing table is 1 arcsec past its target until it settles; settled it stands on
+    # the target exactly, so a reading in the bounce shows in table_deg.
+    worst = 0.0
+    for r in ctx["rows"]:
+        off = abs(float(r["table_deg"]) - float(r["point_deg"])) * 3600.0
+        worst = max(worst, off)
+        check(off < 0.05, "raw.csv row %r: table_deg is %.3f arcsec off its point: a reading "
+              "in the bounce%s" % (r, off, ctx["diag"]))
+    return ", table_deg within %.4f arcsec of every point" % worst
+
+
+@case
+def bounce_modbus_no_settle():
+    return run_case("bounce_modbus_no_settle", "modbus", "can", ["--in-position-bounce"],
+                    procedure=PROCEDURE_NO_SETTLE, extra=_no_reading_in_bounce)
+
+
+@case
+def bounce_line_no_settle():
+    return run_case("bounce_line_no_settle", "line", "serial", ["--in-position-bounce"],
+                    procedure=PROCEDURE_NO_SETTLE, extra=_no_reading_in_bounce)
 
 
 def main():

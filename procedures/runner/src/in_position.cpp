@@ -90,13 +90,17 @@ Result<void> Runner::hold_in_position(const engine::Op& op) {
     }
 }
 
-Result<void> Runner::settle(double duration_s, const engine::Op& op) {
+Result<void> Runner::settle(double duration_s, std::optional<Clock::time_point> at_rest,
+                            const engine::Op& op) {
     const auto d =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
-    const auto start = clock_.now();
+    // Right after a move, from when the table was seen at rest (its in-position read's round
+    // trip is part of the settle, not added to it); else from now.
+    const auto start = at_rest && !clock_.is_virtual() ? std::min(*at_rest, clock_.now())
+                                                       : clock_.now();
     const auto hold = hold_duration(limits_.in_position_hold_ms);
     if (held_ || limits_.in_position_hold_ms <= 0 || d < hold) {
-        return wait_for(d);
+        return wait_until(start + d);
     }
     // The settle's tail is the hold: no time beyond the settle when the table stays put. On
     // the real clock it starts one status round trip early, so its last read returns by the
@@ -106,7 +110,7 @@ Result<void> Runner::settle(double duration_s, const engine::Op& op) {
         tail += std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double, std::milli>(devices_.turntable->stats().last_latency_ms));
     }
-    if (auto w = wait_for(d - std::min(tail, d)); !w) {
+    if (auto w = wait_until(start + d - std::min(tail, d)); !w) {
         return w;
     }
     held_since_.reset();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <utility>
 
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
@@ -140,7 +141,9 @@ Result<void> Runner::wait_until(Clock::time_point t) {
 }
 
 Result<void> Runner::begin_run(const engine::Run& run) {
-    resting_deg_.reset();
+    if (clock_.is_virtual()) {
+        resting_deg_.reset();  // the simulator may restart its table at a run's edges
+    }
     current_run_ = run.index;
     run_flags_begin_ = flags_.size();
     if (run_start_) {
@@ -157,7 +160,9 @@ Result<void> Runner::begin_run(const engine::Run& run) {
 }
 
 Result<void> Runner::end_run(const engine::Run& run) {
-    resting_deg_.reset();
+    if (clock_.is_virtual()) {
+        resting_deg_.reset();
+    }
     const std::span<const analysis::Flag> flags{flags_.data() + run_flags_begin_,
                                                 flags_.size() - run_flags_begin_};
     current_run_ = engine::kNoRun;
@@ -299,6 +304,7 @@ void Runner::report_progress(std::size_t i, double into_s, bool done) {
 }
 
 Result<void> Runner::execute(const engine::Op& op) {
+    const std::optional<Clock::time_point> at_rest = std::exchange(seen_at_rest_, std::nullopt);
     return std::visit(
         [&](const auto& k) -> Result<void> {
             using T = std::decay_t<decltype(k)>;
@@ -307,6 +313,12 @@ Result<void> Runner::execute(const engine::Op& op) {
             } else if constexpr (std::is_same_v<T, engine::MoveBy>) {
                 return move(k.delta_deg, k.rate_deg_s, k.max_time_s, true, op);
             } else if constexpr (std::is_same_v<T, engine::Zero>) {
+                // A zero is the reference of the readings after it: not in a bounce either.
+                if (!held_) {
+                    if (auto h = hold_in_position(op); !h) {
+                        return h;
+                    }
+                }
                 if (auto r = zero(k); !r) {
                     return located(op, r.error());
                 }
@@ -314,7 +326,7 @@ Result<void> Runner::execute(const engine::Op& op) {
             } else if constexpr (std::is_same_v<T, engine::Settle> ||
                                  std::is_same_v<T, engine::Dwell>) {
                 // A wait after a move spends its tail on the in-position hold (issue 24.4).
-                return settle(k.duration_s, op);
+                return settle(k.duration_s, at_rest, op);
             } else if constexpr (std::is_same_v<T, engine::Sample>) {
                 return sample(k, op);
             } else if constexpr (std::is_same_v<T, engine::SetPointing>) {
@@ -366,6 +378,7 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
     const auto watch = std::chrono::duration_cast<Clock::duration>(options_.motion_watch);
     const auto poll = std::chrono::duration_cast<Clock::duration>(options_.status_poll);
     while (true) {
+        const auto sent = clock_.now();
         const auto s = devices_.turntable->status();
         if (!s) {
             return located(op, s.error());
@@ -375,6 +388,9 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
                                                std::to_string(s.value().fault_code) + ")");
         }
         if (s.value().in_position && !s.value().moving && !s.value().pointing_busy) {
+            // When the table was seen at rest: half the read's round trip after it went out
+            // (a settle after the move counts from there: issue 24.4, a 150 ms gateway).
+            seen_at_rest_ = sent + (clock_.now() - sent) / 2;
             return {};
         }
         const auto now = clock_.now();
@@ -707,7 +723,7 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     // a latch request and its read-back, about 1 ms on the real clock) do not push the next
     // one later, so the window is the n spacings the dry run counts, not n × (spacing +
     // latch). A latch that overran its slot (a lost sample retried after latch_timeout) moves
-    // the rest of the window on: the next trigger comes one spacing after it, never at once.
+    // the rest of the window on: the next trigger comes one spacing after it.
     if (!held_) {
         if (auto h = hold_in_position(op); !h) {
             return h;
@@ -726,6 +742,7 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
             }
         }
         const auto latch_start = clock_.now();
+        const int retried_before = notes.retried;
         auto latched = latch_one(op, notes);
         if (!latched) {
             return latched.error();
@@ -733,7 +750,11 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
         max_latch_s = std::max(max_latch_s, seconds_between(latch_start, clock_.now()));
         slot += step;
         if (const auto now = clock_.now(); now > slot) {
-            slot = now + step;
+            // A latch slower than the spacing (a 150 ms gateway's round trip) is followed by
+            // the next trigger at once: the window is timed from the triggers, not padded
+            // with a spacing after each late latch (issue 24.4). A retried sample still moves
+            // the rest of the window on by a spacing.
+            slot = notes.retried > retried_before ? now + step : now;
         }
         const Latched& l = latched.value();
         last_in_position = l.in_position;
@@ -761,7 +782,6 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
                     " after reading " + std::to_string(s.reading + 1));
         }
         notes.not_in_position = notes.not_in_position || !st.value().in_position;
-        held_ = held_ && st.value().in_position;
     } else {
         return located(op, st.error());
     }

@@ -153,7 +153,8 @@ class Runner {
     // read, reads at most a quarter of the hold apart (in_position.cpp; issue 24.4).
     Result<void> hold_in_position(const engine::Op& op);
     // A settle step: its last in_position_hold_ms spent on hold_in_position after a move.
-    Result<void> settle(double duration_s, const engine::Op& op);
+    Result<void> settle(double duration_s, std::optional<Clock::time_point> at_rest,
+                        const engine::Op& op);
     // One status read of the hold's chain: true when in position (a fault is an error).
     Result<bool> hold_read(const engine::Op& op);
     // The turntable's and the gyro's link reopenings so far (DeviceStats::reconnects).
@@ -243,13 +244,15 @@ class Runner {
     bool following_ = false;
     std::vector<drivers::GyroSample> followed_;
     // The in-position hold (issue 24.4): held_ once the flag has held since the last move or
-    // re-pointing; held_since_ the first read of an unbroken chain of in-position reads, the
-    // last of which returned at last_hold_read_.
-    bool held_ = false;
+    // re-pointing (true before any: nothing to bounce); held_since_ the first read of an
+    // unbroken chain of in-position reads, the last of which returned at last_hold_read_.
+    bool held_ = true;
     // Where the table rests when the runner knows it (the target of its last move, 0 after a
     // zero), so a move_to need not read the position first: a round trip saved on a slow
     // link. Forgotten at a run's edges (the simulator may restart its table there).
     std::optional<double> resting_deg_;
+    // When the last move's in-position read saw the table at rest (for the settle after it).
+    std::optional<Clock::time_point> seen_at_rest_;
     std::optional<Clock::time_point> held_since_;
     Clock::time_point last_hold_read_{};
     std::vector<double> durations_;
