@@ -490,7 +490,10 @@ Result<void> LineTurntable::request_latch(std::uint32_t id) {
                                                    ", not command: the host does not request it");
     }
     const std::string request = "TRG " + std::to_string(id);
-    auto r = transact(request, "OK", Retry::unsafe);
+    // The reply names its id: a late "OK TRG <older id>" (a TRG answered after a hang-up and
+    // the retry with a new trigger) is discarded as a late answer, not taken for this one.
+    const std::string keyword = "OK " + request;
+    auto r = transact(request, keyword, Retry::unsafe);
     for (int attempt = 0; !r && hung_up_after_send_; ++attempt) {
         // The link hung up between the TRG and its reply: LAT? tells whether it latched
         // (docs/protocols.md "A hang-up on a request that must not be repeated blindly").
@@ -512,7 +515,7 @@ Result<void> LineTurntable::request_latch(std::uint32_t id) {
         note(name() + ": hung up during '" + request + "'; reopened, LAT? shows " +
              (latched ? "latch " + std::to_string(*latched) : std::string{"no latch"}) +
              ": the TRG was not executed, sent again");
-        r = transact(request, "OK", Retry::unsafe);
+        r = transact(request, keyword, Retry::unsafe);
     }
     if (!r) {
         return r.error();
