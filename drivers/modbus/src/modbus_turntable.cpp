@@ -217,10 +217,10 @@ Result<void> ModbusTurntable::command(const char* what, const Command& c) {
             // Exception 01: nothing was written. Fall back for good, and say so once.
             write_read_ = false;
             if (log_) {
+                // docs/protocols.md "One round trip": the fallback.
                 log_->warn(
-                    "{}: the controller refused function 23 (read/write multiple): two round "
-                    "trips a command and a latch from now on (docs/protocols.md \"One round "
-                    "trip\")",
+                    "{}: the controller refused function 23 (read/write multiple): "
+                    "two round trips a command and a latch from now on",
                     name());
             }
         } else {

@@ -141,9 +141,6 @@ Result<void> Runner::wait_until(Clock::time_point t) {
 }
 
 Result<void> Runner::begin_run(const engine::Run& run) {
-    if (clock_.is_virtual()) {
-        resting_deg_.reset();  // the simulator may restart its table at a run's edges
-    }
     current_run_ = run.index;
     run_flags_begin_ = flags_.size();
     if (run_start_) {
@@ -160,9 +157,6 @@ Result<void> Runner::begin_run(const engine::Run& run) {
 }
 
 Result<void> Runner::end_run(const engine::Run& run) {
-    if (clock_.is_virtual()) {
-        resting_deg_.reset();
-    }
     const std::span<const analysis::Flag> flags{flags_.data() + run_flags_begin_,
                                                 flags_.size() - run_flags_begin_};
     current_run_ = engine::kNoRun;
@@ -477,20 +471,13 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
                           bool relative, const engine::Op& op) {
     held_ = false;  // a move can bounce at its end: the next reading waits for the hold
     held_since_.reset();
-    const std::optional<double> resting = resting_deg_;
-    resting_deg_.reset();
-    double from_deg = 0.0;
-    if (!relative && resting) {
-        from_deg = *resting;
-    } else if (!relative) {
-        const auto before = devices_.turntable->position();
-        if (!before) {
-            return located(op, before.error());
-        }
-        from_deg = before.value().angle.deg();
+    const auto before = devices_.turntable->position();
+    if (!before) {
+        return located(op, before.error());
     }
     const std::uint64_t reopened_before = link_reopenings();
-    const double distance = relative ? std::abs(target_deg) : std::abs(target_deg - from_deg);
+    const double distance =
+        relative ? std::abs(target_deg) : std::abs(target_deg - before.value().angle.deg());
     const double predicted = engine::move_time_s(distance, rate_deg_s, limits_.accel_deg_s2);
     const auto t0 = clock_.now();
     const auto target = Angle::degrees(target_deg);
@@ -526,9 +513,6 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     // The first in-position read: the hold's chain starts there (in_position.cpp).
     held_since_ = clock_.now();
     last_hold_read_ = clock_.now();
-    if (!relative) {
-        resting_deg_ = target_deg;  // in position: within its window of the target
-    }
     if (const auto reopened = link_reopenings() - reopened_before; reopened > 0) {
         flag("link_reopened", at(op) + "a device link hung up and was reopened " +
                                   std::to_string(reopened) +
@@ -548,13 +532,8 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
 Result<void> Runner::zero(const engine::Zero& z) {
     // "Zero both": the two at one instant of station time (no wait in between).
     if (z.turntable) {
-        const bool known = resting_deg_.has_value();
-        resting_deg_.reset();
         if (auto r = devices_.turntable->zero(); !r) {
             return r;
-        }
-        if (known) {
-            resting_deg_ = 0.0;  // a table at a known rest reads 0 there after its zero
         }
     }
     if (z.gyro) {
@@ -836,7 +815,6 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
 }
 
 Result<void> Runner::set_pointing(const engine::SetPointing& p, const engine::Op& op) {
-    resting_deg_.reset();
     held_ = false;
     held_since_.reset();
     const auto current = devices_.turntable->pointing();
