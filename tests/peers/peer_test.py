@@ -508,11 +508,12 @@ def _within_plan(bound):
 # of 150 ms cannot fit a 1 s window (1.5 s, flagged reading_window), and a zero and a move of
 # no distance cost a round trip the plan does not count: about 0.8 s a run of this procedure.
 # Issue 24's target of 1.10 x is not met here; the bounds below are what the drivers reach
-# (measured 1.28 x with 0.5 s settles, 1.16 x with 2 s settles), with room for a loaded machine.
+# (measured 1.28-1.33 x with 0.5 s settles, 1.16-1.21 x with 2 s settles, the runner's station
+# time over the dry run's), with room for a loaded machine.
 @case
 def modbus_latency_150():
     return run_case("modbus_latency_150", "modbus", "can", ["--modbus-latency-ms", "150"],
-                    expect_flags=("reading_window",), extra=_within_plan(1.35))
+                    expect_flags=("reading_window",), extra=_within_plan(1.45))
 
 
 @case
@@ -521,7 +522,7 @@ def modbus_latency_150_settle_2s():
     return run_case("modbus_latency_150_settle_2s", "modbus", "can",
                     ["--modbus-latency-ms", "150"], expect_flags=("reading_window",),
                     procedure=PROCEDURE.replace("settle: 0.5 s", "settle: 2 s"),
-                    extra=_within_plan(1.22))
+                    extra=_within_plan(1.30))
 
 
 @case

@@ -247,10 +247,6 @@ class Runner {
     // re-pointing (true before any: nothing to bounce); held_since_ the first read of an
     // unbroken chain of in-position reads, the last of which returned at last_hold_read_.
     bool held_ = true;
-    // Where the table rests when the runner knows it (the target of its last move, 0 after a
-    // zero), so a move_to need not read the position first: a round trip saved on a slow
-    // link. Forgotten at a run's edges (the simulator may restart its table there).
-    std::optional<double> resting_deg_;
     // When the last move's in-position read saw the table at rest (for the settle after it).
     std::optional<Clock::time_point> seen_at_rest_;
     std::optional<Clock::time_point> held_since_;
