@@ -96,8 +96,8 @@ Result<void> Runner::settle(double duration_s, std::optional<Clock::time_point> 
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
     // Right after a move, from when the table was seen at rest (its in-position read's round
     // trip is part of the settle, not added to it); else from now.
-    const auto start = at_rest && !clock_.is_virtual() ? std::min(*at_rest, clock_.now())
-                                                       : clock_.now();
+    const auto start =
+        at_rest && !clock_.is_virtual() ? std::min(*at_rest, clock_.now()) : clock_.now();
     const auto hold = hold_duration(limits_.in_position_hold_ms);
     if (held_ || limits_.in_position_hold_ms <= 0 || d < hold) {
         return wait_until(start + d);
