@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <utility>
 
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
@@ -297,6 +298,7 @@ void Runner::report_progress(std::size_t i, double into_s, bool done) {
 }
 
 Result<void> Runner::execute(const engine::Op& op) {
+    const std::optional<Clock::time_point> at_rest = std::exchange(seen_at_rest_, std::nullopt);
     return std::visit(
         [&](const auto& k) -> Result<void> {
             using T = std::decay_t<decltype(k)>;
@@ -305,13 +307,20 @@ Result<void> Runner::execute(const engine::Op& op) {
             } else if constexpr (std::is_same_v<T, engine::MoveBy>) {
                 return move(k.delta_deg, k.rate_deg_s, k.max_time_s, true, op);
             } else if constexpr (std::is_same_v<T, engine::Zero>) {
+                // A zero is the reference of the readings after it: not in a bounce either.
+                if (!held_) {
+                    if (auto h = hold_in_position(op); !h) {
+                        return h;
+                    }
+                }
                 if (auto r = zero(k); !r) {
                     return located(op, r.error());
                 }
                 return {};
             } else if constexpr (std::is_same_v<T, engine::Settle> ||
                                  std::is_same_v<T, engine::Dwell>) {
-                return wait_for(to_duration(k.duration_s));
+                // A wait after a move spends its tail on the in-position hold (issue 24.4).
+                return settle(k.duration_s, at_rest, op);
             } else if constexpr (std::is_same_v<T, engine::Sample>) {
                 return sample(k, op);
             } else if constexpr (std::is_same_v<T, engine::SetPointing>) {
@@ -365,6 +374,7 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
     const auto watch = std::chrono::duration_cast<Clock::duration>(options_.motion_watch);
     const auto poll = std::chrono::duration_cast<Clock::duration>(options_.status_poll);
     while (true) {
+        const auto sent = clock_.now();
         const auto s = devices_.turntable->status();
         if (!s) {
             return located(op, s.error());
@@ -374,6 +384,9 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
                                                std::to_string(s.value().fault_code) + ")");
         }
         if (s.value().in_position && !s.value().moving && !s.value().pointing_busy) {
+            // When the table was seen at rest: half the read's round trip after it went out
+            // (a settle after the move counts from there: issue 24.4, a 150 ms gateway).
+            seen_at_rest_ = sent + (clock_.now() - sent) / 2;
             return {};
         }
         const auto now = clock_.now();
@@ -458,10 +471,13 @@ Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg
 
 Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
                           bool relative, const engine::Op& op) {
+    held_ = false;  // a move can bounce at its end: the next reading waits for the hold
+    held_since_.reset();
     const auto before = devices_.turntable->position();
     if (!before) {
         return located(op, before.error());
     }
+    const std::uint64_t reopened_before = link_reopenings();
     const double distance =
         relative ? std::abs(target_deg) : std::abs(target_deg - before.value().angle.deg());
     const double predicted = engine::move_time_s(distance, rate_deg_s, limits_.accel_deg_s2);
@@ -495,6 +511,15 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     }
     if (!w) {
         return w;
+    }
+    // The first in-position read: the hold's chain starts there (in_position.cpp).
+    held_since_ = clock_.now();
+    last_hold_read_ = clock_.now();
+    if (const auto reopened = link_reopenings() - reopened_before; reopened > 0) {
+        flag("link_reopened", at(op) + "a device link hung up and was reopened " +
+                                  std::to_string(reopened) +
+                                  " time(s) during the move; the driver read the table's target "
+                                  "back before it went on (its device log says what it found)");
     }
     // The rotation time of clause 7.1/7.4: from the command to the stop (as the station saw
     // it, to within one status poll).
@@ -594,12 +619,29 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
                 notes.unlatched_reason = p.error().message;
             }
         }
+        if (table->in_position && !*table->in_position) {
+            // The latch's own status read shows the table out of position (a bounce): that
+            // trigger is taken again once the flag has held (issue 24.4).
+            if (attempt < options_.latch_retries) {
+                ++notes.retried;
+                ++notes.out_of_position;
+                notes.retry_reason = "the table's status at the latch of trigger " +
+                                     std::to_string(id) + " showed it out of position";
+                held_ = false;
+                held_since_.reset();
+                if (auto h = hold_in_position(op); !h) {
+                    return h.error();
+                }
+                continue;
+            }
+            notes.not_in_position = true;
+        }
         if (!table->trigger) {
             ++notes.unlatched;
             notes.max_skew_s =
                 std::max(notes.max_skew_s, std::abs(seconds_between(event.value().t, table->t)));
         }
-        return Latched{sample, table->angle.deg(), id};
+        return Latched{sample, table->angle.deg(), id, table->in_position};
     }
 }
 
@@ -662,24 +704,41 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     // a latch request and its read-back, about 1 ms on the real clock) do not push the next
     // one later, so the window is the n spacings the dry run counts, not n × (spacing +
     // latch). A latch that overran its slot (a lost sample retried after latch_timeout) moves
-    // the rest of the window on: the next trigger comes one spacing after it, never at once.
+    // the rest of the window on: the next trigger comes one spacing after it.
+    if (!held_) {
+        if (auto h = hold_in_position(op); !h) {
+            return h;
+        }
+    }
+    const std::uint64_t reopened_before = link_reopenings();
     const auto step = to_duration(spacing);
     auto slot = clock_.now();
+    const auto window_start = slot;  // the window is timed from its first trigger
+    double max_latch_s = 0.0;
+    std::optional<bool> last_in_position;
     for (std::size_t k = 0; k < n; ++k) {
         if (k > 0) {
             if (auto w = wait_until(slot); !w) {
                 return w;
             }
         }
+        const auto latch_start = clock_.now();
+        const int retried_before = notes.retried;
         auto latched = latch_one(op, notes);
         if (!latched) {
             return latched.error();
         }
+        max_latch_s = std::max(max_latch_s, seconds_between(latch_start, clock_.now()));
         slot += step;
         if (const auto now = clock_.now(); now > slot) {
-            slot = now + step;
+            // A latch slower than the spacing (a 150 ms gateway's round trip) is followed by
+            // the next trigger at once: the window is timed from the triggers, not padded
+            // with a spacing after each late latch (issue 24.4). A retried sample still moves
+            // the rest of the window on by a spacing.
+            slot = notes.retried > retried_before ? now + step : now;
         }
         const Latched& l = latched.value();
+        last_in_position = l.in_position;
         if (k == 0) {
             first_trigger = l.trigger;
         }
@@ -689,8 +748,11 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
         t_sum += seconds_between(run_zero_, l.gyro.t);
     }
     // The table's state over the window: a fault or an e-stop makes the reading no reading
-    // (issue 16.3); one status read a reading.
-    if (const auto st = devices_.turntable->status()) {
+    // (issue 16.3); one status read a reading, unless the last latch's own reply carried the
+    // status (Modbus function 23: fault bits checked, in position): a round trip saved.
+    if (last_in_position && *last_in_position) {
+        // in position at the window's last trigger, no fault or e-stop
+    } else if (const auto st = devices_.turntable->status()) {
         if (st.value().fault || st.value().estop) {
             return make_error(
                 Errc::fault,
@@ -700,7 +762,7 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
                          : "a fault (code " + std::to_string(st.value().fault_code) + ")") +
                     " after reading " + std::to_string(s.reading + 1));
         }
-        notes.not_in_position = !st.value().in_position;
+        notes.not_in_position = notes.not_in_position || !st.value().in_position;
     } else {
         return located(op, st.error());
     }
@@ -712,6 +774,8 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     if (auto w = wait_until(slot); !w) {
         return w;
     }
+    flag_window(s, op, seconds_between(window_start, clock_.now()), max_latch_s, notes.retried,
+                link_reopenings() - reopened_before);
     const double nd = static_cast<double>(n);
     analysis::RawReading r;
     r.item = item_of(s.labels.item);
@@ -753,6 +817,8 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
 }
 
 Result<void> Runner::set_pointing(const engine::SetPointing& p, const engine::Op& op) {
+    held_ = false;
+    held_since_.reset();
     const auto current = devices_.turntable->pointing();
     if (current && current.value() == p.pointing) {
         return {};
