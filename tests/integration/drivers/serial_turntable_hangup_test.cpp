@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -91,6 +92,16 @@ class LineHangUp : public ::testing::Test {
 TEST_F(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
+    // The table at rest at 30° before the hang-up, as the runner has it before a reading: on
+    // a loaded machine the server's thread may take the move later than the clock's step.
+    for (int i = 0; i < 50; ++i) {
+        auto at = table_->position();
+        ASSERT_TRUE(at.ok()) << at.error().describe();
+        if (std::abs(at.value().angle.deg() - 30.0) < 1e-9) {
+            break;
+        }
+        clock_.sleep_for(100ms);
+    }
     hang_up_at_next_command();
     auto r = table_->request_latch(7);
     ASSERT_TRUE(r.ok()) << r.error().describe();
