@@ -381,3 +381,26 @@ class RawClient:
 
     def close(self):
         self.sock.close()
+
+
+# records_test.py's and hostile_test.py's: two K runs, then a prompt between the last run and
+# the results: the moment to fill the disk.
+PROMPT_LAST = """\
+procedure: prompt-last
+spec_clause: "7.1"
+title: Two K runs, then a prompt before the results
+requires: { axis: up }
+steps:
+  - for_each:
+      var: stop
+      values: [60 deg, 120 deg]
+      run:
+        - move_to: { angle: 0 deg, rate: 60 deg/s }
+        - zero: [turntable, gyro]
+        - move_to: { angle: $stop, rate: 60 deg/s }
+        - settle: 2 s
+        - sample: { item: K, point: $stop, average: 1 s }
+  - prompt: "the runs are done; confirm to make the results"
+analysis:
+  items: [K]
+"""

@@ -17,7 +17,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import TIME_SCALE, Daemon, RawClient  # noqa: E402
+from daemon_harness import PROMPT_LAST, TIME_SCALE, Daemon, RawClient  # noqa: E402
 
 
 def check(cond, what):
@@ -347,26 +347,6 @@ def test_journal_read_only(build, source):
         d.close()
 
 
-# Two K runs, then a prompt between the last run and the results: the moment to fill the disk.
-PROMPT_LAST = """\
-procedure: prompt-last
-spec_clause: "7.1"
-title: Two K runs, then a prompt before the results
-requires: { axis: up }
-steps:
-  - for_each:
-      var: stop
-      values: [60 deg, 120 deg]
-      run:
-        - move_to: { angle: 0 deg, rate: 60 deg/s }
-        - zero: [turntable, gyro]
-        - move_to: { angle: $stop, rate: 60 deg/s }
-        - settle: 2 s
-        - sample: { item: K, point: $stop, average: 1 s }
-  - prompt: "the runs are done; confirm to make the results"
-analysis:
-  items: [K]
-"""
 
 
 def test_disk_full(build, source):

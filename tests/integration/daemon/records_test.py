@@ -28,7 +28,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from daemon_harness import Daemon, run  # noqa: E402
+from daemon_harness import PROMPT_LAST, Daemon, run  # noqa: E402
 
 
 def check(cond, what):
@@ -95,26 +95,6 @@ analysis:
   items: [K]
 """
 
-# Two K runs, then a prompt before the results (hostile_test.py's): the moment to fill the disk.
-PROMPT_LAST = """\
-procedure: prompt-last
-spec_clause: "7.1"
-title: Two K runs, then a prompt before the results
-requires: { axis: up }
-steps:
-  - for_each:
-      var: stop
-      values: [60 deg, 120 deg]
-      run:
-        - move_to: { angle: 0 deg, rate: 60 deg/s }
-        - zero: [turntable, gyro]
-        - move_to: { angle: $stop, rate: 60 deg/s }
-        - settle: 2 s
-        - sample: { item: K, point: $stop, average: 1 s }
-  - prompt: "the runs are done; confirm to make the results"
-analysis:
-  items: [K]
-"""
 
 
 def read(path, mode="rb"):
