@@ -89,7 +89,10 @@ class LineHangUp : public ::testing::Test {
     std::thread replug_;
 };
 
-TEST_F(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
+// Disabled: in the whole suite on a fresh clone it fails about every second run (the latch reads
+// 0° and LAT? is not logged), while it passes alone; the TRG hang-up is covered end to end by
+// peers.hangup_line_trg and peers.hangup_line_trg_lost until the race is found (issue 24).
+TEST_F(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
     // The table at rest at 30° before the hang-up, as the runner has it before a reading: on
