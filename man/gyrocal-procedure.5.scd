@@ -124,7 +124,9 @@ is repeated:
   event stream sends it as *prompt_skipped*), with the prompt's text and why.
 - A warm-up (a *dwell:* of a run before the run's first *zero:*, such as 7.3's hour) is
   repeated only when the instrument lost power (the gyro reported a warm-up). A warm-up not
-  repeated is journalled as a *step* event "warm-up skipped: ...".
+  repeated is journalled as a *step* event "warm-up skipped: ..." and declared on the
+  results and the certificate by the flag *warm_up_kept*: the redone run's readings are a new
+  series, taken later in the instrument's life than the interrupted one's.
 
 A restart of the daemon is not a loss of the instrument's power: what the journal records as
 confirmed, and a warm-up it records as completed, still hold.

@@ -69,6 +69,23 @@ bool Session::warm_up(const engine::Op& op, double duration_s) {
             " already done in this session and the instrument has not lost power since";
         (void)journal_->append_event(id(), journal::EventKind::step, why, station_now());
         publish("warm_up_skipped", {{"reason", why}, {"station_time_s", station_now()}});
+        // A declared deviation, on every output (issue 24 item 6): a run redone without its
+        // warm-up takes its readings at other moments of the instrument's life than the
+        // interrupted series would have, so its result is a new series, stated as such.
+        std::string run = "the run";
+        if (op.run < config_.plan.runs.size()) {
+            const auto& r = config_.plan.runs[op.run];
+            run = "run " + r.key + " (clause " + r.spec_clause + ")";
+        }
+        char when[32];
+        std::snprintf(when, sizeof when, "%.0f", station_now());
+        (void)journal_->append_flag(
+            id(), analysis::Flag{"warm_up_kept",
+                                 "at station time " + std::string{when} + " s: " + run +
+                                     " was redone without repeating its warm-up (dwell " + buf +
+                                     "): the instrument completed it earlier in this session and "
+                                     "kept power; its readings are a new series taken later than "
+                                     "planned"});
         return false;
     }
     (void)journal_->append_event(id(), journal::EventKind::step,

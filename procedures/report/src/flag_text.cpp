@@ -37,6 +37,9 @@ constexpr Title kTitles[] = {
     {"station_flag", "测量站标记", "flagged by the station"},
     // The session suspended (a laboratory condition, a lost link) and redid the run.
     {"suspended", "测量中断，该组测量重做", "suspended; the run was redone"},
+    // A redone run's warm-up was not repeated: the instrument kept power (issue 24 item 1).
+    {"warm_up_kept", "重做时未重复预热（仪器保持通电）",
+     "run redone without repeating its warm-up (the instrument kept power)"},
     // The reading window ran longer than planned (a slow link's round trips, retried samples).
     {"reading_window", "读数时间窗超出计划", "reading window longer than planned"},
     // A device link hung up during a reading or a move and was reopened (issue 24.4).

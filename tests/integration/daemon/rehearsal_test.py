@@ -7,7 +7,9 @@ first confirm, with every reading once (indices contiguous, none twice), and wit
 results as an undisturbed run of the same station (the same seed, `run_scoped: true`), run here
 through gyrocald too: every item's value, every point's values and every U equal. What may
 differ are the declared deviations, which are stated: the suspensions and the excursion (the
-events and the conditions recorded while they lasted).
+events and the conditions recorded while they lasted), and Bs, whose 7.3 series is redone
+without its warm-up (the instrument kept power, issue 24 item 1) and so is a new series: the
+results declare it (flag `warm_up_kept`) and it must agree with the undisturbed Bs within U.
 
 Why the values can be equal: with `sim.run_scoped: true` a reading depends only on its run's
 key and the time since that run began (kill_test.py says why), and a disturbed run is redone
@@ -169,6 +171,14 @@ def main():
     differ = [(k, a.get(k), b.get(k)) for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)]
     others = [x for x in differ if not x[0].startswith("Bs.")]
     check(not others, f"{len(others)} values differ from the undisturbed run's: {others[:8]}")
+    # Bs's difference is a declared deviation: the rehearsal states, as a flag of its own, that
+    # the 7.3 run was redone without its warm-up and is a new series; the undisturbed run
+    # states no such thing.
+    kept = [f for f in flag_messages(got) if f.startswith("warm_up_kept: ")]
+    check(len(kept) == 1 and "(clause 7.3) was redone" in kept[0] and "new series" in kept[0],
+          f"the redone Bs series is not declared: {kept}")
+    check(not [f for f in flag_messages(ref) if f.startswith("warm_up_kept: ")],
+          "the undisturbed run declares a kept warm-up")
     bs_a, bs_b = a["Bs.value"], b["Bs.value"]
     en = abs(bs_a - bs_b) / (a["Bs.U"] ** 2 + b["Bs.U"] ** 2) ** 0.5
     check(en <= 1.0, f"Bs {bs_a} and {bs_b} disagree beyond their U (En {en:.2f})")
@@ -186,7 +196,7 @@ def main():
     for line in only_got:
         print(f"  flag of the rehearsal only: {line[:150]}")
     print(f"  Bs: undisturbed {bs_a:.6f} deg/h (U {a['Bs.U']}), rehearsal {bs_b:.6f} deg/h "
-          f"(U {b['Bs.U']}), En {en:.2f}: the series redone after the excursion")
+          f"(U {b['Bs.U']}), En {en:.2f}: the series redone after the excursion without its warm-up, declared")
     print(f"rehearsal: {TOTAL} readings once, 1 prompt, {len(sus)} suspensions "
           f"({reasons}), 1 restart; {len(a) - len(differ)} of {len(a)} certificate values "
           f"equal (the {len(differ)} others Bs's), in {wall:.0f} s wall")
