@@ -23,8 +23,11 @@ class Table:
     BOUNCE_SETTLED_S = 0.350
     BOUNCE_DEG = 1.0 / 3600  # 1 arcsec past the target, in the direction of the move
 
-    def __init__(self, max_rate, accel, bounce=False):
+    def __init__(self, max_rate, accel, bounce=False, latch=True):
         self.bounce = bounce
+        # latch=False: a controller without a position latch (PI GCS 2.0, Newport SMC100;
+        # tests/peers/VENDORS.md): do_latch is refused as not supported (3).
+        self.has_latch = latch
         self.lock = threading.RLock()
         self.max_rate = max_rate
         self.accel = accel
@@ -89,6 +92,16 @@ class Table:
                 r = tt - dt
                 x, vel = d - 0.5 * a * r * r, a * r
             return p0 + s * x, s * vel, True
+        if kind == "decel":
+            # A smooth halt (PI's HLT, the SMC100's ST): from velocity v0 down to rest at the
+            # acceleration limit, x = |v0| dt - a dt^2 / 2 until dt = |v0| / a.
+            _, t0, p0, v0 = self.seg
+            a = self.accel
+            s = 1.0 if v0 >= 0 else -1.0
+            td = abs(v0) / a
+            dt = min(max(t - t0, 0.0), td)
+            x = abs(v0) * dt - 0.5 * a * dt * dt
+            return p0 + s * x, s * (abs(v0) - a * dt), dt < td
         if kind == "spin":
             _, t0, p0, v = self.seg
             a = self.accel
@@ -186,6 +199,45 @@ class Table:
             self._freeze(now())
             return 0
 
+    def halt(self):
+        """Decelerate to rest at the acceleration limit (not cut short: the profile is
+        abandoned, arrived_ok goes false). Returns the time the table will be at rest."""
+        with self.lock:
+            t = now()
+            p, v, moving = self._state(t)
+            if not moving or v == 0.0:
+                self._freeze(t)
+                return t
+            self.arrived_ok = False
+            self.seg = ("decel", t, p, v)
+            return t + abs(v) / self.accel
+
+    def rest_position(self):
+        """The reported position where the current segment comes to rest (a move's end, a
+        halt's end, where the table stands); None while it spins."""
+        with self.lock:
+            kind = self.seg[0]
+            if kind == "move":
+                return self.seg[3] - self.zero_offset
+            if kind == "decel":
+                _, _, p0, v0 = self.seg
+                return p0 + math.copysign(v0 * v0 / (2 * self.accel), v0) - self.zero_offset
+            if kind == "rest":
+                return self.seg[2] - self.zero_offset
+            return None
+
+    def moving(self, t=None):
+        with self.lock:
+            return self._state(now() if t is None else t)[2]
+
+    def move_time(self):
+        """(start time, seconds) of the current move segment's profile; (None, 0) when the
+        table is not on a move segment."""
+        with self.lock:
+            if self.seg[0] != "move":
+                return None, 0.0
+            return self.seg[1], self._profile(self.seg)[5]
+
     def emergency_stop(self):
         with self.lock:
             self._freeze(now())
@@ -220,6 +272,8 @@ class Table:
 
     def do_latch(self, trig_id):
         with self.lock:
+            if not self.has_latch:
+                return 3
             pos, _, _, t = self.sample()
             self.latch = (trig_id, pos, t)
             return 0

@@ -53,6 +53,8 @@ import time
 from peer_common import T0, log
 from peer_gyro import CanGyro, SerialGyro
 from peer_physics import Gyro, Table
+from peer_pi_gcs2 import PiGcs2
+from peer_smc100 import Smc100
 from peer_turntable import LineTable, ModbusTable
 
 
@@ -139,26 +141,66 @@ def main():
                     help="CAN: the send buffer of a client's socket (default: the system's)")
     ap.add_argument("--no-trigger-ack", action="store_true",
                     help="serial gyro: answer a trigger (0x11) with its sample only, no 0x20 ack")
+    # Vendor controllers (tests/peers/VENDORS.md): the same table behind PI's GCS 2.0 or a
+    # Newport SMC100, beside the project's own protocols.
+    ap.add_argument("--turntable", choices=("pi-gcs2", "smc100"),
+                    help="also serve the table as a vendor's controller: pi-gcs2 (TCP and a "
+                         "pty) or smc100 (a pty); the table then has no latch")
+    ap.add_argument("--pi-port", type=int, default=0,
+                    help="pi-gcs2: TCP port on 127.0.0.1 (0: ephemeral; PI uses 50000)")
+    ap.add_argument("--pi-axis", default="1", help="pi-gcs2: the axis identifier (1)")
+    ap.add_argument("--vendor-travel-deg", type=float, default=3600.0, metavar="DEG",
+                    help="the travel limits +-DEG (PI TMN?/TMX?, SMC100 SL/SR)")
+    ap.add_argument("--vendor-drop-reply", type=int, default=0, metavar="N",
+                    help="vendor controller: the N-th reply is lost (the request executed)")
+    ap.add_argument("--vendor-latency-ms", type=float, default=0.0, metavar="N",
+                    help="vendor controller: each request executed and answered N ms late")
+    ap.add_argument("--vendor-garbage", type=int, default=0, metavar="N",
+                    help="vendor controller: N bytes of line noise before one reply")
+    ap.add_argument("--vendor-garbage-reply", type=int, default=1, metavar="K",
+                    help="with --vendor-garbage: before the K-th reply (1st)")
+    ap.add_argument("--vendor-following-error-at-move", type=int, default=0, metavar="N",
+                    help="vendor controller: the N-th move stops half way with the "
+                         "controller's following error (PI: servo off, error 1024; SMC100: "
+                         "positioner error 0020, state 3D)")
+    ap.add_argument("--vendor-hangup-on", metavar="CMD[:N]",
+                    help="vendor controller: execute the N-th request CMD (MOV, POS?, PA, "
+                         "TS, ...; 1st by default), then drop the link before its reply")
+    ap.add_argument("--vendor-hangup-down-s", type=float, default=1.0, metavar="S",
+                    help="how long the --vendor-hangup-on hang-up lasts (1 s)")
     ap.add_argument("--trace", action="store_true", help="log every frame received")
     args = ap.parse_args()
 
     os.makedirs(args.dir, exist_ok=True)
-    table = Table(args.max_rate, args.accel, args.in_position_bounce)
+    table = Table(args.max_rate, args.accel, args.in_position_bounce,
+                  latch=args.turntable is None)
     gyro = Gyro(table, args)
     mb = ModbusTable(table, args)
     line = LineTable(table, args, os.path.join(args.dir, "line"))
     sg = SerialGyro(gyro, args, os.path.join(args.dir, "serial_gyro"))
     can = CanGyro(gyro, args, os.path.join(args.dir, "can.sock"))
+    vendor = {}
+    stable = ["line", "serial_gyro"]
+    if args.turntable == "pi-gcs2":
+        pi = PiGcs2(table, args, os.path.join(args.dir, "pi_gcs2_pty"))
+        vendor = {"pi_gcs2": "127.0.0.1:%d" % pi.tcp.port, "pi_gcs2_port": pi.tcp.port,
+                  "pi_gcs2_pty": pi.pty.link}
+        stable.append("pi_gcs2_pty")
+    elif args.turntable == "smc100":
+        smc = Smc100(table, args, os.path.join(args.dir, "smc100"))
+        vendor = {"smc100": smc.pty.link}
+        stable.append("smc100")
 
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     print(json.dumps({"modbus_tcp": "127.0.0.1:%d" % mb.port, "modbus_port": mb.port,
                       "line": line.pty.link, "serial_gyro": sg.pty.link, "can": can.path,
-                      "pid": os.getpid(),
-                      # "line" and "serial_gyro" are symlinks, stable across hang-ups: each
-                      # hang-up closes the pty and removes the link until a new pty is ready.
-                      "stable_symlinks": ["line", "serial_gyro"],
+                      "pid": os.getpid(), **vendor,
+                      # "line", "serial_gyro" (and a vendor's pty) are symlinks, stable across
+                      # hang-ups: each hang-up closes the pty and removes the link until a new
+                      # pty is ready.
+                      "stable_symlinks": stable,
                       # The log's times are seconds since t0_monotonic (CLOCK_MONOTONIC, one
                       # clock for every process here) or, on the wall clock, since t0_unix.
                       "t0_monotonic": T0, "t0_unix": time.time() - (time.monotonic() - T0)}),
