@@ -30,3 +30,10 @@ add_test(NAME peers.self_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_self_test.py)
 set_tests_properties(peers.self_test PROPERTIES LABELS integration)
 gyrocal_test_timeout(120 peers.self_test)
+
+# The vendor controller peers (PI GCS 2.0, Newport SMC100; tests/peers/VENDORS.md), each
+# command, move and fault checked by clients of the self-test's own: about 25 s of wall time.
+add_test(NAME peers.vendor_self_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_vendor_self_test.py)
+set_tests_properties(peers.vendor_self_test PROPERTIES LABELS integration)
+gyrocal_test_timeout(120 peers.vendor_self_test)

@@ -55,7 +55,9 @@ IDN = "(c)2026 Physik Instrumente (PI) GmbH & Co. KG, C-863.12, 0126000001, 01.0
 STAGE = "M-060.DG"  # a PI rotation stage name as CST? gives it (the peer's choice)
 REF_PHYSICAL_DEG = 3.0  # the reference switch, in the table's physical angle
 REF_RATE = 10.0  # deg/s of the reference move (FRF)
-SINGLE = {0x05: "#5", 0x07: "#7", 0x18: "#24"}  # single-character commands, no LF
+# Single-character commands, acted on without LF, and the names PI's manuals give them.
+SINGLE = {0x05: "\x05", 0x07: "\x07", 0x18: "\x18"}
+SINGLE_NAME = {"\x05": "#5", "\x07": "#7", "\x18": "#24"}
 
 
 def fmt(x):
@@ -119,13 +121,13 @@ class PiGcs2:
     def request(self, end, text):
         """Execute one request and answer it; True when the link hung up after it."""
         self.faults.before_request()
-        word = text.split()[0].upper()
+        word = SINGLE_NAME.get(text) or text.split()[0].upper()
         with self.lock:
             self.requests += 1
             self.update()
             lines = self.handle(text)
         if self.args.trace:
-            log("pi_gcs2 %s rx %r -> %r" % (end.kind, text, lines))
+            log("pi_gcs2 %s rx %r -> %r" % (end.kind, SINGLE_NAME.get(text, text), lines))
         if self.faults.hangs_up_after(word):
             log("pi_gcs2: %r executed (its reply would be %r); hanging up" % (text, lines))
             end.hang_up(self.faults.hangup_down_s)
@@ -211,12 +213,13 @@ class PiGcs2:
         if ucmd == "ERR?":
             code, self.error = self.error, 0
             return ["%d" % code]
-        if ucmd == "#5":
+        # The text "#5" (two characters) is no command: an unknown one (error 2).
+        if cmd == "\x05":
             return ["%X" % (1 if self.moving() else 0)]
-        if ucmd == "#7":
+        if cmd == "\x07":
             # B0h while a reference move runs, B1h otherwise (MS249E).
             return bytes([0xB0 if self.referencing else 0xB1, 0x0A])
-        if ucmd == "#24" or ucmd == "STP":
+        if cmd == "\x18" or ucmd == "STP":
             return self.stop(smooth=False)
         if ucmd == "VER?":
             # A multi-line answer (the continuation convention); the lines are the peer's.
