@@ -120,7 +120,9 @@ class Smc100:
         if data is None:
             self.buf = b""
             return
-        self.buf += data
+        # XON (0x11) and XOFF (0x13) are the line's flow control, not command characters; a
+        # pty never overruns at these rates, so XOFF is not honoured (VENDORS.md).
+        self.buf += data.replace(b"\x11", b"").replace(b"\x13", b"")
         while b"\n" in self.buf:
             line, self.buf = self.buf.split(b"\n", 1)
             if time.monotonic() < self.booting_until:
