@@ -39,6 +39,7 @@ ERR_TEXT = {
     10: "Controller was stopped by command",
     15: "Invalid axis identifier",
     17: "Parameter out of range",
+    93: "This command is not allowed while the affected axis or its master is in motion.",
     1024: "Motion error: position error too large, servo is switched off automatically",
 }
 PI_CNTR_PARAM_SYNTAX = 1
@@ -49,6 +50,7 @@ PI_CNTR_VEL_OUT_OF_LIMITS = 8
 PI_CNTR_STOP = 10
 PI_CNTR_INVALID_AXIS_IDENTIFIER = 15
 PI_CNTR_PARAM_OUT_OF_RANGE = 17
+PI_CNTR_CMD_NOT_ALLOWED_WHILE_AXIS_IN_MOTION = 93
 PI_CNTR_MOTION_ERROR = 1024
 
 IDN = "(c)2026 Physik Instrumente (PI) GmbH & Co. KG, C-863.12, 0126000001, 01.02.03"
@@ -159,6 +161,8 @@ class PiGcs2:
             log("pi_gcs2: reference move done; position 0 at the switch")
 
     def set_error(self, code):
+        if self.args.trace:
+            log("pi_gcs2: error %d (%s)" % (code, ERR_TEXT.get(code, "?")))
         self.error = code
         return None  # no answer: errors are read with ERR? only
 
@@ -226,12 +230,15 @@ class PiGcs2:
             return [IDN, "FW_ARM: V01.02.03", "PIPeer: gyrocal tests/peers/peer_pi_gcs2.py"]
         if ucmd == "SAI?":
             return [self.axis]
+        if ucmd == "CSV?":
+            return ["2.0"]  # the GCS syntax version (Micro-Manager's qCSV reads a number)
         queries = {"POS?": lambda: fmt(self.position()),
                    "MOV?": lambda: fmt(self.target),
                    "ONT?": lambda: "1" if self.on_target() else "0",
                    "SVO?": lambda: "1" if self.servo else "0",
                    "FRF?": lambda: "1" if self.referenced else "0",
                    "VEL?": lambda: fmt(self.velocity),
+                   "ACC?": lambda: fmt(self.table.accel),
                    "TMN?": lambda: fmt(self.tmn),
                    "TMX?": lambda: fmt(self.tmx),
                    "CST?": lambda: STAGE}
@@ -248,13 +255,13 @@ class PiGcs2:
             if self.axes_of(a) is None:
                 return None
             return self.reference()
-        if ucmd in ("SVO", "MOV", "MVR", "VEL"):
+        if ucmd in ("SVO", "MOV", "MVR", "VEL", "ACC"):
             pairs = self.pairs(a)
             if pairs is None:
                 return None
             _, v = pairs[-1]
             return {"SVO": self.set_servo, "MOV": self.move_to, "MVR": self.move_by,
-                    "VEL": self.set_velocity}[ucmd](v)
+                    "VEL": self.set_velocity, "ACC": self.set_accel}[ucmd](v)
         return self.set_error(PI_CNTR_UNKNOWN_COMMAND)
 
     def set_servo(self, v):
@@ -274,6 +281,16 @@ class PiGcs2:
         if not 0.0 < v <= self.args.max_rate:
             return self.set_error(PI_CNTR_VEL_OUT_OF_LIMITS)
         self.velocity = v
+        return None
+
+    def set_accel(self, a):
+        """ACC: the acceleration (and deceleration: the table has one limit) of the next
+        moves; not while the axis moves, where the profile under way depends on it."""
+        if self.moving():
+            return self.set_error(PI_CNTR_CMD_NOT_ALLOWED_WHILE_AXIS_IN_MOTION)
+        if not 0.0 < a <= 1e6:
+            return self.set_error(PI_CNTR_PARAM_OUT_OF_RANGE)
+        self.table.accel = a
         return None
 
     def reference(self):

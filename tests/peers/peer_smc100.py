@@ -215,6 +215,8 @@ class Smc100:
         return "D"
 
     def error(self, code):
+        if self.args.trace:
+            log("smc100: error %s (%s)" % (code, TE_TEXT.get(code, "?")))
         self.te = code
         return None  # no reply: errors are read with TE
 

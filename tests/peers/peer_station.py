@@ -10,7 +10,11 @@ One process hosts a minimal device per documented protocol, all sharing one phys
   * the same turntable behind the ASCII line protocol on a pseudo-terminal;
   * a gyro DAQ behind the framed serial protocol on a pseudo-terminal (CRC-16/CCITT-FALSE);
   * the same gyro DAQ as CAN frames (struct can_frame, 16 bytes a datagram) on an
-    AF_UNIX SOCK_SEQPACKET socket path (the peer listens, a driver connects).
+    AF_UNIX SOCK_SEQPACKET socket path (the peer listens, a driver connects);
+  * with --turntable pi-gcs2 or smc100, the same table behind a vendor's controller, written
+    from the vendor's public documentation (tests/peers/VENDORS.md): PI's GCS 2.0 over TCP
+    and a pty (peer_pi_gcs2.py) or a Newport SMC100 on a pty (peer_smc100.py), with the
+    --vendor-* faults (peer_vendor.py); the table then has no latch.
 
 Where the documentation answers a protocol question (the status word, result codes, addresses and
 functions, STA's pointing by name, acknowledgements) the peer follows it as of the merge of

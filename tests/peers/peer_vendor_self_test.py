@@ -322,6 +322,22 @@ def pi_commands():
         check(c.err() == 2, "unknown command: not error 2")
         c.silent("#5")  # the two characters, not the control byte: unknown
         check(c.err() == 2, "the text #5 accepted")
+        check(c.ask("CSV?") == ["2.0"], "CSV?")
+        check(c.value("ACC? 1") == ACCEL, "ACC? not the table's limit")
+        c.silent("MOV 1 10")
+        c.silent("ACC 1 240")
+        check(c.err() == 93, "ACC during a move: not error 93")
+        c.wait_still(2.0)
+        c.silent("ACC 1 240")
+        check(c.value("ACC? 1") == 240.0 and c.err() == 0, "ACC not set")
+        # A 10 deg move back at 50 deg/s: 10 / 50 + 50 / 240 = 0.408 s (0.617 at 120).
+        t0 = time.monotonic()
+        c.silent("MOV 1 0")
+        c.wait_still(2.0)
+        t_acc = time.monotonic() - t0
+        want = move_time(10.0, 50.0, 240.0)
+        check(want - 0.01 <= t_acc <= want + 0.15 * SCALE, "MOV at ACC 240 took %.3f s, not "
+              "%.3f" % (t_acc, want))
         ver = c.ask("VER?")
         check(len(ver) == 3, "VER? not a 3-line answer: %r" % ver)
         check(c.ask("SAI?") == ["1"], "SAI?")
