@@ -212,6 +212,18 @@ class Table:
             self.seg = ("decel", t, p, v)
             return t + abs(v) / self.accel
 
+    def set_accel(self, accel):
+        """A new acceleration limit, at rest only (1 while moving). The segment that brought
+        the table to rest is replaced by a rest segment first: its positions are computed
+        with the limit, and a finished ramp recomputed with another would move the table."""
+        with self.lock:
+            t = now()
+            if self._state(t)[2]:
+                return 1
+            self._freeze(t)
+            self.accel = accel
+            return 0
+
     def rest_position(self):
         """The reported position where the current segment comes to rest (a move's end, a
         halt's end, where the table stands); None while it spins."""

@@ -286,11 +286,10 @@ class PiGcs2:
     def set_accel(self, a):
         """ACC: the acceleration (and deceleration: the table has one limit) of the next
         moves; not while the axis moves, where the profile under way depends on it."""
-        if self.moving():
-            return self.set_error(PI_CNTR_CMD_NOT_ALLOWED_WHILE_AXIS_IN_MOTION)
         if not 0.0 < a <= 1e6:
             return self.set_error(PI_CNTR_PARAM_OUT_OF_RANGE)
-        self.table.accel = a
+        if self.table.set_accel(a):
+            return self.set_error(PI_CNTR_CMD_NOT_ALLOWED_WHILE_AXIS_IN_MOTION)
         return None
 
     def reference(self):

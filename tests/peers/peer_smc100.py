@@ -286,7 +286,7 @@ class Smc100:
         if cmd == "VA":
             self.velocity = v
         elif cmd == "AC":
-            self.table.accel = v
+            self.table.set_accel(v)  # at rest here: MOVING and HOMING were refused above
         elif cmd == "SL":
             self.sl = v
         else:

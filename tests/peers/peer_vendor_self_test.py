@@ -548,9 +548,17 @@ def smc_commands():
         check(lo <= p1 - p2 <= hi, "ST ramp %.3f deg after TP, not %.3f..%.3f" % (
             p1 - p2, lo, hi))
         check(float(c.ask("1TH")) == p2, "TH not the stop point")
-        # AC changes the ramp: 240 deg/s^2 halves it.
+        # AC changes the profile: 10 deg at 50 deg/s takes 10 / 50 + 50 / 240 = 0.408 s at
+        # 240 deg/s^2 (0.617 s at 120).
         c.silent("1AC240")
         check(float(c.ask("1AC?")) == 240.0, "AC not set")
+        t0 = time.monotonic()
+        c.silent("1PR10")
+        c.wait_state(("33",), 2.0)
+        t_acc = time.monotonic() - t0
+        want = move_time(10.0, 50.0, 240.0)
+        check(want - 0.01 <= t_acc <= want + 0.15 * SCALE, "PR at AC 240 took %.3f s, not "
+              "%.3f" % (t_acc, want))
         c.silent("1AC120")
         # DISABLE and back.
         c.silent("1MM0")
