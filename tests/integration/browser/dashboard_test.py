@@ -391,12 +391,29 @@ def run_daemon(build, source, outdir):
         d.close()
 
 
+def run_er(build, source, outdir, driver=None):
+    """er_flow.py alone (its own daemon in virtual time): the points table, contrast, abort."""
+    sys.path.insert(0, os.path.join(source, "tests", "integration", "daemon"))
+    sys.path.insert(0, HERE)
+    from daemon_harness import Daemon
+    import er_flow
+    own = driver is None
+    driver = driver or browser()
+    try:
+        took = er_flow.run(build, source, Daemon, Api, driver, outdir, screenshot)
+        print(f"E and R session, contrast and abort: {took:.1f} s")
+    finally:
+        if own:
+            driver.quit()
+
+
 def main():
-    if len(sys.argv) != 5 or sys.argv[1] not in ("fake", "daemon"):
+    if len(sys.argv) != 5 or sys.argv[1] not in ("fake", "daemon", "er"):
         print(__doc__)
         return 2
     mode, build, source, outdir = sys.argv[1:]
-    (run_fake if mode == "fake" else run_daemon)(build, source, os.path.abspath(outdir))
+    run = {"fake": run_fake, "daemon": run_daemon, "er": run_er}[mode]
+    run(build, source, os.path.abspath(outdir))
     print(f"dashboard ({mode}): OK")
     return 0
 

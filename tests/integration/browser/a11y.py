@@ -1,0 +1,184 @@
+"""Keyboard and contrast checks for the dashboard (issue 25 item 7), shared by day_flow.py,
+phone_flow.py and dashboard_test.py.
+
+Keyboard: a control is reached with Tab from the page's top (so the order is the page's) and
+operated with Enter or Space; its focus ring (WCAG 2.4.7) is the focused element's computed
+outline or box-shadow, which must be drawn and differ from the same element unfocused.
+
+Contrast (WCAG 2.x, 1.4.3 AA): the page reports, for every visible element with text of its own,
+its computed colour, the background colours from it up to the first opaque one, its font size
+and weight; the ratio is computed here, with the relative-luminance formula of WCAG 2.x written
+out below, not by the page."""
+
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.keys import Keys
+
+
+def check(cond, what):
+    if not cond:
+        raise AssertionError(what)
+
+
+def active_id(driver):
+    return driver.execute_script("var a = document.activeElement; return a ? a.id : ''")
+
+
+RING_JS = """
+var e = document.querySelector(arguments[0]), s = getComputedStyle(e);
+return [s.outlineStyle, s.outlineWidth, s.outlineColor, s.boxShadow];"""
+
+
+def ring_drawn(ring):
+    """An outline of some width, or a box-shadow."""
+    outline = ring[0] != "none" and ring[1] not in ("0px", "")
+    return outline or ring[3] not in ("none", "")
+
+
+def selector(target):
+    """An element id, or a CSS selector (starting with '#', '.', '[' or holding a space)."""
+    return target if target[0] in "#.[" or " " in target else "#" + target
+
+
+def tab_to(driver, target, limit=250):
+    """Tab (forwards) from the page's top until `target` (an id or a selector) has the focus, as
+    a keyboard user would, and check its focus ring is drawn and differs from its unfocused look
+    (WCAG 2.4.7). Returns the ids went through."""
+    sel = selector(target)
+    # Focusing the body moves the sequential focus starting point to the page's top.
+    driver.execute_script("document.activeElement && document.activeElement.blur();"
+                          "document.body.tabIndex = -1; document.body.focus();"
+                          "document.body.removeAttribute('tabindex'); window.scrollTo(0, 0);")
+    unfocused = driver.execute_script(RING_JS, sel)
+    seen = []
+    for _ in range(limit):
+        ActionChains(driver).send_keys(Keys.TAB).perform()
+        now = active_id(driver)
+        seen.append(now)
+        if driver.execute_script("return document.activeElement.matches(arguments[0])", sel):
+            ring = driver.execute_script(RING_JS, sel)
+            check(ring_drawn(ring), f"{sel} has no visible focus ring: {ring}")
+            check(ring != unfocused, f"{sel} looks the same focused and not: {ring}")
+            return seen
+    raise AssertionError(f"{sel} not reached with Tab; went through {seen}")
+
+
+def press(driver, target, key="enter"):
+    """Tab to the control and operate it with Enter or Space."""
+    tab_to(driver, target)
+    ActionChains(driver).send_keys(Keys.SPACE if key == "space" else Keys.ENTER).perform()
+
+
+def type_into(driver, element_id, text):
+    tab_to(driver, element_id)
+    ActionChains(driver).send_keys(text).perform()
+
+
+def clear_field(driver, element_id):
+    """Select all and delete, by keyboard, in the focused field."""
+    tab_to(driver, element_id)
+    ActionChains(driver).key_down(Keys.CONTROL).send_keys("a").key_up(Keys.CONTROL) \
+        .send_keys(Keys.DELETE).perform()
+
+
+# ---- contrast ---------------------------------------------------------------------------------
+
+# Every element with a text node of its own that is rendered (a box, not visibility:hidden, not
+# inside a closed <details> or a hidden ancestor); SVG <text> by its fill. The colours are the
+# computed ones (rgb()/rgba() strings); the chain is the element's own background and its
+# ancestors' up to the first opaque one, innermost first, each with the element's opacity.
+# Disabled controls are left out: WCAG 1.4.3 exempts inactive user-interface components.
+CONTRAST_JS = """
+var out = [];
+function own(e) {
+  for (var n = e.firstChild; n; n = n.nextSibling)
+    if (n.nodeType === 3 && n.nodeValue.trim()) return n.nodeValue.trim();
+  return "";
+}
+function alpha(c) { var m = /rgba\\(.*,\\s*([\\d.]+)\\)/.exec(c); return m ? Number(m[1]) : 1; }
+var all = document.body.querySelectorAll("*");
+for (var i = 0; i < all.length; i++) {
+  var e = all[i], text = own(e);
+  if (!text || e.closest("script, style, option")) continue;
+  if (e.closest("[disabled]")) continue;
+  var r = e.getBoundingClientRect();
+  if (r.width === 0 || r.height === 0) continue;
+  var s = getComputedStyle(e);
+  if (s.visibility !== "visible") continue;
+  var svg = e instanceof SVGElement;
+  var chain = [], op = 1;
+  for (var a = e; a && a.nodeType === 1; a = a.parentElement) {
+    var st = getComputedStyle(a);
+    op *= Number(st.opacity);
+    if (a instanceof SVGElement) continue;
+    var bg = st.backgroundColor;
+    if (alpha(bg) > 0) chain.push(bg);
+    if (alpha(bg) >= 1) break;
+  }
+  out.push({id: e.id, tag: e.tagName.toLowerCase(), cls: String(e.className.baseVal !== undefined
+            ? e.className.baseVal : e.className), text: text.slice(0, 40),
+            color: svg ? s.fill : s.color, chain: chain, opacity: op,
+            size: parseFloat(s.fontSize), weight: Number(s.fontWeight) || 400});
+}
+return out;"""
+
+
+def parse_rgba(text):
+    """'rgb(1, 2, 3)' or 'rgba(1, 2, 3, 0.5)' → (r, g, b, a) with r, g, b in 0–255."""
+    inner = text[text.index("(") + 1:text.rindex(")")]
+    parts = [float(p) for p in inner.replace("/", ",").replace(" ", ",").split(",") if p]
+    return (parts[0], parts[1], parts[2], parts[3] if len(parts) > 3 else 1.0)
+
+
+def over(top, bottom):
+    """Source-over compositing of `top` (with alpha) on an opaque `bottom`."""
+    a = top[3]
+    return tuple(top[i] * a + bottom[i] * (1 - a) for i in range(3)) + (1.0,)
+
+
+def luminance(rgb):
+    """WCAG 2.x relative luminance: sRGB channels linearised, then 0.2126 R + 0.7152 G + 0.0722 B."""
+    def lin(c8):
+        c = c8 / 255.0
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+    r, g, b = (lin(c) for c in rgb[:3])
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b
+
+
+def ratio(fg, bg):
+    """(L1 + 0.05) / (L2 + 0.05), L1 the lighter."""
+    l1, l2 = sorted((luminance(fg), luminance(bg)), reverse=True)
+    return (l1 + 0.05) / (l2 + 0.05)
+
+
+def large(size_px, weight):
+    """WCAG's large text: 18 pt (24 px), or 14 pt (18.66 px) bold."""
+    return size_px >= 24 or (size_px >= 18.66 and weight >= 700)
+
+
+def contrast_failures(driver):
+    """Every visible text element below AA: [(ratio, needed, element)], and the count checked."""
+    failures = []
+    elements = driver.execute_script(CONTRAST_JS)
+    for e in elements:
+        # The effective background: the chain composited from the outermost (opaque) inwards;
+        # white where nothing is opaque (the canvas).
+        bg = (255.0, 255.0, 255.0, 1.0)
+        for c in reversed(e["chain"]):
+            bg = over(parse_rgba(c), bg)
+        fg = parse_rgba(e["color"])
+        fg = over((fg[0], fg[1], fg[2], fg[3] * e["opacity"]), bg)
+        need = 3.0 if large(e["size"], e["weight"]) else 4.5
+        got = ratio(fg, bg)
+        if got < need:
+            failures.append((round(got, 2), need, e))
+    return failures, len(elements)
+
+
+def check_contrast(driver, where):
+    failures, n = contrast_failures(driver)
+    check(n > 0, f"{where}: no text element found to check")
+    check(not failures, f"{where}: {len(failures)} of {n} text elements below WCAG AA: " +
+          "; ".join(f"{r} < {need} {e['tag']}#{e['id']}.{e['cls']} {e['text']!r} {e['color']} on "
+                    f"{e['chain']}" for r, need, e in failures[:12]))
+    print(f"contrast {where}: {n} text elements, all at WCAG AA")
+    return n
