@@ -39,27 +39,53 @@ def selector(target):
     return target if target[0] in "#.[" or " " in target else "#" + target
 
 
-def tab_to(driver, target, limit=250):
-    """Tab (forwards) from the page's top until `target` (an id or a selector) has the focus, as
-    a keyboard user would, and check its focus ring is drawn and differs from its unfocused look
-    (WCAG 2.4.7). Returns the ids went through."""
+# The focused element's id, whether it is the target, and whether the target comes after it in
+# the document (then Tab goes forwards to it, else Shift+Tab backwards): one round trip.
+WHERE_JS = """
+var a = document.activeElement, t = document.querySelector(arguments[0]);
+var after = !a || a === document.body || !t ||
+  !!(a.compareDocumentPosition(t) & Node.DOCUMENT_POSITION_FOLLOWING);
+return [a ? a.id : '', !!(a && t && a === t), after];"""
+
+
+def tab_to(driver, target, limit=250, from_top=False):
+    """Tab from where the focus is (or from the page's top) until `target` (an id or a
+    selector) has the focus, as a keyboard user would: forwards to a control further down,
+    Shift+Tab back to one above. Checks its focus ring is drawn and differs from its unfocused
+    look (WCAG 2.4.7). Returns the ids went through."""
     sel = selector(target)
-    # Focusing the body moves the sequential focus starting point to the page's top.
-    driver.execute_script("document.activeElement && document.activeElement.blur();"
-                          "document.body.tabIndex = -1; document.body.focus();"
-                          "document.body.removeAttribute('tabindex'); window.scrollTo(0, 0);")
-    unfocused = driver.execute_script(RING_JS, sel)
-    seen = []
-    for _ in range(limit):
+    at_body = driver.execute_script(
+        "return !document.activeElement || document.activeElement === document.body")
+    if from_top or at_body:
+        # Focusing the body moves the sequential focus starting point to the page's top (after
+        # a focused control is hidden, the point stays where it was, mid-page).
+        driver.execute_script("document.activeElement && document.activeElement.blur();"
+                              "document.body.tabIndex = -1; document.body.focus();"
+                              "document.body.removeAttribute('tabindex'); window.scrollTo(0, 0);")
+    now, there, after = driver.execute_script(WHERE_JS, sel)
+    if there:  # already focused: Tab away to see it unfocused, and Shift+Tab back
         ActionChains(driver).send_keys(Keys.TAB).perform()
-        now = active_id(driver)
-        seen.append(now)
-        if driver.execute_script("return document.activeElement.matches(arguments[0])", sel):
+        unfocused = driver.execute_script(RING_JS, sel)
+        ActionChains(driver).key_down(Keys.SHIFT).send_keys(Keys.TAB).key_up(Keys.SHIFT).perform()
+        now, there, after = driver.execute_script(WHERE_JS, sel)
+    else:
+        unfocused = driver.execute_script(RING_JS, sel)
+    seen = [now]
+    for _ in range(limit):
+        if there:
             ring = driver.execute_script(RING_JS, sel)
             check(ring_drawn(ring), f"{sel} has no visible focus ring: {ring}")
             check(ring != unfocused, f"{sel} looks the same focused and not: {ring}")
             return seen
-    raise AssertionError(f"{sel} not reached with Tab; went through {seen}")
+        if after:
+            ActionChains(driver).send_keys(Keys.TAB).perform()
+        else:
+            ActionChains(driver).key_down(Keys.SHIFT).send_keys(Keys.TAB).key_up(Keys.SHIFT) \
+                .perform()
+        now, there, _ = driver.execute_script(WHERE_JS, sel)
+        seen.append(now)
+    raise AssertionError(f"{sel} not reached with {'Tab' if after else 'Shift+Tab'}; went "
+                         f"through {seen}")
 
 
 def press(driver, target, key="enter"):

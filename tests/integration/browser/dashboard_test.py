@@ -23,6 +23,7 @@ import urllib.error
 import urllib.request
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
 SKIP = 77
 CHROMEDRIVER = "/usr/bin/chromedriver"
 PAGE_LIMIT_BYTES = 150 * 1000  # docs/console.md "The dashboard": under 150 kB (issue 25)
@@ -35,6 +36,8 @@ try:
 except ImportError as e:  # a machine without python3-selenium
     print(f"SKIP: selenium is not installed ({e}); apt-get install python3-selenium")
     sys.exit(SKIP)
+import a11y  # noqa: E402 (after the skip: it needs selenium)
+import day_flow  # noqa: E402
 
 
 def check(cond, what):
@@ -116,7 +119,7 @@ def screenshot(driver, width, path):
     """A full-page screenshot at `width` CSS px (mobile emulation below 600 px)."""
     driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
         "width": width, "height": 900, "deviceScaleFactor": 1, "mobile": width < 600})
-    time.sleep(0.5)  # let the layout and the plots settle at the new width
+    time.sleep(0.25)  # let the layout and the plots settle at the new width
     overflow = driver.execute_script(
         "return document.documentElement.scrollWidth - document.documentElement.clientWidth")
     check(overflow <= 0, f"{width} px: horizontal scroll of {overflow} px")
@@ -124,19 +127,20 @@ def screenshot(driver, width, path):
     driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
         "width": width, "height": min(height, 8000), "deviceScaleFactor": 1,
         "mobile": width < 600})
-    time.sleep(0.3)
+    time.sleep(0.15)
     driver.save_screenshot(path)
     driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
     print(f"screenshot {width} px: {path}")
 
 
 def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
-             live_step=None):
+             live_step=None, while_running=None):
     """The whole check, on a session that runs, reaches a prompt and goes on after it.
     at_prompt: the (E, Bs) readings the procedure takes before its prompt, which the plots
     must hold then, none missed nor doubled (a reconnection, raw.csv and the events overlap).
     live_step: the reason's start of the journal's `step` event of the run after the prompt,
-    which only the event stream can bring (show is read before it)."""
+    which only the event stream can bring (show is read before it).
+    while_running: what to do with the page while the session runs to its prompt."""
     api = Api(base, view)
     with urllib.request.urlopen(base + "/", timeout=10) as r:
         page = r.read()
@@ -162,6 +166,8 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
     wait(driver, 60, f"more than {n1} points",
          lambda d: points(d, "plot-e") + points(d, "plot-bs") > n1)
     print(f"progress rose from {p1} %, points from {n1}")
+    if while_running:
+        while_running()
 
     if fake:
         # A dropped stream is reconnected (back-off from 1 s) and the missed readings fetched.
@@ -187,7 +193,7 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
           f"prompt text {driver.find_element(By.ID, 'prompt-text').text!r} vs {pending}")
     check(not driver.find_elements(By.CSS_SELECTOR, "#prompt-text *"),
           "the prompt's text was inserted as HTML")
-    driver.find_element(By.ID, "confirm").click()
+    a11y.press(driver, "confirm")
     result = driver.find_element(By.ID, "confirm-result")
     wait(driver, 10, "Confirm refused", lambda d: result.get_attribute("data-outcome") == "refused")
     # The server's own words: what it answers the same request directly.
@@ -205,20 +211,11 @@ def exercise(driver, base, session, view, control, outdir, at_prompt, fake=None,
     screenshot(driver, 1280, shots[0])
     screenshot(driver, 360, shots[1])
 
-    # The control token, pasted in the page.
-    field = driver.find_element(By.ID, "token-input")
-    # Folded away while a token works (selenium's is_displayed() says yes inside a closed
-    # <details>, so ask the element).
-    if not driver.execute_script("return document.getElementById('token-box').open"):
-        driver.find_element(By.ID, "token-toggle").click()
-    field.send_keys(control)
-    driver.find_element(By.ID, "token-use").click()
-    wait(driver, 15, "the stream with the control token", lambda d: d.find_element(
-         By.ID, "conn").get_attribute("data-state") == "live" and d.execute_script(
-         "return sessionStorage.getItem('gyrocal.token')") == control)
+    # The control token, pasted in the page, by keyboard.
+    day_flow.use_token(driver, control)
     wait(driver, 15, "the prompt again", lambda d: d.find_element(By.ID, "prompt").is_displayed())
     p2 = progress(driver)
-    driver.find_element(By.ID, "confirm").click()
+    a11y.press(driver, "confirm", "space")
     wait(driver, 15, "the prompt gone", lambda d: not d.find_element(By.ID, "prompt").is_displayed())
     s = api.status(session)
     check(s["prompt"] is None or s["prompt"]["id"] != pending["id"],
@@ -295,7 +292,7 @@ def run_fake(build, source, outdir):
 
 # A session of tens of seconds at sim_speed SPEED: E runs, a Bs series, the prompt, E runs.
 # `gyrocal validate` plans it at 97 s of station time to the prompt; at SPEED 4, 24 s of real
-# time before the prompt and about 35 s after it (seven E runs: room to pause and resume).
+# time before the prompt and about 10 s after it (seven short E runs: room to pause and resume).
 DASHBOARD_PROCEDURE = """\
 procedure: dashboard
 spec_clause: "7.4"
@@ -324,14 +321,56 @@ steps:
   - prompt: "Check the instrument's display, then confirm"
   - for_each:
       var: stop
-      values: [150 deg, 180 deg, 210 deg, 240 deg, 270 deg, 300 deg, 330 deg]
+      values: [150 deg, 180 deg, 210 deg, 240 deg]
       run:
         - move_to: { angle: 0 deg, rate: 60 deg/s }
         - zero: [turntable, gyro]
         - move_to: { angle: $stop, rate: 60 deg/s }
         - settle: 2 s
         - sample: { item: E, point: $stop, average: 1 s }
-        - dwell: 10 s
+        - dwell: 3 s
+analysis:
+  items: [Bs]
+"""
+# The phone pass's session (issue 25: "a whole session at 360 px"): its prompt comes first, so
+# it waits there, at no station time, until the phone's page has been refused and has
+# confirmed; then about 40 s of station time (10 s at SPEED 4) to watch, pause and resume.
+PHONE_PROCEDURE = """\
+procedure: dashboard-phone
+spec_clause: "7.4"
+title: Dashboard test at 360 px - a prompt, then E readings and a Bs series
+requires: { axis: up }
+steps:
+  - prompt: "Mount the instrument upright, then confirm"
+  - for_each:
+      var: stop
+      values: [30 deg, 60 deg]
+      run:
+        - move_to: { angle: 0 deg, rate: 60 deg/s }
+        - zero: [turntable, gyro]
+        - move_to: { angle: $stop, rate: 60 deg/s }
+        - settle: 2 s
+        - sample: { item: E, point: $stop, average: 1 s }
+        - dwell: 3 s
+  - run:
+      - move_to: { angle: 0 deg, rate: 60 deg/s }
+      - zero: [turntable, gyro]
+      - sample: { item: Bs, average: 1 s }
+      - repeat:
+          count: 3
+          steps:
+            - dwell: 2 s
+            - sample: { item: Bs, average: 1 s }
+  - for_each:
+      var: stop
+      values: [90 deg, 120 deg]
+      run:
+        - move_to: { angle: 0 deg, rate: 60 deg/s }
+        - zero: [turntable, gyro]
+        - move_to: { angle: $stop, rate: 60 deg/s }
+        - settle: 2 s
+        - sample: { item: E, point: $stop, average: 1 s }
+        - dwell: 3 s
 analysis:
   items: [Bs]
 """
@@ -346,9 +385,11 @@ def run_daemon(build, source, outdir):
     import day_flow
     lab = os.path.join(source, "config", "laboratory.yaml")  # signatories Li Wei, Anna Schmidt
     d = Daemon(build, source, speed=SPEED,
-               extra_procedures={"test/dashboard.yaml": DASHBOARD_PROCEDURE},
+               extra_procedures={"test/dashboard.yaml": DASHBOARD_PROCEDURE,
+                                 "test/dashboard-phone.yaml": PHONE_PROCEDURE},
                extra_config=f"http: {{listen: '127.0.0.1:0'}}\nlaboratory: {lab}\n")
     driver = None
+    closed = False
     try:
         # 200 past sessions, by the journal's own API (seed_journal.cpp), before the daemon opens it.
         seed = os.path.join(build, "tests", "integration", "browser", "gyrocal_seed_journal")
@@ -379,16 +420,34 @@ def run_daemon(build, source, outdir):
         session = d.start_session("test/dashboard")
         # DASHBOARD_PROCEDURE: four E runs (one reading each), then one Bs run of 1 + 5
         # readings, before its prompt.
-        exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6))
+        t0 = time.time()
+        # The past sessions are searched while the session runs to its prompt.
+        shots = day_flow.Pass(driver, outdir, screenshot, False)
+        exercise(driver, base, session, tokens["view"], tokens["control"], outdir, (4, 6),
+                 while_running=lambda: day_flow.past_search(driver, session, shots, SEEDED, 1))
         day_flow.day(driver, Api(base, tokens["view"]), base, session, tokens, outdir,
                      screenshot, SEEDED)
+        t1 = time.time()
+        # The same day on a phone, from the first look to the amendment (issue 25).
+        phone_session = d.start_session("test/dashboard-phone")
+        api = Api(base, tokens["view"])
+        day_flow.phone_start(driver, api, base, phone_session, tokens, outdir, screenshot)
+        day_flow.day(driver, api, base, phone_session, tokens, outdir, screenshot, SEEDED,
+                     on_phone=True)
+        t2 = time.time()
+        print(f"desktop pass {t1 - t0:.1f} s, phone pass {t2 - t1:.1f} s")
         log = d.log_text(tail=None)
         check(tokens["view"] not in log and tokens["control"] not in log,
               "a token is in the daemon's log")
+        closed = True
+        d.close()
+        # The points' Eᵢ and Rᵢ and a real abort, on a daemon in virtual time (er_flow.py).
+        run_er(build, source, outdir, driver)
     finally:
         if driver:
             driver.quit()
-        d.close()
+        if not closed:
+            d.close()
 
 
 def run_er(build, source, outdir, driver=None):
