@@ -2,6 +2,7 @@
 
     dashboard_test.py fake   BUILD SOURCE OUTDIR   against fake_console.py (docs/console.md contract only)
     dashboard_test.py daemon BUILD SOURCE OUTDIR   against gyrocald's own HTTP front
+    dashboard_test.py er     BUILD SOURCE OUTDIR   er_flow.py alone (the daemon mode's last part)
 
 It checks what docs/console.md "The dashboard" promises: the token taken from #token=… and cleared from
 the address, the progress advancing (aria-valuenow rises between two looks), points plotted as
@@ -9,6 +10,9 @@ readings arrive, Confirm refused with a view token (the server's message shown, 
 still pending by the API) and answered with a control token (the prompt gone, the session going
 on), the page under 150 kB, no request to another origin, one column without horizontal scroll
 at 360 px; it writes screenshots at 360 px and 1280 px to OUTDIR and prints their paths.
+The daemon mode goes on with a day's work (issue 25) at 1280 px and again on a 360 px phone
+(day_flow.py), then the points' Eᵢ and Rᵢ and an abort (er_flow.py), all by keyboard with the
+focus rings and the contrast measured (a11y.py).
 Exit 77 (ctest: skipped) when the browser is missing, with why (scripts/test installs it).
 
 Every wait is bounded (WebDriverWait, urllib timeouts)."""
@@ -390,6 +394,11 @@ def run_daemon(build, source, outdir):
                extra_config=f"http: {{listen: '127.0.0.1:0'}}\nlaboratory: {lab}\n")
     driver = None
     closed = False
+    # This run's screenshots only (a state renamed or gone leaves no stale picture behind).
+    if os.path.isdir(outdir):
+        for f in os.listdir(outdir):
+            if f.endswith(".png"):
+                os.unlink(os.path.join(outdir, f))
     try:
         # 200 past sessions, by the journal's own API (seed_journal.cpp), before the daemon opens it.
         seed = os.path.join(build, "tests", "integration", "browser", "gyrocal_seed_journal")

@@ -179,6 +179,12 @@ def day(driver, api, base, session, tokens, outdir, screenshot, seeded, on_phone
     wait(driver, 5, "en", lambda d: d.execute_script("return document.documentElement.lang")
          == "en")
     p.phone(False)
+    # Nothing but the page's own origin was asked for, over the whole day.
+    names = driver.execute_script(
+        "return performance.getEntriesByType('resource').map(function (e) { return e.name; })")
+    others = [n for n in names if not n.startswith(base + "/")]
+    check(not others, f"{p.prefix}: requests to other origins: {others}")
+    print(f"{p.prefix}: {len(names)} requests, all to {base}")
     return issued
 
 
