@@ -168,17 +168,17 @@ def day(driver, api, base, session, tokens, outdir, screenshot, seeded, on_phone
     issued = issue_and_amend(driver, api, session, tokens, p, draft)
     past_open(driver, p, seeded)
 
-    # The page in Chinese, by its switch (Space), measured again; then back (Enter).
-    press(driver, "lang", "space")
-    wait(driver, 5, "zh", lambda d: d.execute_script("return document.documentElement.lang")
-         == "zh-CN")
-    check(driver.find_element(By.ID, "h-results").text == "校准结果（附录B）", "not in Chinese")
-    p.shots("zh")
-    a11y.check_contrast(driver, f"{p.prefix} past session, zh")
-    press(driver, "lang")
-    wait(driver, 5, "en", lambda d: d.execute_script("return document.documentElement.lang")
-         == "en")
-    p.phone(False)
+    if not on_phone:
+        # The page in Chinese, by its switch (Space), measured again; then back (Enter).
+        press(driver, "lang", "space")
+        wait(driver, 5, "zh", lambda d: d.execute_script("return document.documentElement.lang")
+             == "zh-CN")
+        check(driver.find_element(By.ID, "h-results").text == "校准结果（附录B）", "not in Chinese")
+        p.shots("zh")
+        a11y.check_contrast(driver, f"{p.prefix} past session, zh")
+        press(driver, "lang")
+        wait(driver, 5, "en", lambda d: d.execute_script("return document.documentElement.lang")
+             == "en")
     # Nothing but the page's own origin was asked for, over the whole day.
     names = driver.execute_script(
         "return performance.getEntriesByType('resource').map(function (e) { return e.name; })")
@@ -210,22 +210,19 @@ def issue_and_amend(driver, api, session, tokens, p, draft):
     p.shots("issued")
     print(f"{p.prefix}: issued as {issued}, the number shown before confirming")
 
-    # Issue again without an amendment: refused in plain words, in view on a phone.
-    # On a phone: the page brings the refusal into view itself.
-    p.phone(True)
-    try:
-        driver.execute_script("document.getElementById('issue').hidden = false")  # an old page's
-        press(driver, "issue")
-        out = driver.find_element(By.ID, "issue-result")
-        wait(driver, 15, "the refusal", lambda d: out.get_attribute("data-outcome") == "refused")
-        time.sleep(0.3)
-        seen, box = in_view(driver, "issue-result")
-        check(seen, f"the refusal is not in view at 360 px: top, bottom, viewport {box}")
+    # Issue again without an amendment: refused in plain words, brought into view by the page
+    # itself (on the phone pass at 360 px).
+    driver.execute_script("document.getElementById('issue').hidden = false")  # an old page's
+    press(driver, "issue")
+    out = driver.find_element(By.ID, "issue-result")
+    wait(driver, 15, "the refusal", lambda d: out.get_attribute("data-outcome") == "refused")
+    time.sleep(0.3)
+    seen, box = in_view(driver, "issue-result")
+    check(seen, f"the refusal is not in view: top, bottom, viewport {box}")
+    if p.on_phone:
         driver.save_screenshot(os.path.join(p.outdir, f"{p.prefix}-refused-360.png"))
         a11y.check_contrast(driver, f"{p.prefix} refused issue at 360 px, en")
-    finally:
-        p.phone(False)
-    print(f"{p.prefix}: second issue refused, in view at 360 px {box}: {out.text!r}")
+    print(f"{p.prefix}: second issue refused, in view {box}: {out.text!r}")
 
     # The amendment: replaces the first, with its reason.
     driver.execute_script("document.getElementById('issue').hidden = true")
@@ -369,6 +366,8 @@ def phone_start(driver, api, base, session, tokens, outdir, screenshot):
     wait(driver, 15, "the prompt", lambda d: d.find_element(By.ID, "prompt").is_displayed())
     pending = api.status(session)["prompt"]
     check(pending is not None, "the page shows a prompt the API does not")
+    # A live session: a control token would see the controls here, a view token does not.
+    check(not driver.find_element(By.ID, "controls").is_displayed(), "a view token sees controls")
     press(driver, "confirm", "space")
     out = driver.find_element(By.ID, "confirm-result")
     wait(driver, 10, "Confirm refused", lambda d: out.get_attribute("data-outcome") == "refused")
@@ -390,6 +389,7 @@ def phone_start(driver, api, base, session, tokens, outdir, screenshot):
     use_token(driver, tokens["control"])
     wait(driver, 15, "the prompt again", lambda d: d.find_element(By.ID, "prompt").is_displayed())
     p0, n0 = progress(driver), plotted(driver)
+    wait(driver, 15, "the controls", lambda d: d.find_element(By.ID, "controls").is_displayed())
     p.shots("prompt")
     press(driver, "confirm")
     wait(driver, 15, "the prompt gone", lambda d: not d.find_element(By.ID, "prompt")
