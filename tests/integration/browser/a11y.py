@@ -109,7 +109,8 @@ def clear_field(driver, element_id):
 # ---- contrast ---------------------------------------------------------------------------------
 
 # Every element with a text node of its own that is rendered (a box, not visibility:hidden, not
-# inside a closed <details> or a hidden ancestor); SVG <text> by its fill. The colours are the
+# inside a closed <details> or a hidden ancestor); SVG <text> by its fill; an empty field's
+# placeholder by its ::placeholder colour. The colours are the
 # computed ones (rgb()/rgba() strings); the chain is the element's own background and its
 # ancestors' up to the first opaque one, innermost first, each with the element's opacity.
 # Disabled controls are left out: WCAG 1.4.3 exempts inactive user-interface components.
@@ -140,9 +141,26 @@ for (var i = 0; i < all.length; i++) {
     if (alpha(bg) > 0) chain.push(bg);
     if (alpha(bg) >= 1) break;
   }
+  push(e, text, svg ? s.fill : s.color, chain, op, s);
+}
+// An empty field's placeholder is text too, in its ::placeholder colour.
+var fields = document.querySelectorAll("input[placeholder]");
+for (var j = 0; j < fields.length; j++) {
+  var f = fields[j], fr = f.getBoundingClientRect(), fs = getComputedStyle(f);
+  if (f.value || fr.width === 0 || fs.visibility !== "visible") continue;
+  var ch = [], o = 1;
+  for (var b = f; b && b.nodeType === 1; b = b.parentElement) {
+    var bs = getComputedStyle(b);
+    o *= Number(bs.opacity);
+    if (alpha(bs.backgroundColor) > 0) ch.push(bs.backgroundColor);
+    if (alpha(bs.backgroundColor) >= 1) break;
+  }
+  push(f, f.placeholder, getComputedStyle(f, "::placeholder").color, ch, o, fs);
+}
+function push(e, text, color, chain, op, s) {
   out.push({id: e.id, tag: e.tagName.toLowerCase(), cls: String(e.className.baseVal !== undefined
             ? e.className.baseVal : e.className), text: text.slice(0, 40),
-            color: svg ? s.fill : s.color, chain: chain, opacity: op,
+            color: color, chain: chain, opacity: op,
             size: parseFloat(s.fontSize), weight: Number(s.fontWeight) || 400});
 }
 return out;"""

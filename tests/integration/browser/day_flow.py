@@ -190,11 +190,21 @@ def day(driver, api, base, session, tokens, outdir, screenshot, seeded, on_phone
 
 def issue_and_amend(driver, api, session, tokens, p, draft):
     """The signatory's token: the number shown before confirming is the one issued; a second
-    Issue refused in view on a phone; an amendment replacing the first, with its reason."""
+    Issue refused in view; a correction replacing the first, with its reason (an amendment on
+    the desktop, a substitution on the phone)."""
     use_token(driver, tokens["issue"])
     wait(driver, 15, "Issue offered", lambda d: d.find_element(By.ID, "issue").is_displayed())
+    # Asked, then cancelled: nothing issued.
     press(driver, "issue")
-    wait(driver, 15, "the number shown", lambda d: d.find_element(By.ID, "issue-number").text)
+    wait(driver, 15, "the question", lambda d: d.find_element(By.ID, "issue-ask").is_displayed())
+    press(driver, "issue-no", "space")
+    wait(driver, 5, "the question gone", lambda d: not d.find_element(
+         By.ID, "issue-ask").is_displayed())
+    code, show = api.json("GET", f"/api/v1/sessions/{session}")
+    check(code == 200 and show["certificates"] == [], f"Cancel issued: {show['certificates']}")
+    press(driver, "issue")
+    wait(driver, 15, "the number shown", lambda d: d.find_element(By.ID, "issue-ask")
+         .is_displayed() and d.find_element(By.ID, "issue-number").text)
     shown = driver.find_element(By.ID, "issue-number").text
     p.shots("issue-ask")
     press(driver, "issue-yes")
@@ -227,6 +237,12 @@ def issue_and_amend(driver, api, session, tokens, p, draft):
     # The amendment: replaces the first, with its reason.
     driver.execute_script("document.getElementById('issue').hidden = true")
     press(driver, "amend-toggle")
+    kind = "substitution" if p.on_phone else "amendment"
+    if p.on_phone:  # the second of the two kinds, by ArrowDown in its field
+        tab_to(driver, "amend-kind")
+        ActionChains(driver).send_keys(Keys.ARROW_DOWN).perform()
+        check(driver.execute_script("return document.getElementById('amend-kind').value")
+              == kind, "the correction's kind did not take the key")
     type_into(driver, "amend-reason", "customer address corrected")
     press(driver, "amend-go", "space")
     wait(driver, 15, "the amendment's number", lambda d: d.find_element(
@@ -239,11 +255,11 @@ def issue_and_amend(driver, api, session, tokens, p, draft):
     code, show = api.json("GET", f"/api/v1/sessions/{session}")
     last = show["certificates"][-1]
     check((last["number"], last["replaces"], last["correction"], last["reason"]) ==
-          (amended, issued, "amendment", "customer address corrected"), f"amendment: {last}")
+          (amended, issued, kind, "customer address corrected"), f"{kind}: {last}")
     check(f"replaces {issued}" in driver.find_element(By.ID, "cert-status").text,
           "the page does not say what the amendment replaces")
     p.shots("amended")
-    print(f"{p.prefix}: amendment {amended} replaces {issued}")
+    print(f"{p.prefix}: {kind} {amended} replaces {issued}")
     return issued
 
 
