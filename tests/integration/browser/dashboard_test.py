@@ -82,8 +82,10 @@ def browser():
         print("SKIP: chromium or chromium-driver is not installed")
         sys.exit(SKIP)
     opts = webdriver.ChromeOptions()
+    # en-US: the page's default language, and the date field's month/day/year order that
+    # day_flow.py types into.
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1280,900", "--force-device-scale-factor=1"):
+              "--window-size=1280,900", "--force-device-scale-factor=1", "--lang=en-US"):
         opts.add_argument(a)
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
     driver.set_page_load_timeout(20)
@@ -296,7 +298,8 @@ def run_fake(build, source, outdir):
 
 # A session of tens of seconds at sim_speed SPEED: E runs, a Bs series, the prompt, E runs.
 # `gyrocal validate` plans it at 97 s of station time to the prompt; at SPEED 4, 24 s of real
-# time before the prompt and about 10 s after it (seven short E runs: room to pause and resume).
+# time before the prompt and 16 s after it (five short E runs: room to pause and resume on a
+# loaded machine).
 DASHBOARD_PROCEDURE = """\
 procedure: dashboard
 spec_clause: "7.4"
@@ -325,7 +328,7 @@ steps:
   - prompt: "Check the instrument's display, then confirm"
   - for_each:
       var: stop
-      values: [150 deg, 180 deg, 210 deg, 240 deg]
+      values: [150 deg, 180 deg, 210 deg, 240 deg, 270 deg]
       run:
         - move_to: { angle: 0 deg, rate: 60 deg/s }
         - zero: [turntable, gyro]
@@ -338,7 +341,8 @@ analysis:
 """
 # The phone pass's session (issue 25: "a whole session at 360 px"): its prompt comes first, so
 # it waits there, at no station time, until the phone's page has been refused and has
-# confirmed; then about 40 s of station time (10 s at SPEED 4) to watch, pause and resume.
+# confirmed; then 58 s of station time (`gyrocal validate`; 14 s at SPEED 4) to watch, pause
+# and resume.
 PHONE_PROCEDURE = """\
 procedure: dashboard-phone
 spec_clause: "7.4"
@@ -367,7 +371,7 @@ steps:
             - sample: { item: Bs, average: 1 s }
   - for_each:
       var: stop
-      values: [90 deg, 120 deg]
+      values: [90 deg, 120 deg, 150 deg]
       run:
         - move_to: { angle: 0 deg, rate: 60 deg/s }
         - zero: [turntable, gyro]
