@@ -88,6 +88,63 @@ def tab_to(driver, target, limit=250, from_top=False):
                          f"through {seen}")
 
 
+# The focused element, where it is in the page and its focus ring: [name, x, y, container, cx,
+# cy, ring] (ring as RING_JS gives it). Inside a scrolled list (the sessions, the past
+# sessions) x, y are the list's box in the page and cx, cy the element's place in the list's
+# content (Chrome scrolls a list to centre the control it focuses, so two looks at the view
+# would compare scroll positions, not places).
+STOP_JS = """
+var a = document.activeElement;
+if (!a || a === document.body) return null;
+var name = a.id || a.tagName.toLowerCase() + (a.dataset.session ? ':' + a.dataset.session : '');
+var r = a.getBoundingClientRect(), st = getComputedStyle(a);
+var ring = [st.outlineStyle, st.outlineWidth, st.outlineColor, st.boxShadow];
+for (var c = a.parentElement; c && c !== document.body; c = c.parentElement) {
+  var o = getComputedStyle(c).overflowY;
+  if ((o === "auto" || o === "scroll") && c.scrollHeight > c.clientHeight) {
+    var cr = c.getBoundingClientRect();
+    return [name, cr.left + scrollX, cr.top + scrollY, c.id,
+            r.left - cr.left + c.scrollLeft, r.top - cr.top + c.scrollTop, ring];
+  }
+}
+return [name, r.left + scrollX, r.top + scrollY, "", 0, 0, ring];"""
+
+
+def check_tab_order(driver, where, limit=200):
+    """Every tab stop from the page's top to its end, in one column (a phone): each shows a focus
+    ring, and each is below the one before or beside it on the same line, so the order of the
+    tab stops follows the page as it is read (issue 25 item 7). Returns the stops' names."""
+    driver.execute_script("document.activeElement && document.activeElement.blur();"
+                          "document.body.tabIndex = -1; document.body.focus();"
+                          "document.body.removeAttribute('tabindex'); window.scrollTo(0, 0);")
+    stops = []
+    for _ in range(limit):
+        ActionChains(driver).send_keys(Keys.TAB).perform()
+        stop = driver.execute_script(STOP_JS)
+        if stop is None or (stops and stop[0] == stops[0][0]):
+            break  # out of the page, or round to its first stop again
+        if stops and stop[0] == stops[-1][0]:
+            continue  # a date field's month, day and year are one element
+        check(ring_drawn(stop[6]), f"{where}: the tab stop {stop[0]} has no focus ring: {stop[6]}")
+        stops.append(stop)
+    else:
+        raise AssertionError(f"{where}: more than {limit} tab stops")
+    for before, after in zip(stops, stops[1:]):
+        # Below it (its top lower), or on the same line (tops within 8 px: a row's buttons of
+        # other heights) to its right; within one list, by their places in it.
+        inside = after[3] and after[3] == before[3]
+        (bx, by), (ax, ay) = (before[4:6], after[4:6]) if inside else (before[1:3], after[1:3])
+        below = ay > by + 1
+        beside = abs(ay - by) <= 8 and ax > bx
+        # Into a list and out of it, the list's box stands for its controls.
+        same_box = not inside and (after[3] or before[3]) and abs(ay - by) <= 1 and ax == bx
+        check(below or beside or same_box,
+              f"{where}: the tab stop {after[0]} at ({ax:.0f}, {ay:.0f}) comes after "
+              f"{before[0]} at ({bx:.0f}, {by:.0f}) but is above it")
+    print(f"{where}: {len(stops)} tab stops, in the page's reading order")
+    return [s[0] for s in stops]
+
+
 def press(driver, target, key="enter"):
     """Tab to the control and operate it with Enter or Space."""
     tab_to(driver, target)
@@ -180,7 +237,8 @@ def over(top, bottom):
 
 
 def luminance(rgb):
-    """WCAG 2.x relative luminance: sRGB channels linearised, then 0.2126 R + 0.7152 G + 0.0722 B."""
+    """WCAG 2.x relative luminance: the sRGB channels linearised, then
+    0.2126 R + 0.7152 G + 0.0722 B."""
     def lin(c8):
         c = c8 / 255.0
         return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4

@@ -147,6 +147,11 @@ def day(driver, api, base, session, tokens, outdir, screenshot, seeded, on_phone
     wait(driver, 15, "draft ready", lambda d: "draft" in d.find_element(By.ID, "cert-status").text)
     p.shots("finished-results")
     a11y.check_contrast(driver, f"{p.prefix} finished, en")
+    if on_phone:  # one column: the reading order is top to bottom
+        order = a11y.check_tab_order(driver, f"{p.prefix} finished")
+        check(order[:2] == ["lang", "token-toggle"] and "cert-pdf" in order and
+              order.index("cert-pdf") < order.index("f-serial"),
+              f"{p.prefix}: tab stops {order}")
 
     # The draft's PDF (Enter) and DCC (Space), downloaded through the page: the API's bytes.
     downloads = os.path.join(outdir, "downloads")
@@ -173,7 +178,8 @@ def day(driver, api, base, session, tokens, outdir, screenshot, seeded, on_phone
         press(driver, "lang", "space")
         wait(driver, 5, "zh", lambda d: d.execute_script("return document.documentElement.lang")
              == "zh-CN")
-        check(driver.find_element(By.ID, "h-results").text == "校准结果（附录B）", "not in Chinese")
+        check(driver.find_element(By.ID, "h-results").text == "校准结果（附录B）",
+              "not in Chinese")
         p.shots("zh")
         a11y.check_contrast(driver, f"{p.prefix} past session, zh")
         press(driver, "lang")
