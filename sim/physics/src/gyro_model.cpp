@@ -15,13 +15,16 @@ constexpr double kEarthRateDegH = 7.292115e-5 / kDeg * 3600.0;  // Ωe = 15.041 
 constexpr double kNoiseStepS = 0.01;
 constexpr double kMaxSubstepDeg = 1.0;
 
-// The flicker terms' correlation times, 0.25 s · 4^j (0.25 s to 18 h), and their common σ. A
+// The flicker terms' correlation times, 15.6 ms · 4^j (15.6 ms to 18.6 h), and their common σ. A
 // sum of one-sided Lorentzians 4σ²T/(1 + (2πfT)²) spaced by ln 4 in ln T is σ²/(f·ln 4); IEEE Std
 // 952 C.2's S_Ω(f) = B²/(2πf) is on the scale where white rate noise N² gives σ²(τ) = N²/τ, half
 // the one-sided PSD, so σ² = B²·ln 4/π. Its Allan floor, worked out from each term's closed form
-// σ²T²/τ²·(2τ/T − 3 + 4e^(−τ/T) − e^(−2τ/T)), is 0.663·B from τ = 10 s to 3000 s (0.664·B, IEEE).
+// σ²T²/τ²·(2τ/T − 3 + 4e^(−τ/T) − e^(−2τ/T)), is 0.664·B within 1 % from τ = 0.5 s to 3000 s
+// and 0.643·B at 0.16 s (IEEE's 0.664·B). The shortest term is 1.6 grid steps: issue 27's
+// records resolve N below a floor of B from a fraction of a second (terms from 0.25 s left the
+// floor 5 % low at 1.6 s, and the N line's fit, which takes the floor out, came out low).
 double flicker_tau_s(std::size_t j) {
-    return 0.25 * std::pow(4.0, static_cast<double>(j));
+    return 0.015625 * std::pow(4.0, static_cast<double>(j));
 }
 double flicker_sigma_deg_s(const GyroNoise& n) {
     return n.bias_instability_deg_h / 3600.0 * std::sqrt(std::log(4.0) / std::numbers::pi);

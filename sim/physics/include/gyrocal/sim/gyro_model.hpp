@@ -18,8 +18,9 @@
 //
 // sim.gyro.noise (issue 27 item 5) adds, on the same grid: the bias instability B as flicker
 // noise, a sum of Gauss–Markov terms with correlation times a factor 4 apart (Σ of Lorentzians
-// ≈ the 1/f PSD B²/(2πf) of IEEE Std 952 C.2 between them, gyro_model.cpp); the rate random walk K; and a
-// white angle error uniform over quantization_counts counts, drawn per grid point (Q = q/√12).
+// ≈ the 1/f PSD B²/(2πf) of IEEE Std 952 C.2 between them, gyro_model.cpp); the rate random walk K;
+// and a white angle error uniform over quantization_counts counts, drawn per grid point (Q =
+// q/√12).
 //
 // Noise (GM bias, ARW) lives on a fixed 10 ms grid, drawn from counter-based random streams,
 // so a reading at time t is the same however the model was queried before.
@@ -91,7 +92,7 @@ class GyroModel {
     double b_next_ = 0.0;  // at k_ + 1, drawn ahead for interpolation
     // The parts of b at k_ + 1 (b_next_ is their sum): the legacy GM, sim.gyro.noise's flicker
     // terms and its rate random walk, each °/s.
-    static constexpr std::size_t kFlickerTerms = 10;
+    static constexpr std::size_t kFlickerTerms = 12;
     double gm_next_ = 0.0;
     std::array<double, kFlickerTerms> flicker_next_{};
     std::array<double, kFlickerTerms> flicker_phi_{};    // e^(−dt/τⱼ), drawn once
