@@ -166,7 +166,16 @@ void fit_intercept(const Prepared& p, Line& line, const std::vector<double>& oth
         chi2 += p.weight[i] * r * r;
     }
     const double dof = static_cast<double>(line.last - line.first);
-    line.u_ln_c = std::sqrt(std::max(1.0, chi2 / dof) / sw);
+    // The octaves of one record share their data (σ(2τ) sums the same second differences'
+    // angles as σ(τ)), so the points of a stretch are far from independent: a realisation low
+    // at one τ is low at the next. The weighted mean of n such points is not better known than
+    // its best single point, whose u is 1/√weight (IEEE 952 C.2.2's EDF); without this floor a
+    // flicker floor's B came out 1.5 times its stated u from the truth over 30 simulated records.
+    double best_weight = 0.0;
+    for (std::size_t i = line.first; i <= line.last; ++i) {
+        best_weight = std::max(best_weight, p.weight[i]);
+    }
+    line.u_ln_c = std::max(std::sqrt(std::max(1.0, chi2 / dof) / sw), std::sqrt(1.0 / best_weight));
 }
 
 double line_variance(const Line& line, double ln_tau_h) {
