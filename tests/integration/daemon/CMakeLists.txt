@@ -39,7 +39,8 @@ gyrocal_test_timeout(60 daemon.cli_flow daemon.bad_requests daemon.suspenders da
 
 gyrocal_daemon_test(single_instance single_instance_test.py)
 
-# Issue 27 items 1 and 5: allan.yaml's 2 h static record in virtual time, killed mid-record.
+# Issue 27 items 1, 2, 4, 5: allan.yaml in virtual time, killed mid-record (N and B recovered, the
+# certificate's plot, the DCC), then a second station whose K the same record resolves.
 gyrocal_daemon_test(allan_static_record allan_test.py)
 gyrocal_test_timeout(300 daemon.allan_static_record)
 
