@@ -86,12 +86,12 @@ def check(cond, what):
         raise AssertionError(what)
 
 
-def noisy_station(noise):
+def noisy_station(build, source, noise):
     """A Daemon whose sim gyro has `noise` (sim.gyro.noise) and the nominal K."""
     # A whole 2 h record's static.csv (720 000 rows, 10 MB) rides in the results reply, over
     # the 8 MiB a client may leave unread by default (reply_queue_kib): raised here, and said in
     # the report (export should stream it or the default should hold allan.yaml's record).
-    d = Daemon(d_build, d_source, speed=0,
+    d = Daemon(build, source, speed=0,
                extra_config="clients: { reply_queue_kib: 24576, total_reply_kib: 32768 }\n")
     path = os.path.join(d.stations, "sim.yaml")
     with open(path) as f:
@@ -288,8 +288,8 @@ def check_dcc(source, xml, allan, keys):
     print("certificate.xml validates; its supplementary results equal results.json's")
 
 
-def run_a(started):
-    d = noisy_station(RUN_A)
+def run_a(build, source, started):
+    d = noisy_station(build, source, RUN_A)
     try:
         d.start()
         session = d.start_session("supplementary/allan")
@@ -318,13 +318,13 @@ def run_a(started):
         check_recovered(a, RUN_A, keys)
         allan = session_allan(d, session, a, keys)
         check_certificate(os.path.join(out, "certificate.pdf"), allan, keys)
-        check_dcc(d_source, os.path.join(out, "certificate.xml"), allan, keys)
+        check_dcc(source, os.path.join(out, "certificate.xml"), allan, keys)
     finally:
         d.close()
 
 
-def run_b(started):
-    d = noisy_station(RUN_B)
+def run_b(build, source, started):
+    d = noisy_station(build, source, RUN_B)
     try:
         d.start()
         session = d.start_session("supplementary/allan")
@@ -343,15 +343,12 @@ def run_b(started):
 
 
 def main():
-    global d_build, d_source
-    d_build, d_source = sys.argv[1], sys.argv[2]
+    build, source = sys.argv[1], sys.argv[2]
     started = time.time()
-    run_a(started)
-    run_b(started)
+    run_a(build, source, started)
+    run_b(build, source, started)
     print(f"{time.time() - started:.1f} s wall")
 
-
-d_build = d_source = None
 
 if __name__ == "__main__":
     main()
