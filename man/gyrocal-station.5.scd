@@ -156,8 +156,8 @@ came from the station or from Appendix A.
 		*noise* (issue 27) gives the terms the Allan deviation reads (IEEE Std 952 Annex C),
 		deterministic from *seed*, and replaces *arw_deg_rt_h* and the Gauss–Markov bias:
 		*arw_deg_sqrt_h* white rate noise N; *bias_instability_deg_h* flicker rate noise B
-		(ten Gauss–Markov terms 4× apart in correlation time, 0.25 s to 18 h, whose Allan
-		floor is 0.664·B); *rrw_deg_h_sqrt_h* rate random walk K; *quantization_counts* a
+		(twelve Gauss–Markov terms 4× apart in correlation time, 15.6 ms to 18.6 h, whose
+		Allan floor is 0.664·B within 1 % from 0.5 s to 3000 s); *rrw_deg_h_sqrt_h* rate random walk K; *quantization_counts* a
 		white angle error uniform over that many counts (Q = q/√12 counts).
 
 	*environment*
