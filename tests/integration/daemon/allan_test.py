@@ -40,13 +40,15 @@ What run A checks besides the coefficients:
 - the session's results.json carries the `allan` object `gyrocal allan static.csv` prints;
 - the certificate's supplementary page (item 4): pdftotext finds its heading, its plot's axis
   labels and the N and B values as results.json states them (three significant digits, as the
-  page writes them), and pdftoppm's rendering of the page has the plot's ink (frame, bars,
-  lines) inside its frame;
+  page writes them), and pdftoppm's rendering of the page has the plot's coloured ink: σ(τ)
+  with its bars, and the line of each resolved term and of no other;
 - the DCC validates against the PTB schema offline (xmllint with data/dcc's catalog) and carries
   N and B as supplementary results whose values equal results.json's.
+Run B checks its N and K, results.json, the certificate's page and the DCC the same way.
 
 usage: allan_test.py BUILD_DIR SOURCE_DIR"""
 
+import colorsys
 import json
 import math
 import os
@@ -240,10 +242,11 @@ def check_certificate(pdf, allan, keys):
         for figure in (page_number(v), page_number(u)):
             check(f" {figure} {UNITS[key]} " in text,
                   f"the Allan page has no {figure} {UNITS[key]} ({key}): {text}")
-    # The plot is drawn by cairo as vector paths: render the page and count its
-    # coloured ink. The rest of the certificate is black on white (page 1 has no such pixel);
-    # the plot draws σ(τ) and its bars blue, the N line red, the B line green
-    # (pdf_page_allan.cpp), so each colour's ink is that part of the plot.
+    # The plot is drawn by cairo as vector paths: render the page and count its coloured ink
+    # by hue (antialiasing blends a colour with the white, which keeps its hue). The rest of the
+    # certificate is black on white; the plot draws σ(τ) and its bars blue (0, 0.27, 0.60), the
+    # N line red (0.80, 0.20, 0.10), B green (0.10, 0.55, 0.20), K orange (0.90, 0.55, 0)
+    # (pdf_page_allan.cpp): hues 0.59, 0.02, 0.37, 0.10.
     out = tempfile.mkdtemp(prefix="allan-page-")
     run(["pdftoppm", "-f", str(page), "-l", str(page), "-r", "50", pdf,
          os.path.join(out, "p")], 60)
@@ -253,16 +256,21 @@ def check_certificate(pdf, allan, keys):
     header = re.match(rb"P6\s+(\d+)\s+(\d+)\s+255\s", raw)
     px = raw[header.end():]
     check(len(px) == 3 * int(header.group(1)) * int(header.group(2)), "pdftoppm's page is not RGB")
-    red = green = blue = 0
+    hues = {"σ(τ)": (0.56, 0.63), "arw_deg_sqrt_h": (0.0, 0.05),
+            "bias_instability_deg_h": (0.30, 0.45), "rrw_deg_h_sqrt_h": (0.07, 0.14)}
+    ink = dict.fromkeys(hues, 0)
     for i in range(0, len(px), 3):
-        r, g, b = px[i], px[i + 1], px[i + 2]
-        red += r > g + 60 and r > b + 60
-        green += g > r + 40 and g > b + 40
-        blue += b > r + 60 and b > g + 20
-    print(f"certificate page {page}: the heading, the axes, the values; the plot's ink: "
-          f"{blue} blue (σ(τ) and bars), {red} red (N line), {green} green (B line) pixels")
-    check(blue >= 50 and red >= 30 and green >= 30,
-          f"page {page} at 50 dpi has {blue} blue, {red} red, {green} green pixels: no plot")
+        h, sat, _ = colorsys.rgb_to_hsv(px[i] / 255, px[i + 1] / 255, px[i + 2] / 255)
+        if sat > 0.4:
+            for what, (lo, hi) in hues.items():
+                ink[what] += lo <= h <= hi
+    print(f"certificate page {page}: the heading, the axes, the values; the plot's ink at "
+          f"50 dpi: {ink} pixels")
+    check(ink["σ(τ)"] >= 50, f"page {page} has {ink['σ(τ)']} blue pixels: no σ(τ) plotted")
+    for key in keys:
+        check(ink[key] >= 30, f"page {page} has {ink[key]} pixels of {key}'s line: not drawn")
+    for key in set(hues) - set(keys) - {"σ(τ)"}:
+        check(ink[key] < 30, f"page {page} has {ink[key]} pixels of {key}'s line, not resolved")
 
 
 def check_dcc(source, xml, allan, keys):
@@ -337,7 +345,9 @@ def run_b(build, source, started):
         keys = ("arw_deg_sqrt_h", "rrw_deg_h_sqrt_h")
         print("run B (uninterrupted):")
         check_recovered(a, RUN_B, keys)
-        session_allan(d, session, a, keys)
+        allan = session_allan(d, session, a, keys)
+        check_certificate(os.path.join(out, "certificate.pdf"), allan, keys)
+        check_dcc(source, os.path.join(out, "certificate.xml"), allan, keys)
     finally:
         d.close()
 
