@@ -112,8 +112,32 @@ int export_command(const ExportArgs& a, const ClientOptions& options, std::ostre
     }
     // A static record's samples (issue 27 item 1) are raw data too: written whatever the state.
     std::filesystem::remove(dir / "static.csv", ec);
-    if (const Json s = results.value("static_csv", Json{}); s.is_string()) {
-        if (!write_atomically(dir / "static.csv", s.get<std::string>(), err)) {
+    if (results.value("static_rows", std::uint64_t{0}) > 0) {
+        // Asked for page by page (control::kStaticRowsPerReply rows a reply), so a long record
+        // never makes one reply larger than a client's queue.
+        std::string csv;
+        std::uint64_t from = 0;
+        for (;;) {
+            control::ResultsRequest page{a.session};
+            page.static_from = from;
+            Json part;
+            if (code = exchange(*connection, page, part, err); code != kExitOk) {
+                return code;
+            }
+            const Json text = part.value("static_csv", Json{});
+            if (!text.is_string()) {
+                err << "gyrocal: the results reply has no static_csv page from row " << from
+                    << "\n";
+                return kExitFailure;
+            }
+            csv += text.get<std::string>();
+            const Json next = part.value("static_next", Json{});
+            if (!next.is_number_unsigned() || next.get<std::uint64_t>() <= from) {
+                break;
+            }
+            from = next.get<std::uint64_t>();
+        }
+        if (!write_atomically(dir / "static.csv", csv, err)) {
             return kExitFailure;
         }
         out << "wrote " << (dir / "static.csv").string() << " (the static record's longest of "

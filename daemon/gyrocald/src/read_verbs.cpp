@@ -230,7 +230,8 @@ std::string show_verb(const journal::Journal& journal, const SessionRegistry& se
 }
 
 std::string results_verb(const journal::Journal& journal, const Json& id,
-                         const std::string& session) {
+                         const control::ResultsRequest& request) {
+    const std::string& session = request.session;
     if (!journal.session(session)) {
         return control::encode_error(id, ErrorCode::not_found, "no session '" + session + "'");
     }
@@ -257,7 +258,9 @@ std::string results_verb(const journal::Journal& journal, const Json& id,
     body["results"] = parsed;
     body["raw_csv"] = csv.str();
     // Issue 27 item 1: a session with a static record has its longest segment as static.csv
-    // (t_s,gyro_counts at a constant interval), for `gyrocal export`.
+    // (t_s,gyro_counts at a constant interval), for `gyrocal export`. A 2 h record at 100 Hz
+    // is 720,000 rows (~10 MB): sent in pages asked for by `static_from`, never whole, so no
+    // reply outgrows a client's queue and a plain results request stays small.
     auto chunks = journal.static_chunks(session);
     if (!chunks) {
         return control::encode_error(id, ErrorCode::internal, chunks.error().describe());
@@ -268,8 +271,17 @@ std::string results_verb(const journal::Journal& journal, const Json& id,
             return control::encode_error(id, ErrorCode::internal, segments.error().describe());
         }
         if (const auto longest = journal::longest_segment(segments.value())) {
-            body["static_csv"] = journal::static_csv(*longest);
+            const std::uint64_t rows = longest->counts.size();
+            body["static_rows"] = rows;
             body["static_segments"] = segments.value().size();
+            if (request.static_from) {
+                const std::uint64_t from = *request.static_from;
+                const std::uint64_t next = from + control::kStaticRowsPerReply;
+                body["static_csv"] =
+                    journal::static_csv(*longest, static_cast<std::size_t>(from),
+                                        static_cast<std::size_t>(control::kStaticRowsPerReply));
+                body["static_next"] = next < rows ? Json(next) : Json(nullptr);
+            }
         }
     }
     return control::encode_ok(id, body);

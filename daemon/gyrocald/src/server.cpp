@@ -353,7 +353,7 @@ std::string Server::dispatch(Client* c, const control::Request& request) {
             } else if constexpr (std::is_same_v<T, control::ShowRequest>) {
                 return show_verb(journal_, sessions_, id, r.session);
             } else if constexpr (std::is_same_v<T, control::ResultsRequest>) {
-                return results_verb(journal_, id, r.session);
+                return results_verb(journal_, id, r);
             } else if constexpr (std::is_same_v<T, control::CertificateRequest>) {
                 return certificate_verb(journal_, id, r);
             } else if constexpr (std::is_same_v<T, control::VerifyRequest>) {

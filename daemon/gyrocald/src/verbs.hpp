@@ -30,7 +30,7 @@ std::string show_verb(const journal::Journal& journal, const SessionRegistry& se
                       const control::Json& id, const std::string& session);
 // The results and the raw readings as CSV.
 std::string results_verb(const journal::Journal& journal, const control::Json& id,
-                         const std::string& session);
+                         const control::ResultsRequest& request);
 // The current issued certificate when there is one, else the draft (PDF, or DCC with xml).
 std::string certificate_verb(const journal::Journal& journal, const control::Json& id,
                              const control::CertificateRequest& r);

@@ -145,11 +145,13 @@ std::optional<StaticSegment> longest_segment(const std::vector<StaticSegment>& s
     return best ? std::optional{*best} : std::nullopt;
 }
 
-std::string static_csv(const StaticSegment& segment) {
-    std::string out = "t_s,gyro_counts\n";
-    out.reserve(out.size() + segment.counts.size() * 20);
+std::string static_csv(const StaticSegment& segment, std::size_t from, std::size_t count) {
+    const std::size_t n = segment.counts.size();
+    const std::size_t end = from >= n ? n : from + std::min(count, n - from);
+    std::string out = from == 0 ? "t_s,gyro_counts\n" : "";
+    out.reserve(out.size() + (end > from ? end - from : 0) * 20);
     char buf[64];
-    for (std::size_t i = 0; i < segment.counts.size(); ++i) {
+    for (std::size_t i = from; i < end; ++i) {
         // t_s from the index, never summed: the interval stays exactly constant.
         std::snprintf(buf, sizeof buf, "%.10g,%lld\n", static_cast<double>(i) / segment.rate_hz,
                       static_cast<long long>(segment.counts[i]));

@@ -291,6 +291,7 @@ constexpr std::array<const char*, 2> kCertificateFields{"session", "format"};
 constexpr std::array<const char*, 7> kIssueFields{"session",    "signatory", "operator", "replaces",
                                                   "correction", "reason",    "dry_run"};
 constexpr std::array<const char*, 1> kSessionFields{"session"};
+constexpr std::array<const char*, 2> kResultsFields{"session", "static_from"};
 constexpr std::array<const char*, 2> kControlFields{"session", "operator"};
 constexpr std::array<const char*, 3> kPauseFields{"session", "immediate", "operator"};
 constexpr std::array<const char*, 3> kConfirmFields{"session", "prompt_id", "operator"};
@@ -309,8 +310,9 @@ std::span<const char* const> fields_of(Verb verb) {
         case Verb::reanalyse:
             return kControlFields;
         case Verb::status:
-        case Verb::show:
         case Verb::results:
+            return kResultsFields;
+        case Verb::show:
         case Verb::subscribe:
         case Verb::verify:
             return kSessionFields;
@@ -426,8 +428,11 @@ Command read_command(Verb verb, FieldReader& in) {
         }
         case Verb::show:
             return ShowRequest{in.required_string("session")};
-        case Verb::results:
-            return ResultsRequest{in.required_string("session")};
+        case Verb::results: {
+            ResultsRequest r{in.required_string("session")};
+            r.static_from = in.optional_count("static_from", 0, std::uint64_t{1} << 40U);
+            return r;
+        }
         case Verb::certificate: {
             CertificateRequest c{in.required_string("session")};
             const auto format = in.optional_string("format").value_or("pdf");
@@ -636,6 +641,11 @@ std::string encode_request(const Request& request) {
             } else if constexpr (std::is_same_v<T, PreflightRequest>) {
                 out["station"] = command.station;
                 out["procedure"] = command.procedure;
+            } else if constexpr (std::is_same_v<T, ResultsRequest>) {
+                out["session"] = command.session;
+                if (command.static_from) {
+                    out["static_from"] = *command.static_from;
+                }
             } else if constexpr (std::is_same_v<T, CertificateRequest>) {
                 out["session"] = command.session;
                 if (command.xml) {

@@ -90,11 +90,10 @@ def check(cond, what):
 
 def noisy_station(build, source, noise):
     """A Daemon whose sim gyro has `noise` (sim.gyro.noise) and the nominal K."""
-    # A whole 2 h record's static.csv (720 000 rows, 10 MB) rides in the results reply, over
-    # the 8 MiB a client may leave unread by default (reply_queue_kib): raised here, and said in
-    # the report (export should stream it or the default should hold allan.yaml's record).
-    d = Daemon(build, source, speed=0,
-               extra_config="clients: { reply_queue_kib: 24576, total_reply_kib: 32768 }\n")
+    # A whole 2 h record's static.csv (720 000 rows, 10 MB) is more than the 8 MiB a client may
+    # leave unread by default (reply_queue_kib): `gyrocal export` asks for it in pages of
+    # 100 000 rows (the results verb's static_from), so the defaults hold here.
+    d = Daemon(build, source, speed=0)
     path = os.path.join(d.stations, "sim.yaml")
     with open(path) as f:
         text = f.read()

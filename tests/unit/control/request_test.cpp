@@ -149,6 +149,9 @@ TEST(DecodeRequest, ResumeAbortShowResultsCertificate) {
               "b");
     EXPECT_EQ(command_of<ShowRequest>(R"({"verb":"show","session":"c"})").session, "c");
     EXPECT_EQ(command_of<ResultsRequest>(R"({"verb":"results","session":"d"})").session, "d");
+    EXPECT_EQ(command_of<ResultsRequest>(R"({"verb":"results","session":"d","static_from":7})")
+                  .static_from,
+              7U);
     EXPECT_EQ(command_of<VerifyRequest>(R"({"verb":"verify","session":"v"})").session, "v");
     EXPECT_EQ(command_of<CertificateRequest>(R"({"verb":"certificate","session":"e"})").session,
               "e");
@@ -217,6 +220,7 @@ TEST(DecodeRequest, EncodeRequestRoundTripsEveryVerb) {
         ListRequest{"finished", "bench", "SN-7", "Acme", "2026-01-05", 50, 25},
         ShowRequest{"s"},
         ResultsRequest{"s"},
+        ResultsRequest{"s", 200000},
         CertificateRequest{"s", false},
         CertificateRequest{"s", true},
         SubscribeRequest{},

@@ -103,6 +103,12 @@ TEST(StaticSegments, JoinChunkByChunkAndTheLongestIsStaticCsv) {
     // t_s = i / 100 Hz from the segment's start.
     EXPECT_EQ(static_csv(*longest), "t_s,gyro_counts\n0,0\n0.01,0\n0.02,1\n0.03,2\n");
     EXPECT_FALSE(longest_segment(segments.value(), 1).has_value());
+    // Pages (the results verb's static_from): the header with row 0 only, so pages joined in
+    // order are the file; a page past the end is empty.
+    EXPECT_EQ(static_csv(*longest, 0, 3), "t_s,gyro_counts\n0,0\n0.01,0\n0.02,1\n");
+    EXPECT_EQ(static_csv(*longest, 3, 3), "0.03,2\n");
+    EXPECT_EQ(static_csv(*longest, 4, 3), "");
+    EXPECT_EQ(static_csv(*longest, 9, 3), "");
 }
 
 TEST(StaticSegments, AChunkThatDoesNotStartWhereTheLastEndedIsRefused) {

@@ -187,7 +187,10 @@ Result<std::vector<StaticSegment>> join_static_chunks(const std::vector<StaticCh
 std::optional<StaticSegment> longest_segment(const std::vector<StaticSegment>& segments,
                                              std::int64_t record = 0);
 // static.csv: `t_s,gyro_counts`, one line a sample, t_s = i / rate_hz from the segment's start.
-std::string static_csv(const StaticSegment& segment);
+// Rows [from, from + count) of it, the header line only with row 0, so pages concatenated in
+// order are the whole file.
+std::string static_csv(const StaticSegment& segment, std::size_t from = 0,
+                       std::size_t count = static_cast<std::size_t>(-1));
 
 struct SessionSummary {
     std::string id;

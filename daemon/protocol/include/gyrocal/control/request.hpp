@@ -157,8 +157,15 @@ struct ShowRequest {
 };
 struct ResultsRequest {
     std::string session;
+    // A static record's rows from this one (issue 27 item 1): the reply carries at most
+    // kStaticRowsPerReply of them as "static_csv" and "static_next" for the next page. Absent,
+    // the reply says only how many rows there are ("static_rows"), so results stay small.
+    std::optional<std::uint64_t> static_from = std::nullopt;
     bool operator==(const ResultsRequest&) const = default;
 };
+// About 2 MB of static.csv a reply at ~20 bytes a row (at most ~40: 4 MB), well inside a
+// client's default reply queue (clients.reply_queue_kib, 8 MiB).
+inline constexpr std::uint64_t kStaticRowsPerReply = 100'000;
 struct CertificateRequest {
     std::string session;
     bool xml = false;  // "format": "xml": the DCC instead of the PDF
