@@ -146,14 +146,18 @@ std::vector<std::string> StreamTurntable::split_lines(const std::vector<std::uin
 }
 
 Error StreamTurntable::coded_error(const Value& code, const std::string& text,
-                                   const std::string& request) {
+                                   const std::string& request, const std::string& reply) {
     const std::string key = value_key(code);
     const auto it = protocol_.errors.find(key);
     const Errc errc = it != protocol_.errors.end() ? it->second.errc : protocol_.default_errc;
-    std::string words = text;
-    if (words.empty() && it != protocol_.errors.end()) {
-        words = it->second.text;
+    const std::string meaning = it != protocol_.errors.end() ? it->second.text : std::string{};
+    // The controller's own answer first, when it gave one: what an operator looks up.
+    if (!reply.empty()) {
+        return make_error(errc,
+                          name() + ": controller refused '" + request + "': " + reply +
+                              (meaning.empty() || meaning == text ? "" : " (" + meaning + ")"));
     }
+    const std::string words = text.empty() ? meaning : text;
     return make_error(errc, name() + ": controller refused '" + request + "': error " + key +
                                 (words.empty() ? "" : " (" + words + ")"));
 }
@@ -255,7 +259,7 @@ Result<Values> StreamTurntable::exchange(std::string_view operation, const Step&
                         const auto code = e->find("error");
                         return traced(
                             coded_error(code != e->end() ? code->second : Value{std::string{"?"}},
-                                        text_of(*e, "text"), request));
+                                        text_of(*e, "text"), request, payload));
                     }
                 }
                 auto v = match_reply(*step.reply, payload);
@@ -314,7 +318,7 @@ Result<void> StreamTurntable::check_error(std::string_view operation, const std:
         return {};
     }
     update_stats([](DeviceStats& s) { ++s.errors; });
-    return coded_error(it->second, text_of(r.value(), "text"), request);
+    return coded_error(it->second, text_of(r.value(), "text"), request, {});
 }
 
 Result<Values> StreamTurntable::steps(std::string_view operation, const std::vector<Step>& list,

@@ -327,7 +327,8 @@ Result<ReplyPattern> compile_reply(std::string_view text) {
 
 namespace {
 
-// Parses one field at the front of `s`; returns the characters it took (0: no match).
+// Parses one field at the front of `s`; returns the characters it took (0: no match, except
+// for a rest field, which may be empty).
 std::size_t take_field(const Field& f, std::string_view s, char stop, Value& out) {
     std::string_view text = s;
     if (f.width > 0) {
@@ -338,7 +339,7 @@ std::size_t take_field(const Field& f, std::string_view s, char stop, Value& out
     }
     if (f.type == FieldType::rest) {
         out = std::string{s};
-        return s.size() == 0 ? 0 : s.size();
+        return s.size();
     }
     if (f.type == FieldType::word) {
         std::size_t n = 0;
@@ -429,6 +430,14 @@ std::optional<Values> match_reply(const ReplyPattern& p, std::string_view line) 
         if (const auto* lit = std::get_if<Literal>(&part)) {
             for (char c : lit->text) {
                 if (c == ' ') {
+                    // "ERR {error:d} {text:rest}" also matches "ERR 1": a rest field after
+                    // the blank may be empty.
+                    const bool rest_follows =
+                        &c == &lit->text.back() && k + 2 == p.parts.size() &&
+                        std::get<Field>(p.parts[k + 1]).type == FieldType::rest;
+                    if (at == line.size() && rest_follows) {
+                        continue;
+                    }
                     if (at >= line.size() || !is_space(line[at])) {
                         return std::nullopt;
                     }
@@ -452,7 +461,7 @@ std::optional<Values> match_reply(const ReplyPattern& p, std::string_view line) 
         }
         Value v;
         const std::size_t n = take_field(f, line.substr(at), stop, v);
-        if (n == 0) {
+        if (n == 0 && f.type != FieldType::rest) {
             return std::nullopt;
         }
         at += n;

@@ -8,10 +8,12 @@ gyrocal_add_test(serial_drivers_test LABEL integration
         serial_plugin_test.cpp
         serial_turntable_hangup_test.cpp
         serial_turntable_test.cpp
-    LIBS gyrocal::drivers_serial gyrocal::sim_servers)
+    LIBS gyrocal::drivers_serial gyrocal::drivers_stream gyrocal::sim_servers)
 target_include_directories(serial_drivers_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/sim)
+# The line-protocol cases run with the native driver and with stream-turntable on this file.
 target_compile_definitions(serial_drivers_test PRIVATE
-    GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}")
+    GYROCAL_PLUGIN_BUILD_DIR="${GYROCAL_PLUGIN_BUILD_DIR}"
+    GYROCAL_LINE_PROTOCOL_FILE="${PROJECT_SOURCE_DIR}/config/protocols/line-turntable.yaml")
 add_dependencies(serial_drivers_test gyrocal_plugin_serial)
 
 gyrocal_add_test(drivers_can_test LABEL integration

@@ -158,7 +158,8 @@ TEST_F(SerialGyroSequencing, ALossBeforeTheZerosBaselineSampleIsToldOnTheNextSam
 }
 
 // The driver decodes the wire's status byte into GyroSample::status: 0x04 is warm-up and 0x80 a
-// fault (docs/protocols.md "Protocols", serial sample frame byte 6), whatever the frame's kind bits.
+// fault (docs/protocols.md "Protocols", serial sample frame byte 6), whatever the frame's kind
+// bits.
 TEST_F(SerialGyroSequencing, DecodesTheWiresStatusIntoTheTypedStatus) {
     daq_.send_sample(1, 0x02);
     daq_.send_sample(2, 0x02 | 0x04);

@@ -17,6 +17,7 @@
 
 #include "gyrocal/drivers/serial/line_turntable.hpp"
 #include "gyrocal/sim/line_turntable_server.hpp"
+#include "line_variants.hpp"
 #include "quiet_params.hpp"
 
 namespace gyrocal::drivers::serial {
@@ -24,7 +25,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class LineHangUp : public ::testing::Test {
+class LineHangUp : public ::testing::TestWithParam<LineDriver> {
   protected:
     void SetUp() override {
         first_->start();
@@ -38,7 +39,7 @@ class LineHangUp : public ::testing::Test {
         p.link.poll_interval_ms = 10;
         p.latch = LatchMode::command;
         log_ = std::make_shared<spdlog::logger>("test", sink_);
-        table_ = std::make_unique<LineTurntable>("turntable", p, clock_, log_);
+        table_ = make_line_table(GetParam(), p, clock_, log_);
         ASSERT_TRUE(table_->connect().ok());
         ASSERT_TRUE(table_->activate().ok());
     }
@@ -85,14 +86,14 @@ class LineHangUp : public ::testing::Test {
     std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_ =
         std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
     std::shared_ptr<spdlog::logger> log_;
-    std::unique_ptr<LineTurntable> table_;
+    std::unique_ptr<Turntable> table_;
     std::thread replug_;
 };
 
 // Disabled: in the whole suite on a fresh clone it fails about every second run (the latch reads
 // 0° and LAT? is not logged), while it passes alone; the TRG hang-up is covered end to end by
 // peers.hangup_line_trg and peers.hangup_line_trg_lost until the race is found (issue 24).
-TEST_F(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
+TEST_P(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
     // The table at rest at 30° before the hang-up, as the runner has it before a reading: on
@@ -106,18 +107,18 @@ TEST_F(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
         clock_.sleep_for(100ms);
     }
     hang_up_at_next_command();
-    auto r = table_->request_latch(7);
+    auto r = table_->position_latch()->request_latch(7);
     ASSERT_TRUE(r.ok()) << r.error().describe();
     EXPECT_EQ(table_->stats().reconnects, 1U);
     EXPECT_EQ(table_->state(), DeviceState::active);
     EXPECT_TRUE(logged("LAT? shows latch 7: the TRG was executed, not sent again"));
-    auto p = table_->latched_position(7);
+    auto p = table_->position_latch()->latched_position(7);
     ASSERT_TRUE(p.ok()) << p.error().describe();
     EXPECT_NEAR(p.value().angle.deg(), 30.0, 1e-9);
     EXPECT_EQ(station_.table_latch()->trigger_id, 7U);
 }
 
-TEST_F(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
+TEST_P(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
     hang_up_at_next_command();
     auto r = table_->move_by(Angle::degrees(10.0), AngularRate::deg_per_s(60.0));
     ASSERT_TRUE(r.ok()) << r.error().describe();
@@ -128,6 +129,10 @@ TEST_F(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
     EXPECT_NEAR(station_.table().position_deg, 10.0, 1e-9);
     EXPECT_NEAR(station_.table().target_deg, 10.0, 1e-9);
 }
+
+INSTANTIATE_TEST_SUITE_P(Lines, LineHangUp,
+                         ::testing::Values(LineDriver::native, LineDriver::stream),
+                         line_driver_name);
 
 }  // namespace
 }  // namespace gyrocal::drivers::serial

@@ -117,7 +117,9 @@ class StreamTurntable final : public Turntable, public AxisPointer, public Posit
                          const Values& args);
     Result<void> check_error(std::string_view operation, const std::string& request);
     // The error a code stands for, with the controller's text.
-    Error coded_error(const Value& code, const std::string& text, const std::string& request);
+    // `reply`: the controller's error answer as received, empty for a queried code.
+    Error coded_error(const Value& code, const std::string& text, const std::string& request,
+                      const std::string& reply);
     // Errc::fault with the controller's words when `v` says the controller is in fault
     // (error, faults or a state meaning fault); nothing otherwise.
     std::optional<Error> fault_in(const Values& v, std::string_view operation);
