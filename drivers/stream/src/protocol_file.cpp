@@ -82,6 +82,9 @@ class Parser {
         if (auto v = r.integer("delay_ms", 0, 60'000)) {
             s.delay_ms = static_cast<int>(*v);
         }
+        if (auto w = r.word("until", kFlagWords)) {
+            s.until = parse_flag(*w);
+        }
         r.reject_unknown();
         return s;
     }
@@ -372,17 +375,29 @@ std::optional<ProtocolFile> parse_protocol(std::string_view text, const std::str
         if (ps.table(n, "states")) {
             for (const auto& kv : n) {
                 const std::string key = "states." + kv.first.Scalar();
-                std::vector<Flag> flags;
-                if (kv.second.IsSequence() && kv.second.size() <= kFlagWords.size()) {
-                    for (const auto& f : kv.second) {
+                ProtocolFile::State state;
+                YAML::Node list = kv.second;
+                if (kv.second.IsMap()) {
+                    YamlMapReader sr(kv.second, key, file, sink);
+                    if (auto t = sr.string("text")) {
+                        state.text = *t;
+                    }
+                    sr.skip("flags");
+                    sr.reject_unknown();
+                    list = kv.second["flags"];
+                }
+                if (list.IsSequence() && list.size() <= kFlagWords.size()) {
+                    for (const auto& f : list) {
                         if (auto fl = ps.flag(f, key)) {
-                            flags.push_back(*fl);
+                            state.flags.push_back(*fl);
                         }
                     }
-                } else if (!kv.second.IsScalar() || kv.second.Scalar() != "[]") {
-                    ps.at(kv.second, key, "expected a list of status flags ([ready, in_position])");
+                } else {
+                    ps.at(kv.second, key,
+                          "expected a list of status flags ([ready, in_position]) or {flags: "
+                          "[...], text: ...}");
                 }
-                p.states[kv.first.Scalar()] = std::move(flags);
+                p.states[kv.first.Scalar()] = std::move(state);
             }
         }
     }

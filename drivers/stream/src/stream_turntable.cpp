@@ -341,8 +341,54 @@ Result<Values> StreamTurntable::steps(std::string_view operation, const std::vec
         if (step.delay_ms > 0) {
             clock_.sleep_for(std::chrono::milliseconds(step.delay_ms));
         }
+        if (step.until) {
+            if (auto w = wait_for_flag(operation, step); !w) {
+                return w.error();
+            }
+        }
     }
     return merged;
+}
+
+Result<void> StreamTurntable::wait_for_flag(std::string_view operation, const Step& step) {
+    const auto deadline = clock_.now() + std::chrono::milliseconds(timeout_of(step));
+    while (true) {
+        auto s = do_status();
+        if (!s) {
+            return s.error();
+        }
+        const TableStatus& t = s.value();
+        const bool set = [&] {
+            switch (*step.until) {
+                case Flag::ready:
+                    return t.ready;
+                case Flag::moving:
+                    return t.moving;
+                case Flag::in_position:
+                    return t.in_position;
+                case Flag::fault:
+                    return t.fault;
+                case Flag::estop:
+                    return t.estop;
+                case Flag::remote:
+                    return t.remote;
+                case Flag::pointing_busy:
+                    return t.pointing_busy;
+            }
+            return false;
+        }();
+        if (set) {
+            return {};
+        }
+        if (clock_.now() >= deadline) {
+            return make_error(Errc::timeout, name() + ": " + std::string{operation} + ": '" +
+                                                 step.send.source +
+                                                 "' did not bring the table to " +
+                                                 "the state it waits for within " +
+                                                 std::to_string(timeout_of(step)) + " ms");
+        }
+        clock_.sleep_for(std::chrono::milliseconds(params_.poll_interval_ms));
+    }
 }
 
 Result<Values> StreamTurntable::run(std::string_view operation, const Values& args) {
@@ -537,11 +583,13 @@ std::optional<Error> StreamTurntable::fault_in(const Values& v, std::string_view
     if (const auto it = v.find("state"); it != v.end()) {
         const auto s = protocol_.states.find(value_key(it->second));
         if (s != protocol_.states.end()) {
-            for (Flag f : s->second) {
+            for (Flag f : s->second.flags) {
                 if (f == Flag::fault) {
+                    const std::string& text = s->second.text;
                     return make_error(Errc::fault, name() + ": " + std::string{operation} +
                                                        ": the controller is in state " +
-                                                       value_key(it->second));
+                                                       value_key(it->second) +
+                                                       (text.empty() ? "" : " (" + text + ")"));
                 }
             }
         }
@@ -629,8 +677,21 @@ Result<TableStatus> StreamTurntable::do_status() {
             return make_error(Errc::protocol, name() + ": status: state '" + value_key(it->second) +
                                                   "' is not in the protocol file's states");
         }
-        for (Flag f : st->second) {
+        for (Flag f : st->second.flags) {
             set(f);
+        }
+    }
+    // A field named after a flag (ONT?'s on-target, #5's moving mask) sets it when non-zero.
+    for (const auto& [word, flag] : std::initializer_list<std::pair<const char*, Flag>>{
+             {"ready", Flag::ready},
+             {"moving", Flag::moving},
+             {"in_position", Flag::in_position},
+             {"fault", Flag::fault},
+             {"estop", Flag::estop},
+             {"remote", Flag::remote},
+             {"pointing_busy", Flag::pointing_busy}}) {
+        if (const auto f = integer_of(v, word); f && *f != 0) {
+            set(flag);
         }
     }
     if (const auto code = integer_of(v, "fault_code")) {

@@ -25,6 +25,10 @@ inline constexpr std::size_t kMaxInitSteps = 16;      // steps of the init seque
 inline constexpr std::size_t kMaxTableEntries = 256;  // errors, states, bits of one file
 inline constexpr int kMaxTimeoutMs = 600'000;         // a reference move may take minutes
 
+// Status flags a state value or a bit sets.
+enum class Flag { ready, moving, in_position, fault, estop, remote, pointing_busy };
+std::optional<Flag> parse_flag(std::string_view word);
+
 // One request and its reply.
 struct Step {
     CommandTemplate send;
@@ -36,6 +40,9 @@ struct Step {
     // After the request (answered or not), ask the error query and fail on a code.
     bool check_error = false;
     int delay_ms = 0;  // wait after the step (station clock), e.g. a controller's settling
+    // After the step, poll the status operation (poll_interval_ms, station clock) until this
+    // flag is set, within the step's timeout: a reference move the controller answers at once.
+    std::optional<Flag> until;
     SourceLocation where;
 };
 
@@ -47,10 +54,6 @@ struct ErrorCode {
     Errc errc = Errc::protocol;
     std::string text;  // the controller's own words, from its manual
 };
-
-// Status flags a state value or a bit sets.
-enum class Flag { ready, moving, in_position, fault, estop, remote, pointing_busy };
-std::optional<Flag> parse_flag(std::string_view word);
 
 // The operation names a file may define (gyrocal-protocol(5) "OPERATIONS").
 const std::vector<std::string>& operation_names();
@@ -75,8 +78,12 @@ struct ProtocolFile {
     std::map<Flag, std::uint64_t> status_bits;
     // A `faults` field's bits (a positioner error word) and what each means.
     std::map<std::uint64_t, std::string> fault_bits;
-    // A `state` field's values and the flags each sets.
-    std::map<std::string, std::vector<Flag>, std::less<>> states;
+    // A `state` field's values, the flags each sets and its name in the manual.
+    struct State {
+        std::vector<Flag> flags;
+        std::string text;
+    };
+    std::map<std::string, State, std::less<>> states;
     std::vector<Step> init;
     std::map<std::string, Operation, std::less<>> operations;
 

@@ -116,6 +116,8 @@ class StreamTurntable final : public Turntable, public AxisPointer, public Posit
     Result<Values> steps(std::string_view operation, const std::vector<Step>& steps,
                          const Values& args);
     Result<void> check_error(std::string_view operation, const std::string& request);
+    // A step's `until`: status polled on the station clock until the flag is set.
+    Result<void> wait_for_flag(std::string_view operation, const Step& step);
     // The error a code stands for, with the controller's text.
     // `reply`: the controller's error answer as received, empty for a queried code.
     Error coded_error(const Value& code, const std::string& text, const std::string& request,
