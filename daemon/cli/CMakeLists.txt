@@ -12,6 +12,7 @@ add_library(gyrocal_cli
     src/key_command.cpp
     src/export_command.cpp
     src/preflight_command.cpp
+    src/probe_command.cpp
     src/query_commands.cpp
     src/run_command.cpp
     src/token_commands.cpp
@@ -24,7 +25,7 @@ target_include_directories(gyrocal_cli PUBLIC
 # PUBLIC: client_connection.hpp hands out the control protocol's types.
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
                             PRIVATE gyrocal::engine gyrocal::journal gyrocal::preflight gyrocal::outputs gyrocal::runner gyrocal::session
-                                    gyrocal::station
+                                    gyrocal::station gyrocal::drivers_stream
                                     spdlog::spdlog CLI11::CLI11 gyrocal_warnings)
 
 add_executable(gyrocal src/main.cpp)

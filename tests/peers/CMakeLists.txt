@@ -24,6 +24,18 @@ foreach(case ${GYROCAL_PEER_CASES})
     gyrocal_test_timeout(120 peers.${case})
 endforeach()
 
+# The line cases again with stream-turntable and config/protocols/line-turntable.yaml (issue
+# 28.2), each named <case>@stream: the faults and the TRG hang-up (a whole run, 3 + 3 + 16 s of
+# wall time). The other line cases pass with @stream too (`peer_test.py BUILD SOURCE
+# clean_line_can@stream ...`, docs/connecting.md); they are not repeated here for test time.
+foreach(case fault_table_pos_status fault_table_faulted hangup_line_trg)
+    add_test(NAME peers.${case}@stream
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_test.py
+                     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case}@stream)
+    set_tests_properties(peers.${case}@stream PROPERTIES LABELS integration)
+    gyrocal_test_timeout(120 peers.${case}@stream)
+endforeach()
+
 # The peer's own fault modes (issue 24), each checked by a client of the self-test's own (a pty
 # reader, a CAN socket, a Modbus TCP client), not gyrocal's drivers: about 35 s of wall time.
 add_test(NAME peers.self_test

@@ -76,6 +76,12 @@ class Failure(Exception):
     pass
 
 
+# A line case named "<case>@stream" runs the same case with stream-turntable and
+# config/protocols/line-turntable.yaml in place of the native serial-turntable (issue 28.2:
+# the protocol-file driver passes the line peer's scenarios the native driver passes).
+LINE_DRIVER = "serial-turntable"
+
+
 def check(cond, msg):
     if not cond:
         raise Failure(msg)
@@ -131,6 +137,10 @@ def station_yaml(workdir, peer, table, gyro, counter_bits):
                 "unit_id: 1, register_map: %s, response_timeout_ms: 500, latch: command }"
                 % (info["modbus_port"],
                    os.path.join(SOURCE, "config/protocols/turntable-modbus.yaml")))
+    elif LINE_DRIVER == "stream-turntable":
+        tdrv = ("{ type: stream-turntable, protocol: %s, device: %s, max_rate_deg_s: 300, "
+                "accel_deg_s2: 120, latch: command }"
+                % (os.path.join(SOURCE, "config/protocols/line-turntable.yaml"), info["line"]))
     else:
         tdrv = ("{ type: serial-turntable, device: %s, max_rate_deg_s: 300, accel_deg_s2: 120, "
                 "latch: command }" % info["line"])
@@ -559,7 +569,7 @@ def bounce_line_no_settle():
 
 
 def main():
-    global BUILD, SOURCE, GYROCAL
+    global BUILD, SOURCE, GYROCAL, LINE_DRIVER
     if len(sys.argv) < 4:
         sys.stderr.write(__doc__.split("\n\n")[1] + "\ncases: %s\n" % " ".join(CASES))
         return 2
@@ -568,11 +578,15 @@ def main():
     names = list(CASES) if sys.argv[3:] == ["all"] else sys.argv[3:]
     failed = 0
     for n in names:
+        if n.endswith("@stream"):
+            n = n[:-len("@stream")]
+            LINE_DRIVER = "stream-turntable"
         if n not in CASES:
             sys.stderr.write("unknown case %s\n" % n)
             return 2
         try:
-            print("PASS " + CASES[n](), flush=True)
+            driver = " (%s)" % LINE_DRIVER if LINE_DRIVER != "serial-turntable" else ""
+            print("PASS " + CASES[n]() + driver, flush=True)
         except Failure as e:
             failed += 1
             print("FAIL %s: %s" % (n, e), flush=True)

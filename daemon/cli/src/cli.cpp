@@ -147,6 +147,7 @@ class Definitions {
     AllanArgs allan_;
     RunArgs run_;
     DriversArgs drivers_;
+    ProbeArgs probe_;
     ValidateArgs validate_;
     PreflightArgs preflight_;
     StartArgs start_;
@@ -405,6 +406,24 @@ void Definitions::offline_commands() {
         });
     add_optional(*drivers, "--plugins", drivers_.plugins, "the driver plugins' directory")
         ->type_name("DIR");
+
+    CLI::App* probe = command(
+        "probe", "commission a protocol-file device: each operation once, every exchange printed",
+        "Opens DEVICE of the station file with its protocol file (stream-turntable) and runs "
+        "identify, init, status, position, a small move and back, and stop, printing what was "
+        "sent, what came back and how it parsed. Exit 1 names the first operation whose reply "
+        "did not parse, with the bytes. --raw is a line terminal.",
+        kOffline, [this](const ClientOptions&, std::ostream& out, std::ostream& err) {
+            return probe_command(probe_, out, err);
+        });
+    probe->add_option("STATION", probe_.station, "the station file")->required()->type_name("FILE");
+    probe->add_option("DEVICE", probe_.device, "the device's role in the station (turntable)")
+        ->required();
+    probe->add_flag("--raw", probe_.raw, "a line terminal: send lines typed, print the replies");
+    probe->add_option("--step-deg", probe_.step_deg, "the small move, there and back (1)")
+        ->check(CLI::Range(-10.0, 10.0));
+    probe->add_option("--rate-deg-s", probe_.rate_deg_s, "the move's rate (2)")
+        ->check(CLI::Range(0.001, 100.0));
 
     CLI::App* validate = command(
         "validate", "compile a procedure against a station: the plan, its time, every error",

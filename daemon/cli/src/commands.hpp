@@ -77,6 +77,17 @@ struct DriversArgs {
 };
 int drivers_command(const DriversArgs& a, std::ostream& out, std::ostream& err);
 
+// `gyrocal probe STATION DEVICE [--raw]` (issue 28.5): exit 0 when every operation answered
+// and parsed, 1 at the first that did not, 2 on a bad station or protocol file.
+struct ProbeArgs {
+    std::string station;
+    std::string device = "turntable";
+    bool raw = false;
+    double step_deg = 1.0;    // the small move, there and back
+    double rate_deg_s = 2.0;  // at this rate
+};
+int probe_command(const ProbeArgs& a, std::ostream& out, std::ostream& err);
+
 // `gyrocal validate --station S --procedure P [--json] [--plugins DIR]`: a dry run; exit 2 on
 // any error.
 struct ValidateArgs {

@@ -376,7 +376,9 @@ std::optional<ProtocolFile> parse_protocol(std::string_view text, const std::str
             for (const auto& kv : n) {
                 const std::string key = "states." + kv.first.Scalar();
                 ProtocolFile::State state;
-                YAML::Node list = kv.second;
+                // A new Node, not an assignment: yaml-cpp's operator= writes through to the
+                // node it refers to (a fuzz finding, tests/fuzz/corpus/protocol_file).
+                const YAML::Node list = kv.second.IsMap() ? kv.second["flags"] : kv.second;
                 if (kv.second.IsMap()) {
                     YamlMapReader sr(kv.second, key, file, sink);
                     if (auto t = sr.string("text")) {
@@ -384,9 +386,8 @@ std::optional<ProtocolFile> parse_protocol(std::string_view text, const std::str
                     }
                     sr.skip("flags");
                     sr.reject_unknown();
-                    list = kv.second["flags"];
                 }
-                if (list.IsSequence() && list.size() <= kFlagWords.size()) {
+                if (list.IsDefined() && list.IsSequence() && list.size() <= kFlagWords.size()) {
                     for (const auto& f : list) {
                         if (auto fl = ps.flag(f, key)) {
                             state.flags.push_back(*fl);
