@@ -94,7 +94,10 @@ operations:
   target: {send: "1TH", reply: "1TH{target:f}"}
   stop: {send: "1ST"}
   clear_fault: {send: "1MM1", check_error: true}
-# A home search (OR) to reach READY; a controller already READY refuses it (error K), which is
-# not asked for, and the wait ends at once.
+# A home search (OR) to reach READY. A controller already READY refuses it and memorises
+# error K: TE reads (and so clears) it, not to fail the next command's check, and the wait for
+# READY ends at once. The file has no zero: the table's zero is kept by the driver as an
+# offset (the SMC100 sets its zero by the home search).
 init:
-  - {send: "1OR", until: ready, timeout_ms: 120000}
+  - {send: "1OR"}
+  - {send: "1TE", reply: "1TE{_:1s}", until: ready, timeout_ms: 120000}

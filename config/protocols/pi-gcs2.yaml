@@ -13,8 +13,11 @@
 #    micro-manager, DeviceAdapters/PI_GCS_2), whose PIControllerErrors.h lists the GCS error
 #    codes and their texts, quoted below as PI words them.
 # GCS answers a set command (MOV, MVR, SVO, VEL, HLT) with nothing: an error is read with
-# ERR?, which also clears it; `check_error` steps ask it after the command. #7's answer is a
-# byte outside ASCII, so readiness is read from SVO? (servo on) instead; #5 gives motion.
+# ERR?, which also clears it; `check_error` steps ask it after the command. PIPython appends
+# LF only to commands longer than one character: #5 and #24 go out as the single byte
+# (`terminator: ""`). #7's answer is a byte outside ASCII (0xB1), so readiness is read from
+# SVO? (servo on) instead; #5 gives motion. The file has no zero: GCS sets the zero by a
+# reference move, and the table's zero is kept by the driver as an offset.
 #
 # The controller has no position latch: a reading's position is taken after the trigger, at
 # rest (docs/connecting.md "Controllers without a latch").
@@ -42,14 +45,17 @@ errors:
   10: {errc: invalid_state, text: Controller was stopped by command}
   15: {errc: invalid_argument, text: Invalid axis identifier}
   17: {errc: invalid_argument, text: Parameter out of range}
+  # The controller's code is 1024 (PI_CNTR_MOTION_ERROR); PI's DLL reports it as -1024.
+  1024: {errc: fault, text: "Motion error: position error too large, servo is switched off automatically"}
   -1024: {errc: fault, text: "Motion error: position error too large, servo is switched off automatically"}
+  93: {errc: invalid_state, text: This command is not allowed while the affected axis or its master is in motion}
 default_errc: fault
 operations:
   identify: {send: "*IDN?", reply: "{model:rest}"}
   # Motion from #5, on target from ONT?, servo (ready) from SVO?, and the error, which also
   # turns a following error mid-move (-1024) into a fault with PI's text.
   status:
-    - {send: "\x05", reply: "{moving:x}"}
+    - {send: "\x05", terminator: "", reply: "{moving:x}"}
     - {send: "ONT? 1", reply: "1={in_position:d}"}
     - {send: "SVO? 1", reply: "1={ready:d}"}
     - {send: "ERR?", reply: "{error:d}"}
@@ -68,13 +74,13 @@ operations:
     - {send: "HLT 1"}
     - {send: "ERR?", reply: "{_:d}"}
   emergency_stop:
-    - {send: "\x18"}
+    - {send: "\x18", terminator: ""}
     - {send: "ERR?", reply: "{_:d}"}
   # After a motion error the servo is off: the error is read (cleared) and the servo switched on.
   clear_fault:
     - {send: "ERR?", reply: "{_:d}"}
     - {send: "SVO 1 1", check_error: true}
-# Servo on, then a reference move (FRF), waited for on target.
+# Servo on, then a reference move (FRF), waited for until #5 says the axis is at rest.
 init:
   - {send: "SVO 1 1", check_error: true}
-  - {send: "FRF 1", check_error: true, until: in_position, timeout_ms: 120000}
+  - {send: "FRF 1", check_error: true, until: at_rest, timeout_ms: 120000}

@@ -82,8 +82,18 @@ class Parser {
         if (auto v = r.integer("delay_ms", 0, 60'000)) {
             s.delay_ms = static_cast<int>(*v);
         }
-        if (auto w = r.word("until", kFlagWords)) {
-            s.until = parse_flag(*w);
+        std::vector<std::string> until_words = kFlagWords;
+        until_words.emplace_back("at_rest");
+        if (auto w = r.word("until", until_words)) {
+            s.until_at_rest = *w == "at_rest";
+            s.until = s.until_at_rest ? std::nullopt : parse_flag(*w);
+        }
+        if (auto t = r.string("terminator")) {
+            if (t->size() > 4) {
+                r.error("terminator", "a step's terminator has 0 to 4 bytes");
+            } else {
+                s.out_terminator = *t;
+            }
         }
         r.reject_unknown();
         return s;

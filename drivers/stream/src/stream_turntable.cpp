@@ -176,8 +176,8 @@ Result<Values> StreamTurntable::exchange(std::string_view operation, const Step&
     }
     update_stats([](DeviceStats& s) { ++s.requests; });
     hung_up_after_send_ = false;
-    const std::string framed =
-        append_checksum(protocol_.checksum, request) + protocol_.out_terminator;
+    const std::string framed = append_checksum(protocol_.checksum, request) +
+                               step.out_terminator.value_or(protocol_.out_terminator);
     const int timeout_ms = timeout_of(step);
     const int retries = params_.retries.value_or(protocol_.retries);
     Exchange trace{std::string{operation}, framed, {}, std::nullopt, "ok"};
@@ -341,7 +341,7 @@ Result<Values> StreamTurntable::steps(std::string_view operation, const std::vec
         if (step.delay_ms > 0) {
             clock_.sleep_for(std::chrono::milliseconds(step.delay_ms));
         }
-        if (step.until) {
+        if (step.until || step.until_at_rest) {
             if (auto w = wait_for_flag(operation, step); !w) {
                 return w.error();
             }
@@ -359,6 +359,9 @@ Result<void> StreamTurntable::wait_for_flag(std::string_view operation, const St
         }
         const TableStatus& t = s.value();
         const bool set = [&] {
+            if (step.until_at_rest) {
+                return !t.moving && !t.pointing_busy;
+            }
             switch (*step.until) {
                 case Flag::ready:
                     return t.ready;
@@ -471,11 +474,22 @@ Result<void> StreamTurntable::do_activate() {
 }
 
 Result<void> StreamTurntable::do_zero() {
-    return simple("zero", {});
+    if (protocol_.find("zero") != nullptr) {
+        return simple("zero", {});
+    }
+    // No zero command (PI GCS, SMC100): the table's zero is kept here, as an offset from the
+    // controller's own (gyrocal-protocol(5) "OPERATIONS"): positions read and targets sent
+    // are shifted by it.
+    auto p = raw_position();
+    if (!p) {
+        return p.error();
+    }
+    offset_deg_ = p.value();
+    return {};
 }
 
 Result<void> StreamTurntable::do_move_to(Angle target, AngularRate rate) {
-    return simple("move_to", {{"target", target.deg()}, {"rate", rate.deg_s()}});
+    return simple("move_to", {{"target", target.deg() + offset_deg_}, {"rate", rate.deg_s()}});
 }
 
 Result<void> StreamTurntable::do_move_by(Angle delta, AngularRate rate) {
@@ -598,6 +612,14 @@ std::optional<Error> StreamTurntable::fault_in(const Values& v, std::string_view
 }
 
 Result<TablePosition> StreamTurntable::do_position() {
+    auto p = raw_position();
+    if (!p) {
+        return p.error();
+    }
+    return TablePosition{Angle::degrees(p.value() - offset_deg_), clock_.now(), std::nullopt};
+}
+
+Result<double> StreamTurntable::raw_position() {
     auto r = run("position", {});
     if (!r) {
         return r.error();
@@ -625,7 +647,7 @@ Result<TablePosition> StreamTurntable::do_position() {
                                   " (status " + text_of(r.value(), "status") + ")");
         }
     }
-    return TablePosition{Angle::degrees(*deg), clock_.now(), std::nullopt};
+    return *deg;
 }
 
 Result<TableStatus> StreamTurntable::do_status() {
@@ -744,7 +766,7 @@ Result<TablePosition> StreamTurntable::latched_position(std::uint32_t trigger) {
                                                       "and position fields");
             }
             if (*id == static_cast<std::int64_t>(trigger)) {
-                return TablePosition{Angle::degrees(*deg), clock_.now(), trigger};
+                return TablePosition{Angle::degrees(*deg - offset_deg_), clock_.now(), trigger};
             }
         } else if (r.error().code != Errc::invalid_state) {
             return r.error();  // invalid_state is "no position latched yet": keep asking

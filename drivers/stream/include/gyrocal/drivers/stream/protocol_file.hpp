@@ -43,6 +43,9 @@ struct Step {
     // After the step, poll the status operation (poll_interval_ms, station clock) until this
     // flag is set, within the step's timeout: a reference move the controller answers at once.
     std::optional<Flag> until;
+    bool until_at_rest = false;  // `until: at_rest`: polled until the table is not moving
+    // The out-terminator of this step alone: PI's single-byte commands (#5, #24) take none.
+    std::optional<std::string> out_terminator;
     SourceLocation where;
 };
 

@@ -126,6 +126,8 @@ class StreamTurntable final : public Turntable, public AxisPointer, public Posit
     // (error, faults or a state meaning fault); nothing otherwise.
     std::optional<Error> fault_in(const Values& v, std::string_view operation);
     Result<void> simple(std::string_view operation, const Values& args);
+    // The position operation's angle in the controller's own zero, checked for faults.
+    Result<double> raw_position();
     Result<void> reconnect(const std::string& cause);
     Error failed(Error error);
     std::vector<std::string> split_lines(const std::vector<std::uint8_t>& bytes);
@@ -139,6 +141,8 @@ class StreamTurntable final : public Turntable, public AxisPointer, public Posit
     std::string partial_;  // the start of a line not yet terminated
     bool hung_up_after_send_ = false;
     bool target_supported_ = true;
+    // The table's zero in the controller's degrees, for a file without a zero operation.
+    double offset_deg_ = 0.0;
     std::function<void(const Exchange&)> tracer_;
     std::shared_ptr<spdlog::logger> log_;
 };
