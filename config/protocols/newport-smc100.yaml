@@ -85,11 +85,13 @@ operations:
   # fails with "Following error", the manual's words.
   status: {send: "1TS", reply: "1TS{faults:4x}{state:2s}"}
   position: {send: "1TP", reply: "1TP{position:f}"}
+  # One TE after both: the SMC100 memorises an error until TE reads it, so a VA refused shows
+  # there too, and each move costs one round trip less.
   move_to:
-    - {send: "1VA{rate:%.6f}", check_error: true}
+    - {send: "1VA{rate:%.6f}"}
     - {send: "1PA{target:%.6f}", check_error: true}
   move_by:
-    - {send: "1VA{rate:%.6f}", check_error: true}
+    - {send: "1VA{rate:%.6f}"}
     - {send: "1PR{delta:%.6f}", check_error: true, repeatable: false}
   target: {send: "1TH", reply: "1TH{target:f}"}
   stop: {send: "1ST"}

@@ -60,13 +60,15 @@ operations:
     - {send: "SVO? 1", reply: "1={ready:d}"}
     - {send: "ERR?", reply: "{error:d}"}
   position: {send: "POS? 1", reply: "1={position:f}"}
+  # One ERR? after both: GCS keeps the last error until it is read, so a VEL refused shows
+  # there too, and each move costs one round trip less.
   move_to:
-    - {send: "VEL 1 {rate:%.6f}", check_error: true}
+    - {send: "VEL 1 {rate:%.6f}"}
     - {send: "MOV 1 {target:%.6f}", check_error: true}
   # MVR has no answer to lose; repeatable: false keeps the driver from ever sending it twice,
   # and MOV? (the commanded target) tells after a hang-up whether it was taken.
   move_by:
-    - {send: "VEL 1 {rate:%.6f}", check_error: true}
+    - {send: "VEL 1 {rate:%.6f}"}
     - {send: "MVR 1 {delta:%.6f}", check_error: true, repeatable: false}
   target: {send: "MOV? 1", reply: "1={target:f}"}
   # HLT sets error 10 by design: read (and so cleared) at once, not reported as a fault.

@@ -25,15 +25,29 @@ foreach(case ${GYROCAL_PEER_CASES})
 endforeach()
 
 # The line cases again with stream-turntable and config/protocols/line-turntable.yaml (issue
-# 28.2), each named <case>@stream: the faults and the TRG hang-up (a whole run, 3 + 3 + 16 s of
-# wall time). The other line cases pass with @stream too (`peer_test.py BUILD SOURCE
-# clean_line_can@stream ...`, docs/connecting.md); they are not repeated here for test time.
-foreach(case fault_table_pos_status fault_table_faulted hangup_line_trg)
+# 28.2), named <case>@stream: the table's fault (3 s of wall time). Every other line case passes
+# with @stream too (`peer_test.py BUILD SOURCE clean_line_can@stream ...`, docs/connecting.md);
+# they are not repeated here for test time, and the hang-up resolution is covered by the
+# parametrised tests/integration/drivers cases.
+foreach(case fault_table_pos_status)
     add_test(NAME peers.${case}@stream
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_test.py
                      ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case}@stream)
     set_tests_properties(peers.${case}@stream PROPERTIES LABELS integration)
     gyrocal_test_timeout(120 peers.${case}@stream)
+endforeach()
+
+# stream-turntable with config/protocols/pi-gcs2.yaml (TCP) and newport-smc100.yaml (pty)
+# against the vendor peers (issue 28, vendor_test.py): real-clock/short.yaml within 1.05 x of
+# its plan (13 s each), a following error mid-move with the controller's text (4 s each), and
+# `gyrocal probe` with the right and a wrong file (3 s each).
+foreach(case pi_tcp_short smc100_pty_short pi_following_error smc100_following_error
+             pi_probe smc100_probe)
+    add_test(NAME peers.vendor.${case}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vendor_test.py
+                     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(peers.vendor.${case} PROPERTIES LABELS integration)
+    gyrocal_test_timeout(120 peers.vendor.${case})
 endforeach()
 
 # The peer's own fault modes (issue 24), each checked by a client of the self-test's own (a pty
