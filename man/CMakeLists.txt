@@ -22,7 +22,7 @@ if(NOT _epoch)
 endif()
 
 set(GYROCAL_MAN_PAGES gyrocal.1 gyrocal-sim.1 gyrocald.8 gyrocald.yaml.5 gyrocal-station.5
-    gyrocal-procedure.5)
+    gyrocal-procedure.5 gyrocal-protocol.5)
 set(_rendered "")
 foreach(page IN LISTS GYROCAL_MAN_PAGES)
     string(REGEX MATCH "[0-9]$" section "${page}")

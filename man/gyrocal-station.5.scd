@@ -205,6 +205,13 @@ types the installed plugins provide, with their parameters.
 	*timeout_ms* (500), *retries* (2), *poll_interval_ms* (10), *reconnect_ms* (5000),
 	*max_rate_deg_s* (300), *accel_deg_s2* (0), *latch* command|hardware|none (command).
 
+*stream-turntable* (turntable)
+	Any ASCII controller a protocol file describes (*gyrocal-protocol*(5)). *protocol*
+	(required, relative to the station file's folder), *device* (a serial line) or *tcp*
+	(HOST:PORT), *baud* (115200), *timeout_ms* and *retries* (the protocol file's),
+	*poll_interval_ms* (10), *reconnect_ms* (5000), *max_rate_deg_s* (300), *accel_deg_s2*
+	(0), *latch* command|hardware|none (none).
+
 *socketcan-gyro* (gyro)
 	CAN frames on a SocketCAN interface or the unix carrier of *gyrocal-sim*. *carrier*
 	socketcan|unix (socketcan), *interface* (can0), *path* (unix, required), *layout*

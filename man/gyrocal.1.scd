@@ -16,6 +16,8 @@ gyrocal - calibrate optical gyro goniometers, and talk to the gyrocald daemon
 
 *gyrocal* *drivers* [*--plugins* _DIR_]
 
+*gyrocal* *probe* _STATION_ _DEVICE_ [*--raw*] [*--step-deg* _D_] [*--rate-deg-s* _R_]
+
 *gyrocal* *key* *create* [*--out* _FILE_] [*--dcc*] | *show* [_FILE_]
 
 *gyrocal* [*--socket* _PATH_] [*--timeout* _SECONDS_] _command_ [_options_]
@@ -147,6 +149,16 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *drivers* [*--plugins* _DIR_]
 	Lists the plugin folder it loaded, then the device driver types the plugins provide
 	(turntable, gyro, trigger, environment), with their parameters.
+
+*probe* _STATION_ _DEVICE_ [*--raw*] [*--step-deg* _D_] [*--rate-deg-s* _R_]
+	Commissions a protocol-file device (*stream-turntable*, *gyrocal-protocol*(5)): opens
+	_DEVICE_ (turntable) of the station file with its protocol file and runs identify, the
+	init sequence, status, position, a move of _D_ degrees (1) at _R_ °/s (2) and back, and
+	stop, printing each exchange: the bytes sent, the lines received and the fields they
+	parsed to. Exit 0 when every operation answered and parsed; 1 at the first that did not,
+	naming it with the bytes received; 2 on a bad station or protocol file. *--raw* is a line
+	terminal: each line read from standard input is sent with the file's checksum and
+	terminator, and the lines received within the file's timeout are printed.
 
 *--plugins* _DIR_
 	(*run*, *validate*, *drivers*) The folder of the driver plugins _gyrocal-\*.so_, in place
