@@ -130,13 +130,17 @@ cites the documentation it was written from.
 
 # OPERATIONS
 
-*identify*, *status*, *position*, *move_to* and *stop* are required; *move_by*, *target*,
-*spin*, *emergency_stop* (default: *stop*), *zero*, *clear_fault*, *set_pointing*, *pointing*,
-*latch* and *latched* are optional, and a missing one is *not supported*. The fields the driver
-reads: *position* (degrees) from *position* and *latched*, with *trigger*; *status*,
-*state*, *faults*, *error*, *fault_code* and fields named after a flag (non-zero sets it) from
-*status*; *pointing* from *pointing*; *target* from *target*. Without *zero* the driver keeps
-the table's zero itself, as an offset applied to positions read and targets sent.
+*identify*, *status*, *position*, *move_to*, *stop*
+	Required.
+
+*move_by*, *target*, *spin*, *emergency_stop*, *zero*, *clear_fault*, *set_pointing*, *pointing*, *latch*, *latched*
+	Optional; a missing one is not supported, except *emergency_stop* (then *stop* runs) and
+	*zero* (then the driver keeps the table's zero itself, as an offset applied to positions
+	read and targets sent).
+
+The fields the driver reads: _position_ (degrees) from *position* and *latched*, with
+_trigger_; _status_, _state_, _faults_, _error_, _fault_code_ and fields named after a flag
+(non-zero sets it) from *status*; _pointing_ from *pointing*; _target_ from *target*.
 
 # LIMITS
 

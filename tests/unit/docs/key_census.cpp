@@ -4,7 +4,8 @@
 // man_keys_test.py compares these lists with the keys the manual pages document (issue 29:
 // each key documented once, and a test that the copies agree).
 //
-//   key_census KIND SOURCE_DIR      KIND: gyrocald.yaml | station | laboratory | procedure
+//   key_census KIND SOURCE_DIR      KIND: gyrocald.yaml | station | laboratory | procedure |
+//                                         protocol
 //
 // A list item's mapping loses its index ("alerts.webhooks[0]" → "alerts.webhooks"). For the
 // procedure language a step's body is named by its step ("steps.move_to"), as the manual's
@@ -26,6 +27,7 @@
 #include "gyrocal/api/file_io.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
 #include "gyrocal/daemon/config.hpp"
+#include "gyrocal/drivers/stream/protocol_file.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/sim/sim_config.hpp"
 #include "gyrocal/station/laboratory.hpp"
@@ -52,6 +54,18 @@ void record(const std::string& mapping, const std::vector<std::string>& keys) {
         const auto dot = m.rfind('.');
         m = mapping.ends_with(']') || dot == std::string::npos ? "steps"
                                                                : "steps." + m.substr(dot + 1);
+    }
+    if (g_kind == "protocol") {
+        // A step's keys are the same wherever it stands (an operation, init, error_query):
+        // gyrocal-protocol(5) lists them once, under STEPS; an errors or states entry's keys
+        // are those of every entry.
+        if (m.rfind("operations.", 0) == 0 || m == "init" || m == "error_query") {
+            m = "steps";
+        } else if (m.rfind("errors.", 0) == 0) {
+            m = "errors";
+        } else if (m.rfind("states.", 0) == 0) {
+            m = "states";
+        }
     }
     if (m == "turntable.driver" || m.ends_with(".driver") ||
         m.find(".driver.") != std::string::npos) {
@@ -162,11 +176,47 @@ steps:
 analysis: { items: [E], consistency: from-reference }
 )";
 
+// A protocol file with every section and every operation, each step key once.
+constexpr const char* kProtocol = R"(name: census
+description: every key
+references: [a manual]
+terminator: { out: "\r\n", in: "\n" }
+checksum: { type: xor, format: "*%02X" }
+timeout_ms: 500
+retries: 2
+error_reply: "ERR {error:d} {text:rest}"
+error_query: { send: "ERR?", reply: "{error:d}" }
+no_error: 0
+default_errc: protocol
+errors: { 1: { errc: fault, text: a fault } }
+status_bits: { ready: 0x01 }
+fault_bits: { 0x20: following error }
+states: { "33": { flags: [ready], text: READY } }
+init: [ { send: "SVO 1 1", check_error: true, until: at_rest, timeout_ms: 1000 } ]
+operations:
+  identify: { send: "IDN?", reply: "IDN {model:rest}" }
+  status: { send: "STA?", reply: "STA {status:x}", repeatable: true, delay_ms: 0 }
+  position: { send: "POS?", reply: "POS {position:f}" }
+  move_to: { send: "MOV {target:%.6f} {rate:%.6f}" }
+  move_by: { send: "MVR {delta:%.6f} {rate:%.6f}", repeatable: false }
+  target: { send: "TGT?", reply: "TGT {target:f}" }
+  spin: { send: "SPN {rate:%.6f}" }
+  stop: { send: "\x18", terminator: "" }
+  emergency_stop: { send: "EST" }
+  zero: { send: "ZER" }
+  clear_fault: { send: "CLR" }
+  set_pointing: { send: "PNT {pointing:%s}" }
+  pointing: { send: "STA?", reply: "STA {pointing:s}" }
+  latch: { send: "TRG {trigger:%u}", reply: "OK TRG {trigger:d}" }
+  latched: { send: "LAT?", reply: "LAT {trigger:d} {position:f}" }
+)";
+
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc != 3) {
-        std::cerr << "usage: key_census gyrocald.yaml|station|laboratory|procedure SOURCE_DIR\n";
+        std::cerr << "usage: key_census gyrocald.yaml|station|laboratory|procedure|protocol "
+                     "SOURCE_DIR\n";
         return 2;
     }
     g_kind = argv[1];
@@ -205,6 +255,19 @@ int main(int argc, char** argv) {
         run([&] { engine::compile_procedure(dir / "census.yaml", limits); });
         for (const auto& e : fs::directory_iterator(source / "procedures/clause7")) {
             run([&] { engine::compile_procedure(e.path(), limits); });
+        }
+    } else if (g_kind == "protocol") {
+        const auto parse = [](const std::string& text, const std::string& file) {
+            DiagnosticSink sink;
+            (void)drivers::stream::parse_protocol(text, file, sink);
+        };
+        parse(kProtocol, "census.yaml");
+        for (const auto& e : fs::directory_iterator(source / "config/protocols")) {
+            if (e.path().filename().string().find("turntable-modbus") == std::string::npos &&
+                e.path().filename().string().find("-can") == std::string::npos &&
+                e.path().filename().string().find("env-") == std::string::npos) {
+                run([&] { parse(read_yaml_text(e.path().string()), e.path().string()); });
+            }
         }
     } else {
         std::cerr << "key_census: unknown kind " << g_kind << "\n";
