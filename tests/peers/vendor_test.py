@@ -9,8 +9,9 @@ against their peers (peer_station.py --turntable pi-gcs2|smc100, written from th
 documentation by someone who had not read the driver nor the files: tests/peers/VENDORS.md)
 within 1.05 x of the plan (the runner's station time over `gyrocal validate`'s estimate), with
 the right angles; a following error mid-move stops the run with the controller's own error
-text; `gyrocal probe` against each prints every operation's exchange and exits 0, and
-against a wrong protocol file names the first operation whose reply did not parse.
+text; `gyrocal probe` against each prints every operation's exchange and exits 0, answers a
+line typed at --raw, and against a wrong protocol file names the first operation whose reply
+did not parse.
 
 The angles: the peers have no positioning error, so each reading's table_deg is its point
 (30, 60, 90 deg) to the controllers' printed precision (PI: 7 decimals, SMC100: 6) and its
@@ -162,6 +163,17 @@ def probe_case(name, table):
                      % (op, b.diag(p)))
         pt.check("every operation answered and parsed" in p.stdout, "no last line" + b.diag(p))
         exchanges = p.stdout.count("\n  sent ")
+        # --raw: a line typed is sent as it is and the controller's answer printed.
+        query = "POS? 1" if table == "pi" else "1TP"
+        answer = "1=" if table == "pi" else "1TP"
+        try:
+            r = subprocess.run([pt.GYROCAL, "probe", b.station, "turntable", "--raw"],
+                               input=query + "\n", stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, timeout=30)
+        except subprocess.TimeoutExpired:
+            raise pt.Failure("probe --raw did not finish within 30 s")
+        pt.check(r.returncode == 0 and ("\n  " + answer) in r.stdout,
+                 "probe --raw: exit %d, no answer to %r%s" % (r.returncode, query, b.diag(r)))
         # The other vendor's file: its identify reply pattern does not parse this controller's.
         other = "newport-smc100.yaml" if table == "pi" else "pi-gcs2.yaml"
         wrong = os.path.join(b.dir, "wrong.yaml")
