@@ -33,6 +33,8 @@ pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
 pkg_check_modules(XMLSEC REQUIRED IMPORTED_TARGET xmlsec1-openssl>=1.2.30)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
+# gyrocal-archive's PostgreSQL client (issue 26): Debian 12's libpqxx 6.4.
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx>=6.4)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -96,6 +98,8 @@ add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(daemon)
+# gyrocal-archive: a client of the stations' journals, not a part of the daemon (issue 26).
+add_subdirectory(archive)
 add_subdirectory(systemd)
 if(GYROCAL_MANPAGES)
     add_subdirectory(man)

@@ -32,7 +32,8 @@ install(CODE "
     gyrocal_full_sysconfdir(_gyrocal_confdir \"${CMAKE_INSTALL_SYSCONFDIR}\")
     set(_gyrocal_confdir \"\${_gyrocal_confdir}/gyrocal\")
     file(INSTALL DESTINATION \"\${_gyrocal_unitdir}\" TYPE FILE
-         FILES \"\${_gyrocal_out}/gyrocald.service\")
+         FILES \"\${_gyrocal_out}/gyrocald.service\"
+               \"\${_gyrocal_out}/gyrocal-archive.service\")
     file(INSTALL DESTINATION \"\${_gyrocal_confdir}\" TYPE FILE
          FILES \"\${_gyrocal_out}/gyrocald.yaml\")
     file(REMOVE_RECURSE \"\${_gyrocal_out}\")

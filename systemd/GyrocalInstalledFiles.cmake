@@ -32,7 +32,8 @@ function(gyrocal_full_sysconfdir out dir)
 endfunction()
 
 # gyrocal_configure_installed_files(OUT_DIR SOURCE_DIR SBINDIR SYSCONFDIR DATADIR PLUGINDIR)
-# Writes OUT_DIR/gyrocald.service and OUT_DIR/gyrocald.yaml for CMAKE_INSTALL_PREFIX.
+# Writes OUT_DIR/gyrocald.service, OUT_DIR/gyrocal-archive.service and OUT_DIR/gyrocald.yaml
+# for CMAKE_INSTALL_PREFIX.
 function(gyrocal_configure_installed_files out_dir source_dir sbindir sysconfdir datadir
                                            plugindir)
     gyrocal_full_dir(GYROCAL_FULL_SBINDIR "${sbindir}")
@@ -41,5 +42,7 @@ function(gyrocal_configure_installed_files out_dir source_dir sbindir sysconfdir
     gyrocal_full_dir(GYROCAL_FULL_PLUGINDIR "${plugindir}")
     configure_file("${source_dir}/systemd/gyrocald.service.in" "${out_dir}/gyrocald.service"
                    @ONLY)
+    configure_file("${source_dir}/systemd/gyrocal-archive.service.in"
+                   "${out_dir}/gyrocal-archive.service" @ONLY)
     configure_file("${source_dir}/config/gyrocald.yaml.in" "${out_dir}/gyrocald.yaml" @ONLY)
 endfunction()
