@@ -9,6 +9,7 @@ GYROCAL_PACKAGES=(
     cmake ninja-build g++ pkg-config
     libboost-dev libcli11-dev libmodbus-dev libserial-dev libspdlog-dev libyaml-cpp-dev
     nlohmann-json3-dev libsqlite3-dev libssl-dev
+    libpqxx-dev postgresql
     libcairo2-dev fonts-dejavu-core fonts-noto-cjk poppler-utils python3
     libxml2-dev libxml2-utils libxmlsec1-dev xmlsec1
     libgtest-dev libgmock-dev

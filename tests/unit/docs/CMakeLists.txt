@@ -6,9 +6,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_executable(key_census key_census.cpp)
 target_link_libraries(key_census PRIVATE gyrocal::daemon gyrocal::station gyrocal::sim_config
-                                         gyrocal::engine gyrocal::api gyrocal_warnings)
+                                         gyrocal::engine gyrocal::archive gyrocal::api
+                                         gyrocal_warnings)
 
-foreach(kind gyrocald.yaml station laboratory procedure)
+foreach(kind gyrocald.yaml station laboratory procedure archive.yaml)
     add_test(NAME docs.man_keys_match_the_parser.${kind}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/man_keys_test.py
                      $<TARGET_FILE:key_census> ${PROJECT_SOURCE_DIR} ${kind})

@@ -4,7 +4,8 @@
 // man_keys_test.py compares these lists with the keys the manual pages document (issue 29:
 // each key documented once, and a test that the copies agree).
 //
-//   key_census KIND SOURCE_DIR      KIND: gyrocald.yaml | station | laboratory | procedure
+//   key_census KIND SOURCE_DIR      KIND: gyrocald.yaml | station | laboratory | procedure |
+//                                         archive.yaml
 //
 // A list item's mapping loses its index ("alerts.webhooks[0]" → "alerts.webhooks"). For the
 // procedure language a step's body is named by its step ("steps.move_to"), as the manual's
@@ -25,6 +26,7 @@
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/file_io.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/archive/config.hpp"
 #include "gyrocal/daemon/config.hpp"
 #include "gyrocal/engine/compiler.hpp"
 #include "gyrocal/sim/sim_config.hpp"
@@ -166,7 +168,8 @@ analysis: { items: [E], consistency: from-reference }
 
 int main(int argc, char** argv) {
     if (argc != 3) {
-        std::cerr << "usage: key_census gyrocald.yaml|station|laboratory|procedure SOURCE_DIR\n";
+        std::cerr << "usage: key_census gyrocald.yaml|station|laboratory|procedure|archive.yaml "
+                     "SOURCE_DIR\n";
         return 2;
     }
     g_kind = argv[1];
@@ -206,6 +209,12 @@ int main(int argc, char** argv) {
         for (const auto& e : fs::directory_iterator(source / "procedures/clause7")) {
             run([&] { engine::compile_procedure(e.path(), limits); });
         }
+    } else if (g_kind == "archive.yaml") {
+        // gyrocal-archive's configuration (issue 26), every key and a journal's.
+        write(dir / "archive.yaml",
+              "database: service=gyrocal\npoll_ms: 500\njournals: [ { path: j.sqlite, station: "
+              "s } ]\n");
+        run([&] { archive::load_archive_config(dir / "archive.yaml"); });
     } else {
         std::cerr << "key_census: unknown kind " << g_kind << "\n";
         return 2;

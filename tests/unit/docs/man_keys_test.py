@@ -18,7 +18,7 @@ gives the keys of the key above it. A key line's depth is its number of leading 
 depth d belongs to each key of the key line (or lines, a list over several) at depth d - 1
 above it.
 
-usage: man_keys_test.py KEY_CENSUS SOURCE_DIR gyrocald.yaml|station|laboratory|procedure"""
+usage: man_keys_test.py KEY_CENSUS SOURCE_DIR gyrocald.yaml|station|laboratory|procedure|archive.yaml"""
 
 import re
 import subprocess
@@ -30,6 +30,7 @@ PAGES = {
     "station": ("man/gyrocal-station.5.scd", {"KEYS": ""}),
     "laboratory": ("man/gyrocal-station.5.scd", {"LABORATORY FILE": ""}),
     "procedure": ("man/gyrocal-procedure.5.scd", {"KEYS": "", "STEPS": "steps"}),
+    "archive.yaml": ("man/gyrocal-archive.8.scd", {"CONFIGURATION": ""}),
 }
 
 IDENT = r"[a-z_][a-z0-9_]*"

@@ -7,8 +7,8 @@
 #   check_edges.sh graph SOURCE_DIR   prints the edges the includes make, one line a library,
 #                                     in the table's format (to write or review the table)
 #
-# A library folder is a folder under drivers/, sim/, procedures/ or daemon/ with a
-# CMakeLists.txt and sources. An include is mapped to its library by the file it names: the
+# A library folder is a folder under drivers/, sim/, procedures/ or daemon/ (or archive/ itself)
+# with a CMakeLists.txt and sources. An include is mapped to its library by the file it names: the
 # folder whose include/ holds it (or its template, <header>.in, for a generated header), since
 # several libraries share one prefix (gyrocal/api/, gyrocal/sim/, gyrocal/drivers/).
 #
@@ -32,7 +32,10 @@ if [ "$mode" = check ]; then
 fi
 cd "$src"
 
-libraries="$(find drivers sim procedures daemon -mindepth 2 -name CMakeLists.txt -printf '%h\n' |
+# A top-level client of the daemon's layer (archive/: gyrocal-archive, issue 26) is a library
+# folder of its own.
+libraries="$({ find drivers sim procedures daemon -mindepth 2 -name CMakeLists.txt -printf '%h\n'
+               find archive -maxdepth 1 -name CMakeLists.txt -printf '%h\n' 2>/dev/null || true; } |
     while read -r dir; do
         if [ -n "$(find "$dir" \( -name '*.cpp' -o -name '*.hpp' \) -print -quit)" ]; then
             echo "$dir"
