@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <string>
+
+#include "gyrocal/api/file_io.hpp"
 
 namespace gyrocal::archive {
 namespace {
@@ -23,9 +23,8 @@ TEST(ArchiveMigrations, EachFileIsEmbeddedInItsNumbersOrder) {
             continue;
         }
         const std::string stem = e.path().stem().string();
-        std::ifstream in(e.path(), std::ios::binary);
         files[std::stoi(stem.substr(0, stem.find('_')))] = {
-            stem, std::string{std::istreambuf_iterator<char>(in), {}}};
+            stem, read_text_file(e.path().string(), std::size_t{1} << 20, "a migration")};
     }
     ASSERT_FALSE(files.empty());
     const auto embedded = migrations();

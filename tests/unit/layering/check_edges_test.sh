@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The test of check_edges.sh: on a copy of the library folders with one wrong include added, it
-# must fail, naming the file, the include and the rule; and it must fail on a library folder
+# The test of check_edges.sh: on a copy of the library folders (archive/ too) with one wrong
+# include added, it must fail, naming the file, the include and the rule; and it must fail on a library folder
 # without a row and on an include of a header no library holds.
 #   check_edges_test.sh SOURCE_DIR TABLE
 set -euo pipefail
@@ -10,7 +10,7 @@ table="${2:?usage: $0 SOURCE_DIR TABLE}"
 checker="$(dirname "$0")/check_edges.sh"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for d in drivers sim procedures daemon; do
+for d in drivers sim procedures daemon archive; do
     cp -r "$src/$d" "$work/$d"
 done
 
