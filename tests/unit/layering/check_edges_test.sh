@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test of check_edges.sh: on a copy of the library folders (archive/ too) with one wrong
-# include added, it must fail, naming the file, the include and the rule; and it must fail on a library folder
-# without a row and on an include of a header no library holds.
+# include added, it must fail, naming the file, the include and the rule; and it must fail on a
+# library folder without a row and on an include of a header no library holds.
 #   check_edges_test.sh SOURCE_DIR TABLE
 set -euo pipefail
 fail() { echo "FAIL: $*" >&2; exit 1; }
