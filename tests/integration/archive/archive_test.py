@@ -1,8 +1,9 @@
 """gyrocal-archive against a real PostgreSQL server (issue 26 item 1, "What it must show"): a scratch
 server this test starts itself (pg_harness.py), two gyrocald daemons on the simulated station, a
-clause 7 campaign each (clause7/full, 249 readings, at 1500x in virtual time), archived by one
+clause 7 campaign each (clause7/full, 249 readings, at 3000x in virtual time), archived by one
 gyrocal-archive that is killed with SIGKILL 20 times at random moments during the campaigns while
-PostgreSQL is restarted twice under it. Then:
+PostgreSQL is restarted twice under it (and one daemon once, so its resumed session discards the
+readings of the run it was in). Then:
 
 - every reading is in PostgreSQL exactly once, compared row by row and column by column with the
   journals (read with sqlite3), and so is every row of every other chained table (counts);
@@ -91,7 +92,7 @@ class ArchiverProcess:
 
 def make_daemon(build, source, station_id):
     lab = os.path.join(source, "config", "laboratory.yaml")
-    d = Daemon(build, source, speed=1500, extra_config=f"laboratory: {lab}\n")
+    d = Daemon(build, source, speed=3000, extra_config=f"laboratory: {lab}\n")
     path = os.path.join(d.stations, "sim.yaml")
     with open(path) as f:
         text = f.read()
@@ -183,10 +184,24 @@ def main():
                 confirm_prompts(d, s)
             archiver.kill9()
             archiver.start()
+            if k == kills // 2:
+                # bay-a's daemon killed too: its session resumes, discarding the readings of the
+                # run it was in (their tombstones must take them out of the copy as well).
+                daemons[0].kill9()
+                daemons[0].start()
             if k in restarts:
                 time.sleep(rng.uniform(0.0, 0.3))
+                before = len(archiver.text())
                 pg.restart(down_s=0.5)
-                print(f"kill {k}; PostgreSQL restarted")
+                # The archiver running through the restart reconnects by itself, and says so,
+                # before it is killed again.
+                t0 = time.time()
+                while "reconnected to the database" not in archiver.text()[before:]:
+                    check(time.time() - t0 < scaled(15), "the archiver did not reconnect "
+                          "after the restart:\n" + archiver.text()[before:])
+                    time.sleep(0.05)
+                print(f"kill {k}; PostgreSQL restarted, reconnected after "
+                      f"{time.time() - t0:.1f} s")
         progress = [len(d.readings(s)) for d, s in zip(daemons, sessions)]
         print(f"{kills} kills done; readings committed so far: {progress}")
         check(min(progress) < READINGS, "the campaigns ended before the kills did: "
@@ -218,6 +233,8 @@ def main():
             check(time.time() < deadline, "the archive did not catch up with the journals")
             time.sleep(0.1)
 
+        tombstones = journal_rows(daemons[0].database, "SELECT count(*) FROM chain_discarded")
+        print(f"readings discarded by bay-a's resume: {tombstones[0][0]}")
         for station, d, s in zip(STATIONS, daemons, sessions):
             compare_readings(pg, station, d.database, s)
             for table in CHAINED:
