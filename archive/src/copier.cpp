@@ -482,6 +482,7 @@ PassResult Archiver::pass(pqxx::connection& pg) {
                     continue;
                 }
                 if (f.refused.count(m.id) != 0) {
+                    complete = false;  // --once says so in its exit code, every time
                     continue;
                 }
                 try {
@@ -504,6 +505,7 @@ PassResult Archiver::pass(pqxx::connection& pg) {
                             "copied (check archive.yaml's journals)",
                             where, m.id, snapshot_station_id(*s), station);
                         f.refused.insert(m.id);
+                        complete = false;
                         continue;
                     }
                     const std::int64_t n =

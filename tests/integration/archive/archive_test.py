@@ -264,6 +264,21 @@ def main():
         check("lost the database connection" in log or "cannot reach the database" in log,
               "the log does not say it lost the database")
 
+        # --once with nothing new: exit 0. A journal listed under another station than its
+        # station file's station.id: refused, exit 1, and nothing of it filed under that name.
+        r = archiver.cli("--once")
+        check(r.returncode == 0 and "0 session(s) copied" in r.stderr,
+              f"--once with nothing new: {r.returncode} {r.stderr}")
+        wrong = os.path.join(work, "wrong.yaml")
+        with open(wrong, "w") as f:
+            f.write(f'database: "{pg.uri()}"\njournals:\n  - {{ path: {daemons[1].database}, '
+                    'station: bay-c }\n')
+        r = run([archiver.exe, "--config", wrong, "--once"], 60)
+        check(r.returncode == 1 and f"was made on station '{STATIONS[1]}', not 'bay-c'" in r.stderr,
+              f"--once under the wrong station: {r.returncode} {r.stderr}")
+        check(pg.scalar("SELECT count(*) FROM sessions WHERE station_id = 'bay-c'") == "0",
+              "a session was filed under the wrong station")
+
         r = archiver.cli("--verify")
         check(r.returncode == 0 and r.stdout.count("intact") == 2,
               f"--verify of the intact copy: {r.returncode}\n{r.stdout}{r.stderr}")
