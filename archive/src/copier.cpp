@@ -161,32 +161,46 @@ const TableSpec& table(std::string_view name) {
 
 enum class OnConflict { nothing, update };
 
-// The INSERT of one row of `t` into PostgreSQL, prepared once per connection under its name.
-std::string prepared_insert(pqxx::connection& pg, const TableSpec& t, OnConflict mode) {
-    const std::string name =
-        "ins_" + std::string{t.name} + (mode == OnConflict::update ? "_u" : "_n");
+// The INSERT of `rows` rows of `t` into PostgreSQL: $1 and $2 the station and the journal, then
+// each row's columns.
+std::string insert_sql(const TableSpec& t, OnConflict mode, std::size_t rows) {
     const auto cols = split_columns(t.columns);
     const auto keys = split_columns(t.key);
     std::string sql = "INSERT INTO " + std::string{t.name} + " (station_id, journal_id";
-    std::string values = "$1, $2";
-    for (std::size_t i = 0; i < cols.size(); ++i) {
-        sql += ", " + cols[i];
-        values += ", $" + std::to_string(i + 3);
+    for (const auto& c : cols) {
+        sql += ", " + c;
     }
-    sql += ") VALUES (" + values + ") ON CONFLICT (station_id, journal_id, " + std::string{t.key} +
-           ") DO ";
-    if (mode == OnConflict::nothing) {
-        sql += "NOTHING";
-    } else {
-        std::string set;
-        for (const auto& c : cols) {
-            if (std::find(keys.begin(), keys.end(), c) == keys.end()) {
-                set += (set.empty() ? "" : ", ") + c + " = EXCLUDED." + c;
-            }
+    sql += ") VALUES ";
+    std::size_t param = 3;
+    for (std::size_t r = 0; r < rows; ++r) {
+        sql += r == 0 ? "($1, $2" : ", ($1, $2";
+        for (std::size_t i = 0; i < cols.size(); ++i) {
+            sql += ", $" + std::to_string(param++);
         }
-        sql += "UPDATE SET " + set;
+        sql += ")";
     }
-    pg.prepare(name, sql);  // the same definition again is no error
+    sql += " ON CONFLICT (station_id, journal_id, " + std::string{t.key} + ") DO ";
+    if (mode == OnConflict::nothing) {
+        return sql + "NOTHING";
+    }
+    std::string set;
+    for (const auto& c : cols) {
+        if (std::find(keys.begin(), keys.end(), c) == keys.end()) {
+            set += (set.empty() ? "" : ", ") + c + " = EXCLUDED." + c;
+        }
+    }
+    return sql + "UPDATE SET " + set;
+}
+
+// Rows a statement carries: a session's 249 readings in two round trips, not 249.
+constexpr std::size_t kBatchRows = 128;
+
+// The INSERT of one full batch (or of one row), prepared once per connection under its name.
+std::string prepared_insert(pqxx::connection& pg, const TableSpec& t, OnConflict mode,
+                            std::size_t rows = 1) {
+    const std::string name = "ins_" + std::string{t.name} +
+                             (mode == OnConflict::update ? "_u" : "_n") + std::to_string(rows);
+    pg.prepare(name, insert_sql(t, mode, rows));  // the same definition again is no error
     return name;
 }
 
@@ -217,7 +231,6 @@ class SessionCopy {
     // picks; returns how many.
     std::int64_t rows(const TableSpec& t, const std::string& where, const std::string& session,
                       std::optional<std::int64_t> from, OnConflict mode) {
-        const std::string name = prepared_insert(pg_, t, mode);
         Query q(db_, "SELECT " + std::string{t.columns} + " FROM " + std::string{t.name} +
                          " WHERE " + where);
         q.text(1, session);
@@ -225,20 +238,38 @@ class SessionCopy {
             q.integer(2, *from);
         }
         std::int64_t n = 0;
-        std::vector<std::optional<std::string>> values;
-        std::vector<const char*> params;
-        while (q.step()) {
-            values.assign({station_, journal_});
-            for (int c = 0; c < q.columns(); ++c) {
-                values.push_back(q.pg_value(c));
+        std::size_t batched = 0;
+        std::vector<std::optional<std::string>> values{station_, journal_};
+        const auto flush = [&] {
+            if (batched == 0) {
+                return;
             }
-            params.clear();
+            std::vector<const char*> params;
+            params.reserve(values.size());
             for (const auto& v : values) {
                 params.push_back(v ? v->c_str() : nullptr);
             }
-            w_.exec_prepared(name, pqxx::prepare::make_dynamic_params(params));
+            if (batched == kBatchRows) {
+                w_.exec_prepared(prepared_insert(pg_, t, mode, kBatchRows),
+                                 pqxx::prepare::make_dynamic_params(params));
+            } else {
+                w_.exec_params(insert_sql(t, mode, batched),
+                               pqxx::prepare::make_dynamic_params(params));
+            }
+            values.resize(2);
+            batched = 0;
+        };
+        while (q.step()) {
+            for (int c = 0; c < q.columns(); ++c) {
+                values.push_back(q.pg_value(c));
+            }
+            ++batched;
             ++n;
+            if (batched == kBatchRows) {
+                flush();
+            }
         }
+        flush();
         return n;
     }
 
