@@ -100,33 +100,84 @@ bool has_table(sqlite3* db, std::string_view name) {
 using detail::JournalError;
 using detail::Query;
 
+namespace {
+
+// A file: URI of `path` for sqlite3_open_v2 (RFC 3986 percent-encoding of what a path may hold
+// that a URI may not).
+std::string file_uri(const std::string& path, const char* query) {
+    static constexpr char kHex[] = "0123456789ABCDEF";
+    std::string out = "file:";
+    for (const char ch : path) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '%' || c == '?' || c == '#' || c <= ' ' || c >= 0x7f) {
+            out += '%';
+            out += kHex[c >> 4U];
+            out += kHex[c & 0x0fU];
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out + "?" + query;
+}
+
+}  // namespace
+
+void Archiver::Follower::open(bool as_immutable) {
+    sqlite3* raw = nullptr;
+    const std::string uri =
+        file_uri(source.path.string(), as_immutable ? "immutable=1" : "mode=ro");
+    const int rc =
+        sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+    db.reset(raw);
+    if (rc != SQLITE_OK) {
+        const std::string why = raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
+        close();
+        throw JournalError("cannot open for reading: " + why);
+    }
+    sqlite3_busy_timeout(db.get(), 5000);
+    immutable = as_immutable;
+    data_version = -1;
+}
+
 bool Archiver::Follower::changed() {
     struct stat st {};
     if (::stat(source.path.c_str(), &st) != 0) {
         close();
         throw JournalError("not found");
     }
-    if (!db || st.st_dev != dev || st.st_ino != ino) {
-        // First look, or the path names another file now (a journal replaced): read it anew.
-        sqlite3* raw = nullptr;
-        const int rc = sqlite3_open_v2(source.path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-        db.reset(raw);
-        if (rc != SQLITE_OK) {
-            const std::string why = raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
-            close();
-            throw JournalError("cannot open for reading: " + why);
-        }
-        sqlite3_busy_timeout(db.get(), 5000);
+    struct stat wal_st {};
+    const bool wal = ::stat((source.path.string() + "-wal").c_str(), &wal_st) == 0;
+    if (!db || st.st_dev != dev || st.st_ino != ino || (immutable && wal)) {
+        // First look, the path names another file now (a journal replaced), or the daemon is
+        // back (its -wal is there): read it anew.
+        open(false);
         dev = st.st_dev;
         ino = st.st_ino;
-        data_version = -1;
     }
-    // PRAGMA data_version moves when another connection (the daemon's) commits: a journal that
-    // did not move is not read at all.
-    Query q(db.get(), "PRAGMA data_version");
-    const std::int64_t version = q.step() ? q.integer_at(0) : -1;
-    const bool moved = version != data_version || dirty;
-    data_version = version;
+    if (!immutable) {
+        try {
+            // PRAGMA data_version moves when another connection (the daemon's) commits: a
+            // journal that did not move is not read at all.
+            Query q(db.get(), "PRAGMA data_version");
+            const std::int64_t version = q.step() ? q.integer_at(0) : -1;
+            const bool moved = version != data_version || dirty;
+            data_version = version;
+            return moved;
+        } catch (const JournalError&) {
+            if (wal) {
+                throw;
+            }
+            // The daemon is stopped (it removed its -wal and -shm) and this user may not make
+            // them in the journal's folder (the unit's ReadOnlyPaths=): with no writer there is
+            // nothing to coordinate with, so the file is read as it stands, until a -wal is back.
+            open(true);
+            mtime_ns = -1;
+        }
+    }
+    const std::int64_t mtime =
+        static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+    const bool moved = mtime != mtime_ns || dirty;
+    mtime_ns = mtime;
     return moved;
 }
 

@@ -64,12 +64,15 @@ struct Archiver::Follower {
     dev_t dev = 0;
     ino_t ino = 0;
     std::int64_t data_version = -1;
+    bool immutable = false;         // read as it stands (the daemon stopped, the folder not ours)
+    std::int64_t mtime_ns = -1;     // while immutable: the file's mtime at the last pass
     bool dirty = true;              // look at it at the next pass whatever data_version says
     std::string last_problem;       // the last problem logged, so a lasting one is logged once
     std::set<std::string> refused;  // sessions of another station (logged once each)
 
     // Opens (or reopens) the file when needed; true when it changed since the last pass.
     bool changed();
+    void open(bool as_immutable);
     void close() { db.reset(); }
 };
 

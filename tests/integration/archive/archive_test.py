@@ -12,7 +12,8 @@ readings of the run it was in). Then:
 - `gyrocal-archive --verify` finds both chains intact; after one reading is altered in
   PostgreSQL it names that reading (session, table, row, chain) and exits 1;
 - the archiver's log says when it lost the database and when it reconnected;
-- the archiver's lag behind a committing station (the issue) is at most 2 s.
+- the archiver's lag behind a committing station (the issue) is at most 2 s;
+- a stopped station's journal (no -wal) is copied whole by a user who may not write its folder.
 
 The figures are worked out from the journals (the reference), never from the archive's output.
 
@@ -296,6 +297,28 @@ def main():
               f"--verify after the alteration: {r.returncode}, expected {expected!r}:\n"
               f"{r.stdout}{r.stderr}")
         print("--verify names the altered reading: " + expected)
+
+        # A stopped station (no -wal, no -shm) read by a user who may not write its folder, as
+        # the unit's ReadOnlyPaths= makes it: copied whole into a second, empty database.
+        check(daemons[0].term() == 0, "gyrocald did not stop on SIGTERM")
+        check(not os.path.exists(daemons[0].database + "-wal"), "the stopped journal has a -wal")
+        pg.psql('CREATE DATABASE "second"', database="postgres")
+        for path, mode in ((daemons[0].dir, 0o755), (daemons[0].database, 0o644), (work, 0o755)):
+            os.chmod(path, mode)
+        second = os.path.join(work, "second.yaml")
+        with open(second, "w") as f:
+            f.write(f'database: "{pg.uri("second")}"\njournals:\n  - {{ path: '
+                    f'{daemons[0].database}, station: {STATIONS[0]} }}\n')
+        os.chmod(second, 0o644)
+        r = run([archiver.exe, "--config", second, "migrate"], 60)
+        check(r.returncode == 0, f"migrate of the second database: {r.stderr}")
+        as_nobody = ["runuser", "-u", "nobody", "--"] if os.geteuid() == 0 else []
+        r = run(as_nobody + [archiver.exe, "--config", second, "--once"], 60)
+        got = pg.scalar(f"SELECT count(*) FROM readings WHERE session_id = '{sessions[0]}'",
+                        database="second")
+        check(r.returncode == 0 and got == str(READINGS),
+              f"the stopped journal, read-only: exit {r.returncode}, {got} readings:\n{r.stderr}")
+        check(not os.path.exists(daemons[0].database + "-wal"), "the archiver wrote a -wal")
         print("PASS")
         return 0
     except BaseException:
