@@ -12,6 +12,7 @@ Usage, by the archive's tests and the records' (`gyrocal records …`):
         pg.psql("SELECT 1")               # rows as lists of strings
         uri = pg.uri()                    # "postgresql:///gyrocal?host=DIR&port=PORT&user=..."
         pg.restart()                      # stop and start the same cluster (the archive's test)
+        pg.migrate(build_dir)             # gyrocal-archive migrate on it
 
 The database `gyrocal` is made by start(); the superuser is the server's own user, reached over
 the socket by peer-less `trust` authentication (a scratch cluster only: initdb --auth=trust).
@@ -152,6 +153,19 @@ class ScratchPostgres:
         if check and r.returncode != 0:
             raise AssertionError(f"psql {sql!r} exited {r.returncode}: {r.stderr}")
         return [line.split("\x1f") for line in r.stdout.splitlines() if line != ""]
+
+    def migrate(self, build, database=None):
+        """`gyrocal-archive migrate` of the build folder `build` on this server's database (a
+        scratch archive.yaml naming it, beside the cluster)."""
+        config = os.path.join(self.dir, f"migrate-{database or self.database}.yaml")
+        with open(config, "w") as f:
+            f.write(f'database: "{self.uri(database)}"\n'
+                    f'journals: [{{path: {self.dir}/none.sqlite, station: none}}]\n')
+        r = subprocess.run([os.path.join(build, "archive", "gyrocal-archive"), "--config", config,
+                            "migrate"], capture_output=True, text=True, timeout=60 * TIME_SCALE)
+        if r.returncode != 0:
+            raise AssertionError(f"gyrocal-archive migrate exited {r.returncode}: {r.stderr}")
+        return r.stdout
 
     def scalar(self, sql, database=None):
         rows = self.psql(sql, database)
