@@ -424,6 +424,14 @@ std::int64_t copy_session(pqxx::connection& pg, sqlite3* db, const std::string& 
                                OnConflict::nothing);
                 break;
             case Scope::mutable_:
+                if (t.name == "runs") {
+                    // A run discarded on resume is deleted from the journal (its readings keep
+                    // their places as tombstones): the copy's runs are the journal's, anew.
+                    w.exec_params0(
+                        "DELETE FROM runs WHERE station_id = $1 AND journal_id = $2 "
+                        "AND session_id = $3",
+                        station, journal, id);
+                }
                 n += copy.rows(t, "session_id = ?", id, std::nullopt, OnConflict::update);
                 break;
             case Scope::heads:

@@ -238,7 +238,7 @@ def main():
         print(f"readings discarded by bay-a's resume: {tombstones[0][0]}")
         for station, d, s in zip(STATIONS, daemons, sessions):
             compare_readings(pg, station, d.database, s)
-            for table in CHAINED:
+            for table in CHAINED + ("runs",):
                 want = journal_rows(d.database, f"SELECT count(*) FROM {table} WHERE "
                                                 "session_id = ?", (s,))[0][0]
                 got = int(pg.scalar(f"SELECT count(*) FROM {table} WHERE station_id = "
