@@ -5,7 +5,7 @@
 // each key documented once, and a test that the copies agree).
 //
 //   key_census KIND SOURCE_DIR      KIND: gyrocald.yaml | station | laboratory | procedure |
-//                                         protocol
+//                                         protocol | archive.yaml
 //
 // A list item's mapping loses its index ("alerts.webhooks[0]" → "alerts.webhooks"). For the
 // procedure language a step's body is named by its step ("steps.move_to"), as the manual's
@@ -26,6 +26,7 @@
 #include "gyrocal/api/diagnostic.hpp"
 #include "gyrocal/api/file_io.hpp"
 #include "gyrocal/api/yaml_reader.hpp"
+#include "gyrocal/archive/config.hpp"
 #include "gyrocal/daemon/config.hpp"
 #include "gyrocal/drivers/stream/protocol_file.hpp"
 #include "gyrocal/engine/compiler.hpp"
@@ -215,8 +216,9 @@ operations:
 
 int main(int argc, char** argv) {
     if (argc != 3) {
-        std::cerr << "usage: key_census gyrocald.yaml|station|laboratory|procedure|protocol "
-                     "SOURCE_DIR\n";
+        std::cerr
+            << "usage: key_census gyrocald.yaml|station|laboratory|procedure|protocol|archive.yaml "
+               "SOURCE_DIR\n";
         return 2;
     }
     g_kind = argv[1];
@@ -269,6 +271,12 @@ int main(int argc, char** argv) {
                 run([&] { parse(read_yaml_text(e.path().string()), e.path().string()); });
             }
         }
+    } else if (g_kind == "archive.yaml") {
+        // gyrocal-archive's configuration (issue 26), every key and a journal's.
+        write(dir / "archive.yaml",
+              "database: service=gyrocal\npoll_ms: 500\njournals: [ { path: j.sqlite, station: "
+              "s } ]\n");
+        run([&] { archive::load_archive_config(dir / "archive.yaml"); });
     } else {
         std::cerr << "key_census: unknown kind " << g_kind << "\n";
         return 2;
