@@ -31,6 +31,7 @@ pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
 # The issued DCC's XML signature (issue 30 item 3); Debian 12's libxmlsec1 1.2.37.
 pkg_check_modules(XMLSEC REQUIRED IMPORTED_TARGET xmlsec1-openssl>=1.2.30)
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx>=6.4)  # the archive and its registers
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64
@@ -96,6 +97,7 @@ add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(daemon)
+add_subdirectory(records)
 add_subdirectory(systemd)
 if(GYROCAL_MANPAGES)
     add_subdirectory(man)

@@ -13,6 +13,7 @@ add_library(gyrocal_cli
     src/export_command.cpp
     src/preflight_command.cpp
     src/query_commands.cpp
+    src/records_command.cpp
     src/run_command.cpp
     src/token_commands.cpp
     src/validate_command.cpp
@@ -23,7 +24,7 @@ target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: client_connection.hpp hands out the control protocol's types.
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
-                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::preflight gyrocal::outputs gyrocal::runner gyrocal::session
+                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::preflight gyrocal::outputs gyrocal::records gyrocal::runner gyrocal::session
                                     gyrocal::station
                                     spdlog::spdlog CLI11::CLI11 gyrocal_warnings)
 

@@ -18,6 +18,7 @@
 #include "completion.hpp"
 #include "gyrocal/control/banner.hpp"
 #include "preflight_command.hpp"
+#include "records_command.hpp"
 
 namespace gyrocal::cli {
 
@@ -166,6 +167,7 @@ class Definitions {
     std::string token_revoke_;
     KeyArgs key_create_;
     KeyArgs key_show_;
+    RecordsArgs records_;
     std::optional<std::string> help_command_;
     std::string shell_;
 };
@@ -604,6 +606,11 @@ void Definitions::daemon_commands() {
 
     token_commands();
     key_commands();
+    // Issue 26: the laboratory's registers, from the archive rather than a daemon.
+    records_commands(app_, records_, kOffline, [this](CLI::App* sub, RecordsAction act) {
+        actions_.emplace(sub, [act = std::move(act)](const ClientOptions&, std::ostream& out,
+                                                     std::ostream& err) { return act(out, err); });
+    });
 }
 
 // The station key (docs/certificate.md "The records' integrity"), here, no daemon.

@@ -34,7 +34,8 @@ constexpr std::size_t kSaltBytes = 16;
 constexpr std::size_t kHashBytes = 32;
 constexpr int kFormatVersion = 1;
 
-constexpr std::array<std::string_view, 4> kScopeNames{"view", "control", "admin", "issue"};
+constexpr std::array<std::string_view, 5> kScopeNames{"view", "control", "admin", "issue",
+                                                      "records"};
 
 bool is_base64url(char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
@@ -203,13 +204,15 @@ bool permits(Scope have, Scope need) {
     // is no longer admin's, so a certificate is signed only by a token a signatory holds.
     switch (need) {
         case Scope::view:
-            return true;
+            return have != Scope::records;  // a records token reads the archive only
         case Scope::control:
             return have == Scope::control || have == Scope::admin;
         case Scope::admin:
             return have == Scope::admin;
         case Scope::issue:
             return have == Scope::issue;
+        case Scope::records:
+            return have == Scope::records;
     }
     return false;
 }

@@ -7,7 +7,7 @@
 #   check_edges.sh graph SOURCE_DIR   prints the edges the includes make, one line a library,
 #                                     in the table's format (to write or review the table)
 #
-# A library folder is a folder under drivers/, sim/, procedures/ or daemon/ with a
+# A library folder is a folder under drivers/, sim/, procedures/, daemon/ or records/ with a
 # CMakeLists.txt and sources. An include is mapped to its library by the file it names: the
 # folder whose include/ holds it (or its template, <header>.in, for a generated header), since
 # several libraries share one prefix (gyrocal/api/, gyrocal/sim/, gyrocal/drivers/).
@@ -32,7 +32,7 @@ if [ "$mode" = check ]; then
 fi
 cd "$src"
 
-libraries="$(find drivers sim procedures daemon -mindepth 2 -name CMakeLists.txt -printf '%h\n' |
+libraries="$(find drivers sim procedures daemon records -mindepth 2 -name CMakeLists.txt -printf '%h\n' |
     while read -r dir; do
         if [ -n "$(find "$dir" \( -name '*.cpp' -o -name '*.hpp' \) -print -quit)" ]; then
             echo "$dir"

@@ -83,6 +83,17 @@ TEST(Scope, NamesAndOrder) {
     EXPECT_FALSE(permits(Scope::admin, Scope::issue));
     EXPECT_FALSE(permits(Scope::control, Scope::issue));
     EXPECT_FALSE(permits(Scope::view, Scope::issue));
+    // Issue 26 item 3: a records token reads the laboratory's records page and nothing of a
+    // daemon's, and no daemon token reads the records.
+    EXPECT_EQ(parse_scope("records"), Scope::records);
+    EXPECT_EQ(to_string(Scope::records), "records");
+    EXPECT_TRUE(permits(Scope::records, Scope::records));
+    for (const Scope need : {Scope::view, Scope::control, Scope::admin, Scope::issue}) {
+        EXPECT_FALSE(permits(Scope::records, need)) << to_string(need);
+    }
+    for (const Scope have : {Scope::view, Scope::control, Scope::admin, Scope::issue}) {
+        EXPECT_FALSE(permits(have, Scope::records)) << to_string(have);
+    }
 }
 
 TEST(TokenStore, AbsentFileIsEmpty) {

@@ -45,8 +45,10 @@ inline constexpr std::size_t kTokenChars = 56;         // 4 + 8 + 1 + 43
 // What a token may do (docs/console.md "Tokens"): view every GET; control also start, pause,
 // resume, abort and confirm as its operator; admin as control (issuing moved to `issue`, issue
 // 25); issue every GET and POST issue, as its operator, who must be a signatory of the
-// laboratory file (checked by the daemon when the token is made: the store knows no laboratory).
-enum class Scope { view, control, admin, issue };
+// laboratory file (checked by the daemon when the token is made: the store knows no laboratory);
+// records only the laboratory's records page (gyrocal-archive serve, issue 26 item 3), never
+// the daemon's routes.
+enum class Scope { view, control, admin, issue, records };
 
 std::string_view to_string(Scope scope);
 // "view", "control", "admin" or "issue"; nothing for any other text.

@@ -1,0 +1,118 @@
+#pragma once
+// The registers' SQL (docs/records.md "The registers"), over the archive's tables
+// (archive/migrations). Each is prepared once per connection; an empty text parameter does
+// not filter (NULLIF(..., '')). Private to the registers library.
+
+namespace gyrocal::records {
+
+struct Query {
+    const char* name;
+    const char* sql;
+};
+
+// A certificate's versions: a correction names the number it replaces (17025 7.8.8), so the
+// versions of one certificate are the chain from the first issued (replaces = '') on, within
+// one station. `chain` numbers every issued certificate with its first one (root) and its
+// place in the chain (version); `replaced` names the one that replaces each.
+#define GYROCAL_RECORDS_CHAIN                                                             \
+    "WITH RECURSIVE chain (station_id, number, root, version) AS ("                       \
+    "  SELECT station_id, number, number, 1 FROM issued_certificates WHERE replaces = ''" \
+    "  UNION ALL"                                                                         \
+    "  SELECT c.station_id, c.number, chain.root, chain.version + 1"                      \
+    "  FROM issued_certificates c JOIN chain"                                             \
+    "    ON c.station_id = chain.station_id AND c.replaces = chain.number"                \
+    "), replaced AS ("                                                                    \
+    "  SELECT station_id, replaces AS number, min(number) AS by FROM issued_certificates" \
+    "  WHERE replaces <> '' GROUP BY station_id, replaces"                                \
+    ") "
+
+inline constexpr Query kCertificates{
+    "records_certificates", GYROCAL_RECORDS_CHAIN
+    "SELECT c.station_id AS station, c.session_id AS session, c.number, ch.version,"
+    "  c.replaces, coalesce(rp.by, '') AS replaced_by, c.correction, c.issued_at, c.signatory,"
+    "  s.instrument_model, s.instrument_serial, s.customer_name AS customer "
+    "FROM issued_certificates c"
+    "  JOIN chain ch ON ch.station_id = c.station_id AND ch.number = c.number"
+    "  JOIN sessions s ON s.station_id = c.station_id AND s.journal_id = c.journal_id"
+    "    AND s.id = c.session_id"
+    "  LEFT JOIN replaced rp ON rp.station_id = c.station_id AND rp.number = c.number "
+    "WHERE ($1 = '' OR c.number = $1) AND ($2 = '' OR s.instrument_serial = $2)"
+    "  AND ($3 = '' OR strpos(lower(s.customer_name), lower($3)) > 0)"
+    "  AND ($4 = '' OR left(c.issued_at, 10) >= $4) AND ($5 = '' OR left(c.issued_at, 10) <= $5)"
+    "  AND ($6 = '' OR c.station_id = $6) "
+    "ORDER BY c.issued_at, c.number, c.station_id"};
+
+// $1 the number, $2 the version wanted (0: that number's own), $3 true for the DCC, $4 the
+// station ('' any).
+inline constexpr Query kDocument{
+    "records_document", GYROCAL_RECORDS_CHAIN
+    "SELECT CASE WHEN $3::boolean THEN convert_to(c.xml, 'UTF8') ELSE c.pdf END "
+    "FROM chain me JOIN chain ch ON ch.station_id = me.station_id AND ch.root = me.root"
+    "  JOIN issued_certificates c ON c.station_id = ch.station_id AND c.number = ch.number "
+    "WHERE me.number = $1 AND ($4 = '' OR me.station_id = $4)"
+    "  AND (CASE WHEN $2::int = 0 THEN ch.number = me.number"
+    "                          ELSE ch.version = $2::int END) "
+    "ORDER BY ch.station_id LIMIT 1"};
+
+// Appendix B's items in the archived result value (results.json "items": id, value, U).
+inline constexpr Query kInstrument{
+    "records_instrument",
+    "WITH cal AS ("
+    "  SELECT s.station_id, s.journal_id, s.id AS session_id, r.results_json::jsonb AS j"
+    "  FROM sessions s JOIN results r"
+    "    ON r.station_id = s.station_id AND r.journal_id = s.journal_id AND r.session_id = s.id"
+    "  WHERE s.instrument_serial = $1"
+    "), current_cert AS ("
+    "  SELECT DISTINCT ON (c.station_id, c.journal_id, c.session_id) c.station_id,"
+    "    c.journal_id, c.session_id, c.number"
+    "  FROM issued_certificates c JOIN cal"
+    "    ON cal.station_id = c.station_id AND cal.journal_id = c.journal_id"
+    "    AND cal.session_id = c.session_id"
+    "  ORDER BY c.station_id, c.journal_id, c.session_id, c.issued_at DESC, c.number DESC"
+    ") "
+    "SELECT cal.station_id AS station, cal.session_id AS session,"
+    "  cal.j #>> '{session,date}' AS date, coalesce(cc.number, '') AS number,"
+    "  (jsonb_path_query_first(cal.j, '$.items[*] ? (@.id == \"K\")') ->> 'value')::float8 AS k,"
+    "  (jsonb_path_query_first(cal.j, '$.items[*] ? (@.id == \"K\")') ->> 'U')::float8 AS k_u,"
+    "  (jsonb_path_query_first(cal.j, '$.items[*] ? (@.id == \"E\")') ->> 'value')::float8 AS e,"
+    "  (jsonb_path_query_first(cal.j, '$.items[*] ? (@.id == \"E\")') ->> 'U')::float8 AS e_u,"
+    "  (jsonb_path_query_first(cal.j, '$.items[*] ? (@.id == \"R\")') ->> 'value')::float8 AS r,"
+    "  (jsonb_path_query_first(cal.j, '$.items[*] ? (@.id == \"R\")') ->> 'U')::float8 AS r_u "
+    "FROM cal LEFT JOIN current_cert cc"
+    "  ON cc.station_id = cal.station_id AND cc.journal_id = cal.journal_id"
+    "    AND cc.session_id = cal.session_id "
+    "ORDER BY date, cal.station_id, cal.session_id"};
+
+// A station's standards are those its newest session lists.
+inline constexpr Query kStandards{
+    "records_standards",
+    "WITH newest AS ("
+    "  SELECT DISTINCT ON (station_id) station_id, journal_id, id FROM sessions"
+    "  ORDER BY station_id, created_at DESC, id DESC"
+    ") "
+    "SELECT st.station_id AS station, st.role, st.serial, st.manufacturer, st.model,"
+    "  st.certificate, st.calibrated_by, coalesce(st.due::text, '') AS due "
+    "FROM standards st JOIN newest n"
+    "  ON n.station_id = st.station_id AND n.journal_id = st.journal_id AND n.id = st.session_id "
+    "WHERE NULLIF($1, '') IS NULL OR st.due < NULLIF($1, '')::date "
+    "ORDER BY st.due NULLS LAST, st.station_id, st.role"};
+
+// The recall question (issue 26): every certificate whose session used the standard.
+inline constexpr Query kUsedBy{
+    "records_used_by",
+    "SELECT st.station_id AS station, st.session_id AS session, st.role, c.number, c.issued_at,"
+    "  s.instrument_serial, s.customer_name AS customer "
+    "FROM standards st"
+    "  JOIN sessions s ON s.station_id = st.station_id AND s.journal_id = st.journal_id"
+    "    AND s.id = st.session_id"
+    "  JOIN issued_certificates c"
+    "    ON c.station_id = st.station_id AND c.journal_id = st.journal_id"
+    "    AND c.session_id = st.session_id "
+    "WHERE st.serial = $1 AND ($2 = '' OR left(c.issued_at, 10) >= $2) "
+    "ORDER BY c.issued_at, c.number, st.station_id"};
+
+inline constexpr Query kQueries[] = {kCertificates, kDocument, kInstrument, kStandards, kUsedBy};
+
+#undef GYROCAL_RECORDS_CHAIN
+
+}  // namespace gyrocal::records
