@@ -65,3 +65,16 @@ add_dependencies(bench_console gyrocald gyrocal gyrocal_plugin_sim)
 # time / target (target <= 1: 10⁷ samples in 2 s), and the coefficients it recovers.
 add_executable(bench_allan bench_allan.cpp)
 target_link_libraries(bench_allan PRIVATE gyrocal::metrology gyrocal_warnings)
+
+# The laboratory's registers (issue 26 item 4) over ten stations' worth of archive: 10 × 500
+# sessions of 249 readings loaded into a scratch PostgreSQL with generate_series from one
+# template session, then each register's p99 over repeated runs (target <= 100 ms), through
+# the registers library itself (bench_records_queries). A Python program generated like
+# bench_daemon; the bench_records target builds what it starts.
+add_executable(bench_records_queries bench_records_queries.cpp)
+target_link_libraries(bench_records_queries PRIVATE gyrocal::records gyrocal_warnings)
+configure_file(bench_records.py ${CMAKE_CURRENT_BINARY_DIR}/bench_records @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                WORLD_READ WORLD_EXECUTE)
+add_custom_target(bench_records ALL)
+add_dependencies(bench_records bench_records_queries gyrocal)

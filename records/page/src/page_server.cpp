@@ -2,7 +2,9 @@
 // at a time, on a loopback address.
 #include "gyrocal/records/page_server.hpp"
 
+#include <poll.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 
 #include <atomic>
 #include <boost/asio/ip/tcp.hpp>
@@ -11,6 +13,7 @@
 #include <charconv>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "gyrocal/records/registers.hpp"
 #include "gyrocal/records/render.hpp"
@@ -233,7 +236,6 @@ struct PageServer::Impl {
     asio::io_context io;
     std::optional<tcp::acceptor> acceptor;
     std::unique_ptr<Registers> registers;
-    std::atomic<bool> stopping{false};
 };
 
 PageServer::PageServer(PageConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
@@ -280,28 +282,74 @@ std::uint16_t PageServer::port() const {
     return impl_->acceptor ? impl_->acceptor->local_endpoint().port() : 0;
 }
 
-void PageServer::run() {
-    while (!impl_->stopping) {
+void PageServer::run(const std::atomic<bool>& stop) {
+    constexpr int kLookMs = 200;  // how often `stop` is looked at
+    while (!stop) {
+        pollfd listening{impl_->acceptor->native_handle(), POLLIN, 0};
+        if (::poll(&listening, 1, kLookMs) <= 0) {
+            continue;  // nothing yet, or a signal
+        }
         tcp::socket socket{impl_->io};
         beast::error_code ec;
         impl_->acceptor->accept(socket, ec);
-        if (ec) {
-            if (impl_->stopping) {
-                return;
-            }
-            continue;
+        if (!ec) {
+            // A slow or silent client may not hold the page: each connection has 5 s.
+            const timeval limit{5, 0};
+            ::setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
+            ::setsockopt(socket.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &limit, sizeof limit);
+            impl_->serve(socket);
         }
-        impl_->serve(socket);
     }
 }
 
-void PageServer::stop() {
-    impl_->stopping = true;
-    if (impl_->acceptor) {
-        beast::error_code ec;
-        // Unblocks accept(): shutdown of a listening socket wakes it with an error.
-        impl_->acceptor->cancel(ec);
-        ::shutdown(impl_->acceptor->native_handle(), SHUT_RDWR);
+int serve_records(const std::string& listen, const std::filesystem::path& tokens,
+                  const std::string& conninfo, const std::atomic<bool>& stop, std::ostream& out,
+                  std::ostream& err) {
+    const auto colon = listen.rfind(':');
+    unsigned port = 0;
+    const char* end = listen.data() + listen.size();
+    if (colon == std::string::npos ||
+        std::from_chars(listen.data() + colon + 1, end, port).ptr != end || port > 65535) {
+        err << "gyrocal-archive serve: --listen: expected ADDRESS:PORT, got '" << listen << "'\n";
+        return 2;
+    }
+    PageConfig config;
+    config.address = listen.substr(0, colon);
+    config.port = static_cast<std::uint16_t>(port);
+    config.tokens = tokens;
+    config.conninfo = conninfo;
+    PageServer server{config};
+    std::string error;
+    if (!server.listen(error)) {
+        err << "gyrocal-archive serve: " << error << "\n";
+        return 1;
+    }
+    out << "records page on http://" << config.address << ":" << server.port() << "/" << std::endl;
+    server.run(stop);
+    return 0;
+}
+
+int records_token(const std::string& verb, const std::string& name,
+                  const std::filesystem::path& tokens, std::ostream& out, std::ostream& err) {
+    try {
+        auto store = tokens::TokenStore::load(tokens);
+        if (verb == "revoke") {
+            if (auto done = store.revoke(name); !done) {
+                err << "gyrocal-archive token revoke: " << done.error().message << "\n";
+                return 1;
+            }
+            return 0;
+        }
+        auto made = store.create(name, tokens::Scope::records, "");
+        if (!made) {
+            err << "gyrocal-archive token create: " << made.error().message << "\n";
+            return 1;
+        }
+        out << made.value().second << "\n";
+        return 0;
+    } catch (const std::exception& e) {
+        err << "gyrocal-archive token: " << e.what() << "\n";
+        return 1;
     }
 }
 

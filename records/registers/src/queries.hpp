@@ -12,47 +12,69 @@ struct Query {
 
 // A certificate's versions: a correction names the number it replaces (17025 7.8.8), so the
 // versions of one certificate are the chain from the first issued (replaces = '') on, within
-// one station. `chain` numbers every issued certificate with its first one (root) and its
-// place in the chain (version); `replaced` names the one that replaces each.
-#define GYROCAL_RECORDS_CHAIN                                                             \
-    "WITH RECURSIVE chain (station_id, number, root, version) AS ("                       \
-    "  SELECT station_id, number, number, 1 FROM issued_certificates WHERE replaces = ''" \
-    "  UNION ALL"                                                                         \
-    "  SELECT c.station_id, c.number, chain.root, chain.version + 1"                      \
-    "  FROM issued_certificates c JOIN chain"                                             \
-    "    ON c.station_id = chain.station_id AND c.replaces = chain.number"                \
-    "), replaced AS ("                                                                    \
-    "  SELECT station_id, replaces AS number, min(number) AS by FROM issued_certificates" \
-    "  WHERE replaces <> '' GROUP BY station_id, replaces"                                \
-    ") "
-
+// one station. A certificate's version is 1 + the links walked back from it to the first; the
+// walk starts from the certificates the filters chose only, along issued_by_number and
+// records_by_replaces (migration 100), so a register never numbers every certificate of the
+// laboratory to answer for one.
 inline constexpr Query kCertificates{
-    "records_certificates", GYROCAL_RECORDS_CHAIN
-    "SELECT c.station_id AS station, c.session_id AS session, c.number, ch.version,"
-    "  c.replaces, coalesce(rp.by, '') AS replaced_by, c.correction, c.issued_at, c.signatory,"
-    "  s.instrument_model, s.instrument_serial, s.customer_name AS customer "
-    "FROM issued_certificates c"
-    "  JOIN chain ch ON ch.station_id = c.station_id AND ch.number = c.number"
-    "  JOIN sessions s ON s.station_id = c.station_id AND s.journal_id = c.journal_id"
-    "    AND s.id = c.session_id"
-    "  LEFT JOIN replaced rp ON rp.station_id = c.station_id AND rp.number = c.number "
-    "WHERE ($1 = '' OR c.number = $1) AND ($2 = '' OR s.instrument_serial = $2)"
-    "  AND ($3 = '' OR strpos(lower(s.customer_name), lower($3)) > 0)"
-    "  AND ($4 = '' OR left(c.issued_at, 10) >= $4) AND ($5 = '' OR left(c.issued_at, 10) <= $5)"
-    "  AND ($6 = '' OR c.station_id = $6) "
-    "ORDER BY c.issued_at, c.number, c.station_id"};
+    "records_certificates",
+    "WITH RECURSIVE picked AS ("
+    "  SELECT c.station_id, c.journal_id, c.session_id, c.number, c.replaces, c.correction,"
+    "    c.issued_at, c.signatory, s.instrument_model, s.instrument_serial, s.customer_name"
+    "  FROM issued_certificates c"
+    "    JOIN sessions s ON s.station_id = c.station_id AND s.journal_id = c.journal_id"
+    "      AND s.id = c.session_id"
+    "  WHERE ($1 = '' OR c.number = $1) AND ($2 = '' OR s.instrument_serial = $2)"
+    "    AND ($3 = '' OR strpos(lower(s.customer_name), lower($3)) > 0)"
+    "    AND ($4 = '' OR left(c.issued_at, 10) >= $4)"
+    "    AND ($5 = '' OR left(c.issued_at, 10) <= $5)"
+    "    AND ($6 = '' OR c.station_id = $6)"
+    "), back (station_id, start, replaces, links) AS ("
+    "  SELECT station_id, number, replaces, 0 FROM picked"
+    "  UNION ALL"
+    "  SELECT b.station_id, b.start, c.replaces, b.links + 1"
+    "  FROM back b JOIN issued_certificates c"
+    "    ON c.station_id = b.station_id AND c.number = b.replaces"
+    "  WHERE b.replaces <> '' AND b.links < 1000"
+    ") "
+    "SELECT p.station_id AS station, p.session_id AS session, p.number,"
+    "  (SELECT 1 + max(links) FROM back WHERE back.station_id = p.station_id"
+    "     AND back.start = p.number) AS version,"
+    "  p.replaces,"
+    "  coalesce((SELECT min(r.number) FROM issued_certificates r"
+    "            WHERE r.station_id = p.station_id AND r.replaces = p.number), '') AS replaced_by,"
+    "  p.correction, p.issued_at, p.signatory, p.instrument_model, p.instrument_serial,"
+    "  p.customer_name AS customer "
+    "FROM picked p "
+    "ORDER BY p.issued_at, p.number, p.station_id"};
 
 // $1 the number, $2 the version wanted (0: that number's own), $3 true for the DCC, $4 the
-// station ('' any).
+// station ('' any). Back from $1 to the first issued, then forward to the version asked.
 inline constexpr Query kDocument{
-    "records_document", GYROCAL_RECORDS_CHAIN
+    "records_document",
+    "WITH RECURSIVE me AS ("
+    "  SELECT station_id, number FROM issued_certificates"
+    "  WHERE number = $1 AND ($4 = '' OR station_id = $4)"
+    "  ORDER BY station_id LIMIT 1"
+    "), back (station_id, number, replaces) AS ("
+    "  SELECT c.station_id, c.number, c.replaces FROM issued_certificates c JOIN me"
+    "    ON c.station_id = me.station_id AND c.number = me.number"
+    "  UNION ALL"
+    "  SELECT c.station_id, c.number, c.replaces FROM back b JOIN issued_certificates c"
+    "    ON c.station_id = b.station_id AND c.number = b.replaces"
+    "  WHERE b.replaces <> ''"
+    "), forth (station_id, number, version) AS ("
+    "  SELECT station_id, number, 1 FROM back WHERE replaces = ''"
+    "  UNION ALL"
+    "  SELECT c.station_id, c.number, f.version + 1 FROM forth f JOIN issued_certificates c"
+    "    ON c.station_id = f.station_id AND c.replaces = f.number"
+    "  WHERE f.version < 1000"
+    ") "
     "SELECT CASE WHEN $3::boolean THEN convert_to(c.xml, 'UTF8') ELSE c.pdf END "
-    "FROM chain me JOIN chain ch ON ch.station_id = me.station_id AND ch.root = me.root"
-    "  JOIN issued_certificates c ON c.station_id = ch.station_id AND c.number = ch.number "
-    "WHERE me.number = $1 AND ($4 = '' OR me.station_id = $4)"
-    "  AND (CASE WHEN $2::int = 0 THEN ch.number = me.number"
-    "                          ELSE ch.version = $2::int END) "
-    "ORDER BY ch.station_id LIMIT 1"};
+    "FROM issued_certificates c JOIN me ON c.station_id = me.station_id "
+    "WHERE CASE WHEN $2::int = 0 THEN c.number = me.number"
+    "      ELSE c.number = (SELECT min(number) FROM forth WHERE version = $2::int) END "
+    "LIMIT 1"};
 
 // Appendix B's items in the archived result value (results.json "items": id, value, U).
 inline constexpr Query kInstrument{
@@ -112,7 +134,5 @@ inline constexpr Query kUsedBy{
     "ORDER BY c.issued_at, c.number, st.station_id"};
 
 inline constexpr Query kQueries[] = {kCertificates, kDocument, kInstrument, kStandards, kUsedBy};
-
-#undef GYROCAL_RECORDS_CHAIN
 
 }  // namespace gyrocal::records

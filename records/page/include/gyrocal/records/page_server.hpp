@@ -11,11 +11,14 @@
 // /api/records/used-by?serial=&since=, /api/records/document?number=&station=&version=&xml=1.
 //
 // Lifecycle: listen() binds, run() serves one request at a time on the calling thread until
-// stop() (from any thread). A quality manager's page, not a public site: one connection at a
-// time is enough, and a request is read in at most kMaxRequestBytes.
+// `stop` is set (from a signal handler or another thread; looked at every 200 ms). A quality
+// manager's page, not a public site: one connection at a time is enough, and a request is read in
+// at most kMaxRequestBytes.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <memory>
 #include <string>
 
@@ -39,9 +42,8 @@ class PageServer {
     // failure (a non-loopback address, the port taken, the database unreachable).
     bool listen(std::string& error);
     std::uint16_t port() const;
-    // Serves until stop().
-    void run();
-    void stop();
+    // Serves until `stop`.
+    void run(const std::atomic<bool>& stop);
 
     struct Impl;
 
@@ -51,5 +53,18 @@ class PageServer {
 
 // The page (records/page/assets/records.html), embedded at build time.
 std::string_view records_html();
+
+// `gyrocal-archive serve [--listen ADDR:PORT] [--tokens FILE]`: the page on the archive's
+// database until `stop`; prints "records page on http://ADDR:PORT/" once listening. Exit 0, 1
+// when it cannot listen, 2 for a bad --listen.
+int serve_records(const std::string& listen, const std::filesystem::path& tokens,
+                  const std::string& conninfo, const std::atomic<bool>& stop, std::ostream& out,
+                  std::ostream& err);
+
+// `gyrocal-archive token create --name NAME [--tokens FILE]`: a token of scope records, printed
+// alone on `out`, once (the file keeps its salted hash, as the console's). `token revoke
+// --name NAME` removes it. Exit 0, 1 refused (a bad or taken name, the file unwritable).
+int records_token(const std::string& verb, const std::string& name,
+                  const std::filesystem::path& tokens, std::ostream& out, std::ostream& err);
 
 }  // namespace gyrocal::records
