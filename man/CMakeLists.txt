@@ -21,7 +21,7 @@ if(NOT _epoch)
     string(TIMESTAMP _epoch "%s" UTC)
 endif()
 
-set(GYROCAL_MAN_PAGES gyrocal.1 gyrocal-sim.1 gyrocald.8 gyrocald.yaml.5 gyrocal-station.5
+set(GYROCAL_MAN_PAGES gyrocal.1 gyrocal-records.1 gyrocal-sim.1 gyrocald.8 gyrocald.yaml.5 gyrocal-station.5
     gyrocal-procedure.5)
 set(_rendered "")
 foreach(page IN LISTS GYROCAL_MAN_PAGES)

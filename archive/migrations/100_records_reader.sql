@@ -7,6 +7,5 @@ ALTER DEFAULT PRIVILEGES IN SCHEMA public GRANT SELECT ON TABLES TO gyrocal_read
 
 -- The registers' walk along a certificate's versions (records/registers/src/queries.hpp):
 -- which certificate replaces a number, within its station, and a number within its station.
-CREATE INDEX records_by_replaces ON issued_certificates (station_id, replaces)
-    WHERE replaces <> '';
+CREATE INDEX records_by_replaces ON issued_certificates (station_id, replaces);
 CREATE INDEX records_by_station_number ON issued_certificates (station_id, number);

@@ -36,16 +36,15 @@ inline constexpr Query kCertificates{
     "  FROM back b JOIN issued_certificates c"
     "    ON c.station_id = b.station_id AND c.number = b.replaces"
     "  WHERE b.replaces <> '' AND b.links < 1000"
+    "), versions AS ("
+    "  SELECT station_id, start, 1 + max(links) AS version FROM back GROUP BY station_id, start"
     ") "
-    "SELECT p.station_id AS station, p.session_id AS session, p.number,"
-    "  (SELECT 1 + max(links) FROM back WHERE back.station_id = p.station_id"
-    "     AND back.start = p.number) AS version,"
-    "  p.replaces,"
+    "SELECT p.station_id AS station, p.session_id AS session, p.number, v.version, p.replaces,"
     "  coalesce((SELECT min(r.number) FROM issued_certificates r"
     "            WHERE r.station_id = p.station_id AND r.replaces = p.number), '') AS replaced_by,"
     "  p.correction, p.issued_at, p.signatory, p.instrument_model, p.instrument_serial,"
     "  p.customer_name AS customer "
-    "FROM picked p "
+    "FROM picked p JOIN versions v ON v.station_id = p.station_id AND v.start = p.number "
     "ORDER BY p.issued_at, p.number, p.station_id"};
 
 // $1 the number, $2 the version wanted (0: that number's own), $3 true for the DCC, $4 the

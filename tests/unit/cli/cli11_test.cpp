@@ -57,6 +57,25 @@ TEST(Cli11, EveryCommandHasHelp) {
     }
 }
 
+// Issue 26: the registers' commands, one level down; their usage errors need no database.
+TEST(Cli11, RecordsCommands) {
+    const Outcome help = gyrocal({"records", "certificates", "--help"});
+    EXPECT_EQ(help.code, kExitOk) << help.err;
+    for (const char* option : {"--serial", "--write-pdf", "--write-dcc", "--version", "--since",
+                               "--database", "--json"}) {
+        EXPECT_THAT(help.out, HasSubstr(option));
+    }
+    const Outcome no_serial = gyrocal({"records", "instrument"});
+    EXPECT_EQ(no_serial.code, kExitBadInput);
+    EXPECT_THAT(no_serial.err, StartsWith("gyrocal records instrument: "));
+    const Outcome bad_date = gyrocal({"records", "standards", "--due-before", "1 March"});
+    EXPECT_EQ(bad_date.code, kExitBadInput);
+    EXPECT_THAT(bad_date.err, HasSubstr("expected a date YYYY-MM-DD, got '1 March'"));
+    const Outcome lone_version = gyrocal({"records", "certificates", "--version", "2"});
+    EXPECT_EQ(lone_version.code, kExitBadInput);
+    EXPECT_THAT(lone_version.err, HasSubstr("--version needs --write-pdf or --write-dcc"));
+}
+
 TEST(Cli11, EveryCommandNamesAnUnknownOption) {
     for (const auto& [command, option] : kCommands) {
         const Outcome o = gyrocal({command, "--no-such-option"});

@@ -38,6 +38,7 @@ expect "" gyrocal run --operator A
 # A command with commands under it (docs/console.md "Tokens") completes their names, right after it.
 expect "create" gyrocal token cr
 expect "create" gyrocal key cr
+expect "standards" gyrocal records sta
 expect "list" gyrocal --socket /tmp/s token l
 expect "" gyrocal token revoke l
 # A FILE option's value completes file names.
