@@ -31,9 +31,10 @@ pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(LIBSERIAL REQUIRED IMPORTED_TARGET libserial)
 # The issued DCC's XML signature (issue 30 item 3); Debian 12's libxmlsec1 1.2.37.
 pkg_check_modules(XMLSEC REQUIRED IMPORTED_TARGET xmlsec1-openssl>=1.2.30)
-pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx>=6.4)  # the archive and its registers
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
+# gyrocal-archive's PostgreSQL client (issue 26): Debian 12's libpqxx 6.4.
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx>=6.4)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 and base64
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -97,6 +98,9 @@ add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(procedures)
 add_subdirectory(daemon)
+# gyrocal-archive: a client of the stations' journals, not a part of the daemon (issue 26).
+add_subdirectory(archive)
+# The laboratory's registers over the archive and their page (issue 26 items 2-3).
 add_subdirectory(records)
 add_subdirectory(systemd)
 if(GYROCAL_MANPAGES)

@@ -49,9 +49,11 @@ inline void add_archive_commands(CLI::App& app, ArchiveCommands& c) {
     }
 }
 
-// Whether one of the commands that need no configuration file was parsed (token ...).
+// Whether one of the commands that need no configuration file was parsed: token, or serve
+// given --database.
 inline bool needs_no_config(const ArchiveCommands& c) {
-    return c.token != nullptr && c.token->parsed();
+    return (c.token != nullptr && c.token->parsed()) ||
+           (c.serve != nullptr && c.serve->parsed() && !c.database.empty());
 }
 
 // Runs the command parsed, or nothing when none of these was. `config_database` gives the
