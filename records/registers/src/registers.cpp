@@ -12,6 +12,11 @@ namespace gyrocal::records {
 
 struct Registers::Impl {
     explicit Impl(const std::string& conninfo) : connection(conninfo) {
+        // Each filter is "($n = '' OR column = $n)": a plan made for the values given folds
+        // the unused ones away and uses the column's index, where a generic plan, which
+        // PostgreSQL switches a prepared statement to after five runs, must scan
+        // (docs/records.md "Scale": certificates --serial went from 24 ms to 2 ms at p50).
+        pqxx::nontransaction{connection}.exec0("SET plan_cache_mode = force_custom_plan");
         for (const Query& q : kQueries) {
             connection.prepare(q.name, q.sql);
         }

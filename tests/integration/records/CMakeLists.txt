@@ -18,3 +18,10 @@ add_test(NAME records.page
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(records.page PROPERTIES LABELS "integration;browser" SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(180 records.page)
+
+# Two gyrocald daemons, four sessions, one gyrocal-archive --once, then the registers.
+add_test(NAME records.stations
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stations_test.py
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(records.stations PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+gyrocal_test_timeout(240 records.stations)
