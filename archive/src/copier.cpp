@@ -100,33 +100,84 @@ bool has_table(sqlite3* db, std::string_view name) {
 using detail::JournalError;
 using detail::Query;
 
+namespace {
+
+// A file: URI of `path` for sqlite3_open_v2 (RFC 3986 percent-encoding of what a path may hold
+// that a URI may not).
+std::string file_uri(const std::string& path, const char* query) {
+    static constexpr char kHex[] = "0123456789ABCDEF";
+    std::string out = "file:";
+    for (const char ch : path) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '%' || c == '?' || c == '#' || c <= ' ' || c >= 0x7f) {
+            out += '%';
+            out += kHex[c >> 4U];
+            out += kHex[c & 0x0fU];
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out + "?" + query;
+}
+
+}  // namespace
+
+void Archiver::Follower::open(bool as_immutable) {
+    sqlite3* raw = nullptr;
+    const std::string uri =
+        file_uri(source.path.string(), as_immutable ? "immutable=1" : "mode=ro");
+    const int rc =
+        sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+    db.reset(raw);
+    if (rc != SQLITE_OK) {
+        const std::string why = raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
+        close();
+        throw JournalError("cannot open for reading: " + why);
+    }
+    sqlite3_busy_timeout(db.get(), 5000);
+    immutable = as_immutable;
+    data_version = -1;
+}
+
 bool Archiver::Follower::changed() {
     struct stat st {};
     if (::stat(source.path.c_str(), &st) != 0) {
         close();
         throw JournalError("not found");
     }
-    if (!db || st.st_dev != dev || st.st_ino != ino) {
-        // First look, or the path names another file now (a journal replaced): read it anew.
-        sqlite3* raw = nullptr;
-        const int rc = sqlite3_open_v2(source.path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-        db.reset(raw);
-        if (rc != SQLITE_OK) {
-            const std::string why = raw != nullptr ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
-            close();
-            throw JournalError("cannot open for reading: " + why);
-        }
-        sqlite3_busy_timeout(db.get(), 5000);
+    struct stat wal_st {};
+    const bool wal = ::stat((source.path.string() + "-wal").c_str(), &wal_st) == 0;
+    if (!db || st.st_dev != dev || st.st_ino != ino || (immutable && wal)) {
+        // First look, the path names another file now (a journal replaced), or the daemon is
+        // back (its -wal is there): read it anew.
+        open(false);
         dev = st.st_dev;
         ino = st.st_ino;
-        data_version = -1;
     }
-    // PRAGMA data_version moves when another connection (the daemon's) commits: a journal that
-    // did not move is not read at all.
-    Query q(db.get(), "PRAGMA data_version");
-    const std::int64_t version = q.step() ? q.integer_at(0) : -1;
-    const bool moved = version != data_version || dirty;
-    data_version = version;
+    if (!immutable) {
+        try {
+            // PRAGMA data_version moves when another connection (the daemon's) commits: a
+            // journal that did not move is not read at all.
+            Query q(db.get(), "PRAGMA data_version");
+            const std::int64_t version = q.step() ? q.integer_at(0) : -1;
+            const bool moved = version != data_version || dirty;
+            data_version = version;
+            return moved;
+        } catch (const JournalError&) {
+            if (wal) {
+                throw;
+            }
+            // The daemon is stopped (it removed its -wal and -shm) and this user may not make
+            // them in the journal's folder (the unit's ReadOnlyPaths=): with no writer there is
+            // nothing to coordinate with, so the file is read as it stands, until a -wal is back.
+            open(true);
+            mtime_ns = -1;
+        }
+    }
+    const std::int64_t mtime =
+        static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec;
+    const bool moved = mtime != mtime_ns || dirty;
+    mtime_ns = mtime;
     return moved;
 }
 
@@ -161,32 +212,46 @@ const TableSpec& table(std::string_view name) {
 
 enum class OnConflict { nothing, update };
 
-// The INSERT of one row of `t` into PostgreSQL, prepared once per connection under its name.
-std::string prepared_insert(pqxx::connection& pg, const TableSpec& t, OnConflict mode) {
-    const std::string name =
-        "ins_" + std::string{t.name} + (mode == OnConflict::update ? "_u" : "_n");
+// The INSERT of `rows` rows of `t` into PostgreSQL: $1 and $2 the station and the journal, then
+// each row's columns.
+std::string insert_sql(const TableSpec& t, OnConflict mode, std::size_t rows) {
     const auto cols = split_columns(t.columns);
     const auto keys = split_columns(t.key);
     std::string sql = "INSERT INTO " + std::string{t.name} + " (station_id, journal_id";
-    std::string values = "$1, $2";
-    for (std::size_t i = 0; i < cols.size(); ++i) {
-        sql += ", " + cols[i];
-        values += ", $" + std::to_string(i + 3);
+    for (const auto& c : cols) {
+        sql += ", " + c;
     }
-    sql += ") VALUES (" + values + ") ON CONFLICT (station_id, journal_id, " + std::string{t.key} +
-           ") DO ";
-    if (mode == OnConflict::nothing) {
-        sql += "NOTHING";
-    } else {
-        std::string set;
-        for (const auto& c : cols) {
-            if (std::find(keys.begin(), keys.end(), c) == keys.end()) {
-                set += (set.empty() ? "" : ", ") + c + " = EXCLUDED." + c;
-            }
+    sql += ") VALUES ";
+    std::size_t param = 3;
+    for (std::size_t r = 0; r < rows; ++r) {
+        sql += r == 0 ? "($1, $2" : ", ($1, $2";
+        for (std::size_t i = 0; i < cols.size(); ++i) {
+            sql += ", $" + std::to_string(param++);
         }
-        sql += "UPDATE SET " + set;
+        sql += ")";
     }
-    pg.prepare(name, sql);  // the same definition again is no error
+    sql += " ON CONFLICT (station_id, journal_id, " + std::string{t.key} + ") DO ";
+    if (mode == OnConflict::nothing) {
+        return sql + "NOTHING";
+    }
+    std::string set;
+    for (const auto& c : cols) {
+        if (std::find(keys.begin(), keys.end(), c) == keys.end()) {
+            set += (set.empty() ? "" : ", ") + c + " = EXCLUDED." + c;
+        }
+    }
+    return sql + "UPDATE SET " + set;
+}
+
+// Rows a statement carries: a session's 249 readings in two round trips, not 249.
+constexpr std::size_t kBatchRows = 128;
+
+// The INSERT of one full batch (or of one row), prepared once per connection under its name.
+std::string prepared_insert(pqxx::connection& pg, const TableSpec& t, OnConflict mode,
+                            std::size_t rows = 1) {
+    const std::string name = "ins_" + std::string{t.name} +
+                             (mode == OnConflict::update ? "_u" : "_n") + std::to_string(rows);
+    pg.prepare(name, insert_sql(t, mode, rows));  // the same definition again is no error
     return name;
 }
 
@@ -217,7 +282,6 @@ class SessionCopy {
     // picks; returns how many.
     std::int64_t rows(const TableSpec& t, const std::string& where, const std::string& session,
                       std::optional<std::int64_t> from, OnConflict mode) {
-        const std::string name = prepared_insert(pg_, t, mode);
         Query q(db_, "SELECT " + std::string{t.columns} + " FROM " + std::string{t.name} +
                          " WHERE " + where);
         q.text(1, session);
@@ -225,20 +289,38 @@ class SessionCopy {
             q.integer(2, *from);
         }
         std::int64_t n = 0;
-        std::vector<std::optional<std::string>> values;
-        std::vector<const char*> params;
-        while (q.step()) {
-            values.assign({station_, journal_});
-            for (int c = 0; c < q.columns(); ++c) {
-                values.push_back(q.pg_value(c));
+        std::size_t batched = 0;
+        std::vector<std::optional<std::string>> values{station_, journal_};
+        const auto flush = [&] {
+            if (batched == 0) {
+                return;
             }
-            params.clear();
+            std::vector<const char*> params;
+            params.reserve(values.size());
             for (const auto& v : values) {
                 params.push_back(v ? v->c_str() : nullptr);
             }
-            w_.exec_prepared(name, pqxx::prepare::make_dynamic_params(params));
+            if (batched == kBatchRows) {
+                w_.exec_prepared(prepared_insert(pg_, t, mode, kBatchRows),
+                                 pqxx::prepare::make_dynamic_params(params));
+            } else {
+                w_.exec_params(insert_sql(t, mode, batched),
+                               pqxx::prepare::make_dynamic_params(params));
+            }
+            values.resize(2);
+            batched = 0;
+        };
+        while (q.step()) {
+            for (int c = 0; c < q.columns(); ++c) {
+                values.push_back(q.pg_value(c));
+            }
+            ++batched;
             ++n;
+            if (batched == kBatchRows) {
+                flush();
+            }
         }
+        flush();
         return n;
     }
 
@@ -482,6 +564,7 @@ PassResult Archiver::pass(pqxx::connection& pg) {
                     continue;
                 }
                 if (f.refused.count(m.id) != 0) {
+                    complete = false;  // --once says so in its exit code, every time
                     continue;
                 }
                 try {
@@ -504,6 +587,7 @@ PassResult Archiver::pass(pqxx::connection& pg) {
                             "copied (check archive.yaml's journals)",
                             where, m.id, snapshot_station_id(*s), station);
                         f.refused.insert(m.id);
+                        complete = false;
                         continue;
                     }
                     const std::int64_t n =

@@ -1,8 +1,9 @@
 """gyrocal-archive against a real PostgreSQL server (issue 26 item 1, "What it must show"): a scratch
 server this test starts itself (pg_harness.py), two gyrocald daemons on the simulated station, a
-clause 7 campaign each (clause7/full, 249 readings, at 1500x in virtual time), archived by one
+clause 7 campaign each (clause7/full, 249 readings, at 3000x in virtual time), archived by one
 gyrocal-archive that is killed with SIGKILL 20 times at random moments during the campaigns while
-PostgreSQL is restarted twice under it. Then:
+PostgreSQL is restarted twice under it (and one daemon once, so its resumed session discards the
+readings of the run it was in). Then:
 
 - every reading is in PostgreSQL exactly once, compared row by row and column by column with the
   journals (read with sqlite3), and so is every row of every other chained table (counts);
@@ -11,7 +12,8 @@ PostgreSQL is restarted twice under it. Then:
 - `gyrocal-archive --verify` finds both chains intact; after one reading is altered in
   PostgreSQL it names that reading (session, table, row, chain) and exits 1;
 - the archiver's log says when it lost the database and when it reconnected;
-- the archiver's lag behind a committing station (the issue) is at most 2 s.
+- the archiver's lag behind a committing station (the issue) is at most 2 s;
+- a stopped station's journal (no -wal) is copied whole by a user who may not write its folder.
 
 The figures are worked out from the journals (the reference), never from the archive's output.
 
@@ -92,7 +94,7 @@ class ArchiverProcess:
 
 def make_daemon(build, source, station_id):
     lab = os.path.join(source, "config", "laboratory.yaml")
-    d = Daemon(build, source, speed=1500, extra_config=f"laboratory: {lab}\n")
+    d = Daemon(build, source, speed=3000, extra_config=f"laboratory: {lab}\n")
     path = os.path.join(d.stations, "sim.yaml")
     with open(path) as f:
         text = f.read()
@@ -187,10 +189,24 @@ def main():
                 confirm_prompts(d, s)
             archiver.kill9()
             archiver.start()
+            if k == kills // 2:
+                # bay-a's daemon killed too: its session resumes, discarding the readings of the
+                # run it was in (their tombstones must take them out of the copy as well).
+                daemons[0].kill9()
+                daemons[0].start()
             if k in restarts:
                 time.sleep(rng.uniform(0.0, 0.3))
+                before = len(archiver.text())
                 pg.restart(down_s=0.5)
-                print(f"kill {k}; PostgreSQL restarted")
+                # The archiver running through the restart reconnects by itself, and says so,
+                # before it is killed again.
+                t0 = time.time()
+                while "reconnected to the database" not in archiver.text()[before:]:
+                    check(time.time() - t0 < scaled(15), "the archiver did not reconnect "
+                          "after the restart:\n" + archiver.text()[before:])
+                    time.sleep(0.05)
+                print(f"kill {k}; PostgreSQL restarted, reconnected after "
+                      f"{time.time() - t0:.1f} s")
         progress = [len(d.readings(s)) for d, s in zip(daemons, sessions)]
         print(f"{kills} kills done; readings committed so far: {progress}")
         check(min(progress) < READINGS, "the campaigns ended before the kills did: "
@@ -222,6 +238,8 @@ def main():
             check(time.time() < deadline, "the archive did not catch up with the journals")
             time.sleep(0.1)
 
+        tombstones = journal_rows(daemons[0].database, "SELECT count(*) FROM chain_discarded")
+        print(f"readings discarded by bay-a's resume: {tombstones[0][0]}")
         for station, d, s in zip(STATIONS, daemons, sessions):
             compare_readings(pg, station, d.database, s)
             for table in CHAINED:
@@ -251,6 +269,21 @@ def main():
         check("lost the database connection" in log or "cannot reach the database" in log,
               "the log does not say it lost the database")
 
+        # --once with nothing new: exit 0. A journal listed under another station than its
+        # station file's station.id: refused, exit 1, and nothing of it filed under that name.
+        r = archiver.cli("--once")
+        check(r.returncode == 0 and "0 session(s) copied" in r.stderr,
+              f"--once with nothing new: {r.returncode} {r.stderr}")
+        wrong = os.path.join(work, "wrong.yaml")
+        with open(wrong, "w") as f:
+            f.write(f'database: "{pg.uri()}"\njournals:\n  - {{ path: {daemons[1].database}, '
+                    'station: bay-c }\n')
+        r = run([archiver.exe, "--config", wrong, "--once"], 60)
+        check(r.returncode == 1 and f"was made on station '{STATIONS[1]}', not 'bay-c'" in r.stderr,
+              f"--once under the wrong station: {r.returncode} {r.stderr}")
+        check(pg.scalar("SELECT count(*) FROM sessions WHERE station_id = 'bay-c'") == "0",
+              "a session was filed under the wrong station")
+
         r = archiver.cli("--verify")
         check(r.returncode == 0 and r.stdout.count("intact") == 2,
               f"--verify of the intact copy: {r.returncode}\n{r.stdout}{r.stderr}")
@@ -268,6 +301,28 @@ def main():
               f"--verify after the alteration: {r.returncode}, expected {expected!r}:\n"
               f"{r.stdout}{r.stderr}")
         print("--verify names the altered reading: " + expected)
+
+        # A stopped station (no -wal, no -shm) read by a user who may not write its folder, as
+        # the unit's ReadOnlyPaths= makes it: copied whole into a second, empty database.
+        check(daemons[0].term() == 0, "gyrocald did not stop on SIGTERM")
+        check(not os.path.exists(daemons[0].database + "-wal"), "the stopped journal has a -wal")
+        pg.psql('CREATE DATABASE "second"', database="postgres")
+        for path, mode in ((daemons[0].dir, 0o755), (daemons[0].database, 0o644), (work, 0o755)):
+            os.chmod(path, mode)
+        second = os.path.join(work, "second.yaml")
+        with open(second, "w") as f:
+            f.write(f'database: "{pg.uri("second")}"\njournals:\n  - {{ path: '
+                    f'{daemons[0].database}, station: {STATIONS[0]} }}\n')
+        os.chmod(second, 0o644)
+        r = run([archiver.exe, "--config", second, "migrate"], 60)
+        check(r.returncode == 0, f"migrate of the second database: {r.stderr}")
+        as_nobody = ["runuser", "-u", "nobody", "--"] if os.geteuid() == 0 else []
+        r = run(as_nobody + [archiver.exe, "--config", second, "--once"], 60)
+        got = pg.scalar(f"SELECT count(*) FROM readings WHERE session_id = '{sessions[0]}'",
+                        database="second")
+        check(r.returncode == 0 and got == str(READINGS),
+              f"the stopped journal, read-only: exit {r.returncode}, {got} readings:\n{r.stderr}")
+        check(not os.path.exists(daemons[0].database + "-wal"), "the archiver wrote a -wal")
         print("PASS")
         return 0
     except BaseException:
