@@ -12,6 +12,10 @@ gyrocal-archive - mirror gyrocal stations' journals into the laboratory's Postgr
 
 *gyrocal-archive* [*--config* _FILE_] *migrate*
 
+*gyrocal-archive* [*--config* _FILE_] *serve* [*--listen* _ADDRESS:PORT_] [*--tokens* _FILE_] [*--database* _CONNINFO_]
+
+*gyrocal-archive* *token create*|*revoke* *--name* _NAME_ [*--tokens* _FILE_]
+
 # DESCRIPTION
 
 *gyrocal-archive* is a client of the stations, not a part of *gyrocald*(8): it follows one or
@@ -58,6 +62,20 @@ about *poll_ms* plus the copy itself.
 	transaction, each recorded in the table *schema_migrations*. The archiver refuses to copy
 	into a schema of another version than its own.
 
+*serve*
+	Serve the records page, the registers of *gyrocal-records*(1) read-only, on
+	*--listen* (default 127.0.0.1:8471; a loopback address only, port 0 lets the kernel
+	choose) until SIGTERM, printing "records page on http://ADDRESS:PORT/" once listening.
+	The page requests nothing from another origin; its API (GET /api/records/...) answers
+	a bearer token of scope _records_ from *--tokens* (default
+	_/var/lib/gyrocal-archive/tokens.json_, read again on each request), 401 without one,
+	403 for another scope. The database is *--database*, else the configuration's; connect
+	it as a member of *gyrocal_reader*. docs/records.md "The page".
+
+*token create* *--name* _NAME_, *token revoke* *--name* _NAME_
+	Make a token of scope _records_ for the page and print it alone, once (the file, mode
+	0600, keeps its salted SHA-256 hash, as gyrocald's tokens file does), or revoke it.
+
 # CONFIGURATION
 
 The file is a YAML mapping, read once at start; every problem is reported at
@@ -101,6 +119,9 @@ owner of the database.
 
 _/etc/gyrocal/archive.yaml_
 	The configuration.
+
+_/var/lib/gyrocal-archive/tokens.json_
+	The records page's tokens (*serve*, *token*).
 
 _gyrocal-archive.service_
 	The systemd unit: user *gyrocal-archive* in group *gyrocal* (the journals are

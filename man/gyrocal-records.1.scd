@@ -71,7 +71,7 @@ Dates are _YYYY-MM-DD_ (UTC) and inclusive. *--json* prints the register as one 
 # ROLES
 
 Migration 001 makes two roles, *gyrocal_writer* (the archiver: INSERT, UPDATE) and
-*gyrocal_reader* (SELECT); migration 100 gives *gyrocal_reader* SELECT on every table,
+*gyrocal_reader* (SELECT); migration 002 gives *gyrocal_reader* SELECT on every table,
 present and future. A laboratory logs its readers in as members of *gyrocal_reader*:
 
 ```

@@ -290,6 +290,10 @@ _/usr/share/bash-completion/completions/gyrocal_, generated from the same defini
 *token revoke* _NAME_
 	Revokes the token: it is refused from the next request on.
 
+*records* *certificates*|*instrument*|*standards*|*used-by* ...
+	The laboratory's registers across stations, read from the PostgreSQL archive that
+	*gyrocal-archive*(8) fills, not from a daemon: *gyrocal-records*(1).
+
 *help*, *--help*
 	The usage text.
 
@@ -392,4 +396,4 @@ gyrocal export "$id" --out "cal/$number" && gyrocal verify "$id"
 # SEE ALSO
 
 *gyrocald*(8), *gyrocal-sim*(1), *gyrocald.yaml*(5), *gyrocal-station*(5),
-*gyrocal-procedure*(5)
+*gyrocal-procedure*(5), *gyrocal-records*(1), *gyrocal-archive*(8)

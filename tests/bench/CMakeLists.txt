@@ -77,4 +77,4 @@ configure_file(bench_records.py ${CMAKE_CURRENT_BINARY_DIR}/bench_records @ONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                 WORLD_READ WORLD_EXECUTE)
 add_custom_target(bench_records ALL)
-add_dependencies(bench_records bench_records_queries gyrocal)
+add_dependencies(bench_records bench_records_queries gyrocal gyrocald gyrocal-archive gyrocal_plugin_sim)

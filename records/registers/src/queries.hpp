@@ -14,7 +14,7 @@ struct Query {
 // versions of one certificate are the chain from the first issued (replaces = '') on, within
 // one station. A certificate's version is 1 + the links walked back from it to the first; the
 // walk starts from the certificates the filters chose only, along issued_by_number and
-// records_by_replaces (migration 100), so a register never numbers every certificate of the
+// records_by_replaces (migration 002), so a register never numbers every certificate of the
 // laboratory to answer for one.
 inline constexpr Query kCertificates{
     "records_certificates",

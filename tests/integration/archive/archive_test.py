@@ -170,7 +170,7 @@ def main():
               f"migrate: {r.returncode} {r.stdout}{r.stderr}")
         r = archiver.cli("migrate")
         check(r.returncode == 0 and "applied" not in r.stdout, f"second migrate: {r.stdout}")
-        # Every migration once (archive/migrations: the archive's and the registers' 100).
+        # Every migration once (archive/migrations: the archive's and the registers' 002).
         migrations = len(glob.glob(os.path.join(source, "archive", "migrations", "*.sql")))
         check(pg.scalar("SELECT count(*) FROM schema_migrations") == str(migrations),
               "schema_migrations")

@@ -11,7 +11,6 @@ allows no other.
 
 usage: page_test.py BUILD_DIR SOURCE_DIR"""
 
-import glob
 import hashlib
 import json
 import os
@@ -121,11 +120,7 @@ def main():
     driver = None
     with ScratchPostgres() as pg:
         try:
-            for f in sorted(glob.glob(os.path.join(source, "archive", "migrations", "*.sql"))):
-                r = subprocess.run([os.path.join(PG_BIN, "psql"), "-X", "-q", "-v",
-                                    "ON_ERROR_STOP=1", "-d", pg.uri(), "-f", f],
-                                   capture_output=True, text=True, timeout=120)
-                check(r.returncode == 0, f"{f}: {r.stderr}")
+            pg.migrate(build)
             r = subprocess.run([os.path.join(PG_BIN, "psql"), "-X", "-q", "-v",
                                 "ON_ERROR_STOP=1", "-d", pg.uri()],
                                input=fx.load_sql(STATIONS, SESSIONS, SERIALS),

@@ -5,11 +5,10 @@ certificate corrected once. Every answer is checked against what the formulas gi
 here (the certificates' numbers, versions, states and what replaced what; each PDF's and DCC's
 bytes; the instrument's K with its U and date; the standards by due date; the recall of a
 shared standard), never against the registers' own output. The commands connect as a login role
-of gyrocal_reader, which may only SELECT (migration 100), and a write as that role is refused.
+of gyrocal_reader, which may only SELECT (migration 002), and a write as that role is refused.
 
 usage: registers_test.py BUILD_DIR SOURCE_DIR"""
 
-import glob
 import json
 import os
 import subprocess
@@ -67,8 +66,7 @@ def main():
     gyrocal = os.path.join(build, "daemon", "cli", "gyrocal")
     out = tempfile.mkdtemp(prefix="records-test-")
     with ScratchPostgres() as pg:
-        for f in sorted(glob.glob(os.path.join(source, "archive", "migrations", "*.sql"))):
-            psql_script(pg, open(f).read())
+        pg.migrate(build)  # gyrocal-archive migrate: every migration, the registers' 002 too
         psql_script(pg, fx.load_sql(STATIONS, SESSIONS, SERIALS))
         pg.psql("CREATE ROLE quality_manager LOGIN IN ROLE gyrocal_reader")
         reader = pg.uri().rsplit("&user=", 1)[0] + "&user=quality_manager"

@@ -101,7 +101,7 @@ def main():
                         f"  - {{ path: {a.database}, station: bay-a }}\n"
                         f"  - {{ path: {b.database}, station: bay-b }}\n")
             r = run([archive, "--config", config, "migrate"], 120)
-            check(r.returncode == 0 and "applied migration 100" in r.stdout,
+            check(r.returncode == 0 and "applied migration 2\n" in r.stdout,
                   f"migrate: {r.stdout}{r.stderr}")
             a.start()
             b.start()

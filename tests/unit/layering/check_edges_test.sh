@@ -10,7 +10,7 @@ table="${2:?usage: $0 SOURCE_DIR TABLE}"
 checker="$(dirname "$0")/check_edges.sh"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for d in drivers sim procedures daemon archive; do
+for d in drivers sim procedures daemon archive records; do
     cp -r "$src/$d" "$work/$d"
 done
 
