@@ -100,6 +100,8 @@ add_subdirectory(procedures)
 add_subdirectory(daemon)
 # gyrocal-archive: a client of the stations' journals, not a part of the daemon (issue 26).
 add_subdirectory(archive)
+# The laboratory's registers over the archive and their page (issue 26 items 2-3).
+add_subdirectory(records)
 add_subdirectory(systemd)
 if(GYROCAL_MANPAGES)
     add_subdirectory(man)

@@ -32,7 +32,8 @@ target_link_libraries(gyrocal_archive PUBLIC gyrocal::api PkgConfig::PQXX spdlog
                                               yaml-cpp gyrocal_warnings)
 
 add_executable(gyrocal-archive src/main.cpp)
-target_link_libraries(gyrocal-archive PRIVATE gyrocal::archive CLI11::CLI11 gyrocal_warnings)
+target_link_libraries(gyrocal-archive PRIVATE gyrocal::archive gyrocal::records_page CLI11::CLI11
+                                              gyrocal_warnings)
 install(TARGETS gyrocal-archive RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
 # CLI11's split(), inlined into main(), trips GCC 12's null-dereference false positive in
 # std::string's move (as Asio's does in daemon/gyrocald): code we do not own.

@@ -5,6 +5,8 @@
 //   gyrocal-archive --once [--config FILE]     one pass, then exit (cron)
 //   gyrocal-archive --verify [--station S]     recompute every chain from PostgreSQL's copy
 //   gyrocal-archive migrate [--config FILE]    apply the schema's pending migrations
+//   gyrocal-archive serve [--listen A:P]       the records page (records/page, issue 26 item 3)
+//   gyrocal-archive token create|revoke        the records page's tokens
 //
 // Exit 0; 1 when the pass, the migration or a chain failed; 2 for a bad command line or
 // configuration (before anything is connected).
@@ -22,6 +24,7 @@
 #include "gyrocal/archive/config.hpp"
 #include "gyrocal/archive/migrations.hpp"
 #include "gyrocal/archive/verify.hpp"
+#include "gyrocal/records/archive_commands.hpp"
 
 namespace {
 
@@ -51,10 +54,20 @@ int main(int argc, char** argv) {
     app.add_option("--station", station, "with --verify: only this station's journals");
     app.add_flag("-v,--verbose", verbose, "log each session copied");
     auto* migrate_cmd = app.add_subcommand("migrate", "apply the schema's pending migrations");
+    // The records page and its tokens (issue 26 item 3; records/page).
+    gyrocal::records::ArchiveCommands records;
+    gyrocal::records::add_archive_commands(app, records);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? kExitOk : kExitBadConfig;
+    }
+    std::signal(SIGTERM, on_signal);
+    std::signal(SIGINT, on_signal);
+    // A token, or the page given its database, needs no configuration file.
+    if (gyrocal::records::needs_no_config(records)) {
+        return *gyrocal::records::run_archive_commands(
+            records, [] { return std::string{}; }, g_stop);
     }
 
     auto log = std::make_shared<spdlog::logger>("gyrocal-archive",
@@ -73,6 +86,10 @@ int main(int argc, char** argv) {
         return kExitBadConfig;
     }
 
+    if (auto served = gyrocal::records::run_archive_commands(
+            records, [&config] { return config.database; }, g_stop)) {
+        return *served;
+    }
     try {
         if (migrate_cmd->parsed()) {
             pqxx::connection pg(config.database);
@@ -96,8 +113,6 @@ int main(int argc, char** argv) {
         return kExitFailure;
     }
 
-    std::signal(SIGTERM, on_signal);
-    std::signal(SIGINT, on_signal);
     gyrocal::archive::Archiver archiver(std::move(config), log);
     return archiver.run(g_stop, once);
 }

@@ -19,6 +19,7 @@ The figures are worked out from the journals (the reference), never from the arc
 
 usage: archive_test.py BUILD_DIR SOURCE_DIR [KILLS]"""
 
+import glob
 import hashlib
 import json
 import os
@@ -169,7 +170,10 @@ def main():
               f"migrate: {r.returncode} {r.stdout}{r.stderr}")
         r = archiver.cli("migrate")
         check(r.returncode == 0 and "applied" not in r.stdout, f"second migrate: {r.stdout}")
-        check(pg.scalar("SELECT count(*) FROM schema_migrations") == "1", "schema_migrations")
+        # Every migration once (archive/migrations: the archive's and the registers' 002).
+        migrations = len(glob.glob(os.path.join(source, "archive", "migrations", "*.sql")))
+        check(pg.scalar("SELECT count(*) FROM schema_migrations") == str(migrations),
+              "schema_migrations")
 
         for d in daemons:
             d.start()
