@@ -142,11 +142,13 @@ Result<void> LineTurntable::do_connect() {
         update_stats([](DeviceStats& s) { ++s.errors; });
         return r;
     }
+    identity_.clear();
     auto idn = transact("IDN?", "IDN", Retry::safe);
     if (!idn) {
         link_.close();
         return idn.error();
     }
+    identity_ = idn.value();
     return {};
 }
 
@@ -161,6 +163,26 @@ Result<void> LineTurntable::reconnect(const std::string& cause) {
     update_stats([](DeviceStats& s) { ++s.reconnects; });
     framer_ = protocol::LineFramer{};
     partial_pending_ = false;
+    if (identity_.empty() || verifying_identity_) {
+        return {};  // connecting (IDN? follows), or a hang-up during this very check
+    }
+    // Whatever answers at the path is asked who it is before the state read-back is trusted: a
+    // freed /dev/pts/N or /dev/ttyUSB0 is handed to the next device that asks for one, and a
+    // LAT? answered by another controller would take its latch for this one's (docs/protocols.md
+    // "A hang-up on a request that must not be repeated blindly").
+    verifying_identity_ = true;
+    auto idn = transact("IDN?", "IDN", Retry::safe);
+    verifying_identity_ = false;
+    if (!idn) {
+        return failed(make_error(Errc::io, name() + ": " + link_.device() + " reopened after it " +
+                                               cause +
+                                               ", but IDN? failed: " + idn.error().message));
+    }
+    if (idn.value() != identity_) {
+        return failed(make_error(Errc::io, name() + ": " + link_.device() + " reopened after it " +
+                                               cause + ", but another device answers: '" +
+                                               idn.value() + "', not '" + identity_ + "'"));
+    }
     return {};
 }
 

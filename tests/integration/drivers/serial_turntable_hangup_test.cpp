@@ -51,9 +51,15 @@ class LineHangUp : public ::testing::Test {
         second_.stop();
         std::filesystem::remove_all(dir_);
     }
-    // The next command is executed and not answered; the pty is back 300 ms later.
+    // The next command is executed and not answered; the pty is back 300 ms later. The link
+    // goes with the device, as udev removes /dev/serial/by-id/… at the unplug (the driver's
+    // open descriptor does not need it): left pointing at the dead /dev/pts/N, it would lead
+    // the driver's reopen to whatever pty the kernel hands that index to next — under ctest -j
+    // another test's simulator, whose LAT? showed no latch 7, took a second TRG 7 and latched
+    // its own table at 0° (the race this test was disabled for).
     void hang_up_at_next_command() {
         first_faults_.close_after_command = 1;
+        std::filesystem::remove(link_);
         replug_ = std::thread([this] {
             std::this_thread::sleep_for(300ms);
             second_.start();
@@ -89,10 +95,7 @@ class LineHangUp : public ::testing::Test {
     std::thread replug_;
 };
 
-// Disabled: in the whole suite on a fresh clone it fails about every second run (the latch reads
-// 0° and LAT? is not logged), while it passes alone; the TRG hang-up is covered end to end by
-// peers.hangup_line_trg and peers.hangup_line_trg_lost until the race is found (issue 24).
-TEST_F(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
+TEST_F(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
     // The table at rest at 30° before the hang-up, as the runner has it before a reading: on

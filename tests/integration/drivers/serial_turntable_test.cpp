@@ -247,8 +247,11 @@ TEST(SerialTurntableHangUp, ADeviceThatReappearsAtItsPathIsReopened) {
     ASSERT_TRUE(table.move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock.sleep_for(2s);
 
-    // The adapter goes at the next request and is back 300 ms later at the same path.
+    // The adapter goes at the next request and is back 300 ms later at the same path. Its
+    // link goes with it, as udev's does: left pointing at the dead /dev/pts/N, the driver's
+    // reopen could reach the pty the kernel hands that index to next (another test's).
     first_faults.close_next = 1;
+    std::filesystem::remove(link);
     sim::LineTurntableServer second(station, second_faults);
     std::thread replug([&] {
         std::this_thread::sleep_for(300ms);

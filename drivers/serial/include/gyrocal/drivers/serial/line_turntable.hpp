@@ -86,8 +86,9 @@ class LineTurntable final : public Turntable, public AxisPointer, public Positio
     Result<std::string> transact(const std::string& request, std::string_view keyword, Retry retry);
     // transact() for a command answered "OK <command>".
     Result<void> command(const std::string& request, std::string_view command_name, Retry retry);
-    // Reopens a hung-up port (SerialLink::reopen, reconnect_ms), counting the reconnect; on
-    // failure the device is faulted with a message saying what happened.
+    // Reopens a hung-up port (SerialLink::reopen, reconnect_ms), counting the reconnect, and
+    // asks IDN? again: a different reply is another device at the path, not this controller.
+    // On failure the device is faulted with a message saying what happened.
     Result<void> reconnect(const std::string& cause);
     // Counts a line that was not the reply: bad checksum or garbage.
     void discard(const std::string& line);
@@ -107,6 +108,9 @@ class LineTurntable final : public Turntable, public AxisPointer, public Positio
     // the controller may have acted on it.
     bool hung_up_after_send_ = false;
     bool tgt_supported_ = true;
+    // The IDN? reply at connect; a reopened port must answer the same (reconnect()).
+    std::string identity_;
+    bool verifying_identity_ = false;
     std::shared_ptr<spdlog::logger> log_;
 };
 
