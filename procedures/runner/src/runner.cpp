@@ -8,6 +8,7 @@
 
 #include "gyrocal/engine/estimate.hpp"
 #include "gyrocal/metrology/earth_rate.hpp"
+#include "gyrocal/runner/counter_follow.hpp"
 #include "gyrocal/runner/device_lifecycle.hpp"
 
 namespace gyrocal::runner {
@@ -426,9 +427,10 @@ Result<double> Runner::counter_follow_rate(double distance_deg, double rate_deg_
     return std::max(10.0, std::ceil(4.0 * *k * rate_deg_s / half));
 }
 
-// After a followed move: every streamed sample's gap to the one before it is (lost + 1)/f; a
-// gap in which the counter could turn by half its range or more means it could have wrapped
-// unseen, and the run stops rather than take a wrong count (issue 16.2).
+// After a followed move: a gap between streamed samples, by their count ((lost + 1)/f) or by
+// their own times (a stall), in which the counter could turn by half its range or more means
+// it could have wrapped unseen, and the run stops rather than take a wrong count (issue 16.2;
+// counter_follow.hpp).
 Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg_s, double rate_hz,
                                             const engine::Op& op) {
     following_ = false;
@@ -455,16 +457,8 @@ Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg
                                               "sample at " +
                                               num(rate_hz) + " Hz arrived)");
     }
-    for (const auto& sample : samples.value()) {
-        const double gap_s = (static_cast<double>(sample.lost_before) + 1.0) / rate_hz;
-        if (gap_s * counts_per_s >= half) {
-            return make_error(
-                Errc::protocol,
-                what + "could have wrapped unseen: " + std::to_string(sample.lost_before) +
-                    " stream samples lost in a row during the move, " + num(gap_s) +
-                    " s in which it turns by " + num(gap_s * counts_per_s) +
-                    " counts, half its range or more");
-        }
+    if (auto why = unseen_wrap(samples.value(), rate_hz, counts_per_s, half)) {
+        return make_error(Errc::protocol, what + "could have wrapped unseen: " + *why);
     }
     return {};
 }
