@@ -7,7 +7,7 @@
 # the block once, as the registers then hold it, and sets command_result and command_ack =
 # cmd_seq before it is answered; one that leaves cmd_seq = command_ack (a retry) executes
 # nothing. A lone write of a new cmd_seq repeats the block's last command.
-# Served: function 03 inside 0..112 (gaps read 0), 06 and 16 to the rw registers only (else
+# Served: function 03 inside 0..227 (gaps read 0), 06 and 16 to the rw registers only (else
 # exception 02), 23 as below; other functions answer 01.
 # One round trip (docs/protocols.md "One round trip"): function 23 (read/write multiple
 # registers) writes the command block 100..112 and then reads 0..30 in one request; the write
@@ -57,3 +57,19 @@ registers:
   - { name: cmd_seq, address: 110, type: uint16, access: rw,
       description: "a value other than command_ack executes the block once" }
   - { name: cmd_trigger_id, address: 111, type: uint32, order: big, access: rw }
+  # The latch FIFO (docs/protocols.md "The latch FIFO"): every latch (the latch input's
+  # trigger, or command 9) is kept with its position, time and status; entry 0 (118-128) is
+  # the newest, entry k is at 118 + 11 k, k < latch_fifo_depth (10 here: 118-227). A host
+  # reads 113 .. 117 + 11 depth in one function 03 at a reading window's end.
+  - { name: latch_fifo_depth, address: 113, type: uint16, access: ro,
+      description: "entries the latch FIFO holds; 0 (or exception 02 at 113) without one" }
+  - { name: latch_fifo_time_s, address: 114, type: float64, order: big, unit: s, access: ro,
+      description: "time_s at this read, the clock of the entries' latch_fifo_latch_time_s" }
+  - { name: latch_fifo_trigger_id, address: 118, type: uint32, order: big, access: ro,
+      description: "entry 0 (the newest latch): its trigger id; 0 while the entry is empty" }
+  - { name: latch_fifo_position_deg, address: 120, type: float64, order: big, unit: deg,
+      access: ro, description: "entry 0: the position latched at that trigger" }
+  - { name: latch_fifo_latch_time_s, address: 124, type: float64, order: big, unit: s,
+      access: ro, description: "entry 0: time_s of that latch" }
+  - { name: latch_fifo_status, address: 128, type: uint16, access: ro,
+      description: "entry 0: the status word at that latch (bit 2 in position, 3 fault, 4 e-stop)" }

@@ -11,6 +11,7 @@ add_library(gyrocal_api
     src/protocol/can_frame.cpp
     src/protocol/counter_unwrapper.cpp
     src/protocol/gyro_can.cpp
+    src/protocol/latch_fifo.cpp
     src/protocol/line_protocol.cpp
     src/protocol/modbus_crc.cpp
     src/protocol/register_map.cpp

@@ -13,7 +13,8 @@ set(GYROCAL_PEER_CASES
     counter16_can_360 counter16_serial_360 counter32_wrap_can counter32_wrap_serial
     hangup_line_turntable hangup_serial_gyro
     hangup_line_trg hangup_line_trg_lost can_stream_1000 can_stream_1000_every_connect
-    modbus_latency_150 modbus_latency_150_settle_2s modbus_latency_150_no_fc23 bounce_modbus_no_settle bounce_line_no_settle)
+    modbus_latency_150 modbus_latency_150_settle_2s modbus_latency_150_no_fifo
+    modbus_latency_150_no_fc23 bounce_modbus_no_settle bounce_line_no_settle)
 
 foreach(case ${GYROCAL_PEER_CASES})
     add_test(NAME peers.${case}

@@ -36,6 +36,7 @@ class Table:
         self.seg = ("rest", now(), 0.0)
         self.target = 0.0
         self.latch = None  # (trigger id, reported position, time) once latched
+        self.latches = []  # the latch FIFO: (id, position, time, status), newest first
         self.arrived_ok = True  # the last move ran to its end (or a zero): in position
         self.forced_status_bits = 0  # fault injection
 
@@ -218,10 +219,14 @@ class Table:
             self.pointing = code
             return 0
 
+    FIFO_KEPT = 64
+
     def do_latch(self, trig_id):
         with self.lock:
-            pos, _, _, t = self.sample()
+            pos, _, st, t = self.sample()
             self.latch = (trig_id, pos, t)
+            self.latches.insert(0, (trig_id, pos, t, st))
+            del self.latches[self.FIFO_KEPT:]
             return 0
 
 
@@ -259,6 +264,9 @@ class Gyro:
             self.seq += 1
             status = 0x01 if latched else 0x02
             n = None
+            if latched and getattr(self.args, "table_latch_input", False):
+                # The trigger line goes on to the table's latch input: the same instant.
+                self.table.do_latch(trig_id)
             if latched:
                 self.latched += 1
                 n = self.latched

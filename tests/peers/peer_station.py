@@ -31,6 +31,7 @@ its own): --line-hangup-on CMD[:N] (a hang-up after the request was executed, or
 losing frames on a full receiver queue), --can-stream-every-connect, --can-stop-unanswered,
 --serial-stream-hz N (the serial DAQ's unasked stream, overrunning an unread line),
 --modbus-latency-ms N (a serial table behind a TCP gateway), --modbus-no-fc23,
+--table-latch-input (the DAQ's trigger latches the table too), --modbus-no-fifo,
 --in-position-bounce (the in-position flag set 50 ms, cleared, set for good 300 ms later),
 --modbus-outage T:D[:refuse|silent] and --can-outage T:D (a link dead for D s).
 
@@ -97,6 +98,13 @@ def main():
                     help="Modbus TCP: the link dies T s after the first request, for D s; "
                          "KIND refuse (default: connections closed, connects refused) or "
                          "silent (a pulled cable: requests answered only once it is back)")
+    ap.add_argument("--table-latch-input", action="store_true",
+                    help="the DAQ's trigger input is wired to the table's latch input too: "
+                         "every trigger the DAQ receives latches the table, into its latch "
+                         "FIFO (docs/protocols.md \"The latch FIFO\"; latch: hardware)")
+    ap.add_argument("--modbus-no-fifo", action="store_true",
+                    help="Modbus table: no latch FIFO (registers end at 112: exception 02 at "
+                         "113), the single-latch registers only")
     ap.add_argument("--modbus-no-fc23", action="store_true",
                     help="Modbus: a controller without function 23 (answers exception 01)")
     ap.add_argument("--line-hangup", metavar="T:D",

@@ -124,13 +124,13 @@ class Peer:
             return f.read()
 
 
-def station_yaml(workdir, peer, table, gyro, counter_bits):
+def station_yaml(workdir, peer, table, gyro, counter_bits, latch="command"):
     info = peer.info
     if table == "modbus":
         tdrv = ("{ type: modbus-turntable, transport: tcp, host: 127.0.0.1, port: %d, "
-                "unit_id: 1, register_map: %s, response_timeout_ms: 500, latch: command }"
+                "unit_id: 1, register_map: %s, response_timeout_ms: 500, latch: %s }"
                 % (info["modbus_port"],
-                   os.path.join(SOURCE, "config/protocols/turntable-modbus.yaml")))
+                   os.path.join(SOURCE, "config/protocols/turntable-modbus.yaml"), latch))
     else:
         tdrv = ("{ type: serial-turntable, device: %s, max_rate_deg_s: 300, accel_deg_s2: 120, "
                 "latch: command }" % info["line"])
@@ -198,7 +198,8 @@ def k_bound(angles):
 
 def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 90), rate=60,
              expect_rc=0, expect_flags=(), check_k=True, fault_reading_absent_from=None,
-             peer_log_forbids=(), peer_log_requires=(), procedure=PROCEDURE, extra=None):
+             peer_log_forbids=(), peer_log_requires=(), procedure=PROCEDURE, extra=None,
+             latch="command", forbid_flags=()):
     """`extra(ctx)`, with ctx a dict (rows, results, wall, station, procedure, stderr, peer
     log), checks more and returns text for the summary."""
     """One `gyrocal run` against a fresh peer. Returns a summary line."""
@@ -208,7 +209,7 @@ def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 9
     try:
         station = os.path.join(workdir, "station.yaml")
         with open(station, "w") as f:
-            f.write(station_yaml(workdir, peer, table, gyro, counter_bits))
+            f.write(station_yaml(workdir, peer, table, gyro, counter_bits, latch))
         proc_path = os.path.join(workdir, "k.yaml")
         with open(proc_path, "w") as f:
             f.write(procedure.format(rate=rate,
@@ -241,6 +242,9 @@ def run_case(name, table, gyro, peer_opts=(), counter_bits=32, angles=(30, 60, 9
             codes = flag_codes(results)
             for fl in expect_flags:
                 check(fl in codes, "flag %r missing from results.json flags %r%s"
+                      % (fl, codes, diag))
+            for fl in forbid_flags:
+                check(fl not in codes, "flag %r in results.json flags %r%s"
                       % (fl, codes, diag))
             check(len(rows) == len(angles), "raw.csv has %d rows, expected %d%s"
                   % (len(rows), len(angles), diag))
@@ -504,25 +508,47 @@ def _within_plan(bound):
 
 
 # A serial table behind a gateway: every Modbus request answered 150 ms after it arrives, one
-# at a time. One round trip a latch (function 23: it was three) and a command; but ten latches
-# of 150 ms cannot fit a 1 s window (1.5 s, flagged reading_window), and a zero and a move of
-# no distance cost a round trip the plan does not count: about 0.8 s a run of this procedure.
-# Issue 24's target of 1.10 x is not met here; the bounds below are what the drivers reach
-# (measured 1.28-1.33 x with 0.5 s settles, 1.16-1.21 x with 2 s settles, the runner's station
-# time over the dry run's), with room for a loaded machine.
+# at a time. Ten latches of 150 ms each cannot fit a 1 s window, so the station is built as a
+# real one would be (docs/protocols.md "The latch FIFO"): the trigger reaches the table's latch
+# input as well as the DAQ (--table-latch-input, latch: hardware), the controller keeps each
+# latch in its FIFO, and the driver reads a window's ten in one request at its end. A
+# zero-distance move is not sent, a move after another (or a zero) does not read the position
+# first, and a zero after a settle goes out half a round trip early so that it acts at the
+# settle's end. What is left beyond the plan is the link's own: a zero's round trip, half a
+# round trip a move (the controller acts halfway), the FIFO read's 50 ms past the window's
+# last spacing, and one read at connect. Measured 1.089 x (0.5 s settles, twice) and
+# 1.052 x (2 s settles), the runner's station time over the dry run's, on this machine
+# with other builds running; the bound is issue 24's 1.10 x.
 @case
 def modbus_latency_150():
-    return run_case("modbus_latency_150", "modbus", "can", ["--modbus-latency-ms", "150"],
-                    expect_flags=("reading_window",), extra=_within_plan(1.45))
+    return run_case("modbus_latency_150", "modbus", "can",
+                    ["--modbus-latency-ms", "150", "--table-latch-input"], latch="hardware",
+                    forbid_flags=("reading_window",), extra=_within_plan(1.10))
 
 
 @case
 def modbus_latency_150_settle_2s():
     # The same with the real-clock procedure's 2 s settles (tests/data/real-clock/short.yaml).
     return run_case("modbus_latency_150_settle_2s", "modbus", "can",
-                    ["--modbus-latency-ms", "150"], expect_flags=("reading_window",),
+                    ["--modbus-latency-ms", "150", "--table-latch-input"], latch="hardware",
+                    forbid_flags=("reading_window",),
                     procedure=PROCEDURE.replace("settle: 0.5 s", "settle: 2 s"),
-                    extra=_within_plan(1.30))
+                    extra=_within_plan(1.10))
+
+
+@case
+def modbus_latency_150_no_fifo():
+    # The same gateway before a controller without the FIFO (registers end at 112): the
+    # driver keeps the single-latch registers, one read a trigger; the windows run long for
+    # the link's latency and are flagged with it, the values right.
+    def cause(ctx):
+        msgs = [f["message"] for f in ctx["results"]["flags"] if f["code"] == "reading_window"]
+        check(msgs and all("the link's latency" in m for m in msgs),
+              "reading_window does not name the link's latency: %r%s" % (msgs, ctx["diag"]))
+        return ", reading_window: %s" % msgs[0].split(": ", 2)[-1]
+    return run_case("modbus_latency_150_no_fifo", "modbus", "can",
+                    ["--modbus-latency-ms", "150", "--table-latch-input", "--modbus-no-fifo"],
+                    latch="hardware", expect_flags=("reading_window",), extra=cause)
 
 
 @case

@@ -30,12 +30,20 @@ def i32_words(x):
 
 
 class ModbusTable:
-    NREG = 113
     RW = range(100, 113)
+    # docs/protocols.md "The latch FIFO": latch_fifo_depth at 113, latch_fifo_time_s at
+    # 114-117, entry k (trigger id uint32, position float64, latch time float64, status
+    # uint16: 11 registers) at 118 + 11 k, entry 0 the newest, an empty entry all 0.
+    FIFO_DEPTH = 10
+    FIFO_ENTRY = 118
+    FIFO_STRIDE = 11
 
     def __init__(self, table, args):
         self.table = table
         self.args = args
+        # Without the FIFO the map ends at 112: a read of 113 answers exception 02.
+        self.NREG = (113 if getattr(args, "modbus_no_fifo", False)
+                     else self.FIFO_ENTRY + self.FIFO_DEPTH * self.FIFO_STRIDE)
         self.lock = threading.Lock()
         self.gateway = threading.Lock()  # --modbus-latency-ms: one request at a time
         self.cmd = [0] * 13  # registers 100..112
@@ -82,6 +90,15 @@ class ModbusTable:
         r[33:35] = f32_words(tb.accel)
         r[35:37] = i32_words(int(round(pos * 1000)))
         r[100:113] = self.cmd
+        if self.NREG > 113:
+            r[113] = self.FIFO_DEPTH
+            r[114:118] = f64_words(t)
+            for k, (fid, fpos, ft, fst) in enumerate(tb.latches[:self.FIFO_DEPTH]):
+                a = self.FIFO_ENTRY + k * self.FIFO_STRIDE
+                r[a:a + 2] = u32_words(fid)
+                r[a + 2:a + 6] = f64_words(fpos)
+                r[a + 6:a + 10] = f64_words(ft)
+                r[a + 10] = fst
         return r
 
     def execute(self):

@@ -65,6 +65,7 @@ ModbusTurntable::ModbusTurntable(std::string name, TurntableConfig config, Clock
       link_(
           config_.link, clock, this->name(),
           [this](const std::function<void(DeviceStats&)>& f) { update_stats(f); }, log),
+      fifo_layout_(protocol::latch_fifo_layout(config_.map)),
       log_(std::move(log)) {
     for (const char* required : kRequiredFields) {
         if (field(required) == nullptr) {
@@ -130,6 +131,10 @@ AxisPointer* ModbusTurntable::axis_pointer() {
 
 PositionLatch* ModbusTurntable::position_latch() {
     return latch_mode() != LatchMode::none ? this : nullptr;
+}
+
+LatchFifo* ModbusTurntable::latch_fifo() {
+    return latch_mode() == LatchMode::hardware && fifo_depth_ > 0 ? this : nullptr;
 }
 
 // ---------------------------------------------------------------- register access
@@ -321,33 +326,58 @@ Result<void> ModbusTurntable::do_connect() {
     if (auto r = link_.open(); !r) {
         return r;
     }
-    auto ack = read_field(*field("command_ack"));
-    if (!ack) {
+    // command_ack, the limits and (latch: hardware) latch_fifo_depth in one read where they
+    // fit one (16 … 113 in our map: a round trip is 150 ms behind a gateway); a controller
+    // whose map ends before the FIFO refuses that read (exception 02), and is asked field by
+    // field without it.
+    std::vector<const RegisterField*> fields = {field("command_ack")};
+    for (const char* key : {"max_rate_deg_s", "accel_deg_s2"}) {
+        if (const RegisterField* f = field(key)) {
+            fields.push_back(f);
+        }
+    }
+    const std::size_t base_fields = fields.size();
+    const bool ask_fifo = fifo_layout_ && latch_mode() == LatchMode::hardware;
+    if (ask_fifo) {
+        fields.push_back(&fifo_layout_->depth);
+    }
+    std::vector<double> values(fields.size(), 0.0);
+    auto got = read_fields(fields, values);
+    std::optional<Error> no_fifo;
+    if (!got && ask_fifo && got.error().code != Errc::io && got.error().code != Errc::timeout) {
+        no_fifo = got.error();
+        fields.resize(base_fields);
+        values.resize(base_fields);
+        got = read_fields(fields, values);
+    }
+    if (!got) {
         link_.close();
-        return ack.error();
+        return got.error();
     }
     // Follow the controller's last sequence number, so a restarted driver never repeats it.
-    const auto last = static_cast<std::uint16_t>(ack.value());
+    const auto last = static_cast<std::uint16_t>(values[0]);
     next_seq_ = last == 0xFFFF ? std::uint16_t{1} : static_cast<std::uint16_t>(last + 1);
 
     TableLimits limits = this->limits();
-    if (const RegisterField* f = field("max_rate_deg_s")) {
-        auto v = read_field(*f);
-        if (!v) {
-            link_.close();
-            return v.error();
+    for (std::size_t i = 1; i < base_fields; ++i) {
+        if (fields[i]->name == "max_rate_deg_s") {
+            limits.max_rate = AngularRate::deg_per_s(values[i]);
+        } else {
+            limits.accel_deg_s2 = values[i];
         }
-        limits.max_rate = AngularRate::deg_per_s(v.value());
-    }
-    if (const RegisterField* f = field("accel_deg_s2")) {
-        auto v = read_field(*f);
-        if (!v) {
-            link_.close();
-            return v.error();
-        }
-        limits.accel_deg_s2 = v.value();
     }
     set_limits(limits);
+    fifo_depth_ = 0;
+    if (ask_fifo) {
+        // The capability register: a controller without the FIFO answers 0 there, or
+        // exception 02 where its map ends before it (docs/protocols.md "The latch FIFO").
+        const int announced = no_fifo ? 0 : static_cast<int>(values[base_fields]);
+        fifo_depth_ = std::min(announced, fifo_layout_->entries_in(kMaxReadRegisters));
+        if (log_ && fifo_depth_ == 0) {
+            log_->info("{}: no latch FIFO ({}): one latch read a trigger", name(),
+                       no_fifo ? no_fifo->message : std::string{"latch_fifo_depth is 0"});
+        }
+    }
     return {};
 }
 
@@ -473,6 +503,51 @@ Result<Pointing> ModbusTurntable::do_pointing() {
                           name() + ": pointing code " + std::to_string(code) + " is not 0…4");
     }
     return static_cast<Pointing>(code);  // 0 up, 1 north, 2 south, 3 east, 4 west
+}
+
+Result<std::vector<std::optional<TablePosition>>> ModbusTurntable::latched_positions(
+    std::span<const std::uint32_t> triggers) {
+    if (auto r = require_active("latched_positions", true); !r) {
+        return r.error();
+    }
+    if (latch_fifo() == nullptr || triggers.size() > depth()) {
+        return make_error(Errc::not_supported,
+                          name() + ": latched_positions: " + std::to_string(triggers.size()) +
+                              " latches, the latch FIFO holds " + std::to_string(fifo_depth_));
+    }
+    const protocol::LatchFifoLayout& l = *fifo_layout_;
+    std::vector<std::uint16_t> words(
+        static_cast<std::size_t>(l.end_address(fifo_depth_) - l.first_address()));
+    if (auto r = link_.read(l.first_address(), words); !r) {
+        return r.error();
+    }
+    const Clock::time_point read_at = clock_.now();
+    const double now_s = protocol::decode_field(
+        l.time_s, std::span<const std::uint16_t>(words).subspan(
+                      static_cast<std::size_t>(l.time_s.address - l.first_address()),
+                      protocol::word_count(l.time_s.type)));
+    std::vector<std::optional<TablePosition>> out(triggers.size());
+    for (int k = 0; k < fifo_depth_; ++k) {
+        const protocol::LatchFifoEntry e = l.entry(words, k);
+        if (e.trigger_id == 0) {
+            break;  // entries fill from 0: the rest are empty too
+        }
+        for (std::size_t i = 0; i < triggers.size(); ++i) {
+            if (triggers[i] != e.trigger_id || out[i]) {
+                continue;
+            }
+            // The status rides with each latch: a fault or an e-stop at any of them is a
+            // device fault (issue 16.3), not a position.
+            if (auto f = fault_in_status(e.status, "latched_positions"); !f) {
+                return f.error();
+            }
+            const auto age =
+                std::chrono::duration_cast<Clock::duration>(Seconds{now_s - e.latch_time_s});
+            out[i] = TablePosition{Angle::degrees(e.position_deg), read_at - age, e.trigger_id,
+                                   ((e.status >> 2U) & 1U) != 0};
+        }
+    }
+    return out;
 }
 
 Result<TablePosition> ModbusTurntable::latched_position(std::uint32_t trigger) {

@@ -96,8 +96,15 @@ Result<void> Runner::settle(double duration_s, std::optional<Clock::time_point> 
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
     // Right after a move, from when the table was seen at rest (its in-position read's round
     // trip is part of the settle, not added to it); else from now.
-    const auto start =
-        at_rest && !clock_.is_virtual() ? std::min(*at_rest, clock_.now()) : clock_.now();
+    auto start = at_rest && !clock_.is_virtual() ? std::min(*at_rest, clock_.now()) : clock_.now();
+    if (next_is_table_zero_ && !clock_.is_virtual()) {
+        // A table zero after the settle acts half its command's round trip after it goes
+        // out: sent that much early, it zeroes the table at the settle's end, not 75 ms past
+        // it behind a 150 ms gateway (the hold below still ends before it is sent).
+        start -=
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(
+                devices_.turntable->stats().last_latency_ms / 2.0));
+    }
     const auto hold = hold_duration(limits_.in_position_hold_ms);
     if (held_ || limits_.in_position_hold_ms <= 0 || d < hold) {
         return wait_until(start + d);
@@ -154,6 +161,73 @@ void Runner::flag_window(const engine::Sample& s, const engine::Op& op, double w
     flag("reading_window", reading + "the window lasted " + num(std::round(window_s * 1e3) / 1e3) +
                                " s from its first trigger, planned " + num(s.average_s) +
                                " s: " + cause);
+}
+
+Result<void> Runner::take_from_fifo(drivers::LatchFifo& fifo, std::vector<Latched>& slots,
+                                    const engine::Op& op, ReadingNotes& notes) {
+    std::vector<std::size_t> waiting;
+    std::vector<std::uint32_t> triggers;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+        if (slots[i].deferred) {
+            waiting.push_back(i);
+            triggers.push_back(slots[i].trigger);
+        }
+    }
+    if (waiting.empty()) {
+        return {};
+    }
+    auto got = fifo.latched_positions(triggers);
+    if (!got) {
+        return make_error(got.error().code, where(op) + got.error().message);
+    }
+    for (std::size_t j = 0; j < waiting.size(); ++j) {
+        Latched& l = slots[waiting[j]];
+        l.deferred = false;
+        const auto& p = got.value()[j];
+        if (!p) {
+            // Not in the FIFO (the latch input missed the trigger): the table is read now,
+            // flagged with its skew, as an unlatched trigger (docs/devices.md "Trigger contract").
+            auto now = devices_.turntable->position();
+            if (!now) {
+                return make_error(now.error().code, where(op) + now.error().message);
+            }
+            l.table_deg = now.value().angle.deg();
+            ++notes.unlatched;
+            notes.max_skew_s =
+                std::max(notes.max_skew_s, std::abs(seconds_between(l.gyro.t, now.value().t)));
+            notes.unlatched_reason =
+                "the latch FIFO held no latch for trigger " + std::to_string(l.trigger);
+            continue;
+        }
+        l.table_deg = p->angle.deg();
+        l.in_position = p->in_position;
+    }
+    // A latch whose status showed the table out of position (a bounce) is taken again once the
+    // flag has held, with a single latch (issue 24.4): at most latch_retries a reading.
+    for (const std::size_t i : waiting) {
+        if (!slots[i].in_position || *slots[i].in_position) {
+            continue;
+        }
+        if (notes.out_of_position >= options_.latch_retries) {
+            notes.not_in_position = true;
+            continue;
+        }
+        ++notes.retried;
+        ++notes.out_of_position;
+        notes.retry_reason = "the table's status at the latch of trigger " +
+                             std::to_string(slots[i].trigger) + " showed it out of position";
+        held_ = false;
+        held_since_.reset();
+        if (auto h = hold_in_position(op); !h) {
+            return h;
+        }
+        auto again = latch_one(op, notes, false);
+        if (!again) {
+            return again.error();
+        }
+        slots[i] = again.value();
+    }
+    return {};
 }
 
 }  // namespace gyrocal::runner

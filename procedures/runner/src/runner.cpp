@@ -244,6 +244,10 @@ Result<void> Runner::run(StartAt from) {
                 !warm_up_(op, std::get<engine::Dwell>(op.kind).duration_s)) {
                 r = Result<void>{};  // skipped: the instrument stayed warm (issue 24.1)
             } else {
+                const auto* next_zero = i + 1 < plan_.ops.size()
+                                            ? std::get_if<engine::Zero>(&plan_.ops[i + 1].kind)
+                                            : nullptr;
+                next_is_table_zero_ = next_zero != nullptr && next_zero->turntable;
                 r = execute(op);
             }
             waiting_op_.reset();
@@ -300,6 +304,16 @@ void Runner::report_progress(std::size_t i, double into_s, bool done) {
 
 Result<void> Runner::execute(const engine::Op& op) {
     const std::optional<Clock::time_point> at_rest = std::exchange(seen_at_rest_, std::nullopt);
+    // Only moves, zeros and the waits and readings between them leave the table where the
+    // runner knows it; anything else (a prompt, a re-pointing) makes the next move read it.
+    if (!std::holds_alternative<engine::MoveTo>(op.kind) &&
+        !std::holds_alternative<engine::MoveBy>(op.kind) &&
+        !std::holds_alternative<engine::Zero>(op.kind) &&
+        !std::holds_alternative<engine::Settle>(op.kind) &&
+        !std::holds_alternative<engine::Dwell>(op.kind) &&
+        !std::holds_alternative<engine::Sample>(op.kind)) {
+        known_position_deg_.reset();
+    }
     return std::visit(
         [&](const auto& k) -> Result<void> {
             using T = std::decay_t<decltype(k)>;
@@ -394,8 +408,21 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
         if (now >= deadline) {
             return make_error(Errc::timeout, at(op) + "the table did not reach its position");
         }
-        // On its way: the next look is at the arrival, or one watch interval on.
-        if (auto w = wait_for(now < arrival ? std::min(watch, arrival - now) : poll); !w) {
+        // On its way: the next look is one watch interval on, or at the arrival when that is
+        // less than two intervals away — a look just before the arrival would cost a whole
+        // round trip on a slow link (150 ms behind a gateway) only to find the table still
+        // moving. On the real clock it goes out at the arrival plus 10 ms, so that the read
+        // meets the controller (half its round trip on) after the table's stop: the
+        // controller started the move half the command's round trip after `arrival`'s origin.
+        Clock::duration wait = poll;
+        if (now < arrival) {
+            const auto left = arrival - now;
+            wait = left < 2 * watch ? left : watch;
+            if (left < 2 * watch && !clock_.is_virtual()) {
+                wait += std::chrono::milliseconds{10};
+            }
+        }
+        if (auto w = wait_for(wait); !w) {
             return w;
         }
     }
@@ -465,15 +492,29 @@ Result<void> Runner::check_counter_followed(double distance_deg, double rate_deg
 
 Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<double> max_time_s,
                           bool relative, const engine::Op& op) {
+    // Where the table is: where the last move brought it in position (or 0 after its zero)
+    // when nothing has moved it since, else read. A relative move needs neither. Behind a
+    // 150 ms gateway a read saved is 150 ms a move (issue 24.4).
+    std::optional<double> from = relative ? std::nullopt : known_position_deg_;
+    known_position_deg_.reset();
+    if (!relative && !from) {
+        const auto before = devices_.turntable->position();
+        if (!before) {
+            return located(op, before.error());
+        }
+        from = before.value().angle.deg();
+    }
+    const double distance = relative ? std::abs(target_deg) : std::abs(target_deg - *from);
+    if (distance <= kSameAngleDeg) {
+        // Already there: nothing is sent, so the move costs no round trip the plan (0 s for no
+        // distance) does not count; the hold before the next zero or reading still checks
+        // the in-position flag.
+        known_position_deg_ = relative ? std::nullopt : from;
+        return {};
+    }
     held_ = false;  // a move can bounce at its end: the next reading waits for the hold
     held_since_.reset();
-    const auto before = devices_.turntable->position();
-    if (!before) {
-        return located(op, before.error());
-    }
     const std::uint64_t reopened_before = link_reopenings();
-    const double distance =
-        relative ? std::abs(target_deg) : std::abs(target_deg - before.value().angle.deg());
     const double predicted = engine::move_time_s(distance, rate_deg_s, limits_.accel_deg_s2);
     const auto t0 = clock_.now();
     const auto target = Angle::degrees(target_deg);
@@ -509,6 +550,9 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     // The first in-position read: the hold's chain starts there (in_position.cpp).
     held_since_ = clock_.now();
     last_hold_read_ = clock_.now();
+    if (!relative) {
+        known_position_deg_ = target_deg;  // in position: within its window of the target
+    }
     if (const auto reopened = link_reopenings() - reopened_before; reopened > 0) {
         flag("link_reopened", at(op) + "a device link hung up and was reopened " +
                                   std::to_string(reopened) +
@@ -528,9 +572,11 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
 Result<void> Runner::zero(const engine::Zero& z) {
     // "Zero both": the two at one instant of station time (no wait in between).
     if (z.turntable) {
+        known_position_deg_.reset();
         if (auto r = devices_.turntable->zero(); !r) {
             return r;
         }
+        known_position_deg_ = 0.0;  // the zero is where the table stands
     }
     if (z.gyro) {
         if (auto r = devices_.gyro->zero(); !r) {
@@ -541,7 +587,8 @@ Result<void> Runner::zero(const engine::Zero& z) {
     return {};
 }
 
-Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& notes) {
+Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& notes,
+                                          bool defer_table) {
     const drivers::LatchMode mode = devices_.turntable->latch_mode();
     drivers::PositionLatch* latch = devices_.turntable->position_latch();
     for (int attempt = 0;; ++attempt) {
@@ -596,6 +643,10 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
         } else {
             notes.frames_lost += sample.lost_before;
         }
+        if (defer_table) {
+            // The latch FIFO holds it: read with the window's others at its end (sample()).
+            return Latched{sample, 0.0, id, std::nullopt, true};
+        }
         if (!table) {
             auto p = latch->latched_position(id);
             if (!p && p.error().code == Errc::fault) {
@@ -635,7 +686,7 @@ Result<Runner::Latched> Runner::latch_one(const engine::Op& op, ReadingNotes& no
             notes.max_skew_s =
                 std::max(notes.max_skew_s, std::abs(seconds_between(event.value().t, table->t)));
         }
-        return Latched{sample, table->angle.deg(), id, table->in_position};
+        return Latched{sample, table->angle.deg(), id, table->in_position, false};
     }
 }
 
@@ -709,7 +760,14 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     auto slot = clock_.now();
     const auto window_start = slot;  // the window is timed from its first trigger
     double max_latch_s = 0.0;
-    std::optional<bool> last_in_position;
+    // latch: hardware on a controller with a latch FIFO: the table latches at each trigger by
+    // itself and the window's latches are read in one request at its end (docs/protocols.md
+    // "The latch FIFO"), one round trip a window, not one a trigger.
+    drivers::LatchFifo* fifo = devices_.turntable->latch_mode() == drivers::LatchMode::hardware
+                                   ? devices_.turntable->latch_fifo()
+                                   : nullptr;
+    std::vector<Latched> slots;
+    slots.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
         if (k > 0) {
             if (auto w = wait_until(slot); !w) {
@@ -718,9 +776,18 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
         }
         const auto latch_start = clock_.now();
         const int retried_before = notes.retried;
-        auto latched = latch_one(op, notes);
+        auto latched = latch_one(op, notes, fifo != nullptr);
         if (!latched) {
             return latched.error();
+        }
+        slots.push_back(latched.value());
+        const std::size_t waiting = static_cast<std::size_t>(
+            std::count_if(slots.begin(), slots.end(), [](const Latched& l) { return l.deferred; }));
+        if (fifo != nullptr && waiting == fifo->depth() && k + 1 < n) {
+            // The FIFO full before the window's end: its latches in one read now.
+            if (auto r = take_from_fifo(*fifo, slots, op, notes); !r) {
+                return r;
+            }
         }
         max_latch_s = std::max(max_latch_s, seconds_between(latch_start, clock_.now()));
         slot += step;
@@ -731,16 +798,23 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
             // the rest of the window on by a spacing.
             slot = notes.retried > retried_before ? now + step : now;
         }
-        const Latched& l = latched.value();
-        last_in_position = l.in_position;
-        if (k == 0) {
-            first_trigger = l.trigger;
+    }
+    // The window ends with its last trigger's spacing (or its late latch); the latch FIFO's
+    // read-back of the window comes after it, as the status read does.
+    const auto triggers_done = std::max(slot, clock_.now());
+    if (fifo != nullptr) {
+        if (auto r = take_from_fifo(*fifo, slots, op, notes); !r) {
+            return r;
         }
+    }
+    first_trigger = slots.front().trigger;
+    for (const Latched& l : slots) {
         gyro_sum += l.gyro.angle.deg();
         counts_sum += static_cast<double>(l.gyro.counts);
         table_sum += l.table_deg;
         t_sum += seconds_between(run_zero_, l.gyro.t);
     }
+    const std::optional<bool> last_in_position = slots.back().in_position;
     // The table's state over the window: a fault or an e-stop makes the reading no reading
     // (issue 16.3); one status read a reading, unless the last latch's own reply carried the
     // status (Modbus function 23: fault bits checked, in position): a round trip saved.
@@ -768,8 +842,11 @@ Result<void> Runner::sample(const engine::Sample& s, const engine::Op& op) {
     if (auto w = wait_until(slot); !w) {
         return w;
     }
-    flag_window(s, op, seconds_between(window_start, clock_.now()), max_latch_s, notes.retried,
-                link_reopenings() - reopened_before);
+    flag_window(
+        s, op,
+        seconds_between(window_start,
+                        fifo != nullptr ? std::min(triggers_done, clock_.now()) : clock_.now()),
+        max_latch_s, notes.retried, link_reopenings() - reopened_before);
     const double nd = static_cast<double>(n);
     analysis::RawReading r;
     r.item = item_of(s.labels.item);

@@ -64,6 +64,7 @@ void SimStation::begin_run(std::string_view run_key) {
     gyro_ = GyroModel(params_.gyro, params_.site, mix64(mix64(params_.seed ^ kGyroSeedSalt) ^ key));
     t_ = 0.0;
     latch_.reset();
+    latches_.clear();
     for (auto& port : ports_) {
         // Samples from before the run are meaningless. Hand their sequence numbers out again,
         // unless a later one has been (an unlatched read), so a reader sees no gap.
@@ -184,6 +185,12 @@ std::optional<TableLatch> SimStation::table_latch() {
     return latch_;
 }
 
+std::vector<TableLatch> SimStation::table_latches(std::size_t n) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto count = static_cast<std::ptrdiff_t>(std::min(n, latches_.size()));
+    return {latches_.begin(), latches_.begin() + count};
+}
+
 int SimStation::open_daq_port() {
     const std::lock_guard<std::mutex> lock(mutex_);
     ports_.emplace_back();
@@ -233,7 +240,7 @@ void SimStation::trigger(std::uint32_t trigger_id) {
             push_locked(port, GyroSample{0, trigger_id, true, r});
         }
         if (params_.coupled_trigger) {
-            latch_ = TableLatch{trigger_id, station_time(now), table_.position(now)};
+            record_latch_locked(trigger_id, now);
         }
     });
 }
@@ -250,9 +257,16 @@ void SimStation::latch_table(std::uint32_t trigger_id) {
         }
         return;
     }
-    at_now([&](double now) {
-        latch_ = TableLatch{trigger_id, station_time(now), table_.position(now)};
-    });
+    at_now([&](double now) { record_latch_locked(trigger_id, now); });
+}
+
+void SimStation::record_latch_locked(std::uint32_t trigger_id, double now) {
+    latch_ =
+        TableLatch{trigger_id, station_time(now), table_.position(now), table_.status(now).bits()};
+    latches_.push_front(*latch_);
+    if (latches_.size() > kLatchHistory) {
+        latches_.pop_back();
+    }
 }
 
 EnvironmentReading SimStation::environment() {

@@ -105,7 +105,12 @@ void answer_at_once(modbus_t* ctx) {
 // ---------------------------------------------------------------- turntable registers
 
 TurntableRegisters::TurntableRegisters(SimStation& station, protocol::RegisterMap map)
-    : station_(station), map_(std::move(map)) {}
+    : station_(station), map_(std::move(map)), fifo_(protocol::latch_fifo_layout(map_)) {}
+
+int TurntableRegisters::register_count() const {
+    const int end = map_.end_address();
+    return fifo_ ? std::max(end, fifo_->end_address(kLatchFifoDepth)) : end;
+}
 
 void TurntableRegisters::put(std::span<std::uint16_t> regs, const char* name, double value) const {
     const protocol::RegisterField* f = map_.find(name);
@@ -149,6 +154,21 @@ void TurntableRegisters::refresh(std::span<std::uint16_t> regs) {
         put(regs, "latch_time_s", latch->t);
     }
     put(regs, "time_s", s.t);
+    if (fifo_ && static_cast<int>(regs.size()) >= fifo_->end_address(kLatchFifoDepth)) {
+        // The latch FIFO: the last latches, newest first; unfilled entries read 0.
+        put(regs, "latch_fifo_depth", kLatchFifoDepth);
+        put(regs, "latch_fifo_time_s", s.t);
+        const auto words = regs.subspan(static_cast<std::size_t>(fifo_->first_address()));
+        const auto latches = station_.table_latches(kLatchFifoDepth);
+        for (int k = 0; k < kLatchFifoDepth; ++k) {
+            protocol::LatchFifoEntry e;
+            if (static_cast<std::size_t>(k) < latches.size()) {
+                const TableLatch& l = latches[static_cast<std::size_t>(k)];
+                e = {l.trigger_id, l.position_deg, l.t, l.status_bits};
+            }
+            (void)fifo_->put_entry(words, k, e);
+        }
+    }
     put(regs, "max_rate_deg_s", station_.params().turntable.max_rate_deg_s);
     put(regs, "accel_deg_s2", station_.params().turntable.accel_deg_s2);
     put(regs, "position_mdeg", s.position_deg);
@@ -235,7 +255,7 @@ void EnvironmentRegisters::refresh(std::span<std::uint16_t> regs) {
 
 ModbusServer::ModbusServer(ModbusDevice& device, LinkFaults& faults)
     : device_(device), faults_(faults) {
-    const int registers = device_.map().end_address();
+    const int registers = device_.register_count();
     mapping_ =
         modbus_mapping_new_start_address(0, 0, 0, 0, 0, static_cast<unsigned>(registers), 0, 0);
     if (mapping_ == nullptr) {

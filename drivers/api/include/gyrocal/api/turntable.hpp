@@ -3,8 +3,12 @@
 // describes it. Lifecycle and threading as Device. Angles are relative to the table's zero;
 // a move_to beyond 360° is a move through more than one turn (the axis is unwrapped).
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include "gyrocal/api/clock.hpp"
 #include "gyrocal/api/device.hpp"
@@ -75,6 +79,22 @@ class PositionLatch {
     virtual Result<TablePosition> latched_position(std::uint32_t trigger) = 0;
 };
 
+// Optional capability: a controller that keeps its last latches (a FIFO), so that the latches
+// of a reading window, taken at its triggers by the table's latch input (latch: hardware), are
+// read back in one request at the window's end instead of one round trip a trigger
+// (docs/protocols.md "The latch FIFO").
+class LatchFifo {
+  public:
+    virtual ~LatchFifo() = default;
+    // How many latches one read returns.
+    virtual std::size_t depth() const = 0;
+    // The positions latched at `triggers` (at most depth() of them), in their order, in one
+    // request; nullopt for a trigger the FIFO does not hold. TablePosition::in_position is
+    // the status at that latch. Errc::fault when an entry's status carries a fault or e-stop.
+    virtual Result<std::vector<std::optional<TablePosition>>> latched_positions(
+        std::span<const std::uint32_t> triggers) = 0;
+};
+
 class Turntable : public Device {
   public:
     explicit Turntable(std::string name) : Device(DeviceKind::turntable, std::move(name)) {}
@@ -97,6 +117,8 @@ class Turntable : public Device {
 
     virtual AxisPointer* axis_pointer() { return nullptr; }
     virtual PositionLatch* position_latch() { return nullptr; }
+    // Present when the controller has a latch FIFO and latch is hardware.
+    virtual LatchFifo* latch_fifo() { return nullptr; }
 
   protected:
     virtual Result<void> do_zero() = 0;

@@ -224,10 +224,17 @@ class Runner {
         double table_deg = 0.0;
         std::uint32_t trigger = 0;
         std::optional<bool> in_position;  // the table's bit 2 read with its latch, if it was
+        bool deferred = false;            // table_deg is still to be read from the latch FIFO
     };
     // One trigger of a reading: the gyro's latched sample and the table's position, retrying
-    // a lost sample; a fault bit in either is Errc::fault.
-    Result<Latched> latch_one(const engine::Op& op, ReadingNotes& notes);
+    // a lost sample; a fault bit in either is Errc::fault. defer_table: the table's position
+    // is left to take_from_fifo (Latched::deferred).
+    Result<Latched> latch_one(const engine::Op& op, ReadingNotes& notes, bool defer_table = false);
+    // Reads the deferred slots' positions from the latch FIFO in one request; a trigger the FIFO
+    // does not hold is read now and flagged table_unlatched, a latch out of position is taken
+    // again by a single latch after the hold (in_position.cpp).
+    Result<void> take_from_fifo(drivers::LatchFifo& fifo, std::vector<Latched>& slots,
+                                const engine::Op& op, ReadingNotes& notes);
     // Raises the reading's flags; returns their codes (raw.csv's `flags` cell).
     std::vector<std::string> flag_reading(const engine::Sample& s, const engine::Op& op,
                                           const ReadingNotes& notes);
@@ -287,6 +294,14 @@ class Runner {
     bool held_ = true;
     // When the last move's in-position read saw the table at rest (for the settle after it).
     std::optional<Clock::time_point> seen_at_rest_;
+    // The table's position as the runner left it (a move's target once in position, 0 after
+    // a zero); nullopt when unknown (a new runner, a prompt, a re-pointing, a failed move).
+    std::optional<double> known_position_deg_;
+    // The op after the one under way zeroes the table (a settle ends half a round trip early
+    // then: in_position.cpp).
+    bool next_is_table_zero_ = false;
+    // A move_to closer than this to where the table is sends nothing.
+    static constexpr double kSameAngleDeg = 1e-9;
     std::optional<Clock::time_point> held_since_;
     Clock::time_point last_hold_read_{};
     std::vector<double> durations_;

@@ -60,6 +60,7 @@ struct TableLatch {
     std::uint32_t trigger_id = 0;
     double t = 0.0;
     double position_deg = 0.0;
+    std::uint16_t status_bits = 0;  // the status word at the latch (the FIFO's entries carry it)
 };
 
 struct GyroSample {
@@ -132,6 +133,9 @@ class SimStation {
     Result<void> set_pointing(Pointing pointing);
     TableSnapshot table();
     std::optional<TableLatch> table_latch();
+    // The last `n` latches, newest first (the controller's latch FIFO, docs/protocols.md "The
+    // latch FIFO"); fewer before as many were taken. Reset with the run, as the latch is.
+    std::vector<TableLatch> table_latches(std::size_t n);
 
     // Gyro DAQ. Each protocol server opens its own port: its own stream setting, sample
     // queue and sequence numbers.
@@ -198,6 +202,9 @@ class SimStation {
         return f(now);
     }
     void push_locked(DaqPort& port, GyroSample sample);
+    // The table latched now under `trigger_id`: latch_ and the front of latches_.
+    void record_latch_locked(std::uint32_t trigger_id, double now);
+    static constexpr std::size_t kLatchHistory = 64;
     // Model time of the table and the gyro: seconds since origin_, from the clock's integer
     // nanoseconds, so that the same instants of a run give the same doubles wherever the run
     // starts. Station time is the same with epoch_ in place of origin_.
@@ -217,6 +224,7 @@ class SimStation {
     GyroModel gyro_;
     EnvironmentModel env_;
     std::optional<TableLatch> latch_;
+    std::deque<TableLatch> latches_;  // newest first, at most kLatchHistory
     bool remote_ = true;  // kept across begin_run: the key is the panel's, not the model's
     std::vector<DaqPort> ports_;
     double t_ = 0.0;

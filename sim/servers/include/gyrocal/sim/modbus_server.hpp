@@ -7,10 +7,12 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "gyrocal/api/protocol/latch_fifo.hpp"
 #include "gyrocal/api/protocol/register_map.hpp"
 #include "gyrocal/sim/faults.hpp"
 #include "gyrocal/sim/pty.hpp"
@@ -27,6 +29,9 @@ class ModbusDevice {
   public:
     virtual ~ModbusDevice() = default;
     virtual const protocol::RegisterMap& map() const = 0;
+    // Registers served, from 0: the map's extent, or more where a device lays out repeated
+    // entries from one declared entry (the turntable's latch FIFO).
+    virtual int register_count() const { return map().end_address(); }
     // Fills the registers from the device's state, before a read is answered.
     virtual void refresh(std::span<std::uint16_t> registers) = 0;
     // Acts on registers [address, address + count) just written.
@@ -37,8 +42,13 @@ class ModbusDevice {
 // cmd_seq (see config/protocols/turntable-modbus.yaml).
 class TurntableRegisters final : public ModbusDevice {
   public:
+    // Entries of the latch FIFO it serves where the map has one (docs/protocols.md "The latch
+    // FIFO"): a window of ten latches at a time.
+    static constexpr int kLatchFifoDepth = 10;
+
     TurntableRegisters(SimStation& station, protocol::RegisterMap map);
     const protocol::RegisterMap& map() const override { return map_; }
+    int register_count() const override;
     void refresh(std::span<std::uint16_t> registers) override;
     void written(std::span<std::uint16_t> registers, int address, int count) override;
 
@@ -48,6 +58,7 @@ class TurntableRegisters final : public ModbusDevice {
 
     SimStation& station_;
     protocol::RegisterMap map_;
+    std::optional<protocol::LatchFifoLayout> fifo_;
     std::mutex mutex_;            // refresh and written may come from two server threads
     std::uint16_t last_seq_ = 0;  // registers start at 0: the first command uses cmd_seq 1
     std::int16_t last_result_ = 0;

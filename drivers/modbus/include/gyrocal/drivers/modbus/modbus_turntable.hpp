@@ -12,15 +12,19 @@
 // shows it in status() and its controller refuses motion (command_result 2 → Errc::fault)
 // until clear_fault(); the device itself stays active, since the link is fine.
 //
+// With latch: hardware and a latch FIFO (docs/protocols.md "The latch FIFO"), the table latches
+// at each trigger by itself and latched_positions() reads a window's latches in one request.
+//
 // Lifecycle as Device: connect() opens the link and reads command_ack (the next cmd_seq
-// follows it) and the limits; disconnect() closes it. Threading: one caller (the runner); the
-// waits (command acknowledgement, latch) sleep on the station clock.
+// follows it), the limits and latch_fifo_depth; disconnect() closes it. Threading: one caller (the
+// runner); the waits (command acknowledgement, latch) sleep on the station clock.
 
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "gyrocal/api/clock.hpp"
+#include "gyrocal/api/protocol/latch_fifo.hpp"
 #include "gyrocal/api/protocol/register_map.hpp"
 #include "gyrocal/api/turntable.hpp"
 #include "gyrocal/drivers/modbus/modbus_link.hpp"
@@ -49,7 +53,10 @@ enum class TableCommand : std::uint16_t {
     latch = 9,
 };
 
-class ModbusTurntable final : public Turntable, public AxisPointer, public PositionLatch {
+class ModbusTurntable final : public Turntable,
+                              public AxisPointer,
+                              public PositionLatch,
+                              public LatchFifo {
   public:
     // Fields the map must have; the rest (fault_code, pointing, latch_*, time_s, limits,
     // cmd_pointing, cmd_trigger_id) are optional and enable what they carry.
@@ -69,6 +76,15 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
     // Present when the map has pointing and cmd_pointing / when latch is command or hardware.
     AxisPointer* axis_pointer() override;
     PositionLatch* position_latch() override;
+    // Present when latch is hardware and the controller's latch_fifo_depth (read at connect)
+    // is above 0: a map with the FIFO's fields on a controller that answers 0 or exception 02
+    // there keeps the single-latch registers.
+    LatchFifo* latch_fifo() override;
+
+    // LatchFifo: one function 03 of latch_fifo_depth … the last entry.
+    std::size_t depth() const override { return static_cast<std::size_t>(fifo_depth_); }
+    Result<std::vector<std::optional<TablePosition>>> latched_positions(
+        std::span<const std::uint32_t> triggers) override;
 
     // AxisPointer: command 8. Needs an active device.
     Result<void> set_pointing(Pointing pointing) override;
@@ -145,6 +161,8 @@ class ModbusTurntable final : public Turntable, public AxisPointer, public Posit
     int snapshot_count_ = 0;
     bool write_read_ = true;  // false once the controller refused function 23 (exception 01)
     std::optional<Latch> latch_;
+    std::optional<protocol::LatchFifoLayout> fifo_layout_;  // the map's, if it has one
+    int fifo_depth_ = 0;  // entries read at a time: the controller's, capped at one read's
     std::shared_ptr<spdlog::logger> log_;
 };
 
