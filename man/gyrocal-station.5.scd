@@ -238,8 +238,10 @@ types the installed plugins provide, with their parameters.
 
 *latch* says how the table's position is latched at a trigger: *command* (the host sends a
 latch request under the trigger's id: Modbus command 9, line *TRG*), *hardware* (the trigger
-line is wired to the controller's latch input) or *none* (the position is read right after
-each trigger; the reading is flagged *table_unlatched*).
+line is wired to the controller's latch input; a Modbus controller whose latch FIFO depth
+is above 0 has its latches read once a reading window, docs/protocols.md "The latch FIFO")
+or *none* (the position is read right after each trigger; the reading is flagged
+*table_unlatched*).
 
 # EXAMPLES
 

@@ -179,6 +179,7 @@ Result<void> Runner::run(StartAt from) {
     // A runner after a pause, a fault or a suspension takes over the last one's devices, and
     // that one's stop may still be braking the table.
     const bool table_was_active = devices_.turntable->state() == drivers::DeviceState::active;
+    known_position_deg_.reset();  // a pause's stop, or an operator, may have moved it
     // One lifecycle (device_lifecycle.hpp): a device the last runner left active is kept.
     if (const auto failed = bring_up(devices_.all(), LifecyclePolicy{}, &clock_)) {
         return failed->error();

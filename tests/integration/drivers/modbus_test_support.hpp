@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "gyrocal/api/clock.hpp"
@@ -27,7 +28,7 @@ inline LinkConfig quick_link() {
 }
 
 struct SimTable {
-    explicit SimTable(bool rtu) {
+    explicit SimTable(bool rtu, std::optional<LatchMode> latch = std::nullopt) {
         server = rtu ? sim::ModbusServer::rtu(regs, faults, 1)
                      : sim::ModbusServer::tcp(regs, faults, "127.0.0.1", 0);
         server->start();
@@ -43,6 +44,7 @@ struct SimTable {
         config.map = protocol::load_register_map(kMaps + "turntable-modbus.yaml");
         config.poll_interval_ms = 10;
         config.command_timeout_ms = 500;
+        config.latch = latch;
         table = std::make_unique<ModbusTurntable>("turntable", std::move(config), clock);
     }
     ~SimTable() {

@@ -8,6 +8,7 @@
 #include <spdlog/logger.h>
 #include <spdlog/sinks/ringbuffer_sink.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -47,10 +48,10 @@ class ModbusTurntableTest : public ::testing::TestWithParam<bool> {
 };
 
 TEST_P(ModbusTurntableTest, ConnectReadsTheAckAndTheLimits) {
-    // Three reads: command_ack, max_rate_deg_s, accel_deg_s2; the sim's 300 °/s and
+    // One read, 16–34: command_ack, max_rate_deg_s, accel_deg_s2; the sim's 300 °/s and
     // 120 °/s² are exact in float32.
     const DeviceStats s = table().stats();
-    EXPECT_EQ(s.requests, 3U);
+    EXPECT_EQ(s.requests, 1U);
     EXPECT_EQ(s.errors, 0U);
     EXPECT_EQ(table().limits().max_rate.deg_s(), 300.0);
     EXPECT_EQ(table().limits().accel_deg_s2, 120.0);
@@ -209,6 +210,48 @@ TEST_P(ModbusTurntableTest, LatchesThePositionAtATrigger) {
     ASSERT_TRUE(p.value().trigger.has_value());
     EXPECT_EQ(*p.value().trigger, 7U);
     EXPECT_NEAR(seconds_between(t_trigger, p.value().t), 0.0, 1e-6);
+}
+
+// latch: hardware on a controller with the latch FIFO (docs/protocols.md "The latch FIFO"):
+// the sim's trigger latches the table (coupled), and a window's latches come in one read.
+TEST(ModbusTurntableFifo, AWindowsLatchesAreReadInOneRequest) {
+    test::SimTable sim{false, LatchMode::hardware};
+    ASSERT_TRUE(sim.table->connect());
+    ASSERT_TRUE(sim.table->activate());
+    LatchFifo* fifo = sim.table->latch_fifo();
+    ASSERT_NE(fifo, nullptr);
+    EXPECT_EQ(fifo->depth(), 10U);  // gyrocal-sim's latch_fifo_depth
+    ASSERT_TRUE(sim.table->move_to(Angle::degrees(90.0), AngularRate::deg_per_s(60.0)));
+    // 60 °/s after the 0.5 s ramp at 120 °/s² (15°): 45° at 1.0 s, 51° at 1.1 s, 57° at 1.2 s.
+    sim.clock.sleep_for(1s);
+    const auto t1 = sim.clock.now();
+    for (std::uint32_t id = 1; id <= 3; ++id) {
+        sim.station.trigger(id);
+        sim.clock.sleep_for(100ms);
+    }
+    sim.clock.sleep_for(2s);  // at rest on 90°
+    const DeviceStats before = sim.table->stats();
+    const std::array<std::uint32_t, 4> ids = {1, 2, 3, 99};
+    auto got = fifo->latched_positions(ids);
+    ASSERT_TRUE(got) << got.error().describe();
+    EXPECT_EQ(sim.table->stats().requests - before.requests, 1U);
+    ASSERT_EQ(got.value().size(), 4U);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const auto& p = got.value()[i];
+        ASSERT_TRUE(p) << "trigger " << ids[i];
+        EXPECT_NEAR(p->angle.deg(), 45.0 + 6.0 * static_cast<double>(i), 1e-9);
+        EXPECT_EQ(p->trigger, ids[i]);
+        EXPECT_EQ(p->in_position, false);  // moving: bit 2 at 0 in each latch's status
+        // Dated by the controller's clock: the latch's age before the read.
+        EXPECT_NEAR(seconds_between(t1, p->t), 0.1 * static_cast<double>(i), 1e-6);
+    }
+    EXPECT_FALSE(got.value()[3]);  // never triggered
+}
+
+TEST(ModbusTurntableFifo, ACommandLatchKeepsTheSingleLatchRegisters) {
+    test::SimTable sim{false, LatchMode::command};
+    ASSERT_TRUE(sim.table->connect());
+    EXPECT_EQ(sim.table->latch_fifo(), nullptr);
 }
 
 TEST_P(ModbusTurntableTest, ALatchNeverTakenTimesOut) {

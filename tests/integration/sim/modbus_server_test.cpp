@@ -427,7 +427,8 @@ TEST_F(ModbusTcp, ALoneWriteOfANewCmdSeqRepeatsTheLastCommand) {
     EXPECT_EQ(ack, 0);
 }
 
-// Reads inside 0…112 (gaps read 0); past it exception 02; more than 125 registers 03; writes
+// Reads inside 0…227 (the latch FIFO's ten entries of 11 registers from 118; gaps read 0);
+// past it exception 02; more than 125 registers 03; writes
 // to rw registers only, else 02 and nothing changes; functions other than 03, 06 and 16: 01.
 // TCP answers any unit id.
 TEST_F(ModbusTcp, AddressesFunctionsAndUnitIds) {
@@ -438,9 +439,13 @@ TEST_F(ModbusTcp, AddressesFunctionsAndUnitIds) {
         EXPECT_EQ(v, 0);
     }
     std::uint16_t r[4] = {};
-    EXPECT_EQ(read(110, 4, r), -1);  // 110…113: 113 is past the map
+    EXPECT_EQ(read(226, 4, r), -1);  // 226…229: 228 is past the FIFO's last entry
     EXPECT_EQ(errno, EMBXILADD);
     EXPECT_EQ(read(109, 4, r), 4);
+    ASSERT_EQ(read(113, 1, r), 1);
+    EXPECT_EQ(r[0], 10);                                    // latch_fifo_depth
+    EXPECT_EQ(modbus_write_register(client_, 113, 1), -1);  // the FIFO is read-only
+    EXPECT_EQ(errno, EMBXILADD);
     EXPECT_EQ(modbus_write_register(client_, 50, 1), -1);
     EXPECT_EQ(errno, EMBXILADD);
     const std::uint16_t two[2] = {0x4024, 0};  // 99 (a gap) and 100
