@@ -581,13 +581,14 @@ def modbus_fc23():
         check(r[16] == seq and r[15] == 0 and f64(r[10:14]) == 5.0,
               "move: ack %d result %d target %g" % (r[16], r[15], f64(r[10:14])))
         check(r[0] & 0x02 and not r[0] & 0x04, "status %04X right after a move" % r[0])
-        # Refusals, each writing nothing: a write outside 100..112 (02), a read past 112
-        # (02), a read of 126 (03), a byte count that is not 2 x the write quantity (03).
+        # Refusals, each writing nothing: a write outside 100..112 (02), a read past 227 (the
+        # latch FIFO's last entry: 02), a read of 126 (03), a byte count that is not 2 x the
+        # write quantity (03).
         before = c.read(100, 13)
         w = struct.pack(">13H", *block(9, seq % 65535 + 1, trigger=5))
         head = ">BHHHHB"
         cases = [(struct.pack(head, 23, 0, 31, 99, 14, 28) + b"\0\0" + w, 2),
-                 (struct.pack(head, 23, 100, 14, 100, 13, 26) + w, 2),
+                 (struct.pack(head, 23, 220, 14, 100, 13, 26) + w, 2),
                  (struct.pack(head, 23, 0, 126, 100, 13, 26) + w, 3),
                  (struct.pack(head, 23, 0, 31, 100, 13, 24) + w, 3)]
         for pdu, code in cases:

@@ -371,13 +371,14 @@ def fault_gyro_bit_serial():
 
 @case
 def fault_table_pos_status():
-    # The line table's POS? replies are 1 before run 1's move to 0, 2 at its zero, 3 after its
-    # reading (before run 2's move to 0), then two a run. From POS? #3 on they carry status
-    # bits 0x18 (fault, e-stop) and nothing else says so: "A table reply carrying the fault or
-    # e-stop bit (the line protocol's POS?, ...) is a device fault at once", so the run stops
-    # there with run 1's reading only and the table is not moved again.
-    return run_case("fault_table_pos_status", "line", "serial", ["--table-fault-pos", "3"],
-                    expect_rc=1, fault_reading_absent_from=1,
+    # The runner reads the line table's position (POS?) before a move only where it does not
+    # know it: once, before run 1's move to 0 (after it, each move starts from the last one's
+    # target or a zero's 0). That POS? carries status bits 0x18 (fault, e-stop) and nothing
+    # else says so: "A table reply carrying the fault or e-stop bit (the line protocol's POS?,
+    # ...) is a device fault at once", so the run stops there, no reading taken, the table
+    # never moved.
+    return run_case("fault_table_pos_status", "line", "serial", ["--table-fault-pos", "1"],
+                    expect_rc=1, fault_reading_absent_from=0,
                     peer_log_forbids=("'MOV", "'MVR", "'SPN"))
 
 
@@ -385,8 +386,8 @@ def fault_table_pos_status():
 def fault_table_faulted():
     # The same, the table faulted from then on (STA? too, fault code 1).
     return run_case("fault_table_faulted", "line", "serial",
-                    ["--table-fault-pos", "3", "--table-fault-scope", "all"],
-                    expect_rc=1, fault_reading_absent_from=1,
+                    ["--table-fault-pos", "1", "--table-fault-scope", "all"],
+                    expect_rc=1, fault_reading_absent_from=0,
                     peer_log_forbids=("'MOV", "'MVR", "'SPN"))
 
 
