@@ -17,6 +17,7 @@
 
 #include "gyrocal/drivers/serial/line_turntable.hpp"
 #include "gyrocal/sim/line_turntable_server.hpp"
+#include "gyrocal/sim/serial_gyro_server.hpp"
 #include "quiet_params.hpp"
 
 namespace gyrocal::drivers::serial {
@@ -118,6 +119,25 @@ TEST_F(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(p.ok()) << p.error().describe();
     EXPECT_NEAR(p.value().angle.deg(), 30.0, 1e-9);
     EXPECT_EQ(station_.table_latch()->trigger_id, 7U);
+}
+
+// Another device back at the path (here the simulator's gyro DAQ, which answers no IDN?): the
+// driver's IDN? after the reopen fails, so it neither reads that device's state as the
+// controller's nor sends it the TRG again.
+TEST_F(LineHangUp, AnotherDeviceAtThePathIsNotTakenForTheController) {
+    sim::LinkFaults gyro_faults;
+    sim::SerialGyroServer gyro{station_, gyro_faults};
+    gyro.start();
+    first_faults_.close_after_command = 1;
+    std::filesystem::remove(link_);
+    std::filesystem::create_symlink(gyro.endpoint(), link_);
+    auto r = table_->request_latch(7);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::io);
+    EXPECT_NE(r.error().message.find("reopened after it"), std::string::npos) << r.error().message;
+    EXPECT_FALSE(logged("TRG was not executed, sent again"));
+    table_->disconnect();
+    gyro.stop();
 }
 
 TEST_F(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
