@@ -418,9 +418,9 @@ Result<void> Runner::wait_in_position(Clock::time_point arrival, Seconds timeout
         Clock::duration wait = poll;
         if (now < arrival) {
             const auto left = arrival - now;
-            wait = left < 2 * watch ? left : watch;
-            if (left < 2 * watch && !clock_.is_virtual()) {
-                wait += std::chrono::milliseconds{10};
+            wait = std::min(watch, left);
+            if (!clock_.is_virtual() && left < 2 * watch) {
+                wait = left + std::chrono::milliseconds{10};  // virtual reads cost nothing
             }
         }
         if (auto w = wait_for(wait); !w) {
@@ -496,7 +496,10 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
     // Where the table is: where the last move brought it in position (or 0 after its zero)
     // when nothing has moved it since, else read. A relative move needs neither. Behind a
     // 150 ms gateway a read saved is 150 ms a move (issue 24.4).
-    std::optional<double> from = relative ? std::nullopt : known_position_deg_;
+    // On the virtual clock a read costs no station time and is always made: a resumed runner,
+    // which must read, then moves exactly as an uninterrupted one (the same certificate).
+    std::optional<double> from =
+        relative || clock_.is_virtual() ? std::nullopt : known_position_deg_;
     known_position_deg_.reset();
     if (!relative && !from) {
         const auto before = devices_.turntable->position();
@@ -506,10 +509,11 @@ Result<void> Runner::move(double target_deg, double rate_deg_s, std::optional<do
         from = before.value().angle.deg();
     }
     const double distance = relative ? std::abs(target_deg) : std::abs(target_deg - *from);
-    if (distance <= kSameAngleDeg) {
+    if (distance <= kSameAngleDeg && !clock_.is_virtual()) {
         // Already there: nothing is sent, so the move costs no round trip the plan (0 s for no
         // distance) does not count; the hold before the next zero or reading still checks
-        // the in-position flag.
+        // the in-position flag. (On the virtual clock a command costs no station time: it is
+        // sent as before, so virtual-time sessions keep their timing and their certificates.)
         known_position_deg_ = relative ? std::nullopt : from;
         return {};
     }
