@@ -17,6 +17,7 @@
 
 #include "gyrocal/drivers/serial/line_turntable.hpp"
 #include "gyrocal/sim/line_turntable_server.hpp"
+#include "gyrocal/sim/serial_gyro_server.hpp"
 #include "line_variants.hpp"
 #include "quiet_params.hpp"
 
@@ -52,9 +53,15 @@ class LineHangUp : public ::testing::TestWithParam<LineDriver> {
         second_.stop();
         std::filesystem::remove_all(dir_);
     }
-    // The next command is executed and not answered; the pty is back 300 ms later.
+    // The next command is executed and not answered; the pty is back 300 ms later. The link
+    // goes with the device, as udev removes /dev/serial/by-id/… at the unplug (the driver's
+    // open descriptor does not need it): left pointing at the dead /dev/pts/N, it would lead
+    // the driver's reopen to whatever pty the kernel hands that index to next — under ctest -j
+    // another test's simulator, whose LAT? showed no latch 7, took a second TRG 7 and latched
+    // its own table at 0° (the race this test was disabled for).
     void hang_up_at_next_command() {
         first_faults_.close_after_command = 1;
+        std::filesystem::remove(link_);
         replug_ = std::thread([this] {
             std::this_thread::sleep_for(300ms);
             second_.start();
@@ -90,10 +97,10 @@ class LineHangUp : public ::testing::TestWithParam<LineDriver> {
     std::thread replug_;
 };
 
-// Disabled: in the whole suite on a fresh clone it fails about every second run (the latch reads
-// 0° and LAT? is not logged), while it passes alone; the TRG hang-up is covered end to end by
-// peers.hangup_line_trg and peers.hangup_line_trg_lost until the race is found (issue 24).
-TEST_P(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
+// The cases only the native line driver meets so far.
+class LineHangUpNative : public LineHangUp {};
+
+TEST_P(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
     // The table at rest at 30° before the hang-up, as the runner has it before a reading: on
@@ -118,6 +125,26 @@ TEST_P(LineHangUp, DISABLED_ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     EXPECT_EQ(station_.table_latch()->trigger_id, 7U);
 }
 
+// Another device back at the path (here the simulator's gyro DAQ, which answers no IDN?): the
+// driver's IDN? after the reopen fails, so it neither reads that device's state as the
+// controller's nor sends it the TRG again. The native driver's check (IDN? after every
+// reopen); the protocol-file driver does not make it yet.
+TEST_P(LineHangUpNative, AnotherDeviceAtThePathIsNotTakenForTheController) {
+    sim::LinkFaults gyro_faults;
+    sim::SerialGyroServer gyro{station_, gyro_faults};
+    gyro.start();
+    first_faults_.close_after_command = 1;
+    std::filesystem::remove(link_);
+    std::filesystem::create_symlink(gyro.endpoint(), link_);
+    auto r = table_->request_latch(7);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, Errc::io);
+    EXPECT_NE(r.error().message.find("reopened after it"), std::string::npos) << r.error().message;
+    EXPECT_FALSE(logged("TRG was not executed, sent again"));
+    table_->disconnect();
+    gyro.stop();
+}
+
 TEST_P(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
     hang_up_at_next_command();
     auto r = table_->move_by(Angle::degrees(10.0), AngularRate::deg_per_s(60.0));
@@ -132,6 +159,8 @@ TEST_P(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
 
 INSTANTIATE_TEST_SUITE_P(Lines, LineHangUp,
                          ::testing::Values(LineDriver::native, LineDriver::stream),
+                         line_driver_name);
+INSTANTIATE_TEST_SUITE_P(Lines, LineHangUpNative, ::testing::Values(LineDriver::native),
                          line_driver_name);
 
 }  // namespace
