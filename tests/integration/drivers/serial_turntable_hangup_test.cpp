@@ -118,7 +118,11 @@ TEST_P(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(r.ok()) << r.error().describe();
     EXPECT_EQ(table_->stats().reconnects, 1U);
     EXPECT_EQ(table_->state(), DeviceState::active);
-    EXPECT_TRUE(logged("LAT? shows latch 7: the TRG was executed, not sent again"));
+    // Each driver says it in its own words; both read the latch back before deciding.
+    EXPECT_TRUE(
+        GetParam() == LineDriver::native
+            ? logged("LAT? shows latch 7: the TRG was executed, not sent again")
+            : logged("latch 7; reopened, the controller shows it: executed, not sent again"));
     auto p = table_->position_latch()->latched_position(7);
     ASSERT_TRUE(p.ok()) << p.error().describe();
     EXPECT_NEAR(p.value().angle.deg(), 30.0, 1e-9);
@@ -136,7 +140,7 @@ TEST_P(LineHangUpNative, AnotherDeviceAtThePathIsNotTakenForTheController) {
     first_faults_.close_after_command = 1;
     std::filesystem::remove(link_);
     std::filesystem::create_symlink(gyro.endpoint(), link_);
-    auto r = table_->request_latch(7);
+    auto r = table_->position_latch()->request_latch(7);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, Errc::io);
     EXPECT_NE(r.error().message.find("reopened after it"), std::string::npos) << r.error().message;
