@@ -25,7 +25,7 @@ target_include_directories(gyrocal_cli PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # PUBLIC: client_connection.hpp hands out the control protocol's types.
 target_link_libraries(gyrocal_cli PUBLIC gyrocal::report gyrocal::control_protocol
-                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::preflight gyrocal::outputs gyrocal::records gyrocal::runner gyrocal::session
+                            PRIVATE gyrocal::engine gyrocal::journal gyrocal::preflight gyrocal::outputs gyrocal::records gyrocal::archive gyrocal::runner gyrocal::session
                                     gyrocal::station gyrocal::drivers_stream
                                     spdlog::spdlog CLI11::CLI11 gyrocal_warnings)
 

@@ -7,6 +7,7 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "gyrocal/api/diagnostic.hpp"
+#include "gyrocal/archive/config.hpp"
 #include "gyrocal/cli/cli.hpp"
 #include "gyrocal/records/registers.hpp"
 #include "gyrocal/records/render.hpp"
@@ -35,11 +36,23 @@ const CLI::Validator kDate{
 
 std::unique_ptr<records::Registers> open(const RecordsArgs& a, std::ostream& err) {
     std::string conninfo;
-    try {
-        conninfo = records::conninfo_of(a.database, a.config);
-    } catch (const InputError& e) {
-        err << "gyrocal records: " << e.what() << "\n";
-        return nullptr;
+    switch (records::database_source(a.database, !a.config.empty())) {
+        case records::DatabaseSource::given:
+            conninfo = a.database;
+            break;
+        case records::DatabaseSource::pgservice:
+            break;  // "": libpq reads PGSERVICE itself
+        case records::DatabaseSource::archive_config:
+            try {
+                // gyrocal-archive's own parser: the file is read one way, whoever reads it.
+                conninfo = archive::load_archive_config(
+                               a.config.empty() ? "/etc/gyrocal/archive.yaml" : a.config)
+                               .database;
+            } catch (const InputError& e) {
+                err << "gyrocal records: " << e.what() << "\n";
+                return nullptr;
+            }
+            break;
     }
     records::RecordsError error;
     auto registers = records::Registers::open(conninfo, error);

@@ -34,6 +34,17 @@ std::variant<StartPlan, StartRefusal> plan_start(
                                          : " (the table cannot point its own axis)")};
         }
     }
+    // Issue 27: a static record is analysed with the station's nominal K (x = counts / K); a
+    // station without gyro.counts_per_deg would record two hours for an Allan deviation that
+    // can never be stated, so it is refused before it starts, in plain words.
+    if (c.plan.static_records > 0 && !c.station.inputs.counts_per_deg) {
+        return StartRefusal{ErrorCode::invalid_state,
+                            "station " + c.station_name +
+                                ": the procedure records the gyro at "
+                                "rest for an Allan deviation, which needs the gyro's nominal scale "
+                                "factor: set gyro.counts_per_deg (counts per degree) in " +
+                                c.station_file.string()};
+    }
     // A standard past its due date stops the session before it starts, unless the operator
     // overrides it with a reason, which is journalled and printed on the certificate.
     StartPlan plan;

@@ -78,11 +78,18 @@
   function renderResults(res) {
     lastResults = res;
     var tb = $("results-table").tBodies[0], pb = $("points-table").tBodies[0], fl = $("flags");
-    tb.replaceChildren(); pb.replaceChildren(); fl.replaceChildren();
-    var items = res ? (res.items || []).filter(function (i) { return i.value !== null; }) : [];
+    var sb = $("supp-table").tBodies[0];
+    tb.replaceChildren(); pb.replaceChildren(); fl.replaceChildren(); sb.replaceChildren();
+    // Appendix B's items in their table; supplementary ones (issue 27: declared outside the
+    // specification on every output) in their own, with a term the record did not resolve
+    // shown as results.json states it ("not resolved"), not hidden.
+    var all = res ? res.items || [] : [];
+    var items = all.filter(function (i) { return i.value !== null && !i.supplementary; });
+    var supp = all.filter(function (i) { return i.supplementary && (i.value !== null || i.resolved === false); });
     $("results-table").hidden = !items.length;
-    $("results-status").textContent = items.length ? "" : tr("no_results");
-    items.forEach(function (i) {
+    $("supp").hidden = !supp.length;
+    $("results-status").textContent = items.length || supp.length ? "" : tr("no_results");
+    items.concat(supp).forEach(function (i) {
       var tr_ = el("tr");
       tr_.dataset.item = i.id;
       var name = el("td", "", i.id + " " + (lang === "zh" ? i.name_zh : i.name_en));
@@ -91,7 +98,8 @@
       // Shown to the item's resolution, as the certificate prints it (data-value keeps the
       // result value's own number); a display, not a computation.
       var dp = i.resolution > 0 ? Math.max(0, Math.min(12, -Math.floor(Math.log10(i.resolution) + 1e-9))) : null;
-      var v = el("td", "v", (dp === null ? shown(i.value) : Number(i.value).toFixed(dp)) + " " + i.unit);
+      var v = el("td", "v", i.value === null ? "—" :
+                 (dp === null ? shown(i.value) : Number(i.value).toFixed(dp)) + " " + i.unit);
       v.dataset.value = shown(i.value);
       tr_.appendChild(v);
       var u = el("td", "u", i.U === null || i.U === undefined ? "—" : shown(i.U) + " " + i.unit +
@@ -99,7 +107,7 @@
       u.dataset.u = shown(i.U);
       tr_.appendChild(u);
       tr_.appendChild(el("td", "st", lang === "zh" ? i.statement_zh : i.statement_en));
-      tb.appendChild(tr_);
+      (i.supplementary ? sb : tb).appendChild(tr_);
       (i.flags || []).forEach(function (f) { fl.appendChild(el("li", "", i.id + ": " + f)); });
     });
     var pts = res ? res.points || [] : [];

@@ -11,6 +11,7 @@
       abort_yes: "中止该校准", keep: "继续运行", results: "校准结果（附录B）",
       no_results: "尚未计算出结果。", item: "项目", value: "值", statement: "说明",
       point: "校准点（°）", certificate: "校准证书",
+      supplementary: "补充结果：规范以外（IEEE Std 952 阿伦方差），不属于附录B项目",
       no_cert: "尚无证书：校准完成后生成草稿。", pdf: "下载 PDF", dcc: "下载 DCC（XML）",
       issue: "签发…", amend: "更正…", correction: "更正方式", amendment: "修改", substitution: "替换",
       reason: "原因", amend_go: "准备更正", will_take: "将使用证书编号", issue_yes: "签发",

@@ -676,7 +676,7 @@ class Analyzer {
 
     // Issue 27: the static record's Allan deviation and its five noise terms, each a
     // supplementary item with the slope-method fit's u and k = 2; a term the record does not
-    // resolve is an item not measured.
+    // resolve is an item "not resolved" (analysed, no value), never "not measured".
     void allan_items(std::vector<results::ItemResult>& extra) {
         try {
             result_.allan = metrology::allan_analysis(*opts_.static_record);
@@ -691,7 +691,7 @@ class Analyzer {
         for (std::size_t i = 0; i < rows.size(); ++i) {
             const auto& c = *terms[i];
             if (!c) {
-                extra.push_back(results::unmeasured_item(rows[i]));
+                extra.push_back(results::unresolved_item(rows[i]));
                 continue;
             }
             results::Measured m;

@@ -172,6 +172,7 @@ json item_json(const results::ItemResult& item) {
             {"name_en", std::string{row.name_en}},
             {"clause", std::string{row.clause}},
             {"supplementary", row.supplementary},
+            {"resolved", !item.unresolved},
             {"unit", std::string{row.unit_ascii.empty() ? row.unit : row.unit_ascii}},
             {"value", optional_json(item.value)},
             {"resolution", item.value ? json(item.quantum) : json(nullptr)},

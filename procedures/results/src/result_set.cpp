@@ -78,6 +78,12 @@ ItemResult unmeasured_item(const ItemDefinition& row) {
     return item;
 }
 
+ItemResult unresolved_item(const ItemDefinition& row) {
+    ItemResult item = unmeasured_item(row);
+    item.unresolved = true;
+    return item;
+}
+
 ItemResult make_item(const ItemDefinition& row, const Measured& m) {
     ItemResult item;
     item.definition = row;
@@ -107,6 +113,9 @@ ItemResult make_item(const ItemDefinition& row, const Measured& m) {
 
 std::string value_text(const ItemResult& item, Language language) {
     if (!item.value) {
+        if (item.unresolved) {
+            return zh(language) ? "未分辨" : "not resolved";
+        }
         return zh(language) ? "未测量" : "not measured";
     }
     const std::string number =

@@ -5,7 +5,6 @@
 #include <pqxx/pqxx>
 #include <utility>
 
-#include "gyrocal/api/yaml_reader.hpp"
 #include "queries.hpp"
 
 namespace gyrocal::records {
@@ -182,22 +181,15 @@ std::optional<std::vector<Use>> Registers::used_by(const std::string& serial,
     });
 }
 
-std::string conninfo_of(const std::string& database, const std::string& config) {
+DatabaseSource database_source(const std::string& database, bool config_named) {
     if (!database.empty()) {
-        return database;
+        return DatabaseSource::given;
     }
     const char* service = std::getenv("PGSERVICE");
-    if (config.empty() && service != nullptr && *service != '\0') {
-        return {};  // libpq reads PGSERVICE itself
+    if (!config_named && service != nullptr && *service != '\0') {
+        return DatabaseSource::pgservice;
     }
-    const std::string file = config.empty() ? "/etc/gyrocal/archive.yaml" : config;
-    const YAML::Node root = load_yaml_file(file);
-    const YAML::Node db = root["database"];
-    if (!db || !db.IsScalar() || db.as<std::string>().empty()) {
-        throw InputError(Diagnostic{yaml_location(file, root.Mark()), "database",
-                                    "needs the archive's database (a libpq connection string)"});
-    }
-    return db.as<std::string>();
+    return DatabaseSource::archive_config;
 }
 
 }  // namespace gyrocal::records

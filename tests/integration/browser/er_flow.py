@@ -60,6 +60,42 @@ def expected_points(raw_csv):
             for p, reps in by_point.items()}
 
 
+def page_rows(driver, table):
+    return driver.execute_script(
+        "return Array.from(document.querySelectorAll('#" + table + " tbody tr')).map("
+        "function (r) { return [r.dataset.item].concat(Array.from(r.cells).map("
+        "function (c) { return c.textContent; })); })")
+
+
+def check_supplementary(driver, d, api, press_session):
+    """Issue 27 item 4: the Allan noise terms on the console, declared outside the
+    specification: procedures/supplementary/allan.yaml (1 h warm-up, 2 h record at 100 Hz, in
+    virtual time) on the sim's default gyro; the page's supplementary table holds exactly
+    results.json's supplementary items (a term the record does not resolve shown "not
+    resolved", not hidden), under a heading that says they are outside the specification, and
+    none of them is in the Appendix B table."""
+    session = d.start_session("supplementary/allan")
+    d.wait_for(session, lambda s: s["state"] == "finished", "the static record finished", 90)
+    code, body = api.json("GET", f"/api/v1/sessions/{session}/results")
+    check(code == 200 and body["ok"], f"results: {code} {body}")
+    supp = [i for i in body["results"]["items"] if i["supplementary"]]
+    want = [i for i in supp if i["value"] is not None or i["resolved"] is False]
+    check(len(supp) == 5 and len(want) == 5,
+          f"the five Allan terms: {[(i['id'], i.get('supplementary')) for i in body['results']['items']]}")
+    press_session(session)
+    wait(driver, 15, "the supplementary table", lambda dr: len(page_rows(dr, "supp-table")) == 5)
+    rows = page_rows(driver, "supp-table")
+    for item, row in zip(want, rows):
+        check(row[0] == item["id"] and row[4] == item["statement_en"],
+              f"row {row} for {item['id']}: results.json says {item['statement_en']!r}")
+    heading = driver.find_element(By.ID, "h-supp").text
+    check("outside the specification" in heading, f"supplementary heading {heading!r}")
+    main = [r[0] for r in page_rows(driver, "results-table")]
+    check(not [i for i in main if i.startswith("ADEV.")], f"Allan terms in Appendix B: {main}")
+    print(f"supplementary: {[(r[0], r[4]) for r in rows]} under {heading!r}")
+    return session
+
+
 def page_points(driver):
     return driver.execute_script(
         "return Array.from(document.querySelectorAll('#points-table tbody tr')).map("
@@ -72,6 +108,14 @@ def run(build, source, Daemon, Api, browser_driver, outdir, screenshot):
     lab = os.path.join(os.path.abspath(source), "config", "laboratory.yaml")
     d = Daemon(build, source, speed=0.0, extra_procedures={"test/prompt-first.yaml": PROMPT_FIRST},
                extra_config=f"http: {{listen: '127.0.0.1:0'}}\nlaboratory: {lab}\n")
+    # The Allan deviation of a static record needs the station's nominal K (the sim's
+    # k_nominal, 2768 counts/°): without gyro.counts_per_deg its start is refused.
+    station = os.path.join(d.stations, "sim.yaml")
+    with open(station) as f:
+        text = f.read()
+    check("\ngyro:\n" in text, "config/sim.yaml has no top-level gyro: block")
+    with open(station, "w") as f:
+        f.write(text.replace("\ngyro:\n", "\ngyro:\n  counts_per_deg: 2768\n", 1))
     driver = browser_driver
     try:
         d.start()
@@ -118,6 +162,18 @@ def run(build, source, Daemon, Api, browser_driver, outdir, screenshot):
               f"R = max Rᵢ = {worst:.4f}″")
         os.makedirs(outdir, exist_ok=True)
         screenshot(driver, 1280, os.path.join(outdir, "er-points-1280.png"))
+
+        def press_session(sid):
+            sel = f'#sessions button[data-session="{sid}"]'
+            wait(driver, 20, f"{sid} listed", lambda dr: dr.find_elements(By.CSS_SELECTOR, sel))
+            press(driver, sel)
+
+        allan = check_supplementary(driver, d, api, press_session)
+        screenshot(driver, 1280, os.path.join(outdir, "allan-supplementary-1280.png"))
+        a11y.check_contrast(driver, "Allan supplementary results, en")
+        press_session(session)
+        wait(driver, 15, "the 12 points again", lambda dr: len(page_points(dr)) == 12)
+        check(allan != session, "one session twice")
         screenshot(driver, 360, os.path.join(outdir, "er-points-360.png"))
         a11y.check_contrast(driver, "E and R results, en")
         press(driver, "lang", "space")

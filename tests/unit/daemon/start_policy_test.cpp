@@ -71,6 +71,18 @@ class StartPolicy : public ::testing::Test {
     std::optional<station::Laboratory> laboratory_;
 };
 
+// Issue 27: a static record's Allan deviation needs the station's nominal K; without it the
+// start is refused naming the key and the file, before two hours are recorded for nothing.
+TEST_F(StartPolicy, AStaticRecordNeedsTheStationsNominalScaleFactor) {
+    plan_.static_records = 1;
+    const StartRefusal r = refusal();
+    EXPECT_EQ(r.code, control::ErrorCode::invalid_state);
+    EXPECT_THAT(r.message, HasSubstr("set gyro.counts_per_deg (counts per degree) in "
+                                     "/etc/gyrocal/stations/bay1.yaml"));
+    station_.inputs.counts_per_deg = 2768.0;
+    (void)accepted();
+}
+
 TEST_F(StartPolicy, AnAcceptedStartRecordsTheRequestTheStationAndTheLaboratory) {
     laboratory_ = station::Laboratory{};
     laboratory_->file = "/etc/gyrocal/laboratory.yaml";

@@ -110,7 +110,12 @@ TEST(AllanOutputs, ResultsJsonHasTheCurveAndTheFiveSupplementaryItems) {
     // Not resolved in the record: no value, null in the curve's noise.
     EXPECT_TRUE(items.at(9).at("value").is_null());
     EXPECT_TRUE(allan.at("noise").at("bias_instability_deg_h").is_null());
-    EXPECT_EQ(items.at(9).at("statement_en"), "not measured");
+    // Analysed, not resolved: said so, in both languages, never "not measured" (the record was
+    // there); the measured items say they are resolved.
+    EXPECT_EQ(items.at(9).at("statement_en"), "not resolved");
+    EXPECT_EQ(items.at(9).at("statement_zh"), "未分辨");
+    EXPECT_EQ(items.at(9).at("resolved"), false);
+    EXPECT_EQ(n.at("resolved"), true);
 }
 
 TEST(AllanOutputs, TheCertificateHasASupplementaryPageAndTheDccValidates) {

@@ -58,6 +58,9 @@ struct ItemResult {
     // The value lies below its U: it cannot be told from zero. Stated like any other value
     // (issue 23.2); outputs may add below_u_remark().
     bool below_u = false;
+    // Analysed but not resolved (issue 27): the data were there, but show no stretch of the
+    // slope the item is read from (an Allan noise term), so there is no value to state.
+    bool unresolved = false;
     std::optional<ItemConformity> conformity;
     std::vector<std::string> flags;  // codes of the analysis's flags that bear on the item
 
@@ -103,9 +106,13 @@ struct Measured {
 ItemResult make_item(const ItemDefinition& row, const Measured& measured);
 // The ItemResult of an item that was not measured.
 ItemResult unmeasured_item(const ItemDefinition& row);
+// The ItemResult of an item analysed but not resolved by its data (an Allan noise term whose
+// slope the record does not show): no value, stated "not resolved".
+ItemResult unresolved_item(const ItemDefinition& row);
 
 // The value as printed: "0.00056 %", "±0.27″", "2768.012 counts/°" (fixed-point, the item's
-// decimals); "未测量" / "not measured" when absent.
+// decimals); "未测量" / "not measured" when absent, "未分辨" / "not resolved" when
+// analysed but unresolved (the certificate's Allan page says the same).
 std::string value_text(const ItemResult& item, Language language);
 // U alone: "U = 0.00064 %, k = 2", or "U = 0.30″, p = 95 %, Monte Carlo" (蒙特卡洛法); for a
 // missing uncertainty "U 未评定" / "U not evaluated".

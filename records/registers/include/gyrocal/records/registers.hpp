@@ -128,9 +128,11 @@ class Registers {
     std::unique_ptr<Impl> impl_;
 };
 
-// The connection string: --database if given, else "" when PGSERVICE is set (libpq reads it),
-// else the `database:` of the archive's YAML (`config`, default /etc/gyrocal/archive.yaml).
-// Throws InputError for a config that cannot be read.
-std::string conninfo_of(const std::string& database, const std::string& config);
+// Which database the registers read: --database if given; else, unless a configuration file is
+// named (`config_named`), PGSERVICE's (libpq reads it itself); else the archive's YAML
+// (/etc/gyrocal/archive.yaml or --config), which only gyrocal-archive's own parser reads
+// (archive::load_archive_config: one file, one parser).
+enum class DatabaseSource { given, pgservice, archive_config };
+DatabaseSource database_source(const std::string& database, bool config_named);
 
 }  // namespace gyrocal::records
