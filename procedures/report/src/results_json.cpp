@@ -167,25 +167,32 @@ json item_json(const results::ItemResult& item) {
                       {"guard_band", c.guard_band},
                       {"probability_of_conformance", c.probability_of_conformance}};
     }
-    return {{"id", std::string{row.id.symbol()}},
-            {"name_zh", std::string{row.name_zh}},
-            {"name_en", std::string{row.name_en}},
-            {"clause", std::string{row.clause}},
-            {"supplementary", row.supplementary},
-            {"resolved", !item.unresolved},
-            {"unit", std::string{row.unit_ascii.empty() ? row.unit : row.unit_ascii}},
-            {"value", optional_json(item.value)},
-            {"resolution", item.value ? json(item.quantum) : json(nullptr)},
-            {"uncertainty", u},
-            {"U", item.uncertainty ? json(item.uncertainty->expanded) : json(nullptr)},
-            {"k", item.uncertainty && item.uncertainty->source == results::UncertaintySource::gum
-                      ? json(item.uncertainty->k)
-                      : json(nullptr)},
-            {"below_U", item.below_u},
-            {"conformity", conformity},
-            {"flags", item.flags},
-            {"statement_zh", results::statement(item, results::Language::zh)},
-            {"statement_en", results::statement(item, results::Language::en)}};
+    json out = {
+        {"id", std::string{row.id.symbol()}},
+        {"name_zh", std::string{row.name_zh}},
+        {"name_en", std::string{row.name_en}},
+        {"clause", std::string{row.clause}},
+        {"supplementary", row.supplementary},
+        {"unit", std::string{row.unit_ascii.empty() ? row.unit : row.unit_ascii}},
+        {"value", optional_json(item.value)},
+        {"resolution", item.value ? json(item.quantum) : json(nullptr)},
+        {"uncertainty", u},
+        {"U", item.uncertainty ? json(item.uncertainty->expanded) : json(nullptr)},
+        {"k", item.uncertainty && item.uncertainty->source == results::UncertaintySource::gum
+                  ? json(item.uncertainty->k)
+                  : json(nullptr)},
+        {"below_U", item.below_u},
+        {"conformity", conformity},
+        {"flags", item.flags},
+        {"statement_zh", results::statement(item, results::Language::zh)},
+        {"statement_en", results::statement(item, results::Language::en)}};
+    if (row.supplementary) {
+        // Issue 27: a supplementary term the data did not resolve (an Allan slope absent from
+        // the record) is analysed, not unmeasured; only supplementary items carry the key, so
+        // the seven items' schema stays as it was.
+        out["resolved"] = !item.unresolved;
+    }
+    return out;
 }
 
 // The uncertainty of an item as the result value has it, for the per-item objects above the

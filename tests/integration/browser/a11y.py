@@ -28,6 +28,13 @@ var e = document.querySelector(arguments[0]), s = getComputedStyle(e);
 return [s.outlineStyle, s.outlineWidth, s.outlineColor, s.boxShadow];"""
 
 
+UNFOCUSED_RING_JS = """
+var e = document.querySelector(arguments[0]);
+if (document.activeElement === e) return null;
+var s = getComputedStyle(e);
+return [s.outlineStyle, s.outlineWidth, s.outlineColor, s.boxShadow];"""
+
+
 def ring_drawn(ring):
     """An outline of some width, or a box-shadow."""
     outline = ring[0] != "none" and ring[1] not in ("0px", "")
@@ -62,14 +69,17 @@ def tab_to(driver, target, limit=250, from_top=False):
         driver.execute_script("document.activeElement && document.activeElement.blur();"
                               "document.body.tabIndex = -1; document.body.focus();"
                               "document.body.removeAttribute('tabindex'); window.scrollTo(0, 0);")
-    now, there, after = driver.execute_script(WHERE_JS, sel)
-    if there:  # already focused: Tab away to see it unfocused, and Shift+Tab back
+    # Its look unfocused, read only while it is not the focused element (in the same script, so
+    # a focus the page moves there meanwhile, as the token panel does to its input, cannot be
+    # read as "unfocused"); Tab away first if it has the focus, then come back below.
+    unfocused = None
+    for _ in range(20):
+        unfocused = driver.execute_script(UNFOCUSED_RING_JS, sel)
+        if unfocused is not None:
+            break
         ActionChains(driver).send_keys(Keys.TAB).perform()
-        unfocused = driver.execute_script(RING_JS, sel)
-        ActionChains(driver).key_down(Keys.SHIFT).send_keys(Keys.TAB).key_up(Keys.SHIFT).perform()
-        now, there, after = driver.execute_script(WHERE_JS, sel)
-    else:
-        unfocused = driver.execute_script(RING_JS, sel)
+    check(unfocused is not None, f"{sel} keeps the focus after 20 Tabs")
+    now, there, after = driver.execute_script(WHERE_JS, sel)
     seen = [now]
     for _ in range(limit):
         if there:
