@@ -92,6 +92,8 @@ came from the station or from Appendix A.
 		whose counts agree with it once the lost wraps are added; the axis sign, when K
 		is its negative). Without it, a negative K is refused (the axis sign), and so is
 		a count beyond what the DAQ's declared *counter_bits* can count in one move.
+		A procedure with a *static_record:* step needs it too (the Allan deviation's
+		angle is counts / K): gyrocald refuses to start one on a station without it.
 
 	*counts_per_deg_tolerance_percent*
 		How far K may stray from *counts_per_deg*, in (0, 100] percent (10).
