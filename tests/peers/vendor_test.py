@@ -7,7 +7,7 @@ Issue 28, "What it must show": config/protocols/pi-gcs2.yaml over TCP and
 config/protocols/newport-smc100.yaml over a pty each run tests/data/real-clock/short.yaml
 against their peers (peer_station.py --turntable pi-gcs2|smc100, written from the vendors'
 documentation by someone who had not read the driver nor the files: tests/peers/VENDORS.md)
-within 1.05 x of the plan as measured (asserted at 1.08 x: see short_case), with
+within 1.05 x of the plan (see short_case for how the time is taken), with
 the right angles; a following error mid-move stops the run with the controller's own error
 text; `gyrocal probe` against each prints every operation's exchange and exits 0, answers a
 line typed at --raw, and against a wrong protocol file names the first operation whose reply
@@ -20,6 +20,7 @@ them. Neither controller latches: each reading is flagged table_unlatched.
 """
 
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -99,8 +100,23 @@ class Bench:
             sys.stderr.write("kept %s\n" % self.dir)
 
 
+TRACE = re.compile(r"^peer\s+([\d.]+): (?:smc100|pi_gcs2)[^:]* rx '(.*?)' -> ", re.M)
+
+
+def peer_span(log, table):
+    """The peer's times (s) of its first move command and of its last request."""
+    move = "1PA" if table == "smc" else "MOV 1 "
+    first = last = None
+    for m in TRACE.finditer(log):
+        t = float(m.group(1))
+        if first is None and m.group(2).startswith(move):
+            first = t
+        last = t
+    return first, last
+
+
 def short_case(name, table):
-    b = Bench(name, table)
+    b = Bench(name, table, ["--trace"])
     ok = False
     try:
         p, out, wall = b.run_short()
@@ -123,18 +139,36 @@ def short_case(name, table):
             # No latch: the position is read after the trigger, at rest, and flagged so.
             pt.check("table_unlatched" in r["flags"], "row %r: not flagged table_unlatched" % r)
         plan = pt.estimate_s(b.station, SHORT)
-        station_s = results["session"]["station_time_s"]
-        ratio = station_s / plan
-        # Issue 28 asks 1.05 x. Measured here: PI over TCP 1.039 x, SMC100 over a pty
-        # 1.041-1.047 x; the plan's estimate does not yet count the driver's round trips per
-        # move (VA, then PA with its TE check, then the status polls), so on a loaded machine
-        # the SMC100 can pass 1.05 x. The bound leaves that room until the estimate counts
-        # them; the ratio is printed for every run.
-        pt.check(ratio <= 1.08, "the runner took %.3f s for a plan of %.3f s: %.3f x > 1.08 x%s"
-                 % (station_s, plan, ratio, b.diag(p)))
+        # The plan is the procedure's; opening the station (connect, the init sequence's
+        # servo-on and reference move, which on a real stage takes as long as the stage is
+        # far from its switch) is not in it. gyrocal run states both; the peer's own trace
+        # times the procedure independently, from the first move command it receives to the
+        # last request of the last window.
+        m = re.search(r"station time ([\d.]+) s: opening the devices ([\d.]+) s, "
+                      r"the procedure ([\d.]+) s against its plan of ([\d.]+) s", p.stderr)
+        pt.check(m, "gyrocal run stated no station time%s" % b.diag(p))
+        station_s, opened_s, procedure_s, stated_plan = (float(g) for g in m.groups())
+        pt.check(abs(station_s - results["session"]["station_time_s"]) <= 0.01,
+                 "stated station time %.2f s, results.json %.3f s"
+                 % (station_s, results["session"]["station_time_s"]))
+        pt.check(abs(stated_plan - plan) <= 0.01,
+                 "stated plan %.2f s, gyrocal validate %.3f s" % (stated_plan, plan))
+        first, last = peer_span(b.peer.log(), table)
+        pt.check(first is not None, "the peer's trace shows no move%s" % b.diag(p))
+        seen_s = last - first
+        ratio = procedure_s / plan
+        pt.check(ratio <= 1.05, "the procedure took %.3f s for a plan of %.3f s: %.3f x > 1.05 x%s"
+                 % (procedure_s, plan, ratio, b.diag(p)))
+        pt.check(seen_s <= 1.05 * plan, "the peer saw the procedure take %.3f s (first move "
+                 "to last request), over 1.05 x its plan of %.3f s" % (seen_s, plan))
+        # The runner cannot have taken less than the peer saw (its clock and the peer's both
+        # run from CLOCK_MONOTONIC).
+        pt.check(procedure_s >= seen_s - 0.01, "gyrocal states the procedure took %.3f s, the "
+                 "peer saw %.3f s between its first move and last request" % (procedure_s, seen_s))
         ok = True
-        return ("%s: exit 0, 3 readings at 30/60/90 deg, plan %.2f s, runner %.2f s (%.3f x), "
-                "wall %.1f s" % (name, plan, station_s, ratio, wall))
+        return ("%s: exit 0, 3 readings at 30/60/90 deg, plan %.2f s, procedure %.2f s (%.3f x), "
+                "the peer saw %.2f s, opening %.2f s, wall %.1f s"
+                % (name, plan, procedure_s, ratio, seen_s, opened_s, wall))
     finally:
         b.close(ok)
 

@@ -73,6 +73,23 @@ void print_diagnostics(const InputError& e, std::ostream& err) {
     }
 }
 
+// "station time 12.43 s: opening the devices 0.42 s, the procedure 12.01 s against its plan
+// of 12.00 s (1.001 x)": what a commissioning run is judged by (docs/connecting.md).
+void print_timing(double opened_s, double end_s, double plan_s, std::ostream& err) {
+    const double procedure_s = end_s - opened_s;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "station time %.2f s: opening the devices %.2f s, the procedure %.2f s against "
+                  "its plan of %.2f s",
+                  end_s, opened_s, procedure_s, plan_s);
+    err << line;
+    if (plan_s > 0.0) {
+        std::snprintf(line, sizeof line, " (%.3f x)", procedure_s / plan_s);
+        err << line;
+    }
+    err << "\n";
+}
+
 // Runs the plan and writes its outputs. From here on the table may move, so nothing is bad
 // input any more: every failure exits 1, after raw.csv has every reading taken.
 int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Station& st,
@@ -135,6 +152,13 @@ int run_and_write(const RunArgs& a, const engine::Plan& plan, const station::Sta
     }
     if (tty) {
         err << "\n";
+    }
+    // Opening the devices (connects, init sequences such as a reference move) is station
+    // time the plan does not hold: the procedure is timed from its first op (issue 28).
+    if (!failed) {
+        print_timing(seconds_between(Clock::time_point{}, run.ops_started()),
+                     seconds_between(Clock::time_point{}, clock.now()),
+                     engine::estimate_duration(plan, st.limits), err);
     }
 
     outputs::OutputsInput in;

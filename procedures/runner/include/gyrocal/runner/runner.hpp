@@ -166,6 +166,9 @@ class Runner {
 
     const std::vector<analysis::RawReading>& readings() const { return readings_; }
     const std::vector<analysis::Flag>& flags() const { return flags_; }
+    // When the first op began, after the devices opened and activated (their init sequences):
+    // the procedure's own time runs from here.
+    Clock::time_point ops_started() const { return start_; }
     const Conditions& conditions() const { return conditions_; }
 
   private:
