@@ -102,7 +102,8 @@ cites the documentation it was written from.
 *reply*
 	The reply pattern: literal text with fields _{name:TYPE}_ or _{name:TYPE:UNIT}_. TYPE is
 	_[width]f_ (a decimal number), _[width]d_ (an integer), _[width]x_ (hex), _[width]s_ (a
-	word, or exactly width characters) or _rest_ (the rest of the line); a blank matches one or
+	word, or exactly width characters), _c_ (one byte of any value, as its number: PI's #7
+	answers 0xB1 or 0xB0) or _rest_ (the rest of the line); a blank matches one or
 	more blanks; a field named _\__ is read and dropped. A field named as an argument must
 	echo it, or the line is a late answer to another request. Absent: the controller answers
 	nothing.
@@ -141,6 +142,26 @@ cites the documentation it was written from.
 The fields the driver reads: _position_ (degrees) from *position* and *latched*, with
 _trigger_; _status_, _state_, _faults_, _error_, _fault_code_ and fields named after a flag
 (non-zero sets it) from *status*; _pointing_ from *pointing*; _target_ from *target*.
+
+# COMMISSIONING
+
+. Write the file: start from the shipped file nearest your controller, the controller's manual
+  beside it, and cite the manual's pages in the file's comments.
+. Name it in the station file (*type: stream-turntable*, *protocol:*, *device:* or *tcp:*)
+  with the table's own *max_rate_deg_s* and *accel_deg_s2*, then *gyrocal validate* the station.
+. *gyrocal probe STATION turntable*: every operation once (identify, status, position, a small
+  move and back, stop), what was sent, what came back and how it parsed; exit 0 when all
+  parsed, else the first operation whose reply did not, with the bytes. *--raw* is a line
+  terminal for what the manual leaves unsaid.
+. *gyrocal run* with _tests/data/real-clock/short.yaml_: three readings at 30°, 60° and 90°,
+  and its last line "station time …: opening the devices …, the procedure … against its plan
+  of … (… x)"; the procedure should be within a few percent of its plan.
+. Before a first calibration: every error code that can occur mapped in *errors:* (provoke a
+  following error and read the message); a hang-up during a move resolved and flagged
+  _link_reopened_; without a latch, the settle covers the controller's own settling and the
+  table's stated MPE (*turntable.mpe_arcsec*, Appendix A's u(p)) covers its in-position window.
+
+_docs/connecting.md_ says each step at length.
 
 # LIMITS
 

@@ -15,9 +15,12 @@
 # GCS answers a set command (MOV, MVR, SVO, VEL, HLT) with nothing: an error is read with
 # ERR?, which also clears it; `check_error` steps ask it after the command. PIPython appends
 # LF only to commands longer than one character: #5 and #24 go out as the single byte
-# (`terminator: ""`). #7's answer is a byte outside ASCII (0xB1), so readiness is read from
-# SVO? (servo on) instead; #5 gives motion. The file has no zero: GCS sets the zero by a
-# reference move, and the table's zero is kept by the driver as an offset.
+# (`terminator: ""`). #7's answer is one byte outside ASCII (0xB1 ready, 0xB0 not), read as a
+# byte field (`{status:c}`) whose bit 0 is the ready flag (status_bits); #5 gives motion. The
+# servo's state needs no query of its own: a move with the servo off is refused with error 5,
+# and a following error switches it off and is read as error 1024 (a fault). The file has no
+# zero: GCS sets the zero by a reference move, and the table's zero is kept by the driver as
+# an offset.
 #
 # The controller has no position latch: a reading's position is taken after the trigger, at
 # rest (docs/connecting.md "Controllers without a latch").
@@ -50,14 +53,18 @@ errors:
   -1024: {errc: fault, text: "Motion error: position error too large, servo is switched off automatically"}
   93: {errc: invalid_state, text: This command is not allowed while the affected axis or its master is in motion}
 default_errc: fault
+# #7's byte: 0xB1 (1011 0001) ready, 0xB0 (1011 0000) busy, as PIPython's IsControllerReady
+# compares it.
+status_bits:
+  ready: 0x01
 operations:
   identify: {send: "*IDN?", reply: "{model:rest}"}
-  # Motion from #5, on target from ONT?, servo (ready) from SVO?, and the error, which also
-  # turns a following error mid-move (-1024) into a fault with PI's text.
+  # Motion from #5, on target from ONT?, the controller's readiness from #7, and the error,
+  # which also turns a following error mid-move (-1024) into a fault with PI's text.
   status:
     - {send: "\x05", terminator: "", reply: "{moving:x}"}
     - {send: "ONT? 1", reply: "1={in_position:d}"}
-    - {send: "SVO? 1", reply: "1={ready:d}"}
+    - {send: "\x07", terminator: "", reply: "{status:c}"}
     - {send: "ERR?", reply: "{error:d}"}
   position: {send: "POS? 1", reply: "1={position:f}"}
   # One ERR? after both: GCS keeps the last error until it is read, so a VEL refused shows

@@ -26,11 +26,10 @@ foreach(case ${GYROCAL_PEER_CASES})
 endforeach()
 
 # The line cases again with stream-turntable and config/protocols/line-turntable.yaml (issue
-# 28.2), named <case>@stream: the table's fault (3 s of wall time). Every other line case passes
-# with @stream too (`peer_test.py BUILD SOURCE clean_line_can@stream ...`, docs/connecting.md);
-# they are not repeated here for test time, and the hang-up resolution is covered by the
-# parametrised tests/integration/drivers cases.
-foreach(case fault_table_pos_status)
+# 28.2), named <case>@stream: every case the native serial-turntable passes above (13-15 s of
+# wall time each; the table's fault 3 s).
+foreach(case clean_line_can clean_line_serial fault_table_pos_status fault_table_faulted
+             hangup_line_turntable hangup_line_trg hangup_line_trg_lost bounce_line_no_settle)
     add_test(NAME peers.${case}@stream
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer_test.py
                      ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case}@stream)

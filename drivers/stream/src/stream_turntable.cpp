@@ -109,6 +109,25 @@ Result<void> StreamTurntable::reconnect(const std::string& cause) {
     }
     update_stats([](DeviceStats& s) { ++s.reconnects; });
     partial_.clear();
+    if (identity_.empty() || verifying_identity_) {
+        return {};  // connecting (identify follows), or a hang-up during this very check
+    }
+    // Whatever answers at the path is asked who it is before a state read back is trusted, as
+    // the native line driver does (docs/protocols.md "A hang-up on a request that must not be
+    // repeated blindly"): a target or latch read from another controller is not this one's.
+    verifying_identity_ = true;
+    auto idn = run("identify", {});
+    verifying_identity_ = false;
+    if (!idn) {
+        return failed(make_error(Errc::io, name() + ": " + link_->endpoint() +
+                                               " reopened after it " + cause +
+                                               ", but identify failed: " + idn.error().message));
+    }
+    if (const std::string now = fields_text(idn.value()); now != identity_) {
+        return failed(make_error(
+            Errc::io, name() + ": " + link_->endpoint() + " reopened after it " + cause +
+                          ", but another device answers: " + now + ", not " + identity_));
+    }
     return {};
 }
 
@@ -454,10 +473,13 @@ Result<void> StreamTurntable::do_connect() {
         update_stats([](DeviceStats& s) { ++s.errors; });
         return r;
     }
-    if (auto idn = run("identify", {}); !idn) {
+    identity_.clear();
+    auto idn = run("identify", {});
+    if (!idn) {
         link_->close();
         return idn.error();
     }
+    identity_ = fields_text(idn.value());
     return {};
 }
 

@@ -301,18 +301,21 @@ Result<ReplyPattern> compile_reply(std::string_view text) {
                 f.type = FieldType::word;
             } else if (type == "rest" && digits == 0) {
                 f.type = FieldType::rest;
+            } else if (type == "c" && digits == 0) {
+                f.type = FieldType::byte;
             } else {
                 return bad(text, at,
                            "type '" + std::string{pieces[1]} +
-                               "' is not [width]f, [width]d, [width]x, [width]s or rest");
+                               "' is not [width]f, [width]d, [width]x, [width]s, c or rest");
             }
             if (pieces.size() == 3) {
                 const auto scale = parse_unit(pieces[2]);
-                if (!scale || f.type == FieldType::word || f.type == FieldType::rest) {
+                if (!scale || f.type == FieldType::word || f.type == FieldType::rest ||
+                    f.type == FieldType::byte) {
                     return bad(text, at,
                                "unit '" + std::string{pieces[2]} +
                                    "' is not deg, mdeg, udeg, arcsec, rad or a positive number "
-                                   "(and a word takes none)");
+                                   "(and a word or a byte takes none)");
                 }
                 f.scale = *scale;
             }
@@ -340,6 +343,14 @@ std::size_t take_field(const Field& f, std::string_view s, char stop, Value& out
     if (f.type == FieldType::rest) {
         out = std::string{s};
         return s.size();
+    }
+    if (f.type == FieldType::byte) {
+        // One byte, any value, as its number: PI's #7 answers 0xB1 (ready) or 0xB0.
+        if (s.empty()) {
+            return 0;
+        }
+        out = std::int64_t{static_cast<unsigned char>(s.front())};
+        return 1;
     }
     if (f.type == FieldType::word) {
         std::size_t n = 0;

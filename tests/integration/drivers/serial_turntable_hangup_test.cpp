@@ -97,9 +97,6 @@ class LineHangUp : public ::testing::TestWithParam<LineDriver> {
     std::thread replug_;
 };
 
-// The cases only the native line driver meets so far.
-class LineHangUpNative : public LineHangUp {};
-
 TEST_P(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
@@ -131,9 +128,9 @@ TEST_P(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
 
 // Another device back at the path (here the simulator's gyro DAQ, which answers no IDN?): the
 // driver's IDN? after the reopen fails, so it neither reads that device's state as the
-// controller's nor sends it the TRG again. The native driver's check (IDN? after every
-// reopen); the protocol-file driver does not make it yet.
-TEST_P(LineHangUpNative, AnotherDeviceAtThePathIsNotTakenForTheController) {
+// controller's nor sends it the TRG again. Both drivers ask who answers after every reopen
+// (the protocol file's identify operation for stream-turntable).
+TEST_P(LineHangUp, AnotherDeviceAtThePathIsNotTakenForTheController) {
     sim::LinkFaults gyro_faults;
     sim::SerialGyroServer gyro{station_, gyro_faults};
     gyro.start();
@@ -163,8 +160,6 @@ TEST_P(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
 
 INSTANTIATE_TEST_SUITE_P(Lines, LineHangUp,
                          ::testing::Values(LineDriver::native, LineDriver::stream),
-                         line_driver_name);
-INSTANTIATE_TEST_SUITE_P(Lines, LineHangUpNative, ::testing::Values(LineDriver::native),
                          line_driver_name);
 
 }  // namespace

@@ -90,6 +90,23 @@ TEST(StreamReply, MatchesTypedFieldsAndRejectsOtherLines) {
     EXPECT_DOUBLE_EQ(real(*pv, "position"), -0.125);
 }
 
+// PI's #7 answers one byte outside ASCII, 0xB1 ready or 0xB0 busy (PIPython's
+// IsControllerReady): a byte field gives its value; it takes no width and no unit.
+TEST(StreamReply, AByteFieldIsOneByteOfAnyValue) {
+    auto b = compile_reply("{status:c}");
+    ASSERT_TRUE(b.ok()) << b.error().message;
+    EXPECT_EQ(integer(*match_reply(b.value(), "\xB1"), "status"), 0xB1);
+    EXPECT_EQ(integer(*match_reply(b.value(), "\xB0"), "status"), 0xB0);
+    EXPECT_EQ(integer(*match_reply(b.value(), std::string_view{"\0", 1}), "status"), 0);
+    EXPECT_FALSE(match_reply(b.value(), "").has_value());
+    EXPECT_FALSE(match_reply(b.value(), "\xB1\xB1").has_value());  // one byte, not two
+    auto framed = compile_reply("S{code:c}E");
+    ASSERT_TRUE(framed.ok());
+    EXPECT_EQ(integer(*match_reply(framed.value(), "S\x06" "E"), "code"), 6);
+    EXPECT_FALSE(compile_reply("{status:2c}").ok());
+    EXPECT_FALSE(compile_reply("{status:c:deg}").ok());
+}
+
 // Reference checksums computed independently of checksum_of.
 std::uint32_t xor_of(const std::string& s) {
     std::uint32_t x = 0;

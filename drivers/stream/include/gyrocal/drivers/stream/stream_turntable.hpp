@@ -140,6 +140,10 @@ class StreamTurntable final : public Turntable, public AxisPointer, public Posit
     std::unique_ptr<StreamLink> link_;
     std::string partial_;  // the start of a line not yet terminated
     bool hung_up_after_send_ = false;
+    // The identify reply's fields at connect, asked again after every reopen: a freed
+    // /dev/ttyUSB0 or TCP address may be another controller's by then.
+    std::string identity_;
+    bool verifying_identity_ = false;
     bool target_supported_ = true;
     // The table's zero in the controller's degrees, for a file without a zero operation.
     double offset_deg_ = 0.0;

@@ -63,7 +63,7 @@ using Values = std::map<std::string, Value, std::less<>>;
 // whose type does not fit its conversion.
 Result<std::string> format_command(const CommandTemplate& t, const Values& args);
 
-enum class FieldType { real, integer, hex, word, rest };
+enum class FieldType { real, integer, hex, word, rest, byte };
 
 struct Field {
     std::string name;  // "_" ignores the field
