@@ -9,3 +9,5 @@ add_test(NAME archive.kill_restart_verify
 set_tests_properties(archive.kill_restart_verify PROPERTIES LABELS integration
                      SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(180 archive.kill_restart_verify)
+# Chromium or PostgreSQL at work: two of scripts/test's four slots.
+set_tests_properties(archive.kill_restart_verify PROPERTIES PROCESSORS 2)

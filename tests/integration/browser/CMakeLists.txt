@@ -17,5 +17,7 @@ add_test(NAME browser.dashboard
 set_tests_properties(browser.dashboard_fake browser.dashboard PROPERTIES
                      LABELS "integration;browser" SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(180 browser.dashboard_fake)
+# Chromium or PostgreSQL at work: two of scripts/test's four slots.
+set_tests_properties(browser.dashboard_fake browser.dashboard PROPERTIES PROCESSORS 2)
 # Three passes (desktop, phone, points and abort): about 3 min on a loaded 2-core machine.
 gyrocal_test_timeout(420 browser.dashboard)

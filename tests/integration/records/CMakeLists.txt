@@ -25,3 +25,5 @@ add_test(NAME records.stations
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(records.stations PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(240 records.stations)
+# Chromium or PostgreSQL at work: two of scripts/test's four slots.
+set_tests_properties(records.registers records.page records.stations PROPERTIES PROCESSORS 2)
