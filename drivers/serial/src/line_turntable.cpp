@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <sstream>
@@ -14,6 +15,9 @@ namespace gyrocal::drivers::serial {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
+
+// TGT? prints nine decimals: a target within a micro-degree is the one sent.
+constexpr double kSameTargetDeg = 1e-6;
 
 std::vector<std::string> words(std::string_view s) {
     std::istringstream in{std::string{s}};
@@ -210,7 +214,7 @@ Result<std::string> LineTurntable::transact(const std::string& request, std::str
         framer_ = protocol::LineFramer{};
         partial_pending_ = false;
 
-        const auto sent = SteadyClock::now();
+        auto sent = SteadyClock::now();
         if (auto w = link_.write(framed); !w) {
             // Nothing was sent: reopen and send it again, whatever the request (issue 16.4).
             if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
@@ -219,6 +223,10 @@ Result<std::string> LineTurntable::transact(const std::string& request, std::str
             if (auto again = link_.write(framed); !again) {
                 return failed(again.error());
             }
+            // The reply is awaited from this send: the reopen may have taken seconds, and a
+            // deadline counted from the failed write would have passed, the reply discarded
+            // and the request sent a second time (a MOV refused as the first one runs).
+            sent = SteadyClock::now();
         }
         // Latency is the link's real round trip, so it is measured on the steady clock, not the
         // station clock (which stands still in virtual time).
@@ -314,8 +322,24 @@ Result<void> LineTurntable::do_zero() {
 }
 
 Result<void> LineTurntable::do_move_to(Angle target, AngularRate rate) {
-    return command("MOV " + number_text(target.deg(), 9) + " " + number_text(rate.deg_s(), 6),
-                   "MOV", Retry::safe);
+    const std::string request =
+        "MOV " + number_text(target.deg(), 9) + " " + number_text(rate.deg_s(), 6);
+    auto r = command(request, "MOV", Retry::safe);
+    if (r || !hung_up_after_send_ || r.error().code != Errc::invalid_state) {
+        return r;
+    }
+    // A hang-up after the MOV went out, and the MOV sent again refused with ERR 1 (the table
+    // is moving): the first one was executed if the controller's target is this one. An
+    // absolute move is safe to repeat at rest, not while it runs (docs/protocols.md "A hang-up
+    // on a request that must not be repeated blindly").
+    auto t = this->target();
+    if (t && t.value() && std::abs(*t.value() - target.deg()) <= kSameTargetDeg) {
+        note(name() + ": hung up during '" + request + "'; reopened, TGT? says " +
+             number_text(*t.value(), 9) +
+             " and the repeated MOV was refused while it runs: the move was accepted");
+        return {};
+    }
+    return r;
 }
 
 void LineTurntable::note(const std::string& line) {

@@ -11,6 +11,10 @@ namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
+// A target read back within this of the one sent is that one: controllers print their target
+// with four decimals or more.
+constexpr double kSameTargetDeg = 1e-4;
+
 std::optional<double> number_of(const Values& v, std::string_view key) {
     const auto it = v.find(key);
     if (it == v.end()) {
@@ -221,7 +225,7 @@ Result<Values> StreamTurntable::exchange(std::string_view operation, const Step&
             update_stats([](DeviceStats& s) { ++s.garbage; });
             partial_.clear();
         }
-        const auto sent = SteadyClock::now();
+        auto sent = SteadyClock::now();
         if (auto w = link_->write(framed); !w) {
             // Nothing was sent: reopen and send it again, whatever the request (issue 16.4).
             if (auto r = reconnect("hung up (" + w.error().message + ")"); !r) {
@@ -230,6 +234,10 @@ Result<Values> StreamTurntable::exchange(std::string_view operation, const Step&
             if (auto again = link_->write(framed); !again) {
                 return traced(failed(again.error()));
             }
+            // The reply is awaited from this send: the reopen may have taken seconds, and a
+            // deadline counted from the failed write would have passed, the reply discarded
+            // and the request sent a second time (a MOV refused as the first one runs).
+            sent = SteadyClock::now();
         }
         if (!step.reply) {
             return traced(Values{});  // the controller answers nothing (PI GCS, SMC100 moves)
@@ -511,7 +519,24 @@ Result<void> StreamTurntable::do_zero() {
 }
 
 Result<void> StreamTurntable::do_move_to(Angle target, AngularRate rate) {
-    return simple("move_to", {{"target", target.deg() + offset_deg_}, {"rate", rate.deg_s()}});
+    const double sent = target.deg() + offset_deg_;
+    auto r = simple("move_to", {{"target", sent}, {"rate", rate.deg_s()}});
+    if (r || !hung_up_after_send_ || r.error().code != Errc::invalid_state ||
+        protocol_.find("target") == nullptr || !target_supported_) {
+        return r;
+    }
+    // A hang-up after the move went out, and the move sent again refused as the controller
+    // moves (the line protocol's ERR 1): the first was executed if the controller's target is
+    // this one. An absolute move is safe to repeat at rest, not while it runs.
+    auto t = run("target", {});
+    const auto now = t ? number_of(t.value(), "target") : std::nullopt;
+    if (now && std::abs(*now - sent) <= kSameTargetDeg) {
+        note(name() + ": hung up during move_to " + std::to_string(target.deg()) +
+             "; reopened, the target is " + std::to_string(*now - offset_deg_) +
+             " and the repeated move was refused while it runs: the move was accepted");
+        return {};
+    }
+    return r;
 }
 
 Result<void> StreamTurntable::do_move_by(Angle delta, AngularRate rate) {

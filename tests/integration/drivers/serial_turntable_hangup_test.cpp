@@ -49,7 +49,9 @@ class LineHangUp : public ::testing::TestWithParam<LineDriver> {
             replug_.join();
         }
         table_->disconnect();
-        first_->stop();
+        if (first_) {
+            first_->stop();
+        }
         second_.stop();
         std::filesystem::remove_all(dir_);
     }
@@ -156,6 +158,46 @@ TEST_P(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
     EXPECT_EQ(station_.truth().moves, 1U);
     EXPECT_NEAR(station_.table().position_deg, 10.0, 1e-9);
     EXPECT_NEAR(station_.table().target_deg, 10.0, 1e-9);
+}
+
+// A MOV executed, its reply lost in the hang-up: the MOV sent again after the reopen finds the
+// table moving and is refused (ERR 1); TGT? shows the target sent, so the move is taken as
+// accepted, not failed, and the table moves once (seen under ctest -j4, where the peer's
+// timed hang-up fell on a MOV).
+TEST_P(LineHangUp, AMovExecutedBeforeTheHangUpIsNotFailedWhenItsRepeatIsRefused) {
+    hang_up_at_next_command();
+    auto r = table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0));
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(table_->stats().reconnects, 1U);
+    EXPECT_TRUE(logged("the repeated MOV was refused while it runs: the move was accepted") ||
+                logged("the repeated move was refused while it runs: the move was accepted"));
+    clock_.sleep_for(2s);
+    EXPECT_EQ(station_.truth().moves, 1U);
+    EXPECT_NEAR(station_.table().target_deg, 30.0, 1e-9);
+}
+
+// The controller gone before the MOV is written (the write fails), back 300 ms later, longer
+// than the 200 ms reply timeout: the reply is awaited from the send after the reopen, so the
+// MOV goes out once and its OK is taken (before, the deadline counted from the failed write
+// had passed, the OK was discarded and the MOV sent again, refused as the first one ran).
+TEST_P(LineHangUp, AReplyAfterALongReopenIsAwaitedFromTheSendThatMadeIt) {
+    first_.reset();  // its pty closed: the driver's next write fails
+    std::filesystem::remove(link_);
+    replug_ = std::thread([this] {
+        std::this_thread::sleep_for(300ms);
+        second_.start();
+        const auto tmp = dir_ / "ttyUSB0.new";
+        std::filesystem::remove(tmp);
+        std::filesystem::create_symlink(second_.endpoint(), tmp);
+        std::filesystem::rename(tmp, link_);
+    });
+    auto r = table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0));
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(table_->stats().reconnects, 1U);
+    EXPECT_EQ(table_->stats().retries, 0U);
+    clock_.sleep_for(2s);
+    EXPECT_EQ(station_.truth().moves, 1U);
+    EXPECT_NEAR(station_.table().position_deg, 30.0, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lines, LineHangUp,
