@@ -61,6 +61,7 @@ cat >"$work/compare.py" <<'PY'
 import json, sys
 masked = [("session", "station", "sha256"), ("session", "station_time_s"),
           ("session", "software"), ("session", "raw_csv_sha256")]
+HOST_TIMING = {"reading_window"}
 def load(path):
     with open(path) as f:
         j = json.load(f)
@@ -70,6 +71,21 @@ def load(path):
             node = node[k]
         assert keys[-1] in node, keys
         node[keys[-1]] = "(masked)"
+    # The host's own timing is not in a capture: a window whose trigger waits ran late on a
+    # loaded machine is flagged in one run and not in the other (seen at load 9). What the
+    # devices said is compared; the runner's timing flags are left out on both sides.
+    def drop(node):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                if k == "flags" and isinstance(v, list):
+                    node[k] = [f for f in v if (f.get("code") if isinstance(f, dict) else f)
+                               not in HOST_TIMING]
+                else:
+                    drop(v)
+        elif isinstance(node, list):
+            for v in node:
+                drop(v)
+    drop(j)
     return j
 want, got = load(sys.argv[1]), load(sys.argv[2])
 if want != got:
@@ -88,7 +104,7 @@ if want != got:
     walk(want, got, "")
     sys.exit(1)
 print("results.json: equal (session.station.sha256, station_time_s, software and "
-      "raw_csv_sha256 masked)")
+      "raw_csv_sha256 masked, reading_window flags left out)")
 PY
 /usr/bin/python3 "$work/compare.py" "$captures/results.json" "$work/run/out/results.json" ||
     fail "results.json differs from the committed one"
