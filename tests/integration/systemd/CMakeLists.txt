@@ -1,4 +1,4 @@
-# gyrocald's systemd integration, checked on an install into a temporary prefix in this build
+# gyrocald's and gyrocal-archive's systemd integration, checked on an install into a temporary prefix in this build
 # folder. The install is a CTest fixture: `ctest -R systemd.unit_exposure` installs first by
 # itself, and the prefix is removed after the last check.
 set(_args ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/prefix
@@ -8,13 +8,16 @@ set(_args ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/prefix
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/systemd_test.sh)
 
 # name -> the script's check. every_file_installed and unit_passes_verify need sbin/gyrocald,
-# installed by daemon/gyrocald.
+# installed by daemon/gyrocald; the archive_unit_* checks sbin/gyrocal-archive (archive/) and
+# hold gyrocal-archive.service to gyrocald.service's bound.
 set(_checks
     install_into_a_temporary_prefix install
     every_file_installed layout
     unit_and_config_name_the_install_prefix paths
     unit_passes_verify verify
     unit_exposure_at_most_1_4 exposure
+    archive_unit_passes_verify archive-verify
+    archive_unit_exposure_at_most_1_4 archive-exposure
     sysusers_tmpfiles_make_the_user_and_directories accounts
     temporary_prefix_removed clean)
 set(_names)

@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# gyrocald as systemd gets it: the build installed into a temporary prefix (the `install` step,
-# a CTest fixture shared by the checks below), then one check per invocation:
+# gyrocald and gyrocal-archive as systemd gets them: the build installed into a temporary prefix
+# (the `install` step, a CTest fixture shared by the checks below), then one check per
+# invocation:
 #   install   cmake --install BUILD --prefix PREFIX (into an emptied PREFIX)
 #   layout    every file of the install layout is there (bin/gyrocal and sbin/gyrocald
 #             included), and the installed station and procedures load together
 #   paths     the installed unit and gyrocald.yaml name the prefix they were installed to
 #   verify    `systemd-analyze verify` passes on the installed unit, without a warning about it
 #   exposure  `systemd-analyze security --offline=yes` rates the unit at most 1.4 (issue 14)
-#   accounts  sysusers.d and tmpfiles.d, applied to an empty root, make the user, its groups
-#             and the directories with the unit's owners and modes (needs root: skipped as 77)
+#   archive-verify, archive-exposure
+#             the same two for gyrocal-archive.service (issue 26), with the same bound
+#   accounts  sysusers.d and tmpfiles.d, applied to an empty root, make the users (gyrocal,
+#             gyrocal-archive), their groups and the directories with the units' owners and
+#             modes (needs root: skipped as 77)
 #   clean     removes PREFIX
 # Usage: systemd_test.sh CHECK BUILD_DIR PREFIX BINDIR SBINDIR LIBDIR SYSCONFDIR DATADIR
 #                        UNITDIR SYSUSERSDIR TMPFILESDIR
@@ -25,6 +29,13 @@ for d in "$bindir" "$sbindir" "$libdir" "$sysconfdir" "$datadir" "$unitdir" "$sy
     [[ "$d" != /* ]] || skip "install directory $d is absolute; this test installs into a prefix"
 done
 unit="$prefix/$unitdir/gyrocald.service"
+case "$check" in
+archive-*)
+    unit="$prefix/$unitdir/gyrocal-archive.service"
+    check="${check#archive-}"
+    ;;
+esac
+name="$(basename "$unit" .service)"
 config="$prefix/$sysconfdir/gyrocal/gyrocald.yaml"
 
 case "$check" in
@@ -44,6 +55,7 @@ layout)
         fi
     }
     expect -f "$unitdir/gyrocald.service"
+    expect -f "$unitdir/gyrocal-archive.service"
     expect -f "$sysusersdir/gyrocal.conf"
     expect -f "$tmpfilesdir/gyrocal.conf"
     expect -f "$sysconfdir/gyrocal/gyrocald.yaml"
@@ -60,6 +72,7 @@ layout)
     done
     expect -x "$bindir/gyrocal"
     expect -x "$sbindir/gyrocald" # installed by daemon/gyrocald
+    expect -x "$sbindir/gyrocal-archive" # installed by archive/
     [ ! -e "$prefix/$datadir/gyrocal/config/gyrocald.yaml.in" ] \
         || fail "the template config/gyrocald.yaml.in was installed"
     [ "$missing" -eq 0 ] || fail "$missing files missing from the install"
@@ -93,13 +106,21 @@ paths)
 verify)
     [ -f "$unit" ] || fail "no unit at $unit"
     # verify exits 0 on an unknown key or a bad value (it only warns), so its output about the
-    # unit counts as a failure too. It checks that ExecStart's binary exists: sbin/gyrocald.
-    # It does not look the user up: User=gyrocal need not exist on this machine.
+    # unit counts as a failure too. It checks that ExecStart's binary exists: sbin/gyrocald or
+    # sbin/gyrocal-archive. It does not look the user up: User= need not exist on this machine.
+    # A Documentation=man:PAGE(N) is checked with man(1): the install's own pages are where it
+    # looks (gyrocal-archive.service names gyrocal-archive(8)), as they are on a host with the
+    # package installed.
+    for doc in $(sed -n 's/^Documentation=//p' "$unit"); do
+        page="${doc#man:}" && page="${page%%(*}" section="${doc##*(}" && section="${section%)}"
+        compgen -G "$prefix/$datadir/man/man$section/$page.$section*" >/dev/null \
+            || skip "the unit documents $doc; the install has no manual pages (GYROCAL_MANPAGES)"
+    done
     status=0
-    out="$(systemd-analyze verify "$unit" 2>&1)" || status=$?
+    out="$(MANPATH="$prefix/$datadir/man" systemd-analyze verify "$unit" 2>&1)" || status=$?
     [ -z "$out" ] || echo "$out"
     [ "$status" -eq 0 ] || fail "systemd-analyze verify exited $status"
-    ! grep -q 'gyrocald' <<<"$out" || fail "systemd-analyze verify warned about the unit"
+    ! grep -q "$name" <<<"$out" || fail "systemd-analyze verify warned about the unit"
     echo "systemd-analyze verify: clean"
     ;;
 
@@ -108,12 +129,13 @@ exposure)
     out="$(systemd-analyze security --offline=yes "$unit")" || fail "systemd-analyze security"
     score="$(sed -n 's/.*Overall exposure level for [^:]*: \([0-9][0-9.]*\).*/\1/p' <<<"$out")"
     [ -n "$score" ] || fail "no exposure level in: $out"
-    echo "exposure: $score"
+    echo "$name exposure: $score"
     awk -v s="$score" 'BEGIN { exit !(s <= 1.4) }' || {
         grep '✗' <<<"$out" >&2 || true
         fail "exposure $score is above 1.4"
     }
-    # The limits that keep one client or procedure from taking the PC down with the daemon.
+    # The limits that keep one client, procedure or archive pass from taking the PC down with
+    # the service.
     for key in LimitNOFILE MemoryMax TasksMax IPAddressDeny PrivateUsers; do
         grep -q "^$key=" "$unit" || fail "the unit sets no $key="
     done
@@ -135,6 +157,15 @@ accounts)
     awk -F: '$1 == "dialout" { split($4, m, ","); for (i in m) if (m[i] == "gyrocal") f = 1 }
              END { exit !f }' "$root/etc/group" || fail "gyrocal is not a member of dialout"
     echo "user gyrocal: uid $uid, group gyrocal ($gid), home $home, shell $shell, in dialout"
+    # gyrocal-archive.service's User=: a system user of its own, reading the journals as a
+    # member of group gyrocal.
+    IFS=: read -r _ _ auid _ < <(grep '^gyrocal-archive:' "$root/etc/passwd") \
+        || fail "no user gyrocal-archive in $root/etc/passwd"
+    [ "$auid" -lt 1000 ] || fail "gyrocal-archive's uid $auid is not a system uid"
+    awk -F: '$1 == "gyrocal" { n = split($4, m, ",")
+                               for (i = 1; i <= n; i++) if (m[i] == "gyrocal-archive") f = 1 }
+             END { exit !f }' "$root/etc/group" || fail "gyrocal-archive is not in group gyrocal"
+    echo "user gyrocal-archive: uid $auid, in group gyrocal"
     systemd-tmpfiles --root="$root" --create "$prefix/$tmpfilesdir/gyrocal.conf" \
         || fail "systemd-tmpfiles --create"
     for d in var/lib/gyrocald var/log/gyrocald; do
