@@ -14,6 +14,8 @@ gyrocal-records - the laboratory's registers across stations, from the PostgreSQ
 
 *gyrocal records used-by* _SERIAL_ [*--since* _DATE_] [*--json*]
 
+*gyrocal records refused* [*--json*]
+
 Each also takes *--database* _CONNINFO_ and *--config* _FILE_.
 
 # DESCRIPTION
@@ -68,6 +70,14 @@ Dates are _YYYY-MM-DD_ (UTC) and inclusive. *--json* prints the register as one 
 	question, when a standard is found out of tolerance), in the order issued; *--since*
 	_DATE_ only those issued on or after it.
 
+*refused*
+	Every session *gyrocal-archive*(8) refused to copy, the latest refusal first: when it
+	was refused (first and last), the station archive.yaml lists its journal under, the
+	session, the station its station file states, the journal's path and identity, and the
+	reason as the archiver's log gives it. Such a session is in no other register: nothing
+	else of it is archived. A refusal is listed until the session is in the archive, under
+	its own station. "(none)" when there is none.
+
 # ROLES
 
 Migration 001 makes two roles, *gyrocal_writer* (the archiver: INSERT, UPDATE) and
@@ -93,6 +103,7 @@ gyrocal records certificates --serial SN-0042 --write-pdf old.pdf --version 1
 gyrocal records instrument SN-0042 --plot sn-0042.pdf
 gyrocal records standards --due-before 2027-02-01
 gyrocal records used-by SIM-T-0001 --since 2026-06-30 --json
+gyrocal records refused
 ```
 
 # SEE ALSO

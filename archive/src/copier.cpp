@@ -464,8 +464,51 @@ std::int64_t copy_session(pqxx::connection& pg, sqlite3* db, const std::string& 
         "UPDATE sessions SET archived_seq = $4, archived_signature = $5 WHERE station_id = $1 AND "
         "journal_id = $2 AND id = $3",
         station, journal, id, mark.head, mark.signature);
+    if (!archived) {
+        // Copied at last (archive.yaml put right): a refusal of it under any name is over.
+        w.exec_params0("DELETE FROM refused_sessions WHERE journal_id = $1 AND session_id = $2",
+                       journal, id);
+    }
     w.commit();
     return n;
+}
+
+// The station's and the journal's rows, and the keys that sign the journal's heads: what a
+// session's rows refer to (their foreign keys), in one transaction before its copy.
+void register_journal_rows(pqxx::connection& pg, sqlite3* db, const std::string& station,
+                           const std::string& journal, const std::string& path) {
+    pqxx::work w(pg);
+    w.exec_params0("INSERT INTO stations (station_id) VALUES ($1) ON CONFLICT DO NOTHING", station);
+    w.exec_params0(
+        "INSERT INTO journals (station_id, journal_id, path, schema_version, last_copied_at) "
+        "VALUES ($1, $2, $3, $4, now()) ON CONFLICT (station_id, journal_id) DO UPDATE SET path "
+        "= EXCLUDED.path, schema_version = EXCLUDED.schema_version, last_copied_at = now()",
+        station, journal, path, journal::kSchemaVersion);
+    const TableSpec& t = table("station_keys");
+    const std::string name = prepared_insert(pg, t, OnConflict::nothing);
+    Query k(db, "SELECT " + std::string{t.columns} + " FROM station_keys");
+    while (k.step()) {
+        std::array<std::optional<std::string>, 3> v{k.pg_value(0), k.pg_value(1), k.pg_value(2)};
+        w.exec_prepared(name, station, journal, v[0] ? v[0]->c_str() : nullptr,
+                        v[1] ? v[1]->c_str() : nullptr, v[2] ? v[2]->c_str() : nullptr);
+    }
+    w.commit();
+}
+
+// A refused session's one row (migration 003): who, where, why; a refusal seen again moves
+// last_refused_at and keeps first_refused_at.
+void record_refusal(pqxx::connection& pg, const std::string& station, const std::string& journal,
+                    const std::string& session, const std::string& path, const std::string& stated,
+                    const std::string& reason) {
+    pqxx::work w(pg);
+    w.exec_params0(
+        "INSERT INTO refused_sessions (station_id, journal_id, session_id, journal_path, "
+        "stated_station, reason) VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (station_id, "
+        "journal_id, session_id) DO UPDATE SET journal_path = EXCLUDED.journal_path, "
+        "stated_station = EXCLUDED.stated_station, reason = EXCLUDED.reason, last_refused_at = "
+        "now()",
+        station, journal, session, path, stated, reason);
+    w.commit();
 }
 
 std::vector<SessionMark> session_marks(sqlite3* db, const std::string* only) {
@@ -534,27 +577,18 @@ PassResult Archiver::pass(pqxx::connection& pg) {
                 }
                 journal_id = q.text_at(0);
                 marks = session_marks(f.db.get(), nullptr);
-                pqxx::work w(pg);
-                w.exec_params0(
-                    "INSERT INTO stations (station_id) VALUES ($1) ON CONFLICT DO NOTHING",
-                    station);
-                w.exec_params0(
-                    "INSERT INTO journals (station_id, journal_id, path, schema_version, "
-                    "last_copied_at) VALUES ($1, $2, $3, $4, now()) ON CONFLICT (station_id, "
-                    "journal_id) DO UPDATE SET path = EXCLUDED.path, schema_version = "
-                    "EXCLUDED.schema_version, last_copied_at = now()",
-                    station, journal_id, f.source.path.string(), journal::kSchemaVersion);
-                const TableSpec& t = table("station_keys");
-                const std::string name = prepared_insert(pg, t, OnConflict::nothing);
-                Query k(f.db.get(), "SELECT " + std::string{t.columns} + " FROM station_keys");
-                while (k.step()) {
-                    std::array<std::optional<std::string>, 3> v{k.pg_value(0), k.pg_value(1),
-                                                                k.pg_value(2)};
-                    w.exec_prepared(name, station, journal_id, v[0] ? v[0]->c_str() : nullptr,
-                                    v[1] ? v[1]->c_str() : nullptr, v[2] ? v[2]->c_str() : nullptr);
-                }
-                w.commit();
             }
+            // The station's and the journal's rows are written with the first session this pass
+            // copies, not before: a journal whose sessions are all refused leaves no row under
+            // the name archive.yaml gave it (only refused_sessions says why, migration 003).
+            bool registered = false;
+            const auto register_journal = [&] {
+                if (registered) {
+                    return;
+                }
+                register_journal_rows(pg, f.db.get(), station, journal_id, f.source.path.string());
+                registered = true;
+            };
             std::map<std::string, std::pair<std::int64_t, std::string>> archived;
             {
                 pqxx::read_transaction r(pg);
@@ -590,14 +624,21 @@ PassResult Archiver::pass(pqxx::connection& pg) {
                                snapshot_station_id(*s) != station) {
                         // Two stations never share rows: a journal listed under the wrong
                         // station is refused, not filed under it.
+                        const std::string stated = snapshot_station_id(*s);
+                        const std::string reason = "session " + m.id + " was made on station '" +
+                                                   stated + "', not '" + station +
+                                                   "': not copied (check archive.yaml's journals)";
+                        record_refusal(pg, station, journal_id, m.id, f.source.path.string(),
+                                       stated, reason);
                         log_->error(
-                            "{}: session {} was made on station '{}', not '{}': not "
-                            "copied (check archive.yaml's journals)",
-                            where, m.id, snapshot_station_id(*s), station);
+                            "{}: {}; recorded in refused_sessions (gyrocal records "
+                            "refused)",
+                            where, reason);
                         f.refused.insert(m.id);
                         complete = false;
                         continue;
                     }
+                    register_journal();
                     const std::int64_t n =
                         copy_session(pg, f.db.get(), station, journal_id, now.front(), from, *log_);
                     ++result.sessions_copied;

@@ -162,6 +162,20 @@ int used_by(const RecordsArgs& a, std::ostream& out, std::ostream& err) {
     return kExitOk;
 }
 
+int refused(const RecordsArgs& a, std::ostream& out, std::ostream& err) {
+    auto registers = open(a, err);
+    if (!registers) {
+        return kExitFailure;
+    }
+    records::RecordsError error;
+    const auto rows = registers->refused(error);
+    if (!rows) {
+        return failed(err, error);
+    }
+    out << (a.json ? records::json_of(*rows) : records::table_of(*rows));
+    return kExitOk;
+}
+
 }  // namespace
 
 void records_commands(CLI::App& app, RecordsArgs& a, const char* group,
@@ -219,6 +233,11 @@ void records_commands(CLI::App& app, RecordsArgs& a, const char* group,
     used->add_option("SERIAL", a.subject, "the standard's serial")->required();
     used->add_option("--since", a.since, "issued on or after")->check(kDate);
     add(used, [&a](std::ostream& out, std::ostream& err) { return used_by(a, out, err); });
+
+    CLI::App* refusals =
+        records->add_subcommand("refused", "the sessions gyrocal-archive refused to copy, and why");
+    common(*refusals);
+    add(refusals, [&a](std::ostream& out, std::ostream& err) { return refused(a, out, err); });
 }
 
 }  // namespace gyrocal::cli

@@ -143,6 +143,11 @@ struct PageServer::Impl {
             return rows ? Reply{200, "application/json", json_of(get("serial"), *rows), false}
                         : error_reply(503, error.message);
         }
+        if (path == "/api/records/refused") {
+            auto rows = registers->refused(error);
+            return rows ? Reply{200, "application/json", json_of(*rows), false}
+                        : error_reply(503, error.message);
+        }
         if (path == "/api/records/document") {
             int version = 0;
             const std::string v = get("version");

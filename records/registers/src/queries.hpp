@@ -132,6 +132,25 @@ inline constexpr Query kUsedBy{
     "WHERE st.serial = $1 AND ($2 = '' OR left(c.issued_at, 10) >= $2) "
     "ORDER BY c.issued_at, c.number, st.station_id"};
 
-inline constexpr Query kQueries[] = {kCertificates, kDocument, kInstrument, kStandards, kUsedBy};
+// The sessions the archiver refused and why (migration 003), newest refusal first: what an
+// operator looks at when a station's certificates are missing from the other registers. A
+// refusal is over once the session is in the archive (its journal listed under its own
+// station): the archiver deletes the row when it copies the session, and a session copied
+// before a wrong entry refused it is left out here.
+inline constexpr Query kRefused{
+    "records_refused",
+    "SELECT f.station_id AS station, f.journal_id AS journal, f.session_id AS session,"
+    "  f.journal_path, f.stated_station, f.reason,"
+    "  to_char(f.first_refused_at AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"')"
+    "    AS first_at,"
+    "  to_char(f.last_refused_at AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS\"Z\"')"
+    "    AS last_at "
+    "FROM refused_sessions f "
+    "WHERE NOT EXISTS (SELECT 1 FROM sessions s"
+    "                  WHERE s.journal_id = f.journal_id AND s.id = f.session_id) "
+    "ORDER BY f.last_refused_at DESC, f.station_id, f.session_id"};
+
+inline constexpr Query kQueries[] = {kCertificates, kDocument, kInstrument,
+                                     kStandards,    kUsedBy,   kRefused};
 
 }  // namespace gyrocal::records

@@ -181,6 +181,27 @@ std::optional<std::vector<Use>> Registers::used_by(const std::string& serial,
     });
 }
 
+std::optional<std::vector<Refusal>> Registers::refused(RecordsError& error) {
+    return read_only(impl_->connection, error, [&](pqxx::read_transaction& tx) {
+        const pqxx::result r = tx.exec_prepared(kRefused.name);
+        std::vector<Refusal> rows;
+        rows.reserve(r.size());
+        for (const auto& row : r) {
+            Refusal f;
+            f.station = text_of(row["station"]);
+            f.journal = text_of(row["journal"]);
+            f.session = text_of(row["session"]);
+            f.journal_path = text_of(row["journal_path"]);
+            f.stated_station = text_of(row["stated_station"]);
+            f.reason = text_of(row["reason"]);
+            f.first_at = text_of(row["first_at"]);
+            f.last_at = text_of(row["last_at"]);
+            rows.push_back(std::move(f));
+        }
+        return rows;
+    });
+}
+
 DatabaseSource database_source(const std::string& database, bool config_named) {
     if (!database.empty()) {
         return DatabaseSource::given;

@@ -124,6 +124,21 @@ std::string json_of(const std::string& serial, const std::vector<Use>& rows) {
     return Json{{"standard", serial}, {"used_by", list}}.dump() + "\n";
 }
 
+std::string json_of(const std::vector<Refusal>& rows) {
+    Json list = Json::array();
+    for (const auto& f : rows) {
+        list.push_back({{"station", f.station},
+                        {"journal", f.journal},
+                        {"session", f.session},
+                        {"journal_path", f.journal_path},
+                        {"stated_station", f.stated_station},
+                        {"reason", f.reason},
+                        {"first_refused_at", f.first_at},
+                        {"last_refused_at", f.last_at}});
+    }
+    return Json{{"refused", list}}.dump() + "\n";
+}
+
 std::string table_of(const std::vector<CertificateRow>& rows) {
     std::vector<std::vector<std::string>> cells{{"number", "version", "state", "replaces",
                                                  "replaced by", "issued", "station", "serial",
@@ -162,6 +177,16 @@ std::string table_of(const std::vector<Use>& rows) {
     for (const auto& u : rows) {
         cells.push_back({u.number, u.issued_at, u.station, u.session, u.role, u.instrument_serial,
                          or_dash(u.customer)});
+    }
+    return aligned(cells);
+}
+
+std::string table_of(const std::vector<Refusal>& rows) {
+    std::vector<std::vector<std::string>> cells{
+        {"last refused", "station", "session", "made on", "journal", "reason"}};
+    for (const auto& f : rows) {
+        cells.push_back(
+            {f.last_at, f.station, f.session, or_dash(f.stated_station), f.journal_path, f.reason});
     }
     return aligned(cells);
 }

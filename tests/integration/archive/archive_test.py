@@ -13,7 +13,11 @@ readings of the run it was in). Then:
   PostgreSQL it names that reading (session, table, row, chain) and exits 1;
 - the archiver's log says when it lost the database and when it reconnected;
 - the archiver's lag behind a committing station (the issue) is at most 2 s;
-- a stopped station's journal (no -wal) is copied whole by a user who may not write its folder.
+- a stopped station's journal (no -wal) is copied whole by a user who may not write its folder;
+- a journal listed under another station than its station file's is refused and leaves nothing
+  of it under that name (no stations, journals or sessions row), only a refused_sessions row that
+  `gyrocal records refused` (as a reader) lists with its reason, as the archiver's log says it,
+  until the journal is listed under its own station and the session is copied.
 
 The figures are worked out from the journals (the reference), never from the archive's output.
 
@@ -140,6 +144,65 @@ def compare_readings(pg, station, database, session):
     distinct = pg.scalar(f"SELECT count(DISTINCT reading_index) FROM readings WHERE station_id = "
                          f"'{station}' AND session_id = '{session}'")
     check(int(distinct) == READINGS, f"{station}: {distinct} distinct reading indices")
+
+
+def check_refusals(build, pg, work, journal, session):
+    """A journal refused for its station into an empty database, the laboratory's first night:
+    the refusal is the only row, the register says why, and it is over once archive.yaml lists
+    the journal under its own station."""
+    t0 = time.monotonic()
+    exe = os.path.join(build, "archive", "gyrocal-archive")
+    cli = os.path.join(build, "daemon", "cli", "gyrocal")
+    pg.psql('CREATE DATABASE "refusals"', database="postgres")
+    configs = {}
+    for name, station in (("wrong", "bay-c"), ("right", STATIONS[1])):
+        configs[name] = os.path.join(work, f"refusals-{name}.yaml")
+        with open(configs[name], "w") as f:
+            f.write(f'database: "{pg.uri("refusals")}"\njournals:\n  - {{ path: {journal}, '
+                    f'station: {station} }}\n')
+    r = run([exe, "--config", configs["wrong"], "migrate"], 60)
+    check(r.returncode == 0, f"migrate of the refusals database: {r.stderr}")
+    pg.psql("DO $$ BEGIN IF NOT EXISTS (SELECT FROM pg_roles WHERE rolname = 'quality_manager') "
+            "THEN CREATE ROLE quality_manager LOGIN IN ROLE gyrocal_reader; END IF; END $$",
+            database="refusals")
+    reader = pg.uri("refusals").rsplit("&user=", 1)[0] + "&user=quality_manager"
+    uuid = journal_rows(journal, "SELECT uuid FROM journal_identity")[0][0]
+    reason = (f"session {session} was made on station '{STATIONS[1]}', not 'bay-c': not copied "
+              "(check archive.yaml's journals)")
+
+    def refused():
+        r = run([cli, "records", "refused", "--database", reader, "--json"], 30)
+        check(r.returncode == 0, f"gyrocal records refused: {r.returncode} {r.stderr}")
+        return json.loads(r.stdout)["refused"]
+
+    for attempt in (1, 2):
+        r = run([exe, "--config", configs["wrong"], "--once"], 60)
+        check(r.returncode == 1 and reason in r.stderr and "refused_sessions" in r.stderr,
+              f"--once under the wrong station (attempt {attempt}): {r.returncode} {r.stderr}")
+        rows = pg.psql("SELECT (SELECT count(*) FROM stations), (SELECT count(*) FROM journals),"
+                       " (SELECT count(*) FROM sessions), (SELECT count(*) FROM readings),"
+                       " (SELECT count(*) FROM station_keys)", database="refusals")
+        check(rows == [["0", "0", "0", "0", "0"]],
+              f"a refused journal left rows (stations, journals, sessions, readings, keys): "
+              f"{rows}")
+        got = refused()
+        check(len(got) == 1 and got[0]["station"] == "bay-c" and got[0]["journal"] == uuid and
+              got[0]["session"] == session and got[0]["journal_path"] == journal and
+              got[0]["stated_station"] == STATIONS[1] and got[0]["reason"] == reason and
+              got[0]["first_refused_at"] <= got[0]["last_refused_at"],
+              f"gyrocal records refused, attempt {attempt}: {got}")
+    text = run([cli, "records", "refused", "--database", reader], 30).stdout
+    check("bay-c" in text and reason in text, f"gyrocal records refused's table: {text}")
+    r = run([exe, "--config", configs["right"], "--once"], 60)
+    check(r.returncode == 0, f"--once under the right station: {r.returncode} {r.stderr}")
+    check(refused() == [] and pg.scalar("SELECT count(*) FROM refused_sessions",
+                                        database="refusals") == "0",
+          "the refusal outlived the session's copy")
+    got = pg.scalar(f"SELECT count(*) FROM readings WHERE station_id = '{STATIONS[1]}' AND "
+                    f"session_id = '{session}'", database="refusals")
+    check(got == str(READINGS), f"the session put right: {got} readings")
+    print(f"refused under bay-c twice: one row, '{reason}'; cleared by the copy under "
+          f"{STATIONS[1]} ({time.monotonic() - t0:.1f} s)")
 
 
 def main():
@@ -281,8 +344,10 @@ def main():
         r = run([archiver.exe, "--config", wrong, "--once"], 60)
         check(r.returncode == 1 and f"was made on station '{STATIONS[1]}', not 'bay-c'" in r.stderr,
               f"--once under the wrong station: {r.returncode} {r.stderr}")
-        check(pg.scalar("SELECT count(*) FROM sessions WHERE station_id = 'bay-c'") == "0",
-              "a session was filed under the wrong station")
+        for table in ("stations", "journals", "sessions"):
+            check(pg.scalar(f"SELECT count(*) FROM {table} WHERE station_id = 'bay-c'") == "0",
+                  f"the refused journal left a {table} row under the wrong station")
+        check_refusals(build, pg, work, daemons[1].database, sessions[1])
 
         r = archiver.cli("--verify")
         check(r.returncode == 0 and r.stdout.count("intact") == 2,

@@ -92,6 +92,19 @@ struct Use {
     std::string customer;
 };
 
+// A session gyrocal-archive refused to copy (its station file states another station than its
+// journal's archive.yaml entry), with the reason its log gave; nothing else of it is archived.
+struct Refusal {
+    std::string station;  // the station archive.yaml names the journal under
+    std::string journal;  // the journal's identity
+    std::string session;
+    std::string journal_path;    // where the archiver read it
+    std::string stated_station;  // the station.id its station file states
+    std::string reason;
+    std::string first_at;  // UTC, YYYY-MM-DDTHH:MM:SSZ
+    std::string last_at;
+};
+
 class Registers {
   public:
     // Connects (a libpq connection string: "service=gyrocal", "host=... dbname=...", or ""
@@ -120,6 +133,9 @@ class Registers {
     // Every certificate whose session used the standard `serial`, issued on or after `since`.
     std::optional<std::vector<Use>> used_by(const std::string& serial, const std::string& since,
                                             RecordsError& error);
+
+    // The sessions the archiver refused, the latest refusal first.
+    std::optional<std::vector<Refusal>> refused(RecordsError& error);
 
     struct Impl;
 

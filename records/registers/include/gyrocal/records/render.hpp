@@ -17,12 +17,14 @@ std::string json_of(const std::vector<CertificateRow>& rows);
 std::string json_of(const std::string& serial, const std::vector<Calibration>& rows);
 std::string json_of(const std::vector<Standard>& rows);
 std::string json_of(const std::string& serial, const std::vector<Use>& rows);
+std::string json_of(const std::vector<Refusal>& rows);
 
 // Aligned text tables, a header line first; "(none)" for no rows.
 std::string table_of(const std::vector<CertificateRow>& rows);
 std::string table_of(const std::vector<Calibration>& rows);
 std::string table_of(const std::vector<Standard>& rows);
 std::string table_of(const std::vector<Use>& rows);
+std::string table_of(const std::vector<Refusal>& rows);
 
 // Draws K (top) and E (bottom) against the calibration's date, each point with its U as an
 // error bar, to `file` (.pdf or .svg, by its extension). False and `error` set on a failure.
