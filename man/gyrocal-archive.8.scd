@@ -29,7 +29,11 @@ chain's links and signed heads. The registers of *gyrocal-records*(1) read that 
 Every row is named by the station's identity (the *station.id* of its station file, and the
 *station* this file gives its journal), by the journal's identity and by the journal's own
 identifiers, so two stations never collide and a row copied twice is one row. A session whose
-station file names another station than its journal's entry is refused, and the log says so.
+station file names another station than its journal's entry is refused: nothing of it is
+written (the station's and the journal's rows are written with a journal's first copied
+session), only one row of the table *refused_sessions* with the reason, which the log gives
+too and *gyrocal records refused* lists (docs/records.md "The registers"); the row is deleted
+when the session is copied, once the journal is listed under its own station.
 
 Without *--once* it runs until SIGTERM, looking at each journal every *poll_ms*; a journal is
 read only when it moved (SQLite's data_version), so the copy lags a committing station by
@@ -63,7 +67,8 @@ about *poll_ms* plus the copy itself.
 	into a schema of another version than its own.
 
 *serve*
-	Serve the records page, the registers of *gyrocal-records*(1) read-only, on
+	Serve the records page, the registers of *gyrocal-records*(1) read-only (each
+	certificate version's issued PDF and DCC to download, the refused sessions), on
 	*--listen* (default 127.0.0.1:8471; a loopback address only, port 0 lets the kernel
 	choose) until SIGTERM, printing "records page on http://ADDRESS:PORT/" once listening.
 	The page requests nothing from another origin; its API (GET /api/records/...) answers
@@ -125,7 +130,9 @@ _/var/lib/gyrocal-archive/tokens.json_
 
 _gyrocal-archive.service_
 	The systemd unit: user *gyrocal-archive* in group *gyrocal* (the journals are
-	group-readable), the journals' folder read-only, hardened as *gyrocald.service*.
+	group-readable), the journals' folder read-only, hardened as *gyrocald.service*:
+	*systemd-analyze security --offline=yes* rates it 1.0 (systemd 252), and the test
+	systemd.archive_unit_exposure_at_most_1_4 holds it to gyrocald.service's bound, 1.4.
 
 # EXIT STATUS
 

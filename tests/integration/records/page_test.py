@@ -6,8 +6,12 @@ written here in the tokens file's documented form); a token made by `gyrocal-arc
 create` (scope records) is used through the page's paste field. In the page: find a
 certificate by serial, open the instrument's history from it, list the standards due before a
 date, open a standard's used-by from that list; each table is checked against the fixture's
-formulas. Every request the page made went to its own origin, and its Content-Security-Policy
-allows no other.
+formulas. Each certificate version's row downloads its issued PDF and DCC (a corrected
+certificate: both versions, the replaced one marked in its row and its file names), the
+replaced version's PDF reached and pressed by keyboard alone; the files Chromium saved have the
+SHA-256 of the bytes the fixture stored (its formulas, hashed here). The sessions the archiver
+refused are listed with their reason. Every request the page made went to its own origin, and
+its Content-Security-Policy allows no other.
 
 usage: page_test.py BUILD_DIR SOURCE_DIR"""
 
@@ -38,6 +42,7 @@ try:
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
     from selenium.webdriver.support.ui import WebDriverWait
 except ImportError as e:
     print(f"SKIP: selenium is not installed ({e}); apt-get install python3-selenium")
@@ -77,7 +82,7 @@ def add_view_token(path):
     return token
 
 
-def browser():
+def browser(downloads):
     if not os.access(CHROMEDRIVER, os.X_OK) or not shutil.which("chromium"):
         print("SKIP: chromium or chromium-driver is not installed")
         sys.exit(SKIP)
@@ -85,9 +90,30 @@ def browser():
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
               "--window-size=1280,900"):
         opts.add_argument(a)
+    opts.add_experimental_option("prefs", {"download.default_directory": downloads,
+                                           "download.prompt_for_download": False})
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
     driver.set_page_load_timeout(20)
+    # Headless Chromium saves downloads only where it is told to.
+    driver.execute_cdp_cmd("Browser.setDownloadBehavior",
+                           {"behavior": "allow", "downloadPath": downloads})
     return driver
+
+
+def saved(downloads, name, timeout=15):
+    """The bytes of the file `name` once Chromium has finished saving it."""
+    path = os.path.join(downloads, name)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if os.path.exists(path) and not os.path.exists(path + ".crdownload"):
+            with open(path, "rb") as f:
+                return f.read()
+        time.sleep(0.05)
+    raise AssertionError(f"no download {name}; the folder holds {sorted(os.listdir(downloads))}")
+
+
+def sha256(data):
+    return hashlib.sha256(data).hexdigest()
 
 
 def table(driver, id):
@@ -116,6 +142,8 @@ def main():
     archive = os.path.join(build, "archive", "gyrocal-archive")
     work = tempfile.mkdtemp(prefix="records-page-")
     tokens = os.path.join(work, "tokens.json")
+    downloads = os.path.join(work, "downloads")
+    os.mkdir(downloads)
     server = None
     driver = None
     with ScratchPostgres() as pg:
@@ -126,6 +154,14 @@ def main():
                                input=fx.load_sql(STATIONS, SESSIONS, SERIALS),
                                capture_output=True, text=True, timeout=300)
             check(r.returncode == 0, f"load: {r.stderr}")
+            # A session the archiver refused (migration 003's row, as copier.cpp writes one).
+            refusal = ("journal-09", "S0042", "bay-02",
+                       "session S0042 was made on station 'bay-02', not 'bay-09': not copied "
+                       "(check archive.yaml's journals)")
+            pg.psql("INSERT INTO refused_sessions (station_id, journal_id, session_id, "
+                    "journal_path, stated_station, reason) VALUES ('bay-09', '%s', '%s', "
+                    "'/var/lib/gyrocald/journal.sqlite', '%s', '%s')"
+                    % (refusal[0], refusal[1], refusal[2], refusal[3].replace("'", "''")))
             pg.psql("CREATE ROLE quality_manager LOGIN IN ROLE gyrocal_reader")
             reader = pg.uri().rsplit("&user=", 1)[0] + "&user=quality_manager"
 
@@ -161,7 +197,7 @@ def main():
             check(not re.search(rb"(src|href)=\"(https?:)?//", page),
                   "the page names another origin")
 
-            driver = browser()
+            driver = browser(downloads)
             driver.get(base + "/")
             driver.find_element(By.ID, "token-input").send_keys(token)
             driver.find_element(By.ID, "token-use").click()
@@ -185,6 +221,60 @@ def main():
                     check(versions[f"GC-2026-{g + 1:05d}"] == ("1", "replaced") and
                           versions[f"GC-2026-C{g + 1:05d}"] == ("2", "current"),
                           f"versions of GC-2026-{g + 1:05d}: {versions}")
+
+            # Each version's issued PDF and DCC. The corrected one (g = 12: station 2's first
+            # session): version 1 replaced by C00013, marked in its row and its file's name.
+            check(len(driver.find_elements(By.CSS_SELECTOR, "#certificates button.pdf")) ==
+                  len(numbers) and
+                  len(driver.find_elements(By.CSS_SELECTOR, "#certificates button.dcc")) ==
+                  len(numbers), "a certificate row without its download buttons")
+            g = next(g for g in gs if g % SESSIONS == 0)
+            old, new = f"GC-2026-{g + 1:05d}", f"GC-2026-C{g + 1:05d}"
+            marked = driver.execute_script(
+                "return Array.from(document.querySelectorAll('#certificates tr.replaced'))"
+                ".map(r => [r.cells[0].textContent, r.querySelector('button.pdf').textContent,"
+                " r.querySelector('button.pdf').getAttribute('aria-label')]);")
+            check(any(m[0] == old and "replaced" in m[1] and f"replaced by {new}" in m[2]
+                      for m in marked) and all(m[0].startswith("GC-2026-0") for m in marked),
+                  f"the replaced versions' rows: {marked}")
+            # Keyboard alone: Tab from the Find button to the replaced version's PDF, Enter.
+            label = f"PDF (replaced): download the issued PDF of {old} version 1, replaced by {new}"
+            driver.execute_script("document.getElementById('cert-find').focus();")
+            for tabs in range(1, 200):
+                driver.switch_to.active_element.send_keys(Keys.TAB)
+                if driver.switch_to.active_element.get_attribute("aria-label") == label:
+                    break
+            else:
+                raise AssertionError(f"Tab never reached the button '{label}'")
+            driver.switch_to.active_element.send_keys(Keys.ENTER)
+            pdf_dcc = (fx.pdf_of(g), ("<dcc:item/>" * 400).encode())  # load_sql's pdf, xml
+            got = saved(downloads, f"{old}_v1_replaced-by-{new}.pdf")
+            check(sha256(got) == sha256(pdf_dcc[0]),
+                  f"{old} v1's PDF: sha256 {sha256(got)}, stored {sha256(pdf_dcc[0])}")
+            # The DCC of the same row, and the current version's PDF and DCC, by mouse.
+            files = {f"{old}_v1_replaced-by-{new}.xml": pdf_dcc[1],
+                     f"{new}_v2.pdf": fx.pdf_of(g, corrected=True),
+                     f"{new}_v2.xml": pdf_dcc[1]}
+            for name, want in files.items():
+                number = name.split("_")[0]
+                kind = "dcc" if name.endswith(".xml") else "pdf"
+                row = driver.find_element(By.XPATH, f"//table[@id='certificates']//tr[td[1]"
+                                                    f"='{number}']")
+                row.find_element(By.CSS_SELECTOR, "button." + kind).click()
+                got = saved(downloads, name)
+                check(sha256(got) == sha256(want),
+                      f"{name}: sha256 {sha256(got)}, stored {sha256(want)}")
+            check(sha256(fx.pdf_of(g)) != sha256(fx.pdf_of(g, corrected=True)),
+                  "the fixture's two versions have the same PDF")
+            print(f"downloads: {old} v1 (replaced; PDF by keyboard, {tabs} Tabs) and {new} v2, "
+                  "PDF and DCC each equal to the stored bytes")
+
+            # The refused session, with its reason.
+            rows = wait_rows(driver, "refused", "the refused sessions",
+                             lambda rows: len(rows) == 1 and rows[0][0] != "none")
+            check(rows[0][1:4] == ["bay-09", refusal[1], refusal[2]] and rows[0][5] == refusal[3],
+                  f"the refused sessions: {rows}")
+
             driver.find_element(By.CSS_SELECTOR, "#certificates a.link").click()
             rows = wait_rows(driver, "history", "the history of " + serial,
                              lambda rows: len(rows) == len(gs))
@@ -220,10 +310,14 @@ def main():
             urls = driver.execute_script(
                 "return [location.href].concat(performance.getEntriesByType('resource')"
                 ".map(e => e.name));")
-            check(len(urls) > 3 and all(u.startswith(base + "/") for u in urls),
+            # A download is a blob: of the page's own origin (blob:http://127.0.0.1:PORT/...).
+            check(len(urls) > 3 and all(u.startswith(base + "/") or
+                                        u.startswith("blob:" + base + "/") for u in urls),
                   f"a request to another origin: {urls}")
-            print(f"page: {len(urls) - 1} requests, all to {base}; certificates, history, "
-                  "standards due, used-by: ok")
+            check(sum("/api/records/document?" in u for u in urls) == 4,
+                  f"the four downloads' requests: {urls}")
+            print(f"page: {len(urls) - 1} requests, all to {base}; certificates, downloads, "
+                  "refused, history, standards due, used-by: ok")
             return 0
         finally:
             if driver is not None:
