@@ -76,7 +76,8 @@ Dates are _YYYY-MM-DD_ (UTC) and inclusive. *--json* prints the register as one 
 	session, the station its station file states, the journal's path and identity, and the
 	reason as the archiver's log gives it. Such a session is in no other register: nothing
 	else of it is archived. A refusal is listed until the session is in the archive, under
-	its own station. "(none)" when there is none.
+	its own station. "(none)" when there is none; exit 1, saying to run *gyrocal-archive
+	migrate*, on an archive whose schema predates migration 3.
 
 # ROLES
 

@@ -150,7 +150,8 @@ inline constexpr Query kRefused{
     "                  WHERE s.journal_id = f.journal_id AND s.id = f.session_id) "
     "ORDER BY f.last_refused_at DESC, f.station_id, f.session_id"};
 
-inline constexpr Query kQueries[] = {kCertificates, kDocument, kInstrument,
-                                     kStandards,    kUsedBy,   kRefused};
+// Prepared at open; kRefused on its first use instead, so the other registers still answer from
+// an archive whose schema predates migration 003 (gyrocal-archive migrate not yet run).
+inline constexpr Query kQueries[] = {kCertificates, kDocument, kInstrument, kStandards, kUsedBy};
 
 }  // namespace gyrocal::records

@@ -21,6 +21,7 @@ struct Registers::Impl {
         }
     }
     pqxx::connection connection;
+    bool refused_prepared = false;
 };
 
 namespace {
@@ -182,6 +183,24 @@ std::optional<std::vector<Use>> Registers::used_by(const std::string& serial,
 }
 
 std::optional<std::vector<Refusal>> Registers::refused(RecordsError& error) {
+    // The table comes with migration 3: an archive not yet migrated says so rather than
+    // "relation does not exist" (libpqxx prepares on first use, so this is asked first).
+    const auto has_table = read_only(impl_->connection, error, [](pqxx::read_transaction& tx) {
+        return tx.exec1("SELECT to_regclass('refused_sessions') IS NOT NULL")[0].as<bool>();
+    });
+    if (!has_table) {
+        return std::nullopt;
+    }
+    if (!*has_table) {
+        error.message =
+            "the archive has no refused_sessions table: its schema predates migration 3 (run "
+            "gyrocal-archive migrate)";
+        return std::nullopt;
+    }
+    if (!impl_->refused_prepared) {
+        impl_->connection.prepare(kRefused.name, kRefused.sql);
+        impl_->refused_prepared = true;
+    }
     return read_only(impl_->connection, error, [&](pqxx::read_transaction& tx) {
         const pqxx::result r = tx.exec_prepared(kRefused.name);
         std::vector<Refusal> rows;

@@ -183,13 +183,26 @@ def main():
                       if v["station"] in ("bay-00", "bay-05") and v["day"] >= since)
         check(sorted(u["number"] for u in got) == want, f"used-by --since {since}: {got}")
 
+        # refused: none in the fixture; on an archive whose schema predates migration 003 (its
+        # table dropped here, as the owner) it says to migrate, and the other registers answer.
+        check(records("refused", "--json") == {"refused": []}, "refused: the fixture has none")
+        check(records("refused").strip() == "(none)", "refused: the table's '(none)'")
+        pg.psql("DROP TABLE refused_sessions")
+        r = subprocess.run([gyrocal, "records", "refused", "--database", reader],
+                           capture_output=True, text=True, timeout=60)
+        check(r.returncode == 1 and "gyrocal-archive migrate" in r.stderr,
+              f"refused before migration 003: {r.returncode} {r.stderr}")
+        check(len(records("standards", "--json")["standards"]) > 0,
+              "standards before migration 003")
+
         # An archive that cannot be reached: exit 1, saying so.
         r = subprocess.run([gyrocal, "records", "standards", "--database",
                             f"host={out} port=1 dbname=none"],
                            capture_output=True, text=True, timeout=60)
         check(r.returncode == 1 and "cannot reach the archive" in r.stderr,
               f"unreachable: {r.returncode} {r.stderr}")
-    print("registers: certificates, versions, documents, instrument, standards, used-by: ok")
+    print("registers: certificates, versions, documents, instrument, standards, used-by, "
+          "refused: ok")
     return 0
 
 
