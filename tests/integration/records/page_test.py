@@ -34,19 +34,11 @@ sys.path.insert(0, os.path.join(HERE, "..", "archive"))
 import records_fixture as fx  # noqa: E402
 from pg_harness import PG_BIN, ScratchPostgres, pg_available  # noqa: E402
 
-SKIP = 77
-CHROMEDRIVER = "/usr/bin/chromedriver"
-STATIONS, SESSIONS, SERIALS = 4, 6, 5
+import page_harness as ph  # noqa: E402  (exits 77 without selenium)
+from page_harness import By, WebDriverWait, browser, saved, sha256  # noqa: E402
 
-try:
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-    from selenium.webdriver.common.by import By
-    from selenium.webdriver.common.keys import Keys
-    from selenium.webdriver.support.ui import WebDriverWait
-except ImportError as e:
-    print(f"SKIP: selenium is not installed ({e}); apt-get install python3-selenium")
-    sys.exit(SKIP)
+SKIP = 77
+STATIONS, SESSIONS, SERIALS = 4, 6, 5
 
 
 def check(cond, what):
@@ -80,40 +72,6 @@ def add_view_token(path):
     with open(path, "w") as f:
         json.dump(doc, f)
     return token
-
-
-def browser(downloads):
-    if not os.access(CHROMEDRIVER, os.X_OK) or not shutil.which("chromium"):
-        print("SKIP: chromium or chromium-driver is not installed")
-        sys.exit(SKIP)
-    opts = webdriver.ChromeOptions()
-    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1280,900"):
-        opts.add_argument(a)
-    opts.add_experimental_option("prefs", {"download.default_directory": downloads,
-                                           "download.prompt_for_download": False})
-    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
-    driver.set_page_load_timeout(20)
-    # Headless Chromium saves downloads only where it is told to.
-    driver.execute_cdp_cmd("Browser.setDownloadBehavior",
-                           {"behavior": "allow", "downloadPath": downloads})
-    return driver
-
-
-def saved(downloads, name, timeout=15):
-    """The bytes of the file `name` once Chromium has finished saving it."""
-    path = os.path.join(downloads, name)
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if os.path.exists(path) and not os.path.exists(path + ".crdownload"):
-            with open(path, "rb") as f:
-                return f.read()
-        time.sleep(0.05)
-    raise AssertionError(f"no download {name}; the folder holds {sorted(os.listdir(downloads))}")
-
-
-def sha256(data):
-    return hashlib.sha256(data).hexdigest()
 
 
 def table(driver, id):
@@ -165,20 +123,9 @@ def main():
             pg.psql("CREATE ROLE quality_manager LOGIN IN ROLE gyrocal_reader")
             reader = pg.uri().rsplit("&user=", 1)[0] + "&user=quality_manager"
 
-            r = subprocess.run([archive, "token", "create", "--name", "quality manager",
-                                "--tokens", tokens], capture_output=True, text=True, timeout=30)
-            check(r.returncode == 0, f"token create: {r.stdout}{r.stderr}")
-            token = r.stdout.strip()
-            check(re.fullmatch(r"gct_[0-9a-f]{8}_[A-Za-z0-9_-]{43}", token), f"token {token!r}")
+            token = ph.token(archive, tokens)
             view = add_view_token(tokens)
-
-            server = subprocess.Popen([archive, "serve", "--listen", "127.0.0.1:0", "--tokens",
-                                       tokens, "--database", reader],
-                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            line = server.stdout.readline()
-            m = re.search(r"records page on (http://127\.0\.0\.1:\d+)/", line)
-            check(m, f"serve said {line!r}; {server.stderr.read() if server.poll() else ''}")
-            base = m.group(1)
+            server, base = ph.serve(archive, tokens, reader)
 
             # The API's refusals, and the page's policy.
             code, headers, body = get(base, "/api/records/standards")
@@ -238,32 +185,23 @@ def main():
                       for m in marked) and all(m[0].startswith("GC-2026-0") for m in marked),
                   f"the replaced versions' rows: {marked}")
             # Keyboard alone: Tab from the Find button to the replaced version's PDF, Enter.
-            label = f"PDF (replaced): download the issued PDF of {old} version 1, replaced by {new}"
-            driver.execute_script("document.getElementById('cert-find').focus();")
-            for tabs in range(1, 200):
-                driver.switch_to.active_element.send_keys(Keys.TAB)
-                if driver.switch_to.active_element.get_attribute("aria-label") == label:
-                    break
-            else:
-                raise AssertionError(f"Tab never reached the button '{label}'")
-            driver.switch_to.active_element.send_keys(Keys.ENTER)
-            pdf_dcc = (fx.pdf_of(g), ("<dcc:item/>" * 400).encode())  # load_sql's pdf, xml
-            got = saved(downloads, f"{old}_v1_replaced-by-{new}.pdf")
-            check(sha256(got) == sha256(pdf_dcc[0]),
-                  f"{old} v1's PDF: sha256 {sha256(got)}, stored {sha256(pdf_dcc[0])}")
+            tabs = ph.tab_to(driver, "cert-find", ph.label("pdf", old, 1, new))
+            driver.switch_to.active_element.send_keys(ph.Keys.ENTER)
+            dcc = ("<dcc:item/>" * 400).encode()  # load_sql's xml, the same for every version
+            station = f"bay-{g // SESSIONS:02d}"
+            got = saved(downloads, ph.file_name(station, old, 1, new, "pdf"))
+            check(sha256(got) == sha256(fx.pdf_of(g)),
+                  f"{old} v1's PDF: sha256 {sha256(got)}, stored {sha256(fx.pdf_of(g))}")
             # The DCC of the same row, and the current version's PDF and DCC, by mouse.
-            files = {f"{old}_v1_replaced-by-{new}.xml": pdf_dcc[1],
-                     f"{new}_v2.pdf": fx.pdf_of(g, corrected=True),
-                     f"{new}_v2.xml": pdf_dcc[1]}
-            for name, want in files.items():
-                number = name.split("_")[0]
-                kind = "dcc" if name.endswith(".xml") else "pdf"
-                row = driver.find_element(By.XPATH, f"//table[@id='certificates']//tr[td[1]"
-                                                    f"='{number}']")
-                row.find_element(By.CSS_SELECTOR, "button." + kind).click()
-                got = saved(downloads, name)
+            for number, version, by, kind, want in ((old, 1, new, "dcc", dcc),
+                                                    (new, 2, "", "pdf",
+                                                     fx.pdf_of(g, corrected=True)),
+                                                    (new, 2, "", "dcc", dcc)):
+                ph.press(driver, station, number, kind)
+                got = saved(downloads, ph.file_name(station, number, version, by, kind))
                 check(sha256(got) == sha256(want),
-                      f"{name}: sha256 {sha256(got)}, stored {sha256(want)}")
+                      f"{number} v{version}'s {kind}: sha256 {sha256(got)}, stored "
+                      f"{sha256(want)}")
             check(sha256(fx.pdf_of(g)) != sha256(fx.pdf_of(g, corrected=True)),
                   "the fixture's two versions have the same PDF")
             print(f"downloads: {old} v1 (replaced; PDF by keyboard, {tabs} Tabs) and {new} v2, "
@@ -323,11 +261,7 @@ def main():
             if driver is not None:
                 driver.quit()
             if server is not None:
-                server.terminate()
-                try:
-                    server.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    server.kill()
+                ph.stop(server)
             shutil.rmtree(work, ignore_errors=True)
 
 
