@@ -3,7 +3,8 @@
 # (tests/integration/archive/pg_harness.py); exit 77 is a skip with its reason (no
 # PostgreSQL server binaries, or no browser). records.registers and records.page read an
 # archive generated from formulas (records_fixture.py); records.stations archives two
-# gyrocald daemons' journals with gyrocal-archive and asks the registers about them.
+# gyrocald daemons' journals with gyrocal-archive and asks the registers and the page about
+# them.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_test(NAME records.registers
@@ -19,9 +20,11 @@ add_test(NAME records.page
 set_tests_properties(records.page PROPERTIES LABELS "integration;browser" SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(180 records.page)
 
-# Two gyrocald daemons, four sessions, one gyrocal-archive --once, then the registers.
+# Two gyrocald daemons, four sessions, one gyrocal-archive --once, then the registers, and the
+# page's downloads against gyrocal certificate's bytes (selenium: /usr/bin/python3).
 add_test(NAME records.stations
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stations_test.py
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/stations_test.py
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(records.stations PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+set_tests_properties(records.stations PROPERTIES LABELS "integration;browser"
+                     SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(240 records.stations)

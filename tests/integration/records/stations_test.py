@@ -11,7 +11,11 @@ time); each is issued; bay-a's is then corrected. Then, read as a login role of 
 - `used-by SIM-T-0001` finds the certificates of all three sessions, on both stations;
 - `instrument SN-A1`'s K values (and U) equal the journals' results.json values, read here from
   each journal's SQLite file;
-- `standards` lists SIM-T-0001 under both stations with config/sim.yaml's due date.
+- `standards` lists SIM-T-0001 under both stations with config/sim.yaml's due date;
+- the records page (`gyrocal-archive serve`, headless Chromium, page_harness.py) downloads
+  bay-a's two versions' PDF and DCC, the replaced version's PDF by Tab and Enter alone, and
+  bay-b's SN-A1 certificate (a number bay-a may use too): each file has the SHA-256 of what
+  `gyrocal certificate` (--xml) gave at its station.
 
 usage: stations_test.py BUILD_DIR SOURCE_DIR"""
 
@@ -19,15 +23,16 @@ import json
 import os
 import re
 import sqlite3
-import subprocess
 import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "archive"))
 sys.path.insert(0, os.path.join(HERE, "..", "daemon"))
 from daemon_harness import Daemon, run  # noqa: E402
 from pg_harness import ScratchPostgres, pg_available  # noqa: E402
+import page_harness as ph  # noqa: E402  (exits 77 without selenium)
 
 SKIP = 77
 PROCEDURE = "clause7/k-scale-factor"
@@ -81,6 +86,49 @@ def journal_k(database, session):
     return item["value"], item["U"]
 
 
+def page_downloads(archive, work, reader, want):
+    """The records page's downloads of SN-A1's certificates: `want` maps (station, number,
+    version, replaced_by) to the (PDF, DCC) bytes `gyrocal certificate` gave at the station."""
+    downloads = os.path.join(work, "downloads")
+    os.mkdir(downloads)
+    tokens = os.path.join(work, "tokens.json")
+    token = ph.token(archive, tokens)
+    server, base = ph.serve(archive, tokens, reader)
+    driver = None
+    try:
+        driver = ph.browser(downloads)
+        driver.get(base + "/#token=" + token)
+        driver.find_element(ph.By.ID, "cert-serial").send_keys("SN-A1")
+        driver.find_element(ph.By.ID, "cert-find").click()
+        ph.WebDriverWait(driver, 15, poll_frequency=0.1).until(
+            lambda d: len(d.find_elements(ph.By.CSS_SELECTOR, "#certificates button.pdf")) ==
+            len(want))
+        (station, number, _, by), = [k for k in want if k[3]]
+        tabs = ph.tab_to(driver, "cert-find", ph.label("pdf", number, 1, by))
+        driver.switch_to.active_element.send_keys(ph.Keys.ENTER)
+        got = ph.saved(downloads, ph.file_name(station, number, 1, by, "pdf"))
+        check(ph.sha256(got) == ph.sha256(want[(station, number, 1, by)][0]),
+              f"{station} {number} v1's PDF from the page differs from gyrocal certificate's")
+        for (station, number, version, by), (pdf, dcc) in want.items():
+            for kind, bytes_ in (("pdf", pdf), ("dcc", dcc)):
+                if by and kind == "pdf":
+                    continue  # the keyboard's, above
+                ph.press(driver, station, number, kind)
+                got = ph.saved(downloads, ph.file_name(station, number, version, by, kind))
+                check(ph.sha256(got) == ph.sha256(bytes_),
+                      f"{station} {number} v{version}'s {kind} from the page: sha256 "
+                      f"{ph.sha256(got)}, gyrocal certificate's {ph.sha256(bytes_)}")
+        urls = driver.execute_script(
+            "return [location.href].concat(performance.getEntriesByType('resource')"
+            ".map(e => e.name));")
+        check(all(u.startswith(base + "/") for u in urls), f"a request to another origin: {urls}")
+        return tabs
+    finally:
+        if driver is not None:
+            driver.quit()
+        ph.stop(server)
+
+
 def main():
     build, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     why = pg_available()
@@ -107,15 +155,19 @@ def main():
             b.start()
             sa, na = calibrate(a, "SN-A1")
             first_pdf = certificate(a, sa, os.path.join(work, "a-v1.pdf"))
+            first_dcc = certificate(a, sa, os.path.join(work, "a-v1.xml"), xml=True)
             sb, nb = calibrate(b, "SN-B1")
             sb2, nb2 = calibrate(b, "SN-A1")
             r = a.cli("issue", sa, "--signatory", "Li Wei", "--replaces", na, "--correction",
                       "amendment", "--reason", "the customer's name corrected")
             na2 = r.stdout.strip()
             second_pdf = certificate(a, sa, os.path.join(work, "a-v2.pdf"))
+            second_dcc = certificate(a, sa, os.path.join(work, "a-v2.xml"), xml=True)
             check(second_pdf != first_pdf, "the correction's PDF is the first's")
             b_pdf = certificate(b, sb, os.path.join(work, "b.pdf"))
             b_dcc = certificate(b, sb, os.path.join(work, "b.xml"), xml=True)
+            b2 = (certificate(b, sb2, os.path.join(work, "b2.pdf")),
+                  certificate(b, sb2, os.path.join(work, "b2.xml"), xml=True))
 
             r = run([archive, "--config", config, "--once"], 180)
             check(r.returncode == 0, f"gyrocal-archive --once: {r.stdout}{r.stderr}")
@@ -169,8 +221,14 @@ def main():
             got = records("standards", "--json")["standards"]
             check({(s["station"], s["due"]) for s in got if s["serial"] == TURNTABLE} ==
                   {("bay-a", due), ("bay-b", due)}, f"standards: {got}")
+            tabs = page_downloads(archive, work, reader,
+                                  {("bay-a", na, 1, na2): (first_pdf, first_dcc),
+                                   ("bay-a", na2, 2, ""): (second_pdf, second_dcc),
+                                   ("bay-b", nb2, 1, ""): b2})
             print(f"two stations: {nb} found and written byte for byte, {na} in two versions, "
-                  f"used-by {TURNTABLE}: 4 certificates, instrument SN-A1: K as journalled")
+                  f"used-by {TURNTABLE}: 4 certificates, instrument SN-A1: K as journalled; "
+                  f"the page's 6 downloads of SN-A1's ({na} v1 by keyboard, {tabs} Tabs) equal "
+                  "gyrocal certificate's")
             return 0
         finally:
             a.close()
