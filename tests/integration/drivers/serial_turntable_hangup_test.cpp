@@ -49,7 +49,9 @@ class LineHangUp : public ::testing::TestWithParam<LineDriver> {
             replug_.join();
         }
         table_->disconnect();
-        first_->stop();
+        if (first_) {
+            first_->stop();
+        }
         second_.stop();
         std::filesystem::remove_all(dir_);
     }
@@ -97,9 +99,6 @@ class LineHangUp : public ::testing::TestWithParam<LineDriver> {
     std::thread replug_;
 };
 
-// The cases only the native line driver meets so far.
-class LineHangUpNative : public LineHangUp {};
-
 TEST_P(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
     ASSERT_TRUE(table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0)).ok());
     clock_.sleep_for(2s);  // 30° at 60 °/s, 120 °/s²: 0.5 s up, 0.5 s down
@@ -131,9 +130,9 @@ TEST_P(LineHangUp, ATrgExecutedBeforeTheHangUpIsTakenNotRepeated) {
 
 // Another device back at the path (here the simulator's gyro DAQ, which answers no IDN?): the
 // driver's IDN? after the reopen fails, so it neither reads that device's state as the
-// controller's nor sends it the TRG again. The native driver's check (IDN? after every
-// reopen); the protocol-file driver does not make it yet.
-TEST_P(LineHangUpNative, AnotherDeviceAtThePathIsNotTakenForTheController) {
+// controller's nor sends it the TRG again. Both drivers ask who answers after every reopen
+// (the protocol file's identify operation for stream-turntable).
+TEST_P(LineHangUp, AnotherDeviceAtThePathIsNotTakenForTheController) {
     sim::LinkFaults gyro_faults;
     sim::SerialGyroServer gyro{station_, gyro_faults};
     gyro.start();
@@ -161,10 +160,48 @@ TEST_P(LineHangUp, AnMvrAcceptedBeforeTheHangUpMovesOnce) {
     EXPECT_NEAR(station_.table().target_deg, 10.0, 1e-9);
 }
 
+// A MOV executed, its reply lost in the hang-up: the MOV sent again after the reopen finds the
+// table moving and is refused (ERR 1); TGT? shows the target sent, so the move is taken as
+// accepted, not failed, and the table moves once (seen under ctest -j4, where the peer's
+// timed hang-up fell on a MOV).
+TEST_P(LineHangUp, AMovExecutedBeforeTheHangUpIsNotFailedWhenItsRepeatIsRefused) {
+    hang_up_at_next_command();
+    auto r = table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0));
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(table_->stats().reconnects, 1U);
+    EXPECT_TRUE(logged("the repeated MOV was refused while it runs: the move was accepted") ||
+                logged("the repeated move was refused while it runs: the move was accepted"));
+    clock_.sleep_for(2s);
+    EXPECT_EQ(station_.truth().moves, 1U);
+    EXPECT_NEAR(station_.table().target_deg, 30.0, 1e-9);
+}
+
+// The controller gone before the MOV is written (the write fails), back 300 ms later, longer
+// than the 200 ms reply timeout: the reply is awaited from the send after the reopen, so the
+// MOV goes out once and its OK is taken (before, the deadline counted from the failed write
+// had passed, the OK was discarded and the MOV sent again, refused as the first one ran).
+TEST_P(LineHangUp, AReplyAfterALongReopenIsAwaitedFromTheSendThatMadeIt) {
+    first_.reset();  // its pty closed: the driver's next write fails
+    std::filesystem::remove(link_);
+    replug_ = std::thread([this] {
+        std::this_thread::sleep_for(300ms);
+        second_.start();
+        const auto tmp = dir_ / "ttyUSB0.new";
+        std::filesystem::remove(tmp);
+        std::filesystem::create_symlink(second_.endpoint(), tmp);
+        std::filesystem::rename(tmp, link_);
+    });
+    auto r = table_->move_to(Angle::degrees(30.0), AngularRate::deg_per_s(60.0));
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    EXPECT_EQ(table_->stats().reconnects, 1U);
+    EXPECT_EQ(table_->stats().retries, 0U);
+    clock_.sleep_for(2s);
+    EXPECT_EQ(station_.truth().moves, 1U);
+    EXPECT_NEAR(station_.table().position_deg, 30.0, 1e-9);
+}
+
 INSTANTIATE_TEST_SUITE_P(Lines, LineHangUp,
                          ::testing::Values(LineDriver::native, LineDriver::stream),
-                         line_driver_name);
-INSTANTIATE_TEST_SUITE_P(Lines, LineHangUpNative, ::testing::Values(LineDriver::native),
                          line_driver_name);
 
 }  // namespace

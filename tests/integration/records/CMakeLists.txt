@@ -28,3 +28,5 @@ add_test(NAME records.stations
 set_tests_properties(records.stations PROPERTIES LABELS "integration;browser"
                      SKIP_RETURN_CODE 77)
 gyrocal_test_timeout(240 records.stations)
+# Chromium or PostgreSQL at work: two of scripts/test's four slots.
+set_tests_properties(records.registers records.page records.stations PROPERTIES PROCESSORS 2)
