@@ -565,7 +565,12 @@ ChecksumCheck check_checksum(const Checksum& c, std::string_view line, std::stri
     const std::size_t len = static_cast<std::size_t>(n);
     const std::string_view body = line.substr(0, line.size() - len);
     const std::string_view tail = line.substr(line.size() - len);
-    const char conv = c.format.back();
+    // The conversion's letter, wherever it stands: literal text may follow it ("<%02X>").
+    std::size_t k = c.format.find('%') + 1;
+    while (k < c.format.size() && is_digit(c.format[k])) {
+        ++k;
+    }
+    const char conv = k < c.format.size() ? c.format[k] : 'u';
     const bool hex = conv == 'x' || conv == 'X';
     for (std::size_t i = 0; i < len; ++i) {
         const char z = zero[i];

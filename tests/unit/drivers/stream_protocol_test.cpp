@@ -102,7 +102,11 @@ TEST(StreamReply, AByteFieldIsOneByteOfAnyValue) {
     EXPECT_FALSE(match_reply(b.value(), "\xB1\xB1").has_value());  // one byte, not two
     auto framed = compile_reply("S{code:c}E");
     ASSERT_TRUE(framed.ok());
-    EXPECT_EQ(integer(*match_reply(framed.value(), "S\x06" "E"), "code"), 6);
+    EXPECT_EQ(integer(*match_reply(framed.value(),
+                                   "S\x06"
+                                   "E"),
+                      "code"),
+              6);
     EXPECT_FALSE(compile_reply("{status:2c}").ok());
     EXPECT_FALSE(compile_reply("{status:c:deg}").ok());
 }
@@ -135,6 +139,17 @@ TEST(StreamChecksum, KnownValuesAndTheirCheck) {
     EXPECT_EQ(check_checksum(c, "hello", payload), ChecksumCheck::unshaped);
     const Checksum crc{ChecksumType::crc16, "*%04X"};
     EXPECT_EQ(check_checksum(crc, "123456789*4b37", payload), ChecksumCheck::ok);
+    // Literal text after the conversion (found by the fuzzer: the hex letters of "<73>" were
+    // taken for no digits when the format's last character was read as its conversion).
+    const Checksum tailed{ChecksumType::xor8, "<%02X>"};
+    EXPECT_EQ(append_checksum(tailed, "POS?"), "POS?<73>");
+    EXPECT_EQ(check_checksum(tailed, "POS?<73>", payload), ChecksumCheck::ok);
+    EXPECT_EQ(payload, "POS?");
+    const Checksum tailed_hex{ChecksumType::xor8, "*%02X\""};
+    // XOR of "IDN?": I 0x49 ^ D 0x44 = 0x0D, ^ N 0x4E = 0x43, ^ ? 0x3F = 0x7C: a hex letter.
+    EXPECT_EQ(xor_of("IDN?"), 0x7CU);
+    EXPECT_EQ(check_checksum(tailed_hex, "IDN?*7C\"", payload), ChecksumCheck::ok);
+    EXPECT_EQ(check_checksum(tailed_hex, "IDN?*7D\"", payload), ChecksumCheck::bad);
 }
 
 TEST(StreamProtocolFile, TheShippedFilesLoad) {
