@@ -167,7 +167,8 @@ _docs/connecting.md_ says each step at length.
 
 A file within the limits of every YAML gyrocal reads (1 MiB, 64 levels, 100,000 nodes); a
 template or pattern of at most 256 bytes and 16 fields; at most 8 steps an operation and 16
-in *init*; at most 256 entries in *errors*, *states*, *status_bits* and *fault_bits*; a reply
+in *init*; a checksum *format* of at most 32 bytes; at most 256 entries in *errors*, *states*,
+*status_bits* and *fault_bits*; a reply
 line of at most 1024 bytes (a longer one is noise); a timeout of at most 600,000 ms.
 
 # SEE ALSO

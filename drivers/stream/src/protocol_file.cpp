@@ -172,6 +172,10 @@ std::optional<std::string> terminator(YamlMapReader& r, std::string_view key) {
 // The checksum's format: literal text around one fixed-width integer conversion (%02X), so
 // that a reply's checksum has a known length.
 bool valid_checksum_format(const std::string& f, ChecksumType type) {
+    // The written checksum is formatted into a 64-byte buffer: a longer format wrote nothing.
+    if (f.size() > kMaxChecksumFormatBytes) {
+        return false;
+    }
     const auto pct = f.find('%');
     if (pct == std::string::npos || f.find('%', pct + 1) != std::string::npos) {
         return false;
@@ -291,7 +295,8 @@ std::optional<ProtocolFile> parse_protocol(std::string_view text, const std::str
             c.error("format",
                     "'" + p.checksum.format +
                         "' is not text around one zero-padded %X, %x or %u wide enough for the "
-                        "checksum (\"*%02X\")");
+                        "checksum (\"*%02X\"), at most " +
+                        std::to_string(kMaxChecksumFormatBytes) + " bytes");
         }
         c.reject_unknown();
     }

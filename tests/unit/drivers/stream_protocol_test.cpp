@@ -236,6 +236,27 @@ TEST(StreamProtocolFile, LimitsAreRefused) {
     }
     EXPECT_TRUE(many);
     EXPECT_FALSE(compile_command(std::string(kMaxTemplateBytes + 1, 'A')).ok());
+    // A checksum format over 32 bytes (found by the fuzzer: "*%02X" and 105 letters did not
+    // fit the 64-byte buffer it is written into, so no checksum was written or checked).
+    const std::string ops =
+        "operations:\n"
+        "  identify: {send: \"IDN?\", reply: \"IDN {m:rest}\"}\n"
+        "  status: {send: \"STA?\", reply: \"STA {status:x}\"}\n"
+        "  position: {send: \"POS?\", reply: \"POS {position:f}\"}\n"
+        "  move_to: {send: \"MOV {target:%.3f}\"}\n"
+        "  stop: {send: \"STP\"}\n";
+    const auto with_format = [&](const std::string& format) {
+        DiagnosticSink s;
+        const auto p = parse_protocol(
+            "name: c\nchecksum: {type: xor, format: \"" + format + "\"}\n" + ops, "c.yaml", s);
+        return std::pair{p.has_value(),
+                         s.diagnostics().empty() ? std::string{} : s.diagnostics()[0].describe()};
+    };
+    EXPECT_TRUE(with_format("*%02X" + std::string(27, 'O')).first);  // 32 bytes
+    const auto [ok, why] = with_format("*%02X" + std::string(28, 'O'));
+    EXPECT_FALSE(ok);
+    EXPECT_NE(why.find("c.yaml:2:"), std::string::npos) << why;
+    EXPECT_NE(why.find("at most 32 bytes"), std::string::npos) << why;
 }
 
 }  // namespace

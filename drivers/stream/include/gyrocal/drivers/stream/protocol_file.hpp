@@ -20,10 +20,11 @@
 
 namespace gyrocal::drivers::stream {
 
-inline constexpr std::size_t kMaxSteps = 8;           // steps of one operation
-inline constexpr std::size_t kMaxInitSteps = 16;      // steps of the init sequence
-inline constexpr std::size_t kMaxTableEntries = 256;  // errors, states, bits of one file
-inline constexpr int kMaxTimeoutMs = 600'000;         // a reference move may take minutes
+inline constexpr std::size_t kMaxSteps = 8;                 // steps of one operation
+inline constexpr std::size_t kMaxInitSteps = 16;            // steps of the init sequence
+inline constexpr std::size_t kMaxTableEntries = 256;        // errors, states, bits of one file
+inline constexpr int kMaxTimeoutMs = 600'000;               // a reference move may take minutes
+inline constexpr std::size_t kMaxChecksumFormatBytes = 32;  // "*%02X", "<%04X>": short
 
 // Status flags a state value or a bit sets.
 enum class Flag { ready, moving, in_position, fault, estop, remote, pointing_busy };
