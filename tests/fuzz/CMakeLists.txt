@@ -11,21 +11,26 @@ if(GYROCAL_FUZZ)
     add_custom_target(gyrocal_fuzzers)
 endif()
 
+# LIBS: the libraries the target links. SOURCES and INCLUDES: a parser's own source file compiled
+# into the target instead, with the include folders it needs, where its library is built around
+# something the parser does not use (PostgreSQL, the daemon's Asio server): the fuzz build then
+# instruments the parser without building that library with the sanitizers.
 function(gyrocal_add_fuzz_target name)
-    cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "" "" "LIBS;SOURCES;INCLUDES" ${ARGN})
     if(GYROCAL_FUZZ)
         set(target fuzz_${name})
-        add_executable(${target} ${name}.cpp)
+        add_executable(${target} ${name}.cpp ${ARG_SOURCES})
         target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
         target_link_options(${target} PRIVATE -fsanitize=fuzzer)
         set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
         add_dependencies(gyrocal_fuzzers ${target})
     else()
         set(target fuzz_replay_${name})
-        add_executable(${target} ${name}.cpp replay_main.cpp)
+        add_executable(${target} ${name}.cpp replay_main.cpp ${ARG_SOURCES})
         add_test(NAME fuzz_replay.${name} COMMAND ${target} ${GYROCAL_FUZZ_CORPUS_DIR}/${name})
         set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS unit TIMEOUT 60)
     endif()
+    target_include_directories(${target} PRIVATE ${ARG_INCLUDES})
     target_link_libraries(${target} PRIVATE ${ARG_LIBS} gyrocal_warnings)
     target_compile_definitions(${target} PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -53,3 +58,14 @@ gyrocal_add_fuzz_target(register_map LIBS gyrocal::api)
 gyrocal_add_fuzz_target(capture LIBS gyrocal::sim_capture)
 # The protocol-file driver's file parser and format engine (drivers/stream, issue 28).
 gyrocal_add_fuzz_target(protocol_file LIBS gyrocal::drivers_stream)
+# The configuration files of the daemon and of gyrocal-archive (daemon/gyrocald, daemon/alerts,
+# archive/): each parser's file on its own (SOURCES above).
+gyrocal_add_fuzz_target(daemon_config
+    SOURCES ${PROJECT_SOURCE_DIR}/daemon/gyrocald/src/config.cpp
+    INCLUDES ${PROJECT_SOURCE_DIR}/daemon/gyrocald/include ${PROJECT_SOURCE_DIR}/daemon/session/include
+    LIBS gyrocal::station gyrocal::http gyrocal::alerts yaml-cpp)
+gyrocal_add_fuzz_target(alerts_config LIBS gyrocal::alerts gyrocal::base yaml-cpp)
+gyrocal_add_fuzz_target(archive_config
+    SOURCES ${PROJECT_SOURCE_DIR}/archive/src/config.cpp
+    INCLUDES ${PROJECT_SOURCE_DIR}/archive/include
+    LIBS gyrocal::base yaml-cpp)

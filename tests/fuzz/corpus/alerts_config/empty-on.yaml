@@ -1,0 +1,2 @@
+on: []
+webhooks: {url: http://h/}
