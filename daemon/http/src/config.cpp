@@ -1,7 +1,9 @@
 #include "gyrocal/http/config.hpp"
 
+#include <algorithm>
 #include <boost/asio/ip/network_v4.hpp>
 #include <boost/asio/ip/network_v6.hpp>
+#include <cctype>
 #include <charconv>
 
 namespace gyrocal::http {
@@ -42,6 +44,21 @@ std::optional<ListenAddress> parse_listen(std::string_view text, std::string& wh
 
 bool valid_network(std::string_view text, std::string& why) {
     const std::string s{text};
+    // Boost reads the prefix with atoi, whose int wraps: "0.0.0.0/4294967296" passed as
+    // 0.0.0.0/0, and the listener, reading it again, allowed every address (the daemon_config
+    // fuzz target checks each accepted prefix). A prefix is 1 to 3 digits, so it is the number
+    // written; Boost then bounds it by the family's 32 or 128.
+    const std::size_t slash = s.find('/');
+    const std::string_view prefix =
+        slash == std::string::npos ? std::string_view{} : std::string_view{s}.substr(slash + 1);
+    if (prefix.empty() || prefix.size() > 3 ||
+        !std::all_of(prefix.begin(), prefix.end(),
+                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) {
+        why =
+            "expected ADDRESS/PREFIX, the prefix 0 to 32 (IPv4) or 128 (IPv6), e.g. "
+            "10.1.2.0/24 or fd00::/8";
+        return false;
+    }
     boost::system::error_code ec;
     if (s.find(':') != std::string::npos) {
         const auto n = boost::asio::ip::make_network_v6(s, ec);

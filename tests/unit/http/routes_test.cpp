@@ -208,5 +208,22 @@ TEST(HttpListen, HostAndPort) {
     }
 }
 
+// http.allow: a prefix Boost's atoi would wrap (2^32 is 0 in an int, 2^32 + 8 is 8) is refused,
+// not taken as /0 (every address) or /8; the family's widths stay the bounds.
+TEST(HttpAllow, APrefixIsTheNumberWrittenWithinTheFamilysWidth) {
+    std::string why;
+    for (const char* good : {"0.0.0.0/0", "10.1.2.0/24", "10.1.2.3/32", "::/0", "fd00::/8",
+                             "::1/128", "10.0.0.0/008"}) {
+        EXPECT_TRUE(valid_network(good, why)) << good << ": " << why;
+    }
+    for (const char* bad : {"0.0.0.0/4294967296", "10.0.0.0/4294967304", "::/4294967296",
+                            "::/18446744073709551616", "10.0.0.0/33", "::/129", "10.0.0.0/",
+                            "10.0.0.0", "10.0.0.0/+8", "10.0.0.0/ 8", "10.0.0.0/8/8"}) {
+        why.clear();
+        EXPECT_FALSE(valid_network(bad, why)) << bad;
+        EXPECT_FALSE(why.empty()) << bad;
+    }
+}
+
 }  // namespace
 }  // namespace gyrocal::http
