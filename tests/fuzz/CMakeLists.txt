@@ -56,6 +56,8 @@ gyrocal_add_fuzz_target(line_protocol LIBS gyrocal::api)
 gyrocal_add_fuzz_target(register_map LIBS gyrocal::api)
 # The simulator's captures (sim/capture), which `gyrocal-sim --replay` reads from outside.
 gyrocal_add_fuzz_target(capture LIBS gyrocal::sim_capture)
+# A station file's sim: section (sim/config), which gyrocal-sim and the sim plugin read.
+gyrocal_add_fuzz_target(sim_config LIBS gyrocal::sim_config)
 # The protocol-file driver's file parser and format engine (drivers/stream, issue 28).
 gyrocal_add_fuzz_target(protocol_file LIBS gyrocal::drivers_stream)
 # The configuration files of the daemon and of gyrocal-archive (daemon/gyrocald, daemon/alerts,
