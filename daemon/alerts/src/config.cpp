@@ -142,7 +142,7 @@ void read_commands(const YAML::Node& node, const std::string& file, DiagnosticSi
                 }
             }
             // No shell and no PATH search (docs/console.md "Alerts"): what runs is what is written.
-            if (ok && c.run[0].front() != '/') {
+            if (ok && (c.run[0].empty() || c.run[0].front() != '/')) {
                 sink.add(yaml_location(file, args[0].Mark()), prefix + ".run",
                          "the program must be an absolute path (it runs without a shell or "
                          "PATH), got '" +

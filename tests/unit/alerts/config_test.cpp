@@ -100,6 +100,10 @@ TEST(AlertsConfig, ErrorsAtFileLineColumn) {
     EXPECT_THAT(errors("alerts:\n  commands: [ { run: [page-oncall] } ]\n"),
                 ::testing::ElementsAre(HasSubstr("gyrocald.yaml:2:23: alerts.commands[0].run: "
                                                  "the program must be an absolute path")));
+    // An empty program word is not an absolute path either (it has no first character to look at).
+    EXPECT_THAT(errors("alerts:\n  commands: [ { run: [\"\", /bin/true] } ]\n"),
+                ::testing::ElementsAre(HasSubstr("gyrocald.yaml:2:23: alerts.commands[0].run: "
+                                                 "the program must be an absolute path")));
     EXPECT_THAT(errors("alerts:\n  commands: [ { run: /bin/true } ]\n"),
                 ::testing::ElementsAre(HasSubstr("alerts.commands[0].run: expected a list")));
     // "  on: [suspended, lunch]": 2 spaces, "on: [" to column 7, "suspended" 8..16, ", " 17..18,
