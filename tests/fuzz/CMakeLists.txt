@@ -38,6 +38,8 @@ endfunction()
 # The control API (daemon/protocol).
 gyrocal_add_fuzz_target(line_assembler LIBS gyrocal::control_protocol)
 gyrocal_add_fuzz_target(request LIBS gyrocal::control_protocol)
+# The version banner, the first line a client reads from gyrocald.
+gyrocal_add_fuzz_target(banner LIBS gyrocal::control_protocol)
 # The web console's tokens file (daemon/tokens).
 gyrocal_add_fuzz_target(tokens_file LIBS gyrocal::tokens)
 gyrocal_add_fuzz_target(http_request LIBS gyrocal::http gyrocal::control_protocol)

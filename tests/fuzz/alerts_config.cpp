@@ -1,5 +1,5 @@
 // Fuzz target: gyrocald.yaml's `alerts:` section, alerts::parse_alerts, on one document parsed
-// as the section's node (docs/console.md "Alerts"; gyrocald.yaml(5) "ALERTS"): the alert kinds,
+// as the section's node (docs/console.md "Alerts"; gyrocald.yaml(5) KEYS): the alert kinds,
 // the thresholds, the webhooks' URLs split by split_url, the commands' words. InputError (from
 // the YAML reader's limits and syntax, or from the section) is its documented error channel and
 // is caught; anything else is a finding. An accepted section must hold what the header
