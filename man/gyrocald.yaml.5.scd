@@ -202,7 +202,8 @@ type or out of range. Relative paths resolve against the file's folder.
 
 	*allow*
 		The networks served, 1 to 64 of *ADDRESS/PREFIX*; default *[127.0.0.0/8,
-		::1/128]*. Any other client is closed unanswered.
+		::1/128]*. Any other client is closed unanswered. PREFIX is 0 to 32 (IPv4) or 0 to
+		128 (IPv6), written in 1 to 3 digits; anything else is refused.
 
 	*max_connections*, *max_connections_per_client*
 		In [1, 4096]; defaults 32 and 8. Past the total, the connection that has waited
