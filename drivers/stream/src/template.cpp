@@ -428,12 +428,14 @@ std::optional<Values> match_reply(const ReplyPattern& p, std::string_view line) 
     for (std::size_t k = 0; k < p.parts.size(); ++k) {
         const auto& part = p.parts[k];
         if (const auto* lit = std::get_if<Literal>(&part)) {
-            for (char c : lit->text) {
+            for (std::size_t i = 0; i < lit->text.size(); ++i) {
+                const char c = lit->text[i];
                 if (c == ' ') {
                     // "ERR {error:d} {text:rest}" also matches "ERR 1": a rest field after
-                    // the blank may be empty.
+                    // the blank may be empty. The blank's place is by index: the address of a
+                    // loop copy of the character is never that of the string's last one.
                     const bool rest_follows =
-                        &c == &lit->text.back() && k + 2 == p.parts.size() &&
+                        i + 1 == lit->text.size() && k + 2 == p.parts.size() &&
                         std::get<Field>(p.parts[k + 1]).type == FieldType::rest;
                     if (at == line.size() && rest_follows) {
                         continue;

@@ -79,7 +79,17 @@ TEST(StreamReply, MatchesTypedFieldsAndRejectsOtherLines) {
     // A rest field may be empty after its blank ("ERR 1" as well as "ERR 1 text").
     auto e = compile_reply("ERR {error:d} {text:rest}");
     ASSERT_TRUE(e.ok());
-    EXPECT_EQ(integer(*match_reply(e.value(), "ERR 1"), "error"), 1);
+    // Checked before it is read: "ERR 1" never matched (the blank was found by a loop copy's
+    // address), and reading the empty optional passed by chance outside ASan.
+    const auto bare = match_reply(e.value(), "ERR 1");
+    ASSERT_TRUE(bare.has_value());
+    EXPECT_EQ(integer(*bare, "error"), 1);
+    EXPECT_EQ(std::get<std::string>(bare->at("text")), "");
+    EXPECT_FALSE(match_reply(e.value(), "ERR").has_value());  // the number is not optional
+    // Only the literal's last blank may meet the end: "A B{x:rest}" still needs its "B".
+    auto two = compile_reply("A B{x:rest}");
+    ASSERT_TRUE(two.ok());
+    EXPECT_FALSE(match_reply(two.value(), "A").has_value());
     EXPECT_EQ(std::get<std::string>(match_reply(e.value(), "ERR 5 bad rate")->at("text")),
               "bad rate");
     // PI's "1=<value>": the word before '=' stops at the literal.
