@@ -38,6 +38,19 @@ function(gyrocal_add_test name)
 endfunction()
 
 add_subdirectory(unit)
+
+# GCC 12 under -fsanitize=address at -O1 warns that std::regex's NFA states "may be used
+# uninitialized" inside libstdc++ (GCC PR 105616, a false positive in code we do not own).
+# Only the four test files that use <regex>, and only in the ASan build: the normal build
+# keeps the warning for everything.
+if(GYROCAL_SANITIZE MATCHES "address")
+    foreach(file drivers/standard_streams_test.cpp report/certificate_layout_test.cpp
+                 tokens/token_store_test.cpp docs/key_census.cpp)
+        get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR}/unit/${file} DIRECTORY)
+        set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/unit/${file} DIRECTORY ${folder}
+                     APPEND PROPERTY COMPILE_OPTIONS -Wno-maybe-uninitialized)
+    endforeach()
+endif()
 add_subdirectory(integration)
 add_subdirectory(bench)
 add_subdirectory(fuzz)
