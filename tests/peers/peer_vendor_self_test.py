@@ -324,10 +324,18 @@ def pi_commands():
         check(c.err() == 2, "the text #5 accepted")
         check(c.ask("CSV?") == ["2.0"], "CSV?")
         check(c.value("ACC? 1") == ACCEL, "ACC? not the table's limit")
-        c.silent("MOV 1 10")
+        # A long move (over 5 s at 50 deg/s), so that it is still under way when ACC comes
+        # however loaded the machine: the few degrees to 10 took 0.26 s, which two silent()
+        # waits of 50 ms and a busy scheduler could outlast. Then halted, and to 10 deg.
+        c.silent("MOV 1 -300")
         c.silent("ACC 1 240")
         check(c.err() == 93, "ACC during a move: not error 93")
+        c.send("HLT 1")
         c.wait_still(2.0)
+        check(c.err() == 10, "HLT did not set error 10")
+        c.silent("MOV 1 10")
+        c.wait_still(5.0)
+        check(c.value("POS? 1") == 10.0, "not back at 10 deg")
         c.silent("ACC 1 240")
         check(c.value("ACC? 1") == 240.0 and c.err() == 0, "ACC not set")
         # A 10 deg move back at 50 deg/s: 10 / 50 + 50 / 240 = 0.408 s (0.617 at 120).
